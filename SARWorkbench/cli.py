@@ -1,0 +1,111 @@
+"""The `sar` command line (also `python -m SARWorkbench`).
+
+Exit codes: 0 done, 2 bad input or usage, 3 target not reachable, 1 internal fault.
+Errors are one line on stderr, never a traceback.
+"""
+
+import argparse
+import importlib
+import json
+import sys
+
+from .core import ResizeError
+
+EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT, EXIT_UNREACHABLE = 0, 1, 2, 3
+
+#: Modules that add subcommands: each has ``register(subparsers)``; a parser it adds sets
+#: ``run=function(args) -> exit code``. Imported lazily, so `sar --help` stays fast.
+COMMAND_MODULES = (
+    "SARWorkbench.commands.mesh",       # analyze, resize, check
+    "pipeline.commands",                # families, generate, catalogue
+)
+
+EPILOG = """\
+examples:
+  sar analyze sofa.obj --up y                 what stretches, what stays, per axis
+  sar resize sofa.obj -o wide.obj --width 260 --up y --anchor center
+  sar resize cabinet.step -o cabinet-900.step --width 900
+  sar check wide.stl                          watertight? volume, genus, parts
+  sar families                                parametric furniture you can build
+  sar generate sofa -D width=2100 -o sofa.step
+
+Width is x, depth is y, height is z (FreeCAD's frame); --up y is for Y-up assets (glTF, most
+OBJ from asset stores): width x, height y, depth z. Sizes are in the file's units (mm for STEP,
+3MF and FreeCAD). Exit codes: 0 done, 2 bad input, 3 size not reachable, 1 internal fault.
+"""
+
+
+class UsageError(Exception):
+    """Bad arguments found after parsing (exit 2)."""
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        print(f"sar: error: {message}", file=sys.stderr)
+        sys.exit(EXIT_BAD_INPUT)
+
+
+def build_parser():
+    parser = ArgumentParser(
+        prog="sar", description="Structure-aware resizing of furniture models: stretch the "
+        "straight runs, keep rounded edges, legs, knobs and textures as they are.",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    from . import __version__
+    parser.add_argument("--version", action="version", version=f"sar {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
+    for name in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as error:
+            if error.name and name.startswith(error.name):
+                continue  # that part of the product is not installed here
+            raise
+        module.register(commands)
+    return parser
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "run", None):
+        parser.print_help(sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        return int(args.run(args) or EXIT_OK)
+    except UsageError as error:
+        return fail(f"sar {args.command}: {error}", EXIT_BAD_INPUT)
+    except ResizeError as error:
+        return fail(f"sar {args.command}: {error}",
+                    EXIT_UNREACHABLE if error.unreachable else EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        return fail("sar: interrupted", EXIT_FAULT)
+    except BrokenPipeError:
+        return EXIT_OK
+    except Exception as error:  # the last line of defence: one line, never a traceback
+        return fail(f"sar {args.command}: internal error: {type(error).__name__}: {error} "
+                    "(please report it with the input file)", EXIT_FAULT)
+
+
+def fail(message, code):
+    print(message.splitlines()[0] if message else "sar: error", file=sys.stderr)
+    return code
+
+
+def print_json(data):
+    json.dump(data, sys.stdout, indent=2, allow_nan=False, default=_jsonable)
+    sys.stdout.write("\n")
+
+
+def _jsonable(value):
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"cannot write {type(value).__name__} as JSON")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

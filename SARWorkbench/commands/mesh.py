@@ -1,0 +1,205 @@
+"""`sar analyze`, `sar resize`, `sar check`: the engine on files."""
+
+import argparse
+import math
+from pathlib import Path
+
+from .. import io
+from ..core import AXES, analyze, distortion_report, resize
+from .common import (AXIS_OF, add_analysis, add_up, analysis_options, progress, size_names,
+                     unit_label)
+
+
+def register(commands):
+    p = commands.add_parser(
+        "analyze", help="show what stretches and what keeps its shape, per axis",
+        description="Find the protected ranges (features that keep their shape) and the slabs "
+        "(straight runs that stretch) of a model along width, depth and height.",
+        epilog="example: sar analyze sofa.obj --up y --json > sofa-analysis.json")
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("--json", action="store_true", help="print JSON for scripts instead of a table")
+    add_up(p)
+    add_analysis(p)
+    p.set_defaults(run=run_analyze)
+
+    p = commands.add_parser(
+        "resize", help="resize a model, keeping its features' shape",
+        description="Resize a model to new overall sizes. Only the slabs stretch; rounded edges, "
+        "legs, knobs and fillets move without changing shape, and textures repeat.",
+        epilog="examples:\n  sar resize sofa.obj -o sofa-260.obj --up y --width 260 --anchor center\n"
+        "  sar resize cabinet.step -o cabinet-900.step --width 900 --height 720\n\n"
+        "Sizes are overall extents in the file's units (mm for STEP and 3MF). A size at or below "
+        "an axis' minimum (see sar analyze) is refused with exit code 3.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("-o", "--output", metavar="OUT", required=True,
+                   help=f"where to write; format from the extension ({', '.join(io.WRITE_FORMATS)}, "
+                   "or step for a STEP input)")
+    for name in ("width", "depth", "height"):
+        p.add_argument(f"--{name}", type=_size, metavar=name[0].upper(),
+                       help=f"new overall {name} (omit to keep it)")
+    p.add_argument("--anchor", choices=("min", "center", "max"), default="min",
+                   help="what stays put on each resized axis (default min)")
+    p.add_argument("--uv", choices=("gradient", "paper", "off"), default="gradient",
+                   help="texture correction: gradient (default, per UV island), paper (the "
+                   "paper's rule) or off")
+    p.add_argument("--json", action="store_true", help="print a JSON report")
+    add_up(p)
+    add_analysis(p)
+    p.set_defaults(run=run_resize)
+
+    p = commands.add_parser(
+        "check", help="is a mesh watertight? volume, genus, parts (manifold3d)",
+        description="Check a mesh with manifold3d: watertight (closed and consistently "
+        "oriented), volume, genus and number of separate parts.",
+        epilog="exit code 0 whether or not it is watertight; read the report")
+    p.add_argument("input", metavar="IN")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=run_check)
+
+
+def _size(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive size, got {text}")
+    return value
+
+
+def _load_and_analyze(args, status):
+    status(f"reading {Path(args.input).name}")
+    asset = io.load(args.input)
+    status(f"analysing {asset.mesh.num_faces:,} triangles")
+    return asset, analyze(asset.mesh, **analysis_options(args))
+
+
+def run_analyze(args):
+    from ..cli import print_json
+
+    with progress("reading") as status:
+        asset, an = _load_and_analyze(args, status)
+    names = size_names(args.up)
+    unit = unit_label(asset.unit)
+    if args.json:
+        data = an.to_dict()
+        data["input"] = str(args.input)
+        data["unit"] = asset.unit
+        data["up"] = args.up
+        data["sizes"] = {names[i]: AXES[i] for i in range(3)}
+        data["warnings"] = asset.warnings
+        print_json(data)
+        return 0
+    print(f"{Path(args.input).name}: {asset.mesh.num_faces:,} triangles, {asset.num_parts or 1} part(s), "
+          f"units {unit or 'as in the file (not stated)'}")
+    for warning in asset.warnings:
+        print(f"warning: {warning}")
+    if an.frame is not None:
+        from ..core.frame import rotation_deg
+        print(f"natural frame: turned {rotation_deg(an.frame):.2f} degrees from the file's axes")
+    for i, axis in enumerate(an.axes):
+        top = "" if math.isinf(axis.max_extent) else f", max {_fmt(axis.max_extent, unit)}"
+        print(f"\n{names[i]} ({axis.name}): {_fmt(axis.extent, unit)}, min {_fmt(axis.min_extent, unit)}{top}"
+              f"  strategy {axis.strategy}, epsilon {axis.epsilon:g}")
+        if axis.distortion_deg:
+            print(f"  distortion at {an.parameters['reference_growth']:g}x: {axis.distortion_deg:.2f} deg mean, "
+                  f"{axis.max_distortion_deg:.2f} deg max normal change")
+        print(f"  {len(axis.protected)} protected range(s), {axis.num_slabs} slab(s):")
+        for k, slab in enumerate(axis.slabs):
+            state = "active" if slab.active else "short, keeps its size"
+            hand = ", by hand" if slab.manual else ""
+            print(f"    {k:2d}  {slab.lo:12.4f} .. {slab.hi:<12.4f} length {slab.length:10.4f}  "
+                  f"ratio {slab.ratio:5.3f}  {state}{hand}")
+        for note in axis.notes:
+            print(f"  note: {note}")
+    return 0
+
+
+def run_resize(args):
+    from ..cli import UsageError, print_json
+
+    axis_of = AXIS_OF[args.up]
+    requested = {name: getattr(args, name) for name in axis_of}
+    if all(v is None for v in requested.values()):
+        raise UsageError("give at least one of --width, --depth, --height")
+    size = [None] * 3
+    for name, value in requested.items():
+        size[axis_of[name]] = value
+    out_kind = Path(args.output).suffix.lower().lstrip(".")
+    if out_kind in ("step", "stp"):
+        return _resize_step(args, size)
+    with progress("reading") as status:
+        asset, an = _load_and_analyze(args, status)
+        status("resizing")
+        out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv)
+        status(f"writing {Path(args.output).name}")
+        io.save(asset, out, args.output)
+        report = distortion_report(asset.mesh, out)
+    names = size_names(args.up)
+    unit = unit_label(asset.unit)
+    if args.json:
+        print_json({
+            "input": str(args.input), "output": str(args.output), "unit": asset.unit, "up": args.up,
+            "size_before": dict(zip(names, report["extents_before"])),
+            "size_after": dict(zip(names, report["extents_after"])),
+            "axes": {names[i]: {"axis": a.name, "strategy": a.strategy, "min_extent": a.min_extent,
+                                "max_extent": None if math.isinf(a.max_extent) else a.max_extent,
+                                "num_active_slabs": len(a.active_slabs), "notes": list(a.notes)}
+                     for i, a in enumerate(an.axes)},
+            "normal_change_deg": report["normal_change_deg"],
+            "max_normal_change_deg": report["max_normal_change_deg"],
+            "warnings": asset.warnings,
+        })
+        return 0
+    for warning in asset.warnings:
+        print(f"warning: {warning}")
+    for i, name in enumerate(names):
+        before, after = report["extents_before"][i], report["extents_after"][i]
+        if size[i] is None:
+            continue
+        axis = an.axes[i]
+        print(f"{name:6s} {_fmt(before, unit)} -> {_fmt(after, unit)}  "
+              f"({len(axis.active_slabs)} slab(s) stretched, strategy {axis.strategy})")
+    print(f"wrote {args.output}  (mean normal change {report['normal_change_deg']:.3f} deg)")
+    return 0
+
+
+def _resize_step(args, size):
+    from ..cli import UsageError
+
+    if Path(args.input).suffix.lower() not in (".step", ".stp"):
+        raise UsageError("STEP output needs a STEP input (the exact solid is resized, not a mesh)")
+    from ..brep.stepfile import resize_step_file
+    with progress("resizing the solid"):
+        result = resize_step_file(args.input, args.output, size, anchor=args.anchor,
+                                  **analysis_options(args))
+    print(f"wrote {args.output}  (exact solid, {result})")
+    return 0
+
+
+def run_check(args):
+    from ..cli import print_json
+    from ..watertight import check_mesh
+
+    with progress("reading") as status:
+        asset = io.load(args.input)
+        status("checking with manifold3d")
+        report = check_mesh(asset.mesh)
+    report["input"] = str(args.input)
+    report["unit"] = asset.unit
+    if args.json:
+        print_json(report)
+        return 0
+    unit = unit_label(asset.unit)
+    if report["is_watertight"]:
+        print(f"{Path(args.input).name}: watertight, volume {report['volume']:.6g} {unit + '^3' if unit else ''}"
+              f", genus {report['genus']}, {report['num_parts']} part(s), {report['num_triangles']:,} triangles")
+    else:
+        print(f"{Path(args.input).name}: NOT watertight ({report['status']}), {report['num_parts']} part(s), "
+              f"{report['num_triangles']:,} triangles")
+    return 0
+
+
+def _fmt(value, unit):
+    return f"{value:.6g} {unit}".rstrip()

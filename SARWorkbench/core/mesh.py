@@ -1,0 +1,162 @@
+"""The triangle mesh the engine works on, and the per-triangle quantities it needs."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import tol
+
+
+class ResizeError(ValueError):
+    """Bad input or an unreachable target. The message says what was expected and what came.
+
+    For an unreachable target, ``axis`` (0, 1, 2) and ``minimum`` (the size it must exceed) or
+    ``maximum`` (the size it must stay below) are set, so callers can name the axis their way.
+    """
+
+    def __init__(self, message, axis=None, minimum=None, maximum=None):
+        super().__init__(message)
+        self.axis = axis
+        self.minimum = minimum
+        self.maximum = maximum
+
+    @property
+    def unreachable(self):
+        """True when the input was fine but the target size cannot be reached."""
+        return self.axis is not None
+
+
+def _read_only(array):
+    array.flags.writeable = False
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """A triangle mesh in millimetres (or the file's own unit; the engine never converts).
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+        Points, one per row.
+    faces : (m, 3) int
+        Vertex indices of each triangle.
+    uvs : (n, 2) float or None
+        One texture coordinate per vertex (vertices split at UV seams, as trimesh loads them).
+
+    The arrays are copied once and made read-only, so an analysis can cache work against them.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    uvs: np.ndarray = None
+
+    def __post_init__(self):
+        vertices = np.array(self.vertices, dtype=np.float64)
+        if vertices.ndim != 2 or vertices.shape[1] != 3:
+            raise ResizeError(f"vertices must be an (n, 3) array, got shape {vertices.shape}")
+        if len(vertices) and not np.isfinite(vertices).all():
+            row = int(np.flatnonzero(~np.isfinite(vertices).all(axis=1))[0])
+            raise ResizeError(f"vertex {row} has a non-finite coordinate {vertices[row].tolist()}")
+        faces = np.asarray(self.faces)
+        if faces.size == 0:
+            faces = faces.reshape(0, 3)
+        if faces.ndim != 2 or faces.shape[1] != 3:
+            raise ResizeError(f"faces must be an (m, 3) array of vertex indices, got shape {faces.shape}")
+        if faces.dtype.kind == "f":
+            if not np.all(np.isfinite(faces)) or np.any(faces != np.round(faces)):
+                raise ResizeError("faces must hold whole vertex indices")
+        elif faces.dtype.kind not in "iu":
+            raise ResizeError(f"faces must hold integer vertex indices, got dtype {faces.dtype}")
+        faces = faces.astype(np.int64)
+        if len(faces) and (faces.min() < 0 or faces.max() >= len(vertices)):
+            bad = int(faces.max() if faces.max() >= len(vertices) else faces.min())
+            raise ResizeError(f"face index {bad} is out of range for {len(vertices)} vertices")
+        uvs = self.uvs
+        if uvs is not None:
+            uvs = np.array(uvs, dtype=np.float64)
+            if uvs.shape != (len(vertices), 2):
+                raise ResizeError(
+                    f"uvs must be an ({len(vertices)}, 2) array (one per vertex), got shape {uvs.shape}")
+            if not np.isfinite(uvs).all():
+                row = int(np.flatnonzero(~np.isfinite(uvs).all(axis=1))[0])
+                raise ResizeError(f"uv {row} has a non-finite value {uvs[row].tolist()}")
+            _read_only(uvs)
+        object.__setattr__(self, "vertices", _read_only(vertices))
+        object.__setattr__(self, "faces", _read_only(faces))
+        object.__setattr__(self, "uvs", uvs)
+
+    @property
+    def num_vertices(self):
+        return len(self.vertices)
+
+    @property
+    def num_faces(self):
+        return len(self.faces)
+
+    @property
+    def bounds(self):
+        """(2, 3) float: minimum and maximum corner of the vertices that faces use."""
+        used = referenced_vertices(self)
+        if not used.any():
+            raise ResizeError("the mesh has no triangles")
+        points = self.vertices[used]
+        return np.array([points.min(axis=0), points.max(axis=0)])
+
+    @property
+    def extents(self):
+        """(3,) float: size along x, y and z."""
+        lo, hi = self.bounds
+        return hi - lo
+
+    def replace(self, vertices=None, uvs=None):
+        """A mesh with the same faces and new coordinates (faces are shared, not copied)."""
+        new = object.__new__(Mesh)
+        vertices = self.vertices if vertices is None else _read_only(np.asarray(vertices, dtype=np.float64))
+        object.__setattr__(new, "vertices", vertices)
+        object.__setattr__(new, "faces", self.faces)
+        object.__setattr__(new, "uvs", self.uvs if uvs is None else _read_only(np.asarray(uvs, dtype=np.float64)))
+        return new
+
+
+def referenced_vertices(mesh):
+    """(n,) bool: vertices that at least one face uses."""
+    used = np.zeros(mesh.num_vertices, dtype=bool)
+    used[mesh.faces.ravel()] = True
+    return used
+
+
+def face_normals(vertices, faces):
+    """Unit normals and areas of triangles.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+
+    Returns
+    -------
+    normals : (m, 3) float
+        Unit normals; rows of degenerate triangles are zero.
+    areas : (m,) float
+        Triangle areas in the square of the mesh's unit.
+    """
+    v0 = vertices[faces[:, 0]]
+    e1 = vertices[faces[:, 1]] - v0
+    e2 = vertices[faces[:, 2]] - v0
+    # cross product by hand: np.cross is several times slower on (m, 3) arrays
+    normals = np.empty_like(e1)
+    normals[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+    normals[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+    normals[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    double_area = np.sqrt(np.einsum("ij,ij->i", normals, normals))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        normals /= double_area[:, None]
+    normals[~np.isfinite(normals).all(axis=1)] = 0.0
+    return normals, 0.5 * double_area
+
+
+def nondegenerate(areas, extent):
+    """(m,) bool: triangles whose area is big enough for a trustworthy normal."""
+    scale = max(float(extent), 1e-300)
+    return areas > tol.DEGENERATE_AREA * scale * scale

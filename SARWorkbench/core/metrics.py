@@ -1,0 +1,55 @@
+"""How good a resize is: the quality measures of DESIGN.md, on a mesh before and after."""
+
+import numpy as np
+
+from .analysis import AXES, normal_change_deg
+from .mesh import face_normals, nondegenerate, referenced_vertices
+
+#: Triangles leaning more than this on an axis (|n . axis|) must keep their edge lengths.
+RIGID_GAMMA = 0.1
+
+
+def edge_lengths(vertices, faces):
+    """(m, 3) float: lengths of each triangle's edges (v0v1, v1v2, v2v0)."""
+    corners = vertices[faces]
+    return np.linalg.norm(corners - np.roll(corners, -1, axis=1), axis=2)
+
+
+def distortion_report(before, after, rigid_gamma=RIGID_GAMMA):
+    """Compare a mesh with its resized version.
+
+    Parameters
+    ----------
+    before, after : Mesh
+        Same faces; ``after`` is a resize of ``before``.
+    rigid_gamma : float
+        Triangles with |n . axis| above this count as features that must not deform.
+
+    Returns
+    -------
+    dict
+        ``extents_before``, ``extents_after`` (3 floats); ``normal_change_deg`` and
+        ``max_normal_change_deg`` (area-weighted mean and maximum over all triangles);
+        ``rigid_edge_error`` per axis name: the largest edge-length change, relative to the
+        extent, among triangles leaning more than ``rigid_gamma`` on that axis (0 is perfect).
+    """
+    used = referenced_vertices(before)
+    n0, a0 = face_normals(before.vertices, before.faces)
+    n1, _ = face_normals(after.vertices, after.faces)
+    e_before = before.vertices[used].max(axis=0) - before.vertices[used].min(axis=0)
+    e_after = after.vertices[used].max(axis=0) - after.vertices[used].min(axis=0)
+    solid = nondegenerate(a0, float(e_before.max()))
+    mean_deg, max_deg = normal_change_deg(n0, n1, a0 * solid)
+    change = np.abs(edge_lengths(after.vertices, after.faces) - edge_lengths(before.vertices, before.faces))
+    scale = max(float(e_before.max()), 1e-300)
+    rigid = {}
+    for i, name in enumerate(AXES):
+        leaning = solid & (np.abs(n0[:, i]) > rigid_gamma)
+        rigid[name] = float(change[leaning].max() / scale) if leaning.any() else 0.0
+    return {
+        "extents_before": e_before.tolist(),
+        "extents_after": e_after.tolist(),
+        "normal_change_deg": mean_deg,
+        "max_normal_change_deg": max_deg,
+        "rigid_edge_error": rigid,
+    }

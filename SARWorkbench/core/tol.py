@@ -1,0 +1,31 @@
+"""Tolerances of the engine, each with its reason. Lengths are relative to the part's extent."""
+
+#: Relative area below which a triangle counts as degenerate (area < DEGENERATE_AREA * extent**2).
+#: Below this the cross product is float noise, so the triangle has no trustworthy normal: it
+#: neither protects a range nor counts in distortion figures (it still moves with the map).
+DEGENERATE_AREA = 1e-14
+
+#: Relative length below which a gap between protected ranges is not a slab. Gaps this narrow are
+#: float noise between features that touch; stretching them would stretch a sliver.
+MIN_SLAB = 1e-6
+
+#: Relative height (2 * area / longest edge) below which a triangle may fold over unchecked.
+#: Folded, such a sliver is under one pixel wide in a render where the part spans 1000 pixels;
+#: slivers that thin are everywhere in exported meshes, and refusing sizes for them would refuse
+#: most models.
+FOLD_HEIGHT = 1e-3
+
+#: Largest epsilon the distortion-budget strategy may raise to. Above it a triangle leans more
+#: than ~5.7 degrees off the axis; the coverage figure requires such triangles to stay rigid.
+MAX_EPSILON = 0.1
+
+#: Relative tolerance for "the target equals the current size" (resize is then the identity).
+SAME_SIZE = 1e-12
+
+#: Rigid-part strategy: a separate component is small along an axis when its extent there is at
+#: most this share of the whole extent. A quarter takes in what furniture makers keep at its size
+#: when a piece grows: knobs, screws, feet, legs, handles, and the arms of a sofa or chair.
+RIGID_PART = 0.25
+
+#: Natural frame: normals within this angle of a frame axis vote for it (degrees).
+FRAME_VOTE_DEG = 15.0

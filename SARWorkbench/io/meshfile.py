@@ -1,0 +1,301 @@
+"""Mesh and scene files in and out, through trimesh.
+
+A file with several parts (objects, materials, scene nodes) loads as one :class:`Asset`: its parts
+concatenated into one core :class:`~SARWorkbench.core.Mesh` in the file's world frame (node
+transforms applied), so parts stay attached when it is resized as one piece. :func:`save` writes
+a resized mesh back with the same parts, materials, textures and vertex order.
+"""
+
+import logging
+import os
+import re
+import tempfile
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..core import Mesh, ResizeError
+
+log = logging.getLogger(__name__)
+
+#: Extensions read through trimesh (STEP goes through :mod:`.step`).
+MESH_FORMATS = ("obj", "glb", "gltf", "stl", "ply", "off", "3mf")
+STEP_FORMATS = ("step", "stp")
+READ_FORMATS = MESH_FORMATS + STEP_FORMATS
+WRITE_FORMATS = ("obj", "glb", "stl", "ply", "off", "3mf")
+
+
+class FileError(ResizeError):
+    """A file that cannot be read or written as asked (bad input: exit code 2)."""
+
+
+@dataclass
+class Part:
+    """One scene node's geometry inside the combined mesh.
+
+    name : str
+        Scene node name.
+    geometry : str
+        Key of its geometry in the scene.
+    vertices, faces : slice
+        Its rows in the combined mesh.
+    transform : (4, 4) float
+        Node to world.
+    has_uv : bool
+        Whether its vertices carry texture coordinates.
+    """
+
+    name: str
+    geometry: str
+    vertices: slice
+    faces: slice
+    transform: np.ndarray
+    has_uv: bool
+
+
+@dataclass
+class Asset:
+    """A loaded file: the combined mesh plus what is needed to write it back.
+
+    mesh : Mesh
+        All parts in the world frame, UVs included when any part has them (zeros elsewhere).
+    scene : trimesh.Scene or None
+        The loaded scene (None for STEP).
+    parts : list of Part
+    unit : str or None
+        The file's unit when it states one ("millimeters" for STEP and 3MF).
+    warnings : list of str
+        What went wrong without stopping the load (e.g. a texture image that is missing).
+    """
+
+    path: Path
+    mesh: Mesh
+    scene: object = None
+    parts: list = field(default_factory=list)
+    unit: str = None
+    warnings: list = field(default_factory=list)
+
+    @property
+    def num_parts(self):
+        return len(self.parts)
+
+    def part_masks(self):
+        """(n,) int: part index of each vertex of :attr:`mesh`."""
+        index = np.empty(self.mesh.num_vertices, np.int64)
+        for k, part in enumerate(self.parts):
+            index[part.vertices] = k
+        return index
+
+
+def file_format(path, formats, what):
+    """The lower-case extension of path, checked against formats."""
+    suffix = Path(path).suffix.lower().lstrip(".")
+    if suffix not in formats:
+        shown = suffix or "none"
+        raise FileError(f"cannot {what} {Path(path).name}: unknown format .{shown} "
+                        f"(use one of {', '.join(formats)})")
+    return suffix
+
+
+def load(path):
+    """Read a mesh, scene or STEP file.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    Asset
+
+    Raises
+    ------
+    FileError
+        Missing, empty, unreadable or unknown files, with one line saying which and why.
+    """
+    path = Path(path)
+    kind = file_format(path, READ_FORMATS, "read")
+    if not path.exists():
+        raise FileError(f"no such file: {path}")
+    if path.is_dir():
+        raise FileError(f"{path} is a folder, not a file")
+    if path.stat().st_size == 0:
+        raise FileError(f"{path} is empty")
+    if kind in STEP_FORMATS:
+        from .step import load_step
+        return load_step(path)
+    return _load_trimesh(path, kind)
+
+
+def _load_trimesh(path, kind):
+    import trimesh
+
+    problems = _missing_textures(path) if kind == "obj" else []
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            scene = trimesh.load_scene(str(path), file_type=kind, process=False)
+    except Exception as error:  # trimesh raises anything from KeyError to struct.error
+        reason = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        raise FileError(f"cannot read {path.name} as {kind.upper()}: {reason}") from None
+    parts, vertices, faces, uvs = [], [], [], []
+    v_count = f_count = 0
+    for node in scene.graph.nodes_geometry:
+        transform, key = scene.graph[node]
+        geometry = scene.geometry[key]
+        if not isinstance(geometry, trimesh.Trimesh) or len(geometry.faces) == 0:
+            continue  # point clouds and paths have no surface to resize
+        v = np.asarray(geometry.vertices, dtype=np.float64)
+        v = v @ transform[:3, :3].T + transform[:3, 3]
+        uv = getattr(geometry.visual, "uv", None)
+        has_uv = uv is not None and len(uv) == len(v)
+        parts.append(Part(node, key, slice(v_count, v_count + len(v)),
+                          slice(f_count, f_count + len(geometry.faces)), np.asarray(transform), has_uv))
+        vertices.append(v)
+        faces.append(np.asarray(geometry.faces, dtype=np.int64) + v_count)
+        uvs.append(np.asarray(uv, dtype=np.float64) if has_uv else np.zeros((len(v), 2)))
+        v_count += len(v)
+        f_count += len(geometry.faces)
+    if not parts:
+        raise FileError(f"{path.name} holds no triangles")
+    any_uv = any(p.has_uv for p in parts)
+    try:
+        mesh = Mesh(np.vstack(vertices), np.vstack(faces), np.vstack(uvs) if any_uv else None)
+    except ResizeError as error:
+        raise FileError(f"{path.name}: {error}") from None
+    unit = scene.units or ("millimeters" if kind == "3mf" else None)
+    return Asset(path, mesh, scene, parts, unit, problems)
+
+
+def _missing_textures(path):
+    """Texture images an OBJ's MTL files name that do not exist, as warnings."""
+    problems = []
+    try:
+        text = path.read_text(errors="replace")
+    except OSError:
+        return problems
+    for mtl_name in re.findall(r"^\s*mtllib\s+(.+?)\s*$", text, flags=re.M):
+        mtl = path.parent / mtl_name
+        if not mtl.exists():
+            problems.append(f"material file {mtl_name} is missing: parts load without materials")
+            continue
+        for image in re.findall(r"^\s*map_\w+\s+(?:-\S+\s+\S+\s+)*(.+?)\s*$",
+                                mtl.read_text(errors="replace"), flags=re.M):
+            if not (mtl.parent / image).exists():
+                problems.append(f"texture {image} named in {mtl_name} is missing: "
+                                "geometry and UVs are still resized")
+    return problems
+
+
+def save(asset, mesh, path, overwrite_input=False):
+    """Write a resized mesh with the asset's parts, materials and textures.
+
+    Parameters
+    ----------
+    asset : Asset
+        What ``mesh`` was resized from (same vertex count and order).
+    mesh : Mesh
+    path : str or Path
+        Format from the extension. Written atomically: a temporary file renamed into place, so
+        a failure leaves no partial file.
+    """
+    path = Path(path)
+    kind = file_format(path, WRITE_FORMATS, "write")
+    _check_output(path, asset.path, overwrite_input)
+    if mesh.num_vertices != asset.mesh.num_vertices:
+        raise FileError("the mesh does not match the file it came from (vertex count differs)")
+    scene = scene_with(asset, mesh)
+    _write_scene(scene, path, kind)
+
+
+def scene_with(asset, mesh, bake=False):
+    """The asset's scene with the mesh's coordinates and UVs put back into each part.
+
+    With ``bake`` every node transform becomes the identity and vertices stay in world
+    coordinates (what a run time that resizes in file space needs).
+    """
+    import trimesh
+
+    if asset.scene is None:
+        return trimesh.Scene(trimesh.Trimesh(mesh.vertices, mesh.faces, process=False))
+    scene = trimesh.Scene(base_frame=asset.scene.graph.base_frame)
+    scene.metadata.update(asset.scene.metadata)
+    for part in asset.parts:
+        source = asset.scene.geometry[part.geometry]
+        world = np.asarray(mesh.vertices[part.vertices])
+        if bake:
+            local, transform = world, np.eye(4)
+        else:
+            inverse = np.linalg.inv(part.transform)
+            local, transform = world @ inverse[:3, :3].T + inverse[:3, 3], part.transform
+        geometry = source.copy()
+        geometry.vertices = local
+        if part.has_uv and mesh.uvs is not None:
+            geometry.visual.uv = np.asarray(mesh.uvs[part.vertices])
+        # instanced geometry becomes one copy per node: the copies now differ
+        name = part.geometry if part.geometry not in scene.geometry else f"{part.geometry}_{part.name}"
+        scene.add_geometry(geometry, geom_name=name, node_name=part.name, transform=transform)
+    return scene
+
+
+def write_mesh(mesh, path):
+    """Write a plain core Mesh (no materials), atomically; format from the extension."""
+    import trimesh
+
+    path = Path(path)
+    kind = file_format(path, WRITE_FORMATS, "write")
+    _check_output(path, None, False)
+    _write_scene(trimesh.Scene(trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)), path, kind)
+
+
+def _check_output(path, source, overwrite_input):
+    folder = path.parent if str(path.parent) else Path(".")
+    if source is not None and not overwrite_input and path.exists() and path.resolve() == Path(source).resolve():
+        raise FileError(f"refusing to overwrite the input {path.name}: choose another output")
+    if not folder.exists():
+        raise FileError(f"cannot write {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise FileError(f"cannot write {path}: folder {folder} is not writable")
+
+
+def _write_scene(scene, path, kind):
+    """Export and rename into place; OBJ also writes its MTL and texture images beside it."""
+    import trimesh
+    from trimesh.exchange import obj as obj_format
+
+    extras = {}
+    try:
+        if kind == "obj":
+            mtl_name = path.stem + ".mtl"
+            text, extras = obj_format.export_obj(scene, include_texture=True, return_texture=True,
+                                                 mtl_name=mtl_name)
+            data = text.encode()
+        elif kind in ("stl", "ply", "off"):
+            data = _as_bytes(scene.to_mesh().export(file_type=kind))
+        else:
+            data = _as_bytes(scene.export(file_type=kind))
+    except Exception as error:
+        raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
+    for name, blob in extras.items():  # textures and MTL first, the main file last
+        atomic_write(path.parent / name, _as_bytes(blob))
+    atomic_write(path, data)
+
+
+def _as_bytes(data):
+    return data.encode() if isinstance(data, str) else bytes(data)
+
+
+def atomic_write(path, data):
+    """Write bytes to a temporary file in the same folder, then rename it over path."""
+    path = Path(path)
+    handle, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(handle, "wb") as stream:
+            stream.write(data)
+        os.replace(temp, path)
+    except BaseException:
+        if os.path.exists(temp):
+            os.unlink(temp)
+        raise

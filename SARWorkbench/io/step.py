@@ -1,0 +1,94 @@
+"""STEP files, tessellated through cadquery's OCP for analysis and mesh output.
+
+Exact STEP output (resizing the B-rep itself) is :mod:`SARWorkbench.brep`.
+"""
+
+import numpy as np
+
+from ..core import Mesh, ResizeError
+from ..core.components import weld
+
+#: Default tessellation: chord deviation in mm and angle in radians. Fine enough that a 10 mm
+#: fillet gets a dozen facets, coarse enough that a sofa stays under a million triangles.
+LINEAR_DEFLECTION_MM = 0.1
+ANGULAR_DEFLECTION_RAD = 0.2
+
+
+def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=ANGULAR_DEFLECTION_RAD):
+    """Read a STEP file and tessellate it into a welded triangle mesh (mm).
+
+    Returns
+    -------
+    Asset
+        ``scene`` is None; ``parts`` is empty; ``unit`` is "millimeters".
+    """
+    from .meshfile import Asset, FileError
+
+    try:
+        from OCP.IFSelect import IFSelect_RetDone
+        from OCP.STEPControl import STEPControl_Reader
+    except ImportError:
+        raise FileError("reading STEP needs cadquery (OCP); run `make setup`") from None
+    reader = STEPControl_Reader()
+    if reader.ReadFile(str(path)) != IFSelect_RetDone:
+        raise FileError(f"cannot read {path.name} as STEP: not a valid STEP file")
+    reader.TransferRoots()
+    shape = reader.OneShape()
+    if shape is None or shape.IsNull():
+        raise FileError(f"{path.name} holds no shape")
+    vertices, faces = tessellate(shape, linear_deflection, angular_deflection)
+    if not len(faces):
+        raise FileError(f"{path.name} holds no faces to tessellate")
+    try:
+        mesh = Mesh(vertices, faces)
+    except ResizeError as error:
+        raise FileError(f"{path.name}: {error}") from None
+    return Asset(path, mesh, None, [], "millimeters", [])
+
+
+def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=ANGULAR_DEFLECTION_RAD):
+    """Triangulate an OCP shape; vertices shared between faces are welded.
+
+    Returns
+    -------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        Oriented outwards (reversed faces are flipped).
+    """
+    from OCP.BRep import BRep_Tool
+    from OCP.BRepMesh import BRepMesh_IncrementalMesh
+    from OCP.TopAbs import TopAbs_FACE, TopAbs_REVERSED
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopLoc import TopLoc_Location
+    from OCP.TopoDS import TopoDS
+
+    BRepMesh_IncrementalMesh(shape, linear_deflection, False, angular_deflection, True)
+    points, triangles, offset = [], [], 0
+    explorer = TopExp_Explorer(shape, TopAbs_FACE)
+    while explorer.More():
+        face = TopoDS.Face_s(explorer.Current())
+        location = TopLoc_Location()
+        mesh = BRep_Tool.Triangulation_s(face, location)
+        explorer.Next()
+        if mesh is None:
+            continue
+        transform = location.Transformation()
+        nodes = np.array([_xyz(mesh.Node(k).Transformed(transform)) for k in range(1, mesh.NbNodes() + 1)])
+        tris = np.array([mesh.Triangle(k).Get() for k in range(1, mesh.NbTriangles() + 1)]) - 1
+        if face.Orientation() == TopAbs_REVERSED:
+            tris = tris[:, ::-1]
+        points.append(nodes)
+        triangles.append(tris + offset)
+        offset += len(nodes)
+    if not points:
+        return np.empty((0, 3)), np.empty((0, 3), np.int64)
+    vertices = np.vstack(points)
+    faces = np.vstack(triangles)
+    ids = weld(vertices)
+    unique = np.zeros((ids.max() + 1, 3))
+    unique[ids] = vertices
+    return unique, ids[faces]
+
+
+def _xyz(point):
+    return (point.X(), point.Y(), point.Z())
