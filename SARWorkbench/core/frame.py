@@ -34,7 +34,13 @@ def natural_frame(mesh, iterations=20):
     frame = np.eye(3)
     if not len(normals):
         return frame
-    cos_vote = np.cos(np.radians(tol.FRAME_VOTE_DEG))
+    # a wide cone finds the frame, a narrow one refines it without curved faces' bias
+    for cone_deg in (tol.FRAME_VOTE_DEG, tol.FRAME_REFINE_DEG):
+        frame = _align(normals, areas, frame, np.cos(np.radians(cone_deg)), iterations)
+    return frame
+
+
+def _align(normals, areas, frame, cos_vote, iterations):
     for _ in range(iterations):
         local = normals @ frame.T
         nearest = np.argmax(np.abs(local), axis=1)

@@ -9,10 +9,10 @@ from .mesh import face_normals, nondegenerate, referenced_vertices
 RIGID_GAMMA = 0.1
 
 
-def edge_lengths(vertices, faces):
-    """(m, 3) float: lengths of each triangle's edges (v0v1, v1v2, v2v0)."""
+def _edges(vertices, faces):
+    """(m, 3, 3) float: each triangle's edge vectors (v1-v0, v2-v1, v0-v2)."""
     corners = vertices[faces]
-    return np.linalg.norm(corners - np.roll(corners, -1, axis=1), axis=2)
+    return np.roll(corners, -1, axis=1) - corners
 
 
 def distortion_report(before, after, rigid_gamma=RIGID_GAMMA):
@@ -30,8 +30,9 @@ def distortion_report(before, after, rigid_gamma=RIGID_GAMMA):
     dict
         ``extents_before``, ``extents_after`` (3 floats); ``normal_change_deg`` and
         ``max_normal_change_deg`` (area-weighted mean and maximum over all triangles);
-        ``rigid_edge_error`` per axis name: the largest edge-length change, relative to the
-        extent, among triangles leaning more than ``rigid_gamma`` on that axis (0 is perfect).
+        ``rigid_edge_error`` per axis name: among triangles leaning more than ``rigid_gamma`` on
+        that axis, the largest change of an edge's length along that axis, relative to the
+        extent (0 is perfect). For a resize along one axis this is the change of edge lengths.
     """
     used = referenced_vertices(before)
     n0, a0 = face_normals(before.vertices, before.faces)
@@ -40,12 +41,14 @@ def distortion_report(before, after, rigid_gamma=RIGID_GAMMA):
     e_after = after.vertices[used].max(axis=0) - after.vertices[used].min(axis=0)
     solid = nondegenerate(a0, float(e_before.max()))
     mean_deg, max_deg = normal_change_deg(n0, n1, a0 * solid)
-    change = np.abs(edge_lengths(after.vertices, after.faces) - edge_lengths(before.vertices, before.faces))
+    edges_before = _edges(before.vertices, before.faces)
+    edges_after = _edges(after.vertices, after.faces)
     scale = max(float(e_before.max()), 1e-300)
     rigid = {}
     for i, name in enumerate(AXES):
         leaning = solid & (np.abs(n0[:, i]) > rigid_gamma)
-        rigid[name] = float(change[leaning].max() / scale) if leaning.any() else 0.0
+        change = np.abs(edges_after[leaning, :, i] - edges_before[leaning, :, i])
+        rigid[name] = float(change.max() / scale) if leaning.any() else 0.0
     return {
         "extents_before": e_before.tolist(),
         "extents_after": e_after.tolist(),

@@ -29,3 +29,7 @@ RIGID_PART = 0.25
 
 #: Natural frame: normals within this angle of a frame axis vote for it (degrees).
 FRAME_VOTE_DEG = 15.0
+
+#: Natural frame, second pass: only faces this close to an axis refine it, so rounded edges
+#: (whose facets lean a few degrees either way, unevenly after tessellation) do not bias it.
+FRAME_REFINE_DEG = 2.0

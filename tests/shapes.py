@@ -1,0 +1,78 @@
+"""Test shapes built with real cadquery and trimesh, cached per process."""
+
+import functools
+
+import numpy as np
+
+from SARWorkbench.core import Mesh
+
+
+@functools.lru_cache(maxsize=None)
+def rounded_box(width=100.0, depth=50.0, height=30.0, radius=5.0, tolerance=0.05):
+    """A box with every edge rounded, tessellated and welded: watertight, mm."""
+    import cadquery as cq
+    from SARWorkbench.io.step import tessellate
+
+    solid = cq.Workplane().box(width, depth, height).edges().fillet(radius)
+    vertices, faces = tessellate(solid.val().wrapped, tolerance, 0.2)
+    return Mesh(vertices, faces)
+
+
+@functools.lru_cache(maxsize=None)
+def bench(width=1200.0, depth=400.0, height=450.0):
+    """A bench: a rounded seat board on four square legs, fused into one solid."""
+    import cadquery as cq
+    from SARWorkbench.io.step import tessellate
+
+    seat = cq.Workplane().box(width, depth, 40).edges().fillet(8).translate((0, 0, height - 20))
+    leg = cq.Workplane().box(50, 50, height - 40).edges("|Z").fillet(6)
+    solid = seat
+    for sx in (-1, 1):
+        for sy in (-1, 1):
+            solid = solid.union(leg.translate((sx * (width / 2 - 80), sy * (depth / 2 - 60), (height - 40) / 2)))
+    vertices, faces = tessellate(solid.val().wrapped, 0.1, 0.2)
+    return Mesh(vertices, faces)
+
+
+def box_with_knob():
+    """A cabinet-like box with a small separate knob on its front (two components)."""
+    import trimesh
+
+    body = trimesh.creation.box(extents=(600, 400, 700))
+    knob = trimesh.creation.icosphere(subdivisions=2, radius=15)
+    knob.apply_translation((100, -200 - 12, 100))
+    both = trimesh.util.concatenate([body, knob])
+    return Mesh(both.vertices, both.faces)
+
+
+def rotated(mesh, degrees, axis=(0, 0, 1)):
+    """The mesh turned about an axis through the origin."""
+    import trimesh
+
+    matrix = trimesh.transformations.rotation_matrix(np.radians(degrees), axis)[:3, :3]
+    return Mesh(mesh.vertices @ matrix.T, mesh.faces)
+
+
+def stepped_bar():
+    """A bar along x with a step: a long slab, a short slab, and chamfered transitions."""
+    import trimesh
+
+    # profile along x (x, half-height): flat 0..100, chamfer to 120, flat 120..135 (short), chamfer
+    xs = np.array([0, 100, 110, 125, 135, 300.0])
+    hs = np.array([10, 10, 14, 14, 10, 10.0])
+    rings = []
+    for x, h in zip(xs, hs):
+        rings.append([(x, -h, -h), (x, h, -h), (x, h, h), (x, -h, h)])
+    rings = np.array(rings).reshape(-1, 3)
+    faces = []
+    for k in range(len(xs) - 1):
+        for j in range(4):
+            a, b = 4 * k + j, 4 * k + (j + 1) % 4
+            c, d = a + 4, b + 4
+            faces += [(a, c, b), (b, c, d)]
+    faces += [(0, 1, 2), (0, 2, 3)]
+    n = 4 * (len(xs) - 1)
+    faces += [(n, n + 2, n + 1), (n, n + 3, n + 2)]
+    mesh = trimesh.Trimesh(rings, faces, process=False)
+    trimesh.repair.fix_normals(mesh)
+    return Mesh(mesh.vertices, mesh.faces)
