@@ -193,8 +193,9 @@ def run_check(args):
         return 0
     unit = unit_label(asset.unit)
     if report["is_watertight"]:
-        print(f"{Path(args.input).name}: watertight, volume {report['volume']:.6g} {unit + '^3' if unit else ''}"
-              f", genus {report['genus']}, {report['num_parts']} part(s), {report['num_triangles']:,} triangles")
+        volume = f"{report['volume']:.6g}" + (f" {unit}^3" if unit else "")
+        print(f"{Path(args.input).name}: watertight, volume {volume}, genus {report['genus']}, "
+              f"{report['num_parts']} part(s), {report['num_triangles']:,} triangles")
     else:
         print(f"{Path(args.input).name}: NOT watertight ({report['status']}), {report['num_parts']} part(s), "
               f"{report['num_triangles']:,} triangles")

@@ -148,7 +148,9 @@ def _load_trimesh(path, kind):
         if not isinstance(geometry, trimesh.Trimesh) or len(geometry.faces) == 0:
             continue  # point clouds and paths have no surface to resize
         v = np.asarray(geometry.vertices, dtype=np.float64)
-        v = v @ transform[:3, :3].T + transform[:3, 3]
+        if not np.allclose(transform, np.eye(4)):
+            with np.errstate(invalid="ignore", over="ignore"):  # Mesh reports non-finite input
+                v = v @ transform[:3, :3].T + transform[:3, 3]
         uv = getattr(geometry.visual, "uv", None)
         has_uv = uv is not None and len(uv) == len(v)
         parts.append(Part(node, key, slice(v_count, v_count + len(v)),
@@ -278,9 +280,12 @@ def _write_scene(scene, path, kind):
             data = _as_bytes(scene.export(file_type=kind))
     except Exception as error:
         raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
-    for name, blob in extras.items():  # textures and MTL first, the main file last
-        atomic_write(path.parent / name, _as_bytes(blob))
-    atomic_write(path, data)
+    try:
+        for name, blob in extras.items():  # textures and MTL first, the main file last
+            atomic_write(path.parent / name, _as_bytes(blob))
+        atomic_write(path, data)
+    except OSError as error:
+        raise FileError(f"cannot write {path}: {error.strerror or error}") from None
 
 
 def _as_bytes(data):
