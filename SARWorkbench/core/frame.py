@@ -37,7 +37,17 @@ def natural_frame(mesh, iterations=20):
     # a wide cone finds the frame, a narrow one refines it without curved faces' bias
     for cone_deg in (tol.FRAME_VOTE_DEG, tol.FRAME_REFINE_DEG):
         frame = _align(normals, areas, frame, np.cos(np.radians(cone_deg)), iterations)
+    # turn only when more of the surface ends up facing an axis: a tilted backrest or roof
+    # can pull the votes of a part that was aligned all along
+    if aligned_share(normals, areas, frame) <= aligned_share(normals, areas, np.eye(3)):
+        return np.eye(3)
     return frame
+
+
+def aligned_share(normals, areas, frame):
+    """Share of the area whose normal is within ``tol.FRAME_REFINE_DEG`` of a frame axis."""
+    local = np.abs(normals @ frame.T).max(axis=1)
+    return float(areas[local >= np.cos(np.radians(tol.FRAME_REFINE_DEG))].sum() / areas.sum())
 
 
 def _align(normals, areas, frame, cos_vote, iterations):

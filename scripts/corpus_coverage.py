@@ -1,0 +1,157 @@
+"""Coverage on real furniture: which (model, axis) pairs grow to 1.5x cleanly.
+
+Clean means: exact target extent, every triangle with |n . axis| > 0.1 keeps its edge lengths
+along the axis, and the area-weighted mean normal change stays under 1 degree. Three rules:
+the paper's (short_run=0, no fallbacks, no fold check), ours (the product's defaults), and ours
+with the opt-in natural frame (sizes then measured in that frame).
+
+    python -m scripts.corpus_coverage [--corpus DIR] [--jobs N] [--json OUT]
+"""
+
+import argparse
+import csv
+import json
+import multiprocessing
+import sys
+import time
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+GROWTH = 1.5
+RULES = {
+    "paper": dict(short_run=0.0, strategies=(), fold_check=False),
+    "ours": dict(),
+    "ours_natural_frame": dict(frame="natural"),
+}
+
+
+def default_corpus():
+    return ROOT.parent / "shared" / "corpus" / "sh3d-cc0"
+
+
+def clean_growth(mesh, analysis, axis, growth=GROWTH):
+    """(clean, reason, distortion_deg) for growing one axis by ``growth``."""
+    from SARWorkbench.core import ResizeError, distortion_report, resize
+
+    target = analysis.axes[axis].extent * growth
+    size = [None] * 3
+    size[axis] = target
+    try:
+        out = resize(mesh, analysis, size)
+    except ResizeError as error:
+        return False, "refused: " + str(error).split(":")[0], None
+    if analysis.frame is not None:
+        # sizes are in the natural frame: measure there
+        from SARWorkbench.core import Mesh
+        mesh = Mesh(analysis.frame_vertices(mesh.vertices), mesh.faces)
+        out = Mesh(analysis.frame_vertices(out.vertices), out.faces)
+    report = distortion_report(mesh, out)
+    name = "xyz"[axis]
+    exact = abs(report["extents_after"][axis] - target) <= 1e-6 * target
+    rigid = report["rigid_edge_error"][name] <= 1e-6
+    smooth = report["normal_change_deg"] < 1.0
+    reason = "clean" if exact and rigid and smooth else (
+        "extent" if not exact else "rigid" if not rigid else "distortion")
+    return reason == "clean", reason, report["normal_change_deg"]
+
+
+def evaluate(model_path):
+    """Rows for one model: per rule and axis, clean or not, the strategy and the distortion."""
+    from SARWorkbench import io
+    from SARWorkbench.core import analyze
+
+    started = time.perf_counter()
+    rows = []
+    try:
+        asset = io.load(model_path)
+    except Exception as error:  # a load failure is a finding, not a crash of the survey
+        return [{"model": str(model_path), "error": f"{type(error).__name__}: {error}"}]
+    for rule, options in RULES.items():
+        an = analyze(asset.mesh, **options)
+        for axis in range(3):
+            clean, reason, distortion = clean_growth(asset.mesh, an, axis)
+            rows.append({"model": str(model_path), "rule": rule, "axis": "xyz"[axis],
+                         "strategy": an.axes[axis].strategy, "clean": clean, "reason": reason,
+                         "distortion_deg": distortion})
+    for row in rows:
+        row["seconds"] = time.perf_counter() - started
+    return rows
+
+
+def survey(corpus, jobs=2, progress=None):
+    """Evaluate every model listed in the corpus' index.csv."""
+    index = list(csv.DictReader(open(corpus / "index.csv", newline="")))
+    paths = [corpus / row["model"] for row in index]
+    category = {str(corpus / row["model"]): row["category"] for row in index}
+    rows = []
+    with multiprocessing.get_context("spawn").Pool(jobs) as pool:
+        for k, result in enumerate(pool.imap_unordered(evaluate, paths)):
+            rows.extend(result)
+            if progress:
+                progress(k + 1, len(paths))
+    for row in rows:
+        row["category"] = category[row["model"]]
+    return rows
+
+
+def summarise(rows):
+    """Per category and overall: pairs and clean shares per rule, strategies used by ours."""
+    table = defaultdict(lambda: defaultdict(list))
+    strategies = Counter()
+    errors = [r for r in rows if "error" in r]
+    for row in rows:
+        if "error" in row:
+            continue
+        table[row["category"]][row["rule"]].append(row["clean"])
+        table["All"][row["rule"]].append(row["clean"])
+        if row["rule"] == "ours":
+            strategies[row["strategy"]] += 1
+    summary = {}
+    for category in sorted(table, key=lambda c: (c == "All", c)):
+        rules = table[category]
+        summary[category] = {"pairs": len(rules["ours"]),
+                             **{rule: float(np.mean(v)) for rule, v in rules.items()}}
+    return {"categories": summary, "strategies": dict(strategies),
+            "models": len({r["model"] for r in rows}), "errors": errors}
+
+
+def markdown(summary):
+    lines = ["| category | pairs | paper's rule | ours | ours, natural frame (opt-in) |",
+             "|---|---:|---:|---:|---:|"]
+    for category, row in summary["categories"].items():
+        name = f"**{category}**" if category == "All" else category
+        lines.append(f"| {name} | {row['pairs']} | {row['paper']:.1%} | {row['ours']:.1%} | "
+                     f"{row['ours_natural_frame']:.1%} |")
+    used = ", ".join(f"{k} {v}" for k, v in sorted(summary["strategies"].items(), key=lambda kv: -kv[1]))
+    lines.append("")
+    lines.append(f"Strategies ours used per (model, axis) pair: {used}.")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--corpus", type=Path, default=default_corpus(),
+                        help="folder holding index.csv and the models (default ../shared/corpus/sh3d-cc0)")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--json", type=Path, default=ROOT / "out" / "evaluation" / "coverage.json")
+    args = parser.parse_args(argv)
+    if not (args.corpus / "index.csv").exists():
+        print(f"no corpus at {args.corpus} (index.csv missing); use --corpus DIR", file=sys.stderr)
+        return 2
+    from rich.progress import Progress
+
+    with Progress(transient=True) as bar:
+        task = bar.add_task("models", total=None)
+        rows = survey(args.corpus, args.jobs, lambda k, n: bar.update(task, completed=k, total=n))
+    summary = summarise(rows)
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps({"summary": summary, "rows": rows}, indent=1))
+    print(markdown(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
