@@ -189,6 +189,7 @@ class Analysis:
         self.frame = frame
         self.parameters = parameters
         self._stretch = None
+        self._anchored = {}
 
     def axis(self, name):
         """The :class:`AxisAnalysis` of "x", "y", "z" or 0, 1, 2."""
@@ -228,6 +229,28 @@ class Analysis:
         if own:
             self._stretch = u
         return u
+
+    def anchored_stretch(self, anchors, mesh=None):
+        """(n, 3) float: stretch coordinates minus the anchor's, so that a resize is
+        ``displacement = (s - 1) * anchored`` with no offset left (cached for the own mesh).
+
+        Parameters
+        ----------
+        anchors : tuple of 3 str
+            "min", "center" or "max" per axis.
+        """
+        own = mesh is None or mesh is self.mesh or mesh.vertices is self.mesh.vertices
+        key = tuple(anchors)
+        if own and key in self._anchored:
+            return self._anchored[key]
+        u = self.stretch_coordinates(mesh)
+        share = {"min": 0.0, "center": 0.5, "max": 1.0}
+        at_anchor = np.array([share[a] * axis.active_length for a, axis in zip(anchors, self.axes)])
+        anchored = u if not at_anchor.any() else u - at_anchor
+        anchored.flags.writeable = False
+        if own:
+            self._anchored[key] = anchored
+        return anchored
 
     def to_dict(self):
         return {
@@ -275,7 +298,7 @@ def free_gaps(ranges, lo, hi, min_gap):
     return np.column_stack([edges_lo[keep], edges_hi[keep]])
 
 
-def fold_thresholds(points, faces, normals, candidates, i, slabs, extent):
+def fold_thresholds(points, faces, normals, candidates, i, slabs, extent, tri_range):
     """The stretch at which each bendable triangle would fold over.
 
     The map moves a triangle affinely (so it cannot fold) unless a slab end lies strictly
@@ -297,6 +320,9 @@ def fold_thresholds(points, faces, normals, candidates, i, slabs, extent):
     slabs : sequence of Slab
     extent : float
         The part's extent along the axis.
+    tri_range : tuple of three (m,) arrays
+        Each triangle's lowest and highest corner along the axis, and whether its corners take
+        three distinct values there.
 
     Returns
     -------
@@ -309,14 +335,13 @@ def fold_thresholds(points, faces, normals, candidates, i, slabs, extent):
     if not active or not candidates.any():
         return np.empty(0, np.int64), np.empty(0)
     knots = np.unique([v for s in active for v in (s.lo, s.hi)])
-    index = np.flatnonzero(candidates)
+    lo, hi, distinct = tri_range
+    index = np.flatnonzero(candidates & distinct)
+    # a knot strictly inside the triangle's range
+    crossing = (np.searchsorted(knots, hi[index], side="left") >
+                np.searchsorted(knots, lo[index], side="right"))
+    index = index[crossing]
     corners = points[faces[index]]
-    x = corners[:, :, i]
-    lo, hi = x.min(axis=1), x.max(axis=1)
-    middle = x.sum(axis=1) - lo - hi
-    crossing = (np.searchsorted(knots, hi, side="left") > np.searchsorted(knots, lo, side="right"))
-    crossing &= (middle > lo) & (middle < hi)
-    index, corners = index[crossing], corners[crossing]
     e1, e2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
     double_area = np.linalg.norm(np.cross(e1, e2), axis=1)
     longest = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2).max(axis=1)
@@ -418,12 +443,22 @@ class _Context:
     solid: np.ndarray       # (m,) bool: triangles with a trustworthy normal
     lo: np.ndarray          # (3,) extent of the referenced vertices
     hi: np.ndarray
-    tri_lo: np.ndarray = None   # (m, 3) per-triangle range along each axis
-    tri_hi: np.ndarray = None
-    three_distinct: np.ndarray = None  # (m, 3) bool: corners take three values along the axis
+    _ranges: dict = field(default_factory=dict)
     labels: np.ndarray = None   # (n,) component of each vertex (computed on demand)
     part_lo: np.ndarray = None  # (k, 3) component ranges
     part_hi: np.ndarray = None
+
+    def tri_range(self, i):
+        """Per triangle along axis i: lowest corner, highest corner, and whether the corners
+        take three distinct values, as (m,) arrays (computed once per axis)."""
+        if i not in self._ranges:
+            column = np.ascontiguousarray(self.points[:, i])
+            a, b, c = column[self.faces[:, 0]], column[self.faces[:, 1]], column[self.faces[:, 2]]
+            lo = np.minimum(np.minimum(a, b), c)
+            hi = np.maximum(np.maximum(a, b), c)
+            middle = a + b + c - lo - hi
+            self._ranges[i] = (lo, hi, (middle > lo) & (middle < hi))
+        return self._ranges[i]
 
     def components(self):
         if self.labels is None:
@@ -505,11 +540,6 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     hi = points[used].max(axis=0)
     solid = nondegenerate(areas, float((hi - lo).max()))
     ctx = _Context(points, mesh.faces, normals, areas, solid, lo, hi)
-    corners = points[mesh.faces]
-    ctx.tri_lo, ctx.tri_hi = corners.min(axis=1), corners.max(axis=1)
-    middle = corners.sum(axis=1) - ctx.tri_lo - ctx.tri_hi
-    ctx.three_distinct = (middle > ctx.tri_lo) & (middle < ctx.tri_hi)
-    del corners, middle
 
     axes = [
         _analyze_axis(ctx, i, epsilon, short_run, disabled.get(AXES[i], ()), manual.get(AXES[i], ()),
@@ -532,6 +562,7 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
     extent = hi - lo
     min_gap = tol.MIN_SLAB * extent
     gamma = np.abs(ctx.normals[:, i])
+    tri_lo, tri_hi, _ = tri_range = ctx.tri_range(i)
     notes = []
     if extent <= 0:
         return AxisAnalysis(name, lo, hi, epsilon, (), (), "none",
@@ -547,8 +578,8 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
             protect &= ~rigid[ctx.faces[:, 0]]
             core = ~rigid[ctx.faces[:, 0]]
             # slabs only where non-rigid geometry is: a rigid part beyond it just translates
-            span_lo, span_hi = float(ctx.tri_lo[core, i].min()), float(ctx.tri_hi[core, i].max())
-        ranges = merge_ranges(ctx.tri_lo[protect, i], ctx.tri_hi[protect, i], min_gap)
+            span_lo, span_hi = float(tri_lo[core].min()), float(tri_hi[core].max())
+        ranges = merge_ranges(tri_lo[protect], tri_hi[protect], min_gap)
         gaps = free_gaps(ranges, span_lo, span_hi, min_gap)
         slabs = make_slabs(gaps, short_run, disabled, manual, min_gap)
         spread = False
@@ -565,7 +596,7 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
                     return np.empty(0, np.int64)
                 c_ref = (growth - 1.0) * extent / active_length
                 index, c_fold = fold_thresholds(ctx.points, ctx.faces, ctx.normals, bendable, i,
-                                                slabs, extent)
+                                                slabs, extent, tri_range)
                 return index[(c_fold > 0) & (c_fold <= c_ref)]
 
             early = early_folds(slabs)
@@ -579,7 +610,7 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
                 if not len(early):
                     break
                 # move slab ends off the triangles that would fold
-                forbidden = merge_ranges(ctx.tri_lo[early, i], ctx.tri_hi[early, i], 0.0)
+                forbidden = merge_ranges(tri_lo[early], tri_hi[early], 0.0)
                 gaps = safe_knots(gaps, forbidden)
                 gaps = gaps[gaps[:, 1] - gaps[:, 0] > min_gap]
                 slabs = make_slabs(gaps, short_run, disabled, manual, min_gap)
@@ -650,7 +681,7 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
         if rigid_mask is not None:
             bendable &= ~rigid_mask[ctx.faces[:, 0]]
         fold = fold_limits(fold_thresholds(ctx.points, ctx.faces, ctx.normals, bendable, i,
-                                           slabs, extent)[1])
+                                           slabs, extent, tri_range)[1])
     rigid_vertices = rigid_centres = None
     if rigid_mask is not None:
         rigid_vertices = np.flatnonzero(rigid_mask)

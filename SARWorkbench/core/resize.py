@@ -106,13 +106,19 @@ def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradien
                           f"this one has {mesh.num_vertices}")
     if uv not in ("gradient", "paper", "off"):
         raise ResizeError(f"unknown uv mode {uv!r}; use gradient, paper or off")
-    stretch, offset = axis_maps(analysis, size, anchor)
+    stretch, _ = axis_maps(analysis, size, anchor)
     if not stretch.any():
         return mesh.replace()
-    u = analysis.stretch_coordinates(mesh)
-    # one allocation and two in-place passes: this is the run-time hot path
-    displacement = np.multiply(u, stretch)
-    displacement += offset
+    # the run-time hot path: the anchor is folded into the cached coordinates, so that
+    # displacement = (s - 1) * (u - u_anchor); one allocation and one or two passes
+    anchored = analysis.anchored_stretch(_anchors(anchor), mesh)
+    changed = np.flatnonzero(stretch)
+    if analysis.frame is None and mesh.uvs is None and len(changed) < 3:
+        moved = np.array(mesh.vertices)
+        for i in changed:  # a column each: cheaper than a full (n, 3) pass for one or two axes
+            moved[:, i] += anchored[:, i] * stretch[i]
+        return mesh.replace(vertices=moved)
+    displacement = np.multiply(anchored, stretch)
     uvs = None
     if mesh.uvs is not None and uv != "off":
         uvs = correct_uvs(mesh, analysis, displacement, mode=uv, uv_lambda=uv_lambda)
