@@ -17,6 +17,7 @@ EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT, EXIT_UNREACHABLE = 0, 1, 2, 3
 #: ``run=function(args) -> exit code``. Imported lazily, so `sar --help` stays fast.
 COMMAND_MODULES = (
     "SARWorkbench.commands.mesh",       # analyze, resize, check
+    "SARWorkbench.commands.runtime",    # export-runtime
     "pipeline.commands",                # families, generate, catalogue
 )
 

@@ -1,0 +1,70 @@
+"""`sar export-runtime`: a GLB that a web or game-engine configurator resizes at run time."""
+
+import argparse
+from pathlib import Path
+
+from .. import io
+from ..core import analyze
+from .common import add_analysis, add_up, analysis_options, progress, size_names, unit_label
+
+
+def register(commands):
+    p = commands.add_parser(
+        "export-runtime", help="write a GLB that carries its own analysis, for run-time resizing",
+        description="Write a GLB for run-time resizing (web/sar-runtime.js): node transforms "
+        "baked into the vertices, the active slabs of each axis in scenes[0].extras.sar and, "
+        "for textured parts, the texture correction's rates as _SAR_UVRATE_X/Y/Z vertex "
+        "attributes. Materials, textures, names and parts are kept.",
+        epilog="example:\n  sar export-runtime sofa.obj -o sofa.glb --up y\n\n"
+        "Sizes at run time are in the file's units along the analysed x, y, z; --up says which "
+        "of y and z is height.",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("-o", "--output", metavar="OUT.glb", required=True, help="the GLB to write")
+    p.add_argument("--uv", choices=("gradient", "paper", "off"), default="gradient",
+                   help="which texture correction's rates to store (default gradient; off stores none)")
+    p.add_argument("--json", action="store_true", help="print the recipe and a summary as JSON")
+    add_up(p)
+    add_analysis(p)
+    p.set_defaults(run=run_export_runtime)
+
+
+def run_export_runtime(args):
+    from ..cli import UsageError, print_json
+    from ..runtime import export_runtime
+
+    output = Path(args.output)
+    if output.suffix.lower() != ".glb":
+        raise UsageError(f"the run-time format is GLB: name the output *.glb, got {output.name}")
+    if output.exists() and output.resolve() == Path(args.input).resolve():
+        raise UsageError(f"refusing to overwrite the input {output.name}: choose another output")
+    folder = output.parent if str(output.parent) else Path(".")
+    if not folder.is_dir():
+        raise UsageError(f"cannot write {output}: folder {folder} does not exist")
+    with progress("reading") as status:
+        status(f"reading {Path(args.input).name}")
+        asset = io.load(args.input)
+        status(f"analysing {asset.mesh.num_faces:,} triangles")
+        an = analyze(asset.mesh, **analysis_options(args))
+        status(f"writing {output.name}")
+        data, layout = export_runtime(asset, an, up=args.up, uv=args.uv)
+        io.atomic_write(output, data)
+    from ..runtime import read_glb
+    recipe = read_glb(data)[0]["scenes"][0]["extras"]["sar"]
+    names = size_names(args.up)
+    if args.json:
+        print_json({"input": str(args.input), "output": str(output), "bytes": len(data),
+                    "num_parts": len(layout), "num_textured_parts": sum(e["textured"] for e in layout),
+                    "sizes": {names[i]: a for i, a in enumerate(("x", "y", "z"))},
+                    "recipe": recipe, "warnings": asset.warnings})
+        return 0
+    for warning in asset.warnings:
+        print(f"warning: {warning}")
+    unit = unit_label(asset.unit)
+    for i, axis in enumerate(an.axes):
+        print(f"{names[i]:6s} {axis.extent:.6g} {unit}".rstrip() +
+              f", min {axis.min_extent:.6g}, {len(axis.active_slabs)} active slab(s), strategy {axis.strategy}")
+    extra = " (rigid parts carried in _SAR_SAMPLE)" if "sample" in recipe else ""
+    textured = sum(e["textured"] for e in layout)
+    print(f"wrote {output}  ({len(data):,} bytes, {len(layout)} part(s), {textured} with UV rates){extra}")
+    return 0

@@ -1,0 +1,399 @@
+"""Run-time resizing: a GLB that carries its own analysis, for web and game-engine configurators.
+
+The paper's processing phase runs "at run-time": a configurator stores one mesh per form and
+resizes it on the customer's screen. :func:`export_runtime` writes such a mesh as a GLB:
+
+- node transforms baked into the vertices (every node is the identity), so the file's space is
+  the analysis space;
+- ``scenes[0].extras.sar``, the *recipe* (:func:`build_recipe`): per axis its extent, its
+  ``min_extent`` and its active slabs ``[lo, hi, ratio]``, which is all a run time needs;
+- for each primitive with UVs, ``_SAR_UVRATE_X/Y/Z`` (VEC2 float): the change of (u, v) per unit
+  displacement along each axis, as the texture correction computes it;
+- where the analysis moves small separate parts rigidly or ran in a natural frame,
+  ``_SAR_SAMPLE`` (VEC3 float): the coordinate, in the analysis frame, at which each vertex
+  evaluates the map (a rigid part's vertices all take their anchor point's, so the part
+  translates without deforming).
+
+``web/sar-runtime.js`` reads the same file and reproduces :func:`SARWorkbench.core.resize`
+within float32 precision. Everything here is plain numpy plus trimesh for the scene export; the
+GLB container is read and written by the small functions below (glTF 2.0, section "GLB File
+Format Specification").
+"""
+
+import json
+import math
+import struct
+
+import numpy as np
+
+from .core import AXES, ResizeError
+from .core import uv as core_uv
+
+#: Version of the ``extras.sar`` recipe this module writes and ``sar-runtime.js`` reads.
+RECIPE_VERSION = 1
+
+#: Names of the custom vertex attributes (application-specific semantics start with "_").
+UVRATE_ATTRIBUTES = ("_SAR_UVRATE_X", "_SAR_UVRATE_Y", "_SAR_UVRATE_Z")
+SAMPLE_ATTRIBUTE = "_SAR_SAMPLE"
+
+UV_MODES = ("gradient", "paper", "off")
+
+GLB_MAGIC = 0x46546C67  # b"glTF"
+CHUNK_JSON = 0x4E4F534A  # b"JSON"
+CHUNK_BIN = 0x004E4942  # b"BIN\0"
+FLOAT = 5126
+ARRAY_BUFFER = 34962
+ELEMENT_ARRAY_BUFFER = 34963
+
+
+class RuntimeExportError(ResizeError):
+    """A model (or file) the run-time format cannot represent faithfully (bad input: exit 2)."""
+
+
+# ---------------------------------------------------------------------------------------------
+# the recipe
+
+
+def build_recipe(analysis, up="z", unit=None, uv=None, has_sample=False):
+    """The ``extras.sar`` object for an analysis.
+
+    Parameters
+    ----------
+    analysis : Analysis
+    up : "y" or "z"
+        The file's up axis: tells a configurator which axis is height.
+    unit : str or None
+        The file's unit when it states one (added field; the GLB convention of metres is not
+        applied: sizes are in the analysed file's unit).
+    uv : dict or None
+        ``{"mode": ..., "lambda": ...}`` of the texture correction the rates came from.
+    has_sample : bool
+        Whether the primitives carry ``_SAR_SAMPLE`` (rigid parts).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``{"version": 1, "up": up, "axes": {"x": {"lo", "hi", "min_extent",
+        "slabs": [[lo, hi, ratio], ...]}, ...}}`` with the active slabs only, plus the added
+        fields ``max_extent`` (only where a fold limit exists), ``strategy``, and at the top
+        ``frame`` (rows of the analysis frame, only when it is not the file's own x, y, z),
+        ``sample``, ``uv`` and ``unit``.
+    """
+    if up not in ("y", "z"):
+        raise ResizeError(f"up must be 'y' or 'z', got {up!r}")
+    axes = {}
+    for axis in analysis.axes:
+        entry = {
+            "lo": float(axis.lo),
+            "hi": float(axis.hi),
+            "min_extent": float(axis.min_extent),
+            "slabs": [[float(s.lo), float(s.hi), float(s.ratio)] for s in axis.active_slabs],
+            "strategy": axis.strategy,
+        }
+        if math.isfinite(axis.max_extent):
+            entry["max_extent"] = float(axis.max_extent)
+        axes[axis.name] = entry
+    recipe = {"version": RECIPE_VERSION, "up": up, "axes": axes}
+    if analysis.frame is not None:
+        recipe["frame"] = np.asarray(analysis.frame, dtype=np.float64).tolist()
+    if has_sample:
+        recipe["sample"] = SAMPLE_ATTRIBUTE
+    if uv is not None:
+        recipe["uv"] = dict(uv, attributes=list(UVRATE_ATTRIBUTES))
+    if unit:
+        recipe["unit"] = unit
+    return recipe
+
+
+def sample_coordinates(analysis):
+    """Where each vertex evaluates the map, in the analysis frame; None when that is simply
+    the file's own coordinates (no rigid parts, no natural frame).
+
+    Returns
+    -------
+    (n, 3) float64 or None
+        The vertex's own frame coordinates, except that vertices of rigid parts take their
+        part's anchor point. An anchor at -inf (+inf), a part holding the lowest (highest)
+        point, is replaced by a finite coordinate below (above) every slab, where the stretch
+        coordinate takes the same value, so the file stays finite. With a natural frame the
+        frame coordinates are stored too, computed as the analysis computed them, so a vertex
+        on a slab end is found on it (the run time matches float32 roundings of slab ends).
+    """
+    rigid = [a for a in analysis.axes if a.rigid_vertices is not None and len(a.rigid_vertices)]
+    if not rigid and analysis.frame is None:
+        return None
+    sample = np.array(analysis.frame_vertices(analysis.mesh.vertices), dtype=np.float64)
+    for i, axis in enumerate(analysis.axes):
+        if axis.rigid_vertices is None or not len(axis.rigid_vertices):
+            continue
+        ends = [axis.lo, axis.hi] + [v for s in axis.active_slabs for v in (s.lo, s.hi)]
+        centres = np.clip(np.asarray(axis.rigid_centres, dtype=np.float64), min(ends), max(ends))
+        sample[axis.rigid_vertices, i] = centres
+    return sample
+
+
+# ---------------------------------------------------------------------------------------------
+# the GLB container
+
+
+def read_glb(data):
+    """Split a GLB into its JSON tree and binary chunk.
+
+    Parameters
+    ----------
+    data : bytes
+
+    Returns
+    -------
+    tree : dict
+    binary : bytes
+        The BIN chunk (b"" when there is none).
+    """
+    data = bytes(data)
+    if len(data) < 20:
+        raise RuntimeExportError(f"not a GLB: {len(data)} bytes is shorter than a GLB header")
+    magic, version, length = struct.unpack_from("<III", data, 0)
+    if magic != GLB_MAGIC:
+        raise RuntimeExportError("not a GLB: the file does not start with 'glTF'")
+    if version != 2:
+        raise RuntimeExportError(f"GLB version {version} is not supported (only 2)")
+    if length > len(data):
+        raise RuntimeExportError(f"truncated GLB: header says {length} bytes, file has {len(data)}")
+    tree, binary, offset = None, b"", 12
+    while offset + 8 <= length:
+        chunk_length, chunk_type = struct.unpack_from("<II", data, offset)
+        body = data[offset + 8: offset + 8 + chunk_length]
+        if len(body) != chunk_length:
+            raise RuntimeExportError("truncated GLB: a chunk runs past the end of the file")
+        if chunk_type == CHUNK_JSON and tree is None:
+            tree = json.loads(body.decode("utf-8"))
+        elif chunk_type == CHUNK_BIN and not binary:
+            binary = body
+        offset += 8 + chunk_length
+    if tree is None:
+        raise RuntimeExportError("not a GLB: no JSON chunk")
+    return tree, binary
+
+
+def write_glb(tree, binary):
+    """Pack a JSON tree and a binary chunk into GLB bytes (chunks padded to 4 bytes)."""
+    text = json.dumps(tree, separators=(",", ":"), allow_nan=False).encode("utf-8")
+    text += b" " * (-len(text) % 4)
+    binary = bytes(binary)
+    binary += b"\0" * (-len(binary) % 4)
+    chunks = struct.pack("<II", len(text), CHUNK_JSON) + text
+    if binary:
+        chunks += struct.pack("<II", len(binary), CHUNK_BIN) + binary
+    return struct.pack("<III", GLB_MAGIC, 2, 12 + len(chunks)) + chunks
+
+
+_COMPONENTS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
+_DTYPES = {5120: np.int8, 5121: np.uint8, 5122: np.int16, 5123: np.uint16, 5125: np.uint32,
+           5126: np.float32}
+
+
+def read_accessor(tree, binary, index):
+    """An accessor's data as a (count, components) array (no sparse accessors)."""
+    accessor = tree["accessors"][index]
+    if "sparse" in accessor:
+        raise RuntimeExportError(f"accessor {index} is sparse, which is not supported here")
+    dtype = np.dtype(_DTYPES[accessor["componentType"]])
+    width = _COMPONENTS[accessor["type"]]
+    count = accessor["count"]
+    if "bufferView" not in accessor:
+        return np.zeros((count, width), dtype)
+    view = tree["bufferViews"][accessor["bufferView"]]
+    if view.get("buffer", 0) != 0:
+        raise RuntimeExportError("only GLBs whose data lies in their own binary chunk are supported")
+    start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
+    stride = view.get("byteStride") or dtype.itemsize * width
+    rows = np.ndarray((count, width), dtype, buffer=binary, offset=start,
+                      strides=(stride, dtype.itemsize))
+    return np.array(rows)
+
+
+class _Appender:
+    """Appends float arrays to a GLB's binary chunk as new bufferViews and accessors."""
+
+    def __init__(self, tree, binary):
+        self.tree = tree
+        self.data = bytearray(binary)
+        if tree.get("buffers") and "uri" in tree["buffers"][0]:
+            raise RuntimeExportError("the GLB keeps its data in an external file, not in its binary chunk")
+
+    def add(self, array, kind):
+        array = np.ascontiguousarray(array, dtype="<f4")
+        self.data += b"\0" * (-len(self.data) % 4)
+        views = self.tree.setdefault("bufferViews", [])
+        views.append({"buffer": 0, "byteOffset": len(self.data), "byteLength": array.nbytes,
+                      "target": ARRAY_BUFFER})
+        self.data += array.tobytes()
+        accessors = self.tree.setdefault("accessors", [])
+        accessors.append({"bufferView": len(views) - 1, "componentType": FLOAT,
+                          "count": int(len(array)), "type": kind})
+        return len(accessors) - 1
+
+    def finish(self):
+        self.data += b"\0" * (-len(self.data) % 4)
+        buffers = self.tree.setdefault("buffers", [{}])
+        if not buffers:
+            buffers.append({})
+        buffers[0]["byteLength"] = len(self.data)
+        return bytes(self.data)
+
+
+# ---------------------------------------------------------------------------------------------
+# the export
+
+
+def uv_rates(mesh, analysis, mode="gradient", uv_lambda=0.8):
+    """(n, 3, 2) float: d(u, v) per unit displacement along each analysis axis (see core.uv)."""
+    rates = getattr(core_uv, "uv_rates", None)
+    if rates is None:
+        # the texture correction is not built in this checkout: resize then keeps UVs as they
+        # are, which zero rates reproduce exactly
+        return np.zeros((mesh.num_vertices, 3, 2))
+    out = np.asarray(rates(mesh, analysis, mode=mode, uv_lambda=uv_lambda), dtype=np.float64)
+    if out.shape != (mesh.num_vertices, 3, 2):
+        raise RuntimeExportError(f"uv_rates returned shape {out.shape}, expected ({mesh.num_vertices}, 3, 2)")
+    return out
+
+
+def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
+    """A GLB that carries its own analysis (see the module docstring).
+
+    Parameters
+    ----------
+    asset : Asset
+        The loaded file (:func:`SARWorkbench.io.load`).
+    analysis : Analysis
+        Of ``asset.mesh``.
+    up : "y" or "z"
+    uv : "gradient", "paper" or "off"
+        The texture correction whose rates are stored; "off" stores none.
+    uv_lambda : float
+
+    Returns
+    -------
+    bytes
+        The GLB.
+    layout : list of dict
+        Per part: ``name``, ``mesh`` and ``primitive`` (its place in the GLB), ``vertices``
+        (its slice of ``asset.mesh``) and ``textured``, for callers that compare against the
+        engine.
+
+    Raises
+    ------
+    RuntimeExportError
+        When the scene export would not hold each part as one primitive in the combined mesh's
+        vertex order with identity transforms, so the run time could not match the engine.
+    """
+    from .io import meshfile
+
+    if uv not in UV_MODES:
+        raise ResizeError(f"unknown uv mode {uv!r}; use {', '.join(UV_MODES)}")
+    if analysis.mesh.num_vertices != asset.mesh.num_vertices:
+        raise ResizeError("the analysis is not of this asset's mesh (vertex count differs)")
+    mesh = asset.mesh
+    scene = meshfile.scene_with(asset, mesh, bake=True)
+    try:
+        data = scene.export(file_type="glb")
+    except Exception as error:  # trimesh raises anything from KeyError to struct.error
+        raise RuntimeExportError(f"cannot write the scene as GLB: {error}") from None
+    tree, binary = read_glb(data)
+
+    parts = asset.parts or [None]
+    layout = _layout(tree, parts, mesh.num_vertices)
+    _check_layout(tree, binary, layout, mesh)
+
+    for entry in layout:
+        entry["textured"] = "TEXCOORD_0" in _primitive(tree, entry)["attributes"]
+    wants_rates = uv != "off" and mesh.uvs is not None and any(e["textured"] for e in layout)
+    rates = uv_rates(mesh, analysis, uv, uv_lambda) if wants_rates else None
+    sample = sample_coordinates(analysis)
+
+    _set_targets(tree)
+    appender = _Appender(tree, binary)
+    for entry in layout:
+        primitive = _primitive(tree, entry)
+        rows = entry["vertices"]
+        if rates is not None and entry["textured"]:
+            part_rates = rates[rows].copy()
+            part_rates[:, :, 1] *= -1.0  # glTF's v runs down the image: v_gltf = 1 - v
+            for i, name in enumerate(UVRATE_ATTRIBUTES):
+                primitive["attributes"][name] = appender.add(part_rates[:, i, :], "VEC2")
+        if sample is not None:
+            primitive["attributes"][SAMPLE_ATTRIBUTE] = appender.add(sample[rows], "VEC3")
+    binary = appender.finish()
+
+    uv_info = {"mode": uv, "lambda": float(uv_lambda)} if rates is not None else None
+    recipe = build_recipe(analysis, up=up, unit=asset.unit, uv=uv_info, has_sample=sample is not None)
+    from . import __version__
+    recipe["generator"] = f"SARWorkbench {__version__}"
+    scenes = tree.setdefault("scenes", [{"nodes": []}])
+    scenes[0].setdefault("extras", {})["sar"] = recipe
+    tree.setdefault("scene", 0)
+    return write_glb(tree, binary), layout
+
+
+def _layout(tree, parts, num_vertices):
+    """Which glTF mesh and primitive holds each part, found through the node names."""
+    by_name = {}
+    for node in tree.get("nodes", []):
+        if "mesh" in node:
+            by_name.setdefault(node.get("name"), node["mesh"])
+    layout = []
+    for part in parts:
+        name = None if part is None else part.name
+        rows = slice(0, num_vertices) if part is None else part.vertices
+        if part is None and len(tree.get("meshes", [])) == 1:
+            index = 0
+        elif name in by_name:
+            index = by_name[name]
+        else:
+            raise RuntimeExportError(f"the GLB export lost part {name!r}: no node carries its mesh")
+        if len(tree["meshes"][index]["primitives"]) != 1:
+            raise RuntimeExportError(f"part {name!r} was written as several primitives; the run time "
+                                     "needs one primitive per part")
+        layout.append({"name": name, "mesh": index, "primitive": 0, "vertices": rows})
+    return layout
+
+
+def _set_targets(tree):
+    """Mark the buffer views of vertex and index data as such (the validator asks for it)."""
+    views, accessors = tree.get("bufferViews", []), tree.get("accessors", [])
+    for mesh in tree.get("meshes", []):
+        for primitive in mesh["primitives"]:
+            uses = [(a, ARRAY_BUFFER) for a in primitive["attributes"].values()]
+            if "indices" in primitive:
+                uses.append((primitive["indices"], ELEMENT_ARRAY_BUFFER))
+            for accessor, target in uses:
+                view = accessors[accessor].get("bufferView")
+                if view is not None:
+                    views[view].setdefault("target", target)
+
+
+def _primitive(tree, entry):
+    return tree["meshes"][entry["mesh"]]["primitives"][entry["primitive"]]
+
+
+def _check_layout(tree, binary, layout, mesh):
+    """Refuse files whose space or vertex order would differ from the analysed mesh."""
+    identity = np.eye(4).ravel(order="F").tolist()
+    for node in tree.get("nodes", []):
+        matrix = node.get("matrix")
+        moved = (matrix is not None and not np.allclose(matrix, identity)) or \
+            any(not np.allclose(node[k], d) for k, d in
+                (("translation", [0, 0, 0]), ("rotation", [0, 0, 0, 1]), ("scale", [1, 1, 1])) if k in node)
+        if moved:
+            raise RuntimeExportError(f"node {node.get('name')!r} kept a transform; the run time needs "
+                                     "every node baked to the identity")
+    for entry in layout:
+        primitive = _primitive(tree, entry)
+        if primitive.get("mode", 4) != 4:
+            raise RuntimeExportError(f"part {entry['name']!r} is not a triangle list")
+        positions = read_accessor(tree, binary, primitive["attributes"]["POSITION"])
+        expected = np.asarray(mesh.vertices[entry["vertices"]], dtype=np.float32)
+        if positions.shape != expected.shape or not np.array_equal(positions, expected):
+            raise RuntimeExportError(f"part {entry['name']!r} was written with other vertices or "
+                                     "another vertex order than it was analysed with")
