@@ -27,7 +27,7 @@ apt:
 	fi
 
 demo: setup
-	$(BIN)/python -m pipeline.demo
+	$(BIN)/python -m scripts.demo
 
 test: setup
 	$(BIN)/python -m pytest -n 2 -q
