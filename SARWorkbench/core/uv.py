@@ -1,11 +1,450 @@
 """Texture-coordinate correction (the paper's section 4.2): textures repeat, never smear.
 
-Not built yet (issue 3): until then a resize keeps the UVs as they are.
+When a slab stretches, the texture on it must keep its density and repeat. Both modes here give,
+per vertex and per axis of the analysis frame, a *rate*: how much (u, v) change per unit of
+displacement along that axis. A resize then moves every UV by ``rates . displacement``, one
+multiply-add per vertex, which a web run time can repeat from three per-vertex attributes.
+
+``gradient`` (the default)
+    Per triangle the UV Jacobian J = d(uv)/d(world) (2 x 3, zero along the normal) gives the
+    gradient g = J a of (u, v) along axis a. A triangle whose corners move by different amounts
+    along a keeps its Jacobian exactly when each corner's UV moves by g times its displacement;
+    a triangle that only translates keeps it when all its corners' UVs move alike. Both hold at
+    once when every UV island (vertices welded by position *and* UV, so triangle soups connect
+    where their corners coincide) has one rate per axis: the g its stretched triangles share.
+    Rotated layouts, u/v densities that differ and islands of different texel density come out
+    right by construction. Where an island's stretched triangles disagree (a mirrored layout
+    inside one island), the area-dominant g wins: those triangles keep their Jacobian exactly,
+    the others are the price of keeping the island continuous.
+``paper``
+    The paper's rule as written: one UV scale factor sF per axis from the triangle with the
+    largest extent along it, and per vertex a UV scale axis (u or v) and a correlation sign
+    taken from its biggest adjustable triangle (|n . a| < lambda).
+
+In both modes faces with |n . a| >= lambda never inform a rate, and a vertex's rate is shared
+by all vertices with its position and UV, so islands stay continuous.
 """
 
 import numpy as np
 
+from .components import connected_components
+from .mesh import ResizeError, face_normals, nondegenerate
+
+MODES = ("gradient", "paper")
+
+#: A triangle counts as stretched along an axis when the stretch coordinates of its corners
+#: differ by more than this share of the extent: below it the corners move together to within
+#: float noise of the clip in ``stretch_coordinate``, so the triangle only translates.
+STRETCHED = 1e-9
+
+#: Gradients that agree to this share of their island's largest gradient are one cluster when
+#: the island's rate is chosen. Float32 OBJ/GLB coordinates and UVs give ~1e-6 relative noise in
+#: a Jacobian; 1e-5 groups that noise, while a rate this far off moves a stretched triangle's
+#: Jacobian by at most ~1.5e-5 relative per unit stretch, under the 1e-4 the figures require.
+SAME_GRADIENT = 1e-5
+
+#: Triangles whose Gram determinant |e1|^2 |e2|^2 - (e1.e2)^2 is below this share of
+#: (|e1|^2 |e2|^2) are slivers: their Jacobian is float noise and informs no rate.
+SLIVER = 1e-12
+
+
+def uv_islands(mesh):
+    """Label the UV islands of a mesh.
+
+    Vertices with the same position and the same UV are one vertex of the texture map (files
+    repeat corners in triangle soups and at material boundaries); islands are the connected
+    components of the triangles through such welded vertices. A UV seam (same position,
+    different UV) separates islands.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        With UVs.
+
+    Returns
+    -------
+    welded : (n,) int64
+        Equal ids for vertices with equal position and UV.
+    islands : (n,) int64
+        Island of each vertex, 0..k-1.
+    """
+    if mesh.uvs is None:
+        raise ResizeError("the mesh has no UVs")
+    welded = _weld_rows(np.hstack([mesh.vertices, mesh.uvs]))
+    num = int(welded.max()) + 1 if len(welded) else 0
+    labels = connected_components(welded[mesh.faces], num)
+    return welded, labels[welded]
+
+
+def uv_jacobians(vertices, faces, uvs):
+    """Per-triangle UV Jacobians d(uv)/d(world).
+
+    J solves J e1 = d1, J e2 = d2 and J n = 0 for the edges e1, e2 (world) and d1, d2 (UV) from
+    the first corner: J = D (E^T E)^-1 E^T with E = [e1 e2] and D = [d1 d2].
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    uvs : (n, 2) float
+
+    Returns
+    -------
+    jacobians : (m, 2, 3) float
+        Zero for slivers.
+    valid : (m,) bool
+        False for slivers (no trustworthy Jacobian).
+    """
+    vertices = np.asarray(vertices, dtype=np.float64)
+    uvs = np.asarray(uvs, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64)
+    p0 = vertices[faces[:, 0]]
+    e1 = vertices[faces[:, 1]] - p0
+    e2 = vertices[faces[:, 2]] - p0
+    t0 = uvs[faces[:, 0]]
+    d1 = uvs[faces[:, 1]] - t0
+    d2 = uvs[faces[:, 2]] - t0
+    g11 = np.einsum("ij,ij->i", e1, e1)
+    g12 = np.einsum("ij,ij->i", e1, e2)
+    g22 = np.einsum("ij,ij->i", e2, e2)
+    det = g11 * g22 - g12 * g12
+    valid = det > SLIVER * g11 * g22
+    with np.errstate(invalid="ignore", divide="ignore"):
+        inv = np.where(valid, 1.0 / det, 0.0)
+    # (E^T E)^-1 E^T, rows: the dual vectors of e1 and e2 in the triangle's plane
+    dual1 = (g22 * inv)[:, None] * e1 - (g12 * inv)[:, None] * e2
+    dual2 = (g11 * inv)[:, None] * e2 - (g12 * inv)[:, None] * e1
+    jacobians = d1[:, :, None] * dual1[:, None, :] + d2[:, :, None] * dual2[:, None, :]
+    return jacobians, valid
+
+
+def jacobian_error(before, after, along_surface=True):
+    """How far each triangle's UV Jacobian moved in a resize, relative to its size.
+
+    The Jacobian is compared along the resized surface: e = ||J' - J P'|| / ||J|| (Frobenius),
+    where J, J' are :func:`uv_jacobians` before and after and P' projects onto the resized
+    triangle's plane. e = 0 exactly when the resized UVs are the old texture map, J, applied to
+    the resized triangle: the texture keeps its density and orientation on the surface. (A face
+    that tilts slightly as it stretches, |n . a| <= epsilon, changes J off its plane, where the
+    texture is not defined; P' leaves that out.)
+
+    Parameters
+    ----------
+    before, after : Mesh
+        Same faces, both with UVs.
+    along_surface : bool
+        False compares the full 2 x 3 matrices, ||J' - J|| / ||J||: stricter for faces that tilt.
+
+    Returns
+    -------
+    error : (m,) float
+        0 where kept; inf where J was zero (one UV at every corner) and J' is not.
+    valid : (m,) bool
+        Triangles with a trustworthy Jacobian before and after.
+    """
+    if before.uvs is None or after.uvs is None:
+        raise ResizeError("jacobian_error needs UVs before and after")
+    if before.num_faces != after.num_faces or not np.array_equal(before.faces, after.faces):
+        raise ResizeError("jacobian_error needs the same faces before and after")
+    j0, valid0 = uv_jacobians(before.vertices, before.faces, before.uvs)
+    j1, valid1 = uv_jacobians(after.vertices, after.faces, after.uvs)
+    expected = j0
+    if along_surface:
+        normals, _ = face_normals(after.vertices, after.faces)
+        # J P' = J - (J n') n'^T
+        jn = np.einsum("mij,mj->mi", j0, normals)
+        expected = j0 - jn[:, :, None] * normals[:, None, :]
+    change = np.sqrt(np.einsum("mij,mij->m", j1 - expected, j1 - expected))
+    size = np.sqrt(np.einsum("mij,mij->m", j0, j0))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        error = np.where(size > 0, change / np.where(size > 0, size, 1.0),
+                         np.where(change > 0, np.inf, 0.0))
+    return error, valid0 & valid1
+
+
+def uv_rates(mesh, analysis, mode="gradient", uv_lambda=0.8):
+    """How much (u, v) change per unit of displacement along each axis, per vertex.
+
+    Cached on the analysis per (mode, lambda): a resize after the first costs one multiply-add.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        With UVs; the analysed mesh or one with the same vertices and faces.
+    analysis : Analysis
+    mode : "gradient" or "paper"
+    uv_lambda : float
+        Faces with |n . axis| at least this never inform a rate (the paper's lambda, 0..1).
+
+    Returns
+    -------
+    (n, 3, 2) float
+        rates[v, a] = d(u, v) / d(displacement along axis a of the analysis frame). Read-only.
+    """
+    if mesh.uvs is None:
+        raise ResizeError("the mesh has no UVs to correct")
+    if mode not in MODES:
+        raise ResizeError(f"unknown uv mode {mode!r}; use gradient, paper or off")
+    try:
+        uv_lambda = float(uv_lambda)
+    except (TypeError, ValueError):
+        raise ResizeError(f"uv_lambda must be a number, got {uv_lambda!r}") from None
+    if not 0.0 < uv_lambda <= 1.0:
+        raise ResizeError(f"uv_lambda must be above 0 and at most 1, got {uv_lambda:g}")
+    if mesh.num_vertices != analysis.mesh.num_vertices:
+        raise ResizeError(f"the analysis is of a mesh with {analysis.mesh.num_vertices} vertices, "
+                          f"this one has {mesh.num_vertices}")
+    cache = analysis.__dict__.setdefault("_uv_rates", {})
+    key = (mode, uv_lambda)
+    hit = cache.get(key)
+    if hit is not None and _same(hit[0], mesh.vertices) and _same(hit[1], mesh.faces) \
+            and _same(hit[2], mesh.uvs):
+        return hit[3]
+    points = analysis.frame_vertices(mesh.vertices)
+    stretch = analysis.stretch_coordinates(mesh)
+    extents = np.maximum(analysis.extents, 1e-300)
+    if mode == "gradient":
+        rates = _gradient_rates(mesh, points, stretch, extents, uv_lambda)
+    else:
+        rates = _paper_rates(mesh, points, stretch, extents, uv_lambda)
+    rates.flags.writeable = False
+    cache[key] = (mesh.vertices, mesh.faces, mesh.uvs, rates)
+    return rates
+
 
 def correct_uvs(mesh, analysis, displacement, mode="gradient", uv_lambda=0.8):
-    """UVs after moving each vertex by ``displacement`` (analysis frame), shape (n, 2)."""
-    return np.array(mesh.uvs)
+    """UVs after moving each vertex by ``displacement``.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        With UVs (unchanged: a new array is returned).
+    analysis : Analysis
+    displacement : (n, 3) float
+        Each vertex's motion in the analysis frame (what the resize adds to its coordinates).
+    mode, uv_lambda
+        As in :func:`uv_rates`.
+
+    Returns
+    -------
+    (n, 2) float
+        ``mesh.uvs + einsum("nij,ni->nj", rates, displacement)``, exactly this linear form (the
+        web run time applies the same formula from the ``_SAR_UVRATE_X/Y/Z`` attributes).
+    """
+    displacement = np.asarray(displacement, dtype=np.float64)
+    if displacement.shape != (mesh.num_vertices, 3):
+        raise ResizeError(f"displacement must be an ({mesh.num_vertices}, 3) array, "
+                          f"got shape {displacement.shape}")
+    rates = uv_rates(mesh, analysis, mode, uv_lambda)
+    return mesh.uvs + np.einsum("nij,ni->nj", rates, displacement)
+
+
+def box_uvs(mesh, texel=100.0, scale=(1.0, 1.0)):
+    """Give a mesh box-mapped UVs (cube projection), as a texture artist would for furniture.
+
+    Each triangle is projected along the axis its normal is closest to; vertices are split where
+    triangles projected along different axes meet (a seam, as in any box-mapped file). Seen from
+    outside, no face's texture is mirrored: +x maps (y, z), -x (-y, z), +y (-x, z), -y (x, z),
+    +z (x, y), -z (x, -y). Each projection's UVs are offset by a different fraction of a repeat,
+    so that faces of two projections do not weld into one island where their UVs happen to
+    coincide at a shared corner (as UV islands laid apart in a real file do not).
+
+    Parameters
+    ----------
+    mesh : Mesh
+    texel : float
+        World length of one texture repeat (UV distance 1), in the mesh's unit.
+    scale : (float, float)
+        Extra factors on u and v (u and v densities that differ when unequal).
+
+    Returns
+    -------
+    Mesh
+        New vertices (split at the seams), faces re-indexed in the same order, UVs.
+    """
+    faces = mesh.faces
+    normals, _ = face_normals(mesh.vertices, faces)
+    dominant = np.abs(normals).argmax(axis=1)
+    positive = normals[np.arange(len(faces)), dominant] >= 0
+    direction = 2 * dominant + positive  # 0: -x, 1: +x, 2: -y, 3: +y, 4: -z, 5: +z
+    key = faces * 6 + direction[:, None]  # one new vertex per (old vertex, projection)
+    unique, new_faces = np.unique(key.ravel(), return_inverse=True)
+    new_faces = new_faces.reshape(faces.shape)
+    old = unique // 6
+    side = unique % 6
+    p = mesh.vertices[old]
+    # (u axis, u sign, v axis, v sign) per projection
+    table = np.array([[1, -1, 2, 1], [1, 1, 2, 1], [0, 1, 2, 1], [0, -1, 2, 1],
+                      [0, 1, 1, -1], [0, 1, 1, 1]])
+    rows = np.arange(len(old))
+    t = table[side]
+    u = t[:, 1] * p[rows, t[:, 0]]
+    v = t[:, 3] * p[rows, t[:, 2]]
+    uvs = np.column_stack([u * scale[0], v * scale[1]]) / float(texel)
+    uvs += side[:, None] * np.array([0.1234567, 0.0765433])
+    from .mesh import Mesh
+    return Mesh(p, new_faces, uvs)
+
+
+# --------------------------------------------------------------------------------------------
+# the two rules
+
+
+def _gradient_rates(mesh, points, stretch, extents, uv_lambda):
+    """Per island and axis, the gradient its stretched triangles share (area-dominant)."""
+    n = mesh.num_vertices
+    faces = mesh.faces
+    rates = np.zeros((n, 3, 2))
+    if not len(faces):
+        return rates
+    _, islands = uv_islands(mesh)
+    island_of_face = islands[faces[:, 0]]
+    num_islands = int(islands.max()) + 1
+    normals, areas = face_normals(points, faces)
+    solid = nondegenerate(areas, float(extents.max()))
+    jacobians, valid = uv_jacobians(points, faces, mesh.uvs)
+    corner_u = stretch[faces]  # (m, 3 corners, 3 axes)
+    spread = corner_u.max(axis=1) - corner_u.min(axis=1)  # (m, 3 axes)
+    for axis in range(3):
+        stretched = spread[:, axis] > STRETCHED * extents[axis]
+        use = stretched & valid & solid & (np.abs(normals[:, axis]) < uv_lambda)
+        if not use.any():
+            continue
+        index = np.flatnonzero(use)
+        g = jacobians[index, :, axis]  # (k, 2): d(u, v) / d(axis) on each triangle's plane
+        rate = _dominant(g, areas[index], island_of_face[index], num_islands)
+        rates[:, axis, :] = rate[islands]
+    return rates
+
+
+def _dominant(g, weights, groups, num_groups):
+    """Per group, the area-weighted mean of the largest cluster of gradients.
+
+    Gradients are binned on a grid of ``SAME_GRADIENT`` times the group's largest gradient;
+    a bin's score is the weight in it and its 8 neighbours (so a cluster that a grid line cuts
+    in two still wins), and the mean is taken over the winning bin and its neighbours.
+
+    Parameters
+    ----------
+    g : (k, 2) float
+    weights : (k,) float
+    groups : (k,) int
+        0..num_groups-1; groups without rows get a zero rate.
+
+    Returns
+    -------
+    (num_groups, 2) float
+    """
+    scale = np.zeros(num_groups)
+    np.maximum.at(scale, groups, np.abs(g).max(axis=1))
+    step = SAME_GRADIENT * scale[groups]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        q = np.where(step[:, None] > 0, np.rint(g / np.where(step > 0, step, 1.0)[:, None]), 0.0)
+    # |g| <= scale, so |q| <= 1 / SAME_GRADIENT < 2**17: pack (group, qu, qv) into one int64
+    half = 1 << 17
+    q = q.astype(np.int64) + half
+    key = (groups.astype(np.int64) << 36) | (q[:, 0] << 18) | q[:, 1]
+    bins, inverse = np.unique(key, return_inverse=True)
+    inverse = inverse.ravel()
+    bin_weight = np.bincount(inverse, weights=weights, minlength=len(bins))
+    score = np.zeros(len(bins))
+    for du in (-1, 0, 1):
+        for dv in (-1, 0, 1):
+            neighbour = bins + (du << 18) + dv
+            at = np.minimum(np.searchsorted(bins, neighbour), len(bins) - 1)
+            score += np.where(bins[at] == neighbour, bin_weight[at], 0.0)
+    bin_group = bins >> 36
+    # best bin per group: sort by (group, score) and take each group's last
+    order = np.lexsort((score, bin_group))
+    last = np.r_[bin_group[order][1:] != bin_group[order][:-1], True]
+    best = np.full(num_groups, -1, np.int64)
+    best[bin_group[order][last]] = order[last]
+    winner = bins[best[groups]]
+    near = (np.abs(((key >> 18) & 0x3FFFF) - ((winner >> 18) & 0x3FFFF)) <= 1) & \
+           (np.abs((key & 0x3FFFF) - (winner & 0x3FFFF)) <= 1)
+    total = np.bincount(groups[near], weights=weights[near], minlength=num_groups)
+    out = np.zeros((num_groups, 2))
+    for c in range(2):
+        out[:, c] = np.bincount(groups[near], weights=(weights * g[:, c])[near], minlength=num_groups)
+    has = total > 0
+    out[has] /= total[has, None]
+    # a group whose gradients all have zero weight (never: areas of solid triangles are > 0)
+    return out
+
+
+def _paper_rates(mesh, points, stretch, extents, uv_lambda):
+    """The paper's section 4.2, per axis: sF, a UV scale axis and a correlation per vertex."""
+    n = mesh.num_vertices
+    faces = mesh.faces
+    rates = np.zeros((n, 3, 2))
+    if not len(faces):
+        return rates
+    uvs = mesh.uvs
+    normals, areas = face_normals(points, faces)
+    solid = nondegenerate(areas, float(extents.max()))
+    welded, _ = uv_islands(mesh)  # the paper's "vertex": one position with one UV
+    num_welded = int(welded.max()) + 1
+    corners = points[faces]  # (m, 3, 3)
+    corner_uv = uvs[faces]  # (m, 3, 2)
+    pairs = np.array([[0, 1], [1, 2], [2, 0]])
+    rows = np.arange(len(faces))
+    for axis in range(3):
+        x = corners[:, :, axis]
+        dist = np.abs(x[:, pairs[:, 1]] - x[:, pairs[:, 0]])  # (m, 3 pairs)
+        pair = dist.argmax(axis=1)
+        i, j = pairs[pair, 0], pairs[pair, 1]
+        d_x = x[rows, j] - x[rows, i]  # signed, the pair farthest apart along the axis
+        d_uv = corner_uv[rows, j] - corner_uv[rows, i]  # (m, 2)
+        extent = np.abs(d_x) * solid
+        if not extent.any():
+            continue
+        # equations 1 and 2: sF, UV distance per world distance, from the pair farthest apart
+        # in the triangle with the largest axis extent. The paper reads |v_i - v_j| / d_ij as
+        # its y runs along v; under its precondition (u and v of equal density, mapped along
+        # the axes) that equals |uv_i - uv_j| / |p_i - p_j|, which does not depend on which UV
+        # coordinate the axis runs along
+        big = int(extent.argmax())
+        tri = faces[big]
+        s_f = float(np.linalg.norm(uvs[tri[j[big]]] - uvs[tri[i[big]]])
+                    / np.linalg.norm(points[tri[j[big]]] - points[tri[i[big]]]))
+        if s_f == 0.0:
+            continue
+        adjustable = solid & (np.abs(normals[:, axis]) < uv_lambda) & (d_x != 0)
+        if not adjustable.any():
+            continue
+        # 4.2.3: the UV scale axis is the coordinate whose distance matches sF * distance
+        expected = s_f * d_x
+        miss = np.abs(np.abs(d_uv) - np.abs(expected)[:, None])  # (m, 2)
+        uv_axis = miss.argmin(axis=1)
+        chosen = d_uv[rows, uv_axis]
+        sign = np.where(np.sign(chosen) == -np.sign(expected), -1.0, 1.0)
+        # per vertex, the biggest adjustable triangle decides
+        index = np.flatnonzero(adjustable)
+        owners = np.repeat(index, 3)
+        vertex = welded[faces[index].ravel()]
+        order = np.lexsort((areas[owners], vertex))
+        last = np.r_[vertex[order][1:] != vertex[order][:-1], True]
+        pick = np.full(num_welded, -1, np.int64)
+        pick[vertex[order][last]] = owners[order][last]
+        tri = pick[welded]
+        has = tri >= 0
+        rates[has, axis, uv_axis[tri[has]]] = sign[tri[has]] * s_f
+    return rates
+
+
+# --------------------------------------------------------------------------------------------
+# helpers
+
+
+def _weld_rows(rows):
+    """(n,) int64 ids, equal for byte-equal rows of a float array (-0.0 folded into 0.0)."""
+    rows = np.ascontiguousarray(np.asarray(rows, dtype=np.float64) + 0.0)
+    if not len(rows):
+        return np.zeros(0, np.int64)
+    view = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel()
+    _, ids = np.unique(view, return_inverse=True)
+    return ids.ravel().astype(np.int64)
+
+
+def _same(a, b):
+    return a is b or (a is not None and b is not None and a.shape == b.shape and np.array_equal(a, b))
