@@ -433,6 +433,20 @@ def make_slabs(gaps, short_run, disabled=(), manual=(), min_gap=0.0):
 
 
 @dataclass
+class _Trial:
+    """One candidate set of slabs for an axis."""
+
+    ranges: np.ndarray      # (r, 2) merged protected ranges
+    slabs: tuple
+    bendable: np.ndarray    # (m,) bool: triangles the map may bend (unprotected, not rigid)
+    spread: bool            # short runs made active to keep triangles from folding
+
+    @property
+    def has_active(self):
+        return any(s.active for s in self.slabs)
+
+
+@dataclass
 class _Context:
     """Per-mesh data shared by the axes of one analysis."""
 
@@ -526,6 +540,7 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     if not used.any():
         raise ResizeError("the mesh has no triangles")
 
+    frame_asked = None if frame is None else frame if isinstance(frame, str) else "given"
     if isinstance(frame, str):
         if frame != "natural":
             raise ResizeError(f"unknown frame {frame!r}; use 'natural' or a 3x3 rotation")
@@ -549,7 +564,7 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     parameters = {"epsilon": epsilon, "short_run": short_run, "strategies": list(strategies),
                   "max_distortion_deg": max_distortion_deg, "reference_growth": reference_growth,
                   "fold_check": bool(fold_check),
-                  "frame": None if frame is None else "natural" if isinstance(frame, str) else "given",
+                  "frame": frame_asked,
                   "disabled": {k: list(map(int, v)) for k, v in disabled.items()},
                   "manual": {k: [list(map(float, r)) for r in v] for k, v in manual.items()}}
     return Analysis(mesh, axes, frame, parameters)
@@ -571,7 +586,7 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
     fold_dropped = []  # epsilons whose slabs all went because triangles would fold
 
     def attempt(eps, rigid):
-        """Slabs for one epsilon, with or without the rigid parts' triangles."""
+        """Slabs for one epsilon, with or without the rigid parts' triangles: a _Trial."""
         protect = ctx.solid & (gamma > eps)
         span_lo, span_hi = lo, hi
         if rigid is not None:
@@ -584,10 +599,10 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
         slabs = make_slabs(gaps, short_run, disabled, manual, min_gap)
         spread = False
         had_active = any(s.active for s in slabs)
+        bendable = ~protect & ctx.solid
+        if rigid is not None:
+            bendable &= ~rigid[ctx.faces[:, 0]]
         if fold_check and not (disabled or manual):
-            bendable = ~protect & ctx.solid
-            if rigid is not None:
-                bendable &= ~rigid[ctx.faces[:, 0]]
 
             def early_folds(slabs):
                 """Triangles that would fold before the reference growth."""
@@ -617,38 +632,36 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
                 early = early_folds(slabs)
             if had_active and not any(s.active for s in slabs):
                 fold_dropped.append(eps)
-        return ranges, slabs, protect, spread
+        return _Trial(ranges, slabs, bendable, spread)
 
-    ranges, slabs, protect, spread = attempt(epsilon, None)
+    trial = attempt(epsilon, None)
     if disabled or manual:
         strategies = ()  # the user steers this axis by hand: no fallback second-guesses them
     strategy, used_eps, rigid_mask, num_rigid = "slabs", epsilon, None, 0
     distortion = (0.0, 0.0)
-    has_active = any(s.active for s in slabs)
+    has_active = trial.has_active
 
     if not has_active and "rigid-parts" in strategies:
         mask, count = _rigid_parts(ctx, i)
         if count:
-            r2, s2, p2, sp2 = attempt(epsilon, mask)
             rigid_mask, num_rigid = mask, count
-            if any(s.active for s in s2):
-                ranges, slabs, protect, spread = r2, s2, p2, sp2
-                strategy, has_active = "rigid-parts", True
+            candidate = attempt(epsilon, mask)
+            if candidate.has_active:
+                trial, strategy, has_active = candidate, "rigid-parts", True
 
     if not has_active and "epsilon" in strategies:
         over_budget = None
         # with the rigid parts first, then without them (a rigid part may hold the only slab)
         for mask in ([rigid_mask, None] if rigid_mask is not None else [None]):
             for eps in (e for e in EPSILON_STEPS if e > epsilon):
-                r2, s2, p2, sp2 = attempt(eps, mask)
-                if not any(s.active for s in s2):
+                candidate = attempt(eps, mask)
+                if not candidate.has_active:
                     continue
-                predicted = _predict_distortion(ctx, i, s2, mask, lo, hi, growth)
+                predicted = _predict_distortion(ctx, i, candidate.slabs, mask, lo, hi, growth)
                 if predicted[0] > budget_deg:
                     over_budget = over_budget or (eps, predicted[0])
                     continue
-                ranges, slabs, protect, spread = r2, s2, p2, sp2
-                used_eps, distortion, has_active, rigid_mask = eps, predicted, True, mask
+                trial, used_eps, distortion, has_active, rigid_mask = candidate, eps, predicted, True, mask
                 strategy = "rigid-parts+epsilon" if mask is not None else "epsilon"
                 notes.append(f"epsilon raised to {eps:g}: faces leaning up to "
                              f"{np.degrees(np.arcsin(eps)):.1f} deg off the axis stretch, "
@@ -672,23 +685,20 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
     elif num_rigid:
         rigid_mask, num_rigid = None, 0
 
-    if spread and has_active:
+    if trial.spread and has_active:
         notes.append("short runs stretch too: with the long runs alone, triangles spanning "
                      f"several runs would fold before {growth:g}x")
     fold = (-1.0, np.inf)
     if fold_check and has_active:
-        bendable = ~protect & ctx.solid
-        if rigid_mask is not None:
-            bendable &= ~rigid_mask[ctx.faces[:, 0]]
-        fold = fold_limits(fold_thresholds(ctx.points, ctx.faces, ctx.normals, bendable, i,
-                                           slabs, extent, tri_range)[1])
+        fold = fold_limits(fold_thresholds(ctx.points, ctx.faces, ctx.normals, trial.bendable, i,
+                                           trial.slabs, extent, tri_range)[1])
     rigid_vertices = rigid_centres = None
     if rigid_mask is not None:
         rigid_vertices = np.flatnonzero(rigid_mask)
         labels = ctx.labels[rigid_vertices]
         rigid_centres = _anchor_points(ctx, i, labels)
     return AxisAnalysis(
-        name, lo, hi, used_eps, tuple(map(tuple, ranges.tolist())), slabs, strategy, num_rigid,
+        name, lo, hi, used_eps, tuple(map(tuple, trial.ranges.tolist())), trial.slabs, strategy, num_rigid,
         float(distortion[0]), float(distortion[1]), fold[0], fold[1], tuple(notes),
         rigid_vertices, rigid_centres)
 
