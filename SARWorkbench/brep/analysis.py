@@ -1,0 +1,327 @@
+"""The analysis of a solid: tessellate it, run the core analysis, fit the slabs to the B-rep.
+
+The core finds slabs on the tessellation. A triangle of a rounded edge that leans on the axis
+by less than epsilon can end a protected range a little inside the fillet, so each slab's ends
+are then pulled in to where the B-rep's faces that are not sides of a prism along the axis end
+(a fillet's boundary, an end face). The slabs of the result never reach into such faces, so the
+pieces between the cut planes are prisms, and the extent is the B-rep's own, not the
+tessellation's.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ..core import AXES, Analysis, Mesh, ResizeError, analyze
+from ..freecad_env import import_freecad
+from . import tol
+
+import_freecad()
+import FreeCAD  # noqa: E402
+import Part  # noqa: E402
+
+#: Default tessellation of solids for the analysis: chord deviation (mm) and angle (degrees).
+#: Fine enough that a 10 mm fillet gets a dozen facets; the slabs are fitted to the B-rep after,
+#: so a coarser tessellation changes the speed, not the result.
+LINEAR_DEFLECTION_MM = 0.1
+ANGULAR_DEFLECTION_DEG = 10.0
+
+#: Fallbacks that keep solids exact: rigid parts only translate. The ``epsilon`` fallback would
+#: stretch leaning faces, which cannot be done exactly, so solids do not use it.
+SOLID_STRATEGIES = ("rigid-parts",)
+
+
+@dataclasses.dataclass
+class ShapeAnalysis:
+    """The analysis of a solid, in its own frame (or the analysis frame when one is given).
+
+    analysis : Analysis
+        The core analysis of the tessellation, with slab ends and extents fitted to the B-rep.
+    mesh : Mesh
+        The tessellation (the solids' meshes one after another).
+    solid_vertices : list of (start, stop)
+        The rows of ``mesh.vertices`` of each of the shape's solids.
+    rigid : list of dict
+        Per axis, solid index -> axis coordinate it moves with (solids that move rigidly).
+    not_prismatic : list of list of (lo, hi)
+        Per axis, slabs holding a face that is not a side of a prism along the axis: resizing
+        that axis is refused while they are active.
+    """
+
+    analysis: Analysis
+    mesh: Mesh
+    solid_vertices: list
+    rigid: list
+    not_prismatic: list
+
+    @property
+    def axes(self):
+        return self.analysis.axes
+
+    def axis(self, name):
+        return self.analysis.axis(name)
+
+
+def solids_of(shape):
+    """The solids of a shape; a ResizeError when it has none."""
+    solids = list(shape.Solids)
+    if not solids:
+        kind = shape.ShapeType
+        raise ResizeError(f"exact resizing needs a closed solid; this shape is a {kind} with "
+                          f"{len(shape.Faces)} face(s) and no solid (resize its mesh instead)")
+    return solids
+
+
+def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG):
+    """Triangulate a shape solid by solid.
+
+    Parameters
+    ----------
+    shape : Part.Shape
+    linear_deflection : float
+        Largest chord deviation, mm.
+    angular_deflection_deg : float
+        Largest angle between neighbouring facets, degrees.
+
+    Returns
+    -------
+    mesh : Mesh
+        The solids' meshes one after another (points shared between faces of a solid merged).
+    solid_vertices : list of (start, stop)
+        Rows of each solid in ``mesh.vertices``.
+    """
+    import MeshPart
+
+    from ..freecad.meshkernel import dump
+
+    linear_deflection = _positive("linear deflection", linear_deflection)
+    angular = math.radians(_positive("angular deflection", angular_deflection_deg))
+    points, faces, ranges, start = [], [], [], 0
+    for solid in solids_of(shape):
+        mesh_object = MeshPart.meshFromShape(Shape=solid, LinearDeflection=linear_deflection,
+                                             AngularDeflection=angular, Relative=False)
+        template = dump(mesh_object)
+        points.append(template.points())
+        faces.append(template.faces() + start)
+        ranges.append((start, start + template.num_points))
+        start += template.num_points
+    return Mesh(np.vstack(points), np.vstack(faces)), ranges
+
+
+def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
+                  linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG,
+                  frame=None):
+    """Analyse a solid for exact resizing.
+
+    Parameters
+    ----------
+    shape : Part.Shape
+        One or more solids, in the frame whose x, y, z the sizes refer to (reset the placement of
+        a document object's shape to analyse it in its own frame).
+    epsilon, short_run, disabled, manual
+        As in :func:`SARWorkbench.core.analyze`.
+    linear_deflection : float
+        Tessellation chord deviation, mm.
+    angular_deflection_deg : float
+        Tessellation angle, degrees.
+    frame : None or "natural"
+        "natural" analyses in the frame that lines the part's faces up with the axes.
+
+    Returns
+    -------
+    ShapeAnalysis
+    """
+    mesh, ranges = tessellate(shape, linear_deflection, angular_deflection_deg)
+    analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
+                       strategies=SOLID_STRATEGIES, frame=frame, fold_check=False)
+    framed = to_frame(shape, analysis.frame)
+    solids = solids_of(framed)
+    bounds = exact_bounds(framed)
+    axes, rigid, not_prismatic = [], [], []
+    for i, axis in enumerate(analysis.axes):
+        moving = _rigid_solids(axis, ranges)
+        kept = [solid for j, solid in enumerate(solids) if j not in moving]
+        faces = [face for solid in kept for face in solid.Faces]
+        vertices = np.unique([v.Point[i] for solid in kept for v in solid.Vertexes])
+        fitted, middles = _fit_axis(axis, faces, vertices, i, bounds[:, i])
+        axes.append(fitted)
+        rigid.append(moving)
+        not_prismatic.append(middles)
+    fitted_analysis = Analysis(mesh, axes, analysis.frame, dict(analysis.parameters, exact=True))
+    return ShapeAnalysis(fitted_analysis, mesh, ranges, rigid, not_prismatic)
+
+
+def to_frame(shape, frame):
+    """A copy of the shape turned into the analysis frame (rows of ``frame`` become x, y, z)."""
+    if frame is None:
+        return shape
+    return _rotated(shape, np.asarray(frame))
+
+
+def from_frame(shape, frame):
+    """Undo :func:`to_frame`."""
+    if frame is None:
+        return shape
+    return _rotated(shape, np.asarray(frame).T)
+
+
+def _rotated(shape, rotation):
+    values = [float(rotation[r, c]) for r in range(3) for c in range(3)]
+    matrix = FreeCAD.Matrix(values[0], values[1], values[2], 0.0,
+                            values[3], values[4], values[5], 0.0,
+                            values[6], values[7], values[8], 0.0,
+                            0.0, 0.0, 0.0, 1.0)
+    out = shape.copy()
+    out.transformShape(matrix)
+    return out
+
+
+def exact_bounds(shape):
+    """(2, 3) float: the shape's exact extent along x, y and z.
+
+    ``Shape.BoundBox`` is exact for planes and the quadrics of fillets but padded for B-splines,
+    and once a shape is meshed it bounds the mesh nodes, which can miss a curved face's extreme.
+    The distance from a plane beyond the padded box to the shape is exact for any surface.
+    """
+    box = shape.copy().BoundBox  # a copy holds no mesh, so this box bounds the geometry
+    lows = [box.XMin, box.YMin, box.ZMin]
+    highs = [box.XMax, box.YMax, box.ZMax]
+    margin = tol.PLANE_MARGIN * max(box.DiagonalLength, 1.0)
+    out = np.array([lows, highs], dtype=np.float64)
+    for i in range(3):
+        for side, position in ((0, lows[i] - margin), (1, highs[i] + margin)):
+            plane = cut_plane(i, position, lows, highs, margin)
+            distance = plane.distToShape(shape)[0]
+            out[side, i] = position + distance if side == 0 else position - distance
+    return out
+
+
+def cut_plane(i, position, lows, highs, margin):
+    """A square face across axis i at a position, reaching ``margin`` beyond the given box."""
+    j, k = [a for a in range(3) if a != i]
+    corners = []
+    for a, b in ((lows[j] - margin, lows[k] - margin), (highs[j] + margin, lows[k] - margin),
+                 (highs[j] + margin, highs[k] + margin), (lows[j] - margin, highs[k] + margin)):
+        point = [0.0, 0.0, 0.0]
+        point[i], point[j], point[k] = position, a, b
+        corners.append(FreeCAD.Vector(*point))
+    return Part.Face(Part.makePolygon(corners + corners[:1]))
+
+
+def axis_vector(i):
+    return FreeCAD.Vector(*(1.0 if k == i else 0.0 for k in range(3)))
+
+
+def face_kind(face, i):
+    """How a face sits along axis i: "cap" (a plane across it), "side" (a side of a prism
+    along it: its normal is perpendicular to the axis everywhere) or "other"."""
+    surface = face.Surface
+    a = axis_vector(i)
+    if isinstance(surface, Part.Plane):
+        along = abs(surface.Axis.dot(a))
+        return "cap" if along > 1.0 - tol.PRISM_NORMAL else "side" if along < tol.PRISM_NORMAL else "other"
+    if isinstance(surface, Part.Cylinder):
+        return "side" if abs(surface.Axis.dot(a)) > 1.0 - tol.PRISM_NORMAL else "other"
+    if isinstance(surface, Part.SurfaceOfExtrusion):
+        direction = FreeCAD.Vector(surface.Direction)
+        direction.normalize()
+        return "side" if abs(direction.dot(a)) > 1.0 - tol.PRISM_NORMAL else "other"
+    if isinstance(surface, (Part.Cone, Part.Sphere, Part.Toroid)):
+        return "other"
+    u0, u1, v0, v1 = face.ParameterRange
+    n = tol.NORMAL_SAMPLES
+    for u in np.linspace(u0, u1, n):
+        for v in np.linspace(v0, v1, n):
+            try:
+                normal = face.normalAt(float(u), float(v))
+            except Part.OCCError:
+                continue  # a singular point (a pole): says nothing about the rest
+            if abs(normal.dot(a)) >= tol.PRISM_NORMAL:
+                return "other"
+    return "side"
+
+
+def face_range(face, i):
+    """(lo, hi) of a face along axis i: exact for a cap, never too short for any other face."""
+    surface = face.Surface
+    if isinstance(surface, Part.Plane) and abs(surface.Axis[i]) > 1.0 - tol.PRISM_NORMAL:
+        position = face.Vertexes[0].Point[i] if face.Vertexes else surface.Position[i]
+        return position, position
+    box = face.copy().BoundBox  # the geometry's box, not the display mesh's
+    return ((box.XMin, box.XMax), (box.YMin, box.YMax), (box.ZMin, box.ZMax))[i]
+
+
+def _snap(value, candidates):
+    """The candidate within ``tol.SNAP_MM`` of value, else value."""
+    if len(candidates):
+        k = int(np.argmin(np.abs(candidates - value)))
+        if abs(candidates[k] - value) <= tol.SNAP_MM:
+            return float(candidates[k])
+    return value
+
+
+def _rigid_solids(axis, ranges):
+    """Solid index -> axis coordinate it moves with, for the solids the analysis moves rigidly."""
+    if axis.rigid_vertices is None or not len(axis.rigid_vertices):
+        return {}
+    centre_of = dict(zip(axis.rigid_vertices.tolist(), axis.rigid_centres.tolist()))
+    out = {}
+    for j, (start, stop) in enumerate(ranges):
+        if stop > start and all(k in centre_of for k in (start, stop - 1)):
+            out[j] = centre_of[start]
+    return out
+
+
+def _fit_axis(axis, faces, vertices, i, bounds):
+    """The axis analysis with slab ends pulled in to the B-rep's protected faces and the B-rep's
+    exact extent; plus the slabs that hold a non-prism face in their middle."""
+    lo, hi = float(bounds[0]), float(bounds[1])
+    if not axis.slabs:
+        return dataclasses.replace(axis, lo=lo, hi=hi, fold_low=-1.0, fold_high=np.inf), []
+    protected = sorted(face_range(face, i) for face in faces if face_kind(face, i) != "side")
+    slabs, middles, notes = [], [], list(axis.notes)
+    for k, slab in enumerate(axis.slabs):
+        s_lo, s_hi = slab.lo, slab.hi
+        moved = True
+        while moved:
+            moved = False
+            for r_lo, r_hi in protected:
+                if r_hi <= s_lo + tol.PLANE_MM or r_lo >= s_hi - tol.PLANE_MM:
+                    continue  # no overlap with the slab's inside
+                if r_lo <= s_lo + tol.PLANE_MM:
+                    s_lo, moved = r_hi, True
+                elif r_hi >= s_hi - tol.PLANE_MM:
+                    s_hi, moved = r_lo, True
+        s_lo, s_hi = _snap(s_lo, vertices), _snap(s_hi, vertices)
+        s_hi = max(s_hi, s_lo)
+        inside = [r for r in protected if r[0] > s_lo + tol.PLANE_MM and r[1] < s_hi - tol.PLANE_MM]
+        if inside and slab.active:
+            middles.append((s_lo, s_hi))
+            notes.append(f"slab {k} on {axis.name} ({s_lo:.6g} .. {s_hi:.6g}) holds a face that is "
+                         f"not parallel to {axis.name}: an exact resize of {axis.name} is refused "
+                         f"while it is active")
+        if slab.length - (s_hi - s_lo) > 1e3 * tol.PLANE_MM:
+            notes.append(f"slab {k} on {axis.name} fitted to the solid's faces: "
+                         f"{slab.lo:.6g} .. {slab.hi:.6g} -> {s_lo:.6g} .. {s_hi:.6g}")
+        slabs.append((slab, s_lo, s_hi))
+    active = [(s, a, b) for s, a, b in slabs if s.active and b - a > tol.PLANE_MM]
+    total = sum(b - a for _, a, b in active)
+    fitted = tuple(
+        dataclasses.replace(s, lo=a, hi=b, active=(s.active and b - a > tol.PLANE_MM),
+                            ratio=(b - a) / total if s.active and b - a > tol.PLANE_MM else 0.0)
+        for s, a, b in slabs)
+    strategy = axis.strategy if active else "none"
+    return dataclasses.replace(axis, lo=lo, hi=hi, slabs=fitted, strategy=strategy, fold_low=-1.0,
+                               fold_high=np.inf, notes=tuple(notes)), middles
+
+
+def _positive(name, value):
+    value = float(value)
+    if not (math.isfinite(value) and value > 0):
+        raise ResizeError(f"{name} must be a positive number, got {value:g}")
+    return value
+
+
+__all__ = ["ANGULAR_DEFLECTION_DEG", "AXES", "LINEAR_DEFLECTION_MM", "ShapeAnalysis",
+           "analyze_shape", "face_kind", "exact_bounds", "solids_of", "tessellate"]

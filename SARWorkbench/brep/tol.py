@@ -1,0 +1,28 @@
+"""Tolerances of the exact (B-rep) resize, each with its reason. Lengths in mm."""
+
+#: Distance below which two cut positions, or a face and a cut plane, coincide. OCC's own
+#: confusion tolerance (Precision::Confusion) is 1e-7 mm; ten times it absorbs the float error of
+#: slab ends computed from a tessellation without merging planes that are really distinct.
+PLANE_MM = 1e-6
+
+#: Slab ends this close to a B-rep vertex are moved onto it: the tessellation puts them there up
+#: to float noise, and a cut plane 1e-7 mm beside an edge would leave a sliver piece.
+SNAP_MM = 1e-5
+
+#: A face is a side of a prism along an axis when |n . axis| stays below this everywhere it is
+#: sampled. Planes and cylinders built parallel to an axis give 0 to float precision (~1e-16);
+#: 1e-9 rad is far below any drawn draft angle (CAD drafts start around 0.1 degree = 1.7e-3).
+PRISM_NORMAL = 1e-9
+
+#: Relative volume mismatch above which a piece between two cut planes is not a prism
+#: (volume != cap area * length). OCC's volume integration is accurate to ~1e-10 on analytic
+#: surfaces; 1e-7 leaves room for B-spline caps and still catches any visible taper.
+PRISM_VOLUME = 1e-7
+
+#: Sample grid per face (n x n parameter points) for the prism test on surfaces that are not
+#: planes, cylinders or extrusions, whose side-ness can only be tested at points.
+NORMAL_SAMPLES = 5
+
+#: Cut planes extend this share of the part's size beyond its bounding box, so every cut goes
+#: clean through the solid.
+PLANE_MARGIN = 0.1

@@ -1,0 +1,465 @@
+"""The Resizable: a FeaturePython whose result is its source resized, structure-aware.
+
+A solid source gives a ``Part::FeaturePython`` whose Shape is the exact resized solid
+(:mod:`SARWorkbench.brep`); a mesh source (``Mesh::Feature``) gives a ``Mesh::FeaturePython``
+whose Mesh is the resized mesh (:mod:`SARWorkbench.core`). ``execute`` reads the properties,
+calls the engine and stores the result: everything else here is property bookkeeping.
+
+The analysis is cached on the proxy, transient (never saved): it is rebuilt after a reopen and
+whenever the source or an analysis parameter changes. A size edit then costs one pass over the
+vertices (meshes) or one cut-extrude-fuse (solids).
+"""
+
+import math
+
+import numpy as np
+
+import FreeCAD
+
+from ..core import AXES, ResizeError
+
+#: Version of the object's properties; :meth:`Resizable.onDocumentRestored` migrates older ones.
+VERSION = 1
+
+ANCHORS = ("Min", "Center", "Max")
+SIZE_NAMES = ("Width", "Depth", "Height")
+MIN_NAMES = ("MinWidth", "MinDepth", "MinHeight")
+MAX_NAMES = ("MaxWidth", "MaxDepth", "MaxHeight")
+SLAB_NAMES = ("SlabsX", "SlabsY", "SlabsZ")
+
+# addProperty attribute bits (App::PropertyType)
+READ_ONLY, HIDDEN, OUTPUT = 1, 4, 8
+
+#: Properties whose change means a new analysis (the size properties do not).
+ANALYSIS_PROPERTIES = ("Source", "Epsilon", "ShortRun", "DisabledSlabs", "LinearDeflection",
+                       "AngularDeflection")
+
+#: What a slab box's flag says (SlabFlags = axis * 4 + state).
+SLAB_ACTIVE, SLAB_SHORT, SLAB_OFF = 0, 1, 2
+
+
+# -- properties --------------------------------------------------------------------------------
+
+def add_source_properties(obj):
+    obj.addProperty("App::PropertyLink", "Source", "Source",
+                    "The solid or mesh to resize; it is never modified")
+
+
+def add_size_properties(obj):
+    tips = ("Overall size along the source's own x axis", "Overall size along the source's own y axis",
+            "Overall size along the source's own z axis")
+    for name, tip in zip(SIZE_NAMES, tips):
+        obj.addProperty("App::PropertyLength", name, "Size",
+                        f"{tip}; only the slabs stretch. Takes expressions, e.g. Params.CabWidth")
+    obj.addProperty("App::PropertyEnumeration", "Anchor", "Size",
+                    "What stays put when a size changes: the minimum, the centre or the maximum "
+                    "of the extent, on every axis")
+    obj.Anchor = list(ANCHORS)
+    obj.Anchor = "Min"
+
+
+def add_analysis_properties(obj, is_solid):
+    obj.addProperty("App::PropertyFloat", "Epsilon", "Analysis",
+                    "A face whose normal leans more than this on an axis (|n.a| > Epsilon) is a "
+                    "feature that keeps its shape (default 0.02, about 1.1 degrees, as in the paper)")
+    obj.Epsilon = 0.02
+    obj.addProperty("App::PropertyFloat", "ShortRun", "Analysis",
+                    "Slabs shorter than this share of the longest slab on their axis keep their "
+                    "size (default 0.2; 0 stretches every slab, as the paper does)")
+    obj.ShortRun = 0.2
+    obj.addProperty("App::PropertyStringList", "DisabledSlabs", "Analysis",
+                    "Slabs switched off by hand, one per line as axis and number, e.g. x0 or z2 "
+                    "(numbers as listed in SlabsX/SlabsY/SlabsZ)")
+    if is_solid:
+        add_tessellation_properties(obj)
+
+
+def add_tessellation_properties(obj):
+    from ..brep.analysis import ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM
+
+    obj.addProperty("App::PropertyLength", "LinearDeflection", "Analysis",
+                    "Tessellation used to find the slabs: largest chord deviation. The slabs are "
+                    "fitted to the solid's faces afterwards, so this sets speed, not accuracy")
+    obj.LinearDeflection = LINEAR_DEFLECTION_MM
+    obj.addProperty("App::PropertyAngle", "AngularDeflection", "Analysis",
+                    "Tessellation used to find the slabs: largest angle between neighbouring facets")
+    obj.AngularDeflection = ANGULAR_DEFLECTION_DEG
+
+
+def add_result_properties(obj):
+    for axis, name in zip(AXES, SLAB_NAMES):
+        obj.addProperty("App::PropertyStringList", name, "Result",
+                        f"Slabs along {axis}: number, range, length and what it does", READ_ONLY | OUTPUT)
+    for size, name in zip(SIZE_NAMES, MIN_NAMES):
+        obj.addProperty("App::PropertyLength", name, "Result",
+                        f"Smallest {size} reachable without distortion (protected features take "
+                        f"the rest); smaller sizes are refused", READ_ONLY | OUTPUT)
+    for size, name in zip(SIZE_NAMES, MAX_NAMES):
+        obj.addProperty("App::PropertyLength", name, "Result",
+                        f"Largest {size} before a stretched triangle would fold over (0: no limit)",
+                        READ_ONLY | OUTPUT)
+    obj.addProperty("App::PropertyBool", "Watertight", "Result",
+                    "The result is closed: valid closed solids, or a mesh that manifold3d (or "
+                    "FreeCAD's mesh check) accepts", READ_ONLY | OUTPUT)
+    obj.addProperty("App::PropertyString", "Status", "Result",
+                    "What the last recompute did, or why a size was refused", READ_ONLY | OUTPUT)
+    obj.addProperty("App::PropertyStringList", "Notes", "Result",
+                    "The analysis per axis: strategy, and what the user should know", READ_ONLY | OUTPUT)
+    obj.addProperty("App::PropertyVector", "SourceSize", "Result",
+                    "Extents of the source along its own x, y, z", READ_ONLY | OUTPUT)
+    obj.addProperty("App::PropertyVectorList", "SlabBoxes", "Result",
+                    "Corners (min, max) of a box around each slab of the result, for display",
+                    HIDDEN | OUTPUT)
+    obj.addProperty("App::PropertyIntegerList", "SlabFlags", "Result",
+                    "Axis * 4 + state (0 active, 1 short run, 2 switched off) of each slab box",
+                    HIDDEN | OUTPUT)
+
+
+# -- source changes ----------------------------------------------------------------------------
+
+_REVISIONS = {}
+_WATCHER = []
+
+
+class _SourceWatcher:
+    """Counts changes of every object's Shape or Mesh, so a cached analysis knows when its source
+    changed (meshes have no cheap identity; a shape's hash is checked as well)."""
+
+    def slotChangedObject(self, obj, prop):
+        if prop in ("Shape", "Mesh"):
+            key = _key(obj)
+            _REVISIONS[key] = _REVISIONS.get(key, 0) + 1
+
+
+def _key(obj):
+    try:
+        return obj.Document.Name, obj.Name
+    except (AttributeError, ReferenceError):
+        return None, None
+
+
+def _watch():
+    if not _WATCHER:
+        _WATCHER.append(_SourceWatcher())
+        FreeCAD.addDocumentObserver(_WATCHER[0])
+
+
+def source_revision(source):
+    """Something that changes whenever the source's geometry does."""
+    revision = _REVISIONS.get(_key(source), 0)
+    if is_mesh_source(source):
+        mesh = source.Mesh
+        box = mesh.BoundBox
+        return (revision, mesh.CountPoints, mesh.CountFacets,
+                (box.XMin, box.YMin, box.ZMin, box.XMax, box.YMax, box.ZMax))
+    return revision, source_shape(source).hashCode()
+
+
+def is_mesh_source(source):
+    return source is not None and source.isDerivedFrom("Mesh::Feature")
+
+
+def is_shape_source(source):
+    if source is None or is_mesh_source(source):
+        return False
+    shape = getattr(source, "Shape", None)
+    return shape is not None and not shape.isNull()
+
+
+def source_shape(source):
+    """The source's shape in its own frame (placement reset), as a copy."""
+    shape = source.Shape.copy()
+    shape.Placement = FreeCAD.Placement()
+    return shape
+
+
+# -- the proxy ---------------------------------------------------------------------------------
+
+class Resizable:
+    """Proxy of a Resizable. Holds no state beyond a version; the analysis cache is transient."""
+
+    def __init__(self, obj, is_solid):
+        obj.Proxy = self
+        self.version = VERSION
+        add_source_properties(obj)
+        add_size_properties(obj)
+        add_analysis_properties(obj, is_solid)
+        add_result_properties(obj)
+
+    # persistence: the version only (FreeCAD 0.20 calls __getstate__, 1.0 calls dumps)
+    def dumps(self):
+        return {"version": VERSION}
+
+    def loads(self, state):
+        self.version = (state or {}).get("version", 0) if isinstance(state, dict) else 0
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
+
+    def onDocumentRestored(self, obj):
+        """Migrate objects saved by older versions: add properties they lack."""
+        if not hasattr(obj, "Notes"):
+            add_result_properties(obj)
+        if obj.isDerivedFrom("Part::Feature") and not hasattr(obj, "LinearDeflection"):
+            add_tessellation_properties(obj)
+        self.version = VERSION
+
+    def onChanged(self, obj, prop):
+        if prop == "Source" and "Restore" not in obj.State:
+            self._fit_sizes = True  # a new source: sizes start at its own
+
+    def execute(self, obj):
+        try:
+            cache = self.analysis(obj)
+            if getattr(self, "_fit_sizes", False):
+                self._fit_sizes = False
+                fit_sizes(obj, cache)
+            result = cache.resize(obj)
+        except ResizeError as error:
+            obj.Status = f"Refused: {describe_error(error)}. Keeping the last good result."
+            raise ResizeError(obj.Label + ": " + describe_error(error)) from None
+        result.store(obj)
+
+    def analysis(self, obj):
+        """The cached analysis of the source, rebuilt when the source or a parameter changed."""
+        _watch()
+        source = obj.Source
+        if source is None:
+            raise ResizeError("no source: set Source to a solid or a mesh")
+        key = analysis_key(obj)
+        cache = getattr(self, "_cache", None)
+        if cache is None or cache.key != key:
+            builder = MeshCache if is_mesh_source(source) else ShapeCache
+            if builder is ShapeCache and not is_shape_source(source):
+                raise ResizeError(f"{source.Label} has neither a shape nor a mesh to resize")
+            if (builder is MeshCache) != obj.isDerivedFrom("Mesh::Feature"):
+                kind = "mesh" if builder is MeshCache else "solid"
+                raise ResizeError(f"{source.Label} is a {kind}, but this Resizable was made for a "
+                                  f"{'solid' if kind == 'mesh' else 'mesh'}: make a new one")
+            cache = builder(obj, key)
+            self._cache = cache
+            cache.store_analysis(obj)
+        return cache
+
+
+def analysis_key(obj):
+    source = obj.Source
+    parameters = (obj.Epsilon, obj.ShortRun, tuple(obj.DisabledSlabs))
+    if hasattr(obj, "LinearDeflection"):
+        parameters += (obj.LinearDeflection.Value, obj.AngularDeflection.Value)
+    return source.Name, source_revision(source), parameters
+
+
+def disabled_slabs(entries):
+    """{"x": [0, 2], ...} from DisabledSlabs lines such as "x0" or "z 2"."""
+    out = {}
+    for entry in entries:
+        text = entry.replace(" ", "").replace(":", "").lower()
+        if not text:
+            continue
+        if text[0] not in AXES or not text[1:].isdigit():
+            raise ResizeError(f"DisabledSlabs: {entry!r} is not an axis and slab number such as x0")
+        out.setdefault(text[0], []).append(int(text[1:]))
+    return out
+
+
+def fit_sizes(obj, cache):
+    """Set Width, Depth and Height to the source's extents (except those bound to expressions)."""
+    bound = {path for path, _ in (obj.ExpressionEngine or [])}
+    for name, extent in zip(SIZE_NAMES, cache.extents):
+        if name not in bound:
+            setattr(obj, name, round(float(extent), 9))  # drop float noise of the bounds
+
+
+def describe_error(error):
+    """A refusal in the object's own words (Width rather than x), naming the limit."""
+    if getattr(error, "axis", None) is None:
+        return str(error)
+    name = SIZE_NAMES[error.axis]
+    if error.minimum is not None and error.maximum is None:
+        return f"{name} must stay above {error.minimum:.6g} mm ({MIN_NAMES[error.axis]}); {error}"
+    if error.maximum is not None:
+        return f"{name} must stay below {error.maximum:.6g} mm ({MAX_NAMES[error.axis]}); {error}"
+    return f"{name}: {error}"
+
+
+class _Cache:
+    """What one analysis gives: the slabs per axis and how to resize to any size."""
+
+    def __init__(self, obj, key):
+        self.key = key
+
+    @property
+    def axes(self):
+        return self.analysis.axes
+
+    @property
+    def extents(self):
+        return np.array([a.extent for a in self.axes])
+
+    def sizes(self, obj):
+        return tuple(float(getattr(obj, name).Value) for name in SIZE_NAMES)
+
+    def store_analysis(self, obj):
+        disabled = disabled_slabs(obj.DisabledSlabs)
+        notes = []
+        for i, axis in enumerate(self.axes):
+            setattr(obj, SLAB_NAMES[i], [slab_line(k, slab, k in disabled.get(axis.name, ()))
+                                         for k, slab in enumerate(axis.slabs)])
+            setattr(obj, MIN_NAMES[i], max(float(axis.min_extent), 0.0))
+            setattr(obj, MAX_NAMES[i], float(axis.max_extent) if math.isfinite(axis.max_extent) else 0.0)
+            notes.append(f"{axis.name}: strategy {axis.strategy}, {len(axis.active_slabs)} of "
+                         f"{axis.num_slabs} slab(s) stretch, min {axis.min_extent:.6g} mm")
+            notes.extend(f"{axis.name}: {note}" for note in axis.notes)
+        obj.Notes = notes
+        obj.SourceSize = FreeCAD.Vector(*map(float, self.extents))
+
+
+def slab_line(k, slab, switched_off):
+    state = (f"stretches, {slab.ratio:.0%} of the change" if slab.active
+             else "switched off" if switched_off else "short run: keeps its size")
+    return f"{k}: {slab.lo:.6g} .. {slab.hi:.6g} mm (length {slab.length:.6g}) {state}"
+
+
+def slab_boxes(axes, stretch, offset, bounds, disabled=None, margin_share=0.03):
+    """Boxes around each slab of the resized result, for display.
+
+    Parameters
+    ----------
+    axes : sequence of 3 AxisAnalysis
+    stretch, offset : (3,) float
+        The maps' s - 1 and offset (:func:`SARWorkbench.core.resize.axis_maps`).
+    bounds : (2, 3) float
+        The result's bounding box, which each box surrounds across its axis.
+    disabled : dict of str to list of int, optional
+        Slabs switched off by hand (see :func:`disabled_slabs`).
+    margin_share : float
+        How far a box reaches beyond the part, as a share of its diagonal.
+
+    Returns
+    -------
+    corners : list of (min, max) tuples of 3 floats
+    flags : list of int
+        axis * 4 + (SLAB_ACTIVE, SLAB_SHORT or SLAB_OFF).
+    """
+    lo, hi = np.asarray(bounds[0], float), np.asarray(bounds[1], float)
+    margin = margin_share * float(np.linalg.norm(hi - lo))
+    corners, flags = [], []
+    for i, axis in enumerate(axes):
+        def mapped(x):
+            u = sum(min(max(x, s.lo), s.hi) - s.lo for s in axis.active_slabs)
+            return x + stretch[i] * u + offset[i]
+        off = set((disabled or {}).get(axis.name, ()))
+        for k, slab in enumerate(axis.slabs):
+            a, b = lo - margin, hi + margin
+            a[i], b[i] = mapped(slab.lo), mapped(slab.hi)
+            corners.append((tuple(map(float, a)), tuple(map(float, b))))
+            state = SLAB_ACTIVE if slab.active else SLAB_OFF if k in off else SLAB_SHORT
+            flags.append(i * 4 + state)
+    return corners, flags
+
+
+class _Result:
+    """A resize result ready to store: the geometry, its watertightness and a status line."""
+
+    def __init__(self, geometry, watertight, status, boxes):
+        self.geometry, self.watertight, self.status, self.boxes = geometry, watertight, status, boxes
+
+    def store(self, obj):
+        if obj.isDerivedFrom("Mesh::Feature"):
+            self.geometry.Placement = obj.Placement  # assigning a mesh takes its placement
+            obj.Mesh = self.geometry
+        else:
+            obj.Shape = self.geometry
+        obj.Watertight = bool(self.watertight)
+        obj.Status = self.status
+        corners, flags = self.boxes
+        obj.SlabBoxes = [FreeCAD.Vector(*p) for pair in corners for p in pair]
+        obj.SlabFlags = flags
+
+
+def status_line(sizes, axes, stretch):
+    parts = []
+    for i, axis in enumerate(axes):
+        if stretch[i]:
+            parts.append(f"{SIZE_NAMES[i].lower()} {axis.extent:.6g} -> {sizes[i]:.6g} "
+                         f"({len(axis.active_slabs)} slab(s) x{1.0 + stretch[i]:.4g})")
+    size_text = " x ".join(f"{s:.6g}" for s in sizes)
+    return f"OK: {size_text} mm" + (f"; {', '.join(parts)}" if parts else "; source size")
+
+
+class MeshCache(_Cache):
+    """The analysis of a mesh source, with its binary dump to rebuild results fast."""
+
+    def __init__(self, obj, key):
+        super().__init__(obj, key)
+        from ..core import Mesh, analyze
+        from .meshkernel import dump
+
+        self.template = dump(obj.Source.Mesh)
+        self.mesh = Mesh(self.template.points(), self.template.faces())
+        self.analysis = analyze(self.mesh, obj.Epsilon, obj.ShortRun,
+                                disabled=disabled_slabs(obj.DisabledSlabs))
+        self.watertight = mesh_is_watertight(self.mesh, obj.Source.Mesh)
+
+    def resize(self, obj):
+        from ..core import resize
+        from ..core.resize import axis_maps
+
+        sizes = self.sizes(obj)
+        anchor = obj.Anchor.lower()
+        stretch, offset = axis_maps(self.analysis, sizes, anchor)
+        out = resize(self.mesh, self.analysis, sizes, anchor=anchor, uv="off")
+        mesh_object = self.template.mesh_object(out.vertices)
+        bounds = np.array([out.vertices.min(axis=0), out.vertices.max(axis=0)])
+        boxes = slab_boxes(self.axes, stretch, offset, bounds, disabled_slabs(obj.DisabledSlabs))
+        # the map is a bijection: a watertight source gives a watertight result (DESIGN.md)
+        return _Result(mesh_object, self.watertight, status_line(sizes, self.axes, stretch), boxes)
+
+
+class ShapeCache(_Cache):
+    """The analysis of a solid source, in its own frame."""
+
+    def __init__(self, obj, key):
+        super().__init__(obj, key)
+        from ..brep import analyze_shape
+
+        self.shape = source_shape(obj.Source)
+        self.shape_analysis = analyze_shape(
+            self.shape, obj.Epsilon, obj.ShortRun, disabled=disabled_slabs(obj.DisabledSlabs),
+            linear_deflection=obj.LinearDeflection.Value,
+            angular_deflection_deg=obj.AngularDeflection.Value)
+        self.analysis = self.shape_analysis.analysis
+
+    def resize(self, obj):
+        from ..brep import resize_shape
+        from ..core.resize import axis_maps
+
+        sizes = self.sizes(obj)
+        anchor = obj.Anchor.lower()
+        stretch, offset = axis_maps(self.analysis, sizes, anchor)
+        shape = resize_shape(self.shape, self.shape_analysis, sizes, anchor)
+        box = shape.BoundBox
+        bounds = np.array([[box.XMin, box.YMin, box.ZMin], [box.XMax, box.YMax, box.ZMax]])
+        boxes = slab_boxes(self.axes, stretch, offset, bounds, disabled_slabs(obj.DisabledSlabs))
+        return _Result(shape, shape_is_watertight(shape), status_line(sizes, self.axes, stretch), boxes)
+
+
+def shape_is_watertight(shape):
+    """Valid solids with closed shells only."""
+    solids = shape.Solids
+    return bool(solids) and shape.isValid() and all(sh.isClosed() for s in solids for sh in s.Shells)
+
+
+def mesh_is_watertight(mesh, mesh_object):
+    """manifold3d's verdict where it can be imported (the project venv), else FreeCAD's own
+    mesh checks (FreeCAD's Python has no manifold3d)."""
+    try:
+        import manifold3d  # noqa: F401
+    except ImportError:
+        return bool(mesh_object.isSolid() and not mesh_object.hasNonManifolds()
+                    and not mesh_object.hasNonUniformOrientedFacets())
+    from ..watertight import check_mesh
+
+    return bool(check_mesh(mesh)["is_watertight"])
