@@ -6,7 +6,9 @@
 // and an anchor (min, center or max of the extent) stays put. It agrees with the Python
 // engine's `resize` (SARWorkbench.core.resize) within float32 precision:
 //
-//   f(x) = x + (s - 1) * u(x) + offset,   u(x) = sum over active slabs of clip(x, lo, hi) - lo
+//   f(x) = x + (s - 1) * (u(x) - u_anchor),   u(x) = sum over active slabs of clip(x, lo, hi) - lo
+//
+// with u_anchor = 0, half or all of the active length for the anchor min, center or max.
 //
 // Where the analysis moves small separate parts rigidly, the file carries `_SAR_SAMPLE`: the
 // coordinate at which each vertex evaluates u (a rigid part's anchor point), passed as
@@ -174,7 +176,8 @@ function sizesOf(size) {
  * @param {object} recipe
  * @param {Array<number|null>} size  target extents [x, y, z]; null keeps an axis.
  * @param {{anchor?: string|string[]}} options  "min" (default), "center" or "max", or three.
- * @returns {{stretch: number[], offset: number[]}}
+ * @returns {{stretch: number[], anchorStretch: number[], offset: number[]}}  the map is
+ *   f(x) = x + stretch * (u(x) - anchorStretch), i.e. x + stretch * u(x) + offset.
  * @throws {ResizeError} at or below an axis' minimum (or at or above its maximum).
  */
 export function axisMaps(recipe, size, { anchor = 'min' } = {}) {
@@ -182,6 +185,7 @@ export function axisMaps(recipe, size, { anchor = 'min' } = {}) {
   const sizes = sizesOf(size);
   const anchors = anchorsOf(anchor);
   const stretch = [0, 0, 0];
+  const anchorStretch = [0, 0, 0];
   const offset = [0, 0, 0];
   r.axes.forEach((axis, i) => {
     const target = sizes[i];
@@ -203,9 +207,11 @@ export function axisMaps(recipe, size, { anchor = 'min' } = {}) {
       { axis: i, maximum: axis.maxExtent });
     }
     stretch[i] = delta / axis.activeLength;
-    offset[i] = anchors[i] === 'min' ? 0 : anchors[i] === 'center' ? -0.5 * delta : -delta;
+    // the anchor's own stretch coordinate (the Python engine's `anchored_stretch`)
+    anchorStretch[i] = (anchors[i] === 'min' ? 0 : anchors[i] === 'center' ? 0.5 : 1) * axis.activeLength;
+    offset[i] = -stretch[i] * anchorStretch[i];
   });
-  return { stretch, offset };
+  return { stretch, anchorStretch, offset };
 }
 
 /**
@@ -311,21 +317,21 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
   const f = r.frame;
 
   function resize(size, { anchor = 'min', positions: out = null, uvs: outUVs = null, normals: outNormals = null } = {}) {
-    const { stretch, offset } = axisMaps(r, size, { anchor });
+    const { stretch, anchorStretch, offset } = axisMaps(r, size, { anchor });
     const [cx, cy, cz] = stretch;
-    const [ox, oy, oz] = offset;
+    const [ax, ay, az] = anchorStretch;
     out = out ?? new Float32Array(3 * n);
     if (out.length !== 3 * n) throw new ResizeError(`positions output has ${out.length} numbers, expected ${3 * n}`);
     if (!f) {
       for (let o = 0; o < 3 * n; o += 3) {
-        out[o] = base[o] + (cx * u[o] + ox);
-        out[o + 1] = base[o + 1] + (cy * u[o + 1] + oy);
-        out[o + 2] = base[o + 2] + (cz * u[o + 2] + oz);
+        out[o] = base[o] + cx * (u[o] - ax);
+        out[o + 1] = base[o + 1] + cy * (u[o + 1] - ay);
+        out[o + 2] = base[o + 2] + cz * (u[o + 2] - az);
       }
     } else {
       const [f0, f1, f2] = f;
       for (let o = 0; o < 3 * n; o += 3) {
-        const dx = cx * u[o] + ox; const dy = cy * u[o + 1] + oy; const dz = cz * u[o + 2] + oz;
+        const dx = cx * (u[o] - ax); const dy = cy * (u[o + 1] - ay); const dz = cz * (u[o + 2] - az);
         out[o] = base[o] + (dx * f0[0] + dy * f1[0] + dz * f2[0]);
         out[o + 1] = base[o + 1] + (dx * f0[1] + dy * f1[1] + dz * f2[1]);
         out[o + 2] = base[o + 2] + (dx * f0[2] + dy * f1[2] + dz * f2[2]);
@@ -335,7 +341,7 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
     if (baseUVs) {
       outUVs = outUVs ?? new Float32Array(2 * n);
       for (let k = 0, o = 0, t = 0; k < n; k++, o += 3, t += 2) {
-        const dx = cx * u[o] + ox; const dy = cy * u[o + 1] + oy; const dz = cz * u[o + 2] + oz;
+        const dx = cx * (u[o] - ax); const dy = cy * (u[o + 1] - ay); const dz = cz * (u[o + 2] - az);
         outUVs[t] = baseUVs[t] + (rx[t] * dx + ry[t] * dy + rz[t] * dz);
         outUVs[t + 1] = baseUVs[t + 1] + (rx[t + 1] * dx + ry[t + 1] * dy + rz[t + 1] * dz);
       }
@@ -424,7 +430,7 @@ function turnNormals(normals, inside, inverseSlope, f, out) {
  */
 export function resizePositions(positions, recipe, size, { anchor = 'min', sample = null, out = null } = {}) {
   const r = parseRecipe(recipe);
-  const { stretch, offset } = axisMaps(r, size, { anchor });
+  const { stretch, anchorStretch: a } = axisMaps(r, size, { anchor });
   const n = checkArray('positions', positions, 3);
   if (r.sample && !sample) {
     throw new ResizeError(`this model moves small parts rigidly: pass its ${r.sample} vertex attribute as {sample}`);
@@ -444,9 +450,9 @@ export function resizePositions(positions, recipe, size, { anchor = 'min', sampl
       y = f[1][0] * px + f[1][1] * py + f[1][2] * pz;
       z = f[2][0] * px + f[2][1] * py + f[2][2] * pz;
     }
-    const dx = stretch[0] * stretchCoordinate(axes[0], x) + offset[0];
-    const dy = stretch[1] * stretchCoordinate(axes[1], y) + offset[1];
-    const dz = stretch[2] * stretchCoordinate(axes[2], z) + offset[2];
+    const dx = stretch[0] * (stretchCoordinate(axes[0], x) - a[0]);
+    const dy = stretch[1] * (stretchCoordinate(axes[1], y) - a[1]);
+    const dz = stretch[2] * (stretchCoordinate(axes[2], z) - a[2]);
     if (f) {
       out[o] = px + (dx * f[0][0] + dy * f[1][0] + dz * f[2][0]);
       out[o + 1] = py + (dx * f[0][1] + dy * f[1][1] + dz * f[2][1]);
@@ -502,8 +508,8 @@ export function resizeUVs(uvs, rates, before, after, { frame = null, recipe = nu
 export function mapCoordinate(recipe, axis, x, size, { anchor = 'min' } = {}) {
   const r = parseRecipe(recipe);
   const i = typeof axis === 'string' ? AXES.indexOf(axis) : axis;
-  const { stretch, offset } = axisMaps(r, size, { anchor });
-  return x + stretch[i] * stretchCoordinate(r.axes[i], x) + offset[i];
+  const { stretch, anchorStretch } = axisMaps(r, size, { anchor });
+  return x + stretch[i] * (stretchCoordinate(r.axes[i], x) - anchorStretch[i]);
 }
 
 /** Axis-aligned bounds {lo: [3], hi: [3]} of position arrays (one or several). */

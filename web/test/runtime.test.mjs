@@ -204,7 +204,8 @@ test('parseRecipe accepts what export writes, with added fields, and parsed reci
   assert.equal(parsed.axes[2].maxExtent, 30);
   assert.equal(parsed.unit, 'cm');
   assert.equal(parseRecipe(parsed), parsed);
-  assert.deepEqual(axisMaps(parsed, [160, null, null], { anchor: 'center' }), { stretch: [1, 0, 0], offset: [-30, 0, 0] });
+  assert.deepEqual(axisMaps(parsed, [160, null, null], { anchor: 'center' }),
+    { stretch: [1, 0, 0], anchorStretch: [30, 0, 0], offset: [-30, 0, 0] });
 });
 
 test('naive scaling scales every axis about its anchor', () => {

@@ -1,0 +1,147 @@
+"""The configurator page, served locally: ``make web`` (or ``python -m scripts.web``).
+
+Builds the built-in examples (corpus models through ``sar export-runtime``) into
+``web/examples/`` when they are missing or older than their sources, then serves ``web/`` on
+http://127.0.0.1:8000/. Tests and the benchmark use :func:`serve` on a free port instead.
+"""
+
+import argparse
+import csv
+import functools
+import http.server
+import json
+import sys
+import threading
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+WEB = ROOT / "web"
+CORPUS = ROOT / "tests" / "data" / "corpus"
+#: Built-in examples, the first is loaded by default: (corpus folder, up axis).
+EXAMPLES = ("bedsideTable2", "couch2", "table", "wardrobeWithSlidingDoors", "chair2", "upperShelves")
+
+MIME = {".js": "text/javascript", ".mjs": "text/javascript", ".json": "application/json",
+        ".glb": "model/gltf-binary", ".html": "text/html; charset=utf-8", ".png": "image/png"}
+
+
+def example_names():
+    """Display names of the corpus models, from its index.csv."""
+    names = {}
+    with open(CORPUS / "index.csv", newline="") as stream:
+        for row in csv.DictReader(stream):
+            names[Path(row["model"]).stem] = row["name"]
+    return names
+
+
+def build_examples(folder=WEB / "examples", models=EXAMPLES, force=False):
+    """Export the example models as run-time GLBs with an index.json; returns the index.
+
+    Only models whose GLB is missing or older than its OBJ are exported again.
+    """
+    from SARWorkbench import io
+    from SARWorkbench.core import analyze
+    from SARWorkbench.runtime import export_runtime
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    names = example_names()
+    index = []
+    for model in models:
+        source = CORPUS / model / f"{model}.obj"
+        target = folder / f"{model}.glb"
+        if force or not target.exists() or target.stat().st_mtime < source.stat().st_mtime:
+            asset = io.load(source)
+            data, _ = export_runtime(asset, analyze(asset.mesh), up="y")
+            io.atomic_write(target, data)
+        index.append({"name": names.get(model, model), "file": target.name})
+    (folder / "index.json").write_text(json.dumps(index, indent=1))
+    return index
+
+
+class Handler(http.server.SimpleHTTPRequestHandler):
+    """Static files from web/, with /examples/ from another folder when asked."""
+
+    examples = None
+
+    def translate_path(self, path):
+        clean = path.split("?", 1)[0].split("#", 1)[0]
+        if self.examples is not None and clean.startswith("/examples/"):
+            name = Path(clean[len("/examples/"):]).name
+            return str(Path(self.examples) / name)
+        return super().translate_path(path)
+
+    def guess_type(self, path):
+        return MIME.get(Path(path).suffix.lower()) or super().guess_type(path)
+
+    def end_headers(self):
+        self.send_header("Cache-Control", "no-store")
+        super().end_headers()
+
+    def log_message(self, format, *args):  # quiet: tests and make web read their own output
+        pass
+
+
+def serve(port=0, host="127.0.0.1", root=WEB, examples=None):
+    """Start a server in a thread; returns (server, base URL). Stop with server.shutdown()."""
+    handler = type("SARHandler", (Handler,), {"examples": None if examples is None else str(examples)})
+    server = http.server.ThreadingHTTPServer((host, port), functools.partial(handler, directory=str(root)))
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    return server, f"http://{host}:{server.server_address[1]}/"
+
+
+def screenshot(path, fraction=0.42):
+    """Pictures of the page with the default example widened by the slider (see main)."""
+    import subprocess
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    server, url = serve()
+    naive = path.with_name(f"{path.stem}-naive.png")
+    config = {"url": url, "slabs_screenshot": str(path), "naive_screenshot": str(naive), "fraction": fraction}
+    try:
+        run = subprocess.run(["node", str(WEB / "test" / "browser.mjs"), json.dumps(config)],
+                             capture_output=True, text=True, timeout=300, cwd=ROOT)
+    finally:
+        server.shutdown()
+    if run.returncode:
+        print(f"the browser run failed: {(run.stdout + run.stderr)[-2000:]}", file=sys.stderr)
+        return 1
+    result = json.loads(run.stdout)
+    state = result["moved"]["state"]
+    print(f"{state['name']}: width {state['extents'][0]:.4g} -> {state['sliders']['width']['value']:.4g}; "
+          f"wrote {path} (slabs along the width shown) and {naive} (naive scaling)")
+    return 0
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="make web", description=__doc__.splitlines()[0])
+    parser.add_argument("--port", type=int, default=8000)
+    parser.add_argument("--host", default="127.0.0.1")
+    parser.add_argument("--no-build", action="store_true", help="serve without (re)building the examples")
+    parser.add_argument("--screenshot", metavar="PNG", help="instead of serving: load the default example "
+                        "in headless Chromium, widen it with the slider and save the page with its width "
+                        "slabs shown as PNG (and the same width by naive scaling as PNG-naive.png)")
+    args = parser.parse_args(argv)
+    if not (WEB / "node_modules" / "three" / "build" / "three.module.js").exists():
+        print("three.js is not installed in web/node_modules: run `make setup` first", file=sys.stderr)
+        return 2
+    if not args.no_build:
+        index = build_examples()
+        print(f"examples: {', '.join(e['name'] for e in index)} (web/examples/)")
+    if args.screenshot:
+        return screenshot(Path(args.screenshot))
+    try:
+        server, url = serve(args.port, args.host)
+    except OSError as error:
+        print(f"cannot serve on {args.host}:{args.port}: {error.strerror} (try --port)", file=sys.stderr)
+        return 2
+    print(f"SAR configurator at {url}  (Ctrl-C stops)")
+    try:
+        threading.Event().wait()
+    except KeyboardInterrupt:
+        server.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
