@@ -298,8 +298,12 @@ class _Cache:
     def extents(self):
         return np.array([a.extent for a in self.axes])
 
-    def sizes(self, obj):
-        return tuple(float(getattr(obj, name).Value) for name in SIZE_NAMES)
+    def sizes(self, obj, sizes=None):
+        """Target sizes: the object's Width, Depth, Height, or the given ones where not None."""
+        own = [float(getattr(obj, name).Value) for name in SIZE_NAMES]
+        if sizes is not None:
+            own = [own[i] if sizes[i] is None else float(sizes[i]) for i in range(3)]
+        return tuple(own)
 
     def store_analysis(self, obj):
         disabled = disabled_slabs(obj.DisabledSlabs)
@@ -403,11 +407,12 @@ class MeshCache(_Cache):
                                 disabled=disabled_slabs(obj.DisabledSlabs))
         self.watertight = mesh_is_watertight(self.mesh, obj.Source.Mesh)
 
-    def resize(self, obj):
+    def resize(self, obj, sizes=None):
+        """The result at the object's sizes (or at the given ones, without touching the object)."""
         from ..core import resize
         from ..core.resize import axis_maps
 
-        sizes = self.sizes(obj)
+        sizes = self.sizes(obj, sizes)
         anchor = obj.Anchor.lower()
         stretch, offset = axis_maps(self.analysis, sizes, anchor)
         out = resize(self.mesh, self.analysis, sizes, anchor=anchor, uv="off")
@@ -432,11 +437,12 @@ class ShapeCache(_Cache):
             angular_deflection_deg=obj.AngularDeflection.Value)
         self.analysis = self.shape_analysis.analysis
 
-    def resize(self, obj):
+    def resize(self, obj, sizes=None):
+        """The result at the object's sizes (or at the given ones, without touching the object)."""
         from ..brep import resize_shape
         from ..core.resize import axis_maps
 
-        sizes = self.sizes(obj)
+        sizes = self.sizes(obj, sizes)
         anchor = obj.Anchor.lower()
         stretch, offset = axis_maps(self.analysis, sizes, anchor)
         shape = resize_shape(self.shape, self.shape_analysis, sizes, anchor)

@@ -1,0 +1,2 @@
+# SARWorkbench: structure-aware resizing of furniture models (App side).
+# Thin on purpose: the objects live in SARWorkbench.freecad and load when a document needs them.

@@ -1,0 +1,201 @@
+"""Size variants of a Resizable: from a spreadsheet table or an OpenSCAD parameter-set file.
+
+A parameter-set file is OpenSCAD's Customizer JSON (``{"fileFormatVersion": "1",
+"parameterSets": {"name": {"width": "1500", ...}}}``), the format the catalogue uses. A
+spreadsheet table has a header row with ``name`` and any of ``width``, ``depth``, ``height``
+(any case, any column order) and one set per row below it, until the first empty name.
+A size a set leaves out keeps the Resizable's own.
+"""
+
+import json
+import re
+from pathlib import Path
+
+from ..core import ResizeError
+from .resizable import SIZE_NAMES
+
+#: Parameter names (lower case) that set each size, in x, y, z order.
+SIZE_KEYS = ("width", "depth", "height")
+
+
+def sets_from_openscad(path):
+    """Size sets from an OpenSCAD Customizer parameter-set file.
+
+    Returns
+    -------
+    dict of str to tuple of 3 (float or None)
+        Set name -> (width, depth, height), None where the set does not give one.
+    """
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ResizeError(f"cannot read {path.name} as a parameter-set file: {error}") from None
+    sets = data.get("parameterSets") if isinstance(data, dict) else None
+    if not isinstance(sets, dict) or not sets:
+        raise ResizeError(f"{path.name} has no parameterSets (OpenSCAD Customizer JSON expected)")
+    return {str(name): _sizes(values, f"set {name!r} in {path.name}") for name, values in sets.items()}
+
+
+def sets_from_spreadsheet(sheet):
+    """Size sets from a spreadsheet table (header row with name, width, depth, height).
+
+    Returns
+    -------
+    dict of str to tuple of 3 (float or None)
+    """
+    header_row, header = None, {}
+    for row in range(1, MAX_HEADER_ROW + 1):
+        names = {_text(sheet, f"{c}{row}").lower(): c for c in COLUMNS}
+        if "name" in names:
+            header_row, header = row, {k: c for k, c in names.items() if k}
+            break
+    if header_row is None or not any(k in header for k in SIZE_KEYS):
+        raise ResizeError(f"spreadsheet {sheet.Label}: no header row naming the columns 'name' and "
+                          f"any of {', '.join(SIZE_KEYS)} (looked in rows 1 to {MAX_HEADER_ROW})")
+    out = {}
+    row = header_row + 1
+    while _text(sheet, f"{header['name']}{row}"):
+        name = _text(sheet, f"{header['name']}{row}")
+        values = {k: _value(sheet, f"{header[k]}{row}") for k in SIZE_KEYS if k in header}
+        out[name] = _sizes(values, f"row {row} of {sheet.Label}")
+        row += 1
+    if not out:
+        raise ResizeError(f"spreadsheet {sheet.Label} has a header but no rows below it")
+    return out
+
+
+#: Where a spreadsheet table is looked for: its header in the first rows, columns A to Z.
+MAX_HEADER_ROW = 20
+COLUMNS = tuple(chr(c) for c in range(ord("A"), ord("Z") + 1))
+
+
+def _text(sheet, address):
+    """What a cell shows as text ("" when empty)."""
+    if not sheet.getContents(address):
+        return ""
+    return str(sheet.get(address)).strip()
+
+
+def _value(sheet, address):
+    """A cell's computed value (a number, a quantity or text), None when empty."""
+    return sheet.get(address) if sheet.getContents(address) else None
+
+
+def _sizes(values, where):
+    if not isinstance(values, dict):
+        raise ResizeError(f"{where}: expected parameter names and values")
+    lowered = {str(k).lower(): v for k, v in values.items()}
+    sizes = []
+    for key in SIZE_KEYS:
+        value = lowered.get(key)
+        if value is None or value == "":
+            sizes.append(None)
+            continue
+        value = getattr(value, "Value", value)  # spreadsheet cells may hold quantities
+        try:
+            sizes.append(float(value))
+        except (TypeError, ValueError):
+            raise ResizeError(f"{where}: {key} must be a number, got {value!r}") from None
+    if all(s is None for s in sizes):
+        raise ResizeError(f"{where} sets none of {', '.join(SIZE_KEYS)}")
+    return tuple(sizes)
+
+
+def make_variants(resizable, sets):
+    """One new Resizable per set, of the same source with the same analysis settings.
+
+    Parameters
+    ----------
+    resizable : App.DocumentObject
+        The Resizable to copy.
+    sets : dict of str to tuple of 3 (float or None)
+        From :func:`sets_from_openscad` or :func:`sets_from_spreadsheet`.
+
+    Returns
+    -------
+    list of App.DocumentObject
+        Labelled ``<label>_<set name>``. A set whose sizes are unreachable still gets its
+        object, which shows the refusal in its Status.
+    """
+    from . import make_resizable
+
+    out = []
+    doc = resizable.Document
+    for name, sizes in sets.items():
+        variant = make_resizable(resizable.Source, name="Variant")
+        for prop in ("Anchor", "Epsilon", "ShortRun", "DisabledSlabs", "LinearDeflection",
+                     "AngularDeflection"):
+            if hasattr(resizable, prop) and hasattr(variant, prop):
+                setattr(variant, prop, getattr(resizable, prop))
+        variant.Placement = resizable.Placement
+        for prop, size, own in zip(SIZE_NAMES, sizes, (resizable.Width, resizable.Depth, resizable.Height)):
+            setattr(variant, prop, own if size is None else size)
+        variant.Label = f"{resizable.Label}_{name}"
+        out.append(variant)
+    doc.recompute()
+    return out
+
+
+def export_variants(resizable, sets, folder, extension="step"):
+    """Write one file per set, named after it, without adding objects to the document.
+
+    Parameters
+    ----------
+    resizable : App.DocumentObject
+    sets : dict of str to tuple of 3 (float or None)
+    folder : str or Path
+        Created when missing.
+    extension : str
+        step, stl, 3mf or obj.
+
+    Returns
+    -------
+    list of dict
+        Per set: ``name``, ``sizes``, and either the export report (:func:`.export.export_result`)
+        or ``error`` (the refusal, for sets whose sizes are unreachable).
+    """
+    from .export import FORMATS, check_mesh_object
+    from .resizable import shape_is_watertight
+
+    extension = extension.lower().lstrip(".")
+    if extension not in FORMATS:
+        raise ResizeError(f"unknown format {extension!r}; use one of {', '.join(FORMATS)}")
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    cache = resizable.Proxy.analysis(resizable)
+    is_mesh = resizable.isDerivedFrom("Mesh::Feature")
+    reports = []
+    for name, sizes in sets.items():
+        path = folder / f"{_file_name(name)}.{extension}"
+        entry = {"name": name, "sizes": list(sizes), "path": str(path)}
+        try:
+            result = cache.resize(resizable, sizes)
+        except ResizeError as error:
+            entry["error"] = str(error)
+            reports.append(entry)
+            continue
+        geometry = result.geometry
+        geometry.Placement = resizable.Placement
+        if FORMATS[extension] is None:
+            if is_mesh:
+                raise ResizeError(f"{resizable.Label} is a mesh: STEP needs an exact solid")
+            from ..brep.stepfile import write_step
+
+            write_step(geometry, path)
+            ok = shape_is_watertight(geometry)
+            entry.update({"format": "STEP", "is_watertight": ok, "checker": "OCC solid check",
+                          "volume": float(geometry.Volume)})
+        else:
+            from .export import _write_mesh, tessellate_geometry
+
+            mesh_object = geometry if is_mesh else tessellate_geometry(geometry, resizable)
+            _write_mesh(mesh_object, path, FORMATS[extension])
+            entry.update(check_mesh_object(mesh_object), format=FORMATS[extension])
+        reports.append(entry)
+    return reports
+
+
+def _file_name(name):
+    """A set name made safe as a file name."""
+    return re.sub(r"[^\w.-]+", "_", name).strip("._") or "variant"
