@@ -143,14 +143,17 @@ def slab_boxes(analysis, axis, active_only=True, pad=0.01):
     return out
 
 
-def compose_png(images, path=None, labels=None, background=(255, 255, 255), gap=12, font_px=22):
-    """Put pictures side by side, each with a caption under it.
+def compose_png(images, path=None, labels=None, columns=None, background=(255, 255, 255), gap=12,
+                font_px=22):
+    """Put pictures in a grid (one row by default), each with a caption under it.
 
     Parameters
     ----------
     images : sequence of bytes (PNG), str, Path or PIL.Image
     path : str or Path, optional
     labels : sequence of str, optional
+    columns : int, optional
+        Pictures per row (all in one row when not given).
 
     Returns
     -------
@@ -161,23 +164,26 @@ def compose_png(images, path=None, labels=None, background=(255, 255, 255), gap=
 
     pictures = [_as_image(im).convert("RGB") for im in images]
     labels = list(labels or [""] * len(pictures))
+    columns = len(pictures) if not columns else max(1, min(int(columns), len(pictures)))
+    rows = -(-len(pictures) // columns)
     try:
         font = ImageFont.truetype("DejaVuSans.ttf", font_px)
     except OSError:
         font = ImageFont.load_default()
-    caption = font_px + 2 * gap if any(labels) else 0
-    width = sum(p.width for p in pictures) + gap * (len(pictures) + 1)
-    height = max(p.height for p in pictures) + caption + 2 * gap
-    sheet = Image.new("RGB", (width, height), background)
+    caption = font_px + gap if any(labels) else 0
+    cell_w = max(p.width for p in pictures)
+    cell_h = max(p.height for p in pictures) + caption
+    sheet = Image.new("RGB", (columns * cell_w + (columns + 1) * gap, rows * cell_h + (rows + 1) * gap),
+                      background)
     draw = ImageDraw.Draw(sheet)
-    x = gap
-    for picture, label in zip(pictures, labels):
-        sheet.paste(picture, (x, gap))
+    for k, (picture, label) in enumerate(zip(pictures, labels)):
+        x = gap + (k % columns) * (cell_w + gap)
+        y = gap + (k // columns) * (cell_h + gap)
+        sheet.paste(picture, (x + (cell_w - picture.width) // 2, y))
         if label:
             text_width = draw.textlength(label, font=font)
-            draw.text((x + (picture.width - text_width) / 2, gap + picture.height + gap), label,
+            draw.text((x + (cell_w - text_width) / 2, y + picture.height + gap // 2), label,
                       fill=(30, 30, 30), font=font)
-        x += picture.width + gap
     buffer = _io.BytesIO()
     sheet.save(buffer, format="PNG", optimize=True)
     data = buffer.getvalue()
@@ -227,17 +233,36 @@ def checker_image(size=512, squares=8, colors=((235, 235, 230), (40, 90, 160)), 
     return image
 
 
-def wood_image(size=512, rings=14, seed=1):
-    """A generated wood-grain texture (grain runs along u), RGB ``size`` x ``size``."""
+def wood_image(size=512, rings=7, knots=3, seed=1):
+    """A generated wood-grain texture, RGB ``size`` x ``size``, tiling seamlessly.
+
+    The grain runs along u with a slow wobble, fine streaks and a few dark knots, so that a
+    smeared copy (knots drawn out into long ellipses, grain gone flat) is easy to tell apart.
+    """
     from PIL import Image
 
     rng = np.random.default_rng(seed)
     v, u = np.mgrid[0:size, 0:size] / size
-    wobble = 0.03 * np.sin(2 * np.pi * (u * 2 + rng.random())) + 0.015 * np.sin(2 * np.pi * u * 7)
-    grain = np.sin(2 * np.pi * rings * (v + wobble)) * 0.5 + 0.5
-    fine = rng.normal(0, 1, (size, 1)) * 0.08
-    t = np.clip(grain ** 3 + fine, 0, 1)[..., None]
-    light, dark = np.array([214, 168, 112]), np.array([140, 88, 46])
+    # whole numbers of periods along u and v keep the tile seamless
+    wobble = sum(a * np.sin(2 * np.pi * (k * u + rng.random())) for k, a in ((1, 0.05), (3, 0.02), (7, 0.006)))
+    phase = v + wobble
+    for _ in range(knots):
+        cu, cv = rng.random(2)
+        du = (u - cu + 0.5) % 1.0 - 0.5
+        dv = (v - cv + 0.5) % 1.0 - 0.5
+        r2 = (du / 0.06) ** 2 + (dv / 0.035) ** 2
+        phase = phase + 0.05 * np.exp(-r2)  # rings bend around the knot
+    grain = 0.5 + 0.5 * np.sin(2 * np.pi * rings * phase)
+    streaks = np.sin(2 * np.pi * (rings * 9) * (v + 0.3 * wobble)) * 0.5 + 0.5
+    t = 0.65 * grain ** 2.5 + 0.15 * streaks ** 4
+    for _ in range(knots):
+        cu, cv = rng.random(2)
+        du = (u - cu + 0.5) % 1.0 - 0.5
+        dv = (v - cv + 0.5) % 1.0 - 0.5
+        r2 = (du / 0.04) ** 2 + (dv / 0.028) ** 2
+        t = np.maximum(t, 0.95 * np.exp(-r2 ** 1.5))
+    t = np.clip(t, 0, 1)[..., None]
+    light, dark = np.array([222, 178, 122]), np.array([118, 70, 34])
     return Image.fromarray((light * (1 - t) + dark * t).astype(np.uint8))
 
 
