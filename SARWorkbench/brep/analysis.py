@@ -135,6 +135,12 @@ def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=N
     mesh, ranges = tessellate(shape, linear_deflection, angular_deflection_deg)
     analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
                        strategies=SOLID_STRATEGIES, frame=frame, fold_check=False)
+    if analysis.frame is not None:
+        # the mesh's frame is good to ~1e-8 rad; the B-rep's planes give it to float precision,
+        # which the prism test (1e-9) needs; analyse again in that frame
+        refined = refine_frame(shape, analysis.frame)
+        analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
+                           strategies=SOLID_STRATEGIES, frame=refined, fold_check=False)
     framed = to_frame(shape, analysis.frame)
     solids = solids_of(framed)
     bounds = exact_bounds(framed)
@@ -150,6 +156,52 @@ def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=N
         not_prismatic.append(middles)
     fitted_analysis = Analysis(mesh, axes, analysis.frame, dict(analysis.parameters, exact=True))
     return ShapeAnalysis(fitted_analysis, mesh, ranges, rigid, not_prismatic)
+
+
+def refine_frame(shape, frame):
+    """A frame close to the given one whose axes are the shape's own plane normals and
+    cylinder axes (area-weighted), orthonormal to float precision.
+
+    Parameters
+    ----------
+    shape : Part.Shape
+    frame : (3, 3) float
+        Rows are the approximate axes.
+
+    Returns
+    -------
+    (3, 3) float
+        The refined rotation, or ``frame`` when fewer than two axes have such faces.
+    """
+    frame = np.asarray(frame, dtype=np.float64)
+    sums = np.zeros((3, 3))
+    weights = np.zeros(3)
+    for face in shape.Faces:
+        surface = face.Surface
+        if not isinstance(surface, (Part.Plane, Part.Cylinder)):
+            continue
+        direction = np.array(tuple(surface.Axis), dtype=np.float64)
+        local = frame @ direction
+        k = int(np.argmax(np.abs(local)))
+        if abs(local[k]) < 1.0 - tol.FRAME_SNAP:
+            continue
+        sums[k] += face.Area * np.sign(local[k]) * direction
+        weights[k] += face.Area
+    voted = np.argsort(-weights)[:2]
+    if weights[voted[1]] <= 0:
+        return frame
+    axes = [None, None, None]
+    first, second = sorted(voted)
+    a = sums[first] / np.linalg.norm(sums[first])
+    b = sums[second] - (sums[second] @ a) * a
+    b /= np.linalg.norm(b)
+    axes[first], axes[second] = a, b
+    third = 3 - first - second
+    c = np.cross(a, b)
+    # keep a right-handed frame with the rows in x, y, z order
+    axes[third] = c if (first, second) != (0, 2) else -c
+    out = np.array(axes)
+    return out if np.linalg.det(out) > 0 else frame
 
 
 def to_frame(shape, frame):
@@ -231,15 +283,22 @@ def face_kind(face, i):
         return "other"
     u0, u1, v0, v1 = face.ParameterRange
     n = tol.NORMAL_SAMPLES
+    along = []
     for u in np.linspace(u0, u1, n):
         for v in np.linspace(v0, v1, n):
             try:
-                normal = face.normalAt(float(u), float(v))
+                along.append(abs(face.normalAt(float(u), float(v)).dot(a)))
             except Part.OCCError:
                 continue  # a singular point (a pole): says nothing about the rest
-            if abs(normal.dot(a)) >= tol.PRISM_NORMAL:
-                return "other"
-    return "side"
+    if along and max(along) < tol.PRISM_NORMAL:
+        return "side"
+    if along and min(along) > 1.0 - tol.PRISM_NORMAL:
+        # a flat face across the axis held as a B-spline (lofts, STEP exports): a cap when flat
+        box = face.copy().BoundBox
+        thickness = (box.XLength, box.YLength, box.ZLength)[i]
+        if thickness <= tol.SNAP_MM:
+            return "cap"
+    return "other"
 
 
 def face_range(face, i):

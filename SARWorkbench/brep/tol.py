@@ -26,3 +26,7 @@ NORMAL_SAMPLES = 5
 #: Cut planes extend this share of the part's size beyond its bounding box, so every cut goes
 #: clean through the solid.
 PLANE_MARGIN = 0.1
+
+#: Natural frame: plane normals and cylinder axes within this (1 - cos, about 1e-3 rad) of a
+#: frame axis refine it. The mesh's frame is good to ~1e-8 rad; faces meant to lean are further.
+FRAME_SNAP = 5e-7

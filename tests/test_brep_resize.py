@@ -1,0 +1,198 @@
+"""Exact solid resizing with FreeCAD's Part module (real FreeCAD, imported into the venv)."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from tests.freecad_scripts.support import ROOT, require_freecad
+
+FreeCAD = require_freecad()
+import Part  # noqa: E402
+
+from SARWorkbench.brep import analyze_shape, resize_shape  # noqa: E402
+from SARWorkbench.brep.stepfile import read_step, resize_step_file, write_step  # noqa: E402
+from SARWorkbench.core import ResizeError  # noqa: E402
+from tests.freecad_scripts import furniture  # noqa: E402
+
+pytestmark = pytest.mark.freecad
+V = FreeCAD.Vector
+
+#: OCC integrates volumes of planes, cylinders and spheres to ~1e-12 relative; 1e-9 is far
+#: below any error a wrong cut, a missed slab or a B-spline approximation would make.
+VOLUME_RTOL = 1e-9
+LENGTH_TOL = 1e-9
+
+
+def extents(shape):
+    box = shape.BoundBox
+    return (box.XLength, box.YLength, box.ZLength)
+
+
+def surface_kinds(shape):
+    return sorted(type(f.Surface).__name__ for f in shape.Faces)
+
+
+def assert_one_valid_solid(shape):
+    assert shape.isValid()
+    assert len(shape.Solids) == 1
+    assert all(shell.isClosed() for shell in shape.Solids[0].Shells)
+
+
+@pytest.fixture(scope="module")
+def rounded():
+    shape = furniture.rounded_box(100.0, 60.0, 40.0, 5.0)
+    return shape, analyze_shape(shape)
+
+
+@pytest.mark.parametrize("d", [30.0, 250.0, -50.0, -89.0])
+def test_growing_width_adds_d_times_the_rounded_cross_section(rounded, d):
+    shape, analysis = rounded
+    out = resize_shape(shape, analysis, (100.0 + d, None, None))
+    assert_one_valid_solid(out)
+    area = furniture.rounded_box_cross_section(60.0, 40.0, 5.0)
+    assert out.Volume == pytest.approx(shape.Volume + d * area, rel=VOLUME_RTOL)
+    assert extents(out) == pytest.approx((100.0 + d, 60.0, 40.0), abs=LENGTH_TOL)
+    # same topology, same kinds of surfaces: planes stay planes, cylinders cylinders, no B-splines
+    assert len(out.Faces) == len(shape.Faces)
+    assert surface_kinds(out) == surface_kinds(shape)
+
+
+def test_the_slab_is_where_the_fillets_end(rounded):
+    _, analysis = rounded
+    for axis, extent in zip(analysis.axes, (100.0, 60.0, 40.0)):
+        (slab,) = axis.active_slabs
+        assert (slab.lo, slab.hi) == pytest.approx((5.0, extent - 5.0), abs=1e-9)
+        assert axis.min_extent == pytest.approx(10.0, abs=1e-9)
+
+
+def test_all_three_axes_at_once_with_anchors(rounded):
+    shape, analysis = rounded
+    out = resize_shape(shape, analysis, (130.0, 80.0, 55.0), anchor=("center", "min", "max"))
+    assert_one_valid_solid(out)
+    box = out.BoundBox
+    assert (box.XMin, box.XMax) == pytest.approx((-15.0, 115.0), abs=LENGTH_TOL)
+    assert (box.YMin, box.YMax) == pytest.approx((0.0, 80.0), abs=LENGTH_TOL)
+    assert (box.ZMin, box.ZMax) == pytest.approx((-15.0, 40.0), abs=LENGTH_TOL)
+    # axis by axis: x adds 30 * A(60, 40), then y adds 20 * A(130, 40), then z 15 * A(130, 80)
+    a = furniture.rounded_box_cross_section
+    expected = shape.Volume + 30 * a(60, 40, 5) + 20 * a(130, 40, 5) + 15 * a(130, 80, 5)
+    assert out.Volume == pytest.approx(expected, rel=VOLUME_RTOL)
+
+
+def test_same_size_is_the_source(rounded):
+    shape, analysis = rounded
+    out = resize_shape(shape, analysis, (100.0, 60.0, 40.0))
+    assert out.Volume == pytest.approx(shape.Volume, rel=1e-12)
+    assert len(out.Faces) == len(shape.Faces)
+
+
+def test_below_the_minimum_is_refused_naming_it(rounded):
+    shape, analysis = rounded
+    with pytest.raises(ResizeError, match=r"above 10\b") as caught:
+        resize_shape(shape, analysis, (9.0, None, None))
+    assert caught.value.axis == 0 and caught.value.minimum == pytest.approx(10.0)
+
+
+def test_bench_legs_grow_when_the_height_does():
+    shape = furniture.bench()
+    analysis = analyze_shape(shape)
+    (slab,) = analysis.axis("z").active_slabs
+    assert (slab.lo, slab.hi) == pytest.approx((0.0, 400.0), abs=1e-9)
+    out = resize_shape(shape, analysis, (None, None, 520.0))
+    assert_one_valid_solid(out)
+    legs = 4 * math.pi * 25.0 ** 2
+    assert out.Volume == pytest.approx(shape.Volume + 80.0 * legs, rel=VOLUME_RTOL)
+    assert extents(out) == pytest.approx((1200.0, 400.0, 520.0), abs=LENGTH_TOL)
+
+
+def test_a_taper_is_not_a_prism_and_is_refused():
+    """Faces leaning 0.06 degrees on x are slabs for a mesh (gamma < epsilon) but not prisms."""
+    w1 = Part.makePolygon([V(0, 0, 0), V(0, 100, 0), V(0, 100, 50), V(0, 0, 50), V(0, 0, 0)])
+    w2 = Part.makePolygon([V(500, 0, 0), V(500, 100.5, 0), V(500, 100.5, 50), V(500, 0, 50), V(500, 0, 0)])
+    taper = Part.makeLoft([w1, w2], True)
+    analysis = analyze_shape(taper)
+    with pytest.raises(ResizeError, match="x"):
+        resize_shape(taper, analysis, (700.0, None, None))
+    # the other axes are prisms and resize exactly
+    out = resize_shape(taper, analysis, (None, None, 80.0))
+    assert out.Volume == pytest.approx(taper.Volume * 80.0 / 50.0, rel=VOLUME_RTOL)
+
+
+def test_a_leaning_face_inside_a_slab_is_refused_with_a_reason():
+    # a roof rising 0.4 mm over 50 mm (gamma 0.008 < epsilon) in the middle of a long run
+    points = [(0, 0), (300, 0), (300, 50), (200, 50), (150, 50.4), (100, 50), (0, 50), (0, 0)]
+    wire = Part.makePolygon([V(x, 0, z) for x, z in points])
+    solid = Part.Face(wire).extrude(V(0, 100, 0))
+    analysis = analyze_shape(solid)
+    assert any("not parallel to x" in note for note in analysis.axis("x").notes)
+    with pytest.raises(ResizeError, match="not parallel to x"):
+        resize_shape(solid, analysis, (400.0, None, None))
+
+
+def test_separate_solids_stay_separate():
+    seat = furniture.rounded_box(1200.0, 400.0, 40.0, 8.0, (0.0, 0.0, 400.0))
+    legs = [Part.makeCylinder(25.0, 400.0, V(x, y, 0.0)) for x in (60.0, 1140.0) for y in (60.0, 340.0)]
+    compound = Part.makeCompound([seat] + legs)
+    analysis = analyze_shape(compound)
+    out = resize_shape(compound, analysis, (1800.0, None, 600.0))
+    assert out.isValid() and len(out.Solids) == 5
+    assert extents(out) == pytest.approx((1800.0, 400.0, 600.0), abs=LENGTH_TOL)
+    area = furniture.rounded_box_cross_section(400.0, 40.0, 8.0)
+    # width: the seat gains 600 * its section; height (440 -> 600): each leg gains 160 * its own
+    expected = compound.Volume + 600.0 * area + 160.0 * 4 * math.pi * 25.0 ** 2
+    assert out.Volume == pytest.approx(expected, rel=VOLUME_RTOL)
+
+
+def test_a_face_without_solid_is_refused():
+    face = Part.makePlane(10, 10)
+    with pytest.raises(ResizeError, match="closed solid"):
+        analyze_shape(face)
+
+
+def test_natural_frame_resizes_a_turned_part_exactly():
+    shape = furniture.rounded_box(100.0, 60.0, 40.0, 5.0)
+    shape.rotate(V(0, 0, 0), V(0, 0, 1), 3.0)
+    analysis = analyze_shape(shape, frame="natural")
+    assert analysis.axis("x").extent == pytest.approx(100.0, abs=1e-6)
+    out = resize_shape(shape, analysis, (150.0, None, None))
+    area = furniture.rounded_box_cross_section(60.0, 40.0, 5.0)
+    assert out.Volume == pytest.approx(shape.Volume + 50.0 * area, rel=1e-7)
+    assert len(out.Faces) == len(shape.Faces)
+
+
+@pytest.fixture(scope="module")
+def step_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("step") / "rounded.step"
+    write_step(furniture.rounded_box(100.0, 60.0, 40.0, 5.0), path)
+    return path
+
+
+def test_step_file_round_trip_is_exact(step_file, tmp_path):
+    out = tmp_path / "wide.step"
+    text = resize_step_file(step_file, out, (180.0, None, None), anchor="center")
+    assert "x 100 -> 180" in text
+    shape = read_step(out)
+    assert_one_valid_solid(shape)
+    area = furniture.rounded_box_cross_section(60.0, 40.0, 5.0)
+    assert shape.Volume == pytest.approx(read_step(step_file).Volume + 80.0 * area, rel=1e-7)
+    assert (shape.BoundBox.XMin, shape.BoundBox.XMax) == pytest.approx((-40.0, 140.0), abs=1e-6)
+
+
+def test_sar_cli_writes_exact_step_and_refuses_below_the_minimum(step_file, tmp_path):
+    out = tmp_path / "cli.step"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(step_file), "-o", str(out),
+                          "--width", "250", "--height", "60"], capture_output=True, text=True,
+                         timeout=120, cwd=ROOT)
+    assert run.returncode == 0, run.stderr
+    assert "exact solid" in run.stdout
+    assert extents(read_step(out)) == pytest.approx((250.0, 60.0, 60.0), abs=1e-6)
+    refused = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(step_file), "-o",
+                              str(tmp_path / "no.step"), "--width", "8"], capture_output=True,
+                             text=True, timeout=120, cwd=ROOT)
+    assert refused.returncode == 3
+    assert "10" in refused.stderr and "Traceback" not in refused.stderr
+    assert not (tmp_path / "no.step").exists()
+    json.dumps(run.stdout)  # plain text, one line per result
