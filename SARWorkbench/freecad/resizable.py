@@ -152,7 +152,7 @@ def source_revision(source):
         box = mesh.BoundBox
         return (revision, mesh.CountPoints, mesh.CountFacets,
                 (box.XMin, box.YMin, box.ZMin, box.XMax, box.YMax, box.ZMax))
-    return revision, source_shape(source).hashCode()
+    return revision, source.Shape.hashCode()  # the stored shape's, not a copy's (a new TShape)
 
 
 def is_mesh_source(source):
