@@ -6,6 +6,7 @@ transforms applied), so parts stay attached when it is resized as one piece. :fu
 a resized mesh back with the same parts, materials, textures and vertex order.
 """
 
+import contextlib
 import logging
 import os
 import re
@@ -147,6 +148,7 @@ def _load_trimesh(path, kind):
         geometry = scene.geometry[key]
         if not isinstance(geometry, trimesh.Trimesh) or len(geometry.faces) == 0:
             continue  # point clouds and paths have no surface to resize
+        _remember_texture_bytes(geometry)
         v = np.asarray(geometry.vertices, dtype=np.float64)
         if not np.allclose(transform, np.eye(4)):
             with np.errstate(invalid="ignore", over="ignore"):  # Mesh reports non-finite input
@@ -242,6 +244,55 @@ def scene_with(asset, mesh, bake=False):
     return scene
 
 
+#: Key in a texture image's ``info`` under which the file's own encoded bytes are kept.
+ENCODED_TEXTURE = "sar_encoded"
+
+
+def _remember_texture_bytes(geometry):
+    """Keep the encoded bytes of a geometry's texture images, as read from the file.
+
+    PIL drops them once a picture is decoded; ``info`` travels with every copy of the image.
+    """
+    from io import BytesIO
+
+    material = getattr(geometry.visual, "material", None)
+    for attribute in ("image", "baseColorTexture"):
+        image = getattr(material, attribute, None)
+        encoded = getattr(image, "fp", None)
+        if image is not None and isinstance(encoded, BytesIO) and image.format:
+            image.info[ENCODED_TEXTURE] = encoded.getvalue()
+
+
+@contextlib.contextmanager
+def _texture_bytes_kept():
+    """While exporting, texture images read from a file write the file's own bytes.
+
+    Exporters re-encode every image: a JPEG loses quality at each save, and a texture written
+    next to its input would change that file. Within this block an image that
+    :func:`_remember_texture_bytes` saw, still in its file's format (images derived from it
+    by PIL have no format), writes its original bytes when asked for that format; every other
+    image is encoded as usual. The exporters copy images into their own scenes, so the hook sits
+    on ``PIL.Image.Image.save`` for the duration of the export.
+    """
+    from PIL import Image
+
+    plain = Image.Image.save
+
+    def save(self, fp, format=None, **params):
+        data = self.info.get(ENCODED_TEXTURE)
+        kind = (self.format or "").upper()
+        asked = str(format or kind).upper().replace("JPG", "JPEG")
+        if data is None or not kind or asked != kind or params or not hasattr(fp, "write"):
+            return plain(self, fp, format, **params)
+        fp.write(data)
+
+    Image.Image.save = save
+    try:
+        yield
+    finally:
+        Image.Image.save = plain
+
+
 def write_mesh(mesh, path):
     """Write a plain core Mesh (no materials), atomically; format from the extension."""
     import trimesh
@@ -269,15 +320,16 @@ def _write_scene(scene, path, kind):
 
     extras = {}
     try:
-        if kind == "obj":
-            mtl_name = path.stem + ".mtl"
-            text, extras = obj_format.export_obj(scene, include_texture=True, return_texture=True,
-                                                 mtl_name=mtl_name)
-            data = text.encode()
-        elif kind in ("stl", "ply", "off"):
-            data = _as_bytes(scene.to_mesh().export(file_type=kind))
-        else:
-            data = _as_bytes(scene.export(file_type=kind))
+        with _texture_bytes_kept():
+            if kind == "obj":
+                mtl_name = path.stem + ".mtl"
+                text, extras = obj_format.export_obj(scene, include_texture=True, return_texture=True,
+                                                     mtl_name=mtl_name)
+                data = text.encode()
+            elif kind in ("stl", "ply", "off"):
+                data = _as_bytes(scene.to_mesh().export(file_type=kind))
+            else:
+                data = _as_bytes(scene.export(file_type=kind))
     except Exception as error:
         raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
     try:
