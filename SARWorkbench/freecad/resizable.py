@@ -10,6 +10,7 @@ whenever the source or an analysis parameter changes. A size edit then costs one
 vertices (meshes) or one cut-extrude-fuse (solids).
 """
 
+import collections
 import math
 
 import numpy as np
@@ -230,6 +231,8 @@ class Resizable:
         key = analysis_key(obj)
         cache = getattr(self, "_cache", None)
         if cache is None or cache.key != key:
+            cache = _SHARED.get(key)
+        if cache is None:
             builder = MeshCache if is_mesh_source(source) else ShapeCache
             if builder is ShapeCache and not is_shape_source(source):
                 raise ResizeError(f"{source.Label} has neither a shape nor a mesh to resize")
@@ -238,17 +241,29 @@ class Resizable:
                 raise ResizeError(f"{source.Label} is a {kind}, but this Resizable was made for a "
                                   f"{'solid' if kind == 'mesh' else 'mesh'}: make a new one")
             cache = builder(obj, key)
+            _SHARED[key] = cache
+            while len(_SHARED) > SHARED_ANALYSES:
+                _SHARED.popitem(last=False)
+        if cache is not getattr(self, "_cache", None):
             self._cache = cache
             cache.store_analysis(obj)
         return cache
 
 
+#: Analyses shared between Resizables of the same source with the same parameters (variants),
+#: most recently made last; transient like the proxies' own.
+_SHARED = collections.OrderedDict()
+SHARED_ANALYSES = 8
+
+
 def analysis_key(obj):
+    """What an analysis depends on: the source (document, name, revision) and the parameters."""
     source = obj.Source
+    kind = "mesh" if obj.isDerivedFrom("Mesh::Feature") else "solid"
     parameters = (obj.Epsilon, obj.ShortRun, tuple(obj.DisabledSlabs))
     if hasattr(obj, "LinearDeflection"):
         parameters += (obj.LinearDeflection.Value, obj.AngularDeflection.Value)
-    return source.Name, source_revision(source), parameters
+    return kind, source.Document.Name, source.Name, source_revision(source), parameters
 
 
 def disabled_slabs(entries):

@@ -45,9 +45,9 @@ def install_workbench(home):
     return home
 
 
-def run_freecad(args, home, timeout, gui=False):
+def run_freecad(args, home, timeout, gui=False, env=None):
     """Run freecadcmd (or the GUI under Xvfb) with a temporary HOME; returns CompletedProcess."""
-    env = dict(os.environ, HOME=str(home), QTWEBENGINE_DISABLE_SANDBOX="1")
+    env = dict(os.environ, HOME=str(home), QTWEBENGINE_DISABLE_SANDBOX="1", **(env or {}))
     env.pop("PYTHONPATH", None)
     env.pop("VIRTUAL_ENV", None)
     if gui:

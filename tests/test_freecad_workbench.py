@@ -1,0 +1,67 @@
+"""The workbench as FreeCAD itself loads it: the checkout symlinked into a temporary HOME's Mod
+folder, FreeCAD's own Python (Debian's, numpy 1.24), ``freecadcmd script.py``."""
+
+import json
+import math
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from tests.freecad_scripts import support
+
+pytestmark = pytest.mark.freecad
+AREA = 60.0 * 40.0 - (4.0 - math.pi) * 25.0
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    home = support.install_workbench(tmp_path_factory.mktemp("home"))
+    result = home / "result.json"
+    run = support.run_freecad([str(support.SCRIPTS / "installed_workbench.py")], home, timeout=300,
+                              env={"SAR_RESULT": str(result)})
+    assert result.exists(), f"freecadcmd wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
+    return json.loads(result.read_text()), home
+
+
+def test_freecad_loads_the_installed_workbench(installed):
+    data, home = installed
+    assert data["ok"], data.get("error")
+    assert data["mod_paths"], "FreeCAD did not put the Mod folder on sys.path"
+    assert data["package"].startswith(str(support.ROOT))
+    assert data["numpy"].startswith("1."), "FreeCAD's own Python is Debian's, with numpy 1.24"
+
+
+def test_resizables_work_in_freecads_own_python(installed):
+    data, _ = installed
+    solid, mesh = data["solid"], data["mesh"]
+    assert solid["type"] == "Part::FeaturePython" and mesh["type"] == "Mesh::FeaturePython"
+    assert solid["extents"] == pytest.approx([180.0, 60.0, 40.0], abs=1e-9)
+    assert solid["volume"] == pytest.approx(solid["source_volume"] + 80.0 * AREA, rel=1e-9)
+    assert mesh["height"] == pytest.approx(90.0, abs=1e-4) and mesh["watertight"]
+    assert "Invalid" in data["refused"]["state"] and "MinHeight" in data["refused"]["status"]
+    assert data["refused"]["height_kept"] == pytest.approx(90.0, abs=1e-4)
+    assert "Invalid" not in data["recovered"]["state"]
+    assert data["recovered"]["height"] == pytest.approx(70.0, abs=1e-4)
+    # no manifold3d in FreeCAD's Python: the export falls back to FreeCAD's own mesh check
+    assert data["export"]["checker"] == "FreeCAD mesh check" and data["export"]["is_watertight"]
+
+
+def test_reopened_document_recomputes(installed):
+    data, _ = installed
+    again = data["reopened"]
+    assert again["proxy"] == "Resizable"
+    assert again["width"] == pytest.approx(240.0, abs=1e-9)
+    assert again["volume"] == pytest.approx(data["solid"]["source_volume"] + 140.0 * AREA, rel=1e-9)
+    assert again["height"] == pytest.approx(100.0, abs=1e-4)
+    assert all("Invalid" not in state for state in again["states"])
+
+
+def test_package_xml_names_the_workbench():
+    root = ET.parse(support.ROOT / "package.xml").getroot()
+    ns = {"p": "https://wiki.freecad.org/Package_Metadata"}
+    assert root.find("p:name", ns).text == "SARWorkbench"
+    workbench = root.find("p:content/p:workbench", ns)
+    assert workbench.find("p:classname", ns).text == "SARWorkbench"
+    assert workbench.find("p:freecadmin", ns).text.startswith("0.20")
+    icon = workbench.find("p:icon", ns).text
+    assert (support.ROOT / icon).exists()
