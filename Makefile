@@ -5,11 +5,12 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-APT_PACKAGES := freecad xvfb xauth
+APT_PACKAGES := freecad xvfb xauth chromium
+NPM_STAMP := web/node_modules/.installed
 
-.PHONY: setup apt demo test bench clean
+.PHONY: setup apt npm demo test bench web clean
 
-setup: $(STAMP) apt
+setup: $(STAMP) apt npm
 
 $(STAMP): requirements.lock pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -18,13 +19,22 @@ $(STAMP): requirements.lock pyproject.toml
 	$(BIN)/pip install -q --no-deps -e .
 	@touch $(STAMP)
 
-# Debian's FreeCAD 0.20.2 and Xvfb for the workbench and GUI tests, installed only when missing
+# Debian's FreeCAD 0.20.2 and Xvfb for the workbench and GUI tests, Chromium for the configurator's
+# browser test, installed only when missing
 apt:
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:$$missing"; \
 	  $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
 	fi
+
+# three.js for the configurator page, playwright-core and the glTF validator for its tests
+npm: $(NPM_STAMP)
+
+$(NPM_STAMP): web/package.json web/package-lock.json
+	@command -v npm >/dev/null || { $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q nodejs npm; }
+	cd web && npm ci --no-audit --no-fund --loglevel=error
+	@touch $(NPM_STAMP)
 
 demo: setup
 	$(BIN)/python -m scripts.demo
@@ -34,6 +44,10 @@ test: setup
 
 bench: setup
 	$(BIN)/python -m scripts.bench
+
+# the configurator page on http://127.0.0.1:8000/ (PORT=... to change)
+web: setup
+	$(BIN)/python -m scripts.web --port $(or $(PORT),8000)
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

@@ -314,7 +314,7 @@ function benchmark({ steps = 200, rounds = 5 } = {}) {
       per.push((performance.now() - t0) / steps);
     }
     per.sort((p, q) => p - q);
-    return per[Math.floor(per.length / 2)];
+    return { median: per[Math.floor(per.length / 2)], best: per[0] };
   };
   const copy = time(() => { for (let j = 0; j < arrays.length; j++) copies[j].set(arrays[j]); });
   const step = time((k) => { for (let j = 0; j < resizers.length; j++) resizers[j].resize(sizeAt(k), { anchor: 'center', positions: copies[j] }); });
@@ -327,8 +327,13 @@ function benchmark({ steps = 200, rounds = 5 } = {}) {
   const naive = time((k) => c.resize(sizeAt(k), { anchor: 'center', mode: 'naive' }));
   c.reset();
   apply();
-  return { vertices, steps, rounds, copy_ms: copy, step_ms: step, full_step_ms: full, one_shot_ms: oneShot,
-    naive_full_step_ms: naive, cross_origin_isolated: self.crossOriginIsolated };
+  const figures = { copy, step, full_step: full, one_shot: oneShot, naive_full_step: naive };
+  const out = { vertices, steps, rounds, cross_origin_isolated: self.crossOriginIsolated };
+  for (const [name, t] of Object.entries(figures)) {
+    out[`${name}_ms`] = t.median;
+    out[`${name}_best_ms`] = t.best;
+  }
+  return out;
 }
 
 // ---- hooks for tests and the benchmark

@@ -299,7 +299,10 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
   const r = parseRecipe(recipe);
   const n = checkArray('positions', positions, 3);
   const base = Float32Array.from(positions);
-  const u = stretchCoordinates(base, r, { sample });
+  // u in float32 halves the memory a step reads, and costs nothing in precision: u is at most
+  // the active length A and the slope minus one is delta / A, so its rounding moves a vertex
+  // by at most delta * 2^-24
+  const u = Float32Array.from(stretchCoordinates(base, r, { sample }));
   let baseUVs = null;
   let rx = null; let ry = null; let rz = null;
   if (uvs) {
@@ -315,38 +318,45 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
     inside = insideFlags(base, r, sample);
   }
   const f = r.frame;
+  const baseBounds = boundsOf(base);
+  const simpleBounds = !f && !sample;
 
+  // one pass per step: displacement, positions, UVs and the bounding box together
   function resize(size, { anchor = 'min', positions: out = null, uvs: outUVs = null, normals: outNormals = null } = {}) {
     const { stretch, anchorStretch, offset } = axisMaps(r, size, { anchor });
     const [cx, cy, cz] = stretch;
     const [ax, ay, az] = anchorStretch;
     out = out ?? new Float32Array(3 * n);
     if (out.length !== 3 * n) throw new ResizeError(`positions output has ${out.length} numbers, expected ${3 * n}`);
-    if (!f) {
-      for (let o = 0; o < 3 * n; o += 3) {
-        out[o] = base[o] + cx * (u[o] - ax);
-        out[o + 1] = base[o + 1] + cy * (u[o + 1] - ay);
-        out[o + 2] = base[o + 2] + cz * (u[o + 2] - az);
-      }
-    } else {
-      const [f0, f1, f2] = f;
-      for (let o = 0; o < 3 * n; o += 3) {
-        const dx = cx * (u[o] - ax); const dy = cy * (u[o + 1] - ay); const dz = cz * (u[o + 2] - az);
-        out[o] = base[o] + (dx * f0[0] + dy * f1[0] + dz * f2[0]);
-        out[o + 1] = base[o + 1] + (dx * f0[1] + dy * f1[1] + dz * f2[1]);
-        out[o + 2] = base[o + 2] + (dx * f0[2] + dy * f1[2] + dz * f2[2]);
-      }
-    }
-    const result = { positions: out, uvs: null, normals: null, stretch, offset };
-    if (baseUVs) {
+    const withUVs = baseUVs !== null;
+    if (withUVs) {
       outUVs = outUVs ?? new Float32Array(2 * n);
-      for (let k = 0, o = 0, t = 0; k < n; k++, o += 3, t += 2) {
-        const dx = cx * (u[o] - ax); const dy = cy * (u[o + 1] - ay); const dz = cz * (u[o + 2] - az);
-        outUVs[t] = baseUVs[t] + (rx[t] * dx + ry[t] * dy + rz[t] * dz);
-        outUVs[t + 1] = baseUVs[t + 1] + (rx[t + 1] * dx + ry[t + 1] * dy + rz[t + 1] * dz);
-      }
-      result.uvs = outUVs;
+      if (outUVs.length !== 2 * n) throw new ResizeError(`uvs output has ${outUVs.length} numbers, expected ${2 * n}`);
     }
+    const moving = [0, 1, 2].filter((i) => stretch[i] !== 0);
+    if (f) movePositionsTurned(base, u, out, stretch, anchorStretch, f);
+    else if (moving.length === 1) movePositionsAlong(base, u, out, moving[0], stretch[moving[0]], anchorStretch[moving[0]]);
+    else movePositions(base, u, out, stretch, anchorStretch);
+    if (withUVs) {
+      // only the axes that change move the texture: one rate array for a single slider
+      if (moving.length === 1) {
+        const i = moving[0];
+        moveUVsAlong(baseUVs, u, outUVs, [rx, ry, rz][i], i, stretch[i], anchorStretch[i]);
+      } else {
+        moveUVs(baseUVs, u, outUVs, rx, ry, rz, stretch, anchorStretch);
+      }
+    }
+    // the box of the result without another pass where the map is monotonic per file axis
+    // (each vertex evaluates it at its own coordinate): the ends of the file's box map to it
+    let bounds;
+    if (simpleBounds) {
+      const lo = [0, 1, 2].map((i) => Math.fround(baseBounds.lo[i] + stretch[i] * (stretchCoordinate(r.axes[i], baseBounds.lo[i]) - anchorStretch[i])));
+      const hi = [0, 1, 2].map((i) => Math.fround(baseBounds.hi[i] + stretch[i] * (stretchCoordinate(r.axes[i], baseBounds.hi[i]) - anchorStretch[i])));
+      bounds = { lo, hi };
+    } else {
+      bounds = boundsOf(out);
+    }
+    const result = { positions: out, uvs: withUVs ? outUVs : null, normals: null, bounds, stretch, offset };
     if (baseNormals) {
       outNormals = outNormals ?? new Float32Array(3 * n);
       turnNormals(baseNormals, inside, stretch.map((c) => 1 / (1 + c)), f, outNormals);
@@ -357,6 +367,60 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
 
   return Object.freeze({ recipe: r, numVertices: n, stretchCoordinates: u, resize,
     mapCoordinate: (axis, x, size, options) => mapCoordinate(r, axis, x, size, options) });
+}
+
+// The hot loops, as plain functions of typed arrays (what the JIT compiles best).
+function movePositions(base, u, out, [cx, cy, cz], [ax, ay, az]) {
+  const end = base.length;
+  for (let o = 0; o < end; o += 3) {
+    out[o] = base[o] + cx * (u[o] - ax);
+    out[o + 1] = base[o + 1] + cy * (u[o + 1] - ay);
+    out[o + 2] = base[o + 2] + cz * (u[o + 2] - az);
+  }
+}
+
+// one axis changes (a slider): the others are copied, only that axis' u is read
+function movePositionsAlong(base, u, out, i, c, a) {
+  const end = base.length;
+  const j = (i + 1) % 3;
+  const k = (i + 2) % 3;
+  for (let o = 0; o < end; o += 3) {
+    out[o + i] = base[o + i] + c * (u[o + i] - a);
+    out[o + j] = base[o + j];
+    out[o + k] = base[o + k];
+  }
+}
+
+function movePositionsTurned(base, u, out, [cx, cy, cz], [ax, ay, az], [f0, f1, f2]) {
+  const end = base.length;
+  for (let o = 0; o < end; o += 3) {
+    const dx = cx * (u[o] - ax);
+    const dy = cy * (u[o + 1] - ay);
+    const dz = cz * (u[o + 2] - az);
+    out[o] = base[o] + (dx * f0[0] + dy * f1[0] + dz * f2[0]);
+    out[o + 1] = base[o + 1] + (dx * f0[1] + dy * f1[1] + dz * f2[1]);
+    out[o + 2] = base[o + 2] + (dx * f0[2] + dy * f1[2] + dz * f2[2]);
+  }
+}
+
+function moveUVsAlong(uvs, u, out, rate, i, c, a) {
+  const end = uvs.length;
+  for (let t = 0, o = i; t < end; t += 2, o += 3) {
+    const d = c * (u[o] - a);
+    out[t] = uvs[t] + rate[t] * d;
+    out[t + 1] = uvs[t + 1] + rate[t + 1] * d;
+  }
+}
+
+function moveUVs(uvs, u, out, rx, ry, rz, [cx, cy, cz], [ax, ay, az]) {
+  const end = uvs.length;
+  for (let t = 0, o = 0; t < end; t += 2, o += 3) {
+    const dx = cx * (u[o] - ax);
+    const dy = cy * (u[o + 1] - ay);
+    const dz = cz * (u[o + 2] - az);
+    out[t] = uvs[t] + (rx[t] * dx + ry[t] * dy + rz[t] * dz);
+    out[t + 1] = uvs[t + 1] + (rx[t + 1] * dx + ry[t + 1] * dy + rz[t + 1] * dz);
+  }
 }
 
 function ratesOf(rates, n) {

@@ -10,7 +10,7 @@
 // Where the GLB has no `sar` recipe, or a malformed one, `mode: 'sar'` is impossible: the
 // controller says so (`controller.notice`) and resizes by naive scaling instead, never silently.
 
-import { boundsOf, createResizer, parseRecipe, scalePositions } from './sar-runtime.js';
+import { axisMaps, boundsOf, createResizer, parseRecipe, scalePositions } from './sar-runtime.js';
 
 const controllers = new WeakMap();
 
@@ -69,6 +69,7 @@ export function prepare(object, { recipe = undefined } = {}) {
     return { mesh, base: Float32Array.from(positions), baseUVs: uvs && Float32Array.from(uvs),
       baseNormals: normals && Float32Array.from(normals), resizer: null };
   });
+  for (const p of parts) p.baseBounds = boundsOf(p.base);
   const bounds = boundsOf(...parts.map((p) => p.base));
   if (parsed) {
     try {
@@ -87,9 +88,17 @@ export function prepare(object, { recipe = undefined } = {}) {
     }
   }
   let current = null;
+  for (const p of parts) {
+    // three's own Box3 and Sphere, updated in place afterwards
+    if (!p.mesh.geometry.boundingBox) p.mesh.geometry.computeBoundingBox();
+    if (!p.mesh.geometry.boundingSphere) p.mesh.geometry.computeBoundingSphere();
+  }
 
-  function write(part, positions, uvs, normals) {
-    const a = part.mesh.geometry.attributes;
+  // mark what changed; bounds come from the resize pass (a vertex loop less per step), the
+  // sphere is the box's: conservative, which is all culling and picking need
+  function write(part, positions, uvs, normals, bounds) {
+    const g = part.mesh.geometry;
+    const a = g.attributes;
     if (positions !== a.position.array) a.position.array.set(positions);
     a.position.needsUpdate = true;
     if (uvs && a.uv) {
@@ -100,8 +109,11 @@ export function prepare(object, { recipe = undefined } = {}) {
       if (normals !== a.normal.array) a.normal.array.set(normals);
       a.normal.needsUpdate = true;
     }
-    part.mesh.geometry.computeBoundingBox();
-    part.mesh.geometry.computeBoundingSphere();
+    const { lo, hi } = bounds ?? boundsOf(a.position.array);
+    g.boundingBox.min.set(lo[0], lo[1], lo[2]);
+    g.boundingBox.max.set(hi[0], hi[1], hi[2]);
+    g.boundingSphere.center.set(0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]));
+    g.boundingSphere.radius = 0.5 * Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   }
 
   const controller = {
@@ -120,9 +132,14 @@ export function prepare(object, { recipe = undefined } = {}) {
     resize(size, { anchor = 'min', mode = 'sar' } = {}) {
       const useSar = mode === 'sar' && parsed;
       if (useSar) {
-        // resize every part first, write afterwards: a refusal leaves the shape untouched
-        const steps = parts.map((p) => p.resizer.resize(size, { anchor }));
-        parts.forEach((p, k) => write(p, steps[k].positions, steps[k].uvs, steps[k].normals));
+        // a refused size throws here, before any part is touched
+        axisMaps(parsed, size, { anchor });
+        for (const p of parts) {
+          const a = p.mesh.geometry.attributes;
+          const step = p.resizer.resize(size, { anchor, positions: a.position.array, uvs: a.uv?.array ?? null,
+            normals: a.normal?.array ?? null });
+          write(p, step.positions, step.uvs, step.normals, step.bounds);
+        }
       } else {
         const scale = [0, 1, 2].map((i) => (size[i] == null ? 1 : size[i] / (bounds.hi[i] - bounds.lo[i] || 1)));
         for (const p of parts) {
@@ -137,7 +154,9 @@ export function prepare(object, { recipe = undefined } = {}) {
               normals[o] = x / l; normals[o + 1] = y / l; normals[o + 2] = z / l;
             }
           }
-          write(p, a.position.array, p.baseUVs, normals);
+          // the part's box scales with it
+          const box = scalePositions(Float32Array.of(...p.baseBounds.lo, ...p.baseBounds.hi), bounds, size, { anchor });
+          write(p, a.position.array, p.baseUVs, normals, { lo: [box[0], box[1], box[2]], hi: [box[3], box[4], box[5]] });
         }
       }
       current = Array.from(size);
@@ -145,7 +164,7 @@ export function prepare(object, { recipe = undefined } = {}) {
     },
     /** Back to the file's shape. */
     reset() {
-      for (const p of parts) write(p, p.base, p.baseUVs, p.baseNormals);
+      for (const p of parts) write(p, p.base, p.baseUVs, p.baseNormals, p.baseBounds);
       current = null;
       return controller;
     },
