@@ -247,13 +247,8 @@ class _Appender:
 
 
 def uv_rates(mesh, analysis, mode="gradient", uv_lambda=0.8):
-    """(n, 3, 2) float: d(u, v) per unit displacement along each analysis axis (see core.uv)."""
-    rates = getattr(core_uv, "uv_rates", None)
-    if rates is None:
-        # the texture correction is not built in this checkout: resize then keeps UVs as they
-        # are, which zero rates reproduce exactly
-        return np.zeros((mesh.num_vertices, 3, 2))
-    out = np.asarray(rates(mesh, analysis, mode=mode, uv_lambda=uv_lambda), dtype=np.float64)
+    """(n, 3, 2) float: d(u, v) per unit displacement along each analysis axis (core.uv's)."""
+    out = np.asarray(core_uv.uv_rates(mesh, analysis, mode=mode, uv_lambda=uv_lambda), dtype=np.float64)
     if out.shape != (mesh.num_vertices, 3, 2):
         raise RuntimeExportError(f"uv_rates returned shape {out.shape}, expected ({mesh.num_vertices}, 3, 2)")
     return out

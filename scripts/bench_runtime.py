@@ -68,7 +68,7 @@ def measure(steps=100, rounds=7):
         server, url = web.serve(examples=folder)
         try:
             config = {"url": url, "model": f"examples/{path.name}", "steps": steps, "rounds": rounds}
-            run = subprocess.run(["node", str(ROOT / "web" / "test" / "bench.mjs"), json.dumps(config)],
+            run = subprocess.run(["node", str(ROOT / "web" / "tools" / "bench.mjs"), json.dumps(config)],
                                  capture_output=True, text=True, timeout=600, cwd=ROOT)
         finally:
             server.shutdown()

@@ -99,7 +99,7 @@ def screenshot(path, fraction=0.42):
     naive = path.with_name(f"{path.stem}-naive.png")
     config = {"url": url, "slabs_screenshot": str(path), "naive_screenshot": str(naive), "fraction": fraction}
     try:
-        run = subprocess.run(["node", str(WEB / "test" / "browser.mjs"), json.dumps(config)],
+        run = subprocess.run(["node", str(WEB / "tools" / "browser.mjs"), json.dumps(config)],
                              capture_output=True, text=True, timeout=300, cwd=ROOT)
     finally:
         server.shutdown()

@@ -72,7 +72,10 @@ def synthetic_models(folder):
 
 
 def corpus_models():
-    return [(name, CORPUS / name / f"{name}.obj", "y", {}) for name in CORPUS_MODELS]
+    models = [(name, CORPUS / name / f"{name}.obj", "y", {}) for name in CORPUS_MODELS]
+    # the paper's texture rule too, on a textured model
+    models.append(("couch2_paper_uv", CORPUS / "couch2" / "couch2.obj", "y", {}, "paper"))
+    return models
 
 
 def cases_for(an):
@@ -109,12 +112,12 @@ def cases_for(an):
     return cases
 
 
-def write_model(folder, name, path, up, options):
+def write_model(folder, name, path, up, options, uv="gradient"):
     """Export one model and write its cases; returns a summary dict."""
     folder = Path(folder)
     asset = io.load(path)
     an = analyze(asset.mesh, **options)
-    data, layout = export_runtime(asset, an, up=up)
+    data, layout = export_runtime(asset, an, up=up, uv=uv)
     (folder / f"{name}.glb").write_bytes(data)
     blob = []
     offset = 0
@@ -130,7 +133,7 @@ def write_model(folder, name, path, up, options):
     for size, anchor in cases_for(an):
         case = {"size": [None if v is None else float(v) for v in size], "anchor": anchor}
         try:
-            out = resize(asset.mesh, an, size, anchor=anchor)
+            out = resize(asset.mesh, an, size, anchor=anchor, uv=uv)
         except ResizeError as error:
             if not error.unreachable:
                 raise
@@ -154,7 +157,7 @@ def write_model(folder, name, path, up, options):
     (folder / f"{name}.bin").write_bytes(b"".join(blob))
     uv_max = float(np.abs(asset.mesh.uvs).max()) if asset.mesh.uvs is not None else 0.0
     summary = {"name": name, "glb": f"{name}.glb", "bin": f"{name}.bin", "up": up,
-               "options": options, "extents": an.extents.tolist(), "uv_max_abs": uv_max,
+               "options": options, "uv": uv, "extents": an.extents.tolist(), "uv_max_abs": uv_max,
                "num_vertices": asset.mesh.num_vertices, "num_parts": len(layout),
                "textured": any(e["textured"] for e in layout) and asset.mesh.uvs is not None,
                "rigid": any(a.rigid_vertices is not None and len(a.rigid_vertices) for a in an.axes),

@@ -1,7 +1,7 @@
 """The configurator page in real headless Chromium (Debian's, driven by playwright-core).
 
 The page is served from web/ with the examples exported into a temporary folder; the driver
-(web/test/browser.mjs) moves the width slider with the mouse and reads the mesh's bounding box
+(web/tools/browser.mjs) moves the width slider with the mouse and reads the mesh's bounding box
 back from the page, which must match the Python engine's resize at the slider's value.
 """
 
@@ -54,7 +54,7 @@ def browser_run(tmp_path_factory):
               "naive_screenshot": str(folder / "naive.png"),
               "plain": "examples/plain.glb", "malformed": "examples/malformed.glb", "drop": "examples/couch2.glb"}
     try:
-        run = subprocess.run(["node", str(WEB / "test" / "browser.mjs"), json.dumps(config)],
+        run = subprocess.run(["node", str(WEB / "tools" / "browser.mjs"), json.dumps(config)],
                              capture_output=True, text=True, timeout=150, cwd=ROOT)
     finally:
         server.shutdown()

@@ -1,5 +1,5 @@
 // The configurator page: load a GLB, resize it live with three sliders.
-// window.sarApp exposes the state for tests and the benchmark (web/test/browser.mjs, bench.mjs).
+// window.sarApp exposes the state for tests and the benchmark (web/tools/browser.mjs, bench.mjs).
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';

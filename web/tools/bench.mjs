@@ -1,6 +1,6 @@
 // One slider step on a large mesh in headless Chromium, against copying its position array.
 // Run by scripts/bench_runtime.py (make bench), which serves the page and the model:
-//   node web/test/bench.mjs '{"url": "http://127.0.0.1:8000/", "model": "examples/bench.glb"}'
+//   node web/tools/bench.mjs '{"url": "http://127.0.0.1:8000/", "model": "examples/bench.glb"}'
 
 import { launch } from './chromium.mjs';
 

@@ -2,7 +2,7 @@
 // stdout. Run by tests/test_runtime_browser.py (which serves the page and checks the numbers
 // against the Python engine) and by `python -m scripts.web --screenshot PATH`.
 //
-//   node web/test/browser.mjs '{"url": "http://127.0.0.1:8000/", "screenshot": "shot.png",
+//   node web/tools/browser.mjs '{"url": "http://127.0.0.1:8000/", "screenshot": "shot.png",
 //     "slabs_screenshot": "slabs.png", "naive_screenshot": "naive.png",
 //     "plain": "examples/plain.glb", "malformed": "examples/malformed.glb", "drop": "examples/x.glb"}'
 
