@@ -66,7 +66,7 @@ def test_solid_source_gives_an_exact_part_feature(doc, solid):
     assert obj.TypeId == "Part::FeaturePython"
     assert (obj.Width.Value, obj.Depth.Value, obj.Height.Value) == pytest.approx((100, 60, 40))
     assert (obj.MinWidth.Value, obj.MinDepth.Value, obj.MinHeight.Value) == pytest.approx((10, 10, 10))
-    assert obj.SlabsX == ["0: 5 .. 95 mm (length 90) stretches, 100% of the change"]
+    assert obj.SlabsX == ["0: 5 .. 95 mm, stretches 100%"]
     assert obj.Watertight and obj.Status.startswith("OK")
     obj.Width = 175.0
     doc.recompute()

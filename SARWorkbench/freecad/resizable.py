@@ -336,9 +336,9 @@ class _Cache:
 
 
 def slab_line(k, slab, switched_off):
-    state = (f"stretches, {slab.ratio:.0%} of the change" if slab.active
-             else "switched off" if switched_off else "short run: keeps its size")
-    return f"{k}: {slab.lo:.6g} .. {slab.hi:.6g} mm (length {slab.length:.6g}) {state}"
+    state = (f"stretches {slab.ratio:.0%}" if slab.active
+             else "switched off" if switched_off else "short run, keeps its size")
+    return f"{k}: {slab.lo:.6g} .. {slab.hi:.6g} mm, {state}"
 
 
 def slab_boxes(axes, stretch, offset, bounds, disabled=None, margin_share=0.03):

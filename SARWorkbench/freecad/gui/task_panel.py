@@ -72,16 +72,16 @@ class ResizeTaskPanel:
                 for widget in (spin, slider):
                     widget.setEnabled(False)
                     widget.setToolTip(tip)
-            grid.addWidget(QtWidgets.QLabel(name), row, 0)
-            grid.addWidget(spin, row, 1)
-            grid.addWidget(slider, row, 2)
+            grid.addWidget(QtWidgets.QLabel(name), 2 * row, 0)
+            grid.addWidget(spin, 2 * row, 1)
+            grid.addWidget(slider, 2 * row + 1, 0, 1, 2)
             self.spins[name], self.sliders[name] = spin, slider
         self.anchor = QtWidgets.QComboBox()
         self.anchor.addItems(self.obj.getEnumerationsOfProperty("Anchor"))
         self.anchor.setToolTip(self.obj.getDocumentationOfProperty("Anchor"))
         self.anchor.currentTextChanged.connect(lambda text: self.set_property("Anchor", text))
-        grid.addWidget(QtWidgets.QLabel("Anchor"), 3, 0)
-        grid.addWidget(self.anchor, 3, 1, 1, 2)
+        grid.addWidget(QtWidgets.QLabel("Anchor"), 6, 0)
+        grid.addWidget(self.anchor, 6, 1)
         return group
 
     def _slab_group(self):
@@ -222,7 +222,8 @@ class ResizeTaskPanel:
         for axis, prop in zip("xyz", SLAB_NAMES):
             for line in getattr(self.obj, prop):
                 k = int(line.split(":", 1)[0])
-                item = QtWidgets.QListWidgetItem(f"{axis} {line}")
+                item = QtWidgets.QListWidgetItem(f"{axis}{line}")
+                item.setToolTip(f"{axis}{line}")
                 switched_off = k in off.get(axis, ())
                 if "short run" in line and not switched_off:
                     item.setFlags(item.flags() & ~QtCore.Qt.ItemIsUserCheckable & ~QtCore.Qt.ItemIsEnabled)

@@ -28,7 +28,7 @@ def add_slab_view_properties(vobj):
     vobj.SlabColor = SLAB_YELLOW
     vobj.addProperty("App::PropertyPercent", "SlabTransparency", "Slabs",
                      "Transparency of the slab boxes, percent")
-    vobj.SlabTransparency = 60
+    vobj.SlabTransparency = 65
 
 
 def attach_view_provider(obj):
@@ -91,13 +91,15 @@ class ViewProviderResizable:
             return None  # other edit modes (Transform) stay FreeCAD's
         from .task_panel import ResizeTaskPanel
 
-        Gui.Control.showDialog(ResizeTaskPanel(vobj.Object))
+        self.panel = ResizeTaskPanel(vobj.Object)  # transient: scripts and tests reach it here
+        Gui.Control.showDialog(self.panel)
         return True
 
     def unsetEdit(self, vobj, mode=0):
         if mode != 0:
             return None
         Gui.Control.closeDialog()
+        self.panel = None
         return True
 
     def doubleClicked(self, vobj):
@@ -144,7 +146,7 @@ def slab_nodes(corners, flags, mode, color, transparency):
         lo, hi = corners[2 * k], corners[2 * k + 1]
         active = state == 0
         fill = color if active else SLAB_GREY
-        alpha = transparency if active else min(1.0, transparency + 0.5 * (1.0 - transparency))
+        alpha = transparency if active else min(1.0, transparency + 0.6 * (1.0 - transparency))
         root.addChild(_box(lo, hi, fill, alpha))
     return root
 

@@ -1,0 +1,177 @@
+"""A session in a real FreeCAD window (run as ``freecad gui_session.py`` under Xvfb, with the
+checkout installed in the HOME's Mod folder): activate the workbench, run its commands on a
+selection, drive the task panel's slider, take screenshots.
+
+Environment: $SAR_OUT, the folder for screenshots and files; $SAR_RESULT, where the JSON of what
+happened goes (the pytest side checks it). Ends with os._exit so no event loop is entered.
+"""
+
+import json
+import os
+import sys
+import time
+import traceback
+
+OUT = os.environ.get("SAR_OUT", "/tmp")
+result = {"ok": False, "steps": []}
+
+
+def step(name, **data):
+    result["steps"].append(name)
+    result[name] = data
+
+
+def settle(seconds=0.2):
+    """Let Qt draw and run pending timers."""
+    from PySide import QtGui
+
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        QtGui.QApplication.processEvents()
+        time.sleep(0.01)
+
+
+def shoot(name, width=1200, height=800):
+    import FreeCADGui as Gui
+
+    view = Gui.ActiveDocument.ActiveView
+    view.viewIsometric()
+    view.fitAll()
+    settle()
+    path = os.path.join(OUT, name)
+    view.saveImage(path, width, height, "White")
+    return path
+
+
+def grab_window(path):
+    """The main window as a picture, with the 3D view painted in (a widget grab leaves OpenGL
+    views blank)."""
+    import FreeCADGui as Gui
+    from PySide import QtCore, QtGui
+
+    window = Gui.getMainWindow()
+    picture = window.grab()
+    mdi = window.findChild(QtGui.QMdiArea)
+    view_widget = mdi.activeSubWindow().widget()
+    corner = view_widget.mapTo(window, QtCore.QPoint(0, 0))
+    scene = os.path.join(OUT, ".view.png")
+    Gui.ActiveDocument.ActiveView.saveImage(scene, view_widget.width(), view_widget.height(), "White")
+    painter = QtGui.QPainter(picture)
+    painter.drawImage(corner, QtGui.QImage(scene))
+    painter.end()
+    os.unlink(scene)
+    picture.save(path)
+    return path
+
+
+try:
+    import FreeCAD as App
+    import FreeCADGui as Gui
+    import Mesh
+    from PySide import QtCore, QtGui
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    sys.path.insert(0, os.path.dirname(os.path.dirname(here)))
+    from tests.freecad_scripts import furniture
+
+    Gui.getMainWindow().resize(1500, 950)
+    combo = Gui.getMainWindow().findChild(QtGui.QDockWidget, "Combo View")
+    if combo is not None:  # room for the task panel's sliders
+        Gui.getMainWindow().resizeDocks([combo], [420], QtCore.Qt.Horizontal)
+    Gui.activateWorkbench("SARWorkbench")
+    from SARWorkbench.freecad.gui import commands
+
+    toolbars = [t.objectName() for t in Gui.getMainWindow().findChildren(QtGui.QToolBar)]
+    step("workbench", active=Gui.activeWorkbench().__class__.__name__, toolbars=toolbars,
+         commands={name: Gui.Command.get(name).getInfo()["toolTip"] if hasattr(Gui, "Command") else ""
+                   for name in commands.COMMANDS})
+
+    doc = App.newDocument("Sofa")
+    sofa = doc.addObject("Part::Feature", "Sofa")
+    sofa.Shape = furniture.sofa()
+    sofa.ViewObject.ShapeColor = (0.42, 0.55, 0.72)
+    doc.recompute()
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(sofa)
+    Gui.runCommand("SAR_MakeResizable")
+    made = [o for o in doc.Objects if hasattr(o, "SlabBoxes")]
+    obj = made[0]
+    obj.ViewObject.ShapeColor = (0.42, 0.55, 0.72)
+    step("make", names=[o.Name for o in made], source_visible=sofa.ViewObject.Visibility,
+         width=obj.Width.Value, status=obj.Status)
+
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(obj)
+    Gui.runCommand("SAR_ToggleSlabs")
+    Gui.Selection.clearSelection()
+    before = shoot("freecad-sofa-before.png")
+    step("toggle", mode=obj.ViewObject.ShowSlabs, screenshot=before)
+
+    obj.Width = 2600.0
+    doc.recompute()
+    after = shoot("freecad-sofa-after.png")
+    box = obj.Shape.BoundBox
+    step("width", extents=[box.XLength, box.YLength, box.ZLength], valid=obj.Shape.isValid(),
+         status=obj.Status, screenshot=after)
+
+    for _ in range(3):  # X -> Y -> Z -> All
+        Gui.Selection.addSelection(obj)
+        Gui.runCommand("SAR_ToggleSlabs")
+    Gui.Selection.clearSelection()
+    every = shoot("freecad-sofa-all-slabs.png")
+    step("all", mode=obj.ViewObject.ShowSlabs, screenshot=every)
+
+    # double-click opens the task panel; drag the width slider
+    obj.ViewObject.ShowSlabs = "X"
+    obj.ViewObject.Proxy.doubleClicked(obj.ViewObject)
+    settle()
+    Gui.ActiveDocument.ActiveView.viewIsometric()
+    Gui.ActiveDocument.ActiveView.fitAll()
+    panel = obj.ViewObject.Proxy.panel
+    low, high = panel.slider_range("Width")
+    target_step = 300
+    panel.sliders["Width"].setValue(target_step)
+    settle(1.0)
+    expected = low + (high - low) * target_step / 1000
+    dragged = obj.Shape.BoundBox.XLength
+    window = grab_window(os.path.join(OUT, "freecad-task-panel.png"))
+    step("panel", open=bool(Gui.Control.activeDialog()), expected=expected, width=dragged,
+         spin=panel.spins["Width"].value(), status=panel.status.text(), screenshot=window)
+    panel.accept()
+    settle()
+    doc.undo()
+    doc.recompute()
+    step("undo", width=obj.Width.Value, extent=obj.Shape.BoundBox.XLength)
+
+    App.ParamGet("User parameter:BaseApp/Preferences/Mod/SARWorkbench").SetBool("QuietExport", True)
+    Gui.Selection.addSelection(obj)
+    report = commands.ExportCommand().export(obj, os.path.join(OUT, "sofa.step"))
+    step("export", report=report)
+
+    sets = os.path.join(OUT, "sofa-sets.json")
+    with open(sets, "w") as stream:
+        json.dump({"fileFormatVersion": "1", "parameterSets": {
+            "loveseat": {"width": "1400"}, "grand": {"width": "2800", "depth": "1000"}}}, stream)
+    ok = commands.VariantsCommand().make(obj, f"SARWorkbench.freecad.variants.sets_from_openscad({sets!r})")
+    step("variants", ok=ok, labels=sorted(o.Label for o in doc.Objects if o.Label.startswith(obj.Label + "_")))
+
+    # a mesh source in the same window: Mesh::FeaturePython with the same view provider
+    bench = doc.addObject("Mesh::Feature", "BenchMesh")
+    bench.Mesh = Mesh.Mesh(furniture.bench().tessellate(0.5))
+    bench.Placement.Base = App.Vector(0, 1500, 0)
+    doc.recompute()
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(bench)
+    Gui.runCommand("SAR_MakeResizable")
+    mesh_obj = [o for o in doc.Objects if getattr(o, "Source", None) == bench][0]
+    mesh_obj.Width = 1800.0
+    mesh_obj.ViewObject.ShowSlabs = "X"
+    doc.recompute()
+    step("mesh", type=mesh_obj.TypeId, width=mesh_obj.Mesh.BoundBox.XLength, status=mesh_obj.Status)
+    doc.saveAs(os.path.join(OUT, "gui-session.FCStd"))
+    result["ok"] = True
+except Exception:
+    result["error"] = traceback.format_exc()
+with open(os.environ.get("SAR_RESULT", os.path.join(OUT, "gui-result.json")), "w") as stream:
+    json.dump(result, stream, indent=1, default=str)
+os._exit(0)
