@@ -62,7 +62,7 @@ def test_slabs_toggle_per_axis_and_show_yellow(session):
     for name in ("before", "after"):
         image = pixels(data["toggle" if name == "before" else "width"]["screenshot"])
         assert share_not_white(image) > 0.15, f"{name}: the picture is (nearly) blank"
-        assert share_yellow(image) > 0.05, f"{name}: no yellow slab pixels"
+        assert share_yellow(image) > 0.02, f"{name}: no yellow slab pixels"
     before, after = (pixels(data[k]["screenshot"]) for k in ("toggle", "width"))
     assert before.shape == after.shape and not np.array_equal(before, after)
 

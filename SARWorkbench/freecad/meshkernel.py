@@ -87,13 +87,21 @@ class MeshTemplate:
                                offset=self.facets_offset).reshape(-1, 6)
         return facets[:, :3].astype(np.int64)
 
-    def with_points(self, points):
+    def bounds(self):
+        """(2, 3) float: the bounding box stored in the dump (min row, max row)."""
+        box = np.frombuffer(self.data, "<f4", count=6, offset=self.bounds_offset).astype(np.float64)
+        return np.array([box[0::2], box[1::2]])
+
+    def with_points(self, points, bounds=None):
         """The dump with new points (and bounding box), same facets.
 
         Parameters
         ----------
         points : (n, 3) float
             One row per point of the template, same order.
+        bounds : (2, 3) float, optional
+            The points' bounding box when the caller knows it (a monotonic map takes the box's
+            corners along); computed from the points otherwise.
 
         Returns
         -------
@@ -105,16 +113,19 @@ class MeshTemplate:
         out = bytearray(self.data)
         target = np.frombuffer(out, "<f4", count=3 * self.num_points, offset=self.points_offset)
         target[:] = points.ravel()
-        bounds = np.frombuffer(out, "<f4", count=6, offset=self.bounds_offset)
-        if self.num_points:
+        box = np.frombuffer(out, "<f4", count=6, offset=self.bounds_offset)
+        if bounds is not None:
+            bounds = np.asarray(bounds, dtype=np.float64)
+            box[0::2], box[1::2] = bounds[0], bounds[1]
+        elif self.num_points:
             as_float = target.reshape(-1, 3)
-            bounds[0::2] = as_float.min(axis=0)
-            bounds[1::2] = as_float.max(axis=0)
+            box[0::2] = as_float.min(axis=0)
+            box[1::2] = as_float.max(axis=0)
         return out
 
-    def mesh_object(self, points):
+    def mesh_object(self, points, bounds=None):
         """A new ``Mesh.Mesh`` with the template's facets and these points."""
-        return load_dump(self.with_points(points))
+        return load_dump(self.with_points(points, bounds))
 
 
 def load_dump(data):

@@ -341,6 +341,19 @@ def slab_line(k, slab, switched_off):
     return f"{k}: {slab.lo:.6g} .. {slab.hi:.6g} mm, {state}"
 
 
+def axis_map(axis, stretch, offset, x):
+    """Where one axis' map takes the coordinate x: x + stretch * u(x) + offset."""
+    return _mapped(axis.active_slabs, stretch, offset, x)
+
+
+def mapped_bounds(axes, stretch, offset, bounds):
+    """(2, 3) float: a box's corners through the per-axis maps."""
+    out = np.array(bounds, dtype=np.float64)
+    for i, axis in enumerate(axes):
+        out[:, i] = [axis_map(axis, stretch[i], offset[i], float(x)) for x in bounds[:, i]]
+    return out
+
+
 def slab_boxes(axes, stretch, offset, bounds, disabled=None, margin_share=0.03):
     """Boxes around each slab of the resized result, for display.
 
@@ -366,17 +379,20 @@ def slab_boxes(axes, stretch, offset, bounds, disabled=None, margin_share=0.03):
     margin = margin_share * float(np.linalg.norm(hi - lo))
     corners, flags = [], []
     for i, axis in enumerate(axes):
-        def mapped(x):
-            u = sum(min(max(x, s.lo), s.hi) - s.lo for s in axis.active_slabs)
-            return x + stretch[i] * u + offset[i]
         off = set((disabled or {}).get(axis.name, ()))
+        active = axis.active_slabs
         for k, slab in enumerate(axis.slabs):
             a, b = lo - margin, hi + margin
-            a[i], b[i] = mapped(slab.lo), mapped(slab.hi)
+            a[i] = _mapped(active, stretch[i], offset[i], slab.lo)
+            b[i] = _mapped(active, stretch[i], offset[i], slab.hi)
             corners.append((tuple(map(float, a)), tuple(map(float, b))))
             state = SLAB_ACTIVE if slab.active else SLAB_OFF if k in off else SLAB_SHORT
             flags.append(i * 4 + state)
     return corners, flags
+
+
+def _mapped(active, stretch, offset, x):
+    return x + stretch * sum(min(max(x, s.lo), s.hi) - s.lo for s in active) + offset
 
 
 class _Result:
@@ -431,8 +447,9 @@ class MeshCache(_Cache):
         anchor = obj.Anchor.lower()
         stretch, offset = axis_maps(self.analysis, sizes, anchor)
         out = resize(self.mesh, self.analysis, sizes, anchor=anchor, uv="off")
-        mesh_object = self.template.mesh_object(out.vertices)
-        bounds = np.array([out.vertices.min(axis=0), out.vertices.max(axis=0)])
+        # each axis' map is increasing, so it takes the box's corners to the new box's corners
+        bounds = mapped_bounds(self.axes, stretch, offset, self.template.bounds())
+        mesh_object = self.template.mesh_object(out.vertices, bounds)
         boxes = slab_boxes(self.axes, stretch, offset, bounds, disabled_slabs(obj.DisabledSlabs))
         # the map is a bijection: a watertight source gives a watertight result (DESIGN.md)
         return _Result(mesh_object, self.watertight, status_line(sizes, self.axes, stretch), boxes)
