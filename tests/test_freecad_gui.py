@@ -58,7 +58,7 @@ def test_make_resizable_on_the_selection(session):
 
 def test_slabs_toggle_per_axis_and_show_yellow(session):
     data, _ = session
-    assert data["toggle"]["mode"] == "X" and data["all"]["mode"] == "All"
+    assert data["toggle"]["mode"] == "X" and data["z"]["mode"] == "Z" and data["all"]["mode"] == "All"
     for name in ("before", "after"):
         image = pixels(data["toggle" if name == "before" else "width"]["screenshot"])
         assert share_not_white(image) > 0.15, f"{name}: the picture is (nearly) blank"

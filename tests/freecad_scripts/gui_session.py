@@ -114,9 +114,14 @@ try:
     step("width", extents=[box.XLength, box.YLength, box.ZLength], valid=obj.Shape.isValid(),
          status=obj.Status, screenshot=after)
 
-    for _ in range(3):  # X -> Y -> Z -> All
+    for _ in range(2):  # X -> Y -> Z
         Gui.Selection.addSelection(obj)
         Gui.runCommand("SAR_ToggleSlabs")
+    Gui.Selection.clearSelection()
+    height = shoot("freecad-sofa-height-slabs.png")
+    step("z", mode=obj.ViewObject.ShowSlabs, screenshot=height)
+    Gui.Selection.addSelection(obj)
+    Gui.runCommand("SAR_ToggleSlabs")  # Z -> All
     Gui.Selection.clearSelection()
     every = shoot("freecad-sofa-all-slabs.png")
     step("all", mode=obj.ViewObject.ShowSlabs, screenshot=every)
