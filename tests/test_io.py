@@ -102,3 +102,15 @@ def test_saving_never_leaves_partial_files(tmp_path):
     with pytest.raises(io.FileError, match="does not exist"):
         io.write_mesh(mesh, tmp_path / "missing" / "box.stl")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_outputs_get_ordinary_permissions(tmp_path):
+    import os
+    import stat
+
+    mesh = shapes.rounded_box(100, 50, 30, 5)
+    io.write_mesh(mesh, tmp_path / "box.stl")
+    mode = stat.S_IMODE(os.stat(tmp_path / "box.stl").st_mode)
+    mask = os.umask(0)
+    os.umask(mask)
+    assert mode == 0o666 & ~mask

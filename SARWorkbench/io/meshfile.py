@@ -340,17 +340,27 @@ def _write_scene(scene, path, kind):
         raise FileError(f"cannot write {path}: {error.strerror or error}") from None
 
 
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def _as_bytes(data):
     return data.encode() if isinstance(data, str) else bytes(data)
 
 
 def atomic_write(path, data):
-    """Write bytes to a temporary file in the same folder, then rename it over path."""
+    """Write bytes to a temporary file in the same folder, then rename it over path.
+
+    The file gets the usual permissions (0666 less the umask), not mkstemp's private 0600.
+    """
     path = Path(path)
     handle, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
+        os.chmod(temp, 0o666 & ~_umask())
         os.replace(temp, path)
     except BaseException:
         if os.path.exists(temp):
