@@ -36,7 +36,8 @@ def example_names():
 def build_examples(folder=WEB / "examples", models=EXAMPLES, force=False):
     """Export the example models as run-time GLBs with an index.json; returns the index.
 
-    Only models whose GLB is missing or older than its OBJ are exported again.
+    Only models whose GLB is missing or older than its OBJ or the engine's code are exported
+    again.
     """
     from SARWorkbench import io
     from SARWorkbench.core import analyze
@@ -45,11 +46,12 @@ def build_examples(folder=WEB / "examples", models=EXAMPLES, force=False):
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     names = example_names()
+    engine = max(p.stat().st_mtime for p in (ROOT / "SARWorkbench").rglob("*.py"))
     index = []
     for model in models:
         source = CORPUS / model / f"{model}.obj"
         target = folder / f"{model}.glb"
-        if force or not target.exists() or target.stat().st_mtime < source.stat().st_mtime:
+        if force or not target.exists() or target.stat().st_mtime < max(source.stat().st_mtime, engine):
             asset = io.load(source)
             data, _ = export_runtime(asset, analyze(asset.mesh), up="y")
             io.atomic_write(target, data)

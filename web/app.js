@@ -375,7 +375,7 @@ async function start() {
   let examples = [];
   try {
     const response = await fetch('./examples/index.json');
-    if (response.ok) examples = await response.json();
+    if (response.ok) examples = (await response.json()).filter((e) => typeof e?.file === 'string');
   } catch { /* no examples: the page still takes a dropped GLB */ }
   for (const example of examples) {
     const option = document.createElement('option');

@@ -302,7 +302,13 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
   // u in float32 halves the memory a step reads, and costs nothing in precision: u is at most
   // the active length A and the slope minus one is delta / A, so its rounding moves a vertex
   // by at most delta * 2^-24
-  const u = Float32Array.from(stretchCoordinates(base, r, { sample }));
+  // one array per axis, so a slider step reads only its own axis' coordinates
+  const u = stretchCoordinates(base, r, { sample });
+  const columns = [0, 1, 2].map((i) => {
+    const column = new Float32Array(n);
+    for (let k = 0; k < n; k++) column[k] = u[3 * k + i];
+    return column;
+  });
   let baseUVs = null;
   let rx = null; let ry = null; let rz = null;
   if (uvs) {
@@ -334,16 +340,16 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
       if (outUVs.length !== 2 * n) throw new ResizeError(`uvs output has ${outUVs.length} numbers, expected ${2 * n}`);
     }
     const moving = [0, 1, 2].filter((i) => stretch[i] !== 0);
-    if (f) movePositionsTurned(base, u, out, stretch, anchorStretch, f);
-    else if (moving.length === 1) movePositionsAlong(base, u, out, moving[0], stretch[moving[0]], anchorStretch[moving[0]]);
-    else movePositions(base, u, out, stretch, anchorStretch);
+    if (f) movePositionsTurned(base, columns, out, stretch, anchorStretch, f);
+    else if (moving.length === 1) movePositionsAlong(base, columns[moving[0]], out, moving[0], stretch[moving[0]], anchorStretch[moving[0]]);
+    else movePositions(base, columns, out, stretch, anchorStretch);
     if (withUVs) {
       // only the axes that change move the texture: one rate array for a single slider
       if (moving.length === 1) {
         const i = moving[0];
-        moveUVsAlong(baseUVs, u, outUVs, [rx, ry, rz][i], i, stretch[i], anchorStretch[i]);
+        moveUVsAlong(baseUVs, columns[i], outUVs, [rx, ry, rz][i], stretch[i], anchorStretch[i]);
       } else {
-        moveUVs(baseUVs, u, outUVs, rx, ry, rz, stretch, anchorStretch);
+        moveUVs(baseUVs, columns, outUVs, rx, ry, rz, stretch, anchorStretch);
       }
     }
     // the box of the result without another pass where the map is monotonic per file axis
@@ -365,59 +371,54 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
     return result;
   }
 
-  return Object.freeze({ recipe: r, numVertices: n, stretchCoordinates: u, resize,
+  return Object.freeze({ recipe: r, numVertices: n, stretchColumns: columns, resize,
     mapCoordinate: (axis, x, size, options) => mapCoordinate(r, axis, x, size, options) });
 }
 
 // The hot loops, as plain functions of typed arrays (what the JIT compiles best).
-function movePositions(base, u, out, [cx, cy, cz], [ax, ay, az]) {
-  const end = base.length;
-  for (let o = 0; o < end; o += 3) {
-    out[o] = base[o] + cx * (u[o] - ax);
-    out[o + 1] = base[o + 1] + cy * (u[o + 1] - ay);
-    out[o + 2] = base[o + 2] + cz * (u[o + 2] - az);
+function movePositions(base, [ux, uy, uz], out, [cx, cy, cz], [ax, ay, az]) {
+  const n = ux.length;
+  for (let k = 0, o = 0; k < n; k++, o += 3) {
+    out[o] = base[o] + cx * (ux[k] - ax);
+    out[o + 1] = base[o + 1] + cy * (uy[k] - ay);
+    out[o + 2] = base[o + 2] + cz * (uz[k] - az);
   }
 }
 
 // one axis changes (a slider): the others are copied, only that axis' u is read
-function movePositionsAlong(base, u, out, i, c, a) {
-  const end = base.length;
-  const j = (i + 1) % 3;
-  const k = (i + 2) % 3;
-  for (let o = 0; o < end; o += 3) {
-    out[o + i] = base[o + i] + c * (u[o + i] - a);
-    out[o + j] = base[o + j];
-    out[o + k] = base[o + k];
-  }
+function movePositionsAlong(base, column, out, i, c, a) {
+  if (out !== base) out.set(base);
+  const n = column.length;
+  for (let k = 0, o = i; k < n; k++, o += 3) out[o] = base[o] + c * (column[k] - a);
 }
 
-function movePositionsTurned(base, u, out, [cx, cy, cz], [ax, ay, az], [f0, f1, f2]) {
-  const end = base.length;
-  for (let o = 0; o < end; o += 3) {
-    const dx = cx * (u[o] - ax);
-    const dy = cy * (u[o + 1] - ay);
-    const dz = cz * (u[o + 2] - az);
+function movePositionsTurned(base, [ux, uy, uz], out, [cx, cy, cz], [ax, ay, az], [f0, f1, f2]) {
+  const n = ux.length;
+  for (let k = 0, o = 0; k < n; k++, o += 3) {
+    const dx = cx * (ux[k] - ax);
+    const dy = cy * (uy[k] - ay);
+    const dz = cz * (uz[k] - az);
     out[o] = base[o] + (dx * f0[0] + dy * f1[0] + dz * f2[0]);
     out[o + 1] = base[o + 1] + (dx * f0[1] + dy * f1[1] + dz * f2[1]);
     out[o + 2] = base[o + 2] + (dx * f0[2] + dy * f1[2] + dz * f2[2]);
   }
 }
 
-function moveUVsAlong(uvs, u, out, rate, i, c, a) {
-  const end = uvs.length;
-  for (let t = 0, o = i; t < end; t += 2, o += 3) {
-    const d = c * (u[o] - a);
+function moveUVsAlong(uvs, column, out, rate, c, a) {
+  const n = column.length;
+  for (let k = 0, t = 0; k < n; k++, t += 2) {
+    const d = c * (column[k] - a);
     out[t] = uvs[t] + rate[t] * d;
     out[t + 1] = uvs[t + 1] + rate[t + 1] * d;
   }
 }
 
-function moveUVs(uvs, u, out, rx, ry, rz, [cx, cy, cz], [ax, ay, az]) {
-  const end = uvs.length;
-  for (let t = 0, o = 0; t < end; t += 2, o += 3) {
-    const dx = cx * (u[o] - ax);
-    const dy = cy * (u[o + 1] - ay);
-    const dz = cz * (u[o + 2] - az);
+function moveUVs(uvs, [ux, uy, uz], out, rx, ry, rz, [cx, cy, cz], [ax, ay, az]) {
+  const n = ux.length;
+  for (let k = 0, t = 0; k < n; k++, t += 2) {
+    const dx = cx * (ux[k] - ax);
+    const dy = cy * (uy[k] - ay);
+    const dz = cz * (uz[k] - az);
     out[t] = uvs[t] + (rx[t] * dx + ry[t] * dy + rz[t] * dz);
     out[t + 1] = uvs[t + 1] + (rx[t + 1] * dx + ry[t + 1] * dy + rz[t + 1] * dz);
   }
