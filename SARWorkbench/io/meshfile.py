@@ -340,10 +340,14 @@ def _write_scene(scene, path, kind):
         raise FileError(f"cannot write {path}: {error.strerror or error}") from None
 
 
-def _umask():
-    mask = os.umask(0)
+def _read_umask():
+    # reading the umask means setting it; do it once, at import, before any threads write
+    mask = os.umask(0o022)
     os.umask(mask)
     return mask
+
+
+_UMASK = _read_umask()
 
 
 def _as_bytes(data):
@@ -360,7 +364,7 @@ def atomic_write(path, data):
     try:
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
-        os.chmod(temp, 0o666 & ~_umask())
+        os.chmod(temp, 0o666 & ~_UMASK)
         os.replace(temp, path)
     except BaseException:
         if os.path.exists(temp):
