@@ -71,6 +71,12 @@ def test_task_panel_slider_resizes_live(session):
     data, _ = session
     panel = data["panel"]
     assert panel["open"]
+    # while the solid's slider is held, a preview of the tessellation follows it and the exact
+    # solid waits; when it is let go, the exact solid is made at the slider's size
+    during = panel["during"]
+    assert during["preview"]
+    assert during["shape_width"] == pytest.approx(panel["width_before"], abs=1e-9)
+    assert share_yellow(pixels(during["screenshot"])) > 0.02
     assert panel["width"] == pytest.approx(panel["expected"], abs=1e-6)
     assert panel["spin"] == pytest.approx(panel["expected"], abs=0.01)
     assert panel["status"].startswith("OK")

@@ -135,13 +135,25 @@ try:
     panel = obj.ViewObject.Proxy.panel
     low, high = panel.slider_range("Width")
     target_step = 300
-    panel.sliders["Width"].setValue(target_step)
-    settle(1.0)
+    slider = panel.sliders["Width"]
+    width_before = obj.Shape.BoundBox.XLength
+    slider.setSliderDown(True)  # a drag: the mouse holds the slider
+    slider.setValue(target_step - 100)
+    settle(0.3)
+    slider.setValue(target_step)
+    settle(0.3)
     expected = low + (high - low) * target_step / 1000
+    preview_shot = shoot("freecad-sofa-dragging.png")
+    during = {"width_property": obj.Width.Value, "shape_width": obj.Shape.BoundBox.XLength,
+              "preview": getattr(obj.ViewObject.Proxy, "preview", None) is not None,
+              "screenshot": preview_shot}
+    slider.setSliderDown(False)  # let go: the exact solid is made
+    settle(1.0)
     dragged = obj.Shape.BoundBox.XLength
     window = grab_window(os.path.join(OUT, "freecad-task-panel.png"))
     step("panel", open=bool(Gui.Control.activeDialog()), expected=expected, width=dragged,
-         spin=panel.spins["Width"].value(), status=panel.status.text(), screenshot=window)
+         width_before=width_before, during=during, spin=panel.spins["Width"].value(),
+         status=panel.status.text(), screenshot=window)
     panel.accept()
     settle()
     doc.undo()

@@ -7,7 +7,9 @@ A slider drag sets the size and asks for a recompute on the next turn of the eve
 events pile into one recompute when the part takes longer than a mouse move.
 """
 
+import FreeCAD
 import FreeCADGui as Gui
+import numpy as np
 from PySide import QtCore, QtGui
 
 try:
@@ -32,6 +34,7 @@ class ResizeTaskPanel:
 
     def __init__(self, obj):
         self.obj = obj
+        self.pending = {}  # sizes previewed while a solid's slider is down
         self.doc = obj.Document
         self.doc.openTransaction(f"Resize {obj.Label}")
         self.timer = QtCore.QTimer()
@@ -66,7 +69,7 @@ class ResizeTaskPanel:
             slider.setToolTip(f"Drag to resize {name.lower()} live")
             spin.valueChanged.connect(lambda value, n=name: self.on_spin(n, value))
             slider.valueChanged.connect(lambda step, n=name: self.on_slider(n, step))
-            slider.sliderReleased.connect(self.recompute)
+            slider.sliderReleased.connect(self.on_release)
             if name in bound:
                 tip = f"{name} follows an expression; edit it in the property editor"
                 for widget in (spin, slider):
@@ -147,7 +150,50 @@ class ResizeTaskPanel:
         self._updating = True
         self.spins[name].setValue(value)
         self._updating = False
+        if self.is_solid and self.sliders[name].isSliderDown() and self.preview(name, value):
+            return  # the exact solid is made when the slider is let go
         self.set_property(name, value)
+
+    @property
+    def is_solid(self):
+        return not self.obj.isDerivedFrom("Mesh::Feature")
+
+    def preview(self, name, value):
+        """While a solid's slider is dragged: its tessellation resized (a few ms) instead of the
+        exact solid (up to seconds). Returns False when no preview can be shown."""
+        from ...core import ResizeError, resize
+        from ...core.resize import axis_maps
+        from ..resizable import mapped_bounds, slab_boxes
+
+        vobj = self.obj.ViewObject
+        if vobj is None or not hasattr(vobj.Proxy, "show_preview"):
+            return False
+        sizes = [float(getattr(self.obj, n).Value) for n in SIZE_NAMES]
+        sizes[SIZE_NAMES.index(name)] = value
+        self.pending[name] = value
+        try:
+            cache = self.obj.Proxy.analysis(self.obj)
+            anchor = self.obj.Anchor.lower()
+            stretch, offset = axis_maps(cache.analysis, sizes, anchor)
+            mesh = cache.analysis.mesh
+            moved = resize(mesh, cache.analysis, sizes, anchor=anchor, uv="off").vertices
+        except ResizeError:
+            return False
+        bounds = mapped_bounds(cache.axes, stretch, offset, _bounds(mesh.vertices))
+        corners, flags = slab_boxes(cache.axes, stretch, offset, bounds,
+                                    disabled_slabs(self.obj.DisabledSlabs))
+        vobj.Proxy.show_preview(vobj, moved, mesh.faces,
+                                [FreeCAD.Vector(*p) for pair in corners for p in pair], flags)
+        return True
+
+    def on_release(self):
+        vobj = self.obj.ViewObject
+        if vobj is not None and hasattr(vobj.Proxy, "end_preview"):
+            vobj.Proxy.end_preview(vobj)
+        pending, self.pending = self.pending, {}
+        for name, value in pending.items():
+            setattr(self.obj, name, value)
+        self.recompute()
 
     def set_property(self, name, value):
         if getattr(self, "_updating", False):
@@ -250,6 +296,10 @@ class ResizeTaskPanel:
         self.doc.recompute()
         Gui.ActiveDocument.resetEdit()
         return True
+
+
+def _bounds(points):
+    return np.array([points.min(axis=0), points.max(axis=0)])
 
 
 __all__ = ["ResizeTaskPanel"]

@@ -86,6 +86,54 @@ class ViewProviderResizable:
         transparency = vobj.SlabTransparency / 100.0
         root.addChild(slab_nodes(obj.SlabBoxes, obj.SlabFlags, mode, color, transparency))
 
+    # -- a quick preview while a solid's slider is dragged (the exact solid comes on release) --
+    def show_preview(self, vobj, points, faces, corners, flags):
+        """Show a resized tessellation instead of the shape, and these slab boxes.
+
+        Parameters
+        ----------
+        points : (n, 3) float
+        faces : (m, 3) int
+        corners, flags
+            As the object's SlabBoxes and SlabFlags.
+        """
+        root = vobj.RootNode
+        if getattr(self, "preview", None) is None:
+            self.preview = coin.SoSeparator()
+            hints = coin.SoShapeHints()
+            hints.vertexOrdering = coin.SoShapeHints.COUNTERCLOCKWISE
+            hints.creaseAngle = 0.6
+            material = coin.SoMaterial()
+            material.diffuseColor.setValue(*tuple(getattr(vobj, "ShapeColor", (0.8, 0.8, 0.8)))[:3])
+            self.preview_points = coin.SoCoordinate3()
+            surface = coin.SoIndexedFaceSet()
+            index = [int(v) for row in faces for v in (row[0], row[1], row[2], -1)]
+            surface.coordIndex.setValues(0, len(index), index)
+            for node in (hints, material, self.preview_points, surface):
+                self.preview.addChild(node)
+            self.hidden_modes = _display_switch(root)
+            self.shown_mode = self.hidden_modes.whichChild.getValue() if self.hidden_modes else None
+            if self.hidden_modes is not None:
+                self.hidden_modes.whichChild = -1  # hide the stale exact shape meanwhile
+            root.addChild(self.preview)
+        self.preview_points.point.setValues(0, len(points), [tuple(map(float, p)) for p in points])
+        mode = vobj.ShowSlabs
+        if self.slab_root is not None:
+            self.slab_root.removeAllChildren()
+            if mode != "None":
+                self.slab_root.addChild(slab_nodes(corners, flags, mode, tuple(vobj.SlabColor)[:3],
+                                                   vobj.SlabTransparency / 100.0))
+
+    def end_preview(self, vobj):
+        """Back to the object's own shape and slabs."""
+        if getattr(self, "preview", None) is None:
+            return
+        vobj.RootNode.removeChild(self.preview)
+        if self.hidden_modes is not None:
+            self.hidden_modes.whichChild = self.shown_mode
+        self.preview = None
+        self.redraw(vobj)
+
     def setEdit(self, vobj, mode=0):
         if mode != 0:
             return None  # other edit modes (Transform) stay FreeCAD's
@@ -115,6 +163,15 @@ class ViewProviderResizable:
         if source is not None and source.ViewObject is not None:
             source.ViewObject.Visibility = True
         return True
+
+
+def _display_switch(root):
+    """The view provider's display-mode switch among the root's children (None if absent)."""
+    for k in range(root.getNumChildren()):
+        child = root.getChild(k)
+        if child.isOfType(coin.SoSwitch.getClassTypeId()):
+            return child
+    return None
 
 
 def slab_nodes(corners, flags, mode, color, transparency):
