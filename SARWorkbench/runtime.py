@@ -274,8 +274,8 @@ def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
         The GLB.
     layout : list of dict
         Per part: ``name``, ``mesh`` and ``primitive`` (its place in the GLB), ``vertices``
-        (its slice of ``asset.mesh``) and ``textured``, for callers that compare against the
-        engine.
+        (its slice of ``asset.mesh``), ``textured`` (it has UVs) and ``uv_rates`` (it carries
+        ``_SAR_UVRATE_X/Y/Z``), for callers that compare against the engine.
 
     Raises
     ------
@@ -312,7 +312,8 @@ def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
     for entry in layout:
         primitive = _primitive(tree, entry)
         rows = entry["vertices"]
-        if rates is not None and entry["textured"]:
+        entry["uv_rates"] = rates is not None and entry["textured"]
+        if entry["uv_rates"]:
             part_rates = rates[rows].copy()
             part_rates[:, :, 1] *= -1.0  # glTF's v runs down the image: v_gltf = 1 - v
             for i, name in enumerate(UVRATE_ATTRIBUTES):

@@ -172,6 +172,13 @@ def test_cli_json_and_usage_errors(couch_glb, tmp_path, capsys):
     an = analyze(io.load(COUCH).mesh, epsilon=0.03, short_run=0.0)
     assert report["recipe"]["axes"]["x"]["min_extent"] == an.axes[0].min_extent
 
+    assert main(["export-runtime", str(COUCH), "-o", str(tmp_path / "off.glb"), "--uv", "off", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["num_textured_parts"] == 2 and report["num_parts_with_uv_rates"] == 0
+    assert "uv" not in report["recipe"]
+    tree, _ = read_glb((tmp_path / "off.glb").read_bytes())
+    assert all(not set(UVRATE_ATTRIBUTES) & set(p["attributes"]) for m in tree["meshes"] for p in m["primitives"])
+
     assert main(["export-runtime", str(COUCH), "-o", str(tmp_path / "couch.obj")]) == 2
     assert "name the output *.glb" in capsys.readouterr().err
     assert main(["export-runtime", str(tmp_path / "missing.obj"), "-o", str(out)]) == 2
@@ -182,3 +189,17 @@ def test_cli_json_and_usage_errors(couch_glb, tmp_path, capsys):
     assert "refusing to overwrite the input" in capsys.readouterr().err
     assert main(["export-runtime", str(COUCH), "-o", str(out), "--epsilon", "2"]) == 2
     assert "epsilon must be between" in capsys.readouterr().err
+
+
+def test_step_input_has_one_part_and_its_unit(tmp_path):
+    import cadquery as cq
+
+    source = tmp_path / "box.step"
+    cq.exporters.export(cq.Workplane().box(800, 400, 600).edges().fillet(20), str(source))
+    out = tmp_path / "box.glb"
+    assert main(["export-runtime", str(source), "-o", str(out)]) == 0
+    tree, _ = read_glb(out.read_bytes())
+    recipe = tree["scenes"][0]["extras"]["sar"]
+    assert recipe["unit"] == "millimeters" and recipe["up"] == "z"
+    assert len(tree["meshes"]) == 1
+    assert recipe["axes"]["x"]["hi"] - recipe["axes"]["x"]["lo"] == pytest.approx(800, rel=1e-6)

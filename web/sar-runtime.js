@@ -288,6 +288,10 @@ export function stretchCoordinates(positions, recipe, { sample = null } = {}) {
  * A resizer for repeated sizes of one vertex array (a slider): the slab lookup runs once
  * here, every `resize` afterwards is one multiply-add per coordinate.
  *
+ * `resize(size, {anchor, positions, uvs, normals})` writes into the given arrays (or new ones)
+ * and returns {positions, uvs, normals, bounds: {lo, hi}, stretch, offset}; it throws a
+ * ResizeError, before writing anything, for a size the model cannot take.
+ *
  * @param {Float32Array} positions  x, y, z per vertex; copied.
  * @param {object} recipe
  * @param {{sample?: Float32Array, uvs?: Float32Array, rates?: Array<Float32Array|null>,
@@ -299,10 +303,10 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
   const r = parseRecipe(recipe);
   const n = checkArray('positions', positions, 3);
   const base = Float32Array.from(positions);
-  // u in float32 halves the memory a step reads, and costs nothing in precision: u is at most
-  // the active length A and the slope minus one is delta / A, so its rounding moves a vertex
-  // by at most delta * 2^-24
-  // one array per axis, so a slider step reads only its own axis' coordinates
+  // the stretch coordinate u of every vertex, one float32 array per axis: a slider step reads
+  // only its own axis' column, and float32 costs nothing in precision: u is at most the active
+  // length A and the slope minus one is delta / A, so rounding u moves a vertex by at most
+  // delta * 2^-24
   const u = stretchCoordinates(base, r, { sample });
   const columns = [0, 1, 2].map((i) => {
     const column = new Float32Array(n);
@@ -327,7 +331,8 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
   const baseBounds = boundsOf(base);
   const simpleBounds = !f && !sample;
 
-  // one pass per step: displacement, positions, UVs and the bounding box together
+  // a step: positions and UVs in one pass each (reading only the moving axes), the bounding
+  // box from the map where it can
   function resize(size, { anchor = 'min', positions: out = null, uvs: outUVs = null, normals: outNormals = null } = {}) {
     const { stretch, anchorStretch, offset } = axisMaps(r, size, { anchor });
     const [cx, cy, cz] = stretch;
