@@ -101,3 +101,11 @@ def test_mesh_resizable_in_the_window(session):
     assert data["mesh"]["type"] == "Mesh::FeaturePython"
     assert data["mesh"]["width"] == pytest.approx(1800.0, abs=1e-3)
     assert (out / "gui-session.FCStd").exists()
+
+
+def test_a_failing_command_reports_and_changes_nothing(session):
+    data, _ = session
+    failure = data["failure"]
+    assert failure["objects_added"] == 0
+    assert failure["messages"] and "no triangles" in failure["messages"][0]
+    assert failure["undo_steps_added"] == 0  # the transaction was aborted

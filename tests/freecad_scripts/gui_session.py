@@ -185,6 +185,25 @@ try:
     mesh_obj.ViewObject.ShowSlabs = "X"
     doc.recompute()
     step("mesh", type=mesh_obj.TypeId, width=mesh_obj.Mesh.BoundBox.XLength, status=mesh_obj.Status)
+    # a command that fails (an empty mesh) tells the user in a message box and changes nothing
+    empty = doc.addObject("Mesh::Feature", "EmptyMesh")
+    doc.recompute()
+    messages = []
+
+    def close_message_box():
+        box = QtGui.QApplication.activeModalWidget()
+        if box is not None:
+            messages.append(box.text() if hasattr(box, "text") else box.windowTitle())
+            box.close()
+
+    QtCore.QTimer.singleShot(800, close_message_box)
+    count, undo = len(doc.Objects), doc.UndoCount
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(empty)
+    Gui.runCommand("SAR_MakeResizable")
+    settle(1.5)
+    step("failure", messages=messages, objects_added=len(doc.Objects) - count,
+         undo_steps_added=doc.UndoCount - undo)
     doc.saveAs(os.path.join(OUT, "gui-session.FCStd"))
     result["ok"] = True
 except Exception:
