@@ -230,20 +230,27 @@ function drawSlabs(mode) {
 
 const loader = new GLTFLoader();
 
+// Load a GLB from bytes; whatever goes wrong is shown on the page and rejects the promise.
 function loadBuffer(buffer, name) {
   return new Promise((resolve, reject) => {
-    loader.parse(buffer, '', (gltf) => {
+    const fail = (what, error) => {
+      const message = `${what} ${name}: ${error?.message ?? error}`;
+      show('error', message);
+      reject(new Error(message));
+    };
+    const loaded = (gltf) => {
       try {
         setup(gltf.scene, name);
         resolve(window.sarApp.state());
       } catch (error) {
-        show('error', `cannot use ${name}: ${error.message}`);
-        reject(error);
+        fail('cannot use', error);
       }
-    }, (error) => {
-      show('error', `cannot read ${name} as GLB: ${error.message ?? error}`);
-      reject(error);
-    });
+    };
+    try {
+      loader.parse(buffer, '', loaded, (error) => fail('cannot read as GLB', error));
+    } catch (error) { // three throws some parse errors instead of calling back
+      fail('cannot read as GLB', error);
+    }
   });
 }
 
