@@ -175,6 +175,18 @@ test('resizeUVs adds rate times displacement, per axis', () => {
   assert.throws(() => resizeUVs(uvs, [rx, ry, null], before, after.subarray(0, 3)), /after has 3 numbers/);
 });
 
+test('resizeUVs turns the displacement into the frame the rates are given in', () => {
+  const c = Math.cos(0.3);
+  const s = Math.sin(0.3);
+  const frame = [[c, s, 0], [-s, c, 0], [0, 0, 1]];
+  const before = Float32Array.from([0, 0, 0]);
+  const after = Float32Array.from([2 * c, 2 * s, 0]); // 2 along the frame's x
+  const rx = Float32Array.from([0.5, 0.25]);
+  const ry = Float32Array.from([1, 1]);
+  close(resizeUVs(Float32Array.from([0, 0]), [rx, ry, null], before, after, { frame }), [1, 0.5], 1e-6);
+  close(resizeUVs(Float32Array.from([0, 0]), [rx, ry, null], before, after, { recipe: { ...recipe, frame } }), [1, 0.5], 1e-6);
+});
+
 test('stretch coordinates and mapped slab ends', () => {
   const u = stretchCoordinates(positions, recipe);
   close([u[0], u[3], u[6], u[9], u[12], u[15]], [0, 0, 0, 30, 60, 60]);
