@@ -103,6 +103,15 @@ def test_mesh_resizable_in_the_window(session):
     assert (out / "gui-session.FCStd").exists()
 
 
+def test_a_reopened_document_keeps_its_view_provider_and_slabs(session):
+    data, _ = session
+    again = data["reopened"]
+    assert again["view_provider"] == "ViewProviderResizable"
+    assert again["slab_nodes"] == 1
+    assert again["width"] == pytest.approx(2200.0, abs=1e-9) and "Invalid" not in again["state"]
+    assert share_yellow(pixels(again["screenshot"])) > 0.02
+
+
 def test_a_failing_command_reports_and_changes_nothing(session):
     data, _ = session
     failure = data["failure"]

@@ -204,7 +204,20 @@ try:
     settle(1.5)
     step("failure", messages=messages, objects_added=len(doc.Objects) - count,
          undo_steps_added=doc.UndoCount - undo)
-    doc.saveAs(os.path.join(OUT, "gui-session.FCStd"))
+    path = os.path.join(OUT, "gui-session.FCStd")
+    doc.saveAs(path)
+    name = obj.Name
+    App.closeDocument(doc.Name)
+    doc = App.openDocument(path)
+    obj = doc.getObject(name)
+    obj.ViewObject.ShowSlabs = "X"
+    obj.Width = 2200.0
+    doc.recompute()
+    settle()
+    slabs = obj.ViewObject.Proxy.slab_root.getNumChildren()
+    reopened = shoot("freecad-sofa-reopened.png")
+    step("reopened", view_provider=type(obj.ViewObject.Proxy).__name__, slab_nodes=slabs,
+         width=obj.Shape.BoundBox.XLength, state=list(obj.State), screenshot=reopened)
     result["ok"] = True
 except Exception:
     result["error"] = traceback.format_exc()
