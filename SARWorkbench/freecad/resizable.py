@@ -218,8 +218,10 @@ class Resizable:
                 fit_sizes(obj, cache)
             result = cache.resize(obj)
         except ResizeError as error:
-            obj.Status = f"Refused: {describe_error(error)}. Keeping the last good result."
-            raise ResizeError(obj.Label + ": " + describe_error(error)) from None
+            cache = getattr(self, "_cache", None)
+            message = describe_error(error, cache.axes if cache is not None else None)
+            obj.Status = f"Refused: {message}. Keeping the last good result."
+            raise ResizeError(f"{obj.Label}: {message}") from None
         result.store(obj)
 
     def analysis(self, obj):
@@ -287,11 +289,13 @@ def fit_sizes(obj, cache):
             setattr(obj, name, round(float(extent), 9))  # drop float noise of the bounds
 
 
-def describe_error(error):
+def describe_error(error, axes=None):
     """A refusal in the object's own words (Width rather than x), naming the limit."""
     if getattr(error, "axis", None) is None:
         return str(error)
     name = SIZE_NAMES[error.axis]
+    if axes is not None and not axes[error.axis].can_resize:
+        return f"{name} cannot change from {axes[error.axis].extent:.6g} mm; {error}"
     if error.minimum is not None and error.maximum is None:
         return f"{name} must stay above {error.minimum:.6g} mm ({MIN_NAMES[error.axis]}); {error}"
     if error.maximum is not None:
