@@ -319,3 +319,18 @@ def test_a_bench_mesh_stretches_its_seat_not_its_legs(doc):
     left = [x for x in xs if x < 1000]
     assert max(left) - min(left) == pytest.approx(50.0, abs=1e-3)
     assert math.isclose(obj.Mesh.BoundBox.XLength, 2000.0, abs_tol=1e-3)
+
+
+def test_a_new_source_starts_at_its_own_size(doc, solid):
+    obj = sar.make_resizable(solid)
+    obj.Width = 150.0
+    doc.recompute()
+    other = doc.addObject("Part::Feature", "Plank")
+    other.Shape = furniture.rounded_box(300.0, 80.0, 20.0, 4.0)
+    doc.recompute()
+    obj.Source = other
+    doc.recompute()
+    assert not failed(obj)
+    assert (obj.Width.Value, obj.Depth.Value, obj.Height.Value) == pytest.approx((300, 80, 20))
+    assert extents(obj.Shape.BoundBox) == pytest.approx((300, 80, 20), abs=1e-9)
+    assert "Touched" not in obj.State
