@@ -147,6 +147,10 @@ def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=N
     axes, rigid, not_prismatic = [], [], []
     for i, axis in enumerate(analysis.axes):
         moving = _rigid_solids(axis, ranges)
+        for j, centre in moving.items():
+            if math.isfinite(centre):  # the B-rep's own centre, not the tessellation's
+                box = solids[j].copy().BoundBox
+                moving[j] = 0.5 * ((box.XMin, box.YMin, box.ZMin)[i] + (box.XMax, box.YMax, box.ZMax)[i])
         kept = [solid for j, solid in enumerate(solids) if j not in moving]
         faces = [face for solid in kept for face in solid.Faces]
         vertices = np.unique([v.Point[i] for solid in kept for v in solid.Vertexes])
