@@ -43,7 +43,7 @@ test: setup
 	$(BIN)/python -m pytest -n 2 -q
 
 bench: setup
-	$(BIN)/python -m scripts.bench
+	$(BIN)/python -m scripts.evaluation
 
 # the configurator page on http://127.0.0.1:8000/ (PORT=... to change)
 web: setup

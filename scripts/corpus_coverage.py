@@ -58,6 +58,18 @@ def clean_growth(mesh, analysis, axis, growth=GROWTH):
     return reason == "clean", reason, report["normal_change_deg"]
 
 
+def naive_distortion(mesh, growth=GROWTH):
+    """Mean normal change (degrees) of plain scaling by ``growth`` along each axis."""
+    from SARWorkbench.core import distortion_report
+
+    out = []
+    for axis in range(3):
+        scale = np.ones(3)
+        scale[axis] = growth
+        out.append(distortion_report(mesh, mesh.replace(vertices=mesh.vertices * scale))["normal_change_deg"])
+    return out
+
+
 def evaluate(model_path):
     """Rows for one model: per rule and axis, clean or not, the strategy and the distortion."""
     from SARWorkbench import io
@@ -69,13 +81,14 @@ def evaluate(model_path):
         asset = io.load(model_path)
     except Exception as error:  # a load failure is a finding, not a crash of the survey
         return [{"model": str(model_path), "error": f"{type(error).__name__}: {error}"}]
+    naive = naive_distortion(asset.mesh)
     for rule, options in RULES.items():
         an = analyze(asset.mesh, **options)
         for axis in range(3):
             clean, reason, distortion = clean_growth(asset.mesh, an, axis)
             rows.append({"model": str(model_path), "rule": rule, "axis": "xyz"[axis],
                          "strategy": an.axes[axis].strategy, "clean": clean, "reason": reason,
-                         "distortion_deg": distortion})
+                         "distortion_deg": distortion, "naive_distortion_deg": naive[axis]})
     for row in rows:
         row["seconds"] = time.perf_counter() - started
     return rows

@@ -1,0 +1,189 @@
+"""`make bench`: regenerate every figure the README quotes, into out/evaluation/.
+
+Runs each measurement script (ground truth on the parametric families, coverage on the real
+corpus, texture figures, speed), collects their Markdown tables into out/evaluation/index.md and
+index.html with PNG plots (matplotlib), and prints the tables. Where the corpus is missing it
+says so and shows the rest.
+
+    python -m scripts.evaluation [--corpus DIR] [--only NAME ...]
+"""
+
+import argparse
+import contextlib
+import importlib
+import io as textio
+import json
+import platform
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+OUT = ROOT / "out" / "evaluation"
+
+
+def sections(corpus):
+    """(key, title, module, argv, plot) for every part of the report, in order."""
+    corpus_args = ["--corpus", str(corpus)]
+    return [
+        ("ground_truth", "Ground truth on the parametric families", "scripts.ground_truth", [],
+         plot_ground_truth),
+        ("coverage", "Coverage on real furniture", "scripts.corpus_coverage", corpus_args,
+         plot_coverage),
+        ("texture", "Textures: UV Jacobian kept", "scripts.texture_figures", corpus_args, None),
+        ("speed", "Speed", "scripts.bench", [], None),
+    ]
+
+
+def run_section(module_name, argv):
+    """Run a script's main(argv); returns (exit code, what it printed, what it complained)."""
+    out, err = textio.StringIO(), textio.StringIO()
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as error:
+        if error.name == module_name:
+            return None, "", f"{module_name} is not part of this checkout"
+        raise
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = module.main(argv)
+    return code or 0, out.getvalue(), err.getvalue()
+
+
+def plot_ground_truth(figures):
+    """Bar chart: Hausdorff error per family for ours, the paper's rule and naive scaling."""
+    path = OUT / "ground_truth.json"
+    if not path.exists():
+        return None
+    data = json.loads(path.read_text())
+    rows = data.get("rows") or data.get("families") or []
+    if not rows:
+        return None
+    plt = _pyplot()
+    names = [r.get("family") or r.get("name") for r in rows]
+    methods = [("ours", "ours"), ("paper", "paper's rule"), ("naive", "naive scaling")]
+    fig, ax = plt.subplots(figsize=(9, 4))
+    width = 0.27
+    for k, (key, label) in enumerate(methods):
+        values = [_first_number(r, key) for r in rows]
+        ax.bar([i + (k - 1) * width for i in range(len(rows))], values, width, label=label)
+    ax.set_xticks(range(len(rows)), names, rotation=20)
+    ax.set_ylabel("Hausdorff distance to the rebuilt truth (mm)")
+    ax.set_yscale("symlog", linthresh=0.01)
+    ax.legend()
+    ax.set_title("Resizing the base build vs rebuilding at the target size")
+    fig.tight_layout()
+    image = OUT / "ground_truth.png"
+    fig.savefig(image, dpi=110)
+    plt.close(fig)
+    return image
+
+
+def plot_coverage(figures):
+    """Clean share per category (paper vs ours) and the distortion histogram ours vs naive."""
+    path = OUT / "coverage.json"
+    if not path.exists():
+        return None
+    data = json.loads(path.read_text())
+    summary, rows = data["summary"], data["rows"]
+    plt = _pyplot()
+    import numpy as np
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.2))
+    categories = list(summary["categories"])
+    x = np.arange(len(categories))
+    for k, (rule, label) in enumerate([("paper", "paper's rule"), ("ours", "ours"),
+                                       ("ours_natural_frame", "ours, natural frame")]):
+        left.bar(x + (k - 1) * 0.27, [100 * summary["categories"][c][rule] for c in categories], 0.27, label=label)
+    left.axhline(70, color="grey", lw=0.8, ls="--")
+    left.set_xticks(x, categories, rotation=15)
+    left.set_ylabel("(model, axis) pairs growing 1.5x cleanly (%)")
+    left.legend(fontsize=8)
+    ours = [r["distortion_deg"] for r in rows if r.get("rule") == "ours" and r.get("distortion_deg") is not None]
+    naive = [r["naive_distortion_deg"] for r in rows if r.get("rule") == "ours" and "naive_distortion_deg" in r]
+    bins = np.logspace(-8, 2, 41)
+    right.hist(np.clip(ours, 1e-8, None), bins, alpha=0.7, label="ours (resizes it made)")
+    right.hist(np.clip(naive, 1e-8, None), bins, alpha=0.7, label="naive scaling")
+    right.set_xscale("log")
+    right.axvline(1.0, color="grey", lw=0.8, ls="--")
+    right.set_xlabel("area-weighted mean normal change at 1.5x (degrees)")
+    right.set_ylabel("(model, axis) pairs")
+    right.legend(fontsize=8)
+    fig.suptitle(f"{summary['models']} real furniture models (Sweet Home 3D CC0 corpus)")
+    fig.tight_layout()
+    image = OUT / "coverage.png"
+    fig.savefig(image, dpi=110)
+    plt.close(fig)
+    return image
+
+
+def _first_number(row, key):
+    value = row.get(key)
+    if isinstance(value, dict):
+        value = value.get("hausdorff_mm", value.get("max", next(iter(value.values()), 0)))
+    return float(value or 0.0)
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpus" / "sh3d-cc0",
+                        help="folder of furniture models with index.csv (default ../shared/corpus/sh3d-cc0)")
+    parser.add_argument("--only", nargs="*", help="section keys to run (ground_truth coverage texture speed)")
+    args = parser.parse_args(argv)
+    OUT.mkdir(parents=True, exist_ok=True)
+    corpus_there = (args.corpus / "index.csv").exists()
+    machine = (f"{time.strftime('%Y-%m-%d')}, {platform.node() or 'this machine'}: "
+               f"{__import__('os').cpu_count()} cores, {platform.platform()}, Python {platform.python_version()}")
+    parts = [f"# SARWorkbench evaluation\n\nMeasured {machine}."]
+    if not corpus_there:
+        parts.append(f"\n**The corpus is missing** ({args.corpus}): the coverage and corpus texture "
+                     "figures are left out. Point `--corpus DIR` at a folder of furniture models.")
+    for key, title, module, section_argv, plot in sections(args.corpus):
+        if args.only and key not in args.only:
+            continue
+        if key == "coverage" and not corpus_there:
+            parts.append(f"\n## {title}\n\nLeft out: no corpus at {args.corpus}.")
+            continue
+        started = time.time()
+        print(f"[{key}] running {module} ...", file=sys.stderr, flush=True)
+        code, printed, complained = run_section(module, section_argv)
+        seconds = time.time() - started
+        if code is None:
+            parts.append(f"\n## {title}\n\nLeft out: {complained}.")
+            continue
+        body = printed.strip() or "(no output)"
+        if code:
+            body += f"\n\n(exit code {code}: {complained.strip().splitlines()[-1] if complained.strip() else ''})"
+        image = plot(None) if plot else None
+        picture = f"\n\n![{title}]({image.name})" if image else ""
+        parts.append(f"\n## {title}\n\n{body}{picture}\n\n_{seconds:.0f} s_")
+        print(f"[{key}] done in {seconds:.0f} s", file=sys.stderr, flush=True)
+    text = "\n".join(parts) + "\n"
+    (OUT / "index.md").write_text(text)
+    write_html(text, OUT / "index.html")
+    print(text)
+    print(f"written {OUT.relative_to(ROOT)}/index.md and index.html", file=sys.stderr)
+    return 0
+
+
+def write_html(markdown_text, path):
+    from markdown_it import MarkdownIt
+
+    body = MarkdownIt("commonmark").enable("table").render(markdown_text)
+    style = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}"
+             "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px}"
+             "img{max-width:100%}code{background:#f3f3f3}")
+    path.write_text(f"<!doctype html><meta charset='utf-8'><title>SARWorkbench evaluation</title>"
+                    f"<style>{style}</style>{body}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
