@@ -334,3 +334,31 @@ def test_a_new_source_starts_at_its_own_size(doc, solid):
     assert (obj.Width.Value, obj.Depth.Value, obj.Height.Value) == pytest.approx((300, 80, 20))
     assert extents(obj.Shape.BoundBox) == pytest.approx((300, 80, 20), abs=1e-9)
     assert "Touched" not in obj.State
+
+
+def test_natural_frame_sizes_a_turned_part_along_its_own_faces(doc, rounded_shape):
+    turned = rounded_shape.copy()
+    turning = FreeCAD.Matrix()
+    turning.rotateZ(math.radians(4.0))
+    turned.transformShape(turning, True)  # drawn 4 degrees off in the geometry, not the placement
+    src = doc.addObject("Part::Feature", "Turned")
+    src.Shape = turned
+    mesh = doc.addObject("Mesh::Feature", "TurnedMesh")
+    mesh.Mesh = Mesh.Mesh(turned.tessellate(0.05))
+    doc.recompute()
+    solid, meshed = sar.make_resizable(src), sar.make_resizable(mesh)
+    for obj in (solid, meshed):
+        assert obj.Width.Value > 100.5  # own frame: the turned box's x extent
+        obj.Frame = "Natural"
+        doc.recompute()
+        assert obj.Width.Value > 100.5  # sizes are kept when only the frame changes...
+        obj.Width, obj.Depth = 100.0, 60.0  # ...and mean extents along the part's own faces now
+        doc.recompute()
+        assert not failed(obj), obj.Status
+        assert any("natural frame: turned 4.000 degrees" in n for n in obj.Notes)
+        obj.Width = 160.0
+        doc.recompute()
+        assert not failed(obj), obj.Status
+    assert solid.Shape.Volume == pytest.approx(turned.Volume + 60.0 * AREA, rel=1e-7)
+    assert meshed.Mesh.Volume == pytest.approx(mesh.Mesh.Volume + 60.0 * AREA, rel=1e-3)
+    assert solid.SlabFrame.Rotation.Angle == pytest.approx(math.radians(4.0), abs=1e-9)

@@ -71,8 +71,26 @@ def add_analysis_properties(obj, is_solid):
     obj.addProperty("App::PropertyStringList", "DisabledSlabs", "Analysis",
                     "Slabs switched off by hand, one per line as axis and number, e.g. x0 or z2 "
                     "(numbers as listed in SlabsX/SlabsY/SlabsZ)")
+    add_frame_property(obj)
     if is_solid:
         add_tessellation_properties(obj)
+
+
+FRAMES = ("Own", "Natural")
+
+
+def add_frame_property(obj):
+    obj.addProperty("App::PropertyEnumeration", "Frame", "Analysis",
+                    "Own: Width, Depth and Height are extents along the source's own x, y, z. "
+                    "Natural: the part is first turned to line its faces up with the axes (for "
+                    "parts drawn a few degrees off); sizes are then extents in that frame")
+    obj.Frame = list(FRAMES)
+    obj.Frame = "Own"
+
+
+def analysis_frame(obj):
+    """The core's frame argument for the object's Frame property."""
+    return "natural" if getattr(obj, "Frame", "Own") == "Natural" else None
 
 
 def add_tessellation_properties(obj):
@@ -114,6 +132,9 @@ def add_result_properties(obj):
     obj.addProperty("App::PropertyIntegerList", "SlabFlags", "Result",
                     "Axis * 4 + state (0 active, 1 short run, 2 switched off) of each slab box",
                     HIDDEN | OUTPUT)
+    obj.addProperty("App::PropertyPlacement", "SlabFrame", "Result",
+                    "Turns the slab boxes from the analysis frame into the object's (identity "
+                    "unless Frame is Natural)", HIDDEN | OUTPUT)
 
 
 # -- source changes ----------------------------------------------------------------------------
@@ -202,6 +223,12 @@ class Resizable:
         """Migrate objects saved by older versions: add properties they lack."""
         if not hasattr(obj, "Notes"):
             add_result_properties(obj)
+        if not hasattr(obj, "Frame"):
+            add_frame_property(obj)
+        if not hasattr(obj, "SlabFrame"):
+            obj.addProperty("App::PropertyPlacement", "SlabFrame", "Result",
+                            "Turns the slab boxes from the analysis frame into the object's",
+                            HIDDEN | OUTPUT)
         if obj.isDerivedFrom("Part::Feature") and not hasattr(obj, "LinearDeflection"):
             add_tessellation_properties(obj)
         self.version = VERSION
@@ -262,7 +289,7 @@ def analysis_key(obj):
     """What an analysis depends on: the source (document, name, revision) and the parameters."""
     source = obj.Source
     kind = "mesh" if obj.isDerivedFrom("Mesh::Feature") else "solid"
-    parameters = (obj.Epsilon, obj.ShortRun, tuple(obj.DisabledSlabs))
+    parameters = (obj.Epsilon, obj.ShortRun, tuple(obj.DisabledSlabs), getattr(obj, "Frame", "Own"))
     if hasattr(obj, "LinearDeflection"):
         parameters += (obj.LinearDeflection.Value, obj.AngularDeflection.Value)
     return kind, source.Document.Name, source.Name, source_revision(source), parameters
@@ -335,6 +362,11 @@ class _Cache:
             notes.append(f"{axis.name}: strategy {axis.strategy}, {len(axis.active_slabs)} of "
                          f"{axis.num_slabs} slab(s) stretch, min {axis.min_extent:.6g} mm")
             notes.extend(f"{axis.name}: {note}" for note in axis.notes)
+        if self.analysis.frame is not None:
+            from ..core.frame import rotation_deg
+
+            notes.insert(0, f"natural frame: turned {rotation_deg(self.analysis.frame):.3f} degrees "
+                            "from the source's axes")
         obj.Notes = notes
         obj.SourceSize = FreeCAD.Vector(*map(float, self.extents))
 
@@ -402,8 +434,9 @@ def _mapped(active, stretch, offset, x):
 class _Result:
     """A resize result ready to store: the geometry, its watertightness and a status line."""
 
-    def __init__(self, geometry, watertight, status, boxes):
+    def __init__(self, geometry, watertight, status, boxes, frame=None):
         self.geometry, self.watertight, self.status, self.boxes = geometry, watertight, status, boxes
+        self.frame = frame
 
     def store(self, obj):
         if obj.isDerivedFrom("Mesh::Feature"):
@@ -416,6 +449,27 @@ class _Result:
         corners, flags = self.boxes
         obj.SlabBoxes = [FreeCAD.Vector(*p) for pair in corners for p in pair]
         obj.SlabFlags = flags
+        if hasattr(obj, "SlabFrame"):
+            obj.SlabFrame = frame_placement(self.frame)
+
+
+def frame_placement(frame):
+    """The rotation taking analysis-frame coordinates to the object's (rows of frame are the
+    analysis axes, so it is frame transposed), as a Placement; identity for None."""
+    if frame is None:
+        return FreeCAD.Placement()
+    r = np.asarray(frame, dtype=np.float64).T
+    matrix = FreeCAD.Matrix(r[0, 0], r[0, 1], r[0, 2], 0.0, r[1, 0], r[1, 1], r[1, 2], 0.0,
+                            r[2, 0], r[2, 1], r[2, 2], 0.0, 0.0, 0.0, 0.0, 1.0)
+    return FreeCAD.Placement(matrix)
+
+
+def frame_bounds(points, frame):
+    """(2, 3) float: bounding box of points in the analysis frame."""
+    points = np.asarray(points, dtype=np.float64)
+    if frame is not None:
+        points = points @ np.asarray(frame).T
+    return np.array([points.min(axis=0), points.max(axis=0)])
 
 
 def status_line(sizes, axes, stretch):
@@ -439,7 +493,7 @@ class MeshCache(_Cache):
         self.template = dump(obj.Source.Mesh)
         self.mesh = Mesh(self.template.points(), self.template.faces())
         self.analysis = analyze(self.mesh, obj.Epsilon, obj.ShortRun,
-                                disabled=disabled_slabs(obj.DisabledSlabs))
+                                disabled=disabled_slabs(obj.DisabledSlabs), frame=analysis_frame(obj))
         self.watertight = mesh_is_watertight(self.mesh, obj.Source.Mesh)
 
     def resize(self, obj, sizes=None):
@@ -451,12 +505,18 @@ class MeshCache(_Cache):
         anchor = obj.Anchor.lower()
         stretch, offset = axis_maps(self.analysis, sizes, anchor)
         out = resize(self.mesh, self.analysis, sizes, anchor=anchor, uv="off")
-        # each axis' map is increasing, so it takes the box's corners to the new box's corners
-        bounds = mapped_bounds(self.axes, stretch, offset, self.template.bounds())
-        mesh_object = self.template.mesh_object(out.vertices, bounds)
+        frame = self.analysis.frame
+        if frame is None:
+            # each axis' map is increasing, so it takes the box's corners to the new box's corners
+            bounds = mapped_bounds(self.axes, stretch, offset, self.template.bounds())
+            mesh_object = self.template.mesh_object(out.vertices, bounds)
+        else:
+            bounds = frame_bounds(out.vertices, frame)
+            mesh_object = self.template.mesh_object(out.vertices)
         boxes = slab_boxes(self.axes, stretch, offset, bounds, disabled_slabs(obj.DisabledSlabs))
         # the map is a bijection: a watertight source gives a watertight result (DESIGN.md)
-        return _Result(mesh_object, self.watertight, status_line(sizes, self.axes, stretch), boxes)
+        return _Result(mesh_object, self.watertight, status_line(sizes, self.axes, stretch), boxes,
+                       frame)
 
 
 class ShapeCache(_Cache):
@@ -470,7 +530,7 @@ class ShapeCache(_Cache):
         self.shape_analysis = analyze_shape(
             self.shape, obj.Epsilon, obj.ShortRun, disabled=disabled_slabs(obj.DisabledSlabs),
             linear_deflection=obj.LinearDeflection.Value,
-            angular_deflection_deg=obj.AngularDeflection.Value)
+            angular_deflection_deg=obj.AngularDeflection.Value, frame=analysis_frame(obj))
         self.analysis = self.shape_analysis.analysis
 
     def resize(self, obj, sizes=None):
@@ -482,10 +542,17 @@ class ShapeCache(_Cache):
         anchor = obj.Anchor.lower()
         stretch, offset = axis_maps(self.analysis, sizes, anchor)
         shape = resize_shape(self.shape, self.shape_analysis, sizes, anchor)
-        box = shape.BoundBox
+        frame = self.analysis.frame
+        if frame is None:
+            box = shape.BoundBox
+        else:
+            from ..brep.analysis import to_frame
+
+            box = to_frame(shape, frame).BoundBox
         bounds = np.array([[box.XMin, box.YMin, box.ZMin], [box.XMax, box.YMax, box.ZMax]])
         boxes = slab_boxes(self.axes, stretch, offset, bounds, disabled_slabs(obj.DisabledSlabs))
-        return _Result(shape, shape_is_watertight(shape), status_line(sizes, self.axes, stretch), boxes)
+        return _Result(shape, shape_is_watertight(shape), status_line(sizes, self.axes, stretch),
+                       boxes, frame)
 
 
 def shape_is_watertight(shape):

@@ -9,7 +9,6 @@ events pile into one recompute when the part takes longer than a mouse move.
 
 import FreeCAD
 import FreeCADGui as Gui
-import numpy as np
 from PySide import QtCore, QtGui
 
 try:
@@ -114,6 +113,13 @@ class ResizeTaskPanel:
         grid.addWidget(self.epsilon, 0, 1)
         grid.addWidget(QtWidgets.QLabel("Short run"), 1, 0)
         grid.addWidget(self.short_run, 1, 1)
+        self.frame = QtWidgets.QComboBox()
+        if hasattr(self.obj, "Frame"):
+            self.frame.addItems(self.obj.getEnumerationsOfProperty("Frame"))
+            self.frame.setToolTip(self.obj.getDocumentationOfProperty("Frame"))
+            self.frame.currentTextChanged.connect(lambda text: self.set_property("Frame", text))
+            grid.addWidget(QtWidgets.QLabel("Frame"), 2, 0)
+            grid.addWidget(self.frame, 2, 1)
         return group
 
     def _parameter_spin(self, name, low, high, step, decimals):
@@ -163,7 +169,7 @@ class ResizeTaskPanel:
         exact solid (up to seconds). Returns False when no preview can be shown."""
         from ...core import ResizeError, resize
         from ...core.resize import axis_maps
-        from ..resizable import mapped_bounds, slab_boxes
+        from ..resizable import frame_bounds, mapped_bounds, slab_boxes
 
         vobj = self.obj.ViewObject
         if vobj is None or not hasattr(vobj.Proxy, "show_preview"):
@@ -179,7 +185,8 @@ class ResizeTaskPanel:
             moved = resize(mesh, cache.analysis, sizes, anchor=anchor, uv="off").vertices
         except ResizeError:
             return False
-        bounds = mapped_bounds(cache.axes, stretch, offset, _bounds(mesh.vertices))
+        bounds = mapped_bounds(cache.axes, stretch, offset,
+                               frame_bounds(mesh.vertices, cache.analysis.frame))
         corners, flags = slab_boxes(cache.axes, stretch, offset, bounds,
                                     disabled_slabs(self.obj.DisabledSlabs))
         vobj.Proxy.show_preview(vobj, moved, mesh.faces,
@@ -243,6 +250,8 @@ class ResizeTaskPanel:
             self.anchor.setCurrentText(self.obj.Anchor)
             self.epsilon.setValue(self.obj.Epsilon)
             self.short_run.setValue(self.obj.ShortRun)
+            if hasattr(self.obj, "Frame"):
+                self.frame.setCurrentText(self.obj.Frame)
             if self.obj.ViewObject is not None:
                 self.show_slabs.setCurrentText(self.obj.ViewObject.ShowSlabs)
             self._fill_slab_list()
@@ -296,10 +305,6 @@ class ResizeTaskPanel:
         self.doc.recompute()
         Gui.ActiveDocument.resetEdit()
         return True
-
-
-def _bounds(points):
-    return np.array([points.min(axis=0), points.max(axis=0)])
 
 
 __all__ = ["ResizeTaskPanel"]

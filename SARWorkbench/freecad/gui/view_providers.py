@@ -84,6 +84,7 @@ class ViewProviderResizable:
             return
         color = tuple(vobj.SlabColor)[:3]
         transparency = vobj.SlabTransparency / 100.0
+        root.addChild(_frame_node(obj))
         root.addChild(slab_nodes(obj.SlabBoxes, obj.SlabFlags, mode, color, transparency))
 
     # -- a quick preview while a solid's slider is dragged (the exact solid comes on release) --
@@ -121,6 +122,7 @@ class ViewProviderResizable:
         if self.slab_root is not None:
             self.slab_root.removeAllChildren()
             if mode != "None":
+                self.slab_root.addChild(_frame_node(vobj.Object))
                 self.slab_root.addChild(slab_nodes(corners, flags, mode, tuple(vobj.SlabColor)[:3],
                                                    vobj.SlabTransparency / 100.0))
 
@@ -163,6 +165,15 @@ class ViewProviderResizable:
         if source is not None and source.ViewObject is not None:
             source.ViewObject.Visibility = True
         return True
+
+
+def _frame_node(obj):
+    """A transform turning the slab boxes from the analysis frame into the object's."""
+    node = coin.SoTransform()
+    placement = getattr(obj, "SlabFrame", None)
+    if placement is not None:
+        node.rotation.setValue(*placement.Rotation.Q)
+    return node
 
 
 def _display_switch(root):
