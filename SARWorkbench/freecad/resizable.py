@@ -132,6 +132,10 @@ def add_result_properties(obj):
     obj.addProperty("App::PropertyIntegerList", "SlabFlags", "Result",
                     "Axis * 4 + state (0 active, 1 short run, 2 switched off) of each slab box",
                     HIDDEN | OUTPUT)
+    add_slab_frame_property(obj)
+
+
+def add_slab_frame_property(obj):
     obj.addProperty("App::PropertyPlacement", "SlabFrame", "Result",
                     "Turns the slab boxes from the analysis frame into the object's (identity "
                     "unless Frame is Natural)", HIDDEN | OUTPUT)
@@ -226,9 +230,7 @@ class Resizable:
         if not hasattr(obj, "Frame"):
             add_frame_property(obj)
         if not hasattr(obj, "SlabFrame"):
-            obj.addProperty("App::PropertyPlacement", "SlabFrame", "Result",
-                            "Turns the slab boxes from the analysis frame into the object's",
-                            HIDDEN | OUTPUT)
+            add_slab_frame_property(obj)
         if obj.isDerivedFrom("Part::Feature") and not hasattr(obj, "LinearDeflection"):
             add_tessellation_properties(obj)
         self.version = VERSION
