@@ -196,12 +196,16 @@ try:
             messages.append(box.text() if hasattr(box, "text") else box.windowTitle())
             box.close()
 
-    QtCore.QTimer.singleShot(800, close_message_box)
+    closer = QtCore.QTimer()  # keeps looking until the box is there, however long it takes
+    closer.setInterval(200)
+    closer.timeout.connect(close_message_box)
+    closer.start()
     count, undo = len(doc.Objects), doc.UndoCount
     Gui.Selection.clearSelection()
     Gui.Selection.addSelection(empty)
     Gui.runCommand("SAR_MakeResizable")
-    settle(1.5)
+    settle(0.5)
+    closer.stop()
     step("failure", messages=messages, objects_added=len(doc.Objects) - count,
          undo_steps_added=doc.UndoCount - undo)
     path = os.path.join(OUT, "gui-session.FCStd")
