@@ -118,3 +118,4 @@ def test_a_failing_command_reports_and_changes_nothing(session):
     assert failure["objects_added"] == 0
     assert failure["messages"] and "no triangles" in failure["messages"][0]
     assert failure["undo_steps_added"] == 0  # the transaction was aborted
+    assert data["dialogs"] == failure["messages"]  # no other dialog came up in the session

@@ -43,6 +43,18 @@ def shoot(name, width=1200, height=800):
     return path
 
 
+DIALOGS = []
+
+
+def close_dialogs():
+    from PySide import QtGui
+
+    box = QtGui.QApplication.activeModalWidget()
+    if box is not None:
+        DIALOGS.append(box.text() if hasattr(box, "text") else box.windowTitle())
+        box.close()
+
+
 def grab_window(path):
     """The main window as a picture, with the 3D view painted in (a widget grab leaves OpenGL
     views blank)."""
@@ -74,6 +86,10 @@ try:
     sys.path.insert(0, os.path.dirname(os.path.dirname(here)))
     from tests.freecad_scripts import furniture
 
+    closer = QtCore.QTimer()  # no modal box may stall the session: note its text and close it
+    closer.setInterval(200)
+    closer.timeout.connect(close_dialogs)
+    closer.start()
     Gui.getMainWindow().resize(1500, 950)
     combo = Gui.getMainWindow().findChild(QtGui.QDockWidget, "Combo View")
     if combo is not None:  # room for the task panel's sliders
@@ -188,25 +204,13 @@ try:
     # a command that fails (an empty mesh) tells the user in a message box and changes nothing
     empty = doc.addObject("Mesh::Feature", "EmptyMesh")
     doc.recompute()
-    messages = []
-
-    def close_message_box():
-        box = QtGui.QApplication.activeModalWidget()
-        if box is not None:
-            messages.append(box.text() if hasattr(box, "text") else box.windowTitle())
-            box.close()
-
-    closer = QtCore.QTimer()  # keeps looking until the box is there, however long it takes
-    closer.setInterval(200)
-    closer.timeout.connect(close_message_box)
-    closer.start()
+    seen = len(DIALOGS)
     count, undo = len(doc.Objects), doc.UndoCount
     Gui.Selection.clearSelection()
     Gui.Selection.addSelection(empty)
     Gui.runCommand("SAR_MakeResizable")
     settle(0.5)
-    closer.stop()
-    step("failure", messages=messages, objects_added=len(doc.Objects) - count,
+    step("failure", messages=DIALOGS[seen:], objects_added=len(doc.Objects) - count,
          undo_steps_added=doc.UndoCount - undo)
     path = os.path.join(OUT, "gui-session.FCStd")
     doc.saveAs(path)
@@ -222,6 +226,7 @@ try:
     reopened = shoot("freecad-sofa-reopened.png")
     step("reopened", view_provider=type(obj.ViewObject.Proxy).__name__, slab_nodes=slabs,
          width=obj.Shape.BoundBox.XLength, state=list(obj.State), screenshot=reopened)
+    result["dialogs"] = DIALOGS
     result["ok"] = True
 except Exception:
     result["error"] = traceback.format_exc()
