@@ -362,3 +362,20 @@ def test_natural_frame_sizes_a_turned_part_along_its_own_faces(doc, rounded_shap
     assert solid.Shape.Volume == pytest.approx(turned.Volume + 60.0 * AREA, rel=1e-7)
     assert meshed.Mesh.Volume == pytest.approx(mesh.Mesh.Volume + 60.0 * AREA, rel=1e-3)
     assert solid.SlabFrame.Rotation.Angle == pytest.approx(math.radians(4.0), abs=1e-9)
+
+
+def test_an_imported_step_is_a_solid_source(doc, rounded_shape, tmp_path):
+    import Import
+
+    from SARWorkbench.brep.stepfile import write_step
+
+    path = tmp_path / "part.step"
+    write_step(rounded_shape, path)
+    Import.insert(str(path), doc.Name)
+    imported = [o for o in doc.Objects if o.isDerivedFrom("Part::Feature")][-1]
+    obj = sar.make_resizable(imported)
+    obj.Depth = 90.0
+    doc.recompute()
+    assert not failed(obj)
+    area_y = furniture.rounded_box_cross_section(100.0, 40.0, 5.0)
+    assert obj.Shape.Volume == pytest.approx(rounded_shape.Volume + 30.0 * area_y, rel=1e-7)
