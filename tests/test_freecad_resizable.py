@@ -379,3 +379,21 @@ def test_an_imported_step_is_a_solid_source(doc, rounded_shape, tmp_path):
     assert not failed(obj)
     area_y = furniture.rounded_box_cross_section(100.0, 40.0, 5.0)
     assert obj.Shape.Volume == pytest.approx(rounded_shape.Volume + 30.0 * area_y, rel=1e-7)
+
+
+def test_parts_without_slabs_or_thickness_stay_valid_at_their_size(doc):
+    ball = doc.addObject("Part::Feature", "Ball")
+    ball.Shape = Part.makeSphere(10.0)  # nothing straight: no slab on any axis
+    flat = doc.addObject("Mesh::Feature", "Flat")
+    triangle = Mesh.Mesh()
+    triangle.addFacet(V(0, 0, 0), V(10, 0, 0), V(0, 10, 0))  # no thickness along z
+    flat.Mesh = triangle
+    doc.recompute()
+    sphere, sheet = sar.make_resizable(ball), sar.make_resizable(flat)
+    assert not failed(sphere) and sphere.Status.startswith("OK")
+    assert not failed(sheet) and sheet.Status.startswith("OK")
+    sphere.Width = 30.0
+    sheet.Width = 25.0
+    doc.recompute()
+    assert failed(sphere) and "Width cannot change" in sphere.Status
+    assert not failed(sheet) and sheet.Mesh.BoundBox.XLength == pytest.approx(25.0)

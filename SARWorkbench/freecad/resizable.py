@@ -19,6 +19,11 @@ import FreeCAD
 
 from ..core import AXES, ResizeError
 
+#: A size within this of the source's extent is the source's size. OCC measures extents of curved
+#: solids to ~1e-9 mm and the property editor shows 1e-6 mm at most, so an unchanged Width must
+#: not count as a resize (a flat axis, extent 0, is then simply kept).
+SAME_SIZE_MM = 1e-6
+
 #: Version of the object's properties; :meth:`Resizable.onDocumentRestored` migrates older ones.
 VERSION = 1
 
@@ -347,11 +352,13 @@ class _Cache:
         return np.array([a.extent for a in self.axes])
 
     def sizes(self, obj, sizes=None):
-        """Target sizes: the object's Width, Depth, Height, or the given ones where not None."""
+        """Target sizes: the object's Width, Depth, Height, or the given ones where not None;
+        None for an axis whose target is its current extent."""
         own = [float(getattr(obj, name).Value) for name in SIZE_NAMES]
         if sizes is not None:
             own = [own[i] if sizes[i] is None else float(sizes[i]) for i in range(3)]
-        return tuple(own)
+        return tuple(None if abs(target - extent) <= SAME_SIZE_MM else target
+                     for target, extent in zip(own, self.extents))
 
     def store_analysis(self, obj):
         disabled = disabled_slabs(obj.DisabledSlabs)
@@ -476,6 +483,7 @@ def frame_bounds(points, frame):
 
 def status_line(sizes, axes, stretch):
     parts = []
+    sizes = [axis.extent if size is None else size for size, axis in zip(sizes, axes)]
     for i, axis in enumerate(axes):
         if stretch[i]:
             parts.append(f"{SIZE_NAMES[i].lower()} {axis.extent:.6g} -> {sizes[i]:.6g} "

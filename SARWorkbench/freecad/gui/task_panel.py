@@ -174,11 +174,12 @@ class ResizeTaskPanel:
         vobj = self.obj.ViewObject
         if vobj is None or not hasattr(vobj.Proxy, "show_preview"):
             return False
-        sizes = [float(getattr(self.obj, n).Value) for n in SIZE_NAMES]
-        sizes[SIZE_NAMES.index(name)] = value
         self.pending[name] = value
         try:
             cache = self.obj.Proxy.analysis(self.obj)
+            override = [None, None, None]
+            override[SIZE_NAMES.index(name)] = value
+            sizes = cache.sizes(self.obj, override)
             anchor = self.obj.Anchor.lower()
             stretch, offset = axis_maps(cache.analysis, sizes, anchor)
             mesh = cache.analysis.mesh
