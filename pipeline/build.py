@@ -1,0 +1,115 @@
+"""Build a family, tessellate it, export it by file extension.
+
+>>> solid = build("sofa", {"width": 2100})
+>>> mesh = tessellate(solid)                 # core Mesh, welded, watertight
+>>> export(solid, "sofa.step")               # STEP, BREP, STL, 3MF, OBJ or GLB
+"""
+
+import os
+import tempfile
+from pathlib import Path
+
+from . import tol
+from .params import ParameterError
+
+#: Formats by extension. STEP and BREP keep the exact solid; the others are meshes.
+SOLID_FORMATS = ("step", "stp", "brep")
+MESH_FORMATS = ("stl", "3mf", "obj", "glb")
+FORMATS = SOLID_FORMATS + MESH_FORMATS
+
+
+def get_family(name):
+    """The :class:`~pipeline.params.Family` called name.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name, listing the known ones.
+    """
+    from .families import FAMILIES
+
+    if isinstance(name, str) and name in FAMILIES:
+        return FAMILIES[name]
+    if hasattr(name, "build") and hasattr(name, "parameters"):
+        return name
+    raise ParameterError(f"unknown family {name!r} (families: {', '.join(sorted(FAMILIES))})")
+
+
+def build(family, values=None):
+    """Build a family with some parameters given (strings or numbers), the rest at defaults.
+
+    Returns
+    -------
+    cadquery.Solid
+        One valid solid, minimum corner at the origin, size (width, depth, height) in mm.
+    """
+    family = get_family(family)
+    return family.build(family.resolve(values))
+
+
+def tessellate(solid, linear_deflection=tol.LINEAR_DEFLECTION_MM,
+               angular_deflection=tol.ANGULAR_DEFLECTION_RAD):
+    """A welded triangle mesh of a solid (a core Mesh, mm)."""
+    from SARWorkbench.core import Mesh
+    from SARWorkbench.io.step import tessellate as tessellate_shape
+
+    shape = getattr(solid, "wrapped", solid)
+    vertices, faces = tessellate_shape(shape, linear_deflection, angular_deflection)
+    return Mesh(vertices, faces)
+
+
+def output_format(path):
+    """The lower-case format of an output path, checked.
+
+    Raises
+    ------
+    ParameterError
+        For an extension that is not one of :data:`FORMATS`.
+    """
+    kind = Path(path).suffix.lower().lstrip(".")
+    if kind not in FORMATS:
+        raise ParameterError(f"cannot write {Path(path).name}: unknown format .{kind or 'none'} "
+                             f"(use one of {', '.join(FORMATS)})")
+    return "step" if kind == "stp" else kind
+
+
+def export(solid, path, mesh=None):
+    """Write a solid to path, the format from its extension, atomically.
+
+    Parameters
+    ----------
+    solid : cadquery.Solid
+    path : str or Path
+        .step/.stp and .brep write the exact solid; .stl, .3mf, .obj and .glb its tessellation.
+    mesh : core Mesh, optional
+        The tessellation to write for mesh formats (made with :func:`tessellate` when omitted).
+
+    Returns
+    -------
+    Path
+    """
+    path = Path(path)
+    kind = output_format(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise ParameterError(f"cannot write {path}: folder {folder} does not exist")
+    if kind in MESH_FORMATS:
+        from SARWorkbench.io import write_mesh
+
+        write_mesh(mesh if mesh is not None else tessellate(solid), path)
+        return path
+    handle, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=folder)
+    os.close(handle)
+    try:
+        if kind == "step":
+            ok = solid.exportStep(temp)
+            ok = int(ok) == 1  # IFSelect_RetDone
+        else:
+            ok = solid.exportBrep(temp)
+        if not ok:
+            raise OSError(f"OpenCASCADE could not write {path.name}")
+        os.replace(temp, path)
+    finally:
+        if os.path.exists(temp):
+            os.unlink(temp)
+    return path

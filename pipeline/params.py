@@ -1,0 +1,190 @@
+"""Parameters declared the way OpenSCAD's Customizer declares them, and their checking.
+
+A :class:`Parameter` has a name, a default, a unit, a range and a one-line description; a
+:class:`Family` is a named list of them with a build function. Values come from the command
+line (``-D width=1500``) or from an OpenSCAD parameter set, so they arrive as strings or
+numbers; :func:`resolve` turns them into checked numbers with the defaults filled in.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+#: The parameters every family has: overall extents along x, y and z in mm (DESIGN.md), the
+#: ones a catalogue resizes. The others describe the form (leg size, number of shelves...).
+SIZE_NAMES = ("width", "depth", "height")
+
+
+class ParameterError(ValueError):
+    """A family, parameter or value the caller got wrong; the message says what is allowed."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One Customizer parameter.
+
+    name : str
+    default : float
+    min, max : float
+        Allowed range, inclusive.
+    description : str
+        One line, shown by ``sar families``.
+    unit : str
+        "mm" for lengths, "count" for whole numbers of things.
+    """
+
+    name: str
+    default: float
+    min: float
+    max: float
+    description: str
+    unit: str = "mm"
+
+    def __post_init__(self):
+        if not self.min <= self.default <= self.max:
+            raise ValueError(f"parameter {self.name}: default {self.default} outside {self.min}..{self.max}")
+
+    @property
+    def is_integer(self):
+        return self.unit == "count"
+
+    def range_text(self):
+        unit = "" if self.is_integer else f" {self.unit}"
+        return f"{_num(self.min)}..{_num(self.max)}{unit}"
+
+    def parse(self, value, family="family"):
+        """A checked number from a string or a number.
+
+        Raises
+        ------
+        ParameterError
+            For a value that is not a number, not whole where it must be, or out of range.
+        """
+        if isinstance(value, bool):
+            raise ParameterError(f"{family}: {self.name} must be a number, got {value!r}")
+        if isinstance(value, str):
+            try:
+                number = float(value.strip())
+            except ValueError:
+                raise ParameterError(f"{family}: {self.name} must be a number, got {value!r}") from None
+        elif isinstance(value, (int, float)):
+            number = float(value)
+        else:
+            raise ParameterError(f"{family}: {self.name} must be a number, got {value!r}")
+        if not math.isfinite(number):
+            raise ParameterError(f"{family}: {self.name} must be a finite number, got {value!r}")
+        if self.is_integer:
+            if number != round(number):
+                raise ParameterError(f"{family}: {self.name} must be a whole number, got {_num(number)}")
+            number = int(round(number))
+        if not self.min <= number <= self.max:
+            raise ParameterError(f"{family}: {self.name} {_num(number)} is out of range: "
+                                 f"allowed {self.range_text()}")
+        return number
+
+    def to_dict(self):
+        data = {"default": self.default, "unit": self.unit, "min": self.min, "max": self.max,
+                "description": self.description}
+        if self.is_integer:
+            data["step"] = 1
+        return data
+
+
+@dataclass(frozen=True)
+class Family:
+    """A parametric piece of furniture.
+
+    name : str
+    description : str
+        One line.
+    parameters : tuple of Parameter
+        The first three are width, depth and height (overall extents along x, y, z, mm).
+    build : callable
+        ``build(values) -> cadquery.Solid`` with every parameter given (see :func:`resolve`);
+        the solid's bounding box has its minimum corner at the origin and its size is exactly
+        (width, depth, height).
+    scaling : str
+        What a change of width, depth and height changes and what keeps its size: the rule that
+        makes the rebuilt family the ground truth for a resize.
+    """
+
+    name: str
+    description: str
+    parameters: tuple
+    build: object = field(repr=False, compare=False)
+    scaling: str = ""
+
+    def __post_init__(self):
+        names = [p.name for p in self.parameters]
+        if tuple(names[:3]) != SIZE_NAMES:
+            raise ValueError(f"family {self.name}: the first parameters must be {', '.join(SIZE_NAMES)}")
+        if len(set(names)) != len(names):
+            raise ValueError(f"family {self.name}: duplicate parameter names")
+
+    def parameter(self, name):
+        for p in self.parameters:
+            if p.name == name:
+                return p
+        raise ParameterError(f"{self.name} has no parameter {name!r} "
+                             f"(parameters: {', '.join(p.name for p in self.parameters)})")
+
+    @property
+    def defaults(self):
+        return {p.name: p.default for p in self.parameters}
+
+    @property
+    def form_names(self):
+        """Names of the parameters that describe the form, not the overall size."""
+        return tuple(p.name for p in self.parameters if p.name not in SIZE_NAMES)
+
+    def resolve(self, values=None):
+        """Every parameter, checked: the given values (strings or numbers) over the defaults."""
+        return resolve(self, values)
+
+    def to_dict(self):
+        return {"description": self.description,
+                "parameters": {p.name: p.to_dict() for p in self.parameters},
+                "scaling": self.scaling}
+
+
+def resolve(family, values=None):
+    """Checked parameter values of a family, defaults filled in.
+
+    Parameters
+    ----------
+    family : Family
+    values : dict of str to (str or number), optional
+
+    Returns
+    -------
+    dict of str to float or int
+        In the family's parameter order.
+
+    Raises
+    ------
+    ParameterError
+        Unknown parameter, not a number, not whole, or out of range (the message gives the
+        allowed range).
+    """
+    values = dict(values or {})
+    for name in values:
+        family.parameter(name)  # raises for unknown names
+    return {p.name: p.parse(values[p.name], family.name) if p.name in values else p.default
+            for p in family.parameters}
+
+
+def parse_assignments(items):
+    """``["width=1500", "height=450"]`` (the command line's ``-D``) as a dict of strings."""
+    out = {}
+    for item in items or ():
+        name, sep, value = item.partition("=")
+        name, value = name.strip(), value.strip()
+        if not sep or not name or not value:
+            raise ParameterError(f"-D wants name=value, got {item!r}")
+        if name in out:
+            raise ParameterError(f"{name} is given twice")
+        out[name] = value
+    return out
+
+
+def _num(value):
+    return f"{value:g}" if isinstance(value, float) else str(value)
