@@ -10,8 +10,9 @@ from . import tol
 class ResizeError(ValueError):
     """Bad input or an unreachable target. The message says what was expected and what came.
 
-    For an unreachable target, ``axis`` (0, 1, 2) and ``minimum`` (the size it must exceed) or
-    ``maximum`` (the size it must stay below) are set, so callers can name the axis their way.
+    For an unreachable target ``axis`` (0, 1, 2) is set, with ``minimum`` (the size it must
+    exceed) or ``maximum`` (the size it must stay below), or neither when nothing along that axis
+    can stretch; callers can then name the axis their own way.
     """
 
     def __init__(self, message, axis=None, minimum=None, maximum=None):

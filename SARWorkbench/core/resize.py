@@ -56,7 +56,7 @@ def axis_maps(analysis, size, anchor="min"):
             raise ResizeError(
                 f"cannot resize {AXES[i]} from {axis.extent:.6g} to {target:.6g}: nothing along "
                 f"{AXES[i]} can stretch ({axis.notes[-1] if axis.notes else 'no slab'})",
-                axis=i, minimum=axis.extent)
+                axis=i)
         if target <= axis.min_extent:
             why = ("protected features take that much" if axis.fold_low <= -1.0
                    else "below it a stretched triangle would fold over")
