@@ -33,3 +33,18 @@ FRAME_VOTE_DEG = 15.0
 #: Natural frame, second pass: only faces this close to an axis refine it, so rounded edges
 #: (whose facets lean a few degrees either way, unevenly after tessellation) do not bias it.
 FRAME_REFINE_DEG = 2.0
+
+#: A triangle counts as stretched along an axis when the stretch coordinates of its corners
+#: differ by more than this share of the extent: below it the corners move together to within
+#: float noise of the clip in ``AxisAnalysis.stretch_coordinate``, so the triangle only translates.
+UV_STRETCHED = 1e-9
+
+#: Gradients that agree to this share of their island's largest gradient are one cluster when
+#: the island's rate is chosen. Float32 OBJ/GLB coordinates and UVs give ~1e-6 relative noise in
+#: a Jacobian; 1e-5 groups that noise, while a rate this far off moves a stretched triangle's
+#: Jacobian by at most ~1.5e-5 relative per unit stretch, under the 1e-4 the figures require.
+UV_SAME_GRADIENT = 1e-5
+
+#: Triangles whose Gram determinant |e1|^2 |e2|^2 - (e1.e2)^2 is below this share of
+#: (|e1|^2 |e2|^2) are slivers: their Jacobian is float noise and informs no rate.
+UV_SLIVER = 1e-12

@@ -27,25 +27,13 @@ by all vertices with its position and UV, so islands stay continuous.
 
 import numpy as np
 
+from . import tol
+
 from .components import connected_components
 from .mesh import ResizeError, face_normals, nondegenerate
 
 MODES = ("gradient", "paper")
 
-#: A triangle counts as stretched along an axis when the stretch coordinates of its corners
-#: differ by more than this share of the extent: below it the corners move together to within
-#: float noise of the clip in ``stretch_coordinate``, so the triangle only translates.
-STRETCHED = 1e-9
-
-#: Gradients that agree to this share of their island's largest gradient are one cluster when
-#: the island's rate is chosen. Float32 OBJ/GLB coordinates and UVs give ~1e-6 relative noise in
-#: a Jacobian; 1e-5 groups that noise, while a rate this far off moves a stretched triangle's
-#: Jacobian by at most ~1.5e-5 relative per unit stretch, under the 1e-4 the figures require.
-SAME_GRADIENT = 1e-5
-
-#: Triangles whose Gram determinant |e1|^2 |e2|^2 - (e1.e2)^2 is below this share of
-#: (|e1|^2 |e2|^2) are slivers: their Jacobian is float noise and informs no rate.
-SLIVER = 1e-12
 
 
 def uv_islands(mesh):
@@ -108,7 +96,7 @@ def uv_jacobians(vertices, faces, uvs):
     g12 = np.einsum("ij,ij->i", e1, e2)
     g22 = np.einsum("ij,ij->i", e2, e2)
     det = g11 * g22 - g12 * g12
-    valid = det > SLIVER * g11 * g22
+    valid = det > tol.UV_SLIVER * g11 * g22
     with np.errstate(invalid="ignore", divide="ignore"):
         inv = np.where(valid, 1.0 / det, 0.0)
     # (E^T E)^-1 E^T, rows: the dual vectors of e1 and e2 in the triangle's plane
@@ -306,7 +294,7 @@ def _gradient_rates(mesh, points, stretch, extents, uv_lambda):
     corner_u = stretch[faces]  # (m, 3 corners, 3 axes)
     spread = corner_u.max(axis=1) - corner_u.min(axis=1)  # (m, 3 axes)
     for axis in range(3):
-        stretched = spread[:, axis] > STRETCHED * extents[axis]
+        stretched = spread[:, axis] > tol.UV_STRETCHED * extents[axis]
         use = stretched & valid & solid & (np.abs(normals[:, axis]) < uv_lambda)
         if not use.any():
             continue
@@ -320,7 +308,7 @@ def _gradient_rates(mesh, points, stretch, extents, uv_lambda):
 def _dominant(g, weights, groups, num_groups):
     """Per group, the area-weighted mean of the largest cluster of gradients.
 
-    Gradients are binned on a grid of ``SAME_GRADIENT`` times the group's largest gradient;
+    Gradients are binned on a grid of ``tol.UV_SAME_GRADIENT`` times the group's largest gradient;
     a bin's score is the weight in it and its 8 neighbours (so a cluster that a grid line cuts
     in two still wins), and the mean is taken over the winning bin and its neighbours.
 
@@ -337,10 +325,10 @@ def _dominant(g, weights, groups, num_groups):
     """
     scale = np.zeros(num_groups)
     np.maximum.at(scale, groups, np.abs(g).max(axis=1))
-    step = SAME_GRADIENT * scale[groups]
+    step = tol.UV_SAME_GRADIENT * scale[groups]
     with np.errstate(invalid="ignore", divide="ignore"):
         q = np.where(step[:, None] > 0, np.rint(g / np.where(step > 0, step, 1.0)[:, None]), 0.0)
-    # |g| <= scale, so |q| <= 1 / SAME_GRADIENT < 2**17: pack (group, qu, qv) into one int64
+    # |g| <= scale, so |q| <= 1 / tol.UV_SAME_GRADIENT < 2**17: pack (group, qu, qv) into one int64
     half = 1 << 17
     q = q.astype(np.int64) + half
     key = (groups.astype(np.int64) << 36) | (q[:, 0] << 18) | q[:, 1]
