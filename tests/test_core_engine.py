@@ -240,10 +240,10 @@ def test_slightly_rotated_part_epsilon_and_natural_frame():
     from SARWorkbench.core.frame import rotation_deg
     assert rotation_deg(natural.frame) == pytest.approx(2.5, abs=0.01)
     assert natural.axis("x").strategy == "slabs"
-    np.testing.assert_allclose(natural.extents, (200, 80, 40), atol=1e-6)
+    np.testing.assert_allclose(natural.extents, (200, 80, 40), atol=1e-9)
     out = resize(turned, natural, (300, None, None))
     in_frame = out.vertices @ natural.frame.T
-    np.testing.assert_allclose(np.ptp(in_frame, axis=0), (300, 80, 40), atol=1e-6)
+    np.testing.assert_allclose(np.ptp(in_frame, axis=0), (300, 80, 40), atol=1e-9)
     assert distortion_report(turned, out)["normal_change_deg"] < 1e-6
 
 

@@ -34,8 +34,9 @@ def natural_frame(mesh, iterations=20):
     frame = np.eye(3)
     if not len(normals):
         return frame
-    # a wide cone finds the frame, a narrow one refines it without curved faces' bias
-    for cone_deg in (tol.FRAME_VOTE_DEG, tol.FRAME_REFINE_DEG):
+    # a wide cone finds the frame, narrower ones refine it without curved faces' bias; the last
+    # holds only faces that are truly flat and square, so it lands on them to float precision
+    for cone_deg in (tol.FRAME_VOTE_DEG, tol.FRAME_REFINE_DEG, tol.FRAME_EXACT_DEG):
         frame = _align(normals, areas, frame, np.cos(np.radians(cone_deg)), iterations)
     # turn only when more of the surface ends up facing an axis: a tilted backrest or roof
     # can pull the votes of a part that was aligned all along

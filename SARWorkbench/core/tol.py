@@ -34,6 +34,10 @@ FRAME_VOTE_DEG = 15.0
 #: (whose facets lean a few degrees either way, unevenly after tessellation) do not bias it.
 FRAME_REFINE_DEG = 2.0
 
+#: Natural frame, last pass: faces within this angle of an axis once the frame is refined are
+#: the part's flat, square faces (facets of a rounded edge lean a degree or more).
+FRAME_EXACT_DEG = 0.05
+
 #: A triangle counts as stretched along an axis when the stretch coordinates of its corners
 #: differ by more than this share of the extent: below it the corners move together to within
 #: float noise of the clip in ``AxisAnalysis.stretch_coordinate``, so the triangle only translates.
