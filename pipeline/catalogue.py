@@ -1,0 +1,748 @@
+"""The catalogue runner: one base model per form, a table of sizes, every variant out, checked.
+
+>>> sets = read_parameter_sets("sizes.json")             # OpenSCAD's parameter-set format
+>>> manifest = run_catalogue("sofa", sets, "out/sofas", formats=("stl", "glb"), jobs=2)
+
+Every variant is the base model resized by the engine (the paper's "one mesh per form"), never
+rebuilt. The base is a family's build at its default sizes with the set's other parameters
+(one base per distinct form), or a model file. Each variant gets its files, a manifold3d
+check, its size, a thumbnail and, for a family, its deviation from the family rebuilt at that
+size. ``DIR/manifest.json`` lists them, ``DIR/index.html`` shows them.
+
+Runs are resumable: each variant's folder holds a ``variant.json`` with a hash of everything
+that made it and the SHA-256 of each output; a variant whose record matches and whose files
+are intact is skipped. Files are written atomically. Work runs in this process, in a pool of
+processes (``jobs``) or on a Dask cluster (``scheduler``); only the parent writes files, so
+workers on other machines need no shared disk.
+"""
+
+import hashlib
+import html
+import json
+import math
+import re
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import tol
+from .params import SIZE_NAMES, ParameterError
+
+#: Bumped when what a variant's files contain changes for the same inputs (invalidates resumes).
+CATALOGUE_VERSION = 1
+
+#: Output formats of variants. Meshes come from the resized base mesh; "step" is the exact
+#: solid resize of the base solid (a family's build or a STEP input).
+MESH_OUTPUTS = ("stl", "glb", "obj", "3mf", "ply")
+OUTPUTS = MESH_OUTPUTS + ("step",)
+DEFAULT_FORMATS = ("stl", "glb")
+
+RECORD_NAME = "variant.json"
+MANIFEST_NAME = "manifest.json"
+INDEX_NAME = "index.html"
+
+
+class CatalogueError(ParameterError):
+    """Bad catalogue input (parameter sets, formats, source): one line that says what is wrong."""
+
+
+# ----------------------------------------------------------------------------- input
+
+def read_parameter_sets(path, name=None):
+    """The parameter sets of an OpenSCAD Customizer file.
+
+    Parameters
+    ----------
+    path : str or Path
+        JSON like ``{"fileFormatVersion": "1", "parameterSets": {"name": {"width": "1500"}}}``.
+    name : str, optional
+        Only this set (OpenSCAD's ``-P``).
+
+    Returns
+    -------
+    dict of str to dict
+        Set name to its parameters (values as in the file: strings or numbers), in file order.
+
+    Raises
+    ------
+    CatalogueError
+        For a missing or malformed file, or an unknown set name.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise CatalogueError(f"no such parameter file: {path}")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise CatalogueError(f"{path.name}: not a text file") from None
+    except json.JSONDecodeError as error:
+        raise CatalogueError(f"{path.name}: not valid JSON: {error.msg} at line {error.lineno} "
+                             f"column {error.colno}") from None
+    if not isinstance(data, dict) or not isinstance(data.get("parameterSets"), dict):
+        raise CatalogueError(f"{path.name}: expected OpenSCAD parameter sets: "
+                             '{"fileFormatVersion": "1", "parameterSets": {"name": {...}}}')
+    version = data.get("fileFormatVersion", "1")
+    if str(version) != "1":
+        raise CatalogueError(f"{path.name}: fileFormatVersion {version!r} is not supported (use \"1\")")
+    sets = data["parameterSets"]
+    if not sets:
+        raise CatalogueError(f"{path.name}: parameterSets is empty")
+    for set_name, values in sets.items():
+        if not isinstance(values, dict):
+            raise CatalogueError(f"{path.name}: parameter set {set_name!r} must be an object of "
+                                 f"name: value, got {type(values).__name__}")
+        for key, value in values.items():
+            if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+                raise CatalogueError(f"{path.name}: set {set_name!r}: {key} must be a number or a "
+                                     f"string holding one, got {json.dumps(value)}")
+    if name is not None:
+        if name not in sets:
+            raise CatalogueError(f"{path.name} has no parameter set {name!r} "
+                                 f"(sets: {', '.join(sets)})")
+        return {name: sets[name]}
+    return dict(sets)
+
+
+def parse_formats(formats):
+    """A tuple of output formats from "stl,glb,step" or a sequence, checked and deduplicated."""
+    if isinstance(formats, str):
+        formats = [f for f in formats.split(",")]
+    out = []
+    for fmt in formats:
+        fmt = fmt.strip().lower().lstrip(".")
+        fmt = "step" if fmt == "stp" else fmt
+        if fmt not in OUTPUTS:
+            raise CatalogueError(f"unknown output format {fmt or '(empty)'!r} (use {', '.join(OUTPUTS)})")
+        if fmt not in out:
+            out.append(fmt)
+    if not out:
+        raise CatalogueError("no output format given")
+    return tuple(out)
+
+
+def slugify(name):
+    """A file-system-safe name for a variant's folder and files."""
+    slug = re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-.")
+    return slug or "variant"
+
+
+@dataclass
+class Variant:
+    """One row of the catalogue, checked and ready to make.
+
+    name : str
+        The parameter set's name.
+    slug : str
+        Folder and file stem (unique in the catalogue).
+    parameters : dict
+        The set's values as numbers.
+    size : tuple of 3 (float or None)
+        Target extents along the analysis frame's x, y, z (None keeps an axis).
+    values : dict or None
+        For a family: every parameter (the truth is the family built with these).
+    base_key : str
+        Which base model it resizes.
+    digest : str
+        Hash of everything that makes its outputs.
+    """
+
+    name: str
+    slug: str
+    parameters: dict
+    size: tuple
+    values: dict = None
+    base_key: str = ""
+    digest: str = ""
+
+
+@dataclass
+class Plan:
+    """A checked catalogue: its source, options and variants; nothing built or written yet."""
+
+    kind: str               # "family" or "file"
+    source: str             # family name or file path
+    formats: tuple
+    up: str
+    unit: str
+    truth: bool
+    analysis_options: dict
+    variants: list
+    forms: dict = field(default_factory=dict)   # base key -> family form parameters
+    source_digest: str = ""
+
+
+def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up="z", truth=True, analysis_options=None):
+    """Check a catalogue's input completely, before anything is built or written.
+
+    Parameters
+    ----------
+    source : str or Path
+        A family name or a model file (mesh or STEP).
+    sets : dict of str to dict
+        From :func:`read_parameter_sets`.
+    formats : str or sequence of str
+    up : "z" or "y"
+        The file's up axis (decides which of y and z is depth and which is height); families
+        are z-up.
+    truth : bool
+        Measure each family variant against the family rebuilt at its size.
+    analysis_options : dict, optional
+        ``epsilon``, ``short_run``, ``frame`` for the engine's analysis.
+
+    Raises
+    ------
+    CatalogueError, ParameterError
+        Unknown family, parameter or format; values out of range; STEP output from a mesh.
+    """
+    from .build import get_family
+    from .families import FAMILIES
+
+    formats = parse_formats(formats)
+    options = {"epsilon": 0.02, "short_run": 0.2, "frame": None, **(analysis_options or {})}
+    if not sets:
+        raise CatalogueError("no parameter sets to make")
+    if up not in ("z", "y"):
+        raise CatalogueError(f"up must be z or y, got {up!r}")
+    source = str(source)
+    path = Path(source)
+    if source in FAMILIES:
+        family = get_family(source)
+        if up != "z":
+            raise CatalogueError("families are built z-up; --up y is for model files")
+        if "step" in formats:
+            _need_step_resize()
+        plan = Plan("family", source, formats, "z", "mm", bool(truth), options, [])
+        plan.source_digest = _digest({"family": source})
+        for name, given in sets.items():
+            values = family.resolve(given)
+            form = {k: values[k] for k in family.form_names}
+            key = _digest({"family": source, "form": form})[:16]
+            plan.forms[key] = form
+            size = tuple(float(values[n]) for n in SIZE_NAMES)
+            parameters = {k: values[k] for k in given}
+            plan.variants.append(Variant(name, "", parameters, size, values, key))
+    else:
+        if not path.suffix:
+            raise CatalogueError(f"unknown family {source!r} (families: {', '.join(FAMILIES)}); "
+                                 "or give a model file")
+        if not path.is_file():
+            raise CatalogueError(f"no such file: {path}")
+        from SARWorkbench.commands.common import AXIS_OF
+        from SARWorkbench.io import READ_FORMATS
+
+        kind = path.suffix.lower().lstrip(".")
+        if kind not in READ_FORMATS:
+            raise CatalogueError(f"cannot read {path.name}: unknown format .{kind} "
+                                 f"(use one of {', '.join(READ_FORMATS)})")
+        if "step" in formats:
+            if kind not in ("step", "stp"):
+                raise CatalogueError("step output needs a STEP input (the exact solid is resized, "
+                                     "not a mesh)")
+            _need_step_resize()
+        plan = Plan("file", str(path), formats, up, "", False, options, [])
+        plan.source_digest = _digest({"file": _file_digest(path), "up": up})
+        for name, given in sets.items():
+            size = [None, None, None]
+            parameters = {}
+            for key, value in given.items():
+                if key not in SIZE_NAMES:
+                    raise CatalogueError(f"set {name!r}: a model file takes only width, depth and "
+                                         f"height, not {key!r}")
+                number = _positive(value, f"set {name!r}: {key}")
+                parameters[key] = number
+                size[AXIS_OF[up][key]] = number
+            plan.variants.append(Variant(name, "", parameters, tuple(size), None, "file"))
+    used = set()
+    for variant in plan.variants:
+        slug, k = slugify(variant.name), 2
+        while slug.lower() in used:
+            slug, k = f"{slugify(variant.name)}-{k}", k + 1
+        used.add(slug.lower())
+        variant.slug = slug
+        variant.digest = _digest({
+            "version": CATALOGUE_VERSION, "source": plan.source_digest, "base": variant.base_key,
+            "parameters": variant.parameters, "size": variant.size, "formats": sorted(formats),
+            "truth": plan.truth, "analysis": {k: options[k] for k in sorted(options)}})
+    return plan
+
+
+def _need_step_resize():
+    try:
+        from SARWorkbench.brep.stepfile import resize_step_file  # noqa: F401
+    except ImportError as error:
+        raise CatalogueError(f"step output needs the exact solid resize (SARWorkbench.brep with "
+                             f"FreeCAD), which cannot be imported here: {error}") from None
+
+
+def _positive(value, what):
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise CatalogueError(f"{what} must be a number, got {value!r}") from None
+    if not math.isfinite(number) or number <= 0:
+        raise CatalogueError(f"{what} must be a positive size, got {value!r}")
+    return number
+
+
+def _digest(data):
+    return hashlib.sha256(json.dumps(data, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def _file_digest(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as stream:
+        for block in iter(lambda: stream.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+# ----------------------------------------------------------------------------- bases
+
+@dataclass
+class Base:
+    """A base model and its analysis, shipped once to every worker.
+
+    mesh : core Mesh
+    analysis : core Analysis
+    check : dict
+        manifold3d's report on the base (see :func:`SARWorkbench.watertight.check_mesh`).
+    asset : io Asset or None
+        The loaded file, whose materials and textures the variants keep.
+    step_bytes : bytes or None
+        The base solid as STEP, when step output is asked for.
+    family : str or None
+    form : dict
+        The family parameters other than the sizes.
+    """
+
+    key: str
+    mesh: object
+    analysis: object
+    check: dict
+    asset: object = None
+    step_bytes: bytes = None
+    family: str = None
+    form: dict = field(default_factory=dict)
+    up: str = "z"
+    bounds: object = None
+
+    def summary(self):
+        extent = self.analysis.extents.tolist()
+        return {"key": self.key, "family": self.family, "parameters": dict(self.form),
+                "size": extent, "watertight": self.check["is_watertight"],
+                "check": self.check["status"], "triangles": int(self.mesh.num_faces)}
+
+
+def prepare_bases(plan):
+    """Build (or load) and analyse each base model of a plan.
+
+    Returns
+    -------
+    dict of str to Base
+    """
+    from SARWorkbench.core import analyze
+    from SARWorkbench.watertight import check_mesh
+
+    bases = {}
+    options = plan.analysis_options
+    if plan.kind == "family":
+        from .build import build, export, tessellate
+
+        for key, form in plan.forms.items():
+            solid = build(plan.source, form)
+            mesh = tessellate(solid)
+            step_bytes = None
+            if "step" in plan.formats:
+                with tempfile.TemporaryDirectory(prefix="sar-base-") as folder:
+                    step_bytes = export(solid, Path(folder) / "base.step").read_bytes()
+            bases[key] = Base(key, mesh, analyze(mesh, **options), check_mesh(mesh), None, step_bytes,
+                              plan.source, dict(form), "z")
+    else:
+        from SARWorkbench.io import load
+
+        asset = load(plan.source)
+        step_bytes = Path(plan.source).read_bytes() if "step" in plan.formats else None
+        bases["file"] = Base("file", asset.mesh, analyze(asset.mesh, **options), check_mesh(asset.mesh),
+                             asset, step_bytes, None, {}, plan.up)
+        plan.unit = asset.unit or ""
+    _common_bounds(plan, bases)
+    return bases
+
+
+def _common_bounds(plan, bases):
+    """One camera box per base, big enough for its largest variant: thumbnails share a scale."""
+    import numpy as np
+
+    for key, base in bases.items():
+        if base.analysis.frame is not None:
+            continue  # sizes are in a turned frame: let each picture frame itself
+        used = np.unique(base.mesh.faces)
+        lo = base.mesh.vertices[used].min(axis=0)
+        extent = base.analysis.extents.copy()
+        for variant in plan.variants:
+            if variant.base_key == key:
+                extent = np.maximum(extent, [e if s is None else s for e, s in zip(base.analysis.extents, variant.size)])
+        base.bounds = np.array([lo, lo + extent])
+
+
+# ----------------------------------------------------------------------------- one variant
+
+def make_variant(base, variant, formats, truth=True, thumbnail=True):
+    """Resize the base to one variant's size and produce its files and checks.
+
+    Never raises for the variant's own problems: they come back as a failed record, so one
+    bad row does not stop a catalogue.
+
+    Returns
+    -------
+    record : dict
+        See :func:`run_catalogue`; files are relative to the catalogue folder.
+    files : dict of str to bytes
+        Relative path to content, for the caller to write.
+    """
+    from SARWorkbench.core import ResizeError
+
+    start = time.perf_counter()
+    record = _record(variant)
+    try:
+        files = _make(base, variant, formats, truth, thumbnail, record)
+        record["status"] = "ok"
+    except ResizeError as error:
+        files = {}
+        record.update(status="failed", error=str(error).splitlines()[0],
+                      error_kind="unreachable" if error.unreachable else "bad-input")
+    except Exception as error:  # one variant's fault is reported, the catalogue goes on
+        files = {}
+        record.update(status="failed", error=f"internal error: {type(error).__name__}: {error}".splitlines()[0],
+                      error_kind="internal")
+    if record["status"] != "ok":
+        record.update(files={}, size=None, watertight=None, deviation_mm=None, thumbnail=None)
+    record["seconds"] = round(time.perf_counter() - start, 3)
+    return record, files
+
+
+def _record(variant):
+    return {"name": variant.name, "parameters": dict(variant.parameters), "files": {}, "size": None,
+            "watertight": None, "deviation_mm": None, "status": "pending", "error": None,
+            "thumbnail": None, "parameter_hash": variant.digest}
+
+
+def _make(base, variant, formats, truth, thumbnail, record):
+    import numpy as np
+
+    from SARWorkbench.core import resize
+    from SARWorkbench.watertight import check_mesh
+
+    mesh = resize(base.mesh, base.analysis, variant.size, anchor="min")
+    check = check_mesh(mesh)
+    if base.check["is_watertight"] and not check["is_watertight"]:
+        raise RuntimeError(f"the resize broke a watertight base ({check['status']})")
+    record["watertight"] = check["is_watertight"]
+    if not base.check["is_watertight"]:
+        same = check["status"] == base.check["status"] and check["num_parts"] == base.check["num_parts"]
+        record["note"] = (f"the base is not watertight ({base.check['status']}); the variant is "
+                          + ("no worse" if same else f"reported as {check['status']}"))
+    points = base.analysis.frame_vertices(mesh.vertices)[np.unique(mesh.faces)]
+    record["size"] = [round(float(v), 6) for v in np.ptp(points, axis=0)]
+    files = {}
+    folder = variant.slug
+    with tempfile.TemporaryDirectory(prefix="sar-variant-") as scratch:
+        scratch = Path(scratch)
+        for fmt in formats:
+            target = scratch / f"{variant.slug}.{fmt}"
+            if fmt == "step":
+                from SARWorkbench.brep.stepfile import resize_step_file
+
+                source = scratch / "base.step"
+                source.write_bytes(base.step_bytes)
+                options = base.analysis.parameters
+                resize_step_file(source, target, variant.size, anchor="min", epsilon=options["epsilon"],
+                                 short_run=options["short_run"],
+                                 frame="natural" if base.analysis.frame is not None else None)
+                source.unlink()
+            elif base.asset is not None and base.asset.scene is not None:
+                from SARWorkbench.io import save
+
+                save(base.asset, mesh, target)
+            else:
+                from SARWorkbench.io import write_mesh
+
+                write_mesh(mesh, target)
+            record["files"][fmt] = f"{folder}/{target.name}"
+        for produced in sorted(scratch.iterdir()):  # OBJ brings its MTL and textures
+            files[f"{folder}/{produced.name}"] = produced.read_bytes()
+    if thumbnail:
+        from .thumbnails import thumbnail_png
+
+        name = f"{folder}/{variant.slug}.png"
+        files[name] = thumbnail_png(mesh, base.asset, base.up, base.bounds)
+        record["thumbnail"] = name
+    if truth and base.family is not None:
+        from .truth import deviation_from_truth
+
+        record["deviation_mm"] = round(deviation_from_truth(mesh, base.family, variant.values), 6)
+    return files
+
+
+# ----------------------------------------------------------------------------- running
+
+def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up="z",
+                  truth=True, force=False, analysis_options=None, progress=None, thumbnails=True):
+    """Make every variant of a catalogue into out_dir, with manifest.json and index.html.
+
+    Parameters
+    ----------
+    source : str or Path
+        A family name or a model file.
+    sets : dict of str to dict
+        Parameter sets (:func:`read_parameter_sets`).
+    out_dir : str or Path
+        Created when missing. Existing up-to-date variants are kept (resume).
+    formats : str or sequence of str
+        Any of stl, glb, obj, 3mf, ply and step.
+    jobs : int
+        Worker processes (1 runs in this process).
+    scheduler : str, optional
+        Address of a Dask distributed scheduler ("tcp://host:8786"): run there instead.
+    up, truth, analysis_options
+        See :func:`plan_catalogue`.
+    force : bool
+        Remake every variant even when its outputs are up to date.
+    progress : callable, optional
+        ``progress(event, **data)``: "start" with ``total`` and ``skipped``, then "variant"
+        with ``record`` and ``skipped`` for each variant as it is done.
+
+    Returns
+    -------
+    dict
+        The manifest: ``variants`` (each with ``name``, ``parameters``, ``files``, ``size``,
+        ``watertight``, ``deviation_mm``, ``status``, ``error``, ``thumbnail``,
+        ``parameter_hash``, ``seconds``), ``bases``, ``source``, ``kind``, ``formats``, ``unit``,
+        ``up``, ``num_variants``, ``num_failed``, ``num_skipped``.
+
+    Raises
+    ------
+    CatalogueError, ParameterError
+        For bad input, before anything is written.
+    """
+    from SARWorkbench.io import atomic_write
+
+    jobs = int(jobs)
+    if jobs < 1:
+        raise CatalogueError(f"jobs must be at least 1, got {jobs}")
+    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options)
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise CatalogueError(f"{out_dir} exists and is not a folder")
+    progress = progress or (lambda event, **data: None)
+
+    done, todo = {}, []
+    for variant in plan.variants:
+        record = None if force else _up_to_date(out_dir, variant)
+        if record is not None:
+            done[variant.slug] = record
+        else:
+            todo.append(variant)
+    progress("start", total=len(plan.variants), skipped=len(done))
+    for variant in plan.variants:
+        if variant.slug in done:
+            progress("variant", record=done[variant.slug], skipped=True)
+
+    bases = {}
+    if todo:
+        needed = {v.base_key for v in todo}
+        plan.forms = {k: f for k, f in plan.forms.items() if k in needed}
+        bases = prepare_bases(plan)
+    out_dir.mkdir(parents=True, exist_ok=True)
+
+    def finish(variant, record, files):
+        outputs = {}
+        for name, data in files.items():
+            target = out_dir / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write(target, data)
+            outputs[name] = hashlib.sha256(data).hexdigest()
+        record["outputs"] = outputs
+        (out_dir / variant.slug).mkdir(parents=True, exist_ok=True)
+        atomic_write(out_dir / variant.slug / RECORD_NAME, _json_bytes(record))
+        done[variant.slug] = record
+        progress("variant", record=record, skipped=False)
+
+    run = _run_here if jobs == 1 and not scheduler else _run_pool if not scheduler else _run_dask
+    run(todo, bases, plan, finish, jobs=jobs, scheduler=scheduler, thumbnails=thumbnails)
+
+    variants = [_public(done[v.slug]) for v in plan.variants]
+    previous = _previous_manifest(out_dir)
+    summaries = [b.summary() for b in bases.values()]
+    kept = {b["key"] for b in summaries}
+    summaries += [b for b in previous.get("bases", []) if b.get("key") not in kept
+                  and any(v.base_key == b.get("key") for v in plan.variants)]
+    unit = plan.unit or (previous.get("unit") if plan.kind == "file" else None)
+    manifest = {
+        "source": plan.source, "kind": plan.kind, "formats": list(plan.formats), "unit": unit or None,
+        "up": plan.up, "analysis": plan.analysis_options,
+        "bases": summaries,
+        "num_variants": len(variants),
+        "num_failed": sum(v["status"] != "ok" for v in variants),
+        "num_skipped": len(plan.variants) - len(todo),
+        "variants": variants,
+    }
+    atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest))
+    atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"))
+    return manifest
+
+
+def _previous_manifest(out_dir):
+    try:
+        data = json.loads((out_dir / MANIFEST_NAME).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def _public(record):
+    return {k: v for k, v in record.items() if k != "outputs"}
+
+
+def _json_bytes(data):
+    return (json.dumps(data, indent=2, allow_nan=False) + "\n").encode("utf-8")
+
+
+def _up_to_date(out_dir, variant):
+    """The stored record of a variant whose outputs are intact and made from the same inputs."""
+    path = out_dir / variant.slug / RECORD_NAME
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if record.get("status") != "ok" or record.get("parameter_hash") != variant.digest:
+        return None
+    outputs = record.get("outputs") or {}
+    if not outputs:
+        return None
+    for name, digest in outputs.items():
+        target = out_dir / name
+        if not target.is_file() or _file_digest(target) != digest:
+            return None
+    return record
+
+
+def _run_here(todo, bases, plan, finish, thumbnails=True, **_):
+    for variant in todo:
+        record, files = make_variant(bases[variant.base_key], variant, plan.formats, plan.truth, thumbnails)
+        finish(variant, record, files)
+
+
+#: Bases of the catalogue in a worker process, set once by the pool's initializer.
+_WORKER_BASES = {}
+
+
+def _init_worker(bases):
+    _WORKER_BASES.clear()
+    _WORKER_BASES.update(bases)
+
+
+def _run_in_worker(variant, formats, truth, thumbnails):
+    return make_variant(_WORKER_BASES[variant.base_key], variant, formats, truth, thumbnails)
+
+
+def _run_pool(todo, bases, plan, finish, jobs=2, thumbnails=True, **_):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    # spawn: OpenCASCADE, VTK and FreeCAD do not survive a fork of a process that loaded them
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=min(jobs, len(todo)) or 1, mp_context=context,
+                             initializer=_init_worker, initargs=(bases,)) as pool:
+        futures = {pool.submit(_run_in_worker, v, plan.formats, plan.truth, thumbnails): v for v in todo}
+        for future in as_completed(futures):
+            variant = futures[future]
+            try:
+                record, files = future.result()
+            except Exception as error:  # the worker died: report the variant, go on
+                record, files = _lost(variant, error), {}
+            finish(variant, record, files)
+
+
+def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
+    from distributed import Client, as_completed
+
+    with Client(scheduler, set_as_default=False) as client:
+        shipped = {key: client.scatter(base, broadcast=True) for key, base in bases.items()}
+        futures = {}
+        for variant in todo:
+            future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
+                                   plan.truth, thumbnails, pure=False, key=f"sar-variant-{variant.digest[:24]}")
+            futures[future] = variant
+        for future in as_completed(futures):
+            variant = futures[future]
+            try:
+                record, files = future.result()
+            except Exception as error:
+                record, files = _lost(variant, error), {}
+            finish(variant, record, files)
+
+
+def _lost(variant, error):
+    record = _record(variant)
+    record.update(status="failed", error=f"worker failed: {type(error).__name__}: {error}".splitlines()[0],
+                  error_kind="internal", seconds=None)
+    return record
+
+
+# ----------------------------------------------------------------------------- index page
+
+def index_html(manifest):
+    """A self-contained page with one card per variant (thumbnail, size, checks, files)."""
+    unit = manifest.get("unit") or ""
+    cards = []
+    for v in manifest["variants"]:
+        esc = html.escape
+        if v["status"] == "ok":
+            picture = (f'<img src="{esc(v["thumbnail"])}" alt="{esc(v["name"])}" width="320" height="240">'
+                       if v.get("thumbnail") else '<div class="none">no picture</div>')
+            size = " &times; ".join(f"{x:.6g}" for x in v["size"]) + (f" {esc(unit)}" if unit else "")
+            checks = [f'<span class="{"ok" if v["watertight"] else "bad"}">'
+                      f'{"watertight" if v["watertight"] else "not watertight"}</span>']
+            if v.get("deviation_mm") is not None:
+                good = v["deviation_mm"] <= tol.TRUTH_TOLERANCE_MM
+                checks.append(f'<span class="{"ok" if good else "bad"}">deviation from the rebuilt '
+                              f'truth {v["deviation_mm"]:.4f} mm</span>')
+            if v.get("note"):
+                checks.append(f'<span class="bad">{esc(v["note"])}</span>')
+            links = " ".join(f'<a href="{esc(path)}">{esc(fmt.upper())}</a>' for fmt, path in v["files"].items())
+            body = (f"{picture}<p class='size'>{size}</p><p>{'<br>'.join(checks)}</p><p>{links}</p>")
+        else:
+            body = f'<div class="none">failed</div><p class="bad">{esc(v.get("error") or "")}</p>'
+        params = ", ".join(f"{esc(k)} {_num(val)}" for k, val in v["parameters"].items()) or "base size"
+        cards.append(f'<div class="card"><h2>{esc(v["name"])}</h2><p class="params">{params}</p>{body}</div>')
+    failed = manifest["num_failed"]
+    summary = (f"{manifest['num_variants']} variant(s) of {html.escape(str(manifest['source']))}"
+               + (f", {failed} failed" if failed else ""))
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>Catalogue: {html.escape(Path(str(manifest['source'])).name)}</title>
+<style>
+body {{ font-family: sans-serif; margin: 1.5em; background: #f4f4f2; color: #222; }}
+.grid {{ display: flex; flex-wrap: wrap; gap: 1em; }}
+.card {{ background: #fff; border-radius: 6px; padding: 0.8em; width: 330px; box-shadow: 0 1px 3px #0002; }}
+.card h2 {{ font-size: 1.05em; margin: 0 0 0.3em; }}
+.card img {{ display: block; background: #fff; }}
+.params {{ color: #555; font-size: 0.85em; }}
+.size {{ font-weight: bold; }}
+.ok {{ color: #17692d; }} .bad {{ color: #a3201b; }}
+.none {{ width: 320px; height: 240px; display: flex; align-items: center; justify-content: center;
+  background: #eee; color: #888; }}
+</style></head><body>
+<h1>{summary}</h1>
+<p>Formats: {html.escape(", ".join(manifest["formats"]))}. Every variant is the base model resized
+by structure-aware resizing; see manifest.json for the numbers.</p>
+<div class="grid">
+{chr(10).join(cards)}
+</div></body></html>
+"""
+
+
+def _num(value):
+    return f"{value:g}" if isinstance(value, float) else str(value)

@@ -1,0 +1,214 @@
+"""`sar families`, `sar generate`, `sar catalogue`: the parametric pipeline on the command line."""
+
+import argparse
+import sys
+from pathlib import Path
+
+EPILOG_GENERATE = """\
+examples:
+  sar generate sofa -D width=2100 -o sofa.step
+  sar generate bookcase -D height=2000 -D shelves=5 -o bookcase.stl
+
+The format follows OUT's extension: step (or stp) and brep keep the exact solid; stl, 3mf,
+obj and glb write its tessellation (watertight). Sizes are in mm; see sar families for each
+family's parameters and ranges.
+"""
+
+EPILOG_CATALOGUE = """\
+examples:
+  sar catalogue sofa -p sofa-sizes.json -o out/sofas --jobs 2
+  sar catalogue sofa -p sofa-sizes.json -P compact -o out/sofas --formats stl,glb,step
+  sar catalogue chair.obj --up y -p chair-sizes.json -o out/chairs
+
+SETS.json is OpenSCAD's parameter-set format:
+  {"fileFormatVersion": "1", "parameterSets": {"compact": {"width": "1800"}, ...}}
+With a FAMILY the base is the family's build at its default sizes (with each set's other
+parameters); with a model file, sets give only width, depth and height, in the file's units.
+Every variant is the base resized, never rebuilt. Up-to-date variants are skipped on a rerun.
+Exit code 0 when every variant was made, 3 when some could not reach their size, 1 otherwise.
+"""
+
+
+def register(commands):
+    p = commands.add_parser(
+        "families", help="list the parametric furniture families and their parameters",
+        description="The parametric families the pipeline builds (cadquery), with each "
+        "parameter's default, unit, range and meaning (OpenSCAD Customizer style).",
+        epilog="example: sar families --json > families.json")
+    p.add_argument("--json", action="store_true", help="print JSON for scripts instead of a table")
+    p.set_defaults(run=run_families)
+
+    p = commands.add_parser(
+        "generate", help="build a parametric family and write it (STEP, BREP, STL, 3MF, OBJ, GLB)",
+        description="Build a family with some parameters set (the others at their defaults) and "
+        "write it; the format follows the output's extension.",
+        epilog=EPILOG_GENERATE, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("family", metavar="FAMILY", help="a family name (see sar families)")
+    p.add_argument("-D", dest="define", action="append", default=[], metavar="NAME=VALUE",
+                   help="set a parameter, e.g. -D width=1500 (repeat for more)")
+    p.add_argument("-o", "--output", metavar="OUT", required=True, help="file to write")
+    p.set_defaults(run=run_generate)
+
+    p = commands.add_parser(
+        "catalogue", help="make every size of a catalogue from one base model",
+        description="Resize one base model (a family's build or a model file) to every "
+        "parameter set of SETS.json, check each variant and write DIR/manifest.json and "
+        "DIR/index.html.",
+        epilog=EPILOG_CATALOGUE, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("source", metavar="FAMILY|IN", help="a family name or a model file (mesh or STEP)")
+    p.add_argument("-p", dest="sets", metavar="SETS.json", required=True,
+                   help="parameter sets in OpenSCAD's format")
+    p.add_argument("-P", dest="set_name", metavar="NAME", help="make only this parameter set")
+    p.add_argument("-o", "--output", metavar="DIR", required=True, help="folder for the catalogue")
+    p.add_argument("--formats", default="stl,glb", metavar="LIST",
+                   help="comma-separated: stl, glb, obj, 3mf, ply, step (default stl,glb)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (default 1)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on a Dask distributed scheduler (e.g. tcp://10.0.0.5:8786) instead")
+    p.add_argument("--no-truth", dest="truth", action="store_false",
+                   help="for a family, skip measuring each variant against the family rebuilt at "
+                   "its size (faster)")
+    p.add_argument("--force", action="store_true", help="remake variants even when up to date")
+    p.add_argument("--json", action="store_true", help="print the manifest as JSON when done")
+    from SARWorkbench.commands.common import add_analysis, add_up
+
+    add_up(p)
+    add_analysis(p)
+    p.set_defaults(run=run_catalogue)
+
+
+def _usage(error):
+    from SARWorkbench.cli import UsageError
+
+    return UsageError(str(error))
+
+
+def run_families(args):
+    from SARWorkbench.cli import print_json
+
+    from .families import FAMILIES
+
+    if args.json:
+        print_json({name: family.to_dict() for name, family in FAMILIES.items()})
+        return 0
+    for name, family in FAMILIES.items():
+        print(f"{name}: {family.description}")
+        for p in family.parameters:
+            unit = "" if p.is_integer else p.unit
+            default = f"{p.default:g} {unit}".rstrip()
+            print(f"  {p.name:20s} {default:>10s}   {p.range_text():18s} {p.description}")
+        print()
+    print("Set parameters with sar generate FAMILY -D name=value; width, depth and height are the "
+          "overall extents along x, y and z.")
+    return 0
+
+
+def run_generate(args):
+    from SARWorkbench.commands.common import progress
+
+    from .build import MESH_FORMATS, build, export, get_family, output_format, tessellate
+    from .params import ParameterError, parse_assignments
+
+    try:
+        family = get_family(args.family)
+        values = family.resolve(parse_assignments(args.define))
+        kind = output_format(args.output)
+    except ParameterError as error:
+        raise _usage(error) from None
+    out = Path(args.output)
+    if not (out.parent if str(out.parent) else Path(".")).is_dir():
+        raise _usage(f"cannot write {out}: folder {out.parent} does not exist")
+    with progress(f"building {family.name}") as status:
+        solid = build(family, values)
+        if kind in MESH_FORMATS:
+            from SARWorkbench.watertight import check_mesh
+
+            status("tessellating")
+            mesh = tessellate(solid)
+            report = check_mesh(mesh)
+            if not report["is_watertight"]:
+                raise RuntimeError(f"the tessellation of {family.name} is not watertight "
+                                   f"({report['status']}); nothing written")
+            status(f"writing {out.name}")
+            export(solid, out, mesh=mesh)
+            what = f"{mesh.num_faces:,} triangles, watertight"
+        else:
+            status(f"writing {out.name}")
+            export(solid, out)
+            what = "one valid solid" if solid.isValid() else "solid NOT valid"
+    size = " x ".join(f"{values[n]:g}" for n in ("width", "depth", "height"))
+    print(f"wrote {out}: {family.name} {size} mm, {what}")
+    return 0
+
+
+def run_catalogue(args):
+    from SARWorkbench.cli import print_json
+    from SARWorkbench.commands.common import analysis_options
+
+    from .catalogue import plan_catalogue, read_parameter_sets, run_catalogue as run
+    from .params import ParameterError
+
+    if args.jobs < 1:
+        raise _usage(f"--jobs must be at least 1, got {args.jobs}")
+    try:
+        sets = read_parameter_sets(args.sets, args.set_name)
+        options = analysis_options(args)
+        plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options)  # all checks first
+    except ParameterError as error:
+        raise _usage(error) from None
+    reporter = _Reporter(enabled=sys.stderr.isatty())
+    with reporter:
+        manifest = run(args.source, sets, args.output, formats=args.formats, jobs=args.jobs,
+                       scheduler=args.scheduler, up=args.up, truth=args.truth, force=args.force,
+                       analysis_options=options, progress=reporter)
+    if args.json:
+        print_json(manifest)
+    else:
+        ok = manifest["num_variants"] - manifest["num_failed"]
+        extra = f", {manifest['num_skipped']} up to date" if manifest["num_skipped"] else ""
+        deviations = [v["deviation_mm"] for v in manifest["variants"] if v.get("deviation_mm") is not None]
+        worst = f"; largest deviation from the rebuilt truth {max(deviations):.4f} mm" if deviations else ""
+        print(f"{ok} of {manifest['num_variants']} variant(s) in {args.output}{extra}{worst}")
+        print(f"open {Path(args.output) / 'index.html'} to see them")
+    failed = [v for v in manifest["variants"] if v["status"] != "ok"]
+    if not failed:
+        return 0
+    return 3 if all(v.get("error_kind") == "unreachable" for v in failed) else 1
+
+
+class _Reporter:
+    """Progress of a catalogue: a rich progress bar on a terminal, failures as lines on stderr."""
+
+    def __init__(self, enabled):
+        self.enabled = enabled
+        self.bar = None
+        self.task = None
+
+    def __enter__(self):
+        if self.enabled:
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self.bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                                TimeRemainingColumn(), console=Console(stderr=True), transient=True)
+            self.bar.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.__exit__(*exc)
+        return False
+
+    def __call__(self, event, **data):
+        if event == "start" and self.bar is not None:
+            self.task = self.bar.add_task("variants", total=data["total"])
+        elif event == "variant":
+            record = data["record"]
+            if self.bar is not None:
+                self.bar.update(self.task, advance=1, description=record["name"])
+            if record["status"] != "ok":
+                message = f"variant {record['name']}: failed: {record['error']}"
+                if self.bar is not None:
+                    self.bar.console.print(message, markup=False, highlight=False)
+                else:
+                    print(message, file=sys.stderr)
