@@ -410,7 +410,10 @@ def make_variant(base, variant, formats, truth=True, thumbnail=True):
         record["status"] = "ok"
     except ResizeError as error:
         files = {}
-        record.update(status="failed", error=str(error).splitlines()[0],
+        message = str(error).splitlines()[0]
+        if error.axis is not None and base.analysis.frame is None:
+            message = f"{_size_name(error.axis, base.up)} {variant.size[error.axis]:g}: {message}"
+        record.update(status="failed", error=message,
                       error_kind="unreachable" if error.unreachable else "bad-input")
     except Exception as error:  # one variant's fault is reported, the catalogue goes on
         files = {}
@@ -420,6 +423,12 @@ def make_variant(base, variant, formats, truth=True, thumbnail=True):
         record.update(files={}, size=None, watertight=None, deviation_mm=None, thumbnail=None)
     record["seconds"] = round(time.perf_counter() - start, 3)
     return record, files
+
+
+def _size_name(axis, up):
+    from SARWorkbench.commands.common import size_names
+
+    return size_names(up)[axis]
 
 
 def _record(variant):
@@ -457,9 +466,10 @@ def _make(base, variant, formats, truth, thumbnail, record):
                 source = scratch / "base.step"
                 source.write_bytes(base.step_bytes)
                 options = base.analysis.parameters
-                resize_step_file(source, target, variant.size, anchor="min", epsilon=options["epsilon"],
-                                 short_run=options["short_run"],
-                                 frame="natural" if base.analysis.frame is not None else None)
+                record["step_report"] = resize_step_file(
+                    source, target, variant.size, anchor="min", epsilon=options["epsilon"],
+                    short_run=options["short_run"],
+                    frame="natural" if base.analysis.frame is not None else None)
                 source.unlink()
             elif base.asset is not None and base.asset.scene is not None:
                 from SARWorkbench.io import save
@@ -479,9 +489,19 @@ def _make(base, variant, formats, truth, thumbnail, record):
         files[name] = thumbnail_png(mesh, base.asset, base.up, base.bounds)
         record["thumbnail"] = name
     if truth and base.family is not None:
-        from .truth import deviation_from_truth
+        from .build import build, tessellate
+        from .truth import hausdorff
 
-        record["deviation_mm"] = round(deviation_from_truth(mesh, base.family, variant.values), 6)
+        rebuilt = tessellate(build(base.family, variant.values))
+        record["deviation_mm"] = round(hausdorff(mesh, rebuilt, tol.CATALOGUE_SAMPLES), 6)
+        if "step" in formats:
+            from SARWorkbench.io.step import load_step
+
+            with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
+                path = Path(scratch) / "variant.step"
+                path.write_bytes(files[record["files"]["step"]])
+                solid = load_step(path, tol.LINEAR_DEFLECTION_MM, tol.ANGULAR_DEFLECTION_RAD).mesh
+            record["step_deviation_mm"] = round(hausdorff(solid, rebuilt, tol.CATALOGUE_SAMPLES), 6)
     return files
 
 
@@ -675,7 +695,7 @@ def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
             future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
                                    plan.truth, thumbnails, pure=False, key=f"sar-variant-{variant.digest[:24]}")
             futures[future] = variant
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=client.loop):
             variant = futures[future]
             try:
                 record, files = future.result()
@@ -709,6 +729,10 @@ def index_html(manifest):
                 good = v["deviation_mm"] <= tol.TRUTH_TOLERANCE_MM
                 checks.append(f'<span class="{"ok" if good else "bad"}">deviation from the rebuilt '
                               f'truth {v["deviation_mm"]:.4f} mm</span>')
+            if v.get("step_deviation_mm") is not None:
+                good = v["step_deviation_mm"] <= tol.TRUTH_TOLERANCE_MM
+                checks.append(f'<span class="{"ok" if good else "bad"}">STEP: deviation '
+                              f'{v["step_deviation_mm"]:.4f} mm</span>')
             if v.get("note"):
                 checks.append(f'<span class="bad">{esc(v["note"])}</span>')
             links = " ".join(f'<a href="{esc(path)}">{esc(fmt.upper())}</a>' for fmt, path in v["files"].items())

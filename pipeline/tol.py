@@ -16,6 +16,10 @@ ANGULAR_DEFLECTION_RAD = 0.2
 #: about a second.
 HAUSDORFF_SAMPLES = 200_000
 
+#: Probes per mesh for a catalogue variant's deviation: a check per variant, so a quarter of
+#: the benchmark's probes (a 2 m sofa about every 10 mm; a few tenths of a second).
+CATALOGUE_SAMPLES = 50_000
+
 #: Ground truth "near zero" (mm): the deviation SAR must stay under on every family, twice the
 #: tessellation's chord deviation (each mesh may be off the true surface by one).
 TRUTH_TOLERANCE_MM = 2 * LINEAR_DEFLECTION_MM

@@ -126,15 +126,30 @@ def fuse(*solids):
     return solid
 
 
+def exact_bounds(shape):
+    """(xmin, ymin, zmin), (xmax, ymax, zmax) of a shape from its exact geometry (mm).
+
+    Never from a tessellation the shape may carry (cadquery's BoundingBox uses one when there
+    is one, which is off by up to the chord deviation).
+    """
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(getattr(shape, "wrapped", shape), box, False, False)
+    x0, y0, z0, x1, y1, z1 = box.Get()
+    return (x0, y0, z0), (x1, y1, z1)
+
+
 def place_at_origin(solid, size):
     """Move a solid so its bounding box starts at the origin and check its size (mm).
 
     The families build in their own convenient coordinates; the contract is that the minimum
     corner is the origin and the extents are exactly (width, depth, height).
     """
-    bb = solid.BoundingBox(tolerance=1e-6)
-    moved = solid.translate(cq.Vector(-bb.xmin, -bb.ymin, -bb.zmin))
-    got = (bb.xlen, bb.ylen, bb.zlen)
+    lo, hi = exact_bounds(solid)
+    moved = solid.translate(cq.Vector(-lo[0], -lo[1], -lo[2]))
+    got = tuple(h - l for l, h in zip(lo, hi))
     for name, want, have in zip(("width", "depth", "height"), size, got):
         # the optimal bounding box of curved faces is exact to well under a micrometre
         if not math.isclose(want, have, rel_tol=0, abs_tol=1e-3):
