@@ -23,12 +23,14 @@ COMMAND_MODULES = (
 
 EPILOG = """\
 examples:
-  sar analyze sofa.obj --up y                 what stretches, what stays, per axis
-  sar resize sofa.obj -o wide.obj --width 260 --up y --anchor center
-  sar resize cabinet.step -o cabinet-900.step --width 900
-  sar check wide.stl                          watertight? volume, genus, parts
-  sar families                                parametric furniture you can build
-  sar generate sofa -D width=2100 -o sofa.step
+  sar generate sofa -D width=2100 -o sofa.step        build a parametric sofa (mm)
+  sar analyze sofa.step                               what stretches, what stays, per axis
+  sar resize sofa.step -o sofa-2600.step --width 2600 --anchor center
+  sar resize sofa.step -o sofa-2600.stl --width 2600  (a mesh output: any of stl obj glb 3mf ...)
+  sar check sofa-2600.stl                             watertight? volume, genus, parts
+  sar resize couch.obj -o wide.obj --up y --width 260 (a Y-up OBJ in cm: width x, height y)
+  sar families                                        parametric furniture you can build
+  sar catalogue sofa -p sizes.json -o catalogue/      one variant per parameter set
 
 Width is x, depth is y, height is z (FreeCAD's frame); --up y is for Y-up assets (glTF, most
 OBJ from asset stores): width x, height y, depth z. Sizes are in the file's units (mm for STEP,
@@ -41,9 +43,10 @@ class UsageError(Exception):
 
 
 class ArgumentParser(argparse.ArgumentParser):
+    """argparse with errors on one line (exit 2), pointing at the help instead of repeating it."""
+
     def error(self, message):
-        self.print_usage(sys.stderr)
-        print(f"sar: error: {message}", file=sys.stderr)
+        print(f"{self.prog}: {message} (see {self.prog} --help)", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
 
 

@@ -25,8 +25,7 @@ def one_line_error(run, code):
     assert run.returncode == code, (run.returncode, run.stdout, run.stderr)
     assert "Traceback" not in run.stderr
     lines = [line for line in run.stderr.splitlines() if line.strip()]
-    if code != 2 or not lines[0].startswith("usage:"):
-        assert len(lines) == 1, run.stderr
+    assert len(lines) == 1, run.stderr
     return lines[-1]
 
 
@@ -148,7 +147,7 @@ def test_degenerate_triangles_are_fine(tmp_path):
 def test_bad_sizes_exit_2(box_stl, tmp_path, args, fragment):
     out = tmp_path / "out.stl"
     run = sar("resize", box_stl, "-o", out, *args)
-    assert run.returncode == 2 and fragment in run.stderr and "Traceback" not in run.stderr
+    assert fragment in one_line_error(run, 2)
     assert not out.exists()
 
 
@@ -167,3 +166,59 @@ def test_unknown_formats_missing_input_same_path_and_unwritable(box_stl, tmp_pat
     message = one_line_error(sar("resize", box_stl, "-o", "/proc/sar-out.stl", "--width", 150), 2)
     assert "cannot write" in message
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_outputs_in_one_folder_keep_their_own_textures(tmp_path):
+    """Two textured OBJ variants written side by side must not share (overwrite) images."""
+    source = DATA / "chair2" / "chair2.obj"
+    out = tmp_path / "variants"
+    out.mkdir()
+    for name, width in (("narrow", 40), ("wide", 60)):
+        run = sar("resize", source, "-o", out / f"{name}.obj", "--up", "y", "--width", width)
+        assert run.returncode == 0, run.stderr
+    images = sorted(p.name for p in out.iterdir() if p.suffix.lower() in (".png", ".jpg", ".jpeg"))
+    assert images and all(p.startswith(("narrow_", "wide_")) for p in images), images
+    for name in ("narrow", "wide"):
+        mtl = (out / f"{name}.mtl").read_text()
+        for line in mtl.splitlines():
+            if line.split() and line.split()[0].startswith("map_"):
+                assert line.split()[-1].startswith(f"{name}_") and (out / line.split()[-1]).exists()
+
+
+def test_output_that_is_a_folder_leaves_nothing_behind(tmp_path):
+    folder = tmp_path / "dir.obj"
+    folder.mkdir()
+    run = sar("resize", DATA / "chair2" / "chair2.obj", "-o", folder, "--up", "y", "--width", 50)
+    assert "it is a folder" in one_line_error(run, 2)
+    assert [p.name for p in tmp_path.iterdir()] == ["dir.obj"] and not list(folder.iterdir())
+
+
+def test_refusals_speak_the_users_words():
+    run = sar("resize", COUCH, "-o", "/tmp/never-written.obj", "--up", "y", "--height", 1)
+    message = one_line_error(run, 3)
+    assert message.startswith("sar resize: cannot make the height 1:") and "above 49.39" in message
+
+
+def test_usage_errors_are_one_line(box_stl):
+    for args in (["resize", box_stl], ["resize", box_stl, "-o", "x.stl", "--width", "abc"], ["frobnicate"]):
+        message = one_line_error(sar(*args), 2)
+        assert "--help" in message
+
+
+def test_export_runtime_bad_outputs_exit_2(tmp_path):
+    for target, fragment in ((tmp_path / "none" / "x.glb", "does not exist"), ("/proc/x.glb", "cannot write"),
+                             (tmp_path, "GLB")):
+        run = sar("export-runtime", COUCH, "-o", target, "--up", "y")
+        assert fragment in one_line_error(run, 2)
+
+
+def test_step_output_onto_its_input_is_refused(tmp_path):
+    import cadquery as cq
+
+    path = tmp_path / "box.step"
+    cq.exporters.export(cq.Workplane().box(100, 50, 30).edges().fillet(5), str(path))
+    before = path.read_bytes()
+    assert "refusing to overwrite the input" in one_line_error(
+        sar("resize", path, "-o", path, "--width", 150), 2)
+    assert path.read_bytes() == before
+    assert "does not exist" in one_line_error(sar("resize", path, "-o", tmp_path / "no" / "b.step", "--width", 150), 2)

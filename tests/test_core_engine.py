@@ -344,3 +344,74 @@ def test_flat_axis_is_reported():
     assert an.axis("z").strategy == "none" and "flat" in an.axis("z").notes[0]
     out = resize(mesh, an, (2, None, None))
     np.testing.assert_allclose(out.extents[:2], (2, 1))
+
+
+def test_switching_off_a_slab_found_by_a_fallback():
+    """Slab numbers are those of the finished analysis, whatever strategy found the slabs."""
+    box = shapes.rounded_box(200, 80, 40, 4)
+    turned = shapes.rotated(box, 2.5)
+    x = analyze(turned).axis("x")
+    assert x.strategy == "epsilon" and x.num_slabs >= 1
+    off = analyze(turned, disabled={"x": list(range(x.num_slabs))}).axis("x")
+    assert off.strategy == "epsilon" and not off.can_resize
+    assert any("switched off" in note for note in off.notes)
+    with pytest.raises(ResizeError, match="nothing along x can stretch"):
+        resize(turned, analyze(turned, disabled={"x": [0]}), (300, None, None))
+
+
+def test_switching_off_the_longest_slab_does_not_wake_short_runs():
+    bar = shapes.stepped_bar()
+    x = analyze(bar, disabled={"x": [2]}).axis("x")
+    # the short run (15) stays short against the longest slab (165), switched off or not
+    assert [s.active for s in x.slabs] == [True, False, False]
+    assert x.slabs[0].ratio == 1.0
+
+
+@pytest.mark.parametrize("run, message", [
+    ((5, -5), "lo < hi"), ((400, 500), "outside"), ((float("nan"), 5), "finite"), (("a", 5), "two numbers"),
+])
+def test_bad_slabs_by_hand_are_refused(run, message):
+    with pytest.raises(ResizeError, match=message):
+        analyze(shapes.stepped_bar(), manual={"x": [run]})
+
+
+def test_a_slab_by_hand_reaching_past_the_part_is_clipped_and_extents_stay_exact():
+    bar = shapes.stepped_bar()
+    an = analyze(bar, manual={"x": [(250, 500)]})
+    out = resize(bar, an, (450, None, None))
+    np.testing.assert_allclose(out.extents[0], 450, atol=1e-9)
+    assert an.axis("x").min_extent >= 0
+
+
+def test_an_analysis_resizes_only_its_own_mesh():
+    mesh = shapes.rounded_box(100, 50, 30, 5)
+    an = analyze(mesh)
+    moved = Mesh(mesh.vertices + 1000.0, mesh.faces)
+    with pytest.raises(ResizeError, match="another mesh"):
+        resize(moved, an, (150, None, None))
+    equal = Mesh(np.array(mesh.vertices), np.array(mesh.faces))
+    np.testing.assert_allclose(resize(equal, an, (150, None, None)).extents[0], 150)
+
+
+def test_parts_too_far_from_the_origin_are_refused():
+    near = shapes.rounded_box(100, 50, 30, 5)
+    for offset in (1e12, 1e300):
+        far = Mesh(near.vertices + offset, near.faces)
+        with pytest.raises(ResizeError, match="too far from the origin"):
+            analyze(far)
+    analyze(Mesh(near.vertices + 1e6, near.faces))  # a kilometre off in mm is fine
+
+
+def test_thin_stretch_is_noted():
+    import trimesh
+
+    # two lumpy balls, a hair apart, on a flat bar: only the hair between them can stretch
+    rng = np.random.default_rng(2)
+    left, right = _lumpy_ball(rng, 50), _lumpy_ball(rng, 50)
+    left.apply_translation((-left.bounds[1][0] - 0.5, 0, 0))
+    right.apply_translation((-right.bounds[0][0] + 0.5, 0, 0))
+    bar = trimesh.creation.box(extents=(120, 10, 10))
+    both = trimesh.util.concatenate([left, right, bar])
+    x = analyze(Mesh(both.vertices, both.faces), strategies=()).axis("x")
+    assert 0 < x.active_length / x.extent < 0.02
+    assert any("of x stretches" in note and "check the result" in note for note in x.notes)

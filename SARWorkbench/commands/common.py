@@ -4,6 +4,8 @@ import contextlib
 import sys
 import time
 
+from ..core import ResizeError
+
 #: Axis index of each size name, per up axis. Width is x; depth and height follow the up axis.
 AXIS_OF = {
     "z": {"width": 0, "depth": 1, "height": 2},
@@ -67,3 +69,31 @@ def progress(message, enabled=True):
     start = time.monotonic()
     with console.status(message) as status:
         yield lambda text: status.update(f"{text} ({time.monotonic() - start:.0f} s)")
+
+
+def print_warnings(warnings):
+    """Warnings go to stderr, one line each, so stdout stays the result (or the JSON)."""
+    for warning in warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+
+
+@contextlib.contextmanager
+def size_words(up, unit):
+    """Re-word an unreachable size in the user's terms: "height 10 cm", not "y 10"."""
+    try:
+        yield
+    except ResizeError as error:
+        if error.axis is None or getattr(error, "target", None) is None:
+            raise
+        name = size_names(up)[error.axis]
+        unit = f" {unit}" if unit else ""
+        if error.minimum is not None:
+            limit = f"it must stay above {error.minimum:.6g}{unit}"
+        elif error.maximum is not None:
+            limit = f"it must stay below {error.maximum:.6g}{unit}"
+        else:
+            limit = "nothing along it can stretch"
+        why = str(error).split("(", 1)[1].rstrip(")") if "(" in str(error) else ""
+        raise ResizeError(f"cannot make the {name} {error.target:.6g}{unit}: {limit}"
+                          + (f" ({why})" if why else ""), axis=error.axis,
+                          minimum=error.minimum, maximum=error.maximum) from None

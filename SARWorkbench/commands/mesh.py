@@ -6,8 +6,8 @@ from pathlib import Path
 
 from .. import io
 from ..core import AXES, analyze, distortion_report, resize
-from .common import (AXIS_OF, add_analysis, add_up, analysis_options, progress, size_names,
-                     unit_label)
+from .common import (AXIS_OF, add_analysis, add_up, analysis_options, print_warnings, progress,
+                     size_names, size_words, unit_label)
 
 
 def register(commands):
@@ -93,8 +93,7 @@ def run_analyze(args):
         return 0
     print(f"{Path(args.input).name}: {asset.mesh.num_faces:,} triangles, {asset.num_parts or 1} part(s), "
           f"units {unit or 'as in the file (not stated)'}")
-    for warning in asset.warnings:
-        print(f"warning: {warning}")
+    print_warnings(asset.warnings)
     if an.frame is not None:
         from ..core.frame import rotation_deg
         print(f"natural frame: turned {rotation_deg(an.frame):.2f} degrees from the file's axes")
@@ -127,17 +126,21 @@ def run_resize(args):
     for name, value in requested.items():
         size[axis_of[name]] = value
     out_kind = Path(args.output).suffix.lower().lstrip(".")
+    if out_kind not in ("step", "stp"):
+        io.file_format(args.output, io.WRITE_FORMATS, "write")
+    io.check_output(args.output, args.input)  # before any work: a bad output fails fast
     if out_kind in ("step", "stp"):
         return _resize_step(args, size)
     with progress("reading") as status:
         asset, an = _load_and_analyze(args, status)
+        unit = unit_label(asset.unit)
         status("resizing")
-        out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv)
+        with size_words(args.up, unit):
+            out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv)
         status(f"writing {Path(args.output).name}")
         io.save(asset, out, args.output)
         report = distortion_report(asset.mesh, out)
     names = size_names(args.up)
-    unit = unit_label(asset.unit)
     if args.json:
         print_json({
             "input": str(args.input), "output": str(args.output), "unit": asset.unit, "up": args.up,
@@ -152,8 +155,7 @@ def run_resize(args):
             "warnings": asset.warnings,
         })
         return 0
-    for warning in asset.warnings:
-        print(f"warning: {warning}")
+    print_warnings(asset.warnings)
     for i, name in enumerate(names):
         before, after = report["extents_before"][i], report["extents_after"][i]
         if size[i] is None:
@@ -161,6 +163,7 @@ def run_resize(args):
         axis = an.axes[i]
         print(f"{name:6s} {_fmt(before, unit)} -> {_fmt(after, unit)}  "
               f"({len(axis.active_slabs)} slab(s) stretched, strategy {axis.strategy})")
+        print_warnings(f"{name}: {note}" for note in axis.notes)
     print(f"wrote {args.output}  (mean normal change {report['normal_change_deg']:.3f} deg)")
     return 0
 

@@ -5,7 +5,8 @@ from pathlib import Path
 
 from .. import io
 from ..core import analyze
-from .common import add_analysis, add_up, analysis_options, progress, size_names, unit_label
+from .common import (add_analysis, add_up, analysis_options, print_warnings, progress, size_names,
+                     unit_label)
 
 
 def register(commands):
@@ -36,11 +37,7 @@ def run_export_runtime(args):
     output = Path(args.output)
     if output.suffix.lower() != ".glb":
         raise UsageError(f"the run-time format is GLB: name the output *.glb, got {output.name}")
-    if output.exists() and output.resolve() == Path(args.input).resolve():
-        raise UsageError(f"refusing to overwrite the input {output.name}: choose another output")
-    folder = output.parent if str(output.parent) else Path(".")
-    if not folder.is_dir():
-        raise UsageError(f"cannot write {output}: folder {folder} does not exist")
+    io.check_output(output, args.input)
     with progress("reading") as status:
         status(f"reading {Path(args.input).name}")
         asset = io.load(args.input)
@@ -59,8 +56,7 @@ def run_export_runtime(args):
                     "sizes": {names[i]: a for i, a in enumerate(("x", "y", "z"))},
                     "recipe": recipe, "warnings": asset.warnings})
         return 0
-    for warning in asset.warnings:
-        print(f"warning: {warning}")
+    print_warnings(asset.warnings)
     unit = unit_label(asset.unit)
     for i, axis in enumerate(an.axes):
         print(f"{names[i]:6s} {axis.extent:.6g} {unit}".rstrip() +

@@ -10,7 +10,7 @@ Beyond the paper, when an axis has no active slab the analysis tries, in order,
 normal change at ``reference_growth`` stays within ``max_distortion_deg``), and reports which ran.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -392,7 +392,7 @@ def safe_knots(gaps, forbidden):
     return np.column_stack([lo, hi])
 
 
-def make_slabs(gaps, short_run, disabled=(), manual=(), min_gap=0.0):
+def make_slabs(gaps, short_run, manual=(), min_gap=0.0):
     """Turn free gaps (plus hand-made slabs) into :class:`Slab` objects with ratios.
 
     Parameters
@@ -400,8 +400,6 @@ def make_slabs(gaps, short_run, disabled=(), manual=(), min_gap=0.0):
     gaps : (g, 2) float
     short_run : float
         Slabs shorter than this share of the longest slab on the axis stay inactive.
-    disabled : iterable of int
-        Indices (in the returned order) of slabs switched off.
     manual : iterable of (lo, hi)
         Slabs added by hand; they override protection and are always active.
     """
@@ -419,17 +417,33 @@ def make_slabs(gaps, short_run, disabled=(), manual=(), min_gap=0.0):
         np.logical_or.at(merged_manual, owner, is_manual)
         runs, is_manual = merged, merged_manual
     lengths = runs[:, 1] - runs[:, 0]
-    off = np.zeros(len(runs), bool)
-    for index in disabled:
-        if not 0 <= int(index) < len(runs):
-            raise ResizeError(f"no slab {index} to switch off: this axis has {len(runs)} slabs")
-        off[int(index)] = True
-    longest = lengths[~off].max() if (~off).any() else 0.0
-    active = ~off & ((lengths >= short_run * longest) | is_manual) & (lengths > min_gap)
-    total = lengths[active].sum()
-    return tuple(
-        Slab(float(a), float(b), bool(on), float(length / total) if on else 0.0, bool(hand))
-        for (a, b), length, on, hand in zip(runs, lengths, active, is_manual))
+    longest = lengths.max() if len(lengths) else 0.0
+    active = ((lengths >= short_run * longest) | is_manual) & (lengths > min_gap)
+    return _with_ratios([Slab(float(a), float(b), bool(on), 0.0, bool(hand))
+                         for (a, b), on, hand in zip(runs, active, is_manual)])
+
+
+def switch_off(slabs, indices):
+    """The slabs with some switched off by hand; the others share the stretch anew.
+
+    Parameters
+    ----------
+    slabs : sequence of Slab
+    indices : iterable of int
+        Positions in ``slabs`` (as ``sar analyze`` numbers them).
+    """
+    off = set()
+    for index in indices:
+        if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or not 0 <= index < len(slabs):
+            raise ResizeError(f"no slab {index!r} to switch off: this axis has {len(slabs)} slabs "
+                              f"(numbered 0 to {len(slabs) - 1})")
+        off.add(int(index))
+    return _with_ratios([replace(s, active=s.active and k not in off) for k, s in enumerate(slabs)])
+
+
+def _with_ratios(slabs):
+    total = sum(s.length for s in slabs if s.active)
+    return tuple(replace(s, ratio=s.length / total if s.active else 0.0) for s in slabs)
 
 
 @dataclass
@@ -550,9 +564,15 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         if frame.shape != (3, 3) or not np.allclose(frame @ frame.T, np.eye(3), atol=1e-9):
             raise ResizeError("frame must be a 3x3 rotation matrix (orthonormal rows)")
     points = mesh.vertices if frame is None else mesh.vertices @ frame.T
-    normals, areas = face_normals(points, mesh.faces)
     lo = points[used].min(axis=0)
     hi = points[used].max(axis=0)
+    reach = np.maximum(np.abs(lo), np.abs(hi))
+    if (np.any((hi - lo < tol.FAR_FROM_ORIGIN * reach) & (hi > lo)) or reach.max() > tol.MAX_COORDINATE
+            or not np.all(np.isfinite(hi - lo))):
+        raise ResizeError(f"the part lies too far from the origin for its size (coordinates up to "
+                          f"{reach.max():.3g}, extents {np.round(hi - lo, 6).tolist()}): double "
+                          "precision cannot resize it exactly; move it nearer the origin first")
+    normals, areas = face_normals(points, mesh.faces)
     solid = nondegenerate(areas, float((hi - lo).max()))
     ctx = _Context(points, mesh.faces, normals, areas, solid, lo, hi)
 
@@ -583,6 +603,7 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
         return AxisAnalysis(name, lo, hi, epsilon, (), (), "none",
                             notes=(f"the part is flat along {name}: nothing to stretch",))
 
+    manual = _checked_manual(manual, name, lo, hi)
     fold_dropped = []  # epsilons whose slabs all went because triangles would fold
 
     def attempt(eps, rigid):
@@ -596,13 +617,13 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
             span_lo, span_hi = float(tri_lo[core].min()), float(tri_hi[core].max())
         ranges = merge_ranges(tri_lo[protect], tri_hi[protect], min_gap)
         gaps = free_gaps(ranges, span_lo, span_hi, min_gap)
-        slabs = make_slabs(gaps, short_run, disabled, manual, min_gap)
+        slabs = make_slabs(gaps, short_run, manual, min_gap)
         spread = False
         had_active = any(s.active for s in slabs)
         bendable = ~protect & ctx.solid
         if rigid is not None:
             bendable &= ~rigid[ctx.faces[:, 0]]
-        if fold_check and not (disabled or manual):
+        if fold_check and not len(manual):  # hand-made slabs stay where the user put them
 
             def early_folds(slabs):
                 """Triangles that would fold before the reference growth."""
@@ -618,7 +639,7 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
             if len(early) and short_run > 0:
                 # stretching the short runs too makes the map closer to uniform across triangles
                 # that span several runs, which is what keeps them from folding
-                everything = make_slabs(gaps, 0.0, disabled, manual, min_gap)
+                everything = make_slabs(gaps, 0.0, manual, min_gap)
                 if not len(early_folds(everything)):
                     slabs, early, spread = everything, early[:0], True
             for _ in range(8):
@@ -628,14 +649,14 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
                 forbidden = merge_ranges(tri_lo[early], tri_hi[early], 0.0)
                 gaps = safe_knots(gaps, forbidden)
                 gaps = gaps[gaps[:, 1] - gaps[:, 0] > min_gap]
-                slabs = make_slabs(gaps, short_run, disabled, manual, min_gap)
+                slabs = make_slabs(gaps, short_run, manual, min_gap)
                 early = early_folds(slabs)
             if had_active and not any(s.active for s in slabs):
                 fold_dropped.append(eps)
         return _Trial(ranges, slabs, bendable, spread)
 
     trial = attempt(epsilon, None)
-    if disabled or manual:
+    if len(manual):
         strategies = ()  # the user steers this axis by hand: no fallback second-guesses them
     strategy, used_eps, rigid_mask, num_rigid = "slabs", epsilon, None, 0
     distortion = (0.0, 0.0)
@@ -688,6 +709,17 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
     if trial.spread and has_active:
         notes.append("short runs stretch too: with the long runs alone, triangles spanning "
                      f"several runs would fold before {growth:g}x")
+    if len(disabled):
+        # numbered as the finished analysis shows them, whatever strategy found them
+        trial = replace(trial, slabs=switch_off(trial.slabs, disabled))
+        if has_active and not trial.has_active:
+            notes.append(f"every slab along {name} is switched off: it keeps its size")
+        has_active = trial.has_active
+    active_share = sum(s.length for s in trial.slabs if s.active) / extent
+    if has_active and active_share < tol.THIN_STRETCH:
+        slope = 1 + (growth - 1) / active_share
+        notes.append(f"only {active_share:.1%} of {name} stretches: at {growth:g}x those runs grow "
+                     f"{slope:.0f}-fold, so gaps between parts may open or bands show; check the result")
     fold = (-1.0, np.inf)
     if fold_check and has_active:
         fold = fold_limits(fold_thresholds(ctx.points, ctx.faces, ctx.normals, trial.bendable, i,
@@ -701,6 +733,23 @@ def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budg
         name, lo, hi, used_eps, tuple(map(tuple, trial.ranges.tolist())), trial.slabs, strategy, num_rigid,
         float(distortion[0]), float(distortion[1]), fold[0], fold[1], tuple(notes),
         rigid_vertices, rigid_centres)
+
+
+def _checked_manual(manual, name, lo, hi):
+    """Hand-made slabs as an (k, 2) array, clipped to the extent; nonsense is refused."""
+    runs = []
+    for run in manual:
+        try:
+            a, b = (float(v) for v in run)
+        except (TypeError, ValueError):
+            raise ResizeError(f"a slab by hand along {name} is two numbers (lo, hi), got {run!r}") from None
+        if not (np.isfinite(a) and np.isfinite(b)) or a >= b:
+            raise ResizeError(f"a slab by hand along {name} needs finite lo < hi, got ({a:g}, {b:g})")
+        if b <= lo or a >= hi:
+            raise ResizeError(f"the slab by hand ({a:g}, {b:g}) lies outside {name}'s extent "
+                              f"[{lo:.6g}, {hi:.6g}]")
+        runs.append((max(a, lo), min(b, hi)))
+    return np.array(runs, dtype=np.float64).reshape(-1, 2)
 
 
 def _rigid_parts(ctx, i):

@@ -10,16 +10,17 @@ from . import tol
 class ResizeError(ValueError):
     """Bad input or an unreachable target. The message says what was expected and what came.
 
-    For an unreachable target ``axis`` (0, 1, 2) is set, with ``minimum`` (the size it must
-    exceed) or ``maximum`` (the size it must stay below), or neither when nothing along that axis
-    can stretch; callers can then name the axis their own way.
+    For an unreachable target ``axis`` (0, 1, 2) and ``target`` are set, with ``minimum`` (the
+    size it must exceed) or ``maximum`` (the size it must stay below), or neither when nothing
+    along that axis can stretch; callers can then name the axis their own way.
     """
 
-    def __init__(self, message, axis=None, minimum=None, maximum=None):
+    def __init__(self, message, axis=None, minimum=None, maximum=None, target=None):
         super().__init__(message)
         self.axis = axis
         self.minimum = minimum
         self.maximum = maximum
+        self.target = target
 
     @property
     def unreachable(self):
@@ -142,16 +143,17 @@ def face_normals(vertices, faces):
     areas : (m,) float
         Triangle areas in the square of the mesh's unit.
     """
-    v0 = vertices[faces[:, 0]]
-    e1 = vertices[faces[:, 1]] - v0
-    e2 = vertices[faces[:, 2]] - v0
-    # cross product by hand: np.cross is several times slower on (m, 3) arrays
-    normals = np.empty_like(e1)
-    normals[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    normals[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    normals[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-    double_area = np.sqrt(np.einsum("ij,ij->i", normals, normals))
-    with np.errstate(invalid="ignore", divide="ignore"):
+    # huge coordinates overflow to inf: those rows become zero like degenerate ones
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        v0 = vertices[faces[:, 0]]
+        e1 = vertices[faces[:, 1]] - v0
+        e2 = vertices[faces[:, 2]] - v0
+        # cross product by hand: np.cross is several times slower on (m, 3) arrays
+        normals = np.empty_like(e1)
+        normals[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+        normals[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+        normals[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        double_area = np.sqrt(np.einsum("ij,ij->i", normals, normals))
         normals /= double_area[:, None]
     normals[~np.isfinite(normals).all(axis=1)] = 0.0
     return normals, 0.5 * double_area

@@ -56,18 +56,18 @@ def axis_maps(analysis, size, anchor="min"):
             raise ResizeError(
                 f"cannot resize {AXES[i]} from {axis.extent:.6g} to {target:.6g}: nothing along "
                 f"{AXES[i]} can stretch ({axis.notes[-1] if axis.notes else 'no slab'})",
-                axis=i)
+                axis=i, target=target)
         if target <= axis.min_extent:
             why = ("protected features take that much" if axis.fold_low <= -1.0
                    else "below it a stretched triangle would fold over")
             raise ResizeError(
                 f"cannot make {AXES[i]} {target:.6g}: it must stay above {axis.min_extent:.6g} ({why})",
-                axis=i, minimum=axis.min_extent)
+                axis=i, minimum=axis.min_extent, target=target)
         if target >= axis.max_extent:
             raise ResizeError(
                 f"cannot make {AXES[i]} {target:.6g}: it must stay below {axis.max_extent:.6g} "
                 f"(beyond it a stretched triangle would fold over; switching a slab off may help)",
-                axis=i, maximum=axis.max_extent)
+                axis=i, maximum=axis.max_extent, target=target)
         stretch[i] = delta / axis.active_length
         offset[i] = {"min": 0.0, "center": -0.5 * delta, "max": -delta}[anchors[i]]
     return stretch, offset
@@ -79,7 +79,7 @@ def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradien
     Parameters
     ----------
     mesh : Mesh
-        The analysed mesh (or one with the same vertices and faces).
+        The analysed mesh (or one with equal vertices and faces; any other is refused).
     analysis : Analysis
         From :func:`analyze` on this mesh.
     size : sequence of 3 (float or None)
@@ -101,9 +101,12 @@ def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradien
         raise ResizeError(f"resize needs a Mesh, got {type(mesh).__name__}")
     if not isinstance(analysis, Analysis):
         raise ResizeError(f"resize needs an Analysis from analyze(), got {type(analysis).__name__}")
-    if mesh.num_vertices != analysis.mesh.num_vertices:
-        raise ResizeError(f"the analysis is of a mesh with {analysis.mesh.num_vertices} vertices, "
-                          f"this one has {mesh.num_vertices}")
+    analysed = analysis.mesh
+    if mesh is not analysed and mesh.vertices is not analysed.vertices and not (
+            mesh.vertices.shape == analysed.vertices.shape and mesh.faces.shape == analysed.faces.shape
+            and np.array_equal(mesh.vertices, analysed.vertices) and np.array_equal(mesh.faces, analysed.faces)):
+        raise ResizeError("the analysis is of another mesh (its vertices or faces differ): "
+                          "analyze this mesh first")
     if uv not in ("gradient", "paper", "off"):
         raise ResizeError(f"unknown uv mode {uv!r}; use gradient, paper or off")
     stretch, _ = axis_maps(analysis, size, anchor)

@@ -15,6 +15,17 @@ MIN_SLAB = 1e-6
 #: most models.
 FOLD_HEIGHT = 1e-3
 
+#: Below this share of an axis' extent in active slabs, the analysis warns: at the reference
+#: growth those runs stretch more than 25-fold, which opens gaps between parts or shows bands.
+THIN_STRETCH = 0.02
+
+#: An extent below this share of the coordinates' magnitude cannot be resized exactly in double
+#: precision (about 1e-16 relative): 1e-9 keeps a resize exact to well under 1e-6 of the extent.
+FAR_FROM_ORIGIN = 1e-9
+
+#: Largest coordinate magnitude analysed: areas square lengths, and squares beyond 1e300 overflow.
+MAX_COORDINATE = 1e150
+
 #: Largest epsilon the distortion-budget strategy may raise to. Above it a triangle leans more
 #: than ~5.7 degrees off the axis; the coverage figure requires such triangles to stay rigid.
 MAX_EPSILON = 0.1

@@ -7,6 +7,7 @@ a resized mesh back with the same parts, materials, textures and vertex order.
 """
 
 import contextlib
+import contextlib
 import logging
 import os
 import re
@@ -207,7 +208,7 @@ def save(asset, mesh, path, overwrite_input=False):
     """
     path = Path(path)
     kind = file_format(path, WRITE_FORMATS, "write")
-    _check_output(path, asset.path, overwrite_input)
+    check_output(path, None if overwrite_input else asset.path)
     if mesh.num_vertices != asset.mesh.num_vertices:
         raise FileError("the mesh does not match the file it came from (vertex count differs)")
     scene = scene_with(asset, mesh)
@@ -299,15 +300,32 @@ def write_mesh(mesh, path):
 
     path = Path(path)
     kind = file_format(path, WRITE_FORMATS, "write")
-    _check_output(path, None, False)
+    check_output(path)
     _write_scene(trimesh.Scene(trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)), path, kind)
 
 
-def _check_output(path, source, overwrite_input):
+def check_output(path, source=None):
+    """Refuse an output path before anything is written.
+
+    Parameters
+    ----------
+    path : str or Path
+        Where the output goes.
+    source : str or Path, optional
+        The input: writing over it is refused (through symlinks too).
+
+    Raises
+    ------
+    FileError
+        The path is the input, a folder, or in a folder that does not exist or is not writable.
+    """
+    path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
-    if source is not None and not overwrite_input and path.exists() and path.resolve() == Path(source).resolve():
+    if source is not None and path.exists() and path.resolve() == Path(source).resolve():
         raise FileError(f"refusing to overwrite the input {path.name}: choose another output")
-    if not folder.exists():
+    if path.is_dir():
+        raise FileError(f"cannot write {path}: it is a folder")
+    if not folder.is_dir():
         raise FileError(f"cannot write {path}: folder {folder} does not exist")
     if not os.access(folder, os.W_OK):
         raise FileError(f"cannot write {path}: folder {folder} is not writable")
@@ -326,18 +344,36 @@ def _write_scene(scene, path, kind):
                 text, extras = obj_format.export_obj(scene, include_texture=True, return_texture=True,
                                                      mtl_name=mtl_name)
                 data = text.encode()
+                extras = _own_texture_names(extras, mtl_name, path.stem)
             elif kind in ("stl", "ply", "off"):
                 data = _as_bytes(scene.to_mesh().export(file_type=kind))
             else:
                 data = _as_bytes(scene.export(file_type=kind))
     except Exception as error:
         raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
-    try:
-        for name, blob in extras.items():  # textures and MTL first, the main file last
-            atomic_write(path.parent / name, _as_bytes(blob))
-        atomic_write(path, data)
-    except OSError as error:
-        raise FileError(f"cannot write {path}: {error.strerror or error}") from None
+    files = {path.parent / name: _as_bytes(blob) for name, blob in extras.items()}
+    files[path] = data  # textures and MTL first, the main file last
+    atomic_write_all(files)
+
+
+def _own_texture_names(extras, mtl_name, stem):
+    """Texture files named after the output (``stem_name``), references in the MTL to match.
+
+    trimesh names textures after their materials, so two outputs in one folder (a catalogue's
+    variants) would overwrite each other's images, or an output beside its input the input's.
+    """
+    renamed = {name: f"{stem}_{name}" for name in extras if name != mtl_name}
+    mtl = _as_bytes(extras.get(mtl_name, b"")).decode("utf-8", errors="replace")
+    lines = []
+    for line in mtl.splitlines():
+        words = line.split()
+        if len(words) >= 2 and words[0].lower() != "newmtl" and words[-1] in renamed:
+            line = line[: line.rfind(words[-1])] + renamed[words[-1]]
+        lines.append(line)
+    out = {renamed.get(name, name): blob for name, blob in extras.items() if name != mtl_name}
+    if mtl_name in extras:
+        out[mtl_name] = ("\n".join(lines) + "\n").encode()
+    return out
 
 
 def _read_umask():
@@ -354,19 +390,46 @@ def _as_bytes(data):
     return data.encode() if isinstance(data, str) else bytes(data)
 
 
+def atomic_write_all(files):
+    """Write several files so that a failure leaves none of them half-written or new.
+
+    Every file goes to a temporary name first; only when all are written are they renamed into
+    place, in the order given (put the main file last). They get the usual permissions (0666
+    less the umask), not mkstemp's private 0600.
+
+    Parameters
+    ----------
+    files : dict of Path to bytes
+
+    Raises
+    ------
+    FileError
+        When a folder cannot take a file; nothing is left behind then.
+    """
+    files = {Path(p): d for p, d in files.items()}
+    temps = []
+    try:
+        for path, data in files.items():
+            handle, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+            temps.append((temp, path))
+            with os.fdopen(handle, "wb") as stream:
+                stream.write(data)
+            os.chmod(temp, 0o666 & ~_UMASK)
+        for temp, path in temps:
+            os.replace(temp, path)
+    except OSError as error:
+        failed = next((p for t, p in temps if os.path.exists(t)), next(iter(files), ""))
+        raise FileError(f"cannot write {failed}: {error.strerror or error}") from None
+    finally:
+        for temp, _ in temps:
+            with contextlib.suppress(OSError):  # gone already, or a folder that refuses both
+                os.unlink(temp)
+
+
 def atomic_write(path, data):
     """Write bytes to a temporary file in the same folder, then rename it over path.
 
     The file gets the usual permissions (0666 less the umask), not mkstemp's private 0600.
+    Raises FileError when the folder cannot take it.
     """
-    path = Path(path)
-    handle, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-        os.chmod(temp, 0o666 & ~_UMASK)
-        os.replace(temp, path)
-    except BaseException:
-        if os.path.exists(temp):
-            os.unlink(temp)
-        raise
+    atomic_write_all({Path(path): data})
