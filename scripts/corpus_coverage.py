@@ -19,8 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
+from SARWorkbench.core.tol import THIN_STRETCH  # below it the analysis warns
+
 ROOT = Path(__file__).resolve().parent.parent
 GROWTH = 1.5
+
 RULES = {
     "paper": dict(short_run=0.0, strategies=(), fold_check=False),
     "ours": dict(),
@@ -86,8 +89,11 @@ def evaluate(model_path):
         an = analyze(asset.mesh, **options)
         for axis in range(3):
             clean, reason, distortion = clean_growth(asset.mesh, an, axis)
+            a = an.axes[axis]
+            share = a.active_length / a.extent if a.extent > 0 else 0.0
             rows.append({"model": str(model_path), "rule": rule, "axis": "xyz"[axis],
-                         "strategy": an.axes[axis].strategy, "clean": clean, "reason": reason,
+                         "strategy": a.strategy, "clean": clean, "reason": reason,
+                         "active_share": share,
                          "distortion_deg": distortion, "naive_distortion_deg": naive[axis]})
     for row in rows:
         row["seconds"] = time.perf_counter() - started
@@ -122,6 +128,10 @@ def summarise(rows):
         table["All"][row["rule"]].append(row["clean"])
         if row["rule"] == "ours":
             strategies[row["strategy"]] += 1
+            # the stricter reading: clean, and at least THIN_STRETCH of the axis does the stretching
+            broad = row["clean"] and row["active_share"] >= THIN_STRETCH
+            table[row["category"]]["ours_broad"].append(broad)
+            table["All"]["ours_broad"].append(broad)
     summary = {}
     for category in sorted(table, key=lambda c: (c == "All", c)):
         rules = table[category]
@@ -132,12 +142,13 @@ def summarise(rows):
 
 
 def markdown(summary):
-    lines = ["| category | pairs | paper's rule | ours | ours, natural frame (opt-in) |",
-             "|---|---:|---:|---:|---:|"]
+    lines = ["| category | pairs | paper's rule | ours | ours, natural frame (opt-in) | "
+             f"ours, at least {THIN_STRETCH:.0%} of the axis stretching |",
+             "|---|---:|---:|---:|---:|---:|"]
     for category, row in summary["categories"].items():
         name = f"**{category}**" if category == "All" else category
         lines.append(f"| {name} | {row['pairs']} | {row['paper']:.1%} | {row['ours']:.1%} | "
-                     f"{row['ours_natural_frame']:.1%} |")
+                     f"{row['ours_natural_frame']:.1%} | {row['ours_broad']:.1%} |")
     used = ", ".join(f"{k} {v}" for k, v in sorted(summary["strategies"].items(), key=lambda kv: -kv[1]))
     lines.append("")
     lines.append(f"Strategies ours used per (model, axis) pair: {used}.")
