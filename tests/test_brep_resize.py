@@ -2,6 +2,8 @@
 
 import json
 import math
+import os
+import stat
 import subprocess
 import sys
 
@@ -13,8 +15,10 @@ FreeCAD = require_freecad()
 import Part  # noqa: E402
 
 from SARWorkbench.brep import analyze_shape, resize_shape  # noqa: E402
+from SARWorkbench.brep import resize as brep_resize  # noqa: E402
 from SARWorkbench.brep.stepfile import read_step, resize_step_file, write_step  # noqa: E402
 from SARWorkbench.core import ResizeError  # noqa: E402
+from SARWorkbench.io import FileError  # noqa: E402
 from tests.freecad_scripts import furniture  # noqa: E402
 
 pytestmark = pytest.mark.freecad
@@ -194,13 +198,70 @@ def step_file(tmp_path_factory):
 
 def test_step_file_round_trip_is_exact(step_file, tmp_path):
     out = tmp_path / "wide.step"
-    text = resize_step_file(step_file, out, (180.0, None, None), anchor="center")
-    assert "x 100 -> 180" in text
+    result = resize_step_file(step_file, out, (180.0, None, None), anchor="center")
+    assert "x 100 -> 180" in result["summary"]
     shape = read_step(out)
     assert_one_valid_solid(shape)
     area = furniture.rounded_box_cross_section(60.0, 40.0, 5.0)
     assert shape.Volume == pytest.approx(read_step(step_file).Volume + 80.0 * area, rel=1e-7)
     assert (shape.BoundBox.XMin, shape.BoundBox.XMax) == pytest.approx((-40.0, 140.0), abs=1e-6)
+    # what `sar resize --json` prints: plain JSON types only
+    assert json.loads(json.dumps(result)) == result
+    assert result["size_before"] == pytest.approx([100.0, 60.0, 40.0], abs=1e-9)
+    assert result["size_after"] == pytest.approx([180.0, 60.0, 40.0], abs=1e-9)
+    assert result["axes"]["x"] == {"strategy": "slabs", "resized": True, "num_slabs": 1,
+                                   "num_active_slabs": 1, "min_extent": pytest.approx(10.0)}
+    assert not result["axes"]["y"]["resized"] and not result["axes"]["z"]["resized"]
+    assert result["volume_after"] == pytest.approx(result["volume_before"] + 80.0 * area, rel=1e-9)
+    assert result["is_valid"] and result["num_solids"] == 1
+    assert result["num_faces"] == result["num_faces_before"] == 26  # 6 faces, 12 edge, 8 corner
+    assert result["frame"] is None and result["anchor"] == "center"
+
+
+def test_step_output_has_ordinary_permissions(step_file, tmp_path):
+    out = tmp_path / "perm.step"
+    resize_step_file(step_file, out, (150.0, None, None))
+    umask = os.umask(0o022)
+    os.umask(umask)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~umask  # not mkstemp's private 0600
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temporary left
+
+
+@pytest.mark.parametrize("where", ["input", "missing folder", "unwritable folder"])
+def test_step_output_that_cannot_be_written_is_refused_as_bad_input(step_file, tmp_path, where):
+    before = step_file.read_bytes()
+    out = {"input": step_file, "missing folder": tmp_path / "nodir" / "b.step",
+           "unwritable folder": "/proc/b.step"}[where]
+    with pytest.raises(FileError, match="overwrite the input" if where == "input" else "cannot write"):
+        resize_step_file(step_file, out, (150.0, None, None))
+    assert step_file.read_bytes() == before
+
+
+@pytest.mark.parametrize("loose", ["face", "shell", "wire"])
+def test_loose_faces_shells_and_wires_in_a_compound_are_refused(loose):
+    box = furniture.rounded_box(100.0, 50.0, 30.0, 5.0)
+    extra = {"face": Part.makePlane(20, 20, V(0, 0, 60)),
+             "shell": Part.makeBox(20, 20, 20, V(0, 0, 60)).Shells[0],
+             "wire": Part.makePolygon([V(0, 0, 60), V(20, 0, 60), V(20, 20, 60)])}[loose]
+    compound = Part.makeCompound([box, extra])
+    with pytest.raises(ResizeError, match=f"also holds 1 {loose} outside any solid"):
+        analyze_shape(compound)
+    # solids only (a compound of solids) is fine
+    assert analyze_shape(Part.makeCompound([box, Part.makeBox(20, 20, 20, V(0, 0, 60))]))
+
+
+def test_an_invalid_result_is_an_internal_fault_not_bad_input(rounded, monkeypatch):
+    shape, analysis = rounded
+    open_shell = Part.Solid(Part.Shell([Part.makePlane(10, 10)]))
+    assert not open_shell.isValid()
+    # a source that is not valid is the input's fault: bad input
+    with pytest.raises(ResizeError, match="source solid is not valid"):
+        resize_shape(open_shell, analyze_shape(open_shell), (None, None, None))
+    # a valid source whose result fails OCC's check is ours: not a ResizeError (exit code 1)
+    monkeypatch.setattr(brep_resize, "_map_solid", lambda *args: open_shell)
+    with pytest.raises(RuntimeError, match="resized solid is not valid") as caught:
+        resize_shape(shape, analysis, (150.0, None, None))
+    assert not isinstance(caught.value, ResizeError)
 
 
 def test_sar_cli_writes_exact_step_and_refuses_below_the_minimum(step_file, tmp_path):
@@ -218,3 +279,11 @@ def test_sar_cli_writes_exact_step_and_refuses_below_the_minimum(step_file, tmp_
     assert "10" in refused.stderr and "Traceback" not in refused.stderr
     assert not (tmp_path / "no.step").exists()
     json.dumps(run.stdout)  # plain text, one line per result
+    # the output may not be the input (as for meshes): bad input, exit 2, the input kept
+    box = tmp_path / "box.step"
+    box.write_bytes(step_file.read_bytes())
+    same = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(box), "-o", str(box),
+                           "--width", "250"], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert same.returncode == 2, same.stderr
+    assert "overwrite the input" in same.stderr and "Traceback" not in same.stderr
+    assert box.read_bytes() == step_file.read_bytes()

@@ -94,6 +94,17 @@ def test_export_and_variants_commands(session):
     assert (out / "sofa.step").stat().st_size > 10_000
     assert data["variants"]["ok"]
     assert data["variants"]["labels"] == ["Sofa_resizable_grand", "Sofa_resizable_loveseat"]
+    # side by side along x, not on top of each other
+    ranges = data["variants"]["x_ranges"]
+    assert len(ranges) == 3 and all(a[1] < b[0] for a, b in zip(ranges, ranges[1:]))
+
+
+def test_deleting_a_resizable_shows_its_source_when_no_other_uses_it(session):
+    data, _ = session
+    assert data["delete_variant"]["deleted"]
+    assert data["delete_variant"]["source_visible"] is False  # the sofa's other Resizables remain
+    assert data["mesh"]["source_visible"] is False
+    assert data["delete_mesh"]["source_visible"] is True  # removed by a script, not the GUI
 
 
 def test_mesh_resizable_in_the_window(session):

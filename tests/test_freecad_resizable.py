@@ -283,6 +283,14 @@ def test_variants_from_a_parameter_set_file(doc, solid, tmp_path):
     assert set(labels) == {f"{obj.Label}_narrow", f"{obj.Label}_long low", f"{obj.Label}_impossible"}
     assert extents(labels[f"{obj.Label}_long low"].Shape.BoundBox) == pytest.approx((300, 60, 30), abs=1e-9)
     assert failed(labels[f"{obj.Label}_impossible"])
+    # side by side along x, in order, each a gap (10% of the source's width) after the one
+    # before, not on top of each other
+    row = [obj] + made
+    boxes = [o.Shape.BoundBox for o in row]
+    for before, after in zip(boxes, boxes[1:]):
+        assert after.XMin - before.XMax == pytest.approx(10.0, abs=1e-6)
+        assert (after.YMin, after.ZMin) == pytest.approx((before.YMin, before.ZMin), abs=1e-9)
+    assert [round(b.XLength, 6) for b in boxes] == [100.0, 80.0, 300.0, 100.0]
     reports = variants.export_variants(obj, variants.sets_from_openscad(sets), tmp_path / "out", "step")
     by_name = {r["name"]: r for r in reports}
     assert by_name["narrow"]["is_watertight"] and (tmp_path / "out" / "narrow.step").exists()
@@ -351,10 +359,11 @@ def test_natural_frame_sizes_a_turned_part_along_its_own_faces(doc, rounded_shap
         assert obj.Width.Value > 100.5  # own frame: the turned box's x extent
         obj.Frame = "Natural"
         doc.recompute()
-        assert obj.Width.Value > 100.5  # sizes are kept when only the frame changes...
-        obj.Width, obj.Depth = 100.0, 60.0  # ...and mean extents along the part's own faces now
-        doc.recompute()
         assert not failed(obj), obj.Status
+        # sizes the user never set follow the part's size in the new frame, so the part is not
+        # stretched by the frame change (keeping 100.5 would stretch it by 0.5 mm)...
+        assert (obj.Width.Value, obj.Depth.Value) == pytest.approx((100.0, 60.0), abs=1e-5)
+        assert "source size" in obj.Status
         assert any("natural frame: turned 4.000 degrees" in n for n in obj.Notes)
         obj.Width = 160.0
         doc.recompute()
@@ -362,6 +371,10 @@ def test_natural_frame_sizes_a_turned_part_along_its_own_faces(doc, rounded_shap
     assert solid.Shape.Volume == pytest.approx(turned.Volume + 60.0 * AREA, rel=1e-7)
     assert meshed.Mesh.Volume == pytest.approx(mesh.Mesh.Volume + 60.0 * AREA, rel=1e-3)
     assert solid.SlabFrame.Rotation.Angle == pytest.approx(math.radians(4.0), abs=1e-9)
+    # a variant has the same analysis settings (ANALYSIS_PROPERTIES), the frame too
+    (wide,) = variants.make_variants(solid, {"wide": (180.0, None, None)})
+    assert wide.Frame == "Natural" and not failed(wide), wide.Status
+    assert wide.Shape.Volume == pytest.approx(turned.Volume + 80.0 * AREA, rel=1e-7)
 
 
 def test_an_imported_step_is_a_solid_source(doc, rounded_shape, tmp_path):
@@ -397,3 +410,95 @@ def test_parts_without_slabs_or_thickness_stay_valid_at_their_size(doc):
     doc.recompute()
     assert failed(sphere) and "Width cannot change" in sphere.Status
     assert not failed(sheet) and sheet.Mesh.BoundBox.XLength == pytest.approx(25.0)
+
+
+@pytest.mark.parametrize("kind", ["solid", "mesh"])
+def test_a_resizable_follows_its_source(doc, kind):
+    """A new shape or mesh in the source recomputes the Resizable; sizes the user never set
+    follow the source's new size, a size the user set stays the target."""
+    def geometry(width, height):
+        shape = furniture.rounded_box(width, 60.0, height, 5.0)
+        return shape if kind == "solid" else Mesh.Mesh(shape.tessellate(0.05))
+
+    prop = "Shape" if kind == "solid" else "Mesh"
+    src = doc.addObject("Part::Feature" if kind == "solid" else "Mesh::Feature", "Source")
+    setattr(src, prop, geometry(100.0, 40.0))
+    doc.recompute()
+    obj = sar.make_resizable(src)
+    obj.Depth = 80.0
+    doc.recompute()
+    setattr(src, prop, geometry(200.0, 50.0))
+    assert "Touched" in obj.State  # the change reaches it before the recompute
+    doc.recompute()
+    assert not failed(obj) and obj.Status.startswith("OK"), obj.Status
+    assert (obj.Width.Value, obj.Depth.Value, obj.Height.Value) == pytest.approx((200, 80, 50))
+    box = getattr(obj, prop).BoundBox
+    assert extents(box) == pytest.approx((200, 80, 50), abs=1e-4)
+    assert "Touched" not in obj.State
+    # what it follows is a property (saved, undoable), hidden and read-only, not proxy state
+    assert {"Hidden", "ReadOnly"} <= set(obj.getTypeOfProperty("FittedSize"))
+    assert tuple(obj.FittedSize) == pytest.approx((200, 60, 50), abs=1e-6)
+    assert obj.Proxy.dumps() == {"version": sar.VERSION}
+    # an expression keeps driving its size
+    obj.setExpression("Width", "150 mm")
+    doc.recompute()
+    setattr(src, prop, geometry(120.0, 30.0))
+    doc.recompute()
+    assert (obj.Width.Value, obj.Depth.Value, obj.Height.Value) == pytest.approx((150, 80, 30))
+
+
+def test_a_compound_with_a_loose_face_is_refused(doc):
+    box = furniture.rounded_box(100.0, 50.0, 30.0, 5.0)
+    src = doc.addObject("Part::Feature", "WithFace")
+    src.Shape = Part.makeCompound([box, Part.makePlane(20, 20, V(0, 0, 60))])
+    doc.recompute()
+    names = [o.Name for o in doc.Objects]
+    with pytest.raises(ResizeError, match="1 face outside any solid"):
+        sar.make_resizable(src)
+    assert [o.Name for o in doc.Objects] == names
+
+
+@pytest.mark.parametrize("kind", ["solid", "mesh"])
+def test_any_failure_of_the_first_analysis_leaves_nothing_behind(doc, solid, mesh_source, kind,
+                                                                   monkeypatch):
+    """Not only refusals: an OCC error or a mesh FreeCAD cannot hand over (injected into our
+    own code, FreeCAD itself is real) leaves no half-made object and names the source."""
+    from SARWorkbench import brep
+    from SARWorkbench.freecad import meshkernel
+
+    def occ_fails(*args, **kwargs):
+        raise Part.OCCError("BRep_API: command not done")
+
+    def dump_fails(*args, **kwargs):
+        raise meshkernel.MeshFormatError("not a FreeCAD mesh dump")
+
+    if kind == "solid":
+        monkeypatch.setattr(brep, "analyze_shape", occ_fails)
+    else:
+        monkeypatch.setattr(meshkernel, "dump", dump_fails)
+    source = solid if kind == "solid" else mesh_source
+    names = [o.Name for o in doc.Objects]
+    with pytest.raises(RuntimeError, match=f"cannot make {source.Label} resizable: "
+                                           f"{'OCCError' if kind == 'solid' else 'MeshFormatError'}"):
+        sar.make_resizable(source)
+    assert [o.Name for o in doc.Objects] == names
+
+
+def test_the_display_map_is_the_cores_map(doc, mesh_source):
+    """Slab boxes and result bounds use the core's stretch coordinate: the map of the source's
+    points is the core's resize of them."""
+    import numpy as np
+
+    from SARWorkbench.core import resize
+    from SARWorkbench.core.resize import axis_maps
+    from SARWorkbench.freecad.resizable import axis_map
+
+    obj = sar.make_resizable(mesh_source)
+    cache = obj.Proxy.analysis(obj)
+    size = (230.0, 45.0, 70.0)
+    stretch, offset = axis_maps(cache.analysis, size, "center")
+    moved = resize(cache.mesh, cache.analysis, size, anchor="center", uv="off").vertices
+    for i, axis in enumerate(cache.axes):
+        mapped = axis_map(axis, stretch[i], offset[i], cache.mesh.vertices[:, i])
+        np.testing.assert_allclose(mapped, moved[:, i], rtol=0, atol=1e-9)
+        assert axis_map(axis, stretch[i], offset[i], float(axis.lo)) == pytest.approx(mapped.min())

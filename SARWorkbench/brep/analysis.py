@@ -8,6 +8,7 @@ pieces between the cut planes are prisms, and the extent is the B-rep's own, not
 tessellation's.
 """
 
+import collections
 import dataclasses
 import math
 
@@ -64,13 +65,43 @@ class ShapeAnalysis:
 
 
 def solids_of(shape):
-    """The solids of a shape; a ResizeError when it has none."""
+    """The solids of a shape; a ResizeError when it has none, or when it also holds faces,
+    shells, wires, edges or vertices outside any solid (an exact resize would lose them)."""
     solids = list(shape.Solids)
     if not solids:
         kind = shape.ShapeType
         raise ResizeError(f"exact resizing needs a closed solid; this shape is a {kind} with "
                           f"{len(shape.Faces)} face(s) and no solid (resize its mesh instead)")
+    loose = loose_shapes(shape)
+    if loose:
+        counts = collections.Counter(s.ShapeType.lower() for s in loose)
+        what = ", ".join(f"{n} {kind}{'s' if n > 1 else ''}" for kind, n in sorted(counts.items()))
+        raise ResizeError(f"exact resizing needs solids only; this {shape.ShapeType.lower()} also "
+                          f"holds {what} outside any solid, which the resize would lose: remove "
+                          f"them or make them solids (or resize its mesh instead)")
     return solids
+
+
+def loose_shapes(shape):
+    """The parts of a compound that are not solids (faces, shells, wires, edges, vertices).
+
+    Parameters
+    ----------
+    shape : Part.Shape
+
+    Returns
+    -------
+    list of Part.Shape
+        Empty for a solid, a compsolid, or a compound of those.
+    """
+    if shape.ShapeType in ("Solid", "CompSolid"):
+        return []
+    if shape.ShapeType != "Compound":
+        return [shape]
+    out = []
+    for child in shape.childShapes():
+        out.extend(loose_shapes(child))
+    return out
 
 
 def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG):
@@ -387,4 +418,4 @@ def _positive(name, value):
 
 
 __all__ = ["ANGULAR_DEFLECTION_DEG", "AXES", "LINEAR_DEFLECTION_MM", "ShapeAnalysis",
-           "analyze_shape", "face_kind", "exact_bounds", "solids_of", "tessellate"]
+           "analyze_shape", "face_kind", "exact_bounds", "loose_shapes", "solids_of", "tessellate"]

@@ -8,6 +8,8 @@ every surface into a B-spline). The pieces are fused back and coplanar faces mer
 so the result has the source's topology and the exact volume V + sum(c * length * cap area).
 """
 
+import numpy as np
+
 from ..core import AXES, ResizeError
 from ..core.resize import axis_maps
 from . import tol
@@ -37,7 +39,11 @@ def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
     ------
     ResizeError
         For an unreachable size (naming the minimum), a slab that is not a prism along its
-        axis, or pieces that would not fuse back into one solid.
+        axis, pieces that would not fuse back into one solid, a source that is not valid, or
+        one that also holds faces, shells or wires outside its solids.
+    RuntimeError
+        When a valid source gives a result that is not valid (a fault of the resize, not of
+        the input).
     """
     analysis = shape_analysis.analysis
     stretch, offset = axis_maps(analysis, size, anchor)
@@ -56,14 +62,18 @@ def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
         for j, solid in enumerate(solids):
             centre = shape_analysis.rigid[i].get(j)
             if centre is not None:
-                solids[j] = _translated(solid, i, stretch[i] * _u(axis, centre) + offset[i])
+                shift = stretch[i] * _stretch_coordinate(axis, centre) + offset[i]
+                solids[j] = _translated(solid, i, shift)
             else:
                 solids[j] = _map_solid(solid, axis, i, stretch[i], offset[i])
     result = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
     result = from_frame(result, analysis.frame)
     if not result.isValid():
-        raise ResizeError("the resized solid is not valid (OCC's check failed); please report "
-                          "the part with its sizes")
+        if not shape.isValid():  # the input's fault: say so, as bad input
+            raise ResizeError("the source solid is not valid (OCC's check fails on it already, "
+                              "e.g. an open shell); repair it first (Part > Check geometry)")
+        raise RuntimeError("the resized solid is not valid (OCC's check failed) although the "
+                           "source is: please report the part with its sizes")
     return result
 
 
@@ -73,12 +83,9 @@ def stretch_planes(shape_analysis, i):
     return sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
 
 
-def _u(axis, x):
-    """Active slab length below x (the stretch coordinate), for one coordinate."""
-    total = 0.0
-    for slab in axis.active_slabs:
-        total += min(max(x, slab.lo), slab.hi) - slab.lo
-    return total
+def _stretch_coordinate(axis, x):
+    """The core's stretch coordinate (active slab length below x) of one coordinate."""
+    return float(axis.stretch_coordinate(np.array([x], dtype=np.float64))[0])
 
 
 def _translated(shape, i, distance):
@@ -101,9 +108,10 @@ def _map_solid(solid, axis, i, c, offset):
         slab = next((s for s in axis.active_slabs
                      if s.lo + tol.PLANE_MM < middle < s.hi - tol.PLANE_MM), None)
         if slab is None:
-            out.append(_translated(piece, i, c * _u(axis, middle) + offset))
+            out.append(_translated(piece, i, c * _stretch_coordinate(axis, middle) + offset))
         else:
-            out.append(_stretched_prism(piece, axis, i, slab, c, c * _u(axis, slab.lo) + offset))
+            shift = c * _stretch_coordinate(axis, slab.lo) + offset
+            out.append(_stretched_prism(piece, axis, i, slab, c, shift))
     return _fuse(out, axis.name)
 
 

@@ -1,11 +1,13 @@
 """STEP in, exact STEP out: what ``sar resize in.step -o out.step`` runs."""
 
-import os
 import tempfile
 from pathlib import Path
 
 from ..core import AXES, ResizeError
-from .analysis import ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM, Part, analyze_shape
+from ..core.resize import axis_maps
+from ..io import FileError, atomic_write, check_output
+from .analysis import (ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM, Part, analyze_shape,
+                       exact_bounds, to_frame)
 from .resize import resize_shape
 
 STEP_SUFFIXES = (".step", ".stp")
@@ -15,30 +17,44 @@ def read_step(path):
     """The shape of a STEP file (mm). A ResizeError when it cannot be read or holds no solid."""
     path = Path(path)
     if not path.is_file():
-        raise ResizeError(f"no such file: {path}")
+        raise FileError(f"no such file: {path}")
     if path.suffix.lower() not in STEP_SUFFIXES:
-        raise ResizeError(f"{path.name} is not a STEP file (.step or .stp)")
+        raise FileError(f"{path.name} is not a STEP file (.step or .stp)")
     try:
         shape = Part.read(str(path))
     except Part.OCCError as error:
-        raise ResizeError(f"cannot read {path.name} as STEP: {error}") from None
+        raise FileError(f"cannot read {path.name} as STEP: {error}") from None
     if shape.isNull() or not shape.Solids:
         raise ResizeError(f"{path.name} holds no solid (exact resizing needs closed solids)")
     return shape
 
 
-def write_step(shape, path):
-    """Write a shape as STEP atomically (a temporary file in the same folder, then a rename)."""
+def write_step(shape, path, source=None):
+    """Write a shape as STEP, atomically (:func:`SARWorkbench.io.atomic_write`).
+
+    Parameters
+    ----------
+    shape : Part.Shape
+    path : str or Path
+    source : str or Path, optional
+        The file the shape came from: writing over it is refused.
+
+    Raises
+    ------
+    FileError
+        The path is the source, or its folder is missing or not writable.
+    """
     path = Path(path)
-    handle, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".step", dir=path.parent)
-    os.close(handle)
-    try:
-        shape.exportStep(temp)
-        os.replace(temp, path)
-    except BaseException:
-        if os.path.exists(temp):
-            os.unlink(temp)
-        raise
+    check_output(path, source)
+    # OCC writes to a file name only: write it under its own name in a scratch folder (the name
+    # goes into the STEP header), then move the bytes into place
+    with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
+        temp = Path(scratch) / (path.stem + ".step")
+        shape.exportStep(str(temp))
+        if not temp.is_file():
+            raise RuntimeError(f"OCC wrote no STEP file for {path.name}")
+        data = temp.read_bytes()
+    atomic_write(path, data)  # ordinary permissions; a FileError when the folder refuses it
 
 
 def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_run=0.2,
@@ -49,6 +65,7 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
     Parameters
     ----------
     in_path, out_path : str or Path
+        The output may not be the input.
     size : sequence of 3 (float or None)
         Target extents along x, y, z in mm; None keeps an axis.
     anchor : "min", "center" or "max"
@@ -60,19 +77,53 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
 
     Returns
     -------
-    str
-        A short description: sizes before and after, slabs stretched, volumes.
+    dict
+        ``input``, ``output`` (str); ``anchor``; ``frame`` (None, or the 3 x 3 rotation whose
+        rows are the axes the sizes are measured along); ``size_before``, ``size_after``
+        (3 floats, mm: the B-rep's exact extents along those axes); ``axes`` ({"x": {...},
+        "y": ..., "z": ...}, each with ``strategy``, ``resized`` (bool), ``num_slabs``,
+        ``num_active_slabs``, ``min_extent`` (mm)); ``volume_before``, ``volume_after``
+        (mm^3); ``is_valid`` (OCC's check of the result); ``num_solids``; ``num_faces_before``,
+        ``num_faces``; ``summary`` (one line for a person).
+
+    Raises
+    ------
+    FileError
+        A file that cannot be read, or an output that is the input or cannot be written.
+    ResizeError
+        A size that cannot be reached, or a shape that cannot be resized exactly.
+    RuntimeError
+        A valid input whose result is not a valid solid (an internal fault).
     """
+    check_output(out_path, in_path)  # before the work, not after it
     shape = read_step(in_path)
     shape_analysis = analyze_shape(shape, epsilon, short_run, linear_deflection=linear_deflection,
                                    angular_deflection_deg=angular_deflection_deg, frame=frame)
     result = resize_shape(shape, shape_analysis, size, anchor)
-    write_step(result, out_path)
-    changes = []
-    for i, axis in enumerate(shape_analysis.axes):
-        if size[i] is not None and abs(size[i] - axis.extent) > 0:
+    write_step(result, out_path, source=in_path)
+    analysis = shape_analysis.analysis
+    bounds = exact_bounds(to_frame(result, analysis.frame))
+    after = [float(hi - lo) for lo, hi in zip(bounds[0], bounds[1])]
+    before = [float(axis.extent) for axis in analysis.axes]
+    stretch, _ = axis_maps(analysis, size, anchor)
+    axes, changes = {}, []
+    for i, axis in enumerate(analysis.axes):
+        axes[AXES[i]] = {"strategy": axis.strategy, "resized": bool(stretch[i]),
+                         "num_slabs": axis.num_slabs, "num_active_slabs": len(axis.active_slabs),
+                         "min_extent": float(max(axis.min_extent, 0.0))}
+        if stretch[i]:
             changes.append(f"{AXES[i]} {axis.extent:.6g} -> {size[i]:.6g} mm "
                            f"({len(axis.active_slabs)} slab(s))")
     num_solids = len(result.Solids)
-    return (f"{', '.join(changes) or 'same size'}; {num_solids} solid(s), volume "
-            f"{shape.Volume:.6g} -> {result.Volume:.6g} mm^3")
+    summary = (f"{', '.join(changes) or 'same size'}; {num_solids} solid(s), volume "
+               f"{shape.Volume:.6g} -> {result.Volume:.6g} mm^3")
+    return {
+        "input": str(in_path), "output": str(out_path),
+        "anchor": anchor if isinstance(anchor, str) else list(anchor),
+        "frame": None if analysis.frame is None else analysis.frame.tolist(),
+        "size_before": before, "size_after": after, "axes": axes,
+        "volume_before": float(shape.Volume), "volume_after": float(result.Volume),
+        "is_valid": bool(result.isValid()), "num_solids": num_solids,
+        "num_faces_before": len(shape.Faces), "num_faces": len(result.Faces),
+        "summary": summary,
+    }

@@ -15,8 +15,8 @@ import_freecad()
 import FreeCAD  # noqa: E402
 
 from ..core import ResizeError  # noqa: E402
-from .resizable import (ANCHORS, SIZE_NAMES, VERSION, Resizable, is_mesh_source,  # noqa: E402
-                        is_shape_source)
+from .resizable import (ANCHORS, SIZE_NAMES, VERSION, Resizable, fit_sizes,  # noqa: E402
+                        is_mesh_source, is_shape_source)
 
 
 def make_resizable(source, name="Resizable"):
@@ -40,6 +40,11 @@ def make_resizable(source, name="Resizable"):
     ------
     ResizeError
         When the source has neither a solid nor a mesh, or cannot be analysed.
+    RuntimeError
+        When the first analysis fails for another reason (an OCC error, a mesh FreeCAD cannot
+        hand over); the message names the source and the original error, which is chained.
+
+    Whatever fails, nothing is left in the document.
     """
     if is_mesh_source(source):
         kind = "Mesh::FeaturePython"
@@ -52,21 +57,28 @@ def make_resizable(source, name="Resizable"):
         raise ResizeError(f"{getattr(source, 'Label', source)!r} has neither a solid nor a mesh to resize")
     doc = source.Document
     obj = doc.addObject(kind, name)
-    proxy = Resizable(obj, is_solid=kind.startswith("Part"))
-    obj.Label = f"{source.Label}_resizable"
-    obj.Source = source
-    obj.Placement = source.Placement
     try:
+        proxy = Resizable(obj, is_solid=kind.startswith("Part"))
+        obj.Label = f"{source.Label}_resizable"
+        obj.Source = source
+        obj.Placement = source.Placement
         proxy._fit_sizes = False
-        from .resizable import fit_sizes
         fit_sizes(obj, proxy.analysis(obj))
-    except ResizeError:
-        doc.removeObject(obj.Name)
-        raise
-    if FreeCAD.GuiUp:
-        from .gui.view_providers import attach_view_provider
+        if FreeCAD.GuiUp:
+            from .gui.view_providers import attach_view_provider
 
-        attach_view_provider(obj)
+            attach_view_provider(obj)
+    except BaseException as error:
+        # no half-made object stays behind, whatever went wrong; unlinked first, so that its
+        # removal does not show a source the user had hidden
+        if hasattr(obj, "Source"):
+            obj.Source = None
+        doc.removeObject(obj.Name)
+        if isinstance(error, ResizeError) or not isinstance(error, Exception):
+            raise
+        raise RuntimeError(f"cannot make {source.Label} resizable: {type(error).__name__}: "
+                           f"{error}") from error
+    if FreeCAD.GuiUp:
         source.ViewObject.Visibility = False
     doc.recompute()
     return obj

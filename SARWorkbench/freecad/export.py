@@ -6,7 +6,6 @@ venv) and from FreeCAD's own checks otherwise (FreeCAD's Python has no manifold3
 """
 
 import math
-import os
 import tempfile
 from pathlib import Path
 
@@ -110,16 +109,17 @@ def check_mesh_object(mesh_object):
 
 
 def _write_mesh(mesh_object, path, format_name):
-    """Write a mesh atomically: a temporary file in the same folder, then a rename."""
-    handle, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(handle)
-    try:
-        mesh_object.write(Filename=temp, Format=format_name)
-        os.replace(temp, path)
-    except BaseException:
-        if os.path.exists(temp):
-            os.unlink(temp)
-        raise
+    """Write a mesh atomically (:func:`SARWorkbench.io.atomic_write`): FreeCAD writes it under
+    its own name in a scratch folder, then the bytes move into place."""
+    from ..io import atomic_write, check_output
+
+    path = Path(path)
+    check_output(path)
+    with tempfile.TemporaryDirectory(prefix="sar-mesh-") as scratch:
+        temp = Path(scratch) / path.name
+        mesh_object.write(Filename=str(temp), Format=format_name)
+        data = temp.read_bytes()
+    atomic_write(path, data)
 
 
 def describe_report(report):

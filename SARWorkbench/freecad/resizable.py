@@ -24,8 +24,9 @@ from ..core import AXES, ResizeError
 #: not count as a resize (a flat axis, extent 0, is then simply kept).
 SAME_SIZE_MM = 1e-6
 
-#: Version of the object's properties; :meth:`Resizable.onDocumentRestored` migrates older ones.
-VERSION = 1
+#: Version of the object's properties; :meth:`Resizable.onDocumentRestored` migrates older ones
+#: (2: FittedSize).
+VERSION = 2
 
 ANCHORS = ("Min", "Center", "Max")
 SIZE_NAMES = ("Width", "Depth", "Height")
@@ -36,8 +37,9 @@ SLAB_NAMES = ("SlabsX", "SlabsY", "SlabsZ")
 # addProperty attribute bits (App::PropertyType)
 READ_ONLY, HIDDEN, OUTPUT = 1, 4, 8
 
-#: Properties whose change means a new analysis (the size properties do not).
-ANALYSIS_PROPERTIES = ("Source", "Epsilon", "ShortRun", "DisabledSlabs", "LinearDeflection",
+#: Properties whose change means a new analysis (the size properties do not), besides the
+#: Source itself: the analysis key holds their values, and variants copy them.
+ANALYSIS_PROPERTIES = ("Epsilon", "ShortRun", "DisabledSlabs", "Frame", "LinearDeflection",
                        "AngularDeflection")
 
 #: What a slab box's flag says (SlabFlags = axis * 4 + state).
@@ -138,6 +140,14 @@ def add_result_properties(obj):
                     "Axis * 4 + state (0 active, 1 short run, 2 switched off) of each slab box",
                     HIDDEN | OUTPUT)
     add_slab_frame_property(obj)
+    add_fitted_size_property(obj)
+
+
+def add_fitted_size_property(obj):
+    obj.addProperty("App::PropertyVector", "FittedSize", "Result",
+                    "The source's size that Width, Depth and Height last started from or followed: "
+                    "when the source changes, a size still equal to it follows the source's new "
+                    "size, and a size the user set stays", READ_ONLY | HIDDEN | OUTPUT)
 
 
 def add_slab_frame_property(obj):
@@ -153,13 +163,49 @@ _WATCHER = []
 
 
 class _SourceWatcher:
-    """Counts changes of every object's Shape or Mesh, so a cached analysis knows when its source
-    changed (meshes have no cheap identity; a shape's hash is checked as well)."""
+    """A document observer that keeps Resizables in step with their sources.
+
+    It counts changes of every object's Shape or Mesh, so a cached analysis knows when its
+    source changed (meshes have no cheap identity; a shape's hash is checked as well), and
+    touches the Resizables of a changed object: FreeCAD's dependency graph does not, for a
+    ``Mesh::Feature``'s Mesh is an output property, whose change leaves the feature (and so its
+    dependents) untouched. When a Resizable is deleted its source is shown again, unless
+    another Resizable still uses it.
+    """
 
     def slotChangedObject(self, obj, prop):
-        if prop in ("Shape", "Mesh"):
-            key = _key(obj)
-            _REVISIONS[key] = _REVISIONS.get(key, 0) + 1
+        if prop not in ("Shape", "Mesh"):
+            return
+        key = _key(obj)
+        _REVISIONS[key] = _REVISIONS.get(key, 0) + 1
+        if "Restore" in obj.State or getattr(obj.Document, "Restoring", False):
+            return  # a file being opened: its results are already in step
+        for user in resizables_of(obj):
+            if "Touched" not in user.State:
+                user.touch()
+
+    def slotDeletedObject(self, obj):
+        if isinstance(getattr(obj, "Proxy", None), Resizable):
+            show_source(obj)
+
+
+def resizables_of(source, but=None):
+    """The Resizables whose Source is this object (except ``but``)."""
+    skip = _key(but) if but is not None else None
+    return [o for o in source.InList
+            if isinstance(getattr(o, "Proxy", None), Resizable) and _key(o) != skip
+            and getattr(o, "Source", None) is not None and _key(o.Source) == _key(source)]
+
+
+def show_source(resizable):
+    """Show a Resizable's source again (GUI only), unless another Resizable still uses it."""
+    if not FreeCAD.GuiUp:
+        return
+    source = getattr(resizable, "Source", None)
+    view = getattr(source, "ViewObject", None) if source is not None else None
+    if view is None or view.Visibility or resizables_of(source, but=resizable):
+        return
+    view.Visibility = True
 
 
 def _key(obj):
@@ -210,6 +256,7 @@ class Resizable:
     """Proxy of a Resizable. Holds no state beyond a version; the analysis cache is transient."""
 
     def __init__(self, obj, is_solid):
+        _watch()
         obj.Proxy = self
         self.version = VERSION
         add_source_properties(obj)
@@ -230,6 +277,7 @@ class Resizable:
 
     def onDocumentRestored(self, obj):
         """Migrate objects saved by older versions: add properties they lack."""
+        _watch()  # from now on, a change of the source touches this object
         if not hasattr(obj, "Notes"):
             add_result_properties(obj)
         if not hasattr(obj, "Frame"):
@@ -238,6 +286,9 @@ class Resizable:
             add_slab_frame_property(obj)
         if obj.isDerivedFrom("Part::Feature") and not hasattr(obj, "LinearDeflection"):
             add_tessellation_properties(obj)
+        if not hasattr(obj, "FittedSize"):
+            add_fitted_size_property(obj)
+            obj.FittedSize = obj.SourceSize  # the sizes were fitted to the source as analysed
         self.version = VERSION
 
     def onChanged(self, obj, prop):
@@ -250,12 +301,18 @@ class Resizable:
             if getattr(self, "_fit_sizes", False):
                 self._fit_sizes = False
                 fit_sizes(obj, cache)
+            else:
+                follow_source(obj, cache)
             result = cache.resize(obj)
         except ResizeError as error:
             cache = getattr(self, "_cache", None)
             message = describe_error(error, cache.axes if cache is not None else None)
             obj.Status = f"Refused: {message}. Keeping the last good result."
             raise ResizeError(f"{obj.Label}: {message}") from None
+        except Exception as error:  # a fault, not the input's: say it, never show a stale OK
+            obj.Status = (f"Failed: {type(error).__name__}: {error}. Keeping the last good result; "
+                          "please report the part with its sizes.")
+            raise
         result.store(obj)
 
     def analysis(self, obj):
@@ -296,10 +353,16 @@ def analysis_key(obj):
     """What an analysis depends on: the source (document, name, revision) and the parameters."""
     source = obj.Source
     kind = "mesh" if obj.isDerivedFrom("Mesh::Feature") else "solid"
-    parameters = (obj.Epsilon, obj.ShortRun, tuple(obj.DisabledSlabs), getattr(obj, "Frame", "Own"))
-    if hasattr(obj, "LinearDeflection"):
-        parameters += (obj.LinearDeflection.Value, obj.AngularDeflection.Value)
+    parameters = tuple(_key_value(getattr(obj, name)) for name in ANALYSIS_PROPERTIES
+                       if hasattr(obj, name))
     return kind, source.Document.Name, source.Name, source_revision(source), parameters
+
+
+def _key_value(value):
+    """A property's value as something hashable (lists as tuples, quantities as floats)."""
+    if isinstance(value, list):
+        return tuple(value)
+    return getattr(value, "Value", value)
 
 
 def disabled_slabs(entries):
@@ -321,6 +384,32 @@ def fit_sizes(obj, cache):
     for name, extent in zip(SIZE_NAMES, cache.extents):
         if name not in bound:
             setattr(obj, name, round(float(extent), 9))  # drop float noise of the bounds
+    _set_fitted(obj, cache.extents)
+
+
+def follow_source(obj, cache):
+    """When the source's size changed since the sizes were fitted (a new shape or mesh, or
+    another Frame), move the sizes the user never changed along with it.
+
+    A size still equal to the old source's size on its axis becomes the new one; a size the
+    user set (or an expression drives) stays the target.
+    """
+    if not hasattr(obj, "FittedSize"):
+        return
+    fitted = tuple(obj.FittedSize)
+    extents = [float(e) for e in cache.extents]
+    if all(abs(old - new) <= SAME_SIZE_MM for old, new in zip(fitted, extents)):
+        return
+    bound = {path for path, _ in (obj.ExpressionEngine or [])}
+    for name, old, new in zip(SIZE_NAMES, fitted, extents):
+        if name not in bound and abs(getattr(obj, name).Value - old) <= SAME_SIZE_MM:
+            setattr(obj, name, round(new, 9))
+    _set_fitted(obj, extents)
+
+
+def _set_fitted(obj, extents):
+    if hasattr(obj, "FittedSize"):
+        obj.FittedSize = FreeCAD.Vector(*(round(float(e), 9) for e in extents))
 
 
 def describe_error(error, axes=None):
@@ -387,15 +476,27 @@ def slab_line(k, slab, switched_off):
 
 
 def axis_map(axis, stretch, offset, x):
-    """Where one axis' map takes the coordinate x: x + stretch * u(x) + offset."""
-    return _mapped(axis.active_slabs, stretch, offset, x)
+    """Where one axis' map takes coordinates: x + stretch * u(x) + offset, with u the core's
+    stretch coordinate (:meth:`SARWorkbench.core.AxisAnalysis.stretch_coordinate`).
+
+    Parameters
+    ----------
+    axis : AxisAnalysis
+    stretch, offset : float
+        The map's s - 1 and offset (:func:`SARWorkbench.core.resize.axis_maps`).
+    x : float or (n,) float
+    """
+    x = np.asarray(x, dtype=np.float64)
+    flat = x.reshape(-1)
+    out = flat + stretch * axis.stretch_coordinate(flat) + offset
+    return float(out[0]) if x.ndim == 0 else out.reshape(x.shape)
 
 
 def mapped_bounds(axes, stretch, offset, bounds):
     """(2, 3) float: a box's corners through the per-axis maps."""
     out = np.array(bounds, dtype=np.float64)
     for i, axis in enumerate(axes):
-        out[:, i] = [axis_map(axis, stretch[i], offset[i], float(x)) for x in bounds[:, i]]
+        out[:, i] = axis_map(axis, stretch[i], offset[i], out[:, i])
     return out
 
 
@@ -425,19 +526,13 @@ def slab_boxes(axes, stretch, offset, bounds, disabled=None, margin_share=0.03):
     corners, flags = [], []
     for i, axis in enumerate(axes):
         off = set((disabled or {}).get(axis.name, ()))
-        active = axis.active_slabs
         for k, slab in enumerate(axis.slabs):
             a, b = lo - margin, hi + margin
-            a[i] = _mapped(active, stretch[i], offset[i], slab.lo)
-            b[i] = _mapped(active, stretch[i], offset[i], slab.hi)
+            a[i], b[i] = axis_map(axis, stretch[i], offset[i], [slab.lo, slab.hi])
             corners.append((tuple(map(float, a)), tuple(map(float, b))))
             state = SLAB_ACTIVE if slab.active else SLAB_OFF if k in off else SLAB_SHORT
             flags.append(i * 4 + state)
     return corners, flags
-
-
-def _mapped(active, stretch, offset, x):
-    return x + stretch * sum(min(max(x, s.lo), s.hi) - s.lo for s in active) + offset
 
 
 class _Result:

@@ -11,8 +11,12 @@ import json
 import re
 from pathlib import Path
 
+import numpy as np
+
+import FreeCAD
+
 from ..core import ResizeError
-from .resizable import SIZE_NAMES
+from .resizable import ANALYSIS_PROPERTIES, SIZE_NAMES
 
 #: Parameter names (lower case) that set each size, in x, y, z order.
 SIZE_KEYS = ("width", "depth", "height")
@@ -102,8 +106,13 @@ def _sizes(values, where):
     return tuple(sizes)
 
 
-def make_variants(resizable, sets):
-    """One new Resizable per set, of the same source with the same analysis settings.
+#: Gap between variants placed side by side, as a share of the source's width.
+VARIANT_GAP_SHARE = 0.1
+
+
+def make_variants(resizable, sets, gap_share=VARIANT_GAP_SHARE):
+    """One new Resizable per set, of the same source with the same analysis settings, placed
+    side by side along the Resizable's own x.
 
     Parameters
     ----------
@@ -111,30 +120,70 @@ def make_variants(resizable, sets):
         The Resizable to copy.
     sets : dict of str to tuple of 3 (float or None)
         From :func:`sets_from_openscad` or :func:`sets_from_spreadsheet`.
+    gap_share : float
+        Gap between neighbours, as a share of the source's width.
 
     Returns
     -------
     list of App.DocumentObject
-        Labelled ``<label>_<set name>``. A set whose sizes are unreachable still gets its
-        object, which shows the refusal in its Status.
+        Labelled ``<label>_<set name>``, each next to the one before (the first next to the
+        Resizable), with the Resizable's rotation. A set whose sizes are unreachable still gets
+        its object, which shows the refusal in its Status.
     """
     from . import make_resizable
 
     out = []
     doc = resizable.Document
+    cursor = own_x_range(resizable)[1]  # where the row of parts ends, along the own x
+    gap = gap_share * float(resizable.SourceSize.x)
+    x_axis = resizable.Placement.Rotation.multVec(FreeCAD.Vector(1, 0, 0))
     for name, sizes in sets.items():
         variant = make_resizable(resizable.Source, name="Variant")
-        for prop in ("Anchor", "Epsilon", "ShortRun", "DisabledSlabs", "LinearDeflection",
-                     "AngularDeflection"):
+        for prop in ("Anchor",) + ANALYSIS_PROPERTIES:
             if hasattr(resizable, prop) and hasattr(variant, prop):
                 setattr(variant, prop, getattr(resizable, prop))
-        variant.Placement = resizable.Placement
         for prop, size, own in zip(SIZE_NAMES, sizes, (resizable.Width, resizable.Depth, resizable.Height)):
             setattr(variant, prop, own if size is None else size)
         variant.Label = f"{resizable.Label}_{name}"
+        lo, hi = expected_x_range(variant)
+        shift = cursor + gap - lo
+        placement = FreeCAD.Placement(resizable.Placement)
+        placement.Base = resizable.Placement.Base + x_axis * shift
+        variant.Placement = placement
+        cursor = shift + hi
         out.append(variant)
     doc.recompute()
     return out
+
+
+def own_x_range(obj):
+    """(lo, hi) of an object's geometry along its own x (placement reset), mm."""
+    geometry = (obj.Mesh if obj.isDerivedFrom("Mesh::Feature") else obj.Shape).copy()
+    geometry.Placement = FreeCAD.Placement()
+    box = geometry.BoundBox
+    return box.XMin, box.XMax
+
+
+def expected_x_range(variant):
+    """(lo, hi) along its own x that a Resizable will take at its sizes, before it recomputes:
+    the analysis' box through the maps (the box it keeps when the sizes are refused)."""
+    from ..core.resize import axis_maps
+    from .resizable import frame_placement, mapped_bounds
+
+    try:
+        cache = variant.Proxy.analysis(variant)
+        stretch, offset = axis_maps(cache.analysis, cache.sizes(variant), variant.Anchor.lower())
+    except ResizeError:
+        return own_x_range(variant)  # refused: it keeps the result it has
+    analysis = cache.analysis
+    box = np.array([[a.lo for a in analysis.axes], [a.hi for a in analysis.axes]])
+    box = mapped_bounds(analysis.axes, stretch, offset, box)
+    if analysis.frame is None:
+        return float(box[0, 0]), float(box[1, 0])
+    # the box's corners turned back into the part's own frame
+    turn = frame_placement(analysis.frame).Rotation
+    xs = [turn.multVec(FreeCAD.Vector(*(box[(k >> j) & 1, j] for j in range(3)))).x for k in range(8)]
+    return min(xs), max(xs)
 
 
 def export_variants(resizable, sets, folder, extension="step"):

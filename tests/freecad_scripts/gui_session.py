@@ -31,12 +31,19 @@ def settle(seconds=0.2):
         time.sleep(0.01)
 
 
-def shoot(name, width=1200, height=800):
+def shoot(name, width=1200, height=800, fit=None):
+    """A screenshot of the 3D view, isometric, fitted to everything or to one object."""
     import FreeCADGui as Gui
 
     view = Gui.ActiveDocument.ActiveView
     view.viewIsometric()
-    view.fitAll()
+    if fit is None:
+        view.fitAll()
+    else:
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(fit)
+        Gui.SendMsgToActiveView("ViewSelection")
+        Gui.Selection.clearSelection()
     settle()
     path = os.path.join(OUT, name)
     view.saveImage(path, width, height, "White")
@@ -186,7 +193,18 @@ try:
         json.dump({"fileFormatVersion": "1", "parameterSets": {
             "loveseat": {"width": "1400"}, "grand": {"width": "2800", "depth": "1000"}}}, stream)
     ok = commands.VariantsCommand().make(obj, f"SARWorkbench.freecad.variants.sets_from_openscad({sets!r})")
-    step("variants", ok=ok, labels=sorted(o.Label for o in doc.Objects if o.Label.startswith(obj.Label + "_")))
+    step("variants", ok=ok, labels=sorted(o.Label for o in doc.Objects if o.Label.startswith(obj.Label + "_")),
+         x_ranges=sorted([o.Shape.BoundBox.XMin, o.Shape.BoundBox.XMax] for o in doc.Objects
+                         if hasattr(o, "SlabBoxes")))
+    # the Delete command on a variant: the sofa stays hidden, the other Resizables still use it
+    loveseat = doc.getObjectsByLabel(obj.Label + "_loveseat")[0]
+    loveseat_name = loveseat.Name
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(loveseat)
+    Gui.runCommand("Std_Delete")
+    settle()
+    step("delete_variant", deleted=doc.getObject(loveseat_name) is None,
+         source_visible=sofa.ViewObject.Visibility)
 
     # a mesh source in the same window: Mesh::FeaturePython with the same view provider
     bench = doc.addObject("Mesh::Feature", "BenchMesh")
@@ -200,7 +218,12 @@ try:
     mesh_obj.Width = 1800.0
     mesh_obj.ViewObject.ShowSlabs = "X"
     doc.recompute()
-    step("mesh", type=mesh_obj.TypeId, width=mesh_obj.Mesh.BoundBox.XLength, status=mesh_obj.Status)
+    step("mesh", type=mesh_obj.TypeId, width=mesh_obj.Mesh.BoundBox.XLength, status=mesh_obj.Status,
+         source_visible=bench.ViewObject.Visibility)
+    # a script deletes the mesh's Resizable: the bench, used by no other, is shown again
+    doc.removeObject(mesh_obj.Name)
+    settle()
+    step("delete_mesh", source_visible=bench.ViewObject.Visibility)
     # a command that fails (an empty mesh) tells the user in a message box and changes nothing
     empty = doc.addObject("Mesh::Feature", "EmptyMesh")
     doc.recompute()
@@ -223,7 +246,7 @@ try:
     doc.recompute()
     settle()
     slabs = obj.ViewObject.Proxy.slab_root.getNumChildren()
-    reopened = shoot("freecad-sofa-reopened.png")
+    reopened = shoot("freecad-sofa-reopened.png", fit=obj)  # its neighbours: the variant, the bench
     step("reopened", view_provider=type(obj.ViewObject.Proxy).__name__, slab_nodes=slabs,
          width=obj.Shape.BoundBox.XLength, state=list(obj.State), screenshot=reopened)
     result["dialogs"] = DIALOGS

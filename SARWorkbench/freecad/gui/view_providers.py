@@ -160,11 +160,8 @@ class ViewProviderResizable:
         action = menu.addAction("Resize interactively...")
         action.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object.Name, 0))
 
-    def onDelete(self, vobj, subelements):
-        source = getattr(vobj.Object, "Source", None)
-        if source is not None and source.ViewObject is not None:
-            source.ViewObject.Visibility = True
-        return True
+    # No onDelete: the App side shows the source again when a Resizable is deleted, whichever
+    # way (Delete key, a script's removeObject, an undo), see resizable.show_source.
 
 
 def _frame_node(obj):
