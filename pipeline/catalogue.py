@@ -371,18 +371,23 @@ def prepare_bases(plan):
 
 
 def _common_bounds(plan, bases):
-    """One camera box per base, big enough for its largest variant: thumbnails share a scale."""
+    """One camera box for every variant, big enough for the largest: thumbnails share a scale.
+
+    The resize holds each base's minimum corner (anchor "min"), so the box starts there and
+    reaches the largest extent any variant or base has on each axis.
+    """
     import numpy as np
 
-    for key, base in bases.items():
-        if base.analysis.frame is not None:
-            continue  # sizes are in a turned frame: let each picture frame itself
-        used = np.unique(base.mesh.faces)
-        lo = base.mesh.vertices[used].min(axis=0)
-        extent = base.analysis.extents.copy()
-        for variant in plan.variants:
-            if variant.base_key == key:
-                extent = np.maximum(extent, [e if s is None else s for e, s in zip(base.analysis.extents, variant.size)])
+    plain = [b for b in bases.values() if b.analysis.frame is None]
+    if not plain:
+        return  # sizes are in a turned frame: let each picture frame itself
+    extent = np.max([b.analysis.extents for b in plain], axis=0)
+    for variant in plan.variants:
+        if variant.base_key in bases:
+            own = bases[variant.base_key].analysis.extents
+            extent = np.maximum(extent, [e if s is None else s for e, s in zip(own, variant.size)])
+    for base in plain:
+        lo = base.mesh.vertices[np.unique(base.mesh.faces)].min(axis=0)
         base.bounds = np.array([lo, lo + extent])
 
 
@@ -466,10 +471,16 @@ def _make(base, variant, formats, truth, thumbnail, record):
                 source = scratch / "base.step"
                 source.write_bytes(base.step_bytes)
                 options = base.analysis.parameters
-                record["step_report"] = resize_step_file(
+                report = resize_step_file(
                     source, target, variant.size, anchor="min", epsilon=options["epsilon"],
                     short_run=options["short_run"],
                     frame="natural" if base.analysis.frame is not None else None)
+                if isinstance(report, dict):
+                    if not report.get("is_valid", True):
+                        raise RuntimeError(f"the STEP variant is not a valid solid ({report.get('summary')})")
+                    record["step_volume_mm3"] = report.get("volume_after")
+                    report = report.get("summary", "")
+                record["step_report"] = report
                 source.unlink()
             elif base.asset is not None and base.asset.scene is not None:
                 from SARWorkbench.io import save
@@ -508,7 +519,8 @@ def _make(base, variant, formats, truth, thumbnail, record):
 # ----------------------------------------------------------------------------- running
 
 def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up="z",
-                  truth=True, force=False, analysis_options=None, progress=None, thumbnails=True):
+                  truth=True, force=False, analysis_options=None, progress=None, thumbnails=True,
+                  keep_others=False):
     """Make every variant of a catalogue into out_dir, with manifest.json and index.html.
 
     Parameters
@@ -529,6 +541,9 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         See :func:`plan_catalogue`.
     force : bool
         Remake every variant even when its outputs are up to date.
+    keep_others : bool
+        Keep the previous manifest's variants that are not in ``sets`` (for a run of some of
+        the sets, like ``-P NAME``); otherwise the manifest lists exactly ``sets``.
     progress : callable, optional
         ``progress(event, **data)``: "start" with ``total`` and ``skipped``, then "variant"
         with ``record`` and ``skipped`` for each variant as it is done.
@@ -539,7 +554,8 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         The manifest: ``variants`` (each with ``name``, ``parameters``, ``files``, ``size``,
         ``watertight``, ``deviation_mm``, ``status``, ``error``, ``thumbnail``,
         ``parameter_hash``, ``seconds``), ``bases``, ``source``, ``kind``, ``formats``, ``unit``,
-        ``up``, ``num_variants``, ``num_failed``, ``num_skipped``.
+        ``up``, ``num_variants``, ``num_failed``, ``num_skipped`` (up to date, not remade) and
+        ``num_made``.
 
     Raises
     ------
@@ -594,6 +610,10 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
 
     variants = [_public(done[v.slug]) for v in plan.variants]
     previous = _previous_manifest(out_dir)
+    if keep_others:  # the earlier manifest's order, this run's records where they are new
+        fresh = {v["name"]: v for v in variants}
+        kept = [fresh.pop(v.get("name"), v) for v in previous.get("variants", [])]
+        variants = kept + [v for v in variants if v["name"] in fresh]
     summaries = [b.summary() for b in bases.values()]
     kept = {b["key"] for b in summaries}
     summaries += [b for b in previous.get("bases", []) if b.get("key") not in kept
@@ -606,6 +626,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         "num_variants": len(variants),
         "num_failed": sum(v["status"] != "ok" for v in variants),
         "num_skipped": len(plan.variants) - len(todo),
+        "num_made": len(todo),
         "variants": variants,
     }
     atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest))

@@ -160,17 +160,18 @@ def run_catalogue(args):
     with reporter:
         manifest = run(args.source, sets, args.output, formats=args.formats, jobs=args.jobs,
                        scheduler=args.scheduler, up=args.up, truth=args.truth, force=args.force,
-                       analysis_options=options, progress=reporter)
+                       analysis_options=options, progress=reporter, keep_others=bool(args.set_name))
     if args.json:
         print_json(manifest)
     else:
-        ok = manifest["num_variants"] - manifest["num_failed"]
+        run = [v for v in manifest["variants"] if v["name"] in sets]
+        ok = sum(v["status"] == "ok" for v in run)
         extra = f", {manifest['num_skipped']} up to date" if manifest["num_skipped"] else ""
-        deviations = [v["deviation_mm"] for v in manifest["variants"] if v.get("deviation_mm") is not None]
+        deviations = [v["deviation_mm"] for v in run if v.get("deviation_mm") is not None]
         worst = f"; largest deviation from the rebuilt truth {max(deviations):.4f} mm" if deviations else ""
-        print(f"{ok} of {manifest['num_variants']} variant(s) in {args.output}{extra}{worst}")
+        print(f"{ok} of {len(run)} variant(s) in {args.output}{extra}{worst}")
         print(f"open {Path(args.output) / 'index.html'} to see them")
-    failed = [v for v in manifest["variants"] if v["status"] != "ok"]
+    failed = [v for v in manifest["variants"] if v["status"] != "ok" and v["name"] in sets]
     if not failed:
         return 0
     return 3 if all(v.get("error_kind") == "unreachable" for v in failed) else 1

@@ -192,6 +192,17 @@ def test_resume_skips_what_is_up_to_date_and_remakes_the_rest(stool_catalogue, t
     assert not list(out.rglob(".*.tmp"))  # atomic writes leave no temporaries
 
 
+def test_a_run_of_some_sets_keeps_the_others_in_the_manifest(stool_catalogue, tmp_path):
+    source, _, _, sets = stool_catalogue
+    out = tmp_path / "out"
+    shutil.copytree(source, out)
+    manifest = run_catalogue("stool", {"small": sets["small"]}, out, formats="stl,glb", keep_others=True)
+    assert [v["name"] for v in manifest["variants"]] == ["small", "bar stool", "base"]
+    assert manifest["num_skipped"] == 1 and manifest["num_made"] == 0
+    alone = run_catalogue("stool", {"small": sets["small"]}, out, formats="stl,glb")
+    assert [v["name"] for v in alone["variants"]] == ["small"]
+
+
 # ------------------------------------------------------------------ a model file
 
 def test_a_model_file_with_one_unreachable_size(tmp_path):
