@@ -169,15 +169,22 @@ def run_resize(args):
 
 
 def _resize_step(args, size):
-    from ..cli import UsageError
+    from ..cli import UsageError, print_json
 
     if Path(args.input).suffix.lower() not in (".step", ".stp"):
         raise UsageError("STEP output needs a STEP input (the exact solid is resized, not a mesh)")
     from ..brep.stepfile import resize_step_file
-    with progress("resizing the solid"):
+    with progress("resizing the solid"), size_words(args.up, "mm"):
         result = resize_step_file(args.input, args.output, size, anchor=args.anchor,
                                   **analysis_options(args))
-    print(f"wrote {args.output}  (exact solid, {result})")
+    if args.json:
+        names = size_names(args.up)
+        print_json({**result, "unit": "millimeters", "up": args.up,
+                    "size_before": dict(zip(names, result["size_before"])),
+                    "size_after": dict(zip(names, result["size_after"])),
+                    "axes": {names[i]: result["axes"][a] for i, a in enumerate(AXES)}})
+        return 0
+    print(f"wrote {args.output}  (exact solid, {result['summary']})")
     return 0
 
 
