@@ -170,6 +170,7 @@ class Plan:
     variants: list
     forms: dict = field(default_factory=dict)   # base key -> family form parameters
     source_digest: str = ""
+    base_errors: dict = field(default_factory=dict)  # base key -> why it could not be built
 
 
 def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up="z", truth=True, analysis_options=None):
@@ -337,6 +338,9 @@ class Base:
 def prepare_bases(plan):
     """Build (or load) and analyse each base model of a plan.
 
+    A family form that fails to build is noted in ``plan.base_errors`` (its variants then fail
+    with that message); a model file that cannot be read raises (bad input).
+
     Returns
     -------
     dict of str to Base
@@ -350,14 +354,18 @@ def prepare_bases(plan):
         from .build import build, export, tessellate
 
         for key, form in plan.forms.items():
-            solid = build(plan.source, form)
-            mesh = tessellate(solid)
-            step_bytes = None
-            if "step" in plan.formats:
-                with tempfile.TemporaryDirectory(prefix="sar-base-") as folder:
-                    step_bytes = export(solid, Path(folder) / "base.step").read_bytes()
-            bases[key] = Base(key, mesh, analyze(mesh, **options), check_mesh(mesh), None, step_bytes,
-                              plan.source, dict(form), "z")
+            try:
+                solid = build(plan.source, form)
+                mesh = tessellate(solid)
+                step_bytes = None
+                if "step" in plan.formats:
+                    with tempfile.TemporaryDirectory(prefix="sar-base-") as folder:
+                        step_bytes = export(solid, Path(folder) / "base.step").read_bytes()
+                bases[key] = Base(key, mesh, analyze(mesh, **options), check_mesh(mesh), None, step_bytes,
+                                  plan.source, dict(form), "z")
+            except Exception as error:  # this form's variants fail, the other forms go on
+                plan.base_errors[key] = (f"the base model could not be built: {type(error).__name__}: "
+                                         f"{error}").splitlines()[0]
     else:
         from SARWorkbench.io import load
 
@@ -545,8 +553,9 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         Keep the previous manifest's variants that are not in ``sets`` (for a run of some of
         the sets, like ``-P NAME``); otherwise the manifest lists exactly ``sets``.
     progress : callable, optional
-        ``progress(event, **data)``: "start" with ``total`` and ``skipped``, then "variant"
-        with ``record`` and ``skipped`` for each variant as it is done.
+        ``progress(event, **data)``: "start" with ``total`` and ``skipped``; "stage" with
+        ``text`` (what runs now); "variant" with ``record`` and ``skipped`` for each variant as
+        it is done.
 
     Returns
     -------
@@ -580,6 +589,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
             done[variant.slug] = record
         else:
             todo.append(variant)
+    num_made = len(todo)
     progress("start", total=len(plan.variants), skipped=len(done))
     for variant in plan.variants:
         if variant.slug in done:
@@ -587,6 +597,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
 
     bases = {}
     if todo:
+        progress("stage", text="building the base model" if plan.kind == "family" else "reading the base model")
         needed = {v.base_key for v in todo}
         plan.forms = {k: f for k, f in plan.forms.items() if k in needed}
         bases = prepare_bases(plan)
@@ -605,8 +616,15 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         done[variant.slug] = record
         progress("variant", record=record, skipped=False)
 
+    for variant in [v for v in todo if v.base_key in plan.base_errors]:
+        record = _record(variant)
+        record.update(status="failed", error=plan.base_errors[variant.base_key], error_kind="internal")
+        finish(variant, record, {})
+    todo = [v for v in todo if v.base_key in bases]
+    progress("stage", text="resizing")
     run = _run_here if jobs == 1 and not scheduler else _run_pool if not scheduler else _run_dask
-    run(todo, bases, plan, finish, jobs=jobs, scheduler=scheduler, thumbnails=thumbnails)
+    if todo:
+        run(todo, bases, plan, finish, jobs=jobs, scheduler=scheduler, thumbnails=thumbnails)
 
     variants = [_public(done[v.slug]) for v in plan.variants]
     previous = _previous_manifest(out_dir)
@@ -625,8 +643,8 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         "bases": summaries,
         "num_variants": len(variants),
         "num_failed": sum(v["status"] != "ok" for v in variants),
-        "num_skipped": len(plan.variants) - len(todo),
-        "num_made": len(todo),
+        "num_skipped": len(plan.variants) - num_made,
+        "num_made": num_made,
         "variants": variants,
     }
     atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest))

@@ -203,6 +203,8 @@ class _Reporter:
     def __call__(self, event, **data):
         if event == "start" and self.bar is not None:
             self.task = self.bar.add_task("variants", total=data["total"])
+        elif event == "stage" and self.bar is not None and self.task is not None:
+            self.bar.update(self.task, description=data["text"])
         elif event == "variant":
             record = data["record"]
             if self.bar is not None:

@@ -303,3 +303,24 @@ def test_planning_builds_nothing_and_groups_forms():
     assert len(plan.forms) == 2  # one base per form: a and b share one
     assert len({v.digest for v in plan.variants}) == 3
     assert plan.variants[0].base_key == plan.variants[1].base_key != plan.variants[2].base_key
+
+
+def test_a_form_that_cannot_be_built_fails_only_its_variants(tmp_path, monkeypatch):
+    from pipeline.families import FAMILIES
+
+    family = FAMILIES["armrest"]
+    original = family.build
+
+    def fragile(values):
+        if values["roll_radius"] == 41:
+            raise ValueError("fillet failed")
+        return original(values)
+
+    monkeypatch.setitem(FAMILIES, "armrest", type(family)(family.name, family.description,
+                                                          family.parameters, fragile, family.scaling))
+    sets = {"fine": {"width": 200}, "broken": {"width": 200, "roll_radius": 41}}
+    manifest = run_catalogue("armrest", sets, tmp_path / "out", formats="stl", truth=False)
+    by_name = {v["name"]: v for v in manifest["variants"]}
+    assert by_name["fine"]["status"] == "ok"
+    assert by_name["broken"]["status"] == "failed"
+    assert by_name["broken"]["error"] == "the base model could not be built: ValueError: fillet failed"
