@@ -17,6 +17,7 @@ VTK is imported when a picture is made, never at import time of this module.
 
 import io as _io
 import os
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -367,7 +368,21 @@ def _material(geometry):
     return image, rgb
 
 
+_WINDOWS = threading.local()
+
+
 def _render_window(width, height):
+    """One offscreen window per size and thread, kept: making one costs more than a render.
+
+    Per thread, because an OpenGL context belongs to the thread that made it (a Dask worker
+    runs tasks on several threads of one process)."""
+    windows = _WINDOWS.__dict__.setdefault("by_size", {})
+    if (width, height) not in windows:
+        windows[(width, height)] = _new_render_window(width, height)
+    return windows[(width, height)]
+
+
+def _new_render_window(width, height):
     # EGL first: no X server here, and the X window class only prints a warning before failing
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     from vtkmodules.vtkCommonCore import vtkLogger, vtkOutputWindow
@@ -521,6 +536,7 @@ def _render(parts, boxes, size, up, bounds, background, color, edges, zoom):
         renderer.AddLight(light)
 
     window.SetAlphaBitPlanes(1)
+    window.GetRenderers().RemoveAllItems()
     window.AddRenderer(renderer)
     window.Render()
     grab = vtkWindowToImageFilter()
@@ -531,8 +547,9 @@ def _render(parts, boxes, size, up, bounds, background, color, edges, zoom):
     image = grab.GetOutput()
     width, height, _ = image.GetDimensions()
     pixels = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(height, width, -1)[::-1]
-    window.Finalize()
-    return np.ascontiguousarray(pixels[:, :, :3])
+    pixels = np.array(pixels[:, :, :3])  # a copy: the window's buffer is reused by the next render
+    window.RemoveRenderer(renderer)
+    return pixels
 
 
 def _vtk_texture(image, vtkTexture, numpy_to_vtk):
