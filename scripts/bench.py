@@ -80,7 +80,7 @@ def engine_benchmarks():
     ]
 
 
-def main():
+def main(argv=None):
     results = engine_benchmarks()
     for name in FEATURE_BENCHMARKS:
         try:
@@ -104,13 +104,14 @@ def main():
 def markdown(results, machine):
     lines = [f"Measured {machine['date']} on {machine['cores']} cores ({machine['system']}), "
              f"Python {machine['python']}, numpy {machine['numpy']}.", "",
-             "| what | time | baseline | ratio | target |", "|---|---:|---|---:|---:|"]
+             "| what | time | baseline | ratio | target | on |", "|---|---:|---|---:|---:|---|"]
     for r in results:
         base = f"{r['baseline']} {r['baseline_value']:.3g} {r['unit']}" if r.get("baseline") else ""
         ratio = f"{r['ratio']:.2f}x" if r.get("ratio") is not None else ""
         target = (f"<= {r['target_ratio']:g}x" if r.get("target_ratio") else
                   f"<= {r['target_value']:g} {r['unit']}" if r.get("target_value") else "")
-        lines.append(f"| {r['name']} | {r['value']:.3g} {r['unit']} | {base} | {ratio} | {target} |")
+        lines.append(f"| {r['name']} | {r['value']:.3g} {r['unit']} | {base} | {ratio} | {target} | "
+                     f"{r.get('mesh', '')} |")
     return "\n".join(lines)
 
 

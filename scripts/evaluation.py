@@ -50,27 +50,23 @@ def run_section(module_name, argv):
 
 
 def plot_ground_truth(figures):
-    """Bar chart: Hausdorff error per family for ours, the paper's rule and naive scaling."""
+    """Bar chart: worst Hausdorff error per family for ours, the paper's rule and naive scaling."""
     path = OUT / "ground_truth.json"
     if not path.exists():
         return None
-    data = json.loads(path.read_text())
-    rows = data.get("rows") or data.get("families") or []
-    if not rows:
-        return None
+    families = json.loads(path.read_text())["families"]
     plt = _pyplot()
-    names = [r.get("family") or r.get("name") for r in rows]
-    methods = [("ours", "ours"), ("paper", "paper's rule"), ("naive", "naive scaling")]
     fig, ax = plt.subplots(figsize=(9, 4))
     width = 0.27
-    for k, (key, label) in enumerate(methods):
-        values = [_first_number(r, key) for r in rows]
-        ax.bar([i + (k - 1) * width for i in range(len(rows))], values, width, label=label)
-    ax.set_xticks(range(len(rows)), names, rotation=20)
-    ax.set_ylabel("Hausdorff distance to the rebuilt truth (mm)")
-    ax.set_yscale("symlog", linthresh=0.01)
+    for k, (key, label) in enumerate([("sar", "ours"), ("paper", "paper's rule"), ("naive", "naive scaling")]):
+        worst = [max(t[key] for t in f["targets"]) for f in families]
+        ax.bar([i + (k - 1) * width for i in range(len(families))], worst, width, label=label)
+    ax.set_xticks(range(len(families)), [f["family"] for f in families], rotation=20)
+    ax.set_ylabel("worst distance to the rebuilt truth (mm)")
+    ax.set_yscale("symlog", linthresh=0.1)
+    ax.set_ylim(bottom=0)
     ax.legend()
-    ax.set_title("Resizing the base build vs rebuilding at the target size")
+    ax.set_title("Resizing the base build vs rebuilding the family at the target size")
     fig.tight_layout()
     image = OUT / "ground_truth.png"
     fig.savefig(image, dpi=110)
@@ -116,13 +112,6 @@ def plot_coverage(figures):
     return image
 
 
-def _first_number(row, key):
-    value = row.get(key)
-    if isinstance(value, dict):
-        value = value.get("hausdorff_mm", value.get("max", next(iter(value.values()), 0)))
-    return float(value or 0.0)
-
-
 def _pyplot():
     import matplotlib
 
@@ -146,32 +135,47 @@ def main(argv=None):
     if not corpus_there:
         parts.append(f"\n**The corpus is missing** ({args.corpus}): the coverage and corpus texture "
                      "figures are left out. Point `--corpus DIR` at a folder of furniture models.")
+    kept = OUT / "sections"
+    kept.mkdir(exist_ok=True)
+    failed = []
     for key, title, module, section_argv, plot in sections(args.corpus):
+        saved = kept / f"{key}.md"
         if args.only and key not in args.only:
+            # sections not asked for this time come from their last run, dated there
+            parts.append(saved.read_text() if saved.exists() else f"\n## {title}\n\nNot run yet.")
             continue
         if key == "coverage" and not corpus_there:
             parts.append(f"\n## {title}\n\nLeft out: no corpus at {args.corpus}.")
             continue
         started = time.time()
         print(f"[{key}] running {module} ...", file=sys.stderr, flush=True)
-        code, printed, complained = run_section(module, section_argv)
+        try:
+            code, printed, complained = run_section(module, section_argv)
+        except Exception as error:  # one broken section must not lose the others' figures
+            failed.append(key)
+            parts.append(f"\n## {title}\n\nFailed: {type(error).__name__}: {error}")
+            print(f"[{key}] FAILED: {type(error).__name__}: {error}", file=sys.stderr, flush=True)
+            continue
         seconds = time.time() - started
         if code is None:
             parts.append(f"\n## {title}\n\nLeft out: {complained}.")
             continue
         body = printed.strip() or "(no output)"
         if code:
+            failed.append(key)
             body += f"\n\n(exit code {code}: {complained.strip().splitlines()[-1] if complained.strip() else ''})"
         image = plot(None) if plot else None
         picture = f"\n\n![{title}]({image.name})" if image else ""
-        parts.append(f"\n## {title}\n\n{body}{picture}\n\n_{seconds:.0f} s_")
+        section = f"\n## {title}\n\n{body}{picture}\n\n_{time.strftime('%Y-%m-%d')}, {seconds:.0f} s_"
+        saved.write_text(section)
+        parts.append(section)
         print(f"[{key}] done in {seconds:.0f} s", file=sys.stderr, flush=True)
     text = "\n".join(parts) + "\n"
     (OUT / "index.md").write_text(text)
     write_html(text, OUT / "index.html")
     print(text)
     print(f"written {OUT.relative_to(ROOT)}/index.md and index.html", file=sys.stderr)
-    return 0
+    return 1 if failed else 0
 
 
 def write_html(markdown_text, path):

@@ -1,0 +1,47 @@
+"""README.md runs as written: the command-line block and the Python API block."""
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+README = (ROOT / "README.md").read_text()
+
+
+def section_blocks(title, language):
+    """Bodies of the fenced blocks of one language inside a '## title' section."""
+    section = README.split(f"## {title}\n", 1)[1].split("\n## ", 1)[0]
+    return [m.group(1) for m in re.finditer(rf"^```{language}\n(.*?)^```$", section, flags=re.M | re.S)]
+
+
+def environment():
+    path = f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"
+    return dict(os.environ, PATH=path, PYTHONPATH=str(ROOT))
+
+
+@pytest.mark.slow
+@pytest.mark.freecad  # the STEP resize is the exact B-rep resize, through FreeCAD's Part
+def test_command_line_examples_run_as_written(tmp_path):
+    (tmp_path / "tests").symlink_to(ROOT / "tests")
+    [block] = section_blocks("The command line", "sh")
+    for line in block.strip().splitlines():
+        run = subprocess.run(["bash", "-c", line], cwd=tmp_path, env=environment(),
+                             capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0 and "Traceback" not in run.stderr, (line, run.stdout, run.stderr)
+    made = tmp_path / "out" / "readme"
+    for name in ("sofa.step", "sofa-2600.step", "sofa-2600.stl", "couch.json", "couch-280.obj", "couch.glb"):
+        assert (made / name).stat().st_size > 0, name
+
+
+def test_python_example_runs_as_written(tmp_path):
+    [block] = section_blocks("The Python API", "python")
+    run = subprocess.run([sys.executable, "-c", block], cwd=tmp_path, env=environment(),
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    first, second = run.stdout.strip().splitlines()
+    assert first.startswith("slabs 0.0 [(0.0, 100.0, 1.0, True)]")
+    assert "positive" in second
