@@ -1,5 +1,6 @@
 """README.md runs as written: the command-line block and the Python API block."""
 
+import json
 import os
 import re
 import subprocess
@@ -27,14 +28,21 @@ def environment():
 @pytest.mark.freecad  # the STEP resize is the exact B-rep resize, through FreeCAD's Part
 def test_command_line_examples_run_as_written(tmp_path):
     (tmp_path / "tests").symlink_to(ROOT / "tests")
-    [block] = section_blocks("The command line", "sh")
-    for line in block.strip().splitlines():
+    commands, catalogue = section_blocks("The command line", "sh")
+    for line in commands.strip().splitlines():
         run = subprocess.run(["bash", "-c", line], cwd=tmp_path, env=environment(),
                              capture_output=True, text=True, timeout=300)
         assert run.returncode == 0 and "Traceback" not in run.stderr, (line, run.stdout, run.stderr)
+    run = subprocess.run(["bash", "-c", catalogue], cwd=tmp_path, env=environment(),
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0 and "Traceback" not in run.stderr, (run.stdout, run.stderr)
     made = tmp_path / "out" / "readme"
-    for name in ("sofa.step", "sofa-2600.step", "sofa-2600.stl", "couch.json", "couch-280.obj", "couch.glb"):
+    for name in ("sofa.step", "sofa-2600.step", "sofa-2600.stl", "couch.json", "couch-280.obj", "couch.glb",
+                 "sofas/manifest.json", "sofas/index.html"):
         assert (made / name).stat().st_size > 0, name
+    manifest = json.loads((made / "sofas" / "manifest.json").read_text())
+    assert [v["name"] for v in manifest["variants"]] == ["compact", "standard", "grand"]
+    assert all(v["watertight"] and v["deviation_mm"] < 0.1 for v in manifest["variants"])
 
 
 def test_python_example_runs_as_written(tmp_path):
