@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parent.parent
 FEATURE_BENCHMARKS = ("scripts.bench_freecad", "scripts.bench_catalogue", "scripts.bench_runtime")
 
 
-def best_time(function, repeat=15, minimum_s=0.0):
+def best_time(function, repeat=15):
     """Best wall time of several runs, in seconds (after one warm-up)."""
     function()
     best = float("inf")

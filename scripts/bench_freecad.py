@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from scripts.bench import best_time
+
 ROOT = Path(__file__).resolve().parent.parent
 #: The issue's limit for one Width edit on a 100 000-facet mesh.
 WIDTH_EDIT_LIMIT_MS = 150.0
@@ -102,7 +104,7 @@ def run(edits=25):
                 raise RuntimeError(f"the benchmark's edit was refused: {obj.Status}")
         vertices = dump(source.Mesh).points()
         scale = np.array([1.25, 1.0, 1.0])
-        t_scale = _best(lambda: vertices * scale)
+        t_scale = best_time(lambda: vertices * scale)
         t_edit = statistics.median(times)
         return [
             {"name": "FreeCAD Width edit (mesh, App recompute)", "value": t_edit * 1e3, "unit": "ms",
@@ -114,16 +116,6 @@ def run(edits=25):
         ]
     finally:
         FreeCAD.closeDocument(doc.Name)
-
-
-def _best(function, repeat=15):
-    function()
-    best = float("inf")
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 if __name__ == "__main__":
