@@ -99,13 +99,7 @@ def render_png(source, path=None, *, mesh=None, texture=None, boxes=None, size=(
     bounds = np.asarray(bounds, dtype=np.float64).reshape(2, 3)
     pixels = _render(parts, boxes, (width * SUPERSAMPLE, height * SUPERSAMPLE), up, bounds,
                      background, color, edges, zoom)
-    image = Image.fromarray(pixels).resize((width, height), Image.LANCZOS)
-    buffer = _io.BytesIO()
-    image.save(buffer, format="PNG", optimize=True)
-    data = buffer.getvalue()
-    if path is not None:
-        Path(path).write_bytes(data)
-    return data
+    return _png(Image.fromarray(pixels).resize((width, height), Image.LANCZOS), path)
 
 
 def slab_boxes(analysis, axis, active_only=True, pad=0.01):
@@ -185,11 +179,18 @@ def compose_png(images, path=None, labels=None, columns=None, background=(255, 2
             text_width = draw.textlength(label, font=font)
             draw.text((x + (cell_w - text_width) / 2, y + picture.height + gap // 2), label,
                       fill=(30, 30, 30), font=font)
+    return _png(sheet, path)
+
+
+def _png(image, path):
+    """PNG bytes of a PIL image, also written (atomically) to path when one is given."""
     buffer = _io.BytesIO()
-    sheet.save(buffer, format="PNG", optimize=True)
+    image.save(buffer, format="PNG", optimize=True)
     data = buffer.getvalue()
     if path is not None:
-        Path(path).write_bytes(data)
+        from .io import atomic_write
+
+        atomic_write(path, data)
     return data
 
 
