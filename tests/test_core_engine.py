@@ -71,7 +71,7 @@ def test_switching_a_slab_off_and_adding_one_by_hand():
     hand = analyze(bar, manual={"x": [(105, 108)]}).axis("x")
     added = [s for s in hand.slabs if s.manual]
     assert len(added) == 1 and added[0].active and (added[0].lo, added[0].hi) == (105, 108)
-    with pytest.raises(ResizeError, match="no slab 7"):
+    with pytest.raises(ResizeError, match="no slab 7 to switch off on this axis: it has 3"):
         analyze(bar, disabled={"x": [7]})
 
 

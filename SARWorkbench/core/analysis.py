@@ -435,8 +435,9 @@ def switch_off(slabs, indices):
     off = set()
     for index in indices:
         if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or not 0 <= index < len(slabs):
-            raise ResizeError(f"no slab {index!r} to switch off: this axis has {len(slabs)} slabs "
-                              f"(numbered 0 to {len(slabs) - 1})")
+            have = (f"it has {len(slabs)}, numbered 0 to {len(slabs) - 1}" if slabs
+                    else "it has none")
+            raise ResizeError(f"no slab {index!r} to switch off on this axis: {have}")
         off.add(int(index))
     return _with_ratios([replace(s, active=s.active and k not in off) for k, s in enumerate(slabs)])
 
