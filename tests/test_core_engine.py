@@ -126,10 +126,9 @@ def test_map_is_strictly_increasing(factor, axis):
     x = np.linspace(a.lo, a.hi, 5001)
     probe = Mesh(np.column_stack([x, x, x]) * 0 + np.eye(3)[axis] * x[:, None] +
                  (1 - np.eye(3)[axis]) * mesh.vertices[0], np.zeros((0, 3), int))
-    u = an.stretch_coordinates(probe)[:, axis]
-    from SARWorkbench.core.resize import axis_maps
-    stretch, offset = axis_maps(an, size)
-    mapped = x + stretch[axis] * u + offset[axis]
+    from SARWorkbench.core import axis_maps
+    axis_map = axis_maps(an, size)[axis]
+    mapped = axis_map(an.sample_points(probe)[:, axis])
     assert np.all(np.diff(mapped) > 0)
 
 
@@ -217,7 +216,8 @@ def test_knobs_covering_an_axis_fall_back_to_rigid_parts():
     mesh = Mesh(both.vertices, both.faces)
     assert analyze(mesh, strategies=()).axis("x").strategy == "none"
     x = analyze(mesh).axis("x")
-    assert x.strategy == "rigid-parts" and x.num_rigid_parts == 12
+    # the two end knobs reach past the bar's ends: they hold the extent and keep their place
+    assert x.strategy == "rigid-parts" and x.num_rigid_parts == 10
     out = resize(mesh, analyze(mesh), (1500, None, None))
     np.testing.assert_allclose(out.extents[0], 1500, atol=1e-9)
     report = distortion_report(mesh, out)
@@ -230,7 +230,8 @@ def test_slightly_rotated_part_epsilon_and_natural_frame():
     own = analyze(turned)
     x = own.axis("x")
     assert analyze(turned, strategies=()).axis("x").strategy == "none"
-    assert x.strategy == "epsilon" and x.epsilon > 0.02
+    # faces 2.5 degrees off lean 0.044 on x: only the gently curved tier stretches them
+    assert x.strategy == "soft" and all(s.kind == "soft" for s in x.active_slabs)
     out = resize(turned, own, (300, None, None))
     report = distortion_report(turned, out)
     assert report["normal_change_deg"] < 1.0
@@ -264,7 +265,7 @@ def test_a_sphere_grows_into_a_capsule():
     ball = trimesh.creation.icosphere(subdivisions=3, radius=50)
     mesh = Mesh(ball.vertices, ball.faces)
     an = analyze(mesh)
-    assert an.axis("x").strategy == "epsilon"
+    assert an.axis("x").strategy == "soft"
     out = resize(mesh, an, (150, None, None))
     report = distortion_report(mesh, out)
     assert report["rigid_edge_error"]["x"] < 1e-9 and report["normal_change_deg"] < 1.0
@@ -351,12 +352,12 @@ def test_switching_off_a_slab_found_by_a_fallback():
     box = shapes.rounded_box(200, 80, 40, 4)
     turned = shapes.rotated(box, 2.5)
     x = analyze(turned).axis("x")
-    assert x.strategy == "epsilon" and x.num_slabs >= 1
+    assert x.strategy == "soft" and x.num_slabs >= 1
     off = analyze(turned, disabled={"x": list(range(x.num_slabs))}).axis("x")
-    assert off.strategy == "epsilon" and not off.can_resize
+    assert off.strategy == "soft" and not off.can_resize
     assert any("switched off" in note for note in off.notes)
     with pytest.raises(ResizeError, match="nothing along x can stretch"):
-        resize(turned, analyze(turned, disabled={"x": [0]}), (300, None, None))
+        resize(turned, analyze(turned, disabled={"x": list(range(x.num_slabs))}), (300, None, None))
 
 
 def test_switching_off_the_longest_slab_does_not_wake_short_runs():

@@ -6,8 +6,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from SARWorkbench.core import Mesh, ResizeError, analyze, face_normals, resize
+from SARWorkbench.core import axis_maps
 from SARWorkbench.core.uv import (box_uvs, correct_uvs, jacobian_error, uv_islands, uv_jacobians,
-                                  uv_rates)
+                                  uv_shares)
 
 from . import shapes
 from .test_uv_helpers import (is_continuous, kept_share, plain_box, relayout, resized, soup,
@@ -97,45 +98,55 @@ def test_faces_facing_the_axis_are_never_distorted():
 def test_rates_come_from_the_island_and_lambda_filters_them():
     mesh = textured("box")
     an = analyze(mesh)
-    rates = uv_rates(mesh, an)
-    # box mapping, 25 mm a repeat: -y face has u = x / 25, so moving along x moves u by 1/25
+    shares = uv_shares(mesh, an)
+    w = an.axes[0].share_coordinate(an.sample_points()[:, 0])
+    # box mapping, 25 mm a repeat: -y face has u = x / 25, so a growth moves u by 1/25 per mm
+    # of it that lies below the vertex: Q = (1/25, 0) * w(x)
     front = np.flatnonzero(np.isclose(mesh.vertices[:, 1], mesh.vertices[:, 1].min()))
     welded, islands = uv_islands(mesh)
     front_island = np.bincount(islands[front]).argmax()
     on_front = islands == front_island
-    assert np.allclose(rates[on_front, 0], [1 / 25, 0])
-    assert np.allclose(rates[on_front, 2], [0, 1 / 25])
-    assert np.allclose(rates[on_front, 1], 0)  # a face facing y gives no rate along y
-    # the end faces (normal x) translate only: no rate along x
+    assert np.allclose(shares[on_front, 0, 0], np.outer(w[on_front], [1 / 25, 0]))
+    w_z = an.axes[2].share_coordinate(an.sample_points()[:, 2])
+    assert np.allclose(shares[on_front, 2, 0], np.outer(w_z[on_front], [0, 1 / 25]))
+    assert np.allclose(shares[on_front, 1], 0)  # a face facing y gives no rate along y
+    # the end faces (normal x) translate only: their corners' UVs move alike
     normals, _ = face_normals(mesh.vertices, mesh.faces)
-    end_vertices = np.unique(mesh.faces[np.abs(normals[:, 0]) > 0.99])
-    assert np.allclose(rates[end_vertices, 0], 0)
+    for end in (mesh.vertices[:, 0].min(), mesh.vertices[:, 0].max()):
+        corners = np.unique(mesh.faces[(np.abs(normals[:, 0]) > 0.99)
+                                       & np.isclose(mesh.vertices[mesh.faces[:, 0], 0], end)])
+        for island in np.unique(islands[corners]):
+            q = shares[corners[islands[corners] == island], 0, 0]
+            assert np.allclose(q, q[0])
 
 
 def test_rates_are_cached_per_mode_and_lambda():
     mesh = textured("rounded_box")
     an = analyze(mesh)
-    first = uv_rates(mesh, an)
-    assert uv_rates(mesh, an) is first
-    assert uv_rates(mesh, an, "gradient", 0.8) is first
-    paper = uv_rates(mesh, an, "paper")
-    assert paper is not first and uv_rates(mesh, an, "paper") is paper
-    assert uv_rates(mesh, an, "gradient", 0.5) is not first
+    first = uv_shares(mesh, an)
+    assert uv_shares(mesh, an) is first
+    assert uv_shares(mesh, an, "gradient", 0.8) is first
+    paper = uv_shares(mesh, an, "paper")
+    assert paper is not first and uv_shares(mesh, an, "paper") is paper
+    assert uv_shares(mesh, an, "gradient", 0.5) is not first
     assert not first.flags.writeable
-    # a mesh with other UVs on the same geometry is not served the cached rates
+    # a mesh with other UVs on the same geometry is not served the cached shares
     other = relayout(mesh, 5)
-    assert not np.array_equal(uv_rates(other, an), first)
+    assert not np.array_equal(uv_shares(other, an), first)
 
 
 def test_correct_uvs_is_exactly_the_linear_form():
     mesh = relayout(textured("rounded_box"), 11)
     an = analyze(mesh)
-    rng = np.random.default_rng(0)
-    displacement = rng.normal(0, 10, (mesh.num_vertices, 3))
+    size = an.extents * np.array([1.3, 0.7, 1.1])
+    maps = axis_maps(an, size)
     for mode in ("gradient", "paper"):
-        rates = uv_rates(mesh, an, mode)
-        expected = mesh.uvs + np.einsum("nij,ni->nj", rates, displacement)
-        assert np.array_equal(correct_uvs(mesh, an, displacement, mode), expected)
+        shares = uv_shares(mesh, an, mode)
+        expected = np.array(mesh.uvs)
+        for i, m in enumerate(maps):
+            for c, direction in m.terms:
+                expected += c * shares[:, i, ("grow", "shrink", "deep").index(direction)]
+        assert np.array_equal(correct_uvs(mesh, an, maps, mode), expected)
 
 
 def test_the_input_is_never_changed():
@@ -204,9 +215,12 @@ def test_paper_rule_reads_scale_factor_axis_and_correlation():
     uvs = np.column_stack([-vertices[:, 0] / 40.0, vertices[:, 2] / 40.0])
     mesh = Mesh(vertices, faces, uvs)
     an = analyze(mesh)
-    rates = uv_rates(mesh, an, "paper")
-    assert np.allclose(rates[:, 0], [-1 / 40, 0])
-    assert np.allclose(rates[:, 2], [0, 1 / 40])
+    shares = uv_shares(mesh, an, "paper")
+    for axis, rate in ((0, [-1 / 40, 0]), (2, [0, 1 / 40])):
+        w = an.axes[axis].share_coordinate(an.sample_points()[:, axis])
+        moving = w > 0
+        assert moving.any()
+        assert np.allclose(shares[moving, axis, 0] / w[moving, None], rate)
 
 
 def test_paper_rule_assumes_equal_densities_and_the_gradient_rule_does_not():
@@ -275,13 +289,11 @@ def test_bad_input_is_refused_with_a_clear_error():
     with pytest.raises(ResizeError, match="uv_lambda"):
         resize(mesh, an, (200, None, None), uv_lambda=1.5)
     with pytest.raises(ResizeError, match="uv_lambda"):
-        uv_rates(mesh, an, uv_lambda="high")
-    with pytest.raises(ResizeError, match="displacement must be"):
-        correct_uvs(mesh, an, np.zeros((3, 3)))
+        uv_shares(mesh, an, uv_lambda="high")
     with pytest.raises(ResizeError, match="no UVs"):
-        uv_rates(Mesh(mesh.vertices, mesh.faces), an)
+        uv_shares(Mesh(mesh.vertices, mesh.faces), an)
     with pytest.raises(ResizeError, match="vertices"):
-        uv_rates(textured("rounded_box"), an)
+        uv_shares(textured("rounded_box"), an)
 
 
 def test_a_mesh_without_uvs_resizes_as_before():

@@ -8,7 +8,7 @@
 from .analysis import AXES, Analysis, AxisAnalysis, Slab, analyze
 from .mesh import Mesh, ResizeError, face_normals
 from .metrics import distortion_report
-from .resize import ANCHORS, resize
+from .resize import ANCHORS, AxisMap, axis_maps, resize
 
-__all__ = ["AXES", "ANCHORS", "Analysis", "AxisAnalysis", "Mesh", "ResizeError", "Slab",
-           "analyze", "distortion_report", "face_normals", "resize"]
+__all__ = ["AXES", "ANCHORS", "Analysis", "AxisAnalysis", "AxisMap", "Mesh", "ResizeError", "Slab",
+           "analyze", "axis_maps", "distortion_report", "face_normals", "resize"]

@@ -1,13 +1,35 @@
-"""The analysis phase: per axis, protected ranges and the slabs between them.
+"""The analysis phase: per axis, where the size change goes.
 
 A triangle whose normal leans on the axis (gamma = |n . a| > epsilon) would be distorted by a
 stretch along it, so its extent along the axis is protected. The gaps between merged protected
-ranges are slabs (the paper's Scale Rectangles): only they stretch.
+ranges are clean runs (the paper's Scale Rectangles). Beyond the paper, each run takes a *share*
+of the size change, and the analysis chooses the shares in tiers, separately for growing and for
+shrinking (``docs/method.md`` has the equations):
 
-Beyond the paper, when an axis has no active slab the analysis tries, in order,
-``rigid-parts`` (small separate components move rigidly with the map at their centre) and
-``epsilon`` (epsilon raised step by step up to ``tol.MAX_EPSILON`` while the predicted mean
-normal change at ``reference_growth`` stays within ``max_distortion_deg``), and reports which ran.
+``slabs``
+    The clean runs, with the short-run rule: runs shorter than ``short_run`` times the longest
+    keep their size, the others share the change in proportion to their length. Parts under
+    ``tol.SMALL_PART`` of the axis never stretch (their range is protected). Used for growing
+    when the runs cover at least ``tol.THIN_STRETCH`` of the axis, and not nearly all at its
+    ends; for shrinking as far as they go (down to a slope of ``tol.SHRINK_MIN_SLOPE``), the
+    next tier taking the rest of a deeper shrink (a second stage, ``deep``).
+``soft``
+    Otherwise, the change spreads over clean and gently curved runs (every triangle there leans
+    at most ``tol.SOFT_GAMMA``): as evenly as the distortion budget allows, leaning on the
+    flatter runs (:mod:`.distribution`). Small parts, and separate parts with no run of their
+    own (a cushion, an ornament), move rigidly when they sit on a part that stretches; they keep
+    the stretch out of their range when they touch a stretching part across the axis.
+``spread``
+    When nothing gently curved is left, the change spreads over every run that no rigid part
+    holds, leaning on the flatter ones, and the predicted distortion is reported.
+``rigid-parts``
+    The clean runs with small parts moving rigidly instead of protecting their range (knobs
+    side by side that cover an axis).
+
+A model that looks mirror-symmetric along the axis gets a mirror-symmetric distribution. The
+map of a size change delta is x -> x + delta * (w(x) - w(anchor)) with w the share of the change
+below x: piecewise linear, strictly increasing while every run keeps a positive length, so a
+watertight mesh stays watertight and protected triangles only translate.
 """
 
 from dataclasses import dataclass, field, replace
@@ -15,30 +37,45 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import tol
-from .components import connected_components, group_range, weld
+from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_change, overlap_sums,
+                           spread_length, symmetrise)
+from .folds import bent_triangles, fold_deltas, fold_limits
 from .frame import natural_frame
 from .mesh import Mesh, ResizeError, face_normals, nondegenerate, referenced_vertices
+from .parts import board_ranges, find_parts, rigid_groups, touching_pairs
+from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
 
 AXES = ("x", "y", "z")
 
-#: The epsilon steps the ``epsilon`` strategy tries above the user's epsilon.
-EPSILON_STEPS = (0.025, 0.03, 0.035, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.1)
+#: Fallbacks beyond the clean runs, in order (see the module docstring).
+STRATEGIES = ("rigid-parts", "soft", "spread")
 
-STRATEGIES = ("rigid-parts", "epsilon")
+#: Kinds of run, by what lies in it.
+KINDS = ("clean", "soft", "spread", "manual")
+
+#: The three sets of shares of an axis: growing, shrinking, a shrink's second stage.
+DIRECTIONS = ("grow", "shrink", "deep")
 
 
 @dataclass(frozen=True)
 class Slab:
-    """A stretchable run along one axis.
+    """A run along one axis and its share of a size change.
 
     lo, hi : float
         Its ends along the axis, in the mesh's unit.
     active : bool
-        Whether it stretches (short runs, switched-off slabs do not).
+        Whether it takes part of a change (short runs and switched-off runs do not).
     ratio : float
-        Its share of the stretch: length / sum of active lengths (0 when inactive).
+        Its share of a growth: the run grows by ratio * delta (shares sum to 1 over the axis).
     manual : bool
         Added by hand.
+    shrink_ratio : float or None
+        Its share of a shrink; None means the same as ``ratio``.
+    deep_ratio : float
+        Its share of the part of a shrink beyond ``AxisAnalysis.deep_from`` (the second stage).
+    kind : str
+        "clean" (nothing in it leans on the axis), "soft" (gently curved), "spread" (curved),
+        "manual".
     """
 
     lo: float
@@ -46,14 +83,26 @@ class Slab:
     active: bool
     ratio: float
     manual: bool = False
+    shrink_ratio: float = None
+    kind: str = "clean"
+    deep_ratio: float = 0.0
 
     @property
     def length(self):
         return self.hi - self.lo
 
+    @property
+    def shrink_share(self):
+        return self.ratio if self.shrink_ratio is None else self.shrink_ratio
+
+    def share(self, direction="grow"):
+        """Its share of a change: "grow", "shrink" or "deep" (a shrink's second stage)."""
+        return {"grow": self.ratio, "shrink": self.shrink_share, "deep": self.deep_ratio}[direction]
+
     def to_dict(self):
         return {"lo": self.lo, "hi": self.hi, "length": self.length, "ratio": self.ratio,
-                "active": self.active, "manual": self.manual}
+                "shrink_ratio": self.shrink_share, "deep_ratio": self.deep_ratio, "active": self.active,
+                "manual": self.manual, "kind": self.kind}
 
 
 @dataclass(frozen=True)
@@ -65,22 +114,28 @@ class AxisAnalysis:
     lo, hi : float
         The part's extent along the axis.
     epsilon : float
-        The epsilon that produced these slabs (raised above the requested one by ``epsilon``).
+        The epsilon of the clean runs.
     protected : tuple of (lo, hi)
-        Merged protected ranges.
+        Ranges the chosen distribution keeps out of (merged).
     slabs : tuple of Slab
-        Sorted by ``lo``; indices are what ``disabled`` refers to.
-    strategy : str
-        "slabs" (the paper's rule with short runs), "rigid-parts", "epsilon",
-        "rigid-parts+epsilon", or "none" when nothing on this axis can stretch.
+        Runs sorted by ``lo``; indices are what ``disabled`` refers to.
+    strategy, shrink_strategy, deep_strategy : str
+        What ran for growing, for shrinking and for a shrink's second stage: "slabs",
+        "rigid-parts", "soft", "spread", or "none" when nothing along this axis can take it.
+    deep_from : float or None
+        The size change (< 0) from which a shrink goes on in its second stage: up to it the
+        clean runs shrink (down to ``tol.SHRINK_MIN_SLOPE``), beyond it ``deep_ratio`` applies.
     num_rigid_parts : int
-        Separate components that move rigidly along this axis.
-    distortion_deg, max_distortion_deg : float
-        Area-weighted mean and maximum normal change (degrees) predicted for growing this axis
-        to ``reference_growth`` times its extent; 0 where the paper's rule holds exactly.
+        Parts that move rigidly along this axis.
+    distortion_deg, shrink_distortion_deg : float
+        Predicted area-weighted mean normal change (degrees, first order) at
+        ``reference_growth`` and at ``reference_shrink``; 0 for clean runs.
     fold_low, fold_high : float
-        The stretch c = s - 1 inside active slabs is safe for fold_low < c < fold_high: beyond,
-        a triangle the map bends would fold over (see :func:`fold_limits`).
+        No triangle the map bends folds over for fold_low < delta < fold_high (size change).
+    rigid_room : float
+        The largest shrink the rigidly moving parts leave room for (inf when none move).
+    symmetric : bool
+        The model looked mirror-symmetric along the axis; the shares are symmetric.
     notes : tuple of str
         What the user should know, one sentence each.
     """
@@ -95,12 +150,24 @@ class AxisAnalysis:
     num_rigid_parts: int = 0
     distortion_deg: float = 0.0
     max_distortion_deg: float = 0.0
-    fold_low: float = -1.0
+    fold_low: float = -np.inf
     fold_high: float = np.inf
     notes: tuple = ()
-    # vertex indices moving rigidly and the axis coordinate of their component's anchor point
+    shrink_strategy: str = None
+    shrink_distortion_deg: float = 0.0
+    deep_from: float = None
+    deep_strategy: str = None
+    rigid_room: float = np.inf
+    symmetric: bool = False
+    # vertex indices moving rigidly and the coordinate at which each evaluates the map
     rigid_vertices: np.ndarray = field(default=None, repr=False, compare=False)
-    rigid_centres: np.ndarray = field(default=None, repr=False, compare=False)
+    rigid_samples: np.ndarray = field(default=None, repr=False, compare=False)
+    # triangles the map bends (checked for folds when several axes change at once)
+    bent: np.ndarray = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self):
+        if self.shrink_strategy is None:
+            object.__setattr__(self, "shrink_strategy", self.strategy)
 
     @property
     def extent(self):
@@ -108,7 +175,12 @@ class AxisAnalysis:
 
     @property
     def active_slabs(self):
+        """The runs that take part of some change (growing, shrinking or a deep shrink)."""
         return tuple(s for s in self.slabs if s.active)
+
+    def runs(self, direction="grow"):
+        """The runs that take part of a change in one direction ("grow", "shrink", "deep")."""
+        return tuple(s for s in self.slabs if s.active and s.share(direction) > 0)
 
     @property
     def num_slabs(self):
@@ -116,52 +188,103 @@ class AxisAnalysis:
 
     @property
     def active_length(self):
-        return float(sum(s.length for s in self.slabs if s.active))
+        """Length of the runs that take part of a growth."""
+        return float(sum(s.length for s in self.runs("grow")))
+
+    @property
+    def can_grow(self):
+        return bool(self.runs("grow"))
+
+    @property
+    def can_shrink(self):
+        return bool(self.runs("shrink"))
+
+    @property
+    def deepest_shrink(self):
+        """The size change (< 0) at which a run that shrinks would vanish: a clean run at no
+        length (it is a prism), a curved one at ``tol.CRUSHED`` of it (a cushion squashed flat)."""
+        def vanish(direction):
+            runs = self.runs(direction)
+            return min(((1.0 if s.kind in ("clean", "manual") else 1.0 - tol.CRUSHED) * s.length
+                        / s.share(direction) for s in runs), default=0.0)
+
+        if self.deep_from is None:
+            return -vanish("shrink")
+        return self.deep_from - vanish("deep")
+
+    @property
+    def can_resize(self):
+        return self.can_grow or self.can_shrink
 
     @property
     def min_extent(self):
-        """The size this axis must stay above: extent minus the active lengths (where the
-        slabs would vanish), or more where a triangle would fold first."""
-        return self.extent + max(self.fold_low, -1.0) * self.active_length
+        """The size this axis must stay above: where a run that shrinks would vanish, a
+        triangle would fold, or a rigid part would run out of room."""
+        if not self.can_shrink:
+            return self.extent
+        return self.extent - min(-self.deepest_shrink, -self.fold_low, self.rigid_room)
 
     @property
     def max_extent(self):
         """The size this axis must stay below (inf unless a triangle would fold beyond it)."""
-        return self.extent + self.fold_high * self.active_length if self.can_resize else self.extent
+        return self.extent + self.fold_high if self.can_grow else self.extent
 
-    @property
-    def can_resize(self):
-        return self.active_length > 0
+    def share_knots(self, direction="grow"):
+        """(x, w): the share of a change below x at the runs' ends, for interpolation."""
+        runs = self.runs(direction)
+        if not runs:
+            return np.array([self.lo, self.hi]), np.zeros(2)
+        x = [self.lo]
+        w = [0.0]
+        total = 0.0
+        for s in runs:
+            if s.lo > x[-1]:
+                x.append(s.lo)
+                w.append(total)
+            total += s.share(direction)
+            x.append(s.hi)
+            w.append(total)
+        if self.hi > x[-1]:
+            x.append(self.hi)
+            w.append(total)
+        w = np.asarray(w) / total  # shares sum to 1 up to rounding: the far end is exactly 1
+        return np.asarray(x, dtype=np.float64), w
 
-    def stretch_coordinate(self, x):
-        """Active slab length below each coordinate.
+    def share_coordinate(self, x, direction="grow"):
+        """(n,) float: w(x), the share of a size change that lies below each coordinate.
 
-        Parameters
-        ----------
-        x : (n,) float
-            Coordinates along this axis.
-
-        Returns
-        -------
-        (n,) float
-            u(x) = sum over active slabs of clip(x, lo, hi) - lo. The resize moves a point by
-            (s - 1) * u(x) + offset, so u is all a resize needs to know about the slabs.
+        0 at the low end, 1 at the high end, piecewise linear in between; a resize by delta
+        moves a point by delta * (w(x) - w(anchor)) (see :class:`SARWorkbench.core.AxisMap`
+        for a shrink's two stages). direction is "grow", "shrink" or "deep".
         """
-        u = np.zeros(len(x))
-        scratch = np.empty(len(x))
-        for slab in self.active_slabs:
-            np.clip(x, slab.lo, slab.hi, out=scratch)
-            scratch -= slab.lo
-            u += scratch
-        return u
+        knots, w = self.share_knots(direction)
+        return np.interp(np.asarray(x, dtype=np.float64), knots, w)
+
+    def terms(self, delta):
+        """[(coefficient, direction)]: a change delta as a sum of shares' contributions.
+
+        Growing is one term; a shrink up to ``deep_from`` too; a deeper one is the first stage
+        all the way plus the rest in the second.
+        """
+        if delta > 0:
+            return [(delta, "grow")]
+        if delta == 0:
+            return []
+        if self.deep_from is None or delta >= self.deep_from:
+            return [(delta, "shrink")]
+        return [(self.deep_from, "shrink"), (delta - self.deep_from, "deep")]
 
     def to_dict(self):
+        def finite(v):
+            return float(v) if np.isfinite(v) else None
+
         return {
             "lo": self.lo, "hi": self.hi, "extent": self.extent, "min_extent": self.min_extent,
-            "max_extent": self.max_extent if np.isfinite(self.max_extent) else None,
-            "epsilon": self.epsilon, "strategy": self.strategy,
-            "num_rigid_parts": self.num_rigid_parts,
-            "distortion_deg": self.distortion_deg, "max_distortion_deg": self.max_distortion_deg,
+            "max_extent": finite(self.max_extent),
+            "epsilon": self.epsilon, "strategy": self.strategy, "shrink_strategy": self.shrink_strategy,
+            "deep_from": self.deep_from, "deep_strategy": self.deep_strategy,
+            "symmetric": self.symmetric, "num_rigid_parts": self.num_rigid_parts,
+            "distortion_deg": self.distortion_deg, "shrink_distortion_deg": self.shrink_distortion_deg,
             "protected": [list(r) for r in self.protected],
             "slabs": [s.to_dict() for s in self.slabs],
             "notes": list(self.notes),
@@ -188,7 +311,7 @@ class Analysis:
         self.axes = tuple(axes)
         self.frame = frame
         self.parameters = parameters
-        self._stretch = None
+        self._samples = None
         self._anchored = {}
 
     def axis(self, name):
@@ -209,48 +332,51 @@ class Analysis:
         """Vertices in the analysis frame."""
         return vertices if self.frame is None else vertices @ self.frame.T
 
-    def stretch_coordinates(self, mesh=None):
-        """(n, 3) float: :meth:`AxisAnalysis.stretch_coordinate` of every vertex on every axis.
+    def _own(self, mesh):
+        return mesh is None or mesh is self.mesh or mesh.vertices is self.mesh.vertices
 
-        Rigid parts take the value at their anchor point, so they move without deforming.
-        Cached for the analysed mesh: a resize is then one multiply-add over the vertices.
+    def sample_points(self, mesh=None):
+        """(n, 3) float: where each vertex evaluates each axis' map, in the analysis frame.
+
+        A vertex's own coordinates, except that vertices of rigidly moving parts take their part's
+        sample point, so the part translates without deforming. Cached for the analysed mesh.
         """
-        own = mesh is None or mesh is self.mesh or mesh.vertices is self.mesh.vertices
-        if own and self._stretch is not None:
-            return self._stretch
+        if self._own(mesh) and self._samples is not None:
+            return self._samples
         mesh = self.mesh if mesh is None else mesh
-        points = self.frame_vertices(mesh.vertices)
-        u = np.empty((mesh.num_vertices, 3))
+        points = np.array(self.frame_vertices(mesh.vertices), dtype=np.float64)
         for i, axis in enumerate(self.axes):
-            u[:, i] = axis.stretch_coordinate(points[:, i])
             if axis.rigid_vertices is not None and len(axis.rigid_vertices):
-                u[axis.rigid_vertices, i] = axis.stretch_coordinate(axis.rigid_centres)
-        u.flags.writeable = False
-        if own:
-            self._stretch = u
-        return u
+                points[axis.rigid_vertices, i] = axis.rigid_samples
+        points.flags.writeable = False
+        if self._own(mesh):
+            self._samples = points
+        return points
 
-    def anchored_stretch(self, anchors, mesh=None):
-        """(n, 3) float: stretch coordinates minus the anchor's, so that a resize is
-        ``displacement = (s - 1) * anchored`` with no offset left (cached for the own mesh).
+    def anchored_shares(self, anchors, directions, mesh=None):
+        """(n, 3) float: w(sample) - w(anchor) per vertex and axis for the given directions, so
+        that a change of delta along an axis moves each vertex by delta times its column
+        (a shrink's two stages add two such terms; see :meth:`AxisAnalysis.terms`). Cached for
+        the analysed mesh.
 
         Parameters
         ----------
         anchors : tuple of 3 str
             "min", "center" or "max" per axis.
+        directions : tuple of 3 str
+            "grow", "shrink" or "deep" per axis.
         """
-        own = mesh is None or mesh is self.mesh or mesh.vertices is self.mesh.vertices
-        key = tuple(anchors)
-        if own and key in self._anchored:
+        key = (tuple(anchors), tuple(directions))
+        if self._own(mesh) and key in self._anchored:
             return self._anchored[key]
-        u = self.stretch_coordinates(mesh)
-        share = {"min": 0.0, "center": 0.5, "max": 1.0}
-        at_anchor = np.array([share[a] * axis.active_length for a, axis in zip(anchors, self.axes)])
-        anchored = u if not at_anchor.any() else u - at_anchor
-        anchored.flags.writeable = False
-        if own:
-            self._anchored[key] = anchored
-        return anchored
+        samples = self.sample_points(mesh)
+        out = np.empty(samples.shape)
+        for i, axis in enumerate(self.axes):
+            out[:, i] = axis.share_coordinate(samples[:, i], key[1][i]) - ANCHOR_SHARE[key[0][i]]
+        out.flags.writeable = False
+        if self._own(mesh):
+            self._anchored[key] = out
+        return out
 
     def to_dict(self):
         return {
@@ -262,146 +388,20 @@ class Analysis:
         }
 
 
-def merge_ranges(lo, hi, min_gap=0.0):
-    """Merge closed ranges into disjoint ones.
-
-    Works on the sorted starts and the sorted ends separately (two sorts, no argsort): after the
-    k-th smallest end, k+1 ranges have ended, and if the (k+1)-th smallest start lies beyond it,
-    all k+1 that started have ended, so the gap between them is free.
-
-    Parameters
-    ----------
-    lo, hi : (k,) float
-        Range ends, lo <= hi.
-    min_gap : float
-        Gaps no longer than this are closed.
-
-    Returns
-    -------
-    (r, 2) float
-        Disjoint ranges sorted along the axis.
-    """
-    if len(lo) == 0:
-        return np.empty((0, 2))
-    starts, ends = np.sort(lo), np.sort(hi)
-    gap = starts[1:] - ends[:-1] > min_gap
-    return np.column_stack([np.r_[starts[:1], starts[1:][gap]], np.r_[ends[:-1][gap], ends[-1:]]])
-
-
-def free_gaps(ranges, lo, hi, min_gap):
-    """(g, 2) float: the parts of [lo, hi] no range covers, longer than min_gap."""
-    edges_lo = np.r_[lo, ranges[:, 1]]
-    edges_hi = np.r_[ranges[:, 0], hi]
-    edges_lo = np.maximum(edges_lo, lo)
-    edges_hi = np.minimum(edges_hi, hi)
-    keep = edges_hi - edges_lo > min_gap
-    return np.column_stack([edges_lo[keep], edges_hi[keep]])
-
-
-def fold_thresholds(points, faces, normals, candidates, i, slabs, extent, tri_range):
-    """The stretch at which each bendable triangle would fold over.
-
-    The map moves a triangle affinely (so it cannot fold) unless a slab end lies strictly
-    between its lowest and highest corner while its corners take three distinct values along the
-    axis. Slivers thinner than ``tol.FOLD_HEIGHT`` of the extent are let fold (a hairline).
-    For the others, with c = s - 1 the stretch inside active slabs and u the stretch
-    coordinate of each corner, the triangle's (unnormalised) normal is N0 + c * N1, linear in c,
-    so the c at which it turns over is exact: c = -|N0| / (N1 . n0).
-
-    Parameters
-    ----------
-    points : (n, 3) float
-    faces : (m, 3) int
-    normals : (m, 3) float
-    candidates : (m,) bool
-        Triangles the map may bend: unprotected and not rigid.
-    i : int
-        Axis.
-    slabs : sequence of Slab
-    extent : float
-        The part's extent along the axis.
-    tri_range : tuple of three (m,) arrays
-        Each triangle's lowest and highest corner along the axis, and whether its corners take
-        three distinct values there.
-
-    Returns
-    -------
-    index : (k,) int
-        Triangles that can fold.
-    c_fold : (k,) float
-        The stretch c at which each folds: growing folds it when c_fold > 0, shrinking when < 0.
-    """
-    active = [s for s in slabs if s.active]
-    if not active or not candidates.any():
-        return np.empty(0, np.int64), np.empty(0)
-    knots = np.unique([v for s in active for v in (s.lo, s.hi)])
-    lo, hi, distinct = tri_range
-    index = np.flatnonzero(candidates & distinct)
-    # a knot strictly inside the triangle's range
-    crossing = (np.searchsorted(knots, hi[index], side="left") >
-                np.searchsorted(knots, lo[index], side="right"))
-    index = index[crossing]
-    corners = points[faces[index]]
-    e1, e2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
-    double_area = np.linalg.norm(np.cross(e1, e2), axis=1)
-    longest = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2).max(axis=1)
-    thick = double_area >= tol.FOLD_HEIGHT * extent * longest
-    index, corners, e1, e2 = index[thick], corners[thick], e1[thick], e2[thick]
-    axis = AxisAnalysis(AXES[i], 0.0, 0.0, 0.0, (), tuple(active), "")
-    u = axis.stretch_coordinate(corners[:, :, i].ravel()).reshape(-1, 3)
-    b1, b2 = np.zeros_like(e1), np.zeros_like(e2)
-    b1[:, i], b2[:, i] = u[:, 1] - u[:, 0], u[:, 2] - u[:, 0]
-    n0 = normals[index]
-    size0 = np.einsum("ij,ij->i", np.cross(e1, e2), n0)
-    rate = np.einsum("ij,ij->i", np.cross(e1, b2) + np.cross(b1, e2), n0)
-    folds = rate != 0
-    return index[folds], -size0[folds] / rate[folds]
-
-
-def fold_limits(c_fold):
-    """c_low, c_high: no triangle folds for c_low < c < c_high (-1 and inf when none can)."""
-    grow, shrink = c_fold[c_fold > 0], c_fold[c_fold <= 0]
-    return (float(max(shrink.max(), -1.0)) if len(shrink) else -1.0,
-            float(grow.min()) if len(grow) else np.inf)
-
-
-def safe_knots(gaps, forbidden):
-    """Shrink gaps so that their ends lie in no forbidden open range.
-
-    Parameters
-    ----------
-    gaps : (g, 2) float
-    forbidden : (f, 2) float
-        Merged ranges where no slab end may lie, sorted.
-
-    Returns
-    -------
-    (g, 2) float
-        Each gap's ends moved inwards past any forbidden range; emptied gaps have lo >= hi.
-    """
-    if not len(forbidden) or not len(gaps):
-        return gaps
-    lo, hi = gaps[:, 0].copy(), gaps[:, 1].copy()
-    # the forbidden range holding each end, if any: the last one starting before it
-    k = np.searchsorted(forbidden[:, 0], lo, side="left") - 1
-    inside = (k >= 0) & (lo < forbidden[np.maximum(k, 0), 1])
-    lo[inside] = forbidden[k[inside], 1]
-    k = np.searchsorted(forbidden[:, 0], hi, side="left") - 1
-    inside = (k >= 0) & (hi < forbidden[np.maximum(k, 0), 1])
-    hi[inside] = forbidden[k[inside], 0]
-    return np.column_stack([lo, hi])
+#: w at the anchor: the low end holds 0 of the change below it, the centre half, the high end all.
+ANCHOR_SHARE = {"min": 0.0, "center": 0.5, "max": 1.0}
 
 
 def make_slabs(gaps, short_run, manual=(), min_gap=0.0):
-    """Turn free gaps (plus hand-made slabs) into :class:`Slab` objects with ratios.
+    """Turn clean runs (plus hand-made ones) into :class:`Slab` objects with shares.
 
     Parameters
     ----------
     gaps : (g, 2) float
     short_run : float
-        Slabs shorter than this share of the longest slab on the axis stay inactive.
+        Runs shorter than this share of the longest on the axis stay inactive.
     manual : iterable of (lo, hi)
-        Slabs added by hand; they override protection and are always active.
+        Runs added by hand; they override protection and are always active.
     """
     gaps = np.asarray(gaps, dtype=np.float64).reshape(-1, 2)
     manual = np.asarray(list(manual), dtype=np.float64).reshape(-1, 2)
@@ -419,12 +419,13 @@ def make_slabs(gaps, short_run, manual=(), min_gap=0.0):
     lengths = runs[:, 1] - runs[:, 0]
     longest = lengths.max() if len(lengths) else 0.0
     active = ((lengths >= short_run * longest) | is_manual) & (lengths > min_gap)
-    return _with_ratios([Slab(float(a), float(b), bool(on), 0.0, bool(hand))
+    return _with_ratios([Slab(float(a), float(b), bool(on), 0.0, bool(hand),
+                              kind="manual" if hand else "clean")
                          for (a, b), on, hand in zip(runs, active, is_manual)])
 
 
 def switch_off(slabs, indices):
-    """The slabs with some switched off by hand; the others share the stretch anew.
+    """The slabs with some switched off by hand; the others share the change anew.
 
     Parameters
     ----------
@@ -439,74 +440,27 @@ def switch_off(slabs, indices):
                     else "it has none")
             raise ResizeError(f"no slab {index!r} to switch off on this axis: {have}")
         off.add(int(index))
-    return _with_ratios([replace(s, active=s.active and k not in off) for k, s in enumerate(slabs)])
+    kept = [replace(s, active=s.active and k not in off) for k, s in enumerate(slabs)]
+    total = {d: sum(s.share(d) for s in kept if s.active) for d in DIRECTIONS}
+
+    def scaled(s, d):
+        return s.share(d) / total[d] if s.active and total[d] > 0 else 0.0
+
+    return tuple(replace(s, ratio=scaled(s, "grow"), shrink_ratio=scaled(s, "shrink"),
+                         deep_ratio=scaled(s, "deep"),
+                         active=s.active and any(s.share(d) > 0 for d in DIRECTIONS))
+                 for s in kept)
 
 
 def _with_ratios(slabs):
     total = sum(s.length for s in slabs if s.active)
-    return tuple(replace(s, ratio=s.length / total if s.active else 0.0) for s in slabs)
-
-
-@dataclass
-class _Trial:
-    """One candidate set of slabs for an axis."""
-
-    ranges: np.ndarray      # (r, 2) merged protected ranges
-    slabs: tuple
-    bendable: np.ndarray    # (m,) bool: triangles the map may bend (unprotected, not rigid)
-    spread: bool            # short runs made active to keep triangles from folding
-
-    @property
-    def has_active(self):
-        return any(s.active for s in self.slabs)
-
-
-@dataclass
-class _Context:
-    """Per-mesh data shared by the axes of one analysis."""
-
-    points: np.ndarray      # (n, 3) vertices in the analysis frame
-    faces: np.ndarray
-    normals: np.ndarray     # (m, 3) unit normals in the frame, zero for degenerate triangles
-    areas: np.ndarray
-    solid: np.ndarray       # (m,) bool: triangles with a trustworthy normal
-    lo: np.ndarray          # (3,) extent of the referenced vertices
-    hi: np.ndarray
-    _ranges: dict = field(default_factory=dict)
-    labels: np.ndarray = None   # (n,) component of each vertex (computed on demand)
-    part_lo: np.ndarray = None  # (k, 3) component ranges
-    part_hi: np.ndarray = None
-
-    def tri_range(self, i):
-        """Per triangle along axis i: lowest corner, highest corner, and whether the corners
-        take three distinct values, as (m,) arrays (computed once per axis)."""
-        if i not in self._ranges:
-            column = np.ascontiguousarray(self.points[:, i])
-            a, b, c = column[self.faces[:, 0]], column[self.faces[:, 1]], column[self.faces[:, 2]]
-            lo = np.minimum(np.minimum(a, b), c)
-            hi = np.maximum(np.maximum(a, b), c)
-            middle = a + b + c - lo - hi
-            self._ranges[i] = (lo, hi, (middle > lo) & (middle < hi))
-        return self._ranges[i]
-
-    def components(self):
-        if self.labels is None:
-            ids = weld(self.points)
-            welded = connected_components(ids[self.faces], int(ids.max()) + 1)
-            self.labels = welded[ids]
-            self.labels = np.unique(self.labels, return_inverse=True)[1].ravel()
-            k = int(self.labels.max()) + 1
-            self.part_lo = np.empty((k, 3))
-            self.part_hi = np.empty((k, 3))
-            for i in range(3):
-                self.part_lo[:, i], self.part_hi[:, i] = group_range(self.points[:, i], self.labels, k)
-        return self.labels
+    return tuple(replace(s, ratio=s.length / total if s.active else 0.0, shrink_ratio=None) for s in slabs)
 
 
 def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
-            strategies=STRATEGIES, max_distortion_deg=1.0, reference_growth=1.5, frame=None,
-            fold_check=True):
-    """Find the protected ranges and slabs of a mesh along x, y and z.
+            strategies=STRATEGIES, max_distortion_deg=1.0, reference_growth=1.5,
+            reference_shrink=0.8, frame=None, fold_check=True, groups=None):
+    """Find, per axis, where a size change goes.
 
     Parameters
     ----------
@@ -514,27 +468,31 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     epsilon : float
         A triangle is protected on an axis when |n . axis| > epsilon (the paper's 0.02).
     short_run : float
-        Slabs shorter than this share of the longest slab on their axis keep their size;
+        Clean runs shorter than this share of the longest on their axis keep their size;
         0 reproduces the paper.
     disabled : dict of str to list of int, optional
-        Slab indices to switch off per axis, e.g. {"x": [0]}.
+        Runs to switch off per axis, e.g. {"x": [0]}, numbered as the analysis lists them.
     manual : dict of str to list of (lo, hi), optional
-        Slabs to add by hand per axis, in the analysis frame's coordinates.
+        Runs to add by hand per axis, in the analysis frame's coordinates.
     strategies : sequence of str
-        Fallbacks to try, in order, on an axis without an active slab: "rigid-parts",
-        "epsilon". Empty gives the paper's rule (with short runs) only.
+        What may run beyond the clean runs (see the module docstring): "rigid-parts" (parts
+        move rigidly and small parts never stretch), "soft", "spread". Empty gives the paper's
+        rule (with short runs) only.
     max_distortion_deg : float
-        Budget of the "epsilon" strategy: predicted area-weighted mean normal change, degrees.
-    reference_growth : float
-        The growth (target / extent) at which distortion is predicted.
+        Budget of the "soft" tier: predicted area-weighted mean normal change, degrees.
+    reference_growth, reference_shrink : float
+        The size (target / extent) at which a growth and a shrink are planned and their
+        distortion predicted.
     frame : None, "natural" or (3, 3) float
         None analyses along the mesh's own x, y, z (sizes then mean extents along them).
         "natural" finds the rotation that best aligns the part's faces with the axes, for parts a
         file holds slightly rotated; sizes then mean extents along that frame's axes.
     fold_check : bool
-        Limit each axis to the sizes at which no triangle folds over (see :func:`fold_limits`):
-        ``min_extent`` may rise and ``max_extent`` becomes finite. The paper's rule exactly is
+        Limit each axis to the sizes at which no triangle folds over: ``min_extent`` may rise
+        and ``max_extent`` becomes finite. The paper's rule exactly is
         ``short_run=0, strategies=(), fold_check=False``.
+    groups : (n,) int, optional
+        A group per vertex (the file's objects, groups or nodes): parts never span two groups.
 
     Returns
     -------
@@ -546,6 +504,8 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     short_run = _number("short_run", short_run, 0.0, 1.0)
     max_distortion_deg = _number("max_distortion_deg", max_distortion_deg, 0.0, 90.0)
     reference_growth = _number("reference_growth", reference_growth, 1.0, 1e6)
+    reference_shrink = _number("reference_shrink", reference_shrink, 0.01, 1.0)
+    strategies = tuple(strategies)
     unknown = set(strategies) - set(STRATEGIES)
     if unknown:
         raise ResizeError(f"unknown strategy {sorted(unknown)[0]!r}; choose from {', '.join(STRATEGIES)}")
@@ -554,6 +514,11 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     used = referenced_vertices(mesh)
     if not used.any():
         raise ResizeError("the mesh has no triangles")
+    if groups is not None:
+        groups = np.asarray(groups)
+        if groups.shape != (mesh.num_vertices,) or groups.dtype.kind not in "iu":
+            raise ResizeError(f"groups must be one integer per vertex ({mesh.num_vertices}), "
+                              f"got shape {groups.shape}")
 
     frame_asked = None if frame is None else frame if isinstance(frame, str) else "given"
     if isinstance(frame, str):
@@ -575,165 +540,657 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
                           "precision cannot resize it exactly; move it nearer the origin first")
     normals, areas = face_normals(points, mesh.faces)
     solid = nondegenerate(areas, float((hi - lo).max()))
-    ctx = _Context(points, mesh.faces, normals, areas, solid, lo, hi)
-
-    axes = [
-        _analyze_axis(ctx, i, epsilon, short_run, disabled.get(AXES[i], ()), manual.get(AXES[i], ()),
-                      strategies, max_distortion_deg, reference_growth, fold_check)
-        for i in range(3)
-    ]
+    options = _Options(epsilon, short_run, strategies, np.radians(max_distortion_deg), reference_growth,
+                       reference_shrink, fold_check)
+    ctx = _Context(points, mesh.faces, normals, areas, solid, lo, hi, groups,
+                   use_parts="rigid-parts" in strategies, textured=mesh.uvs is not None)
+    axes = [_analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()))
+            for i in range(3)]
     parameters = {"epsilon": epsilon, "short_run": short_run, "strategies": list(strategies),
                   "max_distortion_deg": max_distortion_deg, "reference_growth": reference_growth,
-                  "fold_check": bool(fold_check),
+                  "reference_shrink": reference_shrink, "fold_check": bool(fold_check),
                   "frame": frame_asked,
                   "disabled": {k: list(map(int, v)) for k, v in disabled.items()},
                   "manual": {k: [list(map(float, r)) for r in v] for k, v in manual.items()}}
     return Analysis(mesh, axes, frame, parameters)
 
 
-def _analyze_axis(ctx, i, epsilon, short_run, disabled, manual, strategies, budget_deg, growth,
-                  fold_check):
+@dataclass(frozen=True)
+class _Options:
+    epsilon: float
+    short_run: float
+    strategies: tuple
+    budget_rad: float
+    growth: float
+    shrink: float
+    fold_check: bool
+
+
+@dataclass
+class _Context:
+    """Per-mesh data shared by the axes of one analysis."""
+
+    points: np.ndarray      # (n, 3) vertices in the analysis frame
+    faces: np.ndarray
+    normals: np.ndarray     # (m, 3) unit normals in the frame, zero for degenerate triangles
+    areas: np.ndarray
+    solid: np.ndarray       # (m,) bool: triangles with a trustworthy normal
+    lo: np.ndarray          # (3,) extent of the referenced vertices
+    hi: np.ndarray
+    groups: np.ndarray = None
+    use_parts: bool = True
+    textured: bool = False  # the mesh has UVs
+    _ranges: dict = field(default_factory=dict)
+    _parts: object = None
+    _pairs: np.ndarray = None
+
+    def tri_range(self, i):
+        """Per triangle along axis i: lowest corner, highest corner, and whether the corners
+        take three distinct values, as (m,) arrays (computed once per axis)."""
+        if i not in self._ranges:
+            column = np.ascontiguousarray(self.points[:, i])
+            a, b, c = column[self.faces[:, 0]], column[self.faces[:, 1]], column[self.faces[:, 2]]
+            lo = np.minimum(np.minimum(a, b), c)
+            hi = np.maximum(np.maximum(a, b), c)
+            middle = a + b + c - lo - hi
+            self._ranges[i] = (lo, hi, (middle > lo) & (middle < hi))
+        return self._ranges[i]
+
+    @property
+    def parts(self):
+        if self._parts is None:
+            self._parts = find_parts(self.points, self.faces, self.groups)
+        return self._parts
+
+    @property
+    def pairs(self):
+        """Touching parts, (p, 2)."""
+        if self._pairs is None:
+            parts = self.parts
+            self._pairs = touching_pairs(parts.lo, parts.hi, tol.TOUCH * float((self.hi - self.lo).max()))
+        return self._pairs
+
+
+@dataclass
+class _Plan:
+    """A distribution for one sign: runs (lo, hi, share, kind) and what produced it."""
+
+    strategy: str
+    runs: list              # [(lo, hi, share, kind)], sorted, shares sum to 1
+    protected: np.ndarray   # (r, 2)
+    rigid: object = None    # RigidGroups whose free groups move rigidly, or None
+    distortion: float = 0.0
+    inactive: list = field(default_factory=list)  # [(lo, hi)] short runs shown as inactive
+
+    @property
+    def length(self):
+        return sum(b - a for a, b, s, _ in self.runs if s > 0)
+
+    def outer_share(self, lo, hi):
+        """Share of the change in the outer fifths of [lo, hi] (both ends together)."""
+        fifth = 0.2 * (hi - lo)
+        total = 0.0
+        for a, b, share, _ in self.runs:
+            for start, stop in ((lo, lo + fifth), (hi - fifth, hi)):
+                overlap = min(b, stop) - max(a, start)
+                if overlap > 0:
+                    total += share * overlap / (b - a)
+        return total
+
+
+def _analyze_axis(ctx, i, options, disabled, manual):
     name = AXES[i]
     lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
     extent = hi - lo
+    eps = options.epsilon
+    if extent <= 0:
+        return AxisAnalysis(name, lo, hi, eps, (), (), "none",
+                            notes=(f"the part is flat along {name}: nothing to stretch",))
+    manual = _checked_manual(manual, name, lo, hi)
     min_gap = tol.MIN_SLAB * extent
     gamma = np.abs(ctx.normals[:, i])
     tri_lo, tri_hi, _ = tri_range = ctx.tri_range(i)
     notes = []
-    if extent <= 0:
-        return AxisAnalysis(name, lo, hi, epsilon, (), (), "none",
-                            notes=(f"the part is flat along {name}: nothing to stretch",))
+    strategies = () if len(manual) else options.strategies  # the user steers this axis by hand
+    layout = _PartLayout.of(ctx, i, gamma, tri_lo, tri_hi) if "rigid-parts" in strategies else None
 
-    manual = _checked_manual(manual, name, lo, hi)
-    fold_dropped = []  # epsilons whose slabs all went because triangles would fold
+    classes = np.where(gamma <= eps, 0, np.where(gamma <= tol.SOFT_GAMMA, 1, 2))
+    symmetric = bool(strategies) and is_mirror_symmetric(tri_lo, tri_hi, ctx.areas * ctx.solid, classes,
+                                                         lo, hi)
 
-    def attempt(eps, rigid):
-        """Slabs for one epsilon, with or without the rigid parts' triangles: a _Trial."""
-        protect = ctx.solid & (gamma > eps)
-        span_lo, span_hi = lo, hi
-        if rigid is not None:
-            protect &= ~rigid[ctx.faces[:, 0]]
-            core = ~rigid[ctx.faces[:, 0]]
-            # slabs only where non-rigid geometry is: a rigid part beyond it just translates
-            span_lo, span_hi = float(tri_lo[core].min()), float(tri_hi[core].max())
-        ranges = merge_ranges(tri_lo[protect], tri_hi[protect], min_gap)
-        gaps = free_gaps(ranges, span_lo, span_hi, min_gap)
-        slabs = make_slabs(gaps, short_run, manual, min_gap)
-        spread = False
-        had_active = any(s.active for s in slabs)
-        bendable = ~protect & ctx.solid
-        if rigid is not None:
-            bendable &= ~rigid[ctx.faces[:, 0]]
-        if fold_check and not len(manual):  # hand-made slabs stay where the user put them
+    def protect(ranges):
+        merged = union(ranges)
+        return union(merged, mirrored(merged, lo, hi)) if symmetric else merged
 
-            def early_folds(slabs):
-                """Triangles that would fold before the reference growth."""
-                active_length = sum(s.length for s in slabs if s.active)
-                if not active_length:
-                    return np.empty(0, np.int64)
-                c_ref = (growth - 1.0) * extent / active_length
-                index, c_fold = fold_thresholds(ctx.points, ctx.faces, ctx.normals, bendable, i,
-                                                slabs, extent, tri_range)
-                return index[(c_fold > 0) & (c_fold <= c_ref)]
+    # tier 0: the clean runs; every small part's range protected
+    deform0 = layout.deforming(layout.small) if layout else np.ones(len(ctx.faces), bool)
+    hard0 = protect(np.vstack([np.column_stack([tri_lo, tri_hi])[ctx.solid & deform0 & (gamma > eps)],
+                               layout.group_ranges(layout.groups0) if layout else np.empty((0, 2))]))
+    plan0, fold_dropped = _clean_plan(ctx, i, options, hard0, manual, deform0 & ~_covered(tri_lo, tri_hi, hard0),
+                                      tri_range, lo, hi, "slabs", notes)
+    if plan0 is None and layout and layout.groups0.count:
+        # small parts ride along instead of protecting their range (knobs covering an axis)
+        free0 = layout.groups0
+        hard0r = protect(np.vstack([
+            np.column_stack([tri_lo, tri_hi])[ctx.solid & deform0 & (gamma > eps)],
+            layout.group_ranges(free0, anchored_only=True)]))
+        plan0, _ = _clean_plan(ctx, i, options, hard0r, manual, deform0 & ~_covered(tri_lo, tri_hi, hard0r),
+                               tri_range, lo, hi, "rigid-parts", notes)
+        if plan0 is not None:
+            plan0.rigid = free0
 
-            early = early_folds(slabs)
-            if len(early) and short_run > 0:
-                # stretching the short runs too makes the map closer to uniform across triangles
-                # that span several runs, which is what keeps them from folding
-                everything = make_slabs(gaps, 0.0, manual, min_gap)
-                if not len(early_folds(everything)):
-                    slabs, early, spread = everything, early[:0], True
-            for _ in range(8):
-                if not len(early):
-                    break
-                # move slab ends off the triangles that would fold
-                forbidden = merge_ranges(tri_lo[early], tri_hi[early], 0.0)
-                gaps = safe_knots(gaps, forbidden)
-                gaps = gaps[gaps[:, 1] - gaps[:, 0] > min_gap]
-                slabs = make_slabs(gaps, short_run, manual, min_gap)
-                early = early_folds(slabs)
-            if had_active and not any(s.active for s in slabs):
-                fold_dropped.append(eps)
-        return _Trial(ranges, slabs, bendable, spread)
+    tiers = [t for t in ("soft", "spread") if t in strategies] if layout is not None else []
+    ends_only = plan0 is not None and plan0.outer_share(lo, hi) > tol.OUTER_SHARE
 
-    trial = attempt(epsilon, None)
-    if len(manual):
-        strategies = ()  # the user steers this axis by hand: no fallback second-guesses them
-    strategy, used_eps, rigid_mask, num_rigid = "slabs", epsilon, None, 0
-    distortion = (0.0, 0.0)
-    has_active = trial.has_active
+    def graded(sign, amount, extra=None):
+        # the spread tier keeps faces that face the axis, whose texture would turn; an untextured
+        # model lets them tilt too when that leaves too little (a tufted back, a draped cloth)
+        attempts = [(t, tol.SOFT_GAMMA) if t == "soft" else (t, tol.FACING_GAMMA) for t in tiers]
+        if "spread" in tiers and not ctx.textured:
+            attempts.append(("spread", 1.0))
+        for tier, limit in attempts:
+            plan = _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric,
+                                gamma, tri_lo, tri_hi, lo, hi, extra, limit)
+            if plan is not None and ends_only and plan.outer_share(lo, hi) > tol.OUTER_SHARE:
+                plan = None  # no better than the clean runs at the ends: keep those
+            if plan is not None:
+                return plan
+        return None
 
-    if not has_active and "rigid-parts" in strategies:
-        mask, count = _rigid_parts(ctx, i)
-        if count:
-            rigid_mask, num_rigid = mask, count
-            candidate = attempt(epsilon, mask)
-            if candidate.has_active:
-                trial, strategy, has_active = candidate, "rigid-parts", True
+    # growing: the clean runs when they are up to it, else the first graded tier that works
+    grow = plan0
+    if tiers and (plan0 is None or plan0.length < tol.THIN_STRETCH * extent or ends_only):
+        grow = graded("grow", (options.growth - 1.0) * extent) or plan0
+    # shrinking: the clean runs as far as they go, then a second stage for the rest
+    shrink, deep, deep_from = plan0, None, None
+    wanted = (1.0 - options.shrink) * extent
+    if tiers and wanted > 0:
+        if plan0 is None or ends_only:
+            shrink = graded("shrink", wanted) or plan0
+        else:
+            first = plan0.length * (1.0 - tol.SHRINK_MIN_SLOPE)
+            if first < wanted:
+                held = np.array([(a, b) for a, b, share, _ in plan0.runs if share > 0])
+                deep = graded("shrink", wanted - first, held)
+                deep_from = -first if deep is not None else None
 
-    if not has_active and "epsilon" in strategies:
-        over_budget = None
-        # with the rigid parts first, then without them (a rigid part may hold the only slab)
-        for mask in ([rigid_mask, None] if rigid_mask is not None else [None]):
-            for eps in (e for e in EPSILON_STEPS if e > epsilon):
-                candidate = attempt(eps, mask)
-                if not candidate.has_active:
-                    continue
-                predicted = _predict_distortion(ctx, i, candidate.slabs, mask, lo, hi, growth)
-                if predicted[0] > budget_deg:
-                    over_budget = over_budget or (eps, predicted[0])
-                    continue
-                trial, used_eps, distortion, has_active, rigid_mask = candidate, eps, predicted, True, mask
-                strategy = "rigid-parts+epsilon" if mask is not None else "epsilon"
-                notes.append(f"epsilon raised to {eps:g}: faces leaning up to "
-                             f"{np.degrees(np.arcsin(eps)):.1f} deg off the axis stretch, "
-                             f"{predicted[0]:.2f} deg mean normal change at {growth:g}x")
-                break
-            if has_active:
-                break
-        if not has_active and over_budget:
-            notes.append(f"epsilon {over_budget[0]:g} would cost {over_budget[1]:.2f} deg mean "
-                         f"normal change at {growth:g}x, over the {budget_deg:g} deg budget")
-
-    if not has_active:
-        strategy = "none"
-        rigid_mask, num_rigid = None, 0
+    if grow is None and shrink is None:
         if fold_dropped:
             notes.append(f"slabs along {name} were dropped: triangles spanning them would fold "
-                         f"over before {growth:g}x")
+                         f"over before {options.growth:g}x")
         notes.append(f"no stretchable region along {name}: every run is protected or too short")
-    if strategy.startswith("rigid"):
-        notes.insert(0, f"{num_rigid} small separate part(s) move rigidly along {name}")
-    elif num_rigid:
-        rigid_mask, num_rigid = None, 0
+        return AxisAnalysis(name, lo, hi, eps, tuple(map(tuple, hard0.tolist())), (), "none",
+                            notes=tuple(notes), symmetric=symmetric)
 
-    if trial.spread and has_active:
-        notes.append("short runs stretch too: with the long runs alone, triangles spanning "
-                     f"several runs would fold before {growth:g}x")
+    plans = {"grow": grow, "shrink": shrink, "deep": deep}
+    slabs = _combine(plans, extent)
     if len(disabled):
-        # numbered as the finished analysis shows them, whatever strategy found them
-        trial = replace(trial, slabs=switch_off(trial.slabs, disabled))
-        if has_active and not trial.has_active:
+        # numbered as the finished analysis shows them, whatever produced them
+        slabs = switch_off(slabs, disabled)
+        if not any(s.active for s in slabs):
             notes.append(f"every slab along {name} is switched off: it keeps its size")
-        has_active = trial.has_active
-    active_share = sum(s.length for s in trial.slabs if s.active) / extent
-    if has_active and active_share < tol.THIN_STRETCH:
-        slope = 1 + (growth - 1) / active_share
-        notes.append(f"only {active_share:.1%} of {name} stretches: at {growth:g}x those runs grow "
+    if deep is not None and not any(s.active and s.deep_ratio > 0 for s in slabs):
+        deep, deep_from = None, None
+    axis = AxisAnalysis(name, lo, hi, eps, (), slabs, grow.strategy if grow else "none",
+                        symmetric=symmetric, shrink_strategy=shrink.strategy if shrink else "none",
+                        deep_from=deep_from, deep_strategy=deep.strategy if deep else None)
+
+    # rigid parts: the free groups of the plans in use, each at its sample point
+    rigid_vertices, rigid_samples, room, count = _rigid_samples(ctx, layout, axis, plans, lo, hi)
+    protected = union(*[p.protected for p in plans.values() if p is not None])
+    fold = (-np.inf, np.inf)
+    bent = np.empty(0, np.int64)
+    if options.fold_check and axis.can_resize:
+        rigid_face = np.zeros(len(ctx.faces), bool)
+        if rigid_vertices is not None and len(rigid_vertices):
+            moving = np.zeros(len(ctx.points), bool)
+            moving[rigid_vertices] = True
+            rigid_face = moving[ctx.faces[:, 0]]
+        candidates = ctx.solid & ~rigid_face
+        knots = np.unique(np.concatenate([axis.share_knots(d)[0][1:-1] for d in DIRECTIONS]))
+        bent = bent_triangles(ctx.points, ctx.faces, candidates, i, knots, extent, tri_range)
+        fold = _fold_range(ctx, i, axis, bent)
+
+    _explain(notes, name, extent, options, plans, symmetric, count, plan0, deep_from)
+    share = axis.active_length / extent
+    if axis.can_grow and share < tol.THIN_STRETCH:
+        slope = 1 + (options.growth - 1) / share
+        notes.append(f"only {share:.1%} of {name} stretches: at {options.growth:g}x those runs grow "
                      f"{slope:.0f}-fold, so gaps between parts may open or bands show; check the result")
-    fold = (-1.0, np.inf)
-    if fold_check and has_active:
-        fold = fold_limits(fold_thresholds(ctx.points, ctx.faces, ctx.normals, trial.bendable, i,
-                                           trial.slabs, extent, tri_range)[1])
-    rigid_vertices = rigid_centres = None
-    if rigid_mask is not None:
-        rigid_vertices = np.flatnonzero(rigid_mask)
-        labels = ctx.labels[rigid_vertices]
-        rigid_centres = _anchor_points(ctx, i, labels)
-    return AxisAnalysis(
-        name, lo, hi, used_eps, tuple(map(tuple, trial.ranges.tolist())), trial.slabs, strategy, num_rigid,
-        float(distortion[0]), float(distortion[1]), fold[0], fold[1], tuple(notes),
-        rigid_vertices, rigid_centres)
+    shrink_distortion = (deep or shrink).distortion if (deep or shrink) else 0.0
+    return replace(axis, protected=tuple(map(tuple, protected.tolist())), num_rigid_parts=count,
+                   distortion_deg=float(np.degrees(grow.distortion)) if grow else 0.0,
+                   shrink_distortion_deg=float(np.degrees(shrink_distortion)),
+                   fold_low=fold[0], fold_high=fold[1], rigid_room=room, notes=tuple(notes),
+                   rigid_vertices=rigid_vertices, rigid_samples=rigid_samples, bent=bent)
+
+
+def _fold_range(ctx, i, axis, bent):
+    """(low, high): the size changes between which no bent triangle folds."""
+    if not len(bent):
+        return -np.inf, np.inf
+
+    def limits(direction):
+        return fold_limits(fold_deltas(ctx.points, ctx.faces, ctx.normals, bent, i,
+                                       lambda x: axis.share_coordinate(x, direction)))
+
+    high = limits("grow")[1] if axis.can_grow else np.inf
+    low = limits("shrink")[0] if axis.can_shrink else -np.inf
+    if axis.deep_from is not None and low <= axis.deep_from:
+        # the first stage folds nothing: the second stage's folds count from where it starts
+        # (measured on the unshrunk part: the first stage only shortened runs the second holds)
+        low = axis.deep_from + limits("deep")[0]
+    return low, high
+
+
+def _covered(tri_lo, tri_hi, ranges):
+    """(m,) bool: triangles lying inside one of the merged ranges (they cannot bend)."""
+    if not len(ranges):
+        return np.zeros(len(tri_lo), bool)
+    k = np.searchsorted(ranges[:, 0], tri_lo, side="right") - 1
+    ok = k >= 0
+    k = np.maximum(k, 0)
+    return ok & (tri_lo >= ranges[k, 0]) & (tri_hi <= ranges[k, 1])
+
+
+def _clean_plan(ctx, i, options, hard, manual, bendable, tri_range, lo, hi, strategy, notes):
+    """The clean runs with the short-run rule and the fold check; None when none is active."""
+    extent = hi - lo
+    min_gap = tol.MIN_SLAB * extent
+    gaps = free_gaps(hard, lo, hi, min_gap)
+    slabs = make_slabs(gaps, options.short_run, manual, min_gap)
+    dropped = False
+    spread = False
+    if options.fold_check and not len(manual) and any(s.active for s in slabs):
+        had_active = True
+
+        def early_folds(slabs):
+            """Triangles that would fold before the reference growth."""
+            axis = AxisAnalysis(AXES[i], lo, hi, 0.0, (), tuple(slabs), "")
+            if not axis.can_grow:
+                return np.empty(0, np.int64)
+            knots = axis.share_knots()[0][1:-1]
+            index = bent_triangles(ctx.points, ctx.faces, bendable, i, knots, extent, tri_range)
+            deltas = fold_deltas(ctx.points, ctx.faces, ctx.normals, index, i, axis.share_coordinate)
+            return index[(deltas > 0) & (deltas <= (options.growth - 1.0) * extent)]
+
+        early = early_folds(slabs)
+        if len(early) and options.short_run > 0:
+            # stretching the short runs too makes the map closer to uniform across triangles
+            # that span several runs, which is what keeps them from folding
+            everything = make_slabs(gaps, 0.0, manual, min_gap)
+            if not len(early_folds(everything)):
+                slabs, early, spread = everything, early[:0], True
+        tri_lo, tri_hi, _ = tri_range
+        for _ in range(8):
+            if not len(early):
+                break
+            # move slab ends off the triangles that would fold
+            forbidden = merge_ranges(tri_lo[early], tri_hi[early], 0.0)
+            gaps = safe_knots(gaps, forbidden)
+            gaps = gaps[gaps[:, 1] - gaps[:, 0] > min_gap]
+            slabs = make_slabs(gaps, options.short_run, manual, min_gap)
+            early = early_folds(slabs)
+        dropped = had_active and not any(s.active for s in slabs)
+    active = [s for s in slabs if s.active]
+    if not active:
+        return None, dropped
+    if spread:
+        notes.append("short runs stretch too: with the long runs alone, triangles spanning "
+                     f"several runs would fold before {options.growth:g}x")
+    runs = [(s.lo, s.hi, s.ratio, s.kind) for s in active]
+    inactive = [(s.lo, s.hi) for s in slabs if not s.active]
+    return _Plan(strategy, runs, hard, inactive=inactive), dropped
+
+
+@dataclass
+class _PartLayout:
+    """The parts along one axis: which are small, which may move rigidly, how they group."""
+
+    ctx: object
+    i: int
+    small: np.ndarray       # (k,) bool
+    rigid: np.ndarray       # (k,) bool: small, or separate with no run of their own
+    groups0: object         # RigidGroups of the small parts
+    groups: object          # RigidGroups of all rigid parts
+    boards: np.ndarray      # (b, 2) thickness of boards inside deforming parts
+
+    @classmethod
+    def of(cls, ctx, i, gamma, tri_lo, tri_hi):
+        parts = ctx.parts
+        lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
+        extent = hi - lo
+        k = parts.count
+        boards = board_ranges(ctx.points, ctx.faces, ctx.normals, ctx.areas, ctx.solid, parts, i, extent) \
+            if k else np.empty((0, 2))
+        if k < 2:
+            empty = np.zeros(k, bool)
+            groups = rigid_groups(parts, empty, i, lo, hi, ctx.pairs, 0.0)
+            return cls(ctx, i, empty, empty, groups, groups, boards)
+        touch = tol.TOUCH * float((ctx.hi - ctx.lo).max())
+        size = parts.extents[:, i]
+        small = size < tol.SMALL_PART * extent
+        if small.all():
+            small = np.zeros(k, bool)  # nothing would be left to stretch: the layout is the shape
+        # parts with (almost) no gently curved run of their own: rigid when they can ride along
+        own = _free_share(ctx, i, gamma, tri_lo, tri_hi, size)
+        at_end = (parts.lo[:, i] <= lo + touch) | (parts.hi[:, i] >= hi - touch)
+        feature = ~small & (own < tol.FEATURE_FREE) & ~at_end & (size <= tol.RIGID_FEATURE * extent)
+        groups0 = _rigid_groups(parts, small, i, lo, hi, ctx.pairs, touch, extent)
+        feature &= ~_bridges(parts, feature, groups0, ctx.pairs)
+        rigid = small | feature
+        return cls(ctx, i, small, rigid, groups0, _rigid_groups(parts, rigid, i, lo, hi, ctx.pairs, touch, extent),
+                   boards)
+
+    def deforming(self, rigid):
+        """(m,) bool: triangles that follow the map (not in a rigid part)."""
+        face_part = self.ctx.parts.face_part
+        out = np.ones(len(face_part), bool)
+        member = face_part >= 0
+        out[member] = ~rigid[face_part[member]]
+        return out
+
+    def group_ranges(self, groups, anchored_only=False):
+        """(r, 2): the ranges of the groups (the anchored ones only) and of the boards."""
+        keep = groups.anchored if anchored_only else np.ones(groups.count, bool)
+        return np.vstack([np.column_stack([groups.lo[keep], groups.hi[keep]]), self.boards])
+
+
+def _rigid_groups(parts, rigid, i, lo, hi, pairs, touch, extent):
+    """Touching rigid parts grouped, except that a group reaching from one end of the axis to
+    the other (knobs side by side along a bar) cannot move as one while the piece grows: its
+    parts move each on its own."""
+    groups = rigid_groups(parts, rigid, i, lo, hi, pairs, touch)
+    wide = np.flatnonzero((groups.lo <= lo + touch) & (groups.hi >= hi - touch))
+    if not len(wide):
+        return groups
+    apart = np.isin(groups.part_group, wide)
+    keep = ~(apart[pairs[:, 0]] | apart[pairs[:, 1]]) if len(pairs) else np.zeros(0, bool)
+    return rigid_groups(parts, rigid, i, lo, hi, pairs[keep], touch)
+
+
+def _bridges(parts, feature, small_groups, pairs):
+    """(k,) bool: feature parts in a cluster of touching features that joins two or more groups
+    of small parts (braces between two trestles, a stretcher between two legs): such a cluster
+    spans between parts that must move apart, so it deforms with the map instead."""
+    out = np.zeros(parts.count, bool)
+    if not feature.any() or not len(pairs):
+        return out
+    index = np.flatnonzero(feature)
+    local = np.full(parts.count, -1, np.int64)
+    local[index] = np.arange(len(index))
+    both = feature[pairs[:, 0]] & feature[pairs[:, 1]]
+    from .parts import group_labels
+    cluster = group_labels(len(index), local[pairs[both]])
+    a, b = pairs[:, 0], pairs[:, 1]
+    small_part = small_groups.part_group
+    # (feature cluster, small group) for every feature touching a small part
+    f = np.where(feature[a] & (small_part[b] >= 0), a, np.where(feature[b] & (small_part[a] >= 0), b, -1))
+    g = np.where(f == a, small_part[b], small_part[a])
+    keep = f >= 0
+    if not keep.any():
+        return out
+    links = np.unique(np.column_stack([cluster[local[f[keep]]], g[keep]]), axis=0)
+    clusters, counts = np.unique(links[:, 0], return_counts=True)
+    joining = clusters[counts >= 2]
+    out[index[np.isin(cluster, joining)]] = True
+    return out
+
+
+def _free_share(ctx, i, gamma, tri_lo, tri_hi, size):
+    """(k,) float: per part, the share of its own extent that no steep triangle of it covers."""
+    parts = ctx.parts
+    pick = ctx.solid & (parts.face_part >= 0) & (gamma > tol.SOFT_GAMMA)
+    covered = np.zeros(parts.count)
+    if pick.any():
+        lo = float(ctx.lo[i])
+        stride = 2.0 * float(ctx.hi[i] - lo) + 1.0  # parts laid end to end so their ranges never merge
+        part = parts.face_part[pick]
+        merged = merge_ranges(tri_lo[pick] - lo + part * stride, tri_hi[pick] - lo + part * stride)
+        owner = np.floor(merged[:, 0] / stride).astype(np.int64)
+        covered = np.bincount(owner, weights=merged[:, 1] - merged[:, 0], minlength=parts.count)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(size > 0, np.clip(1.0 - covered / np.where(size > 0, size, 1.0), 0.0, 1.0), 0.0)
+
+
+def _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric, gamma, tri_lo, tri_hi, lo, hi,
+                 extra=None, limit=None):
+    """A distribution over bins for one sign (tier "soft" or "spread"); None when it fails.
+
+    ``extra`` are ranges it must keep out of as well (a first stage's runs); triangles leaning
+    more than ``limit`` on the axis keep their range out (``tol.SOFT_GAMMA`` for "soft").
+
+    Triangles that the distribution bends so far that they would fold before the reference
+    size keep their range out of it (they translate), and the distribution is solved again, a
+    few times at most.
+    """
+    extent = hi - lo
+    groups = layout.groups
+    deform = layout.deforming(layout.rigid)
+    limit = tol.SOFT_GAMMA if limit is None else limit
+    steep = ctx.solid & deform & (gamma > limit) if limit < 1.0 else np.zeros(len(gamma), bool)
+    hard = union(np.column_stack([tri_lo[steep], tri_hi[steep]]), layout.group_ranges(groups, anchored_only=True),
+                 np.empty((0, 2)) if extra is None else extra)
+    clean_hard = union(np.column_stack([tri_lo, tri_hi])[ctx.solid & deform & (gamma > options.epsilon)], hard)
+    weight = ctx.areas * (ctx.solid & deform & (gamma > options.epsilon)) * gamma * np.sqrt(
+        np.clip(1.0 - gamma * gamma, 0.0, 1.0))
+    total_area = float((ctx.areas * ctx.solid).sum())
+    caps_value = np.inf if sign == "grow" else 1.0 - tol.SHRINK_MIN_SLOPE
+    plan = None
+    for _ in range(tol.FOLD_ROUNDS):
+        if symmetric:
+            hard = union(hard, mirrored(hard, lo, hi))
+            clean_hard = union(clean_hard, mirrored(clean_hard, lo, hi))
+        edges = grid_edges(lo, hi, np.r_[hard.ravel(), clean_hard.ravel()], tol.GRID_CELLS, symmetric)
+        lengths = np.diff(edges)
+        middles = 0.5 * (edges[:-1] + edges[1:])
+        free = ~inside(middles, hard)
+        clean = ~inside(middles, clean_hard)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rates = np.where(lengths > 0, overlap_sums(edges, tri_lo, tri_hi, weight) / (total_area * lengths), 0.0)
+        rates[clean] = 0.0
+        caps = np.full(len(lengths), caps_value)
+        if symmetric:
+            free, rates, caps = symmetrise(free, rates, caps)
+        shrinking = sign == "shrink"
+        if tier == "soft":
+            c = distribute(lengths, rates, free, caps, amount, extent, budget=options.budget_rad,
+                           shrinking=shrinking)
+            if c is None or spread_length(lengths, c) < tol.SOFT_SPREAD * extent:
+                return None
+        else:
+            c = distribute(lengths, rates, free, caps, amount, extent, keep_spread=tol.SPREAD_KEEP,
+                           shrinking=shrinking)
+            if (c is None or mean_change(lengths, rates, c, shrinking) > np.radians(tol.SPREAD_BUDGET_DEG)
+                    or spread_length(lengths, c) < tol.SOFT_SPREAD * extent):
+                return None
+        shares = lengths * c / float(np.dot(lengths, c))
+        kinds = np.where(clean, "clean", tier)
+        runs = [(float(edges[j]), float(edges[j + 1]), float(shares[j]), str(kinds[j]))
+                for j in np.flatnonzero(shares > 0)]
+        strategy = tier + ("+rigid" if np.any(~groups.anchored) else "")
+        plan = _Plan(strategy, _merge_runs(runs), hard, rigid=groups,
+                     distortion=mean_change(lengths, rates, c, shrinking))
+        if not options.fold_check:
+            break
+        early = _early_folds(ctx, i, plan, deform & ~_covered(tri_lo, tri_hi, hard), amount, sign, lo, hi)
+        if not len(early):
+            break
+        hard = union(hard, np.column_stack([tri_lo[early], tri_hi[early]]))
+        clean_hard = union(clean_hard, hard)
+    return plan
+
+
+def _early_folds(ctx, i, plan, bendable, amount, sign, lo, hi):
+    """Triangles a plan bends that would fold before the reference change (of the given sign)."""
+    slabs = tuple(Slab(a, b, True, r, kind=k) for a, b, r, k in plan.runs)
+    axis = AxisAnalysis(AXES[i], lo, hi, 0.0, (), slabs, "")
+    knots = axis.share_knots()[0][1:-1]
+    index = bent_triangles(ctx.points, ctx.faces, bendable & ctx.solid, i, knots, hi - lo, ctx.tri_range(i))
+    deltas = fold_deltas(ctx.points, ctx.faces, ctx.normals, index, i, axis.share_coordinate)
+    # the plan's shares sit in the "grow" slot of the throwaway axis: a shrink is delta < 0
+    early = (deltas > 0) & (deltas <= amount) if sign == "grow" else (deltas < 0) & (deltas >= -amount)
+    return index[early]
+
+
+def _merge_runs(runs):
+    """Join neighbouring runs of one kind that stretch alike (same share per length)."""
+    out = []
+    for a, b, share, kind in runs:
+        if out:
+            pa, pb, ps, pk = out[-1]
+            if pk == kind and abs(pb - a) <= 0.0 and abs(ps / (pb - pa) - share / (b - a)) <= \
+                    tol.SAME_DENSITY * max(ps / (pb - pa), share / (b - a)):
+                out[-1] = (pa, b, ps + share, pk)
+                continue
+        out.append((a, b, share, kind))
+    return out
+
+
+def _combine(plans, extent):
+    """One list of runs from the plans of each direction (any may be None).
+
+    The plans' ends are joined into one set of knots (ends closer than ``tol.MIN_SLAB`` of the
+    extent are one knot: the clean runs' exact ends and a grid's rounding of them); each piece
+    between knots takes each plan's stretch density there, and neighbouring pieces that agree
+    join again.
+    """
+    used = [p for p in plans.values() if p is not None]
+    ends = np.array(sorted({v for p in used for a, b, _, _ in p.runs for v in (a, b)}
+                           | {v for p in used for a, b in p.inactive for v in (a, b)}))
+    if len(ends) < 2:
+        return ()
+    close = tol.MIN_SLAB * extent
+    knots = ends[np.r_[True, np.diff(ends) > close]]
+    pieces = len(knots) - 1
+
+    def at(v):
+        return int(np.argmin(np.abs(knots - v)))
+
+    share = {d: np.zeros(pieces) for d in DIRECTIONS}
+    kinds = np.array([""] * pieces, dtype=object)
+    for d in ("deep", "shrink", "grow"):  # the growth's kind wins where several stretch a piece
+        plan = plans.get(d)
+        if plan is None:
+            continue
+        for a, b, r, kind in plan.runs:
+            j0, j1 = at(a), at(b)
+            if j1 <= j0:
+                continue  # a sliver between knots that are one: its share goes to the others
+            piece = knots[j0 + 1:j1 + 1] - knots[j0:j1]
+            share[d][j0:j1] += r * piece / piece.sum()
+            kinds[j0:j1] = kind
+    inactive = np.zeros(pieces, bool)
+    for plan in used:
+        for a, b in plan.inactive:
+            inactive[at(a):at(b)] = True
+    runs = []  # [lo, hi, {direction: share}, kind, active]
+    for j in range(pieces):
+        a, b = float(knots[j]), float(knots[j + 1])
+        kind = kinds[j] or "clean"
+        here = {d: share[d][j] for d in DIRECTIONS}
+        if any(v > 0 for v in here.values()):
+            last = runs[-1] if runs else None
+            if last and last[4] and last[1] == a and last[3] == kind and all(
+                    _same(last[2][d] / (last[1] - last[0]), here[d] / (b - a)) for d in DIRECTIONS):
+                last[1] = b
+                for d in DIRECTIONS:
+                    last[2][d] += here[d]
+                continue
+            runs.append([a, b, here, kind, True])
+        elif inactive[j]:
+            runs.append([a, b, here, kind, False])
+    total = {d: sum(r[2][d] for r in runs) or 1.0 for d in DIRECTIONS}
+    return tuple(Slab(a, b, on, float(sh["grow"] / total["grow"]), kind == "manual",
+                      float(sh["shrink"] / total["shrink"]), kind, float(sh["deep"] / total["deep"]))
+                 for a, b, sh, kind, on in runs)
+
+
+def _same(a, b):
+    return abs(a - b) <= tol.SAME_DENSITY * max(abs(a), abs(b))
+
+
+def _rigid_samples(ctx, layout, axis, plans, lo, hi):
+    """Vertices of the parts that ride along rigidly, the coordinate at which each evaluates
+    the map, the room they leave for shrinking, and how many parts move.
+
+    A group's sample point is its centre, moved where a shrink down to the axis' limit would
+    otherwise push the group out past an end of the extent: at the deepest shrink D, the share
+    of it below the sample point must lie within [D - room_above, room_below], so the extent
+    stays exact (growing can never push a group out).
+    """
+    used = [p for p in plans.values() if p is not None and p.rigid is not None]
+    if not used or layout is None:
+        return None, None, np.inf, 0
+    groups = used[0].rigid
+    free = np.flatnonzero(~groups.anchored)
+    if not len(free):
+        return None, None, np.inf, 0
+    parts = ctx.parts
+    member = np.flatnonzero(parts.vertex_part >= 0)
+    group_of_vertex = groups.part_group[parts.vertex_part[member]]
+    moving = np.isin(group_of_vertex, free)
+    vertices = member[moving]
+    group = group_of_vertex[moving]
+    centre = 0.5 * (groups.lo + groups.hi)
+    sample = centre.copy()
+    room = np.inf
+    if axis.can_shrink:
+        below = groups.lo[free] - lo
+        above = hi - groups.hi[free]
+        room = float(np.min(below + above))
+        depth = min(-axis.deepest_shrink, room)
+        if depth > 0:
+            # the share of the deepest shrink below x, as a function of x
+            terms = axis.terms(-depth)
+            knots = np.unique(np.concatenate([axis.share_knots(d)[0] for _, d in terms]))
+            below_x = sum(-c * axis.share_coordinate(knots, d) for c, d in terms)
+            shrunk = np.interp(centre[free], knots, below_x)
+            wanted = np.clip(shrunk, depth - above, below)
+            moved = wanted != shrunk
+            if moved.any():
+                sample[free[moved]] = _inverse_share(knots, below_x, wanted[moved])
+    moving_parts = int(np.isin(groups.part_group, free).sum())
+    return vertices, sample[group], room, moving_parts
+
+
+def _inverse_share(knots, w, wanted):
+    """x with w(x) = wanted on a non-decreasing piecewise-linear w (the first such x)."""
+    k = np.clip(np.searchsorted(w, wanted, side="left"), 1, len(w) - 1)
+    w0, w1 = w[k - 1], w[k]
+    x0, x1 = knots[k - 1], knots[k]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.where(w1 > w0, (wanted - w0) / np.where(w1 > w0, w1 - w0, 1.0), 0.0)
+    return x0 + t * (x1 - x0)
+
+
+def _explain(notes, name, extent, options, plans, symmetric, rigid_count, plan0, deep_from):
+    """What the user should know about the choice, one sentence each."""
+    clean = plan0.length / extent if plan0 is not None else 0.0
+    for key, verb, ref in (("grow", "growing", options.growth), ("shrink", "shrinking", options.shrink),
+                           ("deep", "shrinking further", options.shrink)):
+        plan = plans.get(key)
+        if plan is None or plan is plan0:
+            continue
+        tier = plan.strategy.split("+")[0]
+        where = ("clean and gently curved runs" if tier == "soft" else "every run no rigid part holds")
+        if key == "deep":
+            notes.append(f"shrinking: the clean runs give way first, down to {1 - tol.SHRINK_MIN_SLOPE:.0%} "
+                         f"of their length ({-deep_from / extent:.1%} of {name}); beyond, {where} do "
+                         f"({plan.length / extent:.0%} of {name}; predicted "
+                         f"{np.degrees(plan.distortion):.2f} deg mean normal change at {ref:g}x)")
+            continue
+        notes.append(f"{verb}: the clean runs cover {clean:.1%} of {name}, so the change spreads over "
+                     f"{where} ({plan.length / extent:.0%} of {name}; predicted "
+                     f"{np.degrees(plan.distortion):.2f} deg mean normal change at {ref:g}x)")
+    if plans.get("grow") is None:
+        notes.append(f"{name} cannot grow: nothing along it can stretch")
+    if plans.get("shrink") is None:
+        notes.append(f"{name} cannot shrink: nothing along it can give way")
+    if symmetric:
+        notes.append(f"the model looks mirror-symmetric along {name}: so is the distribution")
+    if rigid_count:
+        notes.insert(0, f"{rigid_count} separate part(s) move rigidly along {name}")
 
 
 def _checked_manual(manual, name, lo, hi):
@@ -751,38 +1208,6 @@ def _checked_manual(manual, name, lo, hi):
                               f"[{lo:.6g}, {hi:.6g}]")
         runs.append((max(a, lo), min(b, hi)))
     return np.array(runs, dtype=np.float64).reshape(-1, 2)
-
-
-def _rigid_parts(ctx, i):
-    """(n,) bool mask of vertices in small separate parts along axis i, and their count."""
-    labels = ctx.components()
-    extent = ctx.hi[i] - ctx.lo[i]
-    small = (ctx.part_hi[:, i] - ctx.part_lo[:, i]) <= tol.RIGID_PART * extent
-    if small.all():
-        # nothing would be left to stretch: the parts' layout is the shape
-        return None, 0
-    return small[labels], int(small.sum())
-
-
-def _anchor_points(ctx, i, labels):
-    """Axis coordinate each rigid part moves with: its centre, except that a part holding the
-    part's lowest (highest) point moves with the low (high) end, so the extent stays exact."""
-    centre = 0.5 * (ctx.part_lo[labels, i] + ctx.part_hi[labels, i])
-    centre = np.where(ctx.part_lo[labels, i] <= ctx.lo[i], -np.inf, centre)
-    return np.where(ctx.part_hi[labels, i] >= ctx.hi[i], np.inf, centre)
-
-
-def _predict_distortion(ctx, i, slabs, rigid_mask, lo, hi, growth):
-    """Mean and max normal change (degrees) of growing axis i to growth * extent with slabs."""
-    axis = AxisAnalysis(AXES[i], lo, hi, 0.0, (), slabs, "")
-    x = ctx.points[:, i]
-    u = axis.stretch_coordinate(x)
-    if rigid_mask is not None:
-        u[rigid_mask] = 0.0  # rigid parts translate: no normal change
-    moved = ctx.points.copy()
-    moved[:, i] += (growth - 1.0) * (hi - lo) / axis.active_length * u
-    after, _ = face_normals(moved, ctx.faces)
-    return normal_change_deg(ctx.normals, after, ctx.areas * ctx.solid)
 
 
 def normal_change_deg(before, after, weights):

@@ -3,12 +3,14 @@
 import numpy as np
 
 
-def weld(vertices):
-    """Identify vertices that sit at exactly the same position.
+def weld(vertices, groups=None):
+    """Identify vertices that sit at exactly the same position (and in the same group).
 
     Parameters
     ----------
     vertices : (n, 3) float
+    groups : (n,) int, optional
+        Only vertices of one group weld (two objects of a file whose corners coincide stay two).
 
     Returns
     -------
@@ -16,11 +18,35 @@ def weld(vertices):
         Equal ids for equal positions. Files split vertices at UV seams and triangle soups repeat
         corners; both are one surface, so both must weld.
     """
-    # + 0.0 folds -0.0 into 0.0 so the byte view compares them equal
-    points = np.ascontiguousarray(vertices + 0.0)
-    rows = points.view(np.dtype((np.void, points.dtype.itemsize * 3))).ravel()
-    _, ids = np.unique(rows, return_inverse=True)
+    # + 0.0 folds -0.0 into 0.0 so the bit patterns compare equal
+    points = np.ascontiguousarray(np.asarray(vertices, dtype=np.float64) + 0.0)
+    if not len(points):
+        return np.zeros(0, np.int64)
+    bits = points.view(np.uint64)
+    key = _mix(_mix(_mix(bits[:, 0]) ^ bits[:, 1]) ^ bits[:, 2])
+    if groups is not None:
+        key = _mix(key ^ np.asarray(groups).astype(np.uint64))
+    # one sort of 64-bit keys instead of rows; a collision (two positions, one key) is caught
+    # by comparing every vertex with its key's first vertex, and then the rows are sorted
+    _, first, ids = np.unique(key, return_index=True, return_inverse=True)
+    ids = ids.ravel()
+    same = np.array_equal(points[first[ids]], points)
+    if same and groups is not None:
+        same = np.array_equal(np.asarray(groups)[first[ids]], np.asarray(groups))
+    if same:
+        return ids.astype(np.int64)
+    rows = points if groups is None else np.column_stack([points, np.asarray(groups, dtype=np.float64)])
+    rows = np.ascontiguousarray(rows)
+    _, ids = np.unique(rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel(),
+                       return_inverse=True)
     return ids.ravel().astype(np.int64)
+
+
+def _mix(z):
+    """splitmix64's finaliser: every input bit moves about half of the output bits."""
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
 
 
 def connected_components(faces, num_vertices):

@@ -1,26 +1,80 @@
-"""The processing phase: the per-axis piecewise-linear stretch.
+"""The processing phase: the per-axis piecewise-linear map.
 
-Per axis, f(x) = x + (s - 1) * u(x) + offset, where u(x) is the active slab length below x
-(see :meth:`Analysis.stretch_coordinates`), s = 1 + delta / active_length the slope inside
-active slabs and delta = target - extent. f is strictly increasing while s > 0, i.e. while the
-target exceeds ``min_extent``; the map is separable, so the whole map is a bijection: a
-watertight mesh stays watertight and protected triangles only translate.
+Per axis, f(x) = x + delta * (w(x) - w(anchor)), where delta = target - extent and w(x) is the
+share of the size change that lies below x (:meth:`AxisAnalysis.share_coordinate`): inside a run
+with share r and length L the slope is 1 + delta * r / L, elsewhere 1. Growing and shrinking have
+their own shares; a shrink beyond ``AxisAnalysis.deep_from`` adds a second stage with its own
+(:meth:`AxisAnalysis.terms`). f is strictly increasing
+while every run keeps a positive length, i.e. while the target lies between ``min_extent`` and
+``max_extent``; the map is separable, so the whole map is a bijection: a watertight mesh stays
+watertight and protected triangles only translate. Vertices of rigidly moving parts evaluate w
+at their part's sample point (:meth:`Analysis.sample_points`), so the part only translates.
 """
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import tol
-from .analysis import AXES, Analysis
+from .analysis import ANCHOR_SHARE, AXES, Analysis, AxisAnalysis
+from .folds import folded
 from .mesh import Mesh, ResizeError
 from .uv import correct_uvs
 
 ANCHORS = ("min", "center", "max")
 
 
+@dataclass(frozen=True)
+class AxisMap:
+    """One axis' map for one size change: x -> x + delta * (w(x) - w(anchor)).
+
+    axis : AxisAnalysis
+    delta : float
+        Target minus extent (0 keeps the axis).
+    anchor : str
+        "min", "center" or "max": the point of the extent that stays put.
+    """
+
+    axis: AxisAnalysis
+    delta: float
+    anchor: str = "min"
+
+    @property
+    def shrinking(self):
+        return self.delta < 0
+
+    @property
+    def is_identity(self):
+        return self.delta == 0
+
+    @property
+    def terms(self):
+        """[(coefficient, direction)]: the change as contributions of the axis' shares."""
+        return self.axis.terms(self.delta)
+
+    def displacement(self, x):
+        """(n,) float: how far points at these coordinates move along the axis."""
+        x = np.asarray(x, dtype=np.float64)
+        out = np.zeros(x.shape)
+        for coefficient, direction in self.terms:
+            out += coefficient * (self.axis.share_coordinate(x, direction) - ANCHOR_SHARE[self.anchor])
+        return out
+
+    def __call__(self, x):
+        """Where the map takes coordinates (scalar in, scalar out)."""
+        out = np.asarray(x, dtype=np.float64) + self.displacement(x)
+        return float(out) if np.ndim(out) == 0 else out
+
+    def slab_length(self, slab):
+        """The length a run takes: its length plus its share of each term of the change."""
+        if not slab.active:
+            return slab.length
+        return slab.length + sum(c * slab.share(d) for c, d in self.terms)
+
+
 def axis_maps(analysis, size, anchor="min"):
-    """Slope-minus-one and offset of each axis' map for a target size.
+    """The three axes' maps for target sizes.
 
     Parameters
     ----------
@@ -32,45 +86,50 @@ def axis_maps(analysis, size, anchor="min"):
 
     Returns
     -------
-    stretch : (3,) float
-        s - 1 per axis (0 keeps the axis).
-    offset : (3,) float
-        Translation per axis that holds the anchor.
+    tuple of 3 AxisMap
 
     Raises
     ------
     ResizeError
-        For a size that is not a positive number, or at or below the axis' ``min_extent``.
+        For a size that is not a positive number, or outside the axis' limits.
     """
     size = _sizes(size)
     anchors = _anchors(anchor)
-    stretch = np.zeros(3)
-    offset = np.zeros(3)
+    maps = []
     for i, (target, axis) in enumerate(zip(size, analysis.axes)):
-        if target is None:
-            continue
-        delta = target - axis.extent
-        if abs(delta) <= tol.SAME_SIZE * max(axis.extent, 1.0):
-            continue
-        if not axis.can_resize:
-            raise ResizeError(
-                f"cannot resize {AXES[i]} from {axis.extent:.6g} to {target:.6g}: nothing along "
-                f"{AXES[i]} can stretch ({axis.notes[-1] if axis.notes else 'no slab'})",
-                axis=i, target=target)
-        if target <= axis.min_extent:
-            why = ("protected features take that much" if axis.fold_low <= -1.0
-                   else "below it a stretched triangle would fold over")
-            raise ResizeError(
-                f"cannot make {AXES[i]} {target:.6g}: it must stay above {axis.min_extent:.6g} ({why})",
-                axis=i, minimum=axis.min_extent, target=target)
-        if target >= axis.max_extent:
-            raise ResizeError(
-                f"cannot make {AXES[i]} {target:.6g}: it must stay below {axis.max_extent:.6g} "
-                f"(beyond it a stretched triangle would fold over; switching a slab off may help)",
-                axis=i, maximum=axis.max_extent, target=target)
-        stretch[i] = delta / axis.active_length
-        offset[i] = {"min": 0.0, "center": -0.5 * delta, "max": -delta}[anchors[i]]
-    return stretch, offset
+        delta = 0.0
+        if target is not None:
+            delta = target - axis.extent
+            if abs(delta) <= tol.SAME_SIZE * max(axis.extent, 1.0):
+                delta = 0.0
+        if delta:
+            _check_target(i, axis, target, delta)
+        maps.append(AxisMap(axis, float(delta), anchors[i]))
+    return tuple(maps)
+
+
+def _check_target(i, axis, target, delta):
+    name = AXES[i]
+    if not (axis.can_grow if delta > 0 else axis.can_shrink):
+        why = axis.notes[-1] if axis.notes else "no slab"
+        verb = "stretch" if delta > 0 else "give way"
+        raise ResizeError(f"cannot resize {name} from {axis.extent:.6g} to {target:.6g}: nothing along "
+                          f"{name} can {verb} ({why})", axis=i, target=target)
+    if target <= axis.min_extent:
+        if axis.fold_low > -np.inf and axis.extent + axis.fold_low >= axis.min_extent:
+            why = "below it a stretched triangle would fold over"
+        elif np.isfinite(axis.rigid_room) and axis.extent - axis.rigid_room >= axis.min_extent:
+            why = "below it the parts that move rigidly no longer fit"
+        else:
+            why = "protected features take that much"
+        raise ResizeError(
+            f"cannot make {name} {target:.6g}: it must stay above {axis.min_extent:.6g} ({why})",
+            axis=i, minimum=axis.min_extent, target=target)
+    if target >= axis.max_extent:
+        raise ResizeError(
+            f"cannot make {name} {target:.6g}: it must stay below {axis.max_extent:.6g} "
+            f"(beyond it a stretched triangle would fold over; switching a slab off may help)",
+            axis=i, maximum=axis.max_extent, target=target)
 
 
 def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradient", uv_lambda=0.8):
@@ -109,26 +168,67 @@ def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradien
                           "analyze this mesh first")
     if uv not in ("gradient", "paper", "off"):
         raise ResizeError(f"unknown uv mode {uv!r}; use gradient, paper or off")
-    stretch, _ = axis_maps(analysis, size, anchor)
-    if not stretch.any():
+    maps = axis_maps(analysis, size, anchor)
+    deltas = np.array([m.delta for m in maps])
+    if not deltas.any():
         return mesh.replace()
-    # the run-time hot path: the anchor is folded into the cached coordinates, so that
-    # displacement = (s - 1) * (u - u_anchor); one allocation and one or two passes
-    anchored = analysis.anchored_stretch(_anchors(anchor), mesh)
-    changed = np.flatnonzero(stretch)
+    # the run-time hot path: shares minus the anchor's are cached per anchor and direction, so
+    # displacement = deltas * anchored (plus a second term for a deep shrink); one allocation
+    # and one or two passes
+    anchors = [m.anchor for m in maps]
+    first = [m.terms[0] if m.terms else (0.0, "grow") for m in maps]
+    coefficients = np.array([c for c, _ in first])
+    anchored = analysis.anchored_shares(anchors, [d for _, d in first], mesh)
+    second = [(i, m.terms[1]) for i, m in enumerate(maps) if len(m.terms) > 1]
+    changed = np.flatnonzero(deltas)
+    if len(changed) > 1:
+        _refuse_folds(mesh, analysis, maps, changed)
     if analysis.frame is None and mesh.uvs is None and len(changed) < 3:
         moved = np.array(mesh.vertices)
         for i in changed:  # a column each: cheaper than a full (n, 3) pass for one or two axes
-            moved[:, i] += anchored[:, i] * stretch[i]
+            moved[:, i] += anchored[:, i] * coefficients[i]
+        for i, (c, d) in second:
+            moved[:, i] += _column(analysis, anchors, i, d, mesh) * c
         return mesh.replace(vertices=moved)
-    displacement = np.multiply(anchored, stretch)
+    displacement = np.multiply(anchored, coefficients)
+    for i, (c, d) in second:
+        displacement[:, i] += _column(analysis, anchors, i, d, mesh) * c
     uvs = None
     if mesh.uvs is not None and uv != "off":
-        uvs = correct_uvs(mesh, analysis, displacement, mode=uv, uv_lambda=uv_lambda)
+        uvs = correct_uvs(mesh, analysis, maps, mode=uv, uv_lambda=uv_lambda)
     if analysis.frame is not None:
         displacement = displacement @ analysis.frame
     displacement += mesh.vertices
     return mesh.replace(vertices=displacement, uvs=uvs)
+
+
+def _column(analysis, anchors, i, direction, mesh):
+    """One axis' anchored shares in one direction (from the cache of a full set)."""
+    directions = ["grow", "grow", "grow"]
+    directions[i] = direction
+    return analysis.anchored_shares(anchors, directions, mesh)[:, i]
+
+
+def _refuse_folds(mesh, analysis, maps, changed):
+    """Several axes at once can turn over a triangle that each alone leaves be: check the
+    triangles any resized axis bends, on their resized corners."""
+    bent = [analysis.axes[i].bent for i in changed if analysis.axes[i].bent is not None]
+    index = np.unique(np.concatenate(bent)) if bent else np.empty(0, np.int64)
+    if not len(index):
+        return
+    corners = np.unique(mesh.faces[index].ravel())
+    before = analysis.frame_vertices(mesh.vertices[corners])
+    samples = analysis.sample_points(mesh)[corners]
+    after = before.copy()
+    for i in changed:
+        after[:, i] += maps[i].displacement(samples[:, i])
+    local = np.searchsorted(corners, mesh.faces[index])
+    turned = folded(before, after, local, np.arange(len(index)))
+    if len(turned):
+        names = " and ".join(AXES[i] for i in changed)
+        raise ResizeError(f"cannot resize {names} together to these sizes: {len(turned)} triangle(s) "
+                          f"bent by both maps would fold over; resize them less far, or one at a time",
+                          axis=int(changed[0]))
 
 
 def _sizes(size):

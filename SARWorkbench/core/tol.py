@@ -26,17 +26,94 @@ FAR_FROM_ORIGIN = 1e-9
 #: Largest coordinate magnitude analysed: areas square lengths, and squares beyond 1e300 overflow.
 MAX_COORDINATE = 1e150
 
-#: Largest epsilon the distortion-budget strategy may raise to. Above it a triangle leans more
-#: than ~5.7 degrees off the axis; the coverage figure requires such triangles to stay rigid.
-MAX_EPSILON = 0.1
-
 #: Relative tolerance for "the target equals the current size" (resize is then the identity).
 SAME_SIZE = 1e-12
 
-#: Rigid-part strategy: a separate component is small along an axis when its extent there is at
-#: most this share of the whole extent. A quarter takes in what furniture makers keep at its size
-#: when a piece grows: knobs, screws, feet, legs, handles, and the arms of a sofa or chair.
-RIGID_PART = 0.25
+#: Parts under this share of an axis never stretch along it (legs, handles, knobs, slats, the
+#: arms and side boards of a sofa or a cabinet): their range is protected, or they move rigidly.
+SMALL_PART = 0.15
+
+#: Boards inside a part: faces within this of facing the axis (1 - |n . axis|) are its sides,
+#: a side must hold this share of its part's area, be this many times wider than the board is
+#: thick, and a part's signed volume must reach this share of its box for its normals to say
+#: which side of a face the material is on.
+BOARD_FACING = 1e-4
+BOARD_FACE = 0.01
+BOARD_ASPECT = 2.0
+BOARD_CLOSED = 0.05
+
+#: Components with fewer triangles are dust (a stray quad, one face of a triangle soup): they
+#: follow the surface they lie on rather than count as parts. A box has 12 triangles.
+MIN_PART_TRIANGLES = 8
+
+#: Boxes of parts closer than this share of the model's largest extent touch.
+TOUCH = 1e-4
+
+#: The "soft" tier stretches runs where no triangle leans more than this on the axis (about
+#: 5.7 degrees off it); beyond it a face is a feature whose shape must stay, and the coverage
+#: figure requires such triangles to stay rigid (its RIGID_GAMMA).
+SOFT_GAMMA = 0.1
+
+#: ... and only where it spreads over at least this share of the axis (the "spread" tier too): a
+#: narrower gently curved band (the top of an arch) stretched 10-fold at 1.5x turns into a flat
+#: strip.
+SOFT_SPREAD = 0.05
+
+#: A separate part that is gently curved or flat along less than this share of its own extent
+#: has no run of its own (a cushion, an ornament): it moves rigidly where it can ride along.
+FEATURE_FREE = 0.1
+
+#: ... as long as it is under this share of the axis (a blanket or a carved headboard across the
+#: whole piece has to stretch with it).
+RIGID_FEATURE = 0.5
+
+#: Clean runs that put more than this share of a change into the outer fifths of the axis (both
+#: ends together) make the arms, side boards or end posts take it: a graded distribution that
+#: does better is preferred.
+OUTER_SHARE = 0.9
+
+#: A shrink planned at ``reference_shrink`` leaves every run at least this slope: below it a run
+#: is crushed (a quarter of its length) rather than narrowed.
+SHRINK_MIN_SLOPE = 0.25
+
+#: Faces leaning more than this on the axis face it (the paper's lambda): even the "spread" tier
+#: keeps their range out, so they only translate and their texture keeps its place.
+FACING_GAMMA = 0.8
+
+#: A curved run (soft or spread) may shrink to this share of its length and no further: below
+#: it a cushion is squashed flat; a clean run is a prism and may shrink away.
+CRUSHED = 0.1
+
+#: The "spread" tier leans on the flatter runs only as far as the stretch keeps this share of
+#: the length an even spread would cover, and it is used only while its predicted mean normal
+#: change at the reference size stays under this (degrees): past it the result is naive scaling
+#: with extra steps, and an organic shape is better refused than smeared.
+SPREAD_KEEP = 0.5
+SPREAD_BUDGET_DEG = 4.0
+
+#: Cells of the grid that cuts an axis into bins for the graded tiers (on top of the exact ends
+#: of protected ranges): the distribution's resolution, 1/256 of the extent.
+GRID_CELLS = 256
+
+#: A grid point this close (share of the extent) to an exact knot gives way to it.
+GRID_SNAP = 1e-3
+
+#: Rounds of keeping the ranges of triangles that would fold out of a graded distribution.
+FOLD_ROUNDS = 8
+
+#: Bisection steps of the one-number search in :func:`SARWorkbench.core.distribution.distribute`
+#: (over 15 decades of nu: 40 steps resolve it to 1e-11 relative).
+DISTRIBUTION_STEPS = 40
+
+#: Mirror symmetry: cells of the area profile compared with its mirror image, and the share of
+#: the area that may differ (tessellation noise, a cushion or a foot a little off its mirror
+#: place). On the corpus, models whose reflected surface samples land on the surface measure
+#: 0.10 at most, visibly asymmetric ones (a chaise on one side, a drawer unit) 0.12 and more.
+SYMMETRY_CELLS = 64
+SYMMETRY_MISMATCH = 0.11
+
+#: Neighbouring runs whose stretch densities agree to this share join into one run.
+SAME_DENSITY = 1e-9
 
 #: Natural frame: normals within this angle of a frame axis vote for it (degrees).
 FRAME_VOTE_DEG = 15.0
@@ -49,10 +126,14 @@ FRAME_REFINE_DEG = 2.0
 #: the part's flat, square faces (facets of a rounded edge lean a degree or more).
 FRAME_EXACT_DEG = 0.05
 
-#: A triangle counts as stretched along an axis when the stretch coordinates of its corners
-#: differ by more than this share of the extent: below it the corners move together to within
-#: float noise of the clip in ``AxisAnalysis.stretch_coordinate``, so the triangle only translates.
+#: A triangle counts as stretched along an axis when the shares of a change at its corners
+#: differ by more than this: below it the corners move together to within float noise of the
+#: interpolation in ``AxisAnalysis.share_coordinate``, so the triangle only translates.
 UV_STRETCHED = 1e-9
+
+#: Cells of the UV rates along an axis are at most this share of the extent long: a turned or
+#: mirrored part of an island more than this far from another part of it gets its own rate.
+UV_CELL = 1.0 / 64
 
 #: Gradients that agree to this share of their island's largest gradient are one cluster when
 #: the island's rate is chosen. Float32 OBJ/GLB coordinates and UVs give ~1e-6 relative noise in

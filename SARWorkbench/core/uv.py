@@ -1,28 +1,32 @@
 """Texture-coordinate correction (the paper's section 4.2): textures repeat, never smear.
 
-When a slab stretches, the texture on it must keep its density and repeat. Both modes here give,
-per vertex and per axis of the analysis frame, a *rate*: how much (u, v) change per unit of
-displacement along that axis. A resize then moves every UV by ``rates . displacement``, one
-multiply-add per vertex, which a web run time can repeat from three per-vertex attributes.
+When a run stretches, the texture on it must keep its density and repeat. Both modes here give,
+per vertex, axis of the analysis frame and direction of change (growing, shrinking, a deep
+shrink's second stage), a *UV share* Q: how much (u, v) change per unit of size change. A resize
+by delta along an axis moves every UV by ``delta * Q`` (a deep shrink adds its second term, see
+:meth:`SARWorkbench.core.AxisAnalysis.terms`), one multiply-add per vertex, which a web run time
+repeats from per-vertex attributes.
 
 ``gradient`` (the default)
     Per triangle the UV Jacobian J = d(uv)/d(world) (2 x 3, zero along the normal) gives the
     gradient g = J a of (u, v) along axis a. A triangle whose corners move by different amounts
-    along a keeps its Jacobian exactly when each corner's UV moves by g times its displacement;
-    a triangle that only translates keeps it when all its corners' UVs move alike. Both hold at
-    once when every UV island (vertices welded by position *and* UV, so triangle soups connect
-    where their corners coincide) has one rate per axis: the g its stretched triangles share.
-    Rotated layouts, u/v densities that differ and islands of different texel density come out
-    right by construction. Where an island's stretched triangles disagree (a mirrored layout
-    inside one island), the area-dominant g wins: those triangles keep their Jacobian exactly,
-    the others are the price of keeping the island continuous.
+    along a keeps its Jacobian exactly when each corner's UV moves by g times its displacement.
+    The axis is cut into cells (at the ends of the runs, at the middle, where a mirrored layout
+    usually has its seam, and at most ``tol.UV_CELL`` of the extent long); per UV island
+    (vertices welded by position *and* UV) and cell the rate r is the gradient its stretched
+    triangles there share (area-dominant), and a vertex's Q is the integral of r dw along the
+    axis up to its sample point, w being the share of the change below. A triangle whose
+    island and cell agree keeps its Jacobian exactly; Q is continuous across cells, so islands
+    stay whole; a turned or mirrored part of an island in another stretch of the axis gets its
+    own rate there. Rotated layouts, u/v densities that differ and islands of different texel
+    density come out right by construction.
 ``paper``
     The paper's rule as written: one UV scale factor sF per axis from the triangle with the
     largest extent along it, and per vertex a UV scale axis (u or v) and a correlation sign
-    taken from its biggest adjustable triangle (|n . a| < lambda).
+    taken from its biggest adjustable triangle (|n . a| < lambda); Q = that rate times w.
 
-In both modes faces with |n . a| >= lambda never inform a rate, and a vertex's rate is shared
-by all vertices with its position and UV, so islands stay continuous.
+In both modes faces with |n . a| >= lambda never inform a rate, and a vertex's Q is shared by
+all vertices with its position and UV, so islands stay continuous.
 """
 
 import numpy as np
@@ -150,8 +154,11 @@ def jacobian_error(before, after, along_surface=True):
     return error, valid0 & valid1
 
 
-def uv_rates(mesh, analysis, mode="gradient", uv_lambda=0.8):
-    """How much (u, v) change per unit of displacement along each axis, per vertex.
+DIRECTIONS = ("grow", "shrink", "deep")
+
+
+def uv_shares(mesh, analysis, mode="gradient", uv_lambda=0.8):
+    """How much (u, v) change per unit of size change, per vertex, axis and direction.
 
     Cached on the analysis per (mode, lambda): a resize after the first costs one multiply-add.
 
@@ -166,8 +173,9 @@ def uv_rates(mesh, analysis, mode="gradient", uv_lambda=0.8):
 
     Returns
     -------
-    (n, 3, 2) float
-        rates[v, a] = d(u, v) / d(displacement along axis a of the analysis frame). Read-only.
+    (n, 3, 3, 2) float
+        shares[v, a, d] = d(u, v) / d(size change along axis a of the analysis frame) in
+        direction d ("grow", "shrink", "deep"). Read-only.
     """
     if mesh.uvs is None:
         raise ResizeError("the mesh has no UVs to correct")
@@ -182,49 +190,56 @@ def uv_rates(mesh, analysis, mode="gradient", uv_lambda=0.8):
     if mesh.num_vertices != analysis.mesh.num_vertices:
         raise ResizeError(f"the analysis is of a mesh with {analysis.mesh.num_vertices} vertices, "
                           f"this one has {mesh.num_vertices}")
-    cache = analysis.__dict__.setdefault("_uv_rates", {})
+    cache = analysis.__dict__.setdefault("_uv_shares", {})
     key = (mode, uv_lambda)
     hit = cache.get(key)
     if hit is not None and _same(hit[0], mesh.vertices) and _same(hit[1], mesh.faces) \
             and _same(hit[2], mesh.uvs):
         return hit[3]
     points = analysis.frame_vertices(mesh.vertices)
-    stretch = analysis.stretch_coordinates(mesh)
+    samples = analysis.sample_points(mesh)
+    # w of every vertex, per direction and axis: where a triangle's corners take different
+    # shares of a change, it stretches
+    share = np.stack([np.column_stack([axis.share_coordinate(samples[:, i], d)
+                                       for i, axis in enumerate(analysis.axes)])
+                      for d in DIRECTIONS])  # (3 directions, n, 3 axes)
     extents = np.maximum(analysis.extents, 1e-300)
     if mode == "gradient":
-        rates = _gradient_rates(mesh, points, stretch, extents, uv_lambda)
+        shares = _gradient_shares(mesh, analysis, points, samples, share, extents, uv_lambda)
     else:
-        rates = _paper_rates(mesh, points, stretch, extents, uv_lambda)
-    rates.flags.writeable = False
-    cache[key] = (mesh.vertices, mesh.faces, mesh.uvs, rates)
-    return rates
+        rates = _paper_rates(mesh, points, share, extents, uv_lambda)  # (n, 3 axes, 2)
+        shares = rates[:, :, None, :] * np.transpose(share, (1, 2, 0))[:, :, :, None]
+    shares.flags.writeable = False
+    cache[key] = (mesh.vertices, mesh.faces, mesh.uvs, shares)
+    return shares
 
 
-def correct_uvs(mesh, analysis, displacement, mode="gradient", uv_lambda=0.8):
-    """UVs after moving each vertex by ``displacement``.
+def correct_uvs(mesh, analysis, maps, mode="gradient", uv_lambda=0.8):
+    """UVs after a resize.
 
     Parameters
     ----------
     mesh : Mesh
         With UVs (unchanged: a new array is returned).
     analysis : Analysis
-    displacement : (n, 3) float
-        Each vertex's motion in the analysis frame (what the resize adds to its coordinates).
+    maps : sequence of 3 AxisMap
+        The resize's maps (:func:`SARWorkbench.core.axis_maps`).
     mode, uv_lambda
-        As in :func:`uv_rates`.
+        As in :func:`uv_shares`.
 
     Returns
     -------
     (n, 2) float
-        ``mesh.uvs + einsum("nij,ni->nj", rates, displacement)``, exactly this linear form (the
-        web run time applies the same formula from the ``_SAR_UVRATE_X/Y/Z`` attributes).
+        ``mesh.uvs + sum over axes and their terms (c, d) of c * shares[:, axis, d]``, exactly
+        this linear form (the web run time applies the same from the ``_SAR_UVSHARE_*``
+        attributes).
     """
-    displacement = np.asarray(displacement, dtype=np.float64)
-    if displacement.shape != (mesh.num_vertices, 3):
-        raise ResizeError(f"displacement must be an ({mesh.num_vertices}, 3) array, "
-                          f"got shape {displacement.shape}")
-    rates = uv_rates(mesh, analysis, mode, uv_lambda)
-    return mesh.uvs + np.einsum("nij,ni->nj", rates, displacement)
+    shares = uv_shares(mesh, analysis, mode, uv_lambda)
+    out = np.array(mesh.uvs, dtype=np.float64)
+    for i, axis_map in enumerate(maps):
+        for c, direction in axis_map.terms:
+            out += c * shares[:, i, DIRECTIONS.index(direction)]
+    return out
 
 
 def box_uvs(mesh, texel=100.0, scale=(1.0, 1.0)):
@@ -278,31 +293,78 @@ def box_uvs(mesh, texel=100.0, scale=(1.0, 1.0)):
 # the two rules
 
 
-def _gradient_rates(mesh, points, stretch, extents, uv_lambda):
-    """Per island and axis, the gradient its stretched triangles share (area-dominant)."""
+def _gradient_shares(mesh, analysis, points, samples, share, extents, uv_lambda):
+    """Per island and cell of each axis, the gradient its stretched triangles share, integrated
+    over w along the axis to each vertex (see the module docstring)."""
     n = mesh.num_vertices
     faces = mesh.faces
-    rates = np.zeros((n, 3, 2))
+    shares = np.zeros((n, 3, len(DIRECTIONS), 2))
     if not len(faces):
-        return rates
+        return shares
     _, islands = uv_islands(mesh)
     island_of_face = islands[faces[:, 0]]
-    num_islands = int(islands.max()) + 1
     normals, areas = face_normals(points, faces)
     solid = nondegenerate(areas, float(extents.max()))
     jacobians, valid = uv_jacobians(points, faces, mesh.uvs)
-    corner_u = stretch[faces]  # (m, 3 corners, 3 axes)
-    spread = corner_u.max(axis=1) - corner_u.min(axis=1)  # (m, 3 axes)
-    for axis in range(3):
-        stretched = spread[:, axis] > tol.UV_STRETCHED * extents[axis]
-        use = stretched & valid & solid & (np.abs(normals[:, axis]) < uv_lambda)
+    corner_w = share[:, faces]  # (3 directions, m, 3 corners, 3 axes)
+    spread = (corner_w.max(axis=2) - corner_w.min(axis=2)).max(axis=0)  # (m, 3 axes)
+    for i, axis in enumerate(analysis.axes):
+        stretched = spread[:, i] > tol.UV_STRETCHED
+        use = stretched & valid & solid & (np.abs(normals[:, i]) < uv_lambda)
         if not use.any():
             continue
+        edges = _cells(axis)
+        count = len(edges) - 1
+        w_edges = np.stack([axis.share_coordinate(edges, d) for d in DIRECTIONS])  # (3, K + 1)
         index = np.flatnonzero(use)
-        g = jacobians[index, :, axis]  # (k, 2): d(u, v) / d(axis) on each triangle's plane
-        rate = _dominant(g, areas[index], island_of_face[index], num_islands)
-        rates[:, axis, :] = rate[islands]
-    return rates
+        x = samples[faces[index], i]  # (k, 3): corners where they evaluate the map
+        lo, hi = x.min(axis=1), x.max(axis=1)
+        first = np.clip(np.searchsorted(edges, lo, side="right") - 1, 0, count - 1)
+        last = np.clip(np.searchsorted(edges, hi, side="left") - 1, first, count - 1)
+        # one row per (triangle, cell it overlaps), weighted by its area there
+        span = last - first + 1
+        rows = np.repeat(np.arange(len(index)), span)
+        cell = np.repeat(first, span) + (np.arange(int(span.sum())) - np.repeat(np.cumsum(span) - span, span))
+        overlap = np.minimum(hi[rows], edges[cell + 1]) - np.maximum(lo[rows], edges[cell])
+        width = (hi - lo)[rows]
+        weight = areas[index][rows] * np.where(width > 0, np.clip(overlap, 0.0, None) / np.where(width > 0, width, 1.0), 1.0)
+        keep = weight > 0
+        rows, cell, weight = rows[keep], cell[keep], weight[keep]
+        key = island_of_face[index][rows].astype(np.int64) * count + cell
+        keys, group = np.unique(key, return_inverse=True)
+        rate = _dominant(jacobians[index[rows], :, i], weight, group.ravel(), len(keys))  # (g, 2)
+        # per vertex: the rates of its island integrated over w up to its sample point
+        key_island, key_cell = keys // count, keys % count
+        start = np.r_[True, key_island[1:] != key_island[:-1]]
+        vertex_island = islands.astype(np.int64)
+        x_v = samples[:, i]
+        cell_v = np.clip(np.searchsorted(edges, x_v, side="right") - 1, 0, count - 1)
+        at = np.searchsorted(keys, vertex_island * count + cell_v, side="right") - 1
+        found = (at >= 0) & (key_island[np.maximum(at, 0)] == vertex_island)
+        at = np.maximum(at, 0)
+        inside = found & (key_cell[at] == cell_v)
+        for k, d in enumerate(DIRECTIONS):
+            dw = w_edges[k, key_cell + 1] - w_edges[k, key_cell]
+            full = rate * dw[:, None]
+            earlier = np.cumsum(full, axis=0) - full
+            # sums within each island: less what came before the island's first key
+            first_key = np.maximum.accumulate(np.where(start, np.arange(len(keys)), 0))
+            base = earlier - earlier[first_key]
+            partial = share[k, :, i] - w_edges[k, cell_v]
+            q = base[at] + np.where(inside[:, None], rate[at] * partial[:, None], full[at])
+            shares[:, i, k] = np.where(found[:, None], q, 0.0)
+    return shares
+
+
+def _cells(axis):
+    """Cell edges along an axis for the UV rates: every run end of every direction, the middle,
+    and splits so that no cell is longer than ``tol.UV_CELL`` of the extent."""
+    ends = np.unique(np.concatenate([axis.share_knots(d)[0] for d in DIRECTIONS]
+                                    + [np.array([axis.lo, 0.5 * (axis.lo + axis.hi), axis.hi])]))
+    longest = tol.UV_CELL * max(axis.extent, 1e-300)
+    pieces = np.maximum(np.ceil(np.diff(ends) / longest).astype(np.int64), 1)
+    steps = np.concatenate([a + (b - a) * np.arange(k) / k for a, b, k in zip(ends[:-1], ends[1:], pieces)])
+    return np.r_[steps, ends[-1]]
 
 
 def _dominant(g, weights, groups, num_groups):
@@ -361,7 +423,8 @@ def _dominant(g, weights, groups, num_groups):
 
 
 def _paper_rates(mesh, points, stretch, extents, uv_lambda):
-    """The paper's section 4.2, per axis: sF, a UV scale axis and a correlation per vertex."""
+    """The paper's section 4.2, per axis: sF, a UV scale axis and a correlation per vertex, as
+    (n, 3 axes, 2) rates of (u, v) per unit displacement."""
     n = mesh.num_vertices
     faces = mesh.faces
     rates = np.zeros((n, 3, 2))

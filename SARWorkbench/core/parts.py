@@ -1,0 +1,293 @@
+"""The parts of a mesh and how they sit against each other.
+
+A part is a connected component after welding vertices that share a position (files split
+vertices at UV seams, and triangle soups repeat corners), within one group when the caller
+knows groups (OBJ objects and groups, glTF nodes): two objects whose corners coincide stay two
+parts. Components of only a few triangles are *dust* (a stray quad, one face of a soup): they
+follow the map like the surface they lie on and are no part of their own.
+
+Along one axis the analysis asks of the parts: which are small (they never stretch), which move
+rigidly, which rigid parts touch (they move together, so no gap opens between them) and which
+touch a part that stretches across the axis (then the stretch must stay out of their range).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import tol
+from .components import connected_components, weld
+
+
+@dataclass(frozen=True)
+class Parts:
+    """The parts of a mesh.
+
+    vertex_part : (n,) int64
+        Part of each vertex; -1 for vertices no face uses and for dust.
+    face_part : (m,) int64
+        Part of each triangle (its first corner's); -1 for dust.
+    lo, hi : (k, 3) float
+        Each part's bounding box.
+    num_faces : (k,) int64
+        Triangles per part.
+    """
+
+    vertex_part: np.ndarray
+    face_part: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    num_faces: np.ndarray
+
+    @property
+    def count(self):
+        return len(self.lo)
+
+    @property
+    def extents(self):
+        return self.hi - self.lo
+
+
+def find_parts(points, faces, groups=None):
+    """Split a mesh into parts.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+    faces : (m, 3) int
+    groups : (n,) int, optional
+        A group per vertex (OBJ object or group, glTF node); vertices weld only within a group.
+
+    Returns
+    -------
+    Parts
+    """
+    ids = weld(points, groups)
+    component = connected_components(ids[faces], int(ids.max()) + 1 if len(ids) else 0)
+    face_component = component[ids[faces[:, 0]]]
+    sizes = np.bincount(face_component, minlength=int(component.max()) + 1 if len(component) else 0)
+    real = sizes >= tol.MIN_PART_TRIANGLES
+    # parts numbered 0..k-1 in order of their smallest component label, dust -1
+    number = np.full(len(sizes), -1, np.int64)
+    number[real] = np.arange(int(real.sum()))
+    face_part = number[face_component]
+    vertex_part = np.full(len(points), -1, np.int64)
+    used = face_part >= 0
+    vertex_part[faces[used].ravel()] = np.repeat(face_part[used], 3)
+    count = int(real.sum())
+    lo = np.full((count, 3), np.inf)
+    hi = np.full((count, 3), -np.inf)
+    member = vertex_part >= 0
+    for i in range(3):
+        np.minimum.at(lo[:, i], vertex_part[member], points[member, i])
+        np.maximum.at(hi[:, i], vertex_part[member], points[member, i])
+    return Parts(vertex_part, face_part, lo, hi, sizes[real].astype(np.int64))
+
+
+def touching_pairs(lo, hi, tolerance):
+    """Pairs of boxes that overlap or lie within ``tolerance`` of each other on every axis.
+
+    Sweep along x: each box meets only the boxes whose x start lies within its x range.
+
+    Parameters
+    ----------
+    lo, hi : (k, 3) float
+    tolerance : float
+
+    Returns
+    -------
+    (p, 2) int64
+        Index pairs (a < b).
+    """
+    k = len(lo)
+    if k < 2:
+        return np.empty((0, 2), np.int64)
+    order = np.argsort(lo[:, 0], kind="stable")
+    starts = lo[order, 0]
+    reach = np.searchsorted(starts, hi[order, 0] + tolerance, side="right")
+    first = np.arange(k) + 1
+    count = np.maximum(reach - first, 0)
+    a = np.repeat(np.arange(k), count)
+    offsets = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
+    b = np.repeat(first, count) + offsets
+    a, b = order[a], order[b]
+    near = np.ones(len(a), bool)
+    for i in (1, 2):
+        near &= (lo[a, i] <= hi[b, i] + tolerance) & (lo[b, i] <= hi[a, i] + tolerance)
+    a, b = a[near], b[near]
+    return np.column_stack([np.minimum(a, b), np.maximum(a, b)])
+
+
+def group_labels(count, pairs):
+    """(count,) int64: connected groups of the graph with the given edges, 0..g-1."""
+    if not len(pairs):
+        return np.arange(count, dtype=np.int64)
+    return connected_components(np.column_stack([pairs[:, 0], pairs[:, 1], pairs[:, 1]]), count)
+
+
+@dataclass(frozen=True)
+class RigidGroups:
+    """Parts that move rigidly along one axis, gathered into groups of touching parts.
+
+    part_group : (k,) int64
+        Group of each part, -1 for parts that deform with the map.
+    lo, hi : (g,) float
+        Each group's range along the axis.
+    anchored : (g,) bool
+        Groups whose range the stretch must stay out of: they hold an end of the extent, or
+        they touch a deforming part that lies to one side of the group's centre (an arm beside
+        the seat, a leg at the end of a rail), so a stretch between the two would open a gap.
+        The others sit on or in a deforming part that spans their centre (a cushion on a seat,
+        slats between rails, a knob on a door, a pedestal under a top) and ride along with the
+        map at their centre: the part under them moves with them there.
+    """
+
+    part_group: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    anchored: np.ndarray
+
+    @property
+    def count(self):
+        return len(self.lo)
+
+
+def rigid_groups(parts, rigid, i, extent_lo, extent_hi, pairs, tolerance):
+    """Group the rigid parts along axis i and find which of the groups are anchored.
+
+    Parameters
+    ----------
+    parts : Parts
+    rigid : (k,) bool
+        Parts that move rigidly along the axis.
+    i : int
+    extent_lo, extent_hi : float
+        The whole mesh's range along the axis.
+    pairs : (p, 2) int
+        Touching parts (:func:`touching_pairs`).
+    tolerance : float
+        Lengths this close count as touching.
+
+    Returns
+    -------
+    RigidGroups
+    """
+    k = parts.count
+    index = np.flatnonzero(rigid)
+    part_group = np.full(k, -1, np.int64)
+    if not len(index):
+        return RigidGroups(part_group, np.empty(0), np.empty(0), np.empty(0, bool))
+    both = rigid[pairs[:, 0]] & rigid[pairs[:, 1]] if len(pairs) else np.zeros(0, bool)
+    local = np.full(k, -1, np.int64)
+    local[index] = np.arange(len(index))
+    labels = group_labels(len(index), local[pairs[both]] if both.any() else np.empty((0, 2), np.int64))
+    part_group[index] = labels
+    g = int(labels.max()) + 1
+    lo = np.full(g, np.inf)
+    hi = np.full(g, -np.inf)
+    np.minimum.at(lo, labels, parts.lo[index, i])
+    np.maximum.at(hi, labels, parts.hi[index, i])
+    anchored = (lo <= extent_lo + tolerance) | (hi >= extent_hi - tolerance)
+    mixed = rigid[pairs[:, 0]] != rigid[pairs[:, 1]] if len(pairs) else np.zeros(0, bool)
+    if mixed.any():
+        a, b = pairs[mixed, 0], pairs[mixed, 1]
+        group_part = np.where(rigid[a], a, b)
+        other = np.where(rigid[a], b, a)
+        group = part_group[group_part]
+        centre = 0.5 * (lo[group] + hi[group])
+        spans = (parts.lo[other, i] <= centre + tolerance) & (parts.hi[other, i] >= centre - tolerance)
+        np.logical_or.at(anchored, group[~spans], True)
+    return RigidGroups(part_group, lo, hi, anchored)
+
+
+def board_ranges(points, faces, normals, areas, solid, parts, i, extent):
+    """Ranges along axis i across the thickness of a board inside a part.
+
+    A panel of a mesh that holds a whole carcass (side boards welded to top and bottom) is no
+    part of its own, but it still must keep its thickness: its two faces across the axis protect
+    zero-length ranges, so the thickness between them would be a free run. A board is two flat
+    faces across the axis in one part, facing away from each other (material between, judged by
+    the part's orientation where it is closed), whose footprints overlap, closer than
+    ``tol.SMALL_PART`` of the axis and thin against their width.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+    faces : (m, 3) int
+    normals : (m, 3) float
+    areas : (m,) float
+    solid : (m,) bool
+    parts : Parts
+    i : int
+    extent : float
+
+    Returns
+    -------
+    (b, 2) float
+    """
+    gamma = normals[:, i]
+    facing = solid & (parts.face_part >= 0) & (np.abs(gamma) >= 1.0 - tol.BOARD_FACING)
+    if facing.sum() < 2:
+        return np.empty((0, 2))
+    index = np.flatnonzero(facing)
+    corners = points[faces[index]]
+    x = corners[:, :, i].mean(axis=1)
+    j, k = [a for a in range(3) if a != i]
+    part = parts.face_part[index]
+    side = np.sign(gamma[index]).astype(np.int64)
+    # one plane per part, side and position (to a millionth of the extent)
+    step = tol.MIN_SLAB * extent
+    cell = np.rint(x / step).astype(np.int64)
+    key = np.column_stack([part, side, cell])
+    planes, plane_of = np.unique(key, axis=0, return_inverse=True)
+    plane_of = plane_of.ravel()
+    count = len(planes)
+    area = np.bincount(plane_of, weights=areas[index], minlength=count)
+    part_area = np.bincount(parts.face_part[solid & (parts.face_part >= 0)],
+                            weights=areas[solid & (parts.face_part >= 0)], minlength=parts.count)
+    big = area >= tol.BOARD_FACE * part_area[planes[:, 0]]
+    if big.sum() < 2:
+        return np.empty((0, 2))
+    box = np.full((count, 4), np.inf)
+    box[:, 2:] = -np.inf
+    for c, axis in enumerate((j, k)):
+        np.minimum.at(box[:, c], plane_of, corners[:, :, axis].min(axis=1))
+        np.maximum.at(box[:, 2 + c], plane_of, corners[:, :, axis].max(axis=1))
+    position = np.bincount(plane_of, weights=x * areas[index], minlength=count) / np.maximum(area, 1e-300)
+    keep = np.flatnonzero(big)
+    planes, box, position, area = planes[keep], box[keep], position[keep], area[keep]
+    # which way is out in each part: the sign of its volume (closed parts), else unknown
+    volume = _signed_volumes(points, faces, parts)
+    orientation = np.sign(volume)[planes[:, 0]]
+    a, b = np.triu_indices(len(planes), 1)
+    same = planes[a, 0] == planes[b, 0]
+    a, b = a[same], b[same]
+    low = np.where(position[a] <= position[b], a, b)
+    high = np.where(position[a] <= position[b], b, a)
+    thickness = position[high] - position[low]
+    # outward normals point away from the material: -axis on its low face, +axis on its high face
+    outward_low = planes[low, 1] * orientation[low]
+    outward_high = planes[high, 1] * orientation[high]
+    apart = ((outward_low < 0) & (outward_high > 0)) | (orientation[low] == 0)
+    overlap = np.ones(len(low))
+    for c in range(2):
+        overlap *= np.clip(np.minimum(box[low, 2 + c], box[high, 2 + c]) - np.maximum(box[low, c], box[high, c]),
+                           0.0, None)
+    smaller = np.minimum(area[low], area[high])
+    width = np.sqrt(smaller)
+    board = (apart & (planes[low, 1] != planes[high, 1]) & (thickness > 0)
+             & (thickness <= tol.SMALL_PART * extent) & (overlap >= 0.5 * smaller)
+             & (width >= tol.BOARD_ASPECT * thickness))
+    return np.column_stack([position[low][board], position[high][board]])
+
+
+def _signed_volumes(points, faces, parts):
+    """(k,) float: each part's signed volume (positive when its normals point out), or 0 where
+    the part is too open for the sign to mean anything."""
+    member = parts.face_part >= 0
+    corners = points[faces[member]] - 0.5 * (points.min(axis=0) + points.max(axis=0))
+    six = np.einsum("ij,ij->i", corners[:, 0], np.cross(corners[:, 1], corners[:, 2]))
+    volume = np.bincount(parts.face_part[member], weights=six, minlength=parts.count) / 6.0
+    box = np.prod(np.maximum(parts.hi - parts.lo, 0.0), axis=1)
+    # an open or inconsistently wound part sums to a small fraction of its box: no orientation
+    return np.where(np.abs(volume) >= tol.BOARD_CLOSED * box, volume, 0.0)
