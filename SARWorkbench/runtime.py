@@ -6,9 +6,12 @@ resizes it on the customer's screen. :func:`export_runtime` writes such a mesh a
 - node transforms baked into the vertices (every node is the identity), so the file's space is
   the analysis space;
 - ``scenes[0].extras.sar``, the *recipe* (:func:`build_recipe`): per axis its extent, its
-  ``min_extent`` and its active slabs ``[lo, hi, ratio]``, which is all a run time needs;
-- for each primitive with UVs, ``_SAR_UVRATE_X/Y/Z`` (VEC2 float): the change of (u, v) per unit
-  displacement along each axis, as the texture correction computes it;
+  ``min_extent`` and the runs that take a growth ``[lo, hi, share]`` (plus, where they differ,
+  those of a shrink and of a deep shrink's second stage), which is all a run time needs;
+- for each primitive with UVs, ``_SAR_UVSHARE_X/Y/Z`` (VEC2 float): the change of (u, v) per unit
+  of growth along each axis, as the texture correction computes it
+  (:func:`SARWorkbench.core.uv.uv_shares`), and ``_SAR_UVSHARE_X_SHRINK`` / ``_X_DEEP`` (and for
+  y, z) where an axis shrinks on other runs or in two stages;
 - where the analysis moves small separate parts rigidly or ran in a natural frame,
   ``_SAR_SAMPLE`` (VEC3 float): the coordinate, in the analysis frame, at which each vertex
   evaluates the map (a rigid part's vertices all take their anchor point's, so the part
@@ -30,10 +33,17 @@ from .core import AXES, ResizeError
 from .core import uv as core_uv
 
 #: Version of the ``extras.sar`` recipe this module writes and ``sar-runtime.js`` reads.
-RECIPE_VERSION = 1
+#: 2: a share per run (slopes may differ between runs), shrink and deep-shrink shares; a
+#: version 1 recipe (shares in proportion to length) reads as version 2.
+RECIPE_VERSION = 2
 
-#: Names of the custom vertex attributes (application-specific semantics start with "_").
-UVRATE_ATTRIBUTES = ("_SAR_UVRATE_X", "_SAR_UVRATE_Y", "_SAR_UVRATE_Z")
+#: Names of the custom vertex attributes (application-specific semantics start with "_"): the
+#: UV share of each axis and direction ("grow" has no suffix).
+def uv_share_attribute(axis, direction):
+    return f"_SAR_UVSHARE_{axis.upper()}" + ("" if direction == "grow" else f"_{direction.upper()}")
+
+
+UV_SHARE_ATTRIBUTES = tuple(uv_share_attribute(a, "grow") for a in AXES)
 SAMPLE_ATTRIBUTE = "_SAR_SAMPLE"
 
 UV_MODES = ("gradient", "paper", "off")
@@ -66,30 +76,43 @@ def build_recipe(analysis, up="z", unit=None, uv=None, has_sample=False):
         The file's unit when it states one (added field; the GLB convention of metres is not
         applied: sizes are in the analysed file's unit).
     uv : dict or None
-        ``{"mode": ..., "lambda": ...}`` of the texture correction the rates came from.
+        ``{"mode": ..., "lambda": ..., "attributes": {"x": {"grow": name, ...}, ...}}`` of the
+        texture correction the UV shares came from and the attributes that hold them.
     has_sample : bool
         Whether the primitives carry ``_SAR_SAMPLE`` (rigid parts).
 
     Returns
     -------
     dict
-        JSON-ready: ``{"version": 1, "up": up, "axes": {"x": {"lo", "hi", "min_extent",
-        "slabs": [[lo, hi, ratio], ...]}, ...}}`` with the active slabs only, plus the added
-        fields ``max_extent`` (only where a fold limit exists), ``strategy``, and at the top
-        ``frame`` (rows of the analysis frame, only when it is not the file's own x, y, z),
-        ``sample``, ``uv`` and ``unit``.
+        JSON-ready: ``{"version": 2, "up": up, "axes": {"x": {"lo", "hi", "min_extent",
+        "slabs": [[lo, hi, share], ...]}, ...}}`` with the runs that take a growth (shares sum to
+        1; inside a run the slope is 1 + delta * share / length), plus, where a shrink goes
+        elsewhere, ``shrink`` (its runs the same way), and for a shrink in two stages
+        ``deep_from`` (the size change, < 0, where the second stage starts) and ``deep`` (its
+        runs); the added fields ``max_extent`` (only where a fold limit exists), ``strategy``,
+        and at the top ``frame`` (rows of the analysis frame, only when it is not the file's
+        own x, y, z), ``sample``, ``uv`` and ``unit``.
     """
     if up not in ("y", "z"):
         raise ResizeError(f"up must be 'y' or 'z', got {up!r}")
     axes = {}
     for axis in analysis.axes:
+        def runs(direction):
+            return [[float(s.lo), float(s.hi), float(s.share(direction))]
+                    for s in axis.slabs if s.active and s.share(direction) > 0]
+
         entry = {
             "lo": float(axis.lo),
             "hi": float(axis.hi),
             "min_extent": float(axis.min_extent),
-            "slabs": [[float(s.lo), float(s.hi), float(s.ratio)] for s in axis.active_slabs],
+            "slabs": runs("grow"),
             "strategy": axis.strategy,
         }
+        if runs("shrink") != entry["slabs"]:
+            entry["shrink"] = runs("shrink")
+        if axis.deep_from is not None:
+            entry["deep_from"] = float(axis.deep_from)
+            entry["deep"] = runs("deep")
         if math.isfinite(axis.max_extent):
             entry["max_extent"] = float(axis.max_extent)
         axes[axis.name] = entry
@@ -99,7 +122,7 @@ def build_recipe(analysis, up="z", unit=None, uv=None, has_sample=False):
     if has_sample:
         recipe["sample"] = SAMPLE_ATTRIBUTE
     if uv is not None:
-        recipe["uv"] = dict(uv, attributes=list(UVRATE_ATTRIBUTES))
+        recipe["uv"] = dict(uv)
     if unit:
         recipe["unit"] = unit
     return recipe
@@ -112,24 +135,15 @@ def sample_coordinates(analysis):
     Returns
     -------
     (n, 3) float64 or None
-        The vertex's own frame coordinates, except that vertices of rigid parts take their
-        part's anchor point. An anchor at -inf (+inf), a part holding the lowest (highest)
-        point, is replaced by a finite coordinate below (above) every slab, where the stretch
-        coordinate takes the same value, so the file stays finite. With a natural frame the
-        frame coordinates are stored too, computed as the analysis computed them, so a vertex
+        :meth:`SARWorkbench.core.Analysis.sample_points`: the vertex's own frame coordinates,
+        except that vertices of rigid parts take their part's sample point. With a natural frame
+        the frame coordinates are stored too, computed as the analysis computed them, so a vertex
         on a slab end is found on it (the run time matches float32 roundings of slab ends).
     """
     rigid = [a for a in analysis.axes if a.rigid_vertices is not None and len(a.rigid_vertices)]
     if not rigid and analysis.frame is None:
         return None
-    sample = np.array(analysis.frame_vertices(analysis.mesh.vertices), dtype=np.float64)
-    for i, axis in enumerate(analysis.axes):
-        if axis.rigid_vertices is None or not len(axis.rigid_vertices):
-            continue
-        ends = [axis.lo, axis.hi] + [v for s in axis.active_slabs for v in (s.lo, s.hi)]
-        centres = np.clip(np.asarray(axis.rigid_centres, dtype=np.float64), min(ends), max(ends))
-        sample[axis.rigid_vertices, i] = centres
-    return sample
+    return np.array(analysis.sample_points(), dtype=np.float64)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -246,11 +260,17 @@ class _Appender:
 # the export
 
 
-def uv_rates(mesh, analysis, mode="gradient", uv_lambda=0.8):
-    """(n, 3, 2) float: d(u, v) per unit displacement along each analysis axis (core.uv's)."""
-    out = np.asarray(core_uv.uv_rates(mesh, analysis, mode=mode, uv_lambda=uv_lambda), dtype=np.float64)
-    if out.shape != (mesh.num_vertices, 3, 2):
-        raise RuntimeExportError(f"uv_rates returned shape {out.shape}, expected ({mesh.num_vertices}, 3, 2)")
+def uv_share_directions(analysis):
+    """Per axis, the directions whose UV shares a run time needs: "grow" always, "shrink" where
+    an axis shrinks on other runs than it grows, "deep" where it shrinks in two stages."""
+    out = []
+    for axis in analysis.axes:
+        directions = ["grow"]
+        if any(abs(s.shrink_share - s.ratio) > 0 for s in axis.slabs):
+            directions.append("shrink")
+        if axis.deep_from is not None:
+            directions.append("deep")
+        out.append(directions)
     return out
 
 
@@ -265,7 +285,7 @@ def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
         Of ``asset.mesh``.
     up : "y" or "z"
     uv : "gradient", "paper" or "off"
-        The texture correction whose rates are stored; "off" stores none.
+        The texture correction whose UV shares are stored; "off" stores none.
     uv_lambda : float
 
     Returns
@@ -274,8 +294,8 @@ def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
         The GLB.
     layout : list of dict
         Per part: ``name``, ``mesh`` and ``primitive`` (its place in the GLB), ``vertices``
-        (its slice of ``asset.mesh``), ``textured`` (it has UVs) and ``uv_rates`` (it carries
-        ``_SAR_UVRATE_X/Y/Z``), for callers that compare against the engine.
+        (its slice of ``asset.mesh``), ``textured`` (it has UVs) and ``uv_shares`` (it carries
+        the ``_SAR_UVSHARE_*`` attributes), for callers that compare against the engine.
 
     Raises
     ------
@@ -303,8 +323,9 @@ def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
 
     for entry in layout:
         entry["textured"] = "TEXCOORD_0" in _primitive(tree, entry)["attributes"]
-    wants_rates = uv != "off" and mesh.uvs is not None and any(e["textured"] for e in layout)
-    rates = uv_rates(mesh, analysis, uv, uv_lambda) if wants_rates else None
+    wants_shares = uv != "off" and mesh.uvs is not None and any(e["textured"] for e in layout)
+    shares = core_uv.uv_shares(mesh, analysis, uv, uv_lambda) if wants_shares else None
+    directions = uv_share_directions(analysis)
     sample = sample_coordinates(analysis)
 
     _set_targets(tree)
@@ -312,17 +333,24 @@ def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
     for entry in layout:
         primitive = _primitive(tree, entry)
         rows = entry["vertices"]
-        entry["uv_rates"] = rates is not None and entry["textured"]
-        if entry["uv_rates"]:
-            part_rates = rates[rows].copy()
-            part_rates[:, :, 1] *= -1.0  # glTF's v runs down the image: v_gltf = 1 - v
-            for i, name in enumerate(UVRATE_ATTRIBUTES):
-                primitive["attributes"][name] = appender.add(part_rates[:, i, :], "VEC2")
+        entry["uv_shares"] = shares is not None and entry["textured"]
+        if entry["uv_shares"]:
+            part = shares[rows].copy()
+            part[..., 1] *= -1.0  # glTF's v runs down the image: v_gltf = 1 - v
+            for i, axis in enumerate(AXES):
+                for direction in directions[i]:
+                    k = core_uv.DIRECTIONS.index(direction)
+                    primitive["attributes"][uv_share_attribute(axis, direction)] = appender.add(
+                        part[:, i, k, :], "VEC2")
         if sample is not None:
             primitive["attributes"][SAMPLE_ATTRIBUTE] = appender.add(sample[rows], "VEC3")
     binary = appender.finish()
 
-    uv_info = {"mode": uv, "lambda": float(uv_lambda)} if rates is not None else None
+    uv_info = None
+    if shares is not None:
+        uv_info = {"mode": uv, "lambda": float(uv_lambda),
+                   "attributes": {axis: {d: uv_share_attribute(axis, d) for d in directions[i]}
+                                  for i, axis in enumerate(AXES)}}
     recipe = build_recipe(analysis, up=up, unit=asset.unit, uv=uv_info, has_sample=sample is not None)
     from . import __version__
     recipe["generator"] = f"SARWorkbench {__version__}"

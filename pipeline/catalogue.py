@@ -371,7 +371,8 @@ def prepare_bases(plan):
 
         asset = load(plan.source)
         step_bytes = Path(plan.source).read_bytes() if "step" in plan.formats else None
-        bases["file"] = Base("file", asset.mesh, analyze(asset.mesh, **options), check_mesh(asset.mesh),
+        bases["file"] = Base("file", asset.mesh, analyze(asset.mesh, groups=asset.part_masks(), **options),
+                             check_mesh(asset.mesh),
                              asset, step_bytes, None, {}, plan.up)
         plan.unit = asset.unit or ""
     _common_bounds(plan, bases)

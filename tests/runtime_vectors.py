@@ -96,6 +96,12 @@ def cases_for(an):
         size = [None] * 3
         size[i] = 0.5 * (axis.min_extent + axis.extent)
         cases.append((size, "max"))
+        if axis.deep_from is not None:  # a shrink in its first stage, and one into the second
+            for target in (axis.extent + 0.5 * axis.deep_from,
+                           0.5 * (axis.min_extent + axis.extent + axis.deep_from)):
+                size = [None] * 3
+                size[i] = target
+                cases.append((size, "center"))
         for value in (axis.min_extent, 0.9 * axis.min_extent):  # refused: at and below the minimum
             if value > 0:
                 size = [None] * 3
@@ -116,7 +122,7 @@ def write_model(folder, name, path, up, options, uv="gradient"):
     """Export one model and write its cases; returns a summary dict."""
     folder = Path(folder)
     asset = io.load(path)
-    an = analyze(asset.mesh, **options)
+    an = analyze(asset.mesh, groups=asset.part_masks(), **options)
     data, layout = export_runtime(asset, an, up=up, uv=uv)
     (folder / f"{name}.glb").write_bytes(data)
     blob = []

@@ -7,6 +7,7 @@ import stat
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from tests.freecad_scripts.support import ROOT, require_freecad
@@ -152,24 +153,31 @@ def test_separate_solids_stay_separate():
 
 def test_small_separate_parts_move_rigidly():
     """Knobs whose x ranges cover the whole plank leave no slab; as separate small solids they
-    move rigidly with the map at their centres (the rigid-parts strategy), the plank stretches."""
+    move rigidly with the map at their centres (the rigid-parts strategy), the plank stretches.
+    The two end knobs hold the plank's ends: they keep their place there."""
     plank = furniture.rounded_box(1000.0, 200.0, 20.0, 5.0)
     knobs = [Part.makeSphere(30.0, V(30.0 + 940.0 * k / 18, 50.0 if k % 2 else 150.0, 50.0))
              for k in range(19)]
     compound = Part.makeCompound([plank] + knobs)
     analysis = analyze_shape(compound)
     axis = analysis.axis("x")
-    assert axis.strategy == "rigid-parts" and len(analysis.rigid[0]) == 19
+    assert axis.strategy == "rigid-parts" and len(analysis.rigid[0]) == 17
     out = resize_shape(compound, analysis, (1500.0, None, None))
     assert out.isValid() and len(out.Solids) == 20
     area = furniture.rounded_box_cross_section(200.0, 20.0, 5.0)
     assert out.Volume == pytest.approx(compound.Volume + 500.0 * area, rel=VOLUME_RTOL)
-    c = 500.0 / 990.0  # stretch of the one slab, 5 .. 995
+    from SARWorkbench.core import axis_maps
+    grow = axis_maps(analysis.analysis, (1500.0, None, None))[0]
     moved = sorted((s for s in out.Solids if s.Volume < 1e6), key=lambda s: s.CenterOfMass.x)
-    for k, knob in enumerate(moved[1:-1], start=1):  # the end knobs ride with the part's ends
+    for k, knob in enumerate(moved[1:-1], start=1):
         x = 30.0 + 940.0 * k / 18
-        assert knob.CenterOfMass.x == pytest.approx(x + c * (x - 5.0), abs=1e-6)
+        assert knob.CenterOfMass.x == pytest.approx(x + grow.displacement([x])[0], abs=1e-6)
         assert knob.Volume == pytest.approx(knobs[k].Volume, rel=1e-12)
+    assert moved[0].CenterOfMass.x == pytest.approx(30.0, abs=1e-6)
+    assert moved[-1].CenterOfMass.x == pytest.approx(970.0 + 500.0, abs=1e-6)
+    # the inner knobs spread apart: the stretch lies between the end knobs
+    gaps = np.diff([knob.CenterOfMass.x for knob in moved[1:-1]])
+    assert np.all(gaps > 940.0 / 18)
 
 
 def test_a_face_without_solid_is_refused():

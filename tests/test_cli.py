@@ -196,7 +196,7 @@ def test_output_that_is_a_folder_leaves_nothing_behind(tmp_path):
 def test_refusals_speak_the_users_words():
     run = sar("resize", COUCH, "-o", "/tmp/never-written.obj", "--up", "y", "--height", 1)
     message = one_line_error(run, 3)
-    assert message.startswith("sar resize: cannot make the height 1:") and "above 49.39" in message
+    assert message.startswith("sar resize: cannot make the height 1:") and "above 57.28" in message
 
 
 def test_usage_errors_are_one_line(box_stl):

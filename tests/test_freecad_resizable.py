@@ -66,7 +66,7 @@ def test_solid_source_gives_an_exact_part_feature(doc, solid):
     assert obj.TypeId == "Part::FeaturePython"
     assert (obj.Width.Value, obj.Depth.Value, obj.Height.Value) == pytest.approx((100, 60, 40))
     assert (obj.MinWidth.Value, obj.MinDepth.Value, obj.MinHeight.Value) == pytest.approx((10, 10, 10))
-    assert obj.SlabsX == ["0: 5 .. 95 mm, stretches 100%"]
+    assert obj.SlabsX == ["0: 5 .. 95 mm, clean, takes 100% of a growth"]
     assert obj.Watertight and obj.Status.startswith("OK")
     obj.Width = 175.0
     doc.recompute()
@@ -485,20 +485,21 @@ def test_any_failure_of_the_first_analysis_leaves_nothing_behind(doc, solid, mes
 
 
 def test_the_display_map_is_the_cores_map(doc, mesh_source):
-    """Slab boxes and result bounds use the core's stretch coordinate: the map of the source's
-    points is the core's resize of them."""
+    """Slab boxes and result bounds use the core's maps: the map of the source's points is the
+    core's resize of them."""
     import numpy as np
 
-    from SARWorkbench.core import resize
-    from SARWorkbench.core.resize import axis_maps
-    from SARWorkbench.freecad.resizable import axis_map
+    from SARWorkbench.core import axis_maps, resize
+    from SARWorkbench.freecad.resizable import mapped_bounds
 
     obj = sar.make_resizable(mesh_source)
     cache = obj.Proxy.analysis(obj)
     size = (230.0, 45.0, 70.0)
-    stretch, offset = axis_maps(cache.analysis, size, "center")
+    maps = axis_maps(cache.analysis, size, "center")
     moved = resize(cache.mesh, cache.analysis, size, anchor="center", uv="off").vertices
     for i, axis in enumerate(cache.axes):
-        mapped = axis_map(axis, stretch[i], offset[i], cache.mesh.vertices[:, i])
+        mapped = maps[i](cache.analysis.sample_points()[:, i])
         np.testing.assert_allclose(mapped, moved[:, i], rtol=0, atol=1e-9)
-        assert axis_map(axis, stretch[i], offset[i], float(axis.lo)) == pytest.approx(mapped.min())
+        assert maps[i](float(axis.lo)) == pytest.approx(moved[:, i].min())
+    box = mapped_bounds(maps, np.array([[a.lo for a in cache.axes], [a.hi for a in cache.axes]]))
+    np.testing.assert_allclose(box, [moved.min(axis=0), moved.max(axis=0)], atol=1e-9)

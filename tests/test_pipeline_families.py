@@ -159,7 +159,7 @@ def test_the_engine_finds_the_runs_each_family_declares():
     """The rule in each family's docstring, seen by the engine on its default build."""
     def active(name, axis):
         _, _, mesh = built(name, "defaults")
-        return [s.length for s in analyze(mesh).axis(axis).active_slabs]
+        return [s.length for s in analyze(mesh).axis(axis).runs("grow")]
 
     sofa = FAMILIES["sofa"].defaults
     runs = active("sofa", "x")

@@ -63,6 +63,7 @@ def browser_run(tmp_path_factory):
     assert not result.get("failure"), result["failure"]
     assert run.returncode == 0, run.stderr[-2000:]
     result["folder"] = folder
+    result["recipe"] = read_glb((examples / "couch2.glb").read_bytes())[0]["scenes"][0]["extras"]["sar"]
     return result
 
 
@@ -117,8 +118,9 @@ def test_screenshot_shows_the_model(browser_run):
     assert differs.mean() > 0.03, f"only {differs.mean():.1%} of the view differs from the background"
     assert len(np.unique(view.reshape(-1, 3), axis=0)) > 500, "a rendered, textured model has many colours"
     # the slab boxes (x red, y green, z blue) tint the picture where they are drawn
-    assert browser_run["slabs"] == 10, "one box per active slab of the couch"
-    assert browser_run["widthSlabs"] == 5, "five of them along the width"
+    runs = sum(len(axis["slabs"]) for axis in browser_run["recipe"]["axes"].values())
+    assert browser_run["slabs"] == runs, "one box per run of the couch that takes a growth"
+    assert browser_run["widthSlabs"] == len(browser_run["recipe"]["axes"]["x"]["slabs"]), "so many along the width"
     tinted = np.abs(slabs - sar).sum(axis=2) > 30
     assert tinted[:, 360:].mean() > 0.02, "the slab boxes are drawn"
     assert np.abs(sar - naive).sum(axis=2).astype(bool).mean() > 0.01, "naive scaling looks different"

@@ -11,7 +11,7 @@ from SARWorkbench import io
 from SARWorkbench.cli import main
 from SARWorkbench.core import analyze
 from SARWorkbench.core import uv as core_uv
-from SARWorkbench.runtime import (SAMPLE_ATTRIBUTE, UVRATE_ATTRIBUTES, RuntimeExportError, build_recipe,
+from SARWorkbench.runtime import (SAMPLE_ATTRIBUTE, UV_SHARE_ATTRIBUTES, RuntimeExportError, build_recipe,
                                   export_runtime, read_accessor, read_glb, sample_coordinates, write_glb)
 
 from . import shapes
@@ -26,25 +26,32 @@ def couch_glb(tmp_path_factory):
     out = tmp_path_factory.mktemp("export") / "couch2.glb"
     assert main(["export-runtime", str(COUCH), "-o", str(out), "--up", "y"]) == 0
     asset = io.load(COUCH)
-    return out, asset, analyze(asset.mesh)
+    return out, asset, analyze(asset.mesh, groups=asset.part_masks())
 
 
 def test_recipe_is_what_the_issue_specifies(couch_glb):
     out, _, an = couch_glb
     tree, _ = read_glb(out.read_bytes())
     recipe = tree["scenes"][0]["extras"]["sar"]
-    assert recipe["version"] == 1 and recipe["up"] == "y"
+    assert recipe["version"] == 2 and recipe["up"] == "y"
     assert set(recipe["axes"]) == {"x", "y", "z"}
     for axis in an.axes:
         entry = recipe["axes"][axis.name]
         assert entry["lo"] == axis.lo and entry["hi"] == axis.hi
         assert entry["min_extent"] == axis.min_extent
-        # active slabs only, as [lo, hi, ratio]
-        assert entry["slabs"] == [[s.lo, s.hi, s.ratio] for s in axis.active_slabs]
+        # the runs that take a growth, as [lo, hi, share]; a shrink's own where they differ
+        assert entry["slabs"] == [[s.lo, s.hi, s.ratio] for s in axis.active_slabs if s.ratio > 0]
+        shrink = [[s.lo, s.hi, s.shrink_share] for s in axis.active_slabs if s.shrink_share > 0]
+        assert entry.get("shrink", entry["slabs"]) == shrink
+        assert ("deep" in entry) == (axis.deep_from is not None)
         assert len(entry["slabs"]) < axis.num_slabs or all(s.active for s in axis.slabs)
         assert "max_extent" not in entry  # no fold limit on the couch
     assert "frame" not in recipe and "sample" not in recipe
-    assert recipe["uv"]["mode"] == "gradient" and recipe["uv"]["attributes"] == list(UVRATE_ATTRIBUTES)
+    assert recipe["uv"]["mode"] == "gradient"
+    for i, axis in enumerate(an.axes):
+        names = recipe["uv"]["attributes"][axis.name]
+        assert names["grow"] == UV_SHARE_ATTRIBUTES[i]
+        assert ("deep" in names) == (axis.deep_from is not None)
 
 
 def test_nodes_are_baked_and_parts_kept(couch_glb):
@@ -66,23 +73,27 @@ def test_nodes_are_baked_and_parts_kept(couch_glb):
     assert tree["materials"] == plain_tree["materials"]
 
 
-def test_uv_rates_per_textured_primitive(couch_glb):
+def test_uv_shares_per_textured_primitive(couch_glb):
     out, asset, an = couch_glb
     tree, binary = read_glb(out.read_bytes())
-    rates = core_uv.uv_rates(asset.mesh, an) if hasattr(core_uv, "uv_rates") else None
+    recipe = tree["scenes"][0]["extras"]["sar"]
+    an = analyze(asset.mesh, groups=asset.part_masks())  # as the command analysed it
+    shares = core_uv.uv_shares(asset.mesh, an)
     for node, part in zip(tree["nodes"], asset.parts):
         primitive = tree["meshes"][node["mesh"]]["primitives"][0]
         assert part.has_uv == ("TEXCOORD_0" in primitive["attributes"])
+        ours = {name for name in primitive["attributes"] if name.startswith("_SAR_UVSHARE")}
         if not part.has_uv:
-            assert not set(UVRATE_ATTRIBUTES) & set(primitive["attributes"])
+            assert not ours
             continue
         count = tree["accessors"][primitive["attributes"]["POSITION"]]["count"]
-        for i, name in enumerate(UVRATE_ATTRIBUTES):
-            accessor = tree["accessors"][primitive["attributes"][name]]
-            assert (accessor["type"], accessor["componentType"], accessor["count"]) == ("VEC2", 5126, count)
-            stored = read_accessor(tree, binary, primitive["attributes"][name])
-            if rates is not None:
-                expected = rates[part.vertices, i, :] * [1.0, -1.0]  # glTF's v runs down
+        for i, axis in enumerate("xyz"):
+            for direction, name in recipe["uv"]["attributes"][axis].items():
+                accessor = tree["accessors"][primitive["attributes"][name]]
+                assert (accessor["type"], accessor["componentType"], accessor["count"]) == ("VEC2", 5126, count)
+                stored = read_accessor(tree, binary, primitive["attributes"][name])
+                k = core_uv.DIRECTIONS.index(direction)
+                expected = shares[part.vertices, i, k, :] * [1.0, -1.0]  # glTF's v runs down
                 np.testing.assert_allclose(stored, expected, rtol=1e-6, atol=1e-9)
 
 
@@ -102,19 +113,28 @@ def test_trimesh_reads_the_file_back(couch_glb):
 
 
 def test_rigid_parts_carry_their_sample_coordinates(tmp_path):
-    asset = io.load(CHAIR)
+    import trimesh
+
+    # knobs side by side along a bar, touching: no clean run until they ride along rigidly
+    bar = trimesh.creation.box(extents=(1000, 20, 20))
+    knobs = [trimesh.creation.icosphere(subdivisions=1, radius=55).apply_translation((-450 + 100 * k, 0, 55))
+             for k in range(10)]
+    path = tmp_path / "knobs.stl"
+    path.write_bytes(trimesh.util.concatenate([bar] + knobs).export(file_type="stl"))
+    asset = io.load(path)
     an = analyze(asset.mesh)
-    height = an.axes[1]
-    assert height.strategy.startswith("rigid") and len(height.rigid_vertices)
-    data, layout = export_runtime(asset, an, up="y")
+    width = an.axes[0]
+    assert width.strategy.startswith("rigid") and len(width.rigid_vertices)
+    data, layout = export_runtime(asset, an)
     tree, binary = read_glb(data)
     recipe = tree["scenes"][0]["extras"]["sar"]
     assert recipe["sample"] == SAMPLE_ATTRIBUTE
     sample = sample_coordinates(an)
     assert np.isfinite(sample).all()
-    # a rigid vertex is evaluated at its part's anchor, where u is what the engine uses
-    u = an.stretch_coordinates()
-    np.testing.assert_allclose(height.stretch_coordinate(sample[:, 1]), u[:, 1], atol=1e-9)
+    # a rigid vertex is evaluated at its part's sample point, where w is what the engine uses
+    np.testing.assert_array_equal(sample, an.sample_points())
+    moving = width.rigid_vertices
+    assert np.all(sample[moving, 0] == width.rigid_samples)
     for entry in layout:
         primitive = tree["meshes"][entry["mesh"]]["primitives"][0]
         stored = read_accessor(tree, binary, primitive["attributes"][SAMPLE_ATTRIBUTE])
@@ -169,15 +189,17 @@ def test_cli_json_and_usage_errors(couch_glb, tmp_path, capsys):
     report = json.loads(capsys.readouterr().out)
     assert report["sizes"] == {"width": "x", "height": "y", "depth": "z"}
     assert report["num_parts"] == 2 and report["num_textured_parts"] == 2
-    an = analyze(io.load(COUCH).mesh, epsilon=0.03, short_run=0.0)
+    couch = io.load(COUCH)
+    an = analyze(couch.mesh, groups=couch.part_masks(), epsilon=0.03, short_run=0.0)
     assert report["recipe"]["axes"]["x"]["min_extent"] == an.axes[0].min_extent
 
     assert main(["export-runtime", str(COUCH), "-o", str(tmp_path / "off.glb"), "--uv", "off", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["num_textured_parts"] == 2 and report["num_parts_with_uv_rates"] == 0
+    assert report["num_textured_parts"] == 2 and report["num_parts_with_uv_shares"] == 0
     assert "uv" not in report["recipe"]
     tree, _ = read_glb((tmp_path / "off.glb").read_bytes())
-    assert all(not set(UVRATE_ATTRIBUTES) & set(p["attributes"]) for m in tree["meshes"] for p in m["primitives"])
+    assert all(not any(a.startswith("_SAR_UVSHARE") for a in p["attributes"])
+               for m in tree["meshes"] for p in m["primitives"])
 
     assert main(["export-runtime", str(COUCH), "-o", str(tmp_path / "couch.obj")]) == 2
     assert "name the output *.glb" in capsys.readouterr().err

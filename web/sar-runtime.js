@@ -1,27 +1,34 @@
 // SAR run time: structure-aware resizing of a mesh exported by `sar export-runtime`.
 //
 // An ES module without dependencies, for browsers and Node. The recipe is the GLB's
-// `scenes[0].extras.sar`; per axis the map is piecewise linear: slope 1 outside the active
-// slabs, slope s = 1 + delta / (sum of active lengths) inside them, delta = target - extent,
-// and an anchor (min, center or max of the extent) stays put. It agrees with the Python
-// engine's `resize` (SARWorkbench.core.resize) within float32 precision:
+// `scenes[0].extras.sar`; per axis the map is piecewise linear. Each run [lo, hi, share] takes
+// its share of the size change delta = target - extent, so inside it the slope is
+// 1 + delta * share / (hi - lo), and slope 1 elsewhere; an anchor (min, center or max of the
+// extent) stays put. It agrees with the Python engine's `resize` (SARWorkbench.core.resize)
+// within float32 precision:
 //
-//   f(x) = x + (s - 1) * (u(x) - u_anchor),   u(x) = sum over active slabs of clip(x, lo, hi) - lo
+//   f(x) = x + delta * (w(x) - w_anchor),   w(x) = the share of the change below x,
 //
-// with u_anchor = 0, half or all of the active length for the anchor min, center or max.
+// with w_anchor = 0, 0.5 or 1 for the anchor min, center or max. Growing uses the runs in
+// `slabs`; shrinking those in `shrink` where the recipe has them (else `slabs`), and a shrink
+// beyond `deep_from` goes on in `deep`: f(x) = x + deep_from * (w_shrink(x) - w_anchor) +
+// (delta - deep_from) * (w_deep(x) - w_anchor). A version 1 recipe gives every slab a share in
+// proportion to its length (one slope for all), as version 1 run times did.
 //
-// Where the analysis moves small separate parts rigidly, the file carries `_SAR_SAMPLE`: the
-// coordinate at which each vertex evaluates u (a rigid part's anchor point), passed as
-// `{sample}`. Where it analysed in a rotated "natural" frame, the recipe carries `frame` (rows
-// are the frame's axes): u is evaluated on frame coordinates and the displacement turned back.
+// Where the analysis moves small parts rigidly, the file carries `_SAR_SAMPLE`: the
+// coordinate at which each vertex evaluates w (its part's sample point), passed as `{sample}`.
+// Where it analysed in a rotated "natural" frame, the recipe carries `frame` (rows are the
+// frame's axes): w is evaluated on frame coordinates and the displacement turned back.
 
-export const RECIPE_VERSION = 1;
+export const RECIPE_VERSION = 2;
 export const AXES = Object.freeze(['x', 'y', 'z']);
 export const ANCHORS = Object.freeze(['min', 'center', 'max']);
+export const DIRECTIONS = Object.freeze(['grow', 'shrink', 'deep']);
 
 // "The target equals the current size" (the resize is then the identity), relative to the
 // extent: the Python engine's tol.SAME_SIZE.
 const SAME_SIZE = 1e-12;
+const ANCHOR_SHARE = Object.freeze({ min: 0, center: 0.5, max: 1 });
 
 /** A recipe that is not what `sar export-runtime` writes. */
 export class RecipeError extends Error {
@@ -55,13 +62,50 @@ function fmt(value) {
   return String(Number(value.toPrecision(6)));
 }
 
+// Runs [lo, hi, share] of one direction, checked, as the knots of w: x (float64), their
+// float32 roundings, and w at each knot.
+function parseRuns(list, at, key, lengthShares, lo, hi) {
+  if (!Array.isArray(list)) throw new RecipeError(`${at}.${key} must be a list of [lo, hi, share]`);
+  let previous = -Infinity;
+  const runs = list.map((run, k) => {
+    if (!Array.isArray(run) || run.length < 2 || !run.slice(0, 3).every(isNumber)) {
+      throw new RecipeError(`${at}.${key}[${k}] must be [lo, hi, share] numbers, got ${JSON.stringify(run)}`);
+    }
+    const [a, b] = run;
+    if (!(b > a)) throw new RecipeError(`${at}.${key}[${k}]: hi ${b} must be above lo ${a}`);
+    if (a < previous) throw new RecipeError(`${at}.${key}[${k}] overlaps the run before it (runs must be sorted and disjoint)`);
+    if (!lengthShares && !(run.length > 2 && run[2] >= 0)) {
+      throw new RecipeError(`${at}.${key}[${k}] needs a share of at least 0, got ${JSON.stringify(run[2])}`);
+    }
+    previous = b;
+    return [a, b, lengthShares ? b - a : run[2]];
+  }).filter(([, , share]) => share > 0);
+  const total = runs.reduce((sum, [, , share]) => sum + share, 0);
+  const x = [lo];
+  const w = [0];
+  let below = 0;
+  for (const [a, b, share] of runs) {
+    if (a > x[x.length - 1]) { x.push(a); w.push(below); }
+    below += share;
+    x.push(b);
+    w.push(below);
+  }
+  if (hi > x[x.length - 1]) { x.push(hi); w.push(below); }
+  const knots = Float64Array.from(x);
+  const shares = Float64Array.from(w, (v) => (total > 0 ? v / total : 0));
+  if (total > 0) shares[shares.length - 1] = 1;
+  const runsOut = Object.freeze(runs.map(([a, b, share]) => Object.freeze([a, b, total > 0 ? share / total : 0])));
+  return Object.freeze({ runs: runsOut, knots, knots32: Float32Array.from(knots), shares, total,
+    length: runs.reduce((sum, [a, b]) => sum + (b - a), 0) });
+}
+
 /**
  * Check a recipe and return it in the form the functions here use.
  *
  * @param {object} recipe  `scenes[0].extras.sar` of a GLB (or three's `gltf.scene.userData.sar`).
  * @returns {object} frozen: {version, up, axes: [{name, lo, hi, extent, minExtent, maxExtent,
- *   slabs: [[lo, hi, ratio]], activeLength}], frame (3x3 rows or null), sample (attribute name
- *   or null), uv, unit}
+ *   slabs: [[lo, hi, share]], activeLength, grow, shrink, deep, deepFrom}], frame (3x3 rows or
+ *   null), sample (attribute name or null), uv, unit}
  * @throws {RecipeError} naming the first field that is missing or wrong.
  */
 export function parseRecipe(recipe) {
@@ -70,10 +114,11 @@ export function parseRecipe(recipe) {
   if (recipe === null || typeof recipe !== 'object' || Array.isArray(recipe)) {
     throw new RecipeError(`${where} must be an object, got ${recipe === null ? 'null' : typeof recipe}`);
   }
-  if (recipe.version !== RECIPE_VERSION) {
+  if (recipe.version !== 1 && recipe.version !== RECIPE_VERSION) {
     throw new RecipeError(`${where}: version ${JSON.stringify(recipe.version)} is not supported ` +
-      `(this run time reads version ${RECIPE_VERSION}; re-export with sar export-runtime)`);
+      `(this run time reads versions 1 and ${RECIPE_VERSION}; re-export with sar export-runtime)`);
   }
+  const lengthShares = recipe.version === 1;
   const up = recipe.up === undefined ? 'z' : recipe.up;
   if (up !== 'y' && up !== 'z') {
     throw new RecipeError(`${where}: up must be "y" or "z", got ${JSON.stringify(recipe.up)}`);
@@ -91,23 +136,19 @@ export function parseRecipe(recipe) {
       }
     }
     if (!(axis.lo <= axis.hi)) throw new RecipeError(`${at}: lo ${axis.lo} is above hi ${axis.hi}`);
-    if (!Array.isArray(axis.slabs)) throw new RecipeError(`${at}.slabs must be a list of [lo, hi, ratio]`);
-    let activeLength = 0;
-    let previous = -Infinity;
-    const slabs = axis.slabs.map((slab, k) => {
-      if (!Array.isArray(slab) || slab.length < 2 || !slab.slice(0, 3).every(isNumber)) {
-        throw new RecipeError(`${at}.slabs[${k}] must be [lo, hi, ratio] numbers, got ${JSON.stringify(slab)}`);
+    const grow = parseRuns(axis.slabs, at, 'slabs', lengthShares, axis.lo, axis.hi);
+    const shrink = axis.shrink === undefined || axis.shrink === null ? grow
+      : parseRuns(axis.shrink, at, 'shrink', lengthShares, axis.lo, axis.hi);
+    let deep = null;
+    let deepFrom = null;
+    if (axis.deep_from !== undefined && axis.deep_from !== null) {
+      if (!isNumber(axis.deep_from) || !(axis.deep_from < 0)) {
+        throw new RecipeError(`${at}.deep_from must be a negative number, got ${JSON.stringify(axis.deep_from)}`);
       }
-      const [lo, hi] = slab;
-      if (!(hi > lo)) throw new RecipeError(`${at}.slabs[${k}]: hi ${hi} must be above lo ${lo}`);
-      if (lo < previous) throw new RecipeError(`${at}.slabs[${k}] overlaps the slab before it (slabs must be sorted and disjoint)`);
-      previous = hi;
-      activeLength += hi - lo;
-      return Object.freeze([lo, hi, slab.length > 2 ? slab[2] : NaN]);
-    });
-    // lo, hi and their float32 roundings, flat, for the hot loop
-    const ends = new Float64Array(4 * slabs.length);
-    slabs.forEach(([lo, hi], k) => ends.set([lo, hi, Math.fround(lo), Math.fround(hi)], 4 * k));
+      deep = parseRuns(axis.deep ?? [], at, 'deep', lengthShares, axis.lo, axis.hi);
+      if (deep.total > 0) deepFrom = axis.deep_from;
+      else deep = null;
+    }
     const extent = axis.hi - axis.lo;
     let maxExtent = Infinity;
     if (axis.max_extent !== undefined && axis.max_extent !== null) {
@@ -116,12 +157,13 @@ export function parseRecipe(recipe) {
       }
       maxExtent = axis.max_extent;
     }
-    if (activeLength === 0) maxExtent = extent;
+    if (!(grow.total > 0)) maxExtent = extent;
     if (axis.min_extent > extent + 1e-9 * Math.max(extent, 1) || axis.min_extent < 0) {
       throw new RecipeError(`${at}.min_extent ${axis.min_extent} must lie between 0 and the extent ${extent}`);
     }
     return Object.freeze({ name, index: i, lo: axis.lo, hi: axis.hi, extent, minExtent: axis.min_extent,
-      maxExtent, slabs: Object.freeze(slabs), ends, activeLength, strategy: axis.strategy ?? null });
+      maxExtent, slabs: grow.runs, activeLength: grow.length, grow, shrink, deep, deepFrom,
+      canGrow: grow.total > 0, canShrink: shrink.total > 0, strategy: axis.strategy ?? null });
   });
   let frame = null;
   if (recipe.frame !== undefined && recipe.frame !== null) {
@@ -170,32 +212,41 @@ function sizesOf(size) {
   });
 }
 
+/** A size change of one axis as terms [coefficient, direction] (Python's `AxisAnalysis.terms`). */
+export function terms(axis, delta) {
+  if (delta > 0) return [[delta, 'grow']];
+  if (delta === 0) return [];
+  if (axis.deepFrom === null || delta >= axis.deepFrom) return [[delta, 'shrink']];
+  return [[axis.deepFrom, 'shrink'], [delta - axis.deepFrom, 'deep']];
+}
+
 /**
- * Slope-minus-one and offset of each axis' map for a target size (Python's `axis_maps`).
+ * Each axis' map for a target size (Python's `axis_maps`).
  *
  * @param {object} recipe
  * @param {Array<number|null>} size  target extents [x, y, z]; null keeps an axis.
  * @param {{anchor?: string|string[]}} options  "min" (default), "center" or "max", or three.
- * @returns {{stretch: number[], anchorStretch: number[], offset: number[]}}  the map is
- *   f(x) = x + stretch * (u(x) - anchorStretch), i.e. x + stretch * u(x) + offset.
+ * @returns {{deltas: number[], terms: Array<Array<[number, string]>>, anchorShare: number[]}}
+ *   the map of axis i is f(x) = x + sum over its terms [c, d] of c * (w_d(x) - anchorShare[i]).
  * @throws {ResizeError} at or below an axis' minimum (or at or above its maximum).
  */
 export function axisMaps(recipe, size, { anchor = 'min' } = {}) {
   const r = parseRecipe(recipe);
   const sizes = sizesOf(size);
   const anchors = anchorsOf(anchor);
-  const stretch = [0, 0, 0];
-  const anchorStretch = [0, 0, 0];
-  const offset = [0, 0, 0];
+  const deltas = [0, 0, 0];
+  const all = [[], [], []];
+  const anchorShare = anchors.map((a) => ANCHOR_SHARE[a]);
   r.axes.forEach((axis, i) => {
     const target = sizes[i];
     if (target === null) return;
     const delta = target - axis.extent;
     if (Math.abs(delta) <= SAME_SIZE * Math.max(axis.extent, 1)) return;
     const label = `${r.names[i]} (${axis.name})`;
-    if (!(axis.activeLength > 0)) {
+    if (!(delta > 0 ? axis.canGrow : axis.canShrink)) {
       throw new ResizeError(`cannot resize ${label} from ${fmt(axis.extent)} to ${fmt(target)}: ` +
-        `nothing along ${axis.name} can stretch`, { axis: i, minimum: axis.extent, maximum: axis.extent });
+        `nothing along ${axis.name} can ${delta > 0 ? 'stretch' : 'give way'}`,
+      { axis: i, minimum: axis.extent, maximum: axis.extent });
     }
     if (target <= axis.minExtent) {
       throw new ResizeError(`cannot make ${label} ${fmt(target)}: it must stay above ` +
@@ -206,32 +257,45 @@ export function axisMaps(recipe, size, { anchor = 'min' } = {}) {
         `${fmt(axis.maxExtent)} (the maximum; beyond it a stretched triangle would fold over)`,
       { axis: i, maximum: axis.maxExtent });
     }
-    stretch[i] = delta / axis.activeLength;
-    // the anchor's own stretch coordinate (the Python engine's `anchored_stretch`)
-    anchorStretch[i] = (anchors[i] === 'min' ? 0 : anchors[i] === 'center' ? 0.5 : 1) * axis.activeLength;
-    offset[i] = -stretch[i] * anchorStretch[i];
+    deltas[i] = delta;
+    all[i] = terms(axis, delta);
   });
-  return { stretch, anchorStretch, offset };
+  return { deltas, terms: all, anchorShare };
 }
 
 /**
- * u(x) of one axis: the active slab length below the coordinate x.
+ * w(x) of one axis in one direction: the share of a size change that lies below x.
  *
- * Slab ends are vertex coordinates of the analysed (float64) mesh, the file holds float32: a
- * coordinate that is the float32 rounding of a slab end is taken as that end. Without this, a
- * vertex on the end of a thin slab could land an ulp inside it, and the slope there (thousands
- * for a slab of a few hundredths) would magnify the ulp into a visible step.
+ * Run ends are vertex coordinates of the analysed (float64) mesh, the file holds float32: a
+ * coordinate that is the float32 rounding of a run end is taken as that end. Without this, a
+ * vertex on the end of a thin run could land an ulp inside it, and the slope there (thousands
+ * for a run of a few hundredths) would magnify the ulp into a visible step.
  */
-export function stretchCoordinate(axis, x) {
-  let u = 0;
-  const ends = axis.ends;
-  for (let k = 0; k < ends.length; k += 4) {
-    const lo = ends[k];
-    const hi = ends[k + 1];
-    const v = x === ends[k + 2] ? lo : x === ends[k + 3] ? hi : x;
-    u += (v < lo ? lo : v > hi ? hi : v) - lo;
+export function shareCoordinate(axis, x, direction = 'grow') {
+  const d = axis[direction] ?? axis.grow;
+  const knots = d.knots;
+  const n = knots.length;
+  if (x <= knots[0]) return 0;
+  if (x >= knots[n - 1]) return d.shares[n - 1];
+  // the last knot at or below x
+  let a = 0;
+  let b = n - 1;
+  while (b - a > 1) {
+    const m = (a + b) >> 1;
+    if (knots[m] <= x) a = m; else b = m;
   }
-  return u;
+  if (x === d.knots32[a]) return d.shares[a];
+  if (x === d.knots32[b]) return d.shares[b];
+  return d.shares[a] + (x - knots[a]) * (d.shares[b] - d.shares[a]) / (knots[b] - knots[a]);
+}
+
+// The stretch density (share per unit length) of the run holding x strictly inside, else 0.
+function densityAt(axis, x, direction) {
+  const d = axis[direction] ?? axis.grow;
+  for (const [lo, hi, share] of d.runs) {
+    if (x > lo && x < hi) return share / (hi - lo);
+  }
+  return 0;
 }
 
 function checkArray(name, array, width, count) {
@@ -245,98 +309,106 @@ function checkArray(name, array, width, count) {
   return array.length / width;
 }
 
-/**
- * Per vertex and axis, the active slab length below the vertex: u, a (3 n) Float64Array.
- *
- * @param {Float32Array|number[]} positions  x, y, z per vertex (the file's space).
- * @param {object} recipe
- * @param {{sample?: Float32Array}} options  `_SAR_SAMPLE` when the recipe names it.
- */
-export function stretchCoordinates(positions, recipe, { sample = null } = {}) {
-  const r = parseRecipe(recipe);
+// Where each vertex evaluates the maps: its sample point, or its frame coordinates.
+function evaluationPoints(positions, r, sample) {
   const n = checkArray('positions', positions, 3);
   if (r.sample && !sample) {
     throw new ResizeError(`this model moves small parts rigidly: pass its ${r.sample} vertex attribute as {sample}`);
   }
-  if (sample) checkArray('sample', sample, 3, n);
-  const u = new Float64Array(3 * n);
-  const f = r.frame;
-  const [ax, ay, az] = r.axes;
-  for (let k = 0; k < n; k++) {
-    const o = 3 * k;
-    let x;
-    let y;
-    let z;
-    if (sample) {
-      x = sample[o]; y = sample[o + 1]; z = sample[o + 2];
-    } else if (f) {
-      const px = positions[o]; const py = positions[o + 1]; const pz = positions[o + 2];
-      x = f[0][0] * px + f[0][1] * py + f[0][2] * pz;
-      y = f[1][0] * px + f[1][1] * py + f[1][2] * pz;
-      z = f[2][0] * px + f[2][1] * py + f[2][2] * pz;
-    } else {
-      x = positions[o]; y = positions[o + 1]; z = positions[o + 2];
-    }
-    u[o] = stretchCoordinate(ax, x);
-    u[o + 1] = stretchCoordinate(ay, y);
-    u[o + 2] = stretchCoordinate(az, z);
+  if (sample) {
+    checkArray('sample', sample, 3, n);
+    return sample;
   }
-  return u;
+  const f = r.frame;
+  if (!f) return positions;
+  const out = new Float64Array(3 * n);
+  for (let o = 0; o < 3 * n; o += 3) {
+    const px = positions[o]; const py = positions[o + 1]; const pz = positions[o + 2];
+    out[o] = f[0][0] * px + f[0][1] * py + f[0][2] * pz;
+    out[o + 1] = f[1][0] * px + f[1][1] * py + f[1][2] * pz;
+    out[o + 2] = f[2][0] * px + f[2][1] * py + f[2][2] * pz;
+  }
+  return out;
 }
 
 /**
- * A resizer for repeated sizes of one vertex array (a slider): the slab lookup runs once
- * here, every `resize` afterwards is one multiply-add per coordinate.
+ * Per vertex and axis, w in one direction: a (3 n) Float64Array.
+ *
+ * @param {Float32Array|number[]} positions  x, y, z per vertex (the file's space).
+ * @param {object} recipe
+ * @param {{sample?: Float32Array, direction?: string}} options  `_SAR_SAMPLE` when the recipe
+ *   names it; "grow" (default), "shrink" or "deep".
+ */
+export function shareCoordinates(positions, recipe, { sample = null, direction = 'grow' } = {}) {
+  const r = parseRecipe(recipe);
+  const points = evaluationPoints(positions, r, sample);
+  const n = points.length / 3;
+  const w = new Float64Array(3 * n);
+  for (let o = 0; o < 3 * n; o += 3) {
+    for (let i = 0; i < 3; i++) w[o + i] = shareCoordinate(r.axes[i], points[o + i], direction);
+  }
+  return w;
+}
+
+/**
+ * A resizer for repeated sizes of one vertex array (a slider): the run lookup runs once here,
+ * every `resize` afterwards is one multiply-add per coordinate and term.
  *
  * `resize(size, {anchor, positions, uvs, normals})` writes into the given arrays (or new ones)
- * and returns {positions, uvs, normals, bounds: {lo, hi}, stretch, offset}; it throws a
- * ResizeError, before writing anything, for a size the model cannot take.
+ * and returns {positions, uvs, normals, bounds: {lo, hi}, deltas}; it throws a ResizeError,
+ * before writing anything, for a size the model cannot take.
  *
  * @param {Float32Array} positions  x, y, z per vertex; copied.
  * @param {object} recipe
- * @param {{sample?: Float32Array, uvs?: Float32Array, rates?: Array<Float32Array|null>,
+ * @param {{sample?: Float32Array, uvs?: Float32Array, uvShares?: Array<object|null>,
  *          normals?: Float32Array}} options
- *   `uvs` and `rates` ([_SAR_UVRATE_X, _Y, _Z], two numbers per vertex each) make `resize`
- *   correct the texture coordinates; `normals` makes it turn the vertex normals.
+ *   `uvs` and `uvShares` (per axis {grow, shrink?, deep?}: the `_SAR_UVSHARE_*` attributes, two
+ *   numbers per vertex each; see `uvSharesOf`) make `resize` correct the texture coordinates;
+ *   `normals` makes it turn the vertex normals.
  */
-export function createResizer(positions, recipe, { sample = null, uvs = null, rates = null, normals = null } = {}) {
+export function createResizer(positions, recipe, { sample = null, uvs = null, uvShares = null, normals = null } = {}) {
   const r = parseRecipe(recipe);
   const n = checkArray('positions', positions, 3);
   const base = Float32Array.from(positions);
-  // the stretch coordinate u of every vertex, one float32 array per axis: a slider step reads
-  // only its own axis' column, and float32 costs nothing in precision: u is at most the active
-  // length A and the slope minus one is delta / A, so rounding u moves a vertex by at most
-  // delta * 2^-24
-  const u = stretchCoordinates(base, r, { sample });
-  const columns = [0, 1, 2].map((i) => {
-    const column = new Float32Array(n);
-    for (let k = 0; k < n; k++) column[k] = u[3 * k + i];
-    return column;
-  });
+  const points = evaluationPoints(base, r, sample);
+  // w of every vertex, one column per axis and direction, built when first needed: a slider
+  // step reads only its own axis' columns (float64, so a step gives the one-shot function's
+  // numbers exactly)
+  const cache = new Map();
+  function column(i, direction, density = false) {
+    const key = `${i}:${direction}:${density}`;
+    if (!cache.has(key)) {
+      const out = new Float64Array(n);
+      const axis = r.axes[i];
+      for (let k = 0; k < n; k++) {
+        const x = points[3 * k + i];
+        out[k] = density ? densityAt(axis, x, direction) : shareCoordinate(axis, x, direction);
+      }
+      cache.set(key, out);
+    }
+    return cache.get(key);
+  }
   let baseUVs = null;
-  let rx = null; let ry = null; let rz = null;
+  let shares = null;
   if (uvs) {
     checkArray('uvs', uvs, 2, n);
     baseUVs = Float32Array.from(uvs);
-    [rx, ry, rz] = ratesOf(rates, n);
+    shares = sharesOf(uvShares, r, n);
   }
   let baseNormals = null;
-  let inside = null;
+  let own = null;
   if (normals) {
     checkArray('normals', normals, 3, n);
     baseNormals = Float32Array.from(normals);
-    inside = insideFlags(base, r, sample);
+    own = ownCoordinate(base, r, sample);
   }
   const f = r.frame;
   const baseBounds = boundsOf(base);
   const simpleBounds = !f && !sample;
+  const scratch = [null, null, null];
 
-  // a step: positions and UVs in one pass each (reading only the moving axes), the bounding
-  // box from the map where it can
   function resize(size, { anchor = 'min', positions: out = null, uvs: outUVs = null, normals: outNormals = null } = {}) {
-    const { stretch, anchorStretch, offset } = axisMaps(r, size, { anchor });
-    const [cx, cy, cz] = stretch;
-    const [ax, ay, az] = anchorStretch;
+    const maps = axisMaps(r, size, { anchor });
     out = out ?? new Float32Array(3 * n);
     if (out.length !== 3 * n) throw new ResizeError(`positions output has ${out.length} numbers, expected ${3 * n}`);
     const withUVs = baseUVs !== null;
@@ -344,125 +416,160 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, ra
       outUVs = outUVs ?? new Float32Array(2 * n);
       if (outUVs.length !== 2 * n) throw new ResizeError(`uvs output has ${outUVs.length} numbers, expected ${2 * n}`);
     }
-    const moving = [0, 1, 2].filter((i) => stretch[i] !== 0);
-    if (f) movePositionsTurned(base, columns, out, stretch, anchorStretch, f);
-    else if (moving.length === 1) movePositionsAlong(base, columns[moving[0]], out, moving[0], stretch[moving[0]], anchorStretch[moving[0]]);
-    else movePositions(base, columns, out, stretch, anchorStretch);
+    const moving = [0, 1, 2].filter((i) => maps.terms[i].length > 0);
+    // displacement of every vertex along each moving axis of the analysis frame
+    const shift = moving.map((i) => {
+      const d = scratch[i] ?? (scratch[i] = new Float64Array(n));
+      d.fill(0);
+      for (const [c, direction] of maps.terms[i]) addTerm(d, column(i, direction), c, maps.anchorShare[i]);
+      return d;
+    });
+    if (f) moveTurned(base, out, moving, shift, f);
+    else moveAlong(base, out, moving, shift);
     if (withUVs) {
-      // only the axes that change move the texture: one rate array for a single slider
-      if (moving.length === 1) {
-        const i = moving[0];
-        moveUVsAlong(baseUVs, columns[i], outUVs, [rx, ry, rz][i], stretch[i], anchorStretch[i]);
-      } else {
-        moveUVs(baseUVs, columns, outUVs, rx, ry, rz, stretch, anchorStretch);
+      outUVs.set(baseUVs);
+      for (const i of moving) {
+        for (const [c, direction] of maps.terms[i]) addUVs(outUVs, shares[i][direction], c);
       }
     }
     // the box of the result without another pass where the map is monotonic per file axis
     // (each vertex evaluates it at its own coordinate): the ends of the file's box map to it
     let bounds;
     if (simpleBounds) {
-      const lo = [0, 1, 2].map((i) => Math.fround(baseBounds.lo[i] + stretch[i] * (stretchCoordinate(r.axes[i], baseBounds.lo[i]) - anchorStretch[i])));
-      const hi = [0, 1, 2].map((i) => Math.fround(baseBounds.hi[i] + stretch[i] * (stretchCoordinate(r.axes[i], baseBounds.hi[i]) - anchorStretch[i])));
-      bounds = { lo, hi };
+      const ends = (x, i) => Math.fround(x + displacement(r.axes[i], maps, i, x));
+      bounds = { lo: [0, 1, 2].map((i) => ends(baseBounds.lo[i], i)), hi: [0, 1, 2].map((i) => ends(baseBounds.hi[i], i)) };
     } else {
       bounds = boundsOf(out);
     }
-    const result = { positions: out, uvs: withUVs ? outUVs : null, normals: null, bounds, stretch, offset };
+    const result = { positions: out, uvs: withUVs ? outUVs : null, normals: null, bounds, deltas: maps.deltas };
     if (baseNormals) {
       outNormals = outNormals ?? new Float32Array(3 * n);
-      turnNormals(baseNormals, inside, stretch.map((c) => 1 / (1 + c)), f, outNormals);
+      // the slope at each vertex: 1 + sum over terms of c * the density of its run there
+      const slopes = [0, 1, 2].map((i) => {
+        if (!maps.terms[i].length) return null;
+        const s = new Float32Array(n).fill(1);
+        for (const [c, direction] of maps.terms[i]) {
+          const density = column(i, direction, true);
+          for (let k = 0; k < n; k++) if (own[3 * k + i]) s[k] += c * density[k];
+        }
+        return s;
+      });
+      turnNormals(baseNormals, slopes, f, outNormals);
       result.normals = outNormals;
     }
     return result;
   }
 
-  return Object.freeze({ recipe: r, numVertices: n, stretchColumns: columns, resize,
+  return Object.freeze({ recipe: r, numVertices: n, shareColumn: column, resize,
     mapCoordinate: (axis, x, size, options) => mapCoordinate(r, axis, x, size, options) });
 }
 
+function displacement(axis, maps, i, x) {
+  let d = 0;
+  for (const [c, direction] of maps.terms[i]) d += c * (shareCoordinate(axis, x, direction) - maps.anchorShare[i]);
+  return d;
+}
+
 // The hot loops, as plain functions of typed arrays (what the JIT compiles best).
-function movePositions(base, [ux, uy, uz], out, [cx, cy, cz], [ax, ay, az]) {
-  const n = ux.length;
-  for (let k = 0, o = 0; k < n; k++, o += 3) {
-    out[o] = base[o] + cx * (ux[k] - ax);
-    out[o + 1] = base[o + 1] + cy * (uy[k] - ay);
-    out[o + 2] = base[o + 2] + cz * (uz[k] - az);
-  }
+function addTerm(out, column, c, a) {
+  const n = column.length;
+  for (let k = 0; k < n; k++) out[k] += c * (column[k] - a);
 }
 
-// one axis changes (a slider): the others are copied, only that axis' u is read
-function movePositionsAlong(base, column, out, i, c, a) {
+// the moving axes' displacements added to the base in one rounding each (as the one-shot does)
+function moveAlong(base, out, moving, shift) {
   if (out !== base) out.set(base);
-  const n = column.length;
-  for (let k = 0, o = i; k < n; k++, o += 3) out[o] = base[o] + c * (column[k] - a);
-}
-
-function movePositionsTurned(base, [ux, uy, uz], out, [cx, cy, cz], [ax, ay, az], [f0, f1, f2]) {
-  const n = ux.length;
-  for (let k = 0, o = 0; k < n; k++, o += 3) {
-    const dx = cx * (ux[k] - ax);
-    const dy = cy * (uy[k] - ay);
-    const dz = cz * (uz[k] - az);
-    out[o] = base[o] + (dx * f0[0] + dy * f1[0] + dz * f2[0]);
-    out[o + 1] = base[o + 1] + (dx * f0[1] + dy * f1[1] + dz * f2[1]);
-    out[o + 2] = base[o + 2] + (dx * f0[2] + dy * f1[2] + dz * f2[2]);
-  }
-}
-
-function moveUVsAlong(uvs, column, out, rate, c, a) {
-  const n = column.length;
-  for (let k = 0, t = 0; k < n; k++, t += 2) {
-    const d = c * (column[k] - a);
-    out[t] = uvs[t] + rate[t] * d;
-    out[t + 1] = uvs[t + 1] + rate[t + 1] * d;
-  }
-}
-
-function moveUVs(uvs, [ux, uy, uz], out, rx, ry, rz, [cx, cy, cz], [ax, ay, az]) {
-  const n = ux.length;
-  for (let k = 0, t = 0; k < n; k++, t += 2) {
-    const dx = cx * (ux[k] - ax);
-    const dy = cy * (uy[k] - ay);
-    const dz = cz * (uz[k] - az);
-    out[t] = uvs[t] + (rx[t] * dx + ry[t] * dy + rz[t] * dz);
-    out[t + 1] = uvs[t + 1] + (rx[t + 1] * dx + ry[t + 1] * dy + rz[t + 1] * dz);
-  }
-}
-
-function ratesOf(rates, n) {
-  const zero = new Float32Array(2 * n);
-  if (!rates) return [zero, zero, zero];
-  if (!Array.isArray(rates) || rates.length !== 3) {
-    throw new ResizeError('rates must be [rateX, rateY, rateZ] (the _SAR_UVRATE_X/Y/Z attributes, null for none)');
-  }
-  return rates.map((rate, i) => {
-    if (rate === null || rate === undefined) return zero;
-    checkArray(`rates[${i}] (_SAR_UVRATE_${AXES[i].toUpperCase()})`, rate, 2, n);
-    return rate;
+  moving.forEach((i, m) => {
+    const d = shift[m];
+    for (let k = 0, o = i; k < d.length; k++, o += 3) out[o] = base[o] + d[k];
   });
 }
 
-// Per vertex and axis: 1 where the vertex lies strictly inside an active slab (and evaluates
-// the map at its own coordinate), so the map's slope there is s; 0 elsewhere (slope 1, or a
-// slab end where the faces that meet are protected on one side and near-parallel on the other).
-function insideFlags(positions, r, sample) {
+function moveTurned(base, out, moving, shift, f) {
+  const n = base.length / 3;
+  const zero = new Float64Array(0);
+  const d = [0, 1, 2].map((i) => (moving.includes(i) ? shift[moving.indexOf(i)] : zero));
+  const has = [0, 1, 2].map((i) => moving.includes(i));
+  for (let k = 0, o = 0; k < n; k++, o += 3) {
+    const dx = has[0] ? d[0][k] : 0;
+    const dy = has[1] ? d[1][k] : 0;
+    const dz = has[2] ? d[2][k] : 0;
+    out[o] = base[o] + (dx * f[0][0] + dy * f[1][0] + dz * f[2][0]);
+    out[o + 1] = base[o + 1] + (dx * f[0][1] + dy * f[1][1] + dz * f[2][1]);
+    out[o + 2] = base[o + 2] + (dx * f[0][2] + dy * f[1][2] + dz * f[2][2]);
+  }
+}
+
+function addUVs(out, share, c) {
+  if (!share) return;
+  for (let t = 0; t < out.length; t++) out[t] += c * share[t];
+}
+
+// Per axis {grow, shrink, deep} of UV share arrays, checked; a direction whose runs are the
+// growth's (no shrink runs of its own) reads the growth's shares.
+function sharesOf(uvShares, r, n) {
+  const empty = { grow: null, shrink: null, deep: null };
+  if (!uvShares) return [empty, empty, empty];
+  if (!Array.isArray(uvShares) || uvShares.length !== 3) {
+    throw new ResizeError('uvShares must be [x, y, z], each {grow, shrink, deep} of _SAR_UVSHARE_* arrays (null for none)');
+  }
+  return uvShares.map((axis, i) => {
+    if (axis === null || axis === undefined) return empty;
+    const out = {};
+    for (const d of DIRECTIONS) {
+      const share = axis[d] ?? (d === 'shrink' && r.axes[i].shrink === r.axes[i].grow ? axis.grow : null);
+      if (share) checkArray(`uvShares[${i}].${d}`, share, 2, n);
+      out[d] = share ?? null;
+    }
+    if (axis.grow && r.axes[i].deepFrom !== null && !out.deep) {
+      throw new ResizeError(`the ${AXES[i]} axis shrinks in two stages: pass its deep UV shares (uvShares[${i}].deep)`);
+    }
+    return out;
+  });
+}
+
+/**
+ * The UV share arrays of a primitive, from its attributes by the recipe's names.
+ *
+ * @param {object} attributes  name -> flat array (glTF names, or three's lower-case ones).
+ * @param {object} recipe
+ * @returns {Array<object|null>|null}  per axis {grow, shrink, deep}, for `uvShares`; null when
+ *   the recipe carries no texture correction.
+ */
+export function uvSharesOf(attributes, recipe) {
+  const r = parseRecipe(recipe);
+  const names = r.uv && r.uv.attributes;
+  if (!names || Array.isArray(names)) return null;
+  const get = (name) => attributes[name] ?? attributes[name.toLowerCase()] ?? null;
+  return AXES.map((axis) => {
+    const entry = names[axis];
+    if (!entry) return null;
+    const out = {};
+    for (const d of DIRECTIONS) out[d] = entry[d] ? get(entry[d]) : null;
+    return out.grow ? out : null;
+  });
+}
+
+// Per vertex and axis: 1 where the vertex evaluates the map at its own coordinate (not at a
+// rigid part's sample point), so its normal turns with the slope there; 0 for rigid parts.
+function ownCoordinate(positions, r, sample) {
   const n = positions.length / 3;
-  const flags = new Uint8Array(3 * n);
+  const flags = new Uint8Array(3 * n).fill(1);
+  if (!sample) return flags;
   const f = r.frame;
   for (let k = 0; k < n; k++) {
     const o = 3 * k;
     const p = [positions[o], positions[o + 1], positions[o + 2]];
     const q = f ? f.map((row) => row[0] * p[0] + row[1] * p[1] + row[2] * p[2]) : p;
     for (let i = 0; i < 3; i++) {
-      if (sample && Math.abs(sample[o + i] - q[i]) > 1e-6 * Math.max(r.axes[i].extent, 1)) continue;
-      flags[o + i] = r.axes[i].slabs.some(([lo, hi]) => q[i] > lo && q[i] < hi) ? 1 : 0;
+      if (Math.abs(sample[o + i] - q[i]) > 1e-6 * Math.max(r.axes[i].extent, 1)) flags[o + i] = 0;
     }
   }
   return flags;
 }
 
 // n' ~ J^-T n with J = diag(slope) in the frame: divide each frame component by its slope.
-function turnNormals(normals, inside, inverseSlope, f, out) {
+function turnNormals(normals, slopes, f, out) {
   const n = normals.length / 3;
   for (let k = 0; k < n; k++) {
     const o = 3 * k;
@@ -473,9 +580,9 @@ function turnNormals(normals, inside, inverseSlope, f, out) {
       const z = f[2][0] * a + f[2][1] * b + f[2][2] * c;
       a = x; b = y; c = z;
     }
-    if (!inside || inside[o]) a *= inverseSlope[0];
-    if (!inside || inside[o + 1]) b *= inverseSlope[1];
-    if (!inside || inside[o + 2]) c *= inverseSlope[2];
+    if (slopes[0]) a /= slopes[0][k];
+    if (slopes[1]) b /= slopes[1][k];
+    if (slopes[2]) c /= slopes[2][k];
     if (f) {
       const x = a * f[0][0] + b * f[1][0] + c * f[2][0];
       const y = a * f[0][1] + b * f[1][1] + c * f[2][1];
@@ -489,7 +596,7 @@ function turnNormals(normals, inside, inverseSlope, f, out) {
 }
 
 /**
- * Resize positions to new extents, stretching only the active slabs.
+ * Resize positions to new extents, stretching only the active runs.
  *
  * @param {Float32Array|number[]} positions  x, y, z per vertex, in the file's space.
  * @param {object} recipe  the GLB's `extras.sar`.
@@ -500,86 +607,58 @@ function turnNormals(normals, inside, inverseSlope, f, out) {
  */
 export function resizePositions(positions, recipe, size, { anchor = 'min', sample = null, out = null } = {}) {
   const r = parseRecipe(recipe);
-  const { stretch, anchorStretch: a } = axisMaps(r, size, { anchor });
-  const n = checkArray('positions', positions, 3);
-  if (r.sample && !sample) {
-    throw new ResizeError(`this model moves small parts rigidly: pass its ${r.sample} vertex attribute as {sample}`);
-  }
-  if (sample) checkArray('sample', sample, 3, n);
+  const maps = axisMaps(r, size, { anchor });
+  const points = evaluationPoints(positions, r, sample);
+  const n = points.length / 3;
   out = out ?? new Float32Array(3 * n);
   const f = r.frame;
-  const axes = r.axes;
   for (let k = 0; k < n; k++) {
     const o = 3 * k;
-    const px = positions[o]; const py = positions[o + 1]; const pz = positions[o + 2];
-    let x = px; let y = py; let z = pz;
-    if (sample) {
-      x = sample[o]; y = sample[o + 1]; z = sample[o + 2];
-    } else if (f) {
-      x = f[0][0] * px + f[0][1] * py + f[0][2] * pz;
-      y = f[1][0] * px + f[1][1] * py + f[1][2] * pz;
-      z = f[2][0] * px + f[2][1] * py + f[2][2] * pz;
-    }
-    const dx = stretch[0] * (stretchCoordinate(axes[0], x) - a[0]);
-    const dy = stretch[1] * (stretchCoordinate(axes[1], y) - a[1]);
-    const dz = stretch[2] * (stretchCoordinate(axes[2], z) - a[2]);
+    const d = [0, 1, 2].map((i) => (maps.terms[i].length ? displacement(r.axes[i], maps, i, points[o + i]) : 0));
     if (f) {
-      out[o] = px + (dx * f[0][0] + dy * f[1][0] + dz * f[2][0]);
-      out[o + 1] = py + (dx * f[0][1] + dy * f[1][1] + dz * f[2][1]);
-      out[o + 2] = pz + (dx * f[0][2] + dy * f[1][2] + dz * f[2][2]);
+      out[o] = positions[o] + (d[0] * f[0][0] + d[1] * f[1][0] + d[2] * f[2][0]);
+      out[o + 1] = positions[o + 1] + (d[0] * f[0][1] + d[1] * f[1][1] + d[2] * f[2][1]);
+      out[o + 2] = positions[o + 2] + (d[0] * f[0][2] + d[1] * f[1][2] + d[2] * f[2][2]);
     } else {
-      out[o] = px + dx; out[o + 1] = py + dy; out[o + 2] = pz + dz;
+      out[o] = positions[o] + d[0]; out[o + 1] = positions[o + 1] + d[1]; out[o + 2] = positions[o + 2] + d[2];
     }
   }
   return out;
 }
 
 /**
- * Correct texture coordinates for a resize: uv + sum over axes of rate * displacement, so a
- * stretched face lets its texture repeat instead of smearing.
+ * Correct texture coordinates for a resize: uv + sum over the axes' terms [c, d] of
+ * c * share_d, so a stretched face lets its texture repeat instead of smearing.
  *
  * @param {Float32Array} uvs  u, v per vertex (glTF's convention, as in the file).
- * @param {Array<Float32Array|null>} rates  [_SAR_UVRATE_X, _Y, _Z], two numbers per vertex.
- * @param {Float32Array} before  positions before the resize.
- * @param {Float32Array} after  positions after it (from resizePositions).
- * @param {{frame?: number[][], out?: Float32Array}} options  the recipe's `frame` when it has one
- *   (pass the recipe as `{recipe}` instead to take it from there).
+ * @param {Array<object|null>} uvShares  per axis {grow, shrink, deep} (see `uvSharesOf`).
+ * @param {object} recipe
+ * @param {Array<number|null>} size  target extents [x, y, z].
+ * @param {{anchor?: string|string[], out?: Float32Array}} options
  * @returns {Float32Array}
  */
-export function resizeUVs(uvs, rates, before, after, { frame = null, recipe = null, out = null } = {}) {
+export function resizeUVs(uvs, uvShares, recipe, size, { anchor = 'min', out = null } = {}) {
+  const r = parseRecipe(recipe);
   const n = checkArray('uvs', uvs, 2);
-  checkArray('before', before, 3, n);
-  checkArray('after', after, 3, n);
-  const [rx, ry, rz] = ratesOf(rates, n);
-  const f = frame ?? (recipe ? parseRecipe(recipe).frame : null);
+  const shares = sharesOf(uvShares, r, n);
+  const maps = axisMaps(r, size, { anchor });
   out = out ?? new Float32Array(2 * n);
-  for (let k = 0; k < n; k++) {
-    const o = 3 * k;
-    const t = 2 * k;
-    let dx = after[o] - before[o];
-    let dy = after[o + 1] - before[o + 1];
-    let dz = after[o + 2] - before[o + 2];
-    if (f) {
-      const x = f[0][0] * dx + f[0][1] * dy + f[0][2] * dz;
-      const y = f[1][0] * dx + f[1][1] * dy + f[1][2] * dz;
-      const z = f[2][0] * dx + f[2][1] * dy + f[2][2] * dz;
-      dx = x; dy = y; dz = z;
-    }
-    out[t] = uvs[t] + (rx[t] * dx + ry[t] * dy + rz[t] * dz);
-    out[t + 1] = uvs[t + 1] + (rx[t + 1] * dx + ry[t + 1] * dy + rz[t + 1] * dz);
+  out.set(uvs);
+  for (let i = 0; i < 3; i++) {
+    for (const [c, direction] of maps.terms[i]) addUVs(out, shares[i][direction], c);
   }
   return out;
 }
 
 /**
  * Where the map sends a coordinate of one axis (of the analysis frame): f(x) for a size.
- * Used to draw the slabs after a resize.
+ * Used to draw the runs after a resize.
  */
 export function mapCoordinate(recipe, axis, x, size, { anchor = 'min' } = {}) {
   const r = parseRecipe(recipe);
   const i = typeof axis === 'string' ? AXES.indexOf(axis) : axis;
-  const { stretch, anchorStretch } = axisMaps(r, size, { anchor });
-  return x + stretch[i] * (stretchCoordinate(r.axes[i], x) - anchorStretch[i]);
+  const maps = axisMaps(r, size, { anchor });
+  return x + displacement(r.axes[i], maps, i, x);
 }
 
 /** Axis-aligned bounds {lo: [3], hi: [3]} of position arrays (one or several). */

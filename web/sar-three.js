@@ -10,7 +10,7 @@
 // Where the GLB has no `sar` recipe, or a malformed one, `mode: 'sar'` is impossible: the
 // controller says so (`controller.notice`) and resizes by naive scaling instead, never silently.
 
-import { axisMaps, boundsOf, createResizer, parseRecipe, scalePositions } from './sar-runtime.js';
+import { axisMaps, boundsOf, createResizer, parseRecipe, scalePositions, uvSharesOf } from './sar-runtime.js';
 
 const controllers = new WeakMap();
 
@@ -77,9 +77,9 @@ export function prepare(object, { recipe = undefined } = {}) {
         const a = p.mesh.geometry.attributes;
         const sample = parsed.sample ? floatArray(a[parsed.sample.toLowerCase()], `mesh ${JSON.stringify(p.mesh.name)}: ${parsed.sample}`) : null;
         if (parsed.sample && !sample) throw new Error(`mesh ${JSON.stringify(p.mesh.name)} lacks the ${parsed.sample} attribute its recipe names`);
-        const rates = ['_sar_uvrate_x', '_sar_uvrate_y', '_sar_uvrate_z'].map((k) => floatArray(a[k], k) ?? null);
-        p.resizer = createResizer(p.base, parsed, { sample, uvs: p.baseUVs, rates: p.baseUVs ? rates : null,
-          normals: p.baseNormals });
+        const arrays = Object.fromEntries(Object.entries(a).map(([k, v]) => [k, floatArray(v, k)]));
+        const uvShares = p.baseUVs ? uvSharesOf(arrays, parsed) : null;
+        p.resizer = createResizer(p.base, parsed, { sample, uvs: p.baseUVs, uvShares, normals: p.baseNormals });
       }
     } catch (e) {
       error = e;

@@ -359,7 +359,7 @@ def _rigid_solids(axis, ranges):
     """Solid index -> axis coordinate it moves with, for the solids the analysis moves rigidly."""
     if axis.rigid_vertices is None or not len(axis.rigid_vertices):
         return {}
-    centre_of = dict(zip(axis.rigid_vertices.tolist(), axis.rigid_centres.tolist()))
+    centre_of = dict(zip(axis.rigid_vertices.tolist(), axis.rigid_samples.tolist()))
     out = {}
     for j, (start, stop) in enumerate(ranges):
         if stop > start and all(k in centre_of for k in (start, stop - 1)):
@@ -372,7 +372,7 @@ def _fit_axis(axis, faces, vertices, i, bounds):
     exact extent; plus the slabs that hold a non-prism face in their middle."""
     lo, hi = float(bounds[0]), float(bounds[1])
     if not axis.slabs:
-        return dataclasses.replace(axis, lo=lo, hi=hi, fold_low=-1.0, fold_high=np.inf), []
+        return dataclasses.replace(axis, lo=lo, hi=hi, fold_low=-np.inf, fold_high=np.inf), []
     protected = sorted(face_range(face, i) for face in faces if face_kind(face, i) != "side")
     slabs, middles, notes = [], [], list(axis.notes)
     for k, slab in enumerate(axis.slabs):
@@ -401,12 +401,15 @@ def _fit_axis(axis, faces, vertices, i, bounds):
         slabs.append((slab, s_lo, s_hi))
     active = [(s, a, b) for s, a, b in slabs if s.active and b - a > tol.PLANE_MM]
     total = sum(b - a for _, a, b in active)
+    # the clean runs' rule on the fitted ends: a share in proportion to length, shrinking alike
     fitted = tuple(
         dataclasses.replace(s, lo=a, hi=b, active=(s.active and b - a > tol.PLANE_MM),
-                            ratio=(b - a) / total if s.active and b - a > tol.PLANE_MM else 0.0)
+                            ratio=(b - a) / total if s.active and b - a > tol.PLANE_MM else 0.0,
+                            shrink_ratio=None, deep_ratio=0.0)
         for s, a, b in slabs)
     strategy = axis.strategy if active else "none"
-    return dataclasses.replace(axis, lo=lo, hi=hi, slabs=fitted, strategy=strategy, fold_low=-1.0,
+    return dataclasses.replace(axis, lo=lo, hi=hi, slabs=fitted, strategy=strategy, shrink_strategy=strategy,
+                               deep_from=None, deep_strategy=None, fold_low=-np.inf,
                                fold_high=np.inf, notes=tuple(notes)), middles
 
 

@@ -1,11 +1,12 @@
 """The exact resize of a solid: cut at the slab planes, move, extrude, fuse.
 
-Per axis the map is f(x) = x + c * u(x) + offset (see :mod:`SARWorkbench.core.resize`). Outside
-the active slabs u is constant, so a piece there only translates. Inside a slab the piece is a
-prism along the axis, so the prism of its cap face extruded to the new length is the stretched
-piece exactly: planes stay planes, cylinders stay cylinders (a non-uniform scale would turn
-every surface into a B-spline). The pieces are fused back and coplanar faces merged (refine),
-so the result has the source's topology and the exact volume V + sum(c * length * cap area).
+Per axis the map is f(x) = x + delta * (w(x) - w(anchor)) (see :mod:`SARWorkbench.core.resize`).
+Outside the active slabs w is constant, so a piece there only translates. Inside a slab the piece
+is a prism along the axis, so the prism of its cap face extruded to the slab's new length
+(length + delta * its share) is the stretched piece exactly: planes stay planes, cylinders stay
+cylinders (a non-uniform scale would turn every surface into a B-spline). The pieces are fused
+back and coplanar faces merged (refine), so the result has the source's topology and the exact
+volume V + sum(delta * share * cap area).
 """
 
 import numpy as np
@@ -46,11 +47,11 @@ def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
         the input).
     """
     analysis = shape_analysis.analysis
-    stretch, offset = axis_maps(analysis, size, anchor)
+    maps = axis_maps(analysis, size, anchor)
     framed = to_frame(shape, analysis.frame)
     solids = [solid.copy() for solid in solids_of(framed)]
     for i in range(3):
-        if stretch[i] == 0.0 and offset[i] == 0.0:
+        if maps[i].is_identity:
             continue
         axis = analysis.axes[i]
         for middle in shape_analysis.not_prismatic[i]:
@@ -62,10 +63,9 @@ def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
         for j, solid in enumerate(solids):
             centre = shape_analysis.rigid[i].get(j)
             if centre is not None:
-                shift = stretch[i] * _stretch_coordinate(axis, centre) + offset[i]
-                solids[j] = _translated(solid, i, shift)
+                solids[j] = _translated(solid, i, _shift(maps[i], centre))
             else:
-                solids[j] = _map_solid(solid, axis, i, stretch[i], offset[i])
+                solids[j] = _map_solid(solid, maps[i], i)
     result = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
     result = from_frame(result, analysis.frame)
     if not result.isValid():
@@ -83,9 +83,9 @@ def stretch_planes(shape_analysis, i):
     return sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
 
 
-def _stretch_coordinate(axis, x):
-    """The core's stretch coordinate (active slab length below x) of one coordinate."""
-    return float(axis.stretch_coordinate(np.array([x], dtype=np.float64))[0])
+def _shift(axis_map, x):
+    """How far the map moves one coordinate."""
+    return float(axis_map.displacement(np.array([x], dtype=np.float64))[0])
 
 
 def _translated(shape, i, distance):
@@ -95,8 +95,9 @@ def _translated(shape, i, distance):
     return out
 
 
-def _map_solid(solid, axis, i, c, offset):
+def _map_solid(solid, axis_map, i):
     """One solid through the map of axis i: split, move and extrude the pieces, fuse them."""
+    axis = axis_map.axis
     box = solid.BoundBox
     lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
     knots = sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
@@ -108,10 +109,9 @@ def _map_solid(solid, axis, i, c, offset):
         slab = next((s for s in axis.active_slabs
                      if s.lo + tol.PLANE_MM < middle < s.hi - tol.PLANE_MM), None)
         if slab is None:
-            out.append(_translated(piece, i, c * _stretch_coordinate(axis, middle) + offset))
+            out.append(_translated(piece, i, _shift(axis_map, middle)))
         else:
-            shift = c * _stretch_coordinate(axis, slab.lo) + offset
-            out.append(_stretched_prism(piece, axis, i, slab, c, shift))
+            out.append(_stretched_prism(piece, i, slab, axis_map.slab_length(slab), _shift(axis_map, slab.lo)))
     return _fuse(out, axis.name)
 
 
@@ -133,9 +133,9 @@ def _split(solid, i, cuts):
     return pieces
 
 
-def _stretched_prism(piece, axis, i, slab, c, shift):
-    """The piece between a slab's planes, rebuilt at the stretched length by extruding its cap."""
-    name = axis.name
+def _stretched_prism(piece, i, slab, new_length, shift):
+    """The piece between a slab's planes, rebuilt at its new length by extruding its cap."""
+    name = AXES[i]
     caps_lo, caps_hi, bad = [], [], []
     for face in piece.Faces:
         kind = face_kind(face, i)
@@ -167,7 +167,6 @@ def _stretched_prism(piece, axis, i, slab, c, shift):
             f"cannot resize {name} exactly: the piece between {name} = {slab.lo:.6g} and "
             f"{slab.hi:.6g} is not a prism (volume {volume:.6g} mm^3, cap area x length "
             f"{prism_volume:.6g} mm^3)", axis=AXES.index(name))
-    new_length = (1.0 + c) * length
     direction = axis_vector(i) * new_length
     prisms = [face.extrude(direction) for face in caps_lo]
     prism = prisms[0] if len(prisms) == 1 else _fuse(prisms, name)

@@ -105,13 +105,14 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
     bounds = exact_bounds(to_frame(result, analysis.frame))
     after = [float(hi - lo) for lo, hi in zip(bounds[0], bounds[1])]
     before = [float(axis.extent) for axis in analysis.axes]
-    stretch, _ = axis_maps(analysis, size, anchor)
+    maps = axis_maps(analysis, size, anchor)
     axes, changes = {}, []
     for i, axis in enumerate(analysis.axes):
-        axes[AXES[i]] = {"strategy": axis.strategy, "resized": bool(stretch[i]),
+        resized = not maps[i].is_identity
+        axes[AXES[i]] = {"strategy": axis.strategy, "resized": resized,
                          "num_slabs": axis.num_slabs, "num_active_slabs": len(axis.active_slabs),
                          "min_extent": float(max(axis.min_extent, 0.0))}
-        if stretch[i]:
+        if resized:
             changes.append(f"{AXES[i]} {axis.extent:.6g} -> {size[i]:.6g} mm "
                            f"({len(axis.active_slabs)} slab(s))")
     num_solids = len(result.Solids)

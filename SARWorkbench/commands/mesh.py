@@ -2,6 +2,8 @@
 
 import argparse
 import math
+
+import numpy as np
 from pathlib import Path
 
 from .. import io
@@ -72,7 +74,8 @@ def _load_and_analyze(args, status):
     status(f"reading {Path(args.input).name}")
     asset = io.load(args.input)
     status(f"analysing {asset.mesh.num_faces:,} triangles")
-    return asset, analyze(asset.mesh, **analysis_options(args))
+    # the file's objects and nodes are parts too: two of them whose corners meet stay two
+    return asset, analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
 
 
 def run_analyze(args):
@@ -99,20 +102,52 @@ def run_analyze(args):
         print(f"natural frame: turned {rotation_deg(an.frame):.2f} degrees from the file's axes")
     for i, axis in enumerate(an.axes):
         top = "" if math.isinf(axis.max_extent) else f", max {_fmt(axis.max_extent, unit)}"
-        print(f"\n{names[i]} ({axis.name}): {_fmt(axis.extent, unit)}, min {_fmt(axis.min_extent, unit)}{top}"
-              f"  strategy {axis.strategy}, epsilon {axis.epsilon:g}")
-        if axis.distortion_deg:
-            print(f"  distortion at {an.parameters['reference_growth']:g}x: {axis.distortion_deg:.2f} deg mean, "
-                  f"{axis.max_distortion_deg:.2f} deg max normal change")
-        print(f"  {len(axis.protected)} protected range(s), {axis.num_slabs} slab(s):")
-        for k, slab in enumerate(axis.slabs):
-            state = "active" if slab.active else "short, keeps its size"
+        print(f"\n{names[i]} ({axis.name}): {_fmt(axis.extent, unit)}, min {_fmt(axis.min_extent, unit)}{top}")
+        print(f"  grows by: {axis.strategy}; shrinks by: {axis.shrink_strategy}"
+              + (f", then {axis.deep_strategy} beyond {_fmt(axis.extent + axis.deep_from, unit)}"
+                 if axis.deep_from is not None else "")
+              + (" (mirror-symmetric)" if axis.symmetric else ""))
+        if axis.distortion_deg or axis.shrink_distortion_deg:
+            print(f"  predicted mean normal change: {axis.distortion_deg:.2f} deg at "
+                  f"{an.parameters['reference_growth']:g}x, {axis.shrink_distortion_deg:.2f} deg at "
+                  f"{an.parameters['reference_shrink']:g}x")
+        if axis.can_resize:
+            print(f"  where it stretches  |{density_strip(axis)}|  (denser = takes more of a growth)")
+        print(f"  {len(axis.protected)} protected range(s), {axis.num_slabs} run(s):")
+        shown = axis.slabs if len(axis.slabs) <= RUNS_SHOWN else axis.slabs[:RUNS_SHOWN]
+        for k, slab in enumerate(shown):
+            if slab.active:
+                state = f"{slab.kind}, grow {slab.ratio:5.3f}"
+                if abs(slab.shrink_share - slab.ratio) > 1e-9 or slab.deep_ratio:
+                    state += f", shrink {slab.shrink_share:5.3f}"
+                if slab.deep_ratio:
+                    state += f", deep {slab.deep_ratio:5.3f}"
+            else:
+                state = "short, keeps its size"
             hand = ", by hand" if slab.manual else ""
-            print(f"    {k:2d}  {slab.lo:12.4f} .. {slab.hi:<12.4f} length {slab.length:10.4f}  "
-                  f"ratio {slab.ratio:5.3f}  {state}{hand}")
+            print(f"    {k:3d}  {slab.lo:12.4f} .. {slab.hi:<12.4f} length {slab.length:10.4f}  {state}{hand}")
+        if len(axis.slabs) > RUNS_SHOWN:
+            print(f"    ... {len(axis.slabs) - RUNS_SHOWN} more run(s): --json lists them all")
         for note in axis.notes:
             print(f"  note: {note}")
     return 0
+
+
+#: Runs listed per axis in the text output (a graded distribution can hold a hundred).
+RUNS_SHOWN = 12
+
+#: Characters of the stretch strip, from none to the densest.
+STRIP_LEVELS = " .:-=+*#"
+
+
+def density_strip(axis, width=48, direction="grow"):
+    """A line of characters along the axis: how much of a change each stretch of it takes."""
+    edges = np.linspace(axis.lo, axis.hi, width + 1)
+    share = np.diff(axis.share_coordinate(edges, direction))
+    if not share.max() > 0:
+        return " " * width
+    level = np.ceil(share / share.max() * (len(STRIP_LEVELS) - 1)).astype(int)
+    return "".join(STRIP_LEVELS[k] for k in level)
 
 
 def run_resize(args):

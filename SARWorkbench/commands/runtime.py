@@ -42,7 +42,7 @@ def run_export_runtime(args):
         status(f"reading {Path(args.input).name}")
         asset = io.load(args.input)
         status(f"analysing {asset.mesh.num_faces:,} triangles")
-        an = analyze(asset.mesh, **analysis_options(args))
+        an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
         status(f"writing {output.name}")
         data, layout = export_runtime(asset, an, up=args.up, uv=args.uv)
         io.atomic_write(output, data)
@@ -52,7 +52,7 @@ def run_export_runtime(args):
     if args.json:
         print_json({"input": str(args.input), "output": str(output), "bytes": len(data),
                     "num_parts": len(layout), "num_textured_parts": sum(e["textured"] for e in layout),
-                    "num_parts_with_uv_rates": sum(e["uv_rates"] for e in layout),
+                    "num_parts_with_uv_shares": sum(e["uv_shares"] for e in layout),
                     "sizes": {names[i]: a for i, a in enumerate(("x", "y", "z"))},
                     "recipe": recipe, "warnings": asset.warnings})
         return 0
@@ -62,6 +62,6 @@ def run_export_runtime(args):
         print(f"{names[i]:6s} {axis.extent:.6g} {unit}".rstrip() +
               f", min {axis.min_extent:.6g}, {len(axis.active_slabs)} active slab(s), strategy {axis.strategy}")
     extra = " (rigid parts carried in _SAR_SAMPLE)" if "sample" in recipe else ""
-    with_rates = sum(e["uv_rates"] for e in layout)
-    print(f"wrote {output}  ({len(data):,} bytes, {len(layout)} part(s), {with_rates} with UV rates){extra}")
+    with_shares = sum(e["uv_shares"] for e in layout)
+    print(f"wrote {output}  ({len(data):,} bytes, {len(layout)} part(s), {with_shares} with UV shares){extra}")
     return 0

@@ -470,44 +470,30 @@ class _Cache:
 
 
 def slab_line(k, slab, switched_off):
-    state = (f"stretches {slab.ratio:.0%}" if slab.active
-             else "switched off" if switched_off else "short run, keeps its size")
+    if slab.active:
+        shrink = "" if abs(slab.shrink_share - slab.ratio) <= 1e-9 else f", {slab.shrink_share:.0%} of a shrink"
+        state = f"{slab.kind}, takes {slab.ratio:.0%} of a growth{shrink}"
+    else:
+        state = "switched off" if switched_off else "short run, keeps its size"
     return f"{k}: {slab.lo:.6g} .. {slab.hi:.6g} mm, {state}"
 
 
-def axis_map(axis, stretch, offset, x):
-    """Where one axis' map takes coordinates: x + stretch * u(x) + offset, with u the core's
-    stretch coordinate (:meth:`SARWorkbench.core.AxisAnalysis.stretch_coordinate`).
-
-    Parameters
-    ----------
-    axis : AxisAnalysis
-    stretch, offset : float
-        The map's s - 1 and offset (:func:`SARWorkbench.core.resize.axis_maps`).
-    x : float or (n,) float
-    """
-    x = np.asarray(x, dtype=np.float64)
-    flat = x.reshape(-1)
-    out = flat + stretch * axis.stretch_coordinate(flat) + offset
-    return float(out[0]) if x.ndim == 0 else out.reshape(x.shape)
-
-
-def mapped_bounds(axes, stretch, offset, bounds):
-    """(2, 3) float: a box's corners through the per-axis maps."""
+def mapped_bounds(maps, bounds):
+    """(2, 3) float: a box's corners through the per-axis maps
+    (:func:`SARWorkbench.core.axis_maps`)."""
     out = np.array(bounds, dtype=np.float64)
-    for i, axis in enumerate(axes):
-        out[:, i] = axis_map(axis, stretch[i], offset[i], out[:, i])
+    for i, axis_map in enumerate(maps):
+        out[:, i] = axis_map(out[:, i])
     return out
 
 
-def slab_boxes(axes, stretch, offset, bounds, disabled=None, margin_share=0.03):
+def slab_boxes(maps, bounds, disabled=None, margin_share=0.03):
     """Boxes around each slab of the resized result, for display.
 
     Parameters
     ----------
-    axes : sequence of 3 AxisAnalysis
-    stretch, offset : (3,) float
-        The maps' s - 1 and offset (:func:`SARWorkbench.core.resize.axis_maps`).
+    maps : sequence of 3 AxisMap
+        The per-axis maps of the result (:func:`SARWorkbench.core.axis_maps`).
     bounds : (2, 3) float
         The result's bounding box, which each box surrounds across its axis.
     disabled : dict of str to list of int, optional
@@ -524,11 +510,12 @@ def slab_boxes(axes, stretch, offset, bounds, disabled=None, margin_share=0.03):
     lo, hi = np.asarray(bounds[0], float), np.asarray(bounds[1], float)
     margin = margin_share * float(np.linalg.norm(hi - lo))
     corners, flags = [], []
-    for i, axis in enumerate(axes):
+    for i, axis_map in enumerate(maps):
+        axis = axis_map.axis
         off = set((disabled or {}).get(axis.name, ()))
         for k, slab in enumerate(axis.slabs):
             a, b = lo - margin, hi + margin
-            a[i], b[i] = axis_map(axis, stretch[i], offset[i], [slab.lo, slab.hi])
+            a[i], b[i] = axis_map(np.array([slab.lo, slab.hi]))
             corners.append((tuple(map(float, a)), tuple(map(float, b))))
             state = SLAB_ACTIVE if slab.active else SLAB_OFF if k in off else SLAB_SHORT
             flags.append(i * 4 + state)
@@ -576,13 +563,16 @@ def frame_bounds(points, frame):
     return np.array([points.min(axis=0), points.max(axis=0)])
 
 
-def status_line(sizes, axes, stretch):
+def status_line(sizes, maps):
     parts = []
+    axes = [m.axis for m in maps]
     sizes = [axis.extent if size is None else size for size, axis in zip(sizes, axes)]
-    for i, axis in enumerate(axes):
-        if stretch[i]:
+    for i, axis_map in enumerate(maps):
+        if not axis_map.is_identity:
+            axis = axis_map.axis
+            strategy = axis.strategy if axis_map.delta > 0 else axis.shrink_strategy
             parts.append(f"{SIZE_NAMES[i].lower()} {axis.extent:.6g} -> {sizes[i]:.6g} "
-                         f"({len(axis.active_slabs)} slab(s) x{1.0 + stretch[i]:.4g})")
+                         f"({len(axis.active_slabs)} slab(s), {strategy})")
     size_text = " x ".join(f"{s:.6g}" for s in sizes)
     return f"OK: {size_text} mm" + (f"; {', '.join(parts)}" if parts else "; source size")
 
@@ -608,20 +598,19 @@ class MeshCache(_Cache):
 
         sizes = self.sizes(obj, sizes)
         anchor = obj.Anchor.lower()
-        stretch, offset = axis_maps(self.analysis, sizes, anchor)
+        maps = axis_maps(self.analysis, sizes, anchor)
         out = resize(self.mesh, self.analysis, sizes, anchor=anchor, uv="off")
         frame = self.analysis.frame
         if frame is None:
             # each axis' map is increasing, so it takes the box's corners to the new box's corners
-            bounds = mapped_bounds(self.axes, stretch, offset, self.template.bounds())
+            bounds = mapped_bounds(maps, self.template.bounds())
             mesh_object = self.template.mesh_object(out.vertices, bounds)
         else:
             bounds = frame_bounds(out.vertices, frame)
             mesh_object = self.template.mesh_object(out.vertices)
-        boxes = slab_boxes(self.axes, stretch, offset, bounds, disabled_slabs(obj.DisabledSlabs))
+        boxes = slab_boxes(maps, bounds, disabled_slabs(obj.DisabledSlabs))
         # the map is a bijection: a watertight source gives a watertight result (DESIGN.md)
-        return _Result(mesh_object, self.watertight, status_line(sizes, self.axes, stretch), boxes,
-                       frame)
+        return _Result(mesh_object, self.watertight, status_line(sizes, maps), boxes, frame)
 
 
 class ShapeCache(_Cache):
@@ -645,7 +634,7 @@ class ShapeCache(_Cache):
 
         sizes = self.sizes(obj, sizes)
         anchor = obj.Anchor.lower()
-        stretch, offset = axis_maps(self.analysis, sizes, anchor)
+        maps = axis_maps(self.analysis, sizes, anchor)
         shape = resize_shape(self.shape, self.shape_analysis, sizes, anchor)
         frame = self.analysis.frame
         if frame is None:
@@ -655,9 +644,8 @@ class ShapeCache(_Cache):
 
             box = to_frame(shape, frame).BoundBox
         bounds = np.array([[box.XMin, box.YMin, box.ZMin], [box.XMax, box.YMax, box.ZMax]])
-        boxes = slab_boxes(self.axes, stretch, offset, bounds, disabled_slabs(obj.DisabledSlabs))
-        return _Result(shape, shape_is_watertight(shape), status_line(sizes, self.axes, stretch),
-                       boxes, frame)
+        boxes = slab_boxes(maps, bounds, disabled_slabs(obj.DisabledSlabs))
+        return _Result(shape, shape_is_watertight(shape), status_line(sizes, maps), boxes, frame)
 
 
 def shape_is_watertight(shape):

@@ -172,12 +172,12 @@ def expected_x_range(variant):
 
     try:
         cache = variant.Proxy.analysis(variant)
-        stretch, offset = axis_maps(cache.analysis, cache.sizes(variant), variant.Anchor.lower())
+        maps = axis_maps(cache.analysis, cache.sizes(variant), variant.Anchor.lower())
     except ResizeError:
         return own_x_range(variant)  # refused: it keeps the result it has
     analysis = cache.analysis
     box = np.array([[a.lo for a in analysis.axes], [a.hi for a in analysis.axes]])
-    box = mapped_bounds(analysis.axes, stretch, offset, box)
+    box = mapped_bounds(maps, box)
     if analysis.frame is None:
         return float(box[0, 0]), float(box[1, 0])
     # the box's corners turned back into the part's own frame

@@ -5,7 +5,7 @@ import { test } from 'node:test';
 
 import {
   axisMaps, boundsOf, createResizer, mapCoordinate, parseRecipe, RecipeError, resizePositions,
-  ResizeError, resizeUVs, scalePositions, sizeNames, stretchCoordinates,
+  ResizeError, resizeUVs, scalePositions, shareCoordinates, sizeNames,
 } from '../sar-runtime.js';
 
 // a bar 0..100 along x with one active slab 20..80; y and z 0..10 without slabs
@@ -90,7 +90,7 @@ test('malformed recipes give a clear error naming the field', () => {
   };
   const cases = [
     [null, /must be an object/],
-    [bad((r) => { r.version = 2; }), /version 2 is not supported/],
+    [bad((r) => { r.version = 3; }), /version 3 is not supported/],
     [bad((r) => { delete r.version; }), /version undefined is not supported/],
     [bad((r) => { r.up = 'x'; }), /up must be "y" or "z"/],
     [bad((r) => { delete r.axes; }), /axes must be an object/],
@@ -98,7 +98,7 @@ test('malformed recipes give a clear error naming the field', () => {
     [bad((r) => { r.axes.x.lo = 'a'; }), /axes\.x\.lo must be a finite number/],
     [bad((r) => { r.axes.x.min_extent = null; }), /axes\.x\.min_extent must be a finite number/],
     [bad((r) => { r.axes.x.slabs = {}; }), /axes\.x\.slabs must be a list/],
-    [bad((r) => { r.axes.x.slabs = [[20]]; }), /axes\.x\.slabs\[0\] must be \[lo, hi, ratio\]/],
+    [bad((r) => { r.axes.x.slabs = [[20]]; }), /axes\.x\.slabs\[0\] must be \[lo, hi, share\]/],
     [bad((r) => { r.axes.x.slabs = [[80, 20, 1]]; }), /hi 20 must be above lo 80/],
     [bad((r) => { r.axes.z.slabs = [[4, 6, 0.5], [2, 5, 0.5]]; }), /overlaps/],
     [bad((r) => { r.axes.x.lo = 200; }), /lo 200 is above hi 100/],
@@ -151,46 +151,39 @@ test('a natural frame: u on frame coordinates, the displacement turned back', ()
 
 test('the resizer matches the one-shot function and writes in place', () => {
   const uvs = Float32Array.from([0, 0, 0.1, 0.5, 0.2, 0.3, 0.5, 1, 0.8, 0, 1, 1]);
-  const rx = new Float32Array(12).fill(0.01);
-  const rates = [rx, null, null];
-  const resizer = createResizer(positions, recipe, { uvs, rates });
+  // a UV share along x: u moves by 0.01 per unit of the change that lies below the vertex
+  const grow = Float32Array.from([0, 0, 0, 0, 0, 0, 0.005, 0, 0.01, 0, 0.01, 0]);
+  const uvShares = [{ grow }, null, null];
+  const resizer = createResizer(positions, recipe, { uvs, uvShares });
   const out = new Float32Array(positions.length);
   const step = resizer.resize([160, null, 20], { anchor: 'center', positions: out });
   assert.equal(step.positions, out);
   close(out, resizePositions(positions, recipe, [160, null, 20], { anchor: 'center' }), 0);
-  close(step.uvs, resizeUVs(uvs, rates, positions, out), 1e-6);
-  // the vertex at x = 50 (u = 30) moves by (s - 1) * 30 - 30 = 0: its texture stays
-  close([step.uvs[6]], [0.5], 1e-6);
-  close([step.uvs[0]], [0 + 0.01 * -30], 1e-6);
+  close(step.uvs, resizeUVs(uvs, uvShares, recipe, [160, null, 20], { anchor: 'center' }), 1e-7);
+  // delta = 60 along x: the vertex at x = 50 (half the slab below it) moves u by 60 * 0.005
+  close([step.uvs[6], step.uvs[0], step.uvs[8]], [0.5 + 0.3, 0, 0.8 + 0.6], 1e-6);
 });
 
-test('resizeUVs adds rate times displacement, per axis', () => {
-  const before = Float32Array.from([0, 0, 0, 1, 1, 1]);
-  const after = Float32Array.from([2, 0, 0, 1, 3, 1]);
+test('resizeUVs adds each term of the change times its share, per axis', () => {
   const uvs = Float32Array.from([0.5, 0.5, 0.25, 0.75]);
-  const rx = Float32Array.from([0.1, 0, 0.1, 0]);
-  const ry = Float32Array.from([0, -0.2, 0, -0.2]);
-  close(resizeUVs(uvs, [rx, ry, null], before, after), [0.7, 0.5, 0.25, 0.35]);
-  assert.throws(() => resizeUVs(uvs, [rx], before, after), /rates must be \[rateX, rateY, rateZ\]/);
-  assert.throws(() => resizeUVs(uvs, [rx, ry, null], before, after.subarray(0, 3)), /after has 3 numbers/);
+  const two = { version: 2, axes: {
+    x: { lo: 0, hi: 10, min_extent: 1, slabs: [[0, 10, 1]], deep_from: -2, deep: [[0, 10, 1]] },
+    y: { lo: 0, hi: 10, min_extent: 1, slabs: [[0, 10, 1]] },
+    z: { lo: 0, hi: 0, min_extent: 0, slabs: [] } } };
+  const x = { grow: Float32Array.from([0.1, 0, 0.1, 0]), deep: Float32Array.from([0, 1, 0, 1]) };
+  const y = { grow: Float32Array.from([0, -0.2, 0, -0.2]) };
+  close(resizeUVs(uvs, [x, y, null], two, [12, 11, null]), [0.7, 0.3, 0.45, 0.55]);
+  // a shrink by 3: 2 in the first stage (x's growth shares serve it), 1 in the second
+  close(resizeUVs(uvs, [x, y, null], two, [7, null, null]), [0.3, -0.5, 0.05, -0.25]);
+  assert.throws(() => resizeUVs(uvs, [x], two, [12, null, null]), /uvShares must be \[x, y, z\]/);
+  assert.throws(() => resizeUVs(uvs, [{ grow: y.grow }, null, null], two, [12, null, null]), /deep UV shares/);
 });
 
-test('resizeUVs turns the displacement into the frame the rates are given in', () => {
-  const c = Math.cos(0.3);
-  const s = Math.sin(0.3);
-  const frame = [[c, s, 0], [-s, c, 0], [0, 0, 1]];
-  const before = Float32Array.from([0, 0, 0]);
-  const after = Float32Array.from([2 * c, 2 * s, 0]); // 2 along the frame's x
-  const rx = Float32Array.from([0.5, 0.25]);
-  const ry = Float32Array.from([1, 1]);
-  close(resizeUVs(Float32Array.from([0, 0]), [rx, ry, null], before, after, { frame }), [1, 0.5], 1e-6);
-  close(resizeUVs(Float32Array.from([0, 0]), [rx, ry, null], before, after, { recipe: { ...recipe, frame } }), [1, 0.5], 1e-6);
-});
-
-test('stretch coordinates and mapped slab ends', () => {
-  const u = stretchCoordinates(positions, recipe);
-  close([u[0], u[3], u[6], u[9], u[12], u[15]], [0, 0, 0, 30, 60, 60]);
-  close([u[2], u[5], u[8], u[11], u[14], u[17]], [0, 0, 1, 2, 5.5, 7.5]);
+test('share coordinates and mapped slab ends', () => {
+  // version 1: every slab's share in proportion to its length, the stored ratio unused
+  const w = shareCoordinates(positions, recipe);
+  close([w[0], w[3], w[6], w[9], w[12], w[15]], [0, 0, 0, 0.5, 1, 1]);
+  close([w[2], w[5], w[8], w[11], w[14], w[17]], [0, 0, 1, 2, 5.5, 7.5].map((v) => v / 7.5));
   assert.equal(mapCoordinate(recipe, 'x', 80, [160, null, null]), 140);
   assert.equal(mapCoordinate(recipe, 0, 80, [160, null, null], { anchor: 'max' }), 80);
 });
@@ -217,7 +210,7 @@ test('parseRecipe accepts what export writes, with added fields, and parsed reci
   assert.equal(parsed.unit, 'cm');
   assert.equal(parseRecipe(parsed), parsed);
   assert.deepEqual(axisMaps(parsed, [160, null, null], { anchor: 'center' }),
-    { stretch: [1, 0, 0], anchorStretch: [30, 0, 0], offset: [-30, 0, 0] });
+    { deltas: [60, 0, 0], terms: [[[60, 'grow']], [], []], anchorShare: [0.5, 0.5, 0.5] });
 });
 
 test('naive scaling scales every axis about its anchor', () => {
@@ -225,6 +218,32 @@ test('naive scaling scales every axis about its anchor', () => {
   assert.deepEqual(bounds, { lo: [0, 0, 0], hi: [100, 10, 10] });
   const out = scalePositions(positions, bounds, [200, null, 5], { anchor: 'max' });
   close([out[0], out[9], out[15], out[2], out[17]], [-100, 0, 100, 5, 10]);
+});
+
+test('version 2: each run takes its share, shrinking its own, a deep shrink in two stages', () => {
+  const two = {
+    version: 2,
+    axes: {
+      // grow: 20..40 takes a quarter, 60..80 three quarters; shrink: only 40..60, then 0..20
+      x: { lo: 0, hi: 100, min_extent: 60, slabs: [[20, 40, 0.25], [60, 80, 0.75]],
+        shrink: [[40, 60, 1]], deep_from: -15, deep: [[0, 20, 1]] },
+      y: { lo: 0, hi: 10, min_extent: 10, slabs: [] },
+      z: { lo: 0, hi: 10, min_extent: 10, slabs: [] },
+    },
+  };
+  const xs = Float32Array.from([0, 0, 0, 20, 0, 0, 40, 0, 0, 60, 0, 0, 80, 0, 0, 100, 0, 0]);
+  const grown = resizePositions(xs, two, [140, null, null]);
+  close([0, 3, 6, 9, 12, 15].map((k) => grown[k]), [0, 20, 50, 70, 120, 140]);
+  const shrunk = resizePositions(xs, two, [90, null, null]);
+  close([0, 3, 6, 9, 12, 15].map((k) => shrunk[k]), [0, 20, 40, 50, 70, 90]);
+  // 30 off: 15 from 40..60 (down to 5), then 15 from 0..20 (down to 5)
+  const deep = resizePositions(xs, two, [70, null, null]);
+  close([0, 3, 6, 9, 12, 15].map((k) => deep[k]), [0, 5, 25, 30, 50, 70]);
+  assert.deepEqual(axisMaps(two, [70, null, null]).terms[0], [[-15, 'shrink'], [-15, 'deep']]);
+  const resizer = createResizer(xs, two);
+  close(resizer.resize([70, null, null]).positions, deep, 1e-5);
+  close(resizer.resize([140, null, null]).positions, grown, 1e-5);
+  assert.throws(() => resizePositions(xs, two, [60, null, null]), /must stay above 60/);
 });
 
 test('normals turn with the slope inside slabs only', () => {

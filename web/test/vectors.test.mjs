@@ -12,7 +12,9 @@ import path from 'node:path';
 import { test } from 'node:test';
 
 import { readGLB } from '../sar-glb.js';
-import { createResizer, resizePositions, resizeUVs, ResizeError } from '../sar-runtime.js';
+import {
+  ResizeError, createResizer, resizePositions, resizeUVs, uvSharesOf,
+} from '../sar-runtime.js';
 
 const folder = process.env.SAR_RUNTIME_VECTORS;
 const report = { models: {}, max_position_error_rel: 0, max_uv_error: 0, max_uv_error_rel: 0, cases: 0, refusals: 0 };
@@ -72,18 +74,17 @@ test('test vectors written by Python', { skip: folder ? false : 'SAR_RUNTIME_VEC
           stats.position = Math.max(stats.position, ep);
           if (!resizers.has(p)) {
             resizers.set(p, createResizer(a.POSITION, glb.recipe, { sample: a._SAR_SAMPLE, uvs: a.TEXCOORD_0,
-              rates: a.TEXCOORD_0 ? [a._SAR_UVRATE_X, a._SAR_UVRATE_Y, a._SAR_UVRATE_Z] : null }));
+              uvShares: a.TEXCOORD_0 ? uvSharesOf(a, glb.recipe) : null }));
           }
           const step = resizers.get(p).resize(c.size, options);
           const er = maxError(step.positions, expected, offset) / scale;
           assert.ok(er <= 1e-5, `${name} ${item.name}: resizer position error ${er} of the extent`);
           if (item.uvs) {
-            assert.ok(a._SAR_UVRATE_X && a._SAR_UVRATE_Y && a._SAR_UVRATE_Z, 'textured primitives carry _SAR_UVRATE_X/Y/Z');
+            assert.ok(a._SAR_UVSHARE_X && a._SAR_UVSHARE_Y && a._SAR_UVSHARE_Z, 'textured primitives carry _SAR_UVSHARE_X/Y/Z');
             const [uvOffset, uvCount] = item.uvs;
             let uvScale = 1;
             for (let k = uvOffset; k < uvOffset + uvCount; k++) uvScale = Math.max(uvScale, Math.abs(expected[k]));
-            const uvs = resizeUVs(a.TEXCOORD_0, [a._SAR_UVRATE_X, a._SAR_UVRATE_Y, a._SAR_UVRATE_Z], a.POSITION, resized,
-              { recipe: glb.recipe });
+            const uvs = resizeUVs(a.TEXCOORD_0, uvSharesOf(a, glb.recipe), glb.recipe, c.size, options);
             const eu = maxError(uvs, expected, uvOffset);
             const eu2 = maxError(step.uvs, expected, uvOffset);
             assert.ok(eu <= 1e-6 * uvScale, `${name} ${item.name}: uv error ${eu} (uv magnitude ${uvScale})`);

@@ -181,14 +181,14 @@ class ResizeTaskPanel:
             override[SIZE_NAMES.index(name)] = value
             sizes = cache.sizes(self.obj, override)
             anchor = self.obj.Anchor.lower()
-            stretch, offset = axis_maps(cache.analysis, sizes, anchor)
+            maps = axis_maps(cache.analysis, sizes, anchor)
             mesh = cache.analysis.mesh
             moved = resize(mesh, cache.analysis, sizes, anchor=anchor, uv="off").vertices
         except ResizeError:
             return False
-        bounds = mapped_bounds(cache.axes, stretch, offset,
+        bounds = mapped_bounds(maps,
                                frame_bounds(mesh.vertices, cache.analysis.frame))
-        corners, flags = slab_boxes(cache.axes, stretch, offset, bounds,
+        corners, flags = slab_boxes(maps, bounds,
                                     disabled_slabs(self.obj.DisabledSlabs))
         vobj.Proxy.show_preview(vobj, moved, mesh.faces,
                                 [FreeCAD.Vector(*p) for pair in corners for p in pair], flags)
