@@ -1,9 +1,16 @@
 """Coverage on real furniture: which (model, axis) pairs grow to 1.5x cleanly.
 
-Clean means: exact target extent, every triangle with |n . axis| > 0.1 keeps its edge lengths
-along the axis, and the area-weighted mean normal change stays under 1 degree. Three rules:
-the paper's (short_run=0, no fallbacks, no fold check), ours (the product's defaults), and ours
-with the opt-in natural frame (sizes then measured in that frame).
+Clean (strict) means: exact target extent, every triangle with |n . axis| > 0.1 keeps its edge
+lengths along the axis, and the area-weighted mean normal change stays under 1 degree. Three
+rules: the paper's (short_run=0, no fallbacks, no fold check), ours (the product's defaults),
+and ours with the opt-in natural frame (sizes then measured in that frame).
+
+The strict reading counts a sliver stretched 50-fold as clean and a cushion widened by a hair
+of curvature as not: for ours it is joined by *looks right*: exact, under 1 degree, and none of
+the flags of :mod:`scripts.looks_right` (a gap opening, a small part stretched, asymmetric on a
+symmetric model, all in the outer fifths, a sliver). Against the previous engine's rows
+(``scripts/data/coverage_baseline.json``), a pair that was clean and looked right must still
+be clean or look right.
 
     python -m scripts.corpus_coverage [--corpus DIR] [--jobs N] [--json OUT]
 """
@@ -36,7 +43,7 @@ def default_corpus():
 
 
 def clean_growth(mesh, analysis, axis, growth=GROWTH):
-    """(clean, reason, distortion_deg) for growing one axis by ``growth``."""
+    """(clean, reason, distortion_deg, resized mesh or None) for growing one axis by ``growth``."""
     from SARWorkbench.core import ResizeError, distortion_report, resize
 
     target = analysis.axes[axis].extent * growth
@@ -45,12 +52,13 @@ def clean_growth(mesh, analysis, axis, growth=GROWTH):
     try:
         out = resize(mesh, analysis, size)
     except ResizeError as error:
-        return False, "refused: " + str(error).split(":")[0], None
+        return False, "refused: " + str(error).split(":")[0], None, None
     if analysis.frame is not None:
         # sizes are in the natural frame: measure there
         from SARWorkbench.core import Mesh
         mesh = Mesh(analysis.frame_vertices(mesh.vertices), mesh.faces)
         out = Mesh(analysis.frame_vertices(out.vertices), out.faces)
+    resized = out
     report = distortion_report(mesh, out)
     name = "xyz"[axis]
     exact = abs(report["extents_after"][axis] - target) <= 1e-6 * target
@@ -58,7 +66,7 @@ def clean_growth(mesh, analysis, axis, growth=GROWTH):
     smooth = report["normal_change_deg"] < 1.0
     reason = "clean" if exact and rigid and smooth else (
         "extent" if not exact else "rigid" if not rigid else "distortion")
-    return reason == "clean", reason, report["normal_change_deg"]
+    return reason == "clean", reason, report["normal_change_deg"], resized
 
 
 def naive_distortion(mesh, growth=GROWTH):
@@ -85,16 +93,27 @@ def evaluate(model_path):
     except Exception as error:  # a load failure is a finding, not a crash of the survey
         return [{"model": str(model_path), "error": f"{type(error).__name__}: {error}"}]
     naive = naive_distortion(asset.mesh)
+    from scripts.looks_right import flags_for, is_mirror_symmetric, part_labels
+
+    labels, count = part_labels(asset.mesh)
     for rule, options in RULES.items():
-        an = analyze(asset.mesh, **options)
+        an = analyze(asset.mesh, groups=asset.part_masks(), **options)
         for axis in range(3):
-            clean, reason, distortion = clean_growth(asset.mesh, an, axis)
+            clean, reason, distortion, out = clean_growth(asset.mesh, an, axis)
             a = an.axes[axis]
             share = a.active_length / a.extent if a.extent > 0 else 0.0
-            rows.append({"model": str(model_path), "rule": rule, "axis": "xyz"[axis],
-                         "strategy": a.strategy, "clean": clean, "reason": reason,
-                         "active_share": share,
-                         "distortion_deg": distortion, "naive_distortion_deg": naive[axis]})
+            row = {"model": str(model_path), "rule": rule, "axis": "xyz"[axis],
+                   "strategy": a.strategy, "clean": clean, "reason": reason,
+                   "active_share": share,
+                   "distortion_deg": distortion, "naive_distortion_deg": naive[axis]}
+            if rule == "ours":
+                flags = ["refused"] if out is None else flags_for(
+                    asset.mesh, out, axis, a.extent * GROWTH, labels, count,
+                    a.extent > 0 and is_mirror_symmetric(asset.mesh, axis))[0]
+                row["flags"] = flags
+                row["looks_right"] = (not flags and distortion is not None and distortion < 1.0
+                                      and reason not in ("extent",))
+            rows.append(row)
     for row in rows:
         row["seconds"] = time.perf_counter() - started
     return rows
@@ -132,6 +151,9 @@ def summarise(rows):
             broad = row["clean"] and row["active_share"] >= THIN_STRETCH
             table[row["category"]]["ours_broad"].append(broad)
             table["All"]["ours_broad"].append(broad)
+            good = row["clean"] or row.get("looks_right", False)
+            table[row["category"]]["ours_clean_or_right"].append(good)
+            table["All"]["ours_clean_or_right"].append(good)
     summary = {}
     for category in sorted(table, key=lambda c: (c == "All", c)):
         rules = table[category]
@@ -143,16 +165,39 @@ def summarise(rows):
 
 def markdown(summary):
     lines = ["| category | pairs | paper's rule | ours | ours, natural frame (opt-in) | "
-             f"ours, at least {THIN_STRETCH:.0%} of the axis stretching |",
-             "|---|---:|---:|---:|---:|---:|"]
+             f"ours, at least {THIN_STRETCH:.0%} of the axis stretching | ours, clean or looks right |",
+             "|---|---:|---:|---:|---:|---:|---:|"]
     for category, row in summary["categories"].items():
         name = f"**{category}**" if category == "All" else category
         lines.append(f"| {name} | {row['pairs']} | {row['paper']:.1%} | {row['ours']:.1%} | "
-                     f"{row['ours_natural_frame']:.1%} | {row['ours_broad']:.1%} |")
+                     f"{row['ours_natural_frame']:.1%} | {row['ours_broad']:.1%} | "
+                     f"{row['ours_clean_or_right']:.1%} |")
     used = ", ".join(f"{k} {v}" for k, v in sorted(summary["strategies"].items(), key=lambda kv: -kv[1]))
     lines.append("")
     lines.append(f"Strategies ours used per (model, axis) pair: {used}.")
+    if "worse" in summary:
+        worse = summary["worse"]
+        lines.append("")
+        lines.append(f"Pairs the previous engine grew cleanly and that looked right, now neither clean nor "
+                     f"looking right: {len(worse)}"
+                     + ("" if not worse else " (" + "; ".join(f"{w['model']} {w['axis']}" for w in worse) + ")") + ".")
     return "\n".join(lines)
+
+
+def compare(rows, baseline_rows):
+    """Pairs (rule ours) clean and looking right in the baseline, now neither clean nor right."""
+    def key(r):
+        return Path(r["model"]).name, r["axis"]
+
+    before = {key(r): r for r in baseline_rows if r.get("rule") == "ours"}
+    worse = []
+    for row in rows:
+        if row.get("rule") != "ours" or "error" in row:
+            continue
+        old = before.get(key(row))
+        if old and old["clean"] and old.get("looks_right") and not (row["clean"] or row["looks_right"]):
+            worse.append({"model": key(row)[0], "axis": row["axis"], "flags": row["flags"], "reason": row["reason"]})
+    return worse
 
 
 def main(argv=None):
@@ -171,6 +216,9 @@ def main(argv=None):
         task = bar.add_task("models", total=None)
         rows = survey(args.corpus, args.jobs, lambda k, n: bar.update(task, completed=k, total=n))
     summary = summarise(rows)
+    baseline = ROOT / "scripts" / "data" / "coverage_baseline.json"
+    if baseline.exists():
+        summary["worse"] = compare(rows, json.loads(baseline.read_text())["rows"])
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps({"summary": summary, "rows": rows}, indent=1))
     print(markdown(summary))

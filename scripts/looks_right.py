@@ -1,0 +1,474 @@
+"""Does a resize look right? Flags for the furniture people resize, measured on the real corpus.
+
+A resize of one axis is flagged (DESIGN.md, "Looks right") when it is
+
+- ``refused``: the engine raised ResizeError;
+- ``inexact``: the extent along the axis misses the target, or another axis changed;
+- ``gap``: two parts whose boxes touched before no longer touch along the axis;
+- ``small-part``: a part under 15% of the axis changed its extent along it by more than 1%;
+- ``asymmetric``: on a mirror-symmetric model, more than 75% of the stretch lies on one side of
+  the middle;
+- ``outer-fifths``: more than 90% of the stretch lies in the outer fifths (both ends together);
+- ``sliver``: under 2% of the axis does the stretching.
+
+Everything is measured on the meshes before and after, so it judges any resize (ours, the
+previous engine's, naive scaling) the same way. Parts are connected components after welding
+vertices that share a position, of at least 8 triangles (``MIN_PART_TRIANGLES``): a loose
+triangle or a stray quad is debris on a surface, not a part anyone sees stretch. The stretch is
+read off the vertices' displacements along the axis: D(x) sampled on a grid of bins, so shares
+and the stretched length need no knowledge of the engine.
+
+    python -m scripts.looks_right [--corpus DIR] [--jobs N] [--sheet PNG] [--json OUT]
+"""
+
+import argparse
+import csv
+import json
+import multiprocessing
+import re
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+
+#: The kinds of furniture people resize, from the catalogue name (first match wins).
+KINDS = (("sofa", r"\b(sofa|couch)\b"), ("bench", r"\bbench\b"), ("desk", r"\bdesk\b"),
+         ("table", r"\btables?\b"), ("bed", r"\bbed\b"),
+         ("cabinet", r"\b(cabinet|cupboard|wardrobe|shelves|bookcase)\b"))
+
+#: The growths tried, along the width (x of the catalogue frame).
+SCALES = (1.3, 0.8)
+
+FLAGS = ("refused", "inexact", "gap", "small-part", "asymmetric", "outer-fifths", "sliver")
+
+#: A part counts as small along an axis under this share of the axis (DESIGN.md).
+SMALL_PART = 0.15
+#: ... and as stretched when its extent along the axis changed by more than this share.
+SMALL_PART_CHANGE = 0.01
+#: Boxes touch when they overlap or lie closer than this share of the model's largest extent.
+TOUCH = 1e-4
+#: Mirror symmetry: a reflected surface sample lands on the surface within this share of the
+#: largest extent, and at least SYMMETRIC_SHARE of them must.
+MIRROR_DISTANCE = 0.005
+SYMMETRIC_SHARE = 0.95
+MIRROR_SAMPLES = 20000
+#: More than this share of the stretch on one side of a symmetric model's middle is asymmetric.
+ONE_SIDE = 0.75
+#: More than this share of the stretch within the outer fifths flags the resize.
+OUTER = 0.9
+#: Under this share of the axis stretching is a sliver.
+SLIVER = 0.02
+#: Bins of the displacement profile along the axis.
+BINS = 400
+#: Extents match their target to this share.
+EXACT = 1e-6
+#: Components with fewer triangles are debris, not parts (the engine's own rule, tol.MIN_PART_TRIANGLES).
+MIN_PART_TRIANGLES = 8
+
+
+def kind_of(name):
+    """The resizable kind of a catalogue name ("sofa", "bed", ...), or None."""
+    text = name.lower()
+    return next((kind for kind, pattern in KINDS if re.search(pattern, text)), None)
+
+
+def corpus_models(corpus):
+    """(path, name, kind) of the resizable models in the corpus' index.csv."""
+    out = []
+    for row in csv.DictReader(open(Path(corpus) / "index.csv", newline="")):
+        kind = kind_of(row["name"])
+        if kind:
+            out.append((Path(corpus) / row["model"], row["name"], kind))
+    return out
+
+
+def catalogue_rotations(corpus):
+    """model path (as index.csv writes it) -> (3, 3) rotation from the file into the catalogue's
+    frame (Sweet Home 3D's ``modelRotation``); models without one are absent."""
+    props = Path(corpus) / "PluginFurnitureCatalog.properties"
+    if not props.exists():
+        return {}
+    models, rotations = {}, {}
+    for line in props.read_text(errors="replace").splitlines():
+        match = re.match(r"^(model|modelRotation)#(\d+)=(.*)$", line.strip())
+        if match:
+            (models if match.group(1) == "model" else rotations)[match.group(2)] = match.group(3)
+    out = {}
+    for key, text in rotations.items():
+        if key in models:
+            out[models[key].lstrip("/")] = np.array(text.split(), dtype=np.float64).reshape(3, 3)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# the measures
+
+
+def part_labels(mesh, min_triangles=MIN_PART_TRIANGLES):
+    """(n,) int: the part (connected component after welding, of at least ``min_triangles``) of
+    every vertex, -1 for debris and unused vertices; and the number of parts."""
+    from SARWorkbench.core.components import connected_components, weld
+
+    ids = weld(mesh.vertices)
+    component = connected_components(ids[mesh.faces], int(ids.max()) + 1)[ids]
+    sizes = np.bincount(component[mesh.faces[:, 0]], minlength=int(component.max()) + 1)
+    number = np.full(len(sizes), -1, np.int64)
+    real = sizes >= min_triangles
+    number[real] = np.arange(int(real.sum()))
+    labels = number[component]
+    used = np.zeros(mesh.num_vertices, bool)
+    used[mesh.faces.ravel()] = True
+    labels[~used] = -1
+    return labels, int(real.sum())
+
+
+def part_boxes(vertices, labels, count):
+    """(count, 2, 3) float: each part's bounding box (unused vertices, label -1, skipped)."""
+    keep = labels >= 0
+    lo = np.full((count, 3), np.inf)
+    hi = np.full((count, 3), -np.inf)
+    for i in range(3):
+        np.minimum.at(lo[:, i], labels[keep], vertices[keep, i])
+        np.maximum.at(hi[:, i], labels[keep], vertices[keep, i])
+    return np.stack([lo, hi], axis=1)
+
+
+def touching_pairs(boxes, tolerance):
+    """(p, 2) int: pairs of parts whose boxes overlap or are within tolerance on every axis."""
+    lo, hi = boxes[:, 0], boxes[:, 1]
+    near = np.ones((len(boxes), len(boxes)), bool)
+    for i in range(3):
+        near &= (lo[:, None, i] <= hi[None, :, i] + tolerance) & (lo[None, :, i] <= hi[:, None, i] + tolerance)
+    a, b = np.nonzero(np.triu(near, 1))
+    return np.column_stack([a, b])
+
+
+def is_mirror_symmetric(mesh, axis, samples=MIRROR_SAMPLES, seed=0):
+    """Whether surface samples reflected across the axis' middle land on the surface."""
+    from pipeline.truth import sample_surface, surface_distance
+
+    points = sample_surface(mesh.vertices, mesh.faces, samples, seed=seed)[-samples:]
+    lo, hi = mesh.bounds
+    mirrored = points.copy()
+    mirrored[:, axis] = lo[axis] + hi[axis] - points[:, axis]
+    distance = surface_distance(mirrored, mesh.vertices, mesh.faces)
+    scale = float((hi - lo).max())
+    return float(np.mean(distance <= MIRROR_DISTANCE * scale)) >= SYMMETRIC_SHARE
+
+
+def displacement_profile(before, after, axis, labels=None, bins=BINS):
+    """The displacement along the axis as a function of position, on a grid.
+
+    The stretch is read on the surface that deforms: vertices of parts that only translated
+    (every vertex of the part moved alike along the axis, and the part has some extent along
+    it) ride along, and their displacement is the map's at some other place, so they count
+    only when no vertex deforms at all.
+
+    Returns
+    -------
+    edges : (bins + 1,) float
+        Bin edges along the axis, from the minimum to the maximum (before).
+    shift : (bins + 1,) float
+        Displacement at each edge relative to the minimum's, monotone: the median displacement
+        of the vertices nearest each edge (within half a bin), interpolated where none are.
+    """
+    x = before.vertices[:, axis]
+    d = after.vertices[:, axis] - x
+    used = np.zeros(len(x), bool)
+    used[before.faces.ravel()] = True
+    riding = np.zeros(len(x), bool)
+    if labels is not None:
+        count = int(labels.max()) + 1 if len(labels) else 0
+        member = labels >= 0
+        lo = np.full(count, np.inf)
+        hi = np.full(count, -np.inf)
+        np.minimum.at(lo, labels[member], d[member])
+        np.maximum.at(hi, labels[member], d[member])
+        xlo = np.full(count, np.inf)
+        xhi = np.full(count, -np.inf)
+        np.minimum.at(xlo, labels[member], x[member])
+        np.maximum.at(xhi, labels[member], x[member])
+        scale = float(np.ptp(x[used])) if used.any() else 1.0
+        translated = (hi - lo <= 1e-9 * scale) & (xhi - xlo > 1e-6 * scale)
+        riding[member] = translated[labels[member]]
+    lo_x, hi_x = float(x[used].min()), float(x[used].max())
+    edges = np.linspace(lo_x, hi_x, bins + 1)
+    width = (hi_x - lo_x) / bins
+
+    def medians(pick):
+        slot = np.clip(np.rint((x[pick] - lo_x) / width).astype(np.int64), 0, bins)
+        values = d[pick]
+        order = np.lexsort([values, slot])
+        slot, values = slot[order], values[order]
+        starts = np.searchsorted(slot, np.arange(bins + 1), side="left")
+        stops = np.searchsorted(slot, np.arange(bins + 1), side="right")
+        has = stops > starts
+        median = np.full(bins + 1, np.nan)
+        median[has] = 0.5 * (values[((starts + stops - 1) // 2)[has]] + values[((starts + stops) // 2)[has]])
+        return median
+
+    median = medians(used & ~riding) if (used & ~riding).any() else medians(used)
+    has = ~np.isnan(median)
+    shift = np.interp(edges, edges[has], median[has])
+    shift -= shift[0]
+    total = shift[-1]
+    # monotone in the direction of the change: a stretch has one sign
+    shift = np.maximum.accumulate(shift) if total >= 0 else np.minimum.accumulate(shift)
+    return edges, shift
+
+
+def stretch_figures(edges, shift):
+    """Where the stretch went: left-half share, outer-fifths share, stretched length share."""
+    delta = shift[-1]
+    if delta == 0:
+        return {"left_share": 0.5, "outer_share": 0.0, "stretched_share": 1.0}
+    extent = edges[-1] - edges[0]
+    share = lambda x: float(np.interp(x, edges, shift)) / delta  # noqa: E731
+    fifth = 0.2 * extent
+    outer = share(edges[0] + fifth) + 1.0 - share(edges[-1] - fifth)
+    step = np.diff(shift)
+    width = np.diff(edges)
+    # effective stretched length: delta^2 / integral (f' - 1)^2, the length a uniform stretch
+    # of the same energy would take (the whole axis for naive scaling)
+    energy = float(np.sum(step * step / width))
+    stretched = delta * delta / energy / extent if energy > 0 else 1.0
+    return {"left_share": share(edges[0] + 0.5 * extent), "outer_share": outer,
+            "stretched_share": stretched}
+
+
+def flags_for(before, after, axis, target, labels, count, symmetric):
+    """The flags of one resize (see the module docstring) and the figures behind them."""
+    lo0, hi0 = before.bounds
+    lo1, hi1 = after.bounds
+    extent0, extent1 = hi0 - lo0, hi1 - lo1
+    flags = []
+    others = [i for i in range(3) if i != axis]
+    if (abs(extent1[axis] - target) > EXACT * target
+            or np.any(np.abs(extent1[others] - extent0[others]) > EXACT * np.maximum(extent0[others], 1e-12))):
+        flags.append("inexact")
+    tolerance = TOUCH * float(extent0.max())
+    boxes0 = part_boxes(before.vertices, labels, count)
+    boxes1 = part_boxes(after.vertices, labels, count)
+    pairs = touching_pairs(boxes0, tolerance)
+    gaps = []
+    if len(pairs):
+        a, b = pairs[:, 0], pairs[:, 1]
+        apart = np.maximum(boxes1[a, 0, axis] - boxes1[b, 1, axis], boxes1[b, 0, axis] - boxes1[a, 1, axis])
+        opened = apart > tolerance
+        gaps = pairs[opened].tolist()
+        if opened.any():
+            flags.append("gap")
+    part_extent0 = boxes0[:, 1, axis] - boxes0[:, 0, axis]
+    part_extent1 = boxes1[:, 1, axis] - boxes1[:, 0, axis]
+    small = part_extent0 < SMALL_PART * extent0[axis]
+    changed = np.abs(part_extent1 - part_extent0) > SMALL_PART_CHANGE * np.maximum(part_extent0, 1e-12)
+    stretched_small = np.flatnonzero(small & changed & (part_extent0 > 0)).tolist()
+    if stretched_small:
+        flags.append("small-part")
+    figures = stretch_figures(*displacement_profile(before, after, axis, labels))
+    if symmetric and max(figures["left_share"], 1.0 - figures["left_share"]) > ONE_SIDE:
+        flags.append("asymmetric")
+    if figures["outer_share"] > OUTER:
+        flags.append("outer-fifths")
+    if figures["stretched_share"] < SLIVER:
+        flags.append("sliver")
+    return flags, dict(figures, gaps=gaps[:10], small_parts=stretched_small[:10],
+                       num_small_parts_stretched=len(stretched_small),
+                       extent_after=float(extent1[axis]))
+
+
+# ---------------------------------------------------------------------------------------------
+# the survey
+
+
+def load_catalogue_frame(path, rotation=None):
+    """The model's mesh in its catalogue frame (x width, y height, z depth) and the asset."""
+    from SARWorkbench import io
+
+    asset = io.load(path)
+    mesh = asset.mesh
+    if rotation is not None:
+        mesh = mesh.replace(vertices=mesh.vertices @ np.asarray(rotation).T)
+    return asset, mesh
+
+
+def naive(mesh, axis, target):
+    lo, hi = mesh.bounds
+    scale = np.ones(3)
+    scale[axis] = target / (hi - lo)[axis]
+    return mesh.replace(vertices=lo + (mesh.vertices - lo) * scale)
+
+
+def evaluate(job):
+    """Rows for one model: per scale, the flags of ours and of naive scaling."""
+    path, name, kind, rotation, options = job
+    from SARWorkbench.core import ResizeError, analyze, resize
+
+    started = time.perf_counter()
+    try:
+        asset, mesh = load_catalogue_frame(path, rotation)
+    except Exception as error:  # a load failure is a finding, not a crash of the survey
+        return [{"model": str(path), "name": name, "kind": kind, "error": f"{type(error).__name__}: {error}"}]
+    axis = 0
+    labels, count = part_labels(mesh)
+    symmetric = is_mirror_symmetric(mesh, axis)
+    an = analyze(mesh, groups=asset.part_masks(), **options)  # the file's objects are parts, as in `sar`
+    extent = an.axes[axis].extent
+    rows = []
+    for scale in SCALES:
+        target = extent * scale
+        size = [None] * 3
+        size[axis] = target
+        row = {"model": str(path), "name": name, "kind": kind, "scale": scale, "symmetric": symmetric,
+               "strategy": an.axes[axis].strategy, "num_parts": count}
+        try:
+            out = resize(mesh, an, size)
+        except ResizeError as error:
+            row.update(flags=["refused"], reason=str(error))
+        else:
+            row["flags"], row["figures"] = flags_for(mesh, out, axis, target, labels, count, symmetric)
+        row["naive_flags"], _ = flags_for(mesh, naive(mesh, axis, target), axis, target, labels, count,
+                                          symmetric)
+        rows.append(row)
+    for row in rows:
+        row["seconds"] = time.perf_counter() - started
+    return rows
+
+
+def survey(corpus, jobs=2, options=None, progress=None):
+    """Evaluate every resizable model of the corpus at each scale."""
+    rotations = catalogue_rotations(corpus)
+    models = corpus_models(corpus)
+    work = [(path, name, kind, rotations.get(str(path.relative_to(corpus))), options or {})
+            for path, name, kind in models]
+    rows = []
+    with multiprocessing.get_context("spawn").Pool(jobs) as pool:
+        for k, result in enumerate(pool.imap_unordered(evaluate, work)):
+            rows.extend(result)
+            if progress:
+                progress(k + 1, len(work))
+    rows.sort(key=lambda r: (r["kind"], r["model"], -r.get("scale", 0)))
+    return rows
+
+
+def summarise(rows):
+    """Looks-right shares per scale, overall and for sofas and beds, and counts per flag."""
+    good = [r for r in rows if "error" not in r]
+    out = {"models": len({r["model"] for r in rows}), "errors": [r for r in rows if "error" in r],
+           "scales": {}}
+    for scale in SCALES:
+        at = [r for r in good if r["scale"] == scale]
+        soft = [r for r in at if r["kind"] in ("sofa", "bed")]
+        out["scales"][str(scale)] = {
+            "resizes": len(at),
+            "looks_right": float(np.mean([not r["flags"] for r in at])) if at else 0.0,
+            "sofas_and_beds": float(np.mean([not r["flags"] for r in soft])) if soft else 0.0,
+            "naive_looks_right": float(np.mean([not r["naive_flags"] for r in at])) if at else 0.0,
+            "flags": {f: sum(f in r["flags"] for r in at) for f in FLAGS},
+        }
+    return out
+
+
+def compare(rows, baseline_rows):
+    """Resizes that looked right under the baseline and are flagged now: (model, scale, flags)."""
+    before = {(Path(r["model"]).name, r["scale"]): r["flags"] for r in baseline_rows if "flags" in r}
+    worse = []
+    for row in rows:
+        key = (Path(row["model"]).name, row.get("scale"))
+        if key in before and not before[key] and row.get("flags"):
+            worse.append({"model": key[0], "scale": key[1], "flags": row["flags"]})
+    return worse
+
+
+def markdown(summary, worse=None, baseline=None):
+    lines = ["| width | resizes | looks right | sofas and beds | naive scaling | flags (count) |",
+             "|---|---:|---:|---:|---:|---|"]
+    for scale, s in summary["scales"].items():
+        counts = ", ".join(f"{f} {n}" for f, n in s["flags"].items() if n) or "none"
+        lines.append(f"| x{scale} | {s['resizes']} | {s['looks_right']:.1%} | {s['sofas_and_beds']:.1%} | "
+                     f"{s['naive_looks_right']:.1%} | {counts} |")
+    if baseline is not None:
+        lines.append("")
+        lines.append("Previous engine (" + baseline.get("engine", "baseline") + "): " + ", ".join(
+            f"x{scale} {s['looks_right']:.1%} (sofas and beds {s['sofas_and_beds']:.1%})"
+            for scale, s in baseline["summary"]["scales"].items()) + ".")
+    if worse is not None:
+        lines.append("")
+        lines.append(f"Resizes that looked right with the previous engine and are flagged now: {len(worse)}"
+                     + ("" if not worse else " (" + "; ".join(
+                         f"{w['model']} x{w['scale']}: {', '.join(w['flags'])}" for w in worse) + ")") + ".")
+    return "\n".join(lines)
+
+
+def contact_sheet(rows, path, options=None, only_flagged=True, size=(360, 270)):
+    """Before / ours / naive pictures of every flagged resize, one row each, captioned."""
+    from SARWorkbench.core import ResizeError, analyze, resize
+    from SARWorkbench.render import compose_png, render_png
+
+    rotations = {}
+    images, labels = [], []
+    chosen = [r for r in rows if "flags" in r and (r["flags"] or not only_flagged)]
+    for row in chosen:
+        path_in = Path(row["model"])
+        asset, mesh = load_catalogue_frame(path_in, rotations.get(row["model"]))
+        an = analyze(mesh, groups=asset.part_masks(), **(options or {}))
+        target = an.axes[0].extent * row["scale"]
+        try:
+            ours = resize(mesh, an, (target, None, None))
+        except ResizeError:
+            ours = None
+        bounds = _union_bounds([mesh, naive(mesh, 0, target)])
+        for kind, m in (("before", mesh), ("ours", ours), ("naive", naive(mesh, 0, target))):
+            if m is None:
+                images.append(render_png(mesh, size=size, bounds=bounds, up="y", color=(0.9, 0.6, 0.6)))
+                labels.append(f"{path_in.stem} x{row['scale']}: refused")
+                continue
+            images.append(render_png(asset, size=size, mesh=m, bounds=bounds, up="y"))
+            caption = f"{path_in.stem} x{row['scale']} {kind}"
+            if kind == "ours":
+                caption += ": " + ", ".join(row["flags"])
+            labels.append(caption)
+    if not images:
+        return None
+    return compose_png(images, path, labels=labels, columns=3)
+
+
+def _union_bounds(meshes):
+    boxes = np.array([m.bounds for m in meshes])
+    return np.array([boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)])
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpus" / "sh3d-cc0")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--json", type=Path, default=ROOT / "out" / "evaluation" / "looks_right.json")
+    parser.add_argument("--baseline", type=Path, default=ROOT / "scripts" / "data" / "looks_right_baseline.json",
+                        help="rows of the previous engine to compare with")
+    parser.add_argument("--sheet", type=Path, default=None, help="contact sheet of the flagged resizes (PNG)")
+    args = parser.parse_args(argv)
+    if not (args.corpus / "index.csv").exists():
+        print(f"no corpus at {args.corpus} (index.csv missing); use --corpus DIR", file=sys.stderr)
+        return 2
+    from rich.progress import Progress
+
+    with Progress(transient=True) as bar:
+        task = bar.add_task("models", total=None)
+        rows = survey(args.corpus, args.jobs, progress=lambda k, n: bar.update(task, completed=k, total=n))
+    summary = summarise(rows)
+    baseline = json.loads(args.baseline.read_text()) if args.baseline.exists() else None
+    worse = compare(rows, baseline["rows"]) if baseline else None
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps({"summary": summary, "worse": worse, "rows": rows}, indent=1))
+    print(markdown(summary, worse, baseline))
+    if args.sheet:
+        contact_sheet(rows, args.sheet)
+        print(f"\ncontact sheet of the flagged resizes: {args.sheet}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
