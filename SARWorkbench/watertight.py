@@ -1,12 +1,20 @@
-"""Watertightness checks with manifold3d: what manufacturing export and the catalogue rely on."""
+"""Watertightness checks: what manufacturing export and the catalogue rely on.
+
+A mesh is watertight here when manifold3d accepts it *and* the readers a workshop uses would
+too: trimesh (``is_watertight`` after its default vertex merge) and FreeCAD's Mesh (``isSolid``,
+``hasNonManifolds``) count every edge of every triangle, including the triangles manifold3d
+quietly collapses, and lib3mf refuses a triangle with a repeated corner outright. So the check
+is at least as strict as each of them, and says what each would say where they differ.
+"""
 
 import numpy as np
 
-from .core.components import connected_components, weld
+from .core.components import connected_components
+from .io.topology import edge_use, welded
 
 
 def check_mesh(mesh):
-    """Ask manifold3d whether a mesh is a closed, consistently oriented solid.
+    """Ask manifold3d and count edges whether a mesh is a closed, consistently oriented solid.
 
     Vertices at the same position are welded first: files split them at UV seams and normals,
     which says nothing about whether the surface is closed.
@@ -18,16 +26,19 @@ def check_mesh(mesh):
     Returns
     -------
     dict
-        ``is_watertight`` (bool), ``status`` (manifold3d's word for what is wrong, "NoError" when
-        fine), ``volume`` (cubic units, None unless watertight), ``genus`` (None unless
-        watertight), ``num_parts`` (connected components), ``num_triangles``.
+        ``is_watertight`` (bool: manifold3d accepts it and no edge, corner or duplicate is
+        wrong), ``status`` ("NoError" when fine, else manifold3d's word, or "DegenerateTriangles"
+        / "DuplicateTriangles" where only the edge count finds fault), ``volume`` (cubic units,
+        None unless watertight), ``genus`` (None unless watertight), ``num_parts`` (connected
+        components), ``num_triangles``, ``topology`` (the counts of
+        :func:`SARWorkbench.io.topology.edge_use`), ``manifold3d`` (its status alone) and
+        ``readers`` (what trimesh and FreeCAD would say: ``{"trimesh": {"is_watertight",
+        "is_winding_consistent"}, "freecad": {"isSolid", "hasNonManifolds"}}``), and ``notes``
+        (one line per reader that disagrees with manifold3d, empty when they all agree).
     """
     import manifold3d
 
-    ids = weld(mesh.vertices)
-    points = np.zeros((ids.max() + 1, 3)) if len(ids) else np.zeros((0, 3))
-    points[ids] = mesh.vertices
-    faces = ids[mesh.faces]
+    points, faces, _ = welded(mesh.vertices, mesh.faces)
     labels = connected_components(faces, len(points))
     used = np.unique(faces)
     num_parts = len(np.unique(labels[used])) if len(used) else 0
@@ -35,12 +46,69 @@ def check_mesh(mesh):
         vert_properties=points.astype(np.float32), tri_verts=faces.astype(np.uint32)))
     status = solid.status()
     name = getattr(status, "name", str(status).split(".")[-1])
-    ok = name == "NoError" and not solid.is_empty()
+    manifold_ok = name == "NoError" and not solid.is_empty()
+    manifold_word = name if not (name == "NoError" and solid.is_empty()) else "Empty"
+
+    topology = edge_use(faces)
+    open_edges = topology["num_boundary_edges"] + topology["num_nonmanifold_edges"]
+    readers = {
+        # trimesh: every edge in exactly two faces (the degenerate ones' edges included)
+        "trimesh": {"is_watertight": bool(len(faces)) and open_edges == 0,
+                    "is_winding_consistent": topology["num_misoriented_edges"] == 0},
+        # FreeCAD Mesh: isSolid wants every edge between exactly two facets (checked on 0.20.2:
+        # an edge of three or four facets makes it False too), hasNonManifolds three or more
+        "freecad": {"isSolid": bool(len(faces)) and open_edges == 0,
+                    "hasNonManifolds": topology["num_nonmanifold_edges"] > 0},
+    }
+    edges_ok = open_edges == 0 and topology["num_misoriented_edges"] == 0
+    clean = topology["num_repeated_corner_faces"] == 0 and topology["num_duplicate_faces"] == 0
+    ok = manifold_ok and edges_ok and clean
+    if not manifold_ok:
+        word = manifold_word
+    elif topology["num_repeated_corner_faces"]:
+        word = "DegenerateTriangles"
+    elif topology["num_duplicate_faces"]:
+        word = "DuplicateTriangles"
+    elif not edges_ok:
+        word = "NotManifold"
+    else:
+        word = "NoError"
     return {
         "is_watertight": bool(ok),
-        "status": name if not (name == "NoError" and solid.is_empty()) else "Empty",
+        "status": word,
         "volume": float(solid.volume()) if ok else None,
         "genus": int(solid.genus()) if ok else None,
         "num_parts": int(num_parts),
         "num_triangles": int(mesh.num_faces),
+        "topology": topology,
+        "manifold3d": manifold_word,
+        "readers": readers,
+        "notes": _disagreements(manifold_ok, readers, topology),
     }
+
+
+def _disagreements(manifold_ok, readers, topology):
+    """One line per reader whose verdict differs from manifold3d's, saying why."""
+    why = []
+    if topology["num_repeated_corner_faces"]:
+        why.append(f"{topology['num_repeated_corner_faces']} triangle(s) with a repeated corner")
+    if topology["num_duplicate_faces"]:
+        why.append(f"{topology['num_duplicate_faces']} duplicate triangle(s)")
+    if topology["num_nonmanifold_edges"]:
+        why.append(f"{topology['num_nonmanifold_edges']} edge(s) shared by three or more triangles")
+    if topology["num_boundary_edges"]:
+        why.append(f"{topology['num_boundary_edges']} open edge(s)")
+    reason = ", ".join(why) or "edge counts"
+    notes = []
+    trimesh_ok = readers["trimesh"]["is_watertight"] and readers["trimesh"]["is_winding_consistent"]
+    freecad_ok = readers["freecad"]["isSolid"] and not readers["freecad"]["hasNonManifolds"]
+    if trimesh_ok != manifold_ok:
+        notes.append(f"trimesh would call it {'watertight' if trimesh_ok else 'not watertight'}, "
+                     f"manifold3d {'accepts' if manifold_ok else 'refuses'} it ({reason})")
+    if freecad_ok != manifold_ok:
+        notes.append(f"FreeCAD's Mesh would say isSolid {readers['freecad']['isSolid']}, hasNonManifolds "
+                     f"{readers['freecad']['hasNonManifolds']}; manifold3d "
+                     f"{'accepts' if manifold_ok else 'refuses'} it ({reason})")
+    if topology["num_repeated_corner_faces"] and manifold_ok:
+        notes.append("lib3mf refuses triangles with a repeated corner (Invalid Model Coordinate Indices)")
+    return notes

@@ -6,7 +6,7 @@ Exact STEP output (resizing the B-rep itself) is :mod:`SARWorkbench.brep`.
 import numpy as np
 
 from ..core import Mesh, ResizeError
-from ..core.components import weld
+from .topology import clean_faces, welded
 
 #: Default tessellation: chord deviation in mm and angle in radians. Fine enough that a 10 mm
 #: fillet gets a dozen facets, coarse enough that a sofa stays under a million triangles.
@@ -47,22 +47,55 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
 
 
 def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=ANGULAR_DEFLECTION_RAD):
-    """Triangulate an OCP shape; vertices shared between faces are welded.
+    """Triangulate an OCP shape into a mesh every reader agrees is closed.
+
+    Within each solid, vertices the faces share are welded; solids keep their own vertices, so
+    two boards that touch stay two closed parts. Triangles the mesher leaves with a repeated
+    corner (at cone apexes and where a fillet runs out) and duplicate triangles are dropped:
+    neither removal opens a hole (see :mod:`.topology`).
 
     Returns
     -------
     vertices : (n, 3) float
     faces : (m, 3) int
-        Oriented outwards (reversed faces are flipped).
+        Oriented outwards (reversed faces are flipped), solid by solid.
     """
-    from OCP.BRep import BRep_Tool
     from OCP.BRepMesh import BRepMesh_IncrementalMesh
+    from OCP.TopAbs import TopAbs_SOLID
+    from OCP.TopExp import TopExp_Explorer
+
+    BRepMesh_IncrementalMesh(shape, linear_deflection, False, angular_deflection, True)
+    pieces = []
+    explorer = TopExp_Explorer(shape, TopAbs_SOLID)
+    while explorer.More():
+        pieces.append(explorer.Current())
+        explorer.Next()
+    vertices, faces, offset = [], [], 0
+    for piece in pieces or [shape]:
+        points, triangles = _triangles(piece)
+        if not len(triangles):
+            continue
+        points, triangles, _ = welded(points, triangles)
+        triangles, _ = clean_faces(triangles)
+        used = np.unique(triangles)
+        renumber = np.full(len(points), -1, dtype=np.int64)
+        renumber[used] = np.arange(len(used))
+        vertices.append(points[used])
+        faces.append(renumber[triangles] + offset)
+        offset += len(used)
+    if not vertices:
+        return np.empty((0, 3)), np.empty((0, 3), np.int64)
+    return np.vstack(vertices), np.vstack(faces)
+
+
+def _triangles(shape):
+    """The triangulation OCC attached to each face of a shape, unwelded."""
+    from OCP.BRep import BRep_Tool
     from OCP.TopAbs import TopAbs_FACE, TopAbs_REVERSED
     from OCP.TopExp import TopExp_Explorer
     from OCP.TopLoc import TopLoc_Location
     from OCP.TopoDS import TopoDS
 
-    BRepMesh_IncrementalMesh(shape, linear_deflection, False, angular_deflection, True)
     points, triangles, offset = [], [], 0
     explorer = TopExp_Explorer(shape, TopAbs_FACE)
     while explorer.More():
@@ -82,12 +115,7 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
         offset += len(nodes)
     if not points:
         return np.empty((0, 3)), np.empty((0, 3), np.int64)
-    vertices = np.vstack(points)
-    faces = np.vstack(triangles)
-    ids = weld(vertices)
-    unique = np.zeros((ids.max() + 1, 3))
-    unique[ids] = vertices
-    return unique, ids[faces]
+    return np.vstack(points), np.vstack(triangles)
 
 
 def _xyz(point):
