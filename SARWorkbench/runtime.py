@@ -326,6 +326,7 @@ def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
     recipe = build_recipe(analysis, up=up, unit=asset.unit, uv=uv_info, has_sample=sample is not None)
     from . import __version__
     recipe["generator"] = f"SARWorkbench {__version__}"
+    tree.setdefault("asset", {"version": "2.0"})["generator"] = recipe["generator"]
     scenes = tree.setdefault("scenes", [{"nodes": []}])
     scenes[0].setdefault("extras", {})["sar"] = recipe
     tree.setdefault("scene", 0)

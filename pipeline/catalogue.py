@@ -171,9 +171,11 @@ class Plan:
     forms: dict = field(default_factory=dict)   # base key -> family form parameters
     source_digest: str = ""
     base_errors: dict = field(default_factory=dict)  # base key -> why it could not be built
+    given_unit: str = None  # --unit: the unit of a model file that states none
 
 
-def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up="z", truth=True, analysis_options=None):
+def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, analysis_options=None,
+                   unit=None):
     """Check a catalogue's input completely, before anything is built or written.
 
     Parameters
@@ -183,13 +185,17 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up="z", truth=True, an
     sets : dict of str to dict
         From :func:`read_parameter_sets`.
     formats : str or sequence of str
-    up : "z" or "y"
-        The file's up axis (decides which of y and z is depth and which is height); families
-        are z-up.
+    up : "z", "y" or None
+        The file's up axis (decides which of y and z is depth and which is height; None: what
+        the file's format fixes, else z); families are z-up.
     truth : bool
         Measure each family variant against the family rebuilt at its size.
     analysis_options : dict, optional
         ``epsilon``, ``short_run``, ``frame`` for the engine's analysis.
+    unit : str, optional
+        For a model file that states no unit (OBJ, STL, PLY, OFF): its unit ("mm", "cm", "m",
+        "in"; millimetres when omitted). Sizes in the sets are in the file's unit; outputs are
+        converted to what their format states (:mod:`SARWorkbench.io.units`).
 
     Raises
     ------
@@ -203,14 +209,20 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up="z", truth=True, an
     options = {"epsilon": 0.02, "short_run": 0.2, "frame": None, **(analysis_options or {})}
     if not sets:
         raise CatalogueError("no parameter sets to make")
-    if up not in ("z", "y"):
+    if up not in ("z", "y", None):
         raise CatalogueError(f"up must be z or y, got {up!r}")
+    if unit is not None:
+        from SARWorkbench.io.units import UNITS
+        if unit not in UNITS:
+            raise CatalogueError(f"unit must be one of {', '.join(UNITS)}, got {unit!r}")
     source = str(source)
     path = Path(source)
     if source in FAMILIES:
         family = get_family(source)
-        if up != "z":
+        if up not in ("z", None):
             raise CatalogueError("families are built z-up; --up y is for model files")
+        if unit not in ("mm", None):
+            raise CatalogueError("families are built in mm; --unit is for model files that state none")
         if "step" in formats:
             _need_step_resize()
         plan = Plan("family", source, formats, "z", "mm", bool(truth), options, [])
@@ -241,8 +253,12 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up="z", truth=True, an
                 raise CatalogueError("step output needs a STEP input (the exact solid is resized, "
                                      "not a mesh)")
             _need_step_resize()
+        from SARWorkbench.io.units import up_of
+
+        up = up_of(kind, up)
         plan = Plan("file", str(path), formats, up, "", False, options, [])
-        plan.source_digest = _digest({"file": _file_digest(path), "up": up})
+        plan.given_unit = unit
+        plan.source_digest = _digest({"file": _file_digest(path), "up": up, "unit": unit})
         for name, given in sets.items():
             size = [None, None, None]
             parameters = {}
@@ -327,6 +343,7 @@ class Base:
     form: dict = field(default_factory=dict)
     up: str = "z"
     bounds: object = None
+    unit: str = "mm"
 
     def summary(self):
         extent = self.analysis.extents.tolist()
@@ -369,11 +386,14 @@ def prepare_bases(plan):
     else:
         from SARWorkbench.io import load
 
+        from SARWorkbench.io.units import resolve_unit
+
         asset = load(plan.source)
         step_bytes = Path(plan.source).read_bytes() if "step" in plan.formats else None
+        unit = resolve_unit(asset.unit, plan.given_unit)[0]
         bases["file"] = Base("file", asset.mesh, analyze(asset.mesh, **options), check_mesh(asset.mesh),
-                             asset, step_bytes, None, {}, plan.up)
-        plan.unit = asset.unit or ""
+                             asset, step_bytes, None, {}, plan.up, unit=unit)
+        plan.unit = unit
     _common_bounds(plan, bases)
     return bases
 
@@ -493,7 +513,7 @@ def _make(base, variant, formats, truth, thumbnail, record):
             elif base.asset is not None and base.asset.scene is not None:
                 from SARWorkbench.io import save
 
-                save(base.asset, mesh, target)
+                save(base.asset, mesh, target, unit=base.unit, up=base.up)
             else:
                 from SARWorkbench.io import write_mesh
 
@@ -526,9 +546,9 @@ def _make(base, variant, formats, truth, thumbnail, record):
 
 # ----------------------------------------------------------------------------- running
 
-def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up="z",
+def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up=None,
                   truth=True, force=False, analysis_options=None, progress=None, thumbnails=True,
-                  keep_others=False):
+                  keep_others=False, unit=None):
     """Make every variant of a catalogue into out_dir, with manifest.json and index.html.
 
     Parameters
@@ -545,7 +565,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         Worker processes (1 runs in this process).
     scheduler : str, optional
         Address of a Dask distributed scheduler ("tcp://host:8786"): run there instead.
-    up, truth, analysis_options
+    up, truth, analysis_options, unit
         See :func:`plan_catalogue`.
     force : bool
         Remake every variant even when its outputs are up to date.
@@ -576,7 +596,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
     jobs = int(jobs)
     if jobs < 1:
         raise CatalogueError(f"jobs must be at least 1, got {jobs}")
-    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options)
+    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options, unit)
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise CatalogueError(f"{out_dir} exists and is not a folder")

@@ -70,9 +70,10 @@ def register(commands):
                    "its size (faster)")
     p.add_argument("--force", action="store_true", help="remake variants even when up to date")
     p.add_argument("--json", action="store_true", help="print the manifest as JSON when done")
-    from SARWorkbench.commands.common import add_analysis, add_up
+    from SARWorkbench.commands.common import add_analysis, add_unit, add_up
 
     add_up(p)
+    add_unit(p)
     add_analysis(p)
     p.set_defaults(run=run_catalogue)
 
@@ -153,14 +154,15 @@ def run_catalogue(args):
     try:
         sets = read_parameter_sets(args.sets, args.set_name)
         options = analysis_options(args)
-        plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options)  # all checks first
+        plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options, args.unit)  # all checks first
     except ParameterError as error:
         raise _usage(error) from None
     reporter = _Reporter(enabled=sys.stderr.isatty())
     with reporter:
         manifest = run(args.source, sets, args.output, formats=args.formats, jobs=args.jobs,
                        scheduler=args.scheduler, up=args.up, truth=args.truth, force=args.force,
-                       analysis_options=options, progress=reporter, keep_others=bool(args.set_name))
+                       analysis_options=options, progress=reporter, keep_others=bool(args.set_name),
+                       unit=args.unit)
     if args.json:
         print_json(manifest)
     else:

@@ -5,6 +5,7 @@ import pytest
 import trimesh
 
 from SARWorkbench import io
+from SARWorkbench.io import units
 from SARWorkbench.core import analyze, resize
 
 from . import shapes
@@ -49,8 +50,9 @@ def test_vertex_order_and_coordinates_round_trip(tmp_path, ext):
     an = analyze(mesh)
     out = resize(mesh, an, (150, 60, 40))
     path = tmp_path / f"box.{ext}"
-    io.write_mesh(out, path)
+    written = io.write_mesh(out, path)  # mm, z up: a GLB is written in metres, y up
     back = io.load(path).mesh
+    out = out.replace(vertices=units.apply(written["matrix"], out.vertices))
     if ext == "stl":  # STL has no shared vertices: one corner per face, in face order
         np.testing.assert_allclose(back.vertices, out.vertices[out.faces].reshape(-1, 3), atol=1e-4)
     else:

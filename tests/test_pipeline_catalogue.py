@@ -18,6 +18,7 @@ from pipeline.catalogue import (INDEX_NAME, MANIFEST_NAME, CatalogueError, parse
                                 plan_catalogue, read_parameter_sets, run_catalogue, slugify)
 from pipeline.params import ParameterError  # noqa: E402
 from SARWorkbench.io import load  # noqa: E402
+from SARWorkbench.io.units import asset_points  # noqa: E402
 from SARWorkbench.watertight import check_mesh  # noqa: E402
 
 DATA = Path(__file__).parent / "data" / "corpus"
@@ -141,7 +142,8 @@ def test_variant_files_are_watertight_and_the_base_resized(stool_catalogue):
             assert check_mesh(asset.mesh)["is_watertight"], (v["name"], fmt)
             # the same triangles as the base build: resized, never rebuilt
             assert asset.mesh.num_faces == base["triangles"]
-            extent = np.ptp(asset.mesh.vertices, axis=0)
+            # in mm, z up: a GLB holds metres, y up, as its specification says
+            extent = np.ptp(asset_points(asset, "mm", "z"), axis=0)
             assert extent == pytest.approx(v["size"], abs=1e-3)
 
 
@@ -211,7 +213,7 @@ def test_a_model_file_with_one_unreachable_size(tmp_path):
     sets = {"wide": {"width": 80}, "narrow": {"width": 30}, "tall": {"height": 120}}
     manifest = run_catalogue(CHAIR, sets, tmp_path / "out", formats="obj,glb", up="y")
     by_name = {v["name"]: v for v in manifest["variants"]}
-    assert manifest["num_failed"] == 1 and manifest["unit"] is None
+    assert manifest["num_failed"] == 1 and manifest["unit"] == "mm"  # an OBJ states none: mm assumed
     narrow = by_name["narrow"]
     assert narrow["status"] == "failed" and narrow["error_kind"] == "unreachable"
     assert narrow["error"].startswith("width 30: cannot make x 30: it must stay above")
@@ -291,7 +293,7 @@ def test_a_step_file_catalogue(tmp_path):
     manifest = run_catalogue(step, {"long": {"width": 1800}}, tmp_path / "out", formats="step,glb")
     [v] = manifest["variants"]
     assert v["status"] == "ok", v["error"]
-    assert manifest["unit"] == "millimeters"
+    assert manifest["unit"] == "mm"
     assert v["size"][0] == pytest.approx(1800)
     assert load(tmp_path / "out" / v["files"]["step"]).mesh.num_faces > 0
     assert v["watertight"] is True

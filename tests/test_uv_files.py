@@ -83,7 +83,10 @@ def test_textured_obj_round_trips_with_its_images(tmp_path, name, ext):
     out = resize(asset.mesh, an, (an.extents[0] * 1.5, None, None))
     target_dir = tmp_path / "out"
     target_dir.mkdir()
-    io.save(asset, out, target_dir / f"wide.{ext}")
+    # the corpus is Y up in cm: a GLB (Y up, metres by its specification) gets 0.01 x the numbers
+    written = io.save(asset, out, target_dir / f"wide.{ext}", unit="cm", up="y")
+    assert np.allclose(written["matrix"], np.diag([1.0 if ext == "obj" else 0.01] * 3 + [1.0]))
+    out = out.replace(vertices=io.units.apply(written["matrix"], out.vertices))
     assert _digest(source_dir) == before  # the input folder is untouched
     back = io.load(target_dir / f"wide.{ext}")
     assert back.warnings == []  # every texture the output names is there

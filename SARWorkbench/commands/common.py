@@ -3,8 +3,10 @@
 import contextlib
 import sys
 import time
+from pathlib import Path
 
 from ..core import ResizeError
+from ..io.units import UNITS
 
 #: Axis index of each size name, per up axis. Width is x; depth and height follow the up axis.
 AXIS_OF = {
@@ -12,8 +14,6 @@ AXIS_OF = {
     "y": {"width": 0, "height": 1, "depth": 2},
 }
 
-UNIT_NAMES = {"millimeters": "mm", "millimeter": "mm", "mm": "mm", "centimeters": "cm",
-              "meters": "m", "inches": "in"}
 
 
 def size_names(up):
@@ -26,13 +26,34 @@ def size_names(up):
 
 def unit_label(unit):
     """Short unit for messages ("mm"), or "" when the file does not say."""
-    return UNIT_NAMES.get((unit or "").lower(), unit or "")
+    from ..io.units import unit_name
+
+    try:
+        return unit_name(unit) or ""
+    except ResizeError:
+        return str(unit)
 
 
 def add_up(parser):
-    parser.add_argument("--up", choices=("z", "y"), default="z",
-                        help="the file's up axis: z (FreeCAD, STEP; default) or y (glTF, most OBJ); "
-                        "decides which of y and z is depth and which is height")
+    parser.add_argument("--up", choices=("z", "y"), default=None,
+                        help="the file's up axis: z (FreeCAD, STEP, 3MF) or y (glTF, most OBJ); "
+                        "decides which of y and z is depth and which is height (default: what the "
+                        "format fixes, y for glTF, else z)")
+
+
+def add_unit(parser):
+    parser.add_argument("--unit", choices=UNITS, default=None,
+                        help="the unit of files that state none (OBJ, STL, PLY, OFF; default mm, "
+                        "with a note) and of the sizes you give (default: the file's unit); "
+                        "outputs are converted to what their format states (3MF and STEP mm, "
+                        "glTF m)")
+
+
+def file_up(args, path):
+    """The input's up axis: ``--up``, else what its format fixes, else z."""
+    from ..io.units import up_of
+
+    return up_of(Path(path).suffix.lower().lstrip("."), getattr(args, "up", None))
 
 
 def add_analysis(parser):
@@ -78,8 +99,12 @@ def print_warnings(warnings):
 
 
 @contextlib.contextmanager
-def size_words(up, unit):
-    """Re-word an unreachable size in the user's terms: "height 10 cm", not "y 10"."""
+def size_words(up, unit, per_file_unit=1.0):
+    """Re-word an unreachable size in the user's terms: "height 10 cm", not "y 10".
+
+    ``per_file_unit`` is how many of the user's units make one of the file's (sizes typed in cm
+    for a file in mm: 0.1), so the numbers come back in the unit the user typed.
+    """
     try:
         yield
     except ResizeError as error:
@@ -88,12 +113,12 @@ def size_words(up, unit):
         name = size_names(up)[error.axis]
         unit = f" {unit}" if unit else ""
         if error.minimum is not None:
-            limit = f"it must stay above {error.minimum:.6g}{unit}"
+            limit = f"it must stay above {error.minimum * per_file_unit:.6g}{unit}"
         elif error.maximum is not None:
-            limit = f"it must stay below {error.maximum:.6g}{unit}"
+            limit = f"it must stay below {error.maximum * per_file_unit:.6g}{unit}"
         else:
             limit = "nothing along it can stretch"
         why = str(error).split("(", 1)[1].rstrip(")") if "(" in str(error) else ""
-        raise ResizeError(f"cannot make the {name} {error.target:.6g}{unit}: {limit}"
+        raise ResizeError(f"cannot make the {name} {error.target * per_file_unit:.6g}{unit}: {limit}"
                           + (f" ({why})" if why else ""), axis=error.axis,
                           minimum=error.minimum, maximum=error.maximum) from None

@@ -4,10 +4,13 @@ import argparse
 import math
 from pathlib import Path
 
+import numpy as np
+
 from .. import io
 from ..core import AXES, analyze, distortion_report, resize
-from .common import (AXIS_OF, add_analysis, add_up, analysis_options, print_warnings, progress,
-                     size_names, size_words, unit_label)
+from ..io import units
+from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up,
+                     print_warnings, progress, size_names, size_words)
 
 
 def register(commands):
@@ -19,6 +22,7 @@ def register(commands):
     p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
     p.add_argument("--json", action="store_true", help="print JSON for scripts instead of a table")
     add_up(p)
+    add_unit(p)
     add_analysis(p)
     p.set_defaults(run=run_analyze)
 
@@ -28,8 +32,10 @@ def register(commands):
         "legs, knobs and fillets move without changing shape, and textures repeat.",
         epilog="examples:\n  sar resize sofa.obj -o sofa-260.obj --up y --width 260 --anchor center\n"
         "  sar resize cabinet.step -o cabinet-900.step --width 900 --height 720\n\n"
-        "Sizes are overall extents in the file's units (mm for STEP and 3MF). A size at or below "
-        "an axis' minimum (see sar analyze) is refused with exit code 3.",
+        "Sizes are overall extents in the file's unit (mm for STEP and 3MF, m for glTF; OBJ, STL, "
+        "PLY and OFF state none: --unit, else mm), or in --unit. The output is converted to the "
+        "unit and up axis its format states (3MF and STEP: mm, Z up; glTF: m, Y up). A size at "
+        "or below an axis' minimum (see sar analyze) is refused with exit code 3.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
     p.add_argument("-o", "--output", metavar="OUT", required=True,
@@ -45,16 +51,20 @@ def register(commands):
                    "paper's rule) or off")
     p.add_argument("--json", action="store_true", help="print a JSON report")
     add_up(p)
+    add_unit(p)
     add_analysis(p)
     p.set_defaults(run=run_resize)
 
     p = commands.add_parser(
-        "check", help="is a mesh watertight? volume, genus, parts (manifold3d)",
-        description="Check a mesh with manifold3d: watertight (closed and consistently "
-        "oriented), volume, genus and number of separate parts.",
+        "check", help="is a mesh watertight for every reader? volume, genus, parts",
+        description="Check a mesh: watertight (closed and consistently oriented for manifold3d, "
+        "and no triangle with a repeated corner, no duplicate triangle and every edge used by "
+        "exactly two triangles, as trimesh and FreeCAD count), volume, genus and number of "
+        "separate parts. Where the readers would disagree it says what each would say.",
         epilog="exit code 0 whether or not it is watertight; read the report")
     p.add_argument("input", metavar="IN")
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_unit(p)
     p.set_defaults(run=run_check)
 
 
@@ -80,19 +90,23 @@ def run_analyze(args):
 
     with progress("reading") as status:
         asset, an = _load_and_analyze(args, status)
-    names = size_names(args.up)
-    unit = unit_label(asset.unit)
+    up = file_up(args, args.input)
+    names = size_names(up)
+    file_unit, _, note = units.resolve_unit(asset.unit, args.unit)
+    unit = file_unit
     if args.json:
         data = an.to_dict()
         data["input"] = str(args.input)
-        data["unit"] = asset.unit
-        data["up"] = args.up
+        data["unit"] = file_unit
+        data["unit_stated"] = asset.unit is not None
+        data["up"] = up
         data["sizes"] = {names[i]: AXES[i] for i in range(3)}
         data["warnings"] = asset.warnings
         print_json(data)
         return 0
+    stated = "as the file states" if asset.unit else ("as given" if args.unit else "assumed: the file states none")
     print(f"{Path(args.input).name}: {asset.mesh.num_faces:,} triangles, {asset.num_parts or 1} part(s), "
-          f"units {unit or 'as in the file (not stated)'}")
+          f"unit {unit} ({stated}), {up} up")
     print_warnings(asset.warnings)
     if an.frame is not None:
         from ..core.frame import rotation_deg
@@ -118,32 +132,40 @@ def run_analyze(args):
 def run_resize(args):
     from ..cli import UsageError, print_json
 
-    axis_of = AXIS_OF[args.up]
+    up = file_up(args, args.input)
+    axis_of = AXIS_OF[up]
     requested = {name: getattr(args, name) for name in axis_of}
     if all(v is None for v in requested.values()):
         raise UsageError("give at least one of --width, --depth, --height")
-    size = [None] * 3
+    typed = [None] * 3
     for name, value in requested.items():
-        size[axis_of[name]] = value
+        typed[axis_of[name]] = value
     out_kind = Path(args.output).suffix.lower().lstrip(".")
     if out_kind not in ("step", "stp"):
         io.file_format(args.output, io.WRITE_FORMATS, "write")
     io.check_output(args.output, args.input)  # before any work: a bad output fails fast
     if out_kind in ("step", "stp"):
-        return _resize_step(args, size)
+        return _resize_step(args, typed, up)
     with progress("reading") as status:
         asset, an = _load_and_analyze(args, status)
-        unit = unit_label(asset.unit)
+        file_unit, size_unit, note = units.resolve_unit(asset.unit, args.unit)
+        factor = units.scale_factor(size_unit, file_unit)
+        size = [None if v is None else v * factor for v in typed]
         status("resizing")
-        with size_words(args.up, unit):
+        with size_words(up, size_unit, 1.0 / factor):
             out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv)
         status(f"writing {Path(args.output).name}")
-        io.save(asset, out, args.output)
+        written = io.save(asset, out, args.output, unit=file_unit, up=up)
         report = distortion_report(asset.mesh, out)
-    names = size_names(args.up)
+    names = size_names(up)
+    unit = file_unit
+    notes = list(asset.warnings)
+    if note and (size_unit != file_unit or out_kind in units.FORMAT_UNIT):
+        notes.append(note)
     if args.json:
         print_json({
-            "input": str(args.input), "output": str(args.output), "unit": asset.unit, "up": args.up,
+            "input": str(args.input), "output": str(args.output), "unit": file_unit,
+            "size_unit": size_unit, "up": up, "output_unit": written["unit"], "output_up": written["up"],
             "size_before": dict(zip(names, report["extents_before"])),
             "size_after": dict(zip(names, report["extents_after"])),
             "axes": {names[i]: {"axis": a.name, "strategy": a.strategy, "min_extent": a.min_extent,
@@ -152,10 +174,10 @@ def run_resize(args):
                      for i, a in enumerate(an.axes)},
             "normal_change_deg": report["normal_change_deg"],
             "max_normal_change_deg": report["max_normal_change_deg"],
-            "warnings": asset.warnings,
+            "warnings": notes,
         })
         return 0
-    print_warnings(asset.warnings)
+    print_warnings(notes)
     for i, name in enumerate(names):
         before, after = report["extents_before"][i], report["extents_after"][i]
         if size[i] is None:
@@ -164,22 +186,28 @@ def run_resize(args):
         print(f"{name:6s} {_fmt(before, unit)} -> {_fmt(after, unit)}  "
               f"({len(axis.active_slabs)} slab(s) stretched, strategy {axis.strategy})")
         print_warnings(f"{name}: {note}" for note in axis.notes)
-    print(f"wrote {args.output}  (mean normal change {report['normal_change_deg']:.3f} deg)")
+    converted = ""
+    if not np.array_equal(written["matrix"], np.eye(4)):
+        converted = f", written in {written['unit']} with {written['up']} up as {out_kind.upper()} states"
+    print(f"wrote {args.output}  (mean normal change {report['normal_change_deg']:.3f} deg{converted})")
     return 0
 
 
-def _resize_step(args, size):
+def _resize_step(args, typed, up):
     from ..cli import UsageError, print_json
+
+    factor = units.scale_factor(args.unit or "mm", "mm")
+    size = [None if v is None else v * factor for v in typed]
 
     if Path(args.input).suffix.lower() not in (".step", ".stp"):
         raise UsageError("STEP output needs a STEP input (the exact solid is resized, not a mesh)")
     from ..brep.stepfile import resize_step_file
-    with progress("resizing the solid"), size_words(args.up, "mm"):
+    with progress("resizing the solid"), size_words(up, args.unit or "mm", 1.0 / factor):
         result = resize_step_file(args.input, args.output, size, anchor=args.anchor,
                                   **analysis_options(args))
     if args.json:
-        names = size_names(args.up)
-        print_json({**result, "unit": "millimeters", "up": args.up,
+        names = size_names(up)
+        print_json({**result, "unit": "mm", "size_unit": args.unit or "mm", "up": up,
                     "size_before": dict(zip(names, result["size_before"])),
                     "size_after": dict(zip(names, result["size_after"])),
                     "axes": {names[i]: result["axes"][a] for i, a in enumerate(AXES)}})
@@ -197,11 +225,11 @@ def run_check(args):
         status("checking with manifold3d")
         report = check_mesh(asset.mesh)
     report["input"] = str(args.input)
-    report["unit"] = asset.unit
+    unit = units.resolve_unit(asset.unit, args.unit)[0]
+    report["unit"] = unit
     if args.json:
         print_json(report)
         return 0
-    unit = unit_label(asset.unit)
     if report["is_watertight"]:
         volume = f"{report['volume']:.6g}" + (f" {unit}^3" if unit else "")
         print(f"{Path(args.input).name}: watertight, volume {volume}, genus {report['genus']}, "
@@ -209,6 +237,8 @@ def run_check(args):
     else:
         print(f"{Path(args.input).name}: NOT watertight ({report['status']}), {report['num_parts']} part(s), "
               f"{report['num_triangles']:,} triangles")
+    for note in report["notes"]:
+        print(f"  note: {note}")
     return 0
 
 

@@ -5,8 +5,8 @@ from pathlib import Path
 
 from .. import io
 from ..core import analyze
-from .common import (add_analysis, add_up, analysis_options, print_warnings, progress, size_names,
-                     unit_label)
+from .common import (add_analysis, add_up, analysis_options, file_up, print_warnings, progress,
+                     size_names, unit_label)
 
 
 def register(commands):
@@ -44,11 +44,11 @@ def run_export_runtime(args):
         status(f"analysing {asset.mesh.num_faces:,} triangles")
         an = analyze(asset.mesh, **analysis_options(args))
         status(f"writing {output.name}")
-        data, layout = export_runtime(asset, an, up=args.up, uv=args.uv)
+        data, layout = export_runtime(asset, an, up=file_up(args, args.input), uv=args.uv)
         io.atomic_write(output, data)
     from ..runtime import read_glb
     recipe = read_glb(data)[0]["scenes"][0]["extras"]["sar"]
-    names = size_names(args.up)
+    names = size_names(file_up(args, args.input))
     if args.json:
         print_json({"input": str(args.input), "output": str(output), "bytes": len(data),
                     "num_parts": len(layout), "num_textured_parts": sum(e["textured"] for e in layout),

@@ -7,7 +7,6 @@ a resized mesh back with the same parts, materials, textures and vertex order.
 """
 
 import contextlib
-import contextlib
 import logging
 import os
 import re
@@ -19,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core import Mesh, ResizeError
+from . import objfile, threemf, topology, units
 
 log = logging.getLogger(__name__)
 
@@ -67,9 +67,13 @@ class Asset:
         The loaded scene (None for STEP).
     parts : list of Part
     unit : str or None
-        The file's unit when it states one ("millimeters" for STEP and 3MF).
+        The file's unit as the file states it ("millimeters" for STEP, the ``unit`` attribute of
+        a 3MF, "meters" for glTF by its specification), None when it states none (OBJ, STL,
+        PLY, OFF); :func:`SARWorkbench.io.units.resolve_unit` applies the rule for those.
     warnings : list of str
         What went wrong without stopping the load (e.g. a texture image that is missing).
+    kind : str or None
+        The file's format (its extension, lower case).
     """
 
     path: Path
@@ -78,6 +82,7 @@ class Asset:
     parts: list = field(default_factory=list)
     unit: str = None
     warnings: list = field(default_factory=list)
+    kind: str = None
 
     @property
     def num_parts(self):
@@ -170,8 +175,8 @@ def _load_trimesh(path, kind):
         mesh = Mesh(np.vstack(vertices), np.vstack(faces), np.vstack(uvs) if any_uv else None)
     except ResizeError as error:
         raise FileError(f"{path.name}: {error}") from None
-    unit = scene.units or ("millimeters" if kind == "3mf" else None)
-    return Asset(path, mesh, scene, parts, unit, problems)
+    unit = scene.units or ({"3mf": "millimeter", "glb": "meters", "gltf": "meters"}.get(kind))
+    return Asset(path, mesh, scene, parts, unit, problems, kind)
 
 
 def _missing_textures(path):
@@ -194,7 +199,7 @@ def _missing_textures(path):
     return problems
 
 
-def save(asset, mesh, path, overwrite_input=False):
+def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
     """Write a resized mesh with the asset's parts, materials and textures.
 
     Parameters
@@ -205,36 +210,58 @@ def save(asset, mesh, path, overwrite_input=False):
     path : str or Path
         Format from the extension. Written atomically: a temporary file renamed into place, so
         a failure leaves no partial file.
+    unit : str, optional
+        The unit of the asset's numbers (see :func:`.units.resolve_unit`); by default what the
+        file states, else millimetres.
+    up : "y" or "z", optional
+        The asset's up axis; by default what its format fixes, else z.
+
+    Returns
+    -------
+    dict
+        ``unit`` and ``up`` of the written file and ``matrix``, the (4, 4) similarity applied
+        (:func:`.units.output_frame`: the format's unit and up axis).
     """
     path = Path(path)
     kind = file_format(path, WRITE_FORMATS, "write")
     check_output(path, None if overwrite_input else asset.path)
     if mesh.num_vertices != asset.mesh.num_vertices:
         raise FileError("the mesh does not match the file it came from (vertex count differs)")
-    scene = scene_with(asset, mesh)
-    _write_scene(scene, path, kind)
+    unit = unit or units.resolve_unit(asset.unit)[0]
+    up = units.up_of(asset.kind, up)
+    matrix, out_unit, out_up = units.output_frame(kind, unit, up)
+    scene = scene_with(asset, mesh, convert=matrix)
+    _write_scene(scene, path, kind, out_unit)
+    return {"unit": out_unit, "up": out_up, "matrix": matrix}
 
 
-def scene_with(asset, mesh, bake=False):
+def scene_with(asset, mesh, bake=False, convert=None):
     """The asset's scene with the mesh's coordinates and UVs put back into each part.
 
     With ``bake`` every node transform becomes the identity and vertices stay in world
-    coordinates (what a run time that resizes in file space needs).
+    coordinates (what a run time that resizes in file space needs). ``convert``, a (4, 4)
+    similarity (scale and turn, :func:`.units.output_frame`), is applied to the world: each
+    part's vertices are converted and its node transform conjugated, so transforms stay rigid
+    and the vertices are in the new unit and frame.
     """
     import trimesh
 
+    convert = np.eye(4) if convert is None else np.asarray(convert, dtype=np.float64)
     if asset.scene is None:
-        return trimesh.Scene(trimesh.Trimesh(mesh.vertices, mesh.faces, process=False))
+        return trimesh.Scene(trimesh.Trimesh(units.apply(convert, mesh.vertices), mesh.faces, process=False))
     scene = trimesh.Scene(base_frame=asset.scene.graph.base_frame)
     scene.metadata.update(asset.scene.metadata)
+    inverse_convert = np.linalg.inv(convert)
     for part in asset.parts:
         source = asset.scene.geometry[part.geometry]
         world = np.asarray(mesh.vertices[part.vertices])
         if bake:
-            local, transform = world, np.eye(4)
+            local, transform = units.apply(convert, world), np.eye(4)
         else:
             inverse = np.linalg.inv(part.transform)
-            local, transform = world @ inverse[:3, :3].T + inverse[:3, 3], part.transform
+            local = units.apply(convert, world @ inverse[:3, :3].T + inverse[:3, 3])
+            transform = part.transform if convert is None or np.array_equal(convert, np.eye(4)) else \
+                convert @ part.transform @ inverse_convert
         geometry = source.copy()
         geometry.vertices = local
         if part.has_uv and mesh.uvs is not None:
@@ -294,14 +321,40 @@ def _texture_bytes_kept():
         Image.Image.save = plain
 
 
-def write_mesh(mesh, path):
-    """Write a plain core Mesh (no materials), atomically; format from the extension."""
+def write_mesh(mesh, path, unit="mm", up="z", name=None, color=None):
+    """Write a plain core Mesh, atomically; format from the extension.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    path : str or Path
+    unit : str
+        The unit of the mesh's numbers (a family's build is in mm).
+    up : "y" or "z"
+        The mesh's up axis: written turned to the format's own where it fixes one.
+    name : str, optional
+        The object's name in formats that keep one (default: the file's stem).
+    color : (4,) uint8, optional
+        RGBA colour, kept by the formats that hold one (3MF, GLB, OBJ's material).
+
+    Returns
+    -------
+    dict
+        As :func:`save`.
+    """
     import trimesh
 
     path = Path(path)
     kind = file_format(path, WRITE_FORMATS, "write")
     check_output(path)
-    _write_scene(trimesh.Scene(trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)), path, kind)
+    matrix, out_unit, out_up = units.output_frame(kind, unit, up)
+    geometry = trimesh.Trimesh(units.apply(matrix, mesh.vertices), mesh.faces, process=False)
+    if color is not None:
+        geometry.visual.face_colors = np.asarray(color, dtype=np.uint8)
+    scene = trimesh.Scene()
+    scene.add_geometry(geometry, geom_name=name or path.stem, node_name=name or path.stem)
+    _write_scene(scene, path, kind, out_unit)
+    return {"unit": out_unit, "up": out_up, "matrix": matrix}
 
 
 def check_output(path, source=None):
@@ -331,29 +384,99 @@ def check_output(path, source=None):
         raise FileError(f"cannot write {path}: folder {folder} is not writable")
 
 
-def _write_scene(scene, path, kind):
+def _write_scene(scene, path, kind, unit="mm"):
     """Export and rename into place; OBJ also writes its MTL and texture images beside it."""
-    import trimesh
-    from trimesh.exchange import obj as obj_format
-
     extras = {}
     try:
         with _texture_bytes_kept():
             if kind == "obj":
                 mtl_name = path.stem + ".mtl"
-                text, extras = obj_format.export_obj(scene, include_texture=True, return_texture=True,
-                                                     mtl_name=mtl_name)
+                text, extras = objfile.obj_text(_scene_parts(scene), mtl_name=mtl_name,
+                                                header=f"written by {_generator()}")
                 data = text.encode()
                 extras = _own_texture_names(extras, mtl_name, path.stem)
+            elif kind == "3mf":
+                data = threemf.threemf_bytes(_scene_parts(scene), unit=units.unit_name(unit),
+                                             application=_generator())
             elif kind in ("stl", "ply", "off"):
-                data = _as_bytes(scene.to_mesh().export(file_type=kind))
+                data = _as_bytes(_shared(scene.to_mesh(), kind).export(file_type=kind))
             else:
-                data = _as_bytes(scene.export(file_type=kind))
+                data = _glb_with_generator(_as_bytes(scene.export(file_type=kind)))
+    except FileError:
+        raise
     except Exception as error:
         raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
     files = {path.parent / name: _as_bytes(blob) for name, blob in extras.items()}
     files[path] = data  # textures and MTL first, the main file last
     atomic_write_all(files)
+
+
+def _generator():
+    from .. import __version__
+
+    return f"SARWorkbench {__version__}"
+
+
+def _scene_parts(scene):
+    """Each node of a scene as a dict of world-space vertices, faces, UVs, material, colour."""
+    import trimesh
+
+    parts = []
+    for node in scene.graph.nodes_geometry:
+        transform, key = scene.graph[node]
+        geometry = scene.geometry[key]
+        if not isinstance(geometry, trimesh.Trimesh):
+            continue
+        vertices = units.apply(np.asarray(transform, dtype=np.float64), geometry.vertices)
+        visual = geometry.visual
+        uv = getattr(visual, "uv", None)
+        uv = np.asarray(uv) if uv is not None and len(uv) == len(vertices) else None
+        material = getattr(visual, "material", None)
+        parts.append({"name": node, "vertices": vertices, "faces": np.asarray(geometry.faces),
+                      "uv": uv, "material": material, "color": _main_color(visual)})
+    return parts
+
+
+def _main_color(visual):
+    """(4,) uint8 RGBA of a part's surface, or None when it has none of its own."""
+    material = getattr(visual, "material", None)
+    if material is not None:
+        for attribute in ("baseColorFactor", "diffuse", "main_color"):
+            value = getattr(material, attribute, None)
+            if value is not None:
+                value = np.asarray(value, dtype=np.float64).ravel()
+                if value.max() <= 1.0 and attribute == "baseColorFactor":
+                    value = np.round(value * 255)
+                return np.clip(np.r_[value, 255][:4], 0, 255).astype(np.uint8)
+        return None
+    if getattr(visual, "kind", None) in ("face", "vertex"):
+        return np.asarray(visual.main_color, dtype=np.uint8)[:4]
+    return None
+
+
+def _shared(geometry, kind):
+    """A mesh with one vertex per position for the indexed formats (PLY, OFF) when it carries
+    no texture coordinates, so a triangle soup (an STL's) comes out as one surface."""
+    import trimesh
+
+    if kind == "stl" or getattr(geometry.visual, "uv", None) is not None:
+        return geometry
+    points, faces, ids = topology.welded(geometry.vertices, geometry.faces)
+    if len(points) == len(geometry.vertices):
+        return geometry
+    shared = trimesh.Trimesh(points, faces, process=False)
+    if getattr(geometry.visual, "kind", None) == "face":
+        shared.visual.face_colors = geometry.visual.face_colors
+    return shared
+
+
+def _glb_with_generator(data):
+    """GLB bytes with ``asset.generator`` naming this project, not the library that packed it."""
+    from .glb import read_glb, write_glb
+
+    tree, binary = read_glb(data)
+    tree.setdefault("asset", {"version": "2.0"})["generator"] = _generator()
+    return write_glb(tree, binary)
 
 
 def _own_texture_names(extras, mtl_name, stem):
