@@ -136,7 +136,9 @@ def run_generate(args):
         else:
             status(f"writing {out.name}")
             export(solid, out)
-            what = "one valid solid" if solid.isValid() else "solid NOT valid"
+            count = len(solid.Solids())
+            what = ("NOT valid" if not solid.isValid() else "one valid solid" if count == 1
+                    else f"{count} valid solids (its parts)")
     size = " x ".join(f"{values[n]:g}" for n in ("width", "depth", "height"))
     print(f"wrote {out}: {family.name} {size} mm, {what}")
     return 0

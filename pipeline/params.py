@@ -105,6 +105,10 @@ class Family:
     scaling : str
         What a change of width, depth and height changes and what keeps its size: the rule that
         makes the rebuilt family the ground truth for a resize.
+    parts : callable or None
+        For furniture made of separate parts (boards): ``parts(values) -> [(name, material,
+        cadquery.Solid), ...]`` in a fixed order; ``build`` then returns their compound, not one
+        fused solid.
     """
 
     name: str
@@ -112,6 +116,12 @@ class Family:
     parameters: tuple
     build: object = field(repr=False, compare=False)
     scaling: str = ""
+    parts: object = field(default=None, repr=False, compare=False)
+
+    @property
+    def is_assembly(self):
+        """True when the family is made of separate parts (see ``parts``)."""
+        return self.parts is not None
 
     def __post_init__(self):
         names = [p.name for p in self.parameters]

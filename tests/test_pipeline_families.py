@@ -40,9 +40,15 @@ def assert_all_valid(*solids):
         assert len(solid.Solids()) == 1
 
 
+def parts_of(name, values):
+    """How many separate solids a build has: one, or an assembly family's parts."""
+    family = FAMILIES[name]
+    return len(family.parts(values)) if family.is_assembly else 1
+
+
 def test_at_least_six_real_families():
     assert len(FAMILIES) >= 6
-    for name in ("stool", "bench", "table", "sofa", "bookcase", "sideboard"):
+    for name in ("stool", "bench", "table", "sofa", "bookcase", "sideboard", "cabinet"):
         assert name in FAMILIES
 
 
@@ -68,7 +74,11 @@ def test_parameters_are_declared_like_the_customizer(name):
 @pytest.mark.parametrize("name", NAMES)
 def test_builds_one_valid_watertight_solid(name, which):
     values, solid, mesh = built(name, which)
-    assert_all_valid(solid)
+    if FAMILIES[name].is_assembly:  # separate boards, each its own valid solid
+        assert solid.isValid() and len(solid.Solids()) == parts_of(name, values) > 1
+        assert_all_valid(*solid.Solids())
+    else:
+        assert_all_valid(solid)
     lo, hi = exact_bounds(solid)
     # the contract: minimum corner at the origin, size exactly (width, depth, height)
     assert lo == pytest.approx((0, 0, 0), abs=1e-6)
@@ -76,7 +86,7 @@ def test_builds_one_valid_watertight_solid(name, which):
     np.testing.assert_allclose(np.ptp(mesh.vertices, axis=0), hi, atol=1e-6)
     report = check_mesh(mesh)
     assert report["is_watertight"], report
-    assert report["num_parts"] == 1  # everything is fused: a knob never floats
+    assert report["num_parts"] == parts_of(name, values)  # fused, or the assembly's parts: nothing floats
     assert report["volume"] == pytest.approx(solid.Volume(), rel=2e-3)
 
 
