@@ -18,6 +18,7 @@ EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT, EXIT_UNREACHABLE = 0, 1, 2, 3
 COMMAND_MODULES = (
     "SARWorkbench.commands.mesh",       # analyze, resize, check
     "SARWorkbench.commands.runtime",    # export-runtime
+    "SARWorkbench.commands.parts",      # parts
     "pipeline.commands",                # families, generate, catalogue
 )
 
@@ -28,13 +29,16 @@ examples:
   sar resize sofa.step -o sofa-2600.step --width 2600 --anchor center
   sar resize sofa.step -o sofa-2600.stl --width 2600  (a mesh output: any of stl obj glb 3mf ...)
   sar check sofa-2600.stl                             watertight? volume, genus, parts
+  sar parts cabinet.step --width 1200 -o parts/       each part as a file, and cutlist.csv
   sar resize couch.obj -o wide.obj --up y --width 260 (a Y-up OBJ in cm: width x, height y)
   sar families                                        parametric furniture you can build
   sar catalogue sofa -p sizes.json -o catalogue/      one variant per parameter set
 
 Width is x, depth is y, height is z (FreeCAD's frame); --up y is for Y-up assets (glTF, most
-OBJ from asset stores): width x, height y, depth z. Sizes are in the file's units (mm for STEP,
-3MF and FreeCAD). Exit codes: 0 done, 2 bad input, 3 size not reachable, 1 internal fault.
+OBJ from asset stores): width x, height y, depth z. Sizes are in the file's unit (mm for STEP,
+3MF and FreeCAD, m for glTF; --unit for OBJ, STL, PLY, OFF, which state none: default mm).
+Outputs are converted to the unit and up axis their format states (3MF, STEP: mm, Z up; glTF:
+m, Y up). Exit codes: 0 done, 2 bad input, 3 size not reachable, 1 internal fault.
 """
 
 

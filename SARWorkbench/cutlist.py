@@ -8,6 +8,7 @@ passes exact figures to :class:`PartRecord` directly). numpy only, plus the csv 
 
 import csv
 import io as _stdio
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -168,7 +169,9 @@ def group_parts(records):
                                    record.volume_mm3, record.is_board, [record.file]))
             members.append([record.name])
     for row, names in zip(rows, members):
-        row.name = " / ".join(names)
+        # "door", "door 2": copies numbered apart are one name in the list
+        bases = list(dict.fromkeys(re.sub(r"\s+\d+$", "", n) or n for n in names))
+        row.name = " / ".join(bases)
         row.files = [f for f in row.files if f]
     return rows
 

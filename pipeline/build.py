@@ -73,7 +73,7 @@ def output_format(path):
     return "step" if kind == "stp" else kind
 
 
-def export(solid, path, mesh=None):
+def export(solid, path, mesh=None, parts=None):
     """Write a solid to path, the format from its extension, atomically.
 
     Parameters
@@ -83,6 +83,9 @@ def export(solid, path, mesh=None):
         .step/.stp and .brep write the exact solid; .stl, .3mf, .obj and .glb its tessellation.
     mesh : core Mesh, optional
         The tessellation to write for mesh formats (made with :func:`tessellate` when omitted).
+    parts : list of (name, material, cadquery.Solid), optional
+        An assembly family's parts (``Family.parts``): STEP then carries each part's name in
+        its product structure.
 
     Returns
     -------
@@ -101,7 +104,17 @@ def export(solid, path, mesh=None):
     handle, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=folder)
     os.close(handle)
     try:
-        if kind == "step":
+        if kind == "step" and parts:
+            import cadquery as cq
+
+            assembly = cq.Assembly(name=path.stem)
+            seen = {}
+            for name, _, part in parts:  # names are unique in an assembly: "door", "door 2"
+                seen[name] = seen.get(name, 0) + 1
+                assembly.add(part, name=name if seen[name] == 1 else f"{name} {seen[name]}")
+            assembly.export(temp, exportType="STEP")
+            ok = Path(temp).stat().st_size > 0
+        elif kind == "step":
             ok = solid.exportStep(temp)
             ok = int(ok) == 1  # IFSelect_RetDone
         else:

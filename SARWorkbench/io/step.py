@@ -3,6 +3,8 @@
 Exact STEP output (resizing the B-rep itself) is :mod:`SARWorkbench.brep`.
 """
 
+from pathlib import Path
+
 import numpy as np
 
 from ..core import Mesh, ResizeError
@@ -120,3 +122,101 @@ def _triangles(shape):
 
 def _xyz(point):
     return (point.X(), point.Y(), point.Z())
+
+
+def read_step_solids(path, names=None):
+    """The solids of a STEP file, in the file's order, with the names its product structure
+    gives them (a cadquery or CAD assembly) or "part N".
+
+    Parameters
+    ----------
+    path : str or Path
+    names : list of (name, material), optional
+        Names to give the solids in order instead (e.g. the input's, for an exact resize of it
+        that a writer without product structure wrote).
+
+    Returns
+    -------
+    list of (name, material, OCP TopoDS_Shape)
+    """
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPControl import STEPControl_Reader
+    from OCP.TopAbs import TopAbs_SOLID
+    from OCP.TopExp import TopExp_Explorer
+
+    from .meshfile import FileError
+
+    reader = STEPControl_Reader()
+    if reader.ReadFile(str(path)) != IFSelect_RetDone:
+        raise FileError(f"cannot read {Path(path).name} as STEP: not a valid STEP file")
+    reader.TransferRoots()
+    shape = reader.OneShape()
+    solids = []
+    explorer = TopExp_Explorer(shape, TopAbs_SOLID)
+    while explorer.More():
+        solids.append(explorer.Current())
+        explorer.Next()
+    if not solids:
+        raise FileError(f"{Path(path).name} holds no solid")
+    if names is not None:
+        if len(names) != len(solids):
+            raise FileError(f"{Path(path).name} holds {len(solids)} solids, expected {len(names)}")
+        return [(n, m, s) for (n, m), s in zip(names, solids)]
+    named = _assembly_names(path)
+    out = []
+    for k, solid in enumerate(solids):
+        key = _fingerprint(solid)
+        name = next((n for n, f in named if np.allclose(f, key, rtol=0, atol=1e-6)), f"part {k + 1}")
+        out.append((name, "", solid))
+    return out
+
+
+def _assembly_names(path):
+    """(name, fingerprint) of each named solid in a STEP's product structure (cadquery's
+    reader); empty when there is none or cadquery is not there."""
+    try:
+        import cadquery as cq
+        assembly = cq.Assembly.importStep(str(path))
+    except Exception:  # no product structure, or a reader that refuses it: no names
+        return []
+    out = []
+    for name, child in assembly.traverse():
+        if child.obj is None or not hasattr(child.obj, "Solids"):
+            continue
+        for solid in child.obj.Solids():
+            placed = solid.moved(child.loc) if child.loc is not None else solid
+            out.append((name, _fingerprint(placed.wrapped)))
+    return out
+
+
+def _fingerprint(solid):
+    """Volume and centre of mass of a solid: the same solid read twice gives the same."""
+    from OCP.BRepGProp import BRepGProp
+    from OCP.GProp import GProp_GProps
+
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(solid, props)
+    c = props.CentreOfMass()
+    return np.array([props.Mass(), c.X(), c.Y(), c.Z()])
+
+
+def volume_mm3(shape):
+    """The exact volume of a shape (mm^3)."""
+    return float(_fingerprint(shape)[0])
+
+
+def step_bytes(shape, name="part"):
+    """A shape as STEP bytes (mm), its product named ``name``."""
+    import tempfile
+
+    from OCP.Interface import Interface_Static
+    from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
+
+    writer = STEPControl_Writer()
+    Interface_Static.SetCVal_s("write.step.unit", "MM")
+    Interface_Static.SetCVal_s("write.step.product.name", str(name))
+    writer.Transfer(shape, STEPControl_AsIs)
+    with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
+        temp = Path(scratch) / "part.step"
+        writer.Write(str(temp))
+        return temp.read_bytes()

@@ -76,9 +76,14 @@ def parts(p):
     for x0, x1 in ((OVERHANG + DOOR_GAP, middle - DOOR_GAP / 2), (middle + DOOR_GAP / 2, w - OVERHANG - DOOR_GAP)):
         out.append(("door", BOARD_MATERIAL,
                     box((x0, front - DOOR_THICKNESS, base), (x1, front, h - b - DOOR_GAP))))
-    for x in (inner[0] + FOOT_INSET, inner[1] - FOOT_INSET):
+    for x, turn in ((inner[0] + FOOT_INSET, 0.0), (inner[1] - FOOT_INSET, 180.0)):
         for y in (shelf_y[0] + FOOT_INSET, shelf_y[1] - FOOT_INSET):
-            out.append(("foot", FOOT_MATERIAL, tapered_foot((x, y), 0.0, base, FOOT_BOTTOM, FOOT_DIAMETER)))
+            foot = tapered_foot((x, y), 0.0, base, FOOT_BOTTOM, FOOT_DIAMETER)
+            # the right feet turned half round: their circles' seam, where the mesher always
+            # puts a vertex, faces the middle as the left feet's does, so a tessellation's
+            # slab ends are mirror images to the last digit
+            foot = foot.rotate(cq.Vector(x, y, 0), cq.Vector(x, y, 1), turn) if turn else foot
+            out.append(("foot", FOOT_MATERIAL, foot))
     _check_size(out, (w, d, h))
     return out
 

@@ -1,0 +1,195 @@
+"""Parts of a model, each as its own file, and the cut list of them: what ``sar parts`` and the
+catalogue's ``--parts`` write.
+
+A part is a connected component of a mesh part (an OBJ group, a glTF node, a 3MF object), or a
+solid of a STEP compound. Part files and the cut list are in millimetres with Z up, as a
+workshop's tools expect (3MF and STEP state it; STL by convention).
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import cutlist, io
+from .core.components import connected_components
+from .io import units
+from .io.topology import welded
+
+#: Part file formats: meshes write STL or 3MF, solids also STEP.
+PART_FORMATS = ("stl", "3mf", "step")
+CUTLIST_NAME = "cutlist.csv"
+
+
+@dataclass
+class MeshPart:
+    """One part of a mesh, in mm with Z up.
+
+    name : str
+    material : str
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    color : (4,) uint8 or None
+    """
+
+    name: str
+    material: str
+    vertices: np.ndarray
+    faces: np.ndarray
+    color: object = None
+
+
+def mesh_parts(asset, mesh=None, unit=None, up=None, names=None):
+    """Split a loaded file (optionally resized) into its parts.
+
+    Parameters
+    ----------
+    asset : io.Asset
+    mesh : core Mesh, optional
+        The asset's mesh resized (same vertices); the asset's own by default.
+    unit, up : str, optional
+        The file's unit and up axis where it states none (``--unit``, ``--up``).
+    names : list of (name, material), optional
+        Names for the connected components in order (a family's parts); by default each
+        component takes its group's or node's name (numbered when a group holds several) and
+        its material's name.
+
+    Returns
+    -------
+    list of MeshPart
+    """
+    mesh = asset.mesh if mesh is None else mesh
+    file_unit = units.resolve_unit(asset.unit, unit)[0]
+    points = units.convert_points(mesh.vertices, file_unit, units.up_of(asset.kind, up), "mm", "z")
+    groups = asset.parts or [None]
+    out = []
+    for group in groups:
+        rows = slice(0, mesh.num_vertices) if group is None else group.vertices
+        face_rows = slice(0, mesh.num_faces) if group is None else group.faces
+        local_faces = mesh.faces[face_rows] - (rows.start or 0)
+        shared, faces, _ = welded(points[rows], local_faces)
+        labels = connected_components(faces, len(shared))
+        face_label = labels[faces[:, 0]]
+        found = np.unique(face_label)
+        material, color = _material_of(asset, group)
+        # formats without object names (STL, PLY, OFF) give the file name: call them parts
+        base = "part" if group is None or asset.kind in ("stl", "ply", "off") else group.name
+        for k, label in enumerate(found):
+            keep = faces[face_label == label]
+            used = np.unique(keep)
+            renumber = np.full(len(shared), -1, dtype=np.int64)
+            renumber[used] = np.arange(len(used))
+            name = base if len(found) == 1 else f"{base} {k + 1}"
+            out.append(MeshPart(name, material, shared[used], renumber[keep], color))
+    if names is not None:
+        if len(names) != len(out):
+            raise io.FileError(f"expected {len(names)} parts, found {len(out)} separate pieces")
+        for part, (name, material) in zip(out, names):
+            part.name, part.material = name, material
+    return out
+
+
+def _material_of(asset, group):
+    if group is None or asset.scene is None:
+        return "", None
+    from .io.meshfile import _main_color
+
+    visual = asset.scene.geometry[group.geometry].visual
+    material = getattr(visual, "material", None)
+    name = getattr(material, "name", None) or ""
+    return str(name), _main_color(visual)
+
+
+def write_parts(parts, folder, fmt="stl", stem=""):
+    """Write each mesh part as its own file and the cut list beside them, all or nothing.
+
+    Parameters
+    ----------
+    parts : list of MeshPart
+    folder : str or Path
+        Created when missing.
+    fmt : "stl" or "3mf"
+    stem : str
+        Prefix of the part files' names.
+
+    Returns
+    -------
+    list of cutlist.CutListRow
+    """
+    import trimesh
+
+    folder = Path(folder)
+    files, records = {}, []
+    taken = set()
+    for part in parts:
+        name = _file_name(f"{stem}{part.name}", taken) + f".{fmt}"
+        if fmt == "3mf":
+            data = io.threemf.threemf_bytes([{"name": part.name, "vertices": part.vertices,
+                                              "faces": part.faces, "color": part.color}], unit="mm")
+        elif fmt == "stl":
+            data = trimesh.Trimesh(part.vertices, part.faces, process=False).export(file_type="stl")
+        else:
+            raise io.FileError(f"mesh parts are written as stl or 3mf, not {fmt}")
+        files[folder / name] = bytes(data)
+        record = cutlist.measure_part(part.vertices, part.faces, part.name, part.material)
+        record.file = name
+        records.append(record)
+    return _finish(folder, files, records)
+
+
+def write_solid_parts(solids, folder, stem=""):
+    """Write each solid as its own STEP file and the cut list beside them, all or nothing.
+
+    Parameters
+    ----------
+    solids : list of (name, material, OCP TopoDS_Shape)
+        In mm, Z up.
+    folder : str or Path
+    stem : str
+
+    Returns
+    -------
+    list of cutlist.CutListRow
+    """
+    from .io.step import step_bytes, tessellate, volume_mm3
+
+    folder = Path(folder)
+    files, records, taken = {}, [], set()
+    for name, material, shape in solids:
+        file_name = _file_name(f"{stem}{name}", taken) + ".step"
+        files[folder / file_name] = step_bytes(shape, name)
+        vertices, faces = tessellate(shape)
+        record = cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume_mm3(shape))
+        record.file = file_name
+        records.append(record)
+    return _finish(folder, files, records)
+
+
+def _finish(folder, files, records):
+    rows = cutlist.group_parts(records)
+    files[folder / CUTLIST_NAME] = cutlist.cutlist_csv(rows).encode()
+    folder.mkdir(parents=True, exist_ok=True)
+    io.atomic_write_all(files)
+    return rows
+
+
+def _file_name(name, taken):
+    base = "".join(c if c.isalnum() or c in "-_." else "-" for c in name).strip("-.") or "part"
+    candidate, k = base, 2
+    while candidate.lower() in taken:
+        candidate, k = f"{base}-{k}", k + 1
+    taken.add(candidate.lower())
+    return candidate
+
+
+def step_solids(path, names=None):
+    """The solids of a STEP file with their names (from its product structure when it has one).
+
+    Returns
+    -------
+    list of (name, material, OCP TopoDS_Shape)
+        Material is "" (STEP's colours are not materials).
+    """
+    from .io.step import read_step_solids
+
+    return read_step_solids(path, names)
