@@ -116,11 +116,25 @@ def write_parts(parts, folder, fmt="stl", stem=""):
     -------
     list of cutlist.CutListRow
     """
+    folder = Path(folder)
+    files, rows = part_files(parts, fmt, stem)
+    folder.mkdir(parents=True, exist_ok=True)
+    io.atomic_write_all({folder / name: data for name, data in files.items()})
+    return rows
+
+
+def part_files(parts, fmt="stl", stem=""):
+    """The part files and the cut list of mesh parts, as bytes by file name (nothing written).
+
+    Returns
+    -------
+    files : dict of str to bytes
+        Part files, then ``cutlist.csv``.
+    rows : list of cutlist.CutListRow
+    """
     import trimesh
 
-    folder = Path(folder)
-    files, records = {}, []
-    taken = set()
+    files, records, taken = {}, [], set()
     for part in parts:
         name = _file_name(f"{stem}{part.name}", taken) + f".{fmt}"
         if fmt == "3mf":
@@ -130,11 +144,13 @@ def write_parts(parts, folder, fmt="stl", stem=""):
             data = trimesh.Trimesh(part.vertices, part.faces, process=False).export(file_type="stl")
         else:
             raise io.FileError(f"mesh parts are written as stl or 3mf, not {fmt}")
-        files[folder / name] = bytes(data)
+        files[name] = bytes(data)
         record = cutlist.measure_part(part.vertices, part.faces, part.name, part.material)
         record.file = name
         records.append(record)
-    return _finish(folder, files, records)
+    rows = cutlist.group_parts(records)
+    files[CUTLIST_NAME] = cutlist.cutlist_csv(rows).encode()
+    return files, rows
 
 
 def write_solid_parts(solids, folder, stem=""):

@@ -172,10 +172,11 @@ class Plan:
     source_digest: str = ""
     base_errors: dict = field(default_factory=dict)  # base key -> why it could not be built
     given_unit: str = None  # --unit: the unit of a model file that states none
+    parts: bool = False     # each variant's parts and cut list too
 
 
 def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, analysis_options=None,
-                   unit=None):
+                   unit=None, parts=False):
     """Check a catalogue's input completely, before anything is built or written.
 
     Parameters
@@ -196,6 +197,10 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
         For a model file that states no unit (OBJ, STL, PLY, OFF): its unit ("mm", "cm", "m",
         "in"; millimetres when omitted). Sizes in the sets are in the file's unit; outputs are
         converted to what their format states (:mod:`SARWorkbench.io.units`).
+    parts : bool
+        Also write each variant's parts (STL, or 3MF when 3mf is among the formats) and its
+        cut list into ``VARIANT/parts/`` (:mod:`SARWorkbench.parts`); the manifest links the
+        cut list.
 
     Raises
     ------
@@ -270,6 +275,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
                 parameters[key] = number
                 size[AXIS_OF[up][key]] = number
             plan.variants.append(Variant(name, "", parameters, tuple(size), None, "file"))
+    plan.parts = bool(parts)
     used = set()
     for variant in plan.variants:
         slug, k = slugify(variant.name), 2
@@ -280,7 +286,8 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
         variant.digest = _digest({
             "version": CATALOGUE_VERSION, "source": plan.source_digest, "base": variant.base_key,
             "parameters": variant.parameters, "size": variant.size, "formats": sorted(formats),
-            "truth": plan.truth, "analysis": {k: options[k] for k in sorted(options)}})
+            "truth": plan.truth, "analysis": {k: options[k] for k in sorted(options)},
+            **({"parts": True} if plan.parts else {})})
     return plan
 
 
@@ -344,6 +351,8 @@ class Base:
     up: str = "z"
     bounds: object = None
     unit: str = "mm"
+    part_names: list = None   # (name, material) of an assembly family's parts, in order
+    parts: bool = False       # write the variants' parts and cut lists
 
     def summary(self):
         extent = self.analysis.extents.tolist()
@@ -368,7 +377,7 @@ def prepare_bases(plan):
     bases = {}
     options = plan.analysis_options
     if plan.kind == "family":
-        from .build import build, export, tessellate
+        from .build import build, export, get_family, tessellate
 
         for key, form in plan.forms.items():
             try:
@@ -379,7 +388,11 @@ def prepare_bases(plan):
                     with tempfile.TemporaryDirectory(prefix="sar-base-") as folder:
                         step_bytes = export(solid, Path(folder) / "base.step").read_bytes()
                 bases[key] = Base(key, mesh, analyze(mesh, **options), check_mesh(mesh), None, step_bytes,
-                                  plan.source, dict(form), "z")
+                                  plan.source, dict(form), "z", parts=plan.parts)
+                family = get_family(plan.source)
+                if family.is_assembly:
+                    values = family.resolve(form)
+                    bases[key].part_names = [(n, m) for n, m, _ in family.parts(values)]
             except Exception as error:  # this form's variants fail, the other forms go on
                 plan.base_errors[key] = (f"the base model could not be built: {type(error).__name__}: "
                                          f"{error}").splitlines()[0]
@@ -392,7 +405,7 @@ def prepare_bases(plan):
         step_bytes = Path(plan.source).read_bytes() if "step" in plan.formats else None
         unit = resolve_unit(asset.unit, plan.given_unit)[0]
         bases["file"] = Base("file", asset.mesh, analyze(asset.mesh, **options), check_mesh(asset.mesh),
-                             asset, step_bytes, None, {}, plan.up, unit=unit)
+                             asset, step_bytes, None, {}, plan.up, unit=unit, parts=plan.parts)
         plan.unit = unit
     _common_bounds(plan, bases)
     return bases
@@ -458,6 +471,19 @@ def make_variant(base, variant, formats, truth=True, thumbnail=True):
     return record, files
 
 
+def _variant_parts(base, mesh, formats, folder, record):
+    """A variant's parts and cut list under ``VARIANT/parts/``, as files by relative path."""
+    from SARWorkbench.io import Asset
+    from SARWorkbench.parts import CUTLIST_NAME, mesh_parts, part_files
+
+    asset = base.asset if base.asset is not None else Asset(None, base.mesh, None, [], "millimeters", [], None)
+    pieces = mesh_parts(asset, mesh, unit=base.unit, up=base.up, names=base.part_names)
+    made, rows = part_files(pieces, "3mf" if "3mf" in formats else "stl")
+    record["cutlist"] = f"{folder}/parts/{CUTLIST_NAME}"
+    record["num_parts"] = sum(r.quantity for r in rows)
+    return {f"{folder}/parts/{name}": data for name, data in made.items()}
+
+
 def _size_name(axis, up):
     from SARWorkbench.commands.common import size_names
 
@@ -521,6 +547,8 @@ def _make(base, variant, formats, truth, thumbnail, record):
             record["files"][fmt] = f"{folder}/{target.name}"
         for produced in sorted(scratch.iterdir()):  # OBJ brings its MTL and textures
             files[f"{folder}/{produced.name}"] = produced.read_bytes()
+    if base.parts:
+        files.update(_variant_parts(base, mesh, formats, folder, record))
     if thumbnail:
         from .thumbnails import thumbnail_png
 
@@ -548,7 +576,7 @@ def _make(base, variant, formats, truth, thumbnail, record):
 
 def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up=None,
                   truth=True, force=False, analysis_options=None, progress=None, thumbnails=True,
-                  keep_others=False, unit=None):
+                  keep_others=False, unit=None, parts=False):
     """Make every variant of a catalogue into out_dir, with manifest.json and index.html.
 
     Parameters
@@ -565,7 +593,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         Worker processes (1 runs in this process).
     scheduler : str, optional
         Address of a Dask distributed scheduler ("tcp://host:8786"): run there instead.
-    up, truth, analysis_options, unit
+    up, truth, analysis_options, unit, parts
         See :func:`plan_catalogue`.
     force : bool
         Remake every variant even when its outputs are up to date.
@@ -596,7 +624,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
     jobs = int(jobs)
     if jobs < 1:
         raise CatalogueError(f"jobs must be at least 1, got {jobs}")
-    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options, unit)
+    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options, unit, parts)
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise CatalogueError(f"{out_dir} exists and is not a folder")
@@ -795,6 +823,9 @@ def index_html(manifest):
             if v.get("note"):
                 checks.append(f'<span class="bad">{esc(v["note"])}</span>')
             links = " ".join(f'<a href="{esc(path)}">{esc(fmt.upper())}</a>' for fmt, path in v["files"].items())
+            if v.get("cutlist"):
+                links += f' <a href="{esc(v["cutlist"])}">cut list</a>'
+
             body = (f"{picture}<p class='size'>{size}</p><p>{'<br>'.join(checks)}</p><p>{links}</p>")
         else:
             body = f'<div class="none">failed</div><p class="bad">{esc(v.get("error") or "")}</p>'

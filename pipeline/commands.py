@@ -69,6 +69,9 @@ def register(commands):
                    help="for a family, skip measuring each variant against the family rebuilt at "
                    "its size (faster)")
     p.add_argument("--force", action="store_true", help="remake variants even when up to date")
+    p.add_argument("--parts", action="store_true",
+                   help="also write each variant's parts (STL, or 3MF when 3mf is a format) and its "
+                   "cut list into VARIANT/parts/; the manifest links each cutlist.csv")
     p.add_argument("--json", action="store_true", help="print the manifest as JSON when done")
     from SARWorkbench.commands.common import add_analysis, add_unit, add_up
 
@@ -156,7 +159,8 @@ def run_catalogue(args):
     try:
         sets = read_parameter_sets(args.sets, args.set_name)
         options = analysis_options(args)
-        plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options, args.unit)  # all checks first
+        plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options, args.unit,
+                       args.parts)  # all checks first
     except ParameterError as error:
         raise _usage(error) from None
     reporter = _Reporter(enabled=sys.stderr.isatty())
@@ -164,7 +168,7 @@ def run_catalogue(args):
         manifest = run(args.source, sets, args.output, formats=args.formats, jobs=args.jobs,
                        scheduler=args.scheduler, up=args.up, truth=args.truth, force=args.force,
                        analysis_options=options, progress=reporter, keep_others=bool(args.set_name),
-                       unit=args.unit)
+                       unit=args.unit, parts=args.parts)
     if args.json:
         print_json(manifest)
     else:
