@@ -432,8 +432,13 @@ def _scene_parts(scene):
         uv = getattr(visual, "uv", None)
         uv = np.asarray(uv) if uv is not None and len(uv) == len(vertices) else None
         material = getattr(visual, "material", None)
+        color = _main_color(visual)
+        if material is None:
+            # an OBJ reader keeps the last usemtl for a part that names none: give every part one
+            material = trimesh.visual.material.SimpleMaterial(
+                name=f"{node}_colour", diffuse=color if color is not None else (200, 200, 200, 255))
         parts.append({"name": node, "vertices": vertices, "faces": np.asarray(geometry.faces),
-                      "uv": uv, "material": material, "color": _main_color(visual)})
+                      "uv": uv, "material": material, "color": color})
     return parts
 
 

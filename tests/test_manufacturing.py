@@ -1,0 +1,397 @@
+"""What we write is what other tools read: every family and every resized output through the
+independent readers (trimesh's default load, FreeCAD's Mesh and Part.read, lib3mf in strict
+mode, the Khronos glTF validator), physical size and up axis across formats, OBJ indices for
+mixed parts, and the cut list of a resized cabinet."""
+
+import functools
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+cq = pytest.importorskip("cadquery")
+
+from pipeline.build import build, export, tessellate  # noqa: E402
+from pipeline.catalogue import run_catalogue  # noqa: E402
+from pipeline.families import FAMILIES  # noqa: E402
+from SARWorkbench import io  # noqa: E402
+from SARWorkbench.core import Mesh, analyze, resize  # noqa: E402
+from SARWorkbench.cutlist import read_cutlist  # noqa: E402
+
+from .freecad_scripts.support import require_freecad, require_program  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+COUCH = ROOT / "tests" / "data" / "corpus" / "couch2" / "couch2.obj"
+MESH_OUTPUTS = ("stl", "obj", "3mf", "glb")
+
+
+# ------------------------------------------------------------------ the independent readers
+
+def trimesh_verdict(path):
+    """trimesh's default load (process=True: vertices merged), all geometry in one mesh."""
+    loaded = trimesh.load(str(path))
+    mesh = loaded.to_mesh() if isinstance(loaded, trimesh.Scene) else loaded
+    return {"is_watertight": bool(mesh.is_watertight), "winding": bool(mesh.is_winding_consistent),
+            "degenerate": int((~mesh.nondegenerate_faces()).sum()), "extents": mesh.extents}
+
+
+def freecad_verdict(path):
+    """FreeCAD's Mesh (0.20.2 reads STL, OBJ, PLY, OFF; not 3MF or GLB)."""
+    require_freecad()
+    import Mesh as FreeCADMesh
+
+    mesh = FreeCADMesh.Mesh(str(path))
+    return {"isSolid": bool(mesh.isSolid()), "hasNonManifolds": bool(mesh.hasNonManifolds()),
+            "facets": int(mesh.CountFacets)}
+
+
+def lib3mf_strict(path):
+    """lib3mf, the 3MF Consortium's reader, in strict mode: raises what it refuses."""
+    import lib3mf
+
+    wrapper = lib3mf.get_wrapper()
+    model = wrapper.CreateModel()
+    reader = model.QueryReader("3mf")
+    reader.SetStrictModeActive(True)
+    reader.ReadFromFile(str(path))
+    objects = []
+    iterator = model.GetMeshObjects()
+    while iterator.MoveNext():
+        mesh = iterator.GetCurrentMeshObject()
+        points = np.array([list(p.Coordinates) for p in mesh.GetVertices()])
+        resource, index, has = mesh.GetObjectLevelProperty()
+        color = None
+        if has:
+            c = model.GetBaseMaterialGroupByID(resource).GetDisplayColor(index)
+            color = (c.Red, c.Green, c.Blue, c.Alpha)
+        objects.append({"name": mesh.GetName(), "points": points, "color": color,
+                        "triangles": mesh.GetTriangleCount(),
+                        "manifold": bool(mesh.IsManifoldAndOriented())})
+    return {"unit": model.GetUnit(), "MilliMeter": lib3mf.ModelUnit.MilliMeter,
+            "warnings": reader.GetWarningCount(), "objects": objects}
+
+
+def gltf_validator(paths):
+    """The Khronos glTF validator (web/node_modules) on GLBs: the errors and warnings of each."""
+    node = require_program("node")
+    if not (ROOT / "web" / "node_modules" / "gltf-validator").is_dir():
+        pytest.fail("gltf-validator is missing from web/node_modules (make setup installs it)")
+    script = """
+const validator = (await import('gltf-validator')).default;
+const fs = await import('node:fs');
+const out = {};
+for (const path of JSON.parse(process.argv[1])) {
+  const report = await validator.validateBytes(new Uint8Array(fs.readFileSync(path)), { maxIssues: 20 });
+  out[path] = { errors: report.issues.numErrors, warnings: report.issues.numWarnings,
+                messages: report.issues.messages.filter((m) => m.severity <= 1).slice(0, 3),
+                vertices: report.info ? report.info.totalVertexCount : 0,
+                generator: report.info ? report.info.generator : null };
+}
+console.log(JSON.stringify(out));
+"""
+    run = subprocess.run([node, "--input-type=module", "-e", script, json.dumps([str(p) for p in paths])],
+                         cwd=ROOT / "web", capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    return json.loads(run.stdout)
+
+
+# ------------------------------------------------------------------ every family, every reader
+
+@functools.lru_cache(maxsize=None)
+def family_mesh(name):
+    return tessellate(build(name))
+
+
+def resized_family(name):
+    """The family's default build widened by 10% of its width range (every family can)."""
+    family = FAMILIES[name]
+    mesh = family_mesh(name)
+    width = family.parameter("width")
+    target = min(width.default + 0.1 * (width.max - width.min), width.max)
+    return resize(mesh, analyze(mesh), (target, None, None))
+
+
+@pytest.fixture(scope="module")
+def family_files(tmp_path_factory):
+    """Each family, as built and resized, written in every mesh format through io."""
+    folder = tmp_path_factory.mktemp("families")
+    files = {}
+    for name in FAMILIES:
+        for which, mesh in (("built", family_mesh(name)), ("resized", resized_family(name))):
+            for ext in MESH_OUTPUTS:
+                path = folder / f"{name}-{which}.{ext}"
+                io.write_mesh(mesh, path)
+                files[name, which, ext] = (path, mesh)
+    return files
+
+
+@pytest.mark.slow
+def test_trimesh_default_load_finds_every_family_watertight(family_files):
+    for (name, which, ext), (path, mesh) in family_files.items():
+        verdict = trimesh_verdict(path)
+        assert verdict["is_watertight"] and verdict["winding"], (name, which, ext)
+        assert verdict["degenerate"] == 0, (name, which, ext)
+        # the physical size: mm, or metres (y up) for glTF
+        expected = np.ptp(mesh.vertices, axis=0)
+        if ext == "glb":
+            expected = expected[[0, 2, 1]] / 1000.0
+        np.testing.assert_allclose(verdict["extents"], expected, rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.freecad
+def test_freecad_mesh_finds_every_family_solid(family_files):
+    for (name, which, ext), (path, mesh) in family_files.items():
+        if ext not in ("stl", "obj"):
+            continue
+        verdict = freecad_verdict(path)
+        assert verdict["isSolid"] and not verdict["hasNonManifolds"], (name, which, ext, verdict)
+        assert verdict["facets"] == mesh.num_faces
+
+
+def test_lib3mf_strict_reads_every_family(family_files):
+    for (name, which, ext), (path, mesh) in family_files.items():
+        if ext != "3mf":
+            continue
+        model = lib3mf_strict(path)  # raises on anything strict mode refuses
+        assert model["unit"] == model["MilliMeter"] and model["warnings"] == 0
+        [obj] = model["objects"]
+        assert obj["manifold"] and obj["name"] == path.stem
+        # vertices shared: one per position, as the tessellation has them
+        assert len(obj["points"]) == len(np.unique(mesh.vertices, axis=0))
+        assert obj["triangles"] == mesh.num_faces
+
+
+def test_khronos_validator_passes_every_family_glb(family_files):
+    paths = [path for (_, _, ext), (path, _) in family_files.items() if ext == "glb"]
+    reports = gltf_validator(paths)
+    for path in paths:
+        report = reports[str(path)]
+        assert report["errors"] == 0 and report["warnings"] == 0, (path.name, report["messages"])
+        assert report["vertices"] > 0 and report["generator"].startswith("SARWorkbench")
+
+
+def test_check_is_as_strict_as_trimesh_and_freecad(tmp_path):
+    """A closed box plus a triangle with a repeated corner: manifold3d accepts it, the others
+    do not, and sar check says so."""
+    box = trimesh.creation.box(extents=(10, 20, 30))
+    faces = np.vstack([box.faces, [box.faces[0][0], box.faces[0][1], box.faces[0][1]]])
+    path = tmp_path / "fin.stl"
+    trimesh.Trimesh(box.vertices, faces, process=False).export(path)
+    assert not trimesh_verdict(path)["is_watertight"]
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "check", str(path), "--json"],
+                         capture_output=True, text=True, timeout=120)
+    report = json.loads(run.stdout)
+    assert report["manifold3d"] == "NoError" and not report["is_watertight"]
+    assert report["status"] == "DegenerateTriangles"
+    assert not report["readers"]["trimesh"]["is_watertight"] and report["readers"]["freecad"]["hasNonManifolds"]
+    assert any("trimesh" in note for note in report["notes"])
+
+
+# ------------------------------------------------------------------ size and up axis across formats
+
+def physical(path, unit="mm", up="z"):
+    """Extents in mm along width, depth, height of a file read by trimesh, by what its format
+    states (3MF's unit attribute, glTF's metres and Y up) or what we say it is."""
+    loaded = trimesh.load(str(path))
+    mesh = loaded.to_mesh() if isinstance(loaded, trimesh.Scene) else loaded
+    extents = np.array(mesh.extents, dtype=float)
+    kind = path.suffix.lower().lstrip(".")
+    if kind == "glb":
+        unit, up = "m", "y"
+    if kind == "3mf":
+        stated = (loaded.units if isinstance(loaded, trimesh.Scene) else None) or "millimeter"
+        assert stated.startswith("millimeter"), stated
+        unit, up = "mm", "z"
+    scale = {"mm": 1.0, "cm": 10.0, "m": 1000.0}[unit]
+    width, a, b = extents * scale
+    return np.array([width, b, a]) if up == "y" else np.array([width, a, b])
+
+
+@pytest.fixture(scope="module")
+def sources(tmp_path_factory):
+    """One model in every input format, with its unit, up axis and true size (mm, w/d/h)."""
+    folder = tmp_path_factory.mktemp("sources")
+    solid = build("stool")
+    export(solid, folder / "stool.step")
+    mesh = family_mesh("stool")
+    io.write_mesh(mesh, folder / "stool.stl")
+    io.write_mesh(mesh, folder / "stool.3mf")
+    io.write_mesh(mesh, folder / "stool.glb")       # metres, y up
+    shutil.copytree(COUCH.parent, folder / "couch")  # the corpus' couch: cm, y up
+    couch = trimesh.load(str(COUCH))
+    w, h, d = np.array(couch.extents) * 10.0
+    # path, its numbers' unit and up axis, what the command line says (--unit, --up), true size
+    return {
+        "step": (folder / "stool.step", "mm", "z", [], (400, 400, 450)),
+        "stl": (folder / "stool.stl", "mm", "z", [], (400, 400, 450)),
+        "3mf": (folder / "stool.3mf", "mm", "z", [], (400, 400, 450)),
+        # a GLB states metres and Y up; --unit mm: the sizes typed are in mm
+        "glb": (folder / "stool.glb", "m", "y", ["--unit", "mm"], (400, 400, 450)),
+        "obj": (folder / "couch" / "couch2.obj", "cm", "y", ["--unit", "cm", "--up", "y"], (w, d, h)),
+    }
+
+
+OUTPUTS = ("stl", "obj", "3mf", "glb", "ply", "off")
+
+
+@pytest.mark.parametrize("source", ["step", "stl", "3mf", "glb", "obj"])
+def test_physical_size_and_up_axis_across_every_pair_of_formats(sources, tmp_path, source):
+    path, unit, up, flags, size = sources[source]
+    typed_unit = flags[flags.index("--unit") + 1] if "--unit" in flags else unit
+    for out in OUTPUTS:
+        target = tmp_path / f"from-{source}.{out}"
+        width = size[0] * 1.25 / {"mm": 1.0, "cm": 10.0, "m": 1000.0}[typed_unit]
+        command = [sys.executable, "-m", "SARWorkbench", "resize", str(path), "-o", str(target),
+                   "--width", str(width), *flags]
+        run = subprocess.run(command, capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, (source, out, run.stderr)
+        # formats that state nothing hold the input's numbers and frame
+        got = physical(target, unit=unit, up=up)
+        np.testing.assert_allclose(got, (size[0] * 1.25, size[1], size[2]), rtol=1e-5,
+                                   err_msg=f"{source} -> {out}")
+
+
+def test_cm_obj_to_3mf_is_ten_times_the_numbers_and_z_up(tmp_path):
+    target = tmp_path / "couch.3mf"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(COUCH), "-o", str(target),
+                          "--up", "y", "--unit", "cm", "--width", "300"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    source = trimesh.load(str(COUCH)).extents
+    model = lib3mf_strict(target)
+    points = np.vstack([o["points"] for o in model["objects"]])
+    np.testing.assert_allclose(np.ptp(points, axis=0), (3000, source[2] * 10, source[1] * 10), rtol=1e-5)
+    assert model["unit"] == model["MilliMeter"]
+    # object names and colours kept from the OBJ's groups and materials
+    names = {o["name"] for o in model["objects"]}
+    assert names == {p.name for p in io.load(COUCH).parts}
+    assert all(o["color"] is not None for o in model["objects"])
+
+
+def test_z_up_step_to_glb_has_the_height_on_y(sources, tmp_path):
+    path = sources["step"][0]
+    target = tmp_path / "stool.glb"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(path), "-o", str(target),
+                          "--height", "600"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    extents = trimesh.load(str(target)).extents
+    np.testing.assert_allclose(extents, (0.4, 0.6, 0.4), rtol=1e-4)  # metres; height on y
+
+
+def test_round_trips_in_one_format_convert_nothing(tmp_path):
+    for ext in ("glb", "3mf", "obj"):
+        source = tmp_path / f"a.{ext}"
+        io.write_mesh(family_mesh("stool"), source)
+        first = io.load(source)
+        target = tmp_path / f"b.{ext}"
+        written = io.save(first, first.mesh, target)
+        assert np.array_equal(written["matrix"], np.eye(4)), ext
+        # lib3mf keeps positions as float32 (3MF's own precision): a micrometre on 450 mm
+        atol = 1e-5 if ext == "3mf" else 1e-9
+        np.testing.assert_allclose(io.load(target).mesh.vertices, first.mesh.vertices, rtol=0, atol=atol)
+
+
+# ------------------------------------------------------------------ OBJ with mixed parts
+
+def test_obj_indices_are_right_for_plain_and_textured_parts_mixed(tmp_path):
+    from PIL import Image
+
+    scene = trimesh.Scene()
+    image = Image.new("RGB", (8, 8), (200, 30, 30))
+    for k in range(4):  # plain, textured, plain, textured
+        box = trimesh.creation.box(extents=(10, 10, 10))
+        box.apply_translation((20 * k, 0, 0))
+        if k % 2:
+            uv = np.random.default_rng(k).random((len(box.vertices), 2))
+            box.visual = trimesh.visual.TextureVisuals(
+                uv=uv, material=trimesh.visual.material.SimpleMaterial(name=f"tex{k}", image=image))
+        scene.add_geometry(box, geom_name=f"part{k}", node_name=f"part{k}")
+    source = tmp_path / "mixed.glb"
+    source.write_bytes(scene.export(file_type="glb"))
+    asset = io.load(source)
+    target = tmp_path / "mixed.obj"
+    io.save(asset, asset.mesh, target, up="y")  # a GLB's frame: OBJ keeps it
+    text = target.read_text()
+    num_vt = sum(line.startswith("vt ") for line in text.splitlines())
+    highest = max(int(corner.split("/")[1]) for line in text.splitlines() if line.startswith("f ")
+                  for corner in line.split()[1:] if "/" in corner)
+    assert highest == num_vt  # no face points past the written vt lines
+    back = trimesh.load(str(target), process=False, split_objects=True)
+    # trimesh names a split object "object_material": the object names are kept
+    by_name = {name.split("_")[0]: geometry for name, geometry in back.geometry.items()}
+    assert sorted(by_name) == ["part0", "part1", "part2", "part3"] == sorted(back.geometry and by_name)
+    for part in asset.parts:
+        geometry = by_name[part.name]
+        np.testing.assert_allclose(geometry.vertices, asset.mesh.vertices[part.vertices], atol=1e-9)
+        if part.has_uv:
+            np.testing.assert_allclose(geometry.visual.uv, asset.mesh.uvs[part.vertices], atol=1e-9)
+
+
+# ------------------------------------------------------------------ parts and cut lists
+
+def test_cut_list_of_a_cabinet_resized_to_three_widths(tmp_path):
+    sets = {"narrow": {"width": 700}, "standard": {}, "wide": {"width": 1400}}
+    manifest = run_catalogue("cabinet", sets, tmp_path / "out", formats="stl,3mf", parts=True,
+                             thumbnails=False, truth=False)
+    base = FAMILIES["cabinet"].defaults
+    lists = {}
+    for v in manifest["variants"]:
+        assert v["status"] == "ok" and v["cutlist"] == f"{v['name']}/parts/cutlist.csv"
+        lists[v["name"]] = {row["name"]: row for row in read_cutlist((tmp_path / "out" / v["cutlist"]).read_text())}
+    for name, width in (("narrow", 700), ("standard", base["width"]), ("wide", 1400)):
+        rows = lists[name]
+        stretch = width - base["width"]
+        quantities = {n: r["quantity"] for n, r in rows.items()}
+        assert quantities == {"side": 2, "top": 1, "bottom / shelf": 1 + base["shelves"], "back": 1,
+                              "door": 2, "foot": 4}, name
+        standard = lists["standard"]
+        for board in ("side", "top", "bottom / shelf", "back", "door"):
+            assert rows[board]["is_board"], (name, board)
+            # every board keeps its thickness
+            assert rows[board]["dimensions_mm"][2] == standard[board]["dimensions_mm"][2]
+        assert not rows["foot"]["is_board"] and rows["foot"]["dimensions_mm"] == standard["foot"]["dimensions_mm"]
+        assert rows["side"]["dimensions_mm"] == standard["side"]["dimensions_mm"]
+        # the top, bottom, shelves and back grow by exactly the stretch, each door by half of it
+        def grown_by(board, amount):
+            """One of the standard's dimensions (the one along the width) grew by amount."""
+            before, after = standard[board]["dimensions_mm"], rows[board]["dimensions_mm"]
+            return any(np.allclose(sorted(before[:k] + (before[k] + amount,) + before[k + 1:], reverse=True),
+                                   after, rtol=0, atol=0.01) for k in range(2))
+        for board in ("top", "bottom / shelf", "back"):
+            assert grown_by(board, stretch), (name, board, rows[board], standard[board])
+        assert grown_by("door", stretch / 2), (name, rows["door"], standard["door"])
+        assert rows["top"]["material"] == "oak veneered board" and rows["back"]["material"] == "hardboard"
+    # the part files are what lib3mf reads in strict mode, in mm
+    model = lib3mf_strict(tmp_path / "out" / "wide" / "parts" / "top.3mf")
+    assert model["objects"][0]["name"] == "top" and model["objects"][0]["manifold"]
+    assert np.ptp(model["objects"][0]["points"], axis=0)[0] == pytest.approx(1400)
+
+
+@pytest.mark.freecad
+def test_sar_parts_of_a_step_cabinet_are_exact_named_solids(tmp_path):
+    require_freecad()
+    import Part
+
+    step = tmp_path / "cabinet.step"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "generate", "cabinet", "-o", str(step)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    out = tmp_path / "parts"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "parts", str(step), "--width", "1200",
+                          "-o", str(out), "--json"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    rows = {r["name"]: r for r in report["parts"]}
+    assert rows["top"]["dimensions_mm"] == pytest.approx([1200, 450, 18], abs=1e-6)
+    assert rows["door"]["quantity"] == 2 and rows["door"]["dimensions_mm"][1] == pytest.approx(575.5, abs=1e-6)
+    for row in report["parts"]:
+        for name in row["files"]:
+            shape = Part.read(str(out / name))   # FreeCAD reads each part as one valid solid
+            assert shape.isValid() and len(shape.Solids) == 1, name
+            assert shape.Volume == pytest.approx(row["volume_mm3"], rel=1e-6)
+    assert (out / "cutlist.csv").read_text().startswith("name,material,quantity,length_mm")
