@@ -63,6 +63,7 @@ class CutListRow:
     volume_mm3: float
     is_board: bool
     files: list = field(default_factory=list)
+    members: list = field(default_factory=list)  # indices of its parts in the records given
 
 
 def mesh_volume(vertices, faces):
@@ -154,19 +155,20 @@ def group_parts(records):
         name, or their distinct names joined with " / ".
     """
     rows, members = [], []
-    for record in records:
+    for index, record in enumerate(records):
         for row, names in zip(rows, members):
             if (row.material == record.material and row.is_board == record.is_board
                     and np.allclose(row.dimensions_mm, record.dimensions_mm, rtol=0, atol=SAME_SIZE_MM)
                     and abs(row.volume_mm3 - record.volume_mm3) <= SAME_VOLUME * max(row.volume_mm3, 1.0)):
                 row.quantity += 1
                 row.files.append(record.file)
+                row.members.append(index)
                 if record.name not in names:
                     names.append(record.name)
                 break
         else:
             rows.append(CutListRow(record.name, record.material, 1, record.dimensions_mm,
-                                   record.volume_mm3, record.is_board, [record.file]))
+                                   record.volume_mm3, record.is_board, [record.file], [index]))
             members.append([record.name])
     for row, names in zip(rows, members):
         # "door", "door 2": copies numbered apart are one name in the list

@@ -209,3 +209,35 @@ def step_solids(path, names=None):
     from .io.step import read_step_solids
 
     return read_step_solids(path, names)
+
+
+def part_sheet_png(parts, rows, path=None, size=(440, 300), columns=3):
+    """A part sheet: one picture per distinct part with its quantity and dimensions under it.
+
+    Parameters
+    ----------
+    parts : list of MeshPart
+        The parts (mm, Z up) the rows were measured from, in the same order.
+    rows : list of cutlist.CutListRow
+    path : str or Path, optional
+        Where to write the PNG (atomically).
+
+    Returns
+    -------
+    bytes
+        The PNG.
+    """
+    from .core import Mesh
+    from .render import compose_png, render_png
+
+    pictures, labels = [], []
+    for row in rows:
+        part = parts[row.members[0]]
+        color = None if part.color is None else tuple(c / 255 for c in part.color[:3])
+        pictures.append(render_png(Mesh(part.vertices, part.faces), size=size, up="z", color=color))
+        length, width, thickness = row.dimensions_mm
+        labels.append(f"{row.quantity} x {row.name}: {length:.1f} x {width:.1f} x {thickness:.1f}")
+    data = compose_png(pictures, labels=labels, columns=columns, font_px=18)
+    if path is not None:
+        io.atomic_write(path, data)
+    return data

@@ -395,3 +395,31 @@ def test_sar_parts_of_a_step_cabinet_are_exact_named_solids(tmp_path):
             assert shape.isValid() and len(shape.Solids) == 1, name
             assert shape.Volume == pytest.approx(row["volume_mm3"], rel=1e-6)
     assert (out / "cutlist.csv").read_text().startswith("name,material,quantity,length_mm")
+
+
+# ------------------------------------------------------------------ docs/manufacturing.md
+
+@pytest.mark.slow
+@pytest.mark.freecad  # the STEP parts come from the exact B-rep resize (FreeCAD's Part)
+def test_the_manufacturing_page_runs_and_shows_what_it_makes(tmp_path):
+    import re
+
+    page = (ROOT / "docs" / "manufacturing.md").read_text()
+    [shell] = re.findall(r"^```sh\n(.*?)^```$", page, flags=re.M | re.S)
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
+               PYTHONPATH=str(ROOT))
+    run = subprocess.run(["bash", "-ec", shell], cwd=tmp_path, env=env, capture_output=True, text=True,
+                         timeout=600)
+    assert run.returncode == 0 and "Traceback" not in run.stderr, run.stderr
+    [shown] = re.findall(r"^```\n(name,material.*?)^```$", page, flags=re.M | re.S)
+    made = (tmp_path / "out" / "manufacturing" / "cabinets" / "1200" / "parts" / "cutlist.csv").read_text()
+    assert made == shown
+    assert (tmp_path / "out" / "manufacturing" / "sheet" / "sheet.png").stat().st_size > 10_000
+    assert len(list((tmp_path / "out" / "manufacturing" / "cabinet-1200").glob("*.step"))) == 12
+    manifest = json.loads((tmp_path / "out" / "manufacturing" / "cabinets" / "manifest.json").read_text())
+    assert [v["cutlist"] for v in manifest["variants"]] == [f"{n}/parts/cutlist.csv" for n in ("600", "900", "1200")]
+    [python] = re.findall(r"^```python\n(.*?)^```$", page, flags=re.M | re.S)
+    run = subprocess.run([sys.executable, "-c", python], cwd=tmp_path, env=env, capture_output=True, text=True,
+                         timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "out" / "manufacturing" / "py" / "cutlist.csv").is_file()

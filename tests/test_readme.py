@@ -53,3 +53,13 @@ def test_python_example_runs_as_written(tmp_path):
     first, second = run.stdout.strip().splitlines()
     assert first.startswith("slabs 0.0 [(0.0, 100.0, 1.0, True)]")
     assert "positive" in second
+
+
+@pytest.mark.slow
+def test_parts_example_runs_as_written(tmp_path):
+    [block] = section_blocks("Parts and cut lists", "sh")
+    run = subprocess.run(["bash", "-ec", block], cwd=tmp_path, env=environment(),
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0 and "Traceback" not in run.stderr, (run.stdout, run.stderr)
+    assert "\nname,material,quantity,length_mm,width_mm,thickness_mm,volume_mm3,is_board,files\n" in run.stdout
+    assert "top,,1,1200.00,450.00,18.00" in run.stdout and "door,,2,739.00,575.50,16.00" in run.stdout

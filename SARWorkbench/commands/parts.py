@@ -35,6 +35,9 @@ def register(commands):
                        help=f"resize to this overall {name} first (omit to keep it)")
     p.add_argument("--anchor", choices=("min", "center", "max"), default="min",
                    help="what stays put on each resized axis (default min)")
+    p.add_argument("--sheet", action="store_true",
+                   help="also draw DIR/sheet.png: a picture of each distinct part with its quantity "
+                   "and dimensions (mesh parts)")
     p.add_argument("--json", action="store_true", help="print the cut list as JSON")
     add_up(p)
     add_unit(p)
@@ -50,6 +53,8 @@ def run_parts(args):
     kind = io.file_format(source, io.READ_FORMATS, "read")
     is_step = kind in ("step", "stp")
     fmt = args.format or ("step" if is_step else "stl")
+    if args.sheet and fmt == "step":
+        raise UsageError("--sheet draws mesh parts: add --format stl or 3mf")
     if fmt == "step" and not is_step:
         raise UsageError("STEP parts need a STEP input (exact solids); write stl or 3mf parts of a mesh")
     folder = Path(args.output)
@@ -81,7 +86,17 @@ def run_parts(args):
                     mesh = resize(asset.mesh, an, [None if v is None else v * factor for v in typed],
                                   anchor=args.anchor)
             status("writing the parts")
-            rows = write_parts(mesh_parts(asset, mesh, unit=file_unit, up=up), folder, fmt)
+            names = None
+            if is_step:  # the solids' names from the product structure, in tessellation order
+                from ..io.step import read_step_solids
+                names = [(n, m) for n, m, _ in read_step_solids(source)]
+            pieces = mesh_parts(asset, mesh, unit=file_unit, up=up, names=names)
+            rows = write_parts(pieces, folder, fmt)
+            if args.sheet:
+                from ..parts import part_sheet_png
+
+                status("drawing the part sheet")
+                part_sheet_png(pieces, rows, folder / "sheet.png")
     if args.json:
         print_json({"input": str(source), "output": str(folder), "format": fmt, "unit": "mm",
                     "cutlist": str(folder / "cutlist.csv"), "warnings": warnings,
