@@ -193,10 +193,17 @@ def test_output_that_is_a_folder_leaves_nothing_behind(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["dir.obj"] and not list(folder.iterdir())
 
 
-def test_refusals_speak_the_users_words():
-    run = sar("resize", COUCH, "-o", "/tmp/never-written.obj", "--up", "y", "--height", 1)
+def test_refusals_speak_the_users_words(tmp_path):
+    run = sar("resize", COUCH, "-o", "/tmp/never-written.obj", "--up", "y", "--height", 1, "--unit", "cm")
     message = one_line_error(run, 3)
-    assert message.startswith("sar resize: cannot make the height 1:") and "above 49.39" in message
+    assert message.startswith("sar resize: cannot make the height 1 cm:") and "above 49.39" in message
+    # a file that states its unit (3MF: mm), sizes typed in cm: the refusal speaks cm
+    from SARWorkbench import io
+
+    box = tmp_path / "box.3mf"
+    io.write_mesh(shapes.rounded_box(100, 50, 30, 5), box)
+    run = sar("resize", box, "-o", tmp_path / "out.3mf", "--width", "0.5", "--unit", "cm")
+    assert "cannot make the width 0.5 cm: it must stay above 1 cm" in one_line_error(run, 3)
 
 
 def test_usage_errors_are_one_line(box_stl):

@@ -139,8 +139,10 @@ def read_back(path):
         return tuple(np.subtract(hi, lo)), None
     from SARWorkbench.io import load
 
+    from SARWorkbench.io.units import asset_points
+
     asset = load(path)
-    v = asset.mesh.vertices[np.unique(asset.mesh.faces)]
+    v = asset_points(asset, "mm", "z")[np.unique(asset.mesh.faces)]  # a GLB holds metres, y up
     return tuple(np.ptp(v, axis=0)), check_mesh(asset.mesh)["is_watertight"]
 
 
