@@ -69,10 +69,14 @@ def register(commands):
                    help="for a family, skip measuring each variant against the family rebuilt at "
                    "its size (faster)")
     p.add_argument("--force", action="store_true", help="remake variants even when up to date")
+    p.add_argument("--parts", action="store_true",
+                   help="also write each variant's parts (STL, or 3MF when 3mf is a format) and its "
+                   "cut list into VARIANT/parts/; the manifest links each cutlist.csv")
     p.add_argument("--json", action="store_true", help="print the manifest as JSON when done")
-    from SARWorkbench.commands.common import add_analysis, add_up
+    from SARWorkbench.commands.common import add_analysis, add_unit, add_up
 
     add_up(p)
+    add_unit(p)
     add_analysis(p)
     p.set_defaults(run=run_catalogue)
 
@@ -134,8 +138,10 @@ def run_generate(args):
             what = f"{mesh.num_faces:,} triangles, watertight"
         else:
             status(f"writing {out.name}")
-            export(solid, out)
-            what = "one valid solid" if solid.isValid() else "solid NOT valid"
+            export(solid, out, parts=family.parts(values) if family.is_assembly else None)
+            count = len(solid.Solids())
+            what = ("NOT valid" if not solid.isValid() else "one valid solid" if count == 1
+                    else f"{count} valid solids (its parts)")
     size = " x ".join(f"{values[n]:g}" for n in ("width", "depth", "height"))
     print(f"wrote {out}: {family.name} {size} mm, {what}")
     return 0
@@ -153,14 +159,16 @@ def run_catalogue(args):
     try:
         sets = read_parameter_sets(args.sets, args.set_name)
         options = analysis_options(args)
-        plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options)  # all checks first
+        plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options, args.unit,
+                       args.parts)  # all checks first
     except ParameterError as error:
         raise _usage(error) from None
     reporter = _Reporter(enabled=sys.stderr.isatty())
     with reporter:
         manifest = run(args.source, sets, args.output, formats=args.formats, jobs=args.jobs,
                        scheduler=args.scheduler, up=args.up, truth=args.truth, force=args.force,
-                       analysis_options=options, progress=reporter, keep_others=bool(args.set_name))
+                       analysis_options=options, progress=reporter, keep_others=bool(args.set_name),
+                       unit=args.unit, parts=args.parts)
     if args.json:
         print_json(manifest)
     else:
