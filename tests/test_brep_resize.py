@@ -258,7 +258,7 @@ def test_an_invalid_result_is_an_internal_fault_not_bad_input(rounded, monkeypat
     with pytest.raises(ResizeError, match="source solid is not valid"):
         resize_shape(open_shell, analyze_shape(open_shell), (None, None, None))
     # a valid source whose result fails OCC's check is ours: not a ResizeError (exit code 1)
-    monkeypatch.setattr(brep_resize, "_map_solid", lambda *args: open_shell)
+    monkeypatch.setattr(brep_resize, "unify_cut_faces", lambda *args: open_shell)
     with pytest.raises(RuntimeError, match="resized solid is not valid") as caught:
         resize_shape(shape, analysis, (150.0, None, None))
     assert not isinstance(caught.value, ResizeError)

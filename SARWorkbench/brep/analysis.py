@@ -55,6 +55,8 @@ class ShapeAnalysis:
     solid_vertices: list
     rigid: list
     not_prismatic: list
+    #: Rows of ``mesh.vertices`` of each extra mesh analysed with the solids (after theirs).
+    mesh_vertices: list = dataclasses.field(default_factory=list)
 
     @property
     def axes(self):
@@ -62,6 +64,84 @@ class ShapeAnalysis:
 
     def axis(self, name):
         return self.analysis.axis(name)
+
+    def to_state(self):
+        """Everything a resize needs, as JSON-able data (the tessellation is left out).
+
+        Returns
+        -------
+        dict
+            ``axes`` (the fitted :class:`AxisAnalysis` fields per axis), ``frame``,
+            ``parameters``, ``rigid``, ``not_prismatic``, ``solid_vertices``, ``mesh_vertices``.
+        """
+        analysis = self.analysis
+        return {
+            "axes": [axis_state(axis) for axis in analysis.axes],
+            "frame": None if analysis.frame is None else np.asarray(analysis.frame).tolist(),
+            "parameters": analysis.parameters,
+            "rigid": [{str(j): float(c) for j, c in moving.items()} for moving in self.rigid],
+            "not_prismatic": [[list(map(float, r)) for r in middles] for middles in self.not_prismatic],
+            "solid_vertices": [list(map(int, r)) for r in self.solid_vertices],
+            "mesh_vertices": [list(map(int, r)) for r in self.mesh_vertices],
+        }
+
+    @classmethod
+    def from_state(cls, state, mesh=None):
+        """The analysis :meth:`to_state` gave, without tessellating again.
+
+        Parameters
+        ----------
+        state : dict
+        mesh : Mesh, optional
+            The tessellation, when the caller has it (previews need one; a resize does not).
+        """
+        axes = [axis_from_state(a) for a in state["axes"]]
+        frame = None if state.get("frame") is None else np.asarray(state["frame"], dtype=np.float64)
+        analysis = Analysis(mesh, axes, frame, dict(state.get("parameters") or {}))
+        rigid = [{int(j): float(c) for j, c in moving.items()} for moving in state["rigid"]]
+        middles = [[tuple(r) for r in m] for m in state["not_prismatic"]]
+        return cls(analysis, mesh, [tuple(r) for r in state["solid_vertices"]], rigid, middles,
+                   [tuple(r) for r in state.get("mesh_vertices", [])])
+
+
+def axis_state(axis):
+    """An :class:`AxisAnalysis` as JSON-able data, field by field (arrays as lists)."""
+    out = {}
+    for f in dataclasses.fields(axis):
+        value = getattr(axis, f.name)
+        if f.name == "slabs":
+            value = [dataclasses.asdict(slab) for slab in value]
+        elif isinstance(value, np.ndarray):
+            value = {"array": value.tolist(), "dtype": str(value.dtype)}
+        elif isinstance(value, tuple):
+            value = [list(v) if isinstance(v, tuple) else v for v in value]
+        elif isinstance(value, float) and not math.isfinite(value):
+            value = {"float": repr(value)}
+        elif isinstance(value, (np.floating, np.integer)):
+            value = value.item()
+        out[f.name] = value
+    return out
+
+
+def axis_from_state(state):
+    """The :class:`AxisAnalysis` :func:`axis_state` gave."""
+    from ..core import AxisAnalysis, Slab
+
+    names = {f.name for f in dataclasses.fields(AxisAnalysis)}
+    values = {}
+    for name, value in state.items():
+        if name not in names:
+            continue  # saved by a version with more fields: the rest still describes the axis
+        if name == "slabs":
+            value = tuple(Slab(**slab) for slab in value)
+        elif isinstance(value, dict) and "array" in value:
+            value = np.asarray(value["array"], dtype=value["dtype"])
+        elif isinstance(value, dict) and "float" in value:
+            value = float(value["float"])
+        elif isinstance(value, list):
+            value = tuple(tuple(v) if isinstance(v, list) else v for v in value)
+        values[name] = value
+    return AxisAnalysis(**values)
 
 
 def solids_of(shape):
@@ -142,7 +222,7 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
 
 def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
                   linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG,
-                  frame=None):
+                  frame=None, turn=None, meshes=()):
     """Analyse a solid for exact resizing.
 
     Parameters
@@ -158,23 +238,47 @@ def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=N
         Tessellation angle, degrees.
     frame : None or "natural"
         "natural" analyses in the frame that lines the part's faces up with the axes.
+    turn : (3, 3) float, optional
+        A signed permutation of the axes (rows: which of the shape's axes, with which sign, is
+        the analysis' x, y and z), applied after the natural frame: for parts whose up is not z.
+    meshes : sequence of Mesh
+        Meshes analysed together with the solids (in the shape's frame): furniture of solids
+        and meshes. They keep slabs off what they protect; resizing them is the core's job,
+        on ``mesh`` (their rows are ``mesh_vertices``).
 
     Returns
     -------
     ShapeAnalysis
     """
     mesh, ranges = tessellate(shape, linear_deflection, angular_deflection_deg)
-    analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
-                       strategies=SOLID_STRATEGIES, frame=frame, fold_check=False)
-    if analysis.frame is not None:
+    mesh_rows = []
+    if meshes:
+        points, faces, start = [mesh.vertices], [mesh.faces], mesh.num_vertices
+        for extra in meshes:
+            points.append(extra.vertices)
+            faces.append(extra.faces + start)
+            mesh_rows.append((start, start + extra.num_vertices))
+            start += extra.num_vertices
+        mesh = Mesh(np.vstack(points), np.vstack(faces))
+    turn = None if turn is None else np.asarray(turn, dtype=np.float64)
+    given = turn
+    if frame is not None:
+        if frame != "natural":
+            raise ResizeError(f"unknown frame {frame!r}; use 'natural' or None")
         # the mesh's frame is good to ~1e-8 rad; the B-rep's planes give it to float precision,
-        # which the prism test (1e-9) needs; analyse again in that frame
-        refined = refine_frame(shape, analysis.frame)
-        analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
-                           strategies=SOLID_STRATEGIES, frame=refined, fold_check=False)
+        # which the prism test (1e-9) needs
+        given = refine_frame(shape, _natural(mesh))
+        if turn is not None:
+            given = turn @ given
+    analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
+                       strategies=SOLID_STRATEGIES, frame=given, fold_check=False)
     framed = to_frame(shape, analysis.frame)
     solids = solids_of(framed)
     bounds = exact_bounds(framed)
+    for extra in meshes:
+        points = extra.vertices if analysis.frame is None else extra.vertices @ analysis.frame.T
+        bounds[0] = np.minimum(bounds[0], points.min(axis=0))
+        bounds[1] = np.maximum(bounds[1], points.max(axis=0))
     axes, rigid, not_prismatic = [], [], []
     for i, axis in enumerate(analysis.axes):
         moving = _rigid_solids(axis, ranges)
@@ -190,7 +294,13 @@ def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=N
         rigid.append(moving)
         not_prismatic.append(middles)
     fitted_analysis = Analysis(mesh, axes, analysis.frame, dict(analysis.parameters, exact=True))
-    return ShapeAnalysis(fitted_analysis, mesh, ranges, rigid, not_prismatic)
+    return ShapeAnalysis(fitted_analysis, mesh, ranges, rigid, not_prismatic, mesh_rows)
+
+
+def _natural(mesh):
+    from ..core.frame import natural_frame
+
+    return natural_frame(mesh)
 
 
 def refine_frame(shape, frame):

@@ -1,19 +1,27 @@
-"""The exact resize of a solid: cut at the slab planes, move, extrude, fuse.
+"""The exact resize of solids: cut at the slab planes, move, extrude, fuse, unify what was cut.
 
-Per axis the map is f(x) = x + c * u(x) + offset (see :mod:`SARWorkbench.core.resize`). Outside
-the active slabs u is constant, so a piece there only translates. Inside a slab the piece is a
-prism along the axis, so the prism of its cap face extruded to the new length is the stretched
-piece exactly: planes stay planes, cylinders stay cylinders (a non-uniform scale would turn
-every surface into a B-spline). The pieces are fused back and coplanar faces merged (refine),
-so the result has the source's topology and the exact volume V + sum(c * length * cap area).
+Per axis each active slab grows by its share of the size change (:mod:`SARWorkbench.axismap`).
+Outside the active slabs the map is a translation, so a piece there only moves. Inside a slab
+the piece is a prism along the axis and the map is affine, so the prism of its low cap face
+extruded to the mapped length is the stretched piece exactly: planes stay planes, cylinders stay
+cylinders (a non-uniform scale would turn every surface into a B-spline). The pieces are fused
+back and only the faces the cut planes split are merged again (OCC's UnifySameDomain, told to
+keep every edge the source has between faces of one surface): the result has the source's faces,
+no fewer, and the exact volume V + sum(growth * cap area).
+
+:class:`ShapeResizer` keeps what does not depend on the size (the cut pieces and which of them
+are prisms, the source's seams, the solids after the axes whose size did not change), so the
+edit of one size costs one extrude-fuse-unify of the pieces it moves.
 """
 
-import numpy as np
+import collections
 
+from .. import axismap
 from ..core import AXES, ResizeError
 from ..core.resize import axis_maps
 from . import tol
-from .analysis import Part, axis_vector, cut_plane, face_kind, from_frame, solids_of, to_frame
+from .analysis import (FreeCAD, Part, axis_vector, cut_plane, face_kind, from_frame, solids_of,
+                       to_frame)
 
 
 def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
@@ -33,7 +41,8 @@ def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
     Returns
     -------
     Part.Shape
-        One solid per solid of the source (a compound when there are several).
+        One solid per solid of the source (a compound when there are several), with the
+        source's faces: faces the source keeps apart stay apart.
 
     Raises
     ------
@@ -45,47 +54,167 @@ def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
         When a valid source gives a result that is not valid (a fault of the resize, not of
         the input).
     """
-    analysis = shape_analysis.analysis
-    stretch, offset = axis_maps(analysis, size, anchor)
-    framed = to_frame(shape, analysis.frame)
-    solids = [solid.copy() for solid in solids_of(framed)]
-    for i in range(3):
-        if stretch[i] == 0.0 and offset[i] == 0.0:
-            continue
-        axis = analysis.axes[i]
-        for middle in shape_analysis.not_prismatic[i]:
-            raise ResizeError(
-                f"cannot resize {AXES[i]} exactly: between {AXES[i]} = {middle[0]:.6g} and "
-                f"{middle[1]:.6g} the solid has a face that is not parallel to {AXES[i]}, so the "
-                f"piece there is not a prism; switch that slab off (DisabledSlabs) or lower epsilon",
-                axis=i)
-        for j, solid in enumerate(solids):
-            centre = shape_analysis.rigid[i].get(j)
-            if centre is not None:
-                shift = stretch[i] * _stretch_coordinate(axis, centre) + offset[i]
-                solids[j] = _translated(solid, i, shift)
+    return ShapeResizer(shape, shape_analysis).resize(size, anchor)
+
+
+class ShapeResizer:
+    """One analysed shape, resized to many sizes (the stateful side of :func:`resize_shape`).
+
+    Parameters
+    ----------
+    shape : Part.Shape
+        One or more solids, in the frame the analysis was made in.
+    shape_analysis : ShapeAnalysis
+    """
+
+    #: Intermediate results kept (the solids after some of the axes, by their sizes).
+    STAGES = 8
+
+    def __init__(self, shape, shape_analysis):
+        self.shape = shape
+        self.shape_analysis = shape_analysis
+        framed = to_frame(shape, shape_analysis.analysis.frame)
+        self.solids = tuple(solid.copy() for solid in solids_of(framed))
+        self._seams = None  # per solid: its edges between faces of one surface, found when needed
+        self._stages = collections.OrderedDict()
+        self._plans = {}
+        self._last_steps = {}
+        self._source_valid = None
+
+    @property
+    def analysis(self):
+        return self.shape_analysis.analysis
+
+    def seams(self):
+        """Per solid, the edges the source keeps between two faces of one surface."""
+        if self._seams is None:
+            self._seams = tuple(tuple(seam_edges(solid)) for solid in self.solids)
+        return self._seams
+
+    def resize(self, size=(None, None, None), anchor="min"):
+        """The resized shape (in the shape's own frame): see :func:`resize_shape`."""
+        solids = self.resize_solids(size, anchor)
+        result = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+        result = from_frame(result, self.analysis.frame)
+        if not result.isValid():
+            if not self.source_is_valid():  # the input's fault: say so, as bad input
+                raise ResizeError("the source solid is not valid (OCC's check fails on it already, "
+                                  "e.g. an open shell); repair it first (Part > Check geometry)")
+            raise RuntimeError("the resized solid is not valid (OCC's check failed) although the "
+                               "source is: please report the part with its sizes")
+        return result
+
+    def source_is_valid(self):
+        if self._source_valid is None:
+            self._source_valid = bool(self.shape.isValid())
+        return self._source_valid
+
+    def steps(self, size, anchor="min"):
+        """What each axis does for a size: (axis, delta, offset) of the axes that move, mm.
+
+        Raises ResizeError for unreachable sizes and slabs that are not prisms.
+        """
+        analysis = self.analysis
+        stretch, offset = axis_maps(analysis, size, anchor)  # refuses unreachable sizes
+        out = []
+        for i in range(3):
+            if stretch[i] == 0.0 and offset[i] == 0.0:
+                continue
+            for middle in self.shape_analysis.not_prismatic[i]:
+                raise ResizeError(
+                    f"cannot resize {AXES[i]} exactly: between {AXES[i]} = {middle[0]:.6g} and "
+                    f"{middle[1]:.6g} the solid has a face that is not parallel to {AXES[i]}, so "
+                    f"the piece there is not a prism; switch that slab off (DisabledSlabs) or lower "
+                    f"epsilon", axis=i)
+            out.append((i, axismap.axis_delta(analysis.axes[i], size[i]), float(offset[i])))
+        return out
+
+    def resize_solids(self, size=(None, None, None), anchor="min"):
+        """The resized solids in the analysis frame, one per source solid, same order."""
+        steps = self.steps(size, anchor)
+        # axes whose size did not change since the last call first: their result is kept
+        steps.sort(key=lambda step: (self._last_steps.get(step[0]) != step, step[0]))
+        self._last_steps = {step[0]: step for step in steps}
+        key, state = (), (self.solids, None)
+        for step in steps:
+            following = key + (step,)
+            cached = self._stages.get(following)
+            if cached is None:
+                cached = self._apply(key, state, step)
+                self._stages[following] = cached
+                while len(self._stages) > self.STAGES:
+                    self._stages.popitem(last=False)
             else:
-                solids[j] = _map_solid(solid, axis, i, stretch[i], offset[i])
-    result = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
-    result = from_frame(result, analysis.frame)
-    if not result.isValid():
-        if not shape.isValid():  # the input's fault: say so, as bad input
-            raise ResizeError("the source solid is not valid (OCC's check fails on it already, "
-                              "e.g. an open shell); repair it first (Part > Check geometry)")
-        raise RuntimeError("the resized solid is not valid (OCC's check failed) although the "
-                           "source is: please report the part with its sizes")
-    return result
+                self._stages.move_to_end(following)
+            key, state = following, cached
+        return list(state[0])
+
+    def _apply(self, key, state, step):
+        """The solids of one stage through one axis' map; their seams carried along."""
+        i, delta, offset = step
+        solids, seams = state
+        if seams is None:
+            seams = self.seams()
+        axis = self.analysis.axes[i]
+        plans = self._plan(key, solids, i)
+        out, out_seams = [], []
+        for j, (solid, plan) in enumerate(zip(solids, plans)):
+            centre = self.shape_analysis.rigid[i].get(j)
+            if centre is not None:  # a part that moves rigidly with the map at its centre
+                shift = axismap.displacement(axis, delta, offset, centre)
+                out.append(_translated(solid, i, shift))
+                out_seams.append(tuple(_translated(e, i, shift) for e in seams[j]))
+                continue
+            pieces = [_moved_piece(piece, axis, i, delta, offset, slab, caps)
+                      for piece, slab, caps in plan]
+            if len(pieces) == 1 and plan[0][1] is None:  # beside every slab: it only moves
+                shift = axismap.displacement(axis, delta, offset, plan[0][0].CenterOfMass[i])
+                out.append(pieces[0])
+                out_seams.append(tuple(_translated(e, i, shift) for e in seams[j]))
+                continue
+            if len(pieces) == 1:  # inside one slab: stretched whole, nothing was cut
+                joined = pieces[0]
+            else:
+                moved = _fuse(pieces, axis.name)
+                joined = unify_cut_faces(moved, carried_seams(moved, seams[j], axis, i, delta, offset),
+                                         axis.name)
+            out.append(joined)
+            out_seams.append(tuple(carried_seams(joined, seams[j], axis, i, delta, offset)))
+        return tuple(out), tuple(out_seams)
+
+    def _plan(self, key, solids, i):
+        """Per solid, its pieces between axis i's cut planes and what each does (cached)."""
+        cached = self._plans.get((key, i))
+        if cached is None:
+            axis = self.analysis.axes[i]
+            cached = tuple(self._solid_plan(j, solid, axis, i) for j, solid in enumerate(solids))
+            self._plans[(key, i)] = cached
+            while len(self._plans) > 2 * self.STAGES:
+                self._plans.pop(next(iter(self._plans)))
+        return cached
+
+    def _solid_plan(self, j, solid, axis, i):
+        if self.shape_analysis.rigid[i].get(j) is not None:
+            return ()
+        box = solid.BoundBox
+        lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
+        planes = sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
+        cuts = [k for k in planes if lo + tol.PLANE_MM < k < hi - tol.PLANE_MM]
+        pieces = _split(solid, i, cuts) if cuts else [solid]
+        plan = []
+        for piece in pieces:
+            middle = piece.CenterOfMass[i]
+            slab = next((s for s in axis.active_slabs
+                         if s.lo + tol.PLANE_MM < middle < s.hi - tol.PLANE_MM), None)
+            caps = None if slab is None else _prism_caps(piece, axis, i, slab)
+            plan.append((piece, slab, caps))
+        return tuple(plan)
 
 
 def stretch_planes(shape_analysis, i):
     """Axis positions of the cut planes on axis i: both ends of every active slab."""
     axis = shape_analysis.analysis.axes[i]
     return sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
-
-
-def _stretch_coordinate(axis, x):
-    """The core's stretch coordinate (active slab length below x) of one coordinate."""
-    return float(axis.stretch_coordinate(np.array([x], dtype=np.float64))[0])
 
 
 def _translated(shape, i, distance):
@@ -95,24 +224,19 @@ def _translated(shape, i, distance):
     return out
 
 
-def _map_solid(solid, axis, i, c, offset):
-    """One solid through the map of axis i: split, move and extrude the pieces, fuse them."""
-    box = solid.BoundBox
-    lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
-    knots = sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
-    cuts = [k for k in knots if lo + tol.PLANE_MM < k < hi - tol.PLANE_MM]
-    pieces = _split(solid, i, cuts) if cuts else [solid]
-    out = []
-    for piece in pieces:
-        middle = piece.CenterOfMass[i]
-        slab = next((s for s in axis.active_slabs
-                     if s.lo + tol.PLANE_MM < middle < s.hi - tol.PLANE_MM), None)
-        if slab is None:
-            out.append(_translated(piece, i, c * _stretch_coordinate(axis, middle) + offset))
-        else:
-            shift = c * _stretch_coordinate(axis, slab.lo) + offset
-            out.append(_stretched_prism(piece, axis, i, slab, c, shift))
-    return _fuse(out, axis.name)
+def _moved_piece(piece, axis, i, delta, offset, slab, caps):
+    """A piece through the map: translated, or (inside a slab) its cap extruded to the mapped
+    length, which for a prism is the stretched piece exactly."""
+    if slab is None:
+        return _translated(piece, i, axismap.displacement(axis, delta, offset, piece.CenterOfMass[i]))
+    low, high, faces = caps
+    start = axismap.mapped(axis, delta, offset, low)
+    length = axismap.mapped(axis, delta, offset, high) - start
+    prisms = [face.extrude(axis_vector(i) * length) for face in faces]
+    prism = prisms[0] if len(prisms) == 1 else _fuse(prisms, axis.name)
+    if start != low:
+        prism.translate(axis_vector(i) * (start - low))
+    return prism
 
 
 def _split(solid, i, cuts):
@@ -133,26 +257,28 @@ def _split(solid, i, cuts):
     return pieces
 
 
-def _stretched_prism(piece, axis, i, slab, c, shift):
-    """The piece between a slab's planes, rebuilt at the stretched length by extruding its cap."""
+def _prism_caps(piece, axis, i, slab):
+    """(low, high, cap faces at low) of a piece inside a slab, which must be a prism along the
+    axis between its own ends; a ResizeError naming the slab otherwise."""
     name = axis.name
+    box = piece.BoundBox
+    low, high = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
     caps_lo, caps_hi, bad = [], [], []
     for face in piece.Faces:
         kind = face_kind(face, i)
         if kind == "cap":
             position = face.CenterOfMass[i]
-            if abs(position - slab.lo) <= tol.PLANE_MM * 10:
+            if abs(position - low) <= tol.PLANE_MM * 10:
                 caps_lo.append(face)
-            elif abs(position - slab.hi) <= tol.PLANE_MM * 10:
+            elif abs(position - high) <= tol.PLANE_MM * 10:
                 caps_hi.append(face)
             else:
                 bad.append(face)
         elif kind == "other":
             bad.append(face)
-    length = slab.hi - slab.lo
     if bad or not caps_lo:
         what = (f"a {type(bad[0].Surface).__name__.lower()} face that is not parallel to {name}"
-                if bad else f"no flat cut face at {name} = {slab.lo:.6g}")
+                if bad else f"no flat face across {name} at {name} = {low:.6g}")
         raise ResizeError(
             f"cannot resize {name} exactly: between {name} = {slab.lo:.6g} and {slab.hi:.6g} the "
             f"solid is not a prism along {name} ({what}); switch that slab off (DisabledSlabs) "
@@ -160,28 +286,22 @@ def _stretched_prism(piece, axis, i, slab, c, shift):
     area_lo = sum(f.Area for f in caps_lo)
     area_hi = sum(f.Area for f in caps_hi)
     volume = piece.Volume
-    prism_volume = area_lo * length
+    prism_volume = area_lo * (high - low)
     if (abs(area_lo - area_hi) > tol.PRISM_VOLUME * area_lo
             or abs(volume - prism_volume) > tol.PRISM_VOLUME * max(volume, prism_volume)):
         raise ResizeError(
-            f"cannot resize {name} exactly: the piece between {name} = {slab.lo:.6g} and "
-            f"{slab.hi:.6g} is not a prism (volume {volume:.6g} mm^3, cap area x length "
+            f"cannot resize {name} exactly: the piece between {name} = {low:.6g} and "
+            f"{high:.6g} is not a prism (volume {volume:.6g} mm^3, cap area x length "
             f"{prism_volume:.6g} mm^3)", axis=AXES.index(name))
-    new_length = (1.0 + c) * length
-    direction = axis_vector(i) * new_length
-    prisms = [face.extrude(direction) for face in caps_lo]
-    prism = prisms[0] if len(prisms) == 1 else _fuse(prisms, name)
-    if shift:
-        prism.translate(axis_vector(i) * shift)
-    return prism
+    return low, high, tuple(caps_lo)
 
 
 def _fuse(pieces, name):
-    """Fuse pieces that touch along cut planes into one solid and merge split faces."""
+    """Fuse pieces that touch along cut planes into one solid (the split faces stay split)."""
     if len(pieces) == 1:
         return pieces[0]
     try:
-        fused = pieces[0].fuse(pieces[1:]).removeSplitter()
+        fused = pieces[0].fuse(pieces[1:])
     except Part.OCCError as error:
         raise ResizeError(f"cannot fuse the resized pieces along {name}: {error}") from None
     solids = fused.Solids
@@ -189,3 +309,76 @@ def _fuse(pieces, name):
         raise ResizeError(f"the resized pieces along {name} did not join into one solid "
                           f"({len(solids)} solids); the part may touch a cut plane only along an edge")
     return solids[0]
+
+
+def unify_cut_faces(solid, seams, name):
+    """Merge the faces a cut split, and only those: every face on one surface is merged with its
+    neighbours on it unless a seam the source has (``seams``) lies between them.
+
+    Parameters
+    ----------
+    solid : Part.Solid
+        Fused pieces.
+    seams : sequence of Part.Edge
+        Edges of ``solid`` to keep (see :func:`carried_seams`).
+    name : str
+        The axis, for messages.
+    """
+    unify = Part.ShapeUpgrade.UnifySameDomain(solid)
+    for edge in seams:
+        unify.keepShape(edge)
+    unify.build()
+    solids = unify.shape().Solids
+    if len(solids) != 1:
+        raise ResizeError(f"merging the faces cut along {name} gave {len(solids)} solids")
+    return solids[0]
+
+
+def seam_edges(solid):
+    """The solid's edges between two faces of one surface (which a refine would merge: two
+    coplanar pads' faces, a face split by a sketch): a resize keeps them.
+
+    Returns
+    -------
+    list of Part.Edge
+    """
+    unify = Part.ShapeUpgrade.UnifySameDomain(solid)
+    unify.build()
+    merged = unify.shape()
+    if len(merged.Faces) == len(solid.Faces):
+        return []
+    kept = merged.Edges
+    boxes = [_padded_box(e) for e in kept]
+    out = []
+    for edge in solid.Edges:
+        point = _middle(edge)
+        on = any(box.isInside(point) and e.distToShape(Part.Vertex(point))[0] <= tol.SEAM_MM
+                 for e, box in zip(kept, boxes))
+        if not on:
+            out.append(edge)
+    return out
+
+
+def carried_seams(solid, seams, axis, i, delta, offset):
+    """The edges of a resized solid that lie on the source's seams (mapped back along axis i)."""
+    if not seams:
+        return []
+    boxes = [_padded_box(e) for e in seams]
+    out = []
+    for edge in solid.Edges:
+        point = _middle(edge)
+        point[i] = axismap.inverse(axis, delta, offset, point[i])
+        if any(box.isInside(point) and seam.distToShape(Part.Vertex(point))[0] <= tol.SEAM_MM
+               for seam, box in zip(seams, boxes)):
+            out.append(edge)
+    return out
+
+
+def _middle(edge):
+    return edge.valueAt(0.5 * (edge.FirstParameter + edge.LastParameter))
+
+
+def _padded_box(shape):
+    box = FreeCAD.BoundBox(shape.BoundBox)
+    box.enlarge(tol.SEAM_MM)
+    return box

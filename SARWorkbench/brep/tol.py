@@ -30,3 +30,8 @@ PLANE_MARGIN = 0.1
 #: Natural frame: plane normals and cylinder axes within this (1 - cos, about 1e-3 rad) of a
 #: frame axis refine it. The mesh's frame is good to ~1e-8 rad; faces meant to lean are further.
 FRAME_SNAP = 5e-7
+
+#: A point this close to an edge lies on it, when the source's seams (edges between faces of one
+#: surface) are found again on the resized solid: edge midpoints are computed on lines and
+#: circles to ~1e-12 mm, and distinct edges of furniture lie at least microns apart.
+SEAM_MM = 1e-6
