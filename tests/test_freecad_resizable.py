@@ -60,6 +60,15 @@ def failed(obj):
     return "Invalid" in obj.State
 
 
+def refused(obj):
+    """A refusal is not an error of the document: no error mark, the Status says why."""
+    return obj.Status.startswith("Refused") and not failed(obj)
+
+
+def ok(obj):
+    return obj.Status.startswith("OK") and not failed(obj)
+
+
 def test_solid_source_gives_an_exact_part_feature(doc, solid):
     before = (solid.Shape.hashCode(), solid.Shape.Volume)
     obj = sar.make_resizable(solid)
@@ -70,7 +79,7 @@ def test_solid_source_gives_an_exact_part_feature(doc, solid):
     assert obj.Watertight and obj.Status.startswith("OK")
     obj.Width = 175.0
     doc.recompute()
-    assert not failed(obj)
+    assert ok(obj)
     assert obj.Shape.Volume == pytest.approx(solid.Shape.Volume + 75.0 * AREA, rel=VOLUME_RTOL)
     assert extents(obj.Shape.BoundBox) == pytest.approx((175, 60, 40), abs=1e-9)
     assert len(obj.Shape.Solids) == 1 and obj.Shape.isValid()
@@ -83,7 +92,7 @@ def test_mesh_source_gives_a_mesh_feature(doc, mesh_source):
     assert obj.TypeId == "Mesh::FeaturePython"
     obj.Width, obj.Height = 250.0, 90.0
     doc.recompute()
-    assert not failed(obj) and obj.Watertight
+    assert ok(obj) and obj.Watertight
     assert extents(obj.Mesh.BoundBox) == pytest.approx((250, 60, 90), abs=1e-4)  # float32 points
     assert obj.Mesh.CountPoints == points and obj.Mesh.CountFacets == mesh_source.Mesh.CountFacets
     assert extents(mesh_source.Mesh.BoundBox) == pytest.approx((100, 60, 40), abs=1e-4)
@@ -129,12 +138,12 @@ def test_below_the_minimum_is_refused_and_recovers(doc, solid):
     good = obj.Shape.Volume
     obj.Width = 7.5
     doc.recompute()
-    assert failed(obj)
+    assert refused(obj)
     assert "MinWidth" in obj.Status and "10" in obj.Status
     assert obj.Shape.Volume == pytest.approx(good)  # the last good result stays
     obj.Width = 120.0
     doc.recompute()
-    assert not failed(obj) and obj.Status.startswith("OK")
+    assert ok(obj) and obj.Status.startswith("OK")
     assert obj.Shape.BoundBox.XLength == pytest.approx(120.0, abs=1e-9)
 
 
@@ -142,24 +151,24 @@ def test_bad_inputs_show_errors_and_never_crash(doc, solid, mesh_source):
     obj = sar.make_resizable(solid)
     obj.Epsilon = -1.0
     doc.recompute()
-    assert failed(obj) and "epsilon" in obj.Status
+    assert refused(obj) and "epsilon" in obj.Status
     obj.Epsilon = 0.02
     obj.DisabledSlabs = ["q1"]
     doc.recompute()
-    assert failed(obj) and "DisabledSlabs" in obj.Status
+    assert refused(obj) and "DisabledSlabs" in obj.Status
     obj.DisabledSlabs = ["x0"]  # the only slab along x: width cannot change any more
     obj.Width = 130.0
     doc.recompute()
-    assert failed(obj) and "nothing along x can stretch" in obj.Status
+    assert refused(obj) and "nothing along x can stretch" in obj.Status
     obj.DisabledSlabs = []
     doc.recompute()
-    assert not failed(obj)
+    assert ok(obj)
     obj.Source = mesh_source  # a mesh for a solid's Resizable
     doc.recompute()
-    assert failed(obj) and "make a new one" in obj.Status
+    assert refused(obj) and "make a new one" in obj.Status
     obj.Source = None
     doc.recompute()
-    assert failed(obj) and "no source" in obj.Status
+    assert refused(obj) and "no source" in obj.Status
     face = doc.addObject("Part::Feature", "Face")
     face.Shape = Part.makePlane(10, 10)
     with pytest.raises(ResizeError, match="no solid"):
@@ -202,7 +211,7 @@ def test_save_close_reopen_keeps_working(doc, solid, mesh_source, tmp_path):
         a.Width = 230.0
         b.Depth = 90.0
         reopened.recompute()
-        assert not failed(a) and not failed(b)
+        assert ok(a) and ok(b)
         assert a.Shape.Volume == pytest.approx(solid_volume(reopened) + 130.0 * AREA, rel=VOLUME_RTOL)
         assert b.Mesh.BoundBox.YLength == pytest.approx(90.0, abs=1e-4)
     finally:
@@ -282,7 +291,7 @@ def test_variants_from_a_parameter_set_file(doc, solid, tmp_path):
     labels = {v.Label: v for v in made}
     assert set(labels) == {f"{obj.Label}_narrow", f"{obj.Label}_long low", f"{obj.Label}_impossible"}
     assert extents(labels[f"{obj.Label}_long low"].Shape.BoundBox) == pytest.approx((300, 60, 30), abs=1e-9)
-    assert failed(labels[f"{obj.Label}_impossible"])
+    assert refused(labels[f"{obj.Label}_impossible"])
     # side by side along x, in order, each a gap (10% of the source's width) after the one
     # before, not on top of each other
     row = [obj] + made
@@ -319,7 +328,7 @@ def test_a_bench_mesh_stretches_its_seat_not_its_legs(doc):
     obj = sar.make_resizable(src)
     obj.Width = 2000.0
     doc.recompute()
-    assert not failed(obj)
+    assert ok(obj)
     points = obj.Mesh.Topology[0]
     # the legs keep their 50 mm diameter: the points below the seat span two 50 mm bands per side
     xs = sorted(p.x for p in points if p.z < 300)
@@ -338,7 +347,7 @@ def test_a_new_source_starts_at_its_own_size(doc, solid):
     doc.recompute()
     obj.Source = other
     doc.recompute()
-    assert not failed(obj)
+    assert ok(obj)
     assert (obj.Width.Value, obj.Depth.Value, obj.Height.Value) == pytest.approx((300, 80, 20))
     assert extents(obj.Shape.BoundBox) == pytest.approx((300, 80, 20), abs=1e-9)
     assert "Touched" not in obj.State
@@ -359,7 +368,7 @@ def test_natural_frame_sizes_a_turned_part_along_its_own_faces(doc, rounded_shap
         assert obj.Width.Value > 100.5  # own frame: the turned box's x extent
         obj.Frame = "Natural"
         doc.recompute()
-        assert not failed(obj), obj.Status
+        assert ok(obj), obj.Status
         # sizes the user never set follow the part's size in the new frame, so the part is not
         # stretched by the frame change (keeping 100.5 would stretch it by 0.5 mm)...
         assert (obj.Width.Value, obj.Depth.Value) == pytest.approx((100.0, 60.0), abs=1e-5)
@@ -367,13 +376,13 @@ def test_natural_frame_sizes_a_turned_part_along_its_own_faces(doc, rounded_shap
         assert any("natural frame: turned 4.000 degrees" in n for n in obj.Notes)
         obj.Width = 160.0
         doc.recompute()
-        assert not failed(obj), obj.Status
+        assert ok(obj), obj.Status
     assert solid.Shape.Volume == pytest.approx(turned.Volume + 60.0 * AREA, rel=1e-7)
     assert meshed.Mesh.Volume == pytest.approx(mesh.Mesh.Volume + 60.0 * AREA, rel=1e-3)
     assert solid.SlabFrame.Rotation.Angle == pytest.approx(math.radians(4.0), abs=1e-9)
     # a variant has the same analysis settings (ANALYSIS_PROPERTIES), the frame too
     (wide,) = variants.make_variants(solid, {"wide": (180.0, None, None)})
-    assert wide.Frame == "Natural" and not failed(wide), wide.Status
+    assert wide.Frame == "Natural" and ok(wide), wide.Status
     assert wide.Shape.Volume == pytest.approx(turned.Volume + 80.0 * AREA, rel=1e-7)
 
 
@@ -389,7 +398,7 @@ def test_an_imported_step_is_a_solid_source(doc, rounded_shape, tmp_path):
     obj = sar.make_resizable(imported)
     obj.Depth = 90.0
     doc.recompute()
-    assert not failed(obj)
+    assert ok(obj)
     area_y = furniture.rounded_box_cross_section(100.0, 40.0, 5.0)
     assert obj.Shape.Volume == pytest.approx(rounded_shape.Volume + 30.0 * area_y, rel=1e-7)
 
@@ -403,13 +412,13 @@ def test_parts_without_slabs_or_thickness_stay_valid_at_their_size(doc):
     flat.Mesh = triangle
     doc.recompute()
     sphere, sheet = sar.make_resizable(ball), sar.make_resizable(flat)
-    assert not failed(sphere) and sphere.Status.startswith("OK")
-    assert not failed(sheet) and sheet.Status.startswith("OK")
+    assert ok(sphere) and sphere.Status.startswith("OK")
+    assert ok(sheet) and sheet.Status.startswith("OK")
     sphere.Width = 30.0
     sheet.Width = 25.0
     doc.recompute()
-    assert failed(sphere) and "Width cannot change" in sphere.Status
-    assert not failed(sheet) and sheet.Mesh.BoundBox.XLength == pytest.approx(25.0)
+    assert refused(sphere) and "Width cannot change" in sphere.Status
+    assert ok(sheet) and sheet.Mesh.BoundBox.XLength == pytest.approx(25.0)
 
 
 @pytest.mark.parametrize("kind", ["solid", "mesh"])
@@ -430,7 +439,7 @@ def test_a_resizable_follows_its_source(doc, kind):
     setattr(src, prop, geometry(200.0, 50.0))
     assert "Touched" in obj.State  # the change reaches it before the recompute
     doc.recompute()
-    assert not failed(obj) and obj.Status.startswith("OK"), obj.Status
+    assert ok(obj) and obj.Status.startswith("OK"), obj.Status
     assert (obj.Width.Value, obj.Depth.Value, obj.Height.Value) == pytest.approx((200, 80, 50))
     box = getattr(obj, prop).BoundBox
     assert extents(box) == pytest.approx((200, 80, 50), abs=1e-4)

@@ -20,7 +20,9 @@ def installed(tmp_path_factory):
     run = support.run_freecad([str(support.SCRIPTS / "installed_workbench.py")], home, timeout=300,
                               env={"SAR_RESULT": str(result)})
     assert result.exists(), f"freecadcmd wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
-    return json.loads(result.read_text()), home
+    data = json.loads(result.read_text())
+    data["output"] = run.stdout + run.stderr
+    return data, home
 
 
 def test_freecad_loads_the_installed_workbench(installed):
@@ -38,7 +40,14 @@ def test_resizables_work_in_freecads_own_python(installed):
     assert solid["extents"] == pytest.approx([180.0, 60.0, 40.0], abs=1e-9)
     assert solid["volume"] == pytest.approx(solid["source_volume"] + 80.0 * AREA, rel=1e-9)
     assert mesh["height"] == pytest.approx(90.0, abs=1e-4) and mesh["watertight"]
-    assert "Invalid" in data["refused"]["state"] and "MinHeight" in data["refused"]["status"]
+    # a refused size is no error of the document: one line in the Report view, the last good
+    # result kept, the Status says why; no traceback and no "Recompute failed"
+    refused = data["refused"]
+    assert "Invalid" not in refused["state"] and refused["status"].startswith("Refused")
+    assert "MinHeight" in refused["status"]
+    assert "Traceback" not in data["output"] and "Recompute failed" not in data["output"]
+    warnings = [line for line in data["output"].splitlines() if "must stay above" in line]
+    assert len(warnings) == 1 and warnings[0].startswith(refused["label"]), warnings
     assert data["refused"]["height_kept"] == pytest.approx(90.0, abs=1e-4)
     assert "Invalid" not in data["recovered"]["state"]
     assert data["recovered"]["height"] == pytest.approx(70.0, abs=1e-4)

@@ -25,6 +25,8 @@ COUNTS_BYTES = 8
 POINT_BYTES = 12    # 3 x float32
 FACET_BYTES = 24    # 3 point indices + 3 neighbours, uint32
 BOUNDS_BYTES = 24   # min x, max x, min y, max y, min z, max z as float32
+#: A facet's neighbour index where it has none (MeshCore's FACET_INDEX_MAX as uint32).
+NO_NEIGHBOUR = 0xFFFFFFFF
 
 
 class MeshFormatError(ValueError):
@@ -121,6 +123,47 @@ class MeshTemplate:
             as_float = target.reshape(-1, 3)
             box[0::2] = as_float.min(axis=0)
             box[1::2] = as_float.max(axis=0)
+        return out
+
+    @classmethod
+    def concatenate(cls, templates):
+        """One dump holding the facets of several, one after the other (points and facets
+        renumbered, neighbours kept within each); no point is merged, so rows stay in order.
+
+        Parameters
+        ----------
+        templates : sequence of MeshTemplate
+
+        Returns
+        -------
+        MeshTemplate
+        """
+        templates = list(templates)
+        if not templates:
+            raise ValueError("nothing to concatenate")
+        points = np.concatenate([np.frombuffer(t.data, "<f4", count=3 * t.num_points,
+                                               offset=t.points_offset) for t in templates])
+        facets, start_point, start_facet = [], 0, 0
+        for t in templates:
+            rows = np.frombuffer(t.data, "<u4", count=6 * t.num_facets,
+                                 offset=t.facets_offset).reshape(-1, 6).astype(np.uint64)
+            rows = rows.copy()
+            rows[:, :3] += start_point
+            neighbours = rows[:, 3:]
+            has = neighbours != NO_NEIGHBOUR
+            neighbours[has] += start_facet
+            facets.append(rows.astype("<u4"))
+            start_point += t.num_points
+            start_facet += t.num_facets
+        head = bytearray(templates[0].data[:HEADER_BYTES])
+        counts = np.array([start_point, start_facet], dtype="<u4").tobytes()
+        bounds = np.zeros(6, dtype="<f4")
+        data = bytes(head) + counts + points.astype("<f4").tobytes() + np.concatenate(facets).tobytes() \
+            + bounds.tobytes()
+        out = cls(data)
+        if start_point:
+            as_float = points.reshape(-1, 3)
+            out.data = bytes(out.with_points(as_float.astype(np.float64)))
         return out
 
     def mesh_object(self, points, bounds=None):

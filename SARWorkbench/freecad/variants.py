@@ -167,17 +167,16 @@ def own_x_range(obj):
 def expected_x_range(variant):
     """(lo, hi) along its own x that a Resizable will take at its sizes, before it recomputes:
     the analysis' box through the maps (the box it keeps when the sizes are refused)."""
-    from ..core.resize import axis_maps
-    from .resizable import frame_placement, mapped_bounds
+    from .caches import frame_placement, mapped_bounds
 
     try:
         cache = variant.Proxy.analysis(variant)
-        stretch, offset = axis_maps(cache.analysis, cache.sizes(variant), variant.Anchor.lower())
+        _, _, deltas, offsets = cache.steps(variant)
     except ResizeError:
         return own_x_range(variant)  # refused: it keeps the result it has
     analysis = cache.analysis
     box = np.array([[a.lo for a in analysis.axes], [a.hi for a in analysis.axes]])
-    box = mapped_bounds(analysis.axes, stretch, offset, box)
+    box = mapped_bounds(analysis.axes, deltas, offsets, box)
     if analysis.frame is None:
         return float(box[0, 0]), float(box[1, 0])
     # the box's corners turned back into the part's own frame

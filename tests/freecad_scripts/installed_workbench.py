@@ -49,7 +49,7 @@ try:
                       "watertight": mesh.Watertight, "status": mesh.Status}
     mesh.Height = 5.0
     doc.recompute()
-    result["refused"] = {"state": list(mesh.State), "status": mesh.Status,
+    result["refused"] = {"state": list(mesh.State), "status": mesh.Status, "label": mesh.Label,
                          "height_kept": mesh.Mesh.BoundBox.ZLength}
     mesh.Height = 70.0
     doc.recompute()

@@ -1,0 +1,657 @@
+"""A Resizable's analysis and its resize to any size, for one part or many.
+
+All parts of a source are analysed together in the Resizable's frame (so a leg's protected range
+keeps the top's slab off it) and moved by one map per axis: each solid is resized exactly as
+B-rep (:mod:`SARWorkbench.brep`), each mesh as a mesh (:mod:`SARWorkbench.core`).
+
+The analysis is cached on the proxy (transient) and, for solids, also kept in the document (the
+hidden ``AnalysisState``), keyed by what identifies the parts across a save and reopen, so the
+first edit after reopening does not tessellate and analyse again.
+"""
+
+import collections
+import json
+import math
+
+import numpy as np
+
+import FreeCAD
+
+from .. import axismap
+from ..core import AXES, ResizeError
+from . import parts as source_parts
+
+#: A size within this of the source's extent is the source's size. OCC measures extents of curved
+#: solids to ~1e-9 mm and the property editor shows 1e-6 mm at most, so an unchanged Width must
+#: not count as a resize (a flat axis, extent 0, is then simply kept).
+SAME_SIZE_MM = 1e-6
+
+SIZE_NAMES = ("Width", "Depth", "Height")
+MIN_NAMES = ("MinWidth", "MinDepth", "MinHeight")
+MAX_NAMES = ("MaxWidth", "MaxDepth", "MaxHeight")
+SLAB_NAMES = ("SlabsX", "SlabsY", "SlabsZ")
+
+#: Properties whose change means a new analysis (the size properties do not), besides the
+#: sources themselves: the analysis key holds their values, and variants copy them.
+ANALYSIS_PROPERTIES = ("Epsilon", "ShortRun", "DisabledSlabs", "Frame", "LinearDeflection",
+                       "AngularDeflection", "Up", "SourceUnit")
+
+#: What a slab box's flag says (SlabFlags = axis * 4 + state).
+SLAB_ACTIVE, SLAB_SHORT, SLAB_OFF = 0, 1, 2
+
+#: Millimetres per unit of a mesh file's numbers (SourceUnit).
+UNITS_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4, "ft": 304.8}
+
+#: Version of the analysis kept in the document: a different one is analysed again.
+STATE_VERSION = 1
+
+
+# -- what an analysis depends on --------------------------------------------------------------
+
+def sources_of(obj):
+    """What a Resizable resizes: its Source, or the list in Sources."""
+    source = getattr(obj, "Source", None)
+    if source is not None:
+        return source
+    listed = [o for o in (getattr(obj, "Sources", None) or []) if o is not None]
+    if not listed:
+        raise ResizeError("no source: set Source to a solid or a mesh (or Sources to several)")
+    return listed if len(listed) > 1 else listed[0]
+
+
+def assembly(obj):
+    """The Resizable's source resolved into parts (a ResizeError when it holds none)."""
+    try:
+        return source_parts.assembly_of(sources_of(obj))
+    except ValueError as error:
+        if isinstance(error, ResizeError):
+            raise
+        raise ResizeError(str(error)) from None
+
+
+def unit_factor(obj):
+    """Millimetres per unit of the mesh parts' own numbers (SourceUnit; solids are in mm)."""
+    return UNITS_MM.get(getattr(obj, "SourceUnit", "mm"), 1.0)
+
+
+def turn_of(obj):
+    """The signed permutation whose rows are the local axes of Width, Depth and Height, or None
+    for x, y, z. The height is the axis the object's placement stands up (Up = Auto), or the one
+    Up names; width and depth follow, right-handed."""
+    up = getattr(obj, "Up", "Z")
+    if up == "Y":
+        axis, sign = 1, 1.0
+    elif up == "Auto" and hasattr(obj, "getGlobalPlacement"):
+        rotation, _ = source_parts.placement_matrix(obj.getGlobalPlacement())
+        axis = int(np.argmax(np.abs(rotation[2])))
+        sign = float(np.sign(rotation[2, axis])) or 1.0
+    else:
+        axis, sign = 2, 1.0
+    if axis == 2 and sign > 0:
+        return None
+    height = np.zeros(3)
+    height[axis] = sign
+    width = np.eye(3)[1 if axis == 0 else 0]
+    depth = np.cross(height, width)
+    return np.array([width, depth, height])
+
+
+def analysis_frame(obj):
+    """The core's frame argument for the object's Frame property."""
+    return "natural" if getattr(obj, "Frame", "Own") == "Natural" else None
+
+
+def parameters_key(obj):
+    values = [_key_value(getattr(obj, name)) for name in ANALYSIS_PROPERTIES if hasattr(obj, name)]
+    turn = turn_of(obj)
+    return tuple(values) + (None if turn is None else tuple(turn.ravel().tolist()),)
+
+
+def _key_value(value):
+    """A property's value as something hashable (lists as tuples, quantities as floats)."""
+    if isinstance(value, list):
+        return tuple(value)
+    return getattr(value, "Value", value)
+
+
+def analysis_key(obj, found):
+    """What an analysis depends on, cheap to compute at every recompute: the parts (document,
+    name, revision, placement) and the parameters."""
+    kind = "mesh" if obj.isDerivedFrom("Mesh::Feature") else "solid"
+    return (kind, obj.Document.Name,
+            tuple((p.obj.Name, p.kind, source_revision(p.obj), source_parts.placement_key(p.placement))
+                  for p in found.parts),
+            parameters_key(obj))
+
+
+def lasting_key(obj, found):
+    """What an analysis depends on, identified so that it survives saving and reopening."""
+    items = []
+    for part in found.parts:
+        if part.kind == "solid":
+            fingerprint = source_parts.shape_fingerprint(source_parts.local_shape(part.obj))
+        else:
+            mesh = part.obj.Mesh
+            box = mesh.BoundBox
+            fingerprint = (mesh.CountPoints, mesh.CountFacets,
+                           round(box.XMin, 6), round(box.YMin, 6), round(box.ZMin, 6),
+                           round(box.XMax, 6), round(box.YMax, 6), round(box.ZMax, 6))
+        items.append([part.obj.Name, part.kind, list(fingerprint),
+                      list(source_parts.placement_key(part.placement))])
+    return json.loads(json.dumps([STATE_VERSION, items, list(parameters_key(obj))]))
+
+
+# -- source revisions ----------------------------------------------------------------------------
+
+_REVISIONS = {}
+
+
+def object_key(obj):
+    try:
+        return obj.Document.Name, obj.Name
+    except (AttributeError, ReferenceError):
+        return None, None
+
+
+def note_change(obj):
+    """Count a change of an object's geometry (the document observer calls this)."""
+    key = object_key(obj)
+    _REVISIONS[key] = _REVISIONS.get(key, 0) + 1
+
+
+def source_revision(source):
+    """Something that changes whenever the source's geometry does."""
+    revision = _REVISIONS.get(object_key(source), 0)
+    if source_parts.is_mesh_leaf(source):
+        mesh = source.Mesh
+        box = mesh.BoundBox
+        return (revision, mesh.CountPoints, mesh.CountFacets,
+                (box.XMin, box.YMin, box.ZMin, box.XMax, box.YMax, box.ZMax))
+    return revision, source.Shape.hashCode()  # the stored shape's, not a copy's (a new TShape)
+
+
+def disabled_slabs(entries):
+    """{"x": [0, 2], ...} from DisabledSlabs lines such as "x0" or "z 2"."""
+    out = {}
+    for entry in entries:
+        text = entry.replace(" ", "").replace(":", "").lower()
+        if not text:
+            continue
+        if text[0] not in AXES or not text[1:].isdigit():
+            raise ResizeError(f"DisabledSlabs: {entry!r} is not an axis and slab number such as x0")
+        out.setdefault(text[0], []).append(int(text[1:]))
+    return out
+
+
+# -- the cache ---------------------------------------------------------------------------------
+
+class PartsCache:
+    """The analysis of a Resizable's parts, and their resize to any size.
+
+    Parameters
+    ----------
+    obj : App.DocumentObject
+        The Resizable (its analysis properties are read).
+    key : tuple
+        :func:`analysis_key`.
+    found : Assembly
+        The parts.
+    """
+
+    def __init__(self, obj, key, found):
+        from ..core import Mesh
+        from .meshkernel import dump
+
+        self.key = key
+        self.assembly = found
+        self.parts = list(found.parts)
+        self.restored = False
+        factor = unit_factor(obj)
+        self.disabled = disabled_slabs(obj.DisabledSlabs)
+        self.templates, self.meshes, self.mesh_watertight = [], [], []
+        self.shapes, self.part_solids = [], []
+        for part in self.parts:
+            if part.kind == "solid":
+                shape = source_parts.placed_shape(part)
+                self.shapes.append(shape)
+                self.part_solids.append(len(shape.Solids))
+                self.templates.append(None)
+                self.meshes.append(None)
+            else:
+                template = dump(part.obj.Mesh)
+                rotation, translation = source_parts.placement_matrix(part.placement)
+                points = (template.points() * factor) @ rotation.T + translation
+                self.templates.append(template)
+                self.meshes.append(Mesh(points, template.faces()))
+                self.part_solids.append(0)
+        self._merged_template = None
+        self.resizer = None
+        meshes = [m for m in self.meshes if m is not None]
+        turn = turn_of(obj)
+        if self.shapes:
+            import Part
+
+            from ..brep import analyze_shape
+            from ..brep.analysis import ShapeAnalysis
+            from ..brep.resize import ShapeResizer
+
+            self.compound = self.shapes[0] if len(self.shapes) == 1 else Part.makeCompound(self.shapes)
+            lasting = lasting_key(obj, found) if not meshes else None
+            state = _stored_state(obj, lasting) if lasting is not None else None
+            if state is not None:
+                self.shape_analysis = ShapeAnalysis.from_state(state)
+                self.restored = True
+            else:
+                self.shape_analysis = analyze_shape(
+                    self.compound, obj.Epsilon, obj.ShortRun, disabled=self.disabled,
+                    linear_deflection=obj.LinearDeflection.Value,
+                    angular_deflection_deg=obj.AngularDeflection.Value, frame=analysis_frame(obj),
+                    turn=turn, meshes=meshes)
+                if lasting is not None and hasattr(obj, "AnalysisState"):
+                    obj.AnalysisState = json.dumps({"key": lasting, "state": self.shape_analysis.to_state()})
+            self.analysis = self.shape_analysis.analysis
+            self.resizer = ShapeResizer(self.compound, self.shape_analysis)
+        else:
+            from ..core import analyze
+
+            merged = _merge(meshes)
+            frame = analysis_frame(obj)
+            if turn is not None:
+                if frame is not None:
+                    from ..core.frame import natural_frame
+
+                    turn = turn @ natural_frame(merged)
+                frame = turn
+            self.analysis = analyze(merged, obj.Epsilon, obj.ShortRun, disabled=self.disabled, frame=frame)
+            self.shape_analysis = None
+            self.merged = merged
+        if meshes:
+            for part, mesh, template in zip(self.parts, self.meshes, self.templates):
+                if mesh is not None:
+                    self.mesh_watertight.append(mesh_is_watertight(mesh, part.obj.Mesh))
+
+    # -- what the analysis says -------------------------------------------------------------
+    @property
+    def axes(self):
+        return self.analysis.axes
+
+    @property
+    def extents(self):
+        return np.array([a.extent for a in self.axes])
+
+    @property
+    def mesh(self):
+        """The analysed mesh (the tessellation of the solids, then the meshes)."""
+        return self.analysis.mesh
+
+    @property
+    def is_single(self):
+        return len(self.parts) == 1 and not self.assembly.is_container
+
+    def sizes(self, obj, sizes=None):
+        """Target sizes: the object's Width, Depth, Height, or the given ones where not None;
+        None for an axis whose target is its current extent."""
+        own = [float(getattr(obj, name).Value) for name in SIZE_NAMES]
+        if sizes is not None:
+            own = [own[i] if sizes[i] is None else float(sizes[i]) for i in range(3)]
+        return tuple(None if abs(target - extent) <= SAME_SIZE_MM else target
+                     for target, extent in zip(own, self.extents))
+
+    def store_analysis(self, obj):
+        notes = []
+        for i, axis in enumerate(self.axes):
+            setattr(obj, SLAB_NAMES[i], [slab_line(k, slab, k in self.disabled.get(axis.name, ()))
+                                         for k, slab in enumerate(axis.slabs)])
+            setattr(obj, MIN_NAMES[i], max(float(axis.min_extent), 0.0))
+            setattr(obj, MAX_NAMES[i], float(axis.max_extent) if math.isfinite(axis.max_extent) else 0.0)
+            notes.append(f"{SIZE_NAMES[i].lower()} ({axis.name}): strategy {axis.strategy}, "
+                         f"{len(axis.active_slabs)} of {axis.num_slabs} slab(s) stretch, min "
+                         f"{axis.min_extent:.6g} mm")
+            notes.extend(f"{axis.name}: {note}" for note in axis.notes)
+        frame = self.analysis.frame
+        if frame is not None:
+            from ..core.frame import rotation_deg
+
+            turn = turn_of(obj)
+            if turn is not None:
+                names = ["xyz"[int(np.argmax(np.abs(row)))] for row in turn]
+                notes.insert(0, f"width, depth, height along the part's own {', '.join(names)} "
+                                f"(Up = {getattr(obj, 'Up', 'Z')})")
+                natural = turn.T @ frame
+            else:
+                natural = frame
+            if getattr(obj, "Frame", "Own") == "Natural":
+                notes.insert(0, f"natural frame: turned {rotation_deg(natural):.3f} degrees from "
+                                "the source's axes")
+        meshes = [p for p in self.parts if p.kind == "mesh"]
+        if meshes:
+            unit = getattr(obj, "SourceUnit", "mm")
+            notes.append(f"mesh numbers read as {unit} (SourceUnit): mesh files (OBJ, STL, PLY, "
+                         "OFF) state no unit; set SourceUnit to cm, m or in if the file used one")
+        if len(self.parts) > 1 or self.assembly.is_container:
+            notes.insert(0, f"{len(self.parts)} part(s) resized together: "
+                            f"{', '.join(p.label for p in self.parts)}")
+        if self.restored:
+            notes.append("analysis read from the document (not redone on reopening)")
+        obj.Notes = notes
+        obj.SourceSize = FreeCAD.Vector(*map(float, self.extents))
+        if hasattr(obj, "PartNames"):
+            obj.PartNames = [p.label for p in self.parts]
+            obj.PartSolids = list(self.part_solids)
+
+    # -- resizing ---------------------------------------------------------------------------
+    def steps(self, obj, sizes=None):
+        """(sizes, anchor, deltas, offsets) for the object's sizes or the given ones."""
+        from ..core.resize import axis_maps
+
+        sizes = self.sizes(obj, sizes)
+        anchor = obj.Anchor.lower()
+        _, offsets = axis_maps(self.analysis, sizes, anchor)  # refuses unreachable sizes
+        deltas = [axismap.axis_delta(axis, s) for axis, s in zip(self.axes, sizes)]
+        return sizes, anchor, deltas, offsets
+
+    def resize(self, obj, sizes=None):
+        """The result at the object's sizes (or at the given ones, without touching the object)."""
+        sizes, anchor, deltas, offsets = self.steps(obj, sizes)
+        frame = self.analysis.frame
+        shape = None
+        if self.resizer is not None:
+            shape = self.resizer.resize(sizes, anchor)
+        moved = None
+        if any(m is not None for m in self.meshes):
+            from ..core import resize
+
+            if self.shape_analysis is not None:
+                everything = resize(self.analysis.mesh, self.analysis, sizes, anchor=anchor, uv="off")
+                moved = [everything.vertices[a:b] for a, b in self.shape_analysis.mesh_vertices]
+            else:
+                everything = resize(self.merged, self.analysis, sizes, anchor=anchor, uv="off")
+                moved, start = [], 0
+                for mesh in self.meshes:
+                    if mesh is not None:
+                        moved.append(everything.vertices[start:start + mesh.num_vertices])
+                        start += mesh.num_vertices
+        bounds = self._bounds(shape, moved, frame)
+        boxes = slab_boxes(self.axes, deltas, offsets, bounds, self.disabled)
+        watertight = ((shape is None or shape_is_closed(shape))
+                      and all(self.mesh_watertight))
+        return Result(self, shape, moved, watertight, status_line(sizes, self.axes), boxes, frame)
+
+    def _bounds(self, shape, moved, frame):
+        boxes = []
+        if shape is not None:
+            from ..brep.analysis import to_frame
+
+            box = (shape if frame is None else to_frame(shape, frame)).BoundBox
+            boxes.append(np.array([[box.XMin, box.YMin, box.ZMin], [box.XMax, box.YMax, box.ZMax]]))
+        for points in moved or ():
+            boxes.append(frame_bounds(points, frame))
+        return np.array([np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)])
+
+    def merged_template(self):
+        """One FreeCAD mesh dump of every mesh part, facets in the parts' order (built once; a
+        result swaps in the new points only)."""
+        if self._merged_template is None:
+            from .meshkernel import MeshTemplate
+
+            templates = [t for t in self.templates if t is not None]
+            self._merged_template = (templates[0] if len(templates) == 1
+                                     else MeshTemplate.concatenate(templates))
+        return self._merged_template
+
+    def preview(self, obj, sizes):
+        """A resized tessellation of every part for the task panel while a slider is held:
+        (points (n, 3), faces (m, 3), slab corners, flags, densities). A few ms."""
+        sizes, anchor, deltas, offsets = self.steps(obj, sizes)
+        mesh = self.preview_mesh()
+        frame = self.analysis.frame
+        points = self.analysis.frame_vertices(mesh.vertices) if frame is not None else mesh.vertices
+        moved = np.array(points)
+        for i, axis in enumerate(self.axes):
+            if not deltas[i] and not offsets[i]:
+                continue
+            moved[:, i] = axismap.mapped(axis, deltas[i], offsets[i], points[:, i])
+            if self.shape_analysis is not None:
+                for j, centre in self.shape_analysis.rigid[i].items():
+                    a, b = self.shape_analysis.solid_vertices[j]
+                    moved[a:b, i] = points[a:b, i] + axismap.displacement(axis, deltas[i], offsets[i], centre)
+        bounds = np.array([moved.min(axis=0), moved.max(axis=0)])
+        boxes = slab_boxes(self.axes, deltas, offsets, bounds, self.disabled)
+        if frame is not None:
+            moved = moved @ frame
+        return moved, mesh.faces, boxes
+
+    def preview_mesh(self):
+        mesh = self.analysis.mesh
+        if mesh is None:  # an analysis read from the document: tessellate for the preview now
+            from ..brep import tessellate
+
+            mesh, _ = tessellate(self.compound)
+            self.analysis.mesh = mesh
+            self.shape_analysis.mesh = mesh
+        return mesh
+
+
+def _stored_state(obj, lasting):
+    text = getattr(obj, "AnalysisState", "")
+    if not text:
+        return None
+    try:
+        data = json.loads(text)
+    except ValueError:
+        return None
+    return data.get("state") if data.get("key") == lasting else None
+
+
+def _merge(meshes):
+    from ..core import Mesh
+
+    points, faces, start = [], [], 0
+    for mesh in meshes:
+        points.append(mesh.vertices)
+        faces.append(mesh.faces + start)
+        start += mesh.num_vertices
+    return Mesh(np.vstack(points), np.vstack(faces))
+
+
+#: Analyses shared between Resizables of the same parts with the same parameters (variants),
+#: most recently made last; transient like the proxies' own.
+SHARED = collections.OrderedDict()
+SHARED_ANALYSES = 8
+
+
+# -- results ---------------------------------------------------------------------------------
+
+class Result:
+    """A resize result ready to store: the geometry, its watertightness and a status line.
+
+    shape : Part.Shape or None
+        Every solid part's solids, in the parts' order (one solid or a compound).
+    moved : list of (n, 3) float or None
+        Every mesh part's new points in the Resizable's frame.
+    """
+
+    def __init__(self, cache, shape, moved, watertight, status, boxes, frame=None):
+        self.cache = cache
+        self.shape, self.moved = shape, moved
+        self.watertight, self.status, self.boxes, self.frame = watertight, status, boxes, frame
+
+    @property
+    def geometry(self):
+        """What the Resizable itself holds: its Shape (solids) or, for meshes only, its Mesh."""
+        return self.shape if self.shape is not None else self.mesh_object()
+
+    def mesh_object(self):
+        """Every mesh part as one ``Mesh.Mesh`` (None when there is none)."""
+        if not self.moved:
+            return None
+        cache = self.cache
+        template = cache.merged_template()
+        points = np.vstack(self.moved)
+        return template.mesh_object(points)
+
+    def part_geometry(self, k):
+        """Part k's resized solids (a shape) or mesh (a ``Mesh.Mesh``), in the Resizable's frame."""
+        cache = self.cache
+        part = cache.parts[k]
+        if part.kind == "solid":
+            import Part
+
+            start = sum(cache.part_solids[:k])
+            solids = self.shape.Solids[start:start + cache.part_solids[k]]
+            return solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+        index = sum(1 for p in cache.parts[:k] if p.kind == "mesh")
+        return cache.templates[k].mesh_object(self.moved[index])
+
+    def store(self, obj):
+        if obj.isDerivedFrom("Mesh::Feature"):
+            mesh = self.mesh_object()
+            mesh.Placement = obj.Placement  # assigning a mesh takes its placement
+            obj.Mesh = mesh
+        else:
+            shape = self.shape
+            if shape is None:
+                import Part
+
+                shape = Part.Compound([])
+            obj.Shape = shape
+            if hasattr(obj, "ResultMesh") and self.moved:
+                obj.ResultMesh = self.mesh_object()
+        obj.Watertight = bool(self.watertight)
+        obj.Status = self.status
+        corners, flags, densities = self.boxes
+        obj.SlabBoxes = [FreeCAD.Vector(*p) for pair in corners for p in pair]
+        obj.SlabFlags = flags
+        if hasattr(obj, "SlabDensities"):
+            obj.SlabDensities = [float(d) for d in densities]
+        if hasattr(obj, "SlabFrame"):
+            obj.SlabFrame = frame_placement(self.frame)
+
+
+def frame_placement(frame):
+    """The rotation taking analysis-frame coordinates to the object's (rows of frame are the
+    analysis axes, so it is frame transposed), as a Placement; identity for None."""
+    if frame is None:
+        return FreeCAD.Placement()
+    r = np.asarray(frame, dtype=np.float64).T
+    matrix = FreeCAD.Matrix(r[0, 0], r[0, 1], r[0, 2], 0.0, r[1, 0], r[1, 1], r[1, 2], 0.0,
+                            r[2, 0], r[2, 1], r[2, 2], 0.0, 0.0, 0.0, 0.0, 1.0)
+    return FreeCAD.Placement(matrix)
+
+
+def frame_bounds(points, frame):
+    """(2, 3) float: bounding box of points in the analysis frame."""
+    points = np.asarray(points, dtype=np.float64)
+    if frame is not None:
+        points = points @ np.asarray(frame).T
+    return np.array([points.min(axis=0), points.max(axis=0)])
+
+
+def mapped_bounds(axes, deltas, offsets, bounds):
+    """(2, 3) float: a box's corners through the per-axis maps."""
+    out = np.array(bounds, dtype=np.float64)
+    for i, axis in enumerate(axes):
+        out[:, i] = axismap.mapped(axis, deltas[i], offsets[i], out[:, i])
+    return out
+
+
+def stretch_density(slab, axis):
+    """How much a slab stretches compared with naive scaling of its axis: ratio * extent /
+    length (1 like naive scaling, 0 keeps its size; more than 1 takes more than its share)."""
+    if not slab.active or slab.length <= 0:
+        return 0.0
+    return float(slab.ratio * axis.extent / slab.length)
+
+
+def slab_boxes(axes, deltas, offsets, bounds, disabled=None, margin_share=0.03):
+    """Boxes around each slab of the resized result, for display.
+
+    Parameters
+    ----------
+    axes : sequence of 3 AxisAnalysis
+    deltas, offsets : (3,) float
+        Each axis' size change and anchor offset, mm.
+    bounds : (2, 3) float
+        The result's bounding box, which each box surrounds across its axis.
+    disabled : dict of str to list of int, optional
+        Slabs switched off by hand (see :func:`disabled_slabs`).
+    margin_share : float
+        How far a box reaches beyond the part, as a share of its diagonal.
+
+    Returns
+    -------
+    corners : list of (min, max) tuples of 3 floats
+    flags : list of int
+        axis * 4 + (SLAB_ACTIVE, SLAB_SHORT or SLAB_OFF).
+    densities : list of float
+        :func:`stretch_density` of each box's slab.
+    """
+    lo, hi = np.asarray(bounds[0], float), np.asarray(bounds[1], float)
+    margin = margin_share * float(np.linalg.norm(hi - lo))
+    corners, flags, densities = [], [], []
+    for i, axis in enumerate(axes):
+        off = set((disabled or {}).get(axis.name, ()))
+        for k, slab in enumerate(axis.slabs):
+            a, b = lo - margin, hi + margin
+            a[i], b[i] = axismap.mapped(axis, deltas[i], offsets[i], np.array([slab.lo, slab.hi]))
+            corners.append((tuple(map(float, a)), tuple(map(float, b))))
+            state = SLAB_ACTIVE if slab.active else SLAB_OFF if k in off else SLAB_SHORT
+            flags.append(i * 4 + state)
+            densities.append(stretch_density(slab, axis))
+    return corners, flags, densities
+
+
+def slab_line(k, slab, switched_off):
+    state = (f"stretches {slab.ratio:.0%}" if slab.active
+             else "switched off" if switched_off else "short run, keeps its size")
+    return f"{k}: {slab.lo:.6g} .. {slab.hi:.6g} mm, {state}"
+
+
+def status_line(sizes, axes):
+    parts = []
+    sizes = [axis.extent if size is None else size for size, axis in zip(sizes, axes)]
+    for i, axis in enumerate(axes):
+        if abs(sizes[i] - axis.extent) > SAME_SIZE_MM:
+            parts.append(f"{SIZE_NAMES[i].lower()} {axis.extent:.6g} -> {sizes[i]:.6g} "
+                         f"({len(axis.active_slabs)} slab(s) stretch)")
+    size_text = " x ".join(f"{s:.6g}" for s in sizes)
+    return f"OK: {size_text} mm" + (f"; {', '.join(parts)}" if parts else "; source size")
+
+
+def describe_error(error, axes=None):
+    """A refusal in the object's own words (Width rather than x), naming the limit."""
+    if getattr(error, "axis", None) is None:
+        return str(error)
+    name = SIZE_NAMES[error.axis]
+    asked = f", not {error.target:.6g} mm" if getattr(error, "target", None) is not None else ""
+    if axes is not None and not axes[error.axis].can_resize:
+        return f"{name} cannot change from {axes[error.axis].extent:.6g} mm{asked}; {error}"
+    if error.minimum is not None and error.maximum is None:
+        return f"{name} must stay above {error.minimum:.6g} mm ({MIN_NAMES[error.axis]}){asked}; {error}"
+    if error.maximum is not None:
+        return f"{name} must stay below {error.maximum:.6g} mm ({MAX_NAMES[error.axis]}){asked}; {error}"
+    return f"{name}: {error}"
+
+
+def shape_is_closed(shape):
+    """Solids with closed shells only (validity is checked by the resize itself)."""
+    solids = shape.Solids
+    return bool(solids) and all(sh.isClosed() for s in solids for sh in s.Shells)
+
+
+def shape_is_watertight(shape):
+    """Valid solids with closed shells only."""
+    return shape_is_closed(shape) and shape.isValid()
+
+
+def mesh_is_watertight(mesh, mesh_object):
+    """manifold3d's verdict where it can be imported (the project venv), else FreeCAD's own
+    mesh checks (FreeCAD's Python has no manifold3d)."""
+    try:
+        import manifold3d  # noqa: F401
+    except ImportError:
+        return bool(mesh_object.isSolid() and not mesh_object.hasNonManifolds()
+                    and not mesh_object.hasNonUniformOrientedFacets())
+    from ..watertight import check_mesh
+
+    return bool(check_mesh(mesh)["is_watertight"])

@@ -1,0 +1,38 @@
+"""The workbench's defaults, as the preferences page (Edit > Preferences > SAR Workbench) keeps
+them in FreeCAD's parameters (BaseApp/Preferences/Mod/SARWorkbench). App side: no GUI needed."""
+
+import FreeCAD
+
+PARAMETERS = "User parameter:BaseApp/Preferences/Mod/SARWorkbench"
+
+#: The product's defaults (DESIGN.md), used while the user has not set their own.
+DEFAULT_EPSILON = 0.02
+DEFAULT_SHORT_RUN = 0.2
+#: Slabs that stretch: yellow, as in the paper's Figure 5 (0xRRGGBBAA, as PrefColorButton keeps it).
+DEFAULT_SLAB_COLOR = 0xFFD10000
+
+
+def parameters():
+    return FreeCAD.ParamGet(PARAMETERS)
+
+
+def epsilon():
+    return parameters().GetFloat("Epsilon", DEFAULT_EPSILON)
+
+
+def short_run():
+    return parameters().GetFloat("ShortRun", DEFAULT_SHORT_RUN)
+
+
+def quiet_export():
+    """Whether Export reports in the Report view only, without a message box."""
+    return parameters().GetBool("QuietExport", False)
+
+
+def slab_color():
+    """(r, g, b) in 0..1 of the slabs that stretch like naive scaling."""
+    packed = parameters().GetUnsigned("SlabColor", DEFAULT_SLAB_COLOR)
+    return tuple(((packed >> shift) & 0xFF) / 255.0 for shift in (24, 16, 8))
+
+
+__all__ = ["PARAMETERS", "epsilon", "parameters", "quiet_export", "short_run", "slab_color"]

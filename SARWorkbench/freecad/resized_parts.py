@@ -1,0 +1,137 @@
+"""The result of a container source: an App::Part of resized parts, one object per part.
+
+A table made as an App::Part of a top and four legs, made resizable, gets beside it an App::Part
+"Table resized" at the table's placement, holding "Top", "Leg1"... with the parts' placements
+and (in the GUI) colours. Each is a ``ResizedPart``: its geometry is the Resizable's result for
+that part, so it follows every Width, Depth or Height edit of the Resizable, which drives them.
+"""
+
+import FreeCAD
+
+from .translate import QT_TRANSLATE_NOOP
+
+READ_ONLY, HIDDEN = 1, 4
+VERSION = 1
+
+
+def make_parts_container(resizable, found):
+    """Build the container of resized parts of a Resizable whose source is a container.
+
+    Parameters
+    ----------
+    resizable : App.DocumentObject
+    found : Assembly
+        Its parts (:func:`SARWorkbench.freecad.parts.assembly_of`).
+
+    Returns
+    -------
+    App.DocumentObject
+        The App::Part (in the source's own container, at the source's placement).
+    """
+    doc = resizable.Document
+    container = doc.addObject("App::Part", "Resized")
+    container.Label = f"{found.label} resized"
+    if found.parent is not None:
+        found.parent.addObject(container)
+    container.Placement = FreeCAD.Placement(found.placement)
+    for part in found.parts:
+        kind = "Part::FeaturePython" if part.kind == "solid" else "Mesh::FeaturePython"
+        child = doc.addObject(kind, "ResizedPart")
+        ResizedPart(child, resizable, part)
+        child.Label = f"{part.label}_resized"
+        container.addObject(child)
+        if FreeCAD.GuiUp:
+            copy_view(part.obj, child)
+    resizable.PartsContainer = container
+    if FreeCAD.GuiUp:
+        resizable.ViewObject.Visibility = False  # its parts show the result
+    return container
+
+
+def add_container_property(obj):
+    obj.addProperty("App::PropertyLinkHidden", "PartsContainer", "Result",
+                    QT_TRANSLATE_NOOP("App::Property", "The App::Part of resized parts (for a "
+                                                       "container source)"), READ_ONLY)
+
+
+class ResizedPart:
+    """Proxy of one part of a container result; holds no state beyond a version."""
+
+    def __init__(self, obj, resizable, part):
+        obj.Proxy = self
+        self.version = VERSION
+        obj.addProperty("App::PropertyLinkGlobal", "Resizable", "Source",
+                        QT_TRANSLATE_NOOP("App::Property", "The Resizable whose result this part is"),
+                        READ_ONLY)
+        obj.addProperty("App::PropertyLinkGlobal", "SourcePart", "Source",
+                        QT_TRANSLATE_NOOP("App::Property", "The part of the source this is, resized"),
+                        READ_ONLY)
+        obj.Resizable = resizable
+        obj.SourcePart = part.obj
+        obj.Placement = FreeCAD.Placement(part.placement)
+
+    def dumps(self):
+        return {"version": VERSION}
+
+    def loads(self, state):
+        self.version = (state or {}).get("version", 0) if isinstance(state, dict) else 0
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
+
+    def execute(self, obj):
+        from ..core import ResizeError
+
+        resizable, source = obj.Resizable, obj.SourcePart
+        if resizable is None or source is None or not hasattr(resizable, "Proxy"):
+            return  # its Resizable is gone: it keeps the shape it has
+        try:
+            result = resizable.Proxy.result(resizable)
+        except ResizeError:
+            return  # the Resizable refused a size and says so: the last good part stays
+        names = [p.obj.Name for p in result.cache.parts]
+        if source.Name not in names:
+            return
+        k = names.index(source.Name)
+        part = result.cache.parts[k]
+        store_local(obj, result.part_geometry(k), part.placement)
+
+
+def store_local(obj, geometry, placement):
+    """Give an object geometry expressed in its container's frame, keeping ``placement`` as its
+    Placement: the geometry is moved into the placement's own coordinates first."""
+    if obj.isDerivedFrom("Mesh::Feature"):
+        mesh = geometry.copy()
+        mesh.transform(placement.inverse().toMatrix())
+        mesh.Placement = placement
+        obj.Mesh = mesh
+        return
+    shape = geometry.copy()
+    located = shape.Placement
+    shape.Placement = FreeCAD.Placement()
+    # into the part's own coordinates, baked into the geometry, so that its Placement can be the part's
+    shape.transformShape(placement.inverse().multiply(located).toMatrix(), True)
+    shape.Placement = placement
+    obj.Shape = shape
+
+
+def copy_view(source, target):
+    """The source part's colours on its resized part (GUI only)."""
+    view, into = getattr(source, "ViewObject", None), getattr(target, "ViewObject", None)
+    if view is None or into is None:
+        return
+    for name in ("ShapeColor", "LineColor", "PointColor", "Transparency"):
+        if hasattr(view, name) and hasattr(into, name):
+            setattr(into, name, getattr(view, name))
+    mode = getattr(view, "DisplayMode", None)
+    if mode is not None and hasattr(into, "DisplayMode") and mode in into.getEnumerationsOfProperty("DisplayMode"):
+        into.DisplayMode = mode
+    if hasattr(view, "DiffuseColor") and hasattr(into, "DiffuseColor"):
+        colours = list(view.DiffuseColor)
+        faces = len(getattr(target, "Shape", None).Faces) if hasattr(target, "Shape") else 0
+        if len(colours) == faces or len(colours) == 1:
+            into.DiffuseColor = colours
+
+
+__all__ = ["ResizedPart", "add_container_property", "make_parts_container", "store_local"]

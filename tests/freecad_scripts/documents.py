@@ -1,0 +1,196 @@
+"""Test furniture built in a FreeCAD document with FreeCAD's own tools, as a designer builds it:
+PartDesign bodies (sketches, pads, a pocket, fillets, a chamfer), Part primitives, App::Part
+containers, groups, Part::Compound, App::Link and Part::MultiFuse.
+
+Used by the pytest tests (FreeCAD imported into the venv) and by the scripts FreeCAD runs itself
+(the GUI session, the benchmark), so it imports nothing but FreeCAD, Part and Sketcher. Sizes
+are in mm, x is the width, y the depth, z the height.
+"""
+
+import os
+import sys
+
+import FreeCAD
+import Part
+import Sketcher
+
+V = FreeCAD.Vector
+
+#: The PartDesign table: top 1200 x 700 x 30 with its upper edges chamfered 3 mm, four square
+#: legs 60 x 60 inset 40 mm with their vertical edges rounded 8 mm, and a round cable hole
+#: (a pocket through all) of radius 30 in the top's middle at the back.
+TABLE = {"width": 1200.0, "depth": 700.0, "height": 740.0, "top": 30.0, "leg": 60.0,
+         "inset": 40.0, "leg_radius": 8.0, "chamfer": 3.0, "hole_radius": 30.0}
+
+#: The PartDesign chair: a seat 450 x 420 x 40 at 420..460 mm with its front edge rounded,
+#: four legs 35 x 35 flush with the seat's sides, the back legs rising as posts to 900 mm flush
+#: with its back, a backrest board between the posts and a chamfer on the front legs' feet.
+CHAIR = {"width": 450.0, "depth": 420.0, "seat_z": 420.0, "seat": 40.0, "leg": 35.0,
+         "height": 900.0, "front_radius": 10.0, "board_z": 600.0, "board": 20.0, "foot_chamfer": 2.0}
+
+#: The table of five Part objects: a Part::Box top and four Part::Cylinder legs.
+PART_TABLE = {"width": 1400.0, "depth": 800.0, "height": 750.0, "top": 40.0, "leg_radius": 25.0,
+              "inset": 70.0}
+
+
+def ensure_partdesign():
+    """Make PartDesign importable in a Python that is not FreeCAD's (the venv), whose sys.path
+    lacks FreeCAD's Mod folder; FreeCAD's own Python has it already."""
+    mod = os.path.join(FreeCAD.getResourceDir(), "Mod")
+    if os.path.isdir(os.path.join(mod, "PartDesign")) and mod not in sys.path:
+        sys.path.append(mod)
+    for candidate in ("/usr/share/freecad/Mod", "/usr/lib/freecad/Mod"):
+        if os.path.isdir(os.path.join(candidate, "PartDesign")) and candidate not in sys.path:
+            sys.path.append(candidate)
+
+
+def _plane(body, role):
+    return next(f for f in body.Origin.OriginFeatures if f.Role == role)
+
+
+def _sketch(body, name, z, rectangles=(), circles=()):
+    """A sketch on the body's XY plane lifted to z, of closed rectangles (x0, y0, x1, y1) and
+    circles (x, y, r), each rectangle's corners tied with coincident constraints."""
+    sketch = body.newObject("Sketcher::SketchObject", name)
+    sketch.Support = (_plane(body, "XY_Plane"), [""])
+    sketch.MapMode = "FlatFace"
+    sketch.AttachmentOffset = FreeCAD.Placement(V(0, 0, z), FreeCAD.Rotation())
+    for x0, y0, x1, y1 in rectangles:
+        corners = [V(x0, y0, 0), V(x1, y0, 0), V(x1, y1, 0), V(x0, y1, 0)]
+        first = sketch.GeometryCount
+        for a, b in zip(corners, corners[1:] + corners[:1]):
+            sketch.addGeometry(Part.LineSegment(a, b), False)
+        for k in range(4):
+            sketch.addConstraint(Sketcher.Constraint("Coincident", first + k, 2, first + (k + 1) % 4, 1))
+    for x, y, r in circles:
+        sketch.addGeometry(Part.Circle(V(x, y, 0), V(0, 0, 1), r), False)
+    return sketch
+
+
+def _pad(body, name, sketch, length):
+    pad = body.newObject("PartDesign::Pad", name)
+    pad.Profile = sketch
+    pad.Length = length
+    body.Document.recompute()
+    return pad
+
+
+def _edges(feature, keep):
+    """Edge names (Edge1, ...) of a feature's shape whose edge passes the test."""
+    return [f"Edge{k + 1}" for k, edge in enumerate(feature.Shape.Edges) if keep(edge)]
+
+
+def _vertical_line(edge, length):
+    box = edge.BoundBox
+    return box.XLength < 1e-6 and box.YLength < 1e-6 and box.ZLength > length - 1e-6
+
+
+def _flat_at(edge, z):
+    box = edge.BoundBox
+    return abs(box.ZMin - z) < 1e-6 and abs(box.ZMax - z) < 1e-6
+
+
+def partdesign_table(doc, name="Table", **sizes):
+    """A PartDesign body: pads (top, legs), fillets (leg edges), a chamfer (top edges), a pocket
+    (the cable hole). Returns the body, recomputed."""
+    ensure_partdesign()
+    t = dict(TABLE, **sizes)
+    w, d, h, top, leg, inset = t["width"], t["depth"], t["height"], t["top"], t["leg"], t["inset"]
+    body = doc.addObject("PartDesign::Body", name)
+    _pad(body, f"{name}Top", _sketch(body, f"{name}TopSketch", h - top, [(0, 0, w, d)]), top)
+    corners = [(x, y, x + leg, y + leg) for x in (inset, w - inset - leg) for y in (inset, d - inset - leg)]
+    legs = _pad(body, f"{name}Legs", _sketch(body, f"{name}LegSketch", 0.0, corners), h - top)
+    fillet = body.newObject("PartDesign::Fillet", f"{name}LegFillets")
+    fillet.Base = (legs, _edges(legs, lambda e: _vertical_line(e, h - top)))
+    fillet.Radius = t["leg_radius"]
+    doc.recompute()
+    chamfer = body.newObject("PartDesign::Chamfer", f"{name}TopChamfer")
+    chamfer.Base = (fillet, _edges(fillet, lambda e: _flat_at(e, h) and e.Length > min(w, d) - 1e-6))
+    chamfer.Size = t["chamfer"]
+    doc.recompute()
+    hole = _sketch(body, f"{name}HoleSketch", h, circles=[(w / 2, d - 100.0, t["hole_radius"])])
+    pocket = body.newObject("PartDesign::Pocket", f"{name}CableHole")
+    pocket.Profile = hole
+    pocket.Type = 1  # through all
+    doc.recompute()
+    _check(body)
+    return body
+
+
+def partdesign_chair(doc, name="Chair", **sizes):
+    """A PartDesign chair: pads (seat, legs, posts, backrest), a fillet (the seat's front edge),
+    a chamfer (the front feet). Not refined, as PartDesign leaves it: the posts' and legs' faces
+    flush with the seat's sides and back stay separate faces. Returns the body."""
+    ensure_partdesign()
+    c = dict(CHAIR, **sizes)
+    w, d, z0, seat, leg, h = c["width"], c["depth"], c["seat_z"], c["seat"], c["leg"], c["height"]
+    body = doc.addObject("PartDesign::Body", name)
+    seat_pad = _pad(body, f"{name}Seat", _sketch(body, f"{name}SeatSketch", z0, [(0, 0, w, d)]), seat)
+    front = body.newObject("PartDesign::Fillet", f"{name}SeatFront")
+    front.Base = (seat_pad, _edges(seat_pad, lambda e: _flat_at(e, z0 + seat) and e.BoundBox.YMax < 1e-6))
+    front.Radius = c["front_radius"]
+    doc.recompute()
+    feet = [(x, y, x + leg, y + leg) for x in (0.0, w - leg) for y in (0.0, d - leg)]
+    _pad(body, f"{name}Legs", _sketch(body, f"{name}LegSketch", 0.0, feet), z0)
+    posts = [(x, d - leg, x + leg, d) for x in (0.0, w - leg)]
+    _pad(body, f"{name}Posts", _sketch(body, f"{name}PostSketch", z0 + seat, posts), h - z0 - seat)
+    board = [(leg, d - c["board"], w - leg, d)]
+    _pad(body, f"{name}Back", _sketch(body, f"{name}BackSketch", c["board_z"], board), h - c["board_z"] - 40.0)
+    base = body.Tip
+    chamfer = body.newObject("PartDesign::Chamfer", f"{name}Feet")
+    chamfer.Base = (base, _edges(base, lambda e: _flat_at(e, 0.0) and e.BoundBox.YMax <= leg + 1e-6))
+    chamfer.Size = c["foot_chamfer"]
+    doc.recompute()
+    _check(body)
+    return body
+
+
+def part_table(doc, prefix="", container=None, **sizes):
+    """Five Part objects: a Part::Box top and four Part::Cylinder legs, each with its own
+    Placement, added to ``container`` (an App::Part or group) when one is given."""
+    t = dict(PART_TABLE, **sizes)
+    w, d, h, top, r, inset = t["width"], t["depth"], t["height"], t["top"], t["leg_radius"], t["inset"]
+    board = doc.addObject("Part::Box", f"{prefix}Top")
+    board.Length, board.Width, board.Height = w, d, top
+    board.Placement.Base = V(0, 0, h - top)
+    objects = [board]
+    for k, (x, y) in enumerate((x, y) for x in (inset, w - inset) for y in (inset, d - inset)):
+        leg = doc.addObject("Part::Cylinder", f"{prefix}Leg{k + 1}")
+        leg.Radius, leg.Height = r, h - top
+        leg.Placement.Base = V(x, y, 0)
+        objects.append(leg)
+    if container is not None:
+        for obj in objects:
+            container.addObject(obj)
+    doc.recompute()
+    return objects
+
+
+def multifuse_table(doc, prefix="Fused", container=None, **sizes):
+    """The five Part objects fused with Part::MultiFuse (the inputs stay in the document,
+    hidden, as the GUI's Union leaves them); in ``container`` when given."""
+    parts = part_table(doc, prefix, container, **sizes)
+    fused = doc.addObject("Part::MultiFuse", f"{prefix}Table")
+    fused.Shapes = parts
+    if container is not None:
+        container.addObject(fused)
+    doc.recompute()
+    if FreeCAD.GuiUp:
+        for obj in parts:
+            obj.ViewObject.Visibility = False
+    _check(fused)
+    return fused
+
+
+def placed_container(doc, name="Assembly", base=(0.0, 2000.0, 0.0), angle_deg=0.0):
+    """An App::Part at a placement (turned about z by ``angle_deg``)."""
+    container = doc.addObject("App::Part", name)
+    container.Placement = FreeCAD.Placement(V(*base), FreeCAD.Rotation(V(0, 0, 1), angle_deg))
+    return container
+
+
+def _check(obj):
+    shape = obj.Shape
+    broken = [o.Label for o in [obj] + list(getattr(obj, "Group", [])) if "Invalid" in o.State]
+    if broken or shape.isNull() or not shape.isValid() or not shape.Solids:
+        raise RuntimeError(f"building {obj.Label} failed: {broken or obj.State}")
