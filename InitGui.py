@@ -39,4 +39,17 @@ class SARWorkbench(Workbench):  # noqa: F821 (FreeCAD runs this file with Workbe
         return "Gui::PythonWorkbench"
 
 
+def _add_preference_page():
+    """Edit > Preferences > SAR Workbench: the defaults (epsilon, short run, slab colour, quiet
+    export), kept by FreeCAD in BaseApp/Preferences/Mod/SARWorkbench."""
+    import os
+
+    import SARWorkbench
+
+    gui = os.path.join(os.path.dirname(SARWorkbench.__file__), "freecad", "gui")
+    Gui.addIconPath(os.path.join(gui, "icons"))  # noqa: F821 (the page's icon: preferences-sar_workbench)
+    Gui.addPreferencePage(os.path.join(gui, "preferences.ui"), "SAR Workbench")  # noqa: F821
+
+
 Gui.addWorkbench(SARWorkbench())  # noqa: F821
+_add_preference_page()

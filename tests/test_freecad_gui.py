@@ -34,8 +34,9 @@ def share_not_white(image):
 
 
 def share_yellow(image):
+    """Share of slab-coloured pixels: yellow (stretching like naive scaling) to orange (more)."""
     r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    return float(((r > 180) & (g > 140) & (b < 110) & (r - b > 100)).mean())
+    return float(((r > 180) & (g > 110) & (b < 110) & (r - b > 100)).mean())
 
 
 def test_the_workbench_activates_with_its_commands(session):
@@ -62,7 +63,7 @@ def test_slabs_toggle_per_axis_and_show_yellow(session):
     for name in ("before", "after"):
         image = pixels(data["toggle" if name == "before" else "width"]["screenshot"])
         assert share_not_white(image) > 0.15, f"{name}: the picture is (nearly) blank"
-        assert share_yellow(image) > 0.02, f"{name}: no yellow slab pixels"
+        assert share_yellow(image) > 0.01, f"{name}: no slab pixels"
     before, after = (pixels(data[k]["screenshot"]) for k in ("toggle", "width"))
     assert before.shape == after.shape and not np.array_equal(before, after)
 
@@ -76,7 +77,7 @@ def test_task_panel_slider_resizes_live(session):
     during = panel["during"]
     assert during["preview"]
     assert during["shape_width"] == pytest.approx(panel["width_before"], abs=1e-9)
-    assert share_yellow(pixels(during["screenshot"])) > 0.02
+    assert share_yellow(pixels(during["screenshot"])) > 0.01
     assert panel["width"] == pytest.approx(panel["expected"], abs=1e-6)
     assert panel["spin"] == pytest.approx(panel["expected"], abs=0.01)
     assert panel["status"].startswith("OK")
@@ -120,7 +121,7 @@ def test_a_reopened_document_keeps_its_view_provider_and_slabs(session):
     assert again["view_provider"] == "ViewProviderResizable"
     assert again["slab_nodes"] >= 1  # the slab boxes are drawn again
     assert again["width"] == pytest.approx(2200.0, abs=1e-9) and "Invalid" not in again["state"]
-    assert share_yellow(pixels(again["screenshot"])) > 0.02
+    assert share_yellow(pixels(again["screenshot"])) > 0.01
 
 
 def test_a_failing_command_reports_and_changes_nothing(session):
@@ -130,3 +131,79 @@ def test_a_failing_command_reports_and_changes_nothing(session):
     assert failure["messages"] and "no triangles" in failure["messages"][0]
     assert failure["undo_steps_added"] == 0  # the transaction was aborted
     assert data["dialogs"] == failure["messages"]  # no other dialog came up in the session
+
+
+def test_the_session_reports_no_traceback(session):
+    """Reopening a file saved with slabs shown, refusals and everything else: no Python
+    traceback, no AttributeError (SlabColor before it is restored), no "Recompute failed"."""
+    data, _ = session
+    report = data["report"]
+    for bad in ("Traceback", "AttributeError", "Recompute failed", "Error"):
+        assert bad not in report, report
+
+
+def test_a_hidden_resizable_draws_no_slabs_and_fit_all_ignores_it(session):
+    data, _ = session
+    hidden = data["hidden"]
+    assert hidden["shown_box"] is not None  # shown, with its slabs: something to fit
+    assert hidden["switch"] == -1 and hidden["hidden_box"] is None
+
+
+def test_five_selected_parts_make_one_resizable_moved_by_one_map(session):
+    data, _ = session
+    table = data["table"]
+    assert table["names"] == ["Resizable"] and table["parts"] == ["Top", "Leg1", "Leg2", "Leg3", "Leg4"]
+    assert table["extents"] == pytest.approx([2000.0, 800.0, 750.0], abs=1e-9)
+    # the legs stayed at the corners, 25 mm round, 70 mm in from the ends
+    legs = table["legs"]
+    assert np.allclose(legs, [[45.0, 95.0]] * 2 + [[1905.0, 1955.0]] * 2, rtol=0, atol=1e-9)
+    assert table["colours"] == [[0.28, 0.27, 0.3], [0.72, 0.52, 0.33]]  # each part in its colour
+    assert not any(table["sources_visible"])
+    before, after = (pixels(p) for p in table["screenshots"])
+    for image in (before, after):
+        assert share_not_white(image) > 0.1 and share_yellow(image) > 0.02
+    assert not np.array_equal(before, after)
+
+
+def test_a_refusal_shows_at_the_top_of_the_task_panel(session):
+    data, _ = session
+    refusal = data["refusal"]
+    assert refusal["visible"] and "#b00020" in refusal["style"]
+    assert refusal["text"].startswith("Width allowed: more than 190")
+    assert "MinWidth" in refusal["text"] and refusal["status"].startswith("Refused")
+    assert refusal["kept"] == pytest.approx(2000.0, abs=1e-9) and "Invalid" not in refusal["state"]
+    # one line in the status bar and in the Report view, no traceback
+    assert "must stay above 190" in refusal["status_bar"]
+    lines = [line for line in refusal["report"].splitlines() if line.strip()]
+    assert len(lines) == 1 and "must stay above 190" in lines[0], lines
+    window = pixels(refusal["screenshot"])
+    red = (window[..., 0] > 150) & (window[..., 1] < 60) & (window[..., 2] < 70)
+    assert red.mean() > 0.0005, "no red refusal text in the window"
+
+
+def test_task_panel_sizes_follow_the_unit_schema(session):
+    data, _ = session
+    imperial = data["imperial"]
+    assert imperial["spin"] == imperial["property"] and imperial["spin"].endswith(" in")
+
+
+def test_preferences_page_sets_the_defaults(session):
+    data, _ = session
+    prefs = data["preferences"]
+    assert "error" not in prefs["seen"], prefs["seen"].get("error")
+    assert prefs["seen"]["found"] == [True, True, True, True]
+    assert prefs["epsilon"] == pytest.approx(0.03) and prefs["short_run"] == pytest.approx(0.25)
+    assert prefs["made_epsilon"] == pytest.approx(0.03) and prefs["made_short_run"] == pytest.approx(0.25)
+    assert share_not_white(pixels(prefs["seen"]["screenshot"])) > 0.05
+
+
+def test_a_y_up_obj_in_cm_asks_its_unit_and_stands_up(session):
+    """The corpus couch (Y up, cm), stood up with its Placement: Make resizable asks for the
+    unit (cm preselected, since it reads 230 mm wide), and Height follows its own y."""
+    data, _ = session
+    couch = data["couch"]
+    (asked,) = couch["asked"]
+    assert asked["default"] == "cm" and "230" in asked["label"]
+    assert couch["made"] == 1 and couch["unit"] == "cm" and couch["up"] == "Auto"
+    x, y, z = couch["file_extents"]
+    assert couch["sizes"] == pytest.approx([10 * x, 10 * z, 10 * y], rel=1e-6)

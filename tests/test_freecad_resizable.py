@@ -159,7 +159,7 @@ def test_bad_inputs_show_errors_and_never_crash(doc, solid, mesh_source):
     obj.DisabledSlabs = ["x0"]  # the only slab along x: width cannot change any more
     obj.Width = 130.0
     doc.recompute()
-    assert refused(obj) and "nothing along x can stretch" in obj.Status
+    assert refused(obj) and "Width cannot change" in obj.Status and "nothing along it can stretch" in obj.Status
     obj.DisabledSlabs = []
     doc.recompute()
     assert ok(obj)

@@ -46,15 +46,21 @@ def write_step(shape, path, source=None):
     """
     path = Path(path)
     check_output(path, source)
-    # OCC writes to a file name only: write it under its own name in a scratch folder (the name
-    # goes into the STEP header), then move the bytes into place
+    atomic_write(path, step_bytes(shape, path.stem))  # ordinary permissions; a FileError when refused
+
+
+def step_bytes(shape, name):
+    """A shape as the bytes of a STEP file whose header names ``name``.
+
+    OCC writes to a file name only: it writes under that name in a scratch folder, and the
+    bytes are read back (callers write them atomically where they belong).
+    """
     with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
-        temp = Path(scratch) / (path.stem + ".step")
+        temp = Path(scratch) / (name + ".step")
         shape.exportStep(str(temp))
         if not temp.is_file():
-            raise RuntimeError(f"OCC wrote no STEP file for {path.name}")
-        data = temp.read_bytes()
-    atomic_write(path, data)  # ordinary permissions; a FileError when the folder refuses it
+            raise RuntimeError(f"OCC wrote no STEP file for {name}")
+        return temp.read_bytes()
 
 
 def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_run=0.2,

@@ -619,18 +619,24 @@ def status_line(sizes, axes):
 
 
 def describe_error(error, axes=None):
-    """A refusal in the object's own words (Width rather than x), naming the limit."""
+    """A refusal in the object's own words (Width rather than x), naming the limit and why."""
     if getattr(error, "axis", None) is None:
         return str(error)
-    name = SIZE_NAMES[error.axis]
-    asked = f", not {error.target:.6g} mm" if getattr(error, "target", None) is not None else ""
-    if axes is not None and not axes[error.axis].can_resize:
-        return f"{name} cannot change from {axes[error.axis].extent:.6g} mm{asked}; {error}"
-    if error.minimum is not None and error.maximum is None:
-        return f"{name} must stay above {error.minimum:.6g} mm ({MIN_NAMES[error.axis]}){asked}; {error}"
+    i = error.axis
+    name = SIZE_NAMES[i]
+    target = getattr(error, "target", None)
+    asked = f"{name} {target:.6g} mm" if target is not None else name
+    axis = axes[i] if axes is not None else None
+    if error.minimum is None and error.maximum is None:
+        why = axis.notes[-1] if axis is not None and axis.notes else "no slab"
+        extent = f" from {axis.extent:.6g} mm" if axis is not None else ""
+        return f"{name} cannot change{extent}: nothing along it can stretch ({why})"
     if error.maximum is not None:
-        return f"{name} must stay below {error.maximum:.6g} mm ({MAX_NAMES[error.axis]}){asked}; {error}"
-    return f"{name}: {error}"
+        return (f"{asked}: it must stay below {error.maximum:.6g} mm ({MAX_NAMES[i]}); beyond it a "
+                "stretched triangle would fold over")
+    folds = axis is not None and axis.fold_low > -1.0
+    why = "below it a stretched triangle would fold over" if folds else "protected features take the rest"
+    return f"{asked}: it must stay above {error.minimum:.6g} mm ({MIN_NAMES[i]}); {why}"
 
 
 def shape_is_closed(shape):

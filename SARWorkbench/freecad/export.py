@@ -1,11 +1,14 @@
 """Export a Resizable's result (or any solid or mesh) with a watertightness report.
 
 STEP writes the exact solid; STL, 3MF and OBJ write a mesh (a solid is tessellated with the
-object's deflections). The report comes from manifold3d where it can be imported (the project's
-venv) and from FreeCAD's own checks otherwise (FreeCAD's Python has no manifold3d).
+object's deflections). Furniture of several parts is written as one file, or for manufacturing
+as one file per part (:func:`export_parts`: STEP for solids, a mesh format for meshes), all or
+nothing. The report comes from manifold3d where it can be imported (the project's venv) and from
+FreeCAD's own checks otherwise (FreeCAD's Python has no manifold3d).
 """
 
 import math
+import re
 import tempfile
 from pathlib import Path
 
@@ -14,13 +17,21 @@ from ..core import Mesh, ResizeError
 #: Extension -> FreeCAD's mesh writer format name (None: STEP, written from the solid).
 FORMATS = {"step": None, "stp": None, "stl": "STL", "3mf": "3MF", "obj": "OBJ"}
 
+#: A mesh part has no exact solid: exported per part as STEP, it is written as this instead.
+MESH_FALLBACK = "stl"
+
 #: Tessellation of solids for mesh export when the object has no deflection properties.
 EXPORT_LINEAR_DEFLECTION_MM = 0.1
 EXPORT_ANGULAR_DEFLECTION_DEG = 10.0
 
+#: Called after :func:`export_parts` wrote its files, as ``hook(obj, reports)``: where the
+#: manufacturing work adds what goes beside the parts (the cut list). Reports are per part, with
+#: ``part`` (its label), ``path``, ``format``, ``volume`` and the part's ``size`` (mm, x y z).
+PART_EXPORT_HOOKS = []
+
 
 def export_result(obj, path):
-    """Write an object's geometry to a file, format from the extension.
+    """Write an object's geometry to one file, format from the extension.
 
     Parameters
     ----------
@@ -37,31 +48,115 @@ def export_result(obj, path):
         check" or "OCC solid check"), ``volume`` (mm^3 or None), ``num_triangles`` (None for
         STEP), ``status`` (a word for what is wrong, "NoError" when fine).
     """
+    from ..io import atomic_write_all
+
     path = Path(path)
+    kind = _kind(path)
+    data, report = _encode(obj, _geometry_of(obj), kind, path)
+    atomic_write_all({path: data})
+    return report
+
+
+def export_parts(obj, path):
+    """Write one file per part of a Resizable (for manufacturing), all or nothing.
+
+    Parameters
+    ----------
+    obj : App.DocumentObject
+        A Resizable (of one part or many).
+    path : str or Path
+        A file name whose folder, stem and extension name the files: ``table.step`` gives
+        ``table-Top.step``, ``table-Leg1.step``... Solids are written in the format asked; a
+        mesh part asked for as STEP is written as STL (it has no exact solid).
+
+    Returns
+    -------
+    list of dict
+        One report per part, as :func:`export_result`'s, with ``part`` (the part's label) and
+        ``size`` (its extents, mm). The hooks in ``PART_EXPORT_HOOKS`` get them afterwards.
+    """
+    from ..io import atomic_write_all, check_output
+
+    path = Path(path)
+    kind = _kind(path)
+    result = obj.Proxy.result(obj)
+    names = _unique([p.label for p in result.cache.parts])
+    files, reports = {}, []
+    for k, (part, name) in enumerate(zip(result.cache.parts, names)):
+        geometry = result.part_geometry(k)
+        geometry.Placement = obj.Placement.multiply(geometry.Placement)
+        own = kind if part.kind == "solid" or FORMATS[kind] is not None else MESH_FALLBACK
+        target = path.with_name(f"{path.stem}-{_file_name(name)}.{own}")
+        check_output(target)
+        data, report = _encode(obj, geometry, own, target)
+        box = geometry.BoundBox
+        report.update({"part": part.label, "size": [box.XLength, box.YLength, box.ZLength]})
+        files[target] = data
+        reports.append(report)
+    atomic_write_all(files)
+    for hook in PART_EXPORT_HOOKS:
+        hook(obj, reports)
+    return reports
+
+
+def _kind(path):
     kind = path.suffix.lower().lstrip(".")
     if kind not in FORMATS:
         raise ResizeError(f"cannot export {path.name}: use one of "
                           f"{', '.join('.' + k for k in FORMATS)}")
-    is_mesh = obj.isDerivedFrom("Mesh::Feature")
+    return kind
+
+
+def _geometry_of(obj):
+    """What an object holds: a shape, a mesh, or (solids and meshes) both."""
+    if obj.isDerivedFrom("Mesh::Feature"):
+        return obj.Mesh.copy()
+    shape = obj.Shape
+    extra = getattr(obj, "ResultMesh", None)
+    if extra is not None and extra.CountFacets:
+        mesh = extra.copy()
+        mesh.Placement = obj.Placement
+        return shape, mesh
+    return shape
+
+
+def _encode(obj, geometry, kind, path):
+    """The file's bytes and its report."""
+    from ..io import check_output
+
+    check_output(path)
+    label = getattr(obj, "Label", "object")
+    shape, mesh = _split(geometry)
     if FORMATS[kind] is None:
-        if is_mesh:
-            raise ResizeError(f"{obj.Label} is a mesh: STEP needs an exact solid (make the "
-                              "Resizable from a solid), or export STL, 3MF or OBJ")
-        from ..brep.stepfile import write_step
+        if mesh is not None:
+            raise ResizeError(f"{label} holds a mesh: STEP needs an exact solid (export STL, 3MF or "
+                              "OBJ, or one file per part)")
+        from ..brep.stepfile import step_bytes
+        from .caches import shape_is_watertight
 
-        shape = obj.Shape
-        write_step(shape, path)
-        from .resizable import shape_is_watertight
-
+        data = step_bytes(shape, path.stem)
         ok = shape_is_watertight(shape)
-        return {"path": str(path), "format": "STEP", "is_watertight": ok, "checker": "OCC solid check",
-                "volume": float(shape.Volume) if ok else None, "num_triangles": None,
-                "status": "NoError" if ok else "NotClosed"}
-    mesh_object = obj.Mesh.copy() if is_mesh else tessellate_for_export(obj)
-    _write_mesh(mesh_object, path, FORMATS[kind])
+        return data, {"path": str(path), "format": "STEP", "is_watertight": ok,
+                      "checker": "OCC solid check", "volume": float(shape.Volume) if ok else None,
+                      "num_triangles": None, "status": "NoError" if ok else "NotClosed"}
+    mesh_object = tessellate_geometry(shape, obj) if shape is not None else None
+    if mesh is not None:
+        if mesh_object is None:
+            mesh_object = mesh
+        else:
+            mesh_object.addMesh(mesh)
+    data = _mesh_bytes(mesh_object, path, FORMATS[kind])
     report = check_mesh_object(mesh_object)
     report.update({"path": str(path), "format": FORMATS[kind]})
-    return report
+    return data, report
+
+
+def _split(geometry):
+    if isinstance(geometry, tuple):
+        return geometry
+    if hasattr(geometry, "CountFacets"):
+        return None, geometry
+    return geometry, None
 
 
 def tessellate_for_export(obj):
@@ -108,18 +203,34 @@ def check_mesh_object(mesh_object):
             "status": report["status"]}
 
 
+def _mesh_bytes(mesh_object, path, format_name):
+    """A mesh file's bytes: FreeCAD writes it under its own name in a scratch folder."""
+    with tempfile.TemporaryDirectory(prefix="sar-mesh-") as scratch:
+        temp = Path(scratch) / Path(path).name
+        mesh_object.write(Filename=str(temp), Format=format_name)
+        return temp.read_bytes()
+
+
 def _write_mesh(mesh_object, path, format_name):
-    """Write a mesh atomically (:func:`SARWorkbench.io.atomic_write`): FreeCAD writes it under
-    its own name in a scratch folder, then the bytes move into place."""
+    """Write a mesh atomically (:func:`SARWorkbench.io.atomic_write`)."""
     from ..io import atomic_write, check_output
 
     path = Path(path)
     check_output(path)
-    with tempfile.TemporaryDirectory(prefix="sar-mesh-") as scratch:
-        temp = Path(scratch) / path.name
-        mesh_object.write(Filename=str(temp), Format=format_name)
-        data = temp.read_bytes()
-    atomic_write(path, data)
+    atomic_write(path, _mesh_bytes(mesh_object, path, format_name))
+
+
+def _file_name(name):
+    """A part's name made safe as part of a file name."""
+    return re.sub(r"[^\w.-]+", "_", name).strip("._") or "part"
+
+
+def _unique(names):
+    seen, out = {}, []
+    for name in names:
+        seen[name] = seen.get(name, 0) + 1
+        out.append(name if seen[name] == 1 else f"{name}_{seen[name]}")
+    return out
 
 
 def describe_report(report):

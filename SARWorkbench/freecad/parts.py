@@ -132,7 +132,7 @@ def assembly_of(sources):
     for obj in objects:
         parts.extend(_parts(obj, frame.multiply(_global_placement(obj)), ()))
     _check_parts(parts, ", ".join(o.Label for o in objects))
-    return Assembly(parts, common, FreeCAD.Placement(), False, objects[0].Label)
+    return Assembly(parts, common, FreeCAD.Placement(), False, f"{objects[0].Label}+{len(objects) - 1}")
 
 
 def _single(obj):

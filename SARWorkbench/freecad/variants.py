@@ -16,7 +16,7 @@ import numpy as np
 import FreeCAD
 
 from ..core import ResizeError
-from .resizable import ANALYSIS_PROPERTIES, SIZE_NAMES
+from .caches import ANALYSIS_PROPERTIES, SIZE_NAMES, sources_of
 
 #: Parameter names (lower case) that set each size, in x, y, z order.
 SIZE_KEYS = ("width", "depth", "height")
@@ -138,7 +138,7 @@ def make_variants(resizable, sets, gap_share=VARIANT_GAP_SHARE):
     gap = gap_share * float(resizable.SourceSize.x)
     x_axis = resizable.Placement.Rotation.multVec(FreeCAD.Vector(1, 0, 0))
     for name, sizes in sets.items():
-        variant = make_resizable(resizable.Source, name="Variant")
+        variant = make_resizable(sources_of(resizable), name="Variant")
         for prop in ("Anchor",) + ANALYSIS_PROPERTIES:
             if hasattr(resizable, prop) and hasattr(variant, prop):
                 setattr(variant, prop, getattr(resizable, prop))
@@ -150,6 +150,9 @@ def make_variants(resizable, sets, gap_share=VARIANT_GAP_SHARE):
         placement = FreeCAD.Placement(resizable.Placement)
         placement.Base = resizable.Placement.Base + x_axis * shift
         variant.Placement = placement
+        container = getattr(variant, "PartsContainer", None)
+        if container is not None:  # its parts stand where it stands
+            container.Placement = placement
         cursor = shift + hi
         out.append(variant)
     doc.recompute()
@@ -203,8 +206,8 @@ def export_variants(resizable, sets, folder, extension="step"):
         Per set: ``name``, ``sizes``, and either the export report (:func:`.export.export_result`)
         or ``error`` (the refusal, for sets whose sizes are unreachable).
     """
-    from .export import FORMATS, check_mesh_object
-    from .resizable import shape_is_watertight
+    from ..io import atomic_write_all
+    from .export import FORMATS, _encode
 
     extension = extension.lower().lstrip(".")
     if extension not in FORMATS:
@@ -212,7 +215,6 @@ def export_variants(resizable, sets, folder, extension="step"):
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     cache = resizable.Proxy.analysis(resizable)
-    is_mesh = resizable.isDerivedFrom("Mesh::Feature")
     reports = []
     for name, sizes in sets.items():
         path = folder / f"{_file_name(name)}.{extension}"
@@ -223,23 +225,14 @@ def export_variants(resizable, sets, folder, extension="step"):
             entry["error"] = str(error)
             reports.append(entry)
             continue
-        geometry = result.geometry
-        geometry.Placement = resizable.Placement
-        if FORMATS[extension] is None:
-            if is_mesh:
-                raise ResizeError(f"{resizable.Label} is a mesh: STEP needs an exact solid")
-            from ..brep.stepfile import write_step
-
-            write_step(geometry, path)
-            ok = shape_is_watertight(geometry)
-            entry.update({"format": "STEP", "is_watertight": ok, "checker": "OCC solid check",
-                          "volume": float(geometry.Volume)})
-        else:
-            from .export import _write_mesh, tessellate_geometry
-
-            mesh_object = geometry if is_mesh else tessellate_geometry(geometry, resizable)
-            _write_mesh(mesh_object, path, FORMATS[extension])
-            entry.update(check_mesh_object(mesh_object), format=FORMATS[extension])
+        shape, mesh = result.shape, result.mesh_object()
+        for geometry in (shape, mesh):
+            if geometry is not None:
+                geometry.Placement = resizable.Placement
+        geometry = (shape, mesh) if shape is not None and mesh is not None else shape or mesh
+        data, report = _encode(resizable, geometry, extension, path)
+        atomic_write_all({path: data})
+        entry.update(report)
         reports.append(entry)
     return reports
 

@@ -51,15 +51,48 @@ def shoot(name, width=1200, height=800, fit=None):
 
 
 DIALOGS = []
+#: While set, an input dialog (the mesh unit question) gets this answer instead of being closed.
+ANSWERS = {"item": None, "asked": []}
 
 
 def close_dialogs():
     from PySide import QtGui
 
     box = QtGui.QApplication.activeModalWidget()
-    if box is not None:
-        DIALOGS.append(box.text() if hasattr(box, "text") else box.windowTitle())
-        box.close()
+    if box is None:
+        return
+    if ANSWERS["item"] is not None and isinstance(box, QtGui.QInputDialog):
+        ANSWERS["asked"].append({"label": box.labelText(), "items": box.comboBoxItems(),
+                                 "default": box.textValue()})
+        box.setTextValue(ANSWERS["item"])
+        box.accept()
+        return
+    DIALOGS.append(box.text() if hasattr(box, "text") else box.windowTitle())
+    box.close()
+
+
+def report_text():
+    """What the Report view shows (messages, warnings and errors of the whole session)."""
+    import FreeCADGui as Gui
+    from PySide import QtGui
+
+    view = Gui.getMainWindow().findChild(QtGui.QTextEdit, "Report view")
+    return view.toPlainText() if view is not None else ""
+
+
+def scene_box(node):
+    """The bounding box of a coin node as Fit All sees it: None when it draws nothing."""
+    import FreeCADGui as Gui
+    from pivy import coin
+
+    viewer = Gui.ActiveDocument.ActiveView.getViewer()
+    action = coin.SoGetBoundingBoxAction(viewer.getSoRenderManager().getViewportRegion())
+    action.apply(node)
+    box = action.getBoundingBox()
+    if box.isEmpty():
+        return None
+    lo, hi = box.getMin().getValue(), box.getMax().getValue()
+    return [list(lo), list(hi)]
 
 
 def grab_window(path):
@@ -175,7 +208,7 @@ try:
     dragged = obj.Shape.BoundBox.XLength
     window = grab_window(os.path.join(OUT, "freecad-task-panel.png"))
     step("panel", open=bool(Gui.Control.activeDialog()), expected=expected, width=dragged,
-         width_before=width_before, during=during, spin=panel.spins["Width"].value(),
+         width_before=width_before, during=during, spin=float(panel.spins["Width"].property("rawValue")),
          status=panel.status.text(), screenshot=window)
     panel.accept()
     settle()
@@ -249,6 +282,131 @@ try:
     reopened = shoot("freecad-sofa-reopened.png", fit=obj)  # its neighbours: the variant, the bench
     step("reopened", view_provider=type(obj.ViewObject.Proxy).__name__, slab_nodes=slabs,
          width=obj.Shape.BoundBox.XLength, state=list(obj.State), screenshot=reopened)
+    # a hidden Resizable draws no slab boxes, and Fit All does not see them
+    shown_box = scene_box(obj.ViewObject.RootNode)
+    obj.ViewObject.Visibility = False
+    settle()
+    step("hidden", shown_box=shown_box, hidden_box=scene_box(obj.ViewObject.RootNode),
+         switch=obj.ViewObject.Proxy.slab_switch.whichChild.getValue(), report=report_text())
+    obj.ViewObject.Visibility = True
+
+    # furniture of five Part objects, selected together: one Resizable, each part in its colour
+    from tests.freecad_scripts import documents
+
+    doc = App.newDocument("Table")
+    pieces = documents.part_table(doc)
+    for piece in pieces:
+        piece.ViewObject.ShapeColor = (0.72, 0.52, 0.33) if piece.Name == "Top" else (0.28, 0.27, 0.3)
+    Gui.Selection.clearSelection()
+    for piece in pieces:
+        Gui.Selection.addSelection(piece)
+    Gui.runCommand("SAR_MakeResizable")
+    tables = [o for o in doc.Objects if hasattr(o, "SlabBoxes")]
+    table = tables[0]
+    table.ViewObject.ShowSlabs = "X"
+    Gui.Selection.clearSelection()
+    settle()
+    before = shoot("freecad-table-before.png")
+    colours = sorted({tuple(round(c, 2) for c in colour[:3]) for colour in table.ViewObject.DiffuseColor})
+    table.Width = 2000.0
+    doc.recompute()
+    after = shoot("freecad-table-after.png")
+    step("table", names=[o.Name for o in tables], parts=list(table.PartNames), colours=colours,
+         legs=sorted([round(s.BoundBox.XMin, 6), round(s.BoundBox.XMax, 6)] for s in table.Shape.Solids[1:]),
+         extents=[table.Shape.BoundBox.XLength, table.Shape.BoundBox.YLength, table.Shape.BoundBox.ZLength],
+         sources_visible=[p.ViewObject.Visibility for p in pieces], status=table.Status,
+         screenshots=[before, after])
+
+    # a refused size in the task panel: said at its top in red, with the allowed range
+    table.ViewObject.Proxy.doubleClicked(table.ViewObject)
+    settle()
+    panel = table.ViewObject.Proxy.panel
+    from SARWorkbench.freecad.gui import task_panel
+
+    seen_report = len(report_text())
+    task_panel.set_spin_value(panel.spins["Width"], 100.0)  # as typed: the spin box emits its value
+    settle(1.0)
+    window = grab_window(os.path.join(OUT, "freecad-task-panel-refusal.png"))
+    new_report = report_text()[seen_report:]
+    step("refusal", visible=panel.refusal.isVisible(), text=panel.refusal.text(),
+         style=panel.refusal.styleSheet(), status=table.Status, width=table.Width.Value,
+         kept=table.Shape.BoundBox.XLength, state=list(table.State),
+         status_bar=Gui.getMainWindow().statusBar().currentMessage(), report=new_report,
+         screenshot=window)
+    panel.reject()
+    settle()
+
+    # the task panel's spin boxes in the user's unit schema, as the property editor shows them
+    App.Units.setSchema(3)  # Imperial decimal (in/lb)
+    table.ViewObject.Proxy.doubleClicked(table.ViewObject)
+    settle()
+    panel = table.ViewObject.Proxy.panel
+    step("imperial", spin=panel.spins["Width"].text(),
+         property=App.Units.Quantity(table.Width.Value, App.Units.Length).UserString)
+    panel.reject()
+    settle()
+    App.Units.setSchema(0)
+
+    # Edit > Preferences > SAR Workbench: the defaults of new Resizables
+    closer.stop()
+    seen = {}
+
+    def edit_preferences():
+        dialog = QtGui.QApplication.activeModalWidget()
+        try:
+            epsilon = dialog.findChild(QtGui.QDoubleSpinBox, "Epsilon")
+            short_run = dialog.findChild(QtGui.QDoubleSpinBox, "ShortRun")
+            seen["found"] = [epsilon is not None, short_run is not None,
+                             dialog.findChild(QtGui.QPushButton, "SlabColor") is not None,
+                             dialog.findChild(QtGui.QCheckBox, "QuietExport") is not None]
+            epsilon.setValue(0.03)
+            short_run.setValue(0.25)
+            settle(0.3)
+            seen["screenshot"] = os.path.join(OUT, "freecad-preferences.png")
+            dialog.grab().save(seen["screenshot"])
+            buttons = dialog.findChild(QtGui.QDialogButtonBox)
+            buttons.button(QtGui.QDialogButtonBox.Ok).click()
+        except Exception:
+            seen["error"] = traceback.format_exc()
+            dialog.reject()
+
+    QtCore.QTimer.singleShot(1500, edit_preferences)
+    Gui.showPreferences("SAR Workbench", 0)
+    closer.start()
+    params = App.ParamGet("User parameter:BaseApp/Preferences/Mod/SARWorkbench")
+    cube = doc.addObject("Part::Box", "PrefBox")
+    doc.recompute()
+    import SARWorkbench.freecad as sar
+
+    with_defaults = sar.make_resizable(cube)
+    step("preferences", seen=seen, epsilon=params.GetFloat("Epsilon", -1.0),
+         short_run=params.GetFloat("ShortRun", -1.0), made_epsilon=with_defaults.Epsilon,
+         made_short_run=with_defaults.ShortRun)
+    params.RemFloat("Epsilon")
+    params.RemFloat("ShortRun")
+
+    # a Y-up OBJ in cm, stood up with its Placement: asked for its unit, Height along its own y
+    couch_file = os.path.join(os.path.dirname(os.path.dirname(here)), "tests", "data", "corpus",
+                              "couch2", "couch2.obj")
+    couch = doc.addObject("Mesh::Feature", "Couch")
+    couch.Mesh = Mesh.Mesh(couch_file)
+    couch.Placement = App.Placement(App.Vector(0, 3000, 0), App.Rotation(App.Vector(1, 0, 0), 90))
+    doc.recompute()
+    local = couch.Mesh.copy()
+    local.Placement = App.Placement()
+    file_extents = [local.BoundBox.XLength, local.BoundBox.YLength, local.BoundBox.ZLength]
+    ANSWERS["item"] = "cm"
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(couch)
+    Gui.runCommand("SAR_MakeResizable")
+    settle(0.5)
+    ANSWERS["item"] = None
+    couches = [o for o in doc.Objects if getattr(o, "Source", None) == couch]
+    step("couch", asked=ANSWERS["asked"], made=len(couches), file_extents=file_extents,
+         sizes=[couches[0].Width.Value, couches[0].Depth.Value, couches[0].Height.Value] if couches else None,
+         unit=couches[0].SourceUnit if couches else None, up=couches[0].Up if couches else None)
+
+    result["report"] = report_text()
     result["dialogs"] = DIALOGS
     result["ok"] = True
 except Exception:

@@ -15,9 +15,16 @@ try:
 except ImportError:  # FreeCAD 0.20's PySide shim keeps the widgets in QtGui
     QtWidgets = QtGui
 
+from .. import preferences
+from ..parts import has_geometry, is_mesh_leaf
 from ..resizable import is_mesh_source, is_shape_source
+from ..translate import QT_TRANSLATE_NOOP, translate
 from . import icon_path
 from .view_providers import next_slab_mode
+
+#: A mesh whose largest extent is below this many of its file's units is small for furniture in
+#: mm (a 230 cm couch read as mm is 230 mm wide): Make resizable then asks for the file's unit.
+SMALL_MESH_UNITS = 500.0
 
 
 def _main_window():
@@ -43,6 +50,7 @@ class BaseCommand:
     CHANGES_DOCUMENT = True
 
     def GetResources(self):
+        # FreeCAD translates MenuText and ToolTip in the command's context (QT_TRANSLATE_NOOP)
         return {"Pixmap": icon_path(self.ICON or self.NAME), "MenuText": self.MENU_TEXT,
                 "ToolTip": self.TOOLTIP}
 
@@ -66,14 +74,15 @@ class BaseCommand:
         doc = App.ActiveDocument
         transaction = self.CHANGES_DOCUMENT if transaction is None else transaction
         if transaction:
-            doc.openTransaction(self.MENU_TEXT)
+            doc.openTransaction(translate(self.NAME, self.MENU_TEXT))
         try:
             for line in lines:
                 Gui.doCommandGui(line)
         except Exception as error:  # the GUI's last line of defence: tell the user, keep FreeCAD up
             if transaction:
                 doc.abortTransaction()
-            QtWidgets.QMessageBox.warning(_main_window(), self.MENU_TEXT, str(error).splitlines()[-1])
+            QtWidgets.QMessageBox.warning(_main_window(), translate(self.NAME, self.MENU_TEXT),
+                                          str(error).splitlines()[-1])
             return False
         if transaction:
             doc.commitTransaction()
@@ -82,25 +91,62 @@ class BaseCommand:
 
 class MakeResizableCommand(BaseCommand):
     NAME = "SAR_MakeResizable"
-    MENU_TEXT = "Make resizable"
-    TOOLTIP = ("Make the selected solids or meshes resizable: a new object whose Width, Depth and "
-               "Height stretch only the straight runs (slabs), keeping rounded edges, legs and "
-               "knobs as they are. The source is kept and hidden")
+    MENU_TEXT = QT_TRANSLATE_NOOP("SAR_MakeResizable", "Make resizable")
+    TOOLTIP = QT_TRANSLATE_NOOP(
+        "SAR_MakeResizable", "Make the selection resizable as one piece: a new object whose Width, "
+        "Depth and Height stretch only the straight runs (slabs), keeping rounded edges, legs and "
+        "knobs as they are. Select a solid, a mesh, an App::Part or group, or several parts at "
+        "once (a table's top and legs); the source is kept and hidden")
 
     def targets(self):
-        return [o for o in Gui.Selection.getSelection()
-                if is_mesh_source(o) or (is_shape_source(o) and o.Shape.Solids)]
+        return [o for o in Gui.Selection.getSelection() if has_geometry(o)]
 
     def commands(self):
-        return (["import SARWorkbench.freecad"]
-                + [f"SARWorkbench.freecad.make_resizable({_get(o.Name)})" for o in self.targets()])
+        targets = self.targets()
+        unit = self.mesh_unit(targets)
+        if unit is False:
+            return []
+        extra = f", unit={unit!r}" if unit else ""
+        if len(targets) == 1:
+            source = _get(targets[0].Name)
+        else:
+            source = "[" + ", ".join(_get(o.Name) for o in targets) + "]"
+        return ["import SARWorkbench.freecad", f"SARWorkbench.freecad.make_resizable({source}{extra})"]
+
+    def mesh_unit(self, targets):
+        """The unit of the meshes' numbers, asked when they look too small for furniture in mm
+        (mesh files state no unit); None for mm, False when the user cancels."""
+        meshes = [o for o in targets if is_mesh_leaf(o) and o.Mesh.CountFacets]
+        if not meshes:
+            return None  # nothing to ask about (an empty mesh is refused by make_resizable)
+        largest = max(max(m.Mesh.BoundBox.XLength, m.Mesh.BoundBox.YLength, m.Mesh.BoundBox.ZLength)
+                      for m in meshes)
+        if largest >= SMALL_MESH_UNITS or largest <= 0:
+            return None
+        return ask_mesh_unit(meshes[0].Label, largest)
+
+
+def ask_mesh_unit(label, largest):
+    """Ask which unit a mesh file's numbers are in; returns the unit name, None for mm, False
+    when cancelled."""
+    units = ["cm", "mm", "m", "in"]
+    text = translate("SARWorkbench",
+                     "{label} is {size:.4g} units across. Mesh files (OBJ, STL, PLY, OFF) state no "
+                     "unit and FreeCAD reads them as mm, which makes it {size:.4g} mm. Which unit "
+                     "was the file in?").format(label=label, size=largest)
+    unit, ok = QtWidgets.QInputDialog.getItem(_main_window(), translate("SARWorkbench", "Mesh unit"),
+                                              text, units, 0, False)
+    if not ok:
+        return False
+    return None if unit == "mm" else unit
 
 
 class ToggleSlabsCommand(BaseCommand):
     NAME = "SAR_ToggleSlabs"
-    MENU_TEXT = "Show slabs"
-    TOOLTIP = ("Show the slabs of the selected Resizable as translucent yellow boxes, axis by "
-               "axis: each click goes to the next of none, x, y, z and all")
+    MENU_TEXT = QT_TRANSLATE_NOOP("SAR_ToggleSlabs", "Show slabs")
+    TOOLTIP = QT_TRANSLATE_NOOP(
+        "SAR_ToggleSlabs", "Show the slabs of the selected Resizable as translucent boxes coloured "
+        "by how much they stretch, axis by axis: each click goes to the next of none, x, y, z and all")
     CHANGES_DOCUMENT = False  # view properties only
 
     def targets(self):
@@ -116,9 +162,11 @@ class ToggleSlabsCommand(BaseCommand):
 
 class ExportCommand(BaseCommand):
     NAME = "SAR_Export"
-    MENU_TEXT = "Export result..."
-    TOOLTIP = ("Export the selected result as STEP (exact solid), STL, 3MF or OBJ, and report "
-               "whether it is watertight (manifold3d where available, else FreeCAD's mesh check)")
+    MENU_TEXT = QT_TRANSLATE_NOOP("SAR_Export", "Export result...")
+    TOOLTIP = QT_TRANSLATE_NOOP(
+        "SAR_Export", "Export the selected result as STEP (exact solid), STL, 3MF or OBJ, as one file "
+        "or one file per part for manufacturing, and report whether it is watertight (manifold3d "
+        "where available, else FreeCAD's mesh check)")
     CHANGES_DOCUMENT = False
     FILTERS = "STEP (*.step *.stp);;STL (*.stl);;3MF (*.3mf);;OBJ (*.obj)"
     MESH_FILTERS = "STL (*.stl);;3MF (*.3mf);;OBJ (*.obj)"
@@ -130,15 +178,26 @@ class ExportCommand(BaseCommand):
     def Activated(self):
         obj = self.targets()[0]
         filters = self.MESH_FILTERS if is_mesh_source(obj) else self.FILTERS
-        path, _ = QtWidgets.QFileDialog.getSaveFileName(_main_window(), self.MENU_TEXT,
+        path, _ = QtWidgets.QFileDialog.getSaveFileName(_main_window(), translate(self.NAME, self.MENU_TEXT),
                                                         f"{obj.Label}", filters)
-        if path:
-            self.export(obj, path)
+        if not path:
+            return
+        per_part = False
+        if len(getattr(obj, "PartNames", []) or []) > 1:
+            choice = QtWidgets.QMessageBox.question(
+                _main_window(), translate(self.NAME, self.MENU_TEXT),
+                translate("SARWorkbench", "One file per part, for manufacturing?\n(No: one file "
+                                          "for the whole piece)"),
+                QtWidgets.QMessageBox.Yes | QtWidgets.QMessageBox.No)
+            per_part = choice == QtWidgets.QMessageBox.Yes
+        self.export(obj, path, per_part)
 
-    def export(self, obj, path):
-        """Export and show the report; returns the report (None when it failed)."""
+    def export(self, obj, path, per_part=False):
+        """Export and show the report; returns the report, or the list of them per part (None
+        when it failed)."""
+        call = "export_parts" if per_part else "export_result"
         lines = ["import SARWorkbench.freecad.export",
-                 f"sar_report = SARWorkbench.freecad.export.export_result({_get(obj.Name)}, {path!r})"]
+                 f"sar_report = SARWorkbench.freecad.export.{call}({_get(obj.Name)}, {path!r})"]
         if not self.run(lines):
             return None
         import __main__
@@ -146,19 +205,23 @@ class ExportCommand(BaseCommand):
         from ..export import describe_report
 
         report = __main__.sar_report
-        App.Console.PrintMessage(describe_report(report) + "\n")
-        if not App.ParamGet("User parameter:BaseApp/Preferences/Mod/SARWorkbench").GetBool("QuietExport", False):
-            box = QtWidgets.QMessageBox.information if report["is_watertight"] else QtWidgets.QMessageBox.warning
-            box(_main_window(), self.MENU_TEXT, describe_report(report))
+        reports = report if isinstance(report, list) else [report]
+        text = "\n".join(describe_report(r) for r in reports)
+        App.Console.PrintMessage(text + "\n")
+        if not preferences.quiet_export():
+            ok = all(r["is_watertight"] for r in reports)
+            box = QtWidgets.QMessageBox.information if ok else QtWidgets.QMessageBox.warning
+            box(_main_window(), translate(self.NAME, self.MENU_TEXT), text)
         return report
 
 
 class VariantsCommand(BaseCommand):
     NAME = "SAR_Variants"
-    MENU_TEXT = "Variants..."
-    TOOLTIP = ("Sizes from a table: select a Resizable (and a spreadsheet with the columns name, "
-               "width, depth, height) or pick an OpenSCAD parameter-set file; makes one Resizable "
-               "per row, named after it, or exports one file per row")
+    MENU_TEXT = QT_TRANSLATE_NOOP("SAR_Variants", "Variants...")
+    TOOLTIP = QT_TRANSLATE_NOOP(
+        "SAR_Variants", "Sizes from a table: select a Resizable (and a spreadsheet with the columns "
+        "name, width, depth, height) or pick an OpenSCAD parameter-set file; makes one Resizable per "
+        "row, named after it, or exports one file per row")
 
     def targets(self):
         return [o for o in Gui.Selection.getSelection() if is_resizable(o)][:1]
@@ -174,22 +237,26 @@ class VariantsCommand(BaseCommand):
             sets = f"SARWorkbench.freecad.variants.sets_from_spreadsheet({_get(sheet.Name)})"
         else:
             path, _ = QtWidgets.QFileDialog.getOpenFileName(
-                _main_window(), "OpenSCAD parameter sets", "", "Parameter sets (*.json)")
+                _main_window(), translate("SARWorkbench", "OpenSCAD parameter sets"), "",
+                translate("SARWorkbench", "Parameter sets (*.json)"))
             if not path:
                 return
             sets = f"SARWorkbench.freecad.variants.sets_from_openscad({path!r})"
         choice = QtWidgets.QMessageBox.question(
-            _main_window(), self.MENU_TEXT, "Make one Resizable per set in this document?\n"
-            "(No: export one file per set to a folder instead)",
+            _main_window(), translate(self.NAME, self.MENU_TEXT),
+            translate("SARWorkbench", "Make one Resizable per set in this document?\n(No: export "
+                                      "one file per set to a folder instead)"),
             QtWidgets.QMessageBox.Yes | QtWidgets.QMessageBox.No | QtWidgets.QMessageBox.Cancel)
         if choice == QtWidgets.QMessageBox.Yes:
             self.make(obj, sets)
         elif choice == QtWidgets.QMessageBox.No:
-            folder = QtWidgets.QFileDialog.getExistingDirectory(_main_window(), "Export variants to")
+            folder = QtWidgets.QFileDialog.getExistingDirectory(
+                _main_window(), translate("SARWorkbench", "Export variants to"))
             if not folder:
                 return
             kinds = ["stl", "3mf", "obj"] if is_mesh_source(obj) else ["step", "stl", "3mf", "obj"]
-            kind, ok = QtWidgets.QInputDialog.getItem(_main_window(), self.MENU_TEXT, "Format", kinds, 0, False)
+            kind, ok = QtWidgets.QInputDialog.getItem(_main_window(), translate(self.NAME, self.MENU_TEXT),
+                                                      translate("SARWorkbench", "Format"), kinds, 0, False)
             if ok:
                 self.export(obj, sets, folder, kind)
 
@@ -208,8 +275,9 @@ class VariantsCommand(BaseCommand):
 
         reports = __main__.sar_reports
         failed = [r for r in reports if "error" in r]
-        App.Console.PrintMessage(f"{len(reports) - len(failed)} variant(s) written to {folder}, "
-                                 f"{len(failed)} refused\n")
+        App.Console.PrintMessage(translate("SARWorkbench", "{written} variant(s) written to {folder}, "
+                                                           "{refused} refused").format(
+            written=len(reports) - len(failed), folder=folder, refused=len(failed)) + "\n")
         return reports
 
 

@@ -16,8 +16,12 @@ try:
 except ImportError:  # FreeCAD 0.20's PySide shim keeps the widgets in QtGui
     QtWidgets = QtGui
 
-from ..resizable import MAX_NAMES, MIN_NAMES, SIZE_NAMES, SLAB_NAMES, disabled_slabs
-from .view_providers import SLAB_MODES
+from ..caches import MAX_NAMES, MIN_NAMES, SIZE_NAMES, SLAB_NAMES, disabled_slabs
+from ..translate import translate
+from .view_providers import DENSITY_HIGH, SLAB_MODES, density_color
+
+#: Colour of the refusal at the panel's top.
+REFUSAL_RED = "#b00020"
 
 #: Slider steps across each size's range.
 SLIDER_STEPS = 1000
@@ -35,13 +39,18 @@ class ResizeTaskPanel:
         self.obj = obj
         self.pending = {}  # sizes previewed while a solid's slider is down
         self.doc = obj.Document
-        self.doc.openTransaction(f"Resize {obj.Label}")
+        self.doc.openTransaction(translate("SARWorkbench", "Resize {label}").format(label=obj.Label))
         self.timer = QtCore.QTimer()
         self.timer.setSingleShot(True)
         self.timer.timeout.connect(self.recompute)
         self.form = QtWidgets.QWidget()
-        self.form.setWindowTitle(f"Resize {obj.Label}")
+        self.form.setWindowTitle(translate("SARWorkbench", "Resize {label}").format(label=obj.Label))
         layout = QtWidgets.QVBoxLayout(self.form)
+        self.refusal = QtWidgets.QLabel()
+        self.refusal.setWordWrap(True)
+        self.refusal.setStyleSheet(f"color: {REFUSAL_RED}; font-weight: bold")
+        self.refusal.setVisible(False)
+        layout.addWidget(self.refusal)
         layout.addWidget(self._size_group())
         layout.addWidget(self._slab_group())
         layout.addWidget(self._analysis_group())
@@ -53,28 +62,27 @@ class ResizeTaskPanel:
 
     # -- widgets ---------------------------------------------------------------------------
     def _size_group(self):
-        group = QtWidgets.QGroupBox("Size")
+        group = QtWidgets.QGroupBox(translate("SARWorkbench", "Size"))
         grid = QtWidgets.QGridLayout(group)
         bound = {path for path, _ in (self.obj.ExpressionEngine or [])}
         self.spins, self.sliders = {}, {}
         for row, name in enumerate(SIZE_NAMES):
-            spin = QtWidgets.QDoubleSpinBox()
-            spin.setDecimals(2)
-            spin.setSuffix(" mm")
+            spin = quantity_spin_box()
             spin.setKeyboardTracking(False)
             spin.setToolTip(self.obj.getDocumentationOfProperty(name))
             slider = QtWidgets.QSlider(QtCore.Qt.Horizontal)
             slider.setRange(0, SLIDER_STEPS)
-            slider.setToolTip(f"Drag to resize {name.lower()} live")
-            spin.valueChanged.connect(lambda value, n=name: self.on_spin(n, value))
+            slider.setToolTip(translate("SARWorkbench", "Drag to resize live"))
+            spin.valueChanged.connect(lambda _quantity, n=name, w=spin: self.on_spin(n, spin_value(w)))
             slider.valueChanged.connect(lambda step, n=name: self.on_slider(n, step))
             slider.sliderReleased.connect(self.on_release)
             if name in bound:
-                tip = f"{name} follows an expression; edit it in the property editor"
+                tip = translate("SARWorkbench", "{name} follows an expression; edit it in the "
+                                                "property editor").format(name=name)
                 for widget in (spin, slider):
                     widget.setEnabled(False)
                     widget.setToolTip(tip)
-            grid.addWidget(QtWidgets.QLabel(name), 2 * row, 0)
+            grid.addWidget(QtWidgets.QLabel(translate("SARWorkbench", name)), 2 * row, 0)
             grid.addWidget(spin, 2 * row, 1)
             grid.addWidget(slider, 2 * row + 1, 0, 1, 2)
             self.spins[name], self.sliders[name] = spin, slider
@@ -82,43 +90,48 @@ class ResizeTaskPanel:
         self.anchor.addItems(self.obj.getEnumerationsOfProperty("Anchor"))
         self.anchor.setToolTip(self.obj.getDocumentationOfProperty("Anchor"))
         self.anchor.currentTextChanged.connect(lambda text: self.set_property("Anchor", text))
-        grid.addWidget(QtWidgets.QLabel("Anchor"), 6, 0)
+        grid.addWidget(QtWidgets.QLabel(translate("SARWorkbench", "Anchor")), 6, 0)
         grid.addWidget(self.anchor, 6, 1)
         return group
 
     def _slab_group(self):
-        group = QtWidgets.QGroupBox("Slabs")
+        group = QtWidgets.QGroupBox(translate("SARWorkbench", "Slabs"))
         layout = QtWidgets.QVBoxLayout(group)
         row = QtWidgets.QHBoxLayout()
-        row.addWidget(QtWidgets.QLabel("Show"))
+        row.addWidget(QtWidgets.QLabel(translate("SARWorkbench", "Show")))
         self.show_slabs = QtWidgets.QComboBox()
         self.show_slabs.addItems(list(SLAB_MODES))
-        self.show_slabs.setToolTip("Which axis' slabs to show as yellow boxes around the part")
+        self.show_slabs.setToolTip(translate("SARWorkbench", "Which axis' slabs to show as boxes "
+                                                             "around the part"))
         self.show_slabs.currentTextChanged.connect(self.on_show_slabs)
         row.addWidget(self.show_slabs)
         layout.addLayout(row)
+        self.legend = density_legend(tuple(getattr(self.obj.ViewObject, "SlabColor", (1.0, 0.82, 0.0)))[:3]
+                                     if self.obj.ViewObject is not None else (1.0, 0.82, 0.0))
+        layout.addWidget(self.legend)
         self.slab_list = QtWidgets.QListWidget()
-        self.slab_list.setToolTip("Untick a slab to switch it off (it keeps its size); grey "
-                                  "slabs are short runs that keep their size anyway")
+        self.slab_list.setToolTip(translate("SARWorkbench", "Untick a slab to switch it off (it "
+                                                            "keeps its size); grey slabs are short "
+                                                            "runs that keep their size anyway"))
         self.slab_list.itemChanged.connect(self.on_slab_ticked)
         layout.addWidget(self.slab_list)
         return group
 
     def _analysis_group(self):
-        group = QtWidgets.QGroupBox("Analysis")
+        group = QtWidgets.QGroupBox(translate("SARWorkbench", "Analysis"))
         grid = QtWidgets.QGridLayout(group)
         self.epsilon = self._parameter_spin("Epsilon", 0.0, 0.5, 0.005, 3)
         self.short_run = self._parameter_spin("ShortRun", 0.0, 1.0, 0.05, 2)
-        grid.addWidget(QtWidgets.QLabel("Epsilon"), 0, 0)
+        grid.addWidget(QtWidgets.QLabel(translate("SARWorkbench", "Epsilon")), 0, 0)
         grid.addWidget(self.epsilon, 0, 1)
-        grid.addWidget(QtWidgets.QLabel("Short run"), 1, 0)
+        grid.addWidget(QtWidgets.QLabel(translate("SARWorkbench", "Short run")), 1, 0)
         grid.addWidget(self.short_run, 1, 1)
         self.frame = QtWidgets.QComboBox()
         if hasattr(self.obj, "Frame"):
             self.frame.addItems(self.obj.getEnumerationsOfProperty("Frame"))
             self.frame.setToolTip(self.obj.getDocumentationOfProperty("Frame"))
             self.frame.currentTextChanged.connect(lambda text: self.set_property("Frame", text))
-            grid.addWidget(QtWidgets.QLabel("Frame"), 2, 0)
+            grid.addWidget(QtWidgets.QLabel(translate("SARWorkbench", "Frame")), 2, 0)
             grid.addWidget(self.frame, 2, 1)
         return group
 
@@ -154,7 +167,7 @@ class ResizeTaskPanel:
         low, high = self.slider_range(name)
         value = low + (high - low) * step / SLIDER_STEPS
         self._updating = True
-        self.spins[name].setValue(value)
+        set_spin_value(self.spins[name], value)
         self._updating = False
         if self.is_solid and self.sliders[name].isSliderDown() and self.preview(name, value):
             return  # the exact solid is made when the slider is let go
@@ -166,32 +179,22 @@ class ResizeTaskPanel:
 
     def preview(self, name, value):
         """While a solid's slider is dragged: its tessellation resized (a few ms) instead of the
-        exact solid (up to seconds). Returns False when no preview can be shown."""
-        from ...core import ResizeError, resize
-        from ...core.resize import axis_maps
-        from ..resizable import frame_bounds, mapped_bounds, slab_boxes
+        exact solid (a tenth of a second and more). Returns False when no preview can be shown."""
+        from ...core import ResizeError
 
         vobj = self.obj.ViewObject
         if vobj is None or not hasattr(vobj.Proxy, "show_preview"):
             return False
         self.pending[name] = value
+        override = [None, None, None]
+        override[SIZE_NAMES.index(name)] = value
         try:
             cache = self.obj.Proxy.analysis(self.obj)
-            override = [None, None, None]
-            override[SIZE_NAMES.index(name)] = value
-            sizes = cache.sizes(self.obj, override)
-            anchor = self.obj.Anchor.lower()
-            stretch, offset = axis_maps(cache.analysis, sizes, anchor)
-            mesh = cache.analysis.mesh
-            moved = resize(mesh, cache.analysis, sizes, anchor=anchor, uv="off").vertices
+            points, faces, (corners, flags, densities) = cache.preview(self.obj, override)
         except ResizeError:
             return False
-        bounds = mapped_bounds(cache.axes, stretch, offset,
-                               frame_bounds(mesh.vertices, cache.analysis.frame))
-        corners, flags = slab_boxes(cache.axes, stretch, offset, bounds,
-                                    disabled_slabs(self.obj.DisabledSlabs))
-        vobj.Proxy.show_preview(vobj, moved, mesh.faces,
-                                [FreeCAD.Vector(*p) for pair in corners for p in pair], flags)
+        vobj.Proxy.show_preview(vobj, points, faces, [FreeCAD.Vector(*p) for pair in corners for p in pair],
+                                flags, densities)
         return True
 
     def on_release(self):
@@ -242,12 +245,12 @@ class ResizeTaskPanel:
                 minimum = float(getattr(self.obj, MIN_NAMES[i]).Value)
                 can_resize = minimum < float(self.obj.SourceSize[i]) - 1e-9
                 spin = self.spins[name]
-                spin.setRange(0.0, 1e7)
-                spin.setValue(float(getattr(self.obj, name).Value))
+                set_spin_value(spin, float(getattr(self.obj, name).Value))
                 self._sync_slider(name, float(getattr(self.obj, name).Value))
                 if not can_resize:
                     self.sliders[name].setEnabled(False)
-                    self.sliders[name].setToolTip(f"nothing along {'xyz'[i]} can stretch")
+                    self.sliders[name].setToolTip(translate("SARWorkbench", "nothing along this axis "
+                                                                            "can stretch"))
             self.anchor.setCurrentText(self.obj.Anchor)
             self.epsilon.setValue(self.obj.Epsilon)
             self.short_run.setValue(self.obj.ShortRun)
@@ -256,9 +259,12 @@ class ResizeTaskPanel:
             if self.obj.ViewObject is not None:
                 self.show_slabs.setCurrentText(self.obj.ViewObject.ShowSlabs)
             self._fill_slab_list()
+            refused = str(self.obj.Status).startswith("Refused")
             failed = "Invalid" in self.obj.State
+            self.refusal.setText(refusal_text(self.obj) if refused else "")
+            self.refusal.setVisible(refused)
             self.status.setText(self.obj.Status)
-            self.status.setStyleSheet("color: #b00020" if failed else "")
+            self.status.setStyleSheet(f"color: {REFUSAL_RED}" if failed or refused else "")
         finally:
             self._updating = False
 
@@ -308,4 +314,85 @@ class ResizeTaskPanel:
         return True
 
 
-__all__ = ["ResizeTaskPanel"]
+def quantity_spin_box():
+    """FreeCAD's own length spin box: it shows the value in the user's unit schema (mm,
+    inches, ...), as the property editor does."""
+    spin = Gui.UiLoader().createWidget("Gui::QuantitySpinBox")
+    spin.setProperty("unit", "mm")
+    spin.setProperty("minimum", 0.0)
+    spin.setProperty("maximum", 1e7)
+    return spin
+
+
+def spin_value(spin):
+    """A quantity spin box's value in mm."""
+    return float(spin.property("rawValue"))
+
+
+def set_spin_value(spin, value_mm):
+    spin.setProperty("rawValue", float(value_mm))
+
+
+def length_text(value_mm):
+    """A length in the user's unit schema, as FreeCAD shows it everywhere."""
+    return FreeCAD.Units.Quantity(float(value_mm), FreeCAD.Units.Length).UserString
+
+
+def refusal_text(obj):
+    """The refusal for the panel's top: what was refused and the sizes allowed."""
+    status = str(obj.Status)
+    message = status[len("Refused: "):] if status.startswith("Refused: ") else status
+    size = getattr(obj, "RefusedSize", "")
+    if size in SIZE_NAMES:
+        i = SIZE_NAMES.index(size)
+        low = float(getattr(obj, MIN_NAMES[i]).Value)
+        high = float(getattr(obj, MAX_NAMES[i]).Value)
+        extent = float(obj.SourceSize[i])
+        if low >= extent - 1e-9 and not high:
+            allowed = translate("SARWorkbench", "{size} cannot change from {extent}").format(
+                size=size, extent=length_text(extent))
+        elif high:
+            allowed = translate("SARWorkbench", "{size} allowed: more than {low} and less than "
+                                                "{high}").format(size=size, low=length_text(low),
+                                                                 high=length_text(high))
+        else:
+            allowed = translate("SARWorkbench", "{size} allowed: more than {low}").format(
+                size=size, low=length_text(low))
+        return f"{allowed}\n{message}"
+    return message
+
+
+def density_legend(naive_color, width=220, height=14):
+    """The colour scale of the slab boxes: a gradient from 'keeps its size' through 'like naive
+    scaling' to 'stretches 3x as much', with its labels."""
+    widget = QtWidgets.QWidget()
+    layout = QtWidgets.QVBoxLayout(widget)
+    layout.setContentsMargins(0, 0, 0, 0)
+    bar = QtWidgets.QLabel()
+    image = QtGui.QPixmap(width, height)
+    painter = QtGui.QPainter(image)
+    gradient = QtGui.QLinearGradient(0, 0, width, 0)
+    for stop in (0.0, 0.25, 0.5, 0.75, 1.0):
+        # the left half spans densities 0 to 1, the right half 1 to DENSITY_HIGH
+        density = 2.0 * stop if stop <= 0.5 else 1.0 + (2.0 * stop - 1.0) * (DENSITY_HIGH - 1.0)
+        r, g, b = density_color(density, naive_color)
+        gradient.setColorAt(stop, QtGui.QColor(int(255 * r), int(255 * g), int(255 * b)))
+    painter.fillRect(0, 0, width, height, QtGui.QBrush(gradient))
+    painter.end()
+    bar.setPixmap(image)
+    bar.setToolTip(translate("SARWorkbench", "Stretch density of a slab: how much it stretches "
+                                             "compared with naive scaling of its axis"))
+    layout.addWidget(bar)
+    labels = QtWidgets.QHBoxLayout()
+    for k, text in enumerate((translate("SARWorkbench", "0 keeps its size"),
+                              translate("SARWorkbench", "1 like naive scaling"),
+                              translate("SARWorkbench", "{n:g}x").format(n=DENSITY_HIGH))):
+        label = QtWidgets.QLabel(text)
+        label.setAlignment([QtCore.Qt.AlignLeft, QtCore.Qt.AlignHCenter, QtCore.Qt.AlignRight][k])
+        labels.addWidget(label)
+    layout.addLayout(labels)
+    widget.setObjectName("SARDensityLegend")
+    return widget
+
+
+__all__ = ["ResizeTaskPanel", "density_legend", "quantity_spin_box", "refusal_text"]

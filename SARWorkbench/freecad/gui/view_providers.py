@@ -1,8 +1,14 @@
 """The Resizable's view provider: its icon, the slab boxes, and the task panel on double-click.
 
-The slabs are drawn as translucent boxes around the part (yellow, as in the paper's Figure 5),
-from the App object's ``SlabBoxes``/``SlabFlags``, under the object's own transform, so they
-follow its placement. They are unpickable, so they never get in the way of selecting the part.
+The slabs are drawn as translucent boxes around the part, from the App object's ``SlabBoxes``,
+``SlabFlags`` and ``SlabDensities``, under the object's own transform, so they follow its
+placement. Each slab that stretches is coloured by how much it stretches compared with naive
+scaling of its axis (the stretch density, :func:`density_color`); slabs that keep their size
+are grey. The boxes hang under their own switch, off while the object is hidden, so a hidden
+Resizable draws nothing and Fit All ignores it. They are unpickable, so they never get in the
+way of selecting the part.
+
+A refused size shows in the status bar (one line) and in the tree (the icon gets a warning mark).
 """
 
 import FreeCADGui as Gui
@@ -12,28 +18,66 @@ from . import icon_path
 
 #: ``ShowSlabs`` values, in the order SAR_ToggleSlabs cycles through them.
 SLAB_MODES = ("None", "X", "Y", "Z", "All")
-SLAB_YELLOW = (1.0, 0.82, 0.0)
 #: Slabs that do not stretch (short runs, switched off) are drawn grey and fainter.
 SLAB_GREY = (0.55, 0.55, 0.55)
 EDGE_DARKEN = 0.7
+#: The stretch-density scale: a slab that keeps its size (0), one that stretches like naive
+#: scaling of its axis (1, the slab colour, yellow by default), and one that takes
+#: ``DENSITY_HIGH`` times that or more (red).
+DENSITY_KEEPS = (0.45, 0.72, 1.0)
+DENSITY_HIGH_COLOR = (0.86, 0.12, 0.1)
+DENSITY_HIGH = 3.0
+#: How long a refusal stays in the status bar, ms.
+STATUS_BAR_MS = 15000
+
+_VIEW_PROPERTIES = ("ShowSlabs", "SlabColor", "SlabTransparency")
 
 
 def add_slab_view_properties(vobj):
+    from ..preferences import slab_color
+
     vobj.addProperty("App::PropertyEnumeration", "ShowSlabs", "Slabs",
                      "Whose slabs to show as translucent boxes around the part: none, one axis "
                      "(X width, Y depth, Z height) or all")
     vobj.ShowSlabs = list(SLAB_MODES)
     vobj.ShowSlabs = "None"
-    vobj.addProperty("App::PropertyColor", "SlabColor", "Slabs", "Colour of the slabs that stretch")
-    vobj.SlabColor = SLAB_YELLOW
+    vobj.addProperty("App::PropertyColor", "SlabColor", "Slabs",
+                     "Colour of a slab that stretches like naive scaling of its axis (stretch "
+                     "density 1); slabs that stretch less are bluer, more are redder")
+    vobj.SlabColor = slab_color()
     vobj.addProperty("App::PropertyPercent", "SlabTransparency", "Slabs",
                      "Transparency of the slab boxes, percent")
     vobj.SlabTransparency = 65
 
 
 def attach_view_provider(obj):
-    """Give a Resizable its view provider (GUI only)."""
+    """Give a Resizable its view provider (GUI only), and its parts' colours."""
     ViewProviderResizable(obj.ViewObject)
+    apply_part_colours(obj)
+
+
+def density_color(density, naive=(1.0, 0.82, 0.0)):
+    """The colour of a slab that stretches ``density`` times as much as naive scaling would.
+
+    Parameters
+    ----------
+    density : float
+        ratio * extent / length (:func:`SARWorkbench.freecad.caches.stretch_density`).
+    naive : (3,) float
+        The colour at density 1 (the SlabColor).
+
+    Returns
+    -------
+    (3,) float
+        DENSITY_KEEPS at 0, ``naive`` at 1, DENSITY_HIGH_COLOR at DENSITY_HIGH and beyond,
+        linear in between.
+    """
+    d = max(0.0, float(density))
+    if d <= 1.0:
+        a, b, t = DENSITY_KEEPS, naive, d
+    else:
+        a, b, t = naive, DENSITY_HIGH_COLOR, min(1.0, (d - 1.0) / (DENSITY_HIGH - 1.0))
+    return tuple(x + (y - x) * t for x, y in zip(a, b))
 
 
 class ViewProviderResizable:
@@ -45,9 +89,13 @@ class ViewProviderResizable:
 
     def attach(self, vobj):
         self.object = vobj.Object
+        self.slab_switch = coin.SoSwitch()
+        self.slab_switch.setName("SARSlabSwitch")
         self.slab_root = coin.SoSeparator()
         self.slab_root.setName("SARSlabs")
-        vobj.RootNode.addChild(self.slab_root)
+        self.slab_switch.addChild(self.slab_root)
+        vobj.RootNode.addChild(self.slab_switch)
+        self._show_switch(vobj)
 
     def dumps(self):
         return None
@@ -59,44 +107,75 @@ class ViewProviderResizable:
     __setstate__ = loads
 
     def getIcon(self):
-        return icon_path("Resizable")
+        obj = getattr(self, "object", None)
+        refused = obj is not None and str(getattr(obj, "Status", "")).startswith("Refused")
+        return icon_path("ResizableRefused" if refused else "Resizable")
 
     def claimChildren(self):
-        source = getattr(self.object, "Source", None) if hasattr(self, "object") else None
-        return [source] if source is not None else []
+        obj = getattr(self, "object", None)
+        if obj is None:
+            return []
+        source = getattr(obj, "Source", None)
+        if source is not None:
+            return [source]
+        return [o for o in (getattr(obj, "Sources", None) or []) if o is not None]
 
     def updateData(self, obj, prop):
-        if prop in ("SlabBoxes", "SlabFlags"):
+        if prop in ("SlabBoxes", "SlabFlags", "SlabDensities"):
             self.redraw(obj.ViewObject)
+        elif prop == "Status":
+            self._status_changed(obj)
+        elif prop == "Shape" and len(getattr(obj, "PartNames", []) or []) > 1:
+            apply_part_colours(obj)
 
     def onChanged(self, vobj, prop):
-        if prop in ("ShowSlabs", "SlabColor", "SlabTransparency"):
+        if prop in _VIEW_PROPERTIES:
             self.redraw(vobj)
+        elif prop == "Visibility":
+            self._show_switch(vobj)
+            self.redraw(vobj)
+
+    def _show_switch(self, vobj):
+        switch = getattr(self, "slab_switch", None)
+        if switch is not None:
+            switch.whichChild = 0 if vobj.Visibility else -1  # -1: nothing drawn, nothing fitted
+
+    def _status_changed(self, obj):
+        status = str(obj.Status)
+        refused = status.startswith("Refused")
+        if refused:
+            window = Gui.getMainWindow()
+            if window is not None:
+                window.statusBar().showMessage(f"{obj.Label}: {status}", STATUS_BAR_MS)
+        if refused != getattr(self, "_was_refused", False):
+            self._was_refused = refused
+            vobj = obj.ViewObject
+            if vobj is not None and hasattr(vobj, "signalChangeIcon"):
+                vobj.signalChangeIcon()
 
     def redraw(self, vobj):
         root = getattr(self, "slab_root", None)
-        if root is None or not hasattr(vobj, "ShowSlabs"):
-            return
+        if root is None or not all(hasattr(vobj, p) for p in _VIEW_PROPERTIES):
+            return  # attached before its properties were restored: drawn when they are
         root.removeAllChildren()
         obj = vobj.Object
         mode = vobj.ShowSlabs
-        if mode == "None" or not hasattr(obj, "SlabBoxes"):
+        if mode == "None" or not vobj.Visibility or not hasattr(obj, "SlabBoxes"):
             return
-        color = tuple(vobj.SlabColor)[:3]
-        transparency = vobj.SlabTransparency / 100.0
         root.addChild(_frame_node(obj))
-        root.addChild(slab_nodes(obj.SlabBoxes, obj.SlabFlags, mode, color, transparency))
+        root.addChild(slab_nodes(obj.SlabBoxes, obj.SlabFlags, mode, tuple(vobj.SlabColor)[:3],
+                                 vobj.SlabTransparency / 100.0, getattr(obj, "SlabDensities", None)))
 
     # -- a quick preview while a solid's slider is dragged (the exact solid comes on release) --
-    def show_preview(self, vobj, points, faces, corners, flags):
+    def show_preview(self, vobj, points, faces, corners, flags, densities=None):
         """Show a resized tessellation instead of the shape, and these slab boxes.
 
         Parameters
         ----------
         points : (n, 3) float
         faces : (m, 3) int
-        corners, flags
-            As the object's SlabBoxes and SlabFlags.
+        corners, flags, densities
+            As the object's SlabBoxes, SlabFlags and SlabDensities.
         """
         root = vobj.RootNode
         if getattr(self, "preview", None) is None:
@@ -124,7 +203,7 @@ class ViewProviderResizable:
             if mode != "None":
                 self.slab_root.addChild(_frame_node(vobj.Object))
                 self.slab_root.addChild(slab_nodes(corners, flags, mode, tuple(vobj.SlabColor)[:3],
-                                                   vobj.SlabTransparency / 100.0))
+                                                   vobj.SlabTransparency / 100.0, densities))
 
     def end_preview(self, vobj):
         """Back to the object's own shape and slabs."""
@@ -157,11 +236,39 @@ class ViewProviderResizable:
         return True
 
     def setupContextMenu(self, vobj, menu):
-        action = menu.addAction("Resize interactively...")
+        from ..translate import translate
+
+        action = menu.addAction(translate("SARWorkbench", "Resize interactively..."))
         action.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object.Name, 0))
 
     # No onDelete: the App side shows the source again when a Resizable is deleted, whichever
     # way (Delete key, a script's removeObject, an undo), see resizable.show_source.
+
+
+def apply_part_colours(obj):
+    """A Resizable of several parts shows each part in its own colour (DiffuseColor per face)."""
+    names = list(getattr(obj, "PartNames", []) or [])
+    vobj = getattr(obj, "ViewObject", None)
+    if len(names) < 2 or vobj is None or not hasattr(vobj, "DiffuseColor") or not hasattr(obj, "Parts"):
+        return
+    counts = list(getattr(obj, "PartSolids", []) or [])
+    solids = obj.Shape.Solids
+    parts = list(obj.Parts)
+    if len(counts) != len(parts) or sum(counts) != len(solids):
+        return
+    colours, start = [], 0
+    for part, count in zip(parts, counts):
+        faces = sum(len(s.Faces) for s in solids[start:start + count])
+        start += count
+        view = getattr(part, "ViewObject", None)
+        own = list(getattr(view, "DiffuseColor", []) or []) if view is not None else []
+        if len(own) == faces:
+            colours.extend(own)
+        else:
+            colour = tuple(getattr(view, "ShapeColor", (0.8, 0.8, 0.8))) if view is not None else (0.8, 0.8, 0.8)
+            colours.extend([colour] * faces)
+    if colours and len(colours) == len(obj.Shape.Faces) and list(vobj.DiffuseColor) != colours:
+        vobj.DiffuseColor = colours
 
 
 def _frame_node(obj):
@@ -177,12 +284,12 @@ def _display_switch(root):
     """The view provider's display-mode switch among the root's children (None if absent)."""
     for k in range(root.getNumChildren()):
         child = root.getChild(k)
-        if child.isOfType(coin.SoSwitch.getClassTypeId()):
+        if child.isOfType(coin.SoSwitch.getClassTypeId()) and child.getName() != "SARSlabSwitch":
             return child
     return None
 
 
-def slab_nodes(corners, flags, mode, color, transparency):
+def slab_nodes(corners, flags, mode, color, transparency, densities=None):
     """Coin nodes of the slab boxes to show.
 
     Parameters
@@ -190,12 +297,15 @@ def slab_nodes(corners, flags, mode, color, transparency):
     corners : list of FreeCAD.Vector
         Min and max corner of each box, one after the other.
     flags : list of int
-        axis * 4 + state per box (see :mod:`SARWorkbench.freecad.resizable`).
+        axis * 4 + state per box (see :mod:`SARWorkbench.freecad.caches`).
     mode : str
         One of ``SLAB_MODES`` except "None".
     color : (3,) float
+        The colour of stretch density 1 (like naive scaling).
     transparency : float
         0 opaque .. 1 invisible.
+    densities : list of float, optional
+        Stretch density of each box's slab; without them every active slab is ``color``.
     """
     root = coin.SoSeparator()
     pick = coin.SoPickStyle()
@@ -204,13 +314,17 @@ def slab_nodes(corners, flags, mode, color, transparency):
     light = coin.SoLightModel()
     light.model = coin.SoLightModel.BASE_COLOR
     root.addChild(light)
+    densities = list(densities) if densities is not None and len(densities) == len(flags) else None
     for k, flag in enumerate(flags):
         axis, state = divmod(int(flag), 4)
         if mode != "All" and mode != "XYZ"[axis]:
             continue
         lo, hi = corners[2 * k], corners[2 * k + 1]
         active = state == 0
-        fill = color if active else SLAB_GREY
+        if not active:
+            fill = SLAB_GREY
+        else:
+            fill = density_color(densities[k], color) if densities is not None else color
         alpha = transparency if active else min(1.0, transparency + 0.6 * (1.0 - transparency))
         root.addChild(_box(lo, hi, fill, alpha))
     return root
@@ -249,5 +363,5 @@ def next_slab_mode(mode):
     return SLAB_MODES[(index + 1) % len(SLAB_MODES)]
 
 
-__all__ = ["SLAB_MODES", "ViewProviderResizable", "attach_view_provider", "next_slab_mode",
-           "slab_nodes"]
+__all__ = ["SLAB_MODES", "ViewProviderResizable", "apply_part_colours", "attach_view_provider",
+           "density_color", "next_slab_mode", "slab_nodes"]
