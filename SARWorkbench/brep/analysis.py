@@ -369,8 +369,19 @@ def _rotated(shape, rotation):
                             values[3], values[4], values[5], 0.0,
                             values[6], values[7], values[8], 0.0,
                             0.0, 0.0, 0.0, 1.0)
+    return baked(shape, matrix)
+
+
+def baked(shape, matrix=None):
+    """A copy of a shape whose placement (and a rigid ``matrix`` on top) is in its geometry, its
+    own placement the identity. A document object's Shape takes the object's Placement at every
+    recompute, replacing the shape's own: what the shape holds must be in its geometry."""
     out = shape.copy()
-    out.transformShape(matrix)
+    located = out.Placement.toMatrix()
+    if matrix is None and located == FreeCAD.Matrix():
+        return out
+    out.Placement = FreeCAD.Placement()
+    out.transformShape((matrix if matrix is not None else FreeCAD.Matrix()).multiply(located), True)
     return out
 
 

@@ -16,6 +16,8 @@ edit of one size costs one extrude-fuse-unify of the pieces it moves.
 
 import collections
 
+import numpy as np
+
 from .. import axismap
 from ..core import AXES, ResizeError
 from ..core.resize import axis_maps
@@ -147,7 +149,35 @@ class ShapeResizer:
             else:
                 self._stages.move_to_end(following)
             key, state = following, cached
-        return list(state[0])
+        if not steps:
+            return list(state[0])
+        return [self._in_source_order(j, solid, steps) for j, solid in enumerate(state[0])]
+
+    def _in_source_order(self, j, solid, steps):
+        """The solid with its faces in the source's order (cut and fused faces come back in
+        another), so that Face12 of every result is the source's Face12 resized: references to
+        faces of the result (a sketch on its top) keep working through resizes."""
+        source = self.solids[j]
+        faces, own = solid.Faces, source.Faces
+        if len(faces) != len(own) or len(faces) < 2:
+            return solid
+        order = matching_faces(own, faces, lambda box: self._mapped_box(j, box, steps))
+        if order is None or order == list(range(len(faces))):
+            return solid
+        ordered = Part.Solid(Part.Shell([faces[k] for k in order]))
+        return ordered if ordered.isValid() else solid
+
+    def _mapped_box(self, j, box, steps):
+        """(2, 3) float: a source face's bounding box through the steps' maps."""
+        out = np.array(box, dtype=np.float64)
+        for i, delta, offset in steps:
+            axis = self.analysis.axes[i]
+            centre = self.shape_analysis.rigid[i].get(j)
+            if centre is not None:
+                out[:, i] += axismap.displacement(axis, delta, offset, centre)
+            else:
+                out[:, i] = axismap.mapped(axis, delta, offset, out[:, i])
+        return out
 
     def _apply(self, key, state, step):
         """The solids of one stage through one axis' map; their seams carried along."""
@@ -209,6 +239,34 @@ class ShapeResizer:
             caps = None if slab is None else _prism_caps(piece, axis, i, slab)
             plan.append((piece, slab, caps))
         return tuple(plan)
+
+
+def matching_faces(source_faces, faces, mapping):
+    """For each source face, the index of the result face it became, or None when they do not
+    pair up one to one.
+
+    The map is increasing on every axis, and a face is either moved or stretched along an axis
+    as a whole, so a source face's bounding box through the map is its result's bounding box:
+    faces pair up by surface type and mapped box (nearest, since boxes of curved faces carry
+    OCC's small padding).
+    """
+    def boxes(items):
+        out = np.empty((len(items), 2, 3))
+        for k, face in enumerate(items):
+            b = face.BoundBox
+            out[k] = ((b.XMin, b.YMin, b.ZMin), (b.XMax, b.YMax, b.ZMax))
+        return out
+
+    wanted = np.array([mapping(b) for b in boxes(source_faces)]).reshape(len(source_faces), 6)
+    found = boxes(faces).reshape(len(faces), 6)
+    kinds = [type(f.Surface).__name__ for f in faces]
+    cost = np.abs(wanted[:, None, :] - found[None, :, :]).sum(axis=2)
+    own_kinds = [type(f.Surface).__name__ for f in source_faces]
+    cost[np.array(own_kinds)[:, None] != np.array(kinds)[None, :]] = np.inf
+    order = [int(k) for k in np.argmin(cost, axis=1)]
+    if len(set(order)) != len(order) or not np.isfinite(cost[np.arange(len(order)), order]).all():
+        return None
+    return order
 
 
 def stretch_planes(shape_analysis, i):

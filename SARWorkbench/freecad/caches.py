@@ -514,6 +514,10 @@ class Result:
                 import Part
 
                 shape = Part.Compound([])
+            else:
+                from ..brep.analysis import baked
+
+                shape = baked(shape)  # the object's Placement replaces the shape's own
             obj.Shape = shape
             if hasattr(obj, "ResultMesh") and self.moved:
                 obj.ResultMesh = self.mesh_object()

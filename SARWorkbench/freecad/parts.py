@@ -314,11 +314,13 @@ def shape_fingerprint(shape):
     """What identifies a solid's geometry across saving and reopening (hashCode does not: a
     reopened shape is a new one): counts, volume, area, bounds and the vertices' positions."""
     box = shape.BoundBox
-    points = np.array([tuple(v.Point) for v in shape.Vertexes]).round(6)
+    points = np.array([tuple(v.Point) for v in shape.Vertexes]).reshape(-1, 3)
+    points = np.round(points, 6) + 0.0  # + 0.0: -0.0 and 0.0 are one number, not two byte strings
+    points = points[np.lexsort(points.T[::-1])]  # in any order the file gives them
     digest = hashlib.sha1(np.ascontiguousarray(points).tobytes()).hexdigest()[:16]
     numbers = (shape.Volume, shape.Area, box.XMin, box.YMin, box.ZMin, box.XMax, box.YMax, box.ZMax)
     return (len(shape.Solids), len(shape.Faces), len(shape.Edges), len(shape.Vertexes), digest) + \
-        tuple(round(float(v), 6) for v in numbers)
+        tuple(round(float(v), 6) + 0.0 for v in numbers)
 
 
 __all__ = ["Assembly", "SourcePart", "assembly_of", "has_geometry", "is_container", "is_link",
