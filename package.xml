@@ -7,7 +7,9 @@
   <version>0.1.0</version>
   <date>2026-12-13</date>
   <maintainer email="sarworkbench@users.noreply.invalid">SARWorkbench developers</maintainer>
-  <license>LGPL-2.1-or-later</license>
+  <license file="LICENSE">LGPL-2.1-or-later</license>
+  <url type="repository" branch="main">https://github.com/sarworkbench/SARWorkbench</url>
+  <url type="bugtracker">https://github.com/sarworkbench/SARWorkbench/issues</url>
   <icon>SARWorkbench/freecad/gui/icons/SARWorkbench.svg</icon>
   <tag>furniture</tag>
   <tag>resize</tag>

@@ -3,6 +3,7 @@ folder, FreeCAD's own Python (Debian's, numpy 1.24), ``freecadcmd script.py``.""
 
 import json
 import math
+import re
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -74,3 +75,25 @@ def test_package_xml_names_the_workbench():
     assert workbench.find("p:freecadmin", ns).text.startswith("0.20")
     icon = workbench.find("p:icon", ns).text
     assert (support.ROOT / icon).exists()
+    # the Addon Manager installs from the repository URL and branch; the license names its file
+    repository = root.find("p:url[@type='repository']", ns)
+    assert repository is not None and repository.get("branch") == "main"
+    assert repository.text.startswith("https://") and repository.text.rstrip("/").endswith("SARWorkbench")
+    license_ = root.find("p:license", ns)
+    assert license_.text == "LGPL-2.1-or-later" and license_.get("file") == "LICENSE"
+    text = (support.ROOT / license_.get("file")).read_text()
+    assert "GNU LESSER GENERAL PUBLIC LICENSE" in text and "Version 2.1" in text
+    assert 'license = { text = "LGPL-2.1-or-later" }' in (support.ROOT / "pyproject.toml").read_text()
+
+
+def test_freecads_test_framework_runs_the_workbench_tests(tmp_path):
+    """`freecadcmd -t SARWorkbench`, as FreeCAD users run a workbench's tests; Init.py registers
+    them with FreeCAD's test framework too."""
+    home = support.install_workbench(tmp_path / "home")
+    run = support.run_freecad(["-t", "SARWorkbench"], home, timeout=300)
+    output = run.stdout + run.stderr
+    assert run.returncode == 0, output[-3000:]
+    assert re.search(r"^Ran 4 tests", output, re.M) and re.search(r"^OK\s*$", output, re.M), output[-3000:]
+    assert "FAILED" not in output and "Error" not in output
+    init = (support.ROOT / "Init.py").read_text()
+    assert 'FreeCAD.__unit_test__ += ["SARWorkbench"]' in init
