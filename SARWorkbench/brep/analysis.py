@@ -373,13 +373,13 @@ def _rotated(shape, rotation):
 
 
 def baked(shape, matrix=None):
-    """A copy of a shape whose placement (and a rigid ``matrix`` on top) is in its geometry, its
-    own placement the identity. A document object's Shape takes the object's Placement at every
+    """A shape whose placement (and a rigid ``matrix`` on top) is in its geometry, its own
+    placement the identity (the shape itself when there is nothing to bake, else a copy). A document object's Shape takes the object's Placement at every
     recompute, replacing the shape's own: what the shape holds must be in its geometry."""
-    out = shape.copy()
-    located = out.Placement.toMatrix()
+    located = shape.Placement.toMatrix()
     if matrix is None and located == FreeCAD.Matrix():
-        return out
+        return shape
+    out = shape.copy()
     out.Placement = FreeCAD.Placement()
     out.transformShape((matrix if matrix is not None else FreeCAD.Matrix()).multiply(located), True)
     return out
@@ -390,17 +390,39 @@ def exact_bounds(shape):
 
     ``Shape.BoundBox`` is exact for planes and the quadrics of fillets but padded for B-splines,
     and once a shape is meshed it bounds the mesh nodes, which can miss a curved face's extreme.
-    The distance from a plane beyond the padded box to the shape is exact for any surface.
+    So each side is found on the faces that reach it: a flat face across the axis gives it
+    exactly; otherwise the distance from a plane beyond the padded box to those faces, which is
+    exact for any surface. (The distance to the whole shape is exact too, but takes seconds
+    on furniture of a few hundred faces.)
     """
     box = shape.copy().BoundBox  # a copy holds no mesh, so this box bounds the geometry
     lows = [box.XMin, box.YMin, box.ZMin]
     highs = [box.XMax, box.YMax, box.ZMax]
     margin = tol.PLANE_MARGIN * max(box.DiagonalLength, 1.0)
+    near = tol.BOUNDS_NEAR_MM + tol.BOUNDS_NEAR * max(box.DiagonalLength, 1.0)
+    faces = shape.Faces
+    face_boxes = np.array([[(b.XMin, b.YMin, b.ZMin), (b.XMax, b.YMax, b.ZMax)]
+                           for b in (f.copy().BoundBox for f in faces)]).reshape(len(faces), 2, 3)
     out = np.array([lows, highs], dtype=np.float64)
     for i in range(3):
         for side, position in ((0, lows[i] - margin), (1, highs[i] + margin)):
+            edge = (lows if side == 0 else highs)[i]
+            reach = face_boxes[:, side, i]
+            touching = [faces[k] for k in np.flatnonzero(np.abs(reach - edge) <= near)]
+            caps = [k for k in np.flatnonzero(np.abs(reach - edge) <= near)
+                    if face_kind(faces[k], i) == "cap" and isinstance(faces[k].Surface, Part.Plane)]
+            if caps:
+                values = [face_range(faces[k], i)[0] for k in caps]
+                flat = min(values) if side == 0 else max(values)
+                beyond = reach - flat if side == 1 else flat - reach
+                if beyond.max() <= near:
+                    # a flat face across the axis is the side; the others reach no further than
+                    # their boxes' padding (tangent fillets, sides ending on it)
+                    out[side, i] = flat
+                    continue
             plane = cut_plane(i, position, lows, highs, margin)
-            distance = plane.distToShape(shape)[0]
+            target = Part.makeCompound(touching) if touching else shape
+            distance = plane.distToShape(target)[0]
             out[side, i] = position + distance if side == 0 else position - distance
     return out
 

@@ -72,16 +72,20 @@ class ShapeResizer:
     #: Intermediate results kept (the solids after some of the axes, by their sizes).
     STAGES = 8
 
-    def __init__(self, shape, shape_analysis):
+    def __init__(self, shape, shape_analysis, seam_indices=None):
         self.shape = shape
         self.shape_analysis = shape_analysis
         framed = to_frame(shape, shape_analysis.analysis.frame)
         self.solids = tuple(solid.copy() for solid in solids_of(framed))
         self._seams = None  # per solid: its edges between faces of one surface, found when needed
+        if seam_indices is not None and len(seam_indices) == len(self.solids):
+            self._seams = tuple(tuple(solid.Edges[k] for k in indices)
+                                for solid, indices in zip(self.solids, seam_indices))
         self._stages = collections.OrderedDict()
         self._plans = {}
         self._last_steps = {}
         self._source_valid = None
+        self._checked = set()  # results (by hashCode) that OCC's check passed already
 
     @property
     def analysis(self):
@@ -93,12 +97,23 @@ class ShapeResizer:
             self._seams = tuple(tuple(seam_edges(solid)) for solid in self.solids)
         return self._seams
 
+    def seam_indices(self):
+        """Per solid, the indices of its seams among its edges (what a document keeps, so that a
+        reopened one does not look for them again)."""
+        out = []
+        for solid, seams in zip(self.solids, self.seams()):
+            codes = {e.hashCode() for e in seams}
+            out.append([k for k, e in enumerate(solid.Edges) if e.hashCode() in codes])
+        return out
+
     def resize(self, size=(None, None, None), anchor="min"):
         """The resized shape (in the shape's own frame): see :func:`resize_shape`."""
         solids = self.resize_solids(size, anchor)
+        checked = all(s.hashCode() in self._checked for s in solids)
+        self._checked.clear()
         result = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
         result = from_frame(result, self.analysis.frame)
-        if not result.isValid():
+        if not checked and not result.isValid():
             if not self.source_is_valid():  # the input's fault: say so, as bad input
                 raise ResizeError("the source solid is not valid (OCC's check fails on it already, "
                                   "e.g. an open shell); repair it first (Part > Check geometry)")
@@ -164,8 +179,12 @@ class ShapeResizer:
         order = matching_faces(own, faces, lambda box: self._mapped_box(j, box, steps))
         if order is None or order == list(range(len(faces))):
             return solid
-        ordered = Part.Solid(Part.Shell([faces[k] for k in order]))
-        return ordered if ordered.isValid() else solid
+        chosen = [faces[k] for k in order]
+        shell = Part.Shell(chosen)  # checks the shell, and would sew it were it not valid
+        solid = Part.Solid(shell)
+        if [f.hashCode() for f in shell.Faces] == [f.hashCode() for f in chosen]:
+            self._checked.add(solid.hashCode())  # valid as it is: no need to check it again
+        return solid
 
     def _mapped_box(self, j, box, steps):
         """(2, 3) float: a source face's bounding box through the steps' maps."""
@@ -190,55 +209,187 @@ class ShapeResizer:
         out, out_seams = [], []
         for j, (solid, plan) in enumerate(zip(solids, plans)):
             centre = self.shape_analysis.rigid[i].get(j)
-            if centre is not None:  # a part that moves rigidly with the map at its centre
-                shift = axismap.displacement(axis, delta, offset, centre)
+            if centre is not None or plan is None:  # moves rigidly (with the map at its centre)
+                where = centre if centre is not None else solid.CenterOfMass[i]
+                shift = axismap.displacement(axis, delta, offset, where)
                 out.append(_translated(solid, i, shift))
                 out_seams.append(tuple(_translated(e, i, shift) for e in seams[j]))
                 continue
-            pieces = [_moved_piece(piece, axis, i, delta, offset, slab, caps)
-                      for piece, slab, caps in plan]
-            if len(pieces) == 1 and plan[0][1] is None:  # beside every slab: it only moves
-                shift = axismap.displacement(axis, delta, offset, plan[0][0].CenterOfMass[i])
-                out.append(pieces[0])
-                out_seams.append(tuple(_translated(e, i, shift) for e in seams[j]))
-                continue
-            if len(pieces) == 1:  # inside one slab: stretched whole, nothing was cut
-                joined = pieces[0]
-            else:
-                moved = _fuse(pieces, axis.name)
-                joined = unify_cut_faces(moved, carried_seams(moved, seams[j], axis, i, delta, offset),
-                                         axis.name)
+            moved = plan.build(axis, delta, offset)
+            joined = unify_cut_faces(moved, carried_seams(moved, seams[j], axis, i, delta, offset),
+                                     axis.name)
             out.append(joined)
             out_seams.append(tuple(carried_seams(joined, seams[j], axis, i, delta, offset)))
         return tuple(out), tuple(out_seams)
 
     def _plan(self, key, solids, i):
-        """Per solid, its pieces between axis i's cut planes and what each does (cached)."""
+        """Per solid, how axis i's map is built on it (cached: the cuts do not depend on the
+        size); None for a solid that only moves."""
         cached = self._plans.get((key, i))
         if cached is None:
             axis = self.analysis.axes[i]
-            cached = tuple(self._solid_plan(j, solid, axis, i) for j, solid in enumerate(solids))
+            cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
+                           else _plan_solid(solid, axis, i) for j, solid in enumerate(solids))
             self._plans[(key, i)] = cached
             while len(self._plans) > 2 * self.STAGES:
                 self._plans.pop(next(iter(self._plans)))
         return cached
 
-    def _solid_plan(self, j, solid, axis, i):
-        if self.shape_analysis.rigid[i].get(j) is not None:
-            return ()
-        box = solid.BoundBox
-        lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
-        planes = sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
-        cuts = [k for k in planes if lo + tol.PLANE_MM < k < hi - tol.PLANE_MM]
-        pieces = _split(solid, i, cuts) if cuts else [solid]
-        plan = []
+
+def _plan_solid(solid, axis, i):
+    """How one solid goes through axis i's map: None when no active slab crosses it (it only
+    moves), else a :class:`_GluePlan`."""
+    box = solid.BoundBox
+    lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
+    crossed = []
+    for slab in axis.active_slabs:
+        u, v = max(slab.lo, lo), min(slab.hi, hi)
+        if v - u > 2 * tol.PLANE_MM:
+            crossed.append((slab, u, v))
+    if not crossed:
+        return None
+    return _GluePlan(solid, axis, i, crossed)
+
+
+class _GluePlan:
+    """A solid cut at both ends of every slab it crosses (the pieces, cached). An edit moves the
+    pieces beside the slabs by the map's displacement there, rebuilds each piece inside a slab
+    as the prism of its cut face at the slab's new length (the stretched or shrunk piece
+    exactly), and sews the faces along the cuts: no boolean runs. Should the sewing not close
+    (never seen), the same pieces are fused instead."""
+
+    def __init__(self, solid, axis, i, crossed):
+        self.i = i
+        _check_prisms(solid, axis, i, crossed)
+        self.crossed = crossed
+        self.cuts = sorted({x for _, u, v in crossed for x in (u, v)
+                            if lo_of(solid, i) + tol.PLANE_MM < x < hi_of(solid, i) - tol.PLANE_MM})
+        pieces = _split(solid, i, self.cuts) if self.cuts else [solid]
+        # a face two pieces share is where a cut went through: inside the result, never kept
+        seen = collections.Counter(f.hashCode() for piece in pieces for f in piece.Faces)
+        self.pieces, self.sewable = [], True
         for piece in pieces:
             middle = piece.CenterOfMass[i]
-            slab = next((s for s in axis.active_slabs
-                         if s.lo + tol.PLANE_MM < middle < s.hi - tol.PLANE_MM), None)
-            caps = None if slab is None else _prism_caps(piece, axis, i, slab)
-            plan.append((piece, slab, caps))
-        return tuple(plan)
+            inside = next(((u, v) for _, u, v in crossed
+                           if u + tol.PLANE_MM < middle < v - tol.PLANE_MM), None)
+            own = piece.Faces
+            shared = [seen[f.hashCode()] > 1 for f in own]
+            if inside is None:
+                self.pieces.append((piece, None, [k for k in range(len(own)) if not shared[k]],
+                                    (middle, piece.Volume)))
+                continue
+            ends = []
+            for x in inside:
+                at = [k for k, f in enumerate(own) if _flat_across(f, i)
+                      and abs(f.CenterOfMass[i] - x) <= 10 * tol.PLANE_MM]
+                if not at:
+                    raise ResizeError(f"cannot resize {axis.name} exactly: no flat face across "
+                                      f"{axis.name} at {axis.name} = {x:.6g}", axis=i)
+                cut = {shared[k] for k in at}
+                if len(cut) > 1:
+                    self.sewable = False  # partly a cut, partly the source's own end: fused
+                ends.append((at, not any(shared[k] for k in at)))
+            # the prism of its low faces replaces the piece; an end that is no cut (a leg's
+            # foot, the part's own end) is a face of the source, kept
+            areas = sum(own[k].Area for k in ends[0][0])
+            self.pieces.append((piece, inside, ends[0][0], (ends[0][1], ends[1][1], areas)))
+
+    def build(self, axis, delta, offset):
+        if not self.sewable:
+            return self.fused(axis, delta, offset)
+        i = self.i
+        faces, volume = [], 0.0
+        for piece, inside, chosen, ends in self.pieces:
+            if inside is None:
+                middle, own_volume = ends
+                shift = axismap.displacement(axis, delta, offset, middle)
+                moved = piece.Solids[0]  # another handle on the same solid: moved, not copied
+                if shift:
+                    moved.translate(axis_vector(i) * shift)
+                own = moved.Faces
+                faces.extend(own[k] for k in chosen)
+                volume += own_volume
+                continue
+            low_end, high_end, area = ends
+            prisms = _prisms(piece, inside, chosen, axis, i, delta, offset)
+            volume += area * prisms[0][2]
+            for prism, start, _ in prisms:
+                for f in prism.Faces:
+                    if not _flat_across(f, i):
+                        faces.append(f)
+                    elif (low_end if abs(f.CenterOfMass[i] - start) <= 10 * tol.PLANE_MM else high_end):
+                        faces.append(f)
+        sewn = Part.Compound(faces)
+        sewn.sewShape()
+        shells = sewn.Shells
+        if len(shells) == 1 and shells[0].isClosed() and len(shells[0].Faces) == len(sewn.Faces):
+            solid = Part.Solid(shells[0])
+            # the pieces and prisms fill the result exactly; sewing that went wrong (cuts
+            # tangent to a hole, say) shows in the volume
+            if abs(solid.Volume - volume) <= tol.PRISM_VOLUME * volume:
+                return solid
+        return self.fused(axis, delta, offset)
+
+    def fused(self, axis, delta, offset):
+        """The same pieces and prisms, joined by a boolean fuse (slower, always closes)."""
+        i = self.i
+        parts = []
+        for piece, inside, chosen, ends in self.pieces:
+            if inside is None:
+                shift = axismap.displacement(axis, delta, offset, ends[0])
+                parts.append(_translated(piece, i, shift))
+            else:
+                parts.extend(prism for prism, _, _ in _prisms(piece, inside, chosen, axis, i, delta, offset))
+        return _fuse(parts, axis.name)
+
+
+def _prisms(piece, inside, bases, axis, i, delta, offset):
+    """A piece inside a slab at its new length: the prisms of its low faces, with where they start
+    and their length."""
+    u, v = inside
+    start = axismap.mapped(axis, delta, offset, u)
+    length = axismap.mapped(axis, delta, offset, v) - start
+    own = piece.Faces
+    out = []
+    for k in bases:
+        base = own[k].copy()
+        if start != u:
+            base.translate(axis_vector(i) * (start - u))
+        out.append((base.extrude(axis_vector(i) * length), start, length))
+    return out
+
+
+def lo_of(shape, i):
+    box = shape.BoundBox
+    return (box.XMin, box.YMin, box.ZMin)[i]
+
+
+def hi_of(shape, i):
+    box = shape.BoundBox
+    return (box.XMax, box.YMax, box.ZMax)[i]
+
+
+def _flat_across(face, i):
+    box = face.BoundBox
+    return ((box.XLength, box.YLength, box.ZLength)[i]) <= tol.PLANE_MM
+
+
+def _check_prisms(solid, axis, i, crossed):
+    """Every face of the solid inside a slab it crosses must be a side of a prism along the axis
+    (its normal across the axis everywhere); a ResizeError naming the slab otherwise."""
+    name = axis.name
+    for face in solid.Faces:
+        box = face.BoundBox
+        low, high = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
+        for slab, u, v in crossed:
+            if high <= u + tol.PLANE_MM or low >= v - tol.PLANE_MM:
+                continue
+            if face_kind(face, i) != "side":
+                raise ResizeError(
+                    f"cannot resize {name} exactly: between {name} = {slab.lo:.6g} and "
+                    f"{slab.hi:.6g} the solid is not a prism along {name} (a "
+                    f"{type(face.Surface).__name__.lower()} face that is not parallel to {name}); "
+                    f"switch that slab off (DisabledSlabs) or lower epsilon", axis=AXES.index(name))
 
 
 def matching_faces(source_faces, faces, mapping):
@@ -282,21 +433,6 @@ def _translated(shape, i, distance):
     return out
 
 
-def _moved_piece(piece, axis, i, delta, offset, slab, caps):
-    """A piece through the map: translated, or (inside a slab) its cap extruded to the mapped
-    length, which for a prism is the stretched piece exactly."""
-    if slab is None:
-        return _translated(piece, i, axismap.displacement(axis, delta, offset, piece.CenterOfMass[i]))
-    low, high, faces = caps
-    start = axismap.mapped(axis, delta, offset, low)
-    length = axismap.mapped(axis, delta, offset, high) - start
-    prisms = [face.extrude(axis_vector(i) * length) for face in faces]
-    prism = prisms[0] if len(prisms) == 1 else _fuse(prisms, axis.name)
-    if start != low:
-        prism.translate(axis_vector(i) * (start - low))
-    return prism
-
-
 def _split(solid, i, cuts):
     """The solid cut by planes across axis i at the given positions, as solids."""
     box = solid.BoundBox
@@ -313,45 +449,6 @@ def _split(solid, i, cuts):
         raise ResizeError(f"cutting the solid across {AXES[i]} lost volume ({solid.Volume:.6g} -> "
                           f"{total:.6g} mm^3); the solid may not be closed")
     return pieces
-
-
-def _prism_caps(piece, axis, i, slab):
-    """(low, high, cap faces at low) of a piece inside a slab, which must be a prism along the
-    axis between its own ends; a ResizeError naming the slab otherwise."""
-    name = axis.name
-    box = piece.BoundBox
-    low, high = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
-    caps_lo, caps_hi, bad = [], [], []
-    for face in piece.Faces:
-        kind = face_kind(face, i)
-        if kind == "cap":
-            position = face.CenterOfMass[i]
-            if abs(position - low) <= tol.PLANE_MM * 10:
-                caps_lo.append(face)
-            elif abs(position - high) <= tol.PLANE_MM * 10:
-                caps_hi.append(face)
-            else:
-                bad.append(face)
-        elif kind == "other":
-            bad.append(face)
-    if bad or not caps_lo:
-        what = (f"a {type(bad[0].Surface).__name__.lower()} face that is not parallel to {name}"
-                if bad else f"no flat face across {name} at {name} = {low:.6g}")
-        raise ResizeError(
-            f"cannot resize {name} exactly: between {name} = {slab.lo:.6g} and {slab.hi:.6g} the "
-            f"solid is not a prism along {name} ({what}); switch that slab off (DisabledSlabs) "
-            f"or lower epsilon", axis=AXES.index(name))
-    area_lo = sum(f.Area for f in caps_lo)
-    area_hi = sum(f.Area for f in caps_hi)
-    volume = piece.Volume
-    prism_volume = area_lo * (high - low)
-    if (abs(area_lo - area_hi) > tol.PRISM_VOLUME * area_lo
-            or abs(volume - prism_volume) > tol.PRISM_VOLUME * max(volume, prism_volume)):
-        raise ResizeError(
-            f"cannot resize {name} exactly: the piece between {name} = {low:.6g} and "
-            f"{high:.6g} is not a prism (volume {volume:.6g} mm^3, cap area x length "
-            f"{prism_volume:.6g} mm^3)", axis=AXES.index(name))
-    return low, high, tuple(caps_lo)
 
 
 def _fuse(pieces, name):
@@ -405,30 +502,31 @@ def seam_edges(solid):
     merged = unify.shape()
     if len(merged.Faces) == len(solid.Faces):
         return []
-    kept = merged.Edges
-    boxes = [_padded_box(e) for e in kept]
-    out = []
-    for edge in solid.Edges:
-        point = _middle(edge)
-        on = any(box.isInside(point) and e.distToShape(Part.Vertex(point))[0] <= tol.SEAM_MM
-                 for e, box in zip(kept, boxes))
-        if not on:
-            out.append(edge)
-    return out
+    edges = solid.Edges
+    on = _edges_on(np.array([tuple(_middle(e)) for e in edges]), merged.Edges)
+    return [e for e, kept in zip(edges, on) if not kept]
 
 
 def carried_seams(solid, seams, axis, i, delta, offset):
     """The edges of a resized solid that lie on the source's seams (mapped back along axis i)."""
     if not seams:
         return []
-    boxes = [_padded_box(e) for e in seams]
-    out = []
-    for edge in solid.Edges:
-        point = _middle(edge)
-        point[i] = axismap.inverse(axis, delta, offset, point[i])
-        if any(box.isInside(point) and seam.distToShape(Part.Vertex(point))[0] <= tol.SEAM_MM
-               for seam, box in zip(seams, boxes)):
-            out.append(edge)
+    edges = solid.Edges
+    points = np.array([tuple(_middle(e)) for e in edges])
+    points[:, i] = axismap.inverse(axis, delta, offset, points[:, i])
+    return [e for e, on in zip(edges, _edges_on(points, seams)) if on]
+
+
+def _edges_on(points, edges):
+    """(n,) bool: which points lie on one of the edges (within ``tol.SEAM_MM``)."""
+    boxes = np.array([[(b.XMin, b.YMin, b.ZMin), (b.XMax, b.YMax, b.ZMax)]
+                      for b in (e.BoundBox for e in edges)]).reshape(len(edges), 2, 3)
+    near = np.all((points[:, None, :] >= boxes[None, :, 0] - tol.SEAM_MM)
+                  & (points[:, None, :] <= boxes[None, :, 1] + tol.SEAM_MM), axis=2)
+    out = np.zeros(len(points), dtype=bool)
+    for k, m in zip(*np.nonzero(near)):
+        if not out[k] and edges[m].distToShape(Part.Vertex(FreeCAD.Vector(*points[k])))[0] <= tol.SEAM_MM:
+            out[k] = True
     return out
 
 
@@ -436,7 +534,3 @@ def _middle(edge):
     return edge.valueAt(0.5 * (edge.FirstParameter + edge.LastParameter))
 
 
-def _padded_box(shape):
-    box = FreeCAD.BoundBox(shape.BoundBox)
-    box.enlarge(tol.SEAM_MM)
-    return box

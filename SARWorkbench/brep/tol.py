@@ -35,3 +35,9 @@ FRAME_SNAP = 5e-7
 #: surface) are found again on the resized solid: edge midpoints are computed on lines and
 #: circles to ~1e-12 mm, and distinct edges of furniture lie at least microns apart.
 SEAM_MM = 1e-6
+
+#: The faces that can hold a side of a shape's exact bounds are those whose padded box reaches
+#: within this of the shape's padded box: OCC pads a box by the shapes' tolerances (1e-7 mm) and
+#: B-spline boxes by up to ~1e-4 of their size, so both terms leave room for that and no more.
+BOUNDS_NEAR_MM = 1e-5
+BOUNDS_NEAR = 1e-3

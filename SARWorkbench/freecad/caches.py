@@ -237,9 +237,10 @@ class PartsCache:
 
             self.compound = self.shapes[0] if len(self.shapes) == 1 else Part.makeCompound(self.shapes)
             lasting = lasting_key(obj, found) if not meshes else None
-            state = _stored_state(obj, lasting) if lasting is not None else None
-            if state is not None:
-                self.shape_analysis = ShapeAnalysis.from_state(state)
+            stored = _stored_state(obj, lasting) if lasting is not None else None
+            if stored is not None:
+                self.shape_analysis = ShapeAnalysis.from_state(stored["state"])
+                self.resizer = ShapeResizer(self.compound, self.shape_analysis, stored.get("seams"))
                 self.restored = True
             else:
                 self.shape_analysis = analyze_shape(
@@ -247,10 +248,12 @@ class PartsCache:
                     linear_deflection=obj.LinearDeflection.Value,
                     angular_deflection_deg=obj.AngularDeflection.Value, frame=analysis_frame(obj),
                     turn=turn, meshes=meshes)
+                self.resizer = ShapeResizer(self.compound, self.shape_analysis)
                 if lasting is not None and hasattr(obj, "AnalysisState"):
-                    obj.AnalysisState = json.dumps({"key": lasting, "state": self.shape_analysis.to_state()})
+                    # with the seams: looking for them is a tenth of a second on 200 faces
+                    obj.AnalysisState = json.dumps({"key": lasting, "state": self.shape_analysis.to_state(),
+                                                    "seams": self.resizer.seam_indices()})
             self.analysis = self.shape_analysis.analysis
-            self.resizer = ShapeResizer(self.compound, self.shape_analysis)
         else:
             from ..core import analyze
 
@@ -440,7 +443,7 @@ def _stored_state(obj, lasting):
         data = json.loads(text)
     except ValueError:
         return None
-    return data.get("state") if data.get("key") == lasting else None
+    return data if data.get("key") == lasting and "state" in data else None
 
 
 def _merge(meshes):

@@ -194,3 +194,41 @@ def _check(obj):
     broken = [o.Label for o in [obj] + list(getattr(obj, "Group", [])) if "Invalid" in o.State]
     if broken or shape.isNull() or not shape.isValid() or not shape.Solids:
         raise RuntimeError(f"building {obj.Label} failed: {broken or obj.State}")
+
+
+#: The PartDesign slatted bench: slats along its width with their top edges rounded, on a frame
+#: of rails and four legs with their inner vertical edges rounded; about 200 faces with 14 slats.
+BENCH = {"width": 1600.0, "depth": 450.0, "height": 450.0, "slats": 14, "slat": 26.0, "gap": 4.0,
+         "slat_thickness": 25.0, "rail": 40.0, "leg": 50.0, "slat_radius": 4.0, "leg_radius": 6.0}
+
+
+def partdesign_bench(doc, name="Bench", **sizes):
+    """A PartDesign body of many faces: legs and rails padded from sketches, slats padded from
+    one sketch of many rectangles, fillets on the slats' top edges and the legs' vertical edges.
+    Returns the body."""
+    ensure_partdesign()
+    b = dict(BENCH, **sizes)
+    w, d, h, leg, rail = b["width"], b["depth"], b["height"], b["leg"], b["rail"]
+    top = h - b["slat_thickness"]
+    body = doc.addObject("PartDesign::Body", name)
+    # a frame first (PartDesign pads one solid): an outer and an inner rectangle, rails all round
+    frame = _sketch(body, f"{name}FrameSketch", top - rail, [(0.0, 0.0, w, d), (rail, rail, w - rail, d - rail)])
+    _pad(body, f"{name}Frame", frame, rail)
+    feet = [(x, y, x + leg, y + leg) for x in (0.0, w - leg) for y in (0.0, d - leg)]
+    legs = _pad(body, f"{name}Legs", _sketch(body, f"{name}LegSketch", 0.0, feet), top - rail)
+    rounded = body.newObject("PartDesign::Fillet", f"{name}LegFillets")
+    rounded.Base = (legs, _edges(legs, lambda e: _vertical_line(e, top - rail) and e.BoundBox.ZMax < top - rail + 1e-6
+                                 and 0.0 < e.BoundBox.XMin < w and 0.0 < e.BoundBox.YMin < d))
+    rounded.Radius = b["leg_radius"]
+    doc.recompute()
+    pitch = b["slat"] + b["gap"]
+    count = int(b["slats"])
+    start = (d - (count * pitch - b["gap"])) / 2.0
+    slats = [(0.0, start + k * pitch, w, start + k * pitch + b["slat"]) for k in range(count)]
+    slat_pad = _pad(body, f"{name}Slats", _sketch(body, f"{name}SlatSketch", top, slats), b["slat_thickness"])
+    fillet = body.newObject("PartDesign::Fillet", f"{name}SlatEdges")
+    fillet.Base = (slat_pad, _edges(slat_pad, lambda e: _flat_at(e, h) and e.BoundBox.XLength > w - 1e-6))
+    fillet.Radius = b["slat_radius"]
+    doc.recompute()
+    _check(body)
+    return body

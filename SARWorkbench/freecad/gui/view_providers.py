@@ -35,18 +35,22 @@ _VIEW_PROPERTIES = ("ShowSlabs", "SlabColor", "SlabTransparency")
 
 def add_slab_view_properties(vobj):
     from ..preferences import slab_color
+    from ..translate import QT_TRANSLATE_NOOP
 
     vobj.addProperty("App::PropertyEnumeration", "ShowSlabs", "Slabs",
-                     "Whose slabs to show as translucent boxes around the part: none, one axis "
-                     "(X width, Y depth, Z height) or all")
+                     QT_TRANSLATE_NOOP("App::Property", "Whose slabs to show as translucent boxes "
+                                                        "around the part: none, one axis (X width, "
+                                                        "Y depth, Z height) or all"))
     vobj.ShowSlabs = list(SLAB_MODES)
     vobj.ShowSlabs = "None"
     vobj.addProperty("App::PropertyColor", "SlabColor", "Slabs",
-                     "Colour of a slab that stretches like naive scaling of its axis (stretch "
-                     "density 1); slabs that stretch less are bluer, more are redder")
+                     QT_TRANSLATE_NOOP("App::Property", "Colour of a slab that stretches like naive "
+                                                        "scaling of its axis (stretch density 1); "
+                                                        "slabs that stretch less are bluer, more are "
+                                                        "redder"))
     vobj.SlabColor = slab_color()
     vobj.addProperty("App::PropertyPercent", "SlabTransparency", "Slabs",
-                     "Transparency of the slab boxes, percent")
+                     QT_TRANSLATE_NOOP("App::Property", "Transparency of the slab boxes, percent"))
     vobj.SlabTransparency = 65
 
 
