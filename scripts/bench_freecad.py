@@ -1,10 +1,14 @@
-"""The FreeCAD Width edit: how long a recompute takes after Width changes on a 100 000-facet mesh.
+"""The FreeCAD Width edit: how long a recompute takes after Width changes, on a 100 000-facet
+mesh and, exactly, on furniture solids built in FreeCAD (PartDesign bodies, Part objects in an
+App::Part), and the first edit after reopening a document against a later one.
 
 Run from the venv (FreeCAD is imported through :mod:`SARWorkbench.freecad_env`); ``make bench``
-calls :func:`run`. The edit is timed end to end as a user sees it in the property editor:
-set Width, ``doc.recompute()``, the Resizable's Mesh replaced (App side; the GUI's redraw of the
-mesh comes on top and is not timed here). The baseline is the plain numpy work any resize needs
-at least, ``vertices * scale`` on the same vertices.
+calls :func:`run`. An edit is timed end to end as a user sees it in the property editor:
+set Width, ``doc.recompute()``, the Resizable's Mesh or Shape replaced (App side; the GUI's
+redraw comes on top and is not timed here). Baselines, in the same process: for a mesh the plain
+numpy work any resize needs at least (``vertices * scale``); for a solid OCC's naive scaling of
+the same shape (``transformGeometry`` with a scale along x, which turns every face into a
+B-spline: what exactness costs over not caring).
 """
 
 import math
@@ -21,6 +25,11 @@ ROOT = Path(__file__).resolve().parent.parent
 #: The issue's limit for one Width edit on a 100 000-facet mesh.
 WIDTH_EDIT_LIMIT_MS = 150.0
 TARGET_FACETS = 100_000
+#: The limit for one exact Width edit on furniture solids of up to 200 faces, and for the first
+#: edit after reopening a document, as a multiple of a later one.
+EXACT_EDIT_LIMIT_MS = 300.0
+FIRST_EDIT_LIMIT_RATIO = 2.0
+EXACT_EDITS = 12
 
 
 def sofa_mesh(min_facets=TARGET_FACETS):
@@ -75,6 +84,89 @@ def write_ply(path, points, faces):
         stream.write(records.tobytes())
 
 
+def _table_in_app_part(doc):
+    from tests.freecad_scripts import documents
+
+    container = doc.addObject("App::Part", "Table")
+    documents.part_table(doc, container=container)
+    return container
+
+
+def furniture():
+    """(label, builder) of the furniture the exact edits are timed on."""
+    sys.path.insert(0, str(ROOT))
+    from tests.freecad_scripts import documents
+
+    return [("PartDesign table", documents.partdesign_table),
+            ("PartDesign chair", documents.partdesign_chair),
+            ("PartDesign slatted bench", documents.partdesign_bench),
+            ("five Part objects in an App::Part", _table_in_app_part)]
+
+
+def timed_edits(doc, obj, widths):
+    times = []
+    for width in widths:
+        start = time.perf_counter()
+        obj.Width = float(width)
+        doc.recompute()
+        times.append(time.perf_counter() - start)
+        if not obj.Status.startswith("OK"):
+            raise RuntimeError(f"the benchmark's edit was refused: {obj.Status}")
+    return times
+
+
+def exact_rows(edits=EXACT_EDITS):
+    """Exact Width edits on each piece of furniture, and the first edit after reopening."""
+    import tempfile
+
+    import FreeCAD
+
+    import SARWorkbench.freecad as sar
+
+    rows = []
+    for label, build in furniture():
+        doc = FreeCAD.newDocument("SARBenchExact")
+        folder = tempfile.mkdtemp(prefix="sar-bench-")
+        path = str(Path(folder) / "bench.FCStd")
+        try:
+            obj = sar.make_resizable(build(doc))
+            extent = float(obj.Width.Value)
+            faces = len(obj.Shape.Faces)
+            widths = extent * np.linspace(1.05, 1.45, edits)
+            first = timed_edits(doc, obj, widths[:1])[0]  # cuts the pieces
+            later = timed_edits(doc, obj, widths[1:])
+            shape = obj.Shape.copy()
+            scale = FreeCAD.Matrix()
+            scale.scale(1.25, 1.0, 1.0)
+            t_naive = best_time(lambda: shape.transformGeometry(scale), repeat=3)
+            t_edit = statistics.median(later)
+            rows.append({"name": f"FreeCAD exact Width edit: {label}", "value": t_edit * 1e3, "unit": "ms",
+                         "baseline": "OCC naive scale", "baseline_value": t_naive * 1e3,
+                         "ratio": t_edit / t_naive, "target_value": EXACT_EDIT_LIMIT_MS,
+                         "mesh": f"{faces} faces, {len(obj.Shape.Solids)} solid(s)",
+                         "worst": max(later) * 1e3, "first": first * 1e3})
+            obj.Width = extent
+            doc.recompute()
+            name = obj.Name
+            doc.saveAs(path)
+            FreeCAD.closeDocument(doc.Name)
+            doc = FreeCAD.openDocument(path)
+            obj = doc.getObject(name)
+            reopened = timed_edits(doc, obj, widths[:1])[0]
+            if not obj.Proxy._cache.restored:
+                raise RuntimeError(f"{label}: reopening analysed the parts again")
+            again = statistics.median(timed_edits(doc, obj, widths[1:]))
+            rows.append({"name": f"FreeCAD first edit after reopening: {label}", "value": reopened * 1e3,
+                         "unit": "ms", "baseline": "a later edit", "baseline_value": again * 1e3,
+                         "ratio": reopened / again, "target_ratio": FIRST_EDIT_LIMIT_RATIO,
+                         "mesh": f"{faces} faces"})
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+            Path(path).unlink(missing_ok=True)
+            Path(folder).rmdir()
+    return rows
+
+
 def run(edits=25):
     """Time Width edits; returns the benchmark rows make bench prints."""
     from SARWorkbench.freecad_env import import_freecad
@@ -113,12 +205,16 @@ def run(edits=25):
              "worst": max(times) * 1e3},
             {"name": "FreeCAD make resizable (mesh analysis)", "value": t_make * 1e3, "unit": "ms",
              "mesh": label},
-        ]
+        ] + exact_rows()
     finally:
-        FreeCAD.closeDocument(doc.Name)
+        if doc.Name in FreeCAD.listDocuments():
+            FreeCAD.closeDocument(doc.Name)
 
 
 if __name__ == "__main__":
     for row in run():
-        extra = f" (worst {row['worst']:.1f} ms, {row['ratio']:.0f}x {row['baseline']})" if "worst" in row else ""
+        extra = ""
+        if row.get("ratio") is not None:
+            extra = f" ({row['ratio']:.2f}x {row['baseline']} {row['baseline_value']:.1f} ms"
+            extra += f", worst {row['worst']:.1f} ms)" if "worst" in row else ")"
         print(f"{row['name']}: {row['value']:.1f} {row['unit']}{extra}  [{row['mesh']}]")

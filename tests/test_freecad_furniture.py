@@ -35,6 +35,10 @@ def _partdesign_chair(doc):
     return documents.partdesign_chair(doc)
 
 
+def _partdesign_bench(doc):
+    return documents.partdesign_bench(doc)
+
+
 def _listed(doc):
     return documents.part_table(doc)
 
@@ -82,6 +86,7 @@ def _multifuse_in_placed_container(doc):
 FURNITURE = {
     "partdesign-table": _partdesign_table,
     "partdesign-chair": _partdesign_chair,
+    "partdesign-bench": _partdesign_bench,
     "five-listed": _listed,
     "app-part": _in_app_part,
     "placed-app-part": _in_placed_app_part,

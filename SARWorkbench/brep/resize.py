@@ -72,15 +72,19 @@ class ShapeResizer:
     #: Intermediate results kept (the solids after some of the axes, by their sizes).
     STAGES = 8
 
-    def __init__(self, shape, shape_analysis, seam_indices=None):
+    def __init__(self, shape, shape_analysis, seam_indices=None, pieces=None):
         self.shape = shape
         self.shape_analysis = shape_analysis
         framed = to_frame(shape, shape_analysis.analysis.frame)
-        self.solids = tuple(solid.copy() for solid in solids_of(framed))
+        self.solids = tuple(solids_of(framed))  # never changed in place: moved or rebuilt
         self._seams = None  # per solid: its edges between faces of one surface, found when needed
         if seam_indices is not None and len(seam_indices) == len(self.solids):
-            self._seams = tuple(tuple(solid.Edges[k] for k in indices)
-                                for solid, indices in zip(self.solids, seam_indices))
+            seams = []
+            for solid, indices in zip(self.solids, seam_indices):
+                edges = solid.Edges
+                seams.append(tuple(edges[k] for k in indices))
+            self._seams = tuple(seams)
+        self._given_pieces = dict(pieces or {})  # (axis, solid) -> the source solid's cut pieces
         self._stages = collections.OrderedDict()
         self._plans = {}
         self._last_steps = {}
@@ -228,17 +232,37 @@ class ShapeResizer:
         cached = self._plans.get((key, i))
         if cached is None:
             axis = self.analysis.axes[i]
+            given = self._given_pieces if key == () else {}
             cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
-                           else _plan_solid(solid, axis, i) for j, solid in enumerate(solids))
+                           else _plan_solid(solid, axis, i, given.get((i, j)))
+                           for j, solid in enumerate(solids))
             self._plans[(key, i)] = cached
             while len(self._plans) > 2 * self.STAGES:
                 self._plans.pop(next(iter(self._plans)))
         return cached
 
 
-def _plan_solid(solid, axis, i):
+    def source_pieces(self):
+        """The cut pieces of the source's solids on every axis that can change: {(axis, solid):
+        list of Part.Solid}. Made now where not yet; what a document keeps so that a reopened
+        one does not cut again."""
+        out = {}
+        for i, axis in enumerate(self.analysis.axes):
+            if not axis.active_slabs or self.shape_analysis.not_prismatic[i]:
+                continue
+            try:
+                plans = self._plan((), self.solids, i)
+            except ResizeError:
+                continue  # refused on that axis: nothing to keep
+            for j, plan in enumerate(plans):
+                if plan is not None:
+                    out[(i, j)] = [piece for piece, _, _, _ in plan.pieces]
+        return out
+
+
+def _plan_solid(solid, axis, i, pieces=None):
     """How one solid goes through axis i's map: None when no active slab crosses it (it only
-    moves), else a :class:`_GluePlan`."""
+    moves), else a :class:`_GluePlan` (on the given cut pieces when they are known)."""
     box = solid.BoundBox
     lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
     crossed = []
@@ -248,7 +272,7 @@ def _plan_solid(solid, axis, i):
             crossed.append((slab, u, v))
     if not crossed:
         return None
-    return _GluePlan(solid, axis, i, crossed)
+    return _GluePlan(solid, axis, i, crossed, pieces)
 
 
 class _GluePlan:
@@ -258,13 +282,14 @@ class _GluePlan:
     exactly), and sews the faces along the cuts: no boolean runs. Should the sewing not close
     (never seen), the same pieces are fused instead."""
 
-    def __init__(self, solid, axis, i, crossed):
+    def __init__(self, solid, axis, i, crossed, pieces=None):
         self.i = i
         _check_prisms(solid, axis, i, crossed)
         self.crossed = crossed
         self.cuts = sorted({x for _, u, v in crossed for x in (u, v)
                             if lo_of(solid, i) + tol.PLANE_MM < x < hi_of(solid, i) - tol.PLANE_MM})
-        pieces = _split(solid, i, self.cuts) if self.cuts else [solid]
+        if pieces is None:
+            pieces = _split(solid, i, self.cuts) if self.cuts else [solid]
         # a face two pieces share is where a cut went through: inside the result, never kept
         seen = collections.Counter(f.hashCode() for piece in pieces for f in piece.Faces)
         self.pieces, self.sewable = [], True

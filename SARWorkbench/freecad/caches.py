@@ -240,7 +240,8 @@ class PartsCache:
             stored = _stored_state(obj, lasting) if lasting is not None else None
             if stored is not None:
                 self.shape_analysis = ShapeAnalysis.from_state(stored["state"])
-                self.resizer = ShapeResizer(self.compound, self.shape_analysis, stored.get("seams"))
+                self.resizer = ShapeResizer(self.compound, self.shape_analysis, stored.get("seams"),
+                                            _stored_pieces(obj, stored))
                 self.restored = True
             else:
                 self.shape_analysis = analyze_shape(
@@ -250,9 +251,7 @@ class PartsCache:
                     turn=turn, meshes=meshes)
                 self.resizer = ShapeResizer(self.compound, self.shape_analysis)
                 if lasting is not None and hasattr(obj, "AnalysisState"):
-                    # with the seams: looking for them is a tenth of a second on 200 faces
-                    obj.AnalysisState = json.dumps({"key": lasting, "state": self.shape_analysis.to_state(),
-                                                    "seams": self.resizer.seam_indices()})
+                    _store_state(obj, lasting, self.shape_analysis, self.resizer)
             self.analysis = self.shape_analysis.analysis
         else:
             from ..core import analyze
@@ -433,6 +432,35 @@ class PartsCache:
             self.analysis.mesh = mesh
             self.shape_analysis.mesh = mesh
         return mesh
+
+
+def _store_state(obj, lasting, shape_analysis, resizer):
+    """Keep the analysis in the document, with the seams and the cut pieces of every axis: after
+    a reopen, neither the analysis nor the cuts are redone (the first edit costs a later one's)."""
+    import Part
+
+    pieces = resizer.source_pieces()
+    order = sorted(pieces)
+    obj.AnalysisState = json.dumps({"key": lasting, "state": shape_analysis.to_state(),
+                                    "seams": resizer.seam_indices(),
+                                    "pieces": [[i, j, len(pieces[(i, j)])] for i, j in order]})
+    if hasattr(obj, "CutPieces"):
+        obj.CutPieces = Part.makeCompound([p for key in order for p in pieces[key]]) if order \
+            else Part.Shape()
+
+
+def _stored_pieces(obj, stored):
+    """The cut pieces the document keeps, as :meth:`ShapeResizer.source_pieces` gave them."""
+    layout = stored.get("pieces") or []
+    shape = getattr(obj, "CutPieces", None)
+    solids = shape.Solids if shape is not None and not shape.isNull() else []
+    if sum(n for _, _, n in layout) != len(solids):
+        return None
+    out, start = {}, 0
+    for i, j, n in layout:
+        out[(i, j)] = solids[start:start + n]
+        start += n
+    return out
 
 
 def _stored_state(obj, lasting):

@@ -73,6 +73,9 @@ def add_parts_properties(obj):
     _add(obj, "App::PropertyString", "AnalysisState", "Result",
          QT_TRANSLATE_NOOP(_TIP, "The analysis, kept in the document so that reopening it does not "
                                  "analyse again"), READ_ONLY | HIDDEN | OUTPUT)
+    _add(obj, "Part::PropertyPartShape", "CutPieces", "Result",
+         QT_TRANSLATE_NOOP(_TIP, "The source cut at its slabs' ends, kept in the document with the "
+                                 "analysis"), READ_ONLY | HIDDEN | OUTPUT)
     _add(obj, "App::PropertyString", "RefusedSize", "Result",
          QT_TRANSLATE_NOOP(_TIP, "The size the last recompute refused (empty when none)"),
          READ_ONLY | HIDDEN | OUTPUT)
