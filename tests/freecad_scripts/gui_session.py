@@ -126,6 +126,8 @@ try:
     sys.path.insert(0, os.path.dirname(os.path.dirname(here)))
     from tests.freecad_scripts import furniture
 
+    for name in ("Epsilon", "ShortRun"):  # the product's defaults, whatever a reused HOME holds
+        App.ParamGet("User parameter:BaseApp/Preferences/Mod/SARWorkbench").RemFloat(name)
     closer = QtCore.QTimer()  # no modal box may stall the session: note its text and close it
     closer.setInterval(200)
     closer.timeout.connect(close_dialogs)
@@ -384,6 +386,7 @@ try:
          made_short_run=with_defaults.ShortRun)
     params.RemFloat("Epsilon")
     params.RemFloat("ShortRun")
+    App.saveParameter()  # the preferences dialog saved them to the HOME's user.cfg
 
     # a Y-up OBJ in cm, stood up with its Placement: asked for its unit, Height along its own y
     couch_file = os.path.join(os.path.dirname(os.path.dirname(here)), "tests", "data", "corpus",

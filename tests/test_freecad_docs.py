@@ -1,0 +1,32 @@
+"""docs/freecad.md shows a script: it runs as written (in the venv, against the real FreeCAD)."""
+
+import re
+import subprocess
+import sys
+
+import pytest
+
+from tests.freecad_scripts.support import ROOT, require_freecad
+
+require_freecad()
+pytestmark = pytest.mark.freecad
+
+
+def script_block():
+    text = (ROOT / "docs" / "freecad.md").read_text()
+    section = text[text.index("### From a script"):]
+    return re.search(r"```python\n(.*?)```", section, re.S).group(1)
+
+
+def test_the_script_in_docs_runs_as_written(tmp_path):
+    run = subprocess.run([sys.executable, "-c", script_block()], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=300, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+    assert run.returncode == 0, run.stderr[-3000:]
+    lines = run.stdout.splitlines()
+    assert lines[0].startswith("OK: 2000 x 800 x 750 mm") and "'Top', 'Leg1'" in lines[0]
+    out = tmp_path / "out" / "freecad"
+    assert (out / "table-2000.step").stat().st_size > 1000
+    assert sorted(p.name for p in out.glob("table-*.step")) == sorted(
+        ["table-2000.step"] + [f"table-{name}.step" for name in ("Top", "Leg1", "Leg2", "Leg3", "Leg4")])
+    assert all("watertight" in line for line in lines[1:])
+    assert sorted(p.name for p in (out / "tables").iterdir()) == ["large.stl", "small.stl"]
