@@ -207,3 +207,11 @@ def test_a_y_up_obj_in_cm_asks_its_unit_and_stands_up(session):
     assert couch["made"] == 1 and couch["unit"] == "cm" and couch["up"] == "Auto"
     x, y, z = couch["file_extents"]
     assert couch["sizes"] == pytest.approx([10 * x, 10 * z, 10 * y], rel=1e-6)
+
+
+def test_a_container_gives_resized_parts_in_their_colours(session):
+    data, _ = session
+    container = data["container"]
+    assert container["labels"] == [f"Held{n}_resized" for n in ("Top", "Leg1", "Leg2", "Leg3", "Leg4")]
+    assert container["colours"] == container["source_colours"]
+    assert container["driver_visible"] is False and container["room_visible"] is False

@@ -319,6 +319,23 @@ try:
          sources_visible=[p.ViewObject.Visibility for p in pieces], status=table.Status,
          screenshots=[before, after])
 
+    # the same table as an App::Part: its Resizable, hidden, drives a container of resized parts
+    # in the parts' colours
+    room = doc.addObject("App::Part", "Room")
+    room.Placement.Base = App.Vector(0, 1500, 0)
+    held = documents.part_table(doc, "Held", room)
+    for piece in held:
+        piece.ViewObject.ShapeColor = (0.2, 0.5, 0.3) if piece.Name == "HeldTop" else (0.5, 0.2, 0.2)
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(room)
+    Gui.runCommand("SAR_MakeResizable")
+    driver = [o for o in doc.Objects if getattr(o, "Source", None) == room][0]
+    resized = driver.PartsContainer
+    step("container", driver_visible=driver.ViewObject.Visibility, labels=[c.Label for c in resized.Group],
+         colours=[[round(v, 2) for v in c.ViewObject.ShapeColor[:3]] for c in resized.Group],
+         source_colours=[[round(v, 2) for v in p.ViewObject.ShapeColor[:3]] for p in held],
+         room_visible=room.ViewObject.Visibility)
+
     # a refused size in the task panel: said at its top in red, with the allowed range
     table.ViewObject.Proxy.doubleClicked(table.ViewObject)
     settle()
