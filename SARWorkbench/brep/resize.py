@@ -505,6 +505,7 @@ def unify_cut_faces(solid, seams, name):
         The axis, for messages.
     """
     unify = Part.ShapeUpgrade.UnifySameDomain(solid)
+    unify.setSafeInputMode(False)  # the fused or sewn solid is ours: no copy of it first
     for edge in seams:
         unify.keepShape(edge)
     unify.build()
