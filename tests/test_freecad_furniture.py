@@ -4,7 +4,6 @@ made with FreeCAD's own tools (tests/freecad_scripts/documents.py), against the 
 
 import json
 
-import numpy as np
 import pytest
 
 from tests.freecad_scripts.support import require_freecad
@@ -303,6 +302,13 @@ def test_a_hidden_part_is_still_a_part(doc):
     assert len(obj.Shape.Solids) == 5 and obj.Status.startswith("OK")
     legs = sorted(round(s.BoundBox.XMin, 6) for s in obj.Shape.Solids[1:])
     assert legs == pytest.approx([45.0, 45.0, 1905.0, 1905.0])
+
+
+def test_a_part_selected_with_its_container_counts_once(doc):
+    container = doc.addObject("App::Part", "Table")
+    pieces = documents.part_table(doc, container=container)
+    obj = sar.make_resizable([container, pieces[0]])
+    assert list(obj.PartNames) == [p.Label for p in pieces]
 
 
 def test_a_container_gives_a_container_of_resized_parts(doc):

@@ -17,7 +17,7 @@ import FreeCAD  # noqa: E402
 from ..core import ResizeError  # noqa: E402
 from . import parts as _parts  # noqa: E402
 from .resizable import (ANCHORS, SIZE_NAMES, UNITS, VERSION, Resizable, add_result_mesh_property,  # noqa: E402
-                        fit_sizes, is_mesh_source, is_shape_source)
+                        fit_sizes, is_shape_source)
 
 
 def make_resizable(source, name="Resizable", unit=None):

@@ -128,9 +128,13 @@ def assembly_of(sources):
         return _single(objects[0])
     common = _common_parent(objects)
     frame = _global(common).inverse() if common is not None else FreeCAD.Placement()
-    parts = []
+    parts, seen = [], set()
     for obj in objects:
-        parts.extend(_parts(obj, frame.multiply(_global_placement(obj)), ()))
+        for part in _parts(obj, frame.multiply(_global_placement(obj)), ()):
+            key = (part.obj.Name, placement_key(part.placement))
+            if key not in seen:  # selected itself and inside a selected container: one part
+                seen.add(key)
+                parts.append(part)
     _check_parts(parts, ", ".join(o.Label for o in objects))
     return Assembly(parts, common, FreeCAD.Placement(), False, f"{objects[0].Label}+{len(objects) - 1}")
 

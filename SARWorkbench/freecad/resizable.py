@@ -16,11 +16,7 @@ import FreeCAD
 
 from ..core import AXES, ResizeError
 from . import caches
-from .caches import (ANALYSIS_PROPERTIES, MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES,  # noqa: F401
-                     SLAB_ACTIVE, SLAB_NAMES, SLAB_OFF, SLAB_SHORT, UNITS_MM, analysis_frame,
-                     describe_error, disabled_slabs, frame_bounds, frame_placement, mapped_bounds,
-                     mesh_is_watertight, shape_is_watertight, slab_boxes, slab_line, source_revision,
-                     status_line)
+from .caches import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM, describe_error
 from .translate import QT_TRANSLATE_NOOP, translate
 
 #: Version of the object's properties; :meth:`Resizable.onDocumentRestored` migrates older ones
