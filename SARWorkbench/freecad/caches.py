@@ -286,10 +286,6 @@ class PartsCache:
         """The analysed mesh (the tessellation of the solids, then the meshes)."""
         return self.analysis.mesh
 
-    @property
-    def is_single(self):
-        return len(self.parts) == 1 and not self.assembly.is_container
-
     def sizes(self, obj, sizes=None):
         """Target sizes: the object's Width, Depth, Height, or the given ones where not None;
         None for an axis whose target is its current extent."""
@@ -506,11 +502,6 @@ class Result:
         self.cache = cache
         self.shape, self.moved = shape, moved
         self.watertight, self.status, self.boxes, self.frame = watertight, status, boxes, frame
-
-    @property
-    def geometry(self):
-        """What the Resizable itself holds: its Shape (solids) or, for meshes only, its Mesh."""
-        return self.shape if self.shape is not None else self.mesh_object()
 
     def mesh_object(self):
         """Every mesh part as one ``Mesh.Mesh`` (None when there is none)."""

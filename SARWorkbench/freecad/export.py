@@ -211,15 +211,6 @@ def _mesh_bytes(mesh_object, path, format_name):
         return temp.read_bytes()
 
 
-def _write_mesh(mesh_object, path, format_name):
-    """Write a mesh atomically (:func:`SARWorkbench.io.atomic_write`)."""
-    from ..io import atomic_write, check_output
-
-    path = Path(path)
-    check_output(path)
-    atomic_write(path, _mesh_bytes(mesh_object, path, format_name))
-
-
 def _file_name(name):
     """A part's name made safe as part of a file name."""
     return re.sub(r"[^\w.-]+", "_", name).strip("._") or "part"
