@@ -365,12 +365,14 @@ class Resizable:
         """Keep the last good result; say why in Status and one line in the Report view."""
         cache = getattr(self, "_cache", None)
         message = describe_error(error, cache.axes if cache is not None else None)
-        obj.Status = translate("SARWorkbench", "Refused: {message}. Keeping the last good result.").format(
-            message=message)
+        # the Report view's line first: FreeCAD flashes warnings in the status bar for a moment,
+        # and the view provider's longer-lasting message (on Status) must come after it
+        FreeCAD.Console.PrintWarning(f"{obj.Label}: {message}\n")
         if hasattr(obj, "RefusedSize"):
             axis = getattr(error, "axis", None)
             obj.RefusedSize = SIZE_NAMES[axis] if axis is not None else "analysis"
-        FreeCAD.Console.PrintWarning(f"{obj.Label}: {message}\n")
+        obj.Status = translate("SARWorkbench", "Refused: {message}. Keeping the last good result.").format(
+            message=message)
 
     def result(self, obj):
         """The last good result (made now when the object has none in this session)."""

@@ -27,8 +27,9 @@ EDGE_DARKEN = 0.7
 DENSITY_KEEPS = (0.45, 0.72, 1.0)
 DENSITY_HIGH_COLOR = (0.86, 0.12, 0.1)
 DENSITY_HIGH = 3.0
-#: How long a refusal stays in the status bar, ms.
+#: How long a refusal stays in the status bar, and how long after the recompute it is shown, ms.
 STATUS_BAR_MS = 15000
+STATUS_BAR_DELAY_MS = 100
 
 _VIEW_PROPERTIES = ("ShowSlabs", "SlabColor", "SlabTransparency")
 
@@ -150,7 +151,13 @@ class ViewProviderResizable:
         if refused:
             window = Gui.getMainWindow()
             if window is not None:
-                window.statusBar().showMessage(f"{obj.Label}: {status}", STATUS_BAR_MS)
+                from PySide import QtCore
+
+                # after FreeCAD's own flash of the Report view's warning, which arrives as a
+                # queued event and would replace it
+                text = f"{obj.Label}: {status}"
+                QtCore.QTimer.singleShot(STATUS_BAR_DELAY_MS,
+                                         lambda: window.statusBar().showMessage(text, STATUS_BAR_MS))
         if refused != getattr(self, "_was_refused", False):
             self._was_refused = refused
             vobj = obj.ViewObject
