@@ -3,6 +3,7 @@ folder, FreeCAD's own Python (Debian's, numpy 1.24), ``freecadcmd script.py``.""
 
 import json
 import math
+import re
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -20,7 +21,9 @@ def installed(tmp_path_factory):
     run = support.run_freecad([str(support.SCRIPTS / "installed_workbench.py")], home, timeout=300,
                               env={"SAR_RESULT": str(result)})
     assert result.exists(), f"freecadcmd wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
-    return json.loads(result.read_text()), home
+    data = json.loads(result.read_text())
+    data["output"] = run.stdout + run.stderr
+    return data, home
 
 
 def test_freecad_loads_the_installed_workbench(installed):
@@ -38,7 +41,14 @@ def test_resizables_work_in_freecads_own_python(installed):
     assert solid["extents"] == pytest.approx([180.0, 60.0, 40.0], abs=1e-9)
     assert solid["volume"] == pytest.approx(solid["source_volume"] + 80.0 * AREA, rel=1e-9)
     assert mesh["height"] == pytest.approx(90.0, abs=1e-4) and mesh["watertight"]
-    assert "Invalid" in data["refused"]["state"] and "MinHeight" in data["refused"]["status"]
+    # a refused size is no error of the document: one line in the Report view, the last good
+    # result kept, the Status says why; no traceback and no "Recompute failed"
+    refused = data["refused"]
+    assert "Invalid" not in refused["state"] and refused["status"].startswith("Refused")
+    assert "MinHeight" in refused["status"]
+    assert "Traceback" not in data["output"] and "Recompute failed" not in data["output"]
+    warnings = [line for line in data["output"].splitlines() if "must stay above" in line]
+    assert len(warnings) == 1 and warnings[0].startswith(refused["label"]), warnings
     assert data["refused"]["height_kept"] == pytest.approx(90.0, abs=1e-4)
     assert "Invalid" not in data["recovered"]["state"]
     assert data["recovered"]["height"] == pytest.approx(70.0, abs=1e-4)
@@ -65,3 +75,25 @@ def test_package_xml_names_the_workbench():
     assert workbench.find("p:freecadmin", ns).text.startswith("0.20")
     icon = workbench.find("p:icon", ns).text
     assert (support.ROOT / icon).exists()
+    # the Addon Manager installs from the repository URL and branch; the license names its file
+    repository = root.find("p:url[@type='repository']", ns)
+    assert repository is not None and repository.get("branch") == "main"
+    assert repository.text.startswith("https://") and repository.text.rstrip("/").endswith("SARWorkbench")
+    license_ = root.find("p:license", ns)
+    assert license_.text == "LGPL-2.1-or-later" and license_.get("file") == "LICENSE"
+    text = (support.ROOT / license_.get("file")).read_text()
+    assert "GNU LESSER GENERAL PUBLIC LICENSE" in text and "Version 2.1" in text
+    assert 'license = { text = "LGPL-2.1-or-later" }' in (support.ROOT / "pyproject.toml").read_text()
+
+
+def test_freecads_test_framework_runs_the_workbench_tests(tmp_path):
+    """`freecadcmd -t SARWorkbench`, as FreeCAD users run a workbench's tests; Init.py registers
+    them with FreeCAD's test framework too."""
+    home = support.install_workbench(tmp_path / "home")
+    run = support.run_freecad(["-t", "SARWorkbench"], home, timeout=300)
+    output = run.stdout + run.stderr
+    assert run.returncode == 0, output[-3000:]
+    assert re.search(r"^Ran 4 tests", output, re.M) and re.search(r"^OK\s*$", output, re.M), output[-3000:]
+    assert "FAILED" not in output and "Error" not in output
+    init = (support.ROOT / "Init.py").read_text()
+    assert 'FreeCAD.__unit_test__ += ["SARWorkbench"]' in init

@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from ..core import AXES, Analysis, Mesh, ResizeError, analyze
+from ..core import tol as core_tol
 from ..freecad_env import import_freecad
 from . import tol
 
@@ -55,6 +56,8 @@ class ShapeAnalysis:
     solid_vertices: list
     rigid: list
     not_prismatic: list
+    #: Rows of ``mesh.vertices`` of each extra mesh analysed with the solids (after theirs).
+    mesh_vertices: list = dataclasses.field(default_factory=list)
 
     @property
     def axes(self):
@@ -62,6 +65,84 @@ class ShapeAnalysis:
 
     def axis(self, name):
         return self.analysis.axis(name)
+
+    def to_state(self):
+        """Everything a resize needs, as JSON-able data (the tessellation is left out).
+
+        Returns
+        -------
+        dict
+            ``axes`` (the fitted :class:`AxisAnalysis` fields per axis), ``frame``,
+            ``parameters``, ``rigid``, ``not_prismatic``, ``solid_vertices``, ``mesh_vertices``.
+        """
+        analysis = self.analysis
+        return {
+            "axes": [axis_state(axis) for axis in analysis.axes],
+            "frame": None if analysis.frame is None else np.asarray(analysis.frame).tolist(),
+            "parameters": analysis.parameters,
+            "rigid": [{str(j): float(c) for j, c in moving.items()} for moving in self.rigid],
+            "not_prismatic": [[list(map(float, r)) for r in middles] for middles in self.not_prismatic],
+            "solid_vertices": [list(map(int, r)) for r in self.solid_vertices],
+            "mesh_vertices": [list(map(int, r)) for r in self.mesh_vertices],
+        }
+
+    @classmethod
+    def from_state(cls, state, mesh=None):
+        """The analysis :meth:`to_state` gave, without tessellating again.
+
+        Parameters
+        ----------
+        state : dict
+        mesh : Mesh, optional
+            The tessellation, when the caller has it (previews need one; a resize does not).
+        """
+        axes = [axis_from_state(a) for a in state["axes"]]
+        frame = None if state.get("frame") is None else np.asarray(state["frame"], dtype=np.float64)
+        analysis = Analysis(mesh, axes, frame, dict(state.get("parameters") or {}))
+        rigid = [{int(j): float(c) for j, c in moving.items()} for moving in state["rigid"]]
+        middles = [[tuple(r) for r in m] for m in state["not_prismatic"]]
+        return cls(analysis, mesh, [tuple(r) for r in state["solid_vertices"]], rigid, middles,
+                   [tuple(r) for r in state.get("mesh_vertices", [])])
+
+
+def axis_state(axis):
+    """An :class:`AxisAnalysis` as JSON-able data, field by field (arrays as lists)."""
+    out = {}
+    for f in dataclasses.fields(axis):
+        value = getattr(axis, f.name)
+        if f.name == "slabs":
+            value = [dataclasses.asdict(slab) for slab in value]
+        elif isinstance(value, np.ndarray):
+            value = {"array": value.tolist(), "dtype": str(value.dtype)}
+        elif isinstance(value, tuple):
+            value = [list(v) if isinstance(v, tuple) else v for v in value]
+        elif isinstance(value, float) and not math.isfinite(value):
+            value = {"float": repr(value)}
+        elif isinstance(value, (np.floating, np.integer)):
+            value = value.item()
+        out[f.name] = value
+    return out
+
+
+def axis_from_state(state):
+    """The :class:`AxisAnalysis` :func:`axis_state` gave."""
+    from ..core import AxisAnalysis, Slab
+
+    names = {f.name for f in dataclasses.fields(AxisAnalysis)}
+    values = {}
+    for name, value in state.items():
+        if name not in names:
+            continue  # saved by a version with more fields: the rest still describes the axis
+        if name == "slabs":
+            value = tuple(Slab(**slab) for slab in value)
+        elif isinstance(value, dict) and "array" in value:
+            value = np.asarray(value["array"], dtype=value["dtype"])
+        elif isinstance(value, dict) and "float" in value:
+            value = float(value["float"])
+        elif isinstance(value, list):
+            value = tuple(tuple(v) if isinstance(v, list) else v for v in value)
+        values[name] = value
+    return AxisAnalysis(**values)
 
 
 def solids_of(shape):
@@ -142,7 +223,7 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
 
 def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
                   linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG,
-                  frame=None):
+                  frame=None, turn=None, meshes=()):
     """Analyse a solid for exact resizing.
 
     Parameters
@@ -158,23 +239,47 @@ def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=N
         Tessellation angle, degrees.
     frame : None or "natural"
         "natural" analyses in the frame that lines the part's faces up with the axes.
+    turn : (3, 3) float, optional
+        A signed permutation of the axes (rows: which of the shape's axes, with which sign, is
+        the analysis' x, y and z), applied after the natural frame: for parts whose up is not z.
+    meshes : sequence of Mesh
+        Meshes analysed together with the solids (in the shape's frame): furniture of solids
+        and meshes. They keep slabs off what they protect; resizing them is the core's job,
+        on ``mesh`` (their rows are ``mesh_vertices``).
 
     Returns
     -------
     ShapeAnalysis
     """
     mesh, ranges = tessellate(shape, linear_deflection, angular_deflection_deg)
-    analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
-                       strategies=SOLID_STRATEGIES, frame=frame, fold_check=False)
-    if analysis.frame is not None:
+    mesh_rows = []
+    if meshes:
+        points, faces, start = [mesh.vertices], [mesh.faces], mesh.num_vertices
+        for extra in meshes:
+            points.append(extra.vertices)
+            faces.append(extra.faces + start)
+            mesh_rows.append((start, start + extra.num_vertices))
+            start += extra.num_vertices
+        mesh = Mesh(np.vstack(points), np.vstack(faces))
+    turn = None if turn is None else np.asarray(turn, dtype=np.float64)
+    given = turn
+    if frame is not None:
+        if frame != "natural":
+            raise ResizeError(f"unknown frame {frame!r}; use 'natural' or None")
         # the mesh's frame is good to ~1e-8 rad; the B-rep's planes give it to float precision,
-        # which the prism test (1e-9) needs; analyse again in that frame
-        refined = refine_frame(shape, analysis.frame)
-        analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
-                           strategies=SOLID_STRATEGIES, frame=refined, fold_check=False)
+        # which the prism test (1e-9) needs
+        given = refine_frame(shape, _natural(mesh))
+        if turn is not None:
+            given = turn @ given
+    analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
+                       strategies=SOLID_STRATEGIES, frame=given, fold_check=False)
     framed = to_frame(shape, analysis.frame)
     solids = solids_of(framed)
     bounds = exact_bounds(framed)
+    for extra in meshes:
+        points = extra.vertices if analysis.frame is None else extra.vertices @ analysis.frame.T
+        bounds[0] = np.minimum(bounds[0], points.min(axis=0))
+        bounds[1] = np.maximum(bounds[1], points.max(axis=0))
     axes, rigid, not_prismatic = [], [], []
     for i, axis in enumerate(analysis.axes):
         moving = _rigid_solids(axis, ranges)
@@ -190,7 +295,13 @@ def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=N
         rigid.append(moving)
         not_prismatic.append(middles)
     fitted_analysis = Analysis(mesh, axes, analysis.frame, dict(analysis.parameters, exact=True))
-    return ShapeAnalysis(fitted_analysis, mesh, ranges, rigid, not_prismatic)
+    return ShapeAnalysis(fitted_analysis, mesh, ranges, rigid, not_prismatic, mesh_rows)
+
+
+def _natural(mesh):
+    from ..core.frame import natural_frame
+
+    return natural_frame(mesh)
 
 
 def refine_frame(shape, frame):
@@ -259,8 +370,19 @@ def _rotated(shape, rotation):
                             values[3], values[4], values[5], 0.0,
                             values[6], values[7], values[8], 0.0,
                             0.0, 0.0, 0.0, 1.0)
+    return baked(shape, matrix)
+
+
+def baked(shape, matrix=None):
+    """A shape whose placement (and a rigid ``matrix`` on top) is in its geometry, its own
+    placement the identity (the shape itself when there is nothing to bake, else a copy). A document object's Shape takes the object's Placement at every
+    recompute, replacing the shape's own: what the shape holds must be in its geometry."""
+    located = shape.Placement.toMatrix()
+    if matrix is None and located == FreeCAD.Matrix():
+        return shape
     out = shape.copy()
-    out.transformShape(matrix)
+    out.Placement = FreeCAD.Placement()
+    out.transformShape((matrix if matrix is not None else FreeCAD.Matrix()).multiply(located), True)
     return out
 
 
@@ -269,17 +391,39 @@ def exact_bounds(shape):
 
     ``Shape.BoundBox`` is exact for planes and the quadrics of fillets but padded for B-splines,
     and once a shape is meshed it bounds the mesh nodes, which can miss a curved face's extreme.
-    The distance from a plane beyond the padded box to the shape is exact for any surface.
+    So each side is found on the faces that reach it: a flat face across the axis gives it
+    exactly; otherwise the distance from a plane beyond the padded box to those faces, which is
+    exact for any surface. (The distance to the whole shape is exact too, but takes seconds
+    on furniture of a few hundred faces.)
     """
     box = shape.copy().BoundBox  # a copy holds no mesh, so this box bounds the geometry
     lows = [box.XMin, box.YMin, box.ZMin]
     highs = [box.XMax, box.YMax, box.ZMax]
     margin = tol.PLANE_MARGIN * max(box.DiagonalLength, 1.0)
+    near = tol.BOUNDS_NEAR_MM + tol.BOUNDS_NEAR * max(box.DiagonalLength, 1.0)
+    faces = shape.Faces
+    face_boxes = np.array([[(b.XMin, b.YMin, b.ZMin), (b.XMax, b.YMax, b.ZMax)]
+                           for b in (f.copy().BoundBox for f in faces)]).reshape(len(faces), 2, 3)
     out = np.array([lows, highs], dtype=np.float64)
     for i in range(3):
         for side, position in ((0, lows[i] - margin), (1, highs[i] + margin)):
+            edge = (lows if side == 0 else highs)[i]
+            reach = face_boxes[:, side, i]
+            touching = [faces[k] for k in np.flatnonzero(np.abs(reach - edge) <= near)]
+            caps = [k for k in np.flatnonzero(np.abs(reach - edge) <= near)
+                    if face_kind(faces[k], i) == "cap" and isinstance(faces[k].Surface, Part.Plane)]
+            if caps:
+                values = [face_range(faces[k], i)[0] for k in caps]
+                flat = min(values) if side == 0 else max(values)
+                beyond = reach - flat if side == 1 else flat - reach
+                if beyond.max() <= near:
+                    # a flat face across the axis is the side; the others reach no further than
+                    # their boxes' padding (tangent fillets, sides ending on it)
+                    out[side, i] = flat
+                    continue
             plane = cut_plane(i, position, lows, highs, margin)
-            distance = plane.distToShape(shape)[0]
+            target = Part.makeCompound(touching) if touching else shape
+            distance = plane.distToShape(target)[0]
             out[side, i] = position + distance if side == 0 else position - distance
     return out
 
@@ -399,18 +543,28 @@ def _fit_axis(axis, faces, vertices, i, bounds):
             notes.append(f"slab {k} on {axis.name} fitted to the solid's faces: "
                          f"{slab.lo:.6g} .. {slab.hi:.6g} -> {s_lo:.6g} .. {s_hi:.6g}")
         slabs.append((slab, s_lo, s_hi))
-    active = [(s, a, b) for s, a, b in slabs if s.active and b - a > tol.PLANE_MM]
-    total = sum(b - a for _, a, b in active)
-    # the clean runs' rule on the fitted ends: a share in proportion to length, shrinking alike
+    # every direction's shares follow the fitted lengths (a run's density stays), renormalised
+    kept = [s.active and b - a > tol.PLANE_MM for s, a, b in slabs]
+    shares = {}
+    for direction in ("grow", "shrink", "deep"):
+        raw = [s.share(direction) * (b - a) / s.length if on and s.length > 0 else 0.0
+               for (s, a, b), on in zip(slabs, kept)]
+        total = sum(raw)
+        shares[direction] = [r / total if total > 0 else 0.0 for r in raw]
     fitted = tuple(
-        dataclasses.replace(s, lo=a, hi=b, active=(s.active and b - a > tol.PLANE_MM),
-                            ratio=(b - a) / total if s.active and b - a > tol.PLANE_MM else 0.0,
-                            shrink_ratio=None, deep_ratio=0.0)
-        for s, a, b in slabs)
-    strategy = axis.strategy if active else "none"
-    return dataclasses.replace(axis, lo=lo, hi=hi, slabs=fitted, strategy=strategy, shrink_strategy=strategy,
-                               deep_from=None, deep_strategy=None, fold_low=-np.inf,
-                               fold_high=np.inf, notes=tuple(notes)), middles
+        dataclasses.replace(s, lo=a, hi=b, active=on and any(shares[d][k] > 0 for d in shares),
+                            ratio=shares["grow"][k], shrink_ratio=shares["shrink"][k], deep_ratio=shares["deep"][k])
+        for k, ((s, a, b), on) in enumerate(zip(slabs, kept)))
+    deep_from = None
+    if axis.deep_from is not None and any(shares["deep"]):
+        # the first stage takes the shrink runs down to the slope floor, on their fitted lengths
+        deep_from = -(1.0 - core_tol.SHRINK_MIN_SLOPE) * sum(
+            b - a for (s, a, b), r in zip(slabs, shares["shrink"]) if r > 0)
+    strategy = axis.strategy if any(shares["grow"]) else "none"
+    shrink_strategy = axis.shrink_strategy if any(shares["shrink"]) else "none"
+    return dataclasses.replace(axis, lo=lo, hi=hi, slabs=fitted, strategy=strategy, shrink_strategy=shrink_strategy,
+                               deep_from=deep_from, deep_strategy=axis.deep_strategy if deep_from else None,
+                               fold_low=-np.inf, fold_high=np.inf, notes=tuple(notes)), middles
 
 
 def _positive(name, value):

@@ -1,20 +1,28 @@
-"""The exact resize of a solid: cut at the slab planes, move, extrude, fuse.
+"""The exact resize of solids: cut at the slab planes, move, extrude, fuse, unify what was cut.
 
-Per axis the map is f(x) = x + delta * (w(x) - w(anchor)) (see :mod:`SARWorkbench.core.resize`).
-Outside the active slabs w is constant, so a piece there only translates. Inside a slab the piece
-is a prism along the axis, so the prism of its cap face extruded to the slab's new length
-(length + delta * its share) is the stretched piece exactly: planes stay planes, cylinders stay
+Per axis each active slab grows by its share of the size change (:mod:`SARWorkbench.axismap`).
+Outside the active slabs the map is a translation, so a piece there only moves. Inside a slab
+the piece is a prism along the axis and the map is affine, so the prism of its low cap face
+extruded to the mapped length is the stretched piece exactly: planes stay planes, cylinders stay
 cylinders (a non-uniform scale would turn every surface into a B-spline). The pieces are fused
-back and coplanar faces merged (refine), so the result has the source's topology and the exact
-volume V + sum(delta * share * cap area).
+back and only the faces the cut planes split are merged again (OCC's UnifySameDomain, told to
+keep every edge the source has between faces of one surface): the result has the source's faces,
+no fewer, and the exact volume V + sum(growth * cap area).
+
+:class:`ShapeResizer` keeps what does not depend on the size (the cut pieces and which of them
+are prisms, the source's seams, the solids after the axes whose size did not change), so the
+edit of one size costs one extrude-fuse-unify of the pieces it moves.
 """
+
+import collections
 
 import numpy as np
 
+from .. import axismap
 from ..core import AXES, ResizeError
-from ..core.resize import axis_maps
 from . import tol
-from .analysis import Part, axis_vector, cut_plane, face_kind, from_frame, solids_of, to_frame
+from .analysis import (FreeCAD, Part, axis_vector, cut_plane, face_kind, from_frame, solids_of,
+                       to_frame)
 
 
 def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
@@ -34,7 +42,8 @@ def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
     Returns
     -------
     Part.Shape
-        One solid per solid of the source (a compound when there are several).
+        One solid per solid of the source (a compound when there are several), with the
+        source's faces: faces the source keeps apart stay apart.
 
     Raises
     ------
@@ -46,35 +55,393 @@ def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
         When a valid source gives a result that is not valid (a fault of the resize, not of
         the input).
     """
-    analysis = shape_analysis.analysis
-    maps = axis_maps(analysis, size, anchor)
-    framed = to_frame(shape, analysis.frame)
-    solids = [solid.copy() for solid in solids_of(framed)]
-    for i in range(3):
-        if maps[i].is_identity:
-            continue
-        axis = analysis.axes[i]
-        for middle in shape_analysis.not_prismatic[i]:
-            raise ResizeError(
-                f"cannot resize {AXES[i]} exactly: between {AXES[i]} = {middle[0]:.6g} and "
-                f"{middle[1]:.6g} the solid has a face that is not parallel to {AXES[i]}, so the "
-                f"piece there is not a prism; switch that slab off (DisabledSlabs) or lower epsilon",
-                axis=i)
-        for j, solid in enumerate(solids):
-            centre = shape_analysis.rigid[i].get(j)
-            if centre is not None:
-                solids[j] = _translated(solid, i, _shift(maps[i], centre))
+    return ShapeResizer(shape, shape_analysis).resize(size, anchor)
+
+
+class ShapeResizer:
+    """One analysed shape, resized to many sizes (the stateful side of :func:`resize_shape`).
+
+    Parameters
+    ----------
+    shape : Part.Shape
+        One or more solids, in the frame the analysis was made in.
+    shape_analysis : ShapeAnalysis
+    """
+
+    #: Intermediate results kept (the solids after some of the axes, by their sizes).
+    STAGES = 8
+
+    def __init__(self, shape, shape_analysis, seam_indices=None, pieces=None):
+        self.shape = shape
+        self.shape_analysis = shape_analysis
+        framed = to_frame(shape, shape_analysis.analysis.frame)
+        self.solids = tuple(solids_of(framed))  # never changed in place: moved or rebuilt
+        self._seams = None  # per solid: its edges between faces of one surface, found when needed
+        if seam_indices is not None and len(seam_indices) == len(self.solids):
+            seams = []
+            for solid, indices in zip(self.solids, seam_indices):
+                edges = solid.Edges
+                seams.append(tuple(edges[k] for k in indices))
+            self._seams = tuple(seams)
+        self._given_pieces = dict(pieces or {})  # (axis, solid) -> the source solid's cut pieces
+        self._stages = collections.OrderedDict()
+        self._plans = {}
+        self._last_steps = {}
+        self._source_valid = None
+        self._checked = set()  # results (by hashCode) that OCC's check passed already
+
+    @property
+    def analysis(self):
+        return self.shape_analysis.analysis
+
+    def seams(self):
+        """Per solid, the edges the source keeps between two faces of one surface."""
+        if self._seams is None:
+            self._seams = tuple(tuple(seam_edges(solid)) for solid in self.solids)
+        return self._seams
+
+    def seam_indices(self):
+        """Per solid, the indices of its seams among its edges (what a document keeps, so that a
+        reopened one does not look for them again)."""
+        out = []
+        for solid, seams in zip(self.solids, self.seams()):
+            codes = {e.hashCode() for e in seams}
+            out.append([k for k, e in enumerate(solid.Edges) if e.hashCode() in codes])
+        return out
+
+    def resize(self, size=(None, None, None), anchor="min"):
+        """The resized shape (in the shape's own frame): see :func:`resize_shape`."""
+        solids = self.resize_solids(size, anchor)
+        checked = all(s.hashCode() in self._checked for s in solids)
+        self._checked.clear()
+        result = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+        result = from_frame(result, self.analysis.frame)
+        if not checked and not result.isValid():
+            if not self.source_is_valid():  # the input's fault: say so, as bad input
+                raise ResizeError("the source solid is not valid (OCC's check fails on it already, "
+                                  "e.g. an open shell); repair it first (Part > Check geometry)")
+            raise RuntimeError("the resized solid is not valid (OCC's check failed) although the "
+                               "source is: please report the part with its sizes")
+        return result
+
+    def source_is_valid(self):
+        if self._source_valid is None:
+            self._source_valid = bool(self.shape.isValid())
+        return self._source_valid
+
+    def steps(self, size, anchor="min"):
+        """What each axis does for a size: (axis, delta, offset) of the axes that move, mm.
+
+        Raises ResizeError for unreachable sizes and slabs that are not prisms.
+        """
+        analysis = self.analysis
+        deltas, offsets = axismap.steps(analysis, size, anchor)  # refuses unreachable sizes
+        out = []
+        for i in range(3):
+            if deltas[i] == 0.0:
+                continue
+            for middle in self.shape_analysis.not_prismatic[i]:
+                raise ResizeError(
+                    f"cannot resize {AXES[i]} exactly: between {AXES[i]} = {middle[0]:.6g} and "
+                    f"{middle[1]:.6g} the solid has a face that is not parallel to {AXES[i]}, so "
+                    f"the piece there is not a prism; switch that slab off (DisabledSlabs) or lower "
+                    f"epsilon", axis=i)
+            out.append((i, float(deltas[i]), float(offsets[i])))
+        return out
+
+    def resize_solids(self, size=(None, None, None), anchor="min"):
+        """The resized solids in the analysis frame, one per source solid, same order."""
+        steps = self.steps(size, anchor)
+        # axes whose size did not change since the last call first: their result is kept
+        steps.sort(key=lambda step: (self._last_steps.get(step[0]) != step, step[0]))
+        self._last_steps = {step[0]: step for step in steps}
+        key, state = (), (self.solids, None)
+        for step in steps:
+            following = key + (step,)
+            cached = self._stages.get(following)
+            if cached is None:
+                cached = self._apply(key, state, step)
+                self._stages[following] = cached
+                while len(self._stages) > self.STAGES:
+                    self._stages.popitem(last=False)
             else:
-                solids[j] = _map_solid(solid, maps[i], i)
-    result = solids[0] if len(solids) == 1 else Part.makeCompound(solids)
-    result = from_frame(result, analysis.frame)
-    if not result.isValid():
-        if not shape.isValid():  # the input's fault: say so, as bad input
-            raise ResizeError("the source solid is not valid (OCC's check fails on it already, "
-                              "e.g. an open shell); repair it first (Part > Check geometry)")
-        raise RuntimeError("the resized solid is not valid (OCC's check failed) although the "
-                           "source is: please report the part with its sizes")
-    return result
+                self._stages.move_to_end(following)
+            key, state = following, cached
+        if not steps:
+            return list(state[0])
+        return [self._in_source_order(j, solid, steps) for j, solid in enumerate(state[0])]
+
+    def _in_source_order(self, j, solid, steps):
+        """The solid with its faces in the source's order (cut and fused faces come back in
+        another), so that Face12 of every result is the source's Face12 resized: references to
+        faces of the result (a sketch on its top) keep working through resizes."""
+        source = self.solids[j]
+        faces, own = solid.Faces, source.Faces
+        if len(faces) != len(own) or len(faces) < 2:
+            return solid
+        order = matching_faces(own, faces, lambda box: self._mapped_box(j, box, steps))
+        if order is None or order == list(range(len(faces))):
+            return solid
+        chosen = [faces[k] for k in order]
+        shell = Part.Shell(chosen)  # checks the shell, and would sew it were it not valid
+        solid = Part.Solid(shell)
+        if [f.hashCode() for f in shell.Faces] == [f.hashCode() for f in chosen]:
+            self._checked.add(solid.hashCode())  # valid as it is: no need to check it again
+        return solid
+
+    def _mapped_box(self, j, box, steps):
+        """(2, 3) float: a source face's bounding box through the steps' maps."""
+        out = np.array(box, dtype=np.float64)
+        for i, delta, offset in steps:
+            axis = self.analysis.axes[i]
+            centre = self.shape_analysis.rigid[i].get(j)
+            if centre is not None:
+                out[:, i] += axismap.displacement(axis, delta, offset, centre)
+            else:
+                out[:, i] = axismap.mapped(axis, delta, offset, out[:, i])
+        return out
+
+    def _apply(self, key, state, step):
+        """The solids of one stage through one axis' map; their seams carried along."""
+        i, delta, offset = step
+        solids, seams = state
+        if seams is None:
+            seams = self.seams()
+        axis = self.analysis.axes[i]
+        plans = self._plan(key, solids, i)
+        out, out_seams = [], []
+        for j, (solid, plan) in enumerate(zip(solids, plans)):
+            centre = self.shape_analysis.rigid[i].get(j)
+            if centre is not None or plan is None:  # moves rigidly (with the map at its centre)
+                where = centre if centre is not None else solid.CenterOfMass[i]
+                shift = axismap.displacement(axis, delta, offset, where)
+                out.append(_translated(solid, i, shift))
+                out_seams.append(tuple(_translated(e, i, shift) for e in seams[j]))
+                continue
+            moved = plan.build(axis, delta, offset)
+            joined = unify_cut_faces(moved, carried_seams(moved, seams[j], axis, i, delta, offset),
+                                     axis.name)
+            out.append(joined)
+            out_seams.append(tuple(carried_seams(joined, seams[j], axis, i, delta, offset)))
+        return tuple(out), tuple(out_seams)
+
+    def _plan(self, key, solids, i):
+        """Per solid, how axis i's map is built on it (cached: the cuts do not depend on the
+        size); None for a solid that only moves."""
+        cached = self._plans.get((key, i))
+        if cached is None:
+            axis = self.analysis.axes[i]
+            given = self._given_pieces if key == () else {}
+            cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
+                           else _plan_solid(solid, axis, i, given.get((i, j)))
+                           for j, solid in enumerate(solids))
+            self._plans[(key, i)] = cached
+            while len(self._plans) > 2 * self.STAGES:
+                self._plans.pop(next(iter(self._plans)))
+        return cached
+
+
+    def source_pieces(self):
+        """The cut pieces of the source's solids on every axis that can change: {(axis, solid):
+        list of Part.Solid}. Made now where not yet; what a document keeps so that a reopened
+        one does not cut again."""
+        out = {}
+        for i, axis in enumerate(self.analysis.axes):
+            if not axis.active_slabs or self.shape_analysis.not_prismatic[i]:
+                continue
+            try:
+                plans = self._plan((), self.solids, i)
+            except ResizeError:
+                continue  # refused on that axis: nothing to keep
+            for j, plan in enumerate(plans):
+                if plan is not None:
+                    out[(i, j)] = [piece for piece, _, _, _ in plan.pieces]
+        return out
+
+
+def _plan_solid(solid, axis, i, pieces=None):
+    """How one solid goes through axis i's map: None when no active slab crosses it (it only
+    moves), else a :class:`_GluePlan` (on the given cut pieces when they are known)."""
+    box = solid.BoundBox
+    lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
+    crossed = []
+    for slab in axis.active_slabs:
+        u, v = max(slab.lo, lo), min(slab.hi, hi)
+        if v - u > 2 * tol.PLANE_MM:
+            crossed.append((slab, u, v))
+    if not crossed:
+        return None
+    return _GluePlan(solid, axis, i, crossed, pieces)
+
+
+class _GluePlan:
+    """A solid cut at both ends of every slab it crosses (the pieces, cached). An edit moves the
+    pieces beside the slabs by the map's displacement there, rebuilds each piece inside a slab
+    as the prism of its cut face at the slab's new length (the stretched or shrunk piece
+    exactly), and sews the faces along the cuts: no boolean runs. Should the sewing not close
+    (never seen), the same pieces are fused instead."""
+
+    def __init__(self, solid, axis, i, crossed, pieces=None):
+        self.i = i
+        _check_prisms(solid, axis, i, crossed)
+        self.crossed = crossed
+        self.cuts = sorted({x for _, u, v in crossed for x in (u, v)
+                            if lo_of(solid, i) + tol.PLANE_MM < x < hi_of(solid, i) - tol.PLANE_MM})
+        if pieces is None:
+            pieces = _split(solid, i, self.cuts) if self.cuts else [solid]
+        # a face two pieces share is where a cut went through: inside the result, never kept
+        seen = collections.Counter(f.hashCode() for piece in pieces for f in piece.Faces)
+        self.pieces, self.sewable = [], True
+        for piece in pieces:
+            middle = piece.CenterOfMass[i]
+            inside = next(((u, v) for _, u, v in crossed
+                           if u + tol.PLANE_MM < middle < v - tol.PLANE_MM), None)
+            own = piece.Faces
+            shared = [seen[f.hashCode()] > 1 for f in own]
+            if inside is None:
+                self.pieces.append((piece, None, [k for k in range(len(own)) if not shared[k]],
+                                    (middle, piece.Volume)))
+                continue
+            ends = []
+            for x in inside:
+                at = [k for k, f in enumerate(own) if _flat_across(f, i)
+                      and abs(f.CenterOfMass[i] - x) <= 10 * tol.PLANE_MM]
+                if not at:
+                    raise ResizeError(f"cannot resize {axis.name} exactly: no flat face across "
+                                      f"{axis.name} at {axis.name} = {x:.6g}", axis=i)
+                cut = {shared[k] for k in at}
+                if len(cut) > 1:
+                    self.sewable = False  # partly a cut, partly the source's own end: fused
+                ends.append((at, not any(shared[k] for k in at)))
+            # the prism of its low faces replaces the piece; an end that is no cut (a leg's
+            # foot, the part's own end) is a face of the source, kept
+            areas = sum(own[k].Area for k in ends[0][0])
+            self.pieces.append((piece, inside, ends[0][0], (ends[0][1], ends[1][1], areas)))
+
+    def build(self, axis, delta, offset):
+        if not self.sewable:
+            return self.fused(axis, delta, offset)
+        i = self.i
+        faces, volume = [], 0.0
+        for piece, inside, chosen, ends in self.pieces:
+            if inside is None:
+                middle, own_volume = ends
+                shift = axismap.displacement(axis, delta, offset, middle)
+                moved = piece.Solids[0]  # another handle on the same solid: moved, not copied
+                if shift:
+                    moved.translate(axis_vector(i) * shift)
+                own = moved.Faces
+                faces.extend(own[k] for k in chosen)
+                volume += own_volume
+                continue
+            low_end, high_end, area = ends
+            prisms = _prisms(piece, inside, chosen, axis, i, delta, offset)
+            volume += area * prisms[0][2]
+            for prism, start, _ in prisms:
+                for f in prism.Faces:
+                    if not _flat_across(f, i):
+                        faces.append(f)
+                    elif (low_end if abs(f.CenterOfMass[i] - start) <= 10 * tol.PLANE_MM else high_end):
+                        faces.append(f)
+        sewn = Part.Compound(faces)
+        sewn.sewShape()
+        shells = sewn.Shells
+        if len(shells) == 1 and shells[0].isClosed() and len(shells[0].Faces) == len(sewn.Faces):
+            solid = Part.Solid(shells[0])
+            # the pieces and prisms fill the result exactly; sewing that went wrong (cuts
+            # tangent to a hole, say) shows in the volume
+            if abs(solid.Volume - volume) <= tol.PRISM_VOLUME * volume:
+                return solid
+        return self.fused(axis, delta, offset)
+
+    def fused(self, axis, delta, offset):
+        """The same pieces and prisms, joined by a boolean fuse (slower, always closes)."""
+        i = self.i
+        parts = []
+        for piece, inside, chosen, ends in self.pieces:
+            if inside is None:
+                shift = axismap.displacement(axis, delta, offset, ends[0])
+                parts.append(_translated(piece, i, shift))
+            else:
+                parts.extend(prism for prism, _, _ in _prisms(piece, inside, chosen, axis, i, delta, offset))
+        return _fuse(parts, axis.name)
+
+
+def _prisms(piece, inside, bases, axis, i, delta, offset):
+    """A piece inside a slab at its new length: the prisms of its low faces, with where they start
+    and their length."""
+    u, v = inside
+    start = axismap.mapped(axis, delta, offset, u)
+    length = axismap.mapped(axis, delta, offset, v) - start
+    own = piece.Faces
+    out = []
+    for k in bases:
+        base = own[k].copy()
+        if start != u:
+            base.translate(axis_vector(i) * (start - u))
+        out.append((base.extrude(axis_vector(i) * length), start, length))
+    return out
+
+
+def lo_of(shape, i):
+    box = shape.BoundBox
+    return (box.XMin, box.YMin, box.ZMin)[i]
+
+
+def hi_of(shape, i):
+    box = shape.BoundBox
+    return (box.XMax, box.YMax, box.ZMax)[i]
+
+
+def _flat_across(face, i):
+    box = face.BoundBox
+    return ((box.XLength, box.YLength, box.ZLength)[i]) <= tol.PLANE_MM
+
+
+def _check_prisms(solid, axis, i, crossed):
+    """Every face of the solid inside a slab it crosses must be a side of a prism along the axis
+    (its normal across the axis everywhere); a ResizeError naming the slab otherwise."""
+    name = axis.name
+    for face in solid.Faces:
+        box = face.BoundBox
+        low, high = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
+        for slab, u, v in crossed:
+            if high <= u + tol.PLANE_MM or low >= v - tol.PLANE_MM:
+                continue
+            if face_kind(face, i) != "side":
+                raise ResizeError(
+                    f"cannot resize {name} exactly: between {name} = {slab.lo:.6g} and "
+                    f"{slab.hi:.6g} the solid is not a prism along {name} (a "
+                    f"{type(face.Surface).__name__.lower()} face that is not parallel to {name}); "
+                    f"switch that slab off (DisabledSlabs) or lower epsilon", axis=AXES.index(name))
+
+
+def matching_faces(source_faces, faces, mapping):
+    """For each source face, the index of the result face it became, or None when they do not
+    pair up one to one.
+
+    The map is increasing on every axis, and a face is either moved or stretched along an axis
+    as a whole, so a source face's bounding box through the map is its result's bounding box:
+    faces pair up by surface type and mapped box (nearest, since boxes of curved faces carry
+    OCC's small padding).
+    """
+    def boxes(items):
+        out = np.empty((len(items), 2, 3))
+        for k, face in enumerate(items):
+            b = face.BoundBox
+            out[k] = ((b.XMin, b.YMin, b.ZMin), (b.XMax, b.YMax, b.ZMax))
+        return out
+
+    wanted = np.array([mapping(b) for b in boxes(source_faces)]).reshape(len(source_faces), 6)
+    found = boxes(faces).reshape(len(faces), 6)
+    kinds = [type(f.Surface).__name__ for f in faces]
+    cost = np.abs(wanted[:, None, :] - found[None, :, :]).sum(axis=2)
+    own_kinds = [type(f.Surface).__name__ for f in source_faces]
+    cost[np.array(own_kinds)[:, None] != np.array(kinds)[None, :]] = np.inf
+    order = [int(k) for k in np.argmin(cost, axis=1)]
+    if len(set(order)) != len(order) or not np.isfinite(cost[np.arange(len(order)), order]).all():
+        return None
+    return order
 
 
 def stretch_planes(shape_analysis, i):
@@ -83,36 +450,11 @@ def stretch_planes(shape_analysis, i):
     return sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
 
 
-def _shift(axis_map, x):
-    """How far the map moves one coordinate."""
-    return float(axis_map.displacement(np.array([x], dtype=np.float64))[0])
-
-
 def _translated(shape, i, distance):
     out = shape.copy()
     if distance:
         out.translate(axis_vector(i) * distance)
     return out
-
-
-def _map_solid(solid, axis_map, i):
-    """One solid through the map of axis i: split, move and extrude the pieces, fuse them."""
-    axis = axis_map.axis
-    box = solid.BoundBox
-    lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
-    knots = sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
-    cuts = [k for k in knots if lo + tol.PLANE_MM < k < hi - tol.PLANE_MM]
-    pieces = _split(solid, i, cuts) if cuts else [solid]
-    out = []
-    for piece in pieces:
-        middle = piece.CenterOfMass[i]
-        slab = next((s for s in axis.active_slabs
-                     if s.lo + tol.PLANE_MM < middle < s.hi - tol.PLANE_MM), None)
-        if slab is None:
-            out.append(_translated(piece, i, _shift(axis_map, middle)))
-        else:
-            out.append(_stretched_prism(piece, i, slab, axis_map.slab_length(slab), _shift(axis_map, slab.lo)))
-    return _fuse(out, axis.name)
 
 
 def _split(solid, i, cuts):
@@ -133,54 +475,12 @@ def _split(solid, i, cuts):
     return pieces
 
 
-def _stretched_prism(piece, i, slab, new_length, shift):
-    """The piece between a slab's planes, rebuilt at its new length by extruding its cap."""
-    name = AXES[i]
-    caps_lo, caps_hi, bad = [], [], []
-    for face in piece.Faces:
-        kind = face_kind(face, i)
-        if kind == "cap":
-            position = face.CenterOfMass[i]
-            if abs(position - slab.lo) <= tol.PLANE_MM * 10:
-                caps_lo.append(face)
-            elif abs(position - slab.hi) <= tol.PLANE_MM * 10:
-                caps_hi.append(face)
-            else:
-                bad.append(face)
-        elif kind == "other":
-            bad.append(face)
-    length = slab.hi - slab.lo
-    if bad or not caps_lo:
-        what = (f"a {type(bad[0].Surface).__name__.lower()} face that is not parallel to {name}"
-                if bad else f"no flat cut face at {name} = {slab.lo:.6g}")
-        raise ResizeError(
-            f"cannot resize {name} exactly: between {name} = {slab.lo:.6g} and {slab.hi:.6g} the "
-            f"solid is not a prism along {name} ({what}); switch that slab off (DisabledSlabs) "
-            f"or lower epsilon", axis=AXES.index(name))
-    area_lo = sum(f.Area for f in caps_lo)
-    area_hi = sum(f.Area for f in caps_hi)
-    volume = piece.Volume
-    prism_volume = area_lo * length
-    if (abs(area_lo - area_hi) > tol.PRISM_VOLUME * area_lo
-            or abs(volume - prism_volume) > tol.PRISM_VOLUME * max(volume, prism_volume)):
-        raise ResizeError(
-            f"cannot resize {name} exactly: the piece between {name} = {slab.lo:.6g} and "
-            f"{slab.hi:.6g} is not a prism (volume {volume:.6g} mm^3, cap area x length "
-            f"{prism_volume:.6g} mm^3)", axis=AXES.index(name))
-    direction = axis_vector(i) * new_length
-    prisms = [face.extrude(direction) for face in caps_lo]
-    prism = prisms[0] if len(prisms) == 1 else _fuse(prisms, name)
-    if shift:
-        prism.translate(axis_vector(i) * shift)
-    return prism
-
-
 def _fuse(pieces, name):
-    """Fuse pieces that touch along cut planes into one solid and merge split faces."""
+    """Fuse pieces that touch along cut planes into one solid (the split faces stay split)."""
     if len(pieces) == 1:
         return pieces[0]
     try:
-        fused = pieces[0].fuse(pieces[1:]).removeSplitter()
+        fused = pieces[0].fuse(pieces[1:])
     except Part.OCCError as error:
         raise ResizeError(f"cannot fuse the resized pieces along {name}: {error}") from None
     solids = fused.Solids
@@ -188,3 +488,74 @@ def _fuse(pieces, name):
         raise ResizeError(f"the resized pieces along {name} did not join into one solid "
                           f"({len(solids)} solids); the part may touch a cut plane only along an edge")
     return solids[0]
+
+
+def unify_cut_faces(solid, seams, name):
+    """Merge the faces a cut split, and only those: every face on one surface is merged with its
+    neighbours on it unless a seam the source has (``seams``) lies between them.
+
+    Parameters
+    ----------
+    solid : Part.Solid
+        Fused pieces.
+    seams : sequence of Part.Edge
+        Edges of ``solid`` to keep (see :func:`carried_seams`).
+    name : str
+        The axis, for messages.
+    """
+    unify = Part.ShapeUpgrade.UnifySameDomain(solid)
+    unify.setSafeInputMode(False)  # the fused or sewn solid is ours: no copy of it first
+    for edge in seams:
+        unify.keepShape(edge)
+    unify.build()
+    solids = unify.shape().Solids
+    if len(solids) != 1:
+        raise ResizeError(f"merging the faces cut along {name} gave {len(solids)} solids")
+    return solids[0]
+
+
+def seam_edges(solid):
+    """The solid's edges between two faces of one surface (which a refine would merge: two
+    coplanar pads' faces, a face split by a sketch): a resize keeps them.
+
+    Returns
+    -------
+    list of Part.Edge
+    """
+    unify = Part.ShapeUpgrade.UnifySameDomain(solid)
+    unify.build()
+    merged = unify.shape()
+    if len(merged.Faces) == len(solid.Faces):
+        return []
+    edges = solid.Edges
+    on = _edges_on(np.array([tuple(_middle(e)) for e in edges]), merged.Edges)
+    return [e for e, kept in zip(edges, on) if not kept]
+
+
+def carried_seams(solid, seams, axis, i, delta, offset):
+    """The edges of a resized solid that lie on the source's seams (mapped back along axis i)."""
+    if not seams:
+        return []
+    edges = solid.Edges
+    points = np.array([tuple(_middle(e)) for e in edges])
+    points[:, i] = axismap.inverse(axis, delta, offset, points[:, i])
+    return [e for e, on in zip(edges, _edges_on(points, seams)) if on]
+
+
+def _edges_on(points, edges):
+    """(n,) bool: which points lie on one of the edges (within ``tol.SEAM_MM``)."""
+    boxes = np.array([[(b.XMin, b.YMin, b.ZMin), (b.XMax, b.YMax, b.ZMax)]
+                      for b in (e.BoundBox for e in edges)]).reshape(len(edges), 2, 3)
+    near = np.all((points[:, None, :] >= boxes[None, :, 0] - tol.SEAM_MM)
+                  & (points[:, None, :] <= boxes[None, :, 1] + tol.SEAM_MM), axis=2)
+    out = np.zeros(len(points), dtype=bool)
+    for k, m in zip(*np.nonzero(near)):
+        if not out[k] and edges[m].distToShape(Part.Vertex(FreeCAD.Vector(*points[k])))[0] <= tol.SEAM_MM:
+            out[k] = True
+    return out
+
+
+def _middle(edge):
+    return edge.valueAt(0.5 * (edge.FirstParameter + edge.LastParameter))
+
+

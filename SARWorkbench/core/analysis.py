@@ -697,21 +697,39 @@ def _analyze_axis(ctx, i, options, disabled, manual):
                 return plan
         return None
 
-    # growing: the clean runs when they are up to it, else the first graded tier that works
+    def boards_plan(held=None):
+        """The clean runs inside boards (a board's thickness), outside ``held``: the last to give."""
+        if layout is None or not len(layout.boards):
+            return None
+        hard = protect(np.vstack([np.column_stack([tri_lo, tri_hi])[ctx.solid & deform0 & (gamma > eps)],
+                                  layout.group_ranges(layout.groups0, boards=False),
+                                  np.empty((0, 2)) if held is None else held]))
+        gaps = free_gaps(hard, lo, hi, tol.MIN_SLAB * extent)
+        if not len(gaps):
+            return None
+        total = float((gaps[:, 1] - gaps[:, 0]).sum())
+        runs = [(float(a), float(b), float((b - a) / total), "clean") for a, b in gaps]
+        return _Plan("slabs", runs, hard)
+
+    # growing: the clean runs when they are up to it, else the first graded tier that works, and
+    # boards' thickness only when nothing else can
     grow = plan0
     if tiers and (plan0 is None or plan0.length < tol.THIN_STRETCH * extent or ends_only):
         grow = graded("grow", (options.growth - 1.0) * extent) or plan0
-    # shrinking: the clean runs as far as they go, then a second stage for the rest
+    if grow is None:
+        grow = boards_plan()
+    # shrinking: the clean runs as far as they go, then a second stage for the rest: a graded
+    # tier, else the boards' thickness
     shrink, deep, deep_from = plan0, None, None
     wanted = (1.0 - options.shrink) * extent
-    if tiers and wanted > 0:
+    if layout is not None and wanted > 0:
         if plan0 is None or ends_only:
-            shrink = graded("shrink", wanted) or plan0
+            shrink = (graded("shrink", wanted) if tiers else None) or plan0 or boards_plan()
         else:
             first = plan0.length * (1.0 - tol.SHRINK_MIN_SLOPE)
             if first < wanted:
                 held = np.array([(a, b) for a, b, share, _ in plan0.runs if share > 0])
-                deep = graded("shrink", wanted - first, held)
+                deep = (graded("shrink", wanted - first, held) if tiers else None) or boards_plan(held)
                 deep_from = -first if deep is not None else None
 
     if grow is None and shrink is None:
@@ -890,10 +908,11 @@ class _PartLayout:
         out[member] = ~rigid[face_part[member]]
         return out
 
-    def group_ranges(self, groups, anchored_only=False):
+    def group_ranges(self, groups, anchored_only=False, boards=True):
         """(r, 2): the ranges of the groups (the anchored ones only) and of the boards."""
         keep = groups.anchored if anchored_only else np.ones(groups.count, bool)
-        return np.vstack([np.column_stack([groups.lo[keep], groups.hi[keep]]), self.boards])
+        ranges = np.column_stack([groups.lo[keep], groups.hi[keep]])
+        return np.vstack([ranges, self.boards]) if boards else ranges
 
 
 def _rigid_groups(parts, rigid, i, lo, hi, pairs, touch, extent):
@@ -1063,6 +1082,10 @@ def _combine(plans, extent):
     close = tol.MIN_SLAB * extent
     knots = ends[np.r_[True, np.diff(ends) > close]]
     pieces = len(knots) - 1
+    # the ends of clean runs stay ends: a face across the axis lies there (an exact resize cuts
+    # its solid at them), however alike the runs on either side stretch
+    kept = {int(np.argmin(np.abs(knots - v))) for p in used if not p.strategy.startswith(("soft", "spread"))
+            for a, b, _, _ in p.runs for v in (a, b)}
 
     def at(v):
         return int(np.argmin(np.abs(knots - v)))
@@ -1091,7 +1114,7 @@ def _combine(plans, extent):
         here = {d: share[d][j] for d in DIRECTIONS}
         if any(v > 0 for v in here.values()):
             last = runs[-1] if runs else None
-            if last and last[4] and last[1] == a and last[3] == kind and all(
+            if last and last[4] and last[1] == a and j not in kept and last[3] == kind and all(
                     _same(last[2][d] / (last[1] - last[0]), here[d] / (b - a)) for d in DIRECTIONS):
                 last[1] = b
                 for d in DIRECTIONS:

@@ -278,7 +278,16 @@ def board_ranges(points, faces, normals, areas, solid, parts, i, extent):
     board = (apart & (planes[low, 1] != planes[high, 1]) & (thickness > 0)
              & (thickness <= tol.SMALL_PART * extent) & (overlap >= 0.5 * smaller)
              & (width >= tol.BOARD_ASPECT * thickness))
-    return np.column_stack([position[low][board], position[high][board]])
+    low, high = low[board], high[board]
+    # a board is two faces with nothing of its part across the axis between them: faces of
+    # two slats a gap apart are no board
+    between = ((planes[None, :, 0] == planes[low, None, 0])
+               & (position[None, :] > position[low, None]) & (position[None, :] < position[high, None]))
+    for c in range(2):
+        between &= (np.minimum(box[None, :, 2 + c], np.minimum(box[low, None, 2 + c], box[high, None, 2 + c]))
+                    > np.maximum(box[None, :, c], np.maximum(box[low, None, c], box[high, None, c])))
+    alone = ~between.any(axis=1)
+    return np.column_stack([position[low][alone], position[high][alone]])
 
 
 def _signed_volumes(points, faces, parts):

@@ -49,6 +49,11 @@ class AxisMap:
         return self.delta == 0
 
     @property
+    def offset(self):
+        """The anchor's translation: what the map adds to the map that holds the low end."""
+        return -ANCHOR_SHARE[self.anchor] * self.delta
+
+    @property
     def terms(self):
         """[(coefficient, direction)]: the change as contributions of the axis' shares."""
         return self.axis.terms(self.delta)

@@ -55,5 +55,6 @@ def run_freecad(args, home, timeout, gui=False, env=None):
                    require_program("freecad")] + list(args)
     else:
         command = [require_program("freecadcmd")] + list(args)
-    return subprocess.run(command, env=env, capture_output=True, text=True, timeout=timeout,
-                          stdin=subprocess.DEVNULL)
+    # FreeCAD modules imported into this process set the C locale: decode as UTF-8 whatever it says
+    return subprocess.run(command, env=env, capture_output=True, encoding="utf-8", errors="replace",
+                          timeout=timeout, stdin=subprocess.DEVNULL)
