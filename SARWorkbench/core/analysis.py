@@ -32,6 +32,7 @@ below x: piecewise linear, strictly increasing while every run keeps a positive 
 watertight mesh stays watertight and protected triangles only translate.
 """
 
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -42,7 +43,7 @@ from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_cha
 from .folds import bent_triangles, fold_deltas, fold_limits
 from .frame import natural_frame
 from .mesh import Mesh, ResizeError, face_normals, nondegenerate, referenced_vertices
-from .parts import board_ranges, find_parts, rigid_groups, touching_pairs
+from .parts import board_ranges, find_parts, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
 
 AXES = ("x", "y", "z")
@@ -538,14 +539,21 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         raise ResizeError(f"the part lies too far from the origin for its size (coordinates up to "
                           f"{reach.max():.3g}, extents {np.round(hi - lo, 6).tolist()}): double "
                           "precision cannot resize it exactly; move it nearer the origin first")
-    normals, areas = face_normals(points, mesh.faces)
-    solid = nondegenerate(areas, float((hi - lo).max()))
     options = _Options(epsilon, short_run, strategies, np.radians(max_distortion_deg), reference_growth,
                        reference_shrink, fold_check)
-    ctx = _Context(points, mesh.faces, normals, areas, solid, lo, hi, groups,
-                   use_parts="rigid-parts" in strategies, textured=mesh.uvs is not None)
-    axes = [_analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()))
-            for i in range(3)]
+    with ThreadPoolExecutor(max_workers=1) as background:
+        # a big mesh's parts are found on a second core while this one works through the
+        # normals and the triangles' ranges (numpy lets go of the interpreter lock)
+        parts = background.submit(find_parts, points, mesh.faces, groups) \
+            if "rigid-parts" in strategies and mesh.num_faces >= tol.BACKGROUND_FACES else None
+        normals, areas = face_normals(points, mesh.faces)
+        solid = nondegenerate(areas, float((hi - lo).max()))
+        ctx = _Context(points, mesh.faces, normals, areas, solid, lo, hi, groups,
+                       textured=mesh.uvs is not None, _parts=parts)
+        for i in range(3):
+            ctx.tri_range(i)  # needed by every axis, and work to do while the parts are found
+        axes = [_analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()))
+                for i in range(3)]
     parameters = {"epsilon": epsilon, "short_run": short_run, "strategies": list(strategies),
                   "max_distortion_deg": max_distortion_deg, "reference_growth": reference_growth,
                   "reference_shrink": reference_shrink, "fold_check": bool(fold_check),
@@ -578,28 +586,49 @@ class _Context:
     lo: np.ndarray          # (3,) extent of the referenced vertices
     hi: np.ndarray
     groups: np.ndarray = None
-    use_parts: bool = True
     textured: bool = False  # the mesh has UVs
     _ranges: dict = field(default_factory=dict)
-    _parts: object = None
+    _centroids: dict = field(default_factory=dict)
+    _volumes: np.ndarray = None
+    _parts: object = None   # Parts, or a Future of them being found in the background
     _pairs: np.ndarray = None
 
     def tri_range(self, i):
-        """Per triangle along axis i: lowest corner, highest corner, and whether the corners
-        take three distinct values, as (m,) arrays (computed once per axis)."""
+        """Per triangle along axis i: its lowest and its highest corner, (m,) arrays (computed
+        once per axis, with the centroids)."""
         if i not in self._ranges:
             column = np.ascontiguousarray(self.points[:, i])
             a, b, c = column[self.faces[:, 0]], column[self.faces[:, 1]], column[self.faces[:, 2]]
-            lo = np.minimum(np.minimum(a, b), c)
-            hi = np.maximum(np.maximum(a, b), c)
-            middle = a + b + c - lo - hi
-            self._ranges[i] = (lo, hi, (middle > lo) & (middle < hi))
+            lo = np.minimum(a, b)
+            np.minimum(lo, c, out=lo)
+            hi = np.maximum(a, b)
+            np.maximum(hi, c, out=hi)
+            a += b
+            a += c
+            a /= 3.0
+            self._ranges[i] = (lo, hi)
+            self._centroids[i] = a
         return self._ranges[i]
+
+    def centroids(self, i):
+        """(m,) float: each triangle's centroid along axis i."""
+        self.tri_range(i)
+        return self._centroids[i]
+
+    @property
+    def volumes(self):
+        """(k,) float: the parts' signed volumes (:func:`signed_volumes`)."""
+        if self._volumes is None:
+            self._volumes = signed_volumes(self.parts, self.normals, self.areas,
+                                           [self.centroids(i) for i in range(3)], 0.5 * (self.lo + self.hi))
+        return self._volumes
 
     @property
     def parts(self):
         if self._parts is None:
             self._parts = find_parts(self.points, self.faces, self.groups)
+        elif isinstance(self._parts, Future):
+            self._parts = self._parts.result()
         return self._parts
 
     @property
@@ -649,33 +678,32 @@ def _analyze_axis(ctx, i, options, disabled, manual):
     manual = _checked_manual(manual, name, lo, hi)
     min_gap = tol.MIN_SLAB * extent
     gamma = np.abs(ctx.normals[:, i])
-    tri_lo, tri_hi, _ = tri_range = ctx.tri_range(i)
+    tri_lo, tri_hi = tri_range = ctx.tri_range(i)
     notes = []
     strategies = () if len(manual) else options.strategies  # the user steers this axis by hand
-    layout = _PartLayout.of(ctx, i, gamma, tri_lo, tri_hi) if "rigid-parts" in strategies else None
-
     classes = np.where(gamma <= eps, 0, np.where(gamma <= tol.SOFT_GAMMA, 1, 2))
-    symmetric = bool(strategies) and is_mirror_symmetric(tri_lo, tri_hi, ctx.areas * ctx.solid, classes,
-                                                         lo, hi)
+    symmetric = bool(strategies) and is_mirror_symmetric(tri_lo, tri_hi, ctx.areas * ctx.solid, classes, lo, hi)
+    layout = _PartLayout.of(ctx, i, gamma, tri_lo, tri_hi) if "rigid-parts" in strategies else None
 
     def protect(ranges):
         merged = union(ranges)
         return union(merged, mirrored(merged, lo, hi)) if symmetric else merged
 
     # tier 0: the clean runs; every small part's range protected
-    deform0 = layout.deforming(layout.small) if layout else np.ones(len(ctx.faces), bool)
-    hard0 = protect(np.vstack([np.column_stack([tri_lo, tri_hi])[ctx.solid & deform0 & (gamma > eps)],
-                               layout.group_ranges(layout.groups0) if layout else np.empty((0, 2))]))
-    plan0, fold_dropped = _clean_plan(ctx, i, options, hard0, manual, deform0 & ~_covered(tri_lo, tri_hi, hard0),
-                                      tri_range, lo, hi, "slabs", notes)
+    if layout:
+        deform0 = layout.deform("small")
+        steep0 = layout.steep_ranges("small", eps)
+    else:
+        deform0 = np.ones(len(ctx.faces), bool)
+        steep0 = merge_ranges(tri_lo[ctx.solid & (gamma > eps)], tri_hi[ctx.solid & (gamma > eps)])
+    hard0 = protect(union(steep0, layout.group_ranges(layout.groups0) if layout else np.empty((0, 2))))
+    # (a triangle inside a protected range cannot span a clean run's end: no need to exclude it)
+    plan0, fold_dropped = _clean_plan(ctx, i, options, hard0, manual, deform0, tri_range, lo, hi, "slabs", notes)
     if plan0 is None and layout and layout.groups0.count:
         # small parts ride along instead of protecting their range (knobs covering an axis)
         free0 = layout.groups0
-        hard0r = protect(np.vstack([
-            np.column_stack([tri_lo, tri_hi])[ctx.solid & deform0 & (gamma > eps)],
-            layout.group_ranges(free0, anchored_only=True)]))
-        plan0, _ = _clean_plan(ctx, i, options, hard0r, manual, deform0 & ~_covered(tri_lo, tri_hi, hard0r),
-                               tri_range, lo, hi, "rigid-parts", notes)
+        hard0r = protect(union(steep0, layout.group_ranges(free0, anchored_only=True)))
+        plan0, _ = _clean_plan(ctx, i, options, hard0r, manual, deform0, tri_range, lo, hi, "rigid-parts", notes)
         if plan0 is not None:
             plan0.rigid = free0
 
@@ -701,9 +729,8 @@ def _analyze_axis(ctx, i, options, disabled, manual):
         """The clean runs inside boards (a board's thickness), outside ``held``: the last to give."""
         if layout is None or not len(layout.boards):
             return None
-        hard = protect(np.vstack([np.column_stack([tri_lo, tri_hi])[ctx.solid & deform0 & (gamma > eps)],
-                                  layout.group_ranges(layout.groups0, boards=False),
-                                  np.empty((0, 2)) if held is None else held]))
+        hard = protect(union(steep0, layout.group_ranges(layout.groups0, boards=False),
+                             np.empty((0, 2)) if held is None else held))
         gaps = free_gaps(hard, lo, hi, tol.MIN_SLAB * extent)
         if not len(gaps):
             return None
@@ -839,7 +866,7 @@ def _clean_plan(ctx, i, options, hard, manual, bendable, tri_range, lo, hi, stra
             everything = make_slabs(gaps, 0.0, manual, min_gap)
             if not len(early_folds(everything)):
                 slabs, early, spread = everything, early[:0], True
-        tri_lo, tri_hi, _ = tri_range
+        tri_lo, tri_hi = tri_range
         for _ in range(8):
             if not len(early):
                 break
@@ -872,6 +899,8 @@ class _PartLayout:
     groups0: object         # RigidGroups of the small parts
     groups: object          # RigidGroups of all rigid parts
     boards: np.ndarray      # (b, 2) thickness of boards inside deforming parts
+    gamma: np.ndarray       # (m,) |n . axis|
+    _memo: dict = field(default_factory=dict)
 
     @classmethod
     def of(cls, ctx, i, gamma, tri_lo, tri_hi):
@@ -879,12 +908,13 @@ class _PartLayout:
         lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
         extent = hi - lo
         k = parts.count
-        boards = board_ranges(ctx.points, ctx.faces, ctx.normals, ctx.areas, ctx.solid, parts, i, extent) \
-            if k else np.empty((0, 2))
+        across = [ctx.tri_range(j) for j in range(3) if j != i]
+        boards = board_ranges(parts, ctx.volumes, ctx.normals, ctx.areas, ctx.solid, ctx.centroids(i), across,
+                              i, extent) if k else np.empty((0, 2))
         if k < 2:
             empty = np.zeros(k, bool)
             groups = rigid_groups(parts, empty, i, lo, hi, ctx.pairs, 0.0)
-            return cls(ctx, i, empty, empty, groups, groups, boards)
+            return cls(ctx, i, empty, empty, groups, groups, boards, gamma)
         touch = tol.TOUCH * float((ctx.hi - ctx.lo).max())
         size = parts.extents[:, i]
         small = size < tol.SMALL_PART * extent
@@ -898,15 +928,28 @@ class _PartLayout:
         feature &= ~_bridges(parts, feature, groups0, ctx.pairs)
         rigid = small | feature
         return cls(ctx, i, small, rigid, groups0, _rigid_groups(parts, rigid, i, lo, hi, ctx.pairs, touch, extent),
-                   boards)
+                   boards, gamma)
 
-    def deforming(self, rigid):
-        """(m,) bool: triangles that follow the map (not in a rigid part)."""
-        face_part = self.ctx.parts.face_part
-        out = np.ones(len(face_part), bool)
-        member = face_part >= 0
-        out[member] = ~rigid[face_part[member]]
-        return out
+    def deform(self, which):
+        """(m,) bool: triangles that follow the map, outside the "small" or the "rigid" parts
+        (computed once each)."""
+        key = ("deform", which)
+        if key not in self._memo:
+            rigid = self.small if which == "small" else self.rigid
+            face_part = self.ctx.parts.face_part
+            # dust (-1) reads the appended False: it follows the map
+            self._memo[key] = ~np.r_[rigid, False][face_part]
+        return self._memo[key]
+
+    def steep_ranges(self, which, limit):
+        """(r, 2): the merged ranges of the solid triangles of :meth:`deform` leaning more than
+        ``limit`` on the axis (computed once each)."""
+        key = ("steep", which, limit)
+        if key not in self._memo:
+            pick = self.ctx.solid & self.deform(which) & (self.gamma > limit)
+            tri_lo, tri_hi = self.ctx.tri_range(self.i)
+            self._memo[key] = merge_ranges(tri_lo[pick], tri_hi[pick])
+        return self._memo[key]
 
     def group_ranges(self, groups, anchored_only=False, boards=True):
         """(r, 2): the ranges of the groups (the anchored ones only) and of the boards."""
@@ -985,12 +1028,12 @@ def _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric, gamma, 
     """
     extent = hi - lo
     groups = layout.groups
-    deform = layout.deforming(layout.rigid)
+    deform = layout.deform("rigid")
     limit = tol.SOFT_GAMMA if limit is None else limit
-    steep = ctx.solid & deform & (gamma > limit) if limit < 1.0 else np.zeros(len(gamma), bool)
-    hard = union(np.column_stack([tri_lo[steep], tri_hi[steep]]), layout.group_ranges(groups, anchored_only=True),
+    steep = layout.steep_ranges("rigid", limit) if limit < 1.0 else np.empty((0, 2))
+    hard = union(steep, layout.group_ranges(groups, anchored_only=True),
                  np.empty((0, 2)) if extra is None else extra)
-    clean_hard = union(np.column_stack([tri_lo, tri_hi])[ctx.solid & deform & (gamma > options.epsilon)], hard)
+    clean_hard = union(layout.steep_ranges("rigid", options.epsilon), hard)
     weight = ctx.areas * (ctx.solid & deform & (gamma > options.epsilon)) * gamma * np.sqrt(
         np.clip(1.0 - gamma * gamma, 0.0, 1.0))
     total_area = float((ctx.areas * ctx.solid).sum())

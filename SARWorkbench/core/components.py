@@ -26,10 +26,17 @@ def weld(vertices, groups=None):
     key = _mix(_mix(_mix(bits[:, 0]) ^ bits[:, 1]) ^ bits[:, 2])
     if groups is not None:
         key = _mix(key ^ np.asarray(groups).astype(np.uint64))
-    # one sort of 64-bit keys instead of rows; a collision (two positions, one key) is caught
-    # by comparing every vertex with its key's first vertex, and then the rows are sorted
-    _, first, ids = np.unique(key, return_index=True, return_inverse=True)
-    ids = ids.ravel()
+    # one sort of 64-bit keys instead of rows (unstable: equal keys need no order); a collision
+    # (two positions, one key) is caught by comparing every vertex with its key's first vertex,
+    # and then the rows are sorted
+    order = np.argsort(key)
+    ordered = key[order]
+    starts = np.empty(len(key), bool)
+    starts[0] = True
+    np.not_equal(ordered[1:], ordered[:-1], out=starts[1:])
+    ids = np.empty(len(key), np.int64)
+    ids[order] = np.cumsum(starts) - 1
+    first = order[starts]
     same = np.array_equal(points[first[ids]], points)
     if same and groups is not None:
         same = np.array_equal(np.asarray(groups)[first[ids]], np.asarray(groups))
@@ -52,8 +59,11 @@ def _mix(z):
 def connected_components(faces, num_vertices):
     """Label the connected components of a triangle mesh.
 
-    Vectorised union-find: hook the larger root under the smaller for every edge, then halve
-    pointers until every vertex points at its root; rounds grow with log(n), not with the mesh.
+    Vectorised union-find by contraction: every edge hooks its larger end under its smaller
+    (when several edges hook one node, any of them wins: each still points lower, so the
+    pointers form a forest), pointers halve until each node points at its root, and the roots
+    become the nodes of a smaller graph holding the edges not yet joined. Each round shrinks the
+    graph several-fold, so the pointer chasing runs on ever fewer nodes.
 
     Parameters
     ----------
@@ -66,41 +76,49 @@ def connected_components(faces, num_vertices):
         Component index per vertex, 0..k-1 in order of each component's smallest vertex.
         Vertices no face uses get a component of their own.
     """
-    parent = np.arange(num_vertices, dtype=np.int64)
+    index = np.int32 if num_vertices < 2**31 else np.int64  # half the memory traffic
+    faces = np.asarray(faces).astype(index, copy=False)
     u = np.concatenate([faces[:, 0], faces[:, 1]])
     v = np.concatenate([faces[:, 1], faces[:, 2]])
-    while True:
-        ru, rv = parent[u], parent[v]
-        differ = ru != rv
-        if not differ.any():
-            break
-        u, v = u[differ], v[differ]
-        ru, rv = ru[differ], rv[differ]
-        np.minimum.at(parent, np.maximum(ru, rv), np.minimum(ru, rv))
+    loop = u == v
+    u, v = u[~loop], v[~loop]
+    label = np.arange(num_vertices, dtype=index)  # vertex -> node of the current graph
+    count = num_vertices
+    while len(u):
+        parent = np.arange(count, dtype=index)
+        parent[np.maximum(u, v)] = np.minimum(u, v)
         while True:
             grand = parent[parent]
             if np.array_equal(grand, parent):
                 break
             parent = grand
-    _, labels = np.unique(parent, return_inverse=True)
-    return labels.ravel().astype(np.int64)
+        # a root is the smallest node of its tree: numbering roots in order keeps that order
+        root = parent == np.arange(count, dtype=index)
+        number = np.cumsum(root, dtype=index) - 1
+        count = int(number[-1]) + 1
+        node = number[parent]
+        label = node[label]
+        u, v = node[u], node[v]
+        joined = u == v
+        u, v = u[~joined], v[~joined]
+    return label.astype(np.int64)
 
 
-def group_range(values, labels, num_groups):
+def group_range(values, labels):
     """Minimum and maximum of values per group.
 
     Parameters
     ----------
-    values : (n,) float
+    values : (n, ...) float
     labels : (n,) int
-        Group of each value, 0..num_groups-1; every group must occur.
+        Group of each value, 0..g-1; every group must occur, n > 0.
 
     Returns
     -------
-    lo, hi : (num_groups,) float
+    lo, hi : (g, ...) float
     """
-    order = np.argsort(labels, kind="stable")
+    order = np.argsort(labels)  # any order within a group: min and max do not care
     sorted_labels = labels[order]
     starts = np.flatnonzero(np.r_[True, sorted_labels[1:] != sorted_labels[:-1]])
     ordered = values[order]
-    return np.minimum.reduceat(ordered, starts), np.maximum.reduceat(ordered, starts)
+    return np.minimum.reduceat(ordered, starts, axis=0), np.maximum.reduceat(ordered, starts, axis=0)

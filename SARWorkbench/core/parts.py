@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import tol
-from .components import connected_components, weld
+from .components import connected_components, group_range, weld
 
 
 @dataclass(frozen=True)
@@ -63,25 +63,50 @@ def find_parts(points, faces, groups=None):
     Parts
     """
     ids = weld(points, groups)
-    component = connected_components(ids[faces], int(ids.max()) + 1 if len(ids) else 0)
-    face_component = component[ids[faces[:, 0]]]
+    welded = ids[faces]
+    component = connected_components(welded, int(ids.max()) + 1 if len(ids) else 0)
+    face_component = component[welded[:, 0]]
     sizes = np.bincount(face_component, minlength=int(component.max()) + 1 if len(component) else 0)
     real = sizes >= tol.MIN_PART_TRIANGLES
-    # parts numbered 0..k-1 in order of their smallest component label, dust -1
+    # parts numbered 0..k-1 in order of their smallest component label, dust -1 (and so are
+    # vertices no face uses: each is a component of no triangles)
     number = np.full(len(sizes), -1, np.int64)
     number[real] = np.arange(int(real.sum()))
+    vertex_part = number[component][ids]
     face_part = number[face_component]
-    vertex_part = np.full(len(points), -1, np.int64)
-    used = face_part >= 0
-    vertex_part[faces[used].ravel()] = np.repeat(face_part[used], 3)
     count = int(real.sum())
-    lo = np.full((count, 3), np.inf)
-    hi = np.full((count, 3), -np.inf)
     member = vertex_part >= 0
-    for i in range(3):
-        np.minimum.at(lo[:, i], vertex_part[member], points[member, i])
-        np.maximum.at(hi[:, i], vertex_part[member], points[member, i])
+    lo, hi = group_range(points[member], vertex_part[member]) if count else (np.empty((0, 3)),) * 2
     return Parts(vertex_part, face_part, lo, hi, sizes[real].astype(np.int64))
+
+
+def signed_volumes(parts, normals, areas, centroids, middle):
+    """Each part's signed volume (positive when its normals point out), or 0 where the part is
+    too open for the sign to mean anything.
+
+    The divergence theorem over flat triangles: V = 1/3 sum A (n . (c - o)), with c a
+    triangle's centroid and o any origin (the middle of the mesh keeps the sum well scaled).
+
+    Parameters
+    ----------
+    parts : Parts
+    normals : (m, 3) float
+        Unit normals (zero for degenerate triangles).
+    areas : (m,) float
+    centroids : sequence of three (m,) float
+        Triangle centroids along x, y, z.
+    middle : (3,) float
+
+    Returns
+    -------
+    (k,) float
+    """
+    member = parts.face_part >= 0
+    flux = sum(normals[member, i] * (centroids[i][member] - middle[i]) for i in range(3))
+    volume = np.bincount(parts.face_part[member], weights=areas[member] * flux, minlength=parts.count) / 3.0
+    box = np.prod(np.maximum(parts.hi - parts.lo, 0.0), axis=1)
+    # an open or inconsistently wound part sums to a small fraction of its box: no orientation
+    return np.where(np.abs(volume) >= tol.BOARD_CLOSED * box, volume, 0.0)
 
 
 def touching_pairs(lo, hi, tolerance):
@@ -200,7 +225,7 @@ def rigid_groups(parts, rigid, i, extent_lo, extent_hi, pairs, tolerance):
     return RigidGroups(part_group, lo, hi, anchored)
 
 
-def board_ranges(points, faces, normals, areas, solid, parts, i, extent):
+def board_ranges(parts, volumes, normals, areas, solid, centroid, across, i, extent):
     """Ranges along axis i across the thickness of a board inside a part.
 
     A panel of a mesh that holds a whole carcass (side boards welded to top and bottom) is no
@@ -212,12 +237,16 @@ def board_ranges(points, faces, normals, areas, solid, parts, i, extent):
 
     Parameters
     ----------
-    points : (n, 3) float
-    faces : (m, 3) int
+    parts : Parts
+    volumes : (k,) float
+        :func:`signed_volumes` of the parts.
     normals : (m, 3) float
     areas : (m,) float
     solid : (m,) bool
-    parts : Parts
+    centroid : (m,) float
+        Triangle centroids along axis i.
+    across : two pairs of (m,) float
+        Each triangle's lowest and highest corner along the two other axes.
     i : int
     extent : float
 
@@ -230,17 +259,17 @@ def board_ranges(points, faces, normals, areas, solid, parts, i, extent):
     if facing.sum() < 2:
         return np.empty((0, 2))
     index = np.flatnonzero(facing)
-    corners = points[faces[index]]
-    x = corners[:, :, i].mean(axis=1)
-    j, k = [a for a in range(3) if a != i]
+    x = centroid[index]
     part = parts.face_part[index]
     side = np.sign(gamma[index]).astype(np.int64)
     # one plane per part, side and position (to a millionth of the extent)
     step = tol.MIN_SLAB * extent
-    cell = np.rint(x / step).astype(np.int64)
-    key = np.column_stack([part, side, cell])
-    planes, plane_of = np.unique(key, axis=0, return_inverse=True)
+    cell = np.rint((x - x.min()) / step).astype(np.int64)  # < 2^21 cells across the extent
+    # (part, side, cell) packed into one integer: a 1-d unique is several times faster than rows
+    key = (part * 2 + (side > 0)) << 22 | cell
+    keys, plane_of = np.unique(key, return_inverse=True)
     plane_of = plane_of.ravel()
+    planes = np.column_stack([keys >> 23, np.where((keys >> 22) & 1, 1, -1), keys & ((1 << 22) - 1)])
     count = len(planes)
     area = np.bincount(plane_of, weights=areas[index], minlength=count)
     part_area = np.bincount(parts.face_part[solid & (parts.face_part >= 0)],
@@ -250,15 +279,14 @@ def board_ranges(points, faces, normals, areas, solid, parts, i, extent):
         return np.empty((0, 2))
     box = np.full((count, 4), np.inf)
     box[:, 2:] = -np.inf
-    for c, axis in enumerate((j, k)):
-        np.minimum.at(box[:, c], plane_of, corners[:, :, axis].min(axis=1))
-        np.maximum.at(box[:, 2 + c], plane_of, corners[:, :, axis].max(axis=1))
+    for c, (low, high) in enumerate(across):
+        np.minimum.at(box[:, c], plane_of, low[index])
+        np.maximum.at(box[:, 2 + c], plane_of, high[index])
     position = np.bincount(plane_of, weights=x * areas[index], minlength=count) / np.maximum(area, 1e-300)
     keep = np.flatnonzero(big)
     planes, box, position, area = planes[keep], box[keep], position[keep], area[keep]
     # which way is out in each part: the sign of its volume (closed parts), else unknown
-    volume = _signed_volumes(points, faces, parts)
-    orientation = np.sign(volume)[planes[:, 0]]
+    orientation = np.sign(volumes)[planes[:, 0]]
     a, b = np.triu_indices(len(planes), 1)
     same = planes[a, 0] == planes[b, 0]
     a, b = a[same], b[same]
@@ -290,13 +318,3 @@ def board_ranges(points, faces, normals, areas, solid, parts, i, extent):
     return np.column_stack([position[low][alone], position[high][alone]])
 
 
-def _signed_volumes(points, faces, parts):
-    """(k,) float: each part's signed volume (positive when its normals point out), or 0 where
-    the part is too open for the sign to mean anything."""
-    member = parts.face_part >= 0
-    corners = points[faces[member]] - 0.5 * (points.min(axis=0) + points.max(axis=0))
-    six = np.einsum("ij,ij->i", corners[:, 0], np.cross(corners[:, 1], corners[:, 2]))
-    volume = np.bincount(parts.face_part[member], weights=six, minlength=parts.count) / 6.0
-    box = np.prod(np.maximum(parts.hi - parts.lo, 0.0), axis=1)
-    # an open or inconsistently wound part sums to a small fraction of its box: no orientation
-    return np.where(np.abs(volume) >= tol.BOARD_CLOSED * box, volume, 0.0)
