@@ -115,16 +115,19 @@ SYMMETRY_MISMATCH = 0.11
 #: Neighbouring runs whose stretch densities agree to this share join into one run.
 SAME_DENSITY = 1e-9
 
-#: Natural frame: normals within this angle of a frame axis vote for it (degrees).
-FRAME_VOTE_DEG = 15.0
+#: Natural frame: the schedules of vote cones (degrees), each narrowing stage by stage; every
+#: schedule starts from the mesh's axes and the best frame wins. The last stages hold only the
+#: faces flat to the float precision of a file's coordinates, so the frame lands on them
+#: exactly; a stage that would hold under half the area of the one before is not taken.
+FRAME_CONES = tuple(start + (0.5, 0.2, 0.05, 0.01, 0.002, 5e-4, 1e-4)
+                    for start in ((15.0, 2.0), (5.0, 1.0), (2.5,)))
 
-#: Natural frame, second pass: only faces this close to an axis refine it, so rounded edges
-#: (whose facets lean a few degrees either way, unevenly after tessellation) do not bias it.
-FRAME_REFINE_DEG = 2.0
-
-#: Natural frame, last pass: faces within this angle of an axis once the frame is refined are
-#: the part's flat, square faces (facets of a rounded edge lean a degree or more).
+#: Natural frame: faces within this angle of an axis are the part's flat, square faces (facets
+#: of a rounded edge lean a degree or more).
 FRAME_EXACT_DEG = 0.05
+
+#: Natural frame: a turn must bring this share more of the area to face an axis exactly.
+FRAME_GAIN = 0.01
 
 #: A triangle counts as stretched along an axis when the shares of a change at its corners
 #: differ by more than this: below it the corners move together to within float noise of the
@@ -144,3 +147,7 @@ UV_SAME_GRADIENT = 1e-5
 #: Triangles whose Gram determinant |e1|^2 |e2|^2 - (e1.e2)^2 is below this share of
 #: (|e1|^2 |e2|^2) are slivers: their Jacobian is float noise and informs no rate.
 UV_SLIVER = 1e-12
+
+#: Meshes of at least this many triangles find their parts on a second thread, while the
+#: analysis computes normals and ranges (below it the thread costs more than it saves).
+BACKGROUND_FACES = 50_000
