@@ -69,7 +69,7 @@ def measure(steps=100, rounds=7):
         try:
             config = {"url": url, "model": f"examples/{path.name}", "steps": steps, "rounds": rounds}
             run = subprocess.run(["node", str(ROOT / "web" / "tools" / "bench.mjs"), json.dumps(config)],
-                                 capture_output=True, text=True, timeout=600, cwd=ROOT)
+                                 capture_output=True, encoding="utf-8", timeout=600, cwd=ROOT)
         finally:
             server.shutdown()
     result = json.loads(run.stdout) if run.stdout else {"failure": run.stderr[-2000:]}

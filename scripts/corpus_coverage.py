@@ -218,7 +218,7 @@ def main(argv=None):
     summary = summarise(rows)
     baseline = ROOT / "scripts" / "data" / "coverage_baseline.json"
     if baseline.exists():
-        summary["worse"] = compare(rows, json.loads(baseline.read_text())["rows"])
+        summary["worse"] = compare(rows, json.loads(baseline.read_text(encoding="utf-8"))["rows"])
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps({"summary": summary, "rows": rows}, indent=1))
     print(markdown(summary))

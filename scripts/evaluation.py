@@ -54,7 +54,7 @@ def plot_ground_truth(figures):
     path = OUT / "ground_truth.json"
     if not path.exists():
         return None
-    families = json.loads(path.read_text())["families"]
+    families = json.loads(path.read_text(encoding="utf-8"))["families"]
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(9, 4))
     width = 0.27
@@ -79,7 +79,7 @@ def plot_coverage(figures):
     path = OUT / "coverage.json"
     if not path.exists():
         return None
-    data = json.loads(path.read_text())
+    data = json.loads(path.read_text(encoding="utf-8"))
     summary, rows = data["summary"], data["rows"]
     plt = _pyplot()
     import numpy as np
@@ -142,7 +142,7 @@ def main(argv=None):
         saved = kept / f"{key}.md"
         if args.only and key not in args.only:
             # sections not asked for this time come from their last run, dated there
-            parts.append(saved.read_text() if saved.exists() else f"\n## {title}\n\nNot run yet.")
+            parts.append(saved.read_text(encoding="utf-8") if saved.exists() else f"\n## {title}\n\nNot run yet.")
             continue
         if key == "coverage" and not corpus_there:
             parts.append(f"\n## {title}\n\nLeft out: no corpus at {args.corpus}.")

@@ -459,7 +459,7 @@ def main(argv=None):
         task = bar.add_task("models", total=None)
         rows = survey(args.corpus, args.jobs, progress=lambda k, n: bar.update(task, completed=k, total=n))
     summary = summarise(rows)
-    baseline = json.loads(args.baseline.read_text()) if args.baseline.exists() else None
+    baseline = json.loads(args.baseline.read_text(encoding="utf-8")) if args.baseline.exists() else None
     worse = compare(rows, baseline["rows"]) if baseline else None
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps({"summary": summary, "worse": worse, "rows": rows}, indent=1))

@@ -102,7 +102,7 @@ def screenshot(path, fraction=0.42):
     config = {"url": url, "slabs_screenshot": str(path), "naive_screenshot": str(naive), "fraction": fraction}
     try:
         run = subprocess.run(["node", str(WEB / "tools" / "browser.mjs"), json.dumps(config)],
-                             capture_output=True, text=True, timeout=300, cwd=ROOT)
+                             capture_output=True, encoding="utf-8", timeout=300, cwd=ROOT)
     finally:
         server.shutdown()
     if run.returncode:

@@ -275,14 +275,14 @@ def test_an_invalid_result_is_an_internal_fault_not_bad_input(rounded, monkeypat
 def test_sar_cli_writes_exact_step_and_refuses_below_the_minimum(step_file, tmp_path):
     out = tmp_path / "cli.step"
     run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(step_file), "-o", str(out),
-                          "--width", "250", "--height", "60"], capture_output=True, text=True,
+                          "--width", "250", "--height", "60"], capture_output=True, encoding="utf-8",
                          timeout=120, cwd=ROOT)
     assert run.returncode == 0, run.stderr
     assert "exact solid" in run.stdout
     assert extents(read_step(out)) == pytest.approx((250.0, 60.0, 60.0), abs=1e-6)
     refused = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(step_file), "-o",
                               str(tmp_path / "no.step"), "--width", "8"], capture_output=True,
-                             text=True, timeout=120, cwd=ROOT)
+                             encoding="utf-8", timeout=120, cwd=ROOT)
     assert refused.returncode == 3
     assert "10" in refused.stderr and "Traceback" not in refused.stderr
     assert not (tmp_path / "no.step").exists()
@@ -291,7 +291,7 @@ def test_sar_cli_writes_exact_step_and_refuses_below_the_minimum(step_file, tmp_
     box = tmp_path / "box.step"
     box.write_bytes(step_file.read_bytes())
     same = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(box), "-o", str(box),
-                           "--width", "250"], capture_output=True, text=True, timeout=120, cwd=ROOT)
+                           "--width", "250"], capture_output=True, encoding="utf-8", timeout=120, cwd=ROOT)
     assert same.returncode == 2, same.stderr
     assert "overwrite the input" in same.stderr and "Traceback" not in same.stderr
     assert box.read_bytes() == step_file.read_bytes()

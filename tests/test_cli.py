@@ -18,7 +18,7 @@ COUCH = DATA / "couch2" / "couch2.obj"
 
 def sar(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "SARWorkbench", *map(str, args)],
-                          capture_output=True, text=True, timeout=120, cwd=cwd)
+                          capture_output=True, encoding="utf-8", timeout=120, cwd=cwd)
 
 
 def one_line_error(run, code):
@@ -179,7 +179,7 @@ def test_outputs_in_one_folder_keep_their_own_textures(tmp_path):
     images = sorted(p.name for p in out.iterdir() if p.suffix.lower() in (".png", ".jpg", ".jpeg"))
     assert images and all(p.startswith(("narrow_", "wide_")) for p in images), images
     for name in ("narrow", "wide"):
-        mtl = (out / f"{name}.mtl").read_text()
+        mtl = (out / f"{name}.mtl").read_text(encoding="utf-8")
         for line in mtl.splitlines():
             if line.split() and line.split()[0].startswith("map_"):
                 assert line.split()[-1].startswith(f"{name}_") and (out / line.split()[-1]).exists()

@@ -29,13 +29,13 @@ print(np.ptp(out.vertices, axis=0).tolist(), np.__version__)
 
 
 def test_core_imports_numpy_only():
-    run = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, timeout=60)
+    run = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, encoding="utf-8", timeout=60)
     assert run.returncode == 0, run.stderr
     assert run.stdout.split("]")[0] == "[25.0, 5.0, 4.0"
     loaded = subprocess.run([sys.executable, "-c", "import sys; sys.path.insert(0, %r); "
                              "import SARWorkbench.core; print(sorted(m for m in sys.modules "
                              "if m.split('.')[0] in ('trimesh', 'FreeCAD', 'cadquery')))" % str(ROOT)],
-                            capture_output=True, text=True, timeout=60)
+                            capture_output=True, encoding="utf-8", timeout=60)
     assert loaded.stdout.strip() == "[]", loaded.stdout + loaded.stderr
 
 
@@ -44,10 +44,10 @@ def test_core_runs_on_debian_numpy_1_24():
     """FreeCAD's own Python is Debian's python3 with numpy 1.24."""
     python = shutil.which("python3", path="/usr/bin")
     probe = subprocess.run([python, "-c", "import numpy; print(numpy.__version__)"],
-                           capture_output=True, text=True)
+                           capture_output=True, encoding="utf-8")
     if probe.returncode != 0:
         pytest.fail(f"Debian's python3-numpy (a FreeCAD dependency) is missing: {probe.stderr}")
     assert probe.stdout.startswith("1."), probe.stdout
-    run = subprocess.run([python, "-c", SCRIPT], capture_output=True, text=True, timeout=60)
+    run = subprocess.run([python, "-c", SCRIPT], capture_output=True, encoding="utf-8", timeout=60)
     assert run.returncode == 0, run.stderr
     assert run.stdout.startswith("[25.0, 5.0, 4.0]")

@@ -28,7 +28,7 @@ def test_whole_corpus_coverage(corpus):
     assert every["ours_clean_or_right"] >= 0.75, table
     assert every["ours_clean_or_right"] > every["paper"] + 0.2, table
     # no pair of the furniture people resize that grew cleanly and looked right got worse
-    baseline = json.loads((ROOT / "scripts" / "data" / "coverage_baseline.json").read_text())
+    baseline = json.loads((ROOT / "scripts" / "data" / "coverage_baseline.json").read_text(encoding="utf-8"))
     worse = corpus_coverage.compare(rows, baseline["rows"])
     kinds = {path.name for path, _, _ in corpus_models(corpus)}
     resizable = [w for w in worse if w["model"] in kinds]

@@ -13,14 +13,14 @@ pytestmark = pytest.mark.freecad
 
 
 def script_block():
-    text = (ROOT / "docs" / "freecad.md").read_text()
+    text = (ROOT / "docs" / "freecad.md").read_text(encoding="utf-8")
     section = text[text.index("### From a script"):]
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
 
 def test_the_script_in_docs_runs_as_written(tmp_path):
     run = subprocess.run([sys.executable, "-c", script_block()], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=300, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
+                         encoding="utf-8", timeout=300, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"})
     assert run.returncode == 0, run.stderr[-3000:]
     lines = run.stdout.splitlines()
     assert lines[0].startswith("OK: 2000 x 800 x 750 mm") and "'Top', 'Leg1'" in lines[0]

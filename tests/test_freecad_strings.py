@@ -35,7 +35,7 @@ def _literal_text(node):
 
 
 def untranslated(path):
-    tree = ast.parse(path.read_text())
+    tree = ast.parse(path.read_text(encoding="utf-8"))
     found = []
     for node in ast.walk(tree):
         if isinstance(node, ast.Call) and _name(node.func) in SHOWN:
@@ -52,7 +52,7 @@ def test_gui_strings_are_translatable(path):
 
 
 def test_commands_texts_are_marked_for_translation():
-    tree = ast.parse((GUI / "commands.py").read_text())
+    tree = ast.parse((GUI / "commands.py").read_text(encoding="utf-8"))
     for cls in (n for n in tree.body if isinstance(n, ast.ClassDef) and n.name.endswith("Command")
                 and n.name != "BaseCommand"):
         for item in cls.body:
@@ -65,7 +65,7 @@ def test_property_tooltips_are_marked_for_translation():
     """Every property a Resizable shows has its tooltip marked (FreeCAD translates them in the
     property editor, context App::Property)."""
     for name in ("resizable.py", "resized_parts.py", "gui/view_providers.py"):
-        tree = ast.parse((ROOT / "SARWorkbench" / "freecad" / name).read_text())
+        tree = ast.parse((ROOT / "SARWorkbench" / "freecad" / name).read_text(encoding="utf-8"))
         for node in ast.walk(tree):
             where = {"addProperty": 3, "_add": 4}.get(_name(node.func)) if isinstance(node, ast.Call) else None
             if where is not None and len(node.args) > where:

@@ -21,7 +21,7 @@ def installed(tmp_path_factory):
     run = support.run_freecad([str(support.SCRIPTS / "installed_workbench.py")], home, timeout=300,
                               env={"SAR_RESULT": str(result)})
     assert result.exists(), f"freecadcmd wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
-    data = json.loads(result.read_text())
+    data = json.loads(result.read_text(encoding="utf-8"))
     data["output"] = run.stdout + run.stderr
     return data, home
 
@@ -81,9 +81,9 @@ def test_package_xml_names_the_workbench():
     assert repository.text.startswith("https://") and repository.text.rstrip("/").endswith("SARWorkbench")
     license_ = root.find("p:license", ns)
     assert license_.text == "LGPL-2.1-or-later" and license_.get("file") == "LICENSE"
-    text = (support.ROOT / license_.get("file")).read_text()
+    text = (support.ROOT / license_.get("file")).read_text(encoding="utf-8")
     assert "GNU LESSER GENERAL PUBLIC LICENSE" in text and "Version 2.1" in text
-    assert 'license = { text = "LGPL-2.1-or-later" }' in (support.ROOT / "pyproject.toml").read_text()
+    assert 'license = { text = "LGPL-2.1-or-later" }' in (support.ROOT / "pyproject.toml").read_text(encoding="utf-8")
 
 
 def test_freecads_test_framework_runs_the_workbench_tests(tmp_path):
@@ -95,5 +95,5 @@ def test_freecads_test_framework_runs_the_workbench_tests(tmp_path):
     assert run.returncode == 0, output[-3000:]
     assert re.search(r"^Ran 4 tests", output, re.M) and re.search(r"^OK\s*$", output, re.M), output[-3000:]
     assert "FAILED" not in output and "Error" not in output
-    init = (support.ROOT / "Init.py").read_text()
+    init = (support.ROOT / "Init.py").read_text(encoding="utf-8")
     assert 'FreeCAD.__unit_test__ += ["SARWorkbench"]' in init

@@ -96,7 +96,7 @@ for (const path of JSON.parse(process.argv[1])) {
 console.log(JSON.stringify(out));
 """
     run = subprocess.run([node, "--input-type=module", "-e", script, json.dumps([str(p) for p in paths])],
-                         cwd=ROOT / "web", capture_output=True, text=True, timeout=300)
+                         cwd=ROOT / "web", capture_output=True, encoding="utf-8", timeout=300)
     assert run.returncode == 0, run.stderr[-2000:]
     return json.loads(run.stdout)
 
@@ -185,7 +185,7 @@ def test_check_is_as_strict_as_trimesh_and_freecad(tmp_path):
     trimesh.Trimesh(box.vertices, faces, process=False).export(path)
     assert not trimesh_verdict(path)["is_watertight"]
     run = subprocess.run([sys.executable, "-m", "SARWorkbench", "check", str(path), "--json"],
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, encoding="utf-8", timeout=120)
     report = json.loads(run.stdout)
     assert report["manifold3d"] == "NoError" and not report["is_watertight"]
     assert report["status"] == "DegenerateTriangles"
@@ -249,7 +249,7 @@ def test_physical_size_and_up_axis_across_every_pair_of_formats(sources, tmp_pat
         width = size[0] * 1.25 / {"mm": 1.0, "cm": 10.0, "m": 1000.0}[typed_unit]
         command = [sys.executable, "-m", "SARWorkbench", "resize", str(path), "-o", str(target),
                    "--width", str(width), *flags]
-        run = subprocess.run(command, capture_output=True, text=True, timeout=300)
+        run = subprocess.run(command, capture_output=True, encoding="utf-8", timeout=300)
         assert run.returncode == 0, (source, out, run.stderr)
         # formats that state nothing hold the input's numbers and frame
         got = physical(target, unit=unit, up=up)
@@ -260,7 +260,7 @@ def test_physical_size_and_up_axis_across_every_pair_of_formats(sources, tmp_pat
 def test_cm_obj_to_3mf_is_ten_times_the_numbers_and_z_up(tmp_path):
     target = tmp_path / "couch.3mf"
     run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(COUCH), "-o", str(target),
-                          "--up", "y", "--unit", "cm", "--width", "300"], capture_output=True, text=True)
+                          "--up", "y", "--unit", "cm", "--width", "300"], capture_output=True, encoding="utf-8")
     assert run.returncode == 0, run.stderr
     source = trimesh.load(str(COUCH)).extents
     model = lib3mf_strict(target)
@@ -277,7 +277,7 @@ def test_z_up_step_to_glb_has_the_height_on_y(sources, tmp_path):
     path = sources["step"][0]
     target = tmp_path / "stool.glb"
     run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(path), "-o", str(target),
-                          "--height", "600"], capture_output=True, text=True, timeout=300)
+                          "--height", "600"], capture_output=True, encoding="utf-8", timeout=300)
     assert run.returncode == 0, run.stderr
     extents = trimesh.load(str(target)).extents
     np.testing.assert_allclose(extents, (0.4, 0.6, 0.4), rtol=1e-4)  # metres; height on y
@@ -316,7 +316,7 @@ def test_obj_indices_are_right_for_plain_and_textured_parts_mixed(tmp_path):
     asset = io.load(source)
     target = tmp_path / "mixed.obj"
     io.save(asset, asset.mesh, target, up="y")  # a GLB's frame: OBJ keeps it
-    text = target.read_text()
+    text = target.read_text(encoding="utf-8")
     num_vt = sum(line.startswith("vt ") for line in text.splitlines())
     highest = max(int(corner.split("/")[1]) for line in text.splitlines() if line.startswith("f ")
                   for corner in line.split()[1:] if "/" in corner)
@@ -342,7 +342,8 @@ def test_cut_list_of_a_cabinet_resized_to_three_widths(tmp_path):
     lists = {}
     for v in manifest["variants"]:
         assert v["status"] == "ok" and v["cutlist"] == f"{v['name']}/parts/cutlist.csv"
-        lists[v["name"]] = {row["name"]: row for row in read_cutlist((tmp_path / "out" / v["cutlist"]).read_text())}
+        text = (tmp_path / "out" / v["cutlist"]).read_text(encoding="utf-8")
+        lists[v["name"]] = {row["name"]: row for row in read_cutlist(text)}
     for name, width in (("narrow", 700), ("standard", base["width"]), ("wide", 1400)):
         rows = lists[name]
         stretch = width - base["width"]
@@ -379,11 +380,11 @@ def test_sar_parts_of_a_step_cabinet_are_exact_named_solids(tmp_path):
 
     step = tmp_path / "cabinet.step"
     run = subprocess.run([sys.executable, "-m", "SARWorkbench", "generate", "cabinet", "-o", str(step)],
-                         capture_output=True, text=True, timeout=300)
+                         capture_output=True, encoding="utf-8", timeout=300)
     assert run.returncode == 0, run.stderr
     out = tmp_path / "parts"
     run = subprocess.run([sys.executable, "-m", "SARWorkbench", "parts", str(step), "--width", "1200",
-                          "-o", str(out), "--json"], capture_output=True, text=True, timeout=300)
+                          "-o", str(out), "--json"], capture_output=True, encoding="utf-8", timeout=300)
     assert run.returncode == 0, run.stderr
     report = json.loads(run.stdout)
     rows = {r["name"]: r for r in report["parts"]}
@@ -394,7 +395,7 @@ def test_sar_parts_of_a_step_cabinet_are_exact_named_solids(tmp_path):
             shape = Part.read(str(out / name))   # FreeCAD reads each part as one valid solid
             assert shape.isValid() and len(shape.Solids) == 1, name
             assert shape.Volume == pytest.approx(row["volume_mm3"], rel=1e-6)
-    assert (out / "cutlist.csv").read_text().startswith("name,material,quantity,length_mm")
+    assert (out / "cutlist.csv").read_text(encoding="utf-8").startswith("name,material,quantity,length_mm")
 
 
 # ------------------------------------------------------------------ docs/manufacturing.md
@@ -404,22 +405,22 @@ def test_sar_parts_of_a_step_cabinet_are_exact_named_solids(tmp_path):
 def test_the_manufacturing_page_runs_and_shows_what_it_makes(tmp_path):
     import re
 
-    page = (ROOT / "docs" / "manufacturing.md").read_text()
+    page = (ROOT / "docs" / "manufacturing.md").read_text(encoding="utf-8")
     [shell] = re.findall(r"^```sh\n(.*?)^```$", page, flags=re.M | re.S)
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
                PYTHONPATH=str(ROOT))
-    run = subprocess.run(["bash", "-ec", shell], cwd=tmp_path, env=env, capture_output=True, text=True,
+    run = subprocess.run(["bash", "-ec", shell], cwd=tmp_path, env=env, capture_output=True, encoding="utf-8",
                          timeout=600)
     assert run.returncode == 0 and "Traceback" not in run.stderr, run.stderr
     [shown] = re.findall(r"^```\n(name,material.*?)^```$", page, flags=re.M | re.S)
-    made = (tmp_path / "out" / "manufacturing" / "cabinets" / "1200" / "parts" / "cutlist.csv").read_text()
+    made = (tmp_path / "out" / "manufacturing" / "cabinets" / "1200" / "parts" / "cutlist.csv").read_text("utf-8")
     assert made == shown
     assert (tmp_path / "out" / "manufacturing" / "sheet" / "sheet.png").stat().st_size > 10_000
     assert len(list((tmp_path / "out" / "manufacturing" / "cabinet-1200").glob("*.step"))) == 12
-    manifest = json.loads((tmp_path / "out" / "manufacturing" / "cabinets" / "manifest.json").read_text())
+    manifest = json.loads((tmp_path / "out" / "manufacturing" / "cabinets" / "manifest.json").read_text("utf-8"))
     assert [v["cutlist"] for v in manifest["variants"]] == [f"{n}/parts/cutlist.csv" for n in ("600", "900", "1200")]
     [python] = re.findall(r"^```python\n(.*?)^```$", page, flags=re.M | re.S)
-    run = subprocess.run([sys.executable, "-c", python], cwd=tmp_path, env=env, capture_output=True, text=True,
+    run = subprocess.run([sys.executable, "-c", python], cwd=tmp_path, env=env, capture_output=True, encoding="utf-8",
                          timeout=300)
     assert run.returncode == 0, run.stderr
     assert (tmp_path / "out" / "manufacturing" / "py" / "cutlist.csv").is_file()

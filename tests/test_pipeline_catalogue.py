@@ -115,7 +115,7 @@ def test_bad_input_is_refused_before_anything_is_written(tmp_path, source, sets,
 
 def test_manifest_has_the_shape_the_issue_shows(stool_catalogue):
     out, manifest, _, _ = stool_catalogue
-    assert json.loads((out / MANIFEST_NAME).read_text()) == manifest
+    assert json.loads((out / MANIFEST_NAME).read_text(encoding="utf-8")) == manifest
     assert manifest["num_variants"] == 3 and manifest["num_failed"] == 0
     by_name = {v["name"]: v for v in manifest["variants"]}
     assert list(by_name) == ["small", "bar stool", "base"]
@@ -149,7 +149,7 @@ def test_variant_files_are_watertight_and_the_base_resized(stool_catalogue):
 
 def test_index_page_shows_one_card_per_variant_without_a_server(stool_catalogue):
     out, manifest, _, _ = stool_catalogue
-    page = (out / INDEX_NAME).read_text()
+    page = (out / INDEX_NAME).read_text(encoding="utf-8")
     assert page.count('<div class="card">') == 3
     assert "http://" not in page and "https://" not in page and "<script" not in page
     for v in manifest["variants"]:

@@ -18,7 +18,7 @@ CHAIR = DATA / "chair2" / "chair2.obj"
 
 def sar(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "SARWorkbench", *map(str, args)],
-                          capture_output=True, text=True, timeout=300, cwd=cwd)
+                          capture_output=True, encoding="utf-8", timeout=300, cwd=cwd)
 
 
 def run_here(capsys, *args):
@@ -116,7 +116,7 @@ def test_catalogue_exit_code_when_a_variant_fails(tmp_path, sets_file):
     assert "variant narrow: failed: width 30: cannot make x 30" in run.stderr
     assert "Traceback" not in run.stderr
     assert "1 of 2 variant(s)" in run.stdout
-    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text())
+    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text(encoding="utf-8"))
     assert [v["status"] for v in manifest["variants"]] == ["ok", "failed"]
     # a rerun remakes only the failed one (and fails again)
     run = sar("catalogue", CHAIR, "--up", "y", "-p", path, "-o", tmp_path / "out", "--formats", "glb")
@@ -128,5 +128,5 @@ def test_catalogue_of_a_family_as_documented(tmp_path, sets_file):
     run = sar("catalogue", "stool", "-p", path, "-P", "tall", "-o", tmp_path / "out", "--jobs", "1")
     assert run.returncode == 0, run.stderr
     assert "1 of 1 variant(s)" in run.stdout and "largest deviation from the rebuilt truth" in run.stdout
-    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text())
+    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text(encoding="utf-8"))
     assert [v["name"] for v in manifest["variants"]] == ["tall"]

@@ -23,12 +23,12 @@ def blocks(text):
 def test_the_shell_examples_run_and_print_what_the_page_shows(tmp_path):
     (tmp_path / "tests").symlink_to(ROOT / "tests")  # the model-file example reads the test data
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
-    found = blocks(DOC.read_text())
+    found = blocks(DOC.read_text(encoding="utf-8"))
     shells = [i for i, (language, _) in enumerate(found) if language == "sh"]
     assert len(shells) >= 3
     for i in shells:
         run = subprocess.run(["bash", "-c", found[i][1]], cwd=tmp_path, env=env, capture_output=True,
-                             text=True, timeout=600)
+                             encoding="utf-8", timeout=600)
         printed = run.stdout + run.stderr
         assert "Traceback" not in printed, printed
         assert run.returncode in (0, 3), printed  # 3: the chair example shows a size out of reach

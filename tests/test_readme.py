@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-README = (ROOT / "README.md").read_text()
+README = (ROOT / "README.md").read_text(encoding="utf-8")
 
 
 def section_blocks(title, language):
@@ -31,16 +31,16 @@ def test_command_line_examples_run_as_written(tmp_path):
     commands, catalogue = section_blocks("The command line", "sh")
     for line in commands.strip().splitlines():
         run = subprocess.run(["bash", "-c", line], cwd=tmp_path, env=environment(),
-                             capture_output=True, text=True, timeout=300)
+                             capture_output=True, encoding="utf-8", timeout=300)
         assert run.returncode == 0 and "Traceback" not in run.stderr, (line, run.stdout, run.stderr)
     run = subprocess.run(["bash", "-c", catalogue], cwd=tmp_path, env=environment(),
-                         capture_output=True, text=True, timeout=600)
+                         capture_output=True, encoding="utf-8", timeout=600)
     assert run.returncode == 0 and "Traceback" not in run.stderr, (run.stdout, run.stderr)
     made = tmp_path / "out" / "readme"
     for name in ("sofa.step", "sofa-2600.step", "sofa-2600.stl", "couch.json", "couch-280.obj", "couch.glb",
                  "sofas/manifest.json", "sofas/index.html"):
         assert (made / name).stat().st_size > 0, name
-    manifest = json.loads((made / "sofas" / "manifest.json").read_text())
+    manifest = json.loads((made / "sofas" / "manifest.json").read_text(encoding="utf-8"))
     assert [v["name"] for v in manifest["variants"]] == ["compact", "standard", "grand"]
     assert all(v["watertight"] and v["deviation_mm"] < 0.1 for v in manifest["variants"])
 
@@ -48,7 +48,7 @@ def test_command_line_examples_run_as_written(tmp_path):
 def test_python_example_runs_as_written(tmp_path):
     [block] = section_blocks("The Python API", "python")
     run = subprocess.run([sys.executable, "-c", block], cwd=tmp_path, env=environment(),
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, encoding="utf-8", timeout=120)
     assert run.returncode == 0, run.stderr
     first, second = run.stdout.strip().splitlines()
     assert first.startswith("slabs 0.0 [(0.0, 100.0, 1.0, True)]")
@@ -59,7 +59,7 @@ def test_python_example_runs_as_written(tmp_path):
 def test_parts_example_runs_as_written(tmp_path):
     [block] = section_blocks("Parts and cut lists", "sh")
     run = subprocess.run(["bash", "-ec", block], cwd=tmp_path, env=environment(),
-                         capture_output=True, text=True, timeout=300)
+                         capture_output=True, encoding="utf-8", timeout=300)
     assert run.returncode == 0 and "Traceback" not in run.stderr, (run.stdout, run.stderr)
     assert "\nname,material,quantity,length_mm,width_mm,thickness_mm,volume_mm3,is_board,files\n" in run.stdout
     assert "top,,1,1200.00,450.00,18.00" in run.stdout and "door,,2,739.00,575.50,16.00" in run.stdout

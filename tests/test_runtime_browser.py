@@ -55,7 +55,7 @@ def browser_run(tmp_path_factory):
               "plain": "examples/plain.glb", "malformed": "examples/malformed.glb", "drop": "examples/couch2.glb"}
     try:
         run = subprocess.run(["node", str(WEB / "tools" / "browser.mjs"), json.dumps(config)],
-                             capture_output=True, text=True, timeout=150, cwd=ROOT)
+                             capture_output=True, encoding="utf-8", timeout=150, cwd=ROOT)
     finally:
         server.shutdown()
     assert run.stdout, f"the browser driver printed nothing: {run.stderr[-2000:]}"

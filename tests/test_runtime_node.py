@@ -50,7 +50,7 @@ def test_node_runtime_agrees_with_python(vectors):
     folder, _ = vectors
     report = folder / "report.json"
     env = dict(os.environ, SAR_RUNTIME_VECTORS=str(folder), SAR_RUNTIME_REPORT=str(report))
-    run = subprocess.run(["node", "--test", *map(str, NODE_TESTS)], capture_output=True, text=True,
+    run = subprocess.run(["node", "--test", *map(str, NODE_TESTS)], capture_output=True, encoding="utf-8",
                          timeout=300, cwd=ROOT / "web", env=env)
     output = run.stdout + run.stderr
     assert run.returncode == 0, output[-4000:]
@@ -60,7 +60,7 @@ def test_node_runtime_agrees_with_python(vectors):
     assert failed == 0 and passed >= 20, output[-2000:]
     if (ROOT / "web" / "node_modules" / "gltf-validator").is_dir():
         assert skipped == 0, "with SAR_RUNTIME_VECTORS set and make setup done, nothing skips"
-    figures = json.loads(report.read_text())
+    figures = json.loads(report.read_text(encoding="utf-8"))
     assert figures["max_position_error_rel"] <= 1e-5
     assert figures["max_uv_error_rel"] <= 1e-6
     assert figures["cases"] >= 80 and figures["refusals"] >= 40

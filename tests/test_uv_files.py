@@ -208,7 +208,7 @@ def test_the_cli_resizes_a_textured_obj_with_each_uv_mode(tmp_path):
         target = tmp_path / mode / "wide.obj"
         target.parent.mkdir()
         run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(source), "-o", str(target),
-                              "--up", "y", "--width", "80", "--uv", mode], capture_output=True, text=True)
+                              "--up", "y", "--width", "80", "--uv", mode], capture_output=True, encoding="utf-8")
         assert run.returncode == 0, run.stderr
         back = io.load(target)
         assert back.warnings == []

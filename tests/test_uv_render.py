@@ -95,7 +95,7 @@ def test_the_first_picture_of_a_fresh_process_is_not_black(tmp_path):
               "from SARWorkbench.core import Mesh\nfrom SARWorkbench.render import render_png\n"
               "b = trimesh.creation.box((2, 1, 1))\n"
               "render_png(Mesh(b.vertices, b.faces), %r, size=(64, 48))\n") % (str(ROOT), str(tmp_path / "a.png"))
-    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, encoding="utf-8", timeout=120)
     assert run.returncode == 0, run.stderr
     pixels = np.asarray(Image.open(tmp_path / "a.png").convert("RGB"))
     assert pixels.mean() > 100  # white background and a grey box, not a black frame
