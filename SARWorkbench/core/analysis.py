@@ -40,9 +40,9 @@ import numpy as np
 from . import tol
 from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_change, overlap_sums,
                            spread_length, symmetrise)
-from .folds import bent_triangles, fold_deltas, fold_limits
+from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
 from .frame import natural_frame
-from .mesh import Mesh, ResizeError, face_normals, nondegenerate, referenced_vertices
+from .mesh import Mesh, ResizeError, corner_columns, face_normals, nondegenerate
 from .parts import board_ranges, find_parts, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
 
@@ -512,8 +512,7 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         raise ResizeError(f"unknown strategy {sorted(unknown)[0]!r}; choose from {', '.join(STRATEGIES)}")
     disabled = _per_axis(disabled, "disabled")
     manual = _per_axis(manual, "manual")
-    used = referenced_vertices(mesh)
-    if not used.any():
+    if not mesh.num_faces:
         raise ResizeError("the mesh has no triangles")
     if groups is not None:
         groups = np.asarray(groups)
@@ -531,14 +530,6 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         if frame.shape != (3, 3) or not np.allclose(frame @ frame.T, np.eye(3), atol=1e-9):
             raise ResizeError("frame must be a 3x3 rotation matrix (orthonormal rows)")
     points = mesh.vertices if frame is None else mesh.vertices @ frame.T
-    lo = points[used].min(axis=0)
-    hi = points[used].max(axis=0)
-    reach = np.maximum(np.abs(lo), np.abs(hi))
-    if (np.any((hi - lo < tol.FAR_FROM_ORIGIN * reach) & (hi > lo)) or reach.max() > tol.MAX_COORDINATE
-            or not np.all(np.isfinite(hi - lo))):
-        raise ResizeError(f"the part lies too far from the origin for its size (coordinates up to "
-                          f"{reach.max():.3g}, extents {np.round(hi - lo, 6).tolist()}): double "
-                          "precision cannot resize it exactly; move it nearer the origin first")
     options = _Options(epsilon, short_run, strategies, np.radians(max_distortion_deg), reference_growth,
                        reference_shrink, fold_check)
     with ThreadPoolExecutor(max_workers=1) as background:
@@ -546,12 +537,29 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         # normals and the triangles' ranges (numpy lets go of the interpreter lock)
         parts = background.submit(find_parts, points, mesh.faces, groups) \
             if "rigid-parts" in strategies and mesh.num_faces >= tol.BACKGROUND_FACES else None
-        normals, areas = face_normals(points, mesh.faces)
+        columns = corner_columns(points, mesh.faces)
+        ranges = [triangle_ranges(corners) for corners in columns]
+        # the extent of the vertices that faces use: of the triangles' ranges
+        lo = np.array([r[0].min() for r in ranges])
+        hi = np.array([r[1].max() for r in ranges])
+        reach = np.maximum(np.abs(lo), np.abs(hi))
+        if (np.any((hi - lo < tol.FAR_FROM_ORIGIN * reach) & (hi > lo)) or reach.max() > tol.MAX_COORDINATE
+                or not np.all(np.isfinite(hi - lo))):
+            raise ResizeError(f"the part lies too far from the origin for its size (coordinates up to "
+                              f"{reach.max():.3g}, extents {np.round(hi - lo, 6).tolist()}): double "
+                              "precision cannot resize it exactly; move it nearer the origin first")
+        normals, areas = face_normals(points, mesh.faces, columns)
+        del columns
         solid = nondegenerate(areas, float((hi - lo).max()))
         ctx = _Context(points, mesh.faces, normals, areas, solid, lo, hi, groups,
-                       textured=mesh.uvs is not None, _parts=parts)
-        for i in range(3):
-            ctx.tri_range(i)  # needed by every axis, and work to do while the parts are found
+                       textured=mesh.uvs is not None, _parts=parts,
+                       _ranges={i: r[:2] for i, r in enumerate(ranges)},
+                       _centroids={i: r[2] for i, r in enumerate(ranges)})
+        del ranges
+        # work every axis needs and none needs the parts for, done while they are found
+        if strategies:
+            for i in range(3):
+                ctx.symmetric(i, epsilon)
         axes = [_analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()))
                 for i in range(3)]
     parameters = {"epsilon": epsilon, "short_run": short_run, "strategies": list(strategies),
@@ -574,6 +582,29 @@ class _Options:
     fold_check: bool
 
 
+def triangle_ranges(corners):
+    """Each triangle's lowest corner, highest corner and centroid along one axis.
+
+    Parameters
+    ----------
+    corners : 3 (m,) float
+        The corners' coordinates along the axis (a column of :func:`corner_columns`).
+
+    Returns
+    -------
+    lo, hi, centroid : (m,) float
+    """
+    a, b, c = corners
+    lo = np.minimum(a, b)
+    np.minimum(lo, c, out=lo)
+    hi = np.maximum(a, b)
+    np.maximum(hi, c, out=hi)
+    centroid = a + b
+    centroid += c
+    centroid /= 3.0
+    return lo, hi, centroid
+
+
 @dataclass
 class _Context:
     """Per-mesh data shared by the axes of one analysis."""
@@ -590,30 +621,45 @@ class _Context:
     _ranges: dict = field(default_factory=dict)
     _centroids: dict = field(default_factory=dict)
     _volumes: np.ndarray = None
+    _bent: dict = field(default_factory=dict)
+    _symmetric: dict = field(default_factory=dict)
     _parts: object = None   # Parts, or a Future of them being found in the background
     _pairs: np.ndarray = None
 
     def tri_range(self, i):
-        """Per triangle along axis i: its lowest and its highest corner, (m,) arrays (computed
-        once per axis, with the centroids)."""
-        if i not in self._ranges:
-            column = np.ascontiguousarray(self.points[:, i])
-            a, b, c = column[self.faces[:, 0]], column[self.faces[:, 1]], column[self.faces[:, 2]]
-            lo = np.minimum(a, b)
-            np.minimum(lo, c, out=lo)
-            hi = np.maximum(a, b)
-            np.maximum(hi, c, out=hi)
-            a += b
-            a += c
-            a /= 3.0
-            self._ranges[i] = (lo, hi)
-            self._centroids[i] = a
+        """Per triangle along axis i: its lowest and its highest corner, (m,) arrays."""
         return self._ranges[i]
 
     def centroids(self, i):
         """(m,) float: each triangle's centroid along axis i."""
-        self.tri_range(i)
         return self._centroids[i]
+
+    def symmetric(self, i, epsilon):
+        """Whether the surface looks mirror-symmetric along axis i (:func:`is_mirror_symmetric`
+        of the area per class of lean: clean, gently curved, steep). Computed once per axis."""
+        if i not in self._symmetric:
+            lo, hi = float(self.lo[i]), float(self.hi[i])
+            tri_lo, tri_hi = self.tri_range(i)
+            # a statistic of the area: a big mesh is judged on an even sample of its triangles
+            step = max(1, -(-len(self.areas) // tol.SYMMETRY_SAMPLE))
+            gamma = np.abs(self.normals[::step, i])
+            classes = (gamma > epsilon).astype(np.int64) + (gamma > tol.SOFT_GAMMA)
+            areas = self.areas[::step] * self.solid[::step]
+            self._symmetric[i] = is_mirror_symmetric(tri_lo[::step], tri_hi[::step], areas, classes, lo, hi)
+        return self._symmetric[i]
+
+    def bent(self, i, candidates, knots):
+        """(b,) int64: the candidates that a map of axis i with these knots bends
+        (:func:`bent_triangles`); the knots' bent triangles are found once."""
+        if not len(knots) or not candidates.any():
+            return np.empty(0, np.int64)
+        key = (i, np.asarray(knots, dtype=np.float64).tobytes())
+        if key not in self._bent:
+            lo, hi = self.tri_range(i)
+            self._bent[key] = bent_triangles(self.points, self.faces, crossing_triangles(lo, hi, knots), i,
+                                             float(self.hi[i] - self.lo[i]))
+        index = self._bent[key]
+        return index[candidates[index]]
 
     @property
     def volumes(self):
@@ -681,8 +727,7 @@ def _analyze_axis(ctx, i, options, disabled, manual):
     tri_lo, tri_hi = tri_range = ctx.tri_range(i)
     notes = []
     strategies = () if len(manual) else options.strategies  # the user steers this axis by hand
-    classes = np.where(gamma <= eps, 0, np.where(gamma <= tol.SOFT_GAMMA, 1, 2))
-    symmetric = bool(strategies) and is_mirror_symmetric(tri_lo, tri_hi, ctx.areas * ctx.solid, classes, lo, hi)
+    symmetric = bool(strategies) and ctx.symmetric(i, eps)
     layout = _PartLayout.of(ctx, i, gamma, tri_lo, tri_hi) if "rigid-parts" in strategies else None
 
     def protect(ranges):
@@ -793,7 +838,7 @@ def _analyze_axis(ctx, i, options, disabled, manual):
             rigid_face = moving[ctx.faces[:, 0]]
         candidates = ctx.solid & ~rigid_face
         knots = np.unique(np.concatenate([axis.share_knots(d)[0][1:-1] for d in DIRECTIONS]))
-        bent = bent_triangles(ctx.points, ctx.faces, candidates, i, knots, extent, tri_range)
+        bent = ctx.bent(i, candidates, knots)
         fold = _fold_range(ctx, i, axis, bent)
 
     _explain(notes, name, extent, options, plans, symmetric, count, plan0, deep_from)
@@ -855,7 +900,7 @@ def _clean_plan(ctx, i, options, hard, manual, bendable, tri_range, lo, hi, stra
             if not axis.can_grow:
                 return np.empty(0, np.int64)
             knots = axis.share_knots()[0][1:-1]
-            index = bent_triangles(ctx.points, ctx.faces, bendable, i, knots, extent, tri_range)
+            index = ctx.bent(i, bendable, knots)
             deltas = fold_deltas(ctx.points, ctx.faces, ctx.normals, index, i, axis.share_coordinate)
             return index[(deltas > 0) & (deltas <= (options.growth - 1.0) * extent)]
 
@@ -1088,7 +1133,7 @@ def _early_folds(ctx, i, plan, bendable, amount, sign, lo, hi):
     slabs = tuple(Slab(a, b, True, r, kind=k) for a, b, r, k in plan.runs)
     axis = AxisAnalysis(AXES[i], lo, hi, 0.0, (), slabs, "")
     knots = axis.share_knots()[0][1:-1]
-    index = bent_triangles(ctx.points, ctx.faces, bendable & ctx.solid, i, knots, hi - lo, ctx.tri_range(i))
+    index = ctx.bent(i, bendable & ctx.solid, knots)
     deltas = fold_deltas(ctx.points, ctx.faces, ctx.normals, index, i, axis.share_coordinate)
     # the plan's shares sit in the "grow" slot of the throwaway axis: a shrink is delta < 0
     early = (deltas > 0) & (deltas <= amount) if sign == "grow" else (deltas < 0) & (deltas >= -amount)

@@ -26,17 +26,9 @@ def weld(vertices, groups=None):
     key = _mix(_mix(_mix(bits[:, 0]) ^ bits[:, 1]) ^ bits[:, 2])
     if groups is not None:
         key = _mix(key ^ np.asarray(groups).astype(np.uint64))
-    # one sort of 64-bit keys instead of rows (unstable: equal keys need no order); a collision
-    # (two positions, one key) is caught by comparing every vertex with its key's first vertex,
-    # and then the rows are sorted
-    order = np.argsort(key)
-    ordered = key[order]
-    starts = np.empty(len(key), bool)
-    starts[0] = True
-    np.not_equal(ordered[1:], ordered[:-1], out=starts[1:])
-    ids = np.empty(len(key), np.int64)
-    ids[order] = np.cumsum(starts) - 1
-    first = order[starts]
+    # one sort of 64-bit keys instead of rows; a collision (two positions, one key) is caught by
+    # comparing every vertex with its key's first vertex, and then the rows are sorted
+    _, ids, first = unique_inverse(key)
     same = np.array_equal(points[first[ids]], points)
     if same and groups is not None:
         same = np.array_equal(np.asarray(groups)[first[ids]], np.asarray(groups))
@@ -47,6 +39,29 @@ def weld(vertices, groups=None):
     _, ids = np.unique(rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel(),
                        return_inverse=True)
     return ids.ravel().astype(np.int64)
+
+
+def unique_inverse(keys):
+    """The distinct values of an integer array, where each value sits among them, and one index
+    of each: ``np.unique(keys, return_index=True, return_inverse=True)`` without its stable sort
+    (several times slower; equal keys need no order). The index is of any one occurrence.
+
+    Returns
+    -------
+    values : (u,) sorted
+    inverse : (k,) int64
+        ``values[inverse] == keys``.
+    index : (u,) int64
+        ``keys[index] == values``.
+    """
+    order = np.argsort(keys)
+    ordered = keys[order]
+    starts = np.empty(len(keys), bool)
+    starts[:1] = True
+    np.not_equal(ordered[1:], ordered[:-1], out=starts[1:])
+    inverse = np.empty(len(keys), np.int64)
+    inverse[order] = np.cumsum(starts) - 1
+    return ordered[starts], inverse, order[starts]
 
 
 def _mix(z):

@@ -271,23 +271,35 @@ def is_mirror_symmetric(tri_lo, tri_hi, areas, classes, lo, hi, cells=tol.SYMMET
     extent = hi - lo
     if extent <= 0 or not len(areas) or areas.sum() <= 0:
         return False
-    edges = np.linspace(lo, hi, cells + 1)
-    flat = tri_hi <= tri_lo
     num_classes = int(classes.max()) + 1
-    profile = np.zeros((cells, num_classes))
-    for k in range(num_classes):
-        pick = classes == k
-        profile[:, k] = overlap_sums(edges, tri_lo[pick], tri_hi[pick], areas[pick])
-        at = pick & flat
-        if at.any():
-            # across the axis: its position; one on a cell edge goes half to each side of it
-            where = (tri_lo[at] - lo) / extent * cells
-            cell = np.clip(np.floor(where).astype(np.int64), 0, cells - 1)
-            on_edge = (where == np.floor(where)) & (where > 0) & (where < cells)
-            w = areas[at]
-            profile[:, k] += np.bincount(cell, weights=np.where(on_edge, 0.5 * w, w), minlength=cells)
-            profile[:, k] += np.bincount(np.clip(cell - 1, 0, cells - 1), weights=np.where(on_edge, 0.5 * w, 0.0),
-                                         minlength=cells)
+    # in cell units the grid's edges are the integers 0..cells: a triangle's cell needs no search
+    start = np.clip((tri_lo - lo) * (cells / extent), 0.0, cells)
+    stop = np.clip((tri_hi - lo) * (cells / extent), 0.0, cells)
+    span = stop - start
+    flat = span <= 0
+    density = np.where(flat, 0.0, areas / np.where(flat, 1.0, span))
+
+    def ramp(at):
+        # at every edge e, sum over triangles starting before e of density * (e - start), per class
+        slot = (np.floor(at).astype(np.int64) + 1) * num_classes + classes
+        size = (cells + 2) * num_classes
+        slope = np.bincount(slot, weights=density, minlength=size).reshape(cells + 2, num_classes)
+        offset = np.bincount(slot, weights=density * at, minlength=size).reshape(cells + 2, num_classes)
+        edges = np.arange(cells + 1, dtype=np.float64)[:, None]
+        return edges * np.cumsum(slope, axis=0)[:cells + 1] - np.cumsum(offset, axis=0)[:cells + 1]
+
+    profile = np.maximum(np.diff(ramp(start) - ramp(stop), axis=0), 0.0)
+    if flat.any():
+        # across the axis: its position; one on an inner cell edge goes half to each side of it
+        where = start[flat]
+        cell = np.clip(np.floor(where).astype(np.int64), 0, cells - 1)
+        on_edge = (where == np.floor(where)) & (where > 0) & (where < cells)
+        w, k = areas[flat], classes[flat]
+        size = cells * num_classes
+        profile += np.bincount(cell * num_classes + k, weights=np.where(on_edge, 0.5 * w, w),
+                               minlength=size).reshape(cells, num_classes)
+        profile += np.bincount(np.clip(cell - 1, 0, cells - 1) * num_classes + k,
+                               weights=np.where(on_edge, 0.5 * w, 0.0), minlength=size).reshape(cells, num_classes)
     blur = np.array([0.25, 0.5, 0.25])
     profile = np.apply_along_axis(np.convolve, 0, profile, blur, "same")
     mismatch = np.abs(profile - profile[::-1]).sum() / max(2.0 * float(profile.sum()), 1e-300)

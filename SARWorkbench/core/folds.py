@@ -15,39 +15,37 @@ import numpy as np
 from . import tol
 
 
-def bent_triangles(points, faces, candidates, i, knots, extent, tri_range):
-    """Triangles the map of axis i bends: candidates with a knot strictly inside their range and
-    three distinct corner coordinates, thicker than ``tol.FOLD_HEIGHT`` of the extent.
+def crossing_triangles(tri_lo, tri_hi, knots):
+    """(k,) int64: the triangles with a knot strictly inside their range along the axis.
 
     Parameters
     ----------
-    points : (n, 3) float
-    faces : (m, 3) int
-    candidates : (m,) bool
-    i : int
+    tri_lo, tri_hi : (m,) float
+        Each triangle's lowest and highest corner along the axis.
     knots : (k,) float
         Sorted.
-    extent : float
-    tri_range : pair of (m,) float
-        Each triangle's lowest and highest corner along axis i.
+    """
+    if not len(knots):
+        return np.empty(0, np.int64)
+    return np.flatnonzero(np.searchsorted(knots, tri_hi, side="left") > np.searchsorted(knots, tri_lo, side="right"))
+
+
+def bent_triangles(points, faces, index, i, extent):
+    """The triangles among ``index`` (:func:`crossing_triangles`) that the map of axis i bends:
+    three distinct corner coordinates along the axis, thicker than ``tol.FOLD_HEIGHT`` of the
+    extent (a hairline sliver may fold).
 
     Returns
     -------
     (b,) int64
     """
-    if not len(knots) or not candidates.any():
-        return np.empty(0, np.int64)
-    lo, hi = tri_range[:2]
-    crossing = np.searchsorted(knots, hi, side="left") > np.searchsorted(knots, lo, side="right")
-    index = np.flatnonzero(crossing & candidates)
     corners = points[faces[index]]
     along = corners[:, :, i]
     distinct = (along[:, 0] != along[:, 1]) & (along[:, 1] != along[:, 2]) & (along[:, 0] != along[:, 2])
     e1, e2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
     double_area = np.linalg.norm(np.cross(e1, e2), axis=1)
     longest = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2).max(axis=1)
-    keep = distinct & (double_area >= tol.FOLD_HEIGHT * extent * longest)
-    return index[keep]
+    return index[distinct & (double_area >= tol.FOLD_HEIGHT * extent * longest)]
 
 
 def fold_deltas(points, faces, normals, index, i, share):

@@ -128,13 +128,32 @@ def referenced_vertices(mesh):
     return used
 
 
-def face_normals(vertices, faces):
+def corner_columns(vertices, faces):
+    """Each triangle's corner coordinates, axis by axis.
+
+    Returns
+    -------
+    list of 3 tuples of 3 (m,) float
+        ``columns[i][k]``: coordinate i of corner k of every triangle (contiguous, so the
+        normals and the ranges along each axis read them without striding).
+    """
+    faces = np.asarray(faces)
+    out = []
+    for i in range(3):
+        column = np.ascontiguousarray(vertices[:, i], dtype=np.float64)
+        out.append(tuple(column[faces[:, k]] for k in range(3)))
+    return out
+
+
+def face_normals(vertices, faces, columns=None):
     """Unit normals and areas of triangles.
 
     Parameters
     ----------
     vertices : (n, 3) float
     faces : (m, 3) int
+    columns : optional
+        :func:`corner_columns` of the same, when the caller has them.
 
     Returns
     -------
@@ -143,19 +162,19 @@ def face_normals(vertices, faces):
     areas : (m,) float
         Triangle areas in the square of the mesh's unit.
     """
+    (ax, bx, cx), (ay, by, cy), (az, bz, cz) = corner_columns(vertices, faces) if columns is None else columns
     # huge coordinates overflow to inf: those rows become zero like degenerate ones
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        v0 = vertices[faces[:, 0]]
-        e1 = vertices[faces[:, 1]] - v0
-        e2 = vertices[faces[:, 2]] - v0
-        # cross product by hand: np.cross is several times slower on (m, 3) arrays
-        normals = np.empty_like(e1)
-        normals[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-        normals[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-        normals[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        e1x, e1y, e1z = bx - ax, by - ay, bz - az
+        e2x, e2y, e2z = cx - ax, cy - ay, cz - az
+        normals = np.empty((len(ax), 3))
+        normals[:, 0] = e1y * e2z - e1z * e2y
+        normals[:, 1] = e1z * e2x - e1x * e2z
+        normals[:, 2] = e1x * e2y - e1y * e2x
         double_area = np.sqrt(np.einsum("ij,ij->i", normals, normals))
         normals /= double_area[:, None]
-    normals[~np.isfinite(normals).all(axis=1)] = 0.0
+    # a finite, non-zero length leaves a finite normal; every other row is degenerate
+    normals[~(np.isfinite(double_area) & (double_area > 0))] = 0.0
     return normals, 0.5 * double_area
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import tol
-from .components import connected_components, group_range, weld
+from .components import connected_components, group_range, unique_inverse, weld
 
 
 @dataclass(frozen=True)
@@ -76,7 +76,11 @@ def find_parts(points, faces, groups=None):
     face_part = number[face_component]
     count = int(real.sum())
     member = vertex_part >= 0
-    lo, hi = group_range(points[member], vertex_part[member]) if count else (np.empty((0, 3)),) * 2
+    if count == 1:  # one part (a big single mesh): no grouping needed
+        used = points[member]
+        lo, hi = used.min(axis=0, keepdims=True), used.max(axis=0, keepdims=True)
+    else:
+        lo, hi = group_range(points[member], vertex_part[member]) if count else (np.empty((0, 3)),) * 2
     return Parts(vertex_part, face_part, lo, hi, sizes[real].astype(np.int64))
 
 
@@ -101,9 +105,9 @@ def signed_volumes(parts, normals, areas, centroids, middle):
     -------
     (k,) float
     """
-    member = parts.face_part >= 0
-    flux = sum(normals[member, i] * (centroids[i][member] - middle[i]) for i in range(3))
-    volume = np.bincount(parts.face_part[member], weights=areas[member] * flux, minlength=parts.count) / 3.0
+    flux = sum(normals[:, i] * (centroids[i] - middle[i]) for i in range(3))
+    # dust (part -1) sums into a slot of its own, dropped
+    volume = np.bincount(parts.face_part + 1, weights=areas * flux, minlength=parts.count + 1)[1:] / 3.0
     box = np.prod(np.maximum(parts.hi - parts.lo, 0.0), axis=1)
     # an open or inconsistently wound part sums to a small fraction of its box: no orientation
     return np.where(np.abs(volume) >= tol.BOARD_CLOSED * box, volume, 0.0)
@@ -267,8 +271,7 @@ def board_ranges(parts, volumes, normals, areas, solid, centroid, across, i, ext
     cell = np.rint((x - x.min()) / step).astype(np.int64)  # < 2^21 cells across the extent
     # (part, side, cell) packed into one integer: a 1-d unique is several times faster than rows
     key = (part * 2 + (side > 0)) << 22 | cell
-    keys, plane_of = np.unique(key, return_inverse=True)
-    plane_of = plane_of.ravel()
+    keys, plane_of, _ = unique_inverse(key)
     planes = np.column_stack([keys >> 23, np.where((keys >> 22) & 1, 1, -1), keys & ((1 << 22) - 1)])
     count = len(planes)
     area = np.bincount(plane_of, weights=areas[index], minlength=count)

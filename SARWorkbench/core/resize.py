@@ -188,23 +188,36 @@ def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradien
     changed = np.flatnonzero(deltas)
     if len(changed) > 1:
         _refuse_folds(mesh, analysis, maps, changed)
-    if analysis.frame is None and mesh.uvs is None and len(changed) < 3:
-        moved = np.array(mesh.vertices)
-        for i in changed:  # a column each: cheaper than a full (n, 3) pass for one or two axes
-            moved[:, i] += anchored[:, i] * coefficients[i]
-        for i, (c, d) in second:
-            moved[:, i] += _column(analysis, anchors, i, d, mesh) * c
-        return mesh.replace(vertices=moved)
-    displacement = np.multiply(anchored, coefficients)
-    for i, (c, d) in second:
-        displacement[:, i] += _column(analysis, anchors, i, d, mesh) * c
     uvs = None
     if mesh.uvs is not None and uv != "off":
         uvs = correct_uvs(mesh, analysis, maps, mode=uv, uv_lambda=uv_lambda)
-    if analysis.frame is not None:
-        displacement = displacement @ analysis.frame
+    if analysis.frame is None:
+        if len(changed) < 3:
+            moved = np.array(mesh.vertices)
+            for i in changed:  # a column each: cheaper than a full (n, 3) pass for one or two axes
+                moved[:, i] += anchored[:, i] * coefficients[i]
+        else:
+            moved = _multiply_add(anchored, coefficients, mesh.vertices)
+        for i, (c, d) in second:
+            moved[:, i] += _column(analysis, anchors, i, d, mesh) * c
+        return mesh.replace(vertices=moved, uvs=uvs)
+    displacement = np.multiply(anchored, coefficients)
+    for i, (c, d) in second:
+        displacement[:, i] += _column(analysis, anchors, i, d, mesh) * c
+    displacement = displacement @ analysis.frame
     displacement += mesh.vertices
     return mesh.replace(vertices=displacement, uvs=uvs)
+
+
+def _multiply_add(a, c, b, rows=16384):
+    """a * c + b for (n, 3) arrays a, b and (3,) c, a block of rows at a time: the product stays
+    in the processor's cache until it is added, instead of a second pass over memory."""
+    out = np.empty_like(b, dtype=np.float64)
+    for start in range(0, len(b), rows):
+        block = out[start:start + rows]
+        np.multiply(a[start:start + rows], c, out=block)
+        block += b[start:start + rows]
+    return out
 
 
 def _column(analysis, anchors, i, direction, mesh):

@@ -112,6 +112,10 @@ DISTRIBUTION_STEPS = 40
 SYMMETRY_CELLS = 64
 SYMMETRY_MISMATCH = 0.11
 
+#: Symmetry is judged on at most about this many triangles (an even sample of a bigger mesh):
+#: it is a statistic of where the area lies, and the sample keeps it cheap.
+SYMMETRY_SAMPLE = 100_000
+
 #: Neighbouring runs whose stretch densities agree to this share join into one run.
 SAME_DENSITY = 1e-9
 

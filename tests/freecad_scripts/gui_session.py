@@ -345,6 +345,11 @@ try:
     seen_report = len(report_text())
     task_panel.set_spin_value(panel.spins["Width"], 100.0)  # as typed: the spin box emits its value
     settle(1.0)
+    # the status bar's line is posted after FreeCAD's own flash of the warning: on a busy
+    # machine that takes a while
+    waited = time.monotonic() + 10.0
+    while "Refused" not in Gui.getMainWindow().statusBar().currentMessage() and time.monotonic() < waited:
+        settle(0.1)
     window = grab_window(os.path.join(OUT, "freecad-task-panel-refusal.png"))
     new_report = report_text()[seen_report:]
     step("refusal", visible=panel.refusal.isVisible(), text=panel.refusal.text(),
