@@ -34,6 +34,40 @@ STATUS_BAR_DELAY_MS = 100
 _VIEW_PROPERTIES = ("ShowSlabs", "SlabColor", "SlabTransparency")
 
 
+#: The refusal line the status bar holds now: ``{"text": str, "until": monotonic s}``.
+_HELD_LINE = {}
+
+
+def _hold_status_line(bar, text):
+    """Show ``text`` in the status bar for ``STATUS_BAR_MS``, put back whenever FreeCAD's own
+    flash of the Report view's warning (a queued event, late on a busy machine) replaces it.
+    A newer refusal takes the place of the one held."""
+    import time
+
+    from PySide import QtCore
+
+    first = not _HELD_LINE
+    _HELD_LINE.update(text=text, until=time.monotonic() + STATUS_BAR_MS / 1000.0)
+
+    def show():
+        left = int((_HELD_LINE["until"] - time.monotonic()) * 1000)
+        if left > 0 and bar.currentMessage() != _HELD_LINE["text"]:
+            bar.showMessage(_HELD_LINE["text"], left)
+
+    def changed(message):
+        if not _HELD_LINE:
+            return
+        if time.monotonic() >= _HELD_LINE["until"]:
+            _HELD_LINE.clear()
+            bar.messageChanged.disconnect(changed)
+        elif message != _HELD_LINE["text"]:
+            QtCore.QTimer.singleShot(STATUS_BAR_DELAY_MS, show)
+
+    if first:
+        bar.messageChanged.connect(changed)
+    QtCore.QTimer.singleShot(STATUS_BAR_DELAY_MS, show)
+
+
 def add_slab_view_properties(vobj):
     from ..preferences import slab_color
     from ..translate import QT_TRANSLATE_NOOP
@@ -151,13 +185,7 @@ class ViewProviderResizable:
         if refused:
             window = Gui.getMainWindow()
             if window is not None:
-                from PySide import QtCore
-
-                # after FreeCAD's own flash of the Report view's warning, which arrives as a
-                # queued event and would replace it
-                text = f"{obj.Label}: {status}"
-                QtCore.QTimer.singleShot(STATUS_BAR_DELAY_MS,
-                                         lambda: window.statusBar().showMessage(text, STATUS_BAR_MS))
+                _hold_status_line(window.statusBar(), f"{obj.Label}: {status}")
         if refused != getattr(self, "_was_refused", False):
             self._was_refused = refused
             vobj = obj.ViewObject
