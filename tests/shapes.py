@@ -76,3 +76,58 @@ def stepped_bar():
     mesh = trimesh.Trimesh(rings, faces, process=False)
     trimesh.repair.fix_normals(mesh)
     return Mesh(mesh.vertices, mesh.faces)
+
+
+def pillow(size, centre, p=3.0, subdivisions=4):
+    """A soft cushion: the superellipsoid |x/a|^p + |y/b|^p + |z/c|^p = 1 (p = 2 an ellipsoid,
+    larger p boxier), no face of it flat."""
+    import trimesh
+
+    sphere = trimesh.creation.icosphere(subdivisions=subdivisions)
+    direction = np.asarray(sphere.vertices)
+    half = np.asarray(size, dtype=np.float64) / 2.0
+    radius = (np.abs(direction / half) ** p).sum(axis=1) ** (-1.0 / p)
+    return trimesh.Trimesh(direction * radius[:, None] + centre, sphere.faces, process=False)
+
+
+@functools.lru_cache(maxsize=None)
+def soft_sofa(width=2000.0, cushions=3):
+    """A sofa as soft furniture is modelled: a rounded base and two rounded arms (cadquery),
+    seat and back cushions that are soft all over, four turned feet; every piece a separate
+    component, the cushions side by side touching. mm, z up, x the width.
+
+    Returns
+    -------
+    mesh : Mesh
+    pieces : dict of str to (k,) int
+        Each piece's vertices ("base", "arm0", "arm1", "seat0".., "back0".., "foot0"..).
+    """
+    import cadquery as cq
+    import trimesh
+    from SARWorkbench.io.step import tessellate
+
+    def rounded(size, centre, radius):
+        solid = cq.Workplane().box(*size).edges().fillet(radius).translate(centre)
+        vertices, faces = tessellate(solid.val().wrapped, 0.1, 0.2)
+        return trimesh.Trimesh(vertices, faces, process=False)
+
+    arm, depth = 200.0, 900.0
+    inner = width - 2 * arm
+    pieces = {"base": rounded((inner, depth, 250), (0, 0, 225), 30)}
+    for k, side in enumerate((-1, 1)):
+        pieces[f"arm{k}"] = rounded((arm, depth, 650), (side * (inner + arm) / 2, 0, 425), 60)
+    step = inner / cushions
+    for k in range(cushions):
+        x = -inner / 2 + step * (k + 0.5)
+        pieces[f"seat{k}"] = pillow((step, depth - 150, 180), (x, 60, 440))
+        pieces[f"back{k}"] = pillow((step, 180, 450), (x, -depth / 2 + 110, 650))
+    for k, (sx, sy) in enumerate(((-1, -1), (-1, 1), (1, -1), (1, 1))):
+        foot = trimesh.creation.cylinder(radius=25, height=100, sections=24)
+        foot.apply_translation((sx * (width / 2 - 80), sy * (depth / 2 - 80), 50))
+        pieces[f"foot{k}"] = foot
+    whole = trimesh.util.concatenate(list(pieces.values()))
+    start, index = 0, {}
+    for name, piece in pieces.items():
+        index[name] = np.arange(start, start + len(piece.vertices))
+        start += len(piece.vertices)
+    return Mesh(whole.vertices, whole.faces), index
