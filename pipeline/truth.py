@@ -162,9 +162,24 @@ def ground_truth(family, targets, form=None, methods=METHODS, samples=tol.HAUSDO
         values = family.resolve({**form, **target})
         size = [values[name] for name in SIZE_NAMES]
         truth = tessellate(family.build(values))
-        row = {"target": dict(target), "size": size}
+        row = {"target": dict(target), "size": size, "stages": _stages(analysis, size)}
         for method in methods:
             resized = resize_with(method, base, size, analysis if method == "sar" else None)
             row[method] = hausdorff(resized, truth, samples)
         rows.append(row)
     return rows
+
+
+def _stages(analysis, size):
+    """Per axis, which part of the map a size uses: "keep", "grow", "shrink" or "deep" (a shrink
+    past the clean runs, into the second stage)."""
+    out = []
+    for axis, target in zip(analysis.axes, size):
+        delta = target - axis.extent
+        if abs(delta) <= 1e-9 * axis.extent:
+            out.append("keep")
+        elif delta > 0:
+            out.append("grow")
+        else:
+            out.append("deep" if axis.deep_from is not None and delta < axis.deep_from else "shrink")
+    return out

@@ -70,13 +70,13 @@ def engine_benchmarks():
     return [
         {"name": "resize, all three axes", "value": t_resize3 * 1e3, "unit": "ms",
          "baseline": "vertices * scale", "baseline_value": t_scale * 1e3,
-         "ratio": t_resize3 / t_scale, "target_ratio": 1.5, "mesh": label},
+         "ratio": t_resize3 / t_scale, "target_ratio": 1.0, "mesh": label},
         {"name": "resize, width only", "value": t_resize1 * 1e3, "unit": "ms",
          "baseline": "vertices * scale", "baseline_value": t_scale * 1e3,
-         "ratio": t_resize1 / t_scale, "target_ratio": 1.5, "mesh": label},
+         "ratio": t_resize1 / t_scale, "target_ratio": 1.0, "mesh": label},
         {"name": "analysis, all three axes", "value": t_analyze * 1e3, "unit": "ms",
          "baseline": "face normals with numpy", "baseline_value": t_normals * 1e3,
-         "ratio": t_analyze / t_normals, "target_ratio": 3.0, "mesh": label},
+         "ratio": t_analyze / t_normals, "target_ratio": 2.5, "mesh": label},
     ]
 
 

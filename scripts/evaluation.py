@@ -30,6 +30,8 @@ def sections(corpus):
          plot_ground_truth),
         ("coverage", "Coverage on real furniture", "scripts.corpus_coverage", corpus_args,
          plot_coverage),
+        ("looks_right", "Looks right: the furniture people resize, widened and narrowed",
+         "scripts.looks_right", corpus_args + ["--sheet", str(OUT / "looks_right_flagged.png")], None),
         ("texture", "Textures: UV Jacobian kept", "scripts.texture_figures", corpus_args, None),
         ("speed", "Speed", "scripts.bench", [], None),
     ]
@@ -125,7 +127,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpus" / "sh3d-cc0",
                         help="folder of furniture models with index.csv (default ../shared/corpus/sh3d-cc0)")
-    parser.add_argument("--only", nargs="*", help="section keys to run (ground_truth coverage texture speed)")
+    parser.add_argument("--only", nargs="*",
+                        help="section keys to run (ground_truth coverage looks_right texture speed)")
     args = parser.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
     corpus_there = (args.corpus / "index.csv").exists()
@@ -144,7 +147,7 @@ def main(argv=None):
             # sections not asked for this time come from their last run, dated there
             parts.append(saved.read_text(encoding="utf-8") if saved.exists() else f"\n## {title}\n\nNot run yet.")
             continue
-        if key == "coverage" and not corpus_there:
+        if key in ("coverage", "looks_right") and not corpus_there:
             parts.append(f"\n## {title}\n\nLeft out: no corpus at {args.corpus}.")
             continue
         started = time.time()

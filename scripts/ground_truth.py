@@ -1,7 +1,8 @@
 """The ground-truth table: each family's base build resized, against the family rebuilt.
 
-For every family, its default build is resized to seven targets (each size at its minimum and
-at its maximum, then all three at their maximum) by three methods: SAR with the product's
+For every family, its default build is resized to nine targets (each size at its minimum and
+at its maximum, then all three at their maximum, all three at their minimum, and the width at
+its maximum with the others at their minimum) by three methods: SAR with the product's
 defaults, the paper's rule (every slab stretches: ``short_run=0``, no fallbacks, no fold check)
 and naive scaling. Each result is compared with the family rebuilt at the target, by the
 symmetric Hausdorff distance after aligning the bounding boxes' minimum corners (DESIGN.md).
@@ -25,7 +26,9 @@ METHOD_TITLES = {"sar": "SAR (ours)", "paper": "paper's rule (short_run=0)", "na
 
 
 def targets(family):
-    """Each size at its minimum and maximum, then all three at their maximum."""
+    """Each size at its minimum and maximum, then several at once: all three at their maximum,
+    all three at their minimum (the deepest shrink the family allows), and the width at its
+    maximum with depth and height at their minimum (growing and shrinking together)."""
     from pipeline.params import SIZE_NAMES
 
     rows = []
@@ -33,6 +36,9 @@ def targets(family):
         p = family.parameter(name)
         rows += [{name: p.min}, {name: p.max}]
     rows.append({name: family.parameter(name).max for name in SIZE_NAMES})
+    rows.append({name: family.parameter(name).min for name in SIZE_NAMES})
+    width, *others = SIZE_NAMES
+    rows.append({width: family.parameter(width).max, **{name: family.parameter(name).min for name in others}})
     return rows
 
 
@@ -67,9 +73,12 @@ def markdown(data):
     for f in data["families"]:
         size = " x ".join(f"{v:g}" for v in f["base_size"])
         lines.append(f"| {f['family']} | {size} | " + " | ".join(f"{f['max_mm'][m]:.3f} mm" for m in METHODS) + " |")
+    deep = sum("deep" in t.get("stages", ()) for f in data["families"] for t in f["targets"])
     lines += ["", f"Largest symmetric Hausdorff distance to the rebuilt family over {len(data['families'][0]['targets'])} "
               f"targets per family (each size at its minimum and maximum, then all three at their "
-              f"maximum), {data['samples_per_mesh']:,} probes per surface; tessellation "
+              f"maximum, all three at their minimum, and the width at its maximum with the others at "
+              f"their minimum; {deep} targets shrink an axis into its second, deep stage), "
+              f"{data['samples_per_mesh']:,} probes per surface; tessellation "
               f"{data['linear_deflection_mm']} mm / {data['angular_deflection_rad']} rad."]
     return "\n".join(lines)
 

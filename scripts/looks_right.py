@@ -403,17 +403,18 @@ def markdown(summary, worse=None, baseline=None):
     return "\n".join(lines)
 
 
-def contact_sheet(rows, path, options=None, only_flagged=True, size=(360, 270)):
-    """Before / ours / naive pictures of every flagged resize, one row each, captioned."""
+def contact_sheet(rows, path, corpus, options=None, only_flagged=True, size=(360, 270)):
+    """Before / ours / naive pictures of the flagged resizes (or of all the rows), one row each,
+    captioned, in the catalogue frame the survey measured them in."""
     from SARWorkbench.core import ResizeError, analyze, resize
     from SARWorkbench.render import compose_png, render_png
 
-    rotations = {}
+    rotations = catalogue_rotations(corpus)
     images, labels = [], []
     chosen = [r for r in rows if "flags" in r and (r["flags"] or not only_flagged)]
     for row in chosen:
         path_in = Path(row["model"])
-        asset, mesh = load_catalogue_frame(path_in, rotations.get(row["model"]))
+        asset, mesh = load_catalogue_frame(path_in, rotations.get(str(path_in.relative_to(corpus))))
         an = analyze(mesh, groups=asset.part_masks(), **(options or {}))
         target = an.axes[0].extent * row["scale"]
         try:
@@ -449,6 +450,8 @@ def main(argv=None):
     parser.add_argument("--baseline", type=Path, default=ROOT / "scripts" / "data" / "looks_right_baseline.json",
                         help="rows of the previous engine to compare with")
     parser.add_argument("--sheet", type=Path, default=None, help="contact sheet of the flagged resizes (PNG)")
+    parser.add_argument("--gallery", type=Path, default=None,
+                        help="contact sheet of every sofa and bed, flagged or not (PNG)")
     args = parser.parse_args(argv)
     if not (args.corpus / "index.csv").exists():
         print(f"no corpus at {args.corpus} (index.csv missing); use --corpus DIR", file=sys.stderr)
@@ -465,8 +468,12 @@ def main(argv=None):
     args.json.write_text(json.dumps({"summary": summary, "worse": worse, "rows": rows}, indent=1))
     print(markdown(summary, worse, baseline))
     if args.sheet:
-        contact_sheet(rows, args.sheet)
-        print(f"\ncontact sheet of the flagged resizes: {args.sheet}")
+        made = contact_sheet(rows, args.sheet, args.corpus)
+        print(f"\ncontact sheet of the flagged resizes: {args.sheet}" if made else "\nnothing flagged: no contact sheet")
+    if args.gallery:
+        contact_sheet([r for r in rows if r.get("kind") in ("sofa", "bed")], args.gallery, args.corpus,
+                      only_flagged=False, size=(300, 225))
+        print(f"sofas and beds, before / ours / naive: {args.gallery}")
     return 0
 
 
