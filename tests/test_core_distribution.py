@@ -31,7 +31,8 @@ def test_solve_is_the_constrained_minimiser(seed, nu, amount, capped):
     assert c is not None
     assert np.dot(lengths, c) == pytest.approx(amount, rel=1e-12)
     assert np.all(c[~free] == 0) and np.all(c >= 0) and np.all(c <= caps * (1 + 1e-9))
-    # KKT of  min sum L c^2 + nu sum L r c:  c = clip(Lambda - nu r, 0, cap), one Lambda for all
+    # KKT of  min 1/2 sum L c^2 + nu sum L r c (docs/method.md's nu halved, as the code has it):
+    # c = clip(Lambda - nu r, 0, cap), one Lambda for all
     inside = free & (c > 1e-12) & (c < caps * (1 - 1e-9))
     if inside.any():
         lam = c[inside] + nu * rates[inside]
@@ -40,15 +41,15 @@ def test_solve_is_the_constrained_minimiser(seed, nu, amount, capped):
         zero = free & (c <= 1e-12)
         assert np.all(lam - nu * rates[zero] <= 1e-9 * max(1.0, abs(lam)))
     # no other feasible point does better (random feasible perturbations)
-    cost = np.dot(lengths, c * c) + nu * np.dot(lengths * rates, c)
+    cost = 0.5 * np.dot(lengths, c * c) + nu * np.dot(lengths * rates, c)
     rng = np.random.default_rng(seed + 1)
     for _ in range(20):
         d = rng.normal(size=len(c)) * free
-        d -= lengths * d * 0 + np.dot(lengths, d) / lengths[free].sum() * free  # keep sum L c
+        d -= np.dot(lengths, d) / lengths[free].sum() * free  # keeps sum L c
         other = c + 0.05 * d
         if np.any(other < 0) or np.any(other > caps):
             continue
-        assert np.dot(lengths, other * other) + nu * np.dot(lengths * rates, other) >= cost - 1e-9
+        assert 0.5 * np.dot(lengths, other * other) + nu * np.dot(lengths * rates, other) >= cost - 1e-9
 
 
 def test_distribute_meets_its_budget_by_leaning_on_the_flat_bins():
