@@ -9,10 +9,14 @@ strict mode.
 
 import ctypes
 import tempfile
+import zipfile
+import zlib
+from io import BytesIO
 from pathlib import Path
 
 import numpy as np
 
+from . import limits
 from .topology import clean_faces, welded
 
 #: The 3MF unit attribute for each short unit name.
@@ -139,3 +143,76 @@ def read_strict(data):
                         "faces": faces.reshape(-1, 3), "color": color,
                         "is_manifold_and_oriented": bool(mesh.IsManifoldAndOriented())})
     return {"unit": units.get(model.GetUnit()), "objects": objects, "warnings": warnings}
+
+
+def member_bound(file_size):
+    """The most bytes one 3MF member (and all that are read, together) may unpack to.
+
+    Parameters
+    ----------
+    file_size : int
+        The 3MF file's size in bytes.
+    """
+    return min(limits.MAX_ZIP_MEMBER_BYTES, max(limits.ZIP_RATIO * file_size, limits.MIN_ZIP_BOUND_BYTES))
+
+
+def _needed(name):
+    # what a 3MF reader needs for geometry: the package relationships (which part is the model)
+    # and the model parts; thumbnails, textures and print tickets are not read
+    lower = name.lower().replace("\\", "/")
+    return lower == "_rels/.rels" or lower.endswith(".model")
+
+
+def bounded_archive(path):
+    """A 3MF file's model parts, unpacked within bounds, as a small zip for a reader.
+
+    Only ``_rels/.rels`` and the ``*.model`` parts are unpacked; each, and all of them together,
+    must stay under :func:`member_bound` both as the archive declares it and as it unpacks.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    bytes
+        A zip (stored, not compressed) holding only those members.
+
+    Raises
+    ------
+    FileError
+        Not a zip archive, an encrypted or broken one, or a member beyond the bound.
+    """
+    from .meshfile import FileError
+
+    path = Path(path)
+    size = path.stat().st_size
+    bound = member_bound(size)
+
+    def refuse(member, amount):
+        return FileError(f"refusing to unpack {path.name}: its part {member} would take "
+                         f"{amount / 2**20:.0f} MiB, and at most {bound / 2**20:.0f} MiB are read from "
+                         f"a {size / 2**20:.1f} MiB file (a zip bomb, or not a model)")
+
+    out = BytesIO()
+    total = 0
+    try:
+        with zipfile.ZipFile(path) as archive, zipfile.ZipFile(out, "w", zipfile.ZIP_STORED) as packed:
+            for info in archive.infolist():
+                if info.is_dir() or not _needed(info.filename):
+                    continue
+                if info.file_size > bound or total + info.file_size > bound:
+                    raise refuse(info.filename, max(info.file_size, total + info.file_size))
+                with archive.open(info) as stream:
+                    data = stream.read(bound - total + 1)
+                if total + len(data) > bound:
+                    raise refuse(info.filename, total + len(data))
+                total += len(data)
+                packed.writestr(info.filename, data)
+    except FileError:
+        raise
+    except (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, zlib.error) as error:
+        raise FileError(f"cannot read {path.name} as 3MF: not a readable zip archive ({error})") from None
+    except (RuntimeError, NotImplementedError) as error:  # encrypted, or a compression zipfile lacks
+        raise FileError(f"cannot read {path.name} as 3MF: {error}") from None
+    return out.getvalue()
