@@ -100,7 +100,7 @@ def _material_of(asset, group):
     return str(name), _main_color(visual)
 
 
-def write_parts(parts, folder, fmt="stl", stem=""):
+def write_parts(parts, folder, fmt="stl", stem="", protect=None):
     """Write each mesh part as its own file and the cut list beside them, all or nothing.
 
     Parameters
@@ -111,6 +111,9 @@ def write_parts(parts, folder, fmt="stl", stem=""):
     fmt : "stl" or "3mf"
     stem : str
         Prefix of the part files' names.
+    protect : iterable of Path, optional
+        Files no part file may overwrite (the input and the files it uses): refused before
+        anything is written.
 
     Returns
     -------
@@ -118,8 +121,10 @@ def write_parts(parts, folder, fmt="stl", stem=""):
     """
     folder = Path(folder)
     files, rows = part_files(parts, fmt, stem)
+    targets = {folder / name: data for name, data in files.items()}
+    io.atomic.refuse_protected(targets, protect)
     folder.mkdir(parents=True, exist_ok=True)
-    io.atomic_write_all({folder / name: data for name, data in files.items()})
+    io.atomic_write_all(targets, protect)
     return rows
 
 
@@ -153,7 +158,7 @@ def part_files(parts, fmt="stl", stem=""):
     return files, rows
 
 
-def write_solid_parts(solids, folder, stem=""):
+def write_solid_parts(solids, folder, stem="", protect=None):
     """Write each solid as its own STEP file and the cut list beside them, all or nothing.
 
     Parameters
@@ -162,6 +167,8 @@ def write_solid_parts(solids, folder, stem=""):
         In mm, Z up.
     folder : str or Path
     stem : str
+    protect : iterable of Path, optional
+        As in :func:`write_parts`.
 
     Returns
     -------
@@ -178,14 +185,15 @@ def write_solid_parts(solids, folder, stem=""):
         record = cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume_mm3(shape))
         record.file = file_name
         records.append(record)
-    return _finish(folder, files, records)
+    return _finish(folder, files, records, protect)
 
 
-def _finish(folder, files, records):
+def _finish(folder, files, records, protect=None):
     rows = cutlist.group_parts(records)
     files[folder / CUTLIST_NAME] = cutlist.cutlist_csv(rows).encode()
+    io.atomic.refuse_protected(files, protect)
     folder.mkdir(parents=True, exist_ok=True)
-    io.atomic_write_all(files)
+    io.atomic_write_all(files, protect)
     return rows
 
 
@@ -211,7 +219,7 @@ def step_solids(path, names=None):
     return read_step_solids(path, names)
 
 
-def part_sheet_png(parts, rows, path=None, size=(440, 300), columns=3):
+def part_sheet_png(parts, rows, path=None, size=(440, 300), columns=3, protect=None):
     """A part sheet: one picture per distinct part with its quantity and dimensions under it.
 
     Parameters
@@ -239,5 +247,5 @@ def part_sheet_png(parts, rows, path=None, size=(440, 300), columns=3):
         labels.append(f"{row.quantity} x {row.name}: {length:.1f} x {width:.1f} x {thickness:.1f}")
     data = compose_png(pictures, labels=labels, columns=columns, font_px=18)
     if path is not None:
-        io.atomic_write(path, data)
+        io.atomic_write(path, data, protect)
     return data

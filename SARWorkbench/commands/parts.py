@@ -1,6 +1,7 @@
 """`sar parts`: each part of a (resized) model as its own file, and its cut list."""
 
 import argparse
+import functools
 import tempfile
 from pathlib import Path
 
@@ -69,8 +70,10 @@ def run_parts(args):
     resizing = any(v is not None for v in typed)
     warnings = []
     with progress(f"reading {source.name}") as status:
+        protect = io.referenced.input_files(source)
         if is_step and fmt == "step":
-            rows = _step_parts(args, source, typed, up, folder, status, write_solid_parts)
+            rows = _step_parts(args, source, typed, up, folder, status,
+                               functools.partial(write_solid_parts, protect=protect))
         else:
             asset = io.load(source)
             warnings += asset.warnings
@@ -91,12 +94,12 @@ def run_parts(args):
                 from ..io.step import read_step_solids
                 names = [(n, m) for n, m, _ in read_step_solids(source)]
             pieces = mesh_parts(asset, mesh, unit=file_unit, up=up, names=names)
-            rows = write_parts(pieces, folder, fmt)
+            rows = write_parts(pieces, folder, fmt, protect=asset.sources | protect)
             if args.sheet:
                 from ..parts import part_sheet_png
 
                 status("drawing the part sheet")
-                part_sheet_png(pieces, rows, folder / "sheet.png")
+                part_sheet_png(pieces, rows, folder / "sheet.png", protect=asset.sources | protect)
     if args.json:
         print_json({"input": str(source), "output": str(folder), "format": fmt, "unit": "mm",
                     "cutlist": str(folder / "cutlist.csv"), "warnings": warnings,

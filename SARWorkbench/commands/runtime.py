@@ -45,7 +45,7 @@ def run_export_runtime(args):
         an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
         status(f"writing {output.name}")
         data, layout = export_runtime(asset, an, up=file_up(args, args.input), uv=args.uv)
-        io.atomic_write(output, data)
+        io.atomic_write(output, data, protect=asset.sources)
     from ..runtime import read_glb
     recipe = read_glb(data)[0]["scenes"][0]["extras"]["sar"]
     names = size_names(file_up(args, args.input))

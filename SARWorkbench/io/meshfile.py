@@ -10,7 +10,7 @@ import contextlib
 import logging
 import os
 import re
-import tempfile
+import stat
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from ..core import Mesh, ResizeError
-from . import objfile, threemf, topology, units
+from . import objfile, referenced, threemf, topology, units
+from .atomic import atomic_write, atomic_write_all  # noqa: F401  (part of this module's API)
 
 log = logging.getLogger(__name__)
 
@@ -71,9 +72,13 @@ class Asset:
         a 3MF, "meters" for glTF by its specification), None when it states none (OBJ, STL,
         PLY, OFF); :func:`SARWorkbench.io.units.resolve_unit` applies the rule for those.
     warnings : list of str
-        What went wrong without stopping the load (e.g. a texture image that is missing).
+        What went wrong without stopping the load (e.g. a texture image that is missing, or one
+        that is skipped because it lies outside the model's folder).
     kind : str or None
         The file's format (its extension, lower case).
+    sources : set of Path
+        The input and every file it refers to that exists (resolved): what an output must never
+        overwrite.
     """
 
     path: Path
@@ -83,6 +88,11 @@ class Asset:
     unit: str = None
     warnings: list = field(default_factory=list)
     kind: str = None
+    sources: set = field(default_factory=set)
+
+    def __post_init__(self):
+        if not self.sources and self.path is not None:
+            self.sources = {Path(self.path).resolve()}
 
     @property
     def num_parts(self):
@@ -128,6 +138,8 @@ def load(path):
         raise FileError(f"no such file: {path}")
     if path.is_dir():
         raise FileError(f"{path} is a folder, not a file")
+    if not stat.S_ISREG(path.stat().st_mode):
+        raise FileError(f"{path} is not a regular file (a pipe or a device): nothing is read from it")
     if path.stat().st_size == 0:
         raise FileError(f"{path} is empty")
     if kind in STEP_FORMATS:
@@ -139,14 +151,31 @@ def load(path):
 def _load_trimesh(path, kind):
     import trimesh
 
-    problems = _missing_textures(path) if kind == "obj" else []
+    folder = referenced.InputFolder(path)
+    problems = []
+    source = str(path)
+    if kind == "obj":
+        data = path.read_bytes()
+        _refuse_zero_indices(data, path)
+        problems = referenced.obj_references(folder, data)
+        del data
+    elif kind == "3mf":
+        from io import BytesIO
+
+        source = BytesIO(threemf.bounded_archive(path))  # only the model parts, within bounds
+    warned = set(folder.problems)
     try:
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
-            scene = trimesh.load_scene(str(path), file_type=kind, process=False)
+            scene = trimesh.load_scene(source, file_type=kind, process=False,
+                                       resolver=referenced.trimesh_resolver(folder))
+    except MemoryError:
+        raise
     except Exception as error:  # trimesh raises anything from KeyError to struct.error
-        reason = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
-        raise FileError(f"cannot read {path.name} as {kind.upper()}: {reason}") from None
+        raise FileError(f"cannot read {path.name} as {kind.upper()}: {reader_reason(error, kind)}") from None
+    for name, problem in folder.problems.items():
+        if name not in warned:  # what the reader asked for and was refused (a glTF's buffers...)
+            problems.append(f"file {name} named in {path.name} is skipped: {problem}")
     parts, vertices, faces, uvs = [], [], [], []
     v_count = f_count = 0
     for node in scene.graph.nodes_geometry:
@@ -176,27 +205,39 @@ def _load_trimesh(path, kind):
     except ResizeError as error:
         raise FileError(f"{path.name}: {error}") from None
     unit = scene.units or ({"3mf": "millimeter", "glb": "meters", "gltf": "meters"}.get(kind))
-    return Asset(path, mesh, scene, parts, unit, problems, kind)
+    return Asset(path, mesh, scene, parts, unit, problems, kind, folder.files())
 
 
-def _missing_textures(path):
-    """Texture images an OBJ's MTL files name that do not exist, as warnings."""
-    problems = []
-    try:
-        text = path.read_text(errors="replace")
-    except OSError:
-        return problems
-    for mtl_name in re.findall(r"^\s*mtllib\s+(.+?)\s*$", text, flags=re.M):
-        mtl = path.parent / mtl_name
-        if not mtl.exists():
-            problems.append(f"material file {mtl_name} is missing: parts load without materials")
-            continue
-        for image in re.findall(r"^\s*map_\w+\s+(?:-\S+\s+\S+\s+)*(.+?)\s*$",
-                                mtl.read_text(errors="replace"), flags=re.M):
-            if not (mtl.parent / image).exists():
-                problems.append(f"texture {image} named in {mtl_name} is missing: "
-                                "geometry and UVs are still resized")
-    return problems
+#: An OBJ face (or line) corner whose vertex, texture or normal index is 0: OBJ counts from 1
+#: (negative counts back from the end), so 0 names no vertex. trimesh would read it as -1, the
+#: last vertex, and the model would silently change.
+_ZERO_INDEX = re.compile(rb"^[ \t]*[fl][ \t]+(?:[^\n]*?[ \t/])?[+-]?0+(?=[ \t/\r]|$)", re.M)
+
+
+def _refuse_zero_indices(data, path):
+    match = _ZERO_INDEX.search(data)
+    if match is not None:
+        line = data.count(b"\n", 0, match.start()) + 1
+        raise FileError(f"cannot read {path.name} as OBJ: line {line} uses index 0 "
+                        "(OBJ indices start at 1)")
+
+
+def reader_reason(error, kind):
+    """One line for a person from what a reader raised: never a bare exception name, a bare file
+    name, or advice meant for a programmer."""
+    text = " ".join(str(error).split())
+    if isinstance(error, referenced.ReferencedFileError):
+        return text
+    if isinstance(error, RecursionError):
+        return "its structure is nested too deeply to be a model"
+    if isinstance(error, (KeyError, FileNotFoundError)) and text:
+        name = text.strip("'\"")
+        return f"it names {name}, which it does not hold or which cannot be found"
+    if "FilePathResolver" in text or "escapes resolver root" in text:
+        return "it names a file outside its own folder"
+    if not text or isinstance(error, AssertionError) or text.lower() in ("none", type(error).__name__.lower()):
+        return f"it is not a valid {kind.upper()} file (its data contradicts itself)"
+    return text
 
 
 def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
@@ -224,14 +265,17 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
     """
     path = Path(path)
     kind = file_format(path, WRITE_FORMATS, "write")
-    check_output(path, None if overwrite_input else asset.path)
+    if overwrite_input:
+        check_output(path)
+    else:
+        check_output(path, asset.path, sources=asset.sources)
     if mesh.num_vertices != asset.mesh.num_vertices:
         raise FileError("the mesh does not match the file it came from (vertex count differs)")
     unit = unit or units.resolve_unit(asset.unit)[0]
     up = units.up_of(asset.kind, up)
     matrix, out_unit, out_up = units.output_frame(kind, unit, up)
     scene = scene_with(asset, mesh, convert=matrix)
-    _write_scene(scene, path, kind, out_unit)
+    _write_scene(scene, path, kind, out_unit, protect=None if overwrite_input else asset.sources)
     return {"unit": out_unit, "up": out_up, "matrix": matrix}
 
 
@@ -357,7 +401,7 @@ def write_mesh(mesh, path, unit="mm", up="z", name=None, color=None):
     return {"unit": out_unit, "up": out_up, "matrix": matrix}
 
 
-def check_output(path, source=None):
+def check_output(path, source=None, sources=None):
     """Refuse an output path before anything is written.
 
     Parameters
@@ -365,17 +409,24 @@ def check_output(path, source=None):
     path : str or Path
         Where the output goes.
     source : str or Path, optional
-        The input: writing over it is refused (through symlinks too).
+        The input: writing over it, or over any file it uses (an OBJ's MTL and textures, a
+        glTF's buffers), is refused, through links too; for an OBJ output its MTL as well.
+    sources : iterable of Path, optional
+        The files the input uses, when known already (:attr:`Asset.sources`); else they are
+        looked up (:func:`.referenced.input_files`).
 
     Raises
     ------
     FileError
-        The path is the input, a folder, or in a folder that does not exist or is not writable.
+        The path is the input or one of its files, a folder, or in a folder that does not exist
+        or is not writable.
     """
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     if source is not None and path.exists() and path.resolve() == Path(source).resolve():
         raise FileError(f"refusing to overwrite the input {path.name}: choose another output")
+    if source is not None:
+        check_sidecars(path, referenced.input_files(source) if sources is None else sources)
     if path.is_dir():
         raise FileError(f"cannot write {path}: it is a folder")
     if not folder.is_dir():
@@ -384,8 +435,32 @@ def check_output(path, source=None):
         raise FileError(f"cannot write {path}: folder {folder} is not writable")
 
 
-def _write_scene(scene, path, kind, unit="mm"):
-    """Export and rename into place; OBJ also writes its MTL and texture images beside it."""
+def sidecars(path):
+    """The files written beside an output whose names are known before writing (an OBJ's MTL)."""
+    path = Path(path)
+    return [path.with_suffix(".mtl")] if path.suffix.lower() == ".obj" else []
+
+
+def check_sidecars(path, sources):
+    """Refuse an output that, or whose MTL, would overwrite a file the input reads.
+
+    Parameters
+    ----------
+    path : str or Path
+    sources : iterable of Path
+        The input and the files it refers to (:attr:`Asset.sources`,
+        :func:`.referenced.input_files`).
+    """
+    from .atomic import refuse_protected
+
+    refuse_protected([Path(path), *sidecars(path)], sources)
+
+
+def _write_scene(scene, path, kind, unit="mm", protect=None):
+    """Export and rename into place; OBJ also writes its MTL and texture images beside it.
+
+    Nothing is written when any of the files would overwrite one of ``protect``.
+    """
     extras = {}
     try:
         with _texture_bytes_kept():
@@ -402,13 +477,13 @@ def _write_scene(scene, path, kind, unit="mm"):
                 data = _as_bytes(_shared(scene.to_mesh(), kind).export(file_type=kind))
             else:
                 data = _glb_with_generator(_as_bytes(scene.export(file_type=kind)))
-    except FileError:
-        raise
+    except (FileError, MemoryError):
+        raise  # out of memory is the machine's limit, not bad input
     except Exception as error:
         raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
     files = {path.parent / name: _as_bytes(blob) for name, blob in extras.items()}
     files[path] = data  # textures and MTL first, the main file last
-    atomic_write_all(files)
+    atomic_write_all(files, protect)
 
 
 def _generator():
@@ -504,60 +579,5 @@ def _own_texture_names(extras, mtl_name, stem):
     return out
 
 
-def _read_umask():
-    # reading the umask means setting it; do it once, at import, before any threads write
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-_UMASK = _read_umask()
-
-
 def _as_bytes(data):
     return data.encode() if isinstance(data, str) else bytes(data)
-
-
-def atomic_write_all(files):
-    """Write several files so that a failure leaves none of them half-written or new.
-
-    Every file goes to a temporary name first; only when all are written are they renamed into
-    place, in the order given (put the main file last). They get the usual permissions (0666
-    less the umask), not mkstemp's private 0600.
-
-    Parameters
-    ----------
-    files : dict of Path to bytes
-
-    Raises
-    ------
-    FileError
-        When a folder cannot take a file; nothing is left behind then.
-    """
-    files = {Path(p): d for p, d in files.items()}
-    temps = []
-    try:
-        for path, data in files.items():
-            handle, temp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-            temps.append((temp, path))
-            with os.fdopen(handle, "wb") as stream:
-                stream.write(data)
-            os.chmod(temp, 0o666 & ~_UMASK)
-        for temp, path in temps:
-            os.replace(temp, path)
-    except OSError as error:
-        failed = next((p for t, p in temps if os.path.exists(t)), next(iter(files), ""))
-        raise FileError(f"cannot write {failed}: {error.strerror or error}") from None
-    finally:
-        for temp, _ in temps:
-            with contextlib.suppress(OSError):  # gone already, or a folder that refuses both
-                os.unlink(temp)
-
-
-def atomic_write(path, data):
-    """Write bytes to a temporary file in the same folder, then rename it over path.
-
-    The file gets the usual permissions (0666 less the umask), not mkstemp's private 0600.
-    Raises FileError when the folder cannot take it.
-    """
-    atomic_write_all({Path(path): data})
