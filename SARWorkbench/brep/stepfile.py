@@ -3,9 +3,12 @@
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
 from ..core import AXES, ResizeError
 from ..core.resize import axis_maps
 from ..io import FileError, atomic_write, check_output
+from ..io.step import check_step_header
 from .analysis import (ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM, Part, analyze_shape,
                        exact_bounds, to_frame)
 from .resize import resize_shape
@@ -20,10 +23,16 @@ def read_step(path):
         raise FileError(f"no such file: {path}")
     if path.suffix.lower() not in STEP_SUFFIXES:
         raise FileError(f"{path.name} is not a STEP file (.step or .stp)")
+    check_step_header(path)
     try:
         shape = Part.read(str(path))
-    except Part.OCCError as error:
-        raise FileError(f"cannot read {path.name} as STEP: {error}") from None
+    except MemoryError:
+        raise
+    except Exception as error:  # Part.OCCError, or FreeCAD's base exception for what OCC refuses
+        reason = " ".join(str(error).split()) or type(error).__name__
+        if reason in ("FreeCAD exception", "Unknown C++ exception", type(error).__name__):
+            reason = "OCC cannot read it (not a valid STEP file)"
+        raise FileError(f"cannot read {path.name} as STEP: {reason}") from None
     if shape.isNull() or not shape.Solids:
         raise ResizeError(f"{path.name} holds no solid (exact resizing needs closed solids)")
     return shape
@@ -61,6 +70,48 @@ def step_bytes(shape, name):
         if not temp.is_file():
             raise RuntimeError(f"OCC wrote no STEP file for {name}")
         return temp.read_bytes()
+
+
+def check_exact_sizes(analysis, size, anchor="min"):
+    """Refuse sizes an exact solid cannot take, before any cutting.
+
+    Beyond the engine's limits (:func:`SARWorkbench.core.resize.axis_maps`): every run must keep
+    at least :data:`.tol.MIN_PRISM_MM` (a shorter prism is a sliver whose faces OCC merges), and
+    no coordinate may pass :data:`.tol.MAX_COORDINATE_MM`.
+
+    Raises
+    ------
+    ResizeError
+        With ``axis``, ``target`` and ``minimum`` or ``maximum`` (exit code 3).
+    """
+    from . import tol
+
+    maps = axis_maps(analysis, size, anchor)
+    for i, axis_map in enumerate(maps):
+        if axis_map.is_identity:
+            continue
+        target = float(size[i])
+        axis = axis_map.axis
+        ends = np.abs([axis_map(axis.lo), axis_map(axis.hi)])
+        if not np.all(ends <= tol.MAX_COORDINATE_MM):
+            most = tol.MAX_COORDINATE_MM - max(abs(axis.lo), abs(axis.hi)) + 0.0
+            raise ResizeError(f"cannot make {AXES[i]} {target:.6g}: it must stay below {most:.6g} "
+                              f"(an exact solid's coordinates stay within {tol.MAX_COORDINATE_MM:.0e} mm)",
+                              axis=i, maximum=most, target=target)
+        if _shortest_run(axis_map) < tol.MIN_PRISM_MM:
+            low, high = axis.min_extent, axis.extent  # the shortest run grows with the target
+            for _ in range(80):
+                middle = 0.5 * (low + high)
+                trial = type(axis_map)(axis, middle - axis.extent, axis_map.anchor)
+                low, high = (middle, high) if _shortest_run(trial) < tol.MIN_PRISM_MM else (low, middle)
+            raise ResizeError(f"cannot make {AXES[i]} {target:.6g}: it must stay above {high:.6g} "
+                              f"(each run keeps at least {tol.MIN_PRISM_MM:g} mm in an exact solid)",
+                              axis=i, minimum=high, target=target)
+
+
+def _shortest_run(axis_map):
+    lengths = [axis_map.slab_length(s) for s in axis_map.axis.slabs if s.active]
+    return min(lengths) if lengths else np.inf
 
 
 def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_run=0.2,
@@ -105,6 +156,7 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
     shape = read_step(in_path)
     shape_analysis = analyze_shape(shape, epsilon, short_run, linear_deflection=linear_deflection,
                                    angular_deflection_deg=angular_deflection_deg, frame=frame)
+    check_exact_sizes(shape_analysis.analysis, size, anchor)
     result = resize_shape(shape, shape_analysis, size, anchor)
     write_step(result, out_path, source=in_path)
     analysis = shape_analysis.analysis

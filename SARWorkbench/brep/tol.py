@@ -41,3 +41,13 @@ SEAM_MM = 1e-6
 #: B-spline boxes by up to ~1e-4 of their size, so both terms leave room for that and no more.
 BOUNDS_NEAR_MM = 1e-5
 BOUNDS_NEAR = 1e-3
+
+#: The shortest a run (a rebuilt prism) may become: ten times PLANE_MM, below which its two cut
+#: faces would count as one plane and the solid as flat. Sizes that leave a run shorter are
+#: refused (exit code 3), never written as a sliver OCC calls valid.
+MIN_PRISM_MM = 1e-5
+
+#: The largest coordinate of an exact result. Doubles near 1e7 mm are 2e-9 mm apart, fifty
+#: times finer than OCC's confusion tolerance (1e-7 mm); much further out OCC's tolerances no
+#: longer hold, and STEP readers treat 1e100 as infinite. 10 km is beyond any furniture.
+MAX_COORDINATE_MM = 1e7

@@ -3,17 +3,70 @@
 Exact STEP output (resizing the B-rep itself) is :mod:`SARWorkbench.brep`.
 """
 
+import contextlib
+import os
+import sys
 from pathlib import Path
 
 import numpy as np
 
 from ..core import Mesh, ResizeError
+from . import limits
 from .topology import clean_faces, welded
 
 #: Default tessellation: chord deviation in mm and angle in radians. Fine enough that a 10 mm
 #: fillet gets a dozen facets, coarse enough that a sofa stays under a million triangles.
 LINEAR_DEFLECTION_MM = 0.1
 ANGULAR_DEFLECTION_RAD = 0.2
+
+
+@contextlib.contextmanager
+def _native_output_silenced():
+    """OCC's STEP reader prints its failures to the process' standard output (file descriptor 1),
+    where a command's result goes; send them nowhere while it reads."""
+    sys.stdout.flush()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no standard output at all
+        yield
+        return
+    try:
+        with open(os.devnull, "wb") as sink:
+            os.dup2(sink.fileno(), 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _read_step_file(reader, path):
+    with _native_output_silenced():
+        return reader.ReadFile(str(path))
+
+
+def check_step_header(path):
+    """Refuse a file that is not STEP at all before a STEP reader parses a byte of it.
+
+    A STEP file (ISO 10303-21) starts with ``ISO-10303-21;`` (after an optional byte-order mark
+    and white space) and a ``HEADER;`` section; OCC would otherwise read a large junk file to its
+    end, slowly and with gigabytes of memory, before it fails.
+
+    Raises
+    ------
+    FileError
+    """
+    from .meshfile import FileError
+
+    path = Path(path)
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(limits.STEP_HEADER_BYTES)
+    except OSError as error:
+        raise FileError(f"cannot read {path.name}: {error.strerror or error}") from None
+    start = head.lstrip(b"\xef\xbb\xbf").lstrip()
+    if not start.upper().startswith(limits.STEP_MAGIC) or b"HEADER" not in start.upper():
+        raise FileError(f"cannot read {path.name} as STEP: it does not start with the "
+                        "ISO-10303-21 header a STEP file has")
 
 
 def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=ANGULAR_DEFLECTION_RAD):
@@ -31,8 +84,9 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
         from OCP.STEPControl import STEPControl_Reader
     except ImportError:
         raise FileError("reading STEP needs cadquery (OCP); run `make setup`") from None
+    check_step_header(path)
     reader = STEPControl_Reader()
-    if reader.ReadFile(str(path)) != IFSelect_RetDone:
+    if _read_step_file(reader, path) != IFSelect_RetDone:
         raise FileError(f"cannot read {path.name} as STEP: not a valid STEP file")
     reader.TransferRoots()
     shape = reader.OneShape()
@@ -146,8 +200,9 @@ def read_step_solids(path, names=None):
 
     from .meshfile import FileError
 
+    check_step_header(path)
     reader = STEPControl_Reader()
-    if reader.ReadFile(str(path)) != IFSelect_RetDone:
+    if _read_step_file(reader, path) != IFSelect_RetDone:
         raise FileError(f"cannot read {Path(path).name} as STEP: not a valid STEP file")
     reader.TransferRoots()
     shape = reader.OneShape()
