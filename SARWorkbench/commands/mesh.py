@@ -2,15 +2,13 @@
 
 import argparse
 import math
-
-import numpy as np
 from pathlib import Path
 
 import numpy as np
 
 from .. import io
 from ..core import AXES, analyze, distortion_report, resize
-from ..io import units
+from ..io import representable, units
 from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up,
                      print_warnings, progress, size_names, size_words)
 
@@ -189,6 +187,9 @@ def run_resize(args):
         status("resizing")
         with size_words(up, size_unit, 1.0 / factor):
             out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv)
+        representable.refuse_unrepresentable(
+            an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, file_unit, up)[0],
+            names=[f"the {name}" for name in size_names(up)], unit=size_unit, per_file_unit=1.0 / factor)
         status(f"writing {Path(args.output).name}")
         written = io.save(asset, out, args.output, unit=file_unit, up=up)
         report = distortion_report(asset.mesh, out)
