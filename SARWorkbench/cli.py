@@ -5,6 +5,7 @@ Errors are one line on stderr, never a traceback.
 """
 
 import argparse
+import contextlib
 import importlib
 import json
 import sys
@@ -46,6 +47,11 @@ class UsageError(Exception):
     """Bad arguments found after parsing (exit 2)."""
 
 
+class CommandFailed(Exception):
+    """A fault outside the program (a cluster that went away): exit 1, its one line as it is,
+    not reported as a bug."""
+
+
 class ArgumentParser(argparse.ArgumentParser):
     """argparse with errors on one line (exit 2), pointing at the help instead of repeating it."""
 
@@ -80,19 +86,71 @@ def main(argv=None):
         parser.print_help(sys.stderr)
         return EXIT_BAD_INPUT
     try:
-        return int(args.run(args) or EXIT_OK)
+        with quiet_run():
+            return int(args.run(args) or EXIT_OK)
     except UsageError as error:
         return fail(f"sar {args.command}: {error}", EXIT_BAD_INPUT)
+    except CommandFailed as error:
+        return fail(f"sar {args.command}: {error}", EXIT_FAULT)
     except ResizeError as error:
         return fail(f"sar {args.command}: {error}",
                     EXIT_UNREACHABLE if error.unreachable else EXIT_BAD_INPUT)
+    except Terminated:
+        return fail("sar: terminated", EXIT_FAULT)
     except KeyboardInterrupt:
         return fail("sar: interrupted", EXIT_FAULT)
+    except MemoryError as error:  # before Exception: the machine's limit, not the input's fault
+        return fail(f"sar {args.command}: {out_of_memory(error)}", EXIT_FAULT)
     except BrokenPipeError:
         return EXIT_OK
     except Exception as error:  # the last line of defence: one line, never a traceback
         return fail(f"sar {args.command}: internal error: {type(error).__name__}: {error} "
                     "(please report it with the input file)", EXIT_FAULT)
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived: unwind (temporary files are removed, workers stopped), then exit."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+@contextlib.contextmanager
+def quiet_run():
+    """The terminal belongs to the command: no library warnings or numpy floating-point notes
+    before a one-line error, SIGTERM unwinding like Ctrl-C instead of killing mid-write."""
+    import logging
+    import signal
+    import warnings
+
+    previous = None
+    with contextlib.suppress(ValueError):  # not the main thread: leave signals alone
+        previous = signal.signal(signal.SIGTERM, _terminate)
+    root = logging.getLogger()
+    silent = logging.NullHandler()  # instead of logging's last resort, which prints warnings bare
+    root.addHandler(silent)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            import numpy as np
+
+            with np.errstate(all="ignore"):
+                yield
+    finally:
+        root.removeHandler(silent)
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def out_of_memory(error):
+    """One line for a MemoryError, with the amount when numpy says it."""
+    import re
+
+    amount = re.search(r"allocate ([\d.]+ \w?i?B)", str(error))
+    asked = f" (could not allocate {amount.group(1)})" if amount else ""
+    return (f"out of memory{asked}: the model is too large for the memory this machine or this "
+            "process may use (no file is left half-written)")
 
 
 def fail(message, code):
