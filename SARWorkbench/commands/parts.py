@@ -7,9 +7,9 @@ from pathlib import Path
 
 from .. import io
 from ..core import analyze, resize
-from ..io import units
+from ..io import representable, units
 from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up, print_warnings,
-                     progress, size_words)
+                     progress, size_names, size_words)
 
 
 def register(commands):
@@ -85,9 +85,14 @@ def run_parts(args):
                 status("analysing")
                 an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
                 factor = units.scale_factor(size_unit, file_unit)
+                size = [None if v is None else v * factor for v in typed]
                 with size_words(up, size_unit, 1.0 / factor):
-                    mesh = resize(asset.mesh, an, [None if v is None else v * factor for v in typed],
-                                  anchor=args.anchor)
+                    mesh = resize(asset.mesh, an, size, anchor=args.anchor)
+                # part files are in mm with Z up, as a 3MF states it
+                representable.refuse_unrepresentable(
+                    an, asset.mesh, mesh, size, fmt, units.output_frame("3mf", file_unit, up)[0],
+                    names=[f"the {name}" for name in size_names(up)], unit=size_unit,
+                    per_file_unit=1.0 / factor)
             status("writing the parts")
             names = None
             if is_step:  # the solids' names from the product structure, in tessellation order

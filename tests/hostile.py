@@ -1,0 +1,85 @@
+"""What the reliability tests share: running `sar` as users do, measuring its peak memory, and
+proving a folder came out of a run byte-identical."""
+
+import hashlib
+import os
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+#: Runs `sar` in a child and writes the child's peak resident memory (KiB, as getrusage gives it)
+#: to the file named first: the wrapper's only child is the command, so the figure is its own.
+PEAK_WRAPPER = (
+    "import resource, subprocess, sys\n"
+    "run = subprocess.run(sys.argv[2:])\n"
+    "open(sys.argv[1], 'w').write(str(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss))\n"
+    "sys.exit(run.returncode)\n"
+)
+
+
+def sar_command(*args):
+    return [sys.executable, "-m", "SARWorkbench", *map(str, args)]
+
+
+def sar(*args, cwd=None, timeout=180, env=None):
+    """Run `sar` in a child process; a hang fails the test instead of hanging it."""
+    return subprocess.run(sar_command(*args), capture_output=True, text=True, timeout=timeout, cwd=cwd,
+                          env=env)
+
+
+def sar_with_peak_memory(tmp_path, *args, timeout=180):
+    """Run `sar` and return (CompletedProcess, its peak resident memory in MiB)."""
+    report = tmp_path / "peak-kib.txt"
+    run = subprocess.run([sys.executable, "-c", PEAK_WRAPPER, str(report), *sar_command(*args)],
+                         capture_output=True, text=True, timeout=timeout)
+    return run, int(report.read_text()) / 1024
+
+
+def one_line_error(run, code):
+    """The one line a failed run printed, after checking its exit code and that it is alone."""
+    assert run.returncode == code, (run.returncode, run.stdout, run.stderr)
+    assert "Traceback" not in run.stderr and "Warning:" not in run.stderr, run.stderr
+    lines = [line for line in run.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, run.stderr
+    return lines[0]
+
+
+def warnings_of(run):
+    return [line for line in run.stderr.splitlines() if line.startswith("warning: ")]
+
+
+#: Files up to this size are compared by the hash of their content.
+HASHED_BYTES = 64 << 20
+
+
+def snapshot(folder):
+    """Every entry under a folder (hidden ones too): a regular file by its content's hash, a link
+    by where it points, anything else by its kind. Two equal snapshots: a byte-identical folder."""
+    folder = Path(folder)
+    out = {}
+    for root, dirs, files in os.walk(folder, followlinks=False):
+        for name in dirs + files:
+            path = Path(root) / name
+            info = path.lstat()
+            key = str(path.relative_to(folder))
+            if stat.S_ISLNK(info.st_mode):
+                out[key] = ("link", os.readlink(path))
+            elif stat.S_ISREG(info.st_mode) and info.st_size > HASHED_BYTES:
+                # the huge sparse files of the memory tests: any write changes size, time or inode
+                with open(path, "rb") as stream:
+                    head = hashlib.sha256(stream.read(1 << 20)).hexdigest()
+                out[key] = ("large file", head, info.st_size, info.st_mtime_ns, info.st_ino)
+            elif stat.S_ISREG(info.st_mode):
+                with open(path, "rb") as stream:
+                    out[key] = ("file", hashlib.sha256(stream.read()).hexdigest(), info.st_size)
+            elif stat.S_ISDIR(info.st_mode):
+                out[key] = ("dir",)
+            else:
+                out[key] = ("special", stat.S_IFMT(info.st_mode))
+    return out
+
+
+def temp_files(folder):
+    """Temporary files of an atomic write left anywhere under a folder."""
+    return sorted(str(p) for p in Path(folder).rglob(".*.tmp"))
