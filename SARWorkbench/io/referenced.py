@@ -143,6 +143,16 @@ class InputFolder:
 
 def trimesh_resolver(folder):
     """A trimesh resolver that reads only what :class:`InputFolder` allows."""
+    return _safe_resolver_class()(folder)
+
+
+def _safe_resolver_class():
+    """The resolver class, made on first use (trimesh is imported only then). It is this module's
+    ``SafeResolver`` (see :func:`__getattr__`), so a loaded scene, which keeps its resolver,
+    still pickles for worker processes."""
+    cls = globals().get("_SafeResolver")
+    if cls is not None:
+        return cls
     from trimesh.resolvers import FilePathResolver
 
     class SafeResolver(FilePathResolver):
@@ -155,12 +165,21 @@ def trimesh_resolver(folder):
             return self.folder.read(self.prefix + str(name))
 
         def namespaced(self, namespace):
-            return SafeResolver(self.folder, f"{self.prefix}{namespace.strip('/')}/")
+            return type(self)(self.folder, f"{self.prefix}{namespace.strip('/')}/")
 
         def write(self, name, data):
             raise ReferencedFileError(errno.EACCES, f"reading {self.folder.input.name} writes nothing")
 
-    return SafeResolver(folder)
+    SafeResolver.__module__ = __name__
+    SafeResolver.__qualname__ = "SafeResolver"
+    globals()["_SafeResolver"] = SafeResolver
+    return SafeResolver
+
+
+def __getattr__(name):
+    if name == "SafeResolver":
+        return _safe_resolver_class()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 _MTLLIB = re.compile(rb"^[ \t]*mtllib[ \t]+(.+?)[ \t]*\r?$", re.M)
