@@ -16,6 +16,7 @@ processes (``jobs``) or on a Dask cluster (``scheduler``); only the parent write
 workers on other machines need no shared disk.
 """
 
+import contextlib
 import hashlib
 import html
 import json
@@ -79,6 +80,8 @@ def read_parameter_sets(path, name=None):
     except json.JSONDecodeError as error:
         raise CatalogueError(f"{path.name}: not valid JSON: {error.msg} at line {error.lineno} "
                              f"column {error.colno}") from None
+    except RecursionError:
+        raise CatalogueError(f"{path.name}: nested too deeply to be parameter sets") from None
     if not isinstance(data, dict) or not isinstance(data.get("parameterSets"), dict):
         raise CatalogueError(f"{path.name}: expected OpenSCAD parameter sets: "
                              '{"fileFormatVersion": "1", "parameterSets": {"name": {...}}}')
@@ -121,10 +124,34 @@ def parse_formats(formats):
     return tuple(out)
 
 
+#: Longest folder and file stem made from a set's name: file names may be 255 bytes, and a
+#: variant's files add their extension, a temporary file's prefix and suffix to the stem.
+MAX_SLUG_CHARS = 64
+
+#: Names a variant's folder may not take: the run's own files beside the variant folders, and
+#: the device names Windows reserves in every folder (with any extension).
+RUN_FILES = (MANIFEST_NAME, INDEX_NAME)
+WINDOWS_DEVICES = {"con", "prn", "aux", "nul", *(f"com{k}" for k in range(1, 10)),
+                   *(f"lpt{k}" for k in range(1, 10))}
+
+
 def slugify(name):
-    """A file-system-safe name for a variant's folder and files."""
-    slug = re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-.")
-    return slug or "variant"
+    """A file-system-safe name for a variant's folder and files, whatever the set's name.
+
+    ASCII letters, digits, ``.``, ``_`` and ``-`` only, never hidden, at most
+    :data:`MAX_SLUG_CHARS` (a longer name is cut and ends in 8 hex digits of its hash, so two long
+    names stay apart), never one of the run's own files (``manifest.json`` becomes
+    ``manifest-json``) or a Windows device name.
+    """
+    slug = re.sub(r"[^A-Za-z0-9._-]+", "-", str(name)).strip("-.") or "variant"
+    if slug.lower() in RUN_FILES:
+        slug = slug.replace(".", "-")
+    if slug.split(".")[0].lower() in WINDOWS_DEVICES:
+        slug = f"{slug}-set"
+    if len(slug) > MAX_SLUG_CHARS:
+        tag = hashlib.sha256(str(name).encode("utf-8", "surrogatepass")).hexdigest()[:8]
+        slug = f"{slug[:MAX_SLUG_CHARS - 9].rstrip('-.')}-{tag}"
+    return slug
 
 
 @dataclass
@@ -462,6 +489,11 @@ def make_variant(base, variant, formats, truth=True, thumbnail=True):
             message = f"{_size_name(error.axis, base.up)} {variant.size[error.axis]:g}: {message}"
         record.update(status="failed", error=message,
                       error_kind="unreachable" if error.unreachable else "bad-input")
+    except MemoryError as error:  # the machine's limit: this variant, not the catalogue
+        files = {}
+        from SARWorkbench.cli import out_of_memory
+
+        record.update(status="failed", error=out_of_memory(error), error_kind="internal")
     except Exception as error:  # one variant's fault is reported, the catalogue goes on
         files = {}
         record.update(status="failed", error=f"internal error: {type(error).__name__}: {error}".splitlines()[0],
@@ -470,6 +502,18 @@ def make_variant(base, variant, formats, truth=True, thumbnail=True):
         record.update(files={}, size=None, watertight=None, deviation_mm=None, thumbnail=None)
     record["seconds"] = round(time.perf_counter() - start, 3)
     return record, files
+
+
+def _refuse_unrepresentable(base, mesh, size, formats):
+    """A size the variant's mesh files (and manifold3d's check, in 32-bit floats too) cannot hold
+    is unreachable: refused before anything is checked, drawn or written."""
+    from SARWorkbench.core import AXES
+    from SARWorkbench.io.representable import refuse_unrepresentable
+    from SARWorkbench.io.units import output_frame
+
+    for fmt in [f for f in formats if f in MESH_OUTPUTS] or ["stl"]:
+        refuse_unrepresentable(base.analysis, base.mesh, mesh, size, fmt,
+                               output_frame(fmt, base.unit, base.up)[0], names=AXES)
 
 
 def _variant_parts(base, mesh, formats, folder, record):
@@ -504,6 +548,7 @@ def _make(base, variant, formats, truth, thumbnail, record):
     from SARWorkbench.watertight import check_mesh
 
     mesh = resize(base.mesh, base.analysis, variant.size, anchor="min")
+    _refuse_unrepresentable(base, mesh, variant.size, formats)
     check = check_mesh(mesh)
     if base.check["is_watertight"] and not check["is_watertight"]:
         raise RuntimeError(f"the resize broke a watertight base ({check['status']})")
@@ -620,15 +665,20 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
     CatalogueError, ParameterError
         For bad input, before anything is written.
     """
-    from SARWorkbench.io import atomic_write
+    from SARWorkbench.io import FileError, atomic_write
 
     jobs = int(jobs)
     if jobs < 1:
         raise CatalogueError(f"jobs must be at least 1, got {jobs}")
+    jobs = min(jobs, available_cores())  # more processes than cores only add memory and switching
     plan = plan_catalogue(source, sets, formats, up, truth, analysis_options, unit, parts)
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise CatalogueError(f"{out_dir} exists and is not a folder")
+    protected = _input_files(plan)
+    _refuse_overwriting_the_input(plan, out_dir, protected)
+    if scheduler:
+        _probe(scheduler)  # before any base is built or folder made
     progress = progress or (lambda event, **data: None)
 
     done, todo = {}, []
@@ -653,15 +703,15 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
     out_dir.mkdir(parents=True, exist_ok=True)
 
     def finish(variant, record, files):
-        outputs = {}
-        for name, data in files.items():
-            target = out_dir / name
-            target.parent.mkdir(parents=True, exist_ok=True)
-            atomic_write(target, data)
-            outputs[name] = hashlib.sha256(data).hexdigest()
-        record["outputs"] = outputs
-        (out_dir / variant.slug).mkdir(parents=True, exist_ok=True)
-        atomic_write(out_dir / variant.slug / RECORD_NAME, _json_bytes(record))
+        try:
+            _write_variant(out_dir, variant, record, files, protected)
+        except (FileError, OSError) as error:  # this variant cannot be written; the others go on
+            record = _record(variant)
+            record.update(status="failed", error=f"cannot write its files: {error}".splitlines()[0],
+                          error_kind="write", seconds=None, files={}, size=None, watertight=None,
+                          deviation_mm=None, thumbnail=None)
+            with contextlib.suppress(FileError, OSError):
+                _write_variant(out_dir, variant, record, {}, protected)
         done[variant.slug] = record
         progress("variant", record=record, skipped=False)
 
@@ -696,9 +746,59 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         "num_made": num_made,
         "variants": variants,
     }
-    atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest))
-    atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"))
+    atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest), protect=protected)
+    atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"), protect=protected)
     return manifest
+
+
+def available_cores():
+    """How many processors this process may run on (its affinity, where the system has one)."""
+    import os
+
+    with contextlib.suppress(AttributeError, OSError):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
+
+
+def _write_variant(out_dir, variant, record, files, protected):
+    """A variant's files, all or none, then its record (which marks it made)."""
+    from SARWorkbench.io import atomic_write_all
+
+    targets = {out_dir / name: data for name, data in files.items()}
+    for folder in sorted({t.parent for t in targets} | {out_dir / variant.slug}):
+        folder.mkdir(parents=True, exist_ok=True)
+    atomic_write_all(targets, protect=protected)
+    record["outputs"] = {name: hashlib.sha256(data).hexdigest() for name, data in files.items()}
+    atomic_write_all({out_dir / variant.slug / RECORD_NAME: _json_bytes(record)}, protect=protected)
+
+
+def _input_files(plan):
+    """The base model's file and every file it uses, for a model-file catalogue."""
+    if plan.kind != "file":
+        return set()
+    from SARWorkbench.io.referenced import input_files
+
+    return input_files(plan.source)
+
+
+def _refuse_overwriting_the_input(plan, out_dir, protected):
+    """Refuse, before anything is made, a run whose files would land on the base model's files
+    (a set named like the base, written into the base's own folder)."""
+    from SARWorkbench.io.atomic import file_identities
+
+    identities = file_identities(protected)
+    if not identities:
+        return
+    own = [out_dir / MANIFEST_NAME, out_dir / INDEX_NAME]
+    for variant in plan.variants:
+        folder = out_dir / variant.slug
+        names = [f"{variant.slug}.{fmt}" for fmt in plan.formats] + [f"{variant.slug}.png", RECORD_NAME]
+        if "obj" in plan.formats:
+            names.append(f"{variant.slug}.mtl")
+        for path in [folder / n for n in names] + own:
+            if file_identities([path]) & identities:
+                raise CatalogueError(f"set {variant.name!r} would write {path}, a file of the base model "
+                                     f"{Path(plan.source).name}: choose another output folder")
 
 
 def _previous_manifest(out_dir):
@@ -746,9 +846,44 @@ def _run_here(todo, bases, plan, finish, thumbnails=True, **_):
 _WORKER_BASES = {}
 
 
-def _init_worker(bases):
+def _init_worker(bases, parent_pid=None):
+    if parent_pid is not None:
+        die_with_parent(parent_pid)
     _WORKER_BASES.clear()
     _WORKER_BASES.update(bases)
+
+
+#: How often a worker looks whether its parent is still there, where the system cannot tell it.
+PARENT_CHECK_SECONDS = 1.0
+
+
+def die_with_parent(parent_pid):
+    """Make this (worker) process end when its parent does, however the parent ends.
+
+    On Linux the kernel sends SIGKILL when the parent exits (``prctl(PR_SET_PDEATHSIG)``), kill -9
+    included; everywhere a daemon thread also checks the parent every second. A worker is then
+    never left computing for a run nobody waits for.
+    """
+    import ctypes
+    import os
+    import signal
+    import sys
+    import threading
+
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            PR_SET_PDEATHSIG = 1
+            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() != parent_pid:  # the parent went before the line above took effect
+        os._exit(1)
+
+    def watch():
+        while True:
+            time.sleep(PARENT_CHECK_SECONDS)
+            if os.getppid() != parent_pid:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="sar-parent-watch", daemon=True).start()
 
 
 def _run_in_worker(variant, formats, truth, thumbnails):
@@ -759,10 +894,13 @@ def _run_pool(todo, bases, plan, finish, jobs=2, thumbnails=True, **_):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
+    import os
+
     # spawn: OpenCASCADE, VTK and FreeCAD do not survive a fork of a process that loaded them
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(jobs, len(todo)) or 1, mp_context=context,
-                             initializer=_init_worker, initargs=(bases,)) as pool:
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(todo)) or 1, mp_context=context,
+                               initializer=_init_worker, initargs=(bases, os.getpid()))
+    try:
         futures = {pool.submit(_run_in_worker, v, plan.formats, plan.truth, thumbnails): v for v in todo}
         for future in as_completed(futures):
             variant = futures[future]
@@ -771,25 +909,138 @@ def _run_pool(todo, bases, plan, finish, jobs=2, thumbnails=True, **_):
             except Exception as error:  # the worker died: report the variant, go on
                 record, files = _lost(variant, error), {}
             finish(variant, record, files)
+    except BaseException:  # interrupted or terminated: stop the workers now, not after their work
+        _stop_workers(pool)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _stop_workers(pool):
+    # ProcessPoolExecutor has no public way to end its workers before Python 3.14's
+    # terminate_workers(); its process table is the one place that lists them
+    processes = getattr(pool, "_processes", None) or {}
+    for process in list(processes.values()):
+        with contextlib.suppress(Exception):
+            process.kill()
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
+#: How long to try reaching a Dask scheduler before saying it cannot be reached (seconds).
+DASK_CONNECT_SECONDS = 10
+
+#: Times the scheduler runs a variant again after it raised (beyond the reruns it does by itself
+#: for a worker lost while running it).
+DASK_RETRIES = 2
+
+
+class SchedulerError(RuntimeError):
+    """The Dask scheduler cannot be reached (``unreachable``: a bad address, exit code 2) or went
+    away during the run (exit code 1); the message is one line."""
+
+    def __init__(self, message, unreachable=False):
+        super().__init__(message)
+        self.unreachable = unreachable
+
+
+@contextlib.contextmanager
+def _dask_quiet():
+    """distributed logs connection trouble to stderr itself (tracebacks included); the run reports
+    what matters in one line instead, so its loggers stay quiet while it runs."""
+    import logging
+
+    loggers = [logging.getLogger(name) for name in ("distributed", "tornado", "asyncio")]
+    levels = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for logger, level in zip(loggers, levels):
+            logger.setLevel(level)
+
+
+def _dask_client(scheduler):
+    from distributed import Client
+
+    class RunClient(Client):
+        # a client whose start failed would close itself when collected, at exit: 20 s of waiting
+        # for an answer that will not come, then a traceback; ours are closed by the run instead
+        def __del__(self):
+            pass
+
+    _probe(scheduler)
+    try:
+        return RunClient(scheduler, set_as_default=False, timeout=DASK_CONNECT_SECONDS)
+    except (OSError, TimeoutError, ValueError, TypeError) as error:
+        reason = " ".join(str(error).split()) or type(error).__name__
+        raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler}: {reason}",
+                             unreachable=True) from None
+    except Exception as error:  # what answers there speaks another protocol (a proxy, a web server)
+        raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler}: what answers there is "
+                             f"not a Dask scheduler ({type(error).__name__})", unreachable=True) from None
+
+
+def _probe(scheduler):
+    """Fail at once on a TCP address nothing listens at (distributed would retry until its
+    timeout, then say only that it timed out)."""
+    import socket
+    from urllib.parse import urlsplit
+
+    try:
+        parts = urlsplit(str(scheduler) if "://" in str(scheduler) else f"tcp://{scheduler}")
+        host, port = parts.hostname, parts.port
+    except ValueError as error:
+        raise SchedulerError(f"not a scheduler address: {scheduler} ({error})", unreachable=True) from None
+    if parts.scheme != "tcp" or not host or port is None:
+        return  # tls://, ucx://, inproc://: distributed knows how to reach those
+    try:
+        socket.create_connection((host, port), timeout=DASK_CONNECT_SECONDS).close()
+    except OSError as error:
+        reason = error.strerror or type(error).__name__
+        if isinstance(error, TimeoutError) or isinstance(error, socket.timeout):
+            reason = f"no answer within {DASK_CONNECT_SECONDS} s"
+        raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler}: {reason}",
+                             unreachable=True) from None
+
+
+def _base_on_worker(base):
+    return base
 
 
 def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
-    from distributed import Client, as_completed
+    from concurrent.futures import CancelledError
 
-    with Client(scheduler, set_as_default=False) as client:
-        shipped = {key: client.scatter(base, broadcast=True) for key, base in bases.items()}
+    from distributed import as_completed
+
+    with _dask_quiet(), _dask_client(scheduler) as client:
+        # each base is a task whose spec holds it, not scattered data: when every worker holding
+        # it is lost the scheduler runs that task again on a live worker, so work survives churn
+        shipped = {}
+        for key, base in bases.items():
+            tag = _digest({"source": plan.source_digest, "base": key, "analysis": plan.analysis_options,
+                           "parts": plan.parts, "step": "step" in plan.formats})[:24]
+            shipped[key] = client.submit(_base_on_worker, base, key=f"sar-base-{tag}", pure=False)
         futures = {}
         for variant in todo:
             future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
-                                   plan.truth, thumbnails, pure=False, key=f"sar-variant-{variant.digest[:24]}")
+                                   plan.truth, thumbnails, pure=False, retries=DASK_RETRIES,
+                                   key=f"sar-variant-{variant.digest[:24]}")
             futures[future] = variant
+        made = 0
         for future in as_completed(futures, loop=client.loop):
             variant = futures[future]
             try:
                 record, files = future.result()
+            except (CancelledError, OSError) as error:
+                if client.status != "running" or "connection-lost" in str(error):
+                    raise SchedulerError(f"lost the Dask scheduler at {scheduler} after {made} of "
+                                         f"{len(todo)} variant(s) (those are kept: run again to "
+                                         "make the rest)") from None
+                record, files = _lost(variant, error), {}
             except Exception as error:
                 record, files = _lost(variant, error), {}
             finish(variant, record, files)
+            made += 1
 
 
 def _lost(variant, error):

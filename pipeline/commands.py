@@ -1,6 +1,7 @@
 """`sar families`, `sar generate`, `sar catalogue`: the parametric pipeline on the command line."""
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
@@ -156,6 +157,7 @@ def run_catalogue(args):
 
     if args.jobs < 1:
         raise _usage(f"--jobs must be at least 1, got {args.jobs}")
+    args.jobs = _capped_jobs(args)
     try:
         sets = read_parameter_sets(args.sets, args.set_name)
         options = analysis_options(args)
@@ -164,7 +166,7 @@ def run_catalogue(args):
     except ParameterError as error:
         raise _usage(error) from None
     reporter = _Reporter(enabled=sys.stderr.isatty())
-    with reporter:
+    with reporter, _catalogue_errors():
         manifest = run(args.source, sets, args.output, formats=args.formats, jobs=args.jobs,
                        scheduler=args.scheduler, up=args.up, truth=args.truth, force=args.force,
                        analysis_options=options, progress=reporter, keep_others=bool(args.set_name),
@@ -183,6 +185,37 @@ def run_catalogue(args):
     if not failed:
         return 0
     return 3 if all(v.get("error_kind") == "unreachable" for v in failed) else 1
+
+
+def _capped_jobs(args):
+    """--jobs, at most the cores this process may use (more only add memory and switching)."""
+    from .catalogue import available_cores
+
+    cores = available_cores()
+    if args.jobs > cores and not args.scheduler:
+        print(f"warning: --jobs {args.jobs} is more than the {cores} core(s) here: running {cores} "
+              "worker process(es)", file=sys.stderr)
+        return cores
+    return args.jobs
+
+
+@contextlib.contextmanager
+def _catalogue_errors():
+    """What the run itself refuses (its output folder, the base model's files) is bad input; a
+    Dask scheduler that cannot be reached is a bad address, one lost during the run a fault."""
+    from SARWorkbench.cli import CommandFailed
+
+    from .catalogue import SchedulerError
+    from .params import ParameterError
+
+    try:
+        yield
+    except ParameterError as error:
+        raise _usage(error) from None
+    except SchedulerError as error:
+        if error.unreachable:
+            raise _usage(error) from None
+        raise CommandFailed(str(error)) from None
 
 
 class _Reporter:
