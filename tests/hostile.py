@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 #: Runs `sar` in a child and writes the child's peak resident memory (KiB, as getrusage gives it)
 #: to the file named first: the wrapper's only child is the command, so the figure is its own.
 PEAK_WRAPPER = (
@@ -83,3 +85,24 @@ def snapshot(folder):
 def temp_files(folder):
     """Temporary files of an atomic write left anywhere under a folder."""
     return sorted(str(p) for p in Path(folder).rglob(".*.tmp"))
+
+
+def textured_box(folder, obj="a.obj", mtl="m.mtl", texture="tex.png", mtl_line=None, texture_line=None):
+    """A 100 x 50 x 30 box OBJ with an MTL and a PNG texture in ``folder``; returns the OBJ."""
+    from PIL import Image
+
+    folder.mkdir(parents=True, exist_ok=True)
+    if texture:
+        checker = (np.indices((8, 8)).sum(0) % 2 * 255).astype(np.uint8)
+        Image.fromarray(checker).convert("RGB").save(folder / texture)
+    corners = [(x, y, z) for x in (0, 100) for y in (0, 50) for z in (0, 30)]
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    lines = [mtl_line or f"mtllib {mtl}", "o box", "usemtl wood"]
+    lines += [f"v {x} {y} {z}" for x, y, z in corners]
+    lines += ["vt 0 0", "vt 1 0", "vt 1 1", "vt 0 1"]
+    for a, b, c, d in quads:
+        lines += [f"f {a + 1}/1 {b + 1}/2 {c + 1}/3", f"f {a + 1}/1 {c + 1}/3 {d + 1}/4"]
+    (folder / obj).write_text("\n".join(lines) + "\n")
+    if mtl:
+        (folder / mtl).write_text(f"newmtl wood\nKd 1 1 1\n{texture_line or f'map_Kd {texture}'}\n")
+    return folder / obj

@@ -15,32 +15,11 @@ import trimesh
 
 from . import shapes
 from .hostile import (one_line_error, sar, sar_with_peak_memory, snapshot, temp_files,
-                      warnings_of)
+                      textured_box, warnings_of)
 
 #: What a `sar` process takes for its imports and a small model (measured: about 150-250 MiB);
 #: the hostile files below took 2.75 to 4.3 GiB before they were bounded.
 SMALL_PROCESS_MIB = 700
-
-
-def textured_box(folder, obj="a.obj", mtl="m.mtl", texture="tex.png", mtl_line=None, texture_line=None):
-    """A 100 x 50 x 30 box OBJ with an MTL and a PNG texture in ``folder``; returns the OBJ."""
-    from PIL import Image
-
-    folder.mkdir(parents=True, exist_ok=True)
-    if texture:
-        checker = (np.indices((8, 8)).sum(0) % 2 * 255).astype(np.uint8)
-        Image.fromarray(checker).convert("RGB").save(folder / texture)
-    corners = [(x, y, z) for x in (0, 100) for y in (0, 50) for z in (0, 30)]
-    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
-    lines = [mtl_line or f"mtllib {mtl}", "o box", "usemtl wood"]
-    lines += [f"v {x} {y} {z}" for x, y, z in corners]
-    lines += ["vt 0 0", "vt 1 0", "vt 1 1", "vt 0 1"]
-    for a, b, c, d in quads:
-        lines += [f"f {a + 1}/1 {b + 1}/2 {c + 1}/3", f"f {a + 1}/1 {c + 1}/3 {d + 1}/4"]
-    (folder / obj).write_text("\n".join(lines) + "\n")
-    if mtl:
-        (folder / mtl).write_text(f"newmtl wood\nKd 1 1 1\n{texture_line or f'map_Kd {texture}'}\n")
-    return folder / obj
 
 
 @pytest.fixture

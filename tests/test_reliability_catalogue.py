@@ -1,0 +1,256 @@
+"""The catalogue under hostile sets, killed runs and leftovers (issue 13): it never overwrites its
+base model, never aborts for one bad variant, caps its processes, and its workers die with it.
+Real `sar catalogue` processes on files built here."""
+
+import json
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+import trimesh
+
+from .hostile import one_line_error, sar, sar_command, snapshot, temp_files, textured_box
+
+pytest.importorskip("cadquery")
+
+DATA = Path(__file__).parent / "data" / "corpus"
+COUCH = DATA / "couch2" / "couch2.obj"
+
+
+def write_sets(path, sets):
+    path.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": sets}))
+    return path
+
+
+def variant_lines(run):
+    return [line for line in run.stderr.splitlines() if line.strip() and not line.startswith("warning: ")]
+
+
+# ------------------------------------------------------------------ the base model is never written
+
+
+def test_a_set_named_like_the_base_is_refused_before_anything_is_made(tmp_path):
+    """`sar catalogue lib/chair/chair.obj -o lib` with a set named chair wrote the variant over
+    lib/chair/chair.obj (exit 0), and a rerun resized the variant again."""
+    lib = tmp_path / "lib"
+    base = textured_box(lib / "chair", obj="chair.obj", mtl="chair.mtl")
+    sets = write_sets(tmp_path / "s.json", {"wide": {"width": 150}, "chair": {"width": 120}})
+    before = snapshot(lib)
+    run = sar("catalogue", base, "-p", sets, "-o", lib, "--formats", "obj,stl")
+    message = one_line_error(run, 2)
+    assert "set 'chair' would write" in message and "a file of the base model chair.obj" in message
+    assert snapshot(lib) == before  # not even the other set's folder
+
+
+def test_a_variant_whose_texture_would_land_on_the_bases_fails_alone(tmp_path):
+    """The base in lib/small uses small_wood.png; the variant "small" (in lib/small too) would
+    name its texture so: that variant fails, the others are made, the base stays as it was."""
+    lib = tmp_path / "lib"
+    base = textured_box(lib / "small", obj="base.obj", texture="small_wood.png")
+    sets = write_sets(tmp_path / "s.json", {"small": {"width": 120}, "large": {"width": 180}})
+    before = snapshot(lib / "small")
+    run = sar("catalogue", base, "-p", sets, "-o", lib, "--formats", "obj")
+    assert run.returncode == 1, run.stderr
+    [line] = variant_lines(run)
+    assert line.startswith("variant small: failed: cannot write its files: refusing to overwrite")
+    manifest = json.loads((lib / "manifest.json").read_text())
+    status = {v["name"]: v["status"] for v in manifest["variants"]}
+    assert status == {"small": "failed", "large": "ok"}
+    after = snapshot(lib / "small")
+    assert {k: v for k, v in after.items() if k != "variant.json"} == before  # only its record added
+    assert not temp_files(lib)
+
+
+# ------------------------------------------------------------------ set names, JSON, sizes, jobs
+
+
+def test_set_names_of_any_kind_make_safe_bounded_distinct_folders(tmp_path):
+    """A 300-character name aborted the run (OSError, exit 1, no manifest); names like the run's
+    own files made every variant and then failed to write the manifest (exit 2)."""
+    box = tmp_path / "box.stl"
+    trimesh.creation.box(extents=(100, 50, 30)).export(box)
+    names = ["x" * 300, "y" * 300, "manifest.json", "INDEX.HTML", "../../escape", "con", "/", ".hidden",
+             "plain"]
+    sets = write_sets(tmp_path / "s.json", {name: {"width": 110 + k} for k, name in enumerate(names)})
+    out = tmp_path / "out"
+    run = sar("catalogue", box, "-p", sets, "-o", out, "--formats", "stl")
+    assert run.returncode == 0, run.stderr
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert [v["name"] for v in manifest["variants"]] == names
+    assert all(v["status"] == "ok" for v in manifest["variants"])
+    folders = {Path(v["files"]["stl"]).parts[0] for v in manifest["variants"]}
+    assert len(folders) == len(names)  # distinct
+    for folder in folders:
+        assert len(folder) <= 64 and not folder.startswith(".") and (out / folder).is_dir()
+        assert folder.lower() not in ("manifest.json", "index.html", "con")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["box.stl", "out", "s.json"]  # nothing escaped
+    assert (out / "index.html").is_file()
+
+
+def test_deeply_nested_json_is_bad_input(tmp_path):
+    sets = tmp_path / "deep.json"
+    sets.write_text('{"fileFormatVersion": "1", "parameterSets": ' + "[" * 200_000 + "]" * 200_000 + "}")
+    out = tmp_path / "out"
+    run = sar("catalogue", "stool", "-p", sets, "-o", out)
+    assert "nested too deeply" in one_line_error(run, 2)
+    assert not out.exists()
+
+
+def test_a_size_no_file_can_hold_fails_only_its_variant(tmp_path):
+    """width 1e308 in a set gave exit 1 "internal error" (infinite coordinates reached the check)."""
+    box = tmp_path / "box.stl"
+    trimesh.creation.box(extents=(100, 50, 30)).export(box)
+    sets = write_sets(tmp_path / "s.json", {"huge": {"width": 1e308}, "tiny": {"width": 1e-300},
+                                            "fine": {"width": 120}})
+    out = tmp_path / "out"
+    run = sar("catalogue", box, "-p", sets, "-o", out, "--formats", "stl,glb")
+    assert run.returncode == 3, run.stderr  # every failure is a size that cannot be reached
+    lines = variant_lines(run)
+    assert len(lines) == 2 and all("internal error" not in line for line in lines)
+    assert any(line.startswith("variant huge: failed: width 1e+308: ") and "overflow" in line for line in lines)
+    assert any(line.startswith("variant tiny: failed: width 1e-300: ") for line in lines)
+    manifest = json.loads((out / "manifest.json").read_text())
+    fine = next(v for v in manifest["variants"] if v["name"] == "fine")
+    assert fine["status"] == "ok" and fine["size"][0] == pytest.approx(120)
+    assert {v["error_kind"] for v in manifest["variants"] if v["status"] != "ok"} == {"unreachable"}
+
+
+def test_jobs_are_capped_at_the_cores_available(tmp_path):
+    sets = write_sets(tmp_path / "s.json", {f"w{k}": {"width": 250 + k} for k in range(3)})
+    run = sar("catalogue", COUCH, "--up", "y", "--unit", "cm", "-p", sets, "-o", tmp_path / "out",
+              "--formats", "glb", "--jobs", "1000")
+    assert run.returncode == 0, run.stderr
+    cores = len(os.sched_getaffinity(0))
+    [warning] = [line for line in run.stderr.splitlines() if "--jobs" in line]
+    assert warning == (f"warning: --jobs 1000 is more than the {cores} core(s) here: running {cores} "
+                       "worker process(es)")
+    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text())
+    assert manifest["num_failed"] == 0 and manifest["num_variants"] == 3
+
+
+def test_a_loaded_model_ships_to_worker_processes():
+    """Workers receive the base model pickled; a loaded OBJ keeps its (safe) resolver, which must
+    pickle too."""
+    from SARWorkbench.io import load
+
+    asset = load(COUCH)
+    again = pickle.loads(pickle.dumps(asset))
+    assert again.mesh.num_faces == asset.mesh.num_faces and again.sources == asset.sources
+
+
+# ------------------------------------------------------------------ killed runs
+
+
+def start_catalogue(tmp_path, count=16, jobs=2):
+    sets = write_sets(tmp_path / "s.json", {f"w{k}": {"width": 250 + k} for k in range(count)})
+    out = tmp_path / "out"
+    command = sar_command("catalogue", COUCH, "--up", "y", "--unit", "cm", "-p", sets, "-o", out,
+                          "--formats", "obj,glb,3mf", "--jobs", jobs)
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return process, out
+
+
+def wait_for(condition, timeout, step=0.05):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(step)
+    return condition()
+
+
+def descendants(pid):
+    try:
+        return psutil.Process(pid).children(recursive=True)
+    except psutil.NoSuchProcess:
+        return []
+
+
+def alive(processes):
+    out = []
+    for p in processes:
+        try:
+            if p.status() != psutil.STATUS_ZOMBIE:
+                out.append(p)
+        except psutil.NoSuchProcess:
+            pass
+    return out
+
+
+@pytest.mark.parametrize("signal_number", [signal.SIGKILL, signal.SIGTERM])
+def test_workers_die_with_their_catalogue(tmp_path, signal_number):
+    """kill -9 (or SIGTERM) of `sar catalogue --jobs 2` left its two workers (about 320 MB each)
+    running for minutes. Now they go with it, at once."""
+    process, out = start_catalogue(tmp_path)
+    try:
+        assert wait_for(lambda: list(out.glob("*/variant.json")), 120), process.communicate()
+        workers = [p for p in descendants(process.pid) if "spawn_main" in " ".join(p.cmdline())]
+        assert len(workers) == 2, [p.cmdline() for p in descendants(process.pid)]
+        everyone = descendants(process.pid)
+        process.send_signal(signal_number)
+        _, stderr = process.communicate(timeout=30)
+        assert wait_for(lambda: not alive(everyone), 10), [p.cmdline() for p in alive(everyone)]
+    finally:
+        for p in alive(descendants(process.pid)):
+            p.kill()
+        if process.poll() is None:
+            process.kill()
+    if signal_number == signal.SIGTERM:  # SIGTERM unwinds: one line, nothing half-written
+        assert process.returncode == 1
+        assert [line for line in stderr.splitlines() if line.strip()] == ["sar: terminated"]
+        assert not temp_files(out)
+    # what was made stays made: a rerun skips it and makes the rest
+    made = len(list(out.glob("*/variant.json")))
+    rerun = sar("catalogue", COUCH, "--up", "y", "--unit", "cm", "-p", tmp_path / "s.json", "-o", out,
+                "--formats", "obj,glb,3mf")
+    assert rerun.returncode == 0, rerun.stderr
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["num_failed"] == 0 and manifest["num_skipped"] == made > 0
+    assert not temp_files(out)
+
+
+SLOW_WRITER = """
+import os, sys, tempfile, time
+from SARWorkbench.io.atomic import temp_prefix
+handle, name = tempfile.mkstemp(prefix=temp_prefix(sys.argv[1]), suffix=".tmp", dir=os.path.dirname(sys.argv[1]))
+os.write(handle, b"solid half-written")
+print(name, flush=True)
+time.sleep(600)
+"""
+
+
+def test_temporaries_of_killed_writers_are_removed_on_the_next_write(tmp_path):
+    """A kill during a write left a hidden partial file (.k.stl.XXXX.tmp) for ever."""
+    folder = tmp_path / "out"
+    folder.mkdir()
+    target = folder / "k.stl"
+    writers = [subprocess.Popen([sys.executable, "-c", SLOW_WRITER, str(target)], stdout=subprocess.PIPE,
+                                text=True) for _ in range(2)]
+    dead_temp, live_temp = (Path(w.stdout.readline().strip()) for w in writers)
+    writers[0].kill()  # killed mid-write, as kill -9 would
+    writers[0].wait()
+    old = folder / ".k.stl.ab12cd34.tmp"        # an earlier version's name, left two days ago
+    old.write_bytes(b"partial")
+    os.utime(old, (time.time() - 2 * 86400,) * 2)
+    fresh = folder / ".k.stl.ef56gh78.tmp"       # the same kind of name, written just now
+    fresh.write_bytes(b"partial")
+    mine = folder / ".notes.tmp"                 # someone's own file, not named as ours
+    mine.write_bytes(b"keep me")
+    assert dead_temp.exists() and live_temp.exists()
+    try:
+        box = tmp_path / "box.stl"
+        trimesh.creation.box(extents=(100, 50, 30)).export(box)
+        run = sar("resize", box, "-o", target, "--width", 150)
+        assert run.returncode == 0, run.stderr
+        assert target.is_file()
+        assert not dead_temp.exists() and not old.exists()
+        assert live_temp.exists() and fresh.exists() and mine.read_bytes() == b"keep me"
+    finally:
+        writers[1].kill()
+        writers[1].wait()
