@@ -147,8 +147,8 @@ def out_of_memory(error):
     """One line for a MemoryError, with the amount when numpy says it."""
     import re
 
-    amount = re.search(r"allocate ([\d.]+ \w?i?B)", str(error))
-    asked = f" (could not allocate {amount.group(1)})" if amount else ""
+    amount = re.search(r"allocate (\d+(?:\.\d*)?) ?([KMGTPE]?i?B)", str(error))
+    asked = f" (could not allocate {float(amount.group(1)):g} {amount.group(2)})" if amount else ""
     return (f"out of memory{asked}: the model is too large for the memory this machine or this "
             "process may use (no file is left half-written)")
 

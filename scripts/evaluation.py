@@ -32,6 +32,8 @@ def sections(corpus):
          plot_coverage),
         ("texture", "Textures: UV Jacobian kept", "scripts.texture_figures", corpus_args, None),
         ("speed", "Speed", "scripts.bench", [], None),
+        ("reliability", "Reliability: hostile input and memory limits", "scripts.bench_reliability", [],
+         None),
     ]
 
 
@@ -125,7 +127,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpus" / "sh3d-cc0",
                         help="folder of furniture models with index.csv (default ../shared/corpus/sh3d-cc0)")
-    parser.add_argument("--only", nargs="*", help="section keys to run (ground_truth coverage texture speed)")
+    parser.add_argument("--only", nargs="*", help="section keys to run (ground_truth coverage texture speed reliability)")
     args = parser.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
     corpus_there = (args.corpus / "index.csv").exists()

@@ -4,8 +4,10 @@ proving a folder came out of a run byte-identical."""
 import hashlib
 import os
 import stat
+import struct
 import subprocess
 import sys
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -106,3 +108,50 @@ def textured_box(folder, obj="a.obj", mtl="m.mtl", texture="tex.png", mtl_line=N
     if mtl:
         (folder / mtl).write_text(f"newmtl wood\nKd 1 1 1\n{texture_line or f'map_Kd {texture}'}\n")
     return folder / obj
+
+
+def deflate_zeros(size, chunk=1 << 24):
+    """A raw deflate stream of ``size`` zero bytes, built in a second: deflate restarts after a
+    full flush, so each flushed block of zeros compresses to the same bytes and is repeated."""
+    assert size % chunk == 0
+    compressor = zlib.compressobj(9, zlib.DEFLATED, -15)
+    block = compressor.compress(bytes(chunk)) + compressor.flush(zlib.Z_FULL_FLUSH)
+    return block * (size // chunk) + compressor.flush()
+
+
+def zip_bytes(members):
+    """A zip archive of (name, deflated data, size, crc) written by hand (as a bomb builder would,
+    without unpacking anything)."""
+    local, central, offset = [], [], 0
+    for name, data, size, crc in members:
+        name = name.encode()
+        header = struct.pack("<IHHHHHIIIHH", 0x04034B50, 20, 0, 8, 0, 0, crc, len(data), size, len(name), 0)
+        local.append(header + name + data)
+        central.append(struct.pack("<IHHHHHHIIIHHHHHII", 0x02014B50, 20, 20, 0, 8, 0, 0, crc, len(data),
+                                   size, len(name), 0, 0, 0, 0, 0, offset) + name)
+        offset += len(header) + len(name) + len(data)
+    directory = b"".join(central)
+    end = struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, len(members), len(members), len(directory), offset, 0)
+    return b"".join(local) + directory + end
+
+
+def zeros_crc(size, chunk=1 << 24):
+    crc, block = 0, bytes(chunk)
+    for _ in range(size // chunk):
+        crc = zlib.crc32(block, crc)
+    return crc
+
+
+RELS = (b'<?xml version="1.0" encoding="UTF-8"?><Relationships xmlns="http://schemas.openxmlformats.org/'
+        b'package/2006/relationships"><Relationship Target="/3D/3dmodel.model" Id="rel0" Type="http://'
+        b'schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>')
+
+
+def zip_bomb_3mf(size):
+    """A 3MF-shaped zip whose model part unpacks to ``size`` zero bytes (a multiple of 16 MiB),
+    about size / 1000 bytes long."""
+    rels = zlib.compressobj(9, zlib.DEFLATED, -15)
+    rels = rels.compress(RELS) + rels.flush()
+    return zip_bytes([("_rels/.rels", rels, len(RELS), zlib.crc32(RELS)),
+                      ("3D/3dmodel.model", deflate_zeros(size), size, zeros_crc(size))])
+

@@ -5,17 +5,15 @@ that no output or temporary file remains and that the input folder is byte-ident
 
 import json
 import os
-import struct
 import zipfile
-import zlib
 
 import numpy as np
 import pytest
 import trimesh
 
 from . import shapes
-from .hostile import (one_line_error, sar, sar_with_peak_memory, snapshot, temp_files,
-                      textured_box, warnings_of)
+from .hostile import (deflate_zeros, one_line_error, sar, sar_with_peak_memory, snapshot, temp_files,
+                      textured_box, warnings_of, zip_bomb_3mf, zip_bytes)
 
 #: What a `sar` process takes for its imports and a small model (measured: about 150-250 MiB);
 #: the hostile files below took 2.75 to 4.3 GiB before they were bounded.
@@ -164,50 +162,10 @@ def test_a_missing_texture_is_named_too(tmp_path):
 # ------------------------------------------------------------------ bombs and junk
 
 
-def deflate_zeros(size, chunk=1 << 24):
-    """A raw deflate stream of ``size`` zero bytes, built in a second: deflate restarts after a
-    full flush, so each flushed block of zeros compresses to the same bytes and is repeated."""
-    assert size % chunk == 0
-    compressor = zlib.compressobj(9, zlib.DEFLATED, -15)
-    block = compressor.compress(bytes(chunk)) + compressor.flush(zlib.Z_FULL_FLUSH)
-    return block * (size // chunk) + compressor.flush()
-
-
-def zip_bytes(members):
-    """A zip archive of (name, deflated data, size, crc) written by hand (as a bomb builder would,
-    without unpacking anything)."""
-    local, central, offset = [], [], 0
-    for name, data, size, crc in members:
-        name = name.encode()
-        header = struct.pack("<IHHHHHIIIHH", 0x04034B50, 20, 0, 8, 0, 0, crc, len(data), size, len(name), 0)
-        local.append(header + name + data)
-        central.append(struct.pack("<IHHHHHHIIIHHHHHII", 0x02014B50, 20, 20, 0, 8, 0, 0, crc, len(data),
-                                   size, len(name), 0, 0, 0, 0, 0, offset) + name)
-        offset += len(header) + len(name) + len(data)
-    directory = b"".join(central)
-    end = struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, len(members), len(members), len(directory), offset, 0)
-    return b"".join(local) + directory + end
-
-
-def zeros_crc(size, chunk=1 << 24):
-    crc, block = 0, bytes(chunk)
-    for _ in range(size // chunk):
-        crc = zlib.crc32(block, crc)
-    return crc
-
-
-RELS = (b'<?xml version="1.0" encoding="UTF-8"?><Relationships xmlns="http://schemas.openxmlformats.org/'
-        b'package/2006/relationships"><Relationship Target="/3D/3dmodel.model" Id="rel0" Type="http://'
-        b'schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>')
-
-
 def test_a_3mf_zip_bomb_is_refused_without_unpacking_it(tmp_path):
     """A 2 MiB file whose model part unpacks to 2 GiB (it was read whole: 4.3 GiB)."""
     size = 2 << 30
-    rels = zlib.compressobj(9, zlib.DEFLATED, -15)
-    rels = rels.compress(RELS) + rels.flush()
-    bomb = zip_bytes([("_rels/.rels", rels, len(RELS), zlib.crc32(RELS)),
-                      ("3D/3dmodel.model", deflate_zeros(size), size, zeros_crc(size))])
+    bomb = zip_bomb_3mf(size)
     folder = tmp_path / "in"
     folder.mkdir()
     source = folder / "bomb.3mf"

@@ -79,12 +79,12 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
     """
     from .meshfile import Asset, FileError
 
+    check_step_header(path)  # before OCC (and its 200 MB of libraries) is even loaded
     try:
         from OCP.IFSelect import IFSelect_RetDone
         from OCP.STEPControl import STEPControl_Reader
     except ImportError:
         raise FileError("reading STEP needs cadquery (OCP); run `make setup`") from None
-    check_step_header(path)
     reader = STEPControl_Reader()
     if _read_step_file(reader, path) != IFSelect_RetDone:
         raise FileError(f"cannot read {path.name} as STEP: not a valid STEP file")
