@@ -67,14 +67,14 @@ def run_limited(args, limit_bytes, timeout=1800):
         "limit = int(sys.argv[1])\n"
         "def cap():\n"
         "    if limit: resource.setrlimit(resource.RLIMIT_AS, (limit, limit))\n"
-        "run = subprocess.run(sys.argv[2:], preexec_fn=cap, capture_output=True, text=True)\n"
+        "run = subprocess.run(sys.argv[2:], preexec_fn=cap, capture_output=True, encoding="utf-8")\n"
         "sys.stderr.write(run.stderr)\n"
         "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n"
         "sys.exit(run.returncode)\n"
     )
     start = time.perf_counter()
     run = subprocess.run([sys.executable, "-c", wrapper, str(int(limit_bytes)), sys.executable, "-m",
-                          "SARWorkbench", *map(str, args)], capture_output=True, text=True, timeout=timeout)
+                          "SARWorkbench", *map(str, args)], capture_output=True, encoding="utf-8", timeout=timeout)
     seconds = time.perf_counter() - start
     peak = int(run.stdout.strip().splitlines()[-1]) / 1024 if run.stdout.strip() else float("nan")
     return run.returncode, run.stderr, seconds, peak

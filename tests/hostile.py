@@ -28,7 +28,7 @@ def sar_command(*args):
 
 def sar(*args, cwd=None, timeout=180, env=None):
     """Run `sar` in a child process; a hang fails the test instead of hanging it."""
-    return subprocess.run(sar_command(*args), capture_output=True, text=True, timeout=timeout, cwd=cwd,
+    return subprocess.run(sar_command(*args), capture_output=True, encoding="utf-8", timeout=timeout, cwd=cwd,
                           env=env)
 
 
@@ -36,8 +36,8 @@ def sar_with_peak_memory(tmp_path, *args, timeout=180):
     """Run `sar` and return (CompletedProcess, its peak resident memory in MiB)."""
     report = tmp_path / "peak-kib.txt"
     run = subprocess.run([sys.executable, "-c", PEAK_WRAPPER, str(report), *sar_command(*args)],
-                         capture_output=True, text=True, timeout=timeout)
-    return run, int(report.read_text()) / 1024
+                         capture_output=True, encoding="utf-8", timeout=timeout)
+    return run, int(report.read_text(encoding="utf-8")) / 1024
 
 
 def one_line_error(run, code):

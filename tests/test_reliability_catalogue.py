@@ -59,7 +59,7 @@ def test_a_variant_whose_texture_would_land_on_the_bases_fails_alone(tmp_path):
     assert run.returncode == 1, run.stderr
     [line] = variant_lines(run)
     assert line.startswith("variant small: failed: cannot write its files: refusing to overwrite")
-    manifest = json.loads((lib / "manifest.json").read_text())
+    manifest = json.loads((lib / "manifest.json").read_text(encoding="utf-8"))
     status = {v["name"]: v["status"] for v in manifest["variants"]}
     assert status == {"small": "failed", "large": "ok"}
     after = snapshot(lib / "small")
@@ -81,7 +81,7 @@ def test_set_names_of_any_kind_make_safe_bounded_distinct_folders(tmp_path):
     out = tmp_path / "out"
     run = sar("catalogue", box, "-p", sets, "-o", out, "--formats", "stl")
     assert run.returncode == 0, run.stderr
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
     assert [v["name"] for v in manifest["variants"]] == names
     assert all(v["status"] == "ok" for v in manifest["variants"])
     folders = {Path(v["files"]["stl"]).parts[0] for v in manifest["variants"]}
@@ -115,7 +115,7 @@ def test_a_size_no_file_can_hold_fails_only_its_variant(tmp_path):
     assert len(lines) == 2 and all("internal error" not in line for line in lines)
     assert any(line.startswith("variant huge: failed: width 1e+308: ") and "overflow" in line for line in lines)
     assert any(line.startswith("variant tiny: failed: width 1e-300: ") for line in lines)
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
     fine = next(v for v in manifest["variants"] if v["name"] == "fine")
     assert fine["status"] == "ok" and fine["size"][0] == pytest.approx(120)
     assert {v["error_kind"] for v in manifest["variants"] if v["status"] != "ok"} == {"unreachable"}
@@ -130,7 +130,7 @@ def test_jobs_are_capped_at_the_cores_available(tmp_path):
     [warning] = [line for line in run.stderr.splitlines() if "--jobs" in line]
     assert warning == (f"warning: --jobs 1000 is more than the {cores} core(s) here: running {cores} "
                        "worker process(es)")
-    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text())
+    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text(encoding="utf-8"))
     assert manifest["num_failed"] == 0 and manifest["num_variants"] == 3
 
 
@@ -152,7 +152,7 @@ def start_catalogue(tmp_path, count=16, jobs=2):
     out = tmp_path / "out"
     command = sar_command("catalogue", COUCH, "--up", "y", "--unit", "cm", "-p", sets, "-o", out,
                           "--formats", "obj,glb,3mf", "--jobs", jobs)
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, encoding="utf-8")
     return process, out
 
 
@@ -210,7 +210,7 @@ def test_workers_die_with_their_catalogue(tmp_path, signal_number):
     rerun = sar("catalogue", COUCH, "--up", "y", "--unit", "cm", "-p", tmp_path / "s.json", "-o", out,
                 "--formats", "obj,glb,3mf")
     assert rerun.returncode == 0, rerun.stderr
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
     assert manifest["num_failed"] == 0 and manifest["num_skipped"] == made > 0
     assert not temp_files(out)
 
@@ -231,7 +231,7 @@ def test_temporaries_of_killed_writers_are_removed_on_the_next_write(tmp_path):
     folder.mkdir()
     target = folder / "k.stl"
     writers = [subprocess.Popen([sys.executable, "-c", SLOW_WRITER, str(target)], stdout=subprocess.PIPE,
-                                text=True) for _ in range(2)]
+                                encoding="utf-8") for _ in range(2)]
     dead_temp, live_temp = (Path(w.stdout.readline().strip()) for w in writers)
     writers[0].kill()  # killed mid-write, as kill -9 would
     writers[0].wait()

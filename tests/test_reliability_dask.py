@@ -44,7 +44,7 @@ class Cluster:
         return self.processes[name]
 
     def log(self, name):
-        return (self.folder / f"{name}.log").read_text(errors="replace")
+        return (self.folder / f"{name}.log").read_text(encoding="utf-8", errors="replace")
 
     def scheduler(self):
         self.start("scheduler", "scheduler", "--host", "127.0.0.1", "--port", str(self.port),
@@ -101,7 +101,7 @@ def catalogue(base, tmp_path, cluster, count=40):
     out = tmp_path / "out"
     command = sar_command("catalogue", base, "-p", sets, "-o", out, "--formats", "stl,glb,obj",
                           "--scheduler", cluster.address)
-    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True), out
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, encoding="utf-8"), out
 
 
 def made(out):
@@ -125,7 +125,7 @@ def test_the_work_survives_worker_churn(base, tmp_path, cluster):
         if run.poll() is None:
             run.kill()
     assert run.returncode == 0, stderr
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
     assert manifest["num_variants"] == 40 and manifest["num_failed"] == 0
     assert "40 of 40 variant(s)" in stdout
     assert stderr.strip() == ""  # distributed's own logging does not reach the terminal
@@ -147,7 +147,7 @@ def test_a_scheduler_lost_mid_run_is_one_line_and_the_made_variants_stay(base, t
     assert message.startswith(f"sar catalogue: lost the Dask scheduler at {cluster.address} after ")
     assert "run again to make the rest" in message and kept >= 2
     for record in out.glob("*/variant.json"):
-        assert json.loads(record.read_text())["status"] == "ok"
+        assert json.loads(record.read_text(encoding="utf-8"))["status"] == "ok"
 
 
 def test_an_unreachable_scheduler_is_one_line(base, tmp_path):

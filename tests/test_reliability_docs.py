@@ -16,11 +16,11 @@ DOC = ROOT / "docs" / "reliability.md"
 
 def test_the_shell_example_runs_and_prints_what_the_page_shows(tmp_path):
     found = [(m.group(1), m.group(2)) for m in
-             re.finditer(r"^```(\w*)\n(.*?)^```$", DOC.read_text(), flags=re.M | re.S)]
+             re.finditer(r"^```(\w*)\n(.*?)^```$", DOC.read_text(encoding="utf-8"), flags=re.M | re.S)]
     [index] = [i for i, (language, _) in enumerate(found) if language == "sh"]
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
     run = subprocess.run(["bash", "-ec", found[index][1]], cwd=tmp_path, env=env, capture_output=True,
-                         text=True, timeout=300)
+                         encoding="utf-8", timeout=300)
     printed = run.stdout + run.stderr
     assert run.returncode == 0 and "Traceback" not in printed, printed
     language, shown = found[index + 1]

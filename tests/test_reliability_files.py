@@ -245,9 +245,16 @@ def test_obj_index_zero_is_refused(tmp_path, faces):
 
 
 def test_obj_negative_and_large_indices_still_read(tmp_path):
-    source = tmp_path / "neg.obj"
-    source.write_text("v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\nf -4 -3 -2\nf 1 2 4\nf 10 1 3\n"[:-9])
-    run = sar("resize", source, "-o", tmp_path / "out.stl", "--width", 20)
+    """Only 0 is refused: 10, 20 and 100 hold zeros but name vertices; -1 counts from the end."""
+    corners = trimesh.creation.box(extents=(100, 50, 30))
+    points = np.vstack([corners.vertices + (0, 0, 60 * k) for k in range(13)])  # 104 vertices
+    faces = np.vstack([corners.faces + 8 * k for k in range(13)]) + 1
+    lines = [f"v {x} {y} {z}" for x, y, z in points] + [f"f {a} {b} {c}" for a, b, c in faces]
+    assert any(" 10 " in line or line.endswith(" 100") for line in lines)
+    lines.append("f -1 -2 -3")
+    source = tmp_path / "many.obj"
+    source.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    run = sar("resize", source, "-o", tmp_path / "out.stl", "--width", 150)
     assert run.returncode == 0, run.stderr
 
 
