@@ -188,16 +188,17 @@ def test_workers_die_with_their_catalogue(tmp_path, signal_number):
     """kill -9 (or SIGTERM) of `sar catalogue --jobs 2` left its two workers (about 320 MB each)
     running for minutes. Now they go with it, at once."""
     process, out = start_catalogue(tmp_path)
+    everyone = []
     try:
         assert wait_for(lambda: list(out.glob("*/variant.json")), 120), process.communicate()
-        workers = [p for p in descendants(process.pid) if "spawn_main" in " ".join(p.cmdline())]
-        assert len(workers) == 2, [p.cmdline() for p in descendants(process.pid)]
         everyone = descendants(process.pid)
+        workers = [p for p in everyone if "spawn_main" in " ".join(p.cmdline())]
+        assert len(workers) == 2, [p.cmdline() for p in everyone]
         process.send_signal(signal_number)
         _, stderr = process.communicate(timeout=30)
         assert wait_for(lambda: not alive(everyone), 10), [p.cmdline() for p in alive(everyone)]
-    finally:
-        for p in alive(descendants(process.pid)):
+    finally:  # a failing run must not leave its workers behind either
+        for p in alive(everyone + descendants(process.pid)):
             p.kill()
         if process.poll() is None:
             process.kill()
