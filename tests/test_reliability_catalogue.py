@@ -183,7 +183,7 @@ def alive(processes):
     return out
 
 
-@pytest.mark.parametrize("signal_number", [signal.SIGKILL, signal.SIGTERM])
+@pytest.mark.parametrize("signal_number", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
 def test_workers_die_with_their_catalogue(tmp_path, signal_number):
     """kill -9 (or SIGTERM) of `sar catalogue --jobs 2` left its two workers (about 320 MB each)
     running for minutes. Now they go with it, at once."""
