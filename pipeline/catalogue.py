@@ -968,7 +968,6 @@ def _dask_client(scheduler):
         def __del__(self):
             pass
 
-    _probe(scheduler)
     try:
         return RunClient(scheduler, set_as_default=False, timeout=DASK_CONNECT_SECONDS)
     except (OSError, TimeoutError, ValueError, TypeError) as error:
@@ -997,7 +996,7 @@ def _probe(scheduler):
         socket.create_connection((host, port), timeout=DASK_CONNECT_SECONDS).close()
     except OSError as error:
         reason = error.strerror or type(error).__name__
-        if isinstance(error, TimeoutError) or isinstance(error, socket.timeout):
+        if isinstance(error, TimeoutError):
             reason = f"no answer within {DASK_CONNECT_SECONDS} s"
         raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler}: {reason}",
                              unreachable=True) from None
@@ -1008,6 +1007,7 @@ def _base_on_worker(base):
 
 
 def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
+    """Variants on a Dask cluster (:func:`_probe` has found its scheduler listening)."""
     from concurrent.futures import CancelledError
 
     from distributed import as_completed

@@ -153,6 +153,20 @@ def test_textures_naming_something_else_are_skipped_with_a_warning(hostile_names
     assert peak_mib < SMALL_PROCESS_MIB
 
 
+@pytest.mark.parametrize("kind", ["fifo", "device"])
+def test_an_input_that_is_not_a_regular_file_is_refused_without_reading_it(tmp_path, kind):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    source = folder / "model.obj"
+    if kind == "fifo":
+        os.mkfifo(source)  # opening it would wait for a writer for ever
+    else:
+        source.symlink_to("/dev/zero")
+    before = snapshot(folder)
+    run = sar("analyze", source, timeout=60)
+    assert "is not a regular file" in refused_untouched(run, folder, before)
+
+
 def test_a_missing_texture_is_named_too(tmp_path):
     source = textured_box(tmp_path / "r", texture=None, texture_line="map_Kd gone.png")
     run = sar("analyze", source)

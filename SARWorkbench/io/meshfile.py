@@ -232,7 +232,9 @@ def reader_reason(error, kind):
         return "its structure is nested too deeply to be a model"
     if isinstance(error, (KeyError, FileNotFoundError)) and text:
         name = text.strip("'\"")
-        return f"it names {name}, which it does not hold or which cannot be found"
+        if re.search(r"[/\\]|\.\w{1,5}$", name):  # a file's name
+            return f"it names {name}, which it does not hold or which cannot be found"
+        return f"it is not a valid {kind.upper()} file (it lacks {name}, which it needs)"
     if "FilePathResolver" in text or "escapes resolver root" in text:
         return "it names a file outside its own folder"
     if not text or isinstance(error, AssertionError) or text.lower() in ("none", type(error).__name__.lower()):

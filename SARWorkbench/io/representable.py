@@ -159,7 +159,8 @@ def refuse_unrepresentable(analysis, mesh, resized, size, kind, matrix=None, nam
 
     if kind not in FLOAT32_FORMATS or all(s is None for s in size):
         return
-    used = np.unique(mesh.faces)
+    used = np.zeros(mesh.num_vertices, dtype=bool)  # a mask, not np.unique: no sort of every corner
+    used[mesh.faces.ravel()] = True
     problems = float32_problems(analysis, mesh.vertices[used], resized.vertices[used], size, matrix)
     if problems:
         first = problems[0]
