@@ -163,3 +163,38 @@ def test_an_unreachable_scheduler_is_one_line(base, tmp_path):
         assert "not a scheduler address" in one_line_error(sar("catalogue", base, "-p", sets, "-o", out,
                                                               "--scheduler", bad), 2)
     assert not Path(out).exists()
+
+
+def test_something_else_at_the_address_is_one_line(base, tmp_path):
+    """A server that is not a scheduler (here: one that answers with junk and keeps the line
+    open). distributed read a frame length from the junk (MemoryError) and, at exit, its half-made
+    client printed a traceback after 20 s of trying to close."""
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen()
+    held = []
+
+    def answer():
+        while True:
+            try:
+                connection, _ = server.accept()
+            except OSError:
+                return
+            held.append(connection)
+            connection.sendall(bytes(range(256)) * 4)
+
+    threading.Thread(target=answer, daemon=True).start()
+    address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    sets = tmp_path / "sets.json"
+    sets.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": {"a": {"width": 120}}}))
+    try:
+        run = sar("catalogue", base, "-p", sets, "-o", tmp_path / "out", "--scheduler", address, timeout=120)
+    finally:
+        server.close()
+        for connection in held:
+            connection.close()
+    message = one_line_error(run, 2)
+    assert message.startswith(f"sar catalogue: cannot reach the Dask scheduler at {address}: ")
+    assert "Exception ignored" not in run.stderr
