@@ -847,8 +847,15 @@ _WORKER_BASES = {}
 
 
 def _init_worker(bases, parent_pid=None):
+    import logging
+    import warnings
+
     if parent_pid is not None:
         die_with_parent(parent_pid)
+    # a worker shares the run's terminal: what goes wrong comes back in its record, not as
+    # library warnings printed between the run's lines
+    warnings.simplefilter("ignore")
+    logging.getLogger().addHandler(logging.NullHandler())
     _WORKER_BASES.clear()
     _WORKER_BASES.update(bases)
 

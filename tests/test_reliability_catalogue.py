@@ -109,8 +109,10 @@ def test_a_size_no_file_can_hold_fails_only_its_variant(tmp_path):
     sets = write_sets(tmp_path / "s.json", {"huge": {"width": 1e308}, "tiny": {"width": 1e-300},
                                             "fine": {"width": 120}})
     out = tmp_path / "out"
-    run = sar("catalogue", box, "-p", sets, "-o", out, "--formats", "stl,glb")
+    # in worker processes, which share the terminal: no library warning may reach it from them
+    run = sar("catalogue", box, "-p", sets, "-o", out, "--formats", "stl,glb", "--jobs", 2)
     assert run.returncode == 3, run.stderr  # every failure is a size that cannot be reached
+    assert "Warning" not in run.stderr
     lines = variant_lines(run)
     assert len(lines) == 2 and all("internal error" not in line for line in lines)
     assert any(line.startswith("variant huge: failed: width 1e+308: ") and "overflow" in line for line in lines)
