@@ -34,6 +34,8 @@ def sections(corpus):
          "scripts.looks_right", corpus_args + ["--sheet", str(OUT / "looks_right_flagged.png")], None),
         ("texture", "Textures: UV Jacobian kept", "scripts.texture_figures", corpus_args, None),
         ("speed", "Speed", "scripts.bench", [], None),
+        ("reliability", "Reliability: hostile input and memory limits", "scripts.bench_reliability", [],
+         None),
     ]
 
 
@@ -128,7 +130,8 @@ def main(argv=None):
     parser.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpus" / "sh3d-cc0",
                         help="folder of furniture models with index.csv (default ../shared/corpus/sh3d-cc0)")
     parser.add_argument("--only", nargs="*",
-                        help="section keys to run (ground_truth coverage looks_right texture speed)")
+                        help="section keys to run (ground_truth coverage looks_right texture speed "
+                             "reliability)")
     args = parser.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
     corpus_there = (args.corpus / "index.csv").exists()

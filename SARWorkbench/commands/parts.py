@@ -1,14 +1,15 @@
 """`sar parts`: each part of a (resized) model as its own file, and its cut list."""
 
 import argparse
+import functools
 import tempfile
 from pathlib import Path
 
 from .. import io
 from ..core import analyze, resize
-from ..io import units
+from ..io import representable, units
 from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up, print_warnings,
-                     progress, size_words)
+                     progress, size_names, size_words)
 
 
 def register(commands):
@@ -69,8 +70,10 @@ def run_parts(args):
     resizing = any(v is not None for v in typed)
     warnings = []
     with progress(f"reading {source.name}") as status:
+        protect = io.referenced.input_files(source)
         if is_step and fmt == "step":
-            rows = _step_parts(args, source, typed, up, folder, status, write_solid_parts)
+            rows = _step_parts(args, source, typed, up, folder, status,
+                               functools.partial(write_solid_parts, protect=protect))
         else:
             asset = io.load(source)
             warnings += asset.warnings
@@ -82,21 +85,26 @@ def run_parts(args):
                 status("analysing")
                 an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
                 factor = units.scale_factor(size_unit, file_unit)
+                size = [None if v is None else v * factor for v in typed]
                 with size_words(up, size_unit, 1.0 / factor):
-                    mesh = resize(asset.mesh, an, [None if v is None else v * factor for v in typed],
-                                  anchor=args.anchor)
+                    mesh = resize(asset.mesh, an, size, anchor=args.anchor)
+                # part files are in mm with Z up, as a 3MF states it
+                representable.refuse_unrepresentable(
+                    an, asset.mesh, mesh, size, fmt, units.output_frame("3mf", file_unit, up)[0],
+                    names=[f"the {name}" for name in size_names(up)], unit=size_unit,
+                    per_file_unit=1.0 / factor)
             status("writing the parts")
             names = None
             if is_step:  # the solids' names from the product structure, in tessellation order
                 from ..io.step import read_step_solids
                 names = [(n, m) for n, m, _ in read_step_solids(source)]
             pieces = mesh_parts(asset, mesh, unit=file_unit, up=up, names=names)
-            rows = write_parts(pieces, folder, fmt)
+            rows = write_parts(pieces, folder, fmt, protect=asset.sources | protect)
             if args.sheet:
                 from ..parts import part_sheet_png
 
                 status("drawing the part sheet")
-                part_sheet_png(pieces, rows, folder / "sheet.png")
+                part_sheet_png(pieces, rows, folder / "sheet.png", protect=asset.sources | protect)
     if args.json:
         print_json({"input": str(source), "output": str(folder), "format": fmt, "unit": "mm",
                     "cutlist": str(folder / "cutlist.csv"), "warnings": warnings,
