@@ -62,12 +62,14 @@ def read_parameter_sets(path, name=None):
     Returns
     -------
     dict of str to dict
-        Set name to its parameters (values as in the file: strings or numbers), in file order.
+        Set name to its parameters (values as in the file: OpenSCAD writes every value as a
+        string, others write numbers; a Customizer file's labels, flags and colours come as
+        they are and are checked, or ignored, by :func:`plan_catalogue`), in file order.
 
     Raises
     ------
     CatalogueError
-        For a missing or malformed file, or an unknown set name.
+        For a missing or malformed file, or an unknown set name (the message lists the sets).
     """
     path = Path(path)
     if not path.is_file():
@@ -92,10 +94,6 @@ def read_parameter_sets(path, name=None):
         if not isinstance(values, dict):
             raise CatalogueError(f"{path.name}: parameter set {set_name!r} must be an object of "
                                  f"name: value, got {type(values).__name__}")
-        for key, value in values.items():
-            if isinstance(value, bool) or not isinstance(value, (str, int, float)):
-                raise CatalogueError(f"{path.name}: set {set_name!r}: {key} must be a number or a "
-                                     f"string holding one, got {json.dumps(value)}")
     if name is not None:
         if name not in sets:
             raise CatalogueError(f"{path.name} has no parameter set {name!r} "
@@ -173,10 +171,11 @@ class Plan:
     base_errors: dict = field(default_factory=dict)  # base key -> why it could not be built
     given_unit: str = None  # --unit: the unit of a model file that states none
     parts: bool = False     # each variant's parts and cut list too
+    ignored: dict = field(default_factory=dict)  # parameter name -> sets that gave it, unused
 
 
 def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, analysis_options=None,
-                   unit=None, parts=False):
+                   unit=None, parts=False, strict=False):
     """Check a catalogue's input completely, before anything is built or written.
 
     Parameters
@@ -201,11 +200,16 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
         Also write each variant's parts (STL, or 3MF when 3mf is among the formats) and its
         cut list into ``VARIANT/parts/`` (:mod:`SARWorkbench.parts`); the manifest links the
         cut list.
+    strict : bool
+        Refuse parameters the family does not have (for a model file: anything but width,
+        depth and height). Otherwise they are ignored, as OpenSCAD ignores them, and
+        ``plan.ignored`` names them (a Customizer file carries labels, flags and colours).
 
     Raises
     ------
     CatalogueError, ParameterError
-        Unknown family, parameter or format; values out of range; STEP output from a mesh.
+        Unknown family, format or (when strict) parameter; values out of range; STEP output
+        from a mesh.
     """
     from .build import get_family
     from .families import FAMILIES
@@ -233,12 +237,14 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
         plan = Plan("family", source, formats, "z", "mm", bool(truth), options, [])
         plan.source_digest = _digest({"family": source})
         for name, given in sets.items():
-            values = family.resolve(given)
+            values = family.resolve(given, strict)
+            for key in family.unknown_names(given):
+                plan.ignored.setdefault(key, []).append(name)
             form = {k: values[k] for k in family.form_names}
             key = _digest({"family": source, "form": form})[:16]
             plan.forms[key] = form
             size = tuple(float(values[n]) for n in SIZE_NAMES)
-            parameters = {k: values[k] for k in given}
+            parameters = {k: values[k] for k in given if k in values}
             plan.variants.append(Variant(name, "", parameters, size, values, key))
     else:
         if not path.suffix:
@@ -269,8 +275,13 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
             parameters = {}
             for key, value in given.items():
                 if key not in SIZE_NAMES:
-                    raise CatalogueError(f"set {name!r}: a model file takes only width, depth and "
-                                         f"height, not {key!r}")
+                    if strict:
+                        raise CatalogueError(f"set {name!r}: a model file takes only width, depth "
+                                             f"and height, not {key!r}")
+                    plan.ignored.setdefault(key, []).append(name)
+                    continue
+                if value is None:  # OpenSCAD's undef: the file's own size
+                    continue
                 number = _positive(value, f"set {name!r}: {key}")
                 parameters[key] = number
                 size[AXIS_OF[up][key]] = number
@@ -301,6 +312,8 @@ def _need_step_resize():
 
 def _positive(value, what):
     try:
+        if isinstance(value, bool):
+            raise TypeError("a boolean is no size")
         number = float(value)
     except (TypeError, ValueError):
         raise CatalogueError(f"{what} must be a number, got {value!r}") from None
@@ -577,7 +590,7 @@ def _make(base, variant, formats, truth, thumbnail, record):
 
 def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up=None,
                   truth=True, force=False, analysis_options=None, progress=None, thumbnails=True,
-                  keep_others=False, unit=None, parts=False):
+                  keep_others=False, unit=None, parts=False, strict=False):
     """Make every variant of a catalogue into out_dir, with manifest.json and index.html.
 
     Parameters
@@ -594,7 +607,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         Worker processes (1 runs in this process).
     scheduler : str, optional
         Address of a Dask distributed scheduler ("tcp://host:8786"): run there instead.
-    up, truth, analysis_options, unit, parts
+    up, truth, analysis_options, unit, parts, strict
         See :func:`plan_catalogue`.
     force : bool
         Remake every variant even when its outputs are up to date.
@@ -612,8 +625,8 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         The manifest: ``variants`` (each with ``name``, ``parameters``, ``files``, ``size``,
         ``watertight``, ``deviation_mm``, ``status``, ``error``, ``thumbnail``,
         ``parameter_hash``, ``seconds``), ``bases``, ``source``, ``kind``, ``formats``, ``unit``,
-        ``up``, ``num_variants``, ``num_failed``, ``num_skipped`` (up to date, not remade) and
-        ``num_made``.
+        ``up``, ``num_variants``, ``num_failed``, ``num_skipped`` (up to date, not remade),
+        ``num_made`` and ``ignored_parameters`` (names in the sets the source has no use for).
 
     Raises
     ------
@@ -625,7 +638,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
     jobs = int(jobs)
     if jobs < 1:
         raise CatalogueError(f"jobs must be at least 1, got {jobs}")
-    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options, unit, parts)
+    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options, unit, parts, strict)
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise CatalogueError(f"{out_dir} exists and is not a folder")
@@ -694,6 +707,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         "num_failed": sum(v["status"] != "ok" for v in variants),
         "num_skipped": len(plan.variants) - num_made,
         "num_made": num_made,
+        "ignored_parameters": sorted(plan.ignored),
         "variants": variants,
     }
     atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest))

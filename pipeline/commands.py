@@ -8,10 +8,15 @@ EPILOG_GENERATE = """\
 examples:
   sar generate sofa -D width=2100 -o sofa.step
   sar generate bookcase -D height=2000 -D shelves=5 -o bookcase.stl
+  sar generate sofa -D 'width=2000+100;' -D 'label="Oslo"' -o sofa.glb
+  sar generate sofa -p sofa.json -P compact -o compact.step
 
 The format follows OUT's extension: step (or stp) and brep keep the exact solid; stl, 3mf,
 obj and glb write its tessellation (watertight). Sizes are in mm; see sar families for each
-family's parameters and ranges.
+family's parameters and ranges. -D takes OpenSCAD's syntax (numbers, "strings", true, false,
+undef, [vectors], + - * / % ^ on numbers, a trailing ;); -p/-P an OpenSCAD parameter set.
+Names the family does not have (labels, flags, colours of a Customizer file) are ignored with
+a warning, as OpenSCAD ignores them; --strict refuses them.
 """
 
 EPILOG_CATALOGUE = """\
@@ -20,10 +25,11 @@ examples:
   sar catalogue sofa -p sofa-sizes.json -P compact -o out/sofas --formats stl,glb,step
   sar catalogue chair.obj --up y -p chair-sizes.json -o out/chairs
 
-SETS.json is OpenSCAD's parameter-set format:
+SETS.json is OpenSCAD's parameter-set format (the Customizer's file, as OpenSCAD writes it):
   {"fileFormatVersion": "1", "parameterSets": {"compact": {"width": "1800"}, ...}}
 With a FAMILY the base is the family's build at its default sizes (with each set's other
 parameters); with a model file, sets give only width, depth and height, in the file's units.
+Other names in the sets are ignored with one warning naming them (--strict refuses them).
 Every variant is the base resized, never rebuilt. Up-to-date variants are skipped on a rerun.
 Exit code 0 when every variant was made, 3 when some could not reach their size, 1 otherwise.
 """
@@ -45,8 +51,13 @@ def register(commands):
         epilog=EPILOG_GENERATE, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("family", metavar="FAMILY", help="a family name (see sar families)")
     p.add_argument("-D", dest="define", action="append", default=[], metavar="NAME=VALUE",
-                   help="set a parameter, e.g. -D width=1500 (repeat for more)")
+                   help="set a parameter, e.g. -D width=1500 (repeat for more; OpenSCAD's syntax)")
+    p.add_argument("-p", dest="sets", metavar="SETS.json",
+                   help="take the parameters from a set of this OpenSCAD parameter file")
+    p.add_argument("-P", dest="set_name", metavar="NAME",
+                   help="the set of -p to use (needed when the file has more than one)")
     p.add_argument("-o", "--output", metavar="OUT", required=True, help="file to write")
+    add_strict(p)
     p.set_defaults(run=run_generate)
 
     p = commands.add_parser(
@@ -73,12 +84,27 @@ def register(commands):
                    help="also write each variant's parts (STL, or 3MF when 3mf is a format) and its "
                    "cut list into VARIANT/parts/; the manifest links each cutlist.csv")
     p.add_argument("--json", action="store_true", help="print the manifest as JSON when done")
+    add_strict(p)
     from SARWorkbench.commands.common import add_analysis, add_unit, add_up
 
     add_up(p)
     add_unit(p)
     add_analysis(p)
     p.set_defaults(run=run_catalogue)
+
+
+def add_strict(parser):
+    parser.add_argument("--strict", action="store_true",
+                        help="refuse parameters the family (or model file) does not have; by "
+                        "default they are ignored with a warning, as OpenSCAD ignores them")
+
+
+def ignored_warning(names, family=None):
+    """One warning line naming the parameters that were given and not used."""
+    names = sorted(names)
+    listed = f"parameter{'s' if len(names) > 1 else ''} {', '.join(names)}"
+    owner = f"{family} has no {listed}" if family else f"a model file takes width, depth and height, not {listed}"
+    return f"{owner}: ignored, as OpenSCAD ignores unknown names (--strict refuses them)"
 
 
 def _usage(error):
@@ -115,10 +141,16 @@ def run_generate(args):
 
     try:
         family = get_family(args.family)
-        values = family.resolve(parse_assignments(args.define))
+        given = _generate_values(args)
+        values = family.resolve(given, args.strict)
         kind = output_format(args.output)
     except ParameterError as error:
         raise _usage(error) from None
+    unknown = family.unknown_names(given)
+    if unknown:
+        from SARWorkbench.commands.common import print_warnings
+
+        print_warnings([ignored_warning(unknown, family.name)])
     out = Path(args.output)
     if not (out.parent if str(out.parent) else Path(".")).is_dir():
         raise _usage(f"cannot write {out}: folder {out.parent} does not exist")
@@ -147,6 +179,28 @@ def run_generate(args):
     return 0
 
 
+def _generate_values(args):
+    """The values of ``sar generate``: a set of ``-p``/``-P``, with ``-D`` for other names."""
+    from .catalogue import CatalogueError, read_parameter_sets
+    from .params import parse_assignments
+
+    defined = parse_assignments(args.define)
+    if args.sets is None:
+        if args.set_name is not None:
+            raise CatalogueError("-P names a set of a parameter file: give the file with -p")
+        return defined
+    sets = read_parameter_sets(args.sets, args.set_name)
+    if len(sets) > 1:
+        raise CatalogueError(f"{Path(args.sets).name} has {len(sets)} parameter sets: pick one with "
+                             f"-P (sets: {', '.join(sets)})")
+    (name, values), = sets.items()
+    both = [key for key in defined if key in values]
+    if both:
+        raise CatalogueError(f"{both[0]} is given by -D and by set {name!r} (OpenSCAD would take the "
+                             "set's value): give it once")
+    return {**values, **defined}
+
+
 def run_catalogue(args):
     from SARWorkbench.cli import print_json
     from SARWorkbench.commands.common import analysis_options
@@ -159,16 +213,20 @@ def run_catalogue(args):
     try:
         sets = read_parameter_sets(args.sets, args.set_name)
         options = analysis_options(args)
-        plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options, args.unit,
-                       args.parts)  # all checks first
+        plan = plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options, args.unit,
+                              args.parts, args.strict)  # all checks first
     except ParameterError as error:
         raise _usage(error) from None
+    if plan.ignored:
+        from SARWorkbench.commands.common import print_warnings
+
+        print_warnings([ignored_warning(plan.ignored, args.source if plan.kind == "family" else None)])
     reporter = _Reporter(enabled=sys.stderr.isatty())
     with reporter:
         manifest = run(args.source, sets, args.output, formats=args.formats, jobs=args.jobs,
                        scheduler=args.scheduler, up=args.up, truth=args.truth, force=args.force,
                        analysis_options=options, progress=reporter, keep_others=bool(args.set_name),
-                       unit=args.unit, parts=args.parts)
+                       unit=args.unit, parts=args.parts, strict=args.strict)
     if args.json:
         print_json(manifest)
     else:

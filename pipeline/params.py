@@ -2,12 +2,17 @@
 
 A :class:`Parameter` has a name, a default, a unit, a range and a one-line description; a
 :class:`Family` is a named list of them with a build function. Values come from the command
-line (``-D width=1500``) or from an OpenSCAD parameter set, so they arrive as strings or
-numbers; :func:`resolve` turns them into checked numbers with the defaults filled in.
+line (``-D width=1500``, in OpenSCAD's syntax: :mod:`pipeline.openscad`) or from an OpenSCAD
+parameter set, so they arrive as strings, numbers or other OpenSCAD values; :func:`resolve`
+turns them into checked numbers with the defaults filled in. Names a family does not have
+(a Customizer file's labels, flags and colours) are ignored, as OpenSCAD ignores them, unless
+the caller is strict.
 """
 
 import math
 from dataclasses import dataclass, field
+
+from .openscad import UNDEF, ValueSyntaxError, format_value, is_identifier, parse_value
 
 #: The parameters every family has: overall extents along x, y and z in mm (DESIGN.md), the
 #: ones a catalogue resizes. The others describe the form (leg size, number of shelves...).
@@ -59,8 +64,9 @@ class Parameter:
         ParameterError
             For a value that is not a number, not whole where it must be, or out of range.
         """
-        if isinstance(value, bool):
-            raise ParameterError(f"{family}: {self.name} must be a number, got {value!r}")
+        if isinstance(value, (bool, list, dict)):
+            shown = format_value(value) if not isinstance(value, dict) else "an object"
+            raise ParameterError(f"{family}: {self.name} must be a number, got {shown}")
         if isinstance(value, str):
             try:
                 number = float(value.strip())
@@ -146,9 +152,14 @@ class Family:
         """Names of the parameters that describe the form, not the overall size."""
         return tuple(p.name for p in self.parameters if p.name not in SIZE_NAMES)
 
-    def resolve(self, values=None):
+    def resolve(self, values=None, strict=False):
         """Every parameter, checked: the given values (strings or numbers) over the defaults."""
-        return resolve(self, values)
+        return resolve(self, values, strict)
+
+    def unknown_names(self, values):
+        """The names in values this family has no parameter for, in their order."""
+        known = {p.name for p in self.parameters}
+        return [name for name in values or () if name not in known]
 
     def to_dict(self):
         return {"description": self.description,
@@ -156,13 +167,17 @@ class Family:
                 "scaling": self.scaling}
 
 
-def resolve(family, values=None):
+def resolve(family, values=None, strict=False):
     """Checked parameter values of a family, defaults filled in.
 
     Parameters
     ----------
     family : Family
     values : dict of str to (str or number), optional
+        ``None`` or :data:`~pipeline.openscad.UNDEF` (OpenSCAD's ``undef``) keeps the default.
+    strict : bool
+        Refuse names the family has no parameter for; otherwise they are ignored (as OpenSCAD
+        ignores them; :meth:`Family.unknown_names` lists them for a warning).
 
     Returns
     -------
@@ -172,27 +187,46 @@ def resolve(family, values=None):
     Raises
     ------
     ParameterError
-        Unknown parameter, not a number, not whole, or out of range (the message gives the
-        allowed range).
+        Unknown parameter (when strict), not a number, not whole, or out of range (the message
+        gives the allowed range).
     """
     values = dict(values or {})
-    for name in values:
-        family.parameter(name)  # raises for unknown names
-    return {p.name: p.parse(values[p.name], family.name) if p.name in values else p.default
+    if strict:
+        for name in values:
+            family.parameter(name)  # raises for unknown names
+    given = {name: value for name, value in values.items() if value is not None and value is not UNDEF}
+    return {p.name: p.parse(given[p.name], family.name) if p.name in given else p.default
             for p in family.parameters}
 
 
 def parse_assignments(items):
-    """``["width=1500", "height=450"]`` (the command line's ``-D``) as a dict of strings."""
+    """The command line's ``-D`` in OpenSCAD's syntax, as a dict of values.
+
+    ``["width=1500", "height=400+50", 'label="Sofa"', "legs=true;"]`` gives
+    ``{"width": 1500.0, "height": 450.0, "label": "Sofa", "legs": True}``: numbers, strings,
+    booleans, vectors (lists), ``undef`` (:data:`~pipeline.openscad.UNDEF`) and arithmetic on
+    numbers, as :func:`pipeline.openscad.parse_value` reads them.
+
+    Raises
+    ------
+    ParameterError
+        For an item without ``name=value``, a name given twice or a value OpenSCAD's literal
+        syntax does not allow (the message names the character).
+    """
     out = {}
     for item in items or ():
-        name, sep, value = item.partition("=")
-        name, value = name.strip(), value.strip()
-        if not sep or not name or not value:
+        name, sep, text = item.partition("=")
+        name, text = name.strip(), text.strip()
+        if not sep or not name or not text:
             raise ParameterError(f"-D wants name=value, got {item!r}")
+        if not is_identifier(name):
+            raise ParameterError(f"-D {item}: {name!r} is not a parameter name (letters, digits and _)")
         if name in out:
             raise ParameterError(f"{name} is given twice")
-        out[name] = value
+        try:
+            out[name] = parse_value(text)
+        except ValueSyntaxError as error:
+            raise ParameterError(f"-D {name}={text}: {error}") from None
     return out
 
 

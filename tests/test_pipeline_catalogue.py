@@ -73,8 +73,6 @@ def test_reads_openscad_parameter_sets(tmp_path):
     ({"fileFormatVersion": "1", "parameterSets": {}}, "parameterSets is empty"),
     ({"fileFormatVersion": "2", "parameterSets": {"a": {}}}, "fileFormatVersion '2' is not supported"),
     ({"parameterSets": {"a": 3}}, "parameter set 'a' must be an object of name: value, got int"),
-    ({"parameterSets": {"a": {"width": True}}}, "set 'a': width must be a number or a string holding one, got true"),
-    ({"parameterSets": {"a": {"width": [1]}}}, "got [1]"),
 ])
 def test_malformed_parameter_sets_are_refused_in_one_line(tmp_path, content, message):
     path = write_json(tmp_path / "sets.json", content)
@@ -101,14 +99,26 @@ def test_formats_and_names():
     (str(CHAIR), {"a": {}}, "step", "step output needs a STEP input"),
     (str(CHAIR), {"a": {"shelves": 3}}, "stl", "a model file takes only width, depth and height, not 'shelves'"),
     (str(CHAIR), {"a": {"width": "-3"}}, "stl", "set 'a': width must be a positive size, got '-3'"),
+    (str(CHAIR), {"a": {"width": True}}, "stl", "set 'a': width must be a number, got True"),
+    ("stool", {"a": {"width": True}}, "stl", "stool: width must be a number, got true"),
+    ("stool", {"a": {"width": [1]}}, "stl", "stool: width must be a number, got [1]"),
     ("missing.obj", {"a": {}}, "stl", "no such file: missing.obj"),
 ])
 def test_bad_input_is_refused_before_anything_is_written(tmp_path, source, sets, formats, message):
     out = tmp_path / "out"
     with pytest.raises(ParameterError) as info:
-        run_catalogue(source, sets, out, formats=formats)
+        run_catalogue(source, sets, out, formats=formats, strict=True)
     assert message in str(info.value) and "\n" not in str(info.value)
     assert not out.exists()
+
+
+def test_names_the_source_has_no_use_for_are_listed_not_refused():
+    sets = {"a": {"width": "350", "label": "Oslo", "legs": "true"}, "b": {"colour": "[1, 0, 0]"}}
+    plan = plan_catalogue("stool", sets, "stl")
+    assert plan.ignored == {"label": ["a"], "legs": ["a"], "colour": ["b"]}
+    assert [v.parameters for v in plan.variants] == [{"width": 350.0}, {}]
+    plan = plan_catalogue(str(CHAIR), {"a": {"width": 80, "label": "x", "depth": None}}, "stl", up="y")
+    assert plan.ignored == {"label": ["a"]} and plan.variants[0].size == (80.0, None, None)
 
 
 # ------------------------------------------------------------------ a family catalogue

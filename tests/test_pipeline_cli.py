@@ -62,7 +62,10 @@ def test_generate_writes_the_format_of_the_extension(tmp_path, capsys):
 
 @pytest.mark.parametrize("args, message", [
     (["sofaa"], "sar generate: unknown family 'sofaa' (families: "),
-    (["sofa", "-D", "colour=red"], "sar generate: sofa has no parameter 'colour'"),
+    (["sofa", "-D", "colour=\"red\"", "--strict"], "sar generate: sofa has no parameter 'colour'"),
+    (["sofa", "-D", "width=4OO"], "sar generate: -D width=4OO: unexpected 'O' at character 2 of the value"),
+    (["sofa", "-D", "width=true"], "sar generate: sofa: width must be a number, got true"),
+    (["sofa", "-P", "compact"], "sar generate: -P names a set of a parameter file: give the file with -p"),
     (["sofa", "-D", "width=5000"], "sar generate: sofa: width 5000 is out of range: allowed 1800..3000 mm"),
     (["sofa", "-D", "width"], "sar generate: -D wants name=value, got 'width'"),
 ])
@@ -92,7 +95,7 @@ def sets_file(tmp_path):
 
 @pytest.mark.parametrize("source, sets, extra, message", [
     ("sofaa", {"a": {}}, [], "sar catalogue: unknown family 'sofaa' (families: "),
-    ("stool", {"a": {"colour": 1}}, [], "sar catalogue: stool has no parameter 'colour'"),
+    ("stool", {"a": {"colour": 1}}, ["--strict"], "sar catalogue: stool has no parameter 'colour'"),
     ("stool", {"a": {"height": "2000"}}, [], "sar catalogue: stool: height 2000 is out of range: allowed 350..800 mm"),
     ("stool", None, [], "sar catalogue: sets.json: not valid JSON"),
     ("stool", {"a": {}}, ["--formats", "stl,dwg"], "sar catalogue: unknown output format 'dwg'"),

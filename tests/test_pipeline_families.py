@@ -12,6 +12,7 @@ from pipeline import tol  # noqa: E402
 from pipeline.build import FORMATS, build, export, get_family, output_format, tessellate  # noqa: E402
 from pipeline.families import FAMILIES  # noqa: E402
 from pipeline.families.parts import exact_bounds  # noqa: E402
+from pipeline.openscad import UNDEF  # noqa: E402
 from pipeline.params import SIZE_NAMES, Parameter, ParameterError, parse_assignments  # noqa: E402
 from pipeline.truth import ground_truth  # noqa: E402
 from SARWorkbench.core import analyze  # noqa: E402
@@ -108,9 +109,31 @@ def test_resolve_fills_defaults_and_parses_strings():
 ])
 def test_bad_parameters_are_refused_with_the_allowed_range(given, message):
     with pytest.raises(ParameterError, match=None) as info:
-        get_family("bookcase").resolve(given)
+        get_family("bookcase").resolve(given, strict=True)
     assert message in str(info.value)
     assert "\n" not in str(info.value)
+
+
+def test_names_the_family_does_not_have_are_ignored_unless_strict():
+    # a Customizer file's label, flag and colour, as OpenSCAD's -D or a parameter file gives them
+    family = get_family("bookcase")
+    given = {"width": "1000", "label": "Oslo", "show_back": True, "colour": [0.5, 0.5, 0.5]}
+    values = family.resolve(given)
+    assert values["width"] == 1000.0 and "label" not in values
+    assert family.unknown_names(given) == ["label", "show_back", "colour"]
+    # undef (or JSON null) keeps the default
+    assert family.resolve({"width": None, "depth": UNDEF}) == family.defaults
+
+
+@pytest.mark.parametrize("given, message", [
+    ({"width": [500]}, "bookcase: width must be a number, got [500]"),
+    ({"width": True}, "bookcase: width must be a number, got true"),
+    ({"width": {"a": 1}}, "bookcase: width must be a number, got an object"),
+])
+def test_openscad_values_that_are_no_number_are_refused_for_a_number(given, message):
+    with pytest.raises(ParameterError) as info:
+        get_family("bookcase").resolve(given)
+    assert str(info.value) == message
 
 
 def test_unknown_family_lists_the_known_ones():
@@ -119,12 +142,24 @@ def test_unknown_family_lists_the_known_ones():
 
 
 def test_assignments_and_bad_declarations():
-    assert parse_assignments(["width=1500", " height = 450 "]) == {"width": "1500", "height": "450"}
+    assert parse_assignments(["width=1500", " height = 450 "]) == {"width": 1500.0, "height": 450.0}
+    # OpenSCAD's literals and arithmetic, as `openscad -D` takes them (tests/test_openscad.py
+    # checks the same values against the real binary)
+    assert parse_assignments(['width="1500"', "depth=400+100", "height=500;", "legs=true",
+                              "colour=[1, 0, 0]", "shelves=undef"]) == {
+        "width": "1500", "depth": 500.0, "height": 500.0, "legs": True, "colour": [1.0, 0.0, 0.0],
+        "shelves": UNDEF}
+    values = get_family("bookcase").resolve(parse_assignments(['width="1000"', "depth=250+50;"]))
+    assert (values["width"], values["depth"]) == (1000.0, 300.0)
     for bad in (["width"], ["=3"], ["width="]):
         with pytest.raises(ParameterError, match="-D wants name=value"):
             parse_assignments(bad)
     with pytest.raises(ParameterError, match="given twice"):
         parse_assignments(["width=1", "width=2"])
+    with pytest.raises(ParameterError, match=r"^-D width=4OO: unexpected 'O' at character 2 of the value$"):
+        parse_assignments(["width=4OO"])
+    with pytest.raises(ParameterError, match=r"'2w' is not a parameter name"):
+        parse_assignments(["2w=3"])
     with pytest.raises(ValueError, match="outside"):
         Parameter("width", 10, 20, 30, "too small a default")
 
