@@ -180,3 +180,36 @@ def test_generate_takes_what_openscad_takes(tmp_path):
     assert run.stderr.strip() == ("warning: stool has no parameters label, legs: ignored, as OpenSCAD "
                                   "ignores unknown names (--strict refuses them)")
     np.testing.assert_allclose(trimesh.load(tmp_path / "stool.stl").extents, [350, 380, 450], atol=1e-6)
+
+
+def test_openscad_resize_widens_arms_and_feet_ours_keeps_them(openscad, tmp_path):
+    pytest.importorskip("cadquery")
+    from scripts import openscad_resize
+
+    figures = openscad_resize.compare(tmp_path)
+    base, scale = figures["base"], openscad_resize.TARGET_WIDTH / openscad_resize.BASE_WIDTH
+    for key in ("sar", "truth", "openscad"):
+        assert figures[key]["width_mm"] == pytest.approx(openscad_resize.TARGET_WIDTH, abs=1e-3)
+    for feature in ("arm_mm", "foot_mm"):
+        # ours keeps the feature as the rebuilt sofa has it; OpenSCAD's resize() scales it
+        assert figures["sar"][feature] == pytest.approx(base[feature], abs=0.05)
+        assert figures["truth"][feature] == pytest.approx(base[feature], abs=0.1)
+        assert figures["openscad"][feature] == pytest.approx(base[feature] * scale, rel=1e-3)
+    # docs/pipeline.md shows this very table, and the picture openscad drew of it
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "pipeline.md").read_text()
+    assert openscad_resize.table(figures) in doc
+    assert "(images/openscad-resize-vs-sar.png)" in doc
+    picture = Path(__file__).resolve().parent.parent / "docs" / "images" / "openscad-resize-vs-sar.png"
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # openscad draws it here too: the three sofas in their colours
+    from PIL import Image
+
+    openscad_resize.picture(tmp_path, tmp_path / "picture.png", size=(800, 550))
+    pixels = np.asarray(Image.open(tmp_path / "picture.png").convert("RGB")).astype(int)
+    brightest = np.maximum(pixels.max(axis=2, keepdims=True), 1)
+    for colour in ((0.85, 0.45, 0.35), (0.35, 0.55, 0.8)):  # OpenSCAD's resize, ours
+        hue = np.array(colour) / max(colour)
+        near = np.abs(pixels / brightest - hue).sum(axis=2) < 0.08
+        assert near.mean() > 0.02, f"the sofa in {colour} is drawn"
+    grey = (np.ptp(pixels, axis=2) < 12) & (pixels.max(axis=2) < 190) & (pixels.max(axis=2) > 90)  # the base
+    assert grey.mean() > 0.02, "the base sofa is drawn"
