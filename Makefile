@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-APT_PACKAGES := freecad xvfb xauth chromium openscad
+APT_PACKAGES := freecad xvfb xauth chromium openscad zsh
 NPM_STAMP := web/node_modules/.installed
 
 .PHONY: setup apt npm demo test bench web clean
@@ -20,8 +20,8 @@ $(STAMP): requirements.lock pyproject.toml
 	@touch $(STAMP)
 
 # Debian's FreeCAD 0.20.2 and Xvfb for the workbench and GUI tests, Chromium for the configurator's
-# browser test, OpenSCAD 2021.01 for the parameter-file tests and its resize() comparison,
-# installed only when missing
+# browser test, OpenSCAD 2021.01 for the parameter-file tests and its resize() comparison, zsh
+# for the shell-completion test, installed only when missing
 apt:
 	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \

@@ -9,6 +9,7 @@ import importlib
 import json
 import sys
 
+from . import cli_parsing
 from .core import ResizeError
 
 EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT, EXIT_UNREACHABLE = 0, 1, 2, 3
@@ -20,6 +21,7 @@ COMMAND_MODULES = (
     "SARWorkbench.commands.runtime",    # export-runtime
     "SARWorkbench.commands.parts",      # parts
     "pipeline.commands",                # families, generate, catalogue
+    "SARWorkbench.commands.completion", # completion (of all the above)
 )
 
 EPILOG = """\
@@ -33,6 +35,7 @@ examples:
   sar resize couch.obj -o wide.obj --up y --width 260 (a Y-up OBJ in cm: width x, height y)
   sar families                                        parametric furniture you can build
   sar catalogue sofa -p sizes.json -o catalogue/      one variant per parameter set
+  source <(sar completion bash)                       complete commands and options (or zsh)
 
 Width is x, depth is y, height is z (FreeCAD's frame); --up y is for Y-up assets (glTF, most
 OBJ from asset stores): width x, height y, depth z. Sizes are in the file's unit (mm for STEP,
@@ -47,11 +50,38 @@ class UsageError(Exception):
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """argparse with errors on one line (exit 2), pointing at the help instead of repeating it."""
+    """argparse made strict and helpful (see :mod:`SARWorkbench.cli_parsing`): errors on one
+    line (exit 2) pointing at the command's help, the closest command, choice or option
+    suggested, no abbreviated long options, no option given twice."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+        cli_parsing.register_once_actions(self)
 
     def error(self, message):
         print(f"{self.prog}: {message} (see {self.prog} --help)", file=sys.stderr)
         sys.exit(EXIT_BAD_INPUT)
+
+    def _check_value(self, action, value):
+        # argparse's own check, with the closest choice suggested ("resise": resize)
+        if action.choices is not None and value not in action.choices:
+            is_command = isinstance(action, argparse._SubParsersAction)
+            raise argparse.ArgumentError(None if is_command else action, cli_parsing.invalid_choice(action, value))
+
+    def parse_args(self, args=None, namespace=None):
+        args = sys.argv[1:] if args is None else list(args)
+        unknown = cli_parsing.first_unknown_long_option(self, args)
+        if unknown:
+            parser, message = unknown
+            parser.error(message)
+        args, extras = self.parse_known_args(args, namespace)
+        if extras:
+            command = getattr(args, "command", None)
+            parser = cli_parsing.subparser(self, command) or self
+            parser.error(cli_parsing.unrecognized(self, parser, command, extras))
+        cli_parsing.forget_given(args)
+        return args
 
 
 def build_parser():

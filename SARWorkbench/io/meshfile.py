@@ -97,13 +97,41 @@ class Asset:
 
 
 def file_format(path, formats, what):
-    """The lower-case extension of path, checked against formats."""
+    """The lower-case extension of path, checked against formats.
+
+    A file to read that has no extension (``/etc/passwd``) is not a model file; when its first
+    bytes are those of a format we read, the message says which name it wants.
+    """
     suffix = Path(path).suffix.lower().lstrip(".")
-    if suffix not in formats:
-        shown = suffix or "none"
-        raise FileError(f"cannot {what} {Path(path).name}: unknown format .{shown} "
-                        f"(use one of {', '.join(formats)})")
-    return suffix
+    if suffix in formats:
+        return suffix
+    name, listed = Path(path).name, ", ".join(formats)
+    looks = sniff_format(path) if what == "read" else None
+    if looks in formats:
+        raise FileError(f"cannot read {name}: it looks like a {looks.upper()} file, so name it *.{looks}")
+    if not suffix:
+        if what == "read":
+            raise FileError(f"{name} is not a model file: it has no extension and is none of {listed}")
+        raise FileError(f"cannot write {name}: add the extension of a format ({listed})")
+    raise FileError(f"cannot {what} {name}: unknown format .{suffix} (use one of {listed})")
+
+
+#: First bytes of the formats whose files say what they are.
+_MAGIC = ((b"glTF", "glb"), (b"ISO-10303-21", "step"), (b"ply\n", "ply"), (b"ply\r\n", "ply"),
+          (b"OFF", "off"), (b"solid ", "stl"))
+
+
+def sniff_format(path):
+    """The format whose signature a file starts with ("glb", "step", ...), or None."""
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(64)
+    except OSError:
+        return None
+    for magic, kind in _MAGIC:
+        if head.startswith(magic):
+            return kind
+    return None
 
 
 def load(path):
