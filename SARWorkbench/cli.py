@@ -116,6 +116,14 @@ def main(argv=None):
     except ResizeError as error:
         return fail(f"sar {args.command}: {error}",
                     EXIT_UNREACHABLE if error.unreachable else EXIT_BAD_INPUT)
+    except ModuleNotFoundError as error:  # an optional part of the product not installed
+        from .extras import missing_message
+
+        message = missing_message(error)
+        if message is None:
+            return fail(f"sar {args.command}: internal error: {type(error).__name__}: {error} "
+                        "(please report it with the input file)", EXIT_FAULT)
+        return fail(f"sar {args.command}: {message}", EXIT_BAD_INPUT)
     except KeyboardInterrupt:
         return fail("sar: interrupted", EXIT_FAULT)
     except BrokenPipeError:

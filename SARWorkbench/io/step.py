@@ -30,7 +30,8 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
         from OCP.IFSelect import IFSelect_RetDone
         from OCP.STEPControl import STEPControl_Reader
     except ImportError:
-        raise FileError("reading STEP needs cadquery (OCP); run `make setup`") from None
+        raise FileError("reading STEP needs cadquery's OCP: pip install 'sarworkbench[pipeline]' "
+                        "(in a checkout: make setup)") from None
     reader = STEPControl_Reader()
     if reader.ReadFile(str(path)) != IFSelect_RetDone:
         raise FileError(f"cannot read {path.name} as STEP: not a valid STEP file")
