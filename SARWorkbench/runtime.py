@@ -311,6 +311,7 @@ def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
         raise ResizeError("the analysis is not of this asset's mesh (vertex count differs)")
     mesh = asset.mesh
     scene = meshfile.scene_with(asset, mesh, bake=True)
+    meshfile.dielectric_materials(scene)
     try:
         data = scene.export(file_type="glb")
     except Exception as error:  # trimesh raises anything from KeyError to struct.error

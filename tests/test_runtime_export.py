@@ -225,3 +225,30 @@ def test_step_input_has_one_part_and_its_unit(tmp_path):
     assert recipe["unit"] == "millimeters" and recipe["up"] == "z"
     assert len(tree["meshes"]) == 1
     assert recipe["axes"]["x"]["hi"] - recipe["axes"]["x"]["lo"] == pytest.approx(800, rel=1e-6)
+
+
+def test_unit_of_a_file_that_states_none_goes_into_the_recipe(tmp_path, capsys):
+    out = tmp_path / "couch.glb"
+    assert main(["export-runtime", str(COUCH), "-o", str(out), "--up", "y", "--unit", "cm"]) == 0
+    assert "warning" not in capsys.readouterr().err
+    assert read_glb(out.read_bytes())[0]["scenes"][0]["extras"]["sar"]["unit"] == "cm"
+    # without --unit the recipe states none, and the command says so
+    assert main(["export-runtime", str(COUCH), "-o", str(out), "--up", "y"]) == 0
+    assert "the file states no unit, so neither does the recipe (give --unit)" in capsys.readouterr().err
+    assert "unit" not in read_glb(out.read_bytes())[0]["scenes"][0]["extras"]["sar"]
+    # a file that states its unit keeps it; another --unit is refused
+    glb = tmp_path / "plain.glb"
+    assert main(["resize", str(COUCH), "-o", str(glb), "--up", "y", "--unit", "cm", "--width", "300"]) == 0
+    capsys.readouterr()
+    assert main(["export-runtime", str(glb), "-o", str(tmp_path / "again.glb"), "--unit", "cm"]) == 2
+    assert "plain.glb states its unit (m); --unit cm is for files that state none" in capsys.readouterr().err
+
+
+def test_obj_materials_are_dielectric_in_every_glb_written(couch_glb, tmp_path):
+    # glTF's default metallic factor is 1: without one, viewers draw OBJ furniture as metal
+    out, _, _ = couch_glb
+    assert main(["resize", str(COUCH), "-o", str(tmp_path / "plain.glb"), "--up", "y", "--width", "300"]) == 0
+    for path in (out, tmp_path / "plain.glb"):
+        materials = read_glb(path.read_bytes())[0]["materials"]
+        assert [m["name"] for m in materials] == ["alu", "dark_fabric"]  # the MTL's names kept
+        assert all(m["pbrMetallicRoughness"]["metallicFactor"] == 0.0 for m in materials)

@@ -429,6 +429,7 @@ def _write_scene(scene, path, kind, unit="mm"):
             elif kind in ("stl", "ply", "off"):
                 data = _as_bytes(_shared(scene.to_mesh(), kind).export(file_type=kind))
             else:
+                dielectric_materials(scene)
                 data = _glb_with_generator(_as_bytes(scene.export(file_type=kind)))
     except FileError:
         raise
@@ -501,6 +502,24 @@ def _shared(geometry, kind):
     if getattr(geometry.visual, "kind", None) == "face":
         shared.visual.face_colors = geometry.visual.face_colors
     return shared
+
+
+def dielectric_materials(scene):
+    """Give the scene's OBJ-style materials their glTF form, as dielectrics, in place.
+
+    trimesh turns such a material (OBJ's Kd, Ns, map_Kd) into a PBR one without a metallic
+    factor, and glTF's default for that is 1: every viewer would draw OBJ furniture as
+    polished metal. OBJ has no metals, so the factor is 0; the name is kept as well.
+    """
+    import trimesh
+
+    for geometry in scene.geometry.values():
+        material = getattr(geometry.visual, "material", None)
+        if isinstance(material, trimesh.visual.material.SimpleMaterial):
+            pbr = material.to_pbr()
+            pbr.metallicFactor = 0.0
+            pbr.name = material.name
+            geometry.visual.material = pbr
 
 
 def _glb_with_generator(data):
