@@ -17,8 +17,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 WEB = ROOT / "web"
 CORPUS = ROOT / "tests" / "data" / "corpus"
-#: Built-in examples, the first is loaded by default: (corpus folder, up axis).
+#: Built-in examples (corpus folders), the first is loaded by default. The corpus is Sweet Home
+#: 3D's: Y up, in centimetres (its OBJ files state no unit, so the export says it).
 EXAMPLES = ("bedsideTable2", "couch2", "table", "wardrobeWithSlidingDoors", "chair2", "upperShelves")
+CORPUS_UNIT = "cm"
 
 MIME = {".js": "text/javascript", ".mjs": "text/javascript", ".json": "application/json",
         ".glb": "model/gltf-binary", ".html": "text/html; charset=utf-8", ".png": "image/png"}
@@ -53,7 +55,8 @@ def build_examples(folder=WEB / "examples", models=EXAMPLES, force=False):
         target = folder / f"{model}.glb"
         if force or not target.exists() or target.stat().st_mtime < max(source.stat().st_mtime, engine):
             asset = io.load(source)
-            data, _ = export_runtime(asset, analyze(asset.mesh), up="y")
+            asset.unit = CORPUS_UNIT
+            data, _ = export_runtime(asset, analyze(asset.mesh, groups=asset.part_masks()), up="y")
             io.atomic_write(target, data)
         index.append({"name": names.get(model, model), "file": target.name})
     (folder / "index.json").write_text(json.dumps(index, indent=1))

@@ -1,17 +1,33 @@
-// The configurator page: load a GLB, resize it live with three sliders.
+// The configurator page: load a GLB, resize it live with three sliders, download the size made.
 // window.sarApp exposes the state for tests and the benchmark (web/tools/browser.mjs, bench.mjs).
+
+performance.mark('sar:module');
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { RoomEnvironment } from 'three/addons/environments/RoomEnvironment.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
+import { resizedGLB } from './sar-glb.js';
 import { prepare } from './sar-three.js';
 import { createResizer, mapCoordinate, resizePositions, sizeNames } from './sar-runtime.js';
 
 const NAMES = ['width', 'depth', 'height'];
 const AXIS_COLORS = [0xe5484d, 0x30a46c, 0x3e63dd];
 const $ = (id) => document.getElementById(id);
+
+// Camera framing: a refit leaves this much room around the model, so the next slider steps
+// need none; it refits when the model no longer fits, or when it fills less than 1 / REFIT_FAR
+// of what it could (shrunk a lot), or when its centre drifted by REFIT_DRIFT of its radius.
+const FIT_ROOM = 1.3;
+const REFIT_FAR = 2.2;
+const REFIT_DRIFT = 0.25;
+const REFIT_MS = 300;
+// below this width the panel is a bottom sheet (the CSS says the same)
+const PHONE_WIDTH = 720;
+
+// A model without a material (an STL through sar export-runtime) would get glTF's default, a
+// white metal, which draws as a flat silhouette under plain lights: a matt warm grey instead.
+const DEFAULT_MATERIAL = new THREE.MeshStandardMaterial({ color: 0xb9b2a7, roughness: 0.6, metalness: 0, name: 'sar-default' });
 
 const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
 renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
@@ -20,21 +36,26 @@ $('view').appendChild(renderer.domElement);
 
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xeef0f3);
-// soft studio light: an environment for the PBR materials, a sky light and a sun
-scene.environment = new THREE.PMREMGenerator(renderer).fromScene(new RoomEnvironment(), 0.04).texture;
-scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8d8d, 1.2));
-const sun = new THREE.DirectionalLight(0xffffff, 1.8);
+// Plain lights: a sky/ground light, a key light and a fill from the other side. A PBR
+// environment (three's PMREM of a room) looks a little richer but costs 3.8 s of software
+// rendering in headless Chromium before the first frame (docs/web.md, "time to ready").
+scene.add(new THREE.HemisphereLight(0xffffff, 0x9a948a, 2.2));
+const sun = new THREE.DirectionalLight(0xffffff, 2.0);
 sun.position.set(3, 5, 4);
 scene.add(sun);
+const fill = new THREE.DirectionalLight(0xffffff, 0.7);
+fill.position.set(-4, 2, -3);
+scene.add(fill);
 const camera = new THREE.PerspectiveCamera(40, window.innerWidth / window.innerHeight, 0.01, 1e6);
 const controls = new OrbitControls(camera, renderer.domElement);
 controls.addEventListener('change', render);
 
 const state = {
-  name: null, root: null, display: null, controller: null, recipe: null, up: 'y',
+  name: null, title: null, root: null, display: null, controller: null, recipe: null, up: 'y',
   extents: [1, 1, 1], min: [0, 0, 0], max: [1, 1, 1], size: [null, null, null],
-  mode: 'sar', anchor: 'center', showSlabs: 'off', slabs: null, grid: null, error: null,
-  renders: 0, unit: '',
+  mode: 'sar', chosenMode: 'sar', anchor: 'center', showSlabs: 'off', slabs: null, grid: null, error: null,
+  renders: 0, unit: '', unitStated: false, source: null, parser: null, refits: 0, tween: null,
+  downloads: 0,
 };
 
 function render() {
@@ -42,29 +63,154 @@ function render() {
   state.renders += 1;
 }
 
-// keep the model clear of the panel: shift the picture right by half the panel's width
+// ---- layout: the part of the window the panel leaves free, in pixels
+
+function isPhone() {
+  return window.innerWidth <= PHONE_WIDTH;
+}
+
+function freeArea() {
+  const w = window.innerWidth;
+  const h = window.innerHeight;
+  const panel = $('panel').getBoundingClientRect();
+  if (isPhone()) return { x: 0, y: 0, width: w, height: Math.max(h - panel.height, 0.25 * h) };
+  const left = Math.min(panel.right + 12, 0.6 * w);
+  return { x: left, y: 0, width: w - left, height: h };
+}
+
+// the projection centre at the free area's centre: the model sits beside (or above) the panel
 function placeView() {
   const w = window.innerWidth;
   const h = window.innerHeight;
+  const free = freeArea();
   camera.aspect = w / h;
-  const shift = w > 720 ? ($('panel').offsetWidth + 24) / 2 : 0;
-  camera.setViewOffset(w, h, -shift, 0, w, h);
+  camera.setViewOffset(w, h, -(free.x + free.width / 2 - w / 2), -(free.y + free.height / 2 - h / 2), w, h);
   camera.updateProjectionMatrix();
 }
 
 window.addEventListener('resize', () => {
-  placeView();
   renderer.setSize(window.innerWidth, window.innerHeight);
-  render();
+  placeView();
+  frame({ force: true, animate: false });
 });
+
+// ---- framing
+
+function modelBox() {
+  return new THREE.Box3().setFromObject(state.display);
+}
+
+// the camera distance at which the model's bounding sphere just fits the free area
+function fitDistance(box) {
+  const radius = 0.5 * box.getSize(new THREE.Vector3()).length() || 1;
+  const free = freeArea();
+  const k = window.innerHeight / (Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) * Math.min(free.width, free.height));
+  return { radius, distance: radius * Math.sqrt(1 + k * k) };
+}
+
+function setGrid(box, radius) {
+  if (state.grid) scene.remove(state.grid);
+  state.grid = new THREE.GridHelper(radius * 12, 24, 0xb8bec8, 0xd3d7de);
+  state.grid.position.set(0.5 * (box.min.x + box.max.x), box.min.y, 0.5 * (box.min.z + box.max.z));
+  scene.add(state.grid);
+}
+
+/**
+ * Keep the model framed: refit when it no longer fits, became much smaller or moved away,
+ * with room to spare so that the next slider steps need no refit (no jump on every step).
+ */
+function frame({ force = false, animate = true } = {}) {
+  if (!state.display) return false;
+  const box = modelBox();
+  const center = box.getCenter(new THREE.Vector3());
+  const { radius, distance } = fitDistance(box);
+  const now = camera.position.distanceTo(controls.target);
+  const aim = state.tween ? state.tween.to : { distance: now, target: controls.target.clone() };
+  const fits = aim.distance >= distance;
+  const small = aim.distance > REFIT_FAR * distance;
+  const drifted = aim.target.distanceTo(center) > REFIT_DRIFT * radius;
+  if (!force && fits && !small && !drifted) return false;
+  state.refits += 1;
+  const to = { distance: FIT_ROOM * distance, target: center };
+  camera.near = to.distance / 100;
+  camera.far = to.distance * 100;
+  camera.updateProjectionMatrix();
+  if (force || !animate) {
+    state.tween = null;
+    applyView(to);
+    if (force) setGrid(box, radius);
+    return true;
+  }
+  state.tween = { from: { distance: now, target: controls.target.clone() }, to, start: performance.now() };
+  requestAnimationFrame(step);
+  return true;
+}
+
+function applyView({ distance, target }) {
+  const direction = camera.position.clone().sub(controls.target);
+  if (direction.lengthSq() === 0) direction.set(0.55, 0.42, 1);
+  controls.target.copy(target);
+  camera.position.copy(target).add(direction.normalize().multiplyScalar(distance));
+  controls.update();
+}
+
+function step(time) {
+  const tween = state.tween;
+  if (!tween) return;
+  const t = Math.min(1, (time - tween.start) / REFIT_MS);
+  const ease = t * t * (3 - 2 * t);
+  applyView({
+    distance: tween.from.distance + (tween.to.distance - tween.from.distance) * ease,
+    target: tween.from.target.clone().lerp(tween.to.target, ease),
+  });
+  if (t < 1) requestAnimationFrame(step);
+  else state.tween = null;
+  render();
+}
+
+// where the model's box lands on the screen, and whether it lies inside the free area
+function framing() {
+  const box = modelBox();
+  const w = window.innerWidth;
+  const h = window.innerHeight;
+  let lo = [Infinity, Infinity];
+  let hi = [-Infinity, -Infinity];
+  for (let k = 0; k < 8; k++) {
+    const p = new THREE.Vector3(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y, k & 4 ? box.max.z : box.min.z);
+    p.project(camera);
+    const x = (p.x + 1) / 2 * w;
+    const y = (1 - p.y) / 2 * h;
+    lo = [Math.min(lo[0], x), Math.min(lo[1], y)];
+    hi = [Math.max(hi[0], x), Math.max(hi[1], y)];
+  }
+  const free = freeArea();
+  const inside = lo[0] >= free.x - 0.5 && hi[0] <= free.x + free.width + 0.5 && lo[1] >= free.y - 0.5 && hi[1] <= free.y + free.height + 0.5;
+  return { screen: { x: lo[0], y: lo[1], width: hi[0] - lo[0], height: hi[1] - lo[1] }, free, inside,
+    distance: camera.position.distanceTo(controls.target), refits: state.refits, moving: Boolean(state.tween) };
+}
+
+// ---- text
 
 function show(id, text) {
   $(id).textContent = text || '';
   $(id).classList.toggle('show', Boolean(text));
 }
 
+const UNIT_NAMES = { millimeter: 'mm', millimeters: 'mm', millimetre: 'mm', millimetres: 'mm', mm: 'mm',
+  centimeter: 'cm', centimeters: 'cm', centimetre: 'cm', centimetres: 'cm', cm: 'cm',
+  meter: 'm', meters: 'm', metre: 'm', metres: 'm', m: 'm', inch: 'in', inches: 'in', in: 'in' };
+
+function unitLabel(unit) {
+  if (!unit) return '';
+  return UNIT_NAMES[String(unit).toLowerCase()] ?? String(unit);
+}
+
+function number(value) {
+  return String(Number(value.toPrecision(4)));
+}
+
 function fmt(value) {
-  return `${Number(value.toPrecision(4))}${state.unit ? ` ${state.unit}` : ''}`;
+  return `${number(value)}${state.unit ? ` ${state.unit}` : ''}`;
 }
 
 // which slider drives each axis x, y, z: width is x, height is the up axis
@@ -72,20 +218,57 @@ function sliderOf(axis) {
   return sizeNames(state.up)[axis];
 }
 
-function setup(root, name) {
+function currentSize() {
+  return [0, 1, 2].map((i) => state.size[i] ?? state.extents[i]);
+}
+
+function summary() {
+  const size = currentSize();
+  const byName = Object.fromEntries([0, 1, 2].map((i) => [sliderOf(i), size[i]]));
+  const text = NAMES.map((n) => number(byName[n])).join(' × ');
+  $('summary-name').textContent = state.title ?? state.name ?? '';
+  $('summary-size').textContent = `${text}${state.unit ? ` ${state.unit}` : ''}`;
+  $('download').disabled = !state.controller || Boolean(state.error) || !state.source;
+  return byName;
+}
+
+// ---- a model
+
+// glTF primitives without a material get the default lit one
+function defaultMaterials(root, parser) {
+  let count = 0;
+  root.traverse((o) => {
+    if (!o.isMesh) return;
+    const where = parser?.associations.get(o);
+    const primitive = where ? parser.json.meshes?.[where.meshes]?.primitives?.[where.primitives] : null;
+    if (primitive && primitive.material === undefined) {
+      o.material = DEFAULT_MATERIAL.clone();
+      o.material.flatShading = !o.geometry.attributes.normal; // faces then shade by their own normal
+      count += 1;
+    }
+  });
+  return count;
+}
+
+function setup(root, name, { source = null, parser = null, title = null } = {}) {
   if (state.display) scene.remove(state.display);
-  if (state.grid) scene.remove(state.grid);
+  state.tween = null;
   state.name = name;
+  state.title = title ?? name;
   state.root = root;
+  state.source = source;
+  state.parser = parser;
+  state.defaultMaterials = defaultMaterials(root, parser);
   state.controller = prepare(root);
   const c = state.controller;
   state.recipe = c.recipe;
   state.up = c.recipe ? c.recipe.up : 'y';
-  state.unit = c.recipe?.unit ? ({ centimeters: 'cm', millimeters: 'mm', meters: 'm' }[c.recipe.unit] ?? c.recipe.unit) : '';
-  state.mode = c.recipe ? state.mode : 'naive';
+  state.unit = unitLabel(c.recipe?.unit);
+  state.unitStated = Boolean(state.unit);
+  state.mode = c.recipe ? state.chosenMode : 'naive'; // a model without a recipe does not change the choice
   state.error = null;
   const display = new THREE.Group();
-  if (state.up === 'z') display.rotation.x = -Math.PI / 2; // Z-up files stand upright
+  if (state.up === 'z') display.rotation.x = -Math.PI / 2; // Z-up files stand upright (three is Y up)
   display.add(root);
   state.display = display;
   scene.add(display);
@@ -129,28 +312,29 @@ function setup(root, name) {
   const vertices = c.meshes.reduce((n, m) => n + m.geometry.attributes.position.count, 0);
   $('model-name').textContent = `${name}: ${c.meshes.length} part(s), ${vertices.toLocaleString('en')} vertices` +
     (c.recipe ? `, ${c.recipe.axes.reduce((n, a) => n + a.slabs.length, 0)} active slabs` : '');
-  fitCamera();
-  apply();
+  $('units').textContent = state.unitStated ? `Sizes in ${state.unit}, as the file states; ${state.up.toUpperCase()} up.`
+    : `The file states no unit: sizes are its own numbers; ${state.up.toUpperCase()} up.`;
+  selectModel(name);
+  placeView();
+  apply({ refit: false });
+  frame({ force: true });
+  render();
 }
 
-function fitCamera() {
-  const box = new THREE.Box3().setFromObject(state.display);
-  const size = box.getSize(new THREE.Vector3());
-  const center = box.getCenter(new THREE.Vector3());
-  const radius = 0.5 * size.length() || 1; // of the bounding sphere
-  // some room for the sliders to grow the model
-  const distance = 1.45 * radius / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
-  placeView();
-  camera.position.copy(center).add(new THREE.Vector3(0.55, 0.42, 1).normalize().multiplyScalar(distance));
-  camera.near = distance / 100;
-  camera.far = distance * 100;
-  camera.updateProjectionMatrix();
-  controls.target.copy(center);
-  controls.update();
-  if (state.grid) scene.remove(state.grid);
-  state.grid = new THREE.GridHelper(radius * 12, 24, 0xb8bec8, 0xd3d7de);
-  state.grid.position.set(center.x, box.min.y, center.z);
-  scene.add(state.grid);
+// the model menu names what is shown: an example, or the file opened or dropped
+function selectModel(name) {
+  const menu = $('examples');
+  menu.querySelector('option[data-opened]')?.remove();
+  const example = [...menu.options].find((o) => o.value.split('/').pop() === name);
+  if (example) {
+    menu.value = example.value;
+  } else {
+    const option = new Option(`${name} (your file)`, '', true, true);
+    option.dataset.opened = 'true';
+    menu.prepend(option);
+    menu.value = '';
+  }
+  menu.hidden = false;
 }
 
 function readSliders() {
@@ -160,7 +344,7 @@ function readSliders() {
   }
 }
 
-function apply() {
+function apply({ refit = true } = {}) {
   const c = state.controller;
   if (!c) return;
   readSliders();
@@ -180,7 +364,9 @@ function apply() {
     $(`${sliderOf(i)}-value`).textContent = fmt(value);
   }
   drawSlabs(mode);
+  summary();
   $('stats').textContent = `last step ${took.toFixed(2)} ms (${mode === 'sar' ? 'structure-aware' : 'naive scaling'})`;
+  if (refit) frame();
   render();
 }
 
@@ -228,10 +414,59 @@ function drawSlabs(mode) {
   });
 }
 
+// ---- download: the GLB of this size, made here from the file and the resized arrays
+
+function resizedBytes() {
+  const c = state.controller;
+  if (!c || !state.source) throw new Error('no model loaded from a file');
+  if (state.error) throw new Error(`this size cannot be made: ${state.error}`);
+  const primitives = c.meshes.map((mesh) => {
+    const where = state.parser?.associations.get(mesh);
+    if (!where || where.primitives === undefined) throw new Error(`mesh ${JSON.stringify(mesh.name)} is not a glTF primitive of the file`);
+    const a = mesh.geometry.attributes;
+    return { mesh: where.meshes, primitive: where.primitives, position: a.position.array,
+      uv: a.uv ? a.uv.array : null, normal: a.normal ? a.normal.array : null };
+  });
+  const mode = state.mode === 'sar' && c.recipe ? 'sar' : 'naive';
+  const size = summary();
+  return resizedGLB(state.source, primitives, {
+    source: state.name, size, unit: state.unit || null, up: state.up, anchor: state.anchor, mode,
+    method: mode === 'sar' ? 'structure-aware resizing (SARWorkbench)' : 'naive scaling',
+  });
+}
+
+function downloadName() {
+  const stem = (state.name ?? 'model').replace(/\.glb$/i, '');
+  const size = currentSize();
+  const order = [0, 1, 2].sort((a, b) => NAMES.indexOf(sliderOf(a)) - NAMES.indexOf(sliderOf(b)));
+  return `${stem}-${order.map((i) => number(size[i])).join('x')}${state.unit}.glb`;
+}
+
+function download() {
+  let bytes;
+  try {
+    bytes = resizedBytes();
+  } catch (error) {
+    show('error', `cannot download: ${error.message}`);
+    return;
+  }
+  const url = URL.createObjectURL(new Blob([bytes], { type: 'model/gltf-binary' }));
+  const link = document.createElement('a');
+  link.href = url;
+  link.download = downloadName();
+  document.body.appendChild(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+  state.downloads += 1;
+}
+
+// ---- loading
+
 const loader = new GLTFLoader();
 
 // Load a GLB from bytes; whatever goes wrong is shown on the page and rejects the promise.
-function loadBuffer(buffer, name) {
+function loadBuffer(buffer, name, title = null) {
   return new Promise((resolve, reject) => {
     const fail = (what, error) => {
       const message = `${what} ${name}: ${error?.message ?? error}`;
@@ -240,7 +475,9 @@ function loadBuffer(buffer, name) {
     };
     const loaded = (gltf) => {
       try {
-        setup(gltf.scene, name);
+        performance.mark('sar:parsed');
+        setup(gltf.scene, name, { source: buffer, parser: gltf.parser, title });
+        performance.mark('sar:setup');
         resolve(window.sarApp.state());
       } catch (error) {
         fail('cannot use', error);
@@ -254,20 +491,27 @@ function loadBuffer(buffer, name) {
   });
 }
 
-async function loadURL(url) {
+async function loadURL(url, title = null) {
   const response = await fetch(url);
   if (!response.ok) {
     const message = `cannot load ${url}: HTTP ${response.status}`;
     show('error', message);
     throw new Error(message);
   }
-  return loadBuffer(await response.arrayBuffer(), decodeURIComponent(url.split('/').pop()));
+  const bytes = await response.arrayBuffer();
+  performance.mark('sar:fetched');
+  const option = [...$('examples').options].find((o) => o.value === url);
+  return loadBuffer(bytes, decodeURIComponent(url.split('/').pop()), title ?? (option && !option.dataset.opened ? option.textContent : null));
 }
 
 // ---- controls
-for (const name of NAMES) $(name).addEventListener('input', apply);
+for (const name of NAMES) $(name).addEventListener('input', () => apply());
 for (const id of ['mode-sar', 'mode-naive']) {
-  $(id).addEventListener('change', () => { state.mode = $('mode-sar').checked ? 'sar' : 'naive'; apply(); });
+  $(id).addEventListener('change', () => {
+    state.mode = $('mode-sar').checked ? 'sar' : 'naive';
+    state.chosenMode = state.mode;
+    apply();
+  });
 }
 $('slabs').addEventListener('change', () => { state.showSlabs = $('slabs').value; apply(); });
 $('anchor').addEventListener('change', () => { state.anchor = $('anchor').value; apply(); });
@@ -275,12 +519,22 @@ $('reset').addEventListener('click', () => {
   for (let i = 0; i < 3; i++) $(sliderOf(i)).value = state.extents[i];
   apply();
 });
+$('download').addEventListener('click', download);
+$('toggle').addEventListener('click', () => {
+  const collapsed = $('panel').classList.toggle('collapsed');
+  $('toggle').setAttribute('aria-expanded', String(!collapsed));
+  placeView();
+  frame({ force: true, animate: false });
+  render();
+});
 $('open').addEventListener('click', () => $('file').click());
 $('file').addEventListener('change', async () => {
   const file = $('file').files[0];
   if (file) await loadBuffer(await file.arrayBuffer(), file.name).catch(() => {});
 });
-$('examples').addEventListener('change', () => loadURL($('examples').value).catch(() => {}));
+$('examples').addEventListener('change', () => {
+  if ($('examples').value) loadURL($('examples').value).catch(() => {});
+});
 let dragDepth = 0;
 window.addEventListener('dragenter', (e) => { e.preventDefault(); dragDepth += 1; $('drop').classList.add('show'); });
 window.addEventListener('dragleave', () => { dragDepth -= 1; if (dragDepth <= 0) $('drop').classList.remove('show'); });
@@ -353,6 +607,12 @@ function boundingBox() {
   return { min: box.min.toArray(), max: box.max.toArray(), size: box.getSize(new THREE.Vector3()).toArray() };
 }
 
+// milliseconds since the page began loading, per stage (performance marks "sar:...")
+function timings() {
+  return Object.fromEntries(performance.getEntriesByType('mark').filter((m) => m.name.startsWith('sar:'))
+    .map((m) => [m.name.slice(4), m.startTime]));
+}
+
 let resolveReady;
 const ready = new Promise((resolve) => { resolveReady = resolve; });
 
@@ -363,13 +623,23 @@ window.sarApp = {
   boundingBox,
   benchmark,
   render,
+  framing,
+  timings,
+  resizedBytes: () => Array.from(resizedBytes()),
   state: () => ({
-    name: state.name, up: state.up, mode: state.mode, anchor: state.anchor, hasRecipe: Boolean(state.recipe),
+    name: state.name, title: state.title, up: state.up, unit: state.unit, unitStated: state.unitStated,
+    mode: state.mode, anchor: state.anchor, hasRecipe: Boolean(state.recipe),
     notice: state.controller?.notice ?? null, error: state.error, extents: state.extents.slice(),
     min: state.min.slice(), max: state.max.slice(), size: state.size.slice(), renders: state.renders,
     slabBoxes: state.slabs ? state.slabs.children.filter((c) => c.isMesh).length : 0,
+    defaultMaterials: state.defaultMaterials ?? 0, downloads: state.downloads,
+    worldSize: state.display ? modelBox().getSize(new THREE.Vector3()).toArray() : null,
+    menu: { value: $('examples').value, text: $('examples').selectedOptions[0]?.textContent ?? null },
+    summary: { name: $('summary-name').textContent, size: $('summary-size').textContent, canDownload: !$('download').disabled },
+    panel: { collapsed: $('panel').classList.contains('collapsed'), rect: $('panel').getBoundingClientRect().toJSON() },
     sliders: Object.fromEntries(NAMES.map((n) => [n, { axis: Number($(n).dataset.axis), value: Number($(n).value),
-      min: Number($(n).min), max: Number($(n).max), disabled: $(n).disabled }])),
+      min: Number($(n).min), max: Number($(n).max), disabled: $(n).disabled, text: $(`${n}-value`).textContent,
+      range: [$(`${n}-min`).textContent, $(`${n}-max`).textContent] }])),
   }),
 };
 
@@ -379,11 +649,17 @@ async function start() {
   state.anchor = $('anchor').value;
   if (params.get('slabs')) $('slabs').value = params.get('slabs');
   state.showSlabs = $('slabs').value;
+  // a phone starts with the sheet folded to its summary: the model first
+  if (isPhone() && params.get('panel') !== 'open') {
+    $('panel').classList.add('collapsed');
+    $('toggle').setAttribute('aria-expanded', 'false');
+  }
   let examples = [];
   try {
     const response = await fetch('./examples/index.json');
     if (response.ok) examples = (await response.json()).filter((e) => typeof e?.file === 'string');
   } catch { /* no examples: the page still takes a dropped GLB */ }
+  performance.mark('sar:index');
   for (const example of examples) {
     const option = document.createElement('option');
     option.value = `./examples/${example.file}`;
@@ -394,14 +670,16 @@ async function start() {
   const model = params.get('model') ?? (examples[0] ? `./examples/${examples[0].file}` : null);
   if (!model) {
     $('model-name').textContent = 'no built-in example here (make web builds them): drop a GLB on the page';
+    placeView();
     render();
+    performance.mark('sar:ready');
     resolveReady(window.sarApp.state());
     return;
   }
-  if ([...$('examples').options].some((o) => o.value === model)) $('examples').value = model;
   try {
     await loadURL(model);
   } catch { /* shown on the page */ }
+  performance.mark('sar:ready');
   resolveReady(window.sarApp.state());
 }
 

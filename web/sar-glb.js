@@ -16,7 +16,7 @@ const ARRAYS = { 5120: Int8Array, 5121: Uint8Array, 5122: Int16Array, 5123: Uint
  * @returns {{json: object, bin: Uint8Array, recipe: object|null, recipeError: Error|null,
  *   primitives: Array<{name: string, mesh: number, primitive: number, attributes: object,
  *   indices: Uint32Array|Uint16Array|null}>}}
- *   `attributes` maps glTF names (POSITION, TEXCOORD_0, _SAR_UVRATE_X...) to flat typed arrays
+ *   `attributes` maps glTF names (POSITION, TEXCOORD_0, _SAR_UVSHARE_X_GROW...) to flat typed arrays
  *   (copies). `recipe` is the parsed `scenes[0].extras.sar` (null when the file has none;
  *   `recipeError` says why when it is malformed).
  */
@@ -78,4 +78,168 @@ export function readAccessor(json, bin, index) {
     for (let c = 0; c < width; c++) out[k * width + c] = get(start + k * stride + c * size, true);
   }
   return out;
+}
+
+/** GLB bytes of a glTF JSON tree and its binary chunk (each chunk padded to 4 bytes). */
+export function writeGLB(json, bin) {
+  const text = new TextEncoder().encode(JSON.stringify(json));
+  const jsonLength = text.length + (-text.length & 3);
+  const binLength = bin && bin.byteLength ? bin.byteLength + (-bin.byteLength & 3) : 0;
+  const total = 12 + 8 + jsonLength + (binLength ? 8 + binLength : 0);
+  const out = new Uint8Array(total);
+  const view = new DataView(out.buffer);
+  view.setUint32(0, MAGIC, true);
+  view.setUint32(4, 2, true);
+  view.setUint32(8, total, true);
+  view.setUint32(12, jsonLength, true);
+  view.setUint32(16, JSON_CHUNK, true);
+  out.set(text, 20);
+  out.fill(0x20, 20 + text.length, 20 + jsonLength); // the JSON chunk pads with spaces
+  if (binLength) {
+    view.setUint32(20 + jsonLength, binLength, true);
+    view.setUint32(24 + jsonLength, BIN_CHUNK, true);
+    out.set(bin, 28 + jsonLength);
+  }
+  return out;
+}
+
+// Every place a glTF tree names an accessor, as [holder, key] pairs.
+function accessorUses(json) {
+  const uses = [];
+  for (const mesh of json.meshes ?? []) {
+    for (const primitive of mesh.primitives ?? []) {
+      for (const name of Object.keys(primitive.attributes ?? {})) uses.push([primitive.attributes, name]);
+      if (primitive.indices !== undefined) uses.push([primitive, 'indices']);
+      for (const target of primitive.targets ?? []) for (const name of Object.keys(target)) uses.push([target, name]);
+    }
+  }
+  for (const skin of json.skins ?? []) if (skin.inverseBindMatrices !== undefined) uses.push([skin, 'inverseBindMatrices']);
+  for (const animation of json.animations ?? []) {
+    for (const sampler of animation.samplers ?? []) uses.push([sampler, 'input'], [sampler, 'output']);
+  }
+  return uses;
+}
+
+// Keep only the accessors still named and the buffer views they (or images) use, packed anew.
+function repack(json, bin) {
+  const uses = accessorUses(json);
+  const accessorMap = new Map();
+  const accessors = [];
+  for (const [holder, key] of uses) {
+    const old = holder[key];
+    if (!accessorMap.has(old)) {
+      accessorMap.set(old, accessors.length);
+      accessors.push(json.accessors[old]);
+    }
+    holder[key] = accessorMap.get(old);
+  }
+  const viewUses = [];
+  for (const accessor of accessors) {
+    if (accessor.bufferView !== undefined) viewUses.push([accessor, 'bufferView']);
+    if (accessor.sparse) viewUses.push([accessor.sparse.indices, 'bufferView'], [accessor.sparse.values, 'bufferView']);
+  }
+  for (const image of json.images ?? []) if (image.bufferView !== undefined) viewUses.push([image, 'bufferView']);
+  const viewMap = new Map();
+  const views = [];
+  const parts = [];
+  let length = 0;
+  for (const [holder, key] of viewUses) {
+    const old = holder[key];
+    if (!viewMap.has(old)) {
+      const view = { ...json.bufferViews[old] };
+      const data = bin.subarray(view.byteOffset ?? 0, (view.byteOffset ?? 0) + view.byteLength);
+      length += -length & 3; // every view starts 4-byte aligned, as float accessors need
+      parts.push([length, data]);
+      view.byteOffset = length;
+      view.buffer = 0;
+      length += data.byteLength;
+      viewMap.set(old, views.length);
+      views.push(view);
+    }
+    holder[key] = viewMap.get(old);
+  }
+  const out = new Uint8Array(length + (-length & 3));
+  for (const [offset, data] of parts) out.set(data, offset);
+  json.accessors = accessors;
+  json.bufferViews = views;
+  json.buffers = [{ byteLength: out.byteLength }];
+  return out;
+}
+
+// Write a flat array into an accessor's place in bin (float accessors only), honouring byteStride.
+function writeAccessor(json, bin, index, values) {
+  const accessor = json.accessors[index];
+  const width = COMPONENTS[accessor.type];
+  if (accessor.componentType !== 5126 || accessor.sparse || accessor.bufferView === undefined) {
+    throw new Error(`accessor ${index} is not a plain float accessor; it cannot be rewritten`);
+  }
+  if (values.length !== accessor.count * width) {
+    throw new Error(`accessor ${index} holds ${accessor.count * width} numbers, got ${values.length}`);
+  }
+  const view = json.bufferViews[accessor.bufferView];
+  const start = bin.byteOffset + (view.byteOffset ?? 0) + (accessor.byteOffset ?? 0);
+  const stride = view.byteStride ?? 4 * width;
+  const data = new DataView(bin.buffer);
+  for (let k = 0; k < accessor.count; k++) {
+    for (let c = 0; c < width; c++) data.setFloat32(start + k * stride + 4 * c, values[k * width + c], true);
+  }
+  if (accessor.min !== undefined || accessor.max !== undefined) { // POSITION must have them
+    const lo = new Array(width).fill(Infinity);
+    const hi = new Array(width).fill(-Infinity);
+    for (let k = 0; k < values.length; k++) {
+      const v = Math.fround(values[k]);
+      lo[k % width] = Math.min(lo[k % width], v);
+      hi[k % width] = Math.max(hi[k % width], v);
+    }
+    accessor.min = lo;
+    accessor.max = hi;
+  }
+}
+
+/**
+ * The GLB of a model at a new size, made in the browser from the file it was loaded from.
+ *
+ * The positions (and UVs, normals) the run time computed replace the file's; everything
+ * else (materials, textures, names, nodes) is kept. The SAR recipe and its vertex attributes
+ * (`_SAR_*`) describe the file's own size, so they are left out, and `extras.sarResized`
+ * in the scene says what was made instead: a plain GLB of this size.
+ *
+ * @param {ArrayBuffer|Uint8Array} source  the GLB as loaded.
+ * @param {Array<{mesh: number, primitive: number, position: Float32Array, uv?: Float32Array,
+ *   normal?: Float32Array}>} primitives  the new vertex data, per glTF mesh and primitive.
+ * @param {object} extras  what to record in `scenes[scene].extras.sarResized` (size, unit...).
+ * @returns {Uint8Array} the new GLB.
+ */
+export function resizedGLB(source, primitives, extras = {}) {
+  const { json: original, bin: originalBin } = readGLB(source);
+  const json = JSON.parse(JSON.stringify(original));
+  const bin = Uint8Array.from(originalBin); // a copy: the loaded file stays as it was
+  const written = new Set();
+  for (const p of primitives) {
+    const primitive = json.meshes?.[p.mesh]?.primitives?.[p.primitive];
+    if (!primitive) throw new Error(`the GLB has no mesh ${p.mesh} primitive ${p.primitive}`);
+    for (const [name, values] of [['POSITION', p.position], ['TEXCOORD_0', p.uv], ['NORMAL', p.normal]]) {
+      const index = primitive.attributes[name];
+      if (!values || index === undefined) continue;
+      // `sar export-runtime` gives every part its own accessors; one shared by two parts
+      // would take two different resizes
+      if (written.has(index)) throw new Error(`accessor ${index} is shared by two primitives; cannot write both`);
+      written.add(index);
+      writeAccessor(json, bin, index, values);
+    }
+  }
+  for (const mesh of json.meshes ?? []) {
+    for (const primitive of mesh.primitives ?? []) {
+      for (const name of Object.keys(primitive.attributes)) if (name.startsWith('_SAR_')) delete primitive.attributes[name];
+    }
+  }
+  const scene = json.scenes?.[json.scene ?? 0];
+  if (scene) {
+    scene.extras = { ...(scene.extras ?? {}) };
+    delete scene.extras.sar;
+    scene.extras.sarResized = extras;
+  }
+  const packed = repack(json, bin);
+  json.asset = { ...(json.asset ?? { version: '2.0' }), generator: 'SARWorkbench configurator (sar-glb.js)' };
+  return writeGLB(json, packed);
 }
