@@ -96,13 +96,18 @@ def serve(port=0, host="127.0.0.1", root=WEB, examples=None):
 
 
 def screenshot(path, fraction=0.42):
-    """Pictures of the page with the default example widened by the slider (see main)."""
+    """Pictures of the page with the default example widened by the slider (see main): at
+    desktop width with its width slabs, by naive scaling, and at phone width (390 x 844) with
+    the sheet folded and open."""
     import subprocess
 
     path.parent.mkdir(parents=True, exist_ok=True)
     server, url = serve()
     naive = path.with_name(f"{path.stem}-naive.png")
-    config = {"url": url, "slabs_screenshot": str(path), "naive_screenshot": str(naive), "fraction": fraction}
+    phone, phone_open = path.with_name(f"{path.stem}-phone.png"), path.with_name(f"{path.stem}-phone-open.png")
+    config = {"url": url, "slabs_screenshot": str(path), "naive_screenshot": str(naive), "fraction": fraction,
+              "phone": {"width": 390, "height": 844, "fraction": fraction, "screenshot": str(phone),
+                        "open_screenshot": str(phone_open)}}
     try:
         run = subprocess.run(["node", str(WEB / "tools" / "browser.mjs"), json.dumps(config)],
                              capture_output=True, encoding="utf-8", timeout=300, cwd=ROOT)
@@ -113,8 +118,10 @@ def screenshot(path, fraction=0.42):
         return 1
     result = json.loads(run.stdout)
     state = result["moved"]["state"]
-    print(f"{state['name']}: width {state['extents'][0]:.4g} -> {state['sliders']['width']['value']:.4g}; "
-          f"wrote {path} (slabs along the width shown) and {naive} (naive scaling)")
+    print(f"{state['name']}: width {state['extents'][0]:.4g} -> {state['sliders']['width']['value']:.4g} "
+          f"{state['unit']}; wrote {path} (slabs along the width shown), {naive} (naive scaling), "
+          f"{phone} and {phone_open} (phone width, the sheet folded and open); ready in "
+          f"{result['start']['timings']['ready']:.0f} ms")
     return 0
 
 
@@ -125,7 +132,8 @@ def main(argv=None):
     parser.add_argument("--no-build", action="store_true", help="serve without (re)building the examples")
     parser.add_argument("--screenshot", metavar="PNG", help="instead of serving: load the default example "
                         "in headless Chromium, widen it with the slider and save the page with its width "
-                        "slabs shown as PNG (and the same width by naive scaling as PNG-naive.png)")
+                        "slabs shown as PNG (and the same width by naive scaling as PNG-naive.png, at "
+                        "phone width as PNG-phone.png and PNG-phone-open.png)")
     args = parser.parse_args(argv)
     if not (WEB / "node_modules" / "three" / "build" / "three.module.js").exists():
         print("three.js is not installed in web/node_modules: run `make setup` first", file=sys.stderr)
