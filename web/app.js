@@ -18,7 +18,7 @@ const $ = (id) => document.getElementById(id);
 // Camera framing: a refit leaves this much room around the model, so the next slider steps
 // need none; it refits when the model no longer fits, or when it fills less than 1 / REFIT_FAR
 // of what it could (shrunk a lot), or when its centre drifted by REFIT_DRIFT of its radius.
-const FIT_ROOM = 1.3;
+const FIT_ROOM = 1.25;
 const REFIT_FAR = 2.2;
 const REFIT_DRIFT = 0.25;
 const REFIT_MS = 300;
@@ -100,12 +100,55 @@ function modelBox() {
   return new THREE.Box3().setFromObject(state.display);
 }
 
-// the camera distance at which the model's bounding sphere just fits the free area
+// the corners of a box on the screen (pixels) seen by a camera
+function screenRect(box, view) {
+  const w = window.innerWidth;
+  const h = window.innerHeight;
+  let lo = [Infinity, Infinity];
+  let hi = [-Infinity, -Infinity];
+  for (let k = 0; k < 8; k++) {
+    const p = new THREE.Vector3(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y, k & 4 ? box.max.z : box.min.z);
+    p.project(view);
+    const x = (p.x + 1) / 2 * w;
+    const y = (1 - p.y) / 2 * h;
+    lo = [Math.min(lo[0], x), Math.min(lo[1], y)];
+    hi = [Math.max(hi[0], x), Math.max(hi[1], y)];
+  }
+  return { x: lo[0], y: lo[1], width: hi[0] - lo[0], height: hi[1] - lo[1] };
+}
+
+function inside(rect, free) {
+  return rect.x >= free.x - 0.5 && rect.x + rect.width <= free.x + free.width + 0.5 &&
+    rect.y >= free.y - 0.5 && rect.y + rect.height <= free.y + free.height + 0.5;
+}
+
+// The nearest camera distance, looking from where the camera looks now at the box's centre,
+// at which the box's corners all land in the free area. Its bounding sphere gives a distance
+// that surely fits; the nearest is found by bisection (the corners move monotonically).
 function fitDistance(box) {
   const radius = 0.5 * box.getSize(new THREE.Vector3()).length() || 1;
   const free = freeArea();
   const k = window.innerHeight / (Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) * Math.min(free.width, free.height));
-  return { radius, distance: radius * Math.sqrt(1 + k * k) };
+  const center = box.getCenter(new THREE.Vector3());
+  const direction = camera.position.clone().sub(controls.target);
+  if (direction.lengthSq() === 0) direction.set(0.55, 0.42, 1);
+  direction.normalize();
+  const view = camera.clone();
+  const fitsAt = (d) => {
+    view.position.copy(center).addScaledVector(direction, d);
+    view.lookAt(center);
+    view.updateMatrixWorld();
+    return inside(screenRect(box, view), free);
+  };
+  let far = radius * Math.sqrt(1 + k * k);
+  let near = radius * 1.01; // the camera stays outside the sphere
+  if (!fitsAt(far)) return { radius, distance: far };
+  for (let i = 0; i < 24; i++) {
+    const mid = 0.5 * (near + far);
+    if (fitsAt(mid)) far = mid;
+    else near = mid;
+  }
+  return { radius, distance: far };
 }
 
 function setGrid(box, radius) {
@@ -170,23 +213,11 @@ function step(time) {
 
 // where the model's box lands on the screen, and whether it lies inside the free area
 function framing() {
-  const box = modelBox();
-  const w = window.innerWidth;
-  const h = window.innerHeight;
-  let lo = [Infinity, Infinity];
-  let hi = [-Infinity, -Infinity];
-  for (let k = 0; k < 8; k++) {
-    const p = new THREE.Vector3(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y, k & 4 ? box.max.z : box.min.z);
-    p.project(camera);
-    const x = (p.x + 1) / 2 * w;
-    const y = (1 - p.y) / 2 * h;
-    lo = [Math.min(lo[0], x), Math.min(lo[1], y)];
-    hi = [Math.max(hi[0], x), Math.max(hi[1], y)];
-  }
+  camera.updateMatrixWorld();
+  const screen = screenRect(modelBox(), camera);
   const free = freeArea();
-  const inside = lo[0] >= free.x - 0.5 && hi[0] <= free.x + free.width + 0.5 && lo[1] >= free.y - 0.5 && hi[1] <= free.y + free.height + 0.5;
-  return { screen: { x: lo[0], y: lo[1], width: hi[0] - lo[0], height: hi[1] - lo[1] }, free, inside,
-    distance: camera.position.distanceTo(controls.target), refits: state.refits, moving: Boolean(state.tween) };
+  return { screen, free, inside: inside(screen, free), distance: camera.position.distanceTo(controls.target),
+    refits: state.refits, moving: Boolean(state.tween) };
 }
 
 // ---- text
