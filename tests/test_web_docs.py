@@ -44,3 +44,14 @@ def test_the_pictures_the_page_shows_exist():
             "images/web-configurator-phone-open.png"} <= set(pictures)
     for picture in pictures:
         assert (ROOT / "docs" / picture).read_bytes()[:4] == b"\x89PNG", picture
+
+
+def test_the_built_examples_are_not_tracked():
+    # make web writes web/examples/ (and the tests their own copies): built files, ignored
+    import shutil
+
+    if shutil.which("git") is None or not (ROOT / ".git").exists():
+        pytest.skip("not a git checkout")
+    for name in ("web/examples/bedsideTable2.glb", "web/examples/index.json"):
+        run = subprocess.run(["git", "check-ignore", "-q", name], cwd=ROOT)
+        assert run.returncode == 0, f"{name} is ignored by git"
