@@ -96,7 +96,7 @@ def measure_ready(runs=5):
         server, url = web.serve(examples=folder)
         try:
             run = subprocess.run(["node", str(ROOT / "web" / "tools" / "ready.mjs"), json.dumps({"url": url, "runs": runs})],
-                                 capture_output=True, text=True, timeout=600, cwd=ROOT)
+                                 capture_output=True, encoding="utf-8", timeout=600, cwd=ROOT)
         finally:
             server.shutdown()
     result = json.loads(run.stdout) if run.stdout else {"failure": run.stderr[-2000:]}

@@ -96,9 +96,9 @@ def compare(folder):
     truth = tessellate(build(sofa, {"width": TARGET_WIDTH}))
 
     scad = folder / "openscad-resize.scad"
-    scad.write_text(f'resize([{TARGET_WIDTH:g}, 0, 0]) import("sofa-2200.stl");\n')
+    scad.write_text(f'resize([{TARGET_WIDTH:g}, 0, 0]) import("sofa-2200.stl");\n', encoding="utf-8")
     run = subprocess.run([openscad_binary(), "-o", "sofa-3000-openscad.stl", scad.name], cwd=folder,
-                         capture_output=True, text=True, timeout=600)
+                         capture_output=True, encoding="utf-8", timeout=600)
     if run.returncode:
         raise RuntimeError(f"openscad failed: {run.stderr.strip().splitlines()[-1:]}")
     theirs = trimesh.load(folder / "sofa-3000-openscad.stl", force="mesh")
@@ -128,13 +128,13 @@ label(910, "ours: sar resize sofa.stl --width {width:g}: the cushions widen, arm
 def picture(folder, png, size=(1600, 1100)):
     """A PNG of both resizes, drawn by openscad (under xvfb-run when there is no display)."""
     folder = Path(folder)
-    (folder / "picture.scad").write_text(PICTURE_SCAD.format(width=TARGET_WIDTH))
+    (folder / "picture.scad").write_text(PICTURE_SCAD.format(width=TARGET_WIDTH), encoding="utf-8")
     command = [openscad_binary(), "-o", str(Path(png).resolve()), f"--imgsize={size[0]},{size[1]}",
                "--camera=1950,-10500,1700,1950,0,1700", "--projection=ortho",
                "--colorscheme=Tomorrow", "picture.scad"]
     if shutil.which("xvfb-run"):
         command = ["xvfb-run", "-a", "-s", "-screen 0 1920x1200x24"] + command
-    run = subprocess.run(command, cwd=folder, capture_output=True, text=True, timeout=600)
+    run = subprocess.run(command, cwd=folder, capture_output=True, encoding="utf-8", timeout=600)
     if run.returncode or not Path(png).exists():
         raise RuntimeError(f"openscad could not draw the picture: {run.stderr.strip()[-500:]}")
 

@@ -97,7 +97,7 @@ def test_a_file_that_is_no_model_says_so(tmp_path, capsys):
 
 def script(shell):
     run = subprocess.run([sys.executable, "-m", "SARWorkbench", "completion", shell], capture_output=True,
-                         text=True, timeout=120)
+                         encoding="utf-8", timeout=120)
     assert run.returncode == 0, run.stderr
     return run.stdout
 
@@ -106,7 +106,7 @@ def script(shell):
 def files(tmp_path_factory):
     folder = tmp_path_factory.mktemp("completion")
     for name in ("sofa.step", "sofa.stl", "notes.txt"):
-        (folder / name).write_text("x")
+        (folder / name).write_text("x", encoding="utf-8")
     (folder / "sofas").mkdir()
     return folder
 
@@ -130,7 +130,7 @@ def bash_candidates(path, typed, cwd):
     words = typed.split() + ([""] if typed.endswith(" ") else [])
     code = ('source "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _sar; '
             'printf "%s\\n" "${COMPREPLY[@]}"')
-    run = subprocess.run(["bash", "-c", code, "_", str(path), *words], capture_output=True, text=True,
+    run = subprocess.run(["bash", "-c", code, "_", str(path), *words], capture_output=True, encoding="utf-8",
                          timeout=30, cwd=cwd)
     assert run.returncode == 0, run.stderr
     return {line.rstrip("/") for line in run.stdout.splitlines() if line}
@@ -139,13 +139,13 @@ def bash_candidates(path, typed, cwd):
 def test_bash_completion_from_the_parser(tmp_path, files):
     pytest.importorskip("cadquery")  # the family names come from the pipeline
     path = tmp_path / "sar.bash"
-    path.write_text(script("bash"))
+    path.write_text(script("bash"), encoding="utf-8")
     assert subprocess.run(["bash", "-n", str(path)]).returncode == 0
     for typed, wanted, unwanted in CASES + [("sar generate s", {"sofa", "stool", "sideboard"}, {"sofa.stl"})]:
         got = bash_candidates(path, typed, files)
         assert wanted <= got and not unwanted & got, (typed, got)
     # every option of every command is in the script: it is the parser's
-    text = path.read_text()
+    text = path.read_text(encoding="utf-8")
     for name, sub in subparsers_of(build_parser()).items():
         for option in sub._option_string_actions:
             assert option in text, (name, option)
@@ -159,11 +159,11 @@ def test_zsh_completion_in_a_real_zsh(tmp_path, files):
         pytest.skip("zsh is not installed (make setup installs it)")
     folder = tmp_path / "functions"
     folder.mkdir()
-    (folder / "_sar").write_text(script("zsh"))
+    (folder / "_sar").write_text(script("zsh"), encoding="utf-8")
     assert subprocess.run(["zsh", "-n", str(folder / "_sar")]).returncode == 0
     cases = CASES + [("sar generate sofa -D width=3 -", {"-D", "-o", "-p", "-P", "--strict"}, set())]
     run = subprocess.run(["zsh", "-f", str(HERE / "completion_capture.zsh"), str(folder), *[c[0] for c in cases]],
-                         capture_output=True, text=True, timeout=120, cwd=files,
+                         capture_output=True, encoding="utf-8", timeout=120, cwd=files,
                          env={**os.environ, "TMPDIR": str(tmp_path)})
     output = run.stdout.replace("\r", "\n")
     got = {k: set() for k in range(1, len(cases) + 1)}

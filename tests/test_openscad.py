@@ -35,7 +35,7 @@ def openscad():
 
 
 def run_openscad(openscad, *args, cwd):
-    run = subprocess.run([openscad, *map(str, args)], capture_output=True, text=True, timeout=120, cwd=cwd)
+    run = subprocess.run([openscad, *map(str, args)], capture_output=True, encoding="utf-8", timeout=120, cwd=cwd)
     assert run.returncode == 0, run.stderr[-2000:]
     return run
 
@@ -43,7 +43,7 @@ def run_openscad(openscad, *args, cwd):
 def echoed(path):
     """name -> text of each `name = value` of the ECHO lines OpenSCAD wrote."""
     out = {}
-    for line in Path(path).read_text().splitlines():
+    for line in Path(path).read_text(encoding="utf-8").splitlines():
         if line.startswith("ECHO: "):
             for name, value in re.findall(r'(\w+) = ("(?:[^"\\]|\\.)*"|\[[^\]]*\]|[^,]+)', line[6:]):
                 out[name] = value.strip()
@@ -65,11 +65,11 @@ def as_openscad_echoes(value):
 
 def sar(*args, cwd):
     return subprocess.run([sys.executable, "-m", "SARWorkbench", *map(str, args)], capture_output=True,
-                          text=True, timeout=600, cwd=cwd)
+                          encoding="utf-8", timeout=600, cwd=cwd)
 
 
 def test_the_parameter_file_is_as_openscad_writes_it():
-    text = SETS.read_text()
+    text = SETS.read_text(encoding="utf-8")
     assert "\\/" in text and text.startswith('{\n    "fileFormatVersion": "1",\n    "parameterSets": {\n')
     sets = json.loads(text)["parameterSets"]
     for values in sets.values():
@@ -107,7 +107,7 @@ def test_one_file_two_tools_the_same_sizes(openscad, tmp_path):
     warnings = [line for line in run.stderr.splitlines() if line.startswith("warning:")]
     assert warnings == ["warning: sofa has no parameters colour, label, show_legs: ignored, as OpenSCAD "
                         "ignores unknown names (--strict refuses them)"]
-    manifest = json.loads((tmp_path / "sofas" / "manifest.json").read_text())
+    manifest = json.loads((tmp_path / "sofas" / "manifest.json").read_text(encoding="utf-8"))
     assert manifest["ignored_parameters"] == ["colour", "label", "show_legs"]
     for variant in manifest["variants"]:
         assert variant["status"] == "ok"
@@ -142,10 +142,11 @@ D_VALUES = ['2100', '"2100"', '2000+100', '[500]', '2100;', 'true', 'false', 'un
 def test_d_values_read_as_openscad_reads_them(openscad, tmp_path):
     names = [f"v{i}" for i in range(len(D_VALUES))]
     scad = tmp_path / "values.scad"
-    scad.write_text("".join(f"{n} = 0;\n" for n in names) + "".join(f"echo({n} = {n});\n" for n in names))
+    scad.write_text("".join(f"{n} = 0;\n" for n in names) + "".join(f"echo({n} = {n});\n" for n in names),
+                    encoding="utf-8")
     args = [a for n, v in zip(names, D_VALUES) for a in ("-D", f"{n}={v}")]
     run_openscad(openscad, *args, "-o", tmp_path / "values.echo", scad, cwd=tmp_path)
-    theirs = dict(re.findall(r"^ECHO: (\w+) = (.*)$", (tmp_path / "values.echo").read_text(), flags=re.M))
+    theirs = dict(re.findall(r"^ECHO: (\w+) = (.*)$", (tmp_path / "values.echo").read_text(encoding="utf-8"), flags=re.M))
     assert len(theirs) == len(names)
     for name, text in zip(names, D_VALUES):
         assert as_openscad_echoes(parse_value(text)) == theirs[name], text
@@ -196,7 +197,7 @@ def test_openscad_resize_widens_arms_and_feet_ours_keeps_them(openscad, tmp_path
         assert figures["truth"][feature] == pytest.approx(base[feature], abs=0.1)
         assert figures["openscad"][feature] == pytest.approx(base[feature] * scale, rel=1e-3)
     # docs/pipeline.md shows this very table, and the picture openscad drew of it
-    doc = (Path(__file__).resolve().parent.parent / "docs" / "pipeline.md").read_text()
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "pipeline.md").read_text(encoding="utf-8")
     assert openscad_resize.table(figures) in doc
     assert "(images/openscad-resize-vs-sar.png)" in doc
     picture = Path(__file__).resolve().parent.parent / "docs" / "images" / "openscad-resize-vs-sar.png"

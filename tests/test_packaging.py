@@ -21,7 +21,7 @@ pytestmark = pytest.mark.slow
 
 
 def run(*args, cwd=None, timeout=600):
-    return subprocess.run([str(a) for a in args], capture_output=True, text=True, timeout=timeout, cwd=cwd)
+    return subprocess.run([str(a) for a in args], capture_output=True, encoding="utf-8", timeout=timeout, cwd=cwd)
 
 
 @pytest.fixture(scope="module")
@@ -82,8 +82,8 @@ def test_without_extras_the_files_work(venv, tmp_path):
     (["analyze", "sofa.step"], "pip install 'sarworkbench[pipeline]'"),
 ])
 def test_a_missing_extra_is_named_in_one_line(venv, tmp_path, args, hint):
-    (tmp_path / "sets.json").write_text('{"fileFormatVersion": "1", "parameterSets": {"a": {}}}')
-    (tmp_path / "sofa.step").write_text("ISO-10303-21;\n")
+    (tmp_path / "sets.json").write_text('{"fileFormatVersion": "1", "parameterSets": {"a": {}}}', encoding="utf-8")
+    (tmp_path / "sofa.step").write_text("ISO-10303-21;\n", encoding="utf-8")
     done = run(venv / "bin" / "sar", *args, cwd=tmp_path)
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2 and len(lines) == 1, done.stderr
@@ -92,7 +92,7 @@ def test_a_missing_extra_is_named_in_one_line(venv, tmp_path, args, hint):
 
 
 def test_the_readme_shows_what_was_tested_here(venv, tmp_path):
-    readme = (ROOT / "README.md").read_text()
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
     section = readme.split("## Install with pip\n", 1)[1].split("\n## ", 1)[0]
     for command in ("pip install .", "pip install '.[pipeline]'", "pip install '.[all]'", "source <(sar completion bash)"):
         assert command in section

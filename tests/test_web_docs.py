@@ -17,11 +17,11 @@ DOC = ROOT / "docs" / "web.md"
 
 def test_the_export_commands_run_and_write_what_the_page_says(tmp_path):
     pytest.importorskip("cadquery")  # the sideboard is generated
-    text = DOC.read_text()
+    text = DOC.read_text(encoding="utf-8")
     (tmp_path / "tests").symlink_to(ROOT / "tests")
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
     [block] = [m.group(1) for m in re.finditer(r"^```sh\n(.*?)^```$", text, flags=re.M | re.S)]
-    run = subprocess.run(["bash", "-e", "-c", block], cwd=tmp_path, env=env, capture_output=True, text=True,
+    run = subprocess.run(["bash", "-e", "-c", block], cwd=tmp_path, env=env, capture_output=True, encoding="utf-8",
                          timeout=300)
     assert run.returncode == 0 and "Traceback" not in run.stderr, run.stderr
     couch = read_glb((tmp_path / "out" / "web" / "couch.glb").read_bytes())[0]["scenes"][0]["extras"]["sar"]
@@ -38,7 +38,7 @@ def test_the_export_commands_run_and_write_what_the_page_says(tmp_path):
 
 
 def test_the_pictures_the_page_shows_exist():
-    text = DOC.read_text()
+    text = DOC.read_text(encoding="utf-8")
     pictures = re.findall(r"\((images/[\w.-]+\.png)\)", text)
     assert {"images/web-configurator.png", "images/web-configurator-naive.png", "images/web-configurator-phone.png",
             "images/web-configurator-phone-open.png"} <= set(pictures)

@@ -182,9 +182,13 @@ def _zsh_text(text, limit=72):
     text = " ".join(text.split())
     for stop in ("; ", " ("):
         text = text.split(stop, 1)[0]
+    head, colon, _ = text.partition(": ")
+    if colon and len(head.split()) >= 3:  # "the file's up axis: z or y" but not "own: sizes..."
+        text = head
     if len(text) > limit:
         text = text[:limit].rsplit(" ", 1)[0] + "..."
-    for old, new in (("[", "("), ("]", ")"), (":", ","), ("'", "\u2019"), ("\\", ""), ("`", "")):
+    # a quote ends the single-quoted spec: close, an escaped quote, reopen
+    for old, new in (("\\", ""), ("[", "("), ("]", ")"), (":", ","), ("'", "'\\''"), ("`", "")):
         text = text.replace(old, new)
     return text
 
