@@ -17,8 +17,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 WEB = ROOT / "web"
 CORPUS = ROOT / "tests" / "data" / "corpus"
-#: Built-in examples, the first is loaded by default: (corpus folder, up axis).
+#: Built-in examples (corpus folders), the first is loaded by default. The corpus is Sweet Home
+#: 3D's: Y up, in centimetres (its OBJ files state no unit, so the export says it).
 EXAMPLES = ("bedsideTable2", "couch2", "table", "wardrobeWithSlidingDoors", "chair2", "upperShelves")
+CORPUS_UNIT = "cm"
 
 MIME = {".js": "text/javascript", ".mjs": "text/javascript", ".json": "application/json",
         ".glb": "model/gltf-binary", ".html": "text/html; charset=utf-8", ".png": "image/png"}
@@ -53,7 +55,8 @@ def build_examples(folder=WEB / "examples", models=EXAMPLES, force=False):
         target = folder / f"{model}.glb"
         if force or not target.exists() or target.stat().st_mtime < max(source.stat().st_mtime, engine):
             asset = io.load(source)
-            data, _ = export_runtime(asset, analyze(asset.mesh), up="y")
+            asset.unit = CORPUS_UNIT
+            data, _ = export_runtime(asset, analyze(asset.mesh, groups=asset.part_masks()), up="y")
             io.atomic_write(target, data)
         index.append({"name": names.get(model, model), "file": target.name})
     (folder / "index.json").write_text(json.dumps(index, indent=1))
@@ -93,13 +96,18 @@ def serve(port=0, host="127.0.0.1", root=WEB, examples=None):
 
 
 def screenshot(path, fraction=0.42):
-    """Pictures of the page with the default example widened by the slider (see main)."""
+    """Pictures of the page with the default example widened by the slider (see main): at
+    desktop width with its width slabs, by naive scaling, and at phone width (390 x 844) with
+    the sheet folded and open."""
     import subprocess
 
     path.parent.mkdir(parents=True, exist_ok=True)
     server, url = serve()
     naive = path.with_name(f"{path.stem}-naive.png")
-    config = {"url": url, "slabs_screenshot": str(path), "naive_screenshot": str(naive), "fraction": fraction}
+    phone, phone_open = path.with_name(f"{path.stem}-phone.png"), path.with_name(f"{path.stem}-phone-open.png")
+    config = {"url": url, "slabs_screenshot": str(path), "naive_screenshot": str(naive), "fraction": fraction,
+              "phone": {"width": 390, "height": 844, "fraction": fraction, "screenshot": str(phone),
+                        "open_screenshot": str(phone_open)}}
     try:
         run = subprocess.run(["node", str(WEB / "tools" / "browser.mjs"), json.dumps(config)],
                              capture_output=True, encoding="utf-8", timeout=300, cwd=ROOT)
@@ -110,8 +118,10 @@ def screenshot(path, fraction=0.42):
         return 1
     result = json.loads(run.stdout)
     state = result["moved"]["state"]
-    print(f"{state['name']}: width {state['extents'][0]:.4g} -> {state['sliders']['width']['value']:.4g}; "
-          f"wrote {path} (slabs along the width shown) and {naive} (naive scaling)")
+    print(f"{state['name']}: width {state['extents'][0]:.4g} -> {state['sliders']['width']['value']:.4g} "
+          f"{state['unit']}; wrote {path} (slabs along the width shown), {naive} (naive scaling), "
+          f"{phone} and {phone_open} (phone width, the sheet folded and open); ready in "
+          f"{result['start']['timings']['ready']:.0f} ms")
     return 0
 
 
@@ -122,7 +132,8 @@ def main(argv=None):
     parser.add_argument("--no-build", action="store_true", help="serve without (re)building the examples")
     parser.add_argument("--screenshot", metavar="PNG", help="instead of serving: load the default example "
                         "in headless Chromium, widen it with the slider and save the page with its width "
-                        "slabs shown as PNG (and the same width by naive scaling as PNG-naive.png)")
+                        "slabs shown as PNG (and the same width by naive scaling as PNG-naive.png, at "
+                        "phone width as PNG-phone.png and PNG-phone-open.png)")
     args = parser.parse_args(argv)
     if not (WEB / "node_modules" / "three" / "build" / "three.module.js").exists():
         print("three.js is not installed in web/node_modules: run `make setup` first", file=sys.stderr)

@@ -107,13 +107,41 @@ class Asset:
 
 
 def file_format(path, formats, what):
-    """The lower-case extension of path, checked against formats."""
+    """The lower-case extension of path, checked against formats.
+
+    A file to read that has no extension (``/etc/passwd``) is not a model file; when its first
+    bytes are those of a format we read, the message says which name it wants.
+    """
     suffix = Path(path).suffix.lower().lstrip(".")
-    if suffix not in formats:
-        shown = suffix or "none"
-        raise FileError(f"cannot {what} {Path(path).name}: unknown format .{shown} "
-                        f"(use one of {', '.join(formats)})")
-    return suffix
+    if suffix in formats:
+        return suffix
+    name, listed = Path(path).name, ", ".join(formats)
+    looks = sniff_format(path) if what == "read" else None
+    if looks in formats:
+        raise FileError(f"cannot read {name}: it looks like a {looks.upper()} file, so name it *.{looks}")
+    if not suffix:
+        if what == "read":
+            raise FileError(f"{name} is not a model file: it has no extension and is none of {listed}")
+        raise FileError(f"cannot write {name}: add the extension of a format ({listed})")
+    raise FileError(f"cannot {what} {name}: unknown format .{suffix} (use one of {listed})")
+
+
+#: First bytes of the formats whose files say what they are.
+_MAGIC = ((b"glTF", "glb"), (b"ISO-10303-21", "step"), (b"ply\n", "ply"), (b"ply\r\n", "ply"),
+          (b"OFF", "off"), (b"solid ", "stl"))
+
+
+def sniff_format(path):
+    """The format whose signature a file starts with ("glb", "step", ...), or None."""
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(64)
+    except OSError:
+        return None
+    for magic, kind in _MAGIC:
+        if head.startswith(magic):
+            return kind
+    return None
 
 
 def load(path):
@@ -478,6 +506,7 @@ def _write_scene(scene, path, kind, unit="mm", protect=None):
             elif kind in ("stl", "ply", "off"):
                 data = _as_bytes(_shared(scene.to_mesh(), kind).export(file_type=kind))
             else:
+                dielectric_materials(scene)
                 data = _glb_with_generator(_as_bytes(scene.export(file_type=kind)))
     except (FileError, MemoryError):
         raise  # out of memory is the machine's limit, not bad input
@@ -550,6 +579,24 @@ def _shared(geometry, kind):
     if getattr(geometry.visual, "kind", None) == "face":
         shared.visual.face_colors = geometry.visual.face_colors
     return shared
+
+
+def dielectric_materials(scene):
+    """Give the scene's OBJ-style materials their glTF form, as dielectrics, in place.
+
+    trimesh turns such a material (OBJ's Kd, Ns, map_Kd) into a PBR one without a metallic
+    factor, and glTF's default for that is 1: every viewer would draw OBJ furniture as
+    polished metal. OBJ has no metals, so the factor is 0; the name is kept as well.
+    """
+    import trimesh
+
+    for geometry in scene.geometry.values():
+        material = getattr(geometry.visual, "material", None)
+        if isinstance(material, trimesh.visual.material.SimpleMaterial):
+            pbr = material.to_pbr()
+            pbr.metallicFactor = 0.0
+            pbr.name = material.name
+            geometry.visual.material = pbr
 
 
 def _glb_with_generator(data):
