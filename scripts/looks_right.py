@@ -425,11 +425,11 @@ def contact_sheet(rows, path, corpus, options=None, only_flagged=True, size=(360
         for kind, m in (("before", mesh), ("ours", ours), ("naive", naive(mesh, 0, target))):
             if m is None:
                 images.append(render_png(mesh, size=size, bounds=bounds, up="y", color=(0.9, 0.6, 0.6)))
-                labels.append(f"{path_in.stem} x{row['scale']}: refused")
+                labels.append("ours: refused")
                 continue
             images.append(render_png(asset, size=size, mesh=m, bounds=bounds, up="y"))
-            caption = f"{path_in.stem} x{row['scale']} {kind}"
-            if kind == "ours":
+            caption = f"{path_in.stem} x{row['scale']}" if kind == "before" else kind
+            if kind == "ours" and row["flags"]:
                 caption += ": " + ", ".join(row["flags"])
             labels.append(caption)
     if not images:
@@ -472,7 +472,7 @@ def main(argv=None):
         print(f"\ncontact sheet of the flagged resizes: {args.sheet}" if made else "\nnothing flagged: no contact sheet")
     if args.gallery:
         contact_sheet([r for r in rows if r.get("kind") in ("sofa", "bed")], args.gallery, args.corpus,
-                      only_flagged=False, size=(300, 225))
+                      only_flagged=False, size=(240, 180))
         print(f"sofas and beds, before / ours / naive: {args.gallery}")
     return 0
 

@@ -83,7 +83,7 @@ def test_without_extras_the_files_work(venv, tmp_path):
 ])
 def test_a_missing_extra_is_named_in_one_line(venv, tmp_path, args, hint):
     (tmp_path / "sets.json").write_text('{"fileFormatVersion": "1", "parameterSets": {"a": {}}}', encoding="utf-8")
-    (tmp_path / "sofa.step").write_text("ISO-10303-21;\n", encoding="utf-8")
+    (tmp_path / "sofa.step").write_text("ISO-10303-21;\nHEADER;\n", encoding="utf-8")
     done = run(venv / "bin" / "sar", *args, cwd=tmp_path)
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2 and len(lines) == 1, done.stderr

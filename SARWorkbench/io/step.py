@@ -64,9 +64,12 @@ def check_step_header(path):
     except OSError as error:
         raise FileError(f"cannot read {path.name}: {error.strerror or error}") from None
     start = head.lstrip(b"\xef\xbb\xbf").lstrip()
-    if not start.upper().startswith(limits.STEP_MAGIC) or b"HEADER" not in start.upper():
+    if not start.upper().startswith(limits.STEP_MAGIC):
         raise FileError(f"cannot read {path.name} as STEP: it does not start with the "
                         "ISO-10303-21 header a STEP file has")
+    if b"HEADER" not in start.upper():
+        raise FileError(f"cannot read {path.name} as STEP: it has no HEADER section after its "
+                        "ISO-10303-21 line")
 
 
 def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=ANGULAR_DEFLECTION_RAD):
