@@ -51,32 +51,74 @@ def plain_face_normals(vertices, faces):
     return normals / np.linalg.norm(normals, axis=1, keepdims=True)
 
 
-def engine_benchmarks():
-    from SARWorkbench.core import analyze, resize
+def interleaved(functions, rounds=5):
+    """Wall times of several functions measured in turns (one warm-up each, then ``rounds``
+    rounds of each in turn, so a load on the machine falls on all alike), in seconds.
+
+    Returns
+    -------
+    dict name -> sorted list of ``rounds`` times
+    """
+    for function in functions.values():
+        function()
+    times = {name: [] for name in functions}
+    for _ in range(rounds):
+        for name, function in functions.items():
+            start = time.perf_counter()
+            function()
+            times[name].append(time.perf_counter() - start)
+    return {name: sorted(t) for name, t in times.items()}
+
+
+def _row(name, times, baseline_name, baseline_times, target, label):
+    """A result row: medians in ms with min-max, the ratio of the medians."""
+    med, base = float(np.median(times)), float(np.median(baseline_times))
+    return {"name": name, "value": med * 1e3, "unit": "ms",
+            "spread": [times[0] * 1e3, times[-1] * 1e3],
+            "baseline": baseline_name, "baseline_value": base * 1e3,
+            "baseline_spread": [baseline_times[0] * 1e3, baseline_times[-1] * 1e3],
+            "ratio": med / base, "target_ratio": target, "mesh": label}
+
+
+def engine_benchmarks(rounds=5):
+    from SARWorkbench.core import analyze, face_normals, resize
 
     mesh = million_triangle_bench()
     vertices, faces = np.array(mesh.vertices), np.array(mesh.faces)
     scale = np.array([1.25, 1.1, 1.2])
-    t_scale = best_time(lambda: vertices * scale)
-    t_normals = best_time(lambda: plain_face_normals(vertices, faces), repeat=5)
-    t_analyze = best_time(lambda: analyze(mesh), repeat=5)
+    widen = np.array([1.25, 1.0, 1.0])
     an = analyze(mesh)
     size3 = tuple(an.extents * scale)
     width = (an.extents[0] * scale[0], None, None)
-    an.stretch_coordinates()
-    t_resize3 = best_time(lambda: resize(mesh, an, size3))
-    t_resize1 = best_time(lambda: resize(mesh, an, width))
+
+    def first_resize():  # a fresh analysis' first resize builds its cached stretch columns
+        fresh = analyze(mesh)
+        start = time.perf_counter()
+        resize(mesh, fresh, size3)
+        cold.append(time.perf_counter() - start)
+
+    cold = []
+    times = interleaved({
+        "normals, np.cross": lambda: plain_face_normals(vertices, faces),
+        "normals, ours": lambda: face_normals(vertices, faces),
+        "analysis": lambda: analyze(mesh),
+        "scale": lambda: vertices * scale,
+        "widen": lambda: vertices * widen,
+        "resize3": lambda: resize(mesh, an, size3),
+        "resize1": lambda: resize(mesh, an, width),
+    }, rounds)
+    for _ in range(rounds):
+        first_resize()
     label = f"{mesh.num_faces:,} triangles, {mesh.num_vertices:,} vertices"
     return [
-        {"name": "resize, all three axes", "value": t_resize3 * 1e3, "unit": "ms",
-         "baseline": "vertices * scale", "baseline_value": t_scale * 1e3,
-         "ratio": t_resize3 / t_scale, "target_ratio": 1.0, "mesh": label},
-        {"name": "resize, width only", "value": t_resize1 * 1e3, "unit": "ms",
-         "baseline": "vertices * scale", "baseline_value": t_scale * 1e3,
-         "ratio": t_resize1 / t_scale, "target_ratio": 1.0, "mesh": label},
-        {"name": "analysis, all three axes", "value": t_analyze * 1e3, "unit": "ms",
-         "baseline": "face normals with numpy", "baseline_value": t_normals * 1e3,
-         "ratio": t_analyze / t_normals, "target_ratio": 2.5, "mesh": label},
+        _row("resize, all three axes (warm)", times["resize3"], "vertices * scale", times["scale"], 1.0, label),
+        _row("resize, all three axes (cold: first after an analysis)", sorted(cold), "vertices * scale",
+             times["scale"], None, label),
+        _row("resize, width only (warm)", times["resize1"], "vertices * (s, 1, 1)", times["widen"], 1.0, label),
+        _row("analysis, all three axes", times["analysis"], "face normals, np.cross",
+             times["normals, np.cross"], 2.5, label),
+        _row("analysis, all three axes", times["analysis"], "face normals, ours (core.face_normals)",
+             times["normals, ours"], 1.5, label),
     ]
 
 
@@ -104,13 +146,19 @@ def main(argv=None):
 def markdown(results, machine):
     lines = [f"Measured {machine['date']} on {machine['cores']} cores ({machine['system']}), "
              f"Python {machine['python']}, numpy {machine['numpy']}.", "",
+             "Times are medians of interleaved runs (min-max in brackets); ratios of the medians.", "",
              "| what | time | baseline | ratio | target | on |", "|---|---:|---|---:|---:|---|"]
     for r in results:
         base = f"{r['baseline']} {r['baseline_value']:.3g} {r['unit']}" if r.get("baseline") else ""
+        if r.get("baseline_spread"):
+            base += f" ({r['baseline_spread'][0]:.3g}-{r['baseline_spread'][1]:.3g})"
         ratio = f"{r['ratio']:.2f}x" if r.get("ratio") is not None else ""
         target = (f"<= {r['target_ratio']:g}x" if r.get("target_ratio") else
                   f"<= {r['target_value']:g} {r['unit']}" if r.get("target_value") else "")
-        lines.append(f"| {r['name']} | {r['value']:.3g} {r['unit']} | {base} | {ratio} | {target} | "
+        value = f"{r['value']:.3g} {r['unit']}"
+        if r.get("spread"):
+            value += f" ({r['spread'][0]:.3g}-{r['spread'][1]:.3g})"
+        lines.append(f"| {r['name']} | {value} | {base} | {ratio} | {target} | "
                      f"{r.get('mesh', '')} |")
     return "\n".join(lines)
 

@@ -54,6 +54,18 @@ def unique_inverse(keys):
     index : (u,) int64
         ``keys[index] == values``.
     """
+    keys = np.asarray(keys)
+    if len(keys) > 1:
+        # neighbours often repeat a key (the triangles of one face of a file lie together):
+        # sort one key per run of equal neighbours, when that halves the work or better
+        run_starts = np.empty(len(keys), bool)
+        run_starts[:1] = True
+        np.not_equal(keys[1:], keys[:-1], out=run_starts[1:])
+        runs = np.flatnonzero(run_starts)
+        if 2 * len(runs) <= len(keys):
+            values, run_inverse, run_index = unique_inverse(keys[runs])
+            run_of = np.cumsum(run_starts) - 1
+            return values, run_inverse[run_of], runs[run_index]
     order = np.argsort(keys)
     ordered = keys[order]
     starts = np.empty(len(keys), bool)

@@ -158,7 +158,8 @@ def face_normals(vertices, faces, columns=None):
     Returns
     -------
     normals : (m, 3) float
-        Unit normals; rows of degenerate triangles are zero.
+        Unit normals; rows of degenerate triangles are zero. Column-major (the transpose of a
+        contiguous (3, m) array), so each component is contiguous.
     areas : (m,) float
         Triangle areas in the square of the mesh's unit.
     """
@@ -167,14 +168,29 @@ def face_normals(vertices, faces, columns=None):
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         e1x, e1y, e1z = bx - ax, by - ay, bz - az
         e2x, e2y, e2z = cx - ax, cy - ay, cz - az
-        normals = np.empty((len(ax), 3))
-        normals[:, 0] = e1y * e2z - e1z * e2y
-        normals[:, 1] = e1z * e2x - e1x * e2z
-        normals[:, 2] = e1x * e2y - e1y * e2x
-        double_area = np.sqrt(np.einsum("ij,ij->i", normals, normals))
-        normals /= double_area[:, None]
+        # the components as three contiguous rows, written in place: the axes' consumers read
+        # normals[:, i] as one contiguous column of the transposed view
+        rows = np.empty((3, len(ax)))
+        nx, ny, nz = rows
+        np.multiply(e1y, e2z, out=nx)
+        nx -= e1z * e2y
+        np.multiply(e1z, e2x, out=ny)
+        ny -= e1x * e2z
+        np.multiply(e1x, e2y, out=nz)
+        nz -= e1y * e2x
+        double_area = nx * nx
+        double_area += ny * ny
+        double_area += nz * nz
+        np.sqrt(double_area, out=double_area)
+        inverse = np.divide(1.0, double_area)
+        nx *= inverse
+        ny *= inverse
+        nz *= inverse
+    normals = rows.T
     # a finite, non-zero length leaves a finite normal; every other row is degenerate
-    normals[~(np.isfinite(double_area) & (double_area > 0))] = 0.0
+    degenerate = ~(np.isfinite(double_area) & np.isfinite(inverse))
+    if degenerate.any():
+        normals[degenerate] = 0.0
     return normals, 0.5 * double_area
 
 
