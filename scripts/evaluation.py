@@ -91,12 +91,13 @@ def plot_coverage(figures):
     fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.2))
     categories = list(summary["categories"])
     x = np.arange(len(categories))
-    for k, (rule, label) in enumerate([("paper", "paper's rule"), ("ours", "ours"),
-                                       ("ours_natural_frame", "ours, natural frame")]):
-        left.bar(x + (k - 1) * 0.27, [100 * summary["categories"][c][rule] for c in categories], 0.27, label=label)
-    left.axhline(70, color="grey", lw=0.8, ls="--")
+    rules = [("paper", "paper's rule, clean"), ("ours", "ours, clean"),
+             ("ours_clean_or_right", "ours, clean or looks right")]
+    for k, (rule, label) in enumerate(rules):
+        left.bar(x + (k - 1) * 0.27, [100 * summary["categories"][c].get(rule, 0.0) for c in categories], 0.27,
+                 label=label)
     left.set_xticks(x, categories, rotation=15)
-    left.set_ylabel("(model, axis) pairs growing 1.5x cleanly (%)")
+    left.set_ylabel("(model, axis) pairs grown 1.5x (%)")
     left.legend(fontsize=8)
     ours = [r["distortion_deg"] for r in rows if r.get("rule") == "ours" and r.get("distortion_deg") is not None]
     naive = [r["naive_distortion_deg"] for r in rows if r.get("rule") == "ours" and "naive_distortion_deg" in r]
