@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from SARWorkbench.core import Mesh, ResizeError, analyze, resize
-from SARWorkbench.core.parts import board_ranges, find_parts, rigid_groups, signed_volumes, touching_pairs
+from SARWorkbench.core.parts import (board_ranges, find_parts, part_areas, rigid_groups, signed_volumes,
+                                     touching_pairs)
 from SARWorkbench.core.mesh import face_normals
 
 from . import shapes
@@ -141,7 +142,9 @@ def board_mesh_ranges(mesh, axis=0):
     across = [(corners[:, :, j].min(axis=1), corners[:, :, j].max(axis=1)) for j in range(3) if j != axis]
     volumes = signed_volumes(parts, normals, areas, centroids, mesh.vertices.mean(axis=0))
     ext = extent(mesh.vertices, axis)
-    return board_ranges(parts, volumes, normals, areas, areas > 0, centroids[axis], across, axis, ext)
+    member, part_area = part_areas(parts, areas, areas > 0)
+    return board_ranges(parts, volumes, part_area, normals, np.abs(normals[:, axis]), areas, member,
+                        centroids[axis], across, axis, ext)
 
 
 def test_a_carcass_in_one_piece_keeps_its_side_boards():

@@ -43,7 +43,7 @@ from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_cha
 from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
 from .frame import natural_frame
 from .mesh import Mesh, ResizeError, corner_columns, face_normals, nondegenerate
-from .parts import board_ranges, find_parts, rigid_groups, signed_volumes, touching_pairs
+from .parts import board_ranges, find_parts, part_areas, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
 
 AXES = ("x", "y", "z")
@@ -621,6 +621,7 @@ class _Context:
     _ranges: dict = field(default_factory=dict)
     _centroids: dict = field(default_factory=dict)
     _volumes: np.ndarray = None
+    _part_areas: tuple = None
     _bent: dict = field(default_factory=dict)
     _symmetric: dict = field(default_factory=dict)
     _parts: object = None   # Parts, or a Future of them being found in the background
@@ -660,6 +661,13 @@ class _Context:
                                              float(self.hi[i] - self.lo[i]))
         index = self._bent[key]
         return index[candidates[index]]
+
+    @property
+    def part_areas(self):
+        """(m,) bool solid triangles of a part, (k,) float each part's area (:func:`part_areas`)."""
+        if self._part_areas is None:
+            self._part_areas = part_areas(self.parts, self.areas, self.solid)
+        return self._part_areas
 
     @property
     def volumes(self):
@@ -954,8 +962,12 @@ class _PartLayout:
         extent = hi - lo
         k = parts.count
         across = [ctx.tri_range(j) for j in range(3) if j != i]
-        boards = board_ranges(parts, ctx.volumes, ctx.normals, ctx.areas, ctx.solid, ctx.centroids(i), across,
-                              i, extent) if k else np.empty((0, 2))
+        if k:
+            member, part_area = ctx.part_areas
+            boards = board_ranges(parts, ctx.volumes, part_area, ctx.normals, gamma, ctx.areas, member,
+                                  ctx.centroids(i), across, i, extent)
+        else:
+            boards = np.empty((0, 2))
         if k < 2:
             empty = np.zeros(k, bool)
             groups = rigid_groups(parts, empty, i, lo, hi, ctx.pairs, 0.0)

@@ -229,7 +229,19 @@ def rigid_groups(parts, rigid, i, extent_lo, extent_hi, pairs, tolerance):
     return RigidGroups(part_group, lo, hi, anchored)
 
 
-def board_ranges(parts, volumes, normals, areas, solid, centroid, across, i, extent):
+def part_areas(parts, areas, solid):
+    """The solid triangles that belong to a part, and each part's area of them.
+
+    Returns
+    -------
+    member : (m,) bool
+    part_area : (k,) float
+    """
+    member = solid & (parts.face_part >= 0)
+    return member, np.bincount(parts.face_part[member], weights=areas[member], minlength=parts.count)
+
+
+def board_ranges(parts, volumes, part_area, normals, gamma, areas, member, centroid, across, i, extent):
     """Ranges along axis i across the thickness of a board inside a part.
 
     A panel of a mesh that holds a whole carcass (side boards welded to top and bottom) is no
@@ -244,9 +256,14 @@ def board_ranges(parts, volumes, normals, areas, solid, centroid, across, i, ext
     parts : Parts
     volumes : (k,) float
         :func:`signed_volumes` of the parts.
+    part_area : (k,) float
+        :func:`part_areas` of the parts.
     normals : (m, 3) float
+    gamma : (m,) float
+        |normals[:, i]|, which the caller has.
     areas : (m,) float
-    solid : (m,) bool
+    member : (m,) bool
+        Solid triangles of a part (:func:`part_areas`).
     centroid : (m,) float
         Triangle centroids along axis i.
     across : two pairs of (m,) float
@@ -258,14 +275,12 @@ def board_ranges(parts, volumes, normals, areas, solid, centroid, across, i, ext
     -------
     (b, 2) float
     """
-    gamma = normals[:, i]
-    facing = solid & (parts.face_part >= 0) & (np.abs(gamma) >= 1.0 - tol.BOARD_FACING)
-    if facing.sum() < 2:
+    index = np.flatnonzero(member & (gamma >= 1.0 - tol.BOARD_FACING))
+    if len(index) < 2:
         return np.empty((0, 2))
-    index = np.flatnonzero(facing)
     x = centroid[index]
     part = parts.face_part[index]
-    side = np.sign(gamma[index]).astype(np.int64)
+    side = np.sign(normals[index, i]).astype(np.int64)
     # one plane per part, side and position (to a millionth of the extent)
     step = tol.MIN_SLAB * extent
     cell = np.rint((x - x.min()) / step).astype(np.int64)  # < 2^21 cells across the extent
@@ -275,8 +290,6 @@ def board_ranges(parts, volumes, normals, areas, solid, centroid, across, i, ext
     planes = np.column_stack([keys >> 23, np.where((keys >> 22) & 1, 1, -1), keys & ((1 << 22) - 1)])
     count = len(planes)
     area = np.bincount(plane_of, weights=areas[index], minlength=count)
-    part_area = np.bincount(parts.face_part[solid & (parts.face_part >= 0)],
-                            weights=areas[solid & (parts.face_part >= 0)], minlength=parts.count)
     big = area >= tol.BOARD_FACE * part_area[planes[:, 0]]
     if big.sum() < 2:
         return np.empty((0, 2))
