@@ -15,7 +15,9 @@ def weld(vertices, groups=None):
     Returns
     -------
     ids : (n,) int64
-        Equal ids for equal positions. Files split vertices at UV seams and triangle soups repeat
+        Equal ids for equal positions, each the index of one of the vertices there (so a mesh
+        without repeated positions keeps its own order, and what reads vertices by these ids
+        reads them near each other). Files split vertices at UV seams and triangle soups repeat
         corners; both are one surface, so both must weld.
     """
     # + 0.0 folds -0.0 into 0.0 so the bit patterns compare equal
@@ -33,12 +35,12 @@ def weld(vertices, groups=None):
     if same and groups is not None:
         same = np.array_equal(np.asarray(groups)[first[ids]], np.asarray(groups))
     if same:
-        return ids.astype(np.int64)
+        return first[ids].astype(np.int64)
     rows = points if groups is None else np.column_stack([points, np.asarray(groups, dtype=np.float64)])
     rows = np.ascontiguousarray(rows)
-    _, ids = np.unique(rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel(),
-                       return_inverse=True)
-    return ids.ravel().astype(np.int64)
+    _, first, ids = np.unique(rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel(),
+                              return_index=True, return_inverse=True)
+    return first[ids.ravel()].astype(np.int64)
 
 
 def unique_inverse(keys):
@@ -86,7 +88,8 @@ def _mix(z):
 def connected_components(faces, num_vertices):
     """Label the connected components of a triangle mesh.
 
-    Vectorised union-find by contraction: every edge hooks its larger end under its smaller
+    Vectorised union-find by contraction: first every triangle hooks its corners under its
+    lowest, then every edge not yet joined hooks its larger end under its smaller
     (when several edges hook one node, any of them wins: each still points lower, so the
     pointers form a forest), pointers halve until each node points at its root, and the roots
     become the nodes of a smaller graph holding the edges not yet joined. Each round shrinks the
@@ -104,31 +107,46 @@ def connected_components(faces, num_vertices):
         Vertices no face uses get a component of their own.
     """
     index = np.int32 if num_vertices < 2**31 else np.int64  # half the memory traffic
-    faces = np.asarray(faces).astype(index, copy=False)
-    u = np.concatenate([faces[:, 0], faces[:, 1]])
-    v = np.concatenate([faces[:, 1], faces[:, 2]])
-    loop = u == v
-    u, v = u[~loop], v[~loop]
-    label = np.arange(num_vertices, dtype=index)  # vertex -> node of the current graph
-    count = num_vertices
+    faces = np.asarray(faces).astype(index, copy=False).reshape(-1, 3)
+    if not len(faces):
+        return np.arange(num_vertices, dtype=np.int64)
+    # the first round hooks every triangle's corners under its lowest: a million triangles
+    # instead of two million edges
+    a, b, c = faces[:, 0], faces[:, 1], faces[:, 2]
+    low = np.minimum(np.minimum(a, b), c)
+    high = np.maximum(np.maximum(a, b), c)
+    middle = np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
+    parent = np.arange(num_vertices, dtype=index)
+    parent[middle] = low
+    parent[high] = low
+    label, count = _contract(parent)
+    u = np.concatenate([label[a], label[b]])
+    v = np.concatenate([label[b], label[c]])
+    open_ = u != v
+    u, v = u[open_], v[open_]
     while len(u):
         parent = np.arange(count, dtype=index)
         parent[np.maximum(u, v)] = np.minimum(u, v)
-        while True:
-            grand = parent[parent]
-            if np.array_equal(grand, parent):
-                break
-            parent = grand
-        # a root is the smallest node of its tree: numbering roots in order keeps that order
-        root = parent == np.arange(count, dtype=index)
-        number = np.cumsum(root, dtype=index) - 1
-        count = int(number[-1]) + 1
-        node = number[parent]
+        node, count = _contract(parent)
         label = node[label]
         u, v = node[u], node[v]
         joined = u == v
         u, v = u[~joined], v[~joined]
     return label.astype(np.int64)
+
+
+def _contract(parent):
+    """Halve the pointers of a forest (each node pointing lower) until each points at its root,
+    and number the roots in order: (node -> root's number, number of roots)."""
+    while True:
+        grand = parent[parent]
+        if np.array_equal(grand, parent):
+            break
+        parent = grand
+    # a root is the smallest node of its tree: numbering roots in order keeps that order
+    root = parent == np.arange(len(parent), dtype=parent.dtype)
+    number = np.cumsum(root, dtype=parent.dtype) - 1
+    return number[parent], int(number[-1]) + 1
 
 
 def group_range(values, labels):

@@ -100,12 +100,13 @@ def welded(vertices, faces):
     vertices = np.asarray(vertices, dtype=np.float64)
     if not len(vertices):
         return vertices.reshape(0, 3), np.asarray(faces, dtype=np.int64).reshape(-1, 3), np.zeros(0, np.int64)
-    ids = weld(vertices)
+    ids = weld(vertices)  # the index of one vertex at each position
     # renumber in order of first occurrence, so an already shared mesh keeps its vertex order
-    first = np.full(ids.max() + 1, len(ids), dtype=np.int64)
+    first = np.full(len(ids), len(ids), dtype=np.int64)
     np.minimum.at(first, ids, np.arange(len(ids)))
-    order = np.argsort(first, kind="stable")
-    rank = np.empty_like(order)
+    used = np.flatnonzero(first < len(ids))
+    order = used[np.argsort(first[used], kind="stable")]
+    rank = np.empty(len(ids), dtype=np.int64)
     rank[order] = np.arange(len(order))
     ids = rank[ids]
     points = np.zeros((len(order), 3))
