@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from SARWorkbench.core import Mesh, ResizeError, analyze, distortion_report, face_normals, resize
-from SARWorkbench.core.analysis import merge_ranges
+from SARWorkbench.core.ranges import merge_ranges
 from SARWorkbench.watertight import check_mesh
 
 from . import shapes

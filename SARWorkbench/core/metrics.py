@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .analysis import AXES, normal_change_deg
+from .slabs import AXES
 from .mesh import face_normals, nondegenerate, referenced_vertices
 
 #: Triangles leaning more than this on an axis (|n . axis|) must keep their edge lengths.
@@ -56,3 +56,22 @@ def distortion_report(before, after, rigid_gamma=RIGID_GAMMA):
         "max_normal_change_deg": max_deg,
         "rigid_edge_error": rigid,
     }
+
+
+def normal_change_deg(before, after, weights):
+    """Area-weighted mean and maximum angle between unit normals, in degrees.
+
+    Parameters
+    ----------
+    before, after : (m, 3) float
+        Unit normals (zero rows are skipped).
+    weights : (m,) float
+        Triangle areas; zero skips a triangle.
+    """
+    valid = (weights > 0) & before.any(axis=1) & after.any(axis=1)
+    if not valid.any():
+        return 0.0, 0.0
+    cos = np.clip(np.einsum("ij,ij->i", before[valid], after[valid]), -1.0, 1.0)
+    angle = np.degrees(np.arccos(cos))
+    w = weights[valid]
+    return float(np.dot(angle, w) / w.sum()), float(angle.max())

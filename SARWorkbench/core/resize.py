@@ -17,7 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import tol
-from .analysis import ANCHOR_SHARE, AXES, Analysis, AxisAnalysis
+from .analysis import ANCHOR_SHARE, Analysis
+from .slabs import AXES, AxisAnalysis
 from .folds import folded
 from .mesh import Mesh, ResizeError
 from .uv import correct_uvs

@@ -35,6 +35,7 @@ from . import tol
 
 from .components import connected_components
 from .mesh import ResizeError, face_normals, nondegenerate
+from .slabs import DIRECTIONS
 
 MODES = ("gradient", "paper")
 
@@ -152,9 +153,6 @@ def jacobian_error(before, after, along_surface=True):
         error = np.where(size > 0, change / np.where(size > 0, size, 1.0),
                          np.where(change > 0, np.inf, 0.0))
     return error, valid0 & valid1
-
-
-DIRECTIONS = ("grow", "shrink", "deep")
 
 
 def uv_shares(mesh, analysis, mode="gradient", uv_lambda=0.8):
