@@ -171,8 +171,13 @@ def group_parts(records):
                                    record.volume_mm3, record.is_board, [record.file], [index]))
             members.append([record.name])
     for row, names in zip(rows, members):
-        # "door", "door 2": copies numbered apart are one name in the list
-        bases = list(dict.fromkeys(re.sub(r"\s+\d+$", "", n) or n for n in names))
+        # "door", "door 2": copies numbered apart are one name in the list; so are identical
+        # parts numbered without a space, as FreeCAD numbers copies ("Shelf", "Shelf001",
+        # "Leg1", "Leg2"; a part alone keeps its number: "Panel600")
+        bases = [re.sub(r"\s+\d+$", "", n) or n for n in names]
+        if len(names) > 1:
+            bases = [re.sub(r"(?<=\D)\d+$", "", n) for n in bases]
+        bases = list(dict.fromkeys(bases))
         row.name = " / ".join(bases)
         row.files = [f for f in row.files if f]
     return rows

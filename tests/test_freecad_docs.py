@@ -12,10 +12,17 @@ require_freecad()
 pytestmark = pytest.mark.freecad
 
 
-def script_block():
+def section():
     text = (ROOT / "docs" / "freecad.md").read_text(encoding="utf-8")
-    section = text[text.index("### From a script"):]
-    return re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    return text[text.index("### From a script"):]
+
+
+def script_block():
+    return re.search(r"```python\n(.*?)```", section(), re.S).group(1)
+
+
+def shown_cutlist():
+    return re.search(r"```\n(name,material.*?)```", section(), re.S).group(1)
 
 
 def test_the_script_in_docs_runs_as_written(tmp_path):
@@ -28,5 +35,8 @@ def test_the_script_in_docs_runs_as_written(tmp_path):
     assert (out / "table-2000.step").stat().st_size > 1000
     assert sorted(p.name for p in out.glob("table-*.step")) == sorted(
         ["table-2000.step"] + [f"table-{name}.step" for name in ("Top", "Leg1", "Leg2", "Leg3", "Leg4")])
-    assert all("watertight" in line for line in lines[1:])
+    cut = next(k for k, line in enumerate(lines) if line.startswith("name,material"))
+    assert all("watertight" in line for line in lines[1:cut])
+    # the cut list it prints is the one the page shows, and the one written beside the parts
+    assert "\n".join(lines[cut:]) + "\n" == shown_cutlist() == (out / "table-cutlist.csv").read_text("utf-8")
     assert sorted(p.name for p in (out / "tables").iterdir()) == ["large.stl", "small.stl"]

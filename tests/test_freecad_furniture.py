@@ -3,6 +3,8 @@ primitives in lists, App::Parts (placed or not), groups, compounds, links and a 
 made with FreeCAD's own tools (tests/freecad_scripts/documents.py), against the real FreeCAD."""
 
 import json
+import subprocess
+import sys
 
 import pytest
 
@@ -13,6 +15,7 @@ import Mesh  # noqa: E402
 import Part  # noqa: E402
 
 import SARWorkbench.freecad as sar  # noqa: E402
+from SARWorkbench.cutlist import read_cutlist  # noqa: E402
 from SARWorkbench.freecad import export, parts, variants  # noqa: E402
 from tests.freecad_scripts import documents  # noqa: E402
 
@@ -389,16 +392,11 @@ def test_export_one_file_per_part_for_manufacturing(doc, tmp_path):
     obj = sar.make_resizable(container)
     obj.Width, obj.Depth = 1700.0, 900.0
     doc.recompute()
-    seen = []
-    export.PART_EXPORT_HOOKS.append(lambda o, reports: seen.append((o.Name, len(reports))))
-    try:
-        reports = export.export_parts(obj, tmp_path / "table.step")
-    finally:
-        export.PART_EXPORT_HOOKS.pop()
-    assert seen == [(obj.Name, 5)]
+    reports = export.export_parts(obj, tmp_path / "table.step")
     assert [r["part"] for r in reports] == [p.Label for p in pieces]
     files = sorted(p.name for p in tmp_path.iterdir())
-    assert files == sorted(f"table-{p.Label}.step" for p in pieces)
+    assert files == sorted([f"table-{p.Label}.step" for p in pieces] + ["table-cutlist.csv"])
+    assert {r["cutlist"] for r in reports} == {str(tmp_path / "table-cutlist.csv")}
     top = Part.read(str(tmp_path / "table-Top.step"))
     assert (top.BoundBox.XLength, top.BoundBox.YLength) == pytest.approx((1700.0, 900.0), abs=1e-6)
     assert top.Volume == pytest.approx(1700.0 * 900.0 * 40.0, rel=1e-9)
@@ -407,6 +405,61 @@ def test_export_one_file_per_part_for_manufacturing(doc, tmp_path):
     assert leg.Volume == pytest.approx(pieces[4].Shape.Volume, rel=1e-9)
     one = export.export_result(obj, tmp_path / "whole.step")
     assert one["is_watertight"] and len(Part.read(one["path"]).Solids) == 5
+
+
+def _cabinet_rows(path):
+    return {row["name"]: row for row in read_cutlist(path.read_text(encoding="utf-8"))}
+
+
+def test_the_manufacturing_export_writes_the_cut_list_of_a_resized_cabinet(doc, tmp_path):
+    """A cabinet of Part boxes and feet in an App::Part, resized to two widths and exported for
+    manufacturing: the boards' thicknesses and depths stay, the boards across the width grow by
+    exactly the stretch, the sides and feet keep their size, identical parts are counted; the
+    rows are those ``sar parts`` measures on the same solids written as one STEP file."""
+    c = documents.CABINET
+    container = doc.addObject("App::Part", "Cabinet")
+    boards = documents.part_cabinet(doc, container=container)
+    obj = sar.make_resizable(container)
+    t, depth = c["board"], c["depth"] - c["back"]
+    for width in (600.0, 1250.0):
+        obj.Width = width
+        doc.recompute()
+        assert obj.Status.startswith("OK"), obj.Status
+        stretch = width - c["width"]
+        out = tmp_path / f"{width:.0f}"
+        out.mkdir()
+        reports = export.export_parts(obj, out / "cabinet.step")
+        assert len(reports) == len(boards) == 11
+        rows = _cabinet_rows(out / "cabinet-cutlist.csv")
+        inner = c["width"] - 2 * t + stretch
+        expected = {  # name: quantity, sorted dimensions, material, board
+            "Side": (2, (c["height"], depth, t), "birch plywood 18", True),
+            "Bottom / Top": (2, (inner, depth, t), "birch plywood 18", True),
+            "Shelf": (2, (inner, depth - c["shelf_setback"], t), "birch plywood 18", True),
+            "Back": (1, (width, c["height"], c["back"]), "hardboard 6", True),
+            "Foot": (4, (2 * c["foot_radius"], 2 * c["foot_radius"], c["foot"]), "", False),
+        }
+        assert sorted(rows) == sorted(expected)
+        for name, (quantity, dimensions, material, is_board) in expected.items():
+            row = rows[name]
+            assert row["quantity"] == quantity, name
+            # a board's dimensions to the csv's 0.01 mm; a round foot's box from its tessellation
+            tol = 0.011 if is_board else 0.1
+            assert row["dimensions_mm"] == pytest.approx(sorted(dimensions, reverse=True), abs=tol), name
+            assert (row["material"], row["is_board"]) == (material, is_board), name
+            assert len(row["files"]) == quantity and all((out / f).is_file() for f in row["files"])
+        shelf = Part.read(str(out / rows["Shelf"]["files"][0]))
+        assert shelf.isValid() and shelf.Volume == pytest.approx(inner * (depth - 20.0) * t, rel=VOLUME_RTOL)
+        assert rows["Shelf"]["volume_mm3"] == pytest.approx(shelf.Volume, abs=0.5)
+        # the same rows from ``sar parts`` reading the same solids back from one STEP file
+        whole = export.export_result(obj, out / "whole.step")["path"]
+        run = subprocess.run([sys.executable, "-m", "SARWorkbench", "parts", whole, "-o", str(out / "sar")],
+                             capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        theirs = read_cutlist((out / "sar" / "cutlist.csv").read_text(encoding="utf-8"))
+        ours = list(rows.values())
+        key = lambda r: (r["quantity"], r["dimensions_mm"], r["volume_mm3"], r["is_board"])  # noqa: E731
+        assert sorted(map(key, theirs)) == sorted(map(key, ours))
 
 
 def test_variants_of_furniture_of_parts(doc, tmp_path):

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from SARWorkbench.cutlist import read_cutlist
 from tests.freecad_scripts import support
 
 pytestmark = [pytest.mark.freecad, pytest.mark.gui]
@@ -163,6 +164,16 @@ def test_five_selected_parts_make_one_resizable_moved_by_one_map(session):
     for image in (before, after):
         assert share_not_white(image) > 0.1 and share_yellow(image) > 0.02
     assert not np.array_equal(before, after)
+
+
+def test_the_export_command_writes_parts_and_their_cut_list(session):
+    data, out = session
+    exported = data["export_parts"]
+    assert exported["files"] == [f"table-{n}.step" for n in ("Top", "Leg1", "Leg2", "Leg3", "Leg4")]
+    rows = read_cutlist((out / exported["cutlist"]).read_text(encoding="utf-8"))
+    assert [(r["name"], r["quantity"], r["is_board"]) for r in rows] == [("Top", 1, True), ("Leg", 4, False)]
+    assert rows[0]["dimensions_mm"] == pytest.approx((2000.0, 800.0, 40.0), abs=0.01)
+    assert "cut list: table-cutlist.csv" in exported["report"]
 
 
 def test_a_refusal_shows_at_the_top_of_the_task_panel(session):

@@ -2,7 +2,8 @@
 
 STEP writes the exact solid; STL, 3MF and OBJ write a mesh (a solid is tessellated with the
 object's deflections). Furniture of several parts is written as one file, or for manufacturing
-as one file per part (:func:`export_parts`: STEP for solids, a mesh format for meshes), all or
+as one file per part (:func:`export_parts`: STEP for solids, a mesh format for meshes) with the
+cut list beside them (the rows ``sar parts`` writes, through :mod:`SARWorkbench.cutlist`), all or
 nothing. The report comes from manifold3d where it can be imported (the project's venv) and from
 FreeCAD's own checks otherwise (FreeCAD's Python has no manifold3d).
 """
@@ -24,10 +25,14 @@ MESH_FALLBACK = "stl"
 EXPORT_LINEAR_DEFLECTION_MM = 0.1
 EXPORT_ANGULAR_DEFLECTION_DEG = 10.0
 
-#: Called after :func:`export_parts` wrote its files, as ``hook(obj, reports)``: where the
-#: manufacturing work adds what goes beside the parts (the cut list). Reports are per part, with
-#: ``part`` (its label), ``path``, ``format``, ``volume`` and the part's ``size`` (mm, x y z).
-PART_EXPORT_HOOKS = []
+#: Tessellation a solid part is measured on for the cut list: the figures ``sar parts`` measures
+#: a STEP solid with (SARWorkbench.io.step), so both give the same rows for the same solid.
+CUTLIST_LINEAR_DEFLECTION_MM = 0.1
+CUTLIST_ANGULAR_DEFLECTION_RAD = 0.2
+
+#: The cut list's file beside the part files: ``table.step`` gives ``table-cutlist.csv`` (a part
+#: named "cutlist" is ``table-cutlist.step``, never the same file).
+CUTLIST_SUFFIX = "-cutlist.csv"
 
 
 def export_result(obj, path):
@@ -58,7 +63,7 @@ def export_result(obj, path):
 
 
 def export_parts(obj, path):
-    """Write one file per part of a Resizable (for manufacturing), all or nothing.
+    """Write one file per part of a Resizable and its cut list (for manufacturing), all or nothing.
 
     Parameters
     ----------
@@ -66,22 +71,26 @@ def export_parts(obj, path):
         A Resizable (of one part or many).
     path : str or Path
         A file name whose folder, stem and extension name the files: ``table.step`` gives
-        ``table-Top.step``, ``table-Leg1.step``... Solids are written in the format asked; a
-        mesh part asked for as STEP is written as STL (it has no exact solid).
+        ``table-Top.step``, ``table-Leg1.step``... and the cut list ``table-cutlist.csv``.
+        Solids are written in the format asked; a mesh part asked for as STEP is written as STL
+        (it has no exact solid).
 
     Returns
     -------
     list of dict
-        One report per part, as :func:`export_result`'s, with ``part`` (the part's label) and
-        ``size`` (its extents, mm). The hooks in ``PART_EXPORT_HOOKS`` get them afterwards.
+        One report per part, as :func:`export_result`'s, with ``part`` (the part's label),
+        ``size`` (its extents along x, y, z, mm) and ``cutlist`` (the cut list's path). The cut
+        list has one row per distinct part (:data:`SARWorkbench.cutlist.COLUMNS`): identical
+        parts counted, dimensions sorted, the exact volume of a solid.
     """
+    from .. import cutlist
     from ..io import atomic_write_all, check_output
 
     path = Path(path)
     kind = _kind(path)
     result = obj.Proxy.result(obj)
     names = _unique([p.label for p in result.cache.parts])
-    files, reports = {}, []
+    files, reports, records = {}, [], []
     for k, (part, name) in enumerate(zip(result.cache.parts, names)):
         geometry = result.part_geometry(k)
         geometry.Placement = obj.Placement.multiply(geometry.Placement)
@@ -93,10 +102,58 @@ def export_parts(obj, path):
         report.update({"part": part.label, "size": [box.XLength, box.YLength, box.ZLength]})
         files[target] = data
         reports.append(report)
+        record = measure_geometry(geometry, part.label, material_of(part.obj))
+        record.file = target.name
+        records.append(record)
+    sheet = path.with_name(f"{path.stem}{CUTLIST_SUFFIX}")
+    check_output(sheet)
+    files[sheet] = cutlist.cutlist_csv(cutlist.group_parts(records)).encode()
     atomic_write_all(files)
-    for hook in PART_EXPORT_HOOKS:
-        hook(obj, reports)
+    for report in reports:
+        report["cutlist"] = str(sheet)
     return reports
+
+
+def measure_geometry(geometry, name, material=""):
+    """A part's cut-list record: dimensions from its tessellation, a solid's exact volume.
+
+    Parameters
+    ----------
+    geometry : Part.Shape or Mesh.Mesh
+        In document coordinates (mm).
+    name, material : str
+
+    Returns
+    -------
+    SARWorkbench.cutlist.PartRecord
+    """
+    import numpy as np
+
+    from .. import cutlist
+
+    if hasattr(geometry, "CountFacets"):
+        mesh, volume = geometry, None
+    else:
+        import MeshPart
+
+        mesh = MeshPart.meshFromShape(Shape=geometry, LinearDeflection=CUTLIST_LINEAR_DEFLECTION_MM,
+                                      AngularDeflection=CUTLIST_ANGULAR_DEFLECTION_RAD, Relative=False)
+        volume = float(geometry.Volume)
+    points, facets = mesh.Topology  # points with the mesh's placement applied
+    vertices = np.array([(p.x, p.y, p.z) for p in points], dtype=np.float64).reshape(-1, 3)
+    faces = np.array(facets, dtype=np.int64).reshape(-1, 3)
+    return cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume)
+
+
+def material_of(obj):
+    """The material a part names: a ``Material`` property holding text, or a material object
+    (Arch's, App::MaterialObject) by its label; "" when it names none."""
+    material = getattr(obj, "Material", None)
+    if isinstance(material, str):
+        return material
+    if material is not None and hasattr(material, "Label"):
+        return material.Label
+    return ""
 
 
 def _kind(path):

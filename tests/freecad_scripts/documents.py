@@ -232,3 +232,51 @@ def partdesign_bench(doc, name="Bench", **sizes):
     doc.recompute()
     _check(body)
     return body
+
+
+#: The cabinet of Part boxes: two sides 18 mm thick, a top, a bottom and two shelves between
+#: them, a 6 mm back across the full width, and four round feet (Part::Cylinder) under the
+#: corners. Boards carry a ``Material`` text property, as a workshop's model names its stock.
+CABINET = {"width": 800.0, "depth": 400.0, "height": 900.0, "board": 18.0, "back": 6.0,
+           "shelf_setback": 20.0, "foot_radius": 15.0, "foot": 40.0, "foot_inset": 40.0}
+
+
+def part_cabinet(doc, container=None, **sizes):
+    """A cabinet of Part::Box boards and Part::Cylinder feet, each with its own Placement, in
+    ``container`` (an App::Part) when given. Labels as a designer's copies get them in FreeCAD
+    (Shelf, Shelf001). Returns the objects, recomputed."""
+    c = dict(CABINET, **sizes)
+    w, d, h, t, back = c["width"], c["depth"], c["height"], c["board"], c["back"]
+    z0 = c["foot"]
+    inner = w - 2 * t
+    boards = [("Side", t, d - back, h, (0.0, back, z0), "birch plywood 18"),
+              ("Side001", t, d - back, h, (w - t, back, z0), "birch plywood 18"),
+              ("Bottom", inner, d - back, t, (t, back, z0), "birch plywood 18"),
+              ("Top", inner, d - back, t, (t, back, z0 + h - t), "birch plywood 18"),
+              ("Back", w, back, h, (0.0, 0.0, z0), "hardboard 6")]
+    gap = (h - 2 * t) / 3.0
+    for k in range(2):
+        z = z0 + t + (k + 1) * gap - t / 2
+        boards.append((f"Shelf{'' if k == 0 else f'{k:03d}'}", inner, d - back - c["shelf_setback"], t,
+                       (t, back, z), "birch plywood 18"))
+    objects = []
+    for label, length, width, height, base, material in boards:
+        box = doc.addObject("Part::Box", label)
+        box.Label = label
+        box.Length, box.Width, box.Height = length, width, height
+        box.Placement.Base = V(*base)
+        box.addProperty("App::PropertyString", "Material", "Manufacturing", "Stock the part is cut from")
+        box.Material = material
+        objects.append(box)
+    r, inset = c["foot_radius"], c["foot_inset"]
+    for k, (x, y) in enumerate((x, y) for x in (inset, w - inset) for y in (back + inset, d - inset)):
+        foot = doc.addObject("Part::Cylinder", f"Foot{k + 1}")
+        foot.Label = "Foot" if k == 0 else f"Foot{k:03d}"
+        foot.Radius, foot.Height = r, z0
+        foot.Placement.Base = V(x, y, 0.0)
+        objects.append(foot)
+    if container is not None:
+        for obj in objects:
+            container.addObject(obj)
+    doc.recompute()
+    return objects

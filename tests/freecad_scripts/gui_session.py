@@ -318,6 +318,11 @@ try:
          extents=[table.Shape.BoundBox.XLength, table.Shape.BoundBox.YLength, table.Shape.BoundBox.ZLength],
          sources_visible=[p.ViewObject.Visibility for p in pieces], status=table.Status,
          screenshots=[before, after])
+    # the Export command, one file per part: the parts and the cut list beside them
+    reports = commands.ExportCommand().export(table, os.path.join(OUT, "table.step"), per_part=True)
+    settle()
+    step("export_parts", files=[os.path.basename(r["path"]) for r in reports],
+         cutlist=os.path.basename(reports[0]["cutlist"]), report=report_text())
 
     # the same table as an App::Part: its Resizable, hidden, drives a container of resized parts
     # in the parts' colours

@@ -6,6 +6,8 @@ in recorded macros, and it is a plain function call a script can make headless
 :mod:`SARWorkbench.freecad.variants`). Dialogs only ask for paths.
 """
 
+from pathlib import Path
+
 import FreeCAD as App
 import FreeCADGui as Gui
 from PySide import QtGui
@@ -206,7 +208,10 @@ class ExportCommand(BaseCommand):
 
         report = __main__.sar_report
         reports = report if isinstance(report, list) else [report]
-        text = "\n".join(describe_report(r) for r in reports)
+        lines = [describe_report(r) for r in reports]
+        if isinstance(report, list) and reports:
+            lines.append(translate("SARWorkbench", "cut list: {}").format(Path(reports[0]["cutlist"]).name))
+        text = "\n".join(lines)
         App.Console.PrintMessage(text + "\n")
         if not preferences.quiet_export():
             ok = all(r["is_watertight"] for r in reports)
