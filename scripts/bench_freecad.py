@@ -30,6 +30,7 @@ TARGET_FACETS = 100_000
 EXACT_EDIT_LIMIT_MS = 300.0
 FIRST_EDIT_LIMIT_RATIO = 2.0
 EXACT_EDITS = 12
+REOPENINGS = 5
 
 
 def sofa_mesh(min_facets=TARGET_FACETS):
@@ -115,8 +116,15 @@ def timed_edits(doc, obj, widths):
     return times
 
 
-def exact_rows(edits=EXACT_EDITS):
-    """Exact Width edits on each piece of furniture, and the first edit after reopening."""
+def _spread(times):
+    """[min, max] in ms."""
+    return [min(times) * 1e3, max(times) * 1e3]
+
+
+def exact_rows(edits=EXACT_EDITS, reopenings=REOPENINGS):
+    """Exact Width edits on each piece of furniture (median of ``edits - 1`` after the first, with
+    min-max), and the first edit after reopening the saved document ``reopenings`` times against
+    the later edits after each reopening (medians with min-max)."""
     import tempfile
 
     import FreeCAD
@@ -138,28 +146,36 @@ def exact_rows(edits=EXACT_EDITS):
             shape = obj.Shape.copy()
             scale = FreeCAD.Matrix()
             scale.scale(1.25, 1.0, 1.0)
-            t_naive = best_time(lambda: shape.transformGeometry(scale), repeat=3)
-            t_edit = statistics.median(later)
+            naive = []
+            for _ in range(5):
+                start = time.perf_counter()
+                shape.transformGeometry(scale)
+                naive.append(time.perf_counter() - start)
+            t_edit, t_naive = statistics.median(later), statistics.median(naive)
             rows.append({"name": f"FreeCAD exact Width edit: {label}", "value": t_edit * 1e3, "unit": "ms",
-                         "baseline": "OCC naive scale", "baseline_value": t_naive * 1e3,
+                         "spread": _spread(later), "baseline": "OCC naive scale",
+                         "baseline_value": t_naive * 1e3, "baseline_spread": _spread(naive),
                          "ratio": t_edit / t_naive, "target_value": EXACT_EDIT_LIMIT_MS,
-                         "mesh": f"{faces} faces, {len(obj.Shape.Solids)} solid(s)",
-                         "worst": max(later) * 1e3, "first": first * 1e3})
+                         "mesh": f"{faces} faces, {len(obj.Shape.Solids)} solid(s)", "first": first * 1e3})
             obj.Width = extent
             doc.recompute()
             name = obj.Name
             doc.saveAs(path)
-            FreeCAD.closeDocument(doc.Name)
-            doc = FreeCAD.openDocument(path)
-            obj = doc.getObject(name)
-            reopened = timed_edits(doc, obj, widths[:1])[0]
-            if not obj.Proxy._cache.restored:
-                raise RuntimeError(f"{label}: reopening analysed the parts again")
-            again = statistics.median(timed_edits(doc, obj, widths[1:]))
-            rows.append({"name": f"FreeCAD first edit after reopening: {label}", "value": reopened * 1e3,
-                         "unit": "ms", "baseline": "a later edit", "baseline_value": again * 1e3,
-                         "ratio": reopened / again, "target_ratio": FIRST_EDIT_LIMIT_RATIO,
-                         "mesh": f"{faces} faces"})
+            reopened, again = [], []
+            for _ in range(reopenings):
+                FreeCAD.closeDocument(doc.Name)
+                doc = FreeCAD.openDocument(path)
+                obj = doc.getObject(name)
+                reopened.append(timed_edits(doc, obj, widths[:1])[0])
+                if not obj.Proxy._cache.restored:
+                    raise RuntimeError(f"{label}: reopening analysed the parts again")
+                again.extend(timed_edits(doc, obj, widths[1:4]))
+            t_first, t_again = statistics.median(reopened), statistics.median(again)
+            rows.append({"name": f"FreeCAD first edit after reopening: {label}", "value": t_first * 1e3,
+                         "unit": "ms", "spread": _spread(reopened), "baseline": "a later edit",
+                         "baseline_value": t_again * 1e3, "baseline_spread": _spread(again),
+                         "ratio": t_first / t_again, "target_ratio": FIRST_EDIT_LIMIT_RATIO,
+                         "mesh": f"{faces} faces, {reopenings} reopenings"})
         finally:
             FreeCAD.closeDocument(doc.Name)
             Path(path).unlink(missing_ok=True)
@@ -202,7 +218,7 @@ def run(edits=25):
             {"name": "FreeCAD Width edit (mesh, App recompute)", "value": t_edit * 1e3, "unit": "ms",
              "baseline": "vertices * scale", "baseline_value": t_scale * 1e3,
              "ratio": t_edit / t_scale, "target_value": WIDTH_EDIT_LIMIT_MS, "mesh": label,
-             "worst": max(times) * 1e3},
+             "spread": _spread(times)},
             {"name": "FreeCAD make resizable (mesh analysis)", "value": t_make * 1e3, "unit": "ms",
              "mesh": label},
         ] + exact_rows()
@@ -213,8 +229,12 @@ def run(edits=25):
 
 if __name__ == "__main__":
     for row in run():
+        value = f"{row['value']:.1f} {row['unit']}"
+        if row.get("spread"):
+            value += " ({:.1f}-{:.1f})".format(*row["spread"])
         extra = ""
         if row.get("ratio") is not None:
-            extra = f" ({row['ratio']:.2f}x {row['baseline']} {row['baseline_value']:.1f} ms"
-            extra += f", worst {row['worst']:.1f} ms)" if "worst" in row else ")"
-        print(f"{row['name']}: {row['value']:.1f} {row['unit']}{extra}  [{row['mesh']}]")
+            extra = f", {row['ratio']:.2f}x {row['baseline']} {row['baseline_value']:.1f} ms"
+            if row.get("baseline_spread"):
+                extra += " ({:.1f}-{:.1f})".format(*row["baseline_spread"])
+        print(f"{row['name']}: {value}{extra}  [{row['mesh']}]")

@@ -267,10 +267,67 @@ def test_cm_obj_to_3mf_is_ten_times_the_numbers_and_z_up(tmp_path):
     points = np.vstack([o["points"] for o in model["objects"]])
     np.testing.assert_allclose(np.ptp(points, axis=0), (3000, source[2] * 10, source[1] * 10), rtol=1e-5)
     assert model["unit"] == model["MilliMeter"]
-    # object names and colours kept from the OBJ's groups and materials
+    # object names and colours kept from the OBJ's groups and materials (the MTL's Kd)
     names = {o["name"] for o in model["objects"]}
     assert names == {p.name for p in io.load(COUCH).parts}
-    assert all(o["color"] is not None for o in model["objects"])
+    diffuse = couch_diffuse()
+    for obj in model["objects"]:
+        material = next(m for m in diffuse if obj["name"].startswith(m) or m.startswith(obj["name"]))
+        assert obj["color"][:3] == tuple(round(255 * c) for c in diffuse[material]), obj["name"]
+
+
+def couch_diffuse():
+    """The couch's MTL: material name -> Kd (r, g, b in 0..1)."""
+    out, name = {}, None
+    for line in COUCH.with_suffix(".mtl").read_text(encoding="utf-8").splitlines():
+        words = line.split()
+        if words[:1] == ["newmtl"]:
+            name = words[1]
+        elif words[:1] == ["Kd"]:
+            out[name] = tuple(float(w) for w in words[1:4])
+    return out
+
+
+def glb_json(path):
+    """A GLB's JSON chunk."""
+    data = path.read_bytes()
+    length = int.from_bytes(data[12:16], "little")
+    return json.loads(data[20:20 + length])
+
+
+def test_y_up_cm_obj_to_glb_is_metres_y_up_and_passes_the_khronos_validator(tmp_path):
+    """The couch (cm, y up) widened to 300 cm as GLB: glTF's metres, still y up (the spec's),
+    node names and colours from the OBJ's groups and materials, no validator error or warning."""
+    target = tmp_path / "couch.glb"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(COUCH), "-o", str(target),
+                          "--up", "y", "--unit", "cm", "--width", "300"], capture_output=True, encoding="utf-8",
+                         timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "written in m with y up" in run.stdout
+    report = gltf_validator([target])[str(target)]
+    assert report["errors"] == 0 and report["warnings"] == 0, report["messages"]
+    assert report["generator"].startswith("SARWorkbench")
+    source = trimesh.load(str(COUCH)).extents  # cm: width, height (y), depth
+    np.testing.assert_allclose(trimesh.load(str(target)).extents, (3.0, source[1] / 100, source[2] / 100),
+                               rtol=1e-5)
+    gltf = glb_json(target)
+    assert sorted(n["name"] for n in gltf["nodes"] if "mesh" in n) == sorted(p.name for p in io.load(COUCH).parts)
+    diffuse = couch_diffuse()
+    colours = {m["name"]: m["pbrMetallicRoughness"]["baseColorFactor"][:3] for m in gltf["materials"]}
+    assert colours.keys() == diffuse.keys()
+    for name, colour in colours.items():
+        np.testing.assert_allclose(colour, diffuse[name], atol=1 / 255)
+
+
+def test_y_up_cm_obj_to_step_is_refused_in_one_line(tmp_path):
+    """STEP holds exact solids: a mesh input is refused (exit 2, one line), nothing written."""
+    target = tmp_path / "couch.step"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(COUCH), "-o", str(target),
+                          "--up", "y", "--unit", "cm", "--width", "300"], capture_output=True, encoding="utf-8",
+                         timeout=300)
+    assert run.returncode == 2 and "Traceback" not in run.stderr
+    assert run.stderr.strip().count("\n") == 0 and "STEP output needs a STEP input" in run.stderr
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_z_up_step_to_glb_has_the_height_on_y(sources, tmp_path):
@@ -281,6 +338,28 @@ def test_z_up_step_to_glb_has_the_height_on_y(sources, tmp_path):
     assert run.returncode == 0, run.stderr
     extents = trimesh.load(str(target)).extents
     np.testing.assert_allclose(extents, (0.4, 0.6, 0.4), rtol=1e-4)  # metres; height on y
+    report = gltf_validator([target])[str(target)]
+    assert report["errors"] == 0 and report["warnings"] == 0, report["messages"]
+
+
+@pytest.mark.freecad
+def test_z_up_step_to_step_is_read_by_freecad_at_its_size_z_up(sources, tmp_path):
+    """STEP in, STEP out: mm and z up both sides; FreeCAD's Part.read finds a valid solid of the
+    size asked, the height still on z."""
+    require_freecad()
+    import Part
+
+    path = sources["step"][0]
+    target = tmp_path / "stool.step"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "resize", str(path), "-o", str(target),
+                          "--height", "600", "--width", "500"], capture_output=True, encoding="utf-8", timeout=300)
+    assert run.returncode == 0, run.stderr
+    shape = Part.read(str(target))
+    assert shape.isValid() and len(shape.Solids) >= 1
+    # extents from a fine tessellation's points, which lie on the solid (BoundBox pads curved
+    # faces; optimalBoundingBox ends the process on FreeCAD 0.20.2)
+    points = np.array([tuple(p) for p in shape.tessellate(0.005)[0]])
+    np.testing.assert_allclose(np.ptp(points, axis=0), (500.0, 400.0, 600.0), atol=0.01)
 
 
 def test_round_trips_in_one_format_convert_nothing(tmp_path):
