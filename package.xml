@@ -8,8 +8,12 @@
   <date>2026-12-13</date>
   <maintainer email="sarworkbench@users.noreply.invalid">SARWorkbench developers</maintainer>
   <license file="LICENSE">LGPL-2.1-or-later</license>
-  <url type="repository" branch="main">https://github.com/sarworkbench/SARWorkbench</url>
-  <url type="bugtracker">https://github.com/sarworkbench/SARWorkbench/issues</url>
+  <!-- No public repository of SARWorkbench is known (it has not been published), so no real
+       address can be given here. The Addon Manager's metadata needs a repository url, so this is
+       a placeholder on the reserved .invalid domain (RFC 2606: it never resolves), like the
+       maintainer's address above; replace both when the project is published. There is no
+       public bug tracker either (issues are kept with the project), hence no bugtracker url. -->
+  <url type="repository" branch="main">https://sarworkbench.invalid/SARWorkbench</url>
   <icon>SARWorkbench/freecad/gui/icons/SARWorkbench.svg</icon>
   <tag>furniture</tag>
   <tag>resize</tag>

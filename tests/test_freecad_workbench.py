@@ -5,6 +5,7 @@ import json
 import math
 import re
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import pytest
 
@@ -79,10 +80,17 @@ def test_package_xml_names_the_workbench():
     repository = root.find("p:url[@type='repository']", ns)
     assert repository is not None and repository.get("branch") == "main"
     assert repository.text.startswith("https://") and repository.text.rstrip("/").endswith("SARWorkbench")
+    # no public repository is known: the address is a placeholder that cannot resolve, and the
+    # file says so, rather than an invented one that might belong to someone else
+    assert ".invalid/" in repository.text and "No public repository" in (support.ROOT / "package.xml").read_text("utf-8")
+    assert root.find("p:url[@type='bugtracker']", ns) is None
     license_ = root.find("p:license", ns)
     assert license_.text == "LGPL-2.1-or-later" and license_.get("file") == "LICENSE"
     text = (support.ROOT / license_.get("file")).read_text(encoding="utf-8")
     assert "GNU LESSER GENERAL PUBLIC LICENSE" in text and "Version 2.1" in text
+    debian = Path("/usr/share/common-licenses/LGPL-2.1")  # the FSF's text, as Debian ships it
+    if debian.exists():
+        assert text == debian.read_text(encoding="utf-8")
     assert 'license = { text = "LGPL-2.1-or-later" }' in (support.ROOT / "pyproject.toml").read_text(encoding="utf-8")
 
 
