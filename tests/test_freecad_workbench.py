@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from SARWorkbench.cutlist import read_cutlist
 from tests.freecad_scripts import support
 
 pytestmark = pytest.mark.freecad
@@ -55,6 +56,20 @@ def test_resizables_work_in_freecads_own_python(installed):
     assert data["recovered"]["height"] == pytest.approx(70.0, abs=1e-4)
     # no manifold3d in FreeCAD's Python: the export falls back to FreeCAD's own mesh check
     assert data["export"]["checker"] == "FreeCAD mesh check" and data["export"]["is_watertight"]
+
+
+def test_the_cut_list_is_written_in_freecads_own_python(installed):
+    """Export for manufacturing in freecadcmd (Debian's Python and numpy 1.24): the cabinet's
+    part files and its cut list, the boards across the width 200 mm longer."""
+    data, _ = installed
+    made = data["cutlist"]
+    assert made["status"].startswith("OK") and "cabinet-cutlist.csv" in made["files"]
+    assert len([f for f in made["files"] if f.endswith(".step")]) == 11
+    rows = {row["name"]: row for row in read_cutlist(made["text"])}
+    assert [rows[n]["quantity"] for n in ("Side", "Bottom / Top", "Shelf", "Back", "Foot")] == [2, 2, 2, 1, 4]
+    assert rows["Back"]["dimensions_mm"] == pytest.approx((1000.0, 900.0, 6.0), abs=0.01)
+    assert rows["Shelf"]["dimensions_mm"] == pytest.approx((964.0, 374.0, 18.0), abs=0.01)
+    assert rows["Side"]["dimensions_mm"] == pytest.approx((900.0, 394.0, 18.0), abs=0.01)
 
 
 def test_reopened_document_recomputes(installed):

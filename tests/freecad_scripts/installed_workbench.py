@@ -56,6 +56,19 @@ try:
     result["recovered"] = {"state": list(mesh.State), "height": mesh.Mesh.BoundBox.ZLength}
     out = os.environ["SAR_RESULT"]
     result["export"] = export.export_result(mesh, os.path.join(os.path.dirname(out), "mesh.stl"))
+    # a cabinet of Part boxes in an App::Part, widened and exported for manufacturing
+    from tests.freecad_scripts import documents
+
+    cabinet = doc.addObject("App::Part", "Cabinet")
+    documents.part_cabinet(doc, container=cabinet)
+    resized = sar.make_resizable(cabinet)
+    resized.Width = 1000.0
+    doc.recompute()
+    folder = os.path.join(os.path.dirname(out), "cabinet")
+    os.makedirs(folder)
+    reports = export.export_parts(resized, os.path.join(folder, "cabinet.step"))
+    with open(reports[0]["cutlist"], encoding="utf-8") as stream:
+        result["cutlist"] = {"text": stream.read(), "files": sorted(os.listdir(folder)), "status": resized.Status}
     path = os.path.join(os.path.dirname(out), "installed.FCStd")
     doc.saveAs(path)
     names = solid.Name, mesh.Name
