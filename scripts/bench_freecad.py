@@ -9,6 +9,9 @@ redraw comes on top and is not timed here). Baselines, in the same process: for 
 numpy work any resize needs at least (``vertices * scale``); for a solid OCC's naive scaling of
 the same shape (``transformGeometry`` with a scale along x, which turns every face into a
 B-spline: what exactness costs over not caring).
+
+``python -m scripts.bench_freecad --profile`` shows where an exact edit's time goes
+(:func:`profile_exact_edits`).
 """
 
 import math
@@ -227,7 +230,42 @@ def run(edits=25):
             FreeCAD.closeDocument(doc.Name)
 
 
+def profile_exact_edits(label="PartDesign slatted bench", edits=8, top=25):
+    """Where an exact Width edit's time goes: cProfile over ``edits`` edits of one piece of
+    furniture (after the first, which cuts the pieces), the calls sorted by their own time.
+    OCC's work shows as FreeCAD's methods (``sewShape``, ``UnifySameDomain.build``); the validity
+    check of the reordered faces is inside ``Part.Shell``, called from ``_in_source_order``."""
+    import cProfile
+    import io
+    import pstats
+
+    from SARWorkbench.freecad_env import import_freecad
+
+    FreeCAD = import_freecad()
+    import SARWorkbench.freecad as sar
+
+    build = dict(furniture())[label]
+    doc = FreeCAD.newDocument("SARBenchProfile")
+    try:
+        obj = sar.make_resizable(build(doc))
+        widths = float(obj.Width.Value) * np.linspace(1.05, 1.45, edits + 1)
+        timed_edits(doc, obj, widths[:1])
+        profiler = cProfile.Profile()
+        profiler.enable()
+        times = timed_edits(doc, obj, widths[1:])
+        profiler.disable()
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    text = io.StringIO()
+    pstats.Stats(profiler, stream=text).sort_stats("tottime").print_stats(top)
+    return (f"{label}: {edits} edits, median {statistics.median(times) * 1e3:.0f} ms under the profiler "
+            f"({min(times) * 1e3:.0f}-{max(times) * 1e3:.0f})\n{text.getvalue()}")
+
+
 if __name__ == "__main__":
+    if "--profile" in sys.argv:
+        print(profile_exact_edits())
+        sys.exit(0)
     for row in run():
         value = f"{row['value']:.1f} {row['unit']}"
         if row.get("spread"):
