@@ -9,6 +9,9 @@ redraw comes on top and is not timed here). Baselines, in the same process: for 
 numpy work any resize needs at least (``vertices * scale``); for a solid OCC's naive scaling of
 the same shape (``transformGeometry`` with a scale along x, which turns every face into a
 B-spline: what exactness costs over not caring).
+
+``python -m scripts.bench_freecad --profile`` shows where an exact edit's time goes
+(:func:`profile_exact_edits`).
 """
 
 import math
@@ -30,6 +33,7 @@ TARGET_FACETS = 100_000
 EXACT_EDIT_LIMIT_MS = 300.0
 FIRST_EDIT_LIMIT_RATIO = 2.0
 EXACT_EDITS = 12
+REOPENINGS = 5
 
 
 def sofa_mesh(min_facets=TARGET_FACETS):
@@ -115,8 +119,15 @@ def timed_edits(doc, obj, widths):
     return times
 
 
-def exact_rows(edits=EXACT_EDITS):
-    """Exact Width edits on each piece of furniture, and the first edit after reopening."""
+def _spread(times):
+    """[min, max] in ms."""
+    return [min(times) * 1e3, max(times) * 1e3]
+
+
+def exact_rows(edits=EXACT_EDITS, reopenings=REOPENINGS):
+    """Exact Width edits on each piece of furniture (median of ``edits - 1`` after the first, with
+    min-max), and the first edit after reopening the saved document ``reopenings`` times against
+    the later edits after each reopening (medians with min-max)."""
     import tempfile
 
     import FreeCAD
@@ -138,28 +149,36 @@ def exact_rows(edits=EXACT_EDITS):
             shape = obj.Shape.copy()
             scale = FreeCAD.Matrix()
             scale.scale(1.25, 1.0, 1.0)
-            t_naive = best_time(lambda: shape.transformGeometry(scale), repeat=3)
-            t_edit = statistics.median(later)
+            naive = []
+            for _ in range(5):
+                start = time.perf_counter()
+                shape.transformGeometry(scale)
+                naive.append(time.perf_counter() - start)
+            t_edit, t_naive = statistics.median(later), statistics.median(naive)
             rows.append({"name": f"FreeCAD exact Width edit: {label}", "value": t_edit * 1e3, "unit": "ms",
-                         "baseline": "OCC naive scale", "baseline_value": t_naive * 1e3,
+                         "spread": _spread(later), "baseline": "OCC naive scale",
+                         "baseline_value": t_naive * 1e3, "baseline_spread": _spread(naive),
                          "ratio": t_edit / t_naive, "target_value": EXACT_EDIT_LIMIT_MS,
-                         "mesh": f"{faces} faces, {len(obj.Shape.Solids)} solid(s)",
-                         "worst": max(later) * 1e3, "first": first * 1e3})
+                         "mesh": f"{faces} faces, {len(obj.Shape.Solids)} solid(s)", "first": first * 1e3})
             obj.Width = extent
             doc.recompute()
             name = obj.Name
             doc.saveAs(path)
-            FreeCAD.closeDocument(doc.Name)
-            doc = FreeCAD.openDocument(path)
-            obj = doc.getObject(name)
-            reopened = timed_edits(doc, obj, widths[:1])[0]
-            if not obj.Proxy._cache.restored:
-                raise RuntimeError(f"{label}: reopening analysed the parts again")
-            again = statistics.median(timed_edits(doc, obj, widths[1:]))
-            rows.append({"name": f"FreeCAD first edit after reopening: {label}", "value": reopened * 1e3,
-                         "unit": "ms", "baseline": "a later edit", "baseline_value": again * 1e3,
-                         "ratio": reopened / again, "target_ratio": FIRST_EDIT_LIMIT_RATIO,
-                         "mesh": f"{faces} faces"})
+            reopened, again = [], []
+            for _ in range(reopenings):
+                FreeCAD.closeDocument(doc.Name)
+                doc = FreeCAD.openDocument(path)
+                obj = doc.getObject(name)
+                reopened.append(timed_edits(doc, obj, widths[:1])[0])
+                if not obj.Proxy._cache.restored:
+                    raise RuntimeError(f"{label}: reopening analysed the parts again")
+                again.extend(timed_edits(doc, obj, widths[1:4]))
+            t_first, t_again = statistics.median(reopened), statistics.median(again)
+            rows.append({"name": f"FreeCAD first edit after reopening: {label}", "value": t_first * 1e3,
+                         "unit": "ms", "spread": _spread(reopened), "baseline": "a later edit",
+                         "baseline_value": t_again * 1e3, "baseline_spread": _spread(again),
+                         "ratio": t_first / t_again, "target_ratio": FIRST_EDIT_LIMIT_RATIO,
+                         "mesh": f"{faces} faces, {reopenings} reopenings"})
         finally:
             FreeCAD.closeDocument(doc.Name)
             Path(path).unlink(missing_ok=True)
@@ -202,7 +221,7 @@ def run(edits=25):
             {"name": "FreeCAD Width edit (mesh, App recompute)", "value": t_edit * 1e3, "unit": "ms",
              "baseline": "vertices * scale", "baseline_value": t_scale * 1e3,
              "ratio": t_edit / t_scale, "target_value": WIDTH_EDIT_LIMIT_MS, "mesh": label,
-             "worst": max(times) * 1e3},
+             "spread": _spread(times)},
             {"name": "FreeCAD make resizable (mesh analysis)", "value": t_make * 1e3, "unit": "ms",
              "mesh": label},
         ] + exact_rows()
@@ -211,10 +230,49 @@ def run(edits=25):
             FreeCAD.closeDocument(doc.Name)
 
 
+def profile_exact_edits(label="PartDesign slatted bench", edits=8, top=25):
+    """Where an exact Width edit's time goes: cProfile over ``edits`` edits of one piece of
+    furniture (after the first, which cuts the pieces), the calls sorted by their own time.
+    OCC's work shows as FreeCAD's methods (``sewShape``, ``UnifySameDomain.build``); the validity
+    check of the reordered faces is inside ``Part.Shell``, called from ``_in_source_order``."""
+    import cProfile
+    import io
+    import pstats
+
+    from SARWorkbench.freecad_env import import_freecad
+
+    FreeCAD = import_freecad()
+    import SARWorkbench.freecad as sar
+
+    build = dict(furniture())[label]
+    doc = FreeCAD.newDocument("SARBenchProfile")
+    try:
+        obj = sar.make_resizable(build(doc))
+        widths = float(obj.Width.Value) * np.linspace(1.05, 1.45, edits + 1)
+        timed_edits(doc, obj, widths[:1])
+        profiler = cProfile.Profile()
+        profiler.enable()
+        times = timed_edits(doc, obj, widths[1:])
+        profiler.disable()
+    finally:
+        FreeCAD.closeDocument(doc.Name)
+    text = io.StringIO()
+    pstats.Stats(profiler, stream=text).sort_stats("tottime").print_stats(top)
+    return (f"{label}: {edits} edits, median {statistics.median(times) * 1e3:.0f} ms under the profiler "
+            f"({min(times) * 1e3:.0f}-{max(times) * 1e3:.0f})\n{text.getvalue()}")
+
+
 if __name__ == "__main__":
+    if "--profile" in sys.argv:
+        print(profile_exact_edits())
+        sys.exit(0)
     for row in run():
+        value = f"{row['value']:.1f} {row['unit']}"
+        if row.get("spread"):
+            value += " ({:.1f}-{:.1f})".format(*row["spread"])
         extra = ""
         if row.get("ratio") is not None:
-            extra = f" ({row['ratio']:.2f}x {row['baseline']} {row['baseline_value']:.1f} ms"
-            extra += f", worst {row['worst']:.1f} ms)" if "worst" in row else ")"
-        print(f"{row['name']}: {row['value']:.1f} {row['unit']}{extra}  [{row['mesh']}]")
+            extra = f", {row['ratio']:.2f}x {row['baseline']} {row['baseline_value']:.1f} ms"
+            if row.get("baseline_spread"):
+                extra += " ({:.1f}-{:.1f})".format(*row["baseline_spread"])
+        print(f"{row['name']}: {value}{extra}  [{row['mesh']}]")

@@ -5,9 +5,11 @@ import json
 import math
 import re
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import pytest
 
+from SARWorkbench.cutlist import read_cutlist
 from tests.freecad_scripts import support
 
 pytestmark = pytest.mark.freecad
@@ -56,6 +58,20 @@ def test_resizables_work_in_freecads_own_python(installed):
     assert data["export"]["checker"] == "FreeCAD mesh check" and data["export"]["is_watertight"]
 
 
+def test_the_cut_list_is_written_in_freecads_own_python(installed):
+    """Export for manufacturing in freecadcmd (Debian's Python and numpy 1.24): the cabinet's
+    part files and its cut list, the boards across the width 200 mm longer."""
+    data, _ = installed
+    made = data["cutlist"]
+    assert made["status"].startswith("OK") and "cabinet-cutlist.csv" in made["files"]
+    assert len([f for f in made["files"] if f.endswith(".step")]) == 11
+    rows = {row["name"]: row for row in read_cutlist(made["text"])}
+    assert [rows[n]["quantity"] for n in ("Side", "Bottom / Top", "Shelf", "Back", "Foot")] == [2, 2, 2, 1, 4]
+    assert rows["Back"]["dimensions_mm"] == pytest.approx((1000.0, 900.0, 6.0), abs=0.01)
+    assert rows["Shelf"]["dimensions_mm"] == pytest.approx((964.0, 374.0, 18.0), abs=0.01)
+    assert rows["Side"]["dimensions_mm"] == pytest.approx((900.0, 394.0, 18.0), abs=0.01)
+
+
 def test_reopened_document_recomputes(installed):
     data, _ = installed
     again = data["reopened"]
@@ -79,10 +95,17 @@ def test_package_xml_names_the_workbench():
     repository = root.find("p:url[@type='repository']", ns)
     assert repository is not None and repository.get("branch") == "main"
     assert repository.text.startswith("https://") and repository.text.rstrip("/").endswith("SARWorkbench")
+    # no public repository is known: the address is a placeholder that cannot resolve, and the
+    # file says so, rather than an invented one that might belong to someone else
+    assert ".invalid/" in repository.text and "No public repository" in (support.ROOT / "package.xml").read_text("utf-8")
+    assert root.find("p:url[@type='bugtracker']", ns) is None
     license_ = root.find("p:license", ns)
     assert license_.text == "LGPL-2.1-or-later" and license_.get("file") == "LICENSE"
     text = (support.ROOT / license_.get("file")).read_text(encoding="utf-8")
     assert "GNU LESSER GENERAL PUBLIC LICENSE" in text and "Version 2.1" in text
+    debian = Path("/usr/share/common-licenses/LGPL-2.1")  # the FSF's text, as Debian ships it
+    if debian.exists():
+        assert text == debian.read_text(encoding="utf-8")
     assert 'license = { text = "LGPL-2.1-or-later" }' in (support.ROOT / "pyproject.toml").read_text(encoding="utf-8")
 
 
