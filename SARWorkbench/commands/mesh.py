@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 
 from .. import io
-from ..core import AXES, analyze, distortion_report, resize
+from ..core import AXES, analyze, resize
+from ..core.metrics import resize_normal_change
 from ..io import representable, units
 from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up,
                      print_warnings, progress, size_names, size_words)
@@ -192,7 +193,8 @@ def run_resize(args):
             names=[f"the {name}" for name in size_names(up)], unit=size_unit, per_file_unit=1.0 / factor)
         status(f"writing {Path(args.output).name}")
         written = io.save(asset, out, args.output, unit=file_unit, up=up)
-        report = distortion_report(asset.mesh, out)
+        # the figures it prints, from the analysis and the triangles that turn (not the full report)
+        report = resize_normal_change(asset.mesh, out, an)
     names = size_names(up)
     unit = file_unit
     notes = list(asset.warnings)

@@ -41,6 +41,8 @@ class Analysis:
         self.parameters = parameters
         self._samples = None
         self._anchored = {}
+        #: float or None: area of the mesh's non-degenerate triangles (set by :func:`analyze`)
+        self.solid_area = None
 
     def axis(self, name):
         """The :class:`AxisAnalysis` of "x", "y", "z" or 0, 1, 2."""
@@ -230,7 +232,16 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
                   "frame": frame_asked,
                   "disabled": {k: list(map(int, v)) for k, v in disabled.items()},
                   "manual": {k: [list(map(float, r)) for r in v] for k, v in manual.items()}}
-    return Analysis(mesh, axes, frame, parameters)
+    analysis = Analysis(mesh, axes, frame, parameters)
+    analysis.solid_area = solid_area(areas, solid)
+    return analysis
+
+
+def solid_area(areas, solid):
+    """Total area of the triangles with a trustworthy normal (the weight of a mean normal
+    change), kept on the analysis so that :func:`.metrics.resize_normal_change` need not
+    compute every triangle's area again."""
+    return float(np.dot(areas, solid))
 
 
 def _number(name, value, low, high):

@@ -75,3 +75,70 @@ def normal_change_deg(before, after, weights):
     angle = np.degrees(np.arccos(cos))
     w = weights[valid]
     return float(np.dot(angle, w) / w.sum()), float(angle.max())
+
+
+def resize_normal_change(before, after, analysis=None):
+    """The figures of :func:`distortion_report` that a resize prints, at a fraction of its cost.
+
+    Only triangles whose corners move apart can turn: a triangle whose three corners move by
+    the same amount along every axis (a protected feature, a rigid part, a run that does not
+    stretch) keeps its normal, so its angle is zero, and only the others' normals are computed,
+    as :func:`distortion_report` computes them. The weight of the mean, the area of every
+    non-degenerate triangle, comes from the analysis (:attr:`Analysis.solid_area`) when it is
+    of ``before`` in its own axes; otherwise it is computed here.
+
+    Parameters
+    ----------
+    before, after : Mesh
+        Same faces; ``after`` is a resize of ``before``.
+    analysis : Analysis, optional
+        The analysis ``after`` was resized with.
+
+    Returns
+    -------
+    dict
+        ``extents_before``, ``extents_after`` (3 floats, of the vertices faces use),
+        ``normal_change_deg`` (area-weighted mean, degrees) and ``max_normal_change_deg``: as
+        :func:`distortion_report` gives them, except that triangles that only translate count
+        as exactly 0 degrees instead of their rounding noise (below 1e-6 degrees).
+    """
+    faces = before.faces
+    used = referenced_vertices(before)
+    every = bool(used.all())
+    v0, v1 = before.vertices, after.vertices
+    e_before = _extent(v0 if every else v0[used])
+    e_after = _extent(v1 if every else v1[used])
+    scale = float(e_before.max())
+    moving = np.zeros(len(faces), dtype=bool)
+    for i in range(3):
+        shift = v1[:, i] - v0[:, i]
+        if not shift.any():
+            continue  # an axis left as it was (the columns are copied exactly)
+        a, b, c = (shift[faces[:, k]] for k in range(3))
+        moving |= (a != b) | (a != c)
+    index = np.flatnonzero(moving)
+    n0, a0 = face_normals(v0, faces[index])
+    n1, _ = face_normals(v1, faces[index])
+    weights = a0 * nondegenerate(a0, scale)
+    own = (analysis is not None and analysis.frame is None and getattr(analysis, "solid_area", None) is not None
+           and (analysis.mesh is before or analysis.mesh.vertices is v0))
+    if own:
+        total = analysis.solid_area
+    else:
+        areas = face_normals(v0, faces)[1]
+        total = float(np.dot(areas, nondegenerate(areas, scale)))
+    mean_deg = max_deg = 0.0
+    valid = (weights > 0) & n0.any(axis=1) & n1.any(axis=1)
+    # a triangle that turns degenerate has no normal: it drops out of the weight, as there
+    total -= float(weights[~valid].sum())
+    if valid.any() and total > 0:
+        cos = np.clip(np.einsum("ij,ij->i", n0[valid], n1[valid]), -1.0, 1.0)
+        angle = np.degrees(np.arccos(cos))
+        mean_deg, max_deg = float(np.dot(angle, weights[valid]) / total), float(angle.max())
+    return {"extents_before": e_before.tolist(), "extents_after": e_after.tolist(),
+            "normal_change_deg": mean_deg, "max_normal_change_deg": max_deg}
+
+
+def _extent(vertices):
+    # column by column: a reduction along axis 0 of an (n, 3) array is several times slower
+    return np.array([vertices[:, i].max() - vertices[:, i].min() for i in range(3)])
