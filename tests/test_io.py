@@ -53,8 +53,8 @@ def test_vertex_order_and_coordinates_round_trip(tmp_path, ext):
     written = io.write_mesh(out, path)  # mm, z up: a GLB is written in metres, y up
     back = io.load(path).mesh
     out = out.replace(vertices=units.apply(written["matrix"], out.vertices))
-    if ext == "stl":  # STL has no shared vertices: one corner per face, in face order
-        np.testing.assert_allclose(back.vertices, out.vertices[out.faces].reshape(-1, 3), atol=1e-4)
+    if ext == "stl":  # STL holds triangles, not shared vertices: the same corners, face by face
+        np.testing.assert_allclose(back.vertices[back.faces], out.vertices[out.faces], atol=1e-4)
     else:
         assert back.num_vertices == out.num_vertices
         np.testing.assert_allclose(back.vertices, out.vertices, atol=1e-5)

@@ -325,14 +325,13 @@ def test_out_of_memory_is_an_internal_fault_not_bad_input(box_stl, tmp_path, mon
     real command runs in this process and the STL exporter meets numpy's own MemoryError, from an
     allocation no machine grants (``make bench`` runs the real 20M-triangle file under a memory
     limit instead)."""
-    import trimesh.exchange.export
-
     from SARWorkbench.cli import main
+    from SARWorkbench.io import stlfile
 
-    def exporter_out_of_memory(mesh, **kwargs):
+    def records_out_of_memory(vertices, faces):
         return np.empty((20_000_000_000_000,), np.float32)  # raises numpy's _ArrayMemoryError
 
-    monkeypatch.setitem(trimesh.exchange.export._mesh_exporters, "stl", exporter_out_of_memory)
+    monkeypatch.setattr(stlfile, "stl_records", records_out_of_memory)
     before = snapshot(box_stl.parent)
     out = tmp_path / "big.stl"
     code = main(["resize", str(box_stl), "-o", str(out), "--width", "150"])

@@ -157,7 +157,7 @@ def atomic_write_all(files, protect=None):
 
     Parameters
     ----------
-    files : dict of Path to bytes
+    files : dict of Path to bytes, or to a function that writes the file's bytes to a stream
     protect : iterable of Path, optional
         Files that must not be written over (the input and the files it uses): a target that is
         one of them is refused before anything is written.
@@ -177,7 +177,10 @@ def atomic_write_all(files, protect=None):
             handle, temp = tempfile.mkstemp(prefix=temp_prefix(path), suffix=".tmp", dir=path.parent)
             temps.append((temp, path))
             with os.fdopen(handle, "wb") as stream:
-                stream.write(data)
+                if callable(data):  # writes itself, a piece at a time (a large STL)
+                    data(stream)
+                else:
+                    stream.write(data)
             os.chmod(temp, 0o666 & ~_UMASK)
         for temp, path in temps:
             os.replace(temp, path)

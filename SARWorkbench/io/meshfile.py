@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core import Mesh, ResizeError
-from . import objfile, referenced, threemf, topology, units
+from . import objfile, referenced, stlfile, threemf, topology, units
 from .atomic import atomic_write, atomic_write_all  # noqa: F401  (part of this module's API)
 
 log = logging.getLogger(__name__)
@@ -100,7 +100,7 @@ class Asset:
 
     def part_masks(self):
         """(n,) int: part index of each vertex of :attr:`mesh`."""
-        index = np.empty(self.mesh.num_vertices, np.int64)
+        index = np.zeros(self.mesh.num_vertices, np.int64)  # no parts (a STEP's mesh): one group
         for k, part in enumerate(self.parts):
             index[part.vertices] = k
         return index
@@ -173,7 +173,25 @@ def load(path):
     if kind in STEP_FORMATS:
         from .step import load_step
         return load_step(path)
+    if kind == "stl":
+        count = stlfile.binary_triangle_count(path, path.stat().st_size)
+        if count is not None:
+            return _load_binary_stl(path, count)
     return _load_trimesh(path, kind)
+
+
+def _load_binary_stl(path, count):
+    """A binary STL read with numpy (see :mod:`.stlfile`): one part named after the file, as
+    trimesh names it; no scene (an STL has no materials or nodes to write back)."""
+    if count == 0:
+        raise FileError(f"{path.name} holds no triangles")
+    vertices, faces = stlfile.read_binary_stl(path, count)
+    try:
+        mesh = Mesh(vertices, faces)
+    except ResizeError as error:
+        raise FileError(f"{path.name}: {error}") from None
+    part = Part(path.name, path.name, slice(0, mesh.num_vertices), slice(0, mesh.num_faces), np.eye(4), False)
+    return Asset(path, mesh, None, [part], None, [], "stl")
 
 
 def _load_trimesh(path, kind):
@@ -304,9 +322,18 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
     unit = unit or units.resolve_unit(asset.unit)[0]
     up = units.up_of(asset.kind, up)
     matrix, out_unit, out_up = units.output_frame(kind, unit, up)
-    scene = scene_with(asset, mesh, convert=matrix)
-    _write_scene(scene, path, kind, out_unit, protect=None if overwrite_input else asset.sources)
+    protect = None if overwrite_input else asset.sources
+    if kind == "stl":  # triangles only: no scene needed
+        _write_stl(units.apply(matrix, mesh.vertices), mesh.faces, path, protect)
+    else:
+        _write_scene(scene_with(asset, mesh, convert=matrix), path, kind, out_unit, protect=protect)
     return {"unit": out_unit, "up": out_up, "matrix": matrix}
+
+
+def _write_stl(vertices, faces, path, protect=None):
+    """A binary STL, written atomically a chunk of triangles at a time."""
+    writer = stlfile.binary_stl_writer(vertices, faces, header=f"binary STL written by {_generator()}")
+    atomic_write_all({path: writer}, protect)
 
 
 def scene_with(asset, mesh, bake=False, convert=None):
@@ -322,7 +349,10 @@ def scene_with(asset, mesh, bake=False, convert=None):
 
     convert = np.eye(4) if convert is None else np.asarray(convert, dtype=np.float64)
     if asset.scene is None:
-        return trimesh.Scene(trimesh.Trimesh(units.apply(convert, mesh.vertices), mesh.faces, process=False))
+        geometry = trimesh.Trimesh(units.apply(convert, mesh.vertices), mesh.faces, process=False)
+        if len(asset.parts) == 1:  # a binary STL's one part keeps its name
+            return trimesh.Scene({asset.parts[0].geometry: geometry})
+        return trimesh.Scene(geometry)
     scene = trimesh.Scene(base_frame=asset.scene.graph.base_frame)
     scene.metadata.update(asset.scene.metadata)
     inverse_convert = np.linalg.inv(convert)
@@ -416,12 +446,15 @@ def write_mesh(mesh, path, unit="mm", up="z", name=None, color=None):
     dict
         As :func:`save`.
     """
-    import trimesh
-
     path = Path(path)
     kind = file_format(path, WRITE_FORMATS, "write")
     check_output(path)
     matrix, out_unit, out_up = units.output_frame(kind, unit, up)
+    if kind == "stl":  # an STL holds neither names nor colours
+        _write_stl(units.apply(matrix, mesh.vertices), mesh.faces, path)
+        return {"unit": out_unit, "up": out_up, "matrix": matrix}
+    import trimesh
+
     geometry = trimesh.Trimesh(units.apply(matrix, mesh.vertices), mesh.faces, process=False)
     if color is not None:
         geometry.visual.face_colors = np.asarray(color, dtype=np.uint8)

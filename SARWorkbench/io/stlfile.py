@@ -1,0 +1,136 @@
+"""Binary STL read and written with numpy: 50-byte records (a normal, three corners, an attribute),
+no Python loop over triangles and no trimesh import.
+
+An ASCII STL, or a file whose size is not that of the triangle count it states, goes to the
+general reader (trimesh), which says what is wrong with it.
+"""
+
+import numpy as np
+
+from ..core.components import unique_inverse
+
+#: One triangle of a binary STL (little-endian, as the format fixes).
+RECORD = np.dtype([("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+
+HEADER_BYTES = 80
+
+#: Triangles converted and written per step: bounds the memory a write adds (about 150 bytes a
+#: triangle in flight, some 150 MB) whatever the model's size.
+CHUNK_TRIANGLES = 1 << 20
+
+
+def binary_triangle_count(path, size):
+    """The triangle count of a binary STL, or None when the file is not one.
+
+    A binary STL is exactly 84 + 50 n bytes for the n its header states; an ASCII file (which
+    starts with "solid") practically never matches that, and a binary one whose header happens
+    to start with "solid" still does.
+    """
+    if size < HEADER_BYTES + 4:
+        return None
+    with open(path, "rb") as stream:
+        stream.seek(HEADER_BYTES)
+        count = int(np.frombuffer(stream.read(4), "<u4")[0])
+    return count if size == HEADER_BYTES + 4 + RECORD.itemsize * count else None
+
+
+def read_binary_stl(path, count):
+    """The triangles of a binary STL, corners welded.
+
+    Parameters
+    ----------
+    path : Path
+    count : int
+        From :func:`binary_triangle_count`.
+
+    Returns
+    -------
+    vertices : (n, 3) float64
+        One per distinct position (an STL repeats every corner; the engine welds them anyway,
+        and a sixth of the memory is what lets a 20M-triangle file resize on one machine).
+    faces : (count, 3) int64
+        In the file's order, corners in the file's order.
+    """
+    records = np.fromfile(path, dtype=RECORD, count=count, offset=HEADER_BYTES + 4)
+    corners = records["corners"].reshape(-1, 3) + np.float32(0.0)  # a copy; -0.0 becomes 0.0
+    del records
+    ids, first = weld_float32(corners)
+    return corners[first].astype(np.float64), ids.reshape(-1, 3)
+
+
+def weld_float32(points):
+    """Equal 32-bit positions found by one sort of a 64-bit key of their bits (as
+    :func:`SARWorkbench.core.components.weld` does for 64-bit ones, on a third of the bytes).
+
+    Parameters
+    ----------
+    points : (k, 3) float32, C-contiguous, no -0.0
+
+    Returns
+    -------
+    ids : (k,) int64
+        Equal ids for equal positions, numbered 0..n-1.
+    first : (n,) int64
+        One point of each id.
+    """
+    bits = points.view(np.uint32)
+    key = bits[:, 0].astype(np.uint64) << np.uint64(32)
+    key |= bits[:, 1]
+    low = bits[:, 2].astype(np.uint64)
+    low *= np.uint64(0x9E3779B97F4A7C15)  # spreads the third over all 64 bits
+    key ^= low
+    del low
+    _, ids, first = unique_inverse(key)
+    del key
+    if not np.array_equal(bits[first[ids]], bits):  # two positions met on one key: rows, exactly
+        _, first, ids = np.unique(bits.view(np.dtype((np.void, 12))).ravel(), return_index=True,
+                                  return_inverse=True)
+    return ids.ravel().astype(np.int64, copy=False), first
+
+
+def binary_stl_writer(vertices, faces, header):
+    """A function that writes a binary STL of the triangles to a stream, a chunk at a time.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+        In the file's unit and frame already.
+    faces : (m, 3) int
+    header : str
+        Up to 80 ASCII characters; never starting with "solid" (readers would take the file
+        for ASCII).
+    """
+    text = header.encode("ascii", "replace")[:HEADER_BYTES]
+    if text.lower().startswith(b"solid"):
+        text = b"binary " + text
+    head = text.ljust(HEADER_BYTES, b" ")[:HEADER_BYTES] + np.array([len(faces)], "<u4").tobytes()
+
+    def write(stream):
+        stream.write(head)
+        for start in range(0, len(faces), CHUNK_TRIANGLES):
+            stream.write(stl_records(vertices, faces[start: start + CHUNK_TRIANGLES]))
+
+    return write
+
+
+def stl_records(vertices, faces):
+    """(m,) :data:`RECORD`: the triangles with their unit normals (zero where degenerate), in
+    32-bit floats (sizes that 32-bit floats cannot hold are refused before a write)."""
+    faces = np.asarray(faces)
+    records = np.zeros(len(faces), RECORD)
+    corners = records["corners"]
+    with np.errstate(all="ignore"):
+        corners[...] = np.asarray(vertices).astype(np.float32)[faces]
+        # the normal of the corners as written, worked out in 64 bits: column by column
+        a, b, c = (corners[:, k].astype(np.float64) for k in range(3))
+        b -= a
+        c -= a
+        normal = records["normal"]
+        x = b[:, 1] * c[:, 2] - b[:, 2] * c[:, 1]
+        y = b[:, 2] * c[:, 0] - b[:, 0] * c[:, 2]
+        z = b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0]
+        length = np.sqrt(x * x + y * y + z * z)
+        good = np.isfinite(length) & (length > 0)
+        length[~good] = np.inf  # zero normals for degenerate triangles
+        normal[:, 0], normal[:, 1], normal[:, 2] = x / length, y / length, z / length
+    return records
