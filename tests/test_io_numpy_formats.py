@@ -6,6 +6,7 @@ import pytest
 import trimesh
 
 from SARWorkbench import io
+from SARWorkbench.core import analyze, resize
 from SARWorkbench.io import stlfile
 
 from . import shapes
@@ -92,3 +93,91 @@ def test_welding_survives_a_collision_of_its_key():
     ids, first = stlfile.weld_float32(grid)
     np.testing.assert_array_equal(grid[first][ids], grid)
     assert len(first) == len(np.unique(grid, axis=0))
+
+
+# ------------------------------------------------------------------ GLB resized in place
+
+def _textured_glb(tmp_path):
+    """A real textured model with several parts, as a GLB (through the general writer)."""
+    from .conftest import DATA
+
+    asset = io.load(DATA / "corpus" / "couch2" / "couch2.obj")
+    path = tmp_path / "couch.glb"
+    io.save(asset, asset.mesh, path, up="y")
+    return path
+
+
+def test_a_plain_glb_reads_as_trimesh_reads_it(tmp_path):
+    path = _textured_glb(tmp_path)
+    plain, general = io.load(path, output_kind="glb"), io.load(path)
+    assert plain.plain_glb is not None and general.plain_glb is None
+    assert plain.mesh.uvs is not None and plain.num_parts == general.num_parts >= 2
+    np.testing.assert_array_equal(plain.mesh.vertices, general.mesh.vertices)
+    np.testing.assert_array_equal(plain.mesh.faces, general.mesh.faces)
+    np.testing.assert_array_equal(plain.mesh.uvs, general.mesh.uvs)
+    assert [p.name for p in plain.parts] == [p.name for p in general.parts]
+    np.testing.assert_array_equal(plain.part_masks(), general.part_masks())
+
+
+def test_a_plain_glb_resized_in_place_is_what_the_general_writer_writes(tmp_path):
+    from .test_manufacturing import gltf_validator
+
+    path = _textured_glb(tmp_path)
+    plain, general = io.load(path, output_kind="glb"), io.load(path)
+    an = analyze(plain.mesh, groups=plain.part_masks())
+    out = resize(plain.mesh, an, tuple(an.extents * (1.4, 1.0, 1.2)))
+    io.save(plain, out, tmp_path / "plain.glb")
+    io.save(general, out, tmp_path / "general.glb")
+    a, b = io.load(tmp_path / "plain.glb"), io.load(tmp_path / "general.glb")
+
+    def by_part(asset):
+        m = asset.mesh
+        return {p.name: (m.vertices[p.vertices], m.uvs[p.vertices], m.faces[p.faces] - p.vertices.start)
+                for p in asset.parts}
+
+    mine, theirs = by_part(a), by_part(b)
+    assert mine.keys() == theirs.keys()
+    for name, (vertices, uvs, faces) in mine.items():
+        np.testing.assert_allclose(vertices, theirs[name][0], atol=1e-6 * an.extents.max())
+        np.testing.assert_allclose(uvs, theirs[name][1], atol=1e-6)
+        np.testing.assert_array_equal(faces, theirs[name][2])
+    # the textures are the input's bytes, and the Khronos validator finds nothing wrong
+    from SARWorkbench.io.glb import read_glb
+
+    def images(file):
+        tree, binary = read_glb(file.read_bytes())
+        views = [tree["bufferViews"][i["bufferView"]] for i in tree.get("images", [])]
+        return [binary[v.get("byteOffset", 0): v.get("byteOffset", 0) + v["byteLength"]] for v in views]
+
+    assert images(tmp_path / "plain.glb") == images(path) and images(path)
+    report = gltf_validator([tmp_path / "plain.glb"])[str(tmp_path / "plain.glb")]
+    assert report["errors"] == 0 and report["warnings"] == 0, report["messages"]
+    assert report["generator"].startswith("SARWorkbench")
+
+
+def test_glbs_that_are_not_plain_go_through_trimesh(tmp_path):
+    from .test_io import two_part_scene
+
+    instanced = tmp_path / "bench.glb"  # one geometry drawn by two nodes
+    instanced.write_bytes(two_part_scene().export(file_type="glb"))
+    assert io.load(instanced, output_kind="glb").plain_glb is None
+    from SARWorkbench.io.glb import read_glb, write_glb
+
+    tree, binary = read_glb(_textured_glb(tmp_path).read_bytes())
+    for change in ({"extensionsRequired": ["KHR_draco_mesh_compression"]}, {"skins": [{"joints": [0]}]}):
+        odd = tmp_path / "odd.glb"
+        odd.write_bytes(write_glb({**tree, **change}, binary))
+        assert io.load(odd, output_kind="glb").plain_glb is None
+
+
+def test_resizing_a_glb_into_a_glb_needs_no_trimesh(tmp_path):
+    """What keeps the command near the file-copy floor: trimesh (and scipy) take 0.5-0.8 s to import."""
+    import subprocess
+    import sys
+
+    path = _textured_glb(tmp_path)
+    code = ("import sys; from SARWorkbench.cli import main; "
+            f"code = main(['resize', {str(path)!r}, '-o', {str(tmp_path / 'w.glb')!r}, '--width', '3']); "
+            "print(code, 'trimesh' in sys.modules, 'scipy' in sys.modules, 'PIL' in sys.modules)")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert run.stdout.split()[-4:] == ["0", "False", "False", "False"], run.stdout + run.stderr

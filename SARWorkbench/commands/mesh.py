@@ -79,9 +79,9 @@ def _size(text):
     return value
 
 
-def _load_and_analyze(args, status):
+def _load_and_analyze(args, status, output_kind=None):
     status(f"reading {Path(args.input).name}")
-    asset = io.load(args.input)
+    asset = io.load(args.input, output_kind=output_kind)
     status(f"analysing {asset.mesh.num_faces:,} triangles")
     # the file's objects and nodes are parts too: two of them whose corners meet stay two
     return asset, analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
@@ -181,7 +181,7 @@ def run_resize(args):
     if out_kind in ("step", "stp"):
         return _resize_step(args, typed, up)
     with progress("reading") as status:
-        asset, an = _load_and_analyze(args, status)
+        asset, an = _load_and_analyze(args, status, output_kind=out_kind)
         file_unit, size_unit, note = units.resolve_unit(asset.unit, args.unit)
         factor = units.scale_factor(size_unit, file_unit)
         size = [None if v is None else v * factor for v in typed]

@@ -89,6 +89,8 @@ class Asset:
     warnings: list = field(default_factory=list)
     kind: str = None
     sources: set = field(default_factory=set)
+    #: A plain GLB read for a GLB output (:mod:`.glbfile`): written back in place, no scene.
+    plain_glb: object = None
 
     def __post_init__(self):
         if not self.sources and self.path is not None:
@@ -144,12 +146,15 @@ def sniff_format(path):
     return None
 
 
-def load(path):
+def load(path, output_kind=None):
     """Read a mesh, scene or STEP file.
 
     Parameters
     ----------
     path : str or Path
+    output_kind : str, optional
+        The format the asset will be written in, when that is all it is for: a plain GLB read
+        for a GLB output skips trimesh (:mod:`.glbfile`); its asset then writes GLB and STL only.
 
     Returns
     -------
@@ -177,7 +182,35 @@ def load(path):
         count = stlfile.binary_triangle_count(path, path.stat().st_size)
         if count is not None:
             return _load_binary_stl(path, count)
+    if kind == "glb" and output_kind == "glb":
+        asset = _load_plain_glb(path)
+        if asset is not None:
+            return asset
     return _load_trimesh(path, kind)
+
+
+def _load_plain_glb(path):
+    """A plain GLB's asset (see :mod:`.glbfile`), or None for one that needs trimesh."""
+    from . import glbfile
+
+    try:
+        found = glbfile.read_plain_glb(path.read_bytes())
+    except FileError:
+        return None  # a broken container: the general reader words it as it always has
+    if found is None:
+        return None
+    vertices, faces, uvs, model = found
+    try:
+        mesh = Mesh(vertices, faces, uvs)
+    except ResizeError as error:
+        raise FileError(f"{path.name}: {error}") from None
+    parts, v_count, f_count = [], 0, 0
+    for k, part in enumerate(model.parts):
+        parts.append(Part(part["node"], f"mesh_{k}", slice(v_count, v_count + part["count"]),
+                          slice(f_count, f_count + part["faces"]), part["transform"], part["uv"] is not None))
+        v_count += part["count"]
+        f_count += part["faces"]
+    return Asset(path, mesh, None, parts, "meters", [], "glb", plain_glb=model)
 
 
 def _load_binary_stl(path, count):
@@ -325,6 +358,13 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
     protect = None if overwrite_input else asset.sources
     if kind == "stl":  # triangles only: no scene needed
         _write_stl(units.apply(matrix, mesh.vertices), mesh.faces, path, protect)
+    elif asset.plain_glb is not None:
+        from .glbfile import plain_glb_bytes
+
+        if kind != "glb" or not np.array_equal(matrix, np.eye(4)):
+            raise ValueError("an asset read for a GLB output writes GLB (or STL) only")
+        data = plain_glb_bytes(asset.plain_glb, mesh.vertices, mesh.uvs, _generator())
+        atomic_write_all({path: data}, protect)
     else:
         _write_scene(scene_with(asset, mesh, convert=matrix), path, kind, out_unit, protect=protect)
     return {"unit": out_unit, "up": out_up, "matrix": matrix}

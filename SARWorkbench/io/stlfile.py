@@ -15,8 +15,8 @@ RECORD = np.dtype([("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attrib
 HEADER_BYTES = 80
 
 #: Triangles converted and written per step: bounds the memory a write adds (about 150 bytes a
-#: triangle in flight, some 150 MB) whatever the model's size.
-CHUNK_TRIANGLES = 1 << 20
+#: triangle in flight, some 40 MB) whatever the model's size.
+CHUNK_TRIANGLES = 1 << 18
 
 
 def binary_triangle_count(path, size):
