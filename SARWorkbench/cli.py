@@ -11,7 +11,6 @@ import json
 import sys
 
 from . import cli_parsing
-from .core import ResizeError
 
 EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT, EXIT_UNREACHABLE = 0, 1, 2, 3
 
@@ -115,6 +114,8 @@ def main(argv=None):
     if not getattr(args, "run", None):
         parser.print_help(sys.stderr)
         return EXIT_BAD_INPUT
+    from .core import ResizeError  # numpy: not needed to parse, print help or complete
+
     try:
         with quiet_run():
             return int(args.run(args) or EXIT_OK)

@@ -5,8 +5,7 @@ import sys
 import time
 from pathlib import Path
 
-from ..core import ResizeError
-from ..io.units import UNITS
+from ..io.names import UNITS
 
 #: Axis index of each size name, per up axis. Width is x; depth and height follow the up axis.
 AXIS_OF = {
@@ -26,6 +25,7 @@ def size_names(up):
 
 def unit_label(unit):
     """Short unit for messages ("mm"), or "" when the file does not say."""
+    from ..core import ResizeError
     from ..io.units import unit_name
 
     try:
@@ -105,6 +105,8 @@ def size_words(up, unit, per_file_unit=1.0):
     ``per_file_unit`` is how many of the user's units make one of the file's (sizes typed in cm
     for a file in mm: 0.1), so the numbers come back in the unit the user typed.
     """
+    from ..core import ResizeError
+
     try:
         yield
     except ResizeError as error:

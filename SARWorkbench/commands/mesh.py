@@ -4,12 +4,7 @@ import argparse
 import math
 from pathlib import Path
 
-import numpy as np
-
-from .. import io
-from ..core import AXES, analyze, resize
-from ..core.metrics import resize_normal_change
-from ..io import representable, units
+from ..io.names import READ_FORMATS, WRITE_FORMATS
 from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up,
                      print_warnings, progress, size_names, size_words)
 
@@ -20,7 +15,7 @@ def register(commands):
         description="Find the protected ranges (features that keep their shape) and the slabs "
         "(straight runs that stretch) of a model along width, depth and height.",
         epilog="example: sar analyze sofa.obj --up y --json > sofa-analysis.json")
-    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(READ_FORMATS)})")
     p.add_argument("--json", action="store_true", help="print JSON for scripts instead of a table")
     add_up(p)
     add_unit(p)
@@ -38,9 +33,9 @@ def register(commands):
         "unit and up axis its format states (3MF and STEP: mm, Z up; glTF: m, Y up). A size at "
         "or below an axis' minimum (see sar analyze) is refused with exit code 3.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(READ_FORMATS)})")
     p.add_argument("-o", "--output", metavar="OUT", required=True,
-                   help=f"where to write; format from the extension ({', '.join(io.WRITE_FORMATS)}, "
+                   help=f"where to write; format from the extension ({', '.join(WRITE_FORMATS)}, "
                    "or step for a STEP input)")
     for name in ("width", "depth", "height"):
         p.add_argument(f"--{name}", type=_size, metavar=name[0].upper(),
@@ -80,6 +75,9 @@ def _size(text):
 
 
 def _load_and_analyze(args, status, output_kind=None):
+    from .. import io
+    from ..core import analyze
+
     status(f"reading {Path(args.input).name}")
     asset = io.load(args.input, output_kind=output_kind)
     status(f"analysing {asset.mesh.num_faces:,} triangles")
@@ -89,6 +87,8 @@ def _load_and_analyze(args, status, output_kind=None):
 
 def run_analyze(args):
     from ..cli import print_json
+    from ..core import AXES
+    from ..io import units
 
     with progress("reading") as status:
         asset, an = _load_and_analyze(args, status)
@@ -155,6 +155,8 @@ STRIP_LEVELS = " .:-=+*#"
 
 def density_strip(axis, width=48, direction="grow"):
     """A line of characters along the axis: how much of a change each stretch of it takes."""
+    import numpy as np
+
     edges = np.linspace(axis.lo, axis.hi, width + 1)
     share = np.diff(axis.share_coordinate(edges, direction))
     if not share.max() > 0:
@@ -164,7 +166,13 @@ def density_strip(axis, width=48, direction="grow"):
 
 
 def run_resize(args):
+    import numpy as np
+
+    from .. import io
     from ..cli import UsageError, print_json
+    from ..core import resize
+    from ..core.metrics import resize_normal_change
+    from ..io import representable, units
 
     up = file_up(args, args.input)
     axis_of = AXIS_OF[up]
@@ -233,6 +241,8 @@ def run_resize(args):
 
 def _resize_step(args, typed, up):
     from ..cli import UsageError, print_json
+    from ..core import AXES
+    from ..io import units
 
     factor = units.scale_factor(args.unit or "mm", "mm")
     size = [None if v is None else v * factor for v in typed]
@@ -255,7 +265,9 @@ def _resize_step(args, typed, up):
 
 
 def run_check(args):
+    from .. import io
     from ..cli import print_json
+    from ..io import units
     from ..watertight import check_mesh
 
     with progress("reading") as status:

@@ -5,9 +5,8 @@ import functools
 import tempfile
 from pathlib import Path
 
-from .. import io
-from ..core import analyze, resize
-from ..io import representable, units
+from .. import io  # its names load numpy on first use, after parsing
+from ..io.names import READ_FORMATS
 from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up, print_warnings,
                      progress, size_names, size_words)
 
@@ -24,7 +23,7 @@ def register(commands):
         "  sar parts bookcase.obj --up y --unit cm -o out/parts --format 3mf\n\n"
         "Part files and the cut list are in mm with Z up, whatever the input's unit and up axis.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(READ_FORMATS)})")
     p.add_argument("-o", "--output", metavar="DIR", required=True, help="folder for the parts and the cut list")
     p.add_argument("--format", choices=("stl", "3mf", "step"), default=None,
                    help="part files: step (default for a STEP input: the exact solids), stl "
@@ -48,6 +47,8 @@ def register(commands):
 
 def run_parts(args):
     from ..cli import UsageError, print_json
+    from ..core import analyze, resize
+    from ..io import representable, units
     from ..parts import mesh_parts, write_parts, write_solid_parts
 
     source = Path(args.input)
@@ -125,6 +126,7 @@ def run_parts(args):
 
 def _step_parts(args, source, typed, up, folder, status, write_solid_parts):
     """Exact parts of a STEP: the solids, resized as B-rep first when sizes are given."""
+    from ..io import units
     from ..io.step import read_step_solids
 
     solids = read_step_solids(source)

@@ -3,9 +3,8 @@
 import argparse
 from pathlib import Path
 
-from .. import io
-from ..core import analyze
-from ..io import units
+from .. import io  # its names load numpy on first use, after parsing
+from ..io.names import READ_FORMATS, UNITS
 from .common import (add_analysis, add_unit, add_up, analysis_options, file_up, print_warnings, progress,
                      size_names, unit_label)
 
@@ -23,13 +22,13 @@ def register(commands):
         "unit along the analysed x, y, z. For OBJ, STL, PLY and OFF, which state no unit, give "
         "--unit so the recipe can say it.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(READ_FORMATS)})")
     p.add_argument("-o", "--output", metavar="OUT.glb", required=True, help="the GLB to write")
     p.add_argument("--uv", choices=("gradient", "paper", "off"), default="gradient",
                    help="which texture correction's rates to store (default gradient; off stores none)")
     p.add_argument("--json", action="store_true", help="print the recipe and a summary as JSON")
     add_up(p)
-    p.add_argument("--unit", choices=units.UNITS, default=None,
+    p.add_argument("--unit", choices=UNITS, default=None,
                    help="the unit of a file that states none (OBJ, STL, PLY, OFF), written into the "
                    "recipe; without it such a recipe states no unit")
     add_analysis(p)
@@ -38,6 +37,8 @@ def register(commands):
 
 def run_export_runtime(args):
     from ..cli import UsageError, print_json
+    from ..core import analyze
+    from ..io import units
     from ..runtime import export_runtime
 
     output = Path(args.output)
@@ -78,6 +79,7 @@ def _state_unit(asset, given):
     """Put the user's --unit on a file that states none (the recipe then says it); a note when
     the recipe will state no unit, or when --unit differs from what the file states."""
     from ..cli import UsageError
+    from ..io import units
 
     stated = units.unit_name(asset.unit)
     if stated is None:

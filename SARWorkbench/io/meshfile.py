@@ -23,11 +23,7 @@ from .atomic import atomic_write, atomic_write_all  # noqa: F401  (part of this 
 
 log = logging.getLogger(__name__)
 
-#: Extensions read through trimesh (STEP goes through :mod:`.step`).
-MESH_FORMATS = ("obj", "glb", "gltf", "stl", "ply", "off", "3mf")
-STEP_FORMATS = ("step", "stp")
-READ_FORMATS = MESH_FORMATS + STEP_FORMATS
-WRITE_FORMATS = ("obj", "glb", "stl", "ply", "off", "3mf")
+from .names import MESH_FORMATS, READ_FORMATS, STEP_FORMATS, WRITE_FORMATS  # noqa: F401
 
 
 class FileError(ResizeError):

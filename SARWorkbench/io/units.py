@@ -16,9 +16,7 @@ The rule, the same for the command line, the catalogue and the FreeCAD mesh impo
 import numpy as np
 
 from ..core import ResizeError
-
-#: Millimetres per unit, by the short names the command line takes.
-MM_PER_UNIT = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
+from .names import MM_PER_UNIT, UNITS  # noqa: F401  (millimetres per unit; their names)
 
 #: Spellings in files and libraries (3MF, trimesh, glTF prose) of the short names.
 UNIT_ALIASES = {
@@ -35,8 +33,6 @@ FORMAT_UNIT = {"glb": "m", "gltf": "m", "step": "mm", "stp": "mm", "3mf": "mm"}
 #: The up axis each format's specification fixes (glTF 2.0 section 3.4: +Y up; 3MF core
 #: specification: +Z up; STEP and CAD in general: +Z up). Formats not listed fix none.
 FORMAT_UP = {"glb": "y", "gltf": "y", "3mf": "z", "step": "z", "stp": "z"}
-
-UNITS = tuple(MM_PER_UNIT)
 
 
 def unit_name(text):
