@@ -67,7 +67,7 @@ def run_limited(args, limit_bytes, timeout=1800):
         "limit = int(sys.argv[1])\n"
         "def cap():\n"
         "    if limit: resource.setrlimit(resource.RLIMIT_AS, (limit, limit))\n"
-        "run = subprocess.run(sys.argv[2:], preexec_fn=cap, capture_output=True, encoding="utf-8")\n"
+        "run = subprocess.run(sys.argv[2:], preexec_fn=cap, capture_output=True, encoding='utf-8')\n"
         "sys.stderr.write(run.stderr)\n"
         "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n"
         "sys.exit(run.returncode)\n"
