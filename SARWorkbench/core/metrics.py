@@ -106,16 +106,25 @@ def resize_normal_change(before, after, analysis=None):
     used = referenced_vertices(before)
     every = bool(used.all())
     v0, v1 = before.vertices, after.vertices
+    shift = v1 - v0
+    changed = shift.any(axis=0)  # an axis left as it was has its column copied exactly
     e_before = _extent(v0 if every else v0[used])
-    e_after = _extent(v1 if every else v1[used])
+    e_after = e_before.copy()
+    if changed.any():
+        e_after[changed] = _extent((v1 if every else v1[used])[:, changed])
     scale = float(e_before.max())
     moving = np.zeros(len(faces), dtype=bool)
-    for i in range(3):
-        shift = v1[:, i] - v0[:, i]
-        if not shift.any():
-            continue  # an axis left as it was (the columns are copied exactly)
-        a, b, c = (shift[faces[:, k]] for k in range(3))
-        moving |= (a != b) | (a != c)
+    if changed.any():
+        # corner columns, contiguous (and 32-bit where they fit: half the bytes to gather)
+        index_type = np.int32 if len(v0) < 2**31 else np.int64
+        first, second, third = np.ascontiguousarray(faces.T, dtype=index_type)
+        for i in np.flatnonzero(changed):
+            column = np.ascontiguousarray(shift[:, i])
+            at_first = np.take(column, first)
+            moving |= at_first != np.take(column, second)
+            moving |= at_first != np.take(column, third)
+        del first, second, third, at_first
+    del shift
     index = np.flatnonzero(moving)
     n0, a0 = face_normals(v0, faces[index])
     n1, _ = face_normals(v1, faces[index])
@@ -141,4 +150,5 @@ def resize_normal_change(before, after, analysis=None):
 
 def _extent(vertices):
     # column by column: a reduction along axis 0 of an (n, 3) array is several times slower
-    return np.array([vertices[:, i].max() - vertices[:, i].min() for i in range(3)])
+    return np.array([vertices[:, i].max() - vertices[:, i].min() for i in range(vertices.shape[1])])
+
