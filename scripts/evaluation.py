@@ -1,7 +1,7 @@
 """`make bench`: regenerate every figure the README quotes, into out/evaluation/.
 
 Runs each measurement script (ground truth on the parametric families, coverage on the real
-corpus, texture figures, speed), collects their Markdown tables into out/evaluation/index.md and
+corpus, texture figures, speed, the command line at scale), collects their Markdown tables into out/evaluation/index.md and
 index.html with PNG plots (matplotlib), and prints the tables. Where the corpus is missing it
 says so and shows the rest.
 
@@ -34,6 +34,7 @@ def sections(corpus):
          "scripts.looks_right", corpus_args + ["--sheet", str(OUT / "looks_right_flagged.png")], None),
         ("texture", "Textures: UV Jacobian kept", "scripts.texture_figures", corpus_args, None),
         ("speed", "Speed", "scripts.bench", [], None),
+        ("cli", "The command line at scale: files, memory, start-up", "scripts.bench_cli", [], plot_cli),
         ("reliability", "Reliability: hostile input and memory limits", "scripts.bench_reliability", [],
          None),
     ]
@@ -117,6 +118,12 @@ def plot_coverage(figures):
     return image
 
 
+def plot_cli(figures):
+    """Time and peak memory of `sar resize` against triangle count (drawn by scripts.bench_cli)."""
+    image = OUT / "cli_scale.png"
+    return image if image.exists() else None
+
+
 def _pyplot():
     import matplotlib
 
@@ -131,7 +138,7 @@ def main(argv=None):
     parser.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpus" / "sh3d-cc0",
                         help="folder of furniture models with index.csv (default ../shared/corpus/sh3d-cc0)")
     parser.add_argument("--only", nargs="*",
-                        help="section keys to run (ground_truth coverage looks_right texture speed "
+                        help="section keys to run (ground_truth coverage looks_right texture speed cli "
                              "reliability)")
     args = parser.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
