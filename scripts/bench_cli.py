@@ -69,10 +69,10 @@ def sar(*args):
     return [sys.executable, "-m", "SARWorkbench", *args]
 
 
-def interleaved_children(commands, rounds):
+def interleaved_children(commands, rounds, warm_up=True):
     """{name: (sorted seconds, sorted peak MiB)} of commands run in turns, after one warm-up each
     (the file cache and Python's compiled modules)."""
-    for command in commands.values():
+    for command in commands.values() if warm_up else ():
         child(command)
     times = {name: ([], []) for name in commands}
     for _ in range(rounds):
@@ -181,7 +181,9 @@ def scale_series(counts, rounds, folder):
         commands = {"sar": sar("resize", source, "-o", folder / "grid-out.stl", "--width", "1300")}
         if made <= FLOOR_UP_TO:
             commands["floor"] = [sys.executable, "-c", FLOOR, source, folder / "grid-floor.stl"]
-        runs = interleaved_children(commands, rounds if made < FEW_ROUNDS_FROM else 1)
+        # a large file is its own warm-up: the first of its runs reads it into the file cache
+        runs = interleaved_children(commands, rounds if made < FEW_ROUNDS_FROM else
+                                    3 if made <= FLOOR_UP_TO else 1, warm_up=made < FEW_ROUNDS_FROM)
         series.append({"triangles": made, "bytes": source.stat().st_size,
                        "sar": runs["sar"], "floor": runs.get("floor")})
         source.unlink()
@@ -229,9 +231,10 @@ def tables(data):
 
 def scale_table(series, rounds):
     lines = ["### Speed at scale: binary STL grid boxes, `sar resize --width`", "",
-             f"Medians of {rounds} runs (min-max) below {FEW_ROUNDS_FROM / 1e6:g}M triangles, fewer above "
-             "(the runs column); the floor is trimesh's load and save, measured up to "
-             f"{FLOOR_UP_TO / 1e6:g}M triangles.", "",
+             f"Medians of {rounds} runs (min-max) after a warm-up below {FEW_ROUNDS_FROM / 1e6:g}M triangles; "
+             "above, fewer runs and no warm-up (the runs column); the floor is trimesh's load and save, "
+             f"measured up to {FLOOR_UP_TO / 1e6:g}M triangles (it needs some 600 bytes a triangle). "
+             "Bytes per triangle include the interpreter's 30-40 MB.", "",
              "| triangles | file MB | `sar resize` s | runs | peak MB | bytes per triangle | floor s | floor peak MB | ratio |",
              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for row in series:

@@ -181,3 +181,33 @@ def test_resizing_a_glb_into_a_glb_needs_no_trimesh(tmp_path):
             "print(code, 'trimesh' in sys.modules, 'scipy' in sys.modules, 'PIL' in sys.modules)")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert run.stdout.split()[-4:] == ["0", "False", "False", "False"], run.stdout + run.stderr
+
+
+def test_reading_and_writing_a_large_stl_stays_small_in_memory(tmp_path):
+    """What the file layer adds to a resize, per triangle (numpy's allocations, traced): the
+    engine's own peak is measured end to end by make bench (scripts/bench_cli.py)."""
+    import tracemalloc
+
+    from scripts.bench_reliability import write_grid_box_stl
+
+    path = tmp_path / "grid.stl"
+    count = write_grid_box_stl(path, 300_000)
+    tracemalloc.start()
+    try:
+        asset = io.load(path)
+        _, read_peak = tracemalloc.get_traced_memory()
+        kept = asset.mesh.vertices.nbytes + asset.mesh.faces.nbytes
+        tracemalloc.reset_peak()
+        before, _ = tracemalloc.get_traced_memory()
+        io.write_mesh(asset.mesh, tmp_path / "out.stl")
+        _, write_peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    # welded: a vertex per position (half a vertex a triangle on a grid) and the faces: 36 bytes
+    # a triangle, against 96 for the corners as the file holds them
+    assert kept / count < 40
+    # reading: the 32-bit corners, the sort of their keys and the ids, about 110 bytes a triangle
+    assert read_peak / count < 150, read_peak / count
+    # writing: a chunk of records at a time, whatever the size
+    assert write_peak - before < 200 * stlfile.CHUNK_TRIANGLES
+    assert (tmp_path / "out.stl").stat().st_size == path.stat().st_size

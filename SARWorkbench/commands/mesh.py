@@ -81,8 +81,10 @@ def _load_and_analyze(args, status, output_kind=None):
     status(f"reading {Path(args.input).name}")
     asset = io.load(args.input, output_kind=output_kind)
     status(f"analysing {asset.mesh.num_faces:,} triangles")
-    # the file's objects and nodes are parts too: two of them whose corners meet stay two
-    return asset, analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
+    # the file's objects and nodes are parts too: two of them whose corners meet stay two (one
+    # part needs no groups: 8 bytes a vertex saved, and the weld's work)
+    groups = asset.part_masks() if asset.num_parts > 1 else None
+    return asset, analyze(asset.mesh, groups=groups, **analysis_options(args))
 
 
 def run_analyze(args):

@@ -126,9 +126,7 @@ def resize_normal_change(before, after, analysis=None):
         del first, second, third, at_first
     del shift
     index = np.flatnonzero(moving)
-    n0, a0 = face_normals(v0, faces[index])
-    n1, _ = face_normals(v1, faces[index])
-    weights = a0 * nondegenerate(a0, scale)
+    del moving
     own = (analysis is not None and analysis.frame is None and getattr(analysis, "solid_area", None) is not None
            and (analysis.mesh is before or analysis.mesh.vertices is v0))
     if own:
@@ -136,16 +134,31 @@ def resize_normal_change(before, after, analysis=None):
     else:
         areas = face_normals(v0, faces)[1]
         total = float(np.dot(areas, nondegenerate(areas, scale)))
-    mean_deg = max_deg = 0.0
-    valid = (weights > 0) & n0.any(axis=1) & n1.any(axis=1)
-    # a triangle that turns degenerate has no normal: it drops out of the weight, as there
-    total -= float(weights[~valid].sum())
-    if valid.any() and total > 0:
-        cos = np.clip(np.einsum("ij,ij->i", n0[valid], n1[valid]), -1.0, 1.0)
-        angle = np.degrees(np.arccos(cos))
-        mean_deg, max_deg = float(np.dot(angle, weights[valid]) / total), float(angle.max())
+    columns0 = [np.ascontiguousarray(v0[:, i]) for i in range(3)]
+    columns1 = [np.ascontiguousarray(v1[:, i]) for i in range(3)]
+    weighted = max_deg = 0.0
+    for start in range(0, len(index), TURNING_CHUNK):  # bounded memory, whatever the size
+        chunk = faces[index[start: start + TURNING_CHUNK]]
+        n0, a0 = face_normals(v0, chunk, [tuple(c[chunk[:, k]] for k in range(3)) for c in columns0])
+        n1, _ = face_normals(v1, chunk, [tuple(c[chunk[:, k]] for k in range(3)) for c in columns1])
+        weights = a0 * nondegenerate(a0, scale)
+        valid = (weights > 0) & n0.any(axis=1) & n1.any(axis=1)
+        # a triangle that turns degenerate has no normal: it drops out of the weight, as there
+        total -= float(weights[~valid].sum())
+        if valid.any():
+            cos = np.clip(np.einsum("ij,ij->i", n0[valid], n1[valid]), -1.0, 1.0)
+            angle = np.degrees(np.arccos(cos))
+            weighted += float(np.dot(angle, weights[valid]))
+            max_deg = max(max_deg, float(angle.max()))
+    mean_deg = weighted / total if total > 0 else 0.0
+    if not total > 0:
+        max_deg = 0.0
     return {"extents_before": e_before.tolist(), "extents_after": e_after.tolist(),
             "normal_change_deg": mean_deg, "max_normal_change_deg": max_deg}
+
+
+#: Turning triangles whose normals are computed at a time.
+TURNING_CHUNK = 1 << 18
 
 
 def _extent(vertices):

@@ -214,7 +214,10 @@ def _load_binary_stl(path, count):
     trimesh names it; no scene (an STL has no materials or nodes to write back)."""
     if count == 0:
         raise FileError(f"{path.name} holds no triangles")
-    vertices, faces = stlfile.read_binary_stl(path, count)
+    try:
+        vertices, faces = stlfile.read_binary_stl(path, count)
+    except OSError as error:
+        raise FileError(f"cannot read {path.name}: {error.strerror or error}") from None
     try:
         mesh = Mesh(vertices, faces)
     except ResizeError as error:

@@ -7,15 +7,13 @@ general reader (trimesh), which says what is wrong with it.
 
 import numpy as np
 
-from ..core.components import unique_inverse
-
 #: One triangle of a binary STL (little-endian, as the format fixes).
 RECORD = np.dtype([("normal", "<f4", (3,)), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
 
 HEADER_BYTES = 80
 
-#: Triangles converted and written per step: bounds the memory a write adds (about 150 bytes a
-#: triangle in flight, some 40 MB) whatever the model's size.
+#: Triangles read, or converted and written, per step: bounds the memory a step adds (about 150
+#: bytes a triangle in flight, some 40 MB) whatever the model's size.
 CHUNK_TRIANGLES = 1 << 18
 
 
@@ -51,9 +49,15 @@ def read_binary_stl(path, count):
     faces : (count, 3) int64
         In the file's order, corners in the file's order.
     """
-    records = np.fromfile(path, dtype=RECORD, count=count, offset=HEADER_BYTES + 4)
-    corners = records["corners"].reshape(-1, 3) + np.float32(0.0)  # a copy; -0.0 becomes 0.0
-    del records
+    corners = np.empty((3 * count, 3), np.float32)
+    with open(path, "rb") as stream:
+        stream.seek(HEADER_BYTES + 4)
+        for start in range(0, count, CHUNK_TRIANGLES):  # the records a piece at a time
+            block = np.fromfile(stream, dtype=RECORD, count=min(CHUNK_TRIANGLES, count - start))
+            corners[3 * start: 3 * (start + len(block))] = block["corners"].reshape(-1, 3)
+            if len(block) < min(CHUNK_TRIANGLES, count - start):
+                raise OSError(f"{path.name} became shorter while it was read")
+    corners += np.float32(0.0)  # -0.0 becomes 0.0: one position, one weld
     ids, first = weld_float32(corners)
     return corners[first].astype(np.float64), ids.reshape(-1, 3)
 
@@ -80,12 +84,33 @@ def weld_float32(points):
     low *= np.uint64(0x9E3779B97F4A7C15)  # spreads the third over all 64 bits
     key ^= low
     del low
-    _, ids, first = unique_inverse(key)
+    # components.unique_inverse, with each temporary let go as soon as it is used: a 20M-triangle
+    # file has 60M corners, and every 8 bytes a corner is 480 MB
+    order = np.argsort(key)
+    ordered = key[order]
     del key
-    if not np.array_equal(bits[first[ids]], bits):  # two positions met on one key: rows, exactly
-        _, first, ids = np.unique(bits.view(np.dtype((np.void, 12))).ravel(), return_index=True,
-                                  return_inverse=True)
-    return ids.ravel().astype(np.int64, copy=False), first
+    starts = np.empty(len(ordered), bool)
+    starts[:1] = True
+    np.not_equal(ordered[1:], ordered[:-1], out=starts[1:])
+    del ordered
+    first = order[starts]
+    rank = np.cumsum(starts, dtype=np.int64)
+    del starts
+    rank -= 1
+    ids = np.empty(len(rank), np.int64)
+    ids[order] = rank
+    del order, rank
+    for start in range(0, len(ids), VERIFY_CHUNK):  # two positions met on one key: rows, exactly
+        rows = slice(start, start + VERIFY_CHUNK)
+        if not np.array_equal(bits[first[ids[rows]]], bits[rows]):
+            _, first, ids = np.unique(bits.view(np.dtype((np.void, 12))).ravel(), return_index=True,
+                                      return_inverse=True)
+            return ids.ravel().astype(np.int64, copy=False), first
+    return ids, first
+
+
+#: Corners compared with their key's first corner at a time.
+VERIFY_CHUNK = 1 << 20
 
 
 def binary_stl_writer(vertices, faces, header):
