@@ -288,14 +288,34 @@ def _load_trimesh(path, kind):
 
 #: An OBJ face (or line) corner whose vertex, texture or normal index is 0: OBJ counts from 1
 #: (negative counts back from the end), so 0 names no vertex. trimesh would read it as -1, the
-#: last vertex, and the model would silently change.
-_ZERO_INDEX = re.compile(rb"^[ \t]*[fl][ \t]+(?:[^\n]*?[ \t/])?[+-]?0+(?=[ \t/\r]|$)", re.M)
+#: last vertex, and the model would silently change. Found by one C-speed search for a run of
+#: zeros as a whole token (separators and signs turned into spaces first), whose line is then
+#: looked at: a regular expression over every face line took 0.6 s on a million triangles.
+_AS_SPACE = bytes.maketrans(b"\t/\r+-", b"     ")
+_ZERO_TOKEN = re.compile(rb" 0+(?=[ \n]|\Z)")
+
+
+def _zero_index_offset(data):
+    """Offset of the first face or line corner whose index is 0 in OBJ bytes, or None."""
+    text = data.translate(_AS_SPACE)
+    position = 0
+    while True:
+        match = _ZERO_TOKEN.search(text, position)
+        if match is None:
+            return None
+        start = text.rfind(b"\n", 0, match.start()) + 1
+        head = text[start: match.start() + 1].lstrip(b" ")
+        if head[:1] in (b"f", b"l") and head[1:2] == b" ":
+            return match.start() + 1
+        position = text.find(b"\n", match.end())  # a vertex line: on to the next line
+        if position < 0:
+            return None
 
 
 def _refuse_zero_indices(data, path):
-    match = _ZERO_INDEX.search(data)
-    if match is not None:
-        line = data.count(b"\n", 0, match.start()) + 1
+    offset = _zero_index_offset(data)
+    if offset is not None:
+        line = data.count(b"\n", 0, offset) + 1
         raise FileError(f"cannot read {path.name} as OBJ: line {line} uses index 0 "
                         "(OBJ indices start at 1)")
 

@@ -54,6 +54,19 @@ def _round_trip(points, matrix):
         return units.apply(np.linalg.inv(matrix), written)
 
 
+class _Columns:
+    """Columns of points written in 32-bit floats and read back, made when asked for (the
+    round trip of an identity frame, one axis at a time)."""
+
+    def __init__(self, points):
+        self.points = points
+
+    def __getitem__(self, key):
+        rows, column = key
+        with np.errstate(over="ignore", invalid="ignore"):
+            return self.points[rows, column].astype(np.float32).astype(np.float64)
+
+
 def float32_problems(analysis, before, after, size, matrix=None):
     """The resized axes whose size a 32-bit-float file cannot hold.
 
@@ -80,12 +93,17 @@ def float32_problems(analysis, before, after, size, matrix=None):
     matrix = np.eye(4) if matrix is None else np.asarray(matrix, dtype=np.float64)
     before_file = np.asarray(before, dtype=np.float64)
     after_file = np.asarray(after, dtype=np.float64)
-    with np.errstate(over="ignore", invalid="ignore"):
-        before = analysis.frame_vertices(before_file)
-        after = analysis.frame_vertices(after_file)
-        back_before = analysis.frame_vertices(_round_trip(before_file, matrix))
-        back_after = analysis.frame_vertices(_round_trip(after_file, matrix))
-    model_size = float(np.max(np.ptp(before, axis=0))) if len(before) else 0.0
+    if analysis.frame is None and np.array_equal(matrix, np.eye(4)):
+        # written as they are: each resized axis' column alone, no matrix products
+        before, after = before_file, after_file
+        back_before, back_after = _Columns(before_file), _Columns(after_file)
+    else:
+        with np.errstate(over="ignore", invalid="ignore"):
+            before = analysis.frame_vertices(before_file)
+            after = analysis.frame_vertices(after_file)
+            back_before = analysis.frame_vertices(_round_trip(before_file, matrix))
+            back_after = analysis.frame_vertices(_round_trip(after_file, matrix))
+    model_size = max(float(np.ptp(before[:, i])) for i in range(3)) if len(before) else 0.0
     problems = []
     for i, target in enumerate(size):
         if target is None:
@@ -161,7 +179,10 @@ def refuse_unrepresentable(analysis, mesh, resized, size, kind, matrix=None, nam
         return
     used = np.zeros(mesh.num_vertices, dtype=bool)  # a mask, not np.unique: no sort of every corner
     used[mesh.faces.ravel()] = True
-    problems = float32_problems(analysis, mesh.vertices[used], resized.vertices[used], size, matrix)
+    if used.all():  # no copies
+        problems = float32_problems(analysis, mesh.vertices, resized.vertices, size, matrix)
+    else:
+        problems = float32_problems(analysis, mesh.vertices[used], resized.vertices[used], size, matrix)
     if problems:
         first = problems[0]
         raise ResizeError(describe(first, names[first.axis], kind, unit, per_file_unit), axis=first.axis)
