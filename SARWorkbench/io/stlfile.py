@@ -73,9 +73,9 @@ def weld_float32(points):
     Returns
     -------
     ids : (k,) int64
-        Equal ids for equal positions, numbered 0..n-1.
+        Equal ids for equal positions, numbered 0..n-1 in the order of their first point.
     first : (n,) int64
-        One point of each id.
+        The first point of each id (increasing).
     """
     bits = points.view(np.uint32)
     key = bits[:, 0].astype(np.uint64) << np.uint64(32)
@@ -93,13 +93,21 @@ def weld_float32(points):
     starts[:1] = True
     np.not_equal(ordered[1:], ordered[:-1], out=starts[1:])
     del ordered
-    first = order[starts]
+    first = np.minimum.reduceat(order, np.flatnonzero(starts))  # each position's first corner
     rank = np.cumsum(starts, dtype=np.int64)
     del starts
     rank -= 1
     ids = np.empty(len(rank), np.int64)
     ids[order] = rank
     del order, rank
+    # vertices numbered in the order the file first names them, as the engine's weld keeps a
+    # mesh's order: triangles near in the file read vertices near in memory
+    appearance = np.argsort(first)
+    number = np.empty_like(appearance)
+    number[appearance] = np.arange(len(appearance))
+    ids = number[ids]
+    first = first[appearance]
+    del appearance, number
     for start in range(0, len(ids), VERIFY_CHUNK):  # two positions met on one key: rows, exactly
         rows = slice(start, start + VERIFY_CHUNK)
         if not np.array_equal(bits[first[ids[rows]]], bits[rows]):
