@@ -170,17 +170,37 @@ def test_glbs_that_are_not_plain_go_through_trimesh(tmp_path):
         assert io.load(odd, output_kind="glb").plain_glb is None
 
 
-def test_resizing_a_glb_into_a_glb_needs_no_trimesh(tmp_path):
+@pytest.mark.parametrize("kind", ["glb", "stl"])
+def test_resizing_a_glb_or_stl_into_its_format_needs_no_trimesh(tmp_path, kind):
     """What keeps the command near the file-copy floor: trimesh (and scipy) take 0.5-0.8 s to import."""
     import subprocess
     import sys
 
     path = _textured_glb(tmp_path)
+    if kind == "stl":
+        path = tmp_path / "couch.stl"
+        io.write_mesh(shapes.rounded_box(100, 50, 30, 5), path)
     code = ("import sys; from SARWorkbench.cli import main; "
-            f"code = main(['resize', {str(path)!r}, '-o', {str(tmp_path / 'w.glb')!r}, '--width', '3']); "
+            f"code = main(['resize', {str(path)!r}, '-o', {str(tmp_path / ('w.' + kind))!r}, "
+            f"'--width', {'3' if kind == 'glb' else '150'!r}]); "
             "print(code, 'trimesh' in sys.modules, 'scipy' in sys.modules, 'PIL' in sys.modules)")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert run.stdout.split()[-4:] == ["0", "False", "False", "False"], run.stdout + run.stderr
+
+
+def test_an_stl_asset_makes_its_scene_when_another_format_needs_it(tmp_path):
+    """Written as GLB (metres, Y up) from an STL in cm, shipped to a worker process (pickled)."""
+    import pickle
+
+    path = tmp_path / "box.stl"
+    io.write_mesh(shapes.rounded_box(100, 50, 30, 5), path)
+    asset = pickle.loads(pickle.dumps(io.load(path)))
+    an = analyze(asset.mesh)
+    out = resize(asset.mesh, an, (150, None, None))
+    io.save(asset, out, tmp_path / "wide.glb", unit="cm")
+    back = io.load(tmp_path / "wide.glb")
+    np.testing.assert_allclose(back.mesh.extents, (1.5, 0.3, 0.5), atol=1e-6)  # 150 x 50 x 30 cm, Y up
+    assert [p.name for p in back.parts] == ["box.stl"]
 
 
 def test_reading_and_writing_a_large_stl_stays_small_in_memory(tmp_path):

@@ -223,7 +223,34 @@ def _load_binary_stl(path, count):
     except ResizeError as error:
         raise FileError(f"{path.name}: {error}") from None
     part = Part(path.name, path.name, slice(0, mesh.num_vertices), slice(0, mesh.num_faces), np.eye(4), False)
-    return Asset(path, mesh, None, [part], None, [], "stl")
+    return Asset(path, mesh, LazyScene(path.name, mesh), [part], None, [], "stl")
+
+
+class LazyScene:
+    """The trimesh scene of a one-part mesh, made when first used (writing another format, a
+    picture, parts): a command that only reads and writes STL never imports trimesh.
+
+    Behaves as the ``trimesh.Scene`` it stands for; pickles as its name and mesh.
+    """
+
+    def __init__(self, name, mesh):
+        self._name, self._mesh, self._scene = name, mesh, None
+
+    def __getattr__(self, attribute):
+        if attribute.startswith("__") or attribute in ("_name", "_mesh", "_scene"):
+            raise AttributeError(attribute)
+        if self._scene is None:
+            import trimesh
+
+            geometry = trimesh.Trimesh(self._mesh.vertices, self._mesh.faces, process=False)
+            self._scene = trimesh.Scene({self._name: geometry})
+        return getattr(self._scene, attribute)
+
+    def __getstate__(self):
+        return {"_name": self._name, "_mesh": self._mesh, "_scene": None}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
 
 
 def _load_trimesh(path, kind):
@@ -408,10 +435,7 @@ def scene_with(asset, mesh, bake=False, convert=None):
 
     convert = np.eye(4) if convert is None else np.asarray(convert, dtype=np.float64)
     if asset.scene is None:
-        geometry = trimesh.Trimesh(units.apply(convert, mesh.vertices), mesh.faces, process=False)
-        if len(asset.parts) == 1:  # a binary STL's one part keeps its name
-            return trimesh.Scene({asset.parts[0].geometry: geometry})
-        return trimesh.Scene(geometry)
+        return trimesh.Scene(trimesh.Trimesh(units.apply(convert, mesh.vertices), mesh.faces, process=False))
     scene = trimesh.Scene(base_frame=asset.scene.graph.base_frame)
     scene.metadata.update(asset.scene.metadata)
     inverse_convert = np.linalg.inv(convert)
