@@ -4,11 +4,7 @@ import argparse
 import math
 from pathlib import Path
 
-import numpy as np
-
-from .. import io
-from ..core import AXES, analyze, distortion_report, resize
-from ..io import representable, units
+from ..io.names import READ_FORMATS, WRITE_FORMATS
 from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up,
                      print_warnings, progress, size_names, size_words)
 
@@ -19,7 +15,7 @@ def register(commands):
         description="Find the protected ranges (features that keep their shape) and the slabs "
         "(straight runs that stretch) of a model along width, depth and height.",
         epilog="example: sar analyze sofa.obj --up y --json > sofa-analysis.json")
-    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(READ_FORMATS)})")
     p.add_argument("--json", action="store_true", help="print JSON for scripts instead of a table")
     add_up(p)
     add_unit(p)
@@ -37,9 +33,9 @@ def register(commands):
         "unit and up axis its format states (3MF and STEP: mm, Z up; glTF: m, Y up). A size at "
         "or below an axis' minimum (see sar analyze) is refused with exit code 3.",
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(io.READ_FORMATS)})")
+    p.add_argument("input", metavar="IN", help=f"model file ({', '.join(READ_FORMATS)})")
     p.add_argument("-o", "--output", metavar="OUT", required=True,
-                   help=f"where to write; format from the extension ({', '.join(io.WRITE_FORMATS)}, "
+                   help=f"where to write; format from the extension ({', '.join(WRITE_FORMATS)}, "
                    "or step for a STEP input)")
     for name in ("width", "depth", "height"):
         p.add_argument(f"--{name}", type=_size, metavar=name[0].upper(),
@@ -78,16 +74,23 @@ def _size(text):
     return value
 
 
-def _load_and_analyze(args, status):
+def _load_and_analyze(args, status, output_kind=None):
+    from .. import io
+    from ..core import analyze
+
     status(f"reading {Path(args.input).name}")
-    asset = io.load(args.input)
+    asset = io.load(args.input, output_kind=output_kind)
     status(f"analysing {asset.mesh.num_faces:,} triangles")
-    # the file's objects and nodes are parts too: two of them whose corners meet stay two
-    return asset, analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
+    # the file's objects and nodes are parts too: two of them whose corners meet stay two (one
+    # part needs no groups: 8 bytes a vertex saved, and the weld's work)
+    groups = asset.part_masks() if asset.num_parts > 1 else None
+    return asset, analyze(asset.mesh, groups=groups, **analysis_options(args))
 
 
 def run_analyze(args):
     from ..cli import print_json
+    from ..core import AXES
+    from ..io import units
 
     with progress("reading") as status:
         asset, an = _load_and_analyze(args, status)
@@ -154,6 +157,8 @@ STRIP_LEVELS = " .:-=+*#"
 
 def density_strip(axis, width=48, direction="grow"):
     """A line of characters along the axis: how much of a change each stretch of it takes."""
+    import numpy as np
+
     edges = np.linspace(axis.lo, axis.hi, width + 1)
     share = np.diff(axis.share_coordinate(edges, direction))
     if not share.max() > 0:
@@ -163,7 +168,13 @@ def density_strip(axis, width=48, direction="grow"):
 
 
 def run_resize(args):
+    import numpy as np
+
+    from .. import io
     from ..cli import UsageError, print_json
+    from ..core import resize
+    from ..core.metrics import resize_normal_change
+    from ..io import representable, units
 
     up = file_up(args, args.input)
     axis_of = AXIS_OF[up]
@@ -180,7 +191,7 @@ def run_resize(args):
     if out_kind in ("step", "stp"):
         return _resize_step(args, typed, up)
     with progress("reading") as status:
-        asset, an = _load_and_analyze(args, status)
+        asset, an = _load_and_analyze(args, status, output_kind=out_kind)
         file_unit, size_unit, note = units.resolve_unit(asset.unit, args.unit)
         factor = units.scale_factor(size_unit, file_unit)
         size = [None if v is None else v * factor for v in typed]
@@ -192,7 +203,8 @@ def run_resize(args):
             names=[f"the {name}" for name in size_names(up)], unit=size_unit, per_file_unit=1.0 / factor)
         status(f"writing {Path(args.output).name}")
         written = io.save(asset, out, args.output, unit=file_unit, up=up)
-        report = distortion_report(asset.mesh, out)
+        # the figures it prints, from the analysis and the triangles that turn (not the full report)
+        report = resize_normal_change(asset.mesh, out, an)
     names = size_names(up)
     unit = file_unit
     notes = list(asset.warnings)
@@ -231,6 +243,8 @@ def run_resize(args):
 
 def _resize_step(args, typed, up):
     from ..cli import UsageError, print_json
+    from ..core import AXES
+    from ..io import units
 
     factor = units.scale_factor(args.unit or "mm", "mm")
     size = [None if v is None else v * factor for v in typed]
@@ -253,7 +267,9 @@ def _resize_step(args, typed, up):
 
 
 def run_check(args):
+    from .. import io
     from ..cli import print_json
+    from ..io import units
     from ..watertight import check_mesh
 
     with progress("reading") as status:

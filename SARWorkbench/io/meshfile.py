@@ -18,16 +18,12 @@ from pathlib import Path
 import numpy as np
 
 from ..core import Mesh, ResizeError
-from . import objfile, referenced, threemf, topology, units
+from . import objfile, referenced, stlfile, threemf, topology, units
 from .atomic import atomic_write, atomic_write_all  # noqa: F401  (part of this module's API)
 
 log = logging.getLogger(__name__)
 
-#: Extensions read through trimesh (STEP goes through :mod:`.step`).
-MESH_FORMATS = ("obj", "glb", "gltf", "stl", "ply", "off", "3mf")
-STEP_FORMATS = ("step", "stp")
-READ_FORMATS = MESH_FORMATS + STEP_FORMATS
-WRITE_FORMATS = ("obj", "glb", "stl", "ply", "off", "3mf")
+from .names import MESH_FORMATS, READ_FORMATS, STEP_FORMATS, WRITE_FORMATS  # noqa: F401
 
 
 class FileError(ResizeError):
@@ -89,6 +85,8 @@ class Asset:
     warnings: list = field(default_factory=list)
     kind: str = None
     sources: set = field(default_factory=set)
+    #: A plain GLB read for a GLB output (:mod:`.glbfile`): written back in place, no scene.
+    plain_glb: object = None
 
     def __post_init__(self):
         if not self.sources and self.path is not None:
@@ -100,7 +98,7 @@ class Asset:
 
     def part_masks(self):
         """(n,) int: part index of each vertex of :attr:`mesh`."""
-        index = np.empty(self.mesh.num_vertices, np.int64)
+        index = np.zeros(self.mesh.num_vertices, np.int64)  # no parts (a STEP's mesh): one group
         for k, part in enumerate(self.parts):
             index[part.vertices] = k
         return index
@@ -144,12 +142,15 @@ def sniff_format(path):
     return None
 
 
-def load(path):
+def load(path, output_kind=None):
     """Read a mesh, scene or STEP file.
 
     Parameters
     ----------
     path : str or Path
+    output_kind : str, optional
+        The format the asset will be written in, when that is all it is for: a plain GLB read
+        for a GLB output skips trimesh (:mod:`.glbfile`); its asset then writes GLB and STL only.
 
     Returns
     -------
@@ -173,7 +174,83 @@ def load(path):
     if kind in STEP_FORMATS:
         from .step import load_step
         return load_step(path)
+    if kind == "stl":
+        count = stlfile.binary_triangle_count(path, path.stat().st_size)
+        if count is not None:
+            return _load_binary_stl(path, count)
+    if kind == "glb" and output_kind == "glb":
+        asset = _load_plain_glb(path)
+        if asset is not None:
+            return asset
     return _load_trimesh(path, kind)
+
+
+def _load_plain_glb(path):
+    """A plain GLB's asset (see :mod:`.glbfile`), or None for one that needs trimesh."""
+    from . import glbfile
+
+    try:
+        found = glbfile.read_plain_glb(path.read_bytes())
+    except FileError:
+        return None  # a broken container: the general reader words it as it always has
+    if found is None:
+        return None
+    vertices, faces, uvs, model = found
+    try:
+        mesh = Mesh(vertices, faces, uvs)
+    except ResizeError as error:
+        raise FileError(f"{path.name}: {error}") from None
+    parts, v_count, f_count = [], 0, 0
+    for k, part in enumerate(model.parts):
+        parts.append(Part(part["node"], f"mesh_{k}", slice(v_count, v_count + part["count"]),
+                          slice(f_count, f_count + part["faces"]), part["transform"], part["uv"] is not None))
+        v_count += part["count"]
+        f_count += part["faces"]
+    return Asset(path, mesh, None, parts, "meters", [], "glb", plain_glb=model)
+
+
+def _load_binary_stl(path, count):
+    """A binary STL read with numpy (see :mod:`.stlfile`): one part named after the file, as
+    trimesh names it; no scene (an STL has no materials or nodes to write back)."""
+    if count == 0:
+        raise FileError(f"{path.name} holds no triangles")
+    try:
+        vertices, faces = stlfile.read_binary_stl(path, count)
+    except OSError as error:
+        raise FileError(f"cannot read {path.name}: {error.strerror or error}") from None
+    try:
+        mesh = Mesh(vertices, faces)
+    except ResizeError as error:
+        raise FileError(f"{path.name}: {error}") from None
+    part = Part(path.name, path.name, slice(0, mesh.num_vertices), slice(0, mesh.num_faces), np.eye(4), False)
+    return Asset(path, mesh, LazyScene(path.name, mesh), [part], None, [], "stl")
+
+
+class LazyScene:
+    """The trimesh scene of a one-part mesh, made when first used (writing another format, a
+    picture, parts): a command that only reads and writes STL never imports trimesh.
+
+    Behaves as the ``trimesh.Scene`` it stands for; pickles as its name and mesh.
+    """
+
+    def __init__(self, name, mesh):
+        self._name, self._mesh, self._scene = name, mesh, None
+
+    def __getattr__(self, attribute):
+        if attribute.startswith("__") or attribute in ("_name", "_mesh", "_scene"):
+            raise AttributeError(attribute)
+        if self._scene is None:
+            import trimesh
+
+            geometry = trimesh.Trimesh(self._mesh.vertices, self._mesh.faces, process=False)
+            self._scene = trimesh.Scene({self._name: geometry})
+        return getattr(self._scene, attribute)
+
+    def __getstate__(self):
+        return {"_name": self._name, "_mesh": self._mesh, "_scene": None}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
 
 
 def _load_trimesh(path, kind):
@@ -238,14 +315,34 @@ def _load_trimesh(path, kind):
 
 #: An OBJ face (or line) corner whose vertex, texture or normal index is 0: OBJ counts from 1
 #: (negative counts back from the end), so 0 names no vertex. trimesh would read it as -1, the
-#: last vertex, and the model would silently change.
-_ZERO_INDEX = re.compile(rb"^[ \t]*[fl][ \t]+(?:[^\n]*?[ \t/])?[+-]?0+(?=[ \t/\r]|$)", re.M)
+#: last vertex, and the model would silently change. Found by one C-speed search for a run of
+#: zeros as a whole token (separators and signs turned into spaces first), whose line is then
+#: looked at: a regular expression over every face line took 0.6 s on a million triangles.
+_AS_SPACE = bytes.maketrans(b"\t/\r+-", b"     ")
+_ZERO_TOKEN = re.compile(rb" 0+(?=[ \n]|\Z)")
+
+
+def _zero_index_offset(data):
+    """Offset of the first face or line corner whose index is 0 in OBJ bytes, or None."""
+    text = data.translate(_AS_SPACE)
+    position = 0
+    while True:
+        match = _ZERO_TOKEN.search(text, position)
+        if match is None:
+            return None
+        start = text.rfind(b"\n", 0, match.start()) + 1
+        head = text[start: match.start() + 1].lstrip(b" ")
+        if head[:1] in (b"f", b"l") and head[1:2] == b" ":
+            return match.start() + 1
+        position = text.find(b"\n", match.end())  # a vertex line: on to the next line
+        if position < 0:
+            return None
 
 
 def _refuse_zero_indices(data, path):
-    match = _ZERO_INDEX.search(data)
-    if match is not None:
-        line = data.count(b"\n", 0, match.start()) + 1
+    offset = _zero_index_offset(data)
+    if offset is not None:
+        line = data.count(b"\n", 0, offset) + 1
         raise FileError(f"cannot read {path.name} as OBJ: line {line} uses index 0 "
                         "(OBJ indices start at 1)")
 
@@ -304,9 +401,25 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
     unit = unit or units.resolve_unit(asset.unit)[0]
     up = units.up_of(asset.kind, up)
     matrix, out_unit, out_up = units.output_frame(kind, unit, up)
-    scene = scene_with(asset, mesh, convert=matrix)
-    _write_scene(scene, path, kind, out_unit, protect=None if overwrite_input else asset.sources)
+    protect = None if overwrite_input else asset.sources
+    if kind == "stl":  # triangles only: no scene needed
+        _write_stl(units.apply(matrix, mesh.vertices), mesh.faces, path, protect)
+    elif asset.plain_glb is not None:
+        from .glbfile import plain_glb_bytes
+
+        if kind != "glb" or not np.array_equal(matrix, np.eye(4)):
+            raise ValueError("an asset read for a GLB output writes GLB (or STL) only")
+        data = plain_glb_bytes(asset.plain_glb, mesh.vertices, mesh.uvs, _generator())
+        atomic_write_all({path: data}, protect)
+    else:
+        _write_scene(scene_with(asset, mesh, convert=matrix), path, kind, out_unit, protect=protect)
     return {"unit": out_unit, "up": out_up, "matrix": matrix}
+
+
+def _write_stl(vertices, faces, path, protect=None):
+    """A binary STL, written atomically a chunk of triangles at a time."""
+    writer = stlfile.binary_stl_writer(vertices, faces, header=f"binary STL written by {_generator()}")
+    atomic_write_all({path: writer}, protect)
 
 
 def scene_with(asset, mesh, bake=False, convert=None):
@@ -416,12 +529,15 @@ def write_mesh(mesh, path, unit="mm", up="z", name=None, color=None):
     dict
         As :func:`save`.
     """
-    import trimesh
-
     path = Path(path)
     kind = file_format(path, WRITE_FORMATS, "write")
     check_output(path)
     matrix, out_unit, out_up = units.output_frame(kind, unit, up)
+    if kind == "stl":  # an STL holds neither names nor colours
+        _write_stl(units.apply(matrix, mesh.vertices), mesh.faces, path)
+        return {"unit": out_unit, "up": out_up, "matrix": matrix}
+    import trimesh
+
     geometry = trimesh.Trimesh(units.apply(matrix, mesh.vertices), mesh.faces, process=False)
     if color is not None:
         geometry.visual.face_colors = np.asarray(color, dtype=np.uint8)
