@@ -39,6 +39,17 @@ MESH_OUTPUTS = ("stl", "glb", "obj", "3mf", "ply")
 OUTPUTS = MESH_OUTPUTS + ("step",)
 DEFAULT_FORMATS = ("stl", "glb")
 
+#: How a family catalogue checks variants against the family rebuilt at their size: "sample"
+#: (the default) checks :data:`TRUTH_SAMPLE_SIZE` variants of each run, "all" every variant,
+#: "none" none. The check rebuilds the family, as costly as the catalogue replaces, so a run
+#: checks a few and every variant keeps its own watertight check.
+TRUTH_MODES = ("sample", "all", "none")
+
+#: Variants a sampled run checks: the one farthest from its base size for each base, then the
+#: next farthest, this many in all (more when there are more bases). Two probe the grown and the
+#: shrunk ends of a table of sizes without costing more than a few variants' worth of rebuilding.
+TRUTH_SAMPLE_SIZE = 2
+
 RECORD_NAME = "variant.json"
 MANIFEST_NAME = "manifest.json"
 INDEX_NAME = "index.html"
@@ -170,6 +181,8 @@ class Variant:
         Which base model it resizes.
     digest : str
         Hash of everything that makes its outputs.
+    truth : bool
+        Measured against the family rebuilt at its size (see :data:`TRUTH_MODES`).
     """
 
     name: str
@@ -179,6 +192,7 @@ class Variant:
     values: dict = None
     base_key: str = ""
     digest: str = ""
+    truth: bool = False
 
 
 @dataclass
@@ -190,7 +204,7 @@ class Plan:
     formats: tuple
     up: str
     unit: str
-    truth: bool
+    truth: str              # one of TRUTH_MODES
     analysis_options: dict
     variants: list
     forms: dict = field(default_factory=dict)   # base key -> family form parameters
@@ -201,7 +215,7 @@ class Plan:
     ignored: dict = field(default_factory=dict)  # parameter name -> sets that gave it, unused
 
 
-def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, analysis_options=None,
+def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample", analysis_options=None,
                    unit=None, parts=False, strict=False):
     """Check a catalogue's input completely, before anything is built or written.
 
@@ -215,8 +229,9 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
     up : "z", "y" or None
         The file's up axis (decides which of y and z is depth and which is height; None: what
         the file's format fixes, else z); families are z-up.
-    truth : bool
-        Measure each family variant against the family rebuilt at its size.
+    truth : "sample", "all", "none" or bool
+        Which family variants are measured against the family rebuilt at their size
+        (:data:`TRUTH_MODES`; True is "all", False "none"). A model file has no truth.
     analysis_options : dict, optional
         ``epsilon``, ``short_run``, ``frame`` for the engine's analysis.
     unit : str, optional
@@ -242,6 +257,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
     from .families import FAMILIES
 
     formats = parse_formats(formats)
+    truth = truth_mode(truth)
     options = {"epsilon": 0.02, "short_run": 0.2, "frame": None, **(analysis_options or {})}
     if not sets:
         raise CatalogueError("no parameter sets to make")
@@ -261,7 +277,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
             raise CatalogueError("families are built in mm; --unit is for model files that state none")
         if "step" in formats:
             _need_step_resize()
-        plan = Plan("family", source, formats, "z", "mm", bool(truth), options, [])
+        plan = Plan("family", source, formats, "z", "mm", truth, options, [])
         plan.source_digest = _digest({"family": source})
         for name, given in sets.items():
             values = family.resolve(given, strict)
@@ -294,7 +310,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
         from SARWorkbench.io.units import up_of
 
         up = up_of(kind, up)
-        plan = Plan("file", str(path), formats, up, "", False, options, [])
+        plan = Plan("file", str(path), formats, up, "", "none", options, [])
         plan.given_unit = unit
         plan.source_digest = _digest({"file": _file_digest(path), "up": up, "unit": unit})
         for name, given in sets.items():
@@ -314,6 +330,8 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
                 size[AXIS_OF[up][key]] = number
             plan.variants.append(Variant(name, "", parameters, tuple(size), None, "file"))
     plan.parts = bool(parts)
+    if plan.kind == "family":
+        _choose_truth(plan, family)
     used = set()
     for variant in plan.variants:
         slug, k = slugify(variant.name), 2
@@ -324,9 +342,52 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
         variant.digest = _digest({
             "version": CATALOGUE_VERSION, "source": plan.source_digest, "base": variant.base_key,
             "parameters": variant.parameters, "size": variant.size, "formats": sorted(formats),
-            "truth": plan.truth, "analysis": {k: options[k] for k in sorted(options)},
+            "truth": variant.truth, "analysis": {k: options[k] for k in sorted(options)},
             **({"parts": True} if plan.parts else {})})
     return plan
+
+
+def truth_mode(truth):
+    """One of :data:`TRUTH_MODES` from a mode's name or a bool (True "all", False "none")."""
+    if truth is True or truth is False or truth is None:
+        return "all" if truth else "none"
+    mode = str(truth).strip().lower()
+    if mode not in TRUTH_MODES:
+        raise CatalogueError(f"truth must be one of {', '.join(TRUTH_MODES)}, got {truth!r}")
+    return mode
+
+
+def _choose_truth(plan, family):
+    """Mark the variants a run measures against the rebuilt family.
+
+    A sampled run takes, for each base, the variant farthest from the base's size (the sum over
+    the axes of ``|log(size / base size)|``: the most grown or shrunk), then the next farthest of
+    any base, :data:`TRUTH_SAMPLE_SIZE` in all; ties go to the earlier set. The choice depends on
+    the sets alone, so a rerun checks the same variants.
+    """
+    for variant in plan.variants:
+        variant.truth = plan.truth == "all"
+    if plan.truth != "sample":
+        return
+    base_sizes = {key: [float(family.resolve(form)[n]) for n in SIZE_NAMES] for key, form in plan.forms.items()}
+
+    def distance(variant):
+        base = base_sizes[variant.base_key]
+        return sum(abs(math.log(s / b)) for s, b in zip(variant.size, base))
+
+    ranked = sorted(range(len(plan.variants)), key=lambda k: (-distance(plan.variants[k]), k))
+    chosen, bases_seen = [], set()
+    for k in ranked:  # the farthest of each base first
+        if plan.variants[k].base_key not in bases_seen:
+            bases_seen.add(plan.variants[k].base_key)
+            chosen.append(k)
+    for k in ranked:
+        if len(chosen) >= TRUTH_SAMPLE_SIZE:
+            break
+        if k not in chosen:
+            chosen.append(k)
+    for k in chosen:
+        plan.variants[k].truth = True
 
 
 def _need_step_resize():
@@ -475,8 +536,11 @@ def _common_bounds(plan, bases):
 
 # ----------------------------------------------------------------------------- one variant
 
-def make_variant(base, variant, formats, truth=True, thumbnail=True):
+def make_variant(base, variant, formats, truth=None, thumbnail=True):
     """Resize the base to one variant's size and produce its files and checks.
+
+    ``truth`` (bool) measures it against the family rebuilt at its size; None takes what the
+    plan chose for it (``variant.truth``).
 
     Never raises for the variant's own problems: they come back as a failed record, so one
     bad row does not stop a catalogue.
@@ -491,6 +555,7 @@ def make_variant(base, variant, formats, truth=True, thumbnail=True):
     from SARWorkbench.core import ResizeError
 
     start = time.perf_counter()
+    truth = variant.truth if truth is None else bool(truth)
     record = _record(variant)
     try:
         files = _make(base, variant, formats, truth, thumbnail, record)
@@ -551,7 +616,8 @@ def _size_name(axis, up):
 def _record(variant):
     return {"name": variant.name, "parameters": dict(variant.parameters), "files": {}, "size": None,
             "watertight": None, "deviation_mm": None, "status": "pending", "error": None,
-            "thumbnail": None, "parameter_hash": variant.digest}
+            "thumbnail": None, "parameter_hash": variant.digest,
+            "truth_checked": bool(variant.truth)}
 
 
 def _make(base, variant, formats, truth, thumbnail, record):
@@ -634,7 +700,7 @@ def _make(base, variant, formats, truth, thumbnail, record):
 # ----------------------------------------------------------------------------- running
 
 def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up=None,
-                  truth=True, force=False, analysis_options=None, progress=None, thumbnails=True,
+                  truth="sample", force=False, analysis_options=None, progress=None, thumbnails=True,
                   keep_others=False, unit=None, parts=False, strict=False):
     """Make every variant of a catalogue into out_dir, with manifest.json and index.html.
 
@@ -758,11 +824,21 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         "num_skipped": len(plan.variants) - num_made,
         "num_made": num_made,
         "ignored_parameters": sorted(plan.ignored),
+        "truth": _truth_summary(plan),
         "variants": variants,
     }
     atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest), protect=protected)
     atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"), protect=protected)
     return manifest
+
+
+def _truth_summary(plan):
+    """What the manifest says of the truth check: the mode, the rule and the sets it chose."""
+    rules = {"sample": f"the set farthest from its base size for each base, then the next farthest, "
+                       f"{TRUTH_SAMPLE_SIZE} in all (sum over the axes of |log(size / base size)|)",
+             "all": "every set", "none": "none" if plan.kind == "family" else "none (a model file has no truth)"}
+    return {"mode": plan.truth, "rule": rules[plan.truth],
+            "checked": [v.name for v in plan.variants if v.truth]}
 
 
 def available_cores():
@@ -852,7 +928,7 @@ def _up_to_date(out_dir, variant):
 
 def _run_here(todo, bases, plan, finish, thumbnails=True, **_):
     for variant in todo:
-        record, files = make_variant(bases[variant.base_key], variant, plan.formats, plan.truth, thumbnails)
+        record, files = make_variant(bases[variant.base_key], variant, plan.formats, None, thumbnails)
         finish(variant, record, files)
 
 
@@ -922,7 +998,7 @@ def _run_pool(todo, bases, plan, finish, jobs=2, thumbnails=True, **_):
     pool = ProcessPoolExecutor(max_workers=min(jobs, len(todo)) or 1, mp_context=context,
                                initializer=_init_worker, initargs=(bases, os.getpid()))
     try:
-        futures = {pool.submit(_run_in_worker, v, plan.formats, plan.truth, thumbnails): v for v in todo}
+        futures = {pool.submit(_run_in_worker, v, plan.formats, None, thumbnails): v for v in todo}
         for future in as_completed(futures):
             variant = futures[future]
             try:
@@ -1044,7 +1120,7 @@ def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
         futures = {}
         for variant in todo:
             future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
-                                   plan.truth, thumbnails, pure=False, retries=DASK_RETRIES,
+                                   None, thumbnails, pure=False, retries=DASK_RETRIES,
                                    key=f"sar-variant-{variant.digest[:24]}")
             futures[future] = variant
         made = 0

@@ -77,9 +77,12 @@ def register(commands):
     p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (default 1)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on a Dask distributed scheduler (e.g. tcp://10.0.0.5:8786) instead")
-    p.add_argument("--no-truth", dest="truth", action="store_false",
-                   help="for a family, skip measuring each variant against the family rebuilt at "
-                   "its size (faster)")
+    p.add_argument("--truth", choices=("sample", "all", "none"), default="sample",
+                   help="for a family, which variants are measured against the family rebuilt at "
+                   "their size: sample (default: the 2 farthest from the base size, at least one "
+                   "per base; the manifest names them), all, or none")
+    p.add_argument("--no-truth", dest="truth", action="store_const", const="none",
+                   help="the same as --truth none")
     p.add_argument("--force", action="store_true", help="remake variants even when up to date")
     p.add_argument("--parts", action="store_true",
                    help="also write each variant's parts (STL, or 3MF when 3mf is a format) and its "
@@ -236,7 +239,8 @@ def run_catalogue(args):
         ok = sum(v["status"] == "ok" for v in run)
         extra = f", {manifest['num_skipped']} up to date" if manifest["num_skipped"] else ""
         deviations = [v["deviation_mm"] for v in run if v.get("deviation_mm") is not None]
-        worst = f"; largest deviation from the rebuilt truth {max(deviations):.4f} mm" if deviations else ""
+        worst = (f"; largest deviation from the rebuilt truth {max(deviations):.4f} mm "
+                 f"({len(deviations)} checked)" if deviations else "")
         print(f"{ok} of {len(run)} variant(s) in {args.output}{extra}{worst}")
         print(f"open {Path(args.output) / 'index.html'} to see them")
     failed = [v for v in manifest["variants"] if v["status"] != "ok" and v["name"] in sets]

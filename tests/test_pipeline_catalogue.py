@@ -135,10 +135,14 @@ def test_manifest_has_the_shape_the_issue_shows(stool_catalogue):
         assert v["status"] == "ok" and v["error"] is None
         assert v["size"] == pytest.approx(expected[name], abs=1e-6)
         assert v["watertight"] is True
-        assert 0 <= v["deviation_mm"] <= tol.TRUTH_TOLERANCE_MM
+        if name == "base":  # the sampled truth check takes the two sets farthest from the base
+            assert v["deviation_mm"] is None and v["truth_checked"] is False
+        else:
+            assert 0 <= v["deviation_mm"] <= tol.TRUTH_TOLERANCE_MM and v["truth_checked"] is True
         assert set(v["files"]) == {"stl", "glb"}
         for path in v["files"].values():
             assert (out / path).is_file() and not Path(path).is_absolute()
+    assert manifest["truth"]["mode"] == "sample" and manifest["truth"]["checked"] == ["small", "bar stool"]
     assert by_name["small"]["parameters"] == {"width": 320.0, "depth": 330.0}
     assert by_name["bar stool"]["files"]["stl"] == "bar-stool/bar-stool.stl"
 
@@ -307,6 +311,28 @@ def test_a_step_file_catalogue(tmp_path):
     assert v["size"][0] == pytest.approx(1800)
     assert load(tmp_path / "out" / v["files"]["step"]).mesh.num_faces > 0
     assert v["watertight"] is True
+
+
+def test_the_truth_check_samples_the_sets_farthest_from_their_base():
+    # the stool's base is 400 x 400 x 450; "c" has another form, so another base
+    sets = {"near": {"width": 410}, "far": {"width": 600, "height": 700}, "shrunk": {"depth": 300},
+            "c": {"width": 420, "leg_size": 30}, "same": {}}
+    plan = plan_catalogue("stool", sets)
+    assert plan.truth == "sample"
+    # the farthest of each base first, then the next farthest: "far", "c", then "shrunk"
+    assert [v.name for v in plan.variants if v.truth] == ["far", "c"]
+    assert [v.name for v in plan_catalogue("stool", sets).variants if v.truth] == ["far", "c"]
+    one_base = {k: v for k, v in sets.items() if k != "c"}
+    assert [v.name for v in plan_catalogue("stool", one_base).variants if v.truth] == ["far", "shrunk"]
+    assert all(v.truth for v in plan_catalogue("stool", sets, truth="all").variants)
+    assert not any(v.truth for v in plan_catalogue("stool", sets, truth="none").variants)
+    assert not any(v.truth for v in plan_catalogue("stool", sets, truth=False).variants)
+    # whether a set is checked is part of what made its files: a rerun with --truth all remakes it
+    digests = {v.name: v.digest for v in plan.variants}
+    checked_all = {v.name: v.digest for v in plan_catalogue("stool", sets, truth="all").variants}
+    assert digests["far"] == checked_all["far"] and digests["near"] != checked_all["near"]
+    with pytest.raises(CatalogueError, match="truth must be one of sample, all, none"):
+        plan_catalogue("stool", sets, truth="some")
 
 
 def test_planning_builds_nothing_and_groups_forms():

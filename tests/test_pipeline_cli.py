@@ -133,3 +133,19 @@ def test_catalogue_of_a_family_as_documented(tmp_path, sets_file):
     assert "1 of 1 variant(s)" in run.stdout and "largest deviation from the rebuilt truth" in run.stdout
     manifest = json.loads((tmp_path / "out" / "manifest.json").read_text(encoding="utf-8"))
     assert [v["name"] for v in manifest["variants"]] == ["tall"]
+
+
+def test_catalogue_truth_all_checks_every_set_and_none_checks_none(tmp_path, sets_file):
+    path = sets_file({"compact": {"width": "320"}, "tall": {"height": 700}, "base": {}})
+    run = sar("catalogue", "stool", "-p", path, "-o", tmp_path / "all", "--formats", "stl", "--truth", "all")
+    assert run.returncode == 0, run.stderr
+    assert "(3 checked)" in run.stdout
+    manifest = json.loads((tmp_path / "all" / "manifest.json").read_text(encoding="utf-8"))
+    assert manifest["truth"]["mode"] == "all" and manifest["truth"]["checked"] == ["compact", "tall", "base"]
+    run = sar("catalogue", "stool", "-p", path, "-o", tmp_path / "none", "--formats", "stl", "--no-truth")
+    assert run.returncode == 0, run.stderr
+    assert "deviation" not in run.stdout
+    manifest = json.loads((tmp_path / "none" / "manifest.json").read_text(encoding="utf-8"))
+    assert manifest["truth"]["checked"] == [] and all(v["deviation_mm"] is None for v in manifest["variants"])
+    run = sar("catalogue", "stool", "-p", path, "-o", tmp_path / "bad", "--truth", "some")
+    assert run.returncode == 2 and "Traceback" not in run.stderr
