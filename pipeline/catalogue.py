@@ -582,6 +582,31 @@ def make_variant(base, variant, formats, truth=None, thumbnail=True):
     return record, files
 
 
+#: The STEP bases this process has read and cut, by base key and content (a few: each holds a
+#: solid and its cut pieces).
+_STEP_VARIANTS = {}
+_STEP_VARIANTS_KEPT = 4
+
+
+def _step_variants(base):
+    """The base solid, read, analysed and cut once in this process, for its STEP variants."""
+    from SARWorkbench.brep.stepfile import StepVariants
+
+    key = (base.key, hashlib.sha256(base.step_bytes).hexdigest())
+    made = _STEP_VARIANTS.get(key)
+    if made is None:
+        options = base.analysis.parameters
+        with tempfile.TemporaryDirectory(prefix="sar-base-") as scratch:
+            source = Path(scratch) / "base.step"
+            source.write_bytes(base.step_bytes)
+            made = StepVariants(source, epsilon=options["epsilon"], short_run=options["short_run"],
+                                frame="natural" if base.analysis.frame is not None else None)
+        while len(_STEP_VARIANTS) >= _STEP_VARIANTS_KEPT:
+            _STEP_VARIANTS.pop(next(iter(_STEP_VARIANTS)))
+        _STEP_VARIANTS[key] = made
+    return made
+
+
 def _refuse_unrepresentable(base, mesh, size, formats):
     """A size the variant's mesh files (and manifold3d's check, in 32-bit floats too) cannot hold
     is unreachable: refused before anything is checked, drawn or written."""
@@ -645,22 +670,12 @@ def _make(base, variant, formats, truth, thumbnail, record):
         for fmt in formats:
             target = scratch / f"{variant.slug}.{fmt}"
             if fmt == "step":
-                from SARWorkbench.brep.stepfile import resize_step_file
-
-                source = scratch / "base.step"
-                source.write_bytes(base.step_bytes)
-                options = base.analysis.parameters
-                report = resize_step_file(
-                    source, target, variant.size, anchor="min", epsilon=options["epsilon"],
-                    short_run=options["short_run"],
-                    frame="natural" if base.analysis.frame is not None else None)
-                if isinstance(report, dict):
-                    if not report.get("is_valid", True):
-                        raise RuntimeError(f"the STEP variant is not a valid solid ({report.get('summary')})")
-                    record["step_volume_mm3"] = report.get("volume_after")
-                    report = report.get("summary", "")
-                record["step_report"] = report
-                source.unlink()
+                data, report = _step_variants(base).resize(variant.size, variant.slug, anchor="min")
+                if not report["is_valid"]:
+                    raise RuntimeError(f"the STEP variant is not a valid solid ({report['summary']})")
+                record["step_volume_mm3"] = report["volume_after"]
+                record["step_report"] = report["summary"]
+                target.write_bytes(data)
             elif base.asset is not None and base.asset.scene is not None:
                 from SARWorkbench.io import save
 
@@ -773,12 +788,21 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         if variant.slug in done:
             progress("variant", record=done[variant.slug], skipped=True)
 
-    bases = {}
+    bases, pool = {}, None
+    use_pool = jobs > 1 and not scheduler and len(todo) > 1
     if todo:
-        progress("stage", text="building the base model" if plan.kind == "family" else "reading the base model")
-        needed = {v.base_key for v in todo}
-        plan.forms = {k: f for k, f in plan.forms.items() if k in needed}
-        bases = prepare_bases(plan)
+        if use_pool:  # the workers start while the bases are built
+            pool = _start_pool(min(jobs, len(todo)), plan)
+        try:
+            progress("stage", text="building the base model" if plan.kind == "family" else "reading the base model")
+            needed = {v.base_key for v in todo}
+            plan.forms = {k: f for k, f in plan.forms.items() if k in needed}
+            bases = prepare_bases(plan)
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except BaseException:
+            if pool is not None:
+                _stop_workers(pool)
+            raise
     out_dir.mkdir(parents=True, exist_ok=True)
 
     def finish(variant, record, files):
@@ -800,9 +824,11 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         finish(variant, record, {})
     todo = [v for v in todo if v.base_key in bases]
     progress("stage", text="resizing")
-    run = _run_here if jobs == 1 and not scheduler else _run_pool if not scheduler else _run_dask
+    run = _run_dask if scheduler else _run_pool if pool is not None else _run_here
     if todo:
-        run(todo, bases, plan, finish, jobs=jobs, scheduler=scheduler, thumbnails=thumbnails)
+        run(todo, bases, plan, finish, pool=pool, scheduler=scheduler, thumbnails=thumbnails)
+    elif pool is not None:
+        pool.shutdown(wait=True)
 
     variants = [_public(done[v.slug]) for v in plan.variants]
     previous = _previous_manifest(out_dir)
@@ -932,11 +958,11 @@ def _run_here(todo, bases, plan, finish, thumbnails=True, **_):
         finish(variant, record, files)
 
 
-#: Bases of the catalogue in a worker process, set once by the pool's initializer.
+#: Bases of the catalogue in a worker process, read once from the file the parent wrote.
 _WORKER_BASES = {}
 
 
-def _init_worker(bases, parent_pid=None):
+def _init_worker(parent_pid=None):
     import logging
     import warnings
 
@@ -946,8 +972,38 @@ def _init_worker(bases, parent_pid=None):
     # library warnings printed between the run's lines
     warnings.simplefilter("ignore")
     logging.getLogger().addHandler(logging.NullHandler())
-    _WORKER_BASES.clear()
-    _WORKER_BASES.update(bases)
+
+
+def _warm_up(formats, truth):
+    """Import what the variants will need, while the parent builds the bases (a worker's start)."""
+    import os
+
+    import SARWorkbench.core  # noqa: F401
+    import SARWorkbench.io  # noqa: F401
+    import SARWorkbench.watertight  # noqa: F401
+    from . import thumbnails  # noqa: F401
+
+    with contextlib.suppress(ImportError):
+        import SARWorkbench.render  # noqa: F401
+    if "step" in formats:
+        import SARWorkbench.brep.stepfile  # noqa: F401
+    if truth:
+        from . import build, truth as truth_module  # noqa: F401
+        import cadquery  # noqa: F401
+    return os.getpid()
+
+
+def _worker_bases(path):
+    """The bases the parent pickled to ``path``, read once per worker process."""
+    import pickle
+
+    bases = _WORKER_BASES.get(path)
+    if bases is None:
+        with open(path, "rb") as stream:
+            bases = pickle.load(stream)
+        _WORKER_BASES.clear()
+        _WORKER_BASES[path] = bases
+    return bases
 
 
 #: How often a worker looks whether its parent is still there, where the system cannot tell it.
@@ -983,29 +1039,56 @@ def die_with_parent(parent_pid):
     threading.Thread(target=watch, name="sar-parent-watch", daemon=True).start()
 
 
-def _run_in_worker(variant, formats, truth, thumbnails):
-    return make_variant(_WORKER_BASES[variant.base_key], variant, formats, truth, thumbnails)
+def _run_in_worker(bases_path, variant, formats, truth, thumbnails):
+    return make_variant(_worker_bases(bases_path)[variant.base_key], variant, formats, truth, thumbnails)
 
 
-def _run_pool(todo, bases, plan, finish, jobs=2, thumbnails=True, **_):
+def _start_pool(jobs, plan):
+    """Worker processes, started and importing what they need before the bases exist (so their
+    start-up runs while the parent builds and analyses the bases)."""
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
     import os
+    from concurrent.futures import ProcessPoolExecutor
 
     # spawn: OpenCASCADE, VTK and FreeCAD do not survive a fork of a process that loaded them
     context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(todo)) or 1, mp_context=context,
-                               initializer=_init_worker, initargs=(bases, os.getpid()))
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_init_worker,
+                               initargs=(os.getpid(),))
+    truth = any(v.truth for v in plan.variants)
     try:
-        futures = {pool.submit(_run_in_worker, v, plan.formats, None, thumbnails): v for v in todo}
-        for future in as_completed(futures):
-            variant = futures[future]
-            try:
-                record, files = future.result()
-            except Exception as error:  # the worker died: report the variant, go on
-                record, files = _lost(variant, error), {}
-            finish(variant, record, files)
+        for _ in range(jobs):  # one task each: every worker starts now, not at the first variant
+            pool.submit(_warm_up, plan.formats, truth)
+    except BaseException:
+        _stop_workers(pool)
+        raise
+    return pool
+
+
+def _heaviest_first(todo):
+    """The variants checked against the rebuilt truth cost a rebuild more: started first, they
+    do not leave one worker finishing them while the others wait."""
+    return sorted(todo, key=lambda v: not v.truth)
+
+
+def _run_pool(todo, bases, plan, finish, pool=None, thumbnails=True, **_):
+    import pickle
+    from concurrent.futures import as_completed
+
+    try:
+        with tempfile.TemporaryDirectory(prefix="sar-bases-") as folder:
+            # the bases go to each worker once, as one file it reads (not with every variant)
+            path = str(Path(folder) / "bases.pickle")
+            with open(path, "wb") as stream:
+                pickle.dump(bases, stream, protocol=pickle.HIGHEST_PROTOCOL)
+            futures = {pool.submit(_run_in_worker, path, v, plan.formats, None, thumbnails): v
+                       for v in _heaviest_first(todo)}
+            for future in as_completed(futures):
+                variant = futures[future]
+                try:
+                    record, files = future.result()
+                except Exception as error:  # the worker died: report the variant, go on
+                    record, files = _lost(variant, error), {}
+                finish(variant, record, files)
     except BaseException:  # interrupted or terminated: stop the workers now, not after their work
         _stop_workers(pool)
         raise

@@ -159,7 +159,15 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
     check_exact_sizes(shape_analysis.analysis, size, anchor)
     result = resize_shape(shape, shape_analysis, size, anchor)
     write_step(result, out_path, source=in_path)
-    analysis = shape_analysis.analysis
+    return {"input": str(in_path), "output": str(out_path),
+            **resize_report(shape, result, shape_analysis.analysis, size, anchor)}
+
+
+def resize_report(shape, result, analysis, size, anchor="min", source=None):
+    """What a resize did, measured on the result: the fields of :func:`resize_step_file`'s report
+    after ``input`` and ``output`` (``source``: the source's ``volume`` and ``num_faces``, when
+    known already)."""
+    source = source or {"volume": float(shape.Volume), "num_faces": len(shape.Faces)}
     bounds = exact_bounds(to_frame(result, analysis.frame))
     after = [float(hi - lo) for lo, hi in zip(bounds[0], bounds[1])]
     before = [float(axis.extent) for axis in analysis.axes]
@@ -174,15 +182,52 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
             changes.append(f"{AXES[i]} {axis.extent:.6g} -> {size[i]:.6g} mm "
                            f"({len(axis.active_slabs)} slab(s))")
     num_solids = len(result.Solids)
+    volume_before, volume_after = source["volume"], float(result.Volume)
     summary = (f"{', '.join(changes) or 'same size'}; {num_solids} solid(s), volume "
-               f"{shape.Volume:.6g} -> {result.Volume:.6g} mm^3")
+               f"{volume_before:.6g} -> {volume_after:.6g} mm^3")
     return {
-        "input": str(in_path), "output": str(out_path),
         "anchor": anchor if isinstance(anchor, str) else list(anchor),
         "frame": None if analysis.frame is None else analysis.frame.tolist(),
         "size_before": before, "size_after": after, "axes": axes,
-        "volume_before": float(shape.Volume), "volume_after": float(result.Volume),
+        "volume_before": volume_before, "volume_after": volume_after,
         "is_valid": bool(result.isValid()), "num_solids": num_solids,
-        "num_faces_before": len(shape.Faces), "num_faces": len(result.Faces),
+        "num_faces_before": source["num_faces"], "num_faces": len(result.Faces),
         "summary": summary,
     }
+
+
+class StepVariants:
+    """One STEP solid, read and analysed once, resized exactly to many sizes (a catalogue's STEP
+    variants): the cut pieces are made once (:class:`~.cells.CellResizer`), each size only
+    rebuilds them.
+
+    Parameters
+    ----------
+    path : str or Path
+        The base STEP file.
+    epsilon, short_run, frame, linear_deflection, angular_deflection_deg
+        As in :func:`resize_step_file`.
+    """
+
+    def __init__(self, path, epsilon=0.02, short_run=0.2, frame=None,
+                 linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG):
+        from .cells import CellResizer
+
+        self.shape = read_step(path)
+        self.shape_analysis = analyze_shape(self.shape, epsilon, short_run, linear_deflection=linear_deflection,
+                                            angular_deflection_deg=angular_deflection_deg, frame=frame)
+        self.resizer = CellResizer(self.shape, self.shape_analysis, keep_face_order=False)
+        self._source = {"volume": float(self.shape.Volume), "num_faces": len(self.shape.Faces)}
+
+    def resize(self, size, name, anchor="min"):
+        """One variant: its STEP bytes (the header names ``name``) and its report.
+
+        Raises
+        ------
+        ResizeError
+            A size that cannot be reached exactly.
+        """
+        analysis = self.shape_analysis.analysis
+        check_exact_sizes(analysis, size, anchor)
+        result = self.resizer.resize(size, anchor)
+        return step_bytes(result, name), resize_report(self.shape, result, analysis, size, anchor, self._source)

@@ -51,3 +51,9 @@ MIN_PRISM_MM = 1e-5
 #: times finer than OCC's confusion tolerance (1e-7 mm); much further out OCC's tolerances no
 #: longer hold, and STEP readers treat 1e100 as infinite. 10 km is beyond any furniture.
 MAX_COORDINATE_MM = 1e7
+
+#: How far apart (mm) the bounds of two faces of rebuilt cells may be and still be the one face
+#: two cells share at a cut: both are computed from the same cut plane through the same map, so
+#: they agree to rounding (1e-9 mm); faces that are not twins differ by at least
+#: :data:`MIN_PRISM_MM` somewhere, a run's shortest length.
+TWIN_FACE_MM = 1e-6
