@@ -607,6 +607,17 @@ def _step_variants(base):
     return made
 
 
+def _used_vertices(base):
+    """(k,) int: the base's vertices that triangles use (every variant has the base's triangles)."""
+    import numpy as np
+
+    used = getattr(base, "_used", None)
+    if used is None:
+        used = np.unique(base.mesh.faces)
+        base._used = used
+    return used
+
+
 def _refuse_unrepresentable(base, mesh, size, formats):
     """A size the variant's mesh files (and manifold3d's check, in 32-bit floats too) cannot hold
     is unreachable: refused before anything is checked, drawn or written."""
@@ -653,15 +664,17 @@ def _make(base, variant, formats, truth, thumbnail, record):
 
     mesh = resize(base.mesh, base.analysis, variant.size, anchor="min")
     _refuse_unrepresentable(base, mesh, variant.size, formats)
-    check = check_mesh(mesh)
-    if base.check["is_watertight"] and not check["is_watertight"]:
-        raise RuntimeError(f"the resize broke a watertight base ({check['status']})")
-    record["watertight"] = check["is_watertight"]
-    if not base.check["is_watertight"]:
-        same = check["status"] == base.check["status"] and check["num_parts"] == base.check["num_parts"]
-        record["note"] = (f"the base is not watertight ({base.check['status']}); the variant is "
-                          + ("no worse" if same else f"reported as {check['status']}"))
-    points = base.analysis.frame_vertices(mesh.vertices)[np.unique(mesh.faces)]
+    writes_mesh = any(fmt in MESH_OUTPUTS for fmt in formats) or base.parts
+    if writes_mesh:  # a STEP-only variant is checked as the solid it is (below)
+        check = check_mesh(mesh)
+        if base.check["is_watertight"] and not check["is_watertight"]:
+            raise RuntimeError(f"the resize broke a watertight base ({check['status']})")
+        record["watertight"] = check["is_watertight"]
+        if not base.check["is_watertight"]:
+            same = check["status"] == base.check["status"] and check["num_parts"] == base.check["num_parts"]
+            record["note"] = (f"the base is not watertight ({base.check['status']}); the variant is "
+                              + ("no worse" if same else f"reported as {check['status']}"))
+    points = base.analysis.frame_vertices(mesh.vertices)[_used_vertices(base)]
     record["size"] = [round(float(v), 6) for v in np.ptp(points, axis=0)]
     files = {}
     folder = variant.slug
@@ -675,6 +688,8 @@ def _make(base, variant, formats, truth, thumbnail, record):
                     raise RuntimeError(f"the STEP variant is not a valid solid ({report['summary']})")
                 record["step_volume_mm3"] = report["volume_after"]
                 record["step_report"] = report["summary"]
+                if not writes_mesh:  # OCC's check of the solid written: valid, every shell closed
+                    record["watertight"] = bool(report["is_valid"] and report["is_closed"])
                 target.write_bytes(data)
             elif base.asset is not None and base.asset.scene is not None:
                 from SARWorkbench.io import save
@@ -700,14 +715,18 @@ def _make(base, variant, formats, truth, thumbnail, record):
         from .truth import hausdorff
 
         rebuilt = tessellate(build(base.family, variant.values))
-        record["deviation_mm"] = round(hausdorff(mesh, rebuilt, tol.CATALOGUE_SAMPLES), 6)
+        if writes_mesh:  # the mesh written (a STEP-only catalogue writes none: its solid is measured)
+            record["deviation_mm"] = round(hausdorff(mesh, rebuilt, tol.CATALOGUE_SAMPLES), 6)
         if "step" in formats:
-            from SARWorkbench.io.step import load_step
+            from SARWorkbench.brep.analysis import tessellate as tessellate_solid
+            from SARWorkbench.brep.stepfile import read_step
 
             with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
                 path = Path(scratch) / "variant.step"
                 path.write_bytes(files[record["files"]["step"]])
-                solid = load_step(path, tol.LINEAR_DEFLECTION_MM, tol.ANGULAR_DEFLECTION_RAD).mesh
+                # the file as written, read back with FreeCAD's reader, meshed as the truth is
+                solid = tessellate_solid(read_step(path), tol.LINEAR_DEFLECTION_MM,
+                                         math.degrees(tol.ANGULAR_DEFLECTION_RAD))[0]
             record["step_deviation_mm"] = round(hausdorff(solid, rebuilt, tol.CATALOGUE_SAMPLES), 6)
     return files
 

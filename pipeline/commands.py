@@ -238,7 +238,8 @@ def run_catalogue(args):
         run = [v for v in manifest["variants"] if v["name"] in sets]
         ok = sum(v["status"] == "ok" for v in run)
         extra = f", {manifest['num_skipped']} up to date" if manifest["num_skipped"] else ""
-        deviations = [v["deviation_mm"] for v in run if v.get("deviation_mm") is not None]
+        deviations = [max(d for d in (v.get("deviation_mm"), v.get("step_deviation_mm")) if d is not None)
+                      for v in run if v.get("deviation_mm") is not None or v.get("step_deviation_mm") is not None]
         worst = (f"; largest deviation from the rebuilt truth {max(deviations):.4f} mm "
                  f"({len(deviations)} checked)" if deviations else "")
         print(f"{ok} of {len(run)} variant(s) in {args.output}{extra}{worst}")

@@ -1,25 +1,41 @@
-"""The catalogue's speed: variants per second with 1 and 2 worker processes.
+"""The catalogue's speed, as users run it, against rebuilding every variant with cadquery.
 
-A sofa catalogue of 24 sizes (STL and GLB, manifold3d check, thumbnail each) is made from the
-family's base build, once in this process and once with two worker processes (``--jobs 2``;
-process start-up is included, as a user waits for it too). The baseline is what the catalogue
-replaces: rebuilding each variant with cadquery, tessellating it and writing it. A last row
-makes the first 8 variants with the deviation from the rebuilt truth measured for each (the
-default of ``sar catalogue``, which rebuilds the family for the check).
+A sofa catalogue of :data:`NUM_VARIANTS` sizes (width, depth and height all change) is made from
+the family's base build with the defaults of ``sar catalogue``: a manifold3d check and a
+thumbnail per variant, and the truth check on a sample of the variants (the family rebuilt at
+their size, :data:`pipeline.catalogue.TRUTH_SAMPLE_SIZE` of them). Process start-up, the base's
+build and analysis and the sampled truth check are inside the timing, as a user waits for them.
 
-``run()`` returns the rows ``make bench`` prints (scripts/bench.py); ``python -m
-scripts.bench_catalogue`` prints them alone.
+For each output format (STL + GLB, the default, then OBJ, 3MF, PLY and STEP alone):
+
+- one job (this process) against the baseline the catalogue replaces, rebuilding each variant in
+  this process with cadquery and writing the same format (build, tessellate for a mesh, write);
+  bar: at least 2x its variants per second;
+- two worker processes (``--jobs 2``) against one job; bar: at least 1.7x;
+- a Dask LocalCluster of two worker processes against ``--jobs 2`` (for the default formats and
+  STEP); bar: at most 1.2x its time.
+
+Every figure is the median of :data:`REPEATS` runs with their minimum and maximum, the runs of one
+row interleaved with those of its baseline, all in one process and one run. ``run()`` returns the
+rows ``make bench`` prints (scripts/bench.py); ``python -m scripts.bench_catalogue`` prints them
+as the README's table.
 """
 
 import os
+import statistics
 import tempfile
 import time
 from pathlib import Path
 
 FAMILY = "sofa"
 NUM_VARIANTS = 24
-#: Variants of the row with the truth check (it rebuilds each one, so it is the slow row).
-NUM_TRUTH_VARIANTS = 8
+REPEATS = 3
+#: Output formats measured: one catalogue each.
+FORMAT_SETS = ("stl,glb", "obj", "3mf", "ply", "step")
+#: Formats also run on a Dask cluster (it starts a cluster each time, so not all of them).
+DASK_FORMATS = ("stl,glb", "step")
+
+BARS = {"1 job": 2.0, "2 jobs": 1.7, "dask": 1 / 1.2}
 
 
 def parameter_sets(count=NUM_VARIANTS):
@@ -37,64 +53,131 @@ def parameter_sets(count=NUM_VARIANTS):
     return sets
 
 
-def time_catalogue(sets, jobs, truth):
+def time_catalogue(sets, formats, jobs=1, scheduler=None):
+    """Seconds for one catalogue with the defaults (sampled truth check, thumbnails)."""
     from pipeline.catalogue import run_catalogue
 
     with tempfile.TemporaryDirectory(prefix="sar-bench-") as folder:
         start = time.perf_counter()
-        manifest = run_catalogue(FAMILY, sets, Path(folder) / "out", formats="stl,glb", jobs=jobs, truth=truth)
+        manifest = run_catalogue(FAMILY, sets, Path(folder) / "out", formats=formats, jobs=jobs,
+                                 scheduler=scheduler)
         seconds = time.perf_counter() - start
     failed = manifest["num_failed"]
     if failed:
         raise RuntimeError(f"{failed} variant(s) failed in the benchmark catalogue")
-    return seconds
+    worst = [v[k] for v in manifest["variants"] for k in ("deviation_mm", "step_deviation_mm")
+             if v.get(k) is not None]
+    return seconds, len(manifest["truth"]["checked"]), max(worst) if worst else None
 
 
-def time_rebuilds(sets):
-    """The baseline: build, tessellate and write each variant with cadquery."""
+def time_rebuilds(sets, formats):
+    """The baseline: build each variant with cadquery in this process and write the formats
+    (a mesh format tessellates first, once for all of them)."""
     from pipeline.build import build, export, tessellate
 
+    formats = formats.split(",")
     with tempfile.TemporaryDirectory(prefix="sar-bench-") as folder:
         start = time.perf_counter()
         for name, values in sets.items():
             solid = build(FAMILY, values)
-            mesh = tessellate(solid)
-            export(solid, Path(folder) / f"{name}.stl", mesh=mesh)
-            export(solid, Path(folder) / f"{name}.glb", mesh=mesh)
+            mesh = tessellate(solid) if any(f != "step" for f in formats) else None
+            for fmt in formats:
+                export(solid, Path(folder) / f"{name}.{fmt}", mesh=mesh)
         return time.perf_counter() - start
 
 
-def measure(count=NUM_VARIANTS):
+class Cluster:
+    """A Dask LocalCluster of two worker processes, one thread each, started outside the timing
+    (a cluster is there before a catalogue is sent to it)."""
+
+    def __enter__(self):
+        import distributed
+
+        self.cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                                dashboard_address=None, protocol="tcp", host="127.0.0.1")
+        return self.cluster.scheduler_address
+
+    def __exit__(self, *exc):
+        self.cluster.close()
+        return False
+
+
+def spread(values):
+    return {"median": statistics.median(values), "min": min(values), "max": max(values)}
+
+
+def measure(count=NUM_VARIANTS, repeats=REPEATS, format_sets=FORMAT_SETS, dask_formats=DASK_FORMATS):
+    """Per format: seconds of each repeat for the rebuild, one job, two jobs and (some) Dask."""
     sets = parameter_sets(count)
-    time_rebuilds(dict(list(sets.items())[:1]))  # warm-up: cadquery's imports
-    time_catalogue(dict(list(sets.items())[:1]), 1, False)  # and VTK's
-    return {"variants": len(sets), "rebuild_s": time_rebuilds(sets),
-            "one_job_s": time_catalogue(sets, 1, False), "two_jobs_s": time_catalogue(sets, 2, False),
-            "truth_variants": NUM_TRUTH_VARIANTS,
-            "one_job_truth_s": time_catalogue(dict(list(sets.items())[:NUM_TRUTH_VARIANTS]), 1, True),
-            "cores": os.cpu_count()}
+    first = dict(list(sets.items())[:1])
+    time_rebuilds(first, "stl,step")  # warm-up: cadquery's imports
+    time_catalogue(first, "stl,step")  # and VTK's, manifold3d's, FreeCAD's
+    out = {"variants": count, "repeats": repeats, "cores": os.cpu_count(), "formats": {}}
+    for formats in format_sets:
+        runs = {"rebuild": [], "1 job": [], "2 jobs": [], "dask": []}
+        checked, worst = None, []
+        for _ in range(repeats):  # interleaved: a slow spell of the machine hits every row alike
+            runs["rebuild"].append(time_rebuilds(sets, formats))
+            seconds, checked, deviation = time_catalogue(sets, formats, 1)
+            runs["1 job"].append(seconds)
+            worst.append(deviation)
+            runs["2 jobs"].append(time_catalogue(sets, formats, 2)[0])
+            if formats in dask_formats:
+                with Cluster() as address:
+                    runs["dask"].append(time_catalogue(sets, formats, scheduler=address)[0])
+        out["formats"][formats] = {"seconds": {k: v for k, v in runs.items() if v}, "truth_checked": checked,
+                                   "worst_deviation_mm": max(w for w in worst if w is not None)}
+    return out
+
+
+def rows(result):
+    """Rows for `make bench`: variants per second (median, min-max) and each ratio's spread."""
+    n = result["variants"]
+    out = []
+    baselines = {"1 job": "rebuild", "2 jobs": "1 job", "dask": "2 jobs"}
+    names = {"rebuild": "cadquery rebuild in this process", "1 job": "1 job", "2 jobs": "2 jobs (--jobs 2)"}
+    for formats, figures in result["formats"].items():
+        seconds = figures["seconds"]
+        label = (f"{n} {FAMILY} variants, {formats.upper().replace(',', ' + ')}, check, thumbnail, "
+                 f"truth check on {figures['truth_checked']} (worst {figures['worst_deviation_mm']:.4f} mm)")
+        for row, baseline in baselines.items():
+            if row not in seconds:
+                continue
+            rates = [n / s for s in seconds[row]]
+            base_rates = [n / s for s in seconds[baseline]]
+            ratios = [r / b for r, b in zip(rates, base_rates)]  # each repeat against its own baseline
+            value, base, ratio = spread(rates), spread(base_rates), spread(ratios)
+            out.append({
+                "name": f"catalogue {formats}: {'Dask, 2 worker processes' if row == 'dask' else row}",
+                "value": value["median"], "value_min": value["min"], "value_max": value["max"],
+                "unit": "variants/s", "baseline": names[baseline], "baseline_value": base["median"],
+                "baseline_min": base["min"], "baseline_max": base["max"],
+                "ratio": ratio["median"], "ratio_min": ratio["min"], "ratio_max": ratio["max"],
+                "bar": f">= {BARS[row]:.2f}x", "meets_bar": ratio["median"] >= BARS[row],
+                "repeats": result["repeats"], "mesh": label})
+    return out
 
 
 def run():
-    """Rows for `make bench`: variants per second, against rebuilding each variant."""
-    r = measure()
-    n = r["variants"]
-    rebuild, one, two = (n / r[k] for k in ("rebuild_s", "one_job_s", "two_jobs_s"))
-    truth = r["truth_variants"] / r["one_job_truth_s"]
-    label = f"{n} variants of the {FAMILY} family, STL + GLB + check + thumbnail"
-    return [
-        {"name": "catalogue: variants per second, 1 job", "value": one, "unit": "variants/s",
-         "baseline": "cadquery rebuild per variant", "baseline_value": rebuild, "ratio": one / rebuild,
-         "mesh": label},
-        {"name": "catalogue: variants per second, 2 jobs", "value": two, "unit": "variants/s",
-         "baseline": "1 job", "baseline_value": one, "ratio": two / one, "mesh": label},
-        {"name": "catalogue with the truth check, 1 job", "value": truth, "unit": "variants/s",
-         "baseline": "cadquery rebuild per variant", "baseline_value": rebuild, "ratio": truth / rebuild,
-         "mesh": f"{r['truth_variants']} of the variants, with the deviation from the rebuilt sofa"},
-    ]
+    return rows(measure())
+
+
+def markdown(items):
+    lines = ["| catalogue | variants per second | baseline | ratio | bar |", "|---|---:|---|---:|---:|"]
+    for r in items:
+        lines.append(f"| {r['name'].removeprefix('catalogue ')} | {r['value']:.3g} ({r['value_min']:.3g}-"
+                     f"{r['value_max']:.3g}) | {r['baseline']} {r['baseline_value']:.3g} "
+                     f"({r['baseline_min']:.3g}-{r['baseline_max']:.3g}) | {r['ratio']:.2f}x "
+                     f"({r['ratio_min']:.2f}-{r['ratio_max']:.2f}) | {r['bar']} |")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":
-    for item in run():
-        print(f"{item['name']}: {item['value']:.3g} {item['unit']} ({item['ratio']:.2f}x "
-              f"{item['baseline']}, {item['baseline_value']:.3g}); {item['mesh']}")
+    import json
+    import sys
+
+    items = run()
+    print(markdown(items))
+    print(f"medians of {REPEATS} runs (min-max), {NUM_VARIANTS} variants, {os.cpu_count()} cores")
+    if len(sys.argv) > 1:
+        Path(sys.argv[1]).write_text(json.dumps(items, indent=1))

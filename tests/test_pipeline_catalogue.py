@@ -302,6 +302,21 @@ def test_step_variants_of_a_family_match_the_rebuilt_truth(tmp_path):
 @pytest.mark.slow
 @pytest.mark.freecad
 @needs_freecad
+def test_a_step_only_catalogue_checks_the_solids_it_writes(tmp_path):
+    sets = {"wide": {"width": 560, "height": 500}, "small": {"width": 330, "depth": 340}}
+    manifest = run_catalogue("stool", sets, tmp_path / "out", formats="step", truth="all")
+    for v in manifest["variants"]:
+        assert v["status"] == "ok", v["error"]
+        assert v["watertight"] is True  # OCC's check of the solid written (no mesh is written)
+        assert v["deviation_mm"] is None and v["step_deviation_mm"] <= tol.TRUTH_TOLERANCE_MM
+        assert set(v["files"]) == {"step"}
+        solid = load(tmp_path / "out" / v["files"]["step"]).mesh
+        assert np.ptp(solid.vertices, axis=0) == pytest.approx(v["size"], abs=1e-3)
+
+
+@pytest.mark.slow
+@pytest.mark.freecad
+@needs_freecad
 def test_a_step_file_catalogue(tmp_path):
     step = export(build("bench"), tmp_path / "bench.step")
     manifest = run_catalogue(step, {"long": {"width": 1800}}, tmp_path / "out", formats="step,glb")

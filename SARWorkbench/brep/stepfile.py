@@ -140,8 +140,8 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
         (3 floats, mm: the B-rep's exact extents along those axes); ``axes`` ({"x": {...},
         "y": ..., "z": ...}, each with ``strategy``, ``resized`` (bool), ``num_slabs``,
         ``num_active_slabs``, ``min_extent`` (mm)); ``volume_before``, ``volume_after``
-        (mm^3); ``is_valid`` (OCC's check of the result); ``num_solids``; ``num_faces_before``,
-        ``num_faces``; ``summary`` (one line for a person).
+        (mm^3); ``is_valid`` (OCC's check of the result); ``is_closed`` (every shell closed);
+        ``num_solids``; ``num_faces_before``, ``num_faces``; ``summary`` (one line for a person).
 
     Raises
     ------
@@ -163,10 +163,10 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
             **resize_report(shape, result, shape_analysis.analysis, size, anchor)}
 
 
-def resize_report(shape, result, analysis, size, anchor="min", source=None):
+def resize_report(shape, result, analysis, size, anchor="min", source=None, is_valid=None):
     """What a resize did, measured on the result: the fields of :func:`resize_step_file`'s report
     after ``input`` and ``output`` (``source``: the source's ``volume`` and ``num_faces``, when
-    known already)."""
+    known already; ``is_valid``: OCC's check of the result, when the resize made it already)."""
     source = source or {"volume": float(shape.Volume), "num_faces": len(shape.Faces)}
     bounds = exact_bounds(to_frame(result, analysis.frame))
     after = [float(hi - lo) for lo, hi in zip(bounds[0], bounds[1])]
@@ -190,7 +190,8 @@ def resize_report(shape, result, analysis, size, anchor="min", source=None):
         "frame": None if analysis.frame is None else analysis.frame.tolist(),
         "size_before": before, "size_after": after, "axes": axes,
         "volume_before": volume_before, "volume_after": volume_after,
-        "is_valid": bool(result.isValid()), "num_solids": num_solids,
+        "is_valid": bool(result.isValid()) if is_valid is None else bool(is_valid),
+        "is_closed": all(shell.isClosed() for shell in result.Shells), "num_solids": num_solids,
         "num_faces_before": source["num_faces"], "num_faces": len(result.Faces),
         "summary": summary,
     }
@@ -230,4 +231,6 @@ class StepVariants:
         analysis = self.shape_analysis.analysis
         check_exact_sizes(analysis, size, anchor)
         result = self.resizer.resize(size, anchor)
-        return step_bytes(result, name), resize_report(self.shape, result, analysis, size, anchor, self._source)
+        # the resizer returns only results OCC's check passed (or raises)
+        report = resize_report(self.shape, result, analysis, size, anchor, self._source, is_valid=True)
+        return step_bytes(result, name), report
