@@ -985,8 +985,13 @@ def _init_worker(parent_pid=None):
     import logging
     import warnings
 
+    import os
+
     if parent_pid is not None:
         die_with_parent(parent_pid)
+    # one job per core: Mesa's software rasteriser would start a thread per core in every worker
+    # for each thumbnail, and the workers' threads would take turns on the same cores
+    os.environ.setdefault("LP_NUM_THREADS", "1")
     # a worker shares the run's terminal: what goes wrong comes back in its record, not as
     # library warnings printed between the run's lines
     warnings.simplefilter("ignore")
@@ -1002,8 +1007,12 @@ def _warm_up(formats, truth):
     import SARWorkbench.watertight  # noqa: F401
     from . import thumbnails  # noqa: F401
 
-    with contextlib.suppress(ImportError):
-        import SARWorkbench.render  # noqa: F401
+    with contextlib.suppress(Exception):  # the first picture starts EGL and Mesa: not in a variant
+        from SARWorkbench.core import Mesh
+
+        tetrahedron = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+        thumbnails.thumbnail_png(tetrahedron, size=(16, 16))
+        SARWorkbench.watertight.check_mesh(tetrahedron)
     if "step" in formats:
         import SARWorkbench.brep.stepfile  # noqa: F401
     if truth:
