@@ -1229,7 +1229,7 @@ def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
                            "parts": plan.parts, "step": "step" in plan.formats})[:24]
             shipped[key] = client.submit(_base_on_worker, base, key=f"sar-base-{tag}", pure=False)
         futures = {}
-        for variant in todo:
+        for variant in _heaviest_first(todo):  # Dask runs what was submitted first first
             future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
                                    None, thumbnails, pure=False, retries=DASK_RETRIES,
                                    key=f"sar-variant-{variant.digest[:24]}")

@@ -131,7 +131,8 @@ def measure(count=NUM_VARIANTS, repeats=REPEATS, format_sets=FORMAT_SETS, dask_f
 
 
 def rows(result):
-    """Rows for `make bench`: variants per second (median, min-max) and each ratio's spread."""
+    """Rows for `make bench`: variants per second (median, min-max), the ratio of the medians and
+    the spread of the ratios of each repeat to its own baseline run."""
     n = result["variants"]
     out = []
     baselines = {"1 job": "rebuild", "2 jobs": "1 job", "dask": "2 jobs"}
@@ -146,15 +147,16 @@ def rows(result):
             rates = [n / s for s in seconds[row]]
             base_rates = [n / s for s in seconds[baseline]]
             ratios = [r / b for r, b in zip(rates, base_rates)]  # each repeat against its own baseline
-            value, base, ratio = spread(rates), spread(base_rates), spread(ratios)
+            value, base = spread(rates), spread(base_rates)
+            ratio = value["median"] / base["median"]
             out.append({
                 "name": f"catalogue {formats}: {'Dask, 2 worker processes' if row == 'dask' else row}",
-                "value": value["median"], "value_min": value["min"], "value_max": value["max"],
-                "unit": "variants/s", "baseline": names[baseline], "baseline_value": base["median"],
-                "baseline_min": base["min"], "baseline_max": base["max"],
-                "ratio": ratio["median"], "ratio_min": ratio["min"], "ratio_max": ratio["max"],
-                "bar": f">= {BARS[row]:.2f}x", "meets_bar": ratio["median"] >= BARS[row],
-                "repeats": result["repeats"], "mesh": label})
+                "value": value["median"], "spread": [value["min"], value["max"]], "unit": "variants/s",
+                "baseline": names[baseline], "baseline_value": base["median"],
+                "baseline_spread": [base["min"], base["max"]],
+                "ratio": ratio, "ratio_spread": [min(ratios), max(ratios)],
+                "bar": f">= {BARS[row]:.2f}x", "meets_bar": ratio >= BARS[row],
+                "repeats": result["repeats"], "mesh": f"{label}; bar {BARS[row]:.2f}x"})
     return out
 
 
@@ -165,10 +167,10 @@ def run():
 def markdown(items):
     lines = ["| catalogue | variants per second | baseline | ratio | bar |", "|---|---:|---|---:|---:|"]
     for r in items:
-        lines.append(f"| {r['name'].removeprefix('catalogue ')} | {r['value']:.3g} ({r['value_min']:.3g}-"
-                     f"{r['value_max']:.3g}) | {r['baseline']} {r['baseline_value']:.3g} "
-                     f"({r['baseline_min']:.3g}-{r['baseline_max']:.3g}) | {r['ratio']:.2f}x "
-                     f"({r['ratio_min']:.2f}-{r['ratio_max']:.2f}) | {r['bar']} |")
+        (lo, hi), (base_lo, base_hi), (ratio_lo, ratio_hi) = r["spread"], r["baseline_spread"], r["ratio_spread"]
+        lines.append(f"| {r['name'].removeprefix('catalogue ')} | {r['value']:.3g} ({lo:.3g}-{hi:.3g}) | "
+                     f"{r['baseline']} {r['baseline_value']:.3g} ({base_lo:.3g}-{base_hi:.3g}) | "
+                     f"{r['ratio']:.2f}x ({ratio_lo:.2f}-{ratio_hi:.2f}) | {r['bar']} |")
     return "\n".join(lines)
 
 

@@ -218,6 +218,34 @@ def test_workers_die_with_their_catalogue(tmp_path, signal_number):
     assert not temp_files(out)
 
 
+def test_workers_started_before_a_base_that_cannot_be_read_are_stopped(tmp_path):
+    """--jobs 2 starts its workers while the base is read: a base that cannot be read is the
+    usual one-line bad input, and the workers go at once."""
+    broken = tmp_path / "broken.stl"
+    broken.write_bytes(b"solid nothing\n  facet normal 0 0 1\n    outer loop\n")
+    sets = write_sets(tmp_path / "s.json", {"a": {"width": 10}, "b": {"width": 20}})
+    out = tmp_path / "out"
+    run = sar("catalogue", broken, "-p", sets, "-o", out, "--formats", "stl", "--jobs", 2)
+    one_line_error(run, 2)
+    assert not out.exists() or not list(out.iterdir())
+    from pipeline.catalogue import CatalogueError, run_catalogue
+    from SARWorkbench.io import FileError
+
+    with pytest.raises((CatalogueError, FileError)):
+        run_catalogue(broken, {"a": {"width": 10}, "b": {"width": 20}}, out, formats="stl", jobs=2)
+    def workers():  # multiprocessing's resource tracker stays for the life of this process
+        out = []
+        for p in alive(psutil.Process().children(recursive=True)):
+            try:
+                if "resource_tracker" not in " ".join(p.cmdline()):
+                    out.append(p)
+            except psutil.NoSuchProcess:
+                pass
+        return out
+
+    assert wait_for(lambda: not workers(), 10), [p.cmdline() for p in workers()]
+
+
 SLOW_WRITER = """
 import os, sys, tempfile, time
 from SARWorkbench.io.atomic import temp_prefix
