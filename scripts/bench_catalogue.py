@@ -74,6 +74,7 @@ def time_rebuilds(sets, formats):
     """The baseline: build each variant with cadquery in this process and write the formats
     (a mesh format tessellates first, once for all of them)."""
     from pipeline.build import build, export, tessellate
+    from SARWorkbench.io import write_mesh
 
     formats = formats.split(",")
     with tempfile.TemporaryDirectory(prefix="sar-bench-") as folder:
@@ -82,7 +83,10 @@ def time_rebuilds(sets, formats):
             solid = build(FAMILY, values)
             mesh = tessellate(solid) if any(f != "step" for f in formats) else None
             for fmt in formats:
-                export(solid, Path(folder) / f"{name}.{fmt}", mesh=mesh)
+                if fmt == "step":
+                    export(solid, Path(folder) / f"{name}.{fmt}")
+                else:  # the writer the catalogue uses (the pipeline's export has no PLY)
+                    write_mesh(mesh, Path(folder) / f"{name}.{fmt}")
         return time.perf_counter() - start
 
 
@@ -106,8 +110,10 @@ def spread(values):
     return {"median": statistics.median(values), "min": min(values), "max": max(values)}
 
 
-def measure(count=NUM_VARIANTS, repeats=REPEATS, format_sets=FORMAT_SETS, dask_formats=DASK_FORMATS):
-    """Per format: seconds of each repeat for the rebuild, one job, two jobs and (some) Dask."""
+def measure(count=NUM_VARIANTS, repeats=REPEATS, format_sets=FORMAT_SETS, dask_formats=DASK_FORMATS,
+            report=None):
+    """Per format: seconds of each repeat for the rebuild, one job, two jobs and (some) Dask
+    (``report(formats, figures)`` is told each format's figures as soon as they are measured)."""
     sets = parameter_sets(count)
     first = dict(list(sets.items())[:1])
     time_rebuilds(first, "stl,step")  # warm-up: cadquery's imports
@@ -127,6 +133,8 @@ def measure(count=NUM_VARIANTS, repeats=REPEATS, format_sets=FORMAT_SETS, dask_f
                     runs["dask"].append(time_catalogue(sets, formats, scheduler=address)[0])
         out["formats"][formats] = {"seconds": {k: v for k, v in runs.items() if v}, "truth_checked": checked,
                                    "worst_deviation_mm": max(w for w in worst if w is not None)}
+        if report is not None:
+            report(formats, out["formats"][formats])
     return out
 
 
@@ -178,7 +186,7 @@ if __name__ == "__main__":
     import json
     import sys
 
-    items = run()
+    items = rows(measure(report=lambda formats, figures: print(formats, json.dumps(figures), flush=True)))
     print(markdown(items))
     print(f"medians of {REPEATS} runs (min-max), {NUM_VARIANTS} variants, {os.cpu_count()} cores")
     if len(sys.argv) > 1:
