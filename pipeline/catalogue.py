@@ -985,13 +985,8 @@ def _init_worker(parent_pid=None):
     import logging
     import warnings
 
-    import os
-
     if parent_pid is not None:
         die_with_parent(parent_pid)
-    # one job per core: Mesa's software rasteriser would start a thread per core in every worker
-    # for each thumbnail, and the workers' threads would take turns on the same cores
-    os.environ.setdefault("LP_NUM_THREADS", "1")
     # a worker shares the run's terminal: what goes wrong comes back in its record, not as
     # library warnings printed between the run's lines
     warnings.simplefilter("ignore")
@@ -1071,6 +1066,14 @@ def _run_in_worker(bases_path, variant, formats, truth, thumbnails):
     return make_variant(_worker_bases(bases_path)[variant.base_key], variant, formats, truth, thumbnails)
 
 
+#: The environment of worker processes, where the user set none: one job per core, so one thread
+#: each for the libraries that would start a thread per core in every worker (numpy's BLAS,
+#: OpenMP, Mesa's rasteriser for the thumbnails) and whose threads then wait spinning for cores
+#: the other workers hold. Dask's nanny sets the same for its workers.
+WORKER_ENVIRONMENT = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+                      "LP_NUM_THREADS": "1"}
+
+
 def _start_pool(jobs, plan):
     """Worker processes, started and importing what they need before the bases exist (so their
     start-up runs while the parent builds and analyses the bases)."""
@@ -1083,12 +1086,19 @@ def _start_pool(jobs, plan):
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_init_worker,
                                initargs=(os.getpid(),))
     truth = any(v.truth for v in plan.variants)
+    saved = {name: os.environ.get(name) for name in WORKER_ENVIRONMENT}
     try:
+        # a spawned worker takes this process' environment when it starts, below
+        os.environ.update({k: v for k, v in WORKER_ENVIRONMENT.items() if saved[k] is None})
         for _ in range(jobs):  # one task each: every worker starts now, not at the first variant
             pool.submit(_warm_up, plan.formats, truth)
     except BaseException:
         _stop_workers(pool)
         raise
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
     return pool
 
 

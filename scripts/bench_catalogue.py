@@ -31,7 +31,7 @@ FAMILY = "sofa"
 NUM_VARIANTS = 24
 REPEATS = 3
 #: Output formats measured: one catalogue each.
-FORMAT_SETS = ("stl,glb", "obj", "3mf", "ply", "step")
+FORMAT_SETS = ("stl,glb", "step", "obj", "3mf", "ply")
 #: Formats also run on a Dask cluster (it starts a cluster each time, so not all of them).
 DASK_FORMATS = ("stl,glb", "step")
 
@@ -53,15 +53,28 @@ def parameter_sets(count=NUM_VARIANTS):
     return sets
 
 
+#: Processor seconds of each catalogue timed (this process and the worker processes it ended;
+#: a Dask cluster's workers are not counted): what the work costs whatever else the machine runs.
+CPU_SECONDS = []
+
+
+def processor_seconds():
+    import resource
+
+    own, ended = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + ended.ru_utime + ended.ru_stime
+
+
 def time_catalogue(sets, formats, jobs=1, scheduler=None):
     """Seconds for one catalogue with the defaults (sampled truth check, thumbnails)."""
     from pipeline.catalogue import run_catalogue
 
     with tempfile.TemporaryDirectory(prefix="sar-bench-") as folder:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), processor_seconds()
         manifest = run_catalogue(FAMILY, sets, Path(folder) / "out", formats=formats, jobs=jobs,
                                  scheduler=scheduler)
         seconds = time.perf_counter() - start
+        CPU_SECONDS.append(processor_seconds() - cpu)
     failed = manifest["num_failed"]
     if failed:
         raise RuntimeError(f"{failed} variant(s) failed in the benchmark catalogue")
@@ -121,17 +134,21 @@ def measure(count=NUM_VARIANTS, repeats=REPEATS, format_sets=FORMAT_SETS, dask_f
     out = {"variants": count, "repeats": repeats, "cores": os.cpu_count(), "formats": {}}
     for formats in format_sets:
         runs = {"rebuild": [], "1 job": [], "2 jobs": [], "dask": []}
+        cpu = {"1 job": [], "2 jobs": []}
         checked, worst = None, []
         for _ in range(repeats):  # interleaved: a slow spell of the machine hits every row alike
             runs["rebuild"].append(time_rebuilds(sets, formats))
             seconds, checked, deviation = time_catalogue(sets, formats, 1)
             runs["1 job"].append(seconds)
+            cpu["1 job"].append(CPU_SECONDS[-1])
             worst.append(deviation)
             runs["2 jobs"].append(time_catalogue(sets, formats, 2)[0])
+            cpu["2 jobs"].append(CPU_SECONDS[-1])
             if formats in dask_formats:
                 with Cluster() as address:
                     runs["dask"].append(time_catalogue(sets, formats, scheduler=address)[0])
-        out["formats"][formats] = {"seconds": {k: v for k, v in runs.items() if v}, "truth_checked": checked,
+        out["formats"][formats] = {"seconds": {k: v for k, v in runs.items() if v}, "cpu_seconds": cpu,
+                                   "truth_checked": checked,
                                    "worst_deviation_mm": max(w for w in worst if w is not None)}
         if report is not None:
             report(formats, out["formats"][formats])
