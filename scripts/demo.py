@@ -53,7 +53,8 @@ def main():
     sets = {f"{FAMILY}-{w}": {"width": w} for w in WIDTHS_MM}
     catalogue_dir = DEMO / "catalogue"
     with console.status("catalogue: resizing, checking, measuring against the rebuilt truth"):
-        manifest = run_catalogue(FAMILY, sets, catalogue_dir, formats=("step", "stl", "glb"))
+        # every width measured (a catalogue samples the check by default): the demo compares them
+        manifest = run_catalogue(FAMILY, sets, catalogue_dir, formats=("step", "stl", "glb"), truth="all")
     rows = []
     for variant in manifest["variants"]:
         rows.append({"width": variant["parameters"]["width"], "method": "structure-aware",

@@ -42,7 +42,11 @@ def test_command_line_examples_run_as_written(tmp_path):
         assert (made / name).stat().st_size > 0, name
     manifest = json.loads((made / "sofas" / "manifest.json").read_text(encoding="utf-8"))
     assert [v["name"] for v in manifest["variants"]] == ["compact", "standard", "grand"]
-    assert all(v["watertight"] and v["deviation_mm"] < 0.1 for v in manifest["variants"])
+    assert all(v["watertight"] for v in manifest["variants"])
+    # the truth check's sample: the two sets farthest from the base size, STEP and mesh alike
+    checked = [v for v in manifest["variants"] if v["truth_checked"]]
+    assert [v["name"] for v in checked] == manifest["truth"]["checked"] == ["compact", "grand"]
+    assert all(v["deviation_mm"] < 0.1 and v["step_deviation_mm"] < 0.1 for v in checked)
 
 
 def test_python_example_runs_as_written(tmp_path):
