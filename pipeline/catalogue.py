@@ -718,15 +718,13 @@ def _make(base, variant, formats, truth, thumbnail, record):
         if writes_mesh:  # the mesh written (a STEP-only catalogue writes none: its solid is measured)
             record["deviation_mm"] = round(hausdorff(mesh, rebuilt, tol.CATALOGUE_SAMPLES), 6)
         if "step" in formats:
-            from SARWorkbench.brep.analysis import tessellate as tessellate_solid
-            from SARWorkbench.brep.stepfile import read_step
+            from SARWorkbench.io.step import load_step
 
             with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
                 path = Path(scratch) / "variant.step"
                 path.write_bytes(files[record["files"]["step"]])
-                # the file as written, read back with FreeCAD's reader, meshed as the truth is
-                solid = tessellate_solid(read_step(path), tol.LINEAR_DEFLECTION_MM,
-                                         math.degrees(tol.ANGULAR_DEFLECTION_RAD))[0]
+                # the file as written, read back and meshed as the truth is
+                solid = load_step(path, tol.LINEAR_DEFLECTION_MM, tol.ANGULAR_DEFLECTION_RAD).mesh
             record["step_deviation_mm"] = round(hausdorff(solid, rebuilt, tol.CATALOGUE_SAMPLES), 6)
     return files
 
