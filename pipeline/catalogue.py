@@ -39,6 +39,17 @@ MESH_OUTPUTS = ("stl", "glb", "obj", "3mf", "ply")
 OUTPUTS = MESH_OUTPUTS + ("step",)
 DEFAULT_FORMATS = ("stl", "glb")
 
+#: How a family catalogue checks variants against the family rebuilt at their size: "sample"
+#: (the default) checks :data:`TRUTH_SAMPLE_SIZE` variants of each run, "all" every variant,
+#: "none" none. The check rebuilds the family, as costly as the catalogue replaces, so a run
+#: checks a few and every variant keeps its own watertight check.
+TRUTH_MODES = ("sample", "all", "none")
+
+#: Variants a sampled run checks: the one farthest from its base size for each base, then the
+#: next farthest, this many in all (more when there are more bases). Two probe the grown and the
+#: shrunk ends of a table of sizes without costing more than a few variants' worth of rebuilding.
+TRUTH_SAMPLE_SIZE = 2
+
 RECORD_NAME = "variant.json"
 MANIFEST_NAME = "manifest.json"
 INDEX_NAME = "index.html"
@@ -170,6 +181,8 @@ class Variant:
         Which base model it resizes.
     digest : str
         Hash of everything that makes its outputs.
+    truth : bool
+        Measured against the family rebuilt at its size (see :data:`TRUTH_MODES`).
     """
 
     name: str
@@ -179,6 +192,7 @@ class Variant:
     values: dict = None
     base_key: str = ""
     digest: str = ""
+    truth: bool = False
 
 
 @dataclass
@@ -190,7 +204,7 @@ class Plan:
     formats: tuple
     up: str
     unit: str
-    truth: bool
+    truth: str              # one of TRUTH_MODES
     analysis_options: dict
     variants: list
     forms: dict = field(default_factory=dict)   # base key -> family form parameters
@@ -201,7 +215,7 @@ class Plan:
     ignored: dict = field(default_factory=dict)  # parameter name -> sets that gave it, unused
 
 
-def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, analysis_options=None,
+def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample", analysis_options=None,
                    unit=None, parts=False, strict=False):
     """Check a catalogue's input completely, before anything is built or written.
 
@@ -215,8 +229,9 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
     up : "z", "y" or None
         The file's up axis (decides which of y and z is depth and which is height; None: what
         the file's format fixes, else z); families are z-up.
-    truth : bool
-        Measure each family variant against the family rebuilt at its size.
+    truth : "sample", "all", "none" or bool
+        Which family variants are measured against the family rebuilt at their size
+        (:data:`TRUTH_MODES`; True is "all", False "none"). A model file has no truth.
     analysis_options : dict, optional
         ``epsilon``, ``short_run``, ``frame`` for the engine's analysis.
     unit : str, optional
@@ -242,6 +257,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
     from .families import FAMILIES
 
     formats = parse_formats(formats)
+    truth = truth_mode(truth)
     options = {"epsilon": 0.02, "short_run": 0.2, "frame": None, **(analysis_options or {})}
     if not sets:
         raise CatalogueError("no parameter sets to make")
@@ -261,7 +277,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
             raise CatalogueError("families are built in mm; --unit is for model files that state none")
         if "step" in formats:
             _need_step_resize()
-        plan = Plan("family", source, formats, "z", "mm", bool(truth), options, [])
+        plan = Plan("family", source, formats, "z", "mm", truth, options, [])
         plan.source_digest = _digest({"family": source})
         for name, given in sets.items():
             values = family.resolve(given, strict)
@@ -294,7 +310,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
         from SARWorkbench.io.units import up_of
 
         up = up_of(kind, up)
-        plan = Plan("file", str(path), formats, up, "", False, options, [])
+        plan = Plan("file", str(path), formats, up, "", "none", options, [])
         plan.given_unit = unit
         plan.source_digest = _digest({"file": _file_digest(path), "up": up, "unit": unit})
         for name, given in sets.items():
@@ -314,6 +330,8 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
                 size[AXIS_OF[up][key]] = number
             plan.variants.append(Variant(name, "", parameters, tuple(size), None, "file"))
     plan.parts = bool(parts)
+    if plan.kind == "family":
+        _choose_truth(plan, family)
     used = set()
     for variant in plan.variants:
         slug, k = slugify(variant.name), 2
@@ -324,9 +342,52 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth=True, a
         variant.digest = _digest({
             "version": CATALOGUE_VERSION, "source": plan.source_digest, "base": variant.base_key,
             "parameters": variant.parameters, "size": variant.size, "formats": sorted(formats),
-            "truth": plan.truth, "analysis": {k: options[k] for k in sorted(options)},
+            "truth": variant.truth, "analysis": {k: options[k] for k in sorted(options)},
             **({"parts": True} if plan.parts else {})})
     return plan
+
+
+def truth_mode(truth):
+    """One of :data:`TRUTH_MODES` from a mode's name or a bool (True "all", False "none")."""
+    if truth is True or truth is False or truth is None:
+        return "all" if truth else "none"
+    mode = str(truth).strip().lower()
+    if mode not in TRUTH_MODES:
+        raise CatalogueError(f"truth must be one of {', '.join(TRUTH_MODES)}, got {truth!r}")
+    return mode
+
+
+def _choose_truth(plan, family):
+    """Mark the variants a run measures against the rebuilt family.
+
+    A sampled run takes, for each base, the variant farthest from the base's size (the sum over
+    the axes of ``|log(size / base size)|``: the most grown or shrunk), then the next farthest of
+    any base, :data:`TRUTH_SAMPLE_SIZE` in all; ties go to the earlier set. The choice depends on
+    the sets alone, so a rerun checks the same variants.
+    """
+    for variant in plan.variants:
+        variant.truth = plan.truth == "all"
+    if plan.truth != "sample":
+        return
+    base_sizes = {key: [float(family.resolve(form)[n]) for n in SIZE_NAMES] for key, form in plan.forms.items()}
+
+    def distance(variant):
+        base = base_sizes[variant.base_key]
+        return sum(abs(math.log(s / b)) for s, b in zip(variant.size, base))
+
+    ranked = sorted(range(len(plan.variants)), key=lambda k: (-distance(plan.variants[k]), k))
+    chosen, bases_seen = [], set()
+    for k in ranked:  # the farthest of each base first
+        if plan.variants[k].base_key not in bases_seen:
+            bases_seen.add(plan.variants[k].base_key)
+            chosen.append(k)
+    for k in ranked:
+        if len(chosen) >= TRUTH_SAMPLE_SIZE:
+            break
+        if k not in chosen:
+            chosen.append(k)
+    for k in chosen:
+        plan.variants[k].truth = True
 
 
 def _need_step_resize():
@@ -475,8 +536,11 @@ def _common_bounds(plan, bases):
 
 # ----------------------------------------------------------------------------- one variant
 
-def make_variant(base, variant, formats, truth=True, thumbnail=True):
+def make_variant(base, variant, formats, truth=None, thumbnail=True):
     """Resize the base to one variant's size and produce its files and checks.
+
+    ``truth`` (bool) measures it against the family rebuilt at its size; None takes what the
+    plan chose for it (``variant.truth``).
 
     Never raises for the variant's own problems: they come back as a failed record, so one
     bad row does not stop a catalogue.
@@ -491,6 +555,7 @@ def make_variant(base, variant, formats, truth=True, thumbnail=True):
     from SARWorkbench.core import ResizeError
 
     start = time.perf_counter()
+    truth = variant.truth if truth is None else bool(truth)
     record = _record(variant)
     try:
         files = _make(base, variant, formats, truth, thumbnail, record)
@@ -515,6 +580,42 @@ def make_variant(base, variant, formats, truth=True, thumbnail=True):
         record.update(files={}, size=None, watertight=None, deviation_mm=None, thumbnail=None)
     record["seconds"] = round(time.perf_counter() - start, 3)
     return record, files
+
+
+#: The STEP bases this process has read and cut, by base key and content (a few: each holds a
+#: solid and its cut pieces).
+_STEP_VARIANTS = {}
+_STEP_VARIANTS_KEPT = 4
+
+
+def _step_variants(base):
+    """The base solid, read, analysed and cut once in this process, for its STEP variants."""
+    from SARWorkbench.brep.stepfile import StepVariants
+
+    key = (base.key, hashlib.sha256(base.step_bytes).hexdigest())
+    made = _STEP_VARIANTS.get(key)
+    if made is None:
+        options = base.analysis.parameters
+        with tempfile.TemporaryDirectory(prefix="sar-base-") as scratch:
+            source = Path(scratch) / "base.step"
+            source.write_bytes(base.step_bytes)
+            made = StepVariants(source, epsilon=options["epsilon"], short_run=options["short_run"],
+                                frame="natural" if base.analysis.frame is not None else None)
+        while len(_STEP_VARIANTS) >= _STEP_VARIANTS_KEPT:
+            _STEP_VARIANTS.pop(next(iter(_STEP_VARIANTS)))
+        _STEP_VARIANTS[key] = made
+    return made
+
+
+def _used_vertices(base):
+    """(k,) int: the base's vertices that triangles use (every variant has the base's triangles)."""
+    import numpy as np
+
+    used = getattr(base, "_used", None)
+    if used is None:
+        used = np.unique(base.mesh.faces)
+        base._used = used
+    return used
 
 
 def _refuse_unrepresentable(base, mesh, size, formats):
@@ -551,7 +652,8 @@ def _size_name(axis, up):
 def _record(variant):
     return {"name": variant.name, "parameters": dict(variant.parameters), "files": {}, "size": None,
             "watertight": None, "deviation_mm": None, "status": "pending", "error": None,
-            "thumbnail": None, "parameter_hash": variant.digest}
+            "thumbnail": None, "parameter_hash": variant.digest,
+            "truth_checked": bool(variant.truth)}
 
 
 def _make(base, variant, formats, truth, thumbnail, record):
@@ -562,15 +664,17 @@ def _make(base, variant, formats, truth, thumbnail, record):
 
     mesh = resize(base.mesh, base.analysis, variant.size, anchor="min")
     _refuse_unrepresentable(base, mesh, variant.size, formats)
-    check = check_mesh(mesh)
-    if base.check["is_watertight"] and not check["is_watertight"]:
-        raise RuntimeError(f"the resize broke a watertight base ({check['status']})")
-    record["watertight"] = check["is_watertight"]
-    if not base.check["is_watertight"]:
-        same = check["status"] == base.check["status"] and check["num_parts"] == base.check["num_parts"]
-        record["note"] = (f"the base is not watertight ({base.check['status']}); the variant is "
-                          + ("no worse" if same else f"reported as {check['status']}"))
-    points = base.analysis.frame_vertices(mesh.vertices)[np.unique(mesh.faces)]
+    writes_mesh = any(fmt in MESH_OUTPUTS for fmt in formats) or base.parts
+    if writes_mesh:  # a STEP-only variant is checked as the solid it is (below)
+        check = check_mesh(mesh)
+        if base.check["is_watertight"] and not check["is_watertight"]:
+            raise RuntimeError(f"the resize broke a watertight base ({check['status']})")
+        record["watertight"] = check["is_watertight"]
+        if not base.check["is_watertight"]:
+            same = check["status"] == base.check["status"] and check["num_parts"] == base.check["num_parts"]
+            record["note"] = (f"the base is not watertight ({base.check['status']}); the variant is "
+                              + ("no worse" if same else f"reported as {check['status']}"))
+    points = base.analysis.frame_vertices(mesh.vertices)[_used_vertices(base)]
     record["size"] = [round(float(v), 6) for v in np.ptp(points, axis=0)]
     files = {}
     folder = variant.slug
@@ -579,22 +683,14 @@ def _make(base, variant, formats, truth, thumbnail, record):
         for fmt in formats:
             target = scratch / f"{variant.slug}.{fmt}"
             if fmt == "step":
-                from SARWorkbench.brep.stepfile import resize_step_file
-
-                source = scratch / "base.step"
-                source.write_bytes(base.step_bytes)
-                options = base.analysis.parameters
-                report = resize_step_file(
-                    source, target, variant.size, anchor="min", epsilon=options["epsilon"],
-                    short_run=options["short_run"],
-                    frame="natural" if base.analysis.frame is not None else None)
-                if isinstance(report, dict):
-                    if not report.get("is_valid", True):
-                        raise RuntimeError(f"the STEP variant is not a valid solid ({report.get('summary')})")
-                    record["step_volume_mm3"] = report.get("volume_after")
-                    report = report.get("summary", "")
-                record["step_report"] = report
-                source.unlink()
+                data, report = _step_variants(base).resize(variant.size, variant.slug, anchor="min")
+                if not report["is_valid"]:
+                    raise RuntimeError(f"the STEP variant is not a valid solid ({report['summary']})")
+                record["step_volume_mm3"] = report["volume_after"]
+                record["step_report"] = report["summary"]
+                if not writes_mesh:  # OCC's check of the solid written: valid, every shell closed
+                    record["watertight"] = bool(report["is_valid"] and report["is_closed"])
+                target.write_bytes(data)
             elif base.asset is not None and base.asset.scene is not None:
                 from SARWorkbench.io import save
 
@@ -619,13 +715,15 @@ def _make(base, variant, formats, truth, thumbnail, record):
         from .truth import hausdorff
 
         rebuilt = tessellate(build(base.family, variant.values))
-        record["deviation_mm"] = round(hausdorff(mesh, rebuilt, tol.CATALOGUE_SAMPLES), 6)
+        if writes_mesh:  # the mesh written (a STEP-only catalogue writes none: its solid is measured)
+            record["deviation_mm"] = round(hausdorff(mesh, rebuilt, tol.CATALOGUE_SAMPLES), 6)
         if "step" in formats:
             from SARWorkbench.io.step import load_step
 
             with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
                 path = Path(scratch) / "variant.step"
                 path.write_bytes(files[record["files"]["step"]])
+                # the file as written, read back and meshed as the truth is
                 solid = load_step(path, tol.LINEAR_DEFLECTION_MM, tol.ANGULAR_DEFLECTION_RAD).mesh
             record["step_deviation_mm"] = round(hausdorff(solid, rebuilt, tol.CATALOGUE_SAMPLES), 6)
     return files
@@ -634,7 +732,7 @@ def _make(base, variant, formats, truth, thumbnail, record):
 # ----------------------------------------------------------------------------- running
 
 def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up=None,
-                  truth=True, force=False, analysis_options=None, progress=None, thumbnails=True,
+                  truth="sample", force=False, analysis_options=None, progress=None, thumbnails=True,
                   keep_others=False, unit=None, parts=False, strict=False):
     """Make every variant of a catalogue into out_dir, with manifest.json and index.html.
 
@@ -707,12 +805,21 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         if variant.slug in done:
             progress("variant", record=done[variant.slug], skipped=True)
 
-    bases = {}
+    bases, pool = {}, None
+    use_pool = jobs > 1 and not scheduler and len(todo) > 1
     if todo:
-        progress("stage", text="building the base model" if plan.kind == "family" else "reading the base model")
-        needed = {v.base_key for v in todo}
-        plan.forms = {k: f for k, f in plan.forms.items() if k in needed}
-        bases = prepare_bases(plan)
+        if use_pool:  # the workers start while the bases are built
+            pool = _start_pool(min(jobs, len(todo)), plan)
+        try:
+            progress("stage", text="building the base model" if plan.kind == "family" else "reading the base model")
+            needed = {v.base_key for v in todo}
+            plan.forms = {k: f for k, f in plan.forms.items() if k in needed}
+            bases = prepare_bases(plan)
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except BaseException:
+            if pool is not None:
+                _stop_workers(pool)
+            raise
     out_dir.mkdir(parents=True, exist_ok=True)
 
     def finish(variant, record, files):
@@ -734,9 +841,11 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         finish(variant, record, {})
     todo = [v for v in todo if v.base_key in bases]
     progress("stage", text="resizing")
-    run = _run_here if jobs == 1 and not scheduler else _run_pool if not scheduler else _run_dask
+    run = _run_dask if scheduler else _run_pool if pool is not None else _run_here
     if todo:
-        run(todo, bases, plan, finish, jobs=jobs, scheduler=scheduler, thumbnails=thumbnails)
+        run(todo, bases, plan, finish, pool=pool, scheduler=scheduler, thumbnails=thumbnails)
+    elif pool is not None:
+        pool.shutdown(wait=True)
 
     variants = [_public(done[v.slug]) for v in plan.variants]
     previous = _previous_manifest(out_dir)
@@ -758,11 +867,21 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         "num_skipped": len(plan.variants) - num_made,
         "num_made": num_made,
         "ignored_parameters": sorted(plan.ignored),
+        "truth": _truth_summary(plan),
         "variants": variants,
     }
     atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest), protect=protected)
     atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"), protect=protected)
     return manifest
+
+
+def _truth_summary(plan):
+    """What the manifest says of the truth check: the mode, the rule and the sets it chose."""
+    rules = {"sample": f"the set farthest from its base size for each base, then the next farthest, "
+                       f"{TRUTH_SAMPLE_SIZE} in all (sum over the axes of |log(size / base size)|)",
+             "all": "every set", "none": "none" if plan.kind == "family" else "none (a model file has no truth)"}
+    return {"mode": plan.truth, "rule": rules[plan.truth],
+            "checked": [v.name for v in plan.variants if v.truth]}
 
 
 def available_cores():
@@ -852,15 +971,15 @@ def _up_to_date(out_dir, variant):
 
 def _run_here(todo, bases, plan, finish, thumbnails=True, **_):
     for variant in todo:
-        record, files = make_variant(bases[variant.base_key], variant, plan.formats, plan.truth, thumbnails)
+        record, files = make_variant(bases[variant.base_key], variant, plan.formats, None, thumbnails)
         finish(variant, record, files)
 
 
-#: Bases of the catalogue in a worker process, set once by the pool's initializer.
+#: Bases of the catalogue in a worker process, read once from the file the parent wrote.
 _WORKER_BASES = {}
 
 
-def _init_worker(bases, parent_pid=None):
+def _init_worker(parent_pid=None):
     import logging
     import warnings
 
@@ -870,8 +989,42 @@ def _init_worker(bases, parent_pid=None):
     # library warnings printed between the run's lines
     warnings.simplefilter("ignore")
     logging.getLogger().addHandler(logging.NullHandler())
-    _WORKER_BASES.clear()
-    _WORKER_BASES.update(bases)
+
+
+def _warm_up(formats, truth):
+    """Import what the variants will need, while the parent builds the bases (a worker's start)."""
+    import os
+
+    import SARWorkbench.core  # noqa: F401
+    import SARWorkbench.io  # noqa: F401
+    import SARWorkbench.watertight  # noqa: F401
+    from . import thumbnails  # noqa: F401
+
+    with contextlib.suppress(Exception):  # the first picture starts EGL and Mesa: not in a variant
+        from SARWorkbench.core import Mesh
+
+        tetrahedron = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+        thumbnails.thumbnail_png(tetrahedron, size=(16, 16))
+        SARWorkbench.watertight.check_mesh(tetrahedron)
+    if "step" in formats:
+        import SARWorkbench.brep.stepfile  # noqa: F401
+    if truth:
+        from . import build, truth as truth_module  # noqa: F401
+        import cadquery  # noqa: F401
+    return os.getpid()
+
+
+def _worker_bases(path):
+    """The bases the parent pickled to ``path``, read once per worker process."""
+    import pickle
+
+    bases = _WORKER_BASES.get(path)
+    if bases is None:
+        with open(path, "rb") as stream:
+            bases = pickle.load(stream)
+        _WORKER_BASES.clear()
+        _WORKER_BASES[path] = bases
+    return bases
 
 
 #: How often a worker looks whether its parent is still there, where the system cannot tell it.
@@ -907,29 +1060,71 @@ def die_with_parent(parent_pid):
     threading.Thread(target=watch, name="sar-parent-watch", daemon=True).start()
 
 
-def _run_in_worker(variant, formats, truth, thumbnails):
-    return make_variant(_WORKER_BASES[variant.base_key], variant, formats, truth, thumbnails)
+def _run_in_worker(bases_path, variant, formats, truth, thumbnails):
+    return make_variant(_worker_bases(bases_path)[variant.base_key], variant, formats, truth, thumbnails)
 
 
-def _run_pool(todo, bases, plan, finish, jobs=2, thumbnails=True, **_):
+#: The environment of worker processes, where the user set none: one job per core, so one thread
+#: each for the libraries that would start a thread per core in every worker (numpy's BLAS,
+#: OpenMP, Mesa's rasteriser for the thumbnails) and whose threads then wait spinning for cores
+#: the other workers hold. Dask's nanny sets the same for its workers.
+WORKER_ENVIRONMENT = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+                      "LP_NUM_THREADS": "1"}
+
+
+def _start_pool(jobs, plan):
+    """Worker processes, started and importing what they need before the bases exist (so their
+    start-up runs while the parent builds and analyses the bases)."""
     import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
     import os
+    from concurrent.futures import ProcessPoolExecutor
 
     # spawn: OpenCASCADE, VTK and FreeCAD do not survive a fork of a process that loaded them
     context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(todo)) or 1, mp_context=context,
-                               initializer=_init_worker, initargs=(bases, os.getpid()))
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_init_worker,
+                               initargs=(os.getpid(),))
+    truth = any(v.truth for v in plan.variants)
+    saved = {name: os.environ.get(name) for name in WORKER_ENVIRONMENT}
     try:
-        futures = {pool.submit(_run_in_worker, v, plan.formats, plan.truth, thumbnails): v for v in todo}
-        for future in as_completed(futures):
-            variant = futures[future]
-            try:
-                record, files = future.result()
-            except Exception as error:  # the worker died: report the variant, go on
-                record, files = _lost(variant, error), {}
-            finish(variant, record, files)
+        # a spawned worker takes this process' environment when it starts, below
+        os.environ.update({k: v for k, v in WORKER_ENVIRONMENT.items() if saved[k] is None})
+        for _ in range(jobs):  # one task each: every worker starts now, not at the first variant
+            pool.submit(_warm_up, plan.formats, truth)
+    except BaseException:
+        _stop_workers(pool)
+        raise
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+    return pool
+
+
+def _heaviest_first(todo):
+    """The variants checked against the rebuilt truth cost a rebuild more: started first, they
+    do not leave one worker finishing them while the others wait."""
+    return sorted(todo, key=lambda v: not v.truth)
+
+
+def _run_pool(todo, bases, plan, finish, pool=None, thumbnails=True, **_):
+    import pickle
+    from concurrent.futures import as_completed
+
+    try:
+        with tempfile.TemporaryDirectory(prefix="sar-bases-") as folder:
+            # the bases go to each worker once, as one file it reads (not with every variant)
+            path = str(Path(folder) / "bases.pickle")
+            with open(path, "wb") as stream:
+                pickle.dump(bases, stream, protocol=pickle.HIGHEST_PROTOCOL)
+            futures = {pool.submit(_run_in_worker, path, v, plan.formats, None, thumbnails): v
+                       for v in _heaviest_first(todo)}
+            for future in as_completed(futures):
+                variant = futures[future]
+                try:
+                    record, files = future.result()
+                except Exception as error:  # the worker died: report the variant, go on
+                    record, files = _lost(variant, error), {}
+                finish(variant, record, files)
     except BaseException:  # interrupted or terminated: stop the workers now, not after their work
         _stop_workers(pool)
         raise
@@ -1042,9 +1237,9 @@ def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
                            "parts": plan.parts, "step": "step" in plan.formats})[:24]
             shipped[key] = client.submit(_base_on_worker, base, key=f"sar-base-{tag}", pure=False)
         futures = {}
-        for variant in todo:
+        for variant in _heaviest_first(todo):  # Dask runs what was submitted first first
             future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
-                                   plan.truth, thumbnails, pure=False, retries=DASK_RETRIES,
+                                   None, thumbnails, pure=False, retries=DASK_RETRIES,
                                    key=f"sar-variant-{variant.digest[:24]}")
             futures[future] = variant
         made = 0
