@@ -17,6 +17,7 @@ import FreeCAD
 from ..core import AXES, ResizeError
 from . import caches
 from .caches import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM, describe_error
+from .persistence import VersionedProxy
 from .translate import QT_TRANSLATE_NOOP, translate
 
 #: Version of the object's properties; :meth:`Resizable.onDocumentRestored` migrates older ones
@@ -292,8 +293,10 @@ def is_shape_source(source):
 
 # -- the proxy ---------------------------------------------------------------------------------
 
-class Resizable:
+class Resizable(VersionedProxy):
     """Proxy of a Resizable. Holds no state beyond a version; the analysis cache is transient."""
+
+    VERSION = VERSION
 
     def __init__(self, obj, is_solid):
         _watch()
@@ -303,17 +306,6 @@ class Resizable:
         add_size_properties(obj)
         add_analysis_properties(obj, is_solid)
         add_result_properties(obj)
-
-    # persistence: the version only (FreeCAD 0.20 calls __getstate__, 1.0 calls dumps)
-    def dumps(self):
-        return {"version": VERSION}
-
-    def loads(self, state):
-        self.version = (state or {}).get("version", 0) if isinstance(state, dict) else 0
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
 
     def onDocumentRestored(self, obj):
         """Migrate objects saved by older versions: add properties they lack."""

@@ -8,6 +8,7 @@ that part, so it follows every Width, Depth or Height edit of the Resizable, whi
 
 import FreeCAD
 
+from .persistence import VersionedProxy
 from .translate import QT_TRANSLATE_NOOP
 
 READ_ONLY, HIDDEN = 1, 4
@@ -54,8 +55,10 @@ def add_container_property(obj):
                                                        "container source)"), READ_ONLY)
 
 
-class ResizedPart:
+class ResizedPart(VersionedProxy):
     """Proxy of one part of a container result; holds no state beyond a version."""
+
+    VERSION = VERSION
 
     def __init__(self, obj, resizable, part):
         obj.Proxy = self
@@ -69,16 +72,6 @@ class ResizedPart:
         obj.Resizable = resizable
         obj.SourcePart = part.obj
         obj.Placement = FreeCAD.Placement(part.placement)
-
-    def dumps(self):
-        return {"version": VERSION}
-
-    def loads(self, state):
-        self.version = (state or {}).get("version", 0) if isinstance(state, dict) else 0
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
 
     def execute(self, obj):
         from ..core import ResizeError
