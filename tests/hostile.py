@@ -1,5 +1,6 @@
-"""What the reliability tests share: running `sar` as users do, measuring its peak memory, and
-proving a folder came out of a run byte-identical."""
+"""What the command-line and reliability tests share: running `sar` as users do (in a child, or
+in this process), waiting for what a run does, measuring its peak memory, and proving a folder
+came out of a run byte-identical."""
 
 import hashlib
 import os
@@ -7,6 +8,7 @@ import stat
 import struct
 import subprocess
 import sys
+import time
 import zlib
 from pathlib import Path
 
@@ -20,6 +22,28 @@ PEAK_WRAPPER = (
     "open(sys.argv[1], 'w').write(str(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss))\n"
     "sys.exit(run.returncode)\n"
 )
+
+
+def run_here(capsys, *args):
+    """The CLI in this process (fast): exit code, stdout, stderr."""
+    from SARWorkbench.cli import main
+
+    try:
+        code = main([str(a) for a in args])
+    except SystemExit as exit:  # argparse's own errors
+        code = exit.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def wait_for(condition, timeout, step=0.05):
+    """Poll condition() until it holds or timeout seconds pass; its last answer."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(step)
+    return condition()
 
 
 def sar_command(*args):

@@ -11,19 +11,12 @@ from pathlib import Path
 
 import pytest
 
-from SARWorkbench.cli import build_parser, main
+from SARWorkbench.cli import build_parser
 from SARWorkbench.cli_parsing import subparsers_of
 
+from .hostile import run_here
+
 HERE = Path(__file__).parent
-
-
-def run_here(capsys, *args):
-    try:
-        code = main([str(a) for a in args])
-    except SystemExit as exit:  # argparse's own errors
-        code = exit.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def usage_error(capsys, *args):

@@ -10,7 +10,7 @@ import pytest
 
 pytest.importorskip("cadquery")
 
-from SARWorkbench.cli import main  # noqa: E402
+from .hostile import run_here  # noqa: E402
 
 DATA = Path(__file__).parent / "data" / "corpus"
 CHAIR = DATA / "chair2" / "chair2.obj"
@@ -19,16 +19,6 @@ CHAIR = DATA / "chair2" / "chair2.obj"
 def sar(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "SARWorkbench", *map(str, args)],
                           capture_output=True, encoding="utf-8", timeout=300, cwd=cwd)
-
-
-def run_here(capsys, *args):
-    """The CLI in this process (fast): exit code, stdout, stderr."""
-    try:
-        code = main([str(a) for a in args])
-    except SystemExit as exit:  # argparse's own errors
-        code = exit.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def one_line(err):

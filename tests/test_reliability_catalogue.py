@@ -15,7 +15,7 @@ import psutil
 import pytest
 import trimesh
 
-from .hostile import one_line_error, sar, sar_command, snapshot, temp_files, textured_box
+from .hostile import one_line_error, sar, sar_command, snapshot, temp_files, textured_box, wait_for
 
 pytest.importorskip("cadquery")
 
@@ -156,15 +156,6 @@ def start_catalogue(tmp_path, count=16, jobs=2):
                           "--formats", "obj,glb,3mf", "--jobs", jobs)
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, encoding="utf-8")
     return process, out
-
-
-def wait_for(condition, timeout, step=0.05):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if condition():
-            return True
-        time.sleep(step)
-    return condition()
 
 
 def descendants(pid):

@@ -8,13 +8,12 @@ import signal
 import socket
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 import trimesh
 
-from .hostile import one_line_error, sar, sar_command
+from .hostile import one_line_error, sar, sar_command, wait_for
 
 pytest.importorskip("distributed")
 pytestmark = pytest.mark.slow
@@ -66,15 +65,6 @@ class Cluster:
             if process.poll() is None:
                 process.kill()
                 process.wait(timeout=30)
-
-
-def wait_for(condition, timeout, step=0.05):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if condition():
-            return True
-        time.sleep(step)
-    return condition()
 
 
 @pytest.fixture
