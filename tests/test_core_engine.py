@@ -34,6 +34,36 @@ def test_rounded_box_slabs_are_the_flat_runs():
         assert axis.min_extent == pytest.approx(10.0, abs=1e-9)
 
 
+def test_one_pass_geometry_equals_the_whole_array_figures(monkeypatch):
+    # blocks of 7 triangles: the pass crosses many block ends, a partial last block included
+    from SARWorkbench.core import mesh as mesh_module
+
+    monkeypatch.setattr(mesh_module, "BLOCK", 7)
+    rng = np.random.default_rng(3)
+    vertices = rng.normal(size=(40, 3)) * 100.0
+    faces = rng.integers(0, 40, size=(101, 3))
+    faces[5] = (2, 2, 9)  # degenerate: a zero normal
+    origin = np.array([1.5, -2.0, 0.25])
+    geometry = mesh_module.face_geometry(vertices, faces, origin)
+    corners = vertices[faces]
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    length = np.linalg.norm(normals, axis=1)
+    unit = normals / np.where(length > 0, length, 1.0)[:, None]
+    np.testing.assert_allclose(geometry.normals, unit, atol=1e-12)
+    np.testing.assert_allclose(geometry.areas, 0.5 * length, rtol=1e-12)
+    assert not geometry.normals[5].any()
+    np.testing.assert_array_equal(geometry.lo, corners.min(axis=1).T)
+    np.testing.assert_array_equal(geometry.hi, corners.max(axis=1).T)
+    np.testing.assert_allclose(geometry.flux, np.einsum("ij,ij->i", unit, corners.mean(axis=1) - origin),
+                               rtol=1e-9, atol=1e-9)
+    # the normals alone, blockwise and from whole columns, bit for bit the same as the pass
+    blockwise = face_normals(vertices, faces)
+    whole = face_normals(vertices, faces, mesh_module.corner_columns(vertices, faces))
+    for normals_, areas_ in (blockwise, whole):
+        np.testing.assert_array_equal(normals_, geometry.normals)
+        np.testing.assert_array_equal(areas_, geometry.areas)
+
+
 def test_merge_ranges_matches_a_brute_force_union():
     rng = np.random.default_rng(7)
     lo = rng.uniform(0, 100, 300)
@@ -44,6 +74,22 @@ def test_merge_ranges_matches_a_brute_force_union():
     ours = ((grid[:, None] >= merged[:, 0]) & (grid[:, None] <= merged[:, 1])).any(axis=1)
     assert np.array_equal(covered, ours)
     assert np.all(merged[1:, 0] > merged[:-1, 1])
+
+
+@pytest.mark.parametrize("count", [1, 3, 8, 9, 40])
+def test_crossing_triangles_by_comparison_and_by_search_agree(count):
+    # up to FEW_KNOTS knots the triangles are compared with each knot, above they are searched
+    from SARWorkbench.core import tol
+    from SARWorkbench.core.folds import crossing_triangles
+
+    rng = np.random.default_rng(count)
+    lo = rng.integers(0, 50, 2000).astype(float)  # integer grid: ranges end on knots often
+    hi = lo + rng.integers(0, 6, 2000)
+    knots = np.sort(rng.choice(np.arange(50.0), count, replace=False))
+    inside = (lo[:, None] < knots[None, :]) & (knots[None, :] < hi[:, None])
+    expected = np.flatnonzero(inside.any(axis=1))
+    np.testing.assert_array_equal(crossing_triangles(lo, hi, knots), expected)
+    assert (count <= tol.FEW_KNOTS) == (count in (1, 3, 8))
 
 
 def test_short_runs_keep_their_size_and_zero_reproduces_the_paper():

@@ -8,7 +8,7 @@ import pytest
 from SARWorkbench.core import Mesh, ResizeError, analyze, resize
 from SARWorkbench.core.parts import (board_ranges, find_parts, part_areas, rigid_groups, signed_volumes,
                                      touching_pairs)
-from SARWorkbench.core.mesh import face_normals
+from SARWorkbench.core.mesh import face_geometry
 
 from . import shapes
 
@@ -124,27 +124,25 @@ def test_parts_weld_soups_keep_groups_apart_and_drop_dust():
 def test_signed_volume_is_the_volume_with_outward_normals():
     mesh = mesh_of(box((0, 0, 0), (10, 20, 30)), box((50, 0, 0), (52, 2, 2)))
     parts = find_parts(mesh.vertices, mesh.faces)
-    normals, areas = face_normals(mesh.vertices, mesh.faces)
-    corners = mesh.vertices[mesh.faces].mean(axis=1)
-    volumes = signed_volumes(parts, normals, areas, [corners[:, i] for i in range(3)], np.zeros(3))
+    geometry = face_geometry(mesh.vertices, mesh.faces, np.zeros(3))
+    volumes = signed_volumes(parts, geometry.areas, geometry.flux)
     np.testing.assert_allclose(sorted(volumes), [8.0, 6000.0])
-    flipped = Mesh(mesh.vertices, mesh.faces[:, ::-1])
-    normals, areas = face_normals(flipped.vertices, flipped.faces)
-    volumes = signed_volumes(parts, normals, areas, [corners[:, i] for i in range(3)], np.zeros(3))
+    flipped = face_geometry(mesh.vertices, mesh.faces[:, ::-1], (7.0, -3.0, 5.0))  # any origin
+    volumes = signed_volumes(parts, flipped.areas, flipped.flux)
     np.testing.assert_allclose(sorted(volumes), [-6000.0, -8.0])
 
 
 def board_mesh_ranges(mesh, axis=0):
     parts = find_parts(mesh.vertices, mesh.faces)
-    normals, areas = face_normals(mesh.vertices, mesh.faces)
+    geometry = face_geometry(mesh.vertices, mesh.faces, mesh.vertices.mean(axis=0))
+    normals, areas = geometry.normals, geometry.areas
     corners = mesh.vertices[mesh.faces]
-    centroids = [corners[:, :, i].mean(axis=1) for i in range(3)]
     across = [(corners[:, :, j].min(axis=1), corners[:, :, j].max(axis=1)) for j in range(3) if j != axis]
-    volumes = signed_volumes(parts, normals, areas, centroids, mesh.vertices.mean(axis=0))
+    volumes = signed_volumes(parts, areas, geometry.flux)
     ext = extent(mesh.vertices, axis)
     member, part_area = part_areas(parts, areas, areas > 0)
     return board_ranges(parts, volumes, part_area, normals, np.abs(normals[:, axis]), areas, member,
-                        centroids[axis], across, axis, ext)
+                        lambda index: corners[index, :, axis].mean(axis=1), across, axis, ext)
 
 
 def test_a_carcass_in_one_piece_keeps_its_side_boards():

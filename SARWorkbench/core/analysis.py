@@ -10,9 +10,9 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from . import tol
-from .axis import Context, Options, analyze_axis, triangle_ranges
+from .axis import Context, Options, analyze_axis
 from .frame import natural_frame
-from .mesh import Mesh, ResizeError, corner_columns, face_normals, nondegenerate
+from .mesh import Mesh, ResizeError, face_geometry, nondegenerate
 from .parts import find_parts
 from .slabs import AXES
 
@@ -201,25 +201,22 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         # normals and the triangles' ranges (numpy lets go of the interpreter lock)
         parts = background.submit(find_parts, points, mesh.faces, groups) \
             if "rigid-parts" in strategies and mesh.num_faces >= tol.BACKGROUND_FACES else None
-        columns = corner_columns(points, mesh.faces)
-        ranges = [triangle_ranges(corners) for corners in columns]
+        # volume terms measured from the middle of the vertices' box: well scaled, and (the
+        # volume of an open part depends on it) where parts are judged from
+        # (column by column: numpy reduces an (n, 3) array along its rows several times slower)
+        box = [(points[:, i].min(), points[:, i].max()) for i in range(3)]
+        geometry = face_geometry(points, mesh.faces, [0.5 * (low + high) for low, high in box])
         # the extent of the vertices that faces use: of the triangles' ranges
-        lo = np.array([r[0].min() for r in ranges])
-        hi = np.array([r[1].max() for r in ranges])
+        lo, hi = geometry.lo.min(axis=1), geometry.hi.max(axis=1)
         reach = np.maximum(np.abs(lo), np.abs(hi))
         if (np.any((hi - lo < tol.FAR_FROM_ORIGIN * reach) & (hi > lo)) or reach.max() > tol.MAX_COORDINATE
                 or not np.all(np.isfinite(hi - lo))):
             raise ResizeError(f"the part lies too far from the origin for its size (coordinates up to "
                               f"{reach.max():.3g}, extents {np.round(hi - lo, 6).tolist()}): double "
                               "precision cannot resize it exactly; move it nearer the origin first")
-        normals, areas = face_normals(points, mesh.faces, columns)
-        del columns
-        solid = nondegenerate(areas, float((hi - lo).max()))
-        ctx = Context(points, mesh.faces, normals, areas, solid, lo, hi, groups,
-                       textured=mesh.uvs is not None, _parts=parts,
-                       _ranges={i: r[:2] for i, r in enumerate(ranges)},
-                       _centroids={i: r[2] for i, r in enumerate(ranges)})
-        del ranges
+        solid = nondegenerate(geometry.areas, float((hi - lo).max()))
+        ctx = Context(points, mesh.faces, geometry, solid, lo, hi, groups,
+                      textured=mesh.uvs is not None, _parts=parts)
         # work every axis needs and none needs the parts for, done while they are found
         if strategies:
             for i in range(3):
@@ -233,7 +230,7 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
                   "disabled": {k: list(map(int, v)) for k, v in disabled.items()},
                   "manual": {k: [list(map(float, r)) for r in v] for k, v in manual.items()}}
     analysis = Analysis(mesh, axes, frame, parameters)
-    analysis.solid_area = solid_area(areas, solid)
+    analysis.solid_area = solid_area(geometry.areas, solid)
     return analysis
 
 

@@ -41,7 +41,7 @@ from . import tol
 from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_change, overlap_sums,
                            spread_length, symmetrise)
 from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
-from .mesh import ResizeError
+from .mesh import FaceGeometry, ResizeError
 from .parts import board_ranges, find_parts, part_areas, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
 from .slabs import AXES, DIRECTIONS, AxisAnalysis, Slab, make_slabs, switch_off
@@ -57,44 +57,18 @@ class Options:
     fold_check: bool
 
 
-def triangle_ranges(corners):
-    """Each triangle's lowest corner, highest corner and centroid along one axis.
-
-    Parameters
-    ----------
-    corners : 3 (m,) float
-        The corners' coordinates along the axis (a column of :func:`corner_columns`).
-
-    Returns
-    -------
-    lo, hi, centroid : (m,) float
-    """
-    a, b, c = corners
-    lo = np.minimum(a, b)
-    np.minimum(lo, c, out=lo)
-    hi = np.maximum(a, b)
-    np.maximum(hi, c, out=hi)
-    centroid = a + b
-    centroid += c
-    centroid /= 3.0
-    return lo, hi, centroid
-
-
 @dataclass
 class Context:
     """Per-mesh data shared by the axes of one analysis."""
 
     points: np.ndarray      # (n, 3) vertices in the analysis frame
     faces: np.ndarray
-    normals: np.ndarray     # (m, 3) unit normals in the frame, zero for degenerate triangles
-    areas: np.ndarray
+    geometry: FaceGeometry  # normals (zero for degenerate triangles), areas, ranges, volume terms
     solid: np.ndarray       # (m,) bool: triangles with a trustworthy normal
     lo: np.ndarray          # (3,) extent of the referenced vertices
     hi: np.ndarray
     groups: np.ndarray = None
     textured: bool = False  # the mesh has UVs
-    _ranges: dict = field(default_factory=dict)
-    _centroids: dict = field(default_factory=dict)
     _volumes: np.ndarray = None
     _part_areas: tuple = None
     _bent: dict = field(default_factory=dict)
@@ -102,13 +76,27 @@ class Context:
     _parts: object = None   # Parts, or a Future of them being found in the background
     _pairs: np.ndarray = None
 
+    @property
+    def normals(self):
+        """(m, 3) float: unit normals in the frame, zero for degenerate triangles."""
+        return self.geometry.normals
+
+    @property
+    def areas(self):
+        return self.geometry.areas
+
     def tri_range(self, i):
         """Per triangle along axis i: its lowest and its highest corner, (m,) arrays."""
-        return self._ranges[i]
+        return self.geometry.lo[i], self.geometry.hi[i]
 
-    def centroids(self, i):
-        """(m,) float: each triangle's centroid along axis i."""
-        return self._centroids[i]
+    def centroids(self, i, index):
+        """(t,) float: the centroids along axis i of the triangles index (t,) int, computed as
+        the analysis' one pass computes them (only a few are ever needed)."""
+        a, b, c = (self.points[self.faces[index, k], i] for k in range(3))
+        centre = a + b
+        centre += c
+        centre /= 3.0
+        return centre
 
     def symmetric(self, i, epsilon):
         """Whether the surface looks mirror-symmetric along axis i (:func:`is_mirror_symmetric`
@@ -148,8 +136,7 @@ class Context:
     def volumes(self):
         """(k,) float: the parts' signed volumes (:func:`signed_volumes`)."""
         if self._volumes is None:
-            self._volumes = signed_volumes(self.parts, self.normals, self.areas,
-                                           [self.centroids(i) for i in range(3)], 0.5 * (self.lo + self.hi))
+            self._volumes = signed_volumes(self.parts, self.areas, self.geometry.flux)
         return self._volumes
 
     @property
@@ -439,7 +426,7 @@ class _PartLayout:
         if k:
             member, part_area = ctx.part_areas
             boards = board_ranges(parts, ctx.volumes, part_area, ctx.normals, gamma, ctx.areas, member,
-                                  ctx.centroids(i), across, i, extent)
+                                  lambda index: ctx.centroids(i, index), across, i, extent)
         else:
             boards = np.empty((0, 2))
         if k < 2:

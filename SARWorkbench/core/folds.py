@@ -27,7 +27,14 @@ def crossing_triangles(tri_lo, tri_hi, knots):
     """
     if not len(knots):
         return np.empty(0, np.int64)
-    return np.flatnonzero(np.searchsorted(knots, tri_hi, side="left") > np.searchsorted(knots, tri_lo, side="right"))
+    if len(knots) > tol.FEW_KNOTS:
+        return np.flatnonzero(np.searchsorted(knots, tri_hi, side="left") > np.searchsorted(knots, tri_lo, side="right"))
+    # a few knots: a comparison per knot streams through the ranges, where a binary search per
+    # triangle jumps about
+    crossing = np.zeros(len(tri_lo), bool)
+    for knot in knots:
+        crossing |= (tri_lo < knot) & (knot < tri_hi)
+    return np.flatnonzero(crossing)
 
 
 def bent_triangles(points, faces, index, i, extent):

@@ -103,7 +103,8 @@ class Mesh:
         if not used.any():
             raise ResizeError("the mesh has no triangles")
         points = self.vertices[used]
-        return np.array([points.min(axis=0), points.max(axis=0)])
+        # column by column: numpy reduces an (n, 3) array along its rows several times slower
+        return np.array([[points[:, i].min() for i in range(3)], [points[:, i].max() for i in range(3)]])
 
     @property
     def extents(self):
@@ -128,6 +129,12 @@ def referenced_vertices(mesh):
     return used
 
 
+#: Triangles per block of the one pass over them: a block's corner columns and temporaries
+#: (some 30 arrays of it) stay in the processor's cache, so each is read from memory once, and
+#: no array the size of the mesh is made beyond the results.
+BLOCK = 1 << 14
+
+
 def corner_columns(vertices, faces):
     """Each triangle's corner coordinates, axis by axis.
 
@@ -145,6 +152,71 @@ def corner_columns(vertices, faces):
     return out
 
 
+@dataclass(frozen=True)
+class FaceGeometry:
+    """What the analysis reads of each triangle, made in one pass (:func:`face_geometry`).
+
+    Attributes
+    ----------
+    normals : (m, 3) float
+        Unit normals, zero for degenerate triangles; column-major, each component contiguous.
+    areas : (m,) float
+        In the square of the mesh's unit.
+    lo, hi : (3, m) float
+        Each triangle's lowest and highest corner along x, y, z (rows contiguous).
+    flux : (m,) float
+        normal . (centroid - origin): a triangle's term of the divergence theorem's volume.
+    """
+
+    normals: np.ndarray
+    areas: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    flux: np.ndarray
+
+
+def face_geometry(vertices, faces, origin=(0.0, 0.0, 0.0)):
+    """Normals, areas, ranges along each axis and volume terms of every triangle, computed a
+    block of :data:`BLOCK` triangles at a time (the same figures as :func:`face_normals` and
+    :func:`corner_columns`, bit for bit, at about the cost of the normals alone).
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+    origin : (3,) float
+        Where the volume terms are measured from (near the mesh keeps their sum well scaled).
+
+    Returns
+    -------
+    FaceGeometry
+    """
+    faces = np.asarray(faces)
+    m = len(faces)
+    rows, areas = np.empty((3, m)), np.empty(m)
+    lo, hi, flux = np.empty((3, m)), np.empty((3, m)), np.zeros(m)
+    coordinates = [np.ascontiguousarray(vertices[:, i], dtype=np.float64) for i in range(3)]
+    for start in range(0, m, BLOCK):
+        block = slice(start, min(start + BLOCK, m))
+        corners = faces[block]
+        columns = [tuple(c[corners[:, k]] for k in range(3)) for c in coordinates]
+        _normals_into(columns, rows[:, block], areas[block])
+        for i, (a, b, c) in enumerate(columns):
+            low, high = lo[i, block], hi[i, block]
+            np.minimum(a, b, out=low)
+            np.minimum(low, c, out=low)
+            np.maximum(a, b, out=high)
+            np.maximum(high, c, out=high)
+            centre = a + b
+            centre += c
+            centre /= 3.0
+            centre -= origin[i]
+            centre *= rows[i, block]
+            flux[block] += centre
+    areas *= 0.5
+    return FaceGeometry(rows.T, areas, lo, hi, flux)
+
+
 def face_normals(vertices, faces, columns=None):
     """Unit normals and areas of triangles.
 
@@ -153,7 +225,8 @@ def face_normals(vertices, faces, columns=None):
     vertices : (n, 3) float
     faces : (m, 3) int
     columns : optional
-        :func:`corner_columns` of the same, when the caller has them.
+        :func:`corner_columns` of the same, when the caller has them; without, the corners are
+        gathered a block of :data:`BLOCK` triangles at a time.
 
     Returns
     -------
@@ -163,14 +236,30 @@ def face_normals(vertices, faces, columns=None):
     areas : (m,) float
         Triangle areas in the square of the mesh's unit.
     """
-    (ax, bx, cx), (ay, by, cy), (az, bz, cz) = corner_columns(vertices, faces) if columns is None else columns
+    faces = np.asarray(faces)
+    m = len(faces) if columns is None else len(columns[0][0])
+    rows, areas = np.empty((3, m)), np.empty(m)
+    if columns is not None:
+        _normals_into(columns, rows, areas)
+    else:
+        coordinates = [np.ascontiguousarray(vertices[:, i], dtype=np.float64) for i in range(3)]
+        for start in range(0, m, BLOCK):
+            block = slice(start, min(start + BLOCK, m))
+            corners = faces[block]
+            _normals_into([tuple(c[corners[:, k]] for k in range(3)) for c in coordinates],
+                          rows[:, block], areas[block])
+    areas *= 0.5
+    return rows.T, areas
+
+
+def _normals_into(columns, rows, double_area):
+    """Write unit normals into rows (3, t) and twice the areas into double_area (t,), from the
+    corner columns of t triangles; degenerate rows become zero."""
+    (ax, bx, cx), (ay, by, cy), (az, bz, cz) = columns
     # huge coordinates overflow to inf: those rows become zero like degenerate ones
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         e1x, e1y, e1z = bx - ax, by - ay, bz - az
         e2x, e2y, e2z = cx - ax, cy - ay, cz - az
-        # the components as three contiguous rows, written in place: the axes' consumers read
-        # normals[:, i] as one contiguous column of the transposed view
-        rows = np.empty((3, len(ax)))
         nx, ny, nz = rows
         np.multiply(e1y, e2z, out=nx)
         nx -= e1z * e2y
@@ -178,7 +267,7 @@ def face_normals(vertices, faces, columns=None):
         ny -= e1x * e2z
         np.multiply(e1x, e2y, out=nz)
         nz -= e1y * e2x
-        double_area = nx * nx
+        np.multiply(nx, nx, out=double_area)
         double_area += ny * ny
         double_area += nz * nz
         np.sqrt(double_area, out=double_area)
@@ -186,12 +275,10 @@ def face_normals(vertices, faces, columns=None):
         nx *= inverse
         ny *= inverse
         nz *= inverse
-    normals = rows.T
     # a finite, non-zero length leaves a finite normal; every other row is degenerate
     degenerate = ~(np.isfinite(double_area) & np.isfinite(inverse))
     if degenerate.any():
-        normals[degenerate] = 0.0
-    return normals, 0.5 * double_area
+        rows[:, degenerate] = 0.0
 
 
 def nondegenerate(areas, extent):

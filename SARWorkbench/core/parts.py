@@ -63,7 +63,8 @@ def find_parts(points, faces, groups=None):
     Parts
     """
     ids = weld(points, groups)
-    welded = ids[faces]
+    # 32-bit corners where they fit: half the memory of the (m, 3) array and of its traffic
+    welded = ids.astype(np.int32 if len(ids) < 2**31 else np.int64)[faces]
     component = connected_components(welded, int(ids.max()) + 1 if len(ids) else 0)
     face_component = component[welded[:, 0]]
     sizes = np.bincount(face_component, minlength=int(component.max()) + 1 if len(component) else 0)
@@ -84,28 +85,25 @@ def find_parts(points, faces, groups=None):
     return Parts(vertex_part, face_part, lo, hi, sizes[real].astype(np.int64))
 
 
-def signed_volumes(parts, normals, areas, centroids, middle):
+def signed_volumes(parts, areas, flux):
     """Each part's signed volume (positive when its normals point out), or 0 where the part is
     too open for the sign to mean anything.
 
     The divergence theorem over flat triangles: V = 1/3 sum A (n . (c - o)), with c a
-    triangle's centroid and o any origin (the middle of the mesh keeps the sum well scaled).
+    triangle's centroid and o any origin (near the mesh keeps the sum well scaled).
 
     Parameters
     ----------
     parts : Parts
-    normals : (m, 3) float
-        Unit normals (zero for degenerate triangles).
     areas : (m,) float
-    centroids : sequence of three (m,) float
-        Triangle centroids along x, y, z.
-    middle : (3,) float
+    flux : (m,) float
+        n . (c - o) per triangle, n its unit normal (zero for degenerate triangles):
+        :attr:`.mesh.FaceGeometry.flux`.
 
     Returns
     -------
     (k,) float
     """
-    flux = sum(normals[:, i] * (centroids[i] - middle[i]) for i in range(3))
     # dust (part -1) sums into a slot of its own, dropped
     volume = np.bincount(parts.face_part + 1, weights=areas * flux, minlength=parts.count + 1)[1:] / 3.0
     box = np.prod(np.maximum(parts.hi - parts.lo, 0.0), axis=1)
@@ -264,8 +262,9 @@ def board_ranges(parts, volumes, part_area, normals, gamma, areas, member, centr
     areas : (m,) float
     member : (m,) bool
         Solid triangles of a part (:func:`part_areas`).
-    centroid : (m,) float
-        Triangle centroids along axis i.
+    centroid : callable
+        (t,) int triangle indices -> (t,) float their centroids along axis i (asked only for
+        the triangles that face the axis).
     across : two pairs of (m,) float
         Each triangle's lowest and highest corner along the two other axes.
     i : int
@@ -278,7 +277,7 @@ def board_ranges(parts, volumes, part_area, normals, gamma, areas, member, centr
     index = np.flatnonzero(member & (gamma >= 1.0 - tol.BOARD_FACING))
     if len(index) < 2:
         return np.empty((0, 2))
-    x = centroid[index]
+    x = centroid(index)
     part = parts.face_part[index]
     side = np.sign(normals[index, i]).astype(np.int64)
     # one plane per part, side and position (to a millionth of the extent)

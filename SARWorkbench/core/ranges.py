@@ -31,19 +31,19 @@ def merge_ranges(lo, hi, min_gap=0.0):
     return np.column_stack([np.r_[starts[:1], starts[1:][gap]], np.r_[ends[:-1][gap], ends[-1:]]])
 
 
-def _join_neighbours(lo, hi, rounds=3):
-    """Fewer ranges with the same union: ranges k and k+1 that overlap or touch become one, a few
-    times over. The triangles of a mesh come in neighbourhoods, so each round about halves a
-    big set, and the sorts after it have less to do."""
-    for _ in range(rounds):
-        half = len(lo) // 2
-        if half < 4096:
+def _join_neighbours(lo, hi):
+    """Fewer ranges with the same union: each run of consecutive ranges in which every range
+    overlaps or touches the next becomes one, from the run's lowest start to its highest end
+    (such a chain's union has no gap), over again while that halves them. The triangles of a
+    mesh come in neighbourhoods (strips, fans, the faces of a file one after the other), so
+    the runs are long and the sorts after it have little to do."""
+    while len(lo) > 1:
+        apart = (lo[1:] > hi[:-1]) | (lo[:-1] > hi[1:])
+        starts = np.flatnonzero(np.r_[True, apart])
+        joined = 2 * len(starts) <= len(lo)
+        lo, hi = np.minimum.reduceat(lo, starts), np.maximum.reduceat(hi, starts)
+        if not joined:
             break
-        lo1, lo2, hi1, hi2 = lo[0:2 * half:2], lo[1:2 * half:2], hi[0:2 * half:2], hi[1:2 * half:2]
-        join = (lo2 <= hi1) & (lo1 <= hi2)
-        apart = ~join
-        lo = np.concatenate([np.minimum(lo1[join], lo2[join]), lo1[apart], lo2[apart], lo[2 * half:]])
-        hi = np.concatenate([np.maximum(hi1[join], hi2[join]), hi1[apart], hi2[apart], hi[2 * half:]])
     return lo, hi
 
 

@@ -155,3 +155,7 @@ UV_SLIVER = 1e-12
 #: Meshes of at least this many triangles find their parts on a second thread, while the
 #: analysis computes normals and ranges (below it the thread costs more than it saves).
 BACKGROUND_FACES = 50_000
+
+#: Up to this many knots, the triangles a map's knots cross are found by one comparison per
+#: knot (faster than a binary search per triangle); above, by the search.
+FEW_KNOTS = 8
