@@ -57,6 +57,9 @@ def test_the_wheel_holds_the_package_its_icons_and_the_command(wheel):
     metadata = zipfile.ZipFile(wheel).read(next(n for n in names if n.endswith("METADATA"))).decode()
     for extra in ("pipeline", "cluster", "all"):
         assert f"Provides-Extra: {extra}" in metadata
+    assert "License-Expression: LGPL-2.1-or-later" in metadata
+    licence = next(n for n in names if n.endswith(".dist-info/licenses/LICENSE"))
+    assert zipfile.ZipFile(wheel).read(licence) == (ROOT / "LICENSE").read_bytes()
     entry_points = zipfile.ZipFile(wheel).read(next(n for n in names if n.endswith("entry_points.txt"))).decode()
     assert "sar = SARWorkbench.cli:main" in entry_points
 
