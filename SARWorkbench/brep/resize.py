@@ -23,6 +23,7 @@ from ..core import AXES, ResizeError
 from . import tol
 from .analysis import (FreeCAD, Part, axis_vector, cut_plane, face_kind, from_frame, solids_of,
                        to_frame)
+from .stretch import StretchPlan
 
 
 def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
@@ -155,7 +156,8 @@ class ShapeResizer:
         # axes whose size did not change since the last call first: their result is kept
         steps.sort(key=lambda step: (self._last_steps.get(step[0]) != step, step[0]))
         self._last_steps = {step[0]: step for step in steps}
-        key, state = (), (self.solids, None)
+        known = (False,) * len(self.solids)
+        key, state = (), (self.solids, None, (True,) * len(self.solids), known)
         for step in steps:
             following = key + (step,)
             cached = self._stages.get(following)
@@ -167,9 +169,14 @@ class ShapeResizer:
             else:
                 self._stages.move_to_end(following)
             key, state = following, cached
-        if not steps:
-            return list(state[0])
-        return [self._in_source_order(j, solid, steps) for j, solid in enumerate(state[0])]
+        solids, _, ordered, valid = state
+        out = []
+        for j, solid in enumerate(solids):
+            if valid[j]:
+                self._checked.add(solid.hashCode())
+            # built on the source's faces (or moved): in its order already
+            out.append(solid if ordered[j] else self._in_source_order(j, solid, steps))
+        return out
 
     def _in_source_order(self, j, solid, steps):
         """The solid with its faces in the source's order (cut and fused faces come back in
@@ -202,28 +209,42 @@ class ShapeResizer:
         return out
 
     def _apply(self, key, state, step):
-        """The solids of one stage through one axis' map; their seams carried along."""
+        """The solids of one stage through one axis' map: their seams carried along (when a
+        later stage needs them), whether each still has the source's faces in their order, and
+        whether each is known to pass OCC's check."""
         i, delta, offset = step
-        solids, seams = state
-        if seams is None:
-            seams = self.seams()
+        solids, seams, ordered, valid = state
         axis = self.analysis.axes[i]
         plans = self._plan(key, solids, i)
-        out, out_seams = [], []
+        out, out_seams, out_ordered, out_valid = [], [], [], []
         for j, (solid, plan) in enumerate(zip(solids, plans)):
             centre = self.shape_analysis.rigid[i].get(j)
             if centre is not None or plan is None:  # moves rigidly (with the map at its centre)
                 where = centre if centre is not None else solid.CenterOfMass[i]
                 shift = axismap.displacement(axis, delta, offset, where)
                 out.append(_translated(solid, i, shift))
-                out_seams.append(tuple(_translated(e, i, shift) for e in seams[j]))
+                out_seams.append(_Seams(self, seams, j, lambda edges, shift=shift:
+                                        tuple(_translated(e, i, shift) for e in edges)))
+                out_ordered.append(ordered[j])
+                out_valid.append(valid[j])  # a moved copy is as valid as the solid
                 continue
-            moved = plan.build(axis, delta, offset)
-            joined = unify_cut_faces(moved, carried_seams(moved, seams[j], axis, i, delta, offset),
+            stretched = plan.stretched(axis, delta, offset)
+            if stretched is not None:  # on the source's own faces: same faces, same order
+                out.append(stretched)
+                out_seams.append(_Seams(self, seams, j, lambda edges, made=stretched:
+                                        tuple(carried_seams(made, edges, axis, i, delta, offset))))
+                out_ordered.append(ordered[j])
+                out_valid.append(True)  # checked as made (:meth:`.stretch.StretchPlan.build`)
+                continue
+            own_seams = _Seams.resolve(self, seams, j)
+            moved = plan.glue().build(axis, delta, offset)
+            joined = unify_cut_faces(moved, carried_seams(moved, own_seams, axis, i, delta, offset),
                                      axis.name)
             out.append(joined)
-            out_seams.append(tuple(carried_seams(joined, seams[j], axis, i, delta, offset)))
-        return tuple(out), tuple(out_seams)
+            out_seams.append(tuple(carried_seams(joined, own_seams, axis, i, delta, offset)))
+            out_ordered.append(False)
+            out_valid.append(False)
+        return tuple(out), tuple(out_seams), tuple(out_ordered), tuple(out_valid)
 
     def _plan(self, key, solids, i):
         """Per solid, how axis i's map is built on it (cached: the cuts do not depend on the
@@ -255,13 +276,13 @@ class ShapeResizer:
                 continue  # refused on that axis: nothing to keep
             for j, plan in enumerate(plans):
                 if plan is not None:
-                    out[(i, j)] = [piece for piece, _, _, _ in plan.pieces]
+                    out[(i, j)] = [piece for piece, _, _, _ in plan.glue().pieces]
         return out
 
 
 def _plan_solid(solid, axis, i, pieces=None):
     """How one solid goes through axis i's map: None when no active slab crosses it (it only
-    moves), else a :class:`_GluePlan` (on the given cut pieces when they are known)."""
+    moves), else a :class:`_Plan` (refusing slabs where the solid is no prism)."""
     box = solid.BoundBox
     lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
     crossed = []
@@ -271,7 +292,52 @@ def _plan_solid(solid, axis, i, pieces=None):
             crossed.append((slab, u, v))
     if not crossed:
         return None
-    return _GluePlan(solid, axis, i, crossed, pieces)
+    _check_prisms(solid, axis, i, crossed)
+    return _Plan(solid, axis, i, crossed, pieces)
+
+
+class _Plan:
+    """A solid's two ways through axis i's map: on its own faces (:class:`.stretch.StretchPlan`,
+    no cut) where that covers it, else cut into pieces and glued (:class:`_GluePlan`, made
+    when first needed, on the given cut pieces when they are known)."""
+
+    def __init__(self, solid, axis, i, crossed, pieces=None):
+        self._args = (solid, axis, i, crossed, pieces)
+        try:
+            self._stretch = StretchPlan(solid, i)
+        except ValueError:
+            self._stretch = None
+        self._glue = None
+
+    def stretched(self, axis, delta, offset):
+        """The solid on its own faces at the new size, or None where that way does not cover it."""
+        return None if self._stretch is None else self._stretch.build(axis, delta, offset)
+
+    def glue(self):
+        if self._glue is None:
+            self._glue = _GluePlan(*self._args)
+        return self._glue
+
+
+class _Seams:
+    """A solid's seams after a stage that kept its faces, found only when a later stage cuts
+    (the source's seams, carried through what the stage did to the solid)."""
+
+    def __init__(self, resizer, seams, j, carry):
+        self.resizer, self.seams, self.j, self.carry = resizer, seams, j, carry
+        self._edges = None
+
+    @staticmethod
+    def resolve(resizer, seams, j):
+        if seams is None:
+            return resizer.seams()[j]
+        own = seams[j]
+        return own.edges() if isinstance(own, _Seams) else own
+
+    def edges(self):
+        if self._edges is None:
+            self._edges = self.carry(_Seams.resolve(self.resizer, self.seams, self.j))
+        return self._edges
 
 
 class _GluePlan:
@@ -283,7 +349,6 @@ class _GluePlan:
 
     def __init__(self, solid, axis, i, crossed, pieces=None):
         self.i = i
-        _check_prisms(solid, axis, i, crossed)
         self.crossed = crossed
         self.cuts = sorted({x for _, u, v in crossed for x in (u, v)
                             if lo_of(solid, i) + tol.PLANE_MM < x < hi_of(solid, i) - tol.PLANE_MM})

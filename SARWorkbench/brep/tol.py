@@ -57,3 +57,18 @@ MAX_COORDINATE_MM = 1e7
 #: they agree to rounding (1e-9 mm); faces that are not twins differ by at least
 #: :data:`MIN_PRISM_MM` somewhere, a run's shortest length.
 TWIN_FACE_MM = 1e-6
+
+#: Two displacements along an axis closer than this are one (the resize on the source's own
+#: faces, :mod:`.stretch`): the map's displacements are computed to ~1e-13 mm at furniture sizes,
+#: and parts of the solid that move by different amounts move apart by far more (a slab's growth
+#: over the parts' separation), so equal ones share one moved copy of the source.
+SHIFT_MM = 1e-9
+
+#: A face or edge counts as crossing a slab end only when it reaches this far past it: OCC pads
+#: boxes of curved faces by their tolerance (1e-7 mm), ten times PLANE_MM is far above that and
+#: far below the shortest run (:data:`MIN_PRISM_MM` is the same length).
+SHIFT_RANGE_MM = 1e-5
+
+#: ShapeFix's working precision when it adds the curves of new edges on a cylinder: OCC's own
+#: confusion tolerance, the precision of edges the resize builds exactly.
+FIX_PRECISION_MM = 1e-7

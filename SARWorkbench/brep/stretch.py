@@ -1,0 +1,257 @@
+"""The exact resize of a solid along one axis on its own faces: no cut, no fuse, no sewing.
+
+Along the axis the map is a translation outside the active slabs and affine inside them, where
+the solid is a prism (:func:`~.resize._check_prisms`). So every face of the source either lies
+where the map only translates (it moves, as a located copy of itself) or lies on a surface the
+map leaves in place (a plane or a cylinder along the axis, crossed by slabs): only the edges of
+such a face move, and a line along the axis stays a line between its moved ends. Each such face
+is the source face with its edges replaced (OCC's ``BRepTools_ReShape``), and the solid is the
+source with its faces replaced, in place: the result has the source's faces in the source's
+order and its edges shared the same way, with nothing to merge, sew or reorder.
+
+A face on a cylinder needs its moved edges' curves on the cylinder (OCC's pcurves); those edges
+are fresh copies here (the source's are never touched), and ``ShapeFix`` adds the curves.
+Whatever this does not cover (a crossed face on another surface, an edge inside a slab that is
+no line along the axis, a seam on a crossed cylinder, a face OCC's check fails) gives None: the
+caller resizes that solid the other way (:class:`~.resize._GluePlan`).
+"""
+
+import numpy as np
+
+from .. import axismap
+from . import tol
+from .analysis import Part, axis_vector
+
+
+class StretchPlan:
+    """What a size change does to one solid along axis i, worked out once (cheap: no cut).
+
+    Parameters
+    ----------
+    solid : Part.Solid
+    i : int
+        The axis, 0..2.
+    """
+
+    def __init__(self, solid, i):
+        self.solid, self.i = solid, i
+        self.faces, self.edges, self.vertices = solid.Faces, solid.Edges, solid.Vertexes
+        edge_index = {e.hashCode(): k for k, e in enumerate(self.edges)}
+        vertex_index = {v.hashCode(): k for k, v in enumerate(self.vertices)}
+        if any(not face.Vertexes for face in self.faces):
+            raise ValueError("a face without vertices")  # a whole sphere, say: the caller falls back
+        if len(edge_index) != len(self.edges) or len(vertex_index) != len(self.vertices):
+            raise ValueError("sub-shapes with equal hash codes")  # never seen; the caller falls back
+        a = axis_vector(i)
+        #: per face: its edges as the face holds them, their indices, its surface ("plane" or
+        #: "cylinder" when the map can leave it in place, else None) and whether it has a seam
+        self.face_edges, self.face_edge_indices, self.face_surface = [], [], []
+        face_ranges = np.empty((len(self.faces), 2))
+        self.edge_faces = [[] for _ in self.edges]
+        for k, face in enumerate(self.faces):
+            own = face.Edges
+            indices = [edge_index[e.hashCode()] for e in own]
+            self.face_edges.append(own)
+            self.face_edge_indices.append(indices)
+            for e in indices:
+                self.edge_faces[e].append(k)
+            face_ranges[k] = _range(face.BoundBox, i)
+            surface = face.Surface
+            if isinstance(surface, Part.Plane) and abs(surface.Axis.dot(a)) < tol.PRISM_NORMAL:
+                kind = "plane"
+            elif (isinstance(surface, Part.Cylinder) and abs(surface.Axis.dot(a)) > 1.0 - tol.PRISM_NORMAL
+                  and not any(e.isSeam(face) for e in own)):
+                kind = "cylinder"
+            else:
+                kind = None
+            self.face_surface.append(kind)
+        self.face_ranges = face_ranges
+        # a vertex of each face: what a face that only moves moves by
+        self.face_vertex = np.array([vertex_index[face.Vertexes[0].hashCode()] for face in self.faces])
+        edge_ranges = np.empty((len(self.edges), 2))
+        self.edge_ends = np.empty((len(self.edges), 2), dtype=np.int64)
+        self.edge_is_axis_line = np.zeros(len(self.edges), dtype=bool)
+        for k, e in enumerate(self.edges):
+            self.edge_ends[k] = (vertex_index[e.firstVertex().hashCode()],
+                                 vertex_index[e.lastVertex().hashCode()])
+            edge_ranges[k] = _range(e.BoundBox, i)
+            curve = None if e.Degenerated else e.Curve  # a degenerate edge has no curve
+            if isinstance(curve, Part.Line):
+                self.edge_is_axis_line[k] = abs(curve.Direction.dot(a)) > 1.0 - tol.PRISM_NORMAL
+        self.edge_ranges = edge_ranges
+        self.vertex_x = np.array([v.Point[i] for v in self.vertices])
+        self._source_valid = None
+
+    def build(self, axis, delta, offset):
+        """The solid through axis i's map, or None where this way does not cover it.
+
+        Parameters
+        ----------
+        axis : AxisAnalysis
+        delta, offset : float
+            The axis' size change and the anchor's translation, mm.
+        """
+        # what is kept or moved is the source's: valid when the source is (checked once), and
+        # each face rebuilt is checked below, so the result passes OCC's check as a whole
+        if self._source_valid is None:
+            self._source_valid = bool(self.solid.isValid())
+        if not self._source_valid:
+            return None
+        move = _Moves(self, axis, delta, offset)
+        faces = self.faces
+        rigid_faces, face_shift = move.rigid_faces, move.face_shift
+        rigid_edges, edge_shift = move.rigid_edges, move.edge_shift
+        stretched = np.flatnonzero(~rigid_faces)
+        if any(self.face_surface[k] is None for k in stretched):
+            return None
+        # the edges of the crossed faces that change (each made along its own curve's
+        # direction): a moved copy, or for a line along the axis a new line between moved ends
+        new_edges = {}
+        for k in stretched:
+            for e in self.face_edge_indices[k]:
+                if e in new_edges:
+                    continue
+                if rigid_edges[e]:
+                    if move.moves(edge_shift[e]):
+                        new_edges[e] = _forward(move.edge(e, edge_shift[e]))
+                elif self.edge_is_axis_line[e]:
+                    first, last = self.edge_ends[e]
+                    new_edges[e] = Part.Edge(move.vertex(first), move.vertex(last))
+                else:
+                    return None
+        # the moved edges of crossed cylinders get fresh copies, which take their new pcurves
+        curved = [k for k in stretched if self.face_surface[k] == "cylinder"]
+        fresh = set()
+        for k in curved:
+            for e in self.face_edge_indices[k]:
+                if e not in fresh and rigid_edges[e] and move.moves(edge_shift[e]):
+                    new_edges[e] = _fresh_copy(new_edges[e])
+                    fresh.add(e)
+        rebuilt = set(stretched.tolist()) | {f for e in fresh for f in self.edge_faces[e]}
+        replaced, curved_faces = [], []
+        for k in range(len(faces)):
+            if k in rebuilt:
+                base = faces[k] if not rigid_faces[k] else move.face(k, face_shift[k])
+                pairs = []
+                for held, e in zip(base.Edges, self.face_edge_indices[k]):
+                    if e in new_edges and (not rigid_faces[k] or e in fresh):
+                        pairs.append((held, new_edges[e] if held.Orientation == "Forward"
+                                      else new_edges[e].reversed()))
+                face = base.replaceShape(pairs)
+                if self.face_surface[k] == "cylinder" and not rigid_faces[k]:
+                    curved_faces.append((len(replaced), face))
+                replaced.append((faces[k], face))
+            elif move.moves(face_shift[k]):
+                replaced.append((faces[k], move.face(k, face_shift[k])))
+        if curved_faces and not _with_pcurves(replaced, curved_faces):
+            return None
+        result = self.solid.replaceShape(replaced) if replaced else self.solid.copy()
+        solids = result.Solids
+        if (len(solids) != 1 or len(solids[0].Faces) != len(faces) or len(result.Edges) != len(self.edges)
+                or len(result.Vertexes) != len(self.vertices)):
+            return None  # the faces did not join up as the source's do
+        return solids[0]
+
+
+class _Moves:
+    """One size change's displacements along the axis: of each vertex, and of each edge and face
+    that only translates (equal to rounding: one value), and the source moved by each of them
+    (one located copy per displacement, so that what it holds stays shared)."""
+
+    def __init__(self, plan, axis, delta, offset):
+        self.plan = plan
+        displacement = lambda x: axismap.displacement(axis, delta, offset, x)  # noqa: E731
+        knots = axismap.knots(axis, delta, offset)[0]
+        knot_shift = displacement(knots)
+        self.vertex_shift = _snapped(displacement(plan.vertex_x))
+        rigid = []
+        for ranges in (plan.edge_ranges, plan.face_ranges):
+            lo = ranges[:, 0] + tol.SHIFT_RANGE_MM
+            hi = ranges[:, 1] - tol.SHIFT_RANGE_MM
+            flat = hi <= lo  # across the axis: its middle says where it is (boxes pad both sides)
+            middle = 0.5 * (ranges[:, 0] + ranges[:, 1])
+            lo, hi = np.where(flat, middle, lo), np.where(flat, middle, hi)
+            at = displacement(np.concatenate([lo, hi]))
+            d_lo, d_hi = at[:len(lo)], at[len(lo):]
+            # the displacement is piecewise linear: the same at both ends and at every
+            # breakpoint between them, it is the same all along
+            inside = (knots[None, :] > lo[:, None]) & (knots[None, :] < hi[:, None])
+            spread = np.maximum(np.abs(d_hi - d_lo),
+                                np.where(inside, np.abs(knot_shift[None, :] - d_lo[:, None]), 0.0).max(axis=1))
+            rigid.append(spread <= tol.SHIFT_MM)
+        self.rigid_edges, self.rigid_faces = rigid
+        # what moves rigidly moves with its vertices, so that what shares them stays shared
+        self.edge_shift = self.vertex_shift[plan.edge_ends[:, 0]]
+        self.face_shift = self.vertex_shift[plan.face_vertex]
+        self._copies = {}
+
+    @staticmethod
+    def moves(shift):
+        return abs(shift) > tol.SHIFT_MM
+
+    def copy(self, shift):
+        if shift not in self._copies:
+            moved = self.plan.solid.translated(axis_vector(self.plan.i) * float(shift))
+            self._copies[shift] = (moved, moved.Faces, moved.Edges, moved.Vertexes)
+        return self._copies[shift]
+
+    def vertex(self, v):
+        shift = self.vertex_shift[v]
+        return self.copy(shift)[3][v] if self.moves(shift) else self.plan.vertices[v]
+
+    def edge(self, e, shift):
+        return self.copy(shift)[2][e] if self.moves(shift) else self.plan.edges[e]
+
+    def face(self, k, shift):
+        return self.copy(shift)[1][k] if self.moves(shift) else self.plan.faces[k]
+
+
+def _with_pcurves(replaced, curved_faces):
+    """Give the new edges of the rebuilt cylinder faces their curves on the cylinder (ShapeFix,
+    all faces in one call), in ``replaced``; False when that changed their edges (no longer
+    shared with their neighbours) or left one OCC's check fails.
+
+    A plane's face needs no such check: it is the source's through an increasing map of the
+    plane along the axis, on exact lines and moved copies, valid as the source's is.
+    """
+    faces = [face for _, face in curved_faces]
+    before = [sorted(e.hashCode() for e in face.Edges) for face in faces]
+    together = Part.Compound(faces)
+    together.fix(tol.FIX_PRECISION_MM, tol.FIX_PRECISION_MM, tol.FIX_PRECISION_MM)
+    fixed = together.Faces
+    if len(fixed) != len(faces):
+        return False
+    for (at, _), face, edges in zip(curved_faces, fixed, before):
+        if sorted(e.hashCode() for e in face.Edges) != edges or not face.isValid():
+            return False
+        replaced[at] = (replaced[at][0], face)
+    return True
+
+
+def _range(box, i):
+    return ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
+
+
+def _fresh_copy(edge):
+    """The edge rebuilt from its curve on the same vertices: its own record, which the pcurves
+    of a stretched cylinder go into (the moved edge is the source's, never changed)."""
+    first, last = edge.firstVertex(), edge.lastVertex()
+    made = edge.Curve.toShape(edge.FirstParameter, edge.LastParameter)
+    return made.replaceShape([(made.firstVertex(), first), (made.lastVertex(), last)])
+
+
+def _forward(edge):
+    """The edge the way its curve runs (what a replacement is given in: OCC's ReShape turns it
+    the way each face holds the edge it replaces)."""
+    return edge if edge.Orientation == "Forward" else edge.reversed()
+
+
+def _snapped(values):
+    """(n,) float: values that differ by rounding only (``tol.SHIFT_MM``) made one (the smallest),
+    so that equal displacements share one moved copy."""
+    order = np.argsort(values, kind="stable")
+    ordered = values[order]
+    starts = np.concatenate([[True], np.diff(ordered) > tol.SHIFT_MM])
+    out = np.empty_like(values)
+    out[order] = ordered[starts][np.cumsum(starts) - 1]
+    return out
