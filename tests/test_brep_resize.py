@@ -266,6 +266,7 @@ def test_an_invalid_result_is_an_internal_fault_not_bad_input(rounded, monkeypat
     with pytest.raises(ResizeError, match="source solid is not valid"):
         resize_shape(open_shell, analyze_shape(open_shell), (None, None, None))
     # a valid source whose result fails OCC's check is ours: not a ResizeError (exit code 1)
+    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)  # cut and glue
     monkeypatch.setattr(brep_resize, "unify_cut_faces", lambda *args: open_shell)
     with pytest.raises(RuntimeError, match="resized solid is not valid") as caught:
         resize_shape(shape, analysis, (150.0, None, None))
@@ -295,3 +296,61 @@ def test_sar_cli_writes_exact_step_and_refuses_below_the_minimum(step_file, tmp_
     assert same.returncode == 2, same.stderr
     assert "overwrite the input" in same.stderr and "Traceback" not in same.stderr
     assert box.read_bytes() == step_file.read_bytes()
+
+
+def _filleted_plank():
+    """A plank 1000 x 100 x 20 on two legs, its long top edges rounded (cylinders along x that
+    the slab between the legs crosses, ending on the plank's flat ends)."""
+    plank = Part.makeBox(1000.0, 100.0, 20.0, V(0, 0, 300))
+    top = [e for e in plank.Edges if e.BoundBox.XLength > 999.0 and e.BoundBox.ZMin > 319.0]
+    plank = plank.makeFillet(4.0, top)
+    legs = [Part.makeBox(40.0, 100.0, 300.0, V(x, 0, 0)) for x in (0.0, 960.0)]
+    return plank.fuse(legs).Solids[0]
+
+
+class _NoCut:
+    def __init__(self, *args, **kwargs):
+        raise AssertionError("the resize cut the solid")
+
+
+@pytest.mark.parametrize("width", [1400.0, 700.0])
+def test_a_crossed_fillet_resizes_on_the_source_faces_without_a_cut(monkeypatch, width):
+    """Faces that only move and faces the slab crosses (planes and the fillets' cylinders) are
+    the source's own, rebuilt in place: the same faces in the same order, the exact volume, the
+    source untouched, and no cut, fuse or sewing (the glue plan is never made)."""
+    shape = _filleted_plank()
+    analysis = analyze_shape(shape)
+    glued = brep_resize.ShapeResizer(shape, analysis)
+    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)
+    reference = glued.resize((width, None, None))
+    monkeypatch.undo()
+    before = shape.exportBrepToString()
+    monkeypatch.setattr(brep_resize, "_GluePlan", _NoCut)
+    out = brep_resize.ShapeResizer(shape, analysis).resize((width, None, None))
+    assert_one_valid_solid(out)
+    (slab,) = analysis.axis("x").active_slabs
+    section = shape.common(Part.makeBox(1.0, 200.0, 400.0, V(500.0, -50.0, -50.0))).Volume
+    assert out.Volume == pytest.approx(shape.Volume + (width - 1000.0) * section, rel=VOLUME_RTOL)
+    assert out.Volume == pytest.approx(reference.Volume, rel=VOLUME_RTOL)
+    # FaceN of the result is the source's FaceN resized (the glue path's reorder gives the same)
+    assert [type(f.Surface).__name__ for f in out.Faces] == [type(f.Surface).__name__ for f in shape.Faces]
+    assert surface_kinds(out).count("Cylinder") == 2
+    for mine, theirs in zip(out.Faces, reference.Faces):
+        a, b = mine.BoundBox, theirs.BoundBox
+        assert (a.XMin, a.XMax, a.YMin, a.YMax, a.ZMin, a.ZMax) == pytest.approx(
+            (b.XMin, b.XMax, b.YMin, b.YMax, b.ZMin, b.ZMax), abs=1e-6)
+        assert mine.Area == pytest.approx(theirs.Area, rel=1e-9)
+    assert len(out.Edges) == len(shape.Edges) and len(out.Vertexes) == len(shape.Vertexes)
+    assert shape.exportBrepToString() == before  # the source's edges never took the new curves
+
+
+def test_a_curved_face_beside_a_crossed_cylinder_takes_the_cut_and_glue_way(rounded):
+    """The rounded box's corner spheres meet the crossed fillets: the resize on the source's
+    faces declines (its edges there are the source's) and the cut pieces give the same result."""
+    shape, analysis = rounded
+    resizer = brep_resize.ShapeResizer(shape, analysis)
+    out = resizer.resize((160.0, None, None))
+    (plan,) = resizer._plan((), resizer.solids, 0)
+    assert plan._glue is not None  # cut once, for this size
+    area = furniture.rounded_box_cross_section(60.0, 40.0, 5.0)
+    assert out.Volume == pytest.approx(shape.Volume + 60.0 * area, rel=VOLUME_RTOL)

@@ -9,11 +9,12 @@ is the source face with its edges replaced (OCC's ``BRepTools_ReShape``), and th
 source with its faces replaced, in place: the result has the source's faces in the source's
 order and its edges shared the same way, with nothing to merge, sew or reorder.
 
-A face on a cylinder needs its moved edges' curves on the cylinder (OCC's pcurves); those edges
-are fresh copies here (the source's are never touched), and ``ShapeFix`` adds the curves.
+A face on a cylinder needs its edges' curves on the cylinder (OCC's pcurves); its edges are
+fresh copies here (the source's are never written to), and ``ShapeFix`` adds the curves.
 Whatever this does not cover (a crossed face on another surface, an edge inside a slab that is
-no line along the axis, a seam on a crossed cylinder, a face OCC's check fails) gives None: the
-caller resizes that solid the other way (:class:`~.resize._GluePlan`).
+no line along the axis, a seam on a crossed cylinder, a curved face beside a crossed cylinder,
+a face OCC's check fails) gives None: the caller resizes that solid the other way
+(:class:`~.resize._GluePlan`).
 """
 
 import numpy as np
@@ -45,7 +46,7 @@ class StretchPlan:
         a = axis_vector(i)
         #: per face: its edges as the face holds them, their indices, its surface ("plane" or
         #: "cylinder" when the map can leave it in place, else None) and whether it has a seam
-        self.face_edges, self.face_edge_indices, self.face_surface = [], [], []
+        self.face_edges, self.face_edge_indices, self.face_surface, self.face_is_plane = [], [], [], []
         face_ranges = np.empty((len(self.faces), 2))
         self.edge_faces = [[] for _ in self.edges]
         for k, face in enumerate(self.faces):
@@ -65,6 +66,7 @@ class StretchPlan:
             else:
                 kind = None
             self.face_surface.append(kind)
+            self.face_is_plane.append(isinstance(surface, Part.Plane))
         self.face_ranges = face_ranges
         # a vertex of each face: what a face that only moves moves by
         self.face_vertex = np.array([vertex_index[face.Vertexes[0].hashCode()] for face in self.faces])
@@ -116,18 +118,22 @@ class StretchPlan:
                         new_edges[e] = _forward(move.edge(e, edge_shift[e]))
                 elif self.edge_is_axis_line[e]:
                     first, last = self.edge_ends[e]
-                    new_edges[e] = Part.Edge(move.vertex(first), move.vertex(last))
+                    new_edges[e] = _line_between(move.vertex(first), move.vertex(last))
                 else:
                     return None
-        # the moved edges of crossed cylinders get fresh copies, which take their new pcurves
+        # a crossed cylinder's edges take their curves on it from ShapeFix, which writes them into
+        # the edges it is given: so every edge it has is the resize's own, never the source's
+        # (the edges that only move become fresh copies, in every face that has them)
         curved = [k for k in stretched if self.face_surface[k] == "cylinder"]
         fresh = set()
         for k in curved:
             for e in self.face_edge_indices[k]:
-                if e not in fresh and rigid_edges[e] and move.moves(edge_shift[e]):
-                    new_edges[e] = _fresh_copy(new_edges[e])
+                if e not in fresh and rigid_edges[e]:
+                    new_edges[e] = _fresh_copy(new_edges.get(e) or _forward(self.edges[e]))
                     fresh.add(e)
         rebuilt = set(stretched.tolist()) | {f for e in fresh for f in self.edge_faces[e]}
+        if any(rigid_faces[k] and not self.face_is_plane[k] for k in rebuilt):
+            return None  # a curved face beside a crossed cylinder: its other edges are the source's
         replaced, curved_faces = [], []
         for k in range(len(faces)):
             if k in rebuilt:
@@ -138,7 +144,7 @@ class StretchPlan:
                         pairs.append((held, new_edges[e] if held.Orientation == "Forward"
                                       else new_edges[e].reversed()))
                 face = base.replaceShape(pairs)
-                if self.face_surface[k] == "cylinder" and not rigid_faces[k]:
+                if not self.face_is_plane[k]:  # a crossed cylinder: on edges of its own only
                     curved_faces.append((len(replaced), face))
                 replaced.append((faces[k], face))
             elif move.moves(face_shift[k]):
@@ -207,9 +213,9 @@ class _Moves:
 
 
 def _with_pcurves(replaced, curved_faces):
-    """Give the new edges of the rebuilt cylinder faces their curves on the cylinder (ShapeFix,
-    all faces in one call), in ``replaced``; False when that changed their edges (no longer
-    shared with their neighbours) or left one OCC's check fails.
+    """Give the edges of the rebuilt cylinder faces their curves on the cylinder (ShapeFix, all
+    faces in one call), in ``replaced``; False when that changed their edges (no longer shared
+    with their neighbours) or left one OCC's check fails.
 
     A plane's face needs no such check: it is the source's through an increasing map of the
     plane along the axis, on exact lines and moved copies, valid as the source's is.
@@ -234,10 +240,24 @@ def _range(box, i):
 
 def _fresh_copy(edge):
     """The edge rebuilt from its curve on the same vertices: its own record, which the pcurves
-    of a stretched cylinder go into (the moved edge is the source's, never changed)."""
+    of a stretched cylinder go into (the moved edge is the source's, never written to)."""
     first, last = edge.firstVertex(), edge.lastVertex()
-    made = edge.Curve.toShape(edge.FirstParameter, edge.LastParameter)
-    return made.replaceShape([(made.firstVertex(), first), (made.lastVertex(), last)])
+    return _on_vertices(edge.Curve.toShape(edge.FirstParameter, edge.LastParameter), first, last)
+
+
+def _line_between(first, last):
+    """A line from vertex to vertex, on those vertices (made on its own, then given them: OCC's
+    edge from two vertices writes into them, and they are the source's)."""
+    return _on_vertices(Part.makeLine(first.Point, last.Point), first, last)
+
+
+def _on_vertices(made, first, last):
+    """An edge given the vertices it is to share: each turned the way the one it replaces is
+    in the edge (its start forward, its end reversed), as OCC's ReShape keeps that sense."""
+    pairs = []
+    for held, vertex in ((made.firstVertex(), first), (made.lastVertex(), last)):
+        pairs.append((held, vertex if vertex.Orientation == held.Orientation else vertex.reversed()))
+    return made.replaceShape(pairs)
 
 
 def _forward(edge):
