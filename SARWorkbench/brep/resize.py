@@ -1,17 +1,23 @@
-"""The exact resize of solids: cut at the slab planes, move, extrude, fuse, unify what was cut.
+"""The exact resize of solids: on the source's own faces where it can, else cut at the slab
+planes, move, extrude, fuse, unify what was cut.
 
 Per axis each active slab grows by its share of the size change (:mod:`SARWorkbench.axismap`).
 Outside the active slabs the map is a translation, so a piece there only moves. Inside a slab
 the piece is a prism along the axis and the map is affine, so the prism of its low cap face
 extruded to the mapped length is the stretched piece exactly: planes stay planes, cylinders stay
-cylinders (a non-uniform scale would turn every surface into a B-spline). The pieces are fused
-back and only the faces the cut planes split are merged again (OCC's UnifySameDomain, told to
-keep every edge the source has between faces of one surface): the result has the source's faces,
-no fewer, and the exact volume V + sum(growth * cap area).
+cylinders (a non-uniform scale would turn every surface into a B-spline).
 
-:class:`ShapeResizer` keeps what does not depend on the size (the cut pieces and which of them
-are prisms, the source's seams, the solids after the axes whose size did not change), so the
-edit of one size costs one extrude-fuse-unify of the pieces it moves.
+Mostly no cut is needed: a face that the map does not only move lies on a plane or a cylinder
+along the axis, which the map leaves in place, so the solid is rebuilt on its own faces with
+their edges moved or stretched (:mod:`.stretch`), in the source's order. Where that does not
+cover a solid, the pieces are fused back and only the faces the cut planes split are merged
+again (OCC's UnifySameDomain, told to keep every edge the source has between faces of one
+surface). Either way the result has the source's faces, no fewer, and the exact volume
+V + sum(growth * cap area).
+
+:class:`ShapeResizer` keeps what does not depend on the size (the plans, the cut pieces when
+cut, the source's seams, the solids after the axes whose size did not change), so the edit of
+one size costs one rebuild (or one extrude-fuse-unify) of the solids it changes.
 """
 
 import collections
@@ -305,13 +311,18 @@ class _Plan:
         self._args = (solid, axis, i, crossed, pieces)
         try:
             self._stretch = StretchPlan(solid, i)
-        except ValueError:
+        except (ValueError, Part.OCCError):  # sub-shapes it cannot tell apart: cut and glue
             self._stretch = None
         self._glue = None
 
     def stretched(self, axis, delta, offset):
         """The solid on its own faces at the new size, or None where that way does not cover it."""
-        return None if self._stretch is None else self._stretch.build(axis, delta, offset)
+        if self._stretch is None:
+            return None
+        try:
+            return self._stretch.build(axis, delta, offset)
+        except Part.OCCError:
+            return None  # OCC refused a step of it (never seen): the cut pieces give the solid
 
     def glue(self):
         if self._glue is None:

@@ -44,15 +44,14 @@ class StretchPlan:
         if len(edge_index) != len(self.edges) or len(vertex_index) != len(self.vertices):
             raise ValueError("sub-shapes with equal hash codes")  # never seen; the caller falls back
         a = axis_vector(i)
-        #: per face: its edges as the face holds them, their indices, its surface ("plane" or
-        #: "cylinder" when the map can leave it in place, else None) and whether it has a seam
-        self.face_edges, self.face_edge_indices, self.face_surface, self.face_is_plane = [], [], [], []
+        #: per face: the indices of its edges (in the order the face holds them), its surface
+        #: ("plane" or "cylinder" when the map can leave it in place, else None), whether a plane
+        self.face_edge_indices, self.face_surface, self.face_is_plane = [], [], []
         face_ranges = np.empty((len(self.faces), 2))
         self.edge_faces = [[] for _ in self.edges]
         for k, face in enumerate(self.faces):
             own = face.Edges
             indices = [edge_index[e.hashCode()] for e in own]
-            self.face_edges.append(own)
             self.face_edge_indices.append(indices)
             for e in indices:
                 self.edge_faces[e].append(k)
@@ -77,7 +76,10 @@ class StretchPlan:
             self.edge_ends[k] = (vertex_index[e.firstVertex().hashCode()],
                                  vertex_index[e.lastVertex().hashCode()])
             edge_ranges[k] = _range(e.BoundBox, i)
-            curve = None if e.Degenerated else e.Curve  # a degenerate edge has no curve
+            try:
+                curve = None if e.Degenerated else e.Curve  # a degenerate edge has no curve
+            except TypeError:  # a curve FreeCAD has no type for: not a line, whatever it is
+                curve = None
             if isinstance(curve, Part.Line):
                 self.edge_is_axis_line[k] = abs(curve.Direction.dot(a)) > 1.0 - tol.PRISM_NORMAL
         self.edge_ranges = edge_ranges
