@@ -354,3 +354,21 @@ def test_a_curved_face_beside_a_crossed_cylinder_takes_the_cut_and_glue_way(roun
     assert plan._glue is not None  # cut once, for this size
     area = furniture.rounded_box_cross_section(60.0, 40.0, 5.0)
     assert out.Volume == pytest.approx(shape.Volume + 60.0 * area, rel=VOLUME_RTOL)
+
+
+def test_two_axes_on_the_source_faces_chain_without_a_cut(monkeypatch):
+    """Width then height: the second axis runs on the first one's result (known valid, not
+    checked again), the legs' planes stretch, the plank only moves up."""
+    shape = _filleted_plank()
+    analysis = analyze_shape(shape)
+    section = shape.common(Part.makeBox(1.0, 200.0, 400.0, V(500.0, -50.0, -50.0))).Volume
+    monkeypatch.setattr(brep_resize, "_GluePlan", _NoCut)
+    resizer = brep_resize.ShapeResizer(shape, analysis)
+    for width, height in [(1300.0, 400.0), (1300.0, 450.0), (900.0, 450.0)]:
+        out = resizer.resize((width, None, height))
+        assert_one_valid_solid(out)
+        assert extents(out) == pytest.approx((width, 100.0, height), abs=LENGTH_TOL)
+        legs = 2 * 40.0 * 100.0  # the legs' section across z, which the width does not change
+        expected = shape.Volume + (width - 1000.0) * section + (height - 320.0) * legs
+        assert out.Volume == pytest.approx(expected, rel=VOLUME_RTOL)
+        assert [type(f.Surface).__name__ for f in out.Faces] == [type(f.Surface).__name__ for f in shape.Faces]

@@ -73,12 +73,17 @@ class ShapeResizer:
     shape : Part.Shape
         One or more solids, in the frame the analysis was made in.
     shape_analysis : ShapeAnalysis
+    seam_indices, pieces
+        What :meth:`seam_indices` and :meth:`source_pieces` gave before (a document keeps them).
+    source_valid : bool or None
+        :meth:`source_is_valid` when known from before (a document can keep it too): the first
+        edit on the source's own faces then does not run OCC's check of the source again.
     """
 
     #: Intermediate results kept (the solids after some of the axes, by their sizes).
     STAGES = 8
 
-    def __init__(self, shape, shape_analysis, seam_indices=None, pieces=None):
+    def __init__(self, shape, shape_analysis, seam_indices=None, pieces=None, source_valid=None):
         self.shape = shape
         self.shape_analysis = shape_analysis
         framed = to_frame(shape, shape_analysis.analysis.frame)
@@ -94,7 +99,7 @@ class ShapeResizer:
         self._stages = collections.OrderedDict()
         self._plans = {}
         self._last_steps = {}
-        self._source_valid = None
+        self._source_valid = source_valid  # OCC's check of the source, when known (a document's)
         self._checked = set()  # results (by hashCode) that OCC's check passed already
 
     @property
@@ -132,6 +137,7 @@ class ShapeResizer:
         return result
 
     def source_is_valid(self):
+        """OCC's check of the source (made once)."""
         if self._source_valid is None:
             self._source_valid = bool(self.shape.isValid())
         return self._source_valid
@@ -162,7 +168,7 @@ class ShapeResizer:
         # axes whose size did not change since the last call first: their result is kept
         steps.sort(key=lambda step: (self._last_steps.get(step[0]) != step, step[0]))
         self._last_steps = {step[0]: step for step in steps}
-        known = (False,) * len(self.solids)
+        known = (self._source_valid is True,) * len(self.solids)
         key, state = (), (self.solids, None, (True,) * len(self.solids), known)
         for step in steps:
             following = key + (step,)
@@ -221,7 +227,7 @@ class ShapeResizer:
         i, delta, offset = step
         solids, seams, ordered, valid = state
         axis = self.analysis.axes[i]
-        plans = self._plan(key, solids, i)
+        plans = self._plan(key, solids, i, valid)
         out, out_seams, out_ordered, out_valid = [], [], [], []
         for j, (solid, plan) in enumerate(zip(solids, plans)):
             centre = self.shape_analysis.rigid[i].get(j)
@@ -252,15 +258,17 @@ class ShapeResizer:
             out_valid.append(False)
         return tuple(out), tuple(out_seams), tuple(out_ordered), tuple(out_valid)
 
-    def _plan(self, key, solids, i):
+    def _plan(self, key, solids, i, valid=None):
         """Per solid, how axis i's map is built on it (cached: the cuts do not depend on the
-        size); None for a solid that only moves."""
+        size); None for a solid that only moves. ``valid``: per solid, whether it is known to
+        pass OCC's check (what a stage made is; the source only when the caller said so)."""
+        valid = valid or (False,) * len(solids)
         cached = self._plans.get((key, i))
         if cached is None:
             axis = self.analysis.axes[i]
             given = self._given_pieces if key == () else {}
             cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
-                           else _plan_solid(solid, axis, i, given.get((i, j)))
+                           else _plan_solid(solid, axis, i, given.get((i, j)), valid[j])
                            for j, solid in enumerate(solids))
             self._plans[(key, i)] = cached
             while len(self._plans) > 2 * self.STAGES:
@@ -286,7 +294,7 @@ class ShapeResizer:
         return out
 
 
-def _plan_solid(solid, axis, i, pieces=None):
+def _plan_solid(solid, axis, i, pieces=None, known_valid=False):
     """How one solid goes through axis i's map: None when no active slab crosses it (it only
     moves), else a :class:`_Plan` (refusing slabs where the solid is no prism)."""
     box = solid.BoundBox
@@ -299,7 +307,7 @@ def _plan_solid(solid, axis, i, pieces=None):
     if not crossed:
         return None
     _check_prisms(solid, axis, i, crossed)
-    return _Plan(solid, axis, i, crossed, pieces)
+    return _Plan(solid, axis, i, crossed, pieces, known_valid)
 
 
 class _Plan:
@@ -307,10 +315,10 @@ class _Plan:
     no cut) where that covers it, else cut into pieces and glued (:class:`_GluePlan`, made
     when first needed, on the given cut pieces when they are known)."""
 
-    def __init__(self, solid, axis, i, crossed, pieces=None):
+    def __init__(self, solid, axis, i, crossed, pieces=None, known_valid=False):
         self._args = (solid, axis, i, crossed, pieces)
         try:
-            self._stretch = StretchPlan(solid, i)
+            self._stretch = StretchPlan(solid, i, known_valid)
         except (ValueError, Part.OCCError):  # sub-shapes it cannot tell apart: cut and glue
             self._stretch = None
         self._glue = None

@@ -32,9 +32,12 @@ class StretchPlan:
     solid : Part.Solid
     i : int
         The axis, 0..2.
+    known_valid : bool
+        The solid is known to pass OCC's check (a stage's result, a document's source): the
+        first build does not check it again.
     """
 
-    def __init__(self, solid, i):
+    def __init__(self, solid, i, known_valid=False):
         self.solid, self.i = solid, i
         self.faces, self.edges, self.vertices = solid.Faces, solid.Edges, solid.Vertexes
         edge_index = {e.hashCode(): k for k, e in enumerate(self.edges)}
@@ -84,7 +87,7 @@ class StretchPlan:
                 self.edge_is_axis_line[k] = abs(curve.Direction.dot(a)) > 1.0 - tol.PRISM_NORMAL
         self.edge_ranges = edge_ranges
         self.vertex_x = np.array([v.Point[i] for v in self.vertices])
-        self._source_valid = None
+        self._source_valid = True if known_valid else None
 
     def build(self, axis, delta, offset):
         """The solid through axis i's map, or None where this way does not cover it.
