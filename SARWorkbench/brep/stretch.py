@@ -187,8 +187,8 @@ class _Moves:
             # the displacement is piecewise linear: the same at both ends and at every
             # breakpoint between them, it is the same all along
             inside = (knots[None, :] > lo[:, None]) & (knots[None, :] < hi[:, None])
-            spread = np.maximum(np.abs(d_hi - d_lo),
-                                np.where(inside, np.abs(knot_shift[None, :] - d_lo[:, None]), 0.0).max(axis=1))
+            off = np.where(inside, np.abs(knot_shift[None, :] - d_lo[:, None]), 0.0)
+            spread = np.maximum(np.abs(d_hi - d_lo), off.max(axis=1, initial=0.0))
             rigid.append(spread <= tol.SHIFT_MM)
         self.rigid_edges, self.rigid_faces = rigid
         # what moves rigidly moves with its vertices, so that what shares them stays shared
