@@ -106,7 +106,7 @@ def test_package_xml_names_the_workbench():
     debian = Path("/usr/share/common-licenses/LGPL-2.1")  # the FSF's text, as Debian ships it
     if debian.exists():
         assert text == debian.read_text(encoding="utf-8")
-    assert 'license = { text = "LGPL-2.1-or-later" }' in (support.ROOT / "pyproject.toml").read_text(encoding="utf-8")
+    assert 'license = "LGPL-2.1-or-later"' in (support.ROOT / "pyproject.toml").read_text(encoding="utf-8")
 
 
 def test_freecads_test_framework_runs_the_workbench_tests(tmp_path):
