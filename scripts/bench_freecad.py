@@ -127,7 +127,8 @@ def _spread(times):
 def exact_rows(edits=EXACT_EDITS, reopenings=REOPENINGS):
     """Exact Width edits on each piece of furniture (median of ``edits - 1`` after the first, with
     min-max), and the first edit after reopening the saved document ``reopenings`` times against
-    the later edits after each reopening (medians with min-max)."""
+    the later edits after each reopening (medians with min-max). Opening the document makes the
+    resize ready (the analysis and plans it keeps): its time is in the row's description."""
     import tempfile
 
     import FreeCAD
@@ -164,10 +165,12 @@ def exact_rows(edits=EXACT_EDITS, reopenings=REOPENINGS):
             doc.recompute()
             name = obj.Name
             doc.saveAs(path)
-            reopened, again = [], []
+            reopened, again, opening = [], [], []
             for _ in range(reopenings):
                 FreeCAD.closeDocument(doc.Name)
-                doc = FreeCAD.openDocument(path)
+                start = time.perf_counter()
+                doc = FreeCAD.openDocument(path)  # which also makes the resize ready
+                opening.append(time.perf_counter() - start)
                 obj = doc.getObject(name)
                 reopened.append(timed_edits(doc, obj, widths[:1])[0])
                 if not obj.Proxy._cache.restored:
@@ -178,7 +181,8 @@ def exact_rows(edits=EXACT_EDITS, reopenings=REOPENINGS):
                          "unit": "ms", "spread": _spread(reopened), "baseline": "a later edit",
                          "baseline_value": t_again * 1e3, "baseline_spread": _spread(again),
                          "ratio": t_first / t_again, "target_ratio": FIRST_EDIT_LIMIT_RATIO,
-                         "mesh": f"{faces} faces, {reopenings} reopenings"})
+                         "mesh": f"{faces} faces, {reopenings} reopenings, opening the document "
+                                 f"{statistics.median(opening) * 1e3:.0f} ms"})
         finally:
             FreeCAD.closeDocument(doc.Name)
             Path(path).unlink(missing_ok=True)
@@ -232,9 +236,11 @@ def run(edits=25):
 
 def profile_exact_edits(label="PartDesign slatted bench", edits=8, top=25):
     """Where an exact Width edit's time goes: cProfile over ``edits`` edits of one piece of
-    furniture (after the first, which cuts the pieces), the calls sorted by their own time.
-    OCC's work shows as FreeCAD's methods (``sewShape``, ``UnifySameDomain.build``); the validity
-    check of the reordered faces is inside ``Part.Shell``, called from ``_in_source_order``."""
+    furniture (after the first, which makes the plans), the calls sorted by their own time.
+    OCC's work shows as FreeCAD's methods: on the source's own faces (brep/stretch.py) mostly
+    ``fix`` (the crossed cylinders' curves on their surface), ``replaceShape`` and ``isValid``
+    of the rebuilt cylinder faces; where a solid takes the cut-and-glue way, ``sewShape`` and
+    ``UnifySameDomain.build``."""
     import cProfile
     import io
     import pstats

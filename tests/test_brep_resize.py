@@ -372,3 +372,31 @@ def test_two_axes_on_the_source_faces_chain_without_a_cut(monkeypatch):
         expected = shape.Volume + (width - 1000.0) * section + (height - 320.0) * legs
         assert out.Volume == pytest.approx(expected, rel=VOLUME_RTOL)
         assert [type(f.Surface).__name__ for f in out.Faces] == [type(f.Surface).__name__ for f in shape.Faces]
+
+
+def test_a_kept_stretch_state_gives_the_same_resize_without_walking_the_faces(monkeypatch):
+    """What a document keeps of the plans (their state, OCC's check of the source) makes a new
+    resizer whose plans are read, not walked, and whose resize (no cut) is the walked one's; a state of
+    another solid (other counts) is ignored and the faces walked again."""
+    shape = _filleted_plank()
+    analysis = analyze_shape(shape)
+    walked = brep_resize.ShapeResizer(shape, analysis)
+    walked.prepare()
+    assert set(walked.source_plans().values()) == {"walked"}
+    states = json.loads(json.dumps({f"{i} {j}": s for (i, j), s in walked.stretch_states().items()}))
+    states = {tuple(map(int, k.split())): s for k, s in states.items()}  # through JSON, as a document
+    reference = walked.resize((1300.0, None, 400.0))
+    monkeypatch.setattr(brep_resize, "_GluePlan", _NoCut)
+    kept = brep_resize.ShapeResizer(shape, analysis, source_valid=True, stretch_states=states)
+    kept.prepare()
+    assert set(kept.source_plans().values()) == {"kept"}
+    out = kept.resize((1300.0, None, 400.0))
+    assert_one_valid_solid(out)
+    assert out.Volume == pytest.approx(reference.Volume, rel=1e-12)
+    for mine, theirs in zip(out.Faces, reference.Faces):
+        a, b = mine.BoundBox, theirs.BoundBox
+        assert (a.XMin, a.XMax, a.ZMin, a.ZMax) == pytest.approx((b.XMin, b.XMax, b.ZMin, b.ZMax), abs=1e-9)
+    other = Part.makeBox(1000.0, 100.0, 320.0)  # fewer faces than the plank: its state does not fit
+    other_resizer = brep_resize.ShapeResizer(other, analyze_shape(other), stretch_states=states)
+    other_resizer.prepare()
+    assert "kept" not in other_resizer.source_plans().values()

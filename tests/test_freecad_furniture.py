@@ -16,7 +16,7 @@ import Part  # noqa: E402
 
 import SARWorkbench.freecad as sar  # noqa: E402
 from SARWorkbench.cutlist import read_cutlist  # noqa: E402
-from SARWorkbench.freecad import export, parts, variants  # noqa: E402
+from SARWorkbench.freecad import caches, export, parts, variants  # noqa: E402
 from tests.freecad_scripts import documents  # noqa: E402
 
 pytestmark = pytest.mark.freecad
@@ -273,10 +273,15 @@ def test_save_reopen_and_edit_without_analysing_again(made, tmp_path):
     piece.doc = reopened = FreeCAD.openDocument(path)
     piece.obj = obj = reopened.getObject(name)
     assert obj.Shape.Volume == pytest.approx(volume, rel=1e-12)
+    # made ready while the document opened: the analysis and the plans read from the document
+    prepared = caches.SHARED[caches.analysis_key(obj, caches.assembly(obj))]
+    assert prepared.restored
+    assert prepared.resizer.source_plans(), "no plan made while opening"
+    assert set(prepared.resizer.source_plans().values()) <= {"kept", "cut"}
     obj.Width = piece.extents[0] * 1.2
     reopened.recompute()
     assert obj.Status.startswith("OK"), obj.Status
-    assert obj.Proxy._cache.restored, "reopening analysed the parts again"
+    assert obj.Proxy._cache is prepared, "reopening analysed the parts again"
     assert "analysis read from the document" in obj.Notes[-1]
     assert local(obj.Shape).BoundBox.XLength == pytest.approx(piece.extents[0] * 1.2, abs=LENGTH_TOL)
     delta = piece.extents[0] * 0.2

@@ -78,12 +78,15 @@ class ShapeResizer:
     source_valid : bool or None
         :meth:`source_is_valid` when known from before (a document can keep it too): the first
         edit on the source's own faces then does not run OCC's check of the source again.
+    stretch_states : dict, optional
+        What :meth:`stretch_states` gave before: the source's faces are not walked again.
     """
 
     #: Intermediate results kept (the solids after some of the axes, by their sizes).
     STAGES = 8
 
-    def __init__(self, shape, shape_analysis, seam_indices=None, pieces=None, source_valid=None):
+    def __init__(self, shape, shape_analysis, seam_indices=None, pieces=None, source_valid=None,
+                 stretch_states=None):
         self.shape = shape
         self.shape_analysis = shape_analysis
         framed = to_frame(shape, shape_analysis.analysis.frame)
@@ -96,6 +99,7 @@ class ShapeResizer:
                 seams.append(tuple(edges[k] for k in indices))
             self._seams = tuple(seams)
         self._given_pieces = dict(pieces or {})  # (axis, solid) -> the source solid's cut pieces
+        self._given_stretch = dict(stretch_states or {})  # (axis, solid) -> a StretchPlan's state
         self._stages = collections.OrderedDict()
         self._plans = {}
         self._last_steps = {}
@@ -266,9 +270,9 @@ class ShapeResizer:
         cached = self._plans.get((key, i))
         if cached is None:
             axis = self.analysis.axes[i]
-            given = self._given_pieces if key == () else {}
+            pieces, states = (self._given_pieces, self._given_stretch) if key == () else ({}, {})
             cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
-                           else _plan_solid(solid, axis, i, given.get((i, j)), valid[j])
+                           else _plan_solid(solid, axis, i, pieces.get((i, j)), valid[j], states.get((i, j)))
                            for j, solid in enumerate(solids))
             self._plans[(key, i)] = cached
             while len(self._plans) > 2 * self.STAGES:
@@ -293,8 +297,40 @@ class ShapeResizer:
                     out[(i, j)] = [piece for piece, _, _, _ in plan.glue().pieces]
         return out
 
+    def prepare(self):
+        """Make now the plans the first resize of the source would make (what a reopened
+        document does while it opens, so that its first edit costs about a later one)."""
+        for i, axis in enumerate(self.analysis.axes):
+            if axis.active_slabs and not self.shape_analysis.not_prismatic[i]:
+                try:
+                    self._plan((), self.solids, i, (self._source_valid is True,) * len(self.solids))
+                except ResizeError:
+                    pass  # refused on that axis: its first resize says why
 
-def _plan_solid(solid, axis, i, pieces=None, known_valid=False):
+    def source_plans(self):
+        """{(axis, solid): how the source's plan on that axis was made} of the plans made so far:
+        "kept" (on the source's own faces, read from a document's state), "walked" (the same,
+        its faces walked now) or "cut" (cut and glued)."""
+        out = {}
+        for (key, i), plans in self._plans.items():
+            for j, plan in enumerate(plans if key == () else ()):
+                if plan is not None:
+                    stretch = plan.stretch_plan
+                    out[(i, j)] = "cut" if stretch is None else "kept" if stretch.from_state else "walked"
+        return out
+
+    def stretch_states(self):
+        """{(axis, solid): StretchPlan state} of the source's plans made so far (what a document
+        keeps with the cut pieces, so that a reopened one does not walk the faces again)."""
+        out = {}
+        for (key, i), plans in self._plans.items():
+            for j, plan in enumerate(plans if key == () else ()):
+                if plan is not None and plan.stretch_plan is not None:
+                    out[(i, j)] = plan.stretch_plan.to_state()
+        return out
+
+
+def _plan_solid(solid, axis, i, pieces=None, known_valid=False, stretch_state=None):
     """How one solid goes through axis i's map: None when no active slab crosses it (it only
     moves), else a :class:`_Plan` (refusing slabs where the solid is no prism)."""
     box = solid.BoundBox
@@ -307,7 +343,7 @@ def _plan_solid(solid, axis, i, pieces=None, known_valid=False):
     if not crossed:
         return None
     _check_prisms(solid, axis, i, crossed)
-    return _Plan(solid, axis, i, crossed, pieces, known_valid)
+    return _Plan(solid, axis, i, crossed, pieces, known_valid, stretch_state)
 
 
 class _Plan:
@@ -315,20 +351,20 @@ class _Plan:
     no cut) where that covers it, else cut into pieces and glued (:class:`_GluePlan`, made
     when first needed, on the given cut pieces when they are known)."""
 
-    def __init__(self, solid, axis, i, crossed, pieces=None, known_valid=False):
+    def __init__(self, solid, axis, i, crossed, pieces=None, known_valid=False, stretch_state=None):
         self._args = (solid, axis, i, crossed, pieces)
         try:
-            self._stretch = StretchPlan(solid, i, known_valid)
+            self.stretch_plan = StretchPlan(solid, i, known_valid, stretch_state)
         except (ValueError, Part.OCCError):  # sub-shapes it cannot tell apart: cut and glue
-            self._stretch = None
+            self.stretch_plan = None
         self._glue = None
 
     def stretched(self, axis, delta, offset):
         """The solid on its own faces at the new size, or None where that way does not cover it."""
-        if self._stretch is None:
+        if self.stretch_plan is None:
             return None
         try:
-            return self._stretch.build(axis, delta, offset)
+            return self.stretch_plan.build(axis, delta, offset)
         except Part.OCCError:
             return None  # OCC refused a step of it (never seen): the cut pieces give the solid
 

@@ -35,11 +35,19 @@ class StretchPlan:
     known_valid : bool
         The solid is known to pass OCC's check (a stage's result, a document's source): the
         first build does not check it again.
+    state : dict, optional
+        :meth:`to_state` of a plan of this solid (a document keeps it); one that does not fit
+        the solid's counts is ignored and the solid walked again.
     """
 
-    def __init__(self, solid, i, known_valid=False):
+    def __init__(self, solid, i, known_valid=False, state=None):
         self.solid, self.i = solid, i
         self.faces, self.edges, self.vertices = solid.Faces, solid.Edges, solid.Vertexes
+        self._source_valid = True if known_valid else None
+        #: whether what the plan reads of the faces came from a state (else they were walked)
+        self.from_state = state is not None and self._restore(state)
+        if self.from_state:
+            return
         edge_index = {e.hashCode(): k for k, e in enumerate(self.edges)}
         vertex_index = {v.hashCode(): k for k, v in enumerate(self.vertices)}
         if any(not face.Vertexes for face in self.faces):
@@ -87,7 +95,44 @@ class StretchPlan:
                 self.edge_is_axis_line[k] = abs(curve.Direction.dot(a)) > 1.0 - tol.PRISM_NORMAL
         self.edge_ranges = edge_ranges
         self.vertex_x = np.array([v.Point[i] for v in self.vertices])
-        self._source_valid = True if known_valid else None
+
+    #: What :meth:`to_state` keeps (the rest follows from it or is read from the solid).
+    STATE = ("face_edge_indices", "face_surface", "face_is_plane", "face_ranges", "face_vertex",
+             "edge_ends", "edge_is_axis_line", "edge_ranges", "vertex_x")
+
+    def to_state(self):
+        """What the plan read from the solid's faces and edges, JSON-able: a document keeps it,
+        so that a reopened one does not walk the faces again (some 0.1 s on 200 faces)."""
+        out = {name: getattr(self, name) for name in self.STATE}
+        return {name: value.tolist() if isinstance(value, np.ndarray) else value
+                for name, value in out.items()} | {"counts": self._counts()}
+
+    def _counts(self):
+        return [len(self.faces), len(self.edges), len(self.vertices)]
+
+    def _restore(self, state):
+        """Take a :meth:`to_state` of this solid; False (nothing taken) when it does not fit."""
+        try:
+            if list(state["counts"]) != self._counts():
+                return False
+            self.face_edge_indices = [list(map(int, k)) for k in state["face_edge_indices"]]
+            self.face_surface = list(state["face_surface"])
+            self.face_is_plane = list(map(bool, state["face_is_plane"]))
+            self.face_ranges = np.array(state["face_ranges"], dtype=np.float64).reshape(-1, 2)
+            self.face_vertex = np.array(state["face_vertex"], dtype=np.int64)
+            self.edge_ends = np.array(state["edge_ends"], dtype=np.int64).reshape(-1, 2)
+            self.edge_is_axis_line = np.array(state["edge_is_axis_line"], dtype=bool)
+            self.edge_ranges = np.array(state["edge_ranges"], dtype=np.float64).reshape(-1, 2)
+            self.vertex_x = np.array(state["vertex_x"], dtype=np.float64)
+        except (KeyError, TypeError, ValueError):
+            return False
+        self.edge_faces = [[] for _ in self.edges]
+        for k, indices in enumerate(self.face_edge_indices):
+            for e in indices:
+                self.edge_faces[e].append(k)
+        return (len(self.face_edge_indices) == len(self.faces) and len(self.edge_ends) == len(self.edges)
+                and len(self.vertex_x) == len(self.vertices))
+
 
     def build(self, axis, delta, offset):
         """The solid through axis i's map, or None where this way does not cover it.

@@ -43,7 +43,7 @@ SLAB_ACTIVE, SLAB_SHORT, SLAB_OFF = 0, 1, 2
 UNITS_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4, "ft": 304.8}
 
 #: Version of the analysis kept in the document: a different one is analysed again.
-STATE_VERSION = 1
+STATE_VERSION = 2
 
 
 # -- what an analysis depends on --------------------------------------------------------------
@@ -129,7 +129,7 @@ def lasting_key(obj, found):
     items = []
     for part in found.parts:
         if part.kind == "solid":
-            fingerprint = source_parts.shape_fingerprint(source_parts.local_shape(part.obj))
+            fingerprint = source_parts.shape_fingerprint(source_parts.local_shape(part.obj, copy=False))
         else:
             mesh = part.obj.Mesh
             box = mesh.BoundBox
@@ -241,7 +241,8 @@ class PartsCache:
             if stored is not None:
                 self.shape_analysis = ShapeAnalysis.from_state(stored["state"])
                 self.resizer = ShapeResizer(self.compound, self.shape_analysis, stored.get("seams"),
-                                            _stored_pieces(obj, stored))
+                                            _stored_pieces(obj, stored), stored.get("source_valid"),
+                                            {(i, j): state for i, j, state in stored.get("stretch", [])})
                 self.restored = True
             else:
                 self.shape_analysis = analyze_shape(
@@ -428,14 +429,19 @@ class PartsCache:
 
 
 def _store_state(obj, lasting, shape_analysis, resizer):
-    """Keep the analysis in the document, with the seams and the cut pieces of every axis: after
-    a reopen, neither the analysis nor the cuts are redone (the first edit costs a later one's)."""
+    """Keep the analysis in the document, with the seams, OCC's check of the source, what the
+    resize on the source's own faces reads of them and the cut pieces of every axis: after a
+    reopen, neither the analysis, the check, the walk over the faces nor the cuts are redone
+    (the first edit costs about a later one)."""
     import Part
 
-    pieces = resizer.source_pieces()
+    pieces = resizer.source_pieces()  # makes every axis' plan: their states are known after it
     order = sorted(pieces)
+    stretch = resizer.stretch_states()
     obj.AnalysisState = json.dumps({"key": lasting, "state": shape_analysis.to_state(),
                                     "seams": resizer.seam_indices(),
+                                    "source_valid": resizer.source_is_valid(),
+                                    "stretch": [[i, j, stretch[(i, j)]] for i, j in sorted(stretch)],
                                     "pieces": [[i, j, len(pieces[(i, j)])] for i, j in order]})
     if hasattr(obj, "CutPieces"):
         obj.CutPieces = Part.makeCompound([p for key in order for p in pieces[key]]) if order \
@@ -482,6 +488,31 @@ def _merge(meshes):
 #: most recently made last; transient like the proxies' own.
 SHARED = collections.OrderedDict()
 SHARED_ANALYSES = 8
+
+
+def shared_cache(obj, key, found):
+    """The PartsCache of these parts, from :data:`SHARED` or made now and kept there."""
+    cache = SHARED.get(key)
+    if cache is None:
+        cache = PartsCache(obj, key, found)
+        SHARED[key] = cache
+        while len(SHARED) > SHARED_ANALYSES:
+            SHARED.popitem(last=False)
+    return cache
+
+
+def prepare_restored(obj):
+    """Make ready, while a document opens, the resize of a Resizable of solids whose analysis
+    the document keeps (the analysis, the source's plans), so that the first edit costs about a
+    later one. Nothing is made where the document keeps no matching analysis (a re-analysis is
+    left to the first recompute, not to opening). Returns the PartsCache or None."""
+    found = assembly(obj)
+    if found.kinds != {"solid"} or _stored_state(obj, lasting_key(obj, found)) is None:
+        return None
+    cache = shared_cache(obj, analysis_key(obj, found), found)
+    if cache.resizer is not None:
+        cache.resizer.prepare()
+    return cache
 
 
 # -- results ---------------------------------------------------------------------------------

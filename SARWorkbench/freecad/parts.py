@@ -284,15 +284,17 @@ def _global_placement(obj):
 
 # -- geometry -----------------------------------------------------------------------------------
 
-def local_shape(obj):
-    """A copy of a solid part's shape in its own coordinates (its Placement not applied)."""
+def local_shape(obj, copy=True):
+    """A solid part's shape in its own coordinates (its Placement not applied): a copy, or with
+    ``copy=False`` one that shares the document's geometry (only to be read: a copy of a
+    200-face solid costs some 0.1 s)."""
     import Part
 
     shape = Part.getShape(obj, transform=False)
     if shape.isNull():
         shape = obj.Shape.copy()
         shape.Placement = FreeCAD.Placement()
-    return shape.copy()
+    return shape.copy() if copy else shape
 
 
 def placed_shape(part):
@@ -316,15 +318,39 @@ def placement_key(placement):
 
 def shape_fingerprint(shape):
     """What identifies a solid's geometry across saving and reopening (hashCode does not: a
-    reopened shape is a new one): counts, volume, area, bounds and the vertices' positions."""
+    reopened shape is a new one): counts, bounds, the vertices' positions and each edge's curve
+    (its type and its middle point; a curve can change between fixed ends), each in any order
+    the file gives them. Not the volume or the area: OCC integrates those, some 0.1 s each on a
+    200-face solid."""
     box = shape.BoundBox
     points = np.array([tuple(v.Point) for v in shape.Vertexes]).reshape(-1, 3)
+    middles = np.array([tuple(_middle(e)) for e in shape.Edges]).reshape(-1, 3)
+    curves = sorted(_curve_name(e) for e in shape.Edges)
+    digest = hashlib.sha1((_sorted_rows(points) + _sorted_rows(middles) + "|".join(curves).encode()))
+    numbers = (box.XMin, box.YMin, box.ZMin, box.XMax, box.YMax, box.ZMax)
+    return (len(shape.Solids), len(shape.Faces), len(shape.Edges), len(shape.Vertexes),
+            digest.hexdigest()[:16]) + tuple(round(float(v), 6) + 0.0 for v in numbers)
+
+
+def _sorted_rows(points):
+    """The rows rounded to 1e-6 mm, in sorted order, as bytes."""
     points = np.round(points, 6) + 0.0  # + 0.0: -0.0 and 0.0 are one number, not two byte strings
-    points = points[np.lexsort(points.T[::-1])]  # in any order the file gives them
-    digest = hashlib.sha1(np.ascontiguousarray(points).tobytes()).hexdigest()[:16]
-    numbers = (shape.Volume, shape.Area, box.XMin, box.YMin, box.ZMin, box.XMax, box.YMax, box.ZMax)
-    return (len(shape.Solids), len(shape.Faces), len(shape.Edges), len(shape.Vertexes), digest) + \
-        tuple(round(float(v), 6) + 0.0 for v in numbers)
+    return np.ascontiguousarray(points[np.lexsort(points.T[::-1])]).tobytes()
+
+
+def _middle(edge):
+    if edge.Degenerated:  # no curve: a point (a sphere's pole)
+        return edge.Vertexes[0].Point
+    return edge.valueAt(0.5 * (edge.FirstParameter + edge.LastParameter))
+
+
+def _curve_name(edge):
+    if edge.Degenerated:
+        return "degenerated"
+    try:
+        return type(edge.Curve).__name__
+    except TypeError:  # a curve FreeCAD has no type for
+        return "other"
 
 
 __all__ = ["Assembly", "SourcePart", "assembly_of", "has_geometry", "is_container", "is_link",

@@ -327,6 +327,10 @@ class Resizable(VersionedProxy):
             add_up_property(obj)
             obj.Up = "Z"  # what older versions measured: the source's own x, y, z
         self.version = VERSION
+        try:
+            caches.prepare_restored(obj)
+        except Exception:  # noqa: BLE001 -- whatever fails here fails again, and says why, in
+            pass           # the first recompute; opening the document must not
 
     def onChanged(self, obj, prop):
         if prop in ("Source", "Sources") and "Restore" not in obj.State:
@@ -388,12 +392,7 @@ class Resizable(VersionedProxy):
         key = caches.analysis_key(obj, found)
         cache = getattr(self, "_cache", None)
         if cache is None or cache.key != key:
-            cache = caches.SHARED.get(key)
-        if cache is None:
-            cache = caches.PartsCache(obj, key, found)
-            caches.SHARED[key] = cache
-            while len(caches.SHARED) > caches.SHARED_ANALYSES:
-                caches.SHARED.popitem(last=False)
+            cache = caches.shared_cache(obj, key, found)
         if cache is not getattr(self, "_cache", None):
             self._cache = cache
             cache.store_analysis(obj)
