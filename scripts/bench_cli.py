@@ -12,6 +12,7 @@ is 1 GB: never kept).
 """
 
 import argparse
+import copy
 import json
 import os
 import subprocess
@@ -119,7 +120,7 @@ def report_against_analysis(rounds):
     against the analysis, on the million-triangle bench and on the soft sofa (where triangles
     turn), in this process."""
     from scripts.bench import interleaved, million_triangle_bench
-    from SARWorkbench.core import analyze, distortion_report, resize
+    from SARWorkbench.core import analyze, distortion_report, face_normals, resize
     from SARWorkbench.core.metrics import resize_normal_change
 
     sys.path.insert(0, str(ROOT))
@@ -128,17 +129,23 @@ def report_against_analysis(rounds):
     rows = []
     for label, mesh in (("bench", million_triangle_bench()), ("soft sofa", soft_sofa()[0])):
         an = analyze(mesh)
-        width = resize(mesh, an, (an.extents[0] * 1.3, None, None))
-        three = resize(mesh, an, tuple(an.extents * (1.3, 0.9, 1.1)))
+        sizes = {"width": (an.extents[0] * 1.3, None, None), "three": tuple(an.extents * (1.3, 0.9, 1.1))}
+        width, three = (resize(mesh, an, size) for size in sizes.values())
+        # what the figures would cost if the analysis kept its normals and areas (it does not yet)
+        kept = copy.copy(an)
+        kept.normals, kept.areas = face_normals(mesh.vertices, mesh.faces)
         times = interleaved({
             "analysis": lambda: analyze(mesh),
-            "figures, width": lambda: resize_normal_change(mesh, width, an),
-            "figures, three axes": lambda: resize_normal_change(mesh, three, an),
+            "figures, width": lambda: resize_normal_change(mesh, width, an, sizes["width"]),
+            "figures, three axes": lambda: resize_normal_change(mesh, three, an, sizes["three"]),
             "full report, width": lambda: distortion_report(mesh, width),
+            "figures, three axes, normals kept": lambda: resize_normal_change(mesh, three, kept, sizes["three"]),
         }, rounds)
-        same = max(abs(resize_normal_change(mesh, out, an)["normal_change_deg"]
-                       - distortion_report(mesh, out)["normal_change_deg"]) for out in (width, three))
-        for name in ("figures, width", "figures, three axes", "full report, width"):
+        same = max(abs(resize_normal_change(mesh, out, an, size)["normal_change_deg"]
+                       - distortion_report(mesh, out)["normal_change_deg"])
+                   for out, size in zip((width, three), sizes.values()))
+        for name in ("figures, width", "figures, three axes", "figures, three axes, normals kept",
+                     "full report, width"):
             rows.append({"what": name, "mesh": f"{label}, {mesh.num_faces:,} triangles",
                          "seconds": times[name], "analysis": times["analysis"],
                          "ratio": _med(times[name]) / _med(times["analysis"]),

@@ -204,7 +204,7 @@ def run_resize(args):
         status(f"writing {Path(args.output).name}")
         written = io.save(asset, out, args.output, unit=file_unit, up=up)
         # the figures it prints, from the analysis and the triangles that turn (not the full report)
-        report = resize_normal_change(asset.mesh, out, an)
+        report = resize_normal_change(asset.mesh, out, an, size)
     names = size_names(up)
     unit = file_unit
     notes = list(asset.warnings)

@@ -4,6 +4,7 @@ import numpy as np
 
 from .slabs import AXES
 from .mesh import face_normals, nondegenerate, referenced_vertices
+from .resize import axis_maps
 
 #: Triangles leaning more than this on an axis (|n . axis|) must keep their edge lengths.
 RIGID_GAMMA = 0.1
@@ -77,15 +78,18 @@ def normal_change_deg(before, after, weights):
     return float(np.dot(angle, w) / w.sum()), float(angle.max())
 
 
-def resize_normal_change(before, after, analysis=None):
+def resize_normal_change(before, after, analysis=None, size=None):
     """The figures of :func:`distortion_report` that a resize prints, at a fraction of its cost.
 
-    Only triangles whose corners move apart can turn: a triangle whose three corners move by
-    the same amount along every axis (a protected feature, a rigid part, a run that does not
-    stretch) keeps its normal, so its angle is zero, and only the others' normals are computed,
-    as :func:`distortion_report` computes them. The weight of the mean, the area of every
-    non-degenerate triangle, comes from the analysis (:attr:`Analysis.solid_area`) when it is
-    of ``before`` in its own axes; otherwise it is computed here.
+    On a piece of the piecewise-linear map along every axis a triangle is scaled by the pieces'
+    slopes s = (sx, sy, sz) (and moved), so its normal n turns into the direction of
+    (nx / sx, ny / sy, nz / sz): its angle follows from n alone, and is exactly zero when the
+    three slopes are equal (a protected feature, a rigid part, an axis left as it was). Only a
+    triangle whose corners lie on different pieces (it spans a run's end, or holds a rigid
+    part's corner and another) needs its corners before and after, as :func:`distortion_report`
+    computes them. The normals and areas are the analysis' own (``analysis.normals`` and
+    ``analysis.areas``, in its frame) when it keeps them, else they are computed for the
+    triangles that can turn; the weight of the mean is :attr:`Analysis.solid_area`.
 
     Parameters
     ----------
@@ -93,75 +97,250 @@ def resize_normal_change(before, after, analysis=None):
         Same faces; ``after`` is a resize of ``before``.
     analysis : Analysis, optional
         The analysis ``after`` was resized with.
+    size : sequence of 3 (float or None), optional
+        The sizes it was resized to (as given to :func:`.resize.resize`). Without them, or
+        without the analysis, every triangle's normals are computed from its corners.
 
     Returns
     -------
     dict
         ``extents_before``, ``extents_after`` (3 floats, of the vertices faces use),
         ``normal_change_deg`` (area-weighted mean, degrees) and ``max_normal_change_deg``: as
-        :func:`distortion_report` gives them, except that triangles that only translate count
-        as exactly 0 degrees instead of their rounding noise (below 1e-6 degrees).
+        :func:`distortion_report` gives them, except that a triangle which only moves or scales
+        evenly counts as exactly 0 degrees instead of its rounding noise (below 1e-5 degrees).
     """
     faces = before.faces
+    v0, v1 = before.vertices, after.vertices
     used = referenced_vertices(before)
     every = bool(used.all())
-    v0, v1 = before.vertices, after.vertices
-    shift = v1 - v0
-    changed = shift.any(axis=0)  # an axis left as it was has its column copied exactly
-    e_before = _extent(v0 if every else v0[used])
+    maps = None if analysis is None or size is None else axis_maps(analysis, size)
+    if maps is not None and _in_its_axes(analysis, before):
+        # the analysis' extents are those of the vertices faces use; resize changes the
+        # columns of the axes whose maps move and copies the others exactly
+        e_before = analysis.extents
+        changed = np.array([not m.is_identity for m in maps])
+    else:
+        e_before = _extent(v0 if every else v0[used])
+        changed = np.array([not np.array_equal(v0[:, i], v1[:, i]) for i in range(3)])
     e_after = e_before.copy()
     if changed.any():
         e_after[changed] = _extent((v1 if every else v1[used])[:, changed])
+    figures = {"extents_before": e_before.tolist(), "extents_after": e_after.tolist(),
+               "normal_change_deg": 0.0, "max_normal_change_deg": 0.0}
+    if not changed.any():
+        return figures
     scale = float(e_before.max())
-    moving = np.zeros(len(faces), dtype=bool)
-    if changed.any():
-        # corner columns, contiguous (and 32-bit where they fit: half the bytes to gather)
-        index_type = np.int32 if len(v0) < 2**31 else np.int64
-        first, second, third = np.ascontiguousarray(faces.T, dtype=index_type)
-        for i in np.flatnonzero(changed):
-            column = np.ascontiguousarray(shift[:, i])
-            at_first = np.take(column, first)
-            moving |= at_first != np.take(column, second)
-            moving |= at_first != np.take(column, third)
-        del first, second, third, at_first
-    del shift
-    index = np.flatnonzero(moving)
-    del moving
-    own = (analysis is not None and analysis.frame is None and getattr(analysis, "solid_area", None) is not None
-           and (analysis.mesh is before or analysis.mesh.vertices is v0))
-    if own:
+    if maps is None:
+        turns = _Turns()
+        for start in range(0, len(faces), TURNING_CHUNK):
+            turns.add_corners(v0, v1, faces[start: start + TURNING_CHUNK], scale)
+        total = turns.valid_weight
+    else:
+        turns, total = _turns_on_pieces(before, after, analysis, maps, scale)
+    if total > 0:
+        figures["normal_change_deg"] = turns.weighted / total
+        figures["max_normal_change_deg"] = turns.max_deg
+    return figures
+
+
+#: Triangles handled at a time: bounded memory whatever the size, and each block's
+#: temporaries stay in the processor's cache.
+TURNING_CHUNK = 1 << 17
+
+
+class _Turns:
+    """Running sums of the turning angles: the weighted sum, the largest, and the weight of
+    triangles with a normal before and after (and of those that lose it)."""
+
+    def __init__(self):
+        self.weighted = self.max_deg = self.valid_weight = self.lost_weight = 0.0
+
+    def add(self, angle_deg, weights):
+        if len(angle_deg):
+            self.weighted += float(np.dot(angle_deg, weights))
+            self.max_deg = max(self.max_deg, float(angle_deg.max()))
+
+    def add_corners(self, v0, v1, faces, scale):
+        """Triangles measured as :func:`distortion_report` measures them, from their corners."""
+        n0, a0 = _normals(v0, faces)
+        n1, _ = _normals(v1, faces)
+        weights = a0 * nondegenerate(a0, scale)
+        valid = (weights > 0) & n0.any(axis=1) & n1.any(axis=1)
+        # a triangle that turns degenerate has no normal: it drops out of the weight, as there
+        self.lost_weight += float(weights[~valid].sum())
+        self.valid_weight += float(weights[valid].sum())
+        if valid.any():
+            cos = np.clip(np.einsum("ij,ij->i", n0[valid], n1[valid]), -1.0, 1.0)
+            self.add(np.degrees(np.arccos(cos)), weights[valid])
+
+
+def _turns_on_pieces(before, after, analysis, maps, scale):
+    """(:class:`_Turns`, total weight) of a resize whose maps are known (see
+    :func:`resize_normal_change`)."""
+    faces, v0, v1 = before.faces, before.vertices, after.vertices
+    piece, inverse, uneven = _pieces(analysis, maps, before)
+    own = _in_its_axes(analysis, before)
+    kept = own and getattr(analysis, "normals", None) is not None and getattr(analysis, "areas", None) is not None
+    points = None if kept else analysis.frame_vertices(v0)
+    turns = _Turns()
+    spanning = []
+    for start in range(0, len(faces), TURNING_CHUNK):
+        block = faces[start: start + TURNING_CHUNK]
+        corner_piece = piece[block]
+        first = corner_piece[:, 0]
+        affine = (first == corner_piece[:, 1]) & (first == corner_piece[:, 2])
+        index = np.flatnonzero(affine & uneven[first])
+        if len(index):
+            if kept:
+                normals = [np.take(analysis.normals[:, i], start + index) for i in range(3)]
+            else:
+                normals, areas = _normals(points, block[index])
+                normals = [normals[:, i] for i in range(3)]
+            at = first[index]
+            turning, angle = _scaled_turn_deg(normals, [s if np.ndim(s) == 0 else s[at] for s in inverse])
+            areas = analysis.areas[start + index[turning]] if kept else areas[turning]
+            turns.add(angle, areas * nondegenerate(areas, scale))
+        spanning.append(start + np.flatnonzero(~affine))
+    # the triangles that span pieces, few: together, from their corners
+    spanning = np.concatenate(spanning)
+    for start in range(0, len(spanning), TURNING_CHUNK):
+        turns.add_corners(v0, v1, faces[spanning[start: start + TURNING_CHUNK]], scale)
+    if own and getattr(analysis, "solid_area", None) is not None:
         total = analysis.solid_area
     else:
         areas = face_normals(v0, faces)[1]
         total = float(np.dot(areas, nondegenerate(areas, scale)))
-    columns0 = [np.ascontiguousarray(v0[:, i]) for i in range(3)]
-    columns1 = [np.ascontiguousarray(v1[:, i]) for i in range(3)]
-    weighted = max_deg = 0.0
-    for start in range(0, len(index), TURNING_CHUNK):  # bounded memory, whatever the size
-        chunk = faces[index[start: start + TURNING_CHUNK]]
-        n0, a0 = face_normals(v0, chunk, [tuple(c[chunk[:, k]] for k in range(3)) for c in columns0])
-        n1, _ = face_normals(v1, chunk, [tuple(c[chunk[:, k]] for k in range(3)) for c in columns1])
-        weights = a0 * nondegenerate(a0, scale)
-        valid = (weights > 0) & n0.any(axis=1) & n1.any(axis=1)
-        # a triangle that turns degenerate has no normal: it drops out of the weight, as there
-        total -= float(weights[~valid].sum())
-        if valid.any():
-            cos = np.clip(np.einsum("ij,ij->i", n0[valid], n1[valid]), -1.0, 1.0)
-            angle = np.degrees(np.arccos(cos))
-            weighted += float(np.dot(angle, weights[valid]))
-            max_deg = max(max_deg, float(angle.max()))
-    mean_deg = weighted / total if total > 0 else 0.0
-    if not total > 0:
-        max_deg = 0.0
-    return {"extents_before": e_before.tolist(), "extents_after": e_after.tolist(),
-            "normal_change_deg": mean_deg, "max_normal_change_deg": max_deg}
+    return turns, total - turns.lost_weight
 
 
-#: Turning triangles whose normals are computed at a time.
-TURNING_CHUNK = 1 << 18
+#: Combinations of pieces (on the stretched axes) looked up in tables indexed by a combined
+#: code; beyond this many (thousands of rigid parts) the codes in use are renumbered.
+MAX_PIECE_CODES = 1 << 16
+
+
+def _in_its_axes(analysis, mesh):
+    """Whether the analysis is of this mesh, in the mesh's own axes (its per-triangle
+    figures then hold for the mesh as they are)."""
+    return analysis.frame is None and (analysis.mesh is mesh or analysis.mesh.vertices is mesh.vertices)
+
+
+def _pieces(analysis, maps, mesh):
+    """Which piece of the map each vertex lies on, as one small integer for all axes.
+
+    Returns
+    -------
+    piece : (n,) int
+        Equal on two vertices when they lie on the same piece along every axis (a rigid part
+        is a piece of its own, of slope 1).
+    inverse : list of 3 ((p,) float or 1.0)
+        1 / slope along each axis of each piece code (1.0 for an axis left as it was).
+    uneven : (p,) bool
+        Piece codes whose slopes differ between axes: the only affine triangles that turn.
+    """
+    samples = analysis.sample_points(mesh)
+    codes = []
+    for i, axis_map in enumerate(maps):
+        if axis_map.is_identity:
+            continue
+        knots, slopes = axis_map.pieces()
+        axis = analysis.axes[i]
+        rigid = axis.rigid_vertices is not None and len(axis.rigid_vertices)
+        if rigid:
+            # a rigid part's corners share its sample point: one piece of slope 1 per part
+            parts, which = np.unique(axis.rigid_samples, return_inverse=True)
+            slopes = np.concatenate([slopes, np.ones(len(parts))])
+        code = _piece_index(knots, samples[:, i], np.min_scalar_type(len(slopes) - 1))
+        if rigid:
+            code[axis.rigid_vertices] = len(knots) + 1 + which.reshape(-1)
+        codes.append((i, code, 1.0 / slopes))
+    num_codes = int(np.prod([len(inv) for _, _, inv in codes]))
+    small = num_codes <= MAX_PIECE_CODES
+    # every combination when they are few (the codes then decode arithmetically), else the
+    # combinations in use, renumbered
+    piece = np.zeros(len(samples), dtype=np.min_scalar_type(num_codes - 1) if small else np.int64)
+    for _, code, inv in codes:
+        if not small and piece.max(initial=0) >= np.iinfo(np.int64).max // len(inv):
+            piece = np.unique(piece, return_inverse=True)[1].reshape(-1).astype(np.int64)
+        piece *= len(inv)
+        piece += code
+    if small:
+        representative = None
+        combined = np.arange(num_codes)
+    else:
+        combined, representative, piece = np.unique(piece, return_index=True, return_inverse=True)
+        piece = piece.reshape(-1).astype(np.min_scalar_type(len(combined) - 1))
+        num_codes = len(combined)
+    inverse = [1.0, 1.0, 1.0]
+    stride = 1
+    for i, code, inv in reversed(codes):
+        if representative is None:
+            inverse[i] = inv[(combined // stride) % len(inv)]
+            stride *= len(inv)
+        else:
+            inverse[i] = inv[code[representative]]
+    uneven = np.zeros(num_codes, dtype=bool)
+    for i in range(3):
+        for j in range(i + 1, 3):
+            uneven |= np.asarray(inverse[i] != inverse[j])
+    return piece, inverse, uneven
+
+
+#: Up to this many knots a coordinate's piece is found by comparing with each (a few passes
+#: over the vertices); beyond, by a binary search.
+FEW_KNOTS = 16
+
+
+def _piece_index(knots, x, dtype):
+    """(n,) int of ``dtype``: the piece of each coordinate, ``searchsorted(knots, x, side="right")``."""
+    if len(knots) > FEW_KNOTS:
+        return np.searchsorted(knots, x, side="right").astype(dtype)
+    x = np.ascontiguousarray(x)
+    index = np.zeros(len(x), dtype=dtype)
+    for knot in knots:
+        index += x >= knot
+    return index
+
+
+def _normals(vertices, faces):
+    """:func:`face_normals` of a few triangles: their corners gathered as rows (no copy of
+    the vertices' whole columns)."""
+    corners = vertices[faces]
+    return face_normals(None, faces, [tuple(corners[:, k, i] for k in range(3)) for i in range(3)])
+
+
+def _scaled_turn_deg(normals, inverse):
+    """Which unit normals n turn when scaled to (nx / sx, ny / sy, nz / sz), and by how much.
+
+    Parameters
+    ----------
+    normals : list of 3 (k,) float
+        The normals' components.
+    inverse : list of 3 ((k,) float or float)
+        1 / slope per axis.
+
+    Returns
+    -------
+    turning : (t,) int
+        The normals that turn (the others keep their direction exactly).
+    angle_deg : (t,) float
+        Their angle, as atan2(|n x m|, n . m) with m the scaled normal: the cross product's
+        components, ni nj (1/sj - 1/si), vanish exactly where the slopes are equal or the
+        normal lies in a plane of equal slopes.
+    """
+    cross = np.zeros(len(normals[0]))
+    for i, j in ((0, 1), (1, 2), (0, 2)):
+        if np.ndim(inverse[i]) or np.ndim(inverse[j]) or inverse[i] != inverse[j]:
+            term = normals[i] * normals[j]
+            term *= inverse[j] - inverse[i]
+            term *= term
+            cross += term
+    turning = np.flatnonzero(cross)
+    n = [c[turning] for c in normals]
+    s = [v if np.ndim(v) == 0 else v[turning] for v in inverse]
+    dot = n[0] * n[0] * s[0] + n[1] * n[1] * s[1] + n[2] * n[2] * s[2]
+    return turning, np.degrees(np.arctan2(np.sqrt(cross[turning]), dot))
 
 
 def _extent(vertices):
     # column by column: a reduction along axis 0 of an (n, 3) array is several times slower
     return np.array([vertices[:, i].max() - vertices[:, i].min() for i in range(vertices.shape[1])])
-

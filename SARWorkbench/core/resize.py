@@ -72,6 +72,24 @@ class AxisMap:
         out = np.asarray(x, dtype=np.float64) + self.displacement(x)
         return float(out) if np.ndim(out) == 0 else out
 
+    def pieces(self):
+        """Where the map is linear and its slope there.
+
+        Returns
+        -------
+        knots : (k,) float
+            Ascending, distinct: the ends of the runs of every term, in the analysis frame.
+        slopes : (k + 1,) float
+            The map's derivative on each piece: piece ``searchsorted(knots, x, side="right")``
+            holds x; the two outer pieces (and every piece of an identity) have slope 1.
+        """
+        terms = self.terms
+        if not terms:
+            return np.empty(0), np.ones(1)
+        knots = np.unique(np.concatenate([self.axis.share_knots(d)[0] for _, d in terms]))
+        rise = sum(c * np.diff(self.axis.share_coordinate(knots, d)) for c, d in terms)
+        return knots, np.concatenate([[1.0], 1.0 + rise / np.diff(knots), [1.0]])
+
     def slab_length(self, slab):
         """The length a run takes: its length plus its share of each term of the change."""
         if not slab.active:
