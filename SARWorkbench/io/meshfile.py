@@ -612,9 +612,8 @@ def _write_scene(scene, path, kind, unit="mm", protect=None):
         with _texture_bytes_kept():
             if kind == "obj":
                 mtl_name = path.stem + ".mtl"
-                text, extras = objfile.obj_text(_scene_parts(scene), mtl_name=mtl_name,
-                                                header=f"written by {_generator()}")
-                data = text.encode()
+                data, extras = objfile.obj_writer(_scene_parts(scene), mtl_name=mtl_name,
+                                                  header=f"written by {_generator()}")
                 extras = _own_texture_names(extras, mtl_name, path.stem)
             elif kind == "3mf":
                 data = threemf.threemf_bytes(_scene_parts(scene), unit=units.unit_name(unit),

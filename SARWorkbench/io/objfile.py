@@ -13,8 +13,8 @@ import numpy as np
 DIGITS = 12
 
 
-def obj_text(parts, mtl_name=None, header="SARWorkbench"):
-    """The OBJ text and the files it refers to.
+def obj_writer(parts, mtl_name=None, header="SARWorkbench"):
+    """The OBJ file as a function that writes it, and the files it refers to.
 
     Parameters
     ----------
@@ -28,40 +28,66 @@ def obj_text(parts, mtl_name=None, header="SARWorkbench"):
 
     Returns
     -------
-    text : str
+    write : callable
+        ``write(stream)`` writes the OBJ's bytes to a binary stream, :data:`ROWS` lines at a
+        time (the text of a large model is never held whole).
     extras : dict of str to bytes
         The MTL file and the texture images it names, by file name.
     """
-    lines = [f"# {header}"]
-    if mtl_name:
-        lines.append(f"mtllib {mtl_name}")
     materials, mtl_chunks, extras = {}, [], {}
-    v_count = vt_count = 0
-    for part in parts:
-        vertices = np.asarray(part["vertices"], dtype=np.float64)
-        faces = np.asarray(part["faces"], dtype=np.int64)
-        uv = part.get("uv")
-        lines.append(f"o {_clean_name(part['name'])}")
+    names = []
+    for part in parts:  # the materials first: the MTL is written before the OBJ
         material = part.get("material") if mtl_name else None
-        if material is not None:
-            name = _material_name(material, materials, mtl_chunks, extras)
-            lines.append(f"usemtl {name}")
-        lines.append(_rows("v", vertices))
-        if uv is not None:
-            lines.append(_rows("vt", np.asarray(uv, dtype=np.float64)))
-            # corner by corner: position/texture index
-            lines.append(_format("f" + " %d/%d" * 3, np.stack([faces + 1 + v_count, faces + 1 + vt_count], axis=2)))
-            vt_count += len(uv)
-        else:
-            lines.append(_format("f %d %d %d", faces + 1 + v_count))
-        v_count += len(vertices)
+        names.append(None if material is None else _material_name(material, materials, mtl_chunks, extras))
     if mtl_chunks:
         extras[mtl_name] = ("\n".join(mtl_chunks) + "\n").encode()
-    return "\n".join(line for line in lines if line) + "\n", extras
+
+    def write(stream):
+        stream.write(f"# {header}\n".encode())
+        if mtl_name:
+            stream.write(f"mtllib {mtl_name}\n".encode())
+        v_count = vt_count = 0
+        for part, material_name in zip(parts, names):
+            vertices = np.asarray(part["vertices"], dtype=np.float64)
+            faces = np.asarray(part["faces"], dtype=np.int64)
+            uv = part.get("uv")
+            stream.write(f"o {_clean_name(part['name'])}\n".encode())
+            if material_name is not None:
+                stream.write(f"usemtl {material_name}\n".encode())
+            _write_rows(stream, "v" + f" %.{DIGITS}g" * 3, vertices)
+            if uv is not None:
+                _write_rows(stream, "vt" + f" %.{DIGITS}g" * 2, np.asarray(uv, dtype=np.float64))
+                # corner by corner: position/texture index
+                _write_rows(stream, "f" + " %d/%d" * 3, faces, lambda f: np.stack(
+                    [f + 1 + v_count, f + 1 + vt_count], axis=2))
+                vt_count += len(uv)
+            else:
+                _write_rows(stream, "f %d %d %d", faces, lambda f: f + 1 + v_count)
+            v_count += len(vertices)
+
+    return write, extras
 
 
-def _rows(tag, array):
-    return _format(tag + f" %.{DIGITS}g" * array.shape[1], array)
+def obj_text(parts, mtl_name=None, header="SARWorkbench"):
+    """The OBJ text and the files it refers to, as :func:`obj_writer` writes them."""
+    import io
+
+    write, extras = obj_writer(parts, mtl_name, header)
+    stream = io.BytesIO()
+    write(stream)
+    return stream.getvalue().decode(), extras
+
+
+#: Lines formatted at a time: the Python numbers of one block are a few megabytes.
+ROWS = 1 << 16
+
+
+def _write_rows(stream, line, array, transform=None):
+    """One printf pattern per row of array, a block of rows at a time (``transform`` turns a
+    block into the numbers the pattern takes)."""
+    for start in range(0, len(array), ROWS):
+        block = array[start: start + ROWS]
+        stream.write((_format(line, block if transform is None else transform(block)) + "\n").encode())
 
 
 def _format(line, array):
