@@ -6,6 +6,7 @@ transforms applied), so parts stay attached when it is resized as one piece. :fu
 a resized mesh back with the same parts, materials, textures and vertex order.
 """
 
+import collections
 import contextlib
 import logging
 import os
@@ -309,8 +310,24 @@ def _load_trimesh(path, kind):
         mesh = Mesh(np.vstack(vertices), np.vstack(faces), np.vstack(uvs) if any_uv else None)
     except ResizeError as error:
         raise FileError(f"{path.name}: {error}") from None
+    _share_arrays(scene, parts, mesh)
     unit = scene.units or ({"3mf": "millimeter", "glb": "meters", "gltf": "meters"}.get(kind))
     return Asset(path, mesh, scene, parts, unit, problems, kind, folder.files())
+
+
+def _share_arrays(scene, parts, mesh):
+    """Let the scene's geometry hold views of the mesh's (read-only) arrays where they are the
+    same numbers, instead of copies of its own: a part drawn once, in place (its vertices), and
+    the first part (its faces too). The scene is kept for writing the file back, through the
+    analysis' peak: a one-part file holds its triangles once instead of twice."""
+    drawn = collections.Counter(part.geometry for part in parts)
+    for part in parts:
+        geometry = scene.geometry[part.geometry]
+        if drawn[part.geometry] > 1 or not np.array_equal(part.transform, np.eye(4)):
+            continue
+        geometry.vertices = mesh.vertices[part.vertices]
+        if part.vertices.start == 0:
+            geometry.faces = mesh.faces[part.faces]
 
 
 #: An OBJ face (or line) corner whose vertex, texture or normal index is 0: OBJ counts from 1
