@@ -199,7 +199,9 @@ def _turns_on_pieces(before, after, analysis, maps, scale):
             at = first[index]
             turning, angle = _scaled_turn_deg(normals, [s if np.ndim(s) == 0 else s[at] for s in inverse])
             areas = analysis.areas[start + index[turning]] if kept else areas[turning]
-            turns.add(angle, areas * nondegenerate(areas, scale))
+            weights = areas * nondegenerate(areas, scale)
+            solid = weights > 0  # as in the full report: a sliver's normal counts nowhere
+            turns.add(angle[solid], weights[solid])
         spanning.append(start + np.flatnonzero(~affine))
     # the triangles that span pieces, few: together, from their corners
     spanning = np.concatenate(spanning)
@@ -208,8 +210,10 @@ def _turns_on_pieces(before, after, analysis, maps, scale):
     if own and getattr(analysis, "solid_area", None) is not None:
         total = analysis.solid_area
     else:
-        areas = face_normals(v0, faces)[1]
-        total = float(np.dot(areas, nondegenerate(areas, scale)))
+        total = 0.0
+        for start in range(0, len(faces), TURNING_CHUNK):
+            areas = _normals(v0, faces[start: start + TURNING_CHUNK])[1]
+            total += float(np.dot(areas, nondegenerate(areas, scale)))
     return turns, total - turns.lost_weight
 
 
