@@ -43,6 +43,10 @@ class Analysis:
         self._anchored = {}
         #: float or None: area of the mesh's non-degenerate triangles (set by :func:`analyze`)
         self.solid_area = None
+        #: (m, 3) float and (m,) float, or None: the triangles' unit normals in the analysis frame
+        #: and their areas, as the analysis found them (set by :func:`analyze`): what the figures
+        #: a resize prints read instead of computing them again (:func:`.metrics.resize_normal_change`)
+        self.normals = self.areas = None
 
     def axis(self, name):
         """The :class:`AxisAnalysis` of "x", "y", "z" or 0, 1, 2."""
@@ -231,6 +235,9 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
                   "manual": {k: [list(map(float, r)) for r in v] for k, v in manual.items()}}
     analysis = Analysis(mesh, axes, frame, parameters)
     analysis.solid_area = solid_area(geometry.areas, solid)
+    for kept in (geometry.normals, geometry.areas):
+        kept.flags.writeable = False  # shared with whoever reads them: never changed
+    analysis.normals, analysis.areas = geometry.normals, geometry.areas
     return analysis
 
 
