@@ -36,12 +36,66 @@ def check_mesh(mesh):
         "is_winding_consistent"}, "freecad": {"isSolid", "hasNonManifolds"}}``), and ``notes``
         (one line per reader that disagrees with manifold3d, empty when they all agree).
     """
-    import manifold3d
-
     points, faces, _ = welded(mesh.vertices, mesh.faces)
+    return _report(points, faces, _num_parts(points, faces), edge_use(faces), int(mesh.num_faces))
+
+
+class ResizedMeshChecker:
+    """:func:`check_mesh` for many resizes of one mesh (a catalogue's variants), at the cost of
+    the weld and manifold3d's check.
+
+    A resize moves vertices and keeps the triangles, so the edge counts and the parts (what
+    costs most of :func:`check_mesh` after manifold3d) are the base's whenever the variant's
+    vertices weld into the same positions as the base's did: the weld of each variant is
+    compared with the base's, and a variant whose weld differs (two positions came together)
+    or whose triangles differ gets the full :func:`check_mesh`. manifold3d always checks the
+    variant's own coordinates.
+
+    Parameters
+    ----------
+    mesh : SARWorkbench.core.Mesh
+        The base mesh.
+
+    Attributes
+    ----------
+    report : dict
+        :func:`check_mesh` of the base.
+    num_full_checks : int
+        Resizes that needed the full check.
+    """
+
+    def __init__(self, mesh):
+        points, faces, ids = welded(mesh.vertices, mesh.faces)
+        self._source_faces = np.asarray(mesh.faces)
+        self._ids = ids
+        self._topology = edge_use(faces)
+        self._num_parts = _num_parts(points, faces)
+        self.num_full_checks = 0
+        self.report = _report(points, faces, self._num_parts, self._topology, int(mesh.num_faces))
+
+    def check(self, mesh):
+        """:func:`check_mesh` of a resize of the base (its triangles, its vertices moved)."""
+        faces = np.asarray(mesh.faces)
+        if faces is not self._source_faces and not np.array_equal(faces, self._source_faces):
+            self.num_full_checks += 1
+            return check_mesh(mesh)
+        points, welded_faces, ids = welded(mesh.vertices, faces)
+        if not np.array_equal(ids, self._ids):  # the same ids: the same positions shared
+            self.num_full_checks += 1
+            return check_mesh(mesh)
+        return _report(points, welded_faces, self._num_parts, self._topology, int(mesh.num_faces))
+
+
+def _num_parts(points, faces):
     labels = connected_components(faces, len(points))
     used = np.unique(faces)
-    num_parts = len(np.unique(labels[used])) if len(used) else 0
+    return len(np.unique(labels[used])) if len(used) else 0
+
+
+def _report(points, faces, num_parts, topology, num_triangles):
+    """:func:`check_mesh`'s report from the welded mesh and what its triangles alone decide."""
+    import manifold3d
+
     solid = manifold3d.Manifold(manifold3d.Mesh(
         vert_properties=points.astype(np.float32), tri_verts=faces.astype(np.uint32)))
     status = solid.status()
@@ -49,7 +103,6 @@ def check_mesh(mesh):
     manifold_ok = name == "NoError" and not solid.is_empty()
     manifold_word = name if not (name == "NoError" and solid.is_empty()) else "Empty"
 
-    topology = edge_use(faces)
     open_edges = topology["num_boundary_edges"] + topology["num_nonmanifold_edges"]
     readers = {
         # trimesh: every edge in exactly two faces (the degenerate ones' edges included)
@@ -79,8 +132,8 @@ def check_mesh(mesh):
         "volume": float(solid.volume()) if ok else None,
         "genus": int(solid.genus()) if ok else None,
         "num_parts": int(num_parts),
-        "num_triangles": int(mesh.num_faces),
-        "topology": topology,
+        "num_triangles": int(num_triangles),
+        "topology": dict(topology),
         "manifold3d": manifold_word,
         "readers": readers,
         "notes": _disagreements(manifold_ok, readers, topology),

@@ -432,6 +432,8 @@ class Base:
     analysis : core Analysis
     check : dict
         manifold3d's report on the base (see :func:`SARWorkbench.watertight.check_mesh`).
+    checker : SARWorkbench.watertight.ResizedMeshChecker
+        Checks its variants: manifold3d on each, the base's weld and edge counts reused.
     asset : io Asset or None
         The loaded file, whose materials and textures the variants keep.
     step_bytes : bytes or None
@@ -454,6 +456,7 @@ class Base:
     unit: str = "mm"
     part_names: list = None   # (name, material) of an assembly family's parts, in order
     parts: bool = False       # write the variants' parts and cut lists
+    checker: object = None
 
     def summary(self):
         extent = self.analysis.extents.tolist()
@@ -473,7 +476,7 @@ def prepare_bases(plan):
     dict of str to Base
     """
     from SARWorkbench.core import analyze
-    from SARWorkbench.watertight import check_mesh
+    from SARWorkbench.watertight import ResizedMeshChecker
 
     bases = {}
     options = plan.analysis_options
@@ -488,8 +491,9 @@ def prepare_bases(plan):
                 if "step" in plan.formats:
                     with tempfile.TemporaryDirectory(prefix="sar-base-") as folder:
                         step_bytes = export(solid, Path(folder) / "base.step").read_bytes()
-                bases[key] = Base(key, mesh, analyze(mesh, **options), check_mesh(mesh), None, step_bytes,
-                                  plan.source, dict(form), "z", parts=plan.parts)
+                checker = ResizedMeshChecker(mesh)
+                bases[key] = Base(key, mesh, analyze(mesh, **options), checker.report, None, step_bytes,
+                                  plan.source, dict(form), "z", parts=plan.parts, checker=checker)
                 family = get_family(plan.source)
                 if family.is_assembly:
                     values = family.resolve(form)
@@ -505,9 +509,10 @@ def prepare_bases(plan):
         asset = load(plan.source)
         step_bytes = Path(plan.source).read_bytes() if "step" in plan.formats else None
         unit = resolve_unit(asset.unit, plan.given_unit)[0]
+        checker = ResizedMeshChecker(asset.mesh)
         bases["file"] = Base("file", asset.mesh, analyze(asset.mesh, groups=asset.part_masks(), **options),
-                             check_mesh(asset.mesh), asset, step_bytes, None, {}, plan.up, unit=unit,
-                             parts=plan.parts)
+                             checker.report, asset, step_bytes, None, {}, plan.up, unit=unit,
+                             parts=plan.parts, checker=checker)
         plan.unit = unit
     _common_bounds(plan, bases)
     return bases
@@ -666,7 +671,7 @@ def _make(base, variant, formats, truth, thumbnail, record):
     _refuse_unrepresentable(base, mesh, variant.size, formats)
     writes_mesh = any(fmt in MESH_OUTPUTS for fmt in formats) or base.parts
     if writes_mesh:  # a STEP-only variant is checked as the solid it is (below)
-        check = check_mesh(mesh)
+        check = base.checker.check(mesh) if base.checker is not None else check_mesh(mesh)
         if base.check["is_watertight"] and not check["is_watertight"]:
             raise RuntimeError(f"the resize broke a watertight base ({check['status']})")
         record["watertight"] = check["is_watertight"]

@@ -377,3 +377,31 @@ def test_a_form_that_cannot_be_built_fails_only_its_variants(tmp_path, monkeypat
     assert by_name["fine"]["status"] == "ok"
     assert by_name["broken"]["status"] == "failed"
     assert by_name["broken"]["error"] == "the base model could not be built: ValueError: fillet failed"
+
+
+def test_the_variant_check_is_check_mesh_at_manifold3d_cost():
+    """The check of a variant reuses the base's weld and edge counts only where the resize
+    provably kept them: it says what the full check says, for a family and a model file, and
+    falls back to the full check where two positions come together or a triangle changes."""
+    from SARWorkbench.core import Mesh, analyze, resize
+    from SARWorkbench.watertight import ResizedMeshChecker
+
+    from pipeline.build import tessellate
+
+    for mesh in (tessellate(build("stool")), load(CHAIR).mesh):
+        checker = ResizedMeshChecker(mesh)
+        assert checker.report == check_mesh(mesh)
+        analysis = analyze(mesh)
+        for scale in ((1.4, 0.9, 1.1), (0.95, 1.3, 0.9)):
+            variant = resize(mesh, analysis, analysis.extents * np.array(scale), anchor="min")
+            assert checker.check(variant) == check_mesh(variant)
+        assert checker.num_full_checks == 0
+    # one corner of a triangle moved onto another: two positions meet, the weld changes
+    vertices = mesh.vertices.copy()
+    vertices[mesh.faces[0, 1]] = vertices[mesh.faces[0, 0]]
+    squashed = mesh.replace(vertices=vertices)
+    assert checker.check(squashed) == check_mesh(squashed)
+    assert checker.num_full_checks == 1
+    reversed_faces = Mesh(mesh.vertices, mesh.faces[:, ::-1])
+    assert checker.check(reversed_faces) == check_mesh(reversed_faces)
+    assert checker.num_full_checks == 2
