@@ -400,6 +400,9 @@ def _new_render_window(width, height):
     except ImportError:
         window = vtkRenderWindow()
     window.SetOffScreenRendering(1)
+    # no multisampling: the picture is drawn SUPERSAMPLE times larger and shrunk, which smooths
+    # the edges as well; Mesa's software rasteriser took 2.4x the processor time with both
+    window.SetMultiSamples(0)
     window.SetSize(width, height)
     return window
 
