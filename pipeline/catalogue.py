@@ -541,11 +541,12 @@ def _common_bounds(plan, bases):
 
 # ----------------------------------------------------------------------------- one variant
 
-def make_variant(base, variant, formats, truth=None, thumbnail=True):
+def make_variant(base, variant, formats, truth=None, thumbnail=True, rebuilt=None):
     """Resize the base to one variant's size and produce its files and checks.
 
     ``truth`` (bool) measures it against the family rebuilt at its size; None takes what the
-    plan chose for it (``variant.truth``).
+    plan chose for it (``variant.truth``). ``rebuilt`` is that rebuild when the caller made it
+    already (:func:`rebuilt_truth`: a worker then needs no cadquery), or the error it raised.
 
     Never raises for the variant's own problems: they come back as a failed record, so one
     bad row does not stop a catalogue.
@@ -563,7 +564,7 @@ def make_variant(base, variant, formats, truth=None, thumbnail=True):
     truth = variant.truth if truth is None else bool(truth)
     record = _record(variant)
     try:
-        files = _make(base, variant, formats, truth, thumbnail, record)
+        files = _make(base, variant, formats, truth, thumbnail, record, rebuilt)
         record["status"] = "ok"
     except ResizeError as error:
         files = {}
@@ -661,7 +662,18 @@ def _record(variant):
             "truth_checked": bool(variant.truth)}
 
 
-def _make(base, variant, formats, truth, thumbnail, record):
+def rebuilt_truth(base, variant):
+    """The family rebuilt at a variant's size and tessellated: what its truth check measures
+    against (a core Mesh), or the error the rebuild raised (the variant then fails with it)."""
+    from .build import build, tessellate
+
+    try:
+        return tessellate(build(base.family, variant.values))
+    except Exception as error:  # reported on the variant, as when its worker rebuilds it
+        return error
+
+
+def _make(base, variant, formats, truth, thumbnail, record, rebuilt=None):
     import numpy as np
 
     from SARWorkbench.core import resize
@@ -716,10 +728,12 @@ def _make(base, variant, formats, truth, thumbnail, record):
         files[name] = thumbnail_png(mesh, base.asset, base.up, base.bounds)
         record["thumbnail"] = name
     if truth and base.family is not None:
-        from .build import build, tessellate
         from .truth import hausdorff
 
-        rebuilt = tessellate(build(base.family, variant.values))
+        if rebuilt is None:
+            rebuilt = rebuilt_truth(base, variant)
+        if isinstance(rebuilt, Exception):
+            raise rebuilt
         if writes_mesh:  # the mesh written (a STEP-only catalogue writes none: its solid is measured)
             record["deviation_mm"] = round(hausdorff(mesh, rebuilt, tol.CATALOGUE_SAMPLES), 6)
         if "step" in formats:
@@ -1013,9 +1027,11 @@ def _warm_up(formats, truth):
         SARWorkbench.watertight.check_mesh(tetrahedron)
     if "step" in formats:
         import SARWorkbench.brep.stepfile  # noqa: F401
-    if truth:
-        from . import build, truth as truth_module  # noqa: F401
-        import cadquery  # noqa: F401
+    if truth:  # the parent rebuilds the truth with cadquery (rebuilt_truth); workers measure
+        from . import truth as truth_module  # noqa: F401
+        if "step" in formats:  # a STEP variant is read back and meshed as the truth was (OCC)
+            import OCP.BRepMesh  # noqa: F401
+            import OCP.STEPControl  # noqa: F401
     return os.getpid()
 
 
@@ -1065,8 +1081,9 @@ def die_with_parent(parent_pid):
     threading.Thread(target=watch, name="sar-parent-watch", daemon=True).start()
 
 
-def _run_in_worker(bases_path, variant, formats, truth, thumbnails):
-    return make_variant(_worker_bases(bases_path)[variant.base_key], variant, formats, truth, thumbnails)
+def _run_in_worker(bases_path, variant, formats, truth, thumbnails, rebuilt=None):
+    return make_variant(_worker_bases(bases_path)[variant.base_key], variant, formats, truth, thumbnails,
+                        rebuilt)
 
 
 #: The environment of worker processes, where the user set none: one job per core, so one thread
@@ -1105,12 +1122,6 @@ def _start_pool(jobs, plan):
     return pool
 
 
-def _heaviest_first(todo):
-    """The variants checked against the rebuilt truth cost a rebuild more: started first, they
-    do not leave one worker finishing them while the others wait."""
-    return sorted(todo, key=lambda v: not v.truth)
-
-
 def _run_pool(todo, bases, plan, finish, pool=None, thumbnails=True, **_):
     import pickle
     from concurrent.futures import as_completed
@@ -1122,7 +1133,11 @@ def _run_pool(todo, bases, plan, finish, pool=None, thumbnails=True, **_):
             with open(path, "wb") as stream:
                 pickle.dump(bases, stream, protocol=pickle.HIGHEST_PROTOCOL)
             futures = {pool.submit(_run_in_worker, path, v, plan.formats, None, thumbnails): v
-                       for v in _heaviest_first(todo)}
+                       for v in todo if not v.truth}
+            # the truth-checked variants once this process, idle otherwise, has rebuilt their truth
+            for v in [v for v in todo if v.truth]:
+                rebuilt = rebuilt_truth(bases[v.base_key], v)
+                futures[pool.submit(_run_in_worker, path, v, plan.formats, None, thumbnails, rebuilt)] = v
             for future in as_completed(futures):
                 variant = futures[future]
                 try:
@@ -1242,9 +1257,12 @@ def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
                            "parts": plan.parts, "step": "step" in plan.formats})[:24]
             shipped[key] = client.submit(_base_on_worker, base, key=f"sar-base-{tag}", pure=False)
         futures = {}
-        for variant in _heaviest_first(todo):  # Dask runs what was submitted first first
+        # the truth-checked variants last, once this process has rebuilt their truth (cadquery
+        # here, not on every worker)
+        for variant in sorted(todo, key=lambda v: v.truth):
+            rebuilt = rebuilt_truth(bases[variant.base_key], variant) if variant.truth else None
             future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
-                                   None, thumbnails, pure=False, retries=DASK_RETRIES,
+                                   None, thumbnails, rebuilt, pure=False, retries=DASK_RETRIES,
                                    key=f"sar-variant-{variant.digest[:24]}")
             futures[future] = variant
         made = 0
