@@ -185,7 +185,9 @@ def compose_png(images, path=None, labels=None, columns=None, background=(255, 2
 def _png(image, path):
     """PNG bytes of a PIL image, also written (atomically) to path when one is given."""
     buffer = _io.BytesIO()
-    image.save(buffer, format="PNG", optimize=True)
+    # zlib's default level: optimize (level 9 and a search of filters) took 3.7x the time for
+    # files 4% smaller (a 320 x 240 thumbnail: 53 ms against 14 ms)
+    image.save(buffer, format="PNG")
     data = buffer.getvalue()
     if path is not None:
         from .io import atomic_write
