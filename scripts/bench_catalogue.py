@@ -3,20 +3,23 @@
 A sofa catalogue of :data:`NUM_VARIANTS` sizes (width, depth and height all change) is made from
 the family's base build with the defaults of ``sar catalogue``: a manifold3d check and a
 thumbnail per variant, and the truth check on a sample of the variants (the family rebuilt at
-their size, :data:`pipeline.catalogue.TRUTH_SAMPLE_SIZE` of them). Process start-up, the base's
-build and analysis and the sampled truth check are inside the timing, as a user waits for them.
+their size, :data:`pipeline.catalogue.TRUTH_SAMPLE_SIZE` of them). Each catalogue is a ``sar
+catalogue`` process of its own, as users run it: its start-up and imports, the base's build and
+analysis and the sampled truth check are inside the timing, as a user waits for them, for one job
+and two alike. The baseline is a process of its own too (its imports, cadquery's included, timed).
 
 For each output format (STL + GLB, the default, then OBJ, 3MF, PLY and STEP alone):
 
-- one job (this process) against the baseline the catalogue replaces, rebuilding each variant in
-  this process with cadquery and writing the same format (build, tessellate for a mesh, write);
-  bar: at least 2x its variants per second;
+- one job against the baseline the catalogue replaces, rebuilding each variant in one process
+  with cadquery and writing the same format (build, tessellate for a mesh, write); bar: at least
+  2x its variants per second;
 - two worker processes (``--jobs 2``) against one job; bar: at least 1.7x;
 - a Dask LocalCluster of two worker processes against ``--jobs 2`` (for the default formats and
   STEP); bar: at most 1.2x its time.
 
 Every figure is the median of :data:`REPEATS` runs with their minimum and maximum, the runs of one
-row interleaved with those of its baseline, all in one process and one run. ``run()`` returns the
+row interleaved with those of its baseline, in one run; beside them the processor seconds of each
+process and the worker processes it ended (a Dask cluster's workers are not counted). ``run()`` returns the
 rows ``make bench`` prints (scripts/bench.py); ``python -m scripts.bench_catalogue`` prints them
 as the README's table.
 """
@@ -30,8 +33,9 @@ from pathlib import Path
 FAMILY = "sofa"
 NUM_VARIANTS = 24
 REPEATS = 3
-#: Output formats measured: one catalogue each.
-FORMAT_SETS = ("stl,glb", "step", "obj", "3mf", "ply")
+#: Output formats measured: one catalogue each (OBJ, 3MF and PLY in one: each is a mesh writer
+#: like STL's, and three more catalogues would add some 15 minutes to ``make bench``).
+FORMAT_SETS = ("stl,glb", "step", "obj,3mf,ply")
 #: Formats also run on a Dask cluster (it starts a cluster each time, so not all of them).
 DASK_FORMATS = ("stl,glb", "step")
 
@@ -53,28 +57,47 @@ def parameter_sets(count=NUM_VARIANTS):
     return sets
 
 
-#: Processor seconds of each catalogue timed (this process and the worker processes it ended;
-#: a Dask cluster's workers are not counted): what the work costs whatever else the machine runs.
+#: Processor seconds of each process timed (it and the worker processes it waited for; a Dask
+#: cluster's workers are not counted): what the work costs whatever else the machine runs.
 CPU_SECONDS = []
 
 
-def processor_seconds():
-    import resource
+def timed_process(command, cwd=None):
+    """Wall seconds of a command run to its end, its processor seconds in :data:`CPU_SECONDS`."""
+    import subprocess
 
-    own, ended = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
-    return own.ru_utime + own.ru_stime + ended.ru_utime + ended.ru_stime
+    start = time.perf_counter()
+    process = subprocess.Popen(command, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               env={**os.environ, "PYTHONPATH": str(ROOT)})
+    _, status, usage = os.wait4(process.pid, 0)
+    seconds = time.perf_counter() - start
+    process.returncode = os.waitstatus_to_exitcode(status)
+    error = process.stderr.read().decode(errors="replace")
+    process.stderr.close()
+    if process.returncode:
+        raise RuntimeError(f"{' '.join(map(str, command[:4]))} ... exited {process.returncode}: "
+                           f"{error.strip().splitlines()[-1:] or ''}")
+    CPU_SECONDS.append(usage.ru_utime + usage.ru_stime)
+    return seconds
+
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def time_catalogue(sets, formats, jobs=1, scheduler=None):
-    """Seconds for one catalogue with the defaults (sampled truth check, thumbnails)."""
-    from pipeline.catalogue import run_catalogue
+    """Seconds of one ``sar catalogue`` process with the defaults (sampled truth check,
+    thumbnails), and the number of variants it checked against the truth and the worst deviation."""
+    import json
+    import sys
 
     with tempfile.TemporaryDirectory(prefix="sar-bench-") as folder:
-        start, cpu = time.perf_counter(), processor_seconds()
-        manifest = run_catalogue(FAMILY, sets, Path(folder) / "out", formats=formats, jobs=jobs,
-                                 scheduler=scheduler)
-        seconds = time.perf_counter() - start
-        CPU_SECONDS.append(processor_seconds() - cpu)
+        table = Path(folder) / "sets.json"
+        table.write_text(json.dumps({"fileFormatVersion": "1", "parameterSets": sets}))
+        out = Path(folder) / "out"
+        command = [sys.executable, "-m", "SARWorkbench", "catalogue", FAMILY, "-p", str(table), "-o", str(out),
+                   "--formats", formats, "--jobs", str(jobs)] + (["--scheduler", scheduler] if scheduler else [])
+        seconds = timed_process(command, cwd=folder)
+        manifest = json.loads((out / "manifest.json").read_text())
     failed = manifest["num_failed"]
     if failed:
         raise RuntimeError(f"{failed} variant(s) failed in the benchmark catalogue")
@@ -83,24 +106,32 @@ def time_catalogue(sets, formats, jobs=1, scheduler=None):
     return seconds, len(manifest["truth"]["checked"]), max(worst) if worst else None
 
 
-def time_rebuilds(sets, formats):
-    """The baseline: build each variant with cadquery in this process and write the formats
-    (a mesh format tessellates first, once for all of them)."""
+def rebuild(sets, formats, folder):
+    """The baseline's work: build each variant with cadquery and write the formats (a mesh format
+    tessellates first, once for all of them)."""
     from pipeline.build import build, export, tessellate
     from SARWorkbench.io import write_mesh
 
     formats = formats.split(",")
+    for name, values in sets.items():
+        solid = build(FAMILY, values)
+        mesh = tessellate(solid) if any(f != "step" for f in formats) else None
+        for fmt in formats:
+            if fmt == "step":
+                export(solid, Path(folder) / f"{name}.{fmt}")
+            else:  # the writer the catalogue uses (the pipeline's export has no PLY)
+                write_mesh(mesh, Path(folder) / f"{name}.{fmt}")
+
+
+def time_rebuilds(sets, formats):
+    """Seconds of the baseline as a process of its own (:func:`rebuild`, its imports included)."""
+    import json
+    import sys
+
     with tempfile.TemporaryDirectory(prefix="sar-bench-") as folder:
-        start = time.perf_counter()
-        for name, values in sets.items():
-            solid = build(FAMILY, values)
-            mesh = tessellate(solid) if any(f != "step" for f in formats) else None
-            for fmt in formats:
-                if fmt == "step":
-                    export(solid, Path(folder) / f"{name}.{fmt}")
-                else:  # the writer the catalogue uses (the pipeline's export has no PLY)
-                    write_mesh(mesh, Path(folder) / f"{name}.{fmt}")
-        return time.perf_counter() - start
+        code = ("import json, sys; from scripts.bench_catalogue import rebuild; "
+                "rebuild(json.loads(sys.argv[1]), sys.argv[2], sys.argv[3])")
+        return timed_process([sys.executable, "-c", code, json.dumps(sets), formats, folder], cwd=folder)
 
 
 class Cluster:
@@ -129,15 +160,16 @@ def measure(count=NUM_VARIANTS, repeats=REPEATS, format_sets=FORMAT_SETS, dask_f
     (``report(formats, figures)`` is told each format's figures as soon as they are measured)."""
     sets = parameter_sets(count)
     first = dict(list(sets.items())[:1])
-    time_rebuilds(first, "stl,step")  # warm-up: cadquery's imports
+    time_rebuilds(first, "stl,step")  # warm-up: the files cadquery's imports read
     time_catalogue(first, "stl,step")  # and VTK's, manifold3d's, FreeCAD's
     out = {"variants": count, "repeats": repeats, "cores": os.cpu_count(), "formats": {}}
     for formats in format_sets:
         runs = {"rebuild": [], "1 job": [], "2 jobs": [], "dask": []}
-        cpu = {"1 job": [], "2 jobs": []}
+        cpu = {"rebuild": [], "1 job": [], "2 jobs": []}
         checked, worst = None, []
         for _ in range(repeats):  # interleaved: a slow spell of the machine hits every row alike
             runs["rebuild"].append(time_rebuilds(sets, formats))
+            cpu["rebuild"].append(CPU_SECONDS[-1])
             seconds, checked, deviation = time_catalogue(sets, formats, 1)
             runs["1 job"].append(seconds)
             cpu["1 job"].append(CPU_SECONDS[-1])
@@ -161,7 +193,7 @@ def rows(result):
     n = result["variants"]
     out = []
     baselines = {"1 job": "rebuild", "2 jobs": "1 job", "dask": "2 jobs"}
-    names = {"rebuild": "cadquery rebuild in this process", "1 job": "1 job", "2 jobs": "2 jobs (--jobs 2)"}
+    names = {"rebuild": "cadquery rebuild in one process", "1 job": "1 job", "2 jobs": "2 jobs (--jobs 2)"}
     for formats, figures in result["formats"].items():
         seconds = figures["seconds"]
         label = (f"{n} {FAMILY} variants, {formats.upper().replace(',', ' + ')}, check, thumbnail, "
