@@ -405,3 +405,24 @@ def test_the_variant_check_is_check_mesh_at_manifold3d_cost():
     reversed_faces = Mesh(mesh.vertices, mesh.faces[:, ::-1])
     assert checker.check(reversed_faces) == check_mesh(reversed_faces)
     assert checker.num_full_checks == 2
+
+
+def test_a_variant_is_measured_against_the_truth_its_caller_rebuilt():
+    """With workers, the parent rebuilds the truth (cadquery is loaded there) and sends it: the
+    variant is measured against what it is given, and fails with the rebuild's own error."""
+    from pipeline.build import tessellate
+    from pipeline.catalogue import make_variant, prepare_bases, rebuilt_truth
+
+    plan = plan_catalogue("stool", {"wide": {"width": 400}}, formats="stl", truth="all")
+    [base] = prepare_bases(plan).values()
+    [variant] = plan.variants
+    own, _ = make_variant(base, variant, plan.formats)
+    given, _ = make_variant(base, variant, plan.formats, rebuilt=rebuilt_truth(base, variant))
+    assert given["deviation_mm"] == own["deviation_mm"] <= tol.TRUTH_TOLERANCE_MM
+    # a truth 30 mm taller than the variant: the deviation says it is not this variant's
+    taller = tessellate(build("stool", {**variant.values, "height": variant.values["height"] + 30}))
+    record, _ = make_variant(base, variant, plan.formats, rebuilt=taller)
+    assert 5 < record["deviation_mm"] <= 30 + 1e-6
+    record, files = make_variant(base, variant, plan.formats, rebuilt=ValueError("no such leg"))
+    assert record["status"] == "failed" and files == {}
+    assert record["error"] == "internal error: ValueError: no such leg"
