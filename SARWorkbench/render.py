@@ -185,7 +185,9 @@ def compose_png(images, path=None, labels=None, columns=None, background=(255, 2
 def _png(image, path):
     """PNG bytes of a PIL image, also written (atomically) to path when one is given."""
     buffer = _io.BytesIO()
-    image.save(buffer, format="PNG", optimize=True)
+    # zlib's default level: optimize (level 9 and a search of filters) took 3.7x the time for
+    # files 4% smaller (a 320 x 240 thumbnail: 53 ms against 14 ms)
+    image.save(buffer, format="PNG")
     data = buffer.getvalue()
     if path is not None:
         from .io import atomic_write
@@ -400,6 +402,9 @@ def _new_render_window(width, height):
     except ImportError:
         window = vtkRenderWindow()
     window.SetOffScreenRendering(1)
+    # no multisampling: the picture is drawn SUPERSAMPLE times larger and shrunk, which smooths
+    # the edges as well; Mesa's software rasteriser took 2.4x the processor time with both
+    window.SetMultiSamples(0)
     window.SetSize(width, height)
     return window
 

@@ -377,3 +377,52 @@ def test_a_form_that_cannot_be_built_fails_only_its_variants(tmp_path, monkeypat
     assert by_name["fine"]["status"] == "ok"
     assert by_name["broken"]["status"] == "failed"
     assert by_name["broken"]["error"] == "the base model could not be built: ValueError: fillet failed"
+
+
+def test_the_variant_check_is_check_mesh_at_manifold3d_cost():
+    """The check of a variant reuses the base's weld and edge counts only where the resize
+    provably kept them: it says what the full check says, for a family and a model file, and
+    falls back to the full check where two positions come together or a triangle changes."""
+    from SARWorkbench.core import Mesh, analyze, resize
+    from SARWorkbench.watertight import ResizedMeshChecker
+
+    from pipeline.build import tessellate
+
+    for mesh in (tessellate(build("stool")), load(CHAIR).mesh):
+        checker = ResizedMeshChecker(mesh)
+        assert checker.report == check_mesh(mesh)
+        analysis = analyze(mesh)
+        for scale in ((1.4, 0.9, 1.1), (0.95, 1.3, 0.9)):
+            variant = resize(mesh, analysis, analysis.extents * np.array(scale), anchor="min")
+            assert checker.check(variant) == check_mesh(variant)
+        assert checker.num_full_checks == 0
+    # one corner of a triangle moved onto another: two positions meet, the weld changes
+    vertices = mesh.vertices.copy()
+    vertices[mesh.faces[0, 1]] = vertices[mesh.faces[0, 0]]
+    squashed = mesh.replace(vertices=vertices)
+    assert checker.check(squashed) == check_mesh(squashed)
+    assert checker.num_full_checks == 1
+    reversed_faces = Mesh(mesh.vertices, mesh.faces[:, ::-1])
+    assert checker.check(reversed_faces) == check_mesh(reversed_faces)
+    assert checker.num_full_checks == 2
+
+
+def test_a_variant_is_measured_against_the_truth_its_caller_rebuilt():
+    """With workers, the parent rebuilds the truth (cadquery is loaded there) and sends it: the
+    variant is measured against what it is given, and fails with the rebuild's own error."""
+    from pipeline.build import tessellate
+    from pipeline.catalogue import make_variant, prepare_bases, rebuilt_truth
+
+    plan = plan_catalogue("stool", {"wide": {"width": 400}}, formats="stl", truth="all")
+    [base] = prepare_bases(plan).values()
+    [variant] = plan.variants
+    own, _ = make_variant(base, variant, plan.formats)
+    given, _ = make_variant(base, variant, plan.formats, rebuilt=rebuilt_truth(base, variant))
+    assert given["deviation_mm"] == own["deviation_mm"] <= tol.TRUTH_TOLERANCE_MM
+    # a truth 30 mm taller than the variant: the deviation says it is not this variant's
+    taller = tessellate(build("stool", {**variant.values, "height": variant.values["height"] + 30}))
+    record, _ = make_variant(base, variant, plan.formats, rebuilt=taller)
+    assert 5 < record["deviation_mm"] <= 30 + 1e-6
+    record, files = make_variant(base, variant, plan.formats, rebuilt=ValueError("no such leg"))
+    assert record["status"] == "failed" and files == {}
+    assert record["error"] == "internal error: ValueError: no such leg"
