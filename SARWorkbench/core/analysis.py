@@ -225,8 +225,15 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         if strategies:
             for i in range(3):
                 ctx.symmetric(i, epsilon)
-        axes = [analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()))
-                for i in range(3)]
+        def axis(i):
+            return analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()))
+
+        if parts is None:
+            axes = [axis(i) for i in range(3)]
+        else:  # x on the second core once the parts are found, y and z here
+            first = background.submit(axis, 0)
+            rest = [axis(i) for i in (1, 2)]
+            axes = [first.result()] + rest
     parameters = {"epsilon": epsilon, "short_run": short_run, "strategies": list(strategies),
                   "max_distortion_deg": max_distortion_deg, "reference_growth": reference_growth,
                   "reference_shrink": reference_shrink, "fold_check": bool(fold_check),
