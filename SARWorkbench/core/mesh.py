@@ -195,11 +195,7 @@ def face_geometry(vertices, faces, origin=(0.0, 0.0, 0.0)):
     m = len(faces)
     rows, areas = np.empty((3, m)), np.empty(m)
     lo, hi, flux = np.empty((3, m)), np.empty((3, m)), np.zeros(m)
-    coordinates = [np.ascontiguousarray(vertices[:, i], dtype=np.float64) for i in range(3)]
-    for start in range(0, m, BLOCK):
-        block = slice(start, min(start + BLOCK, m))
-        corners = faces[block]
-        columns = [tuple(c[corners[:, k]] for k in range(3)) for c in coordinates]
+    for block, columns in _corner_blocks(vertices, faces):
         _normals_into(columns, rows[:, block], areas[block])
         for i, (a, b, c) in enumerate(columns):
             low, high = lo[i, block], hi[i, block]
@@ -242,14 +238,20 @@ def face_normals(vertices, faces, columns=None):
     if columns is not None:
         _normals_into(columns, rows, areas)
     else:
-        coordinates = [np.ascontiguousarray(vertices[:, i], dtype=np.float64) for i in range(3)]
-        for start in range(0, m, BLOCK):
-            block = slice(start, min(start + BLOCK, m))
-            corners = faces[block]
-            _normals_into([tuple(c[corners[:, k]] for k in range(3)) for c in coordinates],
-                          rows[:, block], areas[block])
+        for block, columns in _corner_blocks(vertices, faces):
+            _normals_into(columns, rows[:, block], areas[block])
     areas *= 0.5
     return rows.T, areas
+
+
+def _corner_blocks(vertices, faces):
+    """(slice, corner columns) of each block of :data:`BLOCK` triangles: the columns as
+    :func:`corner_columns` gives them, for the block's triangles only."""
+    coordinates = [np.ascontiguousarray(vertices[:, i], dtype=np.float64) for i in range(3)]
+    for start in range(0, len(faces), BLOCK):
+        block = slice(start, min(start + BLOCK, len(faces)))
+        corners = faces[block]
+        yield block, [tuple(c[corners[:, k]] for k in range(3)) for c in coordinates]
 
 
 def _normals_into(columns, rows, double_area):
