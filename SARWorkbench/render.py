@@ -17,6 +17,7 @@ VTK is imported when a picture is made, never at import time of this module.
 
 import io as _io
 import os
+import sys
 import threading
 from pathlib import Path
 
@@ -302,16 +303,18 @@ def _box_corners(box):
 
 def _parts(source, mesh, texture):
     """Drawable pieces: (vertices, faces, uvs or None, image or None, rgb or None)."""
-    import trimesh
-
+    # a trimesh object exists only where trimesh was imported: drawing a core Mesh (a catalogue's
+    # thumbnails) does not pay for importing it (and scipy)
+    trimesh = sys.modules.get("trimesh")
+    is_trimesh = trimesh is not None and isinstance(source, trimesh.Trimesh)
     override = None if texture is None else _as_image(texture)
-    if hasattr(source, "vertices") and hasattr(source, "faces") and not isinstance(source, trimesh.Trimesh):
+    if hasattr(source, "vertices") and hasattr(source, "faces") and not is_trimesh:
         # a core Mesh
         return [(np.asarray(source.vertices), np.asarray(source.faces),
                  None if source.uvs is None else np.asarray(source.uvs), override, None)]
-    if isinstance(source, trimesh.Trimesh):
+    if is_trimesh:
         return [_trimesh_part(source, np.asarray(source.vertices), override)]
-    if isinstance(source, trimesh.Scene):
+    if trimesh is not None and isinstance(source, trimesh.Scene):
         out = []
         for node in source.graph.nodes_geometry:
             transform, key = source.graph[node]

@@ -99,3 +99,17 @@ def test_the_first_picture_of_a_fresh_process_is_not_black(tmp_path):
     assert run.returncode == 0, run.stderr
     pixels = np.asarray(Image.open(tmp_path / "a.png").convert("RGB"))
     assert pixels.mean() > 100  # white background and a grey box, not a black frame
+
+
+def test_drawing_a_core_mesh_imports_no_trimesh(tmp_path):
+    """A catalogue's thumbnails are of core meshes: drawing them does not pay for trimesh and
+    scipy's import (seconds in each catalogue process)."""
+    script = ("import sys; sys.path.insert(0, %r)\n"
+              "from SARWorkbench.core import Mesh\nfrom SARWorkbench.render import render_png\n"
+              "box = Mesh([[0, 0, 0], [2, 0, 0], [0, 1, 0], [0, 0, 1]], [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])\n"
+              "render_png(box, %r, size=(64, 48))\n"
+              "print('trimesh' in sys.modules, 'scipy' in sys.modules)\n") % (str(ROOT), str(tmp_path / "a.png"))
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, encoding="utf-8", timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == ["False", "False"], run.stdout
+    assert np.asarray(Image.open(tmp_path / "a.png").convert("RGB")).mean() < 255  # something drawn
