@@ -116,6 +116,7 @@ def main(argv=None):
         return EXIT_BAD_INPUT
     from .core import ResizeError  # numpy: not needed to parse, print help or complete
 
+    big_arrays_from_the_system()
     try:
         with quiet_run():
             return int(args.run(args) or EXIT_OK)
@@ -153,6 +154,26 @@ class Terminated(BaseException):
 
 def _terminate(signum, frame):
     raise Terminated()
+
+
+#: Arrays at least this big (bytes) are mapped from the system and given back when freed.
+BIG_ARRAY_BYTES = 2 << 20
+
+
+def big_arrays_from_the_system():
+    """Have glibc map every array of :data:`BIG_ARRAY_BYTES` or more on its own.
+
+    By default glibc raises that threshold (up to 32 MiB) each time a mapped block is freed, so
+    the analysis' later (n,)-sized temporaries come from the heap, where the holes the earlier
+    ones left do not fit them: a 1M-triangle GLB resize peaked at 320 MB of which 80 MB were
+    such holes, against 245 MB with a fixed threshold (for some 0.3 s more of page faults).
+    Elsewhere than glibc, nothing changes.
+    """
+    import ctypes
+
+    M_MMAP_THRESHOLD = -3  # malloc.h; setting it also stops glibc from moving it
+    with contextlib.suppress(OSError, AttributeError, TypeError):
+        ctypes.CDLL("libc.so.6").mallopt(M_MMAP_THRESHOLD, BIG_ARRAY_BYTES)
 
 
 @contextlib.contextmanager
