@@ -231,3 +231,35 @@ def test_reading_and_writing_a_large_stl_stays_small_in_memory(tmp_path):
     # writing: a chunk of records at a time, whatever the size
     assert write_peak - before < 200 * stlfile.CHUNK_TRIANGLES
     assert (tmp_path / "out.stl").stat().st_size == path.stat().st_size
+
+
+@pytest.mark.parametrize("color", [None, (200, 120, 40, 255)])
+def test_a_mesh_glb_is_what_trimesh_writes_byte_for_byte(tmp_path, color):
+    """write_mesh writes a plain mesh's GLB itself, as trimesh's exporter lays it out."""
+    from SARWorkbench.io import units
+    from SARWorkbench.io.meshfile import _glb_with_generator
+
+    mesh = shapes.rounded_box(100, 50, 30, 5)
+    io.write_mesh(mesh, tmp_path / "box.glb", color=color)
+    matrix = units.output_frame("glb", "mm", "z")[0]
+    geometry = trimesh.Trimesh(units.apply(matrix, mesh.vertices), mesh.faces, process=False)
+    if color is not None:
+        geometry.visual.face_colors = np.asarray(color, dtype=np.uint8)
+    scene = trimesh.Scene()
+    scene.add_geometry(geometry, geom_name="box", node_name="box")
+    assert (tmp_path / "box.glb").read_bytes() == _glb_with_generator(scene.export(file_type="glb"))
+
+
+def test_writing_a_mesh_as_stl_glb_or_3mf_needs_no_trimesh(tmp_path):
+    """A catalogue's default formats: its processes do not pay trimesh's (and scipy's) import."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from SARWorkbench.core import Mesh; from SARWorkbench.io import write_mesh\n"
+            "m = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])\n"
+            f"for ext in ('stl', 'glb', '3mf'): write_mesh(m, {str(tmp_path)!r} + '/t.' + ext, color=(9, 8, 7, 255))\n"
+            "print('trimesh' in sys.modules, 'scipy' in sys.modules)")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert run.stdout.split() == ["False", "False"], run.stdout + run.stderr
+    for ext in ("stl", "glb", "3mf"):
+        assert trimesh.load(tmp_path / f"t.{ext}", force="mesh").is_watertight

@@ -232,6 +232,50 @@ def plain_glb_bytes(model, vertices, uvs, generator):
     return write_glb(tree, binary.tobytes())
 
 
+def mesh_glb_bytes(vertices, faces, name, generator, color=None):
+    """A GLB of one mesh drawn by one node, laid out as trimesh's exporter lays it out (so the
+    same bytes), without importing trimesh.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+        In the file's frame (metres, y up: :func:`SARWorkbench.io.units.output_frame`).
+    faces : (m, 3) int
+    name : str
+        The node's and the mesh's name.
+    generator : str
+        Written as ``asset.generator``.
+    color : (4,) uint8, optional
+        RGBA, written as every vertex's ``COLOR_0`` (as trimesh writes face colours).
+    """
+    indices = np.ascontiguousarray(faces, dtype="<u4").ravel()
+    positions = np.asarray(vertices, dtype="<f4")
+    views = [indices.tobytes(), positions.tobytes()]
+    accessors = [
+        {"componentType": UNSIGNED_INT, "type": "SCALAR", "bufferView": 0, "count": len(indices),
+         "max": [int(indices.max())] if len(indices) else [0], "min": [int(indices.min())] if len(indices) else [0]},
+        {"componentType": FLOAT, "type": "VEC3", "byteOffset": 0, "bufferView": 1, "count": len(positions),
+         "max": positions.max(axis=0).tolist(), "min": positions.min(axis=0).tolist()},
+    ]
+    attributes = {"POSITION": 1}
+    if color is not None:
+        rgba = np.asarray(color, dtype=np.uint8).ravel()[:4].tolist()
+        views.append(np.tile(np.asarray(rgba, np.uint8), (len(positions), 1)).tobytes())
+        accessors.append({"componentType": UNSIGNED_BYTE, "normalized": True, "type": "VEC4", "byteOffset": 0,
+                          "bufferView": 2, "count": len(positions), "max": rgba, "min": rgba})
+        attributes["COLOR_0"] = 2
+    offsets = np.cumsum([0] + [len(v) for v in views])
+    tree = {
+        "scene": 0, "scenes": [{"nodes": [0]}], "asset": {"version": "2.0", "generator": generator},
+        "accessors": accessors,
+        "meshes": [{"name": name, "extras": {}, "primitives": [{"attributes": attributes, "indices": 0, "mode": TRIANGLES}]}],
+        "nodes": [{"name": name, "mesh": 0}],
+        "buffers": [{"byteLength": int(offsets[-1])}],
+        "bufferViews": [{"buffer": 0, "byteOffset": int(offsets[k]), "byteLength": len(v)} for k, v in enumerate(views)],
+    }
+    return write_glb(tree, b"".join(views))
+
+
 def _put(tree, binary, index, values, kind, bounds):
     start, count, dtype, width = _location(tree, binary, index, FLOAT, kind)
     binary[start: start + values.nbytes] = values.view(np.uint8).ravel()

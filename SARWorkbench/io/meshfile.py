@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core import Mesh, ResizeError
-from . import objfile, referenced, stlfile, threemf, topology, units
+from . import glbfile, objfile, referenced, stlfile, threemf, topology, units
 from .atomic import atomic_write, atomic_write_all  # noqa: F401  (part of this module's API)
 
 log = logging.getLogger(__name__)
@@ -552,6 +552,16 @@ def write_mesh(mesh, path, unit="mm", up="z", name=None, color=None):
     matrix, out_unit, out_up = units.output_frame(kind, unit, up)
     if kind == "stl":  # an STL holds neither names nor colours
         _write_stl(units.apply(matrix, mesh.vertices), mesh.faces, path)
+        return {"unit": out_unit, "up": out_up, "matrix": matrix}
+    if kind in ("glb", "3mf"):  # one mesh written by our own code: no trimesh (and scipy) import
+        vertices, name = units.apply(matrix, mesh.vertices), name or path.stem
+        if kind == "glb":
+            data = glbfile.mesh_glb_bytes(vertices, mesh.faces, name, _generator(), color)
+        else:
+            data = threemf.threemf_bytes([{"name": name, "vertices": vertices, "faces": mesh.faces,
+                                           "color": color}], unit=units.unit_name(out_unit),
+                                         application=_generator())
+        atomic_write(path, data)
         return {"unit": out_unit, "up": out_up, "matrix": matrix}
     import trimesh
 
