@@ -22,6 +22,18 @@ def sample_surface(vertices, faces, count, seed=0):
     -------
     (k, 3) float
     """
+    return _sample_surface(vertices, faces, count, seed)[0]
+
+
+def _sample_surface(vertices, faces, count, seed=0):
+    """:func:`sample_surface`'s points and, for each, a triangle it lies on.
+
+    Returns
+    -------
+    points : (k, 3) float
+    on_face : (k,) int64
+        Index into ``faces`` of a triangle holding each point (for a vertex, one that uses it).
+    """
     vertices = np.asarray(vertices, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
     corners = vertices[faces]
@@ -32,14 +44,15 @@ def sample_surface(vertices, faces, count, seed=0):
     # uniform on a triangle: (1 - sqrt r1) a + sqrt r1 (1 - r2) b + sqrt r1 r2 c
     a, b, c = corners[chosen, 0], corners[chosen, 1], corners[chosen, 2]
     points = (1 - s)[:, None] * a + (s * (1 - r2))[:, None] * b + (s * r2)[:, None] * c
-    return np.vstack([vertices[np.unique(faces)], points])
+    used, first_use = np.unique(faces.ravel(), return_index=True)
+    return np.vstack([vertices[used], points]), np.concatenate([first_use // 3, chosen])
 
 
 def surface_distance(points, vertices, faces):
     """Exact distance (mm) of each point to a triangle mesh's surface.
 
     VTK's implicit poly-data distance (a cell locator and the closest point on each nearby
-    triangle, in C++): about a second for 300k points.
+    triangle, in C++): about a second for 100k points.
 
     Parameters
     ----------
@@ -51,8 +64,13 @@ def surface_distance(points, vertices, faces):
     -------
     (n,) float
     """
+    return _distance_to(vertices, faces)(points)
+
+
+def _vtk_surface(vertices, faces):
+    """A triangle mesh as VTK poly data."""
     import vtk
-    from vtk.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray, vtk_to_numpy
+    from vtk.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
 
     faces = np.asarray(faces, dtype=np.int64)
     vtk_points = vtk.vtkPoints()
@@ -63,11 +81,141 @@ def surface_distance(points, vertices, faces):
     surface = vtk.vtkPolyData()
     surface.SetPoints(vtk_points)
     surface.SetPolys(cells)
+    return surface
+
+
+def _distance_to(vertices, faces):
+    """A function from (n, 3) float points to their exact (n,) float distances (mm) to a mesh's
+    surface (VTK's implicit distance, its locator built once for several calls)."""
+    import vtk
+    from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+
     distance = vtk.vtkImplicitPolyDataDistance()
-    distance.SetInput(surface)
-    out = vtk.vtkDoubleArray()
-    distance.FunctionValue(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True), out)
-    return np.abs(vtk_to_numpy(out))
+    distance.SetInput(_vtk_surface(vertices, faces))
+
+    def distances(points):
+        out = vtk.vtkDoubleArray()
+        distance.FunctionValue(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True), out)
+        return np.abs(vtk_to_numpy(out)).reshape(-1)
+
+    return distances
+
+
+def point_triangle_distance(points, triangles):
+    """Exact distance (mm) of each point to the triangle on its row (Ericson's closest point,
+    by Voronoi region of the triangle's corners and edges).
+
+    Parameters
+    ----------
+    points : (n, 3) float
+    triangles : (n, 3, 3) float
+        Corners of one triangle per point.
+
+    Returns
+    -------
+    (n,) float
+        Never below the true distance where the triangle has no area: its corners and edges
+        answer, and inf where the interior's formula is all that is left (a division by zero).
+    """
+    p = np.asarray(points, dtype=np.float64)
+    a, b, c = (np.asarray(triangles, dtype=np.float64)[:, k] for k in range(3))
+    ab, ac, ap, bp, cp = b - a, c - a, p - a, p - b, p - c
+    d1, d2 = np.einsum("ij,ij->i", ab, ap), np.einsum("ij,ij->i", ac, ap)
+    d3, d4 = np.einsum("ij,ij->i", ab, bp), np.einsum("ij,ij->i", ac, bp)
+    d5, d6 = np.einsum("ij,ij->i", ab, cp), np.einsum("ij,ij->i", ac, cp)
+    va, vb, vc = d3 * d6 - d5 * d4, d5 * d2 - d1 * d6, d1 * d4 - d3 * d2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # interior first; each region test below overrides it where it holds (Ericson's order
+        # reversed, so the first test that holds in his order wins)
+        denominator = va + vb + vc
+        closest = a + ab * (vb / denominator)[:, None] + ac * (vc / denominator)[:, None]
+        on_bc = (va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0)
+        closest[on_bc] = (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))[:, None])[on_bc]
+        on_ac = (vb <= 0) & (d2 >= 0) & (d6 <= 0)
+        closest[on_ac] = (a + ac * (d2 / (d2 - d6))[:, None])[on_ac]
+        at_c = (d6 >= 0) & (d5 <= d6)
+        closest[at_c] = c[at_c]
+        on_ab = (vc <= 0) & (d1 >= 0) & (d3 <= 0)
+        closest[on_ab] = (a + ab * (d1 / (d1 - d3))[:, None])[on_ab]
+        at_b = (d3 >= 0) & (d4 <= d3)
+        closest[at_b] = b[at_b]
+        at_a = (d1 <= 0) & (d2 <= 0)
+        closest[at_a] = a[at_a]
+    out = np.linalg.norm(p - closest, axis=1)
+    return np.where(np.isfinite(out), out, np.inf)
+
+
+#: Nearest guides (points on the other surface, with the triangle each lies on) whose
+#: triangles bound a probe's distance from above. A probe's closest triangle is usually among
+#: them, and then the bound is its exact distance; more guides cost more than they save (on
+#: the sofa variants: 0.7-1.0 s a check with one, 1.6-1.9 s with four).
+NUM_GUIDES = 1
+
+#: Relative slack on the bounds: numpy's and VTK's closest-point arithmetic differ in rounding
+#: (about 1e-15 relative), and the slack keeps a probe whose bound rounds low in the search.
+BOUND_SLACK = 1e-9
+
+
+def max_surface_distance(points, vertices, faces, guides, guide_faces):
+    """The largest exact distance (mm) of points to a mesh's surface: what
+    ``surface_distance(points, vertices, faces).max()`` gives, with the exact search for few
+    points and only near them.
+
+    Each point's distance is bounded from above by its exact distance to a few triangles: those
+    of the guides nearest it (points on the mesh with the triangle each lies on, e.g. the
+    mesh's own probes). A point whose bound cannot beat the largest distance found needs no
+    search; for the others VTK's static cell locator finds the closest triangle within the
+    bound (a small sphere: the full search is 20-40 us a point on a mesh of long slivers).
+
+    Parameters
+    ----------
+    points : (n, 3) float
+    vertices : (v, 3) float
+    faces : (m, 3) int
+    guides : (g, 3) float
+        Points on the mesh's surface.
+    guide_faces : (g,) int
+        The triangle (row of faces) each guide lies on.
+
+    Returns
+    -------
+    float
+    """
+    import vtk
+    from scipy.spatial import cKDTree
+
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    vertices = np.asarray(vertices, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64)
+    guide_faces = np.asarray(guide_faces, dtype=np.int64)
+    if not len(points) or not len(guide_faces):
+        raise ValueError(f"max_surface_distance needs points and guides, got {len(points)} points "
+                         f"and {len(guide_faces)} guides")
+    num_guides = min(NUM_GUIDES, len(guide_faces))
+    _, nearest = cKDTree(guides).query(points, k=num_guides)
+    bound = np.full(len(points), np.inf)
+    for column in guide_faces[nearest.reshape(len(points), num_guides)].T:
+        bound = np.minimum(bound, point_triangle_distance(points, vertices[faces[column]]))
+
+    locator = vtk.vtkStaticCellLocator()
+    locator.SetDataSet(_vtk_surface(vertices, faces))
+    locator.BuildLocator()
+    cell, closest = vtk.vtkGenericCell(), [0.0, 0.0, 0.0]
+    cell_id, sub_id, distance2, inside = vtk.reference(0), vtk.reference(0), vtk.reference(0.0), vtk.reference(0)
+
+    def exact(k):
+        radius = bound[k] * (1 + BOUND_SLACK) if np.isfinite(bound[k]) else 0.0
+        if not (radius > 0 and locator.FindClosestPointWithinRadius(points[k], radius, closest, cell, cell_id,
+                                                                      sub_id, distance2, inside)):
+            locator.FindClosestPoint(points[k], closest, cell, cell_id, sub_id, distance2)  # the bound is 0 or rounded low
+        return np.sqrt(distance2.get())
+
+    largest = 0.0
+    for k in np.argsort(-bound, kind="stable"):  # loosest bounds first: the largest comes early
+        if bound[k] < largest * (1 - BOUND_SLACK):
+            break  # this point and all after it are nearer than the largest found
+        largest = max(largest, exact(k))
+    return float(largest)
 
 
 def hausdorff(mesh_a, mesh_b, samples=tol.HAUSDORFF_SAMPLES, align=True, seed=0):
@@ -93,9 +241,12 @@ def hausdorff(mesh_a, mesh_b, samples=tol.HAUSDORFF_SAMPLES, align=True, seed=0)
     if align:
         va = va - va[np.unique(mesh_a.faces)].min(axis=0)
         vb = vb - vb[np.unique(mesh_b.faces)].min(axis=0)
-    a_to_b = surface_distance(sample_surface(va, mesh_a.faces, samples, seed), vb, mesh_b.faces)
-    b_to_a = surface_distance(sample_surface(vb, mesh_b.faces, samples, seed + 1), va, mesh_a.faces)
-    return float(max(a_to_b.max(), b_to_a.max()))
+    probes_a, on_a = _sample_surface(va, mesh_a.faces, samples, seed)
+    probes_b, on_b = _sample_surface(vb, mesh_b.faces, samples, seed + 1)
+    # each surface's probes guide the search for the other's: see max_surface_distance
+    a_to_b = max_surface_distance(probes_a, vb, mesh_b.faces, probes_b, on_b)
+    b_to_a = max_surface_distance(probes_b, va, mesh_a.faces, probes_a, on_a)
+    return float(max(a_to_b, b_to_a))
 
 
 def naive_resize(mesh, size):
