@@ -149,14 +149,22 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
 
 
 def _triangles(shape):
-    """The triangulation OCC attached to each face of a shape, unwelded."""
+    """The triangulation OCC attached to each face of a shape, unwelded.
+
+    Returns
+    -------
+    points : (n, 3) float64
+        Each face's nodes in OCC's order, placed by the face's location, face after face.
+    triangles : (m, 3) int64
+        Reversed faces' triangles turned the other way.
+    """
     from OCP.BRep import BRep_Tool
     from OCP.TopAbs import TopAbs_FACE, TopAbs_REVERSED
     from OCP.TopExp import TopExp_Explorer
     from OCP.TopLoc import TopLoc_Location
     from OCP.TopoDS import TopoDS
 
-    points, triangles, offset = [], [], 0
+    meshes, transforms, reversed_faces = [], [], []
     explorer = TopExp_Explorer(shape, TopAbs_FACE)
     while explorer.More():
         face = TopoDS.Face_s(explorer.Current())
@@ -165,21 +173,112 @@ def _triangles(shape):
         explorer.Next()
         if mesh is None:
             continue
-        transform = location.Transformation()
-        nodes = np.array([_xyz(mesh.Node(k).Transformed(transform)) for k in range(1, mesh.NbNodes() + 1)])
-        tris = np.array([mesh.Triangle(k).Get() for k in range(1, mesh.NbTriangles() + 1)]) - 1
-        if face.Orientation() == TopAbs_REVERSED:
+        meshes.append(mesh)
+        transforms.append(location.Transformation())
+        reversed_faces.append(face.Orientation() == TopAbs_REVERSED)
+    if not meshes:
+        return np.empty((0, 3)), np.empty((0, 3), np.int64)
+    points, triangles, offset = [], [], 0
+    for (nodes, tris), transform, flip in zip(_triangulation_arrays(meshes), transforms, reversed_faces):
+        if flip:
             tris = tris[:, ::-1]
-        points.append(nodes)
+        points.append(_transformed(nodes, transform))
         triangles.append(tris + offset)
         offset += len(nodes)
-    if not points:
-        return np.empty((0, 3)), np.empty((0, 3), np.int64)
     return np.vstack(points), np.vstack(triangles)
 
 
-def _xyz(point):
-    return (point.X(), point.Y(), point.Z())
+def _triangulation_arrays(meshes):
+    """The nodes and triangles of OCC triangulations as numpy arrays, bit for bit.
+
+    OCP's bindings read a node or a triangle at a time (four Python calls a node and triangle,
+    most of a sofa's tessellation time); OCC's binary BRep writer puts them all in a byte
+    string in one call, its doubles as they are. The triangulations are written on faces of
+    their own (no surfaces, no locations), each a copy so that none is written once for two
+    faces, in a format version whose layout is fixed (BinTools_ShapeSet::WriteTriangulation,
+    version 3: node and triangle counts, a UV flag, the deflection, the nodes, the UV nodes,
+    the triangles; little-endian).
+
+    Parameters
+    ----------
+    meshes : list of OCP Poly_Triangulation
+
+    Returns
+    -------
+    list of (nodes (k, 3) float64, triangles (t, 3) int64)
+        Per triangulation, its nodes in its own coordinates and its triangles (0-based).
+    """
+    import io
+
+    from OCP.BinTools import BinTools, BinTools_FormatVersion
+    from OCP.BRep import BRep_Builder
+    from OCP.TopoDS import TopoDS_Compound, TopoDS_Face
+
+    builder, compound = BRep_Builder(), TopoDS_Compound()
+    builder.MakeCompound(compound)
+    copies = [mesh.Copy() for mesh in meshes]
+    for copy in copies:
+        face = TopoDS_Face()
+        builder.MakeFace(face, copy)
+        builder.Add(compound, face)
+    stream = io.BytesIO()
+    BinTools.Write_s(compound, stream, True, False, BinTools_FormatVersion.BinTools_FormatVersion_VERSION_3)
+    data = stream.getvalue()
+    header = f"\nTriangulations {len(meshes)}\n".encode()
+    at = data.find(header)
+    if at < 0:
+        raise RuntimeError(f"OCC wrote no section of {len(meshes)} triangulations; its binary BRep "
+                           "format is not the one this reader knows")
+    at += len(header)
+    out = []
+    for mesh in meshes:
+        num_nodes, num_triangles = (int(n) for n in np.frombuffer(data, "<i4", 2, at))
+        if (num_nodes, num_triangles) != (mesh.NbNodes(), mesh.NbTriangles()):
+            raise RuntimeError("OCC's binary BRep triangulations are not in the layout this reader knows")
+        has_uv = data[at + 8] != 0
+        at += 8 + 1 + 8  # counts, UV flag, deflection
+        nodes = np.frombuffer(data, "<f8", 3 * num_nodes, at).reshape(num_nodes, 3).astype(np.float64)
+        at += 24 * num_nodes + (16 * num_nodes if has_uv else 0)
+        tris = np.frombuffer(data, "<i4", 3 * num_triangles, at).reshape(num_triangles, 3).astype(np.int64) - 1
+        at += 12 * num_triangles
+        out.append((nodes, tris))
+    return out
+
+
+def _transformed(points, transform):
+    """Points moved by an OCC gp_Trsf, with the arithmetic of gp_Pnt::Transformed, operation for
+    operation (so the same bits as OCC's own, which a matrix product would not promise).
+
+    Parameters
+    ----------
+    points : (n, 3) float64
+    transform : OCP gp_Trsf
+
+    Returns
+    -------
+    (n, 3) float64
+    """
+    from OCP.gp import gp_TrsfForm
+
+    form = transform.Form()
+    if form == gp_TrsfForm.gp_Identity:
+        return points
+    shift = np.array(transform.TranslationPart().Coord())
+    if form == gp_TrsfForm.gp_Translation:
+        return points + shift
+    scale = transform.ScaleFactor()
+    if form == gp_TrsfForm.gp_Scale:
+        return points * scale + shift
+    if form == gp_TrsfForm.gp_PntMirror:
+        return -points + shift
+    # gp_Trsf::Transforms: the rotation row by row, summed left to right, then scale, then shift
+    matrix = transform.HVectorialPart()
+    x, y, z = points[:, 0], points[:, 1], points[:, 2]
+    out = np.stack([matrix.Value(row, 1) * x + matrix.Value(row, 2) * y + matrix.Value(row, 3) * z
+                    for row in (1, 2, 3)], axis=1)
+    if scale != 1.0:
+        out = out * scale
+    return out + shift
 
 
 def read_step_solids(path, names=None):
