@@ -12,6 +12,35 @@ import numpy as np
 from ..core.components import weld
 
 
+def row_groups(rows):
+    """(m,) int64: which group of equal rows each row is in, groups numbered in the rows'
+    lexicographic order (what ``np.unique(rows, axis=0, return_inverse=True)`` gives).
+
+    Parameters
+    ----------
+    rows : (m, k) int
+        Non-negative (vertex indices).
+
+    Each row is packed into one int64 key (base: the largest entry plus one) when the keys fit,
+    so one sort of integers does what ``np.unique(axis=0)`` does with a slower sort of
+    row views (0.25 s on a 40k-triangle mesh's edges).
+    """
+    rows = np.asarray(rows, dtype=np.int64)
+    if not rows.size:
+        return np.zeros(len(rows), dtype=np.int64)
+    rows = rows.reshape(len(rows), -1)
+    base = int(rows.max()) + 1
+    if rows.min() < 0 or base ** rows.shape[1] > np.iinfo(np.int64).max:
+        _, group = np.unique(rows, axis=0, return_inverse=True)  # keys would overflow
+        return group.ravel().astype(np.int64)
+    keys = rows[:, 0].copy()
+    for column in rows.T[1:]:
+        keys *= base
+        keys += column
+    _, group = np.unique(keys, return_inverse=True)
+    return group.astype(np.int64)
+
+
 def repeated_corner_faces(faces):
     """(m,) bool: triangles that use one vertex twice or three times.
 
@@ -47,8 +76,7 @@ def duplicate_faces(faces):
     rows = np.arange(len(faces))
     after_lowest = faces[rows, (np.argmin(faces, axis=1) + 1) % 3]
     sign = np.where(after_lowest == corners[:, 1], 1, -1)
-    _, group = np.unique(corners, axis=0, return_inverse=True)
-    group = group.ravel()
+    group = row_groups(corners)
     counts = np.bincount(group)
     shared = counts[group] > 1
     if not shared.any():
@@ -137,17 +165,18 @@ def edge_use(faces):
     undirected = np.sort(directed, axis=1)
     forward = directed[:, 0] < directed[:, 1]
     if len(undirected):
-        _, group, counts = np.unique(undirected, axis=0, return_inverse=True, return_counts=True)
-        group = group.ravel()
+        group = row_groups(undirected)
+        counts = np.bincount(group)
         ups = np.bincount(group, weights=forward.astype(float), minlength=len(counts))
     else:
         counts = ups = np.zeros(0)
+    repeated = repeated_corner_faces(faces)
     twice = counts == 2
     return {
         "num_edges": int(len(counts)),
         "num_boundary_edges": int(np.sum(counts == 1)),
         "num_nonmanifold_edges": int(np.sum(counts > 2)),
         "num_misoriented_edges": int(np.sum(twice & (ups != 1))),
-        "num_repeated_corner_faces": int(repeated_corner_faces(faces).sum()),
-        "num_duplicate_faces": int(duplicate_faces(faces[~repeated_corner_faces(faces)]).sum()),
+        "num_repeated_corner_faces": int(repeated.sum()),
+        "num_duplicate_faces": int(duplicate_faces(faces[~repeated]).sum()),
     }
