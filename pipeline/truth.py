@@ -52,7 +52,7 @@ def surface_distance(points, vertices, faces):
     """Exact distance (mm) of each point to a triangle mesh's surface.
 
     VTK's implicit poly-data distance (a cell locator and the closest point on each nearby
-    triangle, in C++): about a second for 100k points.
+    triangle, in C++): 20-40 us a point on a sofa (its long fillet slivers fill many cells).
 
     Parameters
     ----------
