@@ -205,15 +205,16 @@ def max_surface_distance(points, vertices, faces, guides, guide_faces):
 
     def exact(k):
         radius = bound[k] * (1 + BOUND_SLACK) if np.isfinite(bound[k]) else 0.0
-        if not (radius > 0 and locator.FindClosestPointWithinRadius(points[k], radius, closest, cell, cell_id,
-                                                                      sub_id, distance2, inside)):
-            locator.FindClosestPoint(points[k], closest, cell, cell_id, sub_id, distance2)  # the bound is 0 or rounded low
+        found = radius > 0 and locator.FindClosestPointWithinRadius(points[k], radius, closest, cell, cell_id,
+                                                                      sub_id, distance2, inside)
+        if not found:  # no bound, or one that rounded low: the full search
+            locator.FindClosestPoint(points[k], closest, cell, cell_id, sub_id, distance2)
         return np.sqrt(distance2.get())
 
     largest = 0.0
     for k in np.argsort(-bound, kind="stable"):  # loosest bounds first: the largest comes early
-        if bound[k] < largest * (1 - BOUND_SLACK):
-            break  # this point and all after it are nearer than the largest found
+        if bound[k] <= largest * (1 - BOUND_SLACK):
+            break  # this point and all after it are no farther than the largest found
         largest = max(largest, exact(k))
     return float(largest)
 

@@ -7,8 +7,6 @@ import pytest
 from SARWorkbench.io import topology
 from SARWorkbench.io.step import _triangles
 
-from . import shapes
-
 cq = pytest.importorskip("cadquery")
 
 
