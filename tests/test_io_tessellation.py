@@ -75,6 +75,25 @@ def test_triangles_are_the_per_node_loops_bit_for_bit(name):
     np.testing.assert_array_equal(triangles, expected_triangles)
 
 
+def test_another_occ_layout_reads_the_triangulations_a_node_at_a_time(monkeypatch):
+    """Where OCC's binary writer lays them out otherwise (another OCC than the pinned one), the
+    slow reading gives the same arrays instead of an error."""
+    from OCP.BRepMesh import BRepMesh_IncrementalMesh
+
+    from SARWorkbench.io import step
+
+    def unknown(meshes):
+        raise step._UnknownLayout("a test's OCC")
+
+    shape = _located_shapes()["assembly"]
+    BRepMesh_IncrementalMesh(shape, 0.05, False, 0.2, True)
+    fast = _triangles(shape)
+    monkeypatch.setattr(step, "_triangulation_arrays", unknown)
+    slow = _triangles(shape)
+    for a, b in zip(fast, slow):
+        np.testing.assert_array_equal(a, b)
+
+
 def unique_row_groups(rows):
     _, group = np.unique(np.asarray(rows, dtype=np.int64), axis=0, return_inverse=True)
     return group.ravel()

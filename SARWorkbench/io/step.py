@@ -178,8 +178,12 @@ def _triangles(shape):
         reversed_faces.append(face.Orientation() == TopAbs_REVERSED)
     if not meshes:
         return np.empty((0, 3)), np.empty((0, 3), np.int64)
+    try:
+        arrays = _triangulation_arrays(meshes)
+    except _UnknownLayout:  # another OCC than the pinned one: read them a node at a time
+        arrays = [_triangulation_read(mesh) for mesh in meshes]
     points, triangles, offset = [], [], 0
-    for (nodes, tris), transform, flip in zip(_triangulation_arrays(meshes), transforms, reversed_faces):
+    for (nodes, tris), transform, flip in zip(arrays, transforms, reversed_faces):
         if flip:
             tris = tris[:, ::-1]
         points.append(_transformed(nodes, transform))
@@ -227,14 +231,13 @@ def _triangulation_arrays(meshes):
     header = f"\nTriangulations {len(meshes)}\n".encode()
     at = data.find(header)
     if at < 0:
-        raise RuntimeError(f"OCC wrote no section of {len(meshes)} triangulations; its binary BRep "
-                           "format is not the one this reader knows")
+        raise _UnknownLayout(f"OCC wrote no section of {len(meshes)} triangulations")
     at += len(header)
     out = []
     for mesh in meshes:
         num_nodes, num_triangles = (int(n) for n in np.frombuffer(data, "<i4", 2, at))
         if (num_nodes, num_triangles) != (mesh.NbNodes(), mesh.NbTriangles()):
-            raise RuntimeError("OCC's binary BRep triangulations are not in the layout this reader knows")
+            raise _UnknownLayout("OCC's binary BRep triangulations are not in the layout this reader knows")
         has_uv = data[at + 8] != 0
         at += 8 + 1 + 8  # counts, UV flag, deflection
         nodes = np.frombuffer(data, "<f8", 3 * num_nodes, at).reshape(num_nodes, 3).astype(np.float64)
@@ -243,6 +246,18 @@ def _triangulation_arrays(meshes):
         at += 12 * num_triangles
         out.append((nodes, tris))
     return out
+
+
+class _UnknownLayout(Exception):
+    """OCC's binary BRep writer laid the triangulations out otherwise than this reader knows."""
+
+
+def _triangulation_read(mesh):
+    """One triangulation's nodes and triangles read through OCP a node and a triangle at a time
+    (slow: what :func:`_triangulation_arrays` gives, where its reading does not apply)."""
+    nodes = np.array([mesh.Node(k).Coord() for k in range(1, mesh.NbNodes() + 1)], dtype=np.float64)
+    tris = np.array([mesh.Triangle(k).Get() for k in range(1, mesh.NbTriangles() + 1)], dtype=np.int64)
+    return nodes.reshape(-1, 3), tris.reshape(-1, 3) - 1
 
 
 def _transformed(points, transform):
