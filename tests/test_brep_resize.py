@@ -344,16 +344,35 @@ def test_a_crossed_fillet_resizes_on_the_source_faces_without_a_cut(monkeypatch,
     assert shape.exportBrepToString() == before  # the source's edges never took the new curves
 
 
-def test_a_curved_face_beside_a_crossed_cylinder_takes_the_cut_and_glue_way(rounded):
-    """The rounded box's corner spheres meet the crossed fillets: the resize on the source's
-    faces declines (its edges there are the source's) and the cut pieces give the same result."""
+@pytest.mark.parametrize("size", [(160.0, None, None), (70.0, 90.0, 30.0)])
+def test_a_curved_face_beside_a_crossed_cylinder_resizes_on_the_source_faces(rounded, monkeypatch, size):
+    """The rounded box's corner spheres meet the crossed fillets: the spheres only move, on edges
+    of their own that carry the spheres' curves already (from a copy of each sphere's face), so
+    ShapeFix gives the fillets their curves without touching a sphere. No cut, the source's BREP
+    unchanged, and the cut-and-glue result: volume, faces in order, their boxes and areas."""
     shape, analysis = rounded
+    glued = brep_resize.ShapeResizer(shape, analysis)
+    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)
+    reference = glued.resize(size)
+    monkeypatch.undo()
+    before = shape.exportBrepToString()
+    monkeypatch.setattr(brep_resize, "_GluePlan", _NoCut)
     resizer = brep_resize.ShapeResizer(shape, analysis)
-    out = resizer.resize((160.0, None, None))
-    (plan,) = resizer._plan((), resizer.solids, 0)
-    assert plan._glue is not None  # cut once, for this size
+    out = resizer.resize(size)
+    assert_one_valid_solid(out)
+    assert set(resizer.source_plans().values()) == {"walked"}
     area = furniture.rounded_box_cross_section(60.0, 40.0, 5.0)
-    assert out.Volume == pytest.approx(shape.Volume + 60.0 * area, rel=VOLUME_RTOL)
+    if size[1] is None:
+        assert out.Volume == pytest.approx(shape.Volume + 60.0 * area, rel=VOLUME_RTOL)
+    assert out.Volume == pytest.approx(reference.Volume, rel=VOLUME_RTOL)
+    assert [type(f.Surface).__name__ for f in out.Faces] == [type(f.Surface).__name__ for f in shape.Faces]
+    for mine, theirs in zip(out.Faces, reference.Faces):
+        a, b = mine.BoundBox, theirs.BoundBox
+        assert (a.XMin, a.XMax, a.YMin, a.YMax, a.ZMin, a.ZMax) == pytest.approx(
+            (b.XMin, b.XMax, b.YMin, b.YMax, b.ZMin, b.ZMax), abs=1e-6)
+        assert mine.Area == pytest.approx(theirs.Area, rel=1e-9)
+    assert len(out.Edges) == len(shape.Edges) and len(out.Vertexes) == len(shape.Vertexes)
+    assert shape.exportBrepToString() == before  # no edge or vertex of the source was written to
 
 
 def test_two_axes_on_the_source_faces_chain_without_a_cut(monkeypatch):

@@ -10,11 +10,12 @@ source with its faces replaced, in place: the result has the source's faces in t
 order and its edges shared the same way, with nothing to merge, sew or reorder.
 
 A face on a cylinder needs its edges' curves on the cylinder (OCC's pcurves); its edges are
-fresh copies here (the source's are never written to), and ``ShapeFix`` adds the curves.
-Whatever this does not cover (a crossed face on another surface, an edge inside a slab that is
-no line along the axis, a seam on a crossed cylinder, a curved face beside a crossed cylinder,
-a face OCC's check fails) gives None: the caller resizes that solid the other way
-(:class:`~.resize._GluePlan`).
+fresh copies here (the source's are never written to), and ``ShapeFix`` adds the curves. Where
+such an edge also bounds a curved face that only moves (a fillet's sphere or torus), its copy is
+taken from a copy of that face, so it carries the curve on that face already and ShapeFix never
+sees the face. Whatever this does not cover (a crossed face on another surface, an edge inside a
+slab that is no line along the axis, a seam on a crossed cylinder, a face OCC's check fails)
+gives None: the caller resizes that solid the other way (:class:`~.resize._GluePlan`).
 """
 
 import numpy as np
@@ -173,18 +174,26 @@ class StretchPlan:
                     return None
         # a crossed cylinder's edges take their curves on it from ShapeFix, which writes them into
         # the edges it is given: so every edge it has is the resize's own, never the source's
-        # (the edges that only move become fresh copies, in every face that has them)
+        # (the edges that only move become fresh copies, in every face that has them). A curved
+        # face that only moves holds some of them: there the copy is its own copy's edge, which
+        # has the curve on it already (ShapeFix never sees that face: it would redo its seams)
         curved = [k for k in stretched if self.face_surface[k] == "cylinder"]
-        fresh = set()
+        fresh, beside = set(), set()
         for k in curved:
             for e in self.face_edge_indices[k]:
-                if e not in fresh and rigid_edges[e]:
-                    new_edges[e] = _fresh_copy(new_edges.get(e) or _forward(self.edges[e]))
-                    fresh.add(e)
+                if e in fresh or not rigid_edges[e]:
+                    continue
+                moved = new_edges.get(e) or _forward(self.edges[e])
+                neighbour = next((f for f in self.edge_faces[e] if rigid_faces[f] and not self.face_is_plane[f]),
+                                 None)
+                if neighbour is None:
+                    new_edges[e] = _fresh_copy(moved)
+                else:
+                    new_edges[e] = move.edge_with_curve_on(neighbour, e, moved)
+                    beside.add(neighbour)
+                fresh.add(e)
         rebuilt = set(stretched.tolist()) | {f for e in fresh for f in self.edge_faces[e]}
-        if any(rigid_faces[k] and not self.face_is_plane[k] for k in rebuilt):
-            return None  # a curved face beside a crossed cylinder: its other edges are the source's
-        replaced, curved_faces = [], []
+        replaced, crossed_cylinders, curved_beside = [], [], []
         for k in range(len(faces)):
             if k in rebuilt:
                 base = faces[k] if not rigid_faces[k] else move.face(k, face_shift[k])
@@ -194,12 +203,17 @@ class StretchPlan:
                         pairs.append((held, new_edges[e] if held.Orientation == "Forward"
                                       else new_edges[e].reversed()))
                 face = base.replaceShape(pairs)
-                if not self.face_is_plane[k]:  # a crossed cylinder: on edges of its own only
-                    curved_faces.append((len(replaced), face))
+                if not rigid_faces[k] and not self.face_is_plane[k]:  # on edges of its own only
+                    crossed_cylinders.append((len(replaced), face))
+                elif k in beside:
+                    curved_beside.append(face)
                 replaced.append((faces[k], face))
             elif move.moves(face_shift[k]):
                 replaced.append((faces[k], move.face(k, face_shift[k])))
-        if curved_faces and not _with_pcurves(replaced, curved_faces):
+        if crossed_cylinders and not _with_pcurves(replaced, crossed_cylinders):
+            return None
+        # ShapeFix wrote into the edges these share with the cylinders: check them after it
+        if not all(face.isValid() for face in curved_beside):
             return None
         result = self.solid.replaceShape(replaced) if replaced else self.solid.copy()
         solids = result.Solids
@@ -240,6 +254,7 @@ class _Moves:
         self.edge_shift = self.vertex_shift[plan.edge_ends[:, 0]]
         self.face_shift = self.vertex_shift[plan.face_vertex]
         self._copies = {}
+        self._face_copies = {}  # face index -> the edges of a copy of it, moved
 
     @staticmethod
     def moves(shift):
@@ -260,6 +275,19 @@ class _Moves:
 
     def face(self, k, shift):
         return self.copy(shift)[1][k] if self.moves(shift) else self.plan.faces[k]
+
+    def edge_with_curve_on(self, k, e, moved):
+        """Edge e as an edge of its own that has face k's curve on it: the edge of a copy of face
+        k where it moves to (the copy shares its surface, so that curve is the source's), on the
+        vertices of ``moved`` (the source's edge e where it moves to).
+
+        A copy of an edge alone keeps only its curve in space; a face's copy keeps its edges'
+        curves on the face, and replacing an edge's vertices copies its curves into the new edge.
+        """
+        if k not in self._face_copies:  # new records on the same geometry
+            self._face_copies[k] = self.face(k, self.face_shift[k]).copy(False).Edges
+        made = _forward(self._face_copies[k][self.plan.face_edge_indices[k].index(e)])
+        return _on_vertices(made, moved.firstVertex(), moved.lastVertex())
 
 
 def _with_pcurves(replaced, curved_faces):
