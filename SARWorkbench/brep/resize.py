@@ -101,10 +101,14 @@ class ShapeResizer:
         self._given_pieces = dict(pieces or {})  # (axis, solid) -> the source solid's cut pieces
         self._given_stretch = dict(stretch_states or {})  # (axis, solid) -> a StretchPlan's state
         self._stages = collections.OrderedDict()
-        self._plans = {}
+        self._plans = {}  # (stage key, axis) -> plans of that stage's solids (a few kept)
+        self._source_plans = {}  # axis -> the source solids' plans
         self._last_steps = {}
         self._source_valid = source_valid  # OCC's check of the source, when known (a document's)
         self._checked = set()  # results (by hashCode) that OCC's check passed already
+        #: how many times a solid was cut and glued at a stage (the rest were rebuilt on their own
+        #: faces or moved): what :class:`~.stepfile.StepVariants` tells the two ways apart by
+        self.num_glued = 0
 
     @property
     def analysis(self):
@@ -231,7 +235,7 @@ class ShapeResizer:
         i, delta, offset = step
         solids, seams, ordered, valid = state
         axis = self.analysis.axes[i]
-        plans = self._plan(key, solids, i, valid)
+        plans = self._plan(key, solids, i, valid, ordered)
         out, out_seams, out_ordered, out_valid = [], [], [], []
         for j, (solid, plan) in enumerate(zip(solids, plans)):
             centre = self.shape_analysis.rigid[i].get(j)
@@ -252,6 +256,7 @@ class ShapeResizer:
                 out_ordered.append(ordered[j])
                 out_valid.append(True)  # checked as made (:meth:`.stretch.StretchPlan.build`)
                 continue
+            self.num_glued += 1
             own_seams = _Seams.resolve(self, seams, j)
             moved = plan.glue().build(axis, delta, offset)
             joined = unify_cut_faces(moved, carried_seams(moved, own_seams, axis, i, delta, offset),
@@ -262,23 +267,44 @@ class ShapeResizer:
             out_valid.append(False)
         return tuple(out), tuple(out_seams), tuple(out_ordered), tuple(out_valid)
 
-    def _plan(self, key, solids, i, valid=None):
+    def _plan(self, key, solids, i, valid=None, ordered=None):
         """Per solid, how axis i's map is built on it (cached: the cuts do not depend on the
         size); None for a solid that only moves. ``valid``: per solid, whether it is known to
-        pass OCC's check (what a stage made is; the source only when the caller said so)."""
+        pass OCC's check (what a stage made is; the source only when the caller said so).
+        ``ordered``: per solid of a later stage, whether it still has the source's faces, edges
+        and vertices in their order (moved, or stretched on its own faces along another axis):
+        its ranges along axis i are the source's too, so the source's plan is carried to it
+        instead of walking its faces again."""
         valid = valid or (False,) * len(solids)
+        if key == ():
+            return self._source_plan(i, valid)
         cached = self._plans.get((key, i))
         if cached is None:
+            ordered = ordered or (False,) * len(solids)
+            source = self._source_plan(i) if any(ordered) else None
             axis = self.analysis.axes[i]
-            pieces, states = (self._given_pieces, self._given_stretch) if key == () else ({}, {})
             cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
-                           else _plan_solid(solid, axis, i, pieces.get((i, j)), valid[j], states.get((i, j)))
+                           else source[j] and source[j].carried_to(solid, valid[j]) if ordered[j]
+                           else _plan_solid(solid, axis, i, None, valid[j])
                            for j, solid in enumerate(solids))
             self._plans[(key, i)] = cached
             while len(self._plans) > 2 * self.STAGES:
                 self._plans.pop(next(iter(self._plans)))
         return cached
 
+    def _source_plan(self, i, valid=None):
+        """The source solids' plans on axis i (kept for the resizer's life: every later stage
+        that kept the source's faces takes its plan from them)."""
+        cached = self._source_plans.get(i)
+        if cached is None:
+            valid = valid or (self._source_valid is True,) * len(self.solids)
+            axis = self.analysis.axes[i]
+            cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
+                           else _plan_solid(solid, axis, i, self._given_pieces.get((i, j)), valid[j],
+                                            self._given_stretch.get((i, j)))
+                           for j, solid in enumerate(self.solids))
+            self._source_plans[i] = cached
+        return cached
 
     def source_pieces(self):
         """The cut pieces of the source's solids on every axis that can change: {(axis, solid):
@@ -312,8 +338,8 @@ class ShapeResizer:
         "kept" (on the source's own faces, read from a document's state), "walked" (the same,
         its faces walked now) or "cut" (cut and glued)."""
         out = {}
-        for (key, i), plans in self._plans.items():
-            for j, plan in enumerate(plans if key == () else ()):
+        for i, plans in self._source_plans.items():
+            for j, plan in enumerate(plans):
                 if plan is not None:
                     stretch = plan.stretch_plan
                     out[(i, j)] = "cut" if stretch is None else "kept" if stretch.from_state else "walked"
@@ -323,8 +349,8 @@ class ShapeResizer:
         """{(axis, solid): StretchPlan state} of the source's plans made so far (what a document
         keeps with the cut pieces, so that a reopened one does not walk the faces again)."""
         out = {}
-        for (key, i), plans in self._plans.items():
-            for j, plan in enumerate(plans if key == () else ()):
+        for i, plans in self._source_plans.items():
+            for j, plan in enumerate(plans):
                 if plan is not None and plan.stretch_plan is not None:
                     out[(i, j)] = plan.stretch_plan.to_state()
         return out
@@ -353,11 +379,23 @@ class _Plan:
 
     def __init__(self, solid, axis, i, crossed, pieces=None, known_valid=False, stretch_state=None):
         self._args = (solid, axis, i, crossed, pieces)
-        try:
-            self.stretch_plan = StretchPlan(solid, i, known_valid, stretch_state)
-        except (ValueError, Part.OCCError):  # sub-shapes it cannot tell apart: cut and glue
-            self.stretch_plan = None
+        self.stretch_plan = _stretch_plan(solid, i, known_valid, stretch_state)
         self._glue = None
+
+    def carried_to(self, solid, known_valid=False):
+        """This plan for ``solid``: the source solid moved, or stretched on its own faces along
+        another axis (its faces, edges and vertices the source's in their order, its ranges along
+        this axis the same): what the source's faces read carries over, with no walk, and the
+        prism check made on the source holds. The cut pieces are the new solid's, cut if needed."""
+        plan = _Plan.__new__(_Plan)
+        _, axis, i, crossed, _ = self._args
+        plan._args = (solid, axis, i, crossed, None)
+        plan.stretch_plan = None
+        if self.stretch_plan is not None:  # else the source's sub-shapes were not told apart
+            plan.stretch_plan = (self.stretch_plan.carried_to(solid, known_valid)
+                                 or _stretch_plan(solid, i, known_valid))  # other counts: walked
+        plan._glue = None
+        return plan
 
     def stretched(self, axis, delta, offset):
         """The solid on its own faces at the new size, or None where that way does not cover it."""
@@ -372,6 +410,15 @@ class _Plan:
         if self._glue is None:
             self._glue = _GluePlan(*self._args)
         return self._glue
+
+
+def _stretch_plan(solid, i, known_valid=False, state=None):
+    """A :class:`.stretch.StretchPlan` of the solid, or None for one whose sub-shapes it cannot
+    tell apart (cut and glued instead)."""
+    try:
+        return StretchPlan(solid, i, known_valid, state)
+    except (ValueError, Part.OCCError):
+        return None
 
 
 class _Seams:

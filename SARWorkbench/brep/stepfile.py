@@ -199,8 +199,13 @@ def resize_report(shape, result, analysis, size, anchor="min", source=None, is_v
 
 class StepVariants:
     """One STEP solid, read and analysed once, resized exactly to many sizes (a catalogue's STEP
-    variants): the cut pieces are made once (:class:`~.cells.CellResizer`), each size only
-    rebuilds them.
+    variants).
+
+    Each size is rebuilt on the source's own faces (:class:`~.resize.ShapeResizer`: per axis the
+    faces only move or stretch, no cut; the plans read from the source once serve every axis and
+    every size). Once a size needs a cut anywhere (a solid that way does not cover), the sizes
+    after it are cut once into cells instead (:class:`~.cells.CellResizer`: cheaper than cutting
+    at each axis of each size); either way the solid is the same, exactly.
 
     Parameters
     ----------
@@ -212,13 +217,19 @@ class StepVariants:
 
     def __init__(self, path, epsilon=0.02, short_run=0.2, frame=None,
                  linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG):
-        from .cells import CellResizer
+        from .resize import ShapeResizer
 
         self.shape = read_step(path)
         self.shape_analysis = analyze_shape(self.shape, epsilon, short_run, linear_deflection=linear_deflection,
                                             angular_deflection_deg=angular_deflection_deg, frame=frame)
-        self.resizer = CellResizer(self.shape, self.shape_analysis, keep_face_order=False)
+        self.resizer = ShapeResizer(self.shape, self.shape_analysis)
+        self._cells = None  # the cut-once way, once the own-faces way has cut
         self._source = {"volume": float(self.shape.Volume), "num_faces": len(self.shape.Faces)}
+
+    @property
+    def is_cut(self):
+        """Whether the sizes are now made by cutting (some solid is not covered by its own faces)."""
+        return self._cells is not None
 
     def resize(self, size, name, anchor="min"):
         """One variant: its STEP bytes (the header names ``name``) and its report.
@@ -228,9 +239,17 @@ class StepVariants:
         ResizeError
             A size that cannot be reached exactly.
         """
+        from .cells import CellResizer
+
         analysis = self.shape_analysis.analysis
         check_exact_sizes(analysis, size, anchor)
-        result = self.resizer.resize(size, anchor)
-        # the resizer returns only results OCC's check passed (or raises)
+        if self._cells is not None:
+            result = self._cells.resize(size, anchor)
+        else:
+            glued = self.resizer.num_glued
+            result = self.resizer.resize(size, anchor)
+            if self.resizer.num_glued > glued:
+                self._cells = CellResizer(self.shape, self.shape_analysis, keep_face_order=False)
+        # the resizers return only results OCC's check passed (or raise)
         report = resize_report(self.shape, result, analysis, size, anchor, self._source, is_valid=True)
         return step_bytes(result, name), report

@@ -135,6 +135,22 @@ class StretchPlan:
                 and len(self.vertex_x) == len(self.vertices))
 
 
+    def carried_to(self, solid, known_valid=False):
+        """This plan for another solid with this one's faces, edges and vertices in their order
+        and the same ranges along axis i (this solid stretched on its own faces along another
+        axis, or moved across i): what was read of the faces is shared, nothing walked. None when
+        the counts differ (the solid is not such a one)."""
+        plan = StretchPlan.__new__(StretchPlan)
+        plan.solid, plan.i = solid, self.i
+        plan.faces, plan.edges, plan.vertices = solid.Faces, solid.Edges, solid.Vertexes
+        if plan._counts() != self._counts():
+            return None
+        plan._source_valid = True if known_valid else None
+        plan.from_state = True
+        for name in self.STATE + ("edge_faces",):
+            setattr(plan, name, getattr(self, name))  # read only: shared
+        return plan
+
     def build(self, axis, delta, offset):
         """The solid through axis i's map, or None where this way does not cover it.
 
@@ -292,8 +308,13 @@ class _Moves:
 
 def _with_pcurves(replaced, curved_faces):
     """Give the edges of the rebuilt cylinder faces their curves on the cylinder (ShapeFix, all
-    faces in one call), in ``replaced``; False when that changed their edges (no longer shared
-    with their neighbours) or left one OCC's check fails.
+    faces in one call, which writes them into those edges); False when that changed their edges
+    (no longer shared with their neighbours) or left one OCC's check fails.
+
+    ShapeFix may hand back a face whose wire runs in another order; the face as rebuilt holds
+    the same edges (now with their curves on it) in the source's order, and is what is kept: so
+    the result has the source's faces, edges and vertices in the source's order, and what a plan
+    read of the source holds for it (:meth:`StretchPlan.carried_to`).
 
     A plane's face needs no such check: it is the source's through an increasing map of the
     plane along the axis, on exact lines and moved copies, valid as the source's is.
@@ -305,11 +326,10 @@ def _with_pcurves(replaced, curved_faces):
     fixed = together.Faces
     if len(fixed) != len(faces):
         return False
-    for (at, _), face, edges in zip(curved_faces, fixed, before):
-        if sorted(e.hashCode() for e in face.Edges) != edges or not face.isValid():
+    for face, edges in zip(fixed, before):
+        if sorted(e.hashCode() for e in face.Edges) != edges:
             return False
-        replaced[at] = (replaced[at][0], face)
-    return True
+    return all(face.isValid() for face in faces)  # in ``replaced`` already
 
 
 def _range(box, i):
