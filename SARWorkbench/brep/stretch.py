@@ -194,7 +194,7 @@ class StretchPlan:
         # face that only moves holds some of them: there the copy is its own copy's edge, which
         # has the curve on it already (ShapeFix never sees that face: it would redo its seams)
         curved = [k for k in stretched if self.face_surface[k] == "cylinder"]
-        fresh, beside = set(), set()
+        fresh, beside_edges = set(), []
         for k in curved:
             for e in self.face_edge_indices[k]:
                 if e in fresh or not rigid_edges[e]:
@@ -206,10 +206,10 @@ class StretchPlan:
                     new_edges[e] = _fresh_copy(moved)
                 else:
                     new_edges[e] = move.edge_with_curve_on(neighbour, e, moved)
-                    beside.add(neighbour)
+                    beside_edges.append(e)
                 fresh.add(e)
         rebuilt = set(stretched.tolist()) | {f for e in fresh for f in self.edge_faces[e]}
-        replaced, crossed_cylinders, curved_beside = [], [], []
+        replaced, crossed_cylinders = [], []
         for k in range(len(faces)):
             if k in rebuilt:
                 base = faces[k] if not rigid_faces[k] else move.face(k, face_shift[k])
@@ -221,15 +221,15 @@ class StretchPlan:
                 face = base.replaceShape(pairs)
                 if not rigid_faces[k] and not self.face_is_plane[k]:  # on edges of its own only
                     crossed_cylinders.append((len(replaced), face))
-                elif k in beside:
-                    curved_beside.append(face)
                 replaced.append((faces[k], face))
             elif move.moves(face_shift[k]):
                 replaced.append((faces[k], move.face(k, face_shift[k])))
         if crossed_cylinders and not _with_pcurves(replaced, crossed_cylinders):
             return None
-        # ShapeFix wrote into the edges these share with the cylinders: check them after it
-        if not all(face.isValid() for face in curved_beside):
+        # ShapeFix wrote into the edges these share with the cylinders: check those after it
+        # (OCC's check of an edge compares each of its curves on a face with its curve in space;
+        # the rest of such a face is the source's, moved)
+        if not all(new_edges[e].isValid() for e in beside_edges):
             return None
         result = self.solid.replaceShape(replaced) if replaced else self.solid.copy()
         solids = result.Solids
