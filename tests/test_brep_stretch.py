@@ -96,10 +96,8 @@ def test_every_axis_stretches_and_later_axes_carry_the_walked_plan(family, tmp_p
 
 @pytest.mark.parametrize("family", ["sofa", "bench"])
 def test_step_variants_on_the_source_faces_equal_the_cut_once_ones(family, tmp_path):
-    path = family_step(family, tmp_path)
-    variants = StepVariants(path)
-    # the cut-once way on a shape of its own (cutting writes curves into the source's edges)
-    cells = CellResizer(read_step(path), variants.shape_analysis, keep_face_order=False)
+    variants = StepVariants(family_step(family, tmp_path))
+    cells = CellResizer(variants.shape, variants.shape_analysis, keep_face_order=False)
     frame = variants.shape_analysis.analysis.frame
     before = variants.shape.exportBrepToString()
     for k, size in enumerate(sizes_of(family, 3)):
@@ -138,3 +136,25 @@ def test_step_variants_cut_once_after_a_size_needed_a_cut(tmp_path, monkeypatch)
         assert report["num_faces"] == len(expected.Faces)
         assert report["size_after"] == pytest.approx(list(size), abs=1e-6)
     assert variants._cells.num_fallbacks == 0  # the later sizes came from the cells
+
+
+@pytest.mark.parametrize("way", ["cut and glued", "cut once"])
+def test_cutting_leaves_the_source_brep_as_it_was(way, tmp_path, monkeypatch):
+    """Both ways that cut (a stage's pieces, the cells) cut a copy of the source: OCC's cut
+    writes its curves into the edges it is given (the bench read from STEP showed it)."""
+    shape = read_step(family_step("bench", tmp_path))
+    analysis = analyze_shape(shape)
+    before = shape.exportBrepToString()
+    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)
+    size = sizes_of("bench", 1)[0]
+    if way == "cut once":
+        resizer = CellResizer(shape, analysis)
+    else:
+        resizer = brep_resize.ShapeResizer(shape, analysis)
+    out = resizer.resize(size)
+    assert out.isValid() and len(out.Faces) == len(shape.Faces)
+    assert shape.exportBrepToString() == before
+    if way == "cut once":
+        assert resizer.num_fallbacks == 0
+    else:
+        assert resizer.num_glued == 3

@@ -131,7 +131,9 @@ class _Cells:
                 if lows[i] + tol.PLANE_MM < x < highs[i] - tol.PLANE_MM:
                     planes.append(cut_plane(i, x, lows, highs, margin))
         if planes:
-            result, _ = solid.generalFuse(planes)
+            # on a copy: the cut writes its curves into the edges it is given (the source's BREP
+            # would change under whoever holds it)
+            result, _ = solid.copy().generalFuse(planes)
             pieces = list(result.Solids)
         else:
             pieces = [solid]

@@ -630,8 +630,8 @@ def _split(solid, i, cuts):
     margin = tol.PLANE_MARGIN * max(box.DiagonalLength, 1.0)
     lows, highs = [box.XMin, box.YMin, box.ZMin], [box.XMax, box.YMax, box.ZMax]
     planes = [cut_plane(i, position, lows, highs, margin) for position in cuts]
-    try:
-        result, _ = solid.generalFuse(planes)
+    try:  # on a copy: the cut writes its curves into the edges it is given, the source's else
+        result, _ = solid.copy().generalFuse(planes)
     except Part.OCCError as error:
         raise ResizeError(f"cannot cut the solid across {AXES[i]}: {error}") from None
     pieces = list(result.Solids)
