@@ -1,4 +1,5 @@
-"""The exact resize of one solid to many sizes, cut once: what a catalogue of STEP variants runs.
+"""The exact resize of one solid to many sizes, cut once: what a catalogue of STEP variants runs
+where the resize on the source's own faces (:mod:`.stretch`) does not cover a solid.
 
 :class:`~SARWorkbench.brep.resize.ShapeResizer` cuts along one axis at a time, so a size that
 changes all three axes cuts twice more on every call (the second axis cuts the first axis'

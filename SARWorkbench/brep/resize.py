@@ -17,7 +17,10 @@ V + sum(growth * cap area).
 
 :class:`ShapeResizer` keeps what does not depend on the size (the plans, the cut pieces when
 cut, the source's seams, the solids after the axes whose size did not change), so the edit of
-one size costs one rebuild (or one extrude-fuse-unify) of the solids it changes.
+one size costs one rebuild (or one extrude-fuse-unify) of the solids it changes. A solid rebuilt
+on its own faces along one axis keeps the source's faces, edges and vertices in their order and
+its ranges along the other axes, so the next axis runs on the source's plan for that axis (read
+once) rather than walking the new solid's faces again.
 """
 
 import collections
@@ -283,10 +286,15 @@ class ShapeResizer:
             ordered = ordered or (False,) * len(solids)
             source = self._source_plan(i) if any(ordered) else None
             axis = self.analysis.axes[i]
-            cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
-                           else source[j] and source[j].carried_to(solid, valid[j]) if ordered[j]
-                           else _plan_solid(solid, axis, i, None, valid[j])
-                           for j, solid in enumerate(solids))
+            plans = []
+            for j, solid in enumerate(solids):
+                if self.shape_analysis.rigid[i].get(j) is not None:
+                    plans.append(None)  # moves rigidly
+                elif ordered[j]:  # None where the source's only moves: so does this one
+                    plans.append(source[j] and source[j].carried_to(solid, valid[j]))
+                else:
+                    plans.append(_plan_solid(solid, axis, i, None, valid[j]))
+            cached = tuple(plans)
             self._plans[(key, i)] = cached
             while len(self._plans) > 2 * self.STAGES:
                 self._plans.pop(next(iter(self._plans)))
