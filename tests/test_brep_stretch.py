@@ -139,14 +139,16 @@ def test_step_variants_cut_once_after_a_size_needed_a_cut(tmp_path, monkeypatch)
 
 
 @pytest.mark.parametrize("way", ["cut and glued", "cut once"])
-def test_cutting_leaves_the_source_brep_as_it_was(way, tmp_path, monkeypatch):
-    """Both ways that cut (a stage's pieces, the cells) cut a copy of the source: OCC's cut
-    writes its curves into the edges it is given (the bench read from STEP showed it)."""
-    shape = read_step(family_step("bench", tmp_path))
+@pytest.mark.parametrize("family", ["bench", "cabinet"])
+def test_cutting_leaves_the_source_brep_as_it_was(family, way, tmp_path, monkeypatch):
+    """Both ways that cut (a stage's pieces, the cells) work on a copy of the source: OCC's cut
+    and its sewing write their curves into the edges they are given (the bench read from STEP
+    showed the cut, the cabinet's boards that no plane cuts the sewing)."""
+    shape = read_step(family_step(family, tmp_path))
     analysis = analyze_shape(shape)
     before = shape.exportBrepToString()
     monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)
-    size = sizes_of("bench", 1)[0]
+    size = sizes_of(family, 1)[0]
     if way == "cut once":
         resizer = CellResizer(shape, analysis)
     else:
@@ -157,4 +159,4 @@ def test_cutting_leaves_the_source_brep_as_it_was(way, tmp_path, monkeypatch):
     if way == "cut once":
         assert resizer.num_fallbacks == 0
     else:
-        assert resizer.num_glued == 3
+        assert resizer.num_glued >= 3

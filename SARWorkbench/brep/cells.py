@@ -131,13 +131,14 @@ class _Cells:
             for x in sorted({x for span in crossed for x in span}):
                 if lows[i] + tol.PLANE_MM < x < highs[i] - tol.PLANE_MM:
                     planes.append(cut_plane(i, x, lows, highs, margin))
+        # a copy: the cut, and the sewing of the cells' faces, write their curves into the edges
+        # they are given (the source's BREP would change under whoever holds it)
+        own = solid.copy()
         if planes:
-            # on a copy: the cut writes its curves into the edges it is given (the source's BREP
-            # would change under whoever holds it)
-            result, _ = solid.copy().generalFuse(planes)
+            result, _ = own.generalFuse(planes)
             pieces = list(result.Solids)
         else:
-            pieces = [solid]
+            pieces = [own]
         total = sum(p.Volume for p in pieces)
         if not pieces or abs(total - solid.Volume) > tol.PRISM_VOLUME * abs(solid.Volume) + 1e3 * tol.PLANE_MM:
             raise ResizeError("cutting the solid into cells lost volume")

@@ -463,7 +463,8 @@ class _GluePlan:
         self.cuts = sorted({x for _, u, v in crossed for x in (u, v)
                             if lo_of(solid, i) + tol.PLANE_MM < x < hi_of(solid, i) - tol.PLANE_MM})
         if pieces is None:
-            pieces = _split(solid, i, self.cuts) if self.cuts else [solid]
+            # the sewing writes its curves into the edges of the faces it is given: a copy's
+            pieces = _split(solid, i, self.cuts) if self.cuts else [solid.copy()]
         # a face two pieces share is where a cut went through: inside the result, never kept
         seen = collections.Counter(f.hashCode() for piece in pieces for f in piece.Faces)
         self.pieces, self.sewable = [], True
