@@ -1,4 +1,5 @@
-"""The exact resize of one solid to many sizes, cut once: what a catalogue of STEP variants runs.
+"""The exact resize of one solid to many sizes, cut once: what a catalogue of STEP variants runs
+where the resize on the source's own faces (:mod:`.stretch`) does not cover a solid.
 
 :class:`~SARWorkbench.brep.resize.ShapeResizer` cuts along one axis at a time, so a size that
 changes all three axes cuts twice more on every call (the second axis cuts the first axis'
@@ -130,11 +131,14 @@ class _Cells:
             for x in sorted({x for span in crossed for x in span}):
                 if lows[i] + tol.PLANE_MM < x < highs[i] - tol.PLANE_MM:
                     planes.append(cut_plane(i, x, lows, highs, margin))
+        # a copy: the cut, and the sewing of the cells' faces, write their curves into the edges
+        # they are given (the source's BREP would change under whoever holds it)
+        own = solid.copy()
         if planes:
-            result, _ = solid.generalFuse(planes)
+            result, _ = own.generalFuse(planes)
             pieces = list(result.Solids)
         else:
-            pieces = [solid]
+            pieces = [own]
         total = sum(p.Volume for p in pieces)
         if not pieces or abs(total - solid.Volume) > tol.PRISM_VOLUME * abs(solid.Volume) + 1e3 * tol.PLANE_MM:
             raise ResizeError("cutting the solid into cells lost volume")
