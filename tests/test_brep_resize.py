@@ -46,6 +46,15 @@ def assert_one_valid_solid(shape):
     assert all(shell.isClosed() for shell in shape.Solids[0].Shells)
 
 
+def assert_same_faces(shape, reference):
+    """Face by face (in order): the same boxes (1e-6 mm) and areas."""
+    for mine, theirs in zip(shape.Faces, reference.Faces):
+        a, b = mine.BoundBox, theirs.BoundBox
+        assert (a.XMin, a.XMax, a.YMin, a.YMax, a.ZMin, a.ZMax) == pytest.approx(
+            (b.XMin, b.XMax, b.YMin, b.YMax, b.ZMin, b.ZMax), abs=1e-6)
+        assert mine.Area == pytest.approx(theirs.Area, rel=1e-9)
+
+
 @pytest.fixture(scope="module")
 def rounded():
     shape = furniture.rounded_box(100.0, 60.0, 40.0, 5.0)
@@ -335,11 +344,7 @@ def test_a_crossed_fillet_resizes_on_the_source_faces_without_a_cut(monkeypatch,
     # FaceN of the result is the source's FaceN resized (the glue path's reorder gives the same)
     assert [type(f.Surface).__name__ for f in out.Faces] == [type(f.Surface).__name__ for f in shape.Faces]
     assert surface_kinds(out).count("Cylinder") == 2
-    for mine, theirs in zip(out.Faces, reference.Faces):
-        a, b = mine.BoundBox, theirs.BoundBox
-        assert (a.XMin, a.XMax, a.YMin, a.YMax, a.ZMin, a.ZMax) == pytest.approx(
-            (b.XMin, b.XMax, b.YMin, b.YMax, b.ZMin, b.ZMax), abs=1e-6)
-        assert mine.Area == pytest.approx(theirs.Area, rel=1e-9)
+    assert_same_faces(out, reference)
     assert len(out.Edges) == len(shape.Edges) and len(out.Vertexes) == len(shape.Vertexes)
     assert shape.exportBrepToString() == before  # the source's edges never took the new curves
 
@@ -366,11 +371,7 @@ def test_a_curved_face_beside_a_crossed_cylinder_resizes_on_the_source_faces(rou
         assert out.Volume == pytest.approx(shape.Volume + 60.0 * area, rel=VOLUME_RTOL)
     assert out.Volume == pytest.approx(reference.Volume, rel=VOLUME_RTOL)
     assert [type(f.Surface).__name__ for f in out.Faces] == [type(f.Surface).__name__ for f in shape.Faces]
-    for mine, theirs in zip(out.Faces, reference.Faces):
-        a, b = mine.BoundBox, theirs.BoundBox
-        assert (a.XMin, a.XMax, a.YMin, a.YMax, a.ZMin, a.ZMax) == pytest.approx(
-            (b.XMin, b.XMax, b.YMin, b.YMax, b.ZMin, b.ZMax), abs=1e-6)
-        assert mine.Area == pytest.approx(theirs.Area, rel=1e-9)
+    assert_same_faces(out, reference)
     assert len(out.Edges) == len(shape.Edges) and len(out.Vertexes) == len(shape.Vertexes)
     assert shape.exportBrepToString() == before  # no edge or vertex of the source was written to
 
