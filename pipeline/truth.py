@@ -64,7 +64,14 @@ def surface_distance(points, vertices, faces):
     -------
     (n,) float
     """
-    return _distance_to(vertices, faces)(points)
+    import vtk
+    from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+
+    distance = vtk.vtkImplicitPolyDataDistance()
+    distance.SetInput(_vtk_surface(vertices, faces))
+    out = vtk.vtkDoubleArray()
+    distance.FunctionValue(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True), out)
+    return np.abs(vtk_to_numpy(out)).reshape(-1)
 
 
 def _vtk_surface(vertices, faces):
@@ -82,23 +89,6 @@ def _vtk_surface(vertices, faces):
     surface.SetPoints(vtk_points)
     surface.SetPolys(cells)
     return surface
-
-
-def _distance_to(vertices, faces):
-    """A function from (n, 3) float points to their exact (n,) float distances (mm) to a mesh's
-    surface (VTK's implicit distance, its locator built once for several calls)."""
-    import vtk
-    from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-
-    distance = vtk.vtkImplicitPolyDataDistance()
-    distance.SetInput(_vtk_surface(vertices, faces))
-
-    def distances(points):
-        out = vtk.vtkDoubleArray()
-        distance.FunctionValue(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True), out)
-        return np.abs(vtk_to_numpy(out)).reshape(-1)
-
-    return distances
 
 
 def point_triangle_distance(points, triangles):
