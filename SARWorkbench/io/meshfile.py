@@ -183,7 +183,32 @@ def load(path, output_kind=None):
         asset = _load_plain_glb(path)
         if asset is not None:
             return asset
+    if kind == "obj":
+        asset = _load_plain_obj(path)
+        if asset is not None:
+            return asset
     return _load_trimesh(path, kind)
+
+
+def _load_plain_obj(path):
+    """An OBJ without materials read with numpy (see :func:`.objfile.read_plain_obj`): the one
+    part trimesh's reader makes, the same vertices in the same order, its scene made only when
+    used; None for a file that needs trimesh (which reads the file again: the bytes are not held
+    through its parse)."""
+    data = path.read_bytes()
+    _refuse_zero_indices(data, path)
+    found = objfile.read_plain_obj(data)
+    del data
+    if found is None:
+        return None
+    try:
+        mesh = Mesh(found.vertices, found.faces, found.uvs)
+    except ResizeError as error:
+        raise FileError(f"{path.name}: {error}") from None
+    name = found.name or path.name  # trimesh names a part with no object line after the file
+    part = Part(name, name, slice(0, mesh.num_vertices), slice(0, mesh.num_faces), np.eye(4),
+                found.uvs is not None)
+    return Asset(path, mesh, LazyScene(name, mesh, found.normals), [part], None, [], "obj")
 
 
 def _load_plain_glb(path):
@@ -229,29 +254,37 @@ def _load_binary_stl(path, count):
 
 class LazyScene:
     """The trimesh scene of a one-part mesh, made when first used (writing another format, a
-    picture, parts): a command that only reads and writes STL never imports trimesh.
+    picture, parts): a command that reads an STL or a plain OBJ and writes STL never imports
+    trimesh.
 
-    Behaves as the ``trimesh.Scene`` it stands for; pickles as its name and mesh.
+    Behaves as the ``trimesh.Scene`` it stands for, which is what trimesh's reader makes of such
+    a file: the mesh's UVs, when it has them, as a texture visual without an image, and the
+    vertex normals the file gave (``normals``, (n, 3) float or None). Pickles as its parts.
     """
 
-    def __init__(self, name, mesh):
-        self._name, self._mesh, self._scene = name, mesh, None
+    _OWN = ("_name", "_mesh", "_normals", "_scene")
+
+    def __init__(self, name, mesh, normals=None):
+        self._name, self._mesh, self._normals, self._scene = name, mesh, normals, None
 
     def __getattr__(self, attribute):
-        if attribute.startswith("__") or attribute in ("_name", "_mesh", "_scene"):
+        if attribute.startswith("__") or attribute in self._OWN:
             raise AttributeError(attribute)
         if self._scene is None:
             import trimesh
 
-            geometry = trimesh.Trimesh(self._mesh.vertices, self._mesh.faces, process=False)
+            mesh = self._mesh
+            visual = None if mesh.uvs is None else trimesh.visual.TextureVisuals(uv=mesh.uvs)
+            geometry = trimesh.Trimesh(mesh.vertices, mesh.faces, visual=visual,
+                                       vertex_normals=self._normals, process=False)
             self._scene = trimesh.Scene({self._name: geometry})
         return getattr(self._scene, attribute)
 
     def __getstate__(self):
-        return {"_name": self._name, "_mesh": self._mesh, "_scene": None}
+        return {"_name": self._name, "_mesh": self._mesh, "_normals": self._normals, "_scene": None}
 
     def __setstate__(self, state):
-        self.__dict__.update(state)
+        self.__dict__.update({"_normals": None, **state})
 
 
 def _load_trimesh(path, kind):

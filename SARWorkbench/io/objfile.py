@@ -7,6 +7,10 @@ it also drops the material of untextured parts. Here every part is an ``o`` obje
 their images come from trimesh's MTL export.
 """
 
+import re
+import warnings
+from dataclasses import dataclass
+
 import numpy as np
 
 #: Significant digits of coordinates: below a nanometre on a 10 m model in mm.
@@ -123,3 +127,367 @@ def _material_name(material, materials, mtl_chunks, extras):
             extras[file_name] = blob
     materials[key] = written_name
     return written_name
+
+
+# ------------------------------------------------------------------ reading
+
+#: Lines read per step: a step's copies are a few megabytes whatever the model's size.
+READ_LINES = 1 << 16
+
+#: Line kinds, from their first bytes (exactly as trimesh's reader tells them apart).
+(UNKNOWN, BLANK, COMMENT, VERTEX, TEXTURE, NORMAL, FACE, OBJECT, GROUP, SMOOTH, POLYLINE) = range(11)
+_PREFIXES = ((b"v ", VERTEX), (b"vt ", TEXTURE), (b"vn ", NORMAL), (b"f ", FACE), (b"o ", OBJECT),
+             (b"g ", GROUP), (b"s ", SMOOTH), (b"l ", POLYLINE), (b"#", COMMENT))
+
+#: Control bytes besides tab, newline and carriage return: Python's str.split() takes some of
+#: them for spaces where numpy does not, so such a file is left to trimesh.
+_CONTROL = re.compile(rb"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
+
+SPACE, TAB, SLASH = 32, 9, 47
+
+
+@dataclass
+class PlainObj:
+    """An OBJ without materials read as trimesh reads it (one part).
+
+    vertices : (n, 3) float64
+        In the order trimesh gives them: referenced ``v`` rows, split where corners name them
+        with different ``vt``/``vn`` rows.
+    faces : (m, 3) int64
+        Triangulated as trimesh triangulates polygons.
+    uvs : (n, 2) float64 or None
+    normals : (n, 3) float64 or None
+        The ``vn`` rows the vertices' corners name (trimesh keeps them as vertex normals).
+    name : str or None
+        The part's name: the first ``o`` name when it comes before any face, group or smoothing
+        line, else None (trimesh then names the part after the file).
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    uvs: object = None
+    normals: object = None
+    name: object = None
+
+
+def read_plain_obj(data):
+    """The mesh of an OBJ without materials, as trimesh's reader gives it, or None.
+
+    Only files whose every line this reader understands are read here: ``v`` (three to five
+    numbers; more carry colours), ``vt``, ``vn``, ``f`` with one corner form throughout
+    (``a``, ``a/b``, ``a//c`` or ``a/b/c``; polygons of any size), ``o``, ``g``, ``s``, ``l``,
+    comments and blank lines, LF or CRLF. Anything else (materials, other statements, a number
+    that does not parse, an index out of range, mixed corner forms, line continuations, text
+    that is not UTF-8) returns None: the general reader (trimesh) reads it, or says what is
+    wrong, as it always has. Zero indices are refused before this is called.
+
+    Indices are taken as trimesh takes them: a negative one counts back from the end of the
+    file's ``v`` (``vt``, ``vn``) rows, not from the face's own line.
+
+    Parameters
+    ----------
+    data : bytes
+        The whole file.
+
+    Returns
+    -------
+    PlainObj or None
+    """
+    if b"mtllib" in data or b"usemtl" in data or _CONTROL.search(data) is not None:
+        return None  # materials (trimesh splits parts by them), or bytes its text split reads apart
+    if b"\\\n" in data or b"\\\r\n" in data or data.count(b"\r") != data.count(b"\r\n"):
+        return None  # line continuations or lone carriage returns
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # numpy 1.x warns where 2.x raises on text that does not parse
+            return _read(data)
+    except (_NotPlain, ValueError, DeprecationWarning):
+        return None
+
+
+class _NotPlain(Exception):
+    """The OBJ needs the general reader."""
+
+
+def _require(condition):
+    if not condition:
+        raise _NotPlain
+
+
+def _read(data):
+    text = np.frombuffer(data, np.uint8)
+    starts, stops = _lines(text)
+    kinds = _kinds(text, starts, stops)
+    _require(not np.any(kinds == UNKNOWN))
+    if not data.isascii():
+        _require_utf8(data, starts, stops, text)
+    vertices = _numbers(data, text, starts, stops, kinds, VERTEX, 2)
+    _require(vertices is not None and 3 <= vertices.shape[1] < 6)  # six or more: colours
+    vertices = vertices[:, :3]
+    uv_rows = _numbers(data, text, starts, stops, kinds, TEXTURE, 3)
+    _require(uv_rows is None or uv_rows.shape[1] >= 2)
+    uv_rows = None if uv_rows is None else uv_rows[:, :2]
+    normal_rows = _numbers(data, text, starts, stops, kinds, NORMAL, 3)
+    _require(normal_rows is None or normal_rows.shape[1] == 3)
+    name = _first_object_name(data, starts, stops, kinds)
+    corners, corner_counts, as_array = _faces(text, starts[kinds == FACE], stops[kinds == FACE])
+    del text, starts, stops, kinds
+    # each index a corner carries must name a row of its kind (trimesh fails, or drops the UVs)
+    references = [(rows, index) for rows, index in zip((vertices, uv_rows, normal_rows), corners)
+                  if index is not None]
+    for rows, index in references:
+        _require(rows is not None and int(index.max()) < len(rows) and int(index.min()) >= -len(rows))
+    if len(references) == 1:
+        # no texture or normal indices: the referenced vertices in file order
+        used = np.zeros(len(vertices), dtype=bool)
+        used[corners[0]] = True
+        new_index = np.zeros(len(vertices), dtype=np.int64)
+        new_index[used] = np.arange(np.count_nonzero(used))
+        vertex_of_corner, masks = new_index[corners[0]], [used]
+    else:
+        vertex_of_corner, masks = unmerge_corners([index for _, index in references])
+    masks_v = masks[0]
+    faces = triangulate(vertex_of_corner, corner_counts, as_array)
+    masks = iter(masks[1:])
+    uvs, normals = (rows[next(masks)] if index is not None else None
+                    for rows, index in zip((uv_rows, normal_rows), corners[1:]))
+    return PlainObj(vertices[masks_v], faces, uvs, normals, name)
+
+
+def _lines(text):
+    """(starts, stops) of each line's bytes, its newline and any carriage return before it left out."""
+    newlines = np.flatnonzero(text == 10)
+    starts = np.concatenate([[0], newlines + 1])
+    stops = np.concatenate([newlines, [len(text)]])
+    if starts[-1] == len(text):  # the file ends with a newline: no line after it
+        starts, stops = starts[:-1], stops[:-1]
+    stops -= (stops > starts) & (text[np.maximum(stops - 1, 0)] == 13)
+    return starts, stops
+
+
+def _byte(text, starts, stops, k):
+    """(lines,) uint8: each line's k-th byte, 0 where the line is shorter."""
+    return np.where(stops - starts > k, text[np.minimum(starts + k, len(text) - 1)], 0)
+
+
+def _kinds(text, starts, stops):
+    """(lines,) int: the kind of each line (UNKNOWN for any trimesh would read otherwise)."""
+    first = [_byte(text, starts, stops, k) for k in range(3)]
+    kinds = np.full(len(starts), UNKNOWN, dtype=np.int8)
+    kinds[stops == starts] = BLANK
+    for prefix, kind in _PREFIXES:
+        match = np.ones(len(starts), dtype=bool)
+        for k, byte in enumerate(prefix):
+            match &= first[k] == byte
+        kinds[match] = kind
+    return kinds
+
+
+def _require_utf8(data, starts, stops, text):
+    """Refuse text that is not UTF-8 (trimesh would guess its encoding): each line holding a
+    byte above 127 decodes on its own, and a sequence never spans a newline."""
+    lines = np.unique(np.searchsorted(starts, np.flatnonzero(text > 127), side="right") - 1)
+    for line in lines:
+        try:
+            data[starts[line]: stops[line]].decode("utf-8")
+        except UnicodeDecodeError:
+            raise _NotPlain from None
+    _require(not data.startswith(b"\xef\xbb\xbf"))
+
+
+def _gathered(text, starts, stops):
+    """(bytes,) uint8: lines [starts, stops) one after another, each followed by a space."""
+    lengths = stops - starts + 1
+    ends = np.cumsum(lengths)
+    index = np.arange(ends[-1]) - np.repeat(ends - lengths - starts, lengths)
+    out = text[np.minimum(index, len(text) - 1)]
+    out[ends - 1] = SPACE
+    return out
+
+
+def _numbers(data, text, starts, stops, kinds, kind, prefix):
+    """(rows, columns) float64 of the lines of one kind, or None when there are none.
+
+    The columns are those of the first such line (as trimesh counts them); each step's lines
+    must hold exactly as many numbers, every word a number.
+    """
+    chosen = np.flatnonzero(kinds == kind)
+    if not len(chosen):
+        return None
+    columns = len(data[starts[chosen[0]] + prefix: stops[chosen[0]]].split())
+    _require(columns > 0)
+    rows = np.empty((len(chosen), columns))
+    for first in range(0, len(chosen), READ_LINES):
+        lines = chosen[first: first + READ_LINES]
+        block = _gathered(text, starts[lines] + prefix, stops[lines]).tobytes()
+        _require(b"+e" not in block and b"-e" not in block)  # trimesh rewrites those first
+        values = np.fromstring(block, sep=" ")
+        _require(len(values) == len(lines) * columns)
+        rows[first: first + len(lines)] = values.reshape(-1, columns)
+    return rows
+
+
+def _first_object_name(data, starts, stops, kinds):
+    """The ``o`` name trimesh gives the part: the first object, face, group or smoothing line's
+    when it is an object line, else None (the part is named after the file)."""
+    directives = np.flatnonzero(np.isin(kinds, (OBJECT, FACE, GROUP, SMOOTH)))
+    if not len(directives) or kinds[directives[0]] != OBJECT:
+        return None
+    line = directives[0]
+    name = data[starts[line] + 2: stops[line]].decode("utf-8").strip()
+    _require(name)
+    return name
+
+
+def _faces(text, starts, stops):
+    """Corner indices of the face lines, as trimesh counts them (positive ones from 0,
+    negative ones kept), and the corners of each face.
+
+    A corner is ``a``, ``a/b``, ``a//c`` or ``a/b/c``. trimesh keeps the texture (normal)
+    indices only when every corner has one. When every face line has as many numbers it reads
+    them as one array in the first line's form: with mixed forms that misreads the file, so
+    such a file is left to it.
+
+    Returns
+    -------
+    corners : tuple of 3 (c,) int64 or None
+        Vertex, texture and normal index of each corner in file order (None for what not
+        every corner carries).
+    corner_counts : (faces,) int64
+    as_array : bool
+        Whether every face line has as many numbers (trimesh then triangulates otherwise).
+    """
+    _require(len(starts))
+    indices, counts, widths_of_lines = ([], [], []), [], []
+    all_texture = all_normal = True
+    any_texture = any_normal = False
+    for first in range(0, len(starts), READ_LINES):
+        line_starts, line_stops = starts[first: first + READ_LINES] + 2, stops[first: first + READ_LINES]
+        block = _gathered(text, line_starts, line_stops)
+        line_offsets = np.cumsum(line_stops - line_starts + 1) - (line_stops - line_starts + 1)
+        blank = (block == SPACE) | (block == TAB)
+        word_starts = np.flatnonzero(~blank & np.concatenate([[True], blank[:-1]]))
+        del blank
+        slashes = np.flatnonzero(block == SLASH)
+        doubles = slashes[:-1][np.diff(slashes) == 1]
+        bounds = np.concatenate([word_starts, [len(block)]])
+        slash_counts = np.diff(np.searchsorted(slashes, bounds))
+        double_counts = np.diff(np.searchsorted(doubles, bounds))
+        _require(len(word_starts) and slash_counts.max() <= 2 and double_counts.max() <= 1)
+        _require(not np.any((slash_counts < 2) & (double_counts > 0)))
+        line_corners = np.diff(np.searchsorted(word_starts, np.concatenate([line_offsets, [len(block)]])))
+        has_texture = (slash_counts >= 1) & (double_counts == 0)
+        has_normal = slash_counts == 2
+        widths = 1 + has_texture + has_normal  # numbers in each corner
+        block[slashes] = SPACE
+        values = np.fromstring(block.tobytes(), sep=" ", dtype=np.int64)
+        del block
+        _require(len(values) == widths.sum())
+        ends = np.concatenate([[0], np.cumsum(widths)])
+        line_word_ends = np.cumsum(line_corners)
+        widths_of_lines.append(ends[line_word_ends] - ends[line_word_ends - line_corners])
+        # trimesh skips a face of fewer than three corners when it reads line by line
+        kept = np.repeat(line_corners >= 3, line_corners)
+        offsets, widths = ends[:-1][kept], widths[kept]
+        has_texture, has_normal = has_texture[kept], has_normal[kept]
+        indices[0].append(values[offsets])
+        all_texture &= bool(has_texture.all())
+        all_normal &= bool(has_normal.all())
+        any_texture |= bool(has_texture.any())
+        any_normal |= bool(has_normal.any())
+        indices[1].append(values[offsets + 1] if all_texture else None)
+        indices[2].append(values[offsets + widths - 1] if all_normal else None)
+        counts.append(line_corners[line_corners >= 3])
+    widths_of_lines = np.concatenate(widths_of_lines)
+    as_array = widths_of_lines.min() == widths_of_lines.max()
+    mixed = (any_texture and not all_texture) or (any_normal and not all_normal)
+    _require(not (as_array and mixed))  # trimesh reads them all in the first line's form
+    counts = np.concatenate(counts)
+    _require(len(counts) and not (as_array and len(counts) < len(widths_of_lines)))
+    corners = []
+    for kept, parts in zip((True, all_texture, all_normal), indices):
+        if not kept:
+            corners.append(None)
+            continue
+        column = np.concatenate(parts) if len(parts) > 1 else parts[0]
+        parts.clear()
+        column[column > 0] -= 1  # OBJ counts from 1; trimesh keeps negative indices as they are
+        corners.append(column)
+    return tuple(corners), counts, as_array
+
+
+def unmerge_corners(indices):
+    """One vertex per distinct (v, vt[, vn]) index tuple, ordered as trimesh orders them.
+
+    trimesh (``visual.texture.unmerge_faces``) sorts the distinct tuples by a packed hash, then
+    by vertex index with numpy's default (unstable) sort; the same steps on the same numbers
+    give the same order.
+
+    Parameters
+    ----------
+    indices : list of (c,) int64
+        Per corner: its vertex index, then its texture and/or normal index.
+
+    Returns
+    -------
+    vertex_of_corner : (c,) int64
+    masks : list of (n,) int64
+        Per new vertex: the row of each index list it takes (vertex row first).
+    """
+    stack = np.column_stack(indices)
+    _, unique, inverse = np.unique(_hashable_rows(stack), return_index=True, return_inverse=True)
+    tuples = stack[unique]
+    del stack
+    order = tuples[:, 0].argsort()
+    tuples = tuples[order]
+    remap = np.zeros(len(order), dtype=np.int64)
+    remap[order] = np.arange(len(order))
+    return remap[inverse.reshape(-1)], list(tuples.T)
+
+
+def _hashable_rows(rows):
+    """(n,) keys of integer rows, as ``trimesh.grouping.hashable_rows`` packs them: the columns
+    side by side in one 64-bit integer when they fit, else the rows' bytes."""
+    bits = 64 // rows.shape[1]
+    threshold = 2 ** (bits - 1) - 1
+    if rows.shape[1] <= 4 and rows.max() < threshold and rows.min() > -threshold:
+        packed = np.zeros(len(rows), dtype=np.uint64)
+        for offset, column in enumerate((rows.T + (threshold + 1)).astype(np.uint64)):
+            np.bitwise_xor(packed, column << np.uint64(offset * bits), out=packed)
+        return packed
+    return np.ascontiguousarray(rows).view(np.dtype((np.void, rows.itemsize * rows.shape[1]))).reshape(-1)
+
+
+def triangulate(corner_vertices, corner_counts, as_array):
+    """(m, 3) int64 triangles of polygons, as trimesh makes them.
+
+    When trimesh reads the faces as one array (``as_array``: every face line has as many
+    numbers, so as many corners), quads become all (0, 1, 2) triangles then all (2, 3, 0)
+    ones and larger polygons fans (0, k+1, k+2) polygon by polygon. Otherwise it reads line by
+    line: each quad its (0, 1, 2) and (2, 3, 0) in place, each larger polygon its fan.
+
+    Parameters
+    ----------
+    corner_vertices : (c,) int64
+        Each corner's vertex, faces one after another.
+    corner_counts : (faces,) int64
+        Corners of each face (at least 3).
+    as_array : bool
+    """
+    corner_counts = np.asarray(corner_counts, dtype=np.int64)
+    if as_array:
+        polygons = corner_vertices.reshape(len(corner_counts), -1)
+        if polygons.shape[1] == 3:
+            return polygons
+        if polygons.shape[1] == 4:
+            return np.vstack((polygons[:, [0, 1, 2]], polygons[:, [2, 3, 0]]))
+    first = np.cumsum(corner_counts) - corner_counts  # each face's first corner
+    triangles = corner_counts - 2
+    face = np.repeat(np.arange(len(corner_counts)), triangles)
+    k = np.arange(len(face)) - np.repeat(np.cumsum(triangles) - triangles, triangles)
+    base = first[face]
+    corners = np.stack([base, base + k + 1, base + k + 2], axis=1)
+    # a quad read line by line: (0, 1, 2) then (2, 3, 0)
+    second = (corner_counts[face] == 4) & (k == 1)
+    corners[second] = np.stack([base[second] + 2, base[second] + 3, base[second]], axis=1)
+    return corner_vertices[corners]

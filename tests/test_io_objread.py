@@ -1,0 +1,218 @@
+"""The numpy OBJ reader (io.objfile.read_plain_obj): every file it reads gives the asset
+trimesh's reader gives (same part, vertices, faces, UVs, same bytes written back), every file it
+does not read goes to trimesh as before, and bad files fail as they always did."""
+
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from SARWorkbench.io import meshfile, objfile
+from SARWorkbench.io.meshfile import FileError
+
+SQUARE = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+UVS = "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+NORMALS = "vn 0 0 1\nvn 0 0 -1\n"
+#: A pentagon's and a hexagon's points after the square's.
+RING = "v 2 0 0\nv 3 0 0\nv 3.5 1 0\nv 3 2 0\nv 2 2 0\nv 1.5 1 0\n"
+
+#: Hand-made files our reader must read, each like trimesh.
+PLAIN = {
+    "triangles": SQUARE + "f 1 2 3\nf 1 3 4\n",
+    "texture corners": SQUARE + UVS + "f 1/1 2/2 3/3\nf 1/4 3/3 4/4\n",
+    "normal corners": SQUARE + NORMALS + "f 1//1 2//1 3//2\nf 1//2 3//2 4//1\n",
+    "full corners": SQUARE + UVS + NORMALS + "f 1/1/1 2/2/1 3/3/1\nf 1/4/2 3/3/1 4/4/2\nf 2/1/2 3/2/2 4/3/2\n",
+    "quads": SQUARE + RING + "f 1 2 3 4\nf 5 6 8 9\n",
+    "textured quads": SQUARE + UVS + "f 1/1 2/2 3/3 4/4\nf 4/1 3/2 2/3 1/4\n",
+    "pentagons": SQUARE + RING + "f 5 6 7 8 9\nf 1 2 3 4 6\n",
+    "mixed polygons": SQUARE + RING + "f 1 2 3\nf 1 2 3 4\nf 5 6 7 8 9 10\nf 5 6 7 8 9\nf 2 4 6\n",
+    "mixed textured polygons": SQUARE + RING + UVS + "f 1/1 2/2 3/3\nf 5/1 6/2 7/3 8/4\nf 5/4 6/3 7/2 8/1 9/1\n",
+    "negative indices": SQUARE + UVS + "f -4/-4 -3/-3 -2/-2\nf -4/-4 -2/-2 -1/-1\nf 1/1 3/3 4/4\n",
+    "negative quads among others": SQUARE + RING + "f -10 -9 -8 -7\nf -6 -5 -4\n",
+    "object named": "# a comment\n\no Sofa Left\n" + SQUARE + "s 1\nf 1 2 3\ng seat\nf 1 3 4\no second\nf 2 3 4\n",
+    "group first": "g cushions\no Sofa\n" + SQUARE + "f 1 2 3\n",
+    "smoothing first": "s off\no Sofa\n" + SQUARE + "f 1 2 3\n",
+    "object after faces": SQUARE + "f 1 2 3\no late\nf 1 3 4\n",
+    "interleaved parts": "o a\n" + SQUARE + "f 1 2 3\nf 1 3 4\no b\n" + RING + "f -6 -5 -4\nf 5 7 8\n",
+    "unused vertices": SQUARE + RING + "f 9 10 5\nf 8 6 7\n",
+    "crlf": (SQUARE + UVS + "o crlf\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n").replace("\n", "\r\n"),
+    "no final newline": SQUARE + "f 1 2 3",
+    "tabs and trailing spaces": "v 0\t0 0 \nv 1 0 0\t\nv 1 1 0\nf 1\t2  3 \n",
+    "homogeneous w": "v 0 0 0 1\nv 1 0 0 1\nv 1 1 0 1\nf 1 2 3\n",
+    "uvw": SQUARE + "vt 0 0 0\nvt 1 0 0\nvt 1 1 0\nf 1/1 2/2 3/3\n",
+    "polylines ignored": SQUARE + "l 1 2\nf 1 2 3\nl 3 4\n",
+    "exponents": "v 1e-3 2E+2 -3.5e1\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    "utf-8 name": "# caf\u00e9\no Chaise \u00e9t\u00e9\u00a0\n" + SQUARE + "f 1 2 3\n",
+    "mixed corner forms": SQUARE + UVS + NORMALS + "f 1/1/1 2/2/1 3/3/1\nf 1//2 3//2 4//1\nf 1/1 2/2 4/4\n",
+    "mixed corner forms, quads": SQUARE + UVS + NORMALS + "f 1/1/1 2/2/1 3/3/1 4/4/1\nf 4//2 3//2 2//1 1//1\n",
+    "a two-corner face skipped": SQUARE + UVS + "f 1/1 2/2 3/3\nf 1/1 2/2\nf 4/4 3/3 2/2 1/1\n",
+    "shared corners split": SQUARE + UVS + NORMALS + "f 1/1/1 2/2/1 3/3/1\nf 1/2/1 2/2/2 3/3/1\nf 1/1/1 3/3/1 4/4/2\n",
+}
+
+#: Files our reader leaves to trimesh (it would read them otherwise than we could match cheaply).
+TRIMESH = {
+    "materials": "mtllib m.mtl\nusemtl wood\n" + SQUARE + "f 1 2 3\n",
+    "usemtl without mtllib": "usemtl wood\n" + SQUARE + "f 1 2 3\nusemtl cloth\nf 1 3 4\n",
+    "vertex colours": "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nf 1 2 3\n",
+    "mixed corner forms, as many numbers a line": SQUARE + RING + UVS + "f 1/1 2/2 3/3\nf 1 2 3 4 5 6\n",
+    "a comment after numbers": SQUARE + "f 1 2 3 # first\n",
+    "continued line": SQUARE + "f 1 2 \\\n3\n",
+    "indented line": SQUARE + "  f 1 2 3\n",
+    "parameter vertices": SQUARE + "vp 0.5\nf 1 2 3\n",
+    "texture index out of range": SQUARE + "vt 0 0\nf 1/1 2/2 3/3\n",
+    "no texture rows": SQUARE + "f 1/1 2/2 3/3\n",
+    "a word for a number": SQUARE + "v 1 x 0\nf 1 2 3\n",
+    "only two-corner faces": SQUARE + "f 1 2\nf 3 4\n",
+    "lone carriage return": SQUARE.replace("\n", "\r") + "f 1 2 3\n",
+    "latin-1 name": None,  # bytes, below
+    "no faces": SQUARE,
+}
+
+
+def _write(folder, name, text):
+    path = folder / (re.sub(r"\W+", "_", name) + ".obj")
+    if text is None:  # not UTF-8: trimesh guesses the encoding
+        path.write_bytes(b"o Chaise \xe9t\xe9\n" + SQUARE.encode() + b"f 1 2 3\n")
+    else:
+        path.write_bytes(text.encode("utf-8"))
+    return path
+
+
+def assert_same_asset(ours, theirs, folder):
+    """Two assets of one file are the same: mesh, parts, unit, warnings, and what they write."""
+    assert ours.mesh.num_faces == theirs.mesh.num_faces and ours.mesh.num_vertices == theirs.mesh.num_vertices
+    assert np.array_equal(ours.mesh.vertices, theirs.mesh.vertices)
+    assert np.array_equal(ours.mesh.faces, theirs.mesh.faces)
+    assert (ours.mesh.uvs is None) == (theirs.mesh.uvs is None)
+    if ours.mesh.uvs is not None:
+        assert np.array_equal(ours.mesh.uvs, theirs.mesh.uvs)
+    assert [(p.name, p.geometry, p.vertices, p.faces, p.has_uv) for p in ours.parts] == \
+        [(p.name, p.geometry, p.vertices, p.faces, p.has_uv) for p in theirs.parts]
+    assert all(np.array_equal(a.transform, b.transform) for a, b in zip(ours.parts, theirs.parts))
+    assert (ours.unit, ours.warnings, ours.kind, ours.sources) == \
+        (theirs.unit, theirs.warnings, theirs.kind, theirs.sources)
+    ours_normals = ours.scene._normals
+    theirs_geometry = theirs.scene.geometry[theirs.parts[0].geometry]
+    theirs_normals = theirs_geometry._cache.cache.get("vertex_normals")
+    assert (ours_normals is None) == (theirs_normals is None)
+    if ours_normals is not None:
+        assert np.array_equal(ours_normals, theirs_normals)
+    for ext in ("obj", "glb", "stl"):  # what each writes back, byte for byte
+        written = {}
+        for label, asset in (("ours", ours), ("theirs", theirs)):
+            (folder / label).mkdir(exist_ok=True)
+            out = folder / label / f"out.{ext}"  # one name: an OBJ names its MTL after itself
+            meshfile.save(asset, asset.mesh, out)
+            written[label] = out.read_bytes()
+        assert written["ours"] == written["theirs"], ext
+
+
+@pytest.mark.parametrize("name", sorted(PLAIN))
+def test_plain_obj_reads_as_trimesh_reads_it(tmp_path, name):
+    path = _write(tmp_path, name, PLAIN[name])
+    assert objfile.read_plain_obj(path.read_bytes()) is not None, "left to trimesh"
+    ours = meshfile.load(path)
+    assert isinstance(ours.scene, meshfile.LazyScene)
+    assert_same_asset(ours, meshfile._load_trimesh(path, "obj"), tmp_path)
+
+
+@pytest.mark.parametrize("name", sorted(TRIMESH))
+def test_other_obj_goes_to_trimesh_as_before(tmp_path, name):
+    path = _write(tmp_path, name, TRIMESH[name])
+    assert objfile.read_plain_obj(path.read_bytes()) is None
+    try:
+        theirs = meshfile._load_trimesh(path, "obj")
+    except FileError as error:
+        with pytest.raises(FileError) as raised:
+            meshfile.load(path)
+        assert str(raised.value) == str(error)
+    else:
+        ours = meshfile.load(path)
+        assert not isinstance(ours.scene, meshfile.LazyScene)
+        assert np.array_equal(ours.mesh.vertices, theirs.mesh.vertices)
+        assert np.array_equal(ours.mesh.faces, theirs.mesh.faces)
+
+
+def test_expected_cases_are_what_the_reader_splits_apart():
+    """The hand-made cases hold what they claim: polygons in both of trimesh's orders, each
+    corner form, negative indices (a check on the table above, not on the reader)."""
+    forms = {re.sub(r"-?\d+", "n", line.split()[1]) for text in PLAIN.values()
+             for line in text.splitlines() if line.startswith("f ")}
+    assert forms == {"n", "n/n", "n//n", "n/n/n"}
+    assert any("f -" in text for text in PLAIN.values()) and any("\r\n" in text for text in PLAIN.values())
+
+
+@pytest.mark.parametrize("text, words", [
+    (SQUARE + "f 1 2 9\n", "out of bounds"),   # an index past the vertices: trimesh's words
+    (SQUARE + "f 1 2 0\n", "line 5 uses index 0"),
+    ("v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"),
+])
+def test_bad_obj_fails_in_one_line_as_before(tmp_path, text, words):
+    path = tmp_path / "bad.obj"
+    path.write_text(text)
+    with pytest.raises(FileError) as raised:
+        meshfile.load(path)
+    message = str(raised.value)
+    assert words in message and "\n" not in message and path.name in message
+
+
+def test_reading_a_plain_obj_and_writing_stl_needs_no_trimesh(tmp_path):
+    path = tmp_path / "square.obj"
+    path.write_text(SQUARE + UVS + "f 1/1 2/2 3/3 4/4\n")
+    code = ("import sys\nfrom SARWorkbench.io import meshfile\n"
+            f"asset = meshfile.load({str(path)!r})\n"
+            f"meshfile.save(asset, asset.mesh, {str(tmp_path / 'out.stl')!r})\n"
+            "print('trimesh' in sys.modules)\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert run.stdout.strip() == "False"
+    assert (tmp_path / "out.stl").stat().st_size == 84 + 50 * 2
+
+
+def test_lazy_scene_pickles_with_its_normals(tmp_path):
+    import pickle
+
+    path = tmp_path / "n.obj"
+    path.write_text(PLAIN["normal corners"])
+    asset = meshfile.load(path)
+    again = pickle.loads(pickle.dumps(asset))
+    assert np.array_equal(again.scene._normals, asset.scene._normals)
+    assert list(again.scene.geometry) == [asset.parts[0].geometry]
+
+
+def _corpus_objs(corpus):
+    paths = sorted(corpus.rglob("*.obj"))
+    assert len(paths) >= 100, f"expected the 116 OBJ files of {corpus}"
+    return paths
+
+
+def _without_materials(source, folder):
+    """A copy of an OBJ with its mtllib and usemtl lines removed."""
+    lines = source.read_bytes().splitlines(keepends=True)
+    path = folder / source.name
+    path.write_bytes(b"".join(line for line in lines if not line.lstrip().startswith((b"mtllib", b"usemtl"))))
+    return path
+
+
+@pytest.mark.corpus
+def test_corpus_without_materials_reads_as_trimesh_reads_it(corpus, tmp_path):
+    """Every corpus OBJ, its materials taken out: our reader reads it and the asset is trimesh's
+    (the comparison writes each back as OBJ, GLB and STL)."""
+    left = []
+    for source in _corpus_objs(corpus):
+        folder = tmp_path / source.parent.name
+        folder.mkdir()
+        path = _without_materials(source, folder)
+        ours = meshfile.load(path)
+        if not isinstance(ours.scene, meshfile.LazyScene):
+            left.append(source.name)
+            continue
+        assert_same_asset(ours, meshfile._load_trimesh(path, "obj"), folder)
+    assert not left, f"left to trimesh: {left}"
+
+
+@pytest.mark.corpus
+def test_corpus_with_materials_is_left_to_trimesh(corpus):
+    for source in _corpus_objs(corpus):
+        assert objfile.read_plain_obj(source.read_bytes()) is None, source.name
