@@ -230,8 +230,11 @@ def _read(data):
     normal_rows = _numbers(data, text, starts, stops, kinds, NORMAL, 3)
     _require(normal_rows is None or normal_rows.shape[1] == 3)
     name = _first_object_name(data, starts, stops, kinds)
-    corners, corner_counts, as_array = _faces(text, starts[kinds == FACE], stops[kinds == FACE])
-    del text, starts, stops, kinds
+    face_lines = kinds == FACE
+    face_starts, face_stops = starts[face_lines], stops[face_lines]
+    del starts, stops, kinds, face_lines  # the peak is in reading the faces: only theirs kept
+    corners, corner_counts, as_array = _faces(text, face_starts, face_stops)
+    del face_starts, face_stops
     # each index a corner carries must name a row of its kind (trimesh fails, or drops the UVs)
     references = [(rows, index) for rows, index in zip((vertices, uv_rows, normal_rows), corners)
                   if index is not None]
@@ -247,16 +250,23 @@ def _read(data):
     else:
         vertex_of_corner, masks = unmerge_corners([index for _, index in references])
     masks_v = masks[0]
+    carried = [index is not None for index in corners[1:]]
+    del corners, references
     faces = triangulate(vertex_of_corner, corner_counts, as_array)
+    del vertex_of_corner
     masks = iter(masks[1:])
-    uvs, normals = (rows[next(masks)] if index is not None else None
-                    for rows, index in zip((uv_rows, normal_rows), corners[1:]))
+    uvs, normals = (rows[next(masks)] if has else None for rows, has in zip((uv_rows, normal_rows), carried))
     return PlainObj(vertices[masks_v], faces, uvs, normals, name)
+
+
+#: Bytes searched for newlines at a time.
+READ_BYTES = 1 << 24
 
 
 def _lines(text):
     """(starts, stops) of each line's bytes, its newline and any carriage return before it left out."""
-    newlines = np.flatnonzero(text == 10)
+    newlines = np.concatenate([[]] + [np.flatnonzero(text[first: first + READ_BYTES] == 10) + first
+                                      for first in range(0, len(text), READ_BYTES)]).astype(np.int64)
     starts = np.concatenate([[0], newlines + 1])
     stops = np.concatenate([newlines, [len(text)]])
     if starts[-1] == len(text):  # the file ends with a newline: no line after it
@@ -295,14 +305,31 @@ def _require_utf8(data, starts, stops, text):
     _require(not data.startswith(b"\xef\xbb\xbf"))
 
 
-def _gathered(text, starts, stops):
-    """(bytes,) uint8: lines [starts, stops) one after another, each followed by a space."""
-    lengths = stops - starts + 1
+def _gathered(text, starts, stops, prefix):
+    """The words of lines [starts, stops) after their first ``prefix`` bytes, spaces between.
+
+    Returns
+    -------
+    words : (bytes,) uint8
+        A copy: lines one after another, line ends and prefixes turned to spaces.
+    line_offsets : (lines,) int64
+        Where each line's part begins in ``words``.
+    """
+    first, last = int(starts[0]), int(stops[-1])
+    if len(starts) == 1 or np.all(starts[1:] - stops[:-1] <= 2):
+        # consecutive lines (only line ends between, or a blank line): one slice, no index arrays
+        words = text[first:last].copy()
+        line_offsets = starts - first
+        for k in range(prefix):
+            words[line_offsets + k] = SPACE
+        words[(words == 10) | (words == 13)] = SPACE
+        return words, line_offsets
+    lengths = stops - starts - prefix + 1
     ends = np.cumsum(lengths)
-    index = np.arange(ends[-1]) - np.repeat(ends - lengths - starts, lengths)
-    out = text[np.minimum(index, len(text) - 1)]
-    out[ends - 1] = SPACE
-    return out
+    index = np.arange(ends[-1]) - np.repeat(ends - lengths - starts - prefix, lengths)
+    words = text[np.minimum(index, len(text) - 1)]
+    words[ends - 1] = SPACE
+    return words, ends - lengths
 
 
 def _numbers(data, text, starts, stops, kinds, kind, prefix):
@@ -319,7 +346,7 @@ def _numbers(data, text, starts, stops, kinds, kind, prefix):
     rows = np.empty((len(chosen), columns))
     for first in range(0, len(chosen), READ_LINES):
         lines = chosen[first: first + READ_LINES]
-        block = _gathered(text, starts[lines] + prefix, stops[lines]).tobytes()
+        block = _gathered(text, starts[lines], stops[lines], prefix)[0].tobytes()
         _require(b"+e" not in block and b"-e" not in block)  # trimesh rewrites those first
         values = np.fromstring(block, sep=" ")
         _require(len(values) == len(lines) * columns)
@@ -350,21 +377,20 @@ def _faces(text, starts, stops):
 
     Returns
     -------
-    corners : tuple of 3 (c,) int64 or None
+    corners : tuple of 3 (c,) int32 or None
         Vertex, texture and normal index of each corner in file order (None for what not
         every corner carries).
-    corner_counts : (faces,) int64
+    corner_counts : (faces,) int32
     as_array : bool
         Whether every face line has as many numbers (trimesh then triangulates otherwise).
     """
     _require(len(starts))
-    indices, counts, widths_of_lines = ([], [], []), [], []
+    indices, counts = ([], [], []), []
+    fewest_numbers, most_numbers = np.inf, 0  # in a face line
     all_texture = all_normal = True
     any_texture = any_normal = False
     for first in range(0, len(starts), READ_LINES):
-        line_starts, line_stops = starts[first: first + READ_LINES] + 2, stops[first: first + READ_LINES]
-        block = _gathered(text, line_starts, line_stops)
-        line_offsets = np.cumsum(line_stops - line_starts + 1) - (line_stops - line_starts + 1)
+        block, line_offsets = _gathered(text, starts[first: first + READ_LINES], stops[first: first + READ_LINES], 2)
         blank = (block == SPACE) | (block == TAB)
         word_starts = np.flatnonzero(~blank & np.concatenate([[True], blank[:-1]]))
         del blank
@@ -383,9 +409,12 @@ def _faces(text, starts, stops):
         values = np.fromstring(block.tobytes(), sep=" ", dtype=np.int64)
         del block
         _require(len(values) == widths.sum())
+        _require(not len(values) or (values.min() > -2 ** 31 and values.max() < 2 ** 31))  # else out of range
+        values = values.astype(np.int32)  # half the memory of the corners until they are merged
         ends = np.concatenate([[0], np.cumsum(widths)])
         line_word_ends = np.cumsum(line_corners)
-        widths_of_lines.append(ends[line_word_ends] - ends[line_word_ends - line_corners])
+        numbers = ends[line_word_ends] - ends[line_word_ends - line_corners]
+        fewest_numbers, most_numbers = min(fewest_numbers, numbers.min()), max(most_numbers, numbers.max())
         # trimesh skips a face of fewer than three corners when it reads line by line
         kept = np.repeat(line_corners >= 3, line_corners)
         offsets, widths = ends[:-1][kept], widths[kept]
@@ -397,13 +426,12 @@ def _faces(text, starts, stops):
         any_normal |= bool(has_normal.any())
         indices[1].append(values[offsets + 1] if all_texture else None)
         indices[2].append(values[offsets + widths - 1] if all_normal else None)
-        counts.append(line_corners[line_corners >= 3])
-    widths_of_lines = np.concatenate(widths_of_lines)
-    as_array = widths_of_lines.min() == widths_of_lines.max()
+        counts.append(line_corners[line_corners >= 3].astype(np.int32))
+    as_array = fewest_numbers == most_numbers
     mixed = (any_texture and not all_texture) or (any_normal and not all_normal)
     _require(not (as_array and mixed))  # trimesh reads them all in the first line's form
     counts = np.concatenate(counts)
-    _require(len(counts) and not (as_array and len(counts) < len(widths_of_lines)))
+    _require(len(counts) and not (as_array and len(counts) < len(starts)))
     corners = []
     for kept, parts in zip((True, all_texture, all_normal), indices):
         if not kept:
@@ -425,7 +453,7 @@ def unmerge_corners(indices):
 
     Parameters
     ----------
-    indices : list of (c,) int64
+    indices : list of (c,) int
         Per corner: its vertex index, then its texture and/or normal index.
 
     Returns
@@ -434,7 +462,7 @@ def unmerge_corners(indices):
     masks : list of (n,) int64
         Per new vertex: the row of each index list it takes (vertex row first).
     """
-    stack = np.column_stack(indices)
+    stack = np.column_stack([np.asarray(index, dtype=np.int64) for index in indices])  # as trimesh's
     _, unique, inverse = np.unique(_hashable_rows(stack), return_index=True, return_inverse=True)
     tuples = stack[unique]
     del stack
@@ -470,7 +498,7 @@ def triangulate(corner_vertices, corner_counts, as_array):
     ----------
     corner_vertices : (c,) int64
         Each corner's vertex, faces one after another.
-    corner_counts : (faces,) int64
+    corner_counts : (faces,) int
         Corners of each face (at least 3).
     as_array : bool
     """
