@@ -1,4 +1,8 @@
-"""Wavefront OBJ written with indices that are right for any mix of parts.
+"""Wavefront OBJ read with numpy when it has no materials, and written with indices that are right
+for any mix of parts.
+
+Reading (:func:`read_plain_obj`) gives what trimesh's reader gives, number for number, for the
+files it understands, and None for the rest, which go to trimesh.
 
 trimesh's scene export numbers ``vt`` lines with the ``v`` counter, so once an untextured part
 comes before a textured one the faces point past the written ``vt`` lines or at another part's;
@@ -174,15 +178,17 @@ def read_plain_obj(data):
     """The mesh of an OBJ without materials, as trimesh's reader gives it, or None.
 
     Only files whose every line this reader understands are read here: ``v`` (three to five
-    numbers; more carry colours), ``vt``, ``vn``, ``f`` with one corner form throughout
-    (``a``, ``a/b``, ``a//c`` or ``a/b/c``; polygons of any size), ``o``, ``g``, ``s``, ``l``,
-    comments and blank lines, LF or CRLF. Anything else (materials, other statements, a number
-    that does not parse, an index out of range, mixed corner forms, line continuations, text
-    that is not UTF-8) returns None: the general reader (trimesh) reads it, or says what is
-    wrong, as it always has. Zero indices are refused before this is called.
+    numbers; more carry colours), ``vt``, ``vn``, ``f`` in any corner form (``a``, ``a/b``,
+    ``a//c``, ``a/b/c``; polygons of any size), ``o``, ``g``, ``s``, ``l``, comments and blank
+    lines, LF or CRLF. Anything else (materials, other statements, a number that does not
+    parse, an index out of range, mixed corner forms in lines of as many numbers, line
+    continuations, text that is not UTF-8) returns None: the general reader (trimesh) reads it,
+    or says what is wrong, as it always has. Zero indices are refused before this is called.
 
-    Indices are taken as trimesh takes them: a negative one counts back from the end of the
-    file's ``v`` (``vt``, ``vn``) rows, not from the face's own line.
+    What trimesh does, this does: one part (it splits parts by material only), named after the
+    first object; texture (normal) indices kept only when every corner has one; a face of fewer
+    than three corners skipped; a negative index counting back from the end of the file's
+    ``v`` (``vt``, ``vn``) rows, not from the face's own line (what the OBJ format says).
 
     Parameters
     ----------
@@ -193,7 +199,7 @@ def read_plain_obj(data):
     -------
     PlainObj or None
     """
-    if b"mtllib" in data or b"usemtl" in data or _CONTROL.search(data) is not None:
+    if not data or b"mtllib" in data or b"usemtl" in data or _CONTROL.search(data) is not None:
         return None  # materials (trimesh splits parts by them), or bytes its text split reads apart
     if b"\\\n" in data or b"\\\r\n" in data or data.count(b"\r") != data.count(b"\r\n"):
         return None  # line continuations or lone carriage returns
@@ -265,13 +271,20 @@ READ_BYTES = 1 << 24
 
 def _lines(text):
     """(starts, stops) of each line's bytes, its newline and any carriage return before it left out."""
-    newlines = np.concatenate([[]] + [np.flatnonzero(text[first: first + READ_BYTES] == 10) + first
-                                      for first in range(0, len(text), READ_BYTES)]).astype(np.int64)
-    starts = np.concatenate([[0], newlines + 1])
-    stops = np.concatenate([newlines, [len(text)]])
-    if starts[-1] == len(text):  # the file ends with a newline: no line after it
-        starts, stops = starts[:-1], stops[:-1]
-    stops -= (stops > starts) & (text[np.maximum(stops - 1, 0)] == 13)
+    newlines = np.concatenate([np.flatnonzero(text[first: first + READ_BYTES] == 10) + first
+                               for first in range(0, len(text), READ_BYTES)])
+    ends_with_newline = bool(len(newlines)) and newlines[-1] == len(text) - 1  # no line after it
+    starts = np.empty(len(newlines) + (not ends_with_newline), dtype=np.int64)
+    starts[0] = 0
+    starts[1:] = newlines[: len(starts) - 1] + 1
+    stops = newlines if ends_with_newline else np.append(newlines, len(text))
+    del newlines
+    before = stops - 1
+    np.maximum(before, 0, out=before)
+    carriage_return = text[before] == 13
+    del before
+    carriage_return &= stops > starts
+    stops -= carriage_return
     return starts, stops
 
 
