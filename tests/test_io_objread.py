@@ -216,3 +216,49 @@ def test_corpus_without_materials_reads_as_trimesh_reads_it(corpus, tmp_path):
 def test_corpus_with_materials_is_left_to_trimesh(corpus):
     for source in _corpus_objs(corpus):
         assert objfile.read_plain_obj(source.read_bytes()) is None, source.name
+
+
+def _random_obj(rng):
+    """An OBJ of random polygons in one corner form, with positive and negative indices,
+    objects, comments and blank lines between, LF or CRLF."""
+    n_v, n_vt, n_vn = rng.integers(3, 40, size=3)
+    form = rng.choice(["n", "n/n", "n//n", "n/n/n"])
+    lines = [f"v {x:.6g} {y:.6g} {z:.6g}" for x, y, z in rng.normal(size=(n_v, 3))]
+    lines += [f"vt {u:.4g} {v:.4g}" for u, v in rng.random((n_vt, 2))]
+    lines += [f"vn {x:.4g} {y:.4g} {z:.4g}" for x, y, z in rng.normal(size=(n_vn, 3))]
+    rng.shuffle(lines)  # v, vt and vn lines mixed, before the faces
+    if rng.random() < 0.5:
+        lines.insert(0, f"o part{rng.integers(100)}")
+    sizes = rng.choice([3, 4, 5, 6], size=rng.integers(1, 30), p=[0.5, 0.3, 0.1, 0.1])
+    if rng.random() < 0.3:
+        sizes[:] = sizes[0]  # every face alike: trimesh reads them as one array
+
+    def index(count):
+        k = int(rng.integers(count))
+        return str(k + 1) if rng.random() < 0.8 else str(k - count)
+
+    for size in sizes:
+        corners = []
+        for _ in range(size):
+            v, vt, vn = index(n_v), index(n_vt), index(n_vn)
+            corners.append({"n": v, "n/n": f"{v}/{vt}", "n//n": f"{v}//{vn}", "n/n/n": f"{v}/{vt}/{vn}"}[form])
+        lines.append("f " + " ".join(corners))
+        if rng.random() < 0.1:
+            lines.append(rng.choice(["", "# note", "s 1", "g group", "o later"]))
+    return ("\r\n" if rng.random() < 0.2 else "\n").join(lines) + "\n"
+
+
+def test_random_plain_objs_read_as_trimesh_reads_them(tmp_path):
+    rng = np.random.default_rng(15)
+    for k in range(40):
+        path = tmp_path / f"random{k}" / "model.obj"
+        path.parent.mkdir()
+        path.write_bytes(_random_obj(rng).encode())
+        ours = meshfile.load(path)
+        assert isinstance(ours.scene, meshfile.LazyScene), path.read_text()[:200]
+        theirs = meshfile._load_trimesh(path, "obj")
+        assert np.array_equal(ours.mesh.vertices, theirs.mesh.vertices)
+        assert np.array_equal(ours.mesh.faces, theirs.mesh.faces)
+        assert (ours.mesh.uvs is None) == (theirs.mesh.uvs is None)
+        assert ours.mesh.uvs is None or np.array_equal(ours.mesh.uvs, theirs.mesh.uvs)
+        assert [p.name for p in ours.parts] == [p.name for p in theirs.parts]
