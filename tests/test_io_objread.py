@@ -262,3 +262,17 @@ def test_random_plain_objs_read_as_trimesh_reads_them(tmp_path):
         assert (ours.mesh.uvs is None) == (theirs.mesh.uvs is None)
         assert ours.mesh.uvs is None or np.array_equal(ours.mesh.uvs, theirs.mesh.uvs)
         assert [p.name for p in ours.parts] == [p.name for p in theirs.parts]
+
+
+@pytest.mark.parametrize("largest, columns", [(50, 2), (40, 3), (3_000_000, 3), (2 ** 33, 2)])
+def test_unmerge_corners_orders_vertices_as_trimesh(largest, columns):
+    """Both of trimesh's row keys (packed integers; the rows' bytes past 2**20 with three
+    columns, 2**31 with two) give its vertex order."""
+    from trimesh.visual.texture import unmerge_faces
+
+    rng = np.random.default_rng(columns)
+    indices = [rng.integers(-5, largest, 30_000) for _ in range(columns)]
+    vertex_of_corner, masks = objfile.unmerge_corners(indices)
+    faces, *theirs = unmerge_faces(*(index.reshape(-1, 3) for index in indices))
+    assert np.array_equal(vertex_of_corner, faces.ravel())
+    assert len(masks) == len(theirs) and all(np.array_equal(a, b) for a, b in zip(masks, theirs))
