@@ -276,3 +276,19 @@ def test_unmerge_corners_orders_vertices_as_trimesh(largest, columns):
     faces, *theirs = unmerge_faces(*(index.reshape(-1, 3) for index in indices))
     assert np.array_equal(vertex_of_corner, faces.ravel())
     assert len(masks) == len(theirs) and all(np.array_equal(a, b) for a, b in zip(masks, theirs))
+
+
+@pytest.mark.parametrize("name", ["full corners", "mixed polygons", "mixed corner forms", "crlf",
+                                  "a two-corner face skipped", "interleaved parts"])
+def test_a_file_read_a_few_lines_at_a_time_reads_the_same(tmp_path, monkeypatch, name):
+    """Steps of two lines (or one long one): what one step learns (the corner form, the
+    numbers a line) carries to the next."""
+    path = _write(tmp_path, name, PLAIN[name])
+    whole = objfile.read_plain_obj(path.read_bytes())
+    monkeypatch.setattr(objfile, "READ_LINES", 2)
+    monkeypatch.setattr(objfile, "STEP_BYTES", 12)
+    stepped = objfile.read_plain_obj(path.read_bytes())
+    for a, b in zip((whole.vertices, whole.faces, whole.uvs, whole.normals),
+                    (stepped.vertices, stepped.faces, stepped.uvs, stepped.normals)):
+        assert (a is None and b is None) or np.array_equal(a, b)
+    assert_same_asset(meshfile.load(path), meshfile._load_trimesh(path, "obj"), tmp_path)

@@ -135,8 +135,10 @@ def _material_name(material, materials, mtl_chunks, extras):
 
 # ------------------------------------------------------------------ reading
 
-#: Lines read per step: a step's copies are a few megabytes whatever the model's size.
+#: Lines, and bytes of them, read per step (a longer line is a step of its own): a step's copies
+#: are some ten megabytes whatever the model's size.
 READ_LINES = 1 << 16
+STEP_BYTES = 1 << 21
 
 #: Line kinds, from their first bytes (exactly as trimesh's reader tells them apart).
 (UNKNOWN, BLANK, COMMENT, VERTEX, TEXTURE, NORMAL, FACE, OBJECT, GROUP, SMOOTH, POLYLINE) = range(11)
@@ -345,6 +347,19 @@ def _gathered(text, starts, stops, prefix):
     return words, ends - lengths
 
 
+def _steps(lengths):
+    """(first, last) ranges of lines, each at most READ_LINES lines and STEP_BYTES bytes (or one
+    line), covering ``lengths`` ((lines,) int, bytes of each line) in order."""
+    total = np.cumsum(lengths + 1)
+    first = 0
+    while first < len(lengths):
+        before = int(total[first - 1]) if first else 0
+        last = min(first + READ_LINES, int(np.searchsorted(total, before + STEP_BYTES, side="right")))
+        last = max(last, first + 1)
+        yield first, last
+        first = last
+
+
 def _numbers(data, text, starts, stops, kinds, kind, prefix):
     """(rows, columns) float64 of the lines of one kind, or None when there are none.
 
@@ -357,8 +372,8 @@ def _numbers(data, text, starts, stops, kinds, kind, prefix):
     columns = len(data[starts[chosen[0]] + prefix: stops[chosen[0]]].split())
     _require(columns > 0)
     rows = np.empty((len(chosen), columns))
-    for first in range(0, len(chosen), READ_LINES):
-        lines = chosen[first: first + READ_LINES]
+    for first, last in _steps(stops[chosen] - starts[chosen]):
+        lines = chosen[first: last]
         block = _gathered(text, starts[lines], stops[lines], prefix)[0].tobytes()
         _require(b"+e" not in block and b"-e" not in block)  # trimesh rewrites those first
         values = np.fromstring(block, sep=" ")
@@ -402,8 +417,8 @@ def _faces(text, starts, stops):
     fewest_numbers, most_numbers = np.inf, 0  # in a face line
     all_texture = all_normal = True
     any_texture = any_normal = False
-    for first in range(0, len(starts), READ_LINES):
-        block, line_offsets = _gathered(text, starts[first: first + READ_LINES], stops[first: first + READ_LINES], 2)
+    for first, last in _steps(stops - starts):
+        block, line_offsets = _gathered(text, starts[first: last], stops[first: last], 2)
         blank = (block == SPACE) | (block == TAB)
         word_starts = np.flatnonzero(~blank & np.concatenate([[True], blank[:-1]]))
         del blank
