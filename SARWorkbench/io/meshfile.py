@@ -184,21 +184,21 @@ def load(path, output_kind=None):
         if asset is not None:
             return asset
     if kind == "obj":
-        asset = _load_plain_obj(path)
+        # in a list that the general reader empties: the bytes are not held through its parse
+        checked = [path.read_bytes()]
+        _refuse_zero_indices(checked[0], path)
+        asset = _load_plain_obj(path, checked[0])
         if asset is not None:
             return asset
+        return _load_trimesh(path, kind, checked)
     return _load_trimesh(path, kind)
 
 
-def _load_plain_obj(path):
-    """An OBJ without materials read with numpy (see :func:`.objfile.read_plain_obj`): the one
-    part trimesh's reader makes, the same vertices in the same order, its scene made only when
-    used; None for a file that needs trimesh (which reads the file again: the bytes are not held
-    through its parse)."""
-    data = path.read_bytes()
-    _refuse_zero_indices(data, path)
+def _load_plain_obj(path, data):
+    """An OBJ without materials read with numpy (see :func:`.objfile.read_plain_obj`) from its
+    bytes, checked for zero indices: the one part trimesh's reader makes, the same vertices in
+    the same order, its scene made only when used; None for a file that needs trimesh."""
     found = objfile.read_plain_obj(data)
-    del data
     if found is None:
         return None
     try:
@@ -287,15 +287,20 @@ class LazyScene:
         self.__dict__.update({"_normals": None, **state})
 
 
-def _load_trimesh(path, kind):
+def _load_trimesh(path, kind, obj_bytes=None):
+    """The asset of a file read by trimesh; ``obj_bytes``, a list holding an OBJ's bytes already
+    read and checked for zero indices (emptied here, so that they are not held through the parse)."""
     import trimesh
 
     folder = referenced.InputFolder(path)
     problems = []
     source = str(path)
     if kind == "obj":
-        data = path.read_bytes()
-        _refuse_zero_indices(data, path)
+        if obj_bytes:
+            data = obj_bytes.pop()
+        else:
+            data = path.read_bytes()
+            _refuse_zero_indices(data, path)
         problems = referenced.obj_references(folder, data)
         del data
     elif kind == "3mf":
