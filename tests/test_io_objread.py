@@ -170,6 +170,35 @@ def test_reading_a_plain_obj_and_writing_stl_needs_no_trimesh(tmp_path):
     assert (tmp_path / "out.stl").stat().st_size == 84 + 50 * 2
 
 
+def test_a_plain_obj_written_as_obj_needs_no_trimesh(tmp_path):
+    path = tmp_path / "square.obj"
+    path.write_text("o seat\n" + SQUARE + "f 1 2 3 4\n")
+    code = ("import sys\nfrom SARWorkbench.io import meshfile\n"
+            f"asset = meshfile.load({str(path)!r})\n"
+            f"meshfile.save(asset, asset.mesh, {str(tmp_path / 'out.obj')!r})\n"
+            "print('trimesh' in sys.modules)\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert run.stdout.strip() == "False"
+    assert "usemtl seat_colour" in (tmp_path / "out.obj").read_text()
+
+
+def test_an_stl_written_as_obj_without_a_scene_is_what_the_scene_writes(tmp_path):
+    """The one-part OBJ written straight from the mesh (no trimesh scene) has the bytes, MTL
+    included, that writing it through trimesh's scene gives."""
+    import trimesh
+
+    path = tmp_path / "ball.stl"
+    trimesh.creation.icosphere(subdivisions=1).export(path)
+    asset = meshfile.load(path)
+    assert isinstance(asset.scene, meshfile.LazyScene)
+    moved = asset.mesh.replace(vertices=asset.mesh.vertices * [2.0, 1.0, 1.0])
+    (tmp_path / "plain").mkdir(), (tmp_path / "scene").mkdir()
+    meshfile.save(asset, moved, tmp_path / "plain" / "out.obj")
+    meshfile._write_scene(meshfile.scene_with(asset, moved), tmp_path / "scene" / "out.obj", "obj")
+    for name in ("out.obj", "out.mtl"):
+        assert (tmp_path / "plain" / name).read_bytes() == (tmp_path / "scene" / name).read_bytes(), name
+
+
 def test_lazy_scene_pickles_with_its_normals(tmp_path):
     import pickle
 

@@ -267,6 +267,11 @@ class LazyScene:
     def __init__(self, name, mesh, normals=None):
         self._name, self._mesh, self._normals, self._scene = name, mesh, normals, None
 
+    @property
+    def node_name(self):
+        """The name of the scene's one node (and geometry)."""
+        return self._name
+
     def __getattr__(self, attribute):
         if attribute.startswith("__") or attribute in self._OWN:
             raise AttributeError(attribute)
@@ -466,6 +471,13 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
             raise ValueError("an asset read for a GLB output writes GLB (or STL) only")
         data = plain_glb_bytes(asset.plain_glb, mesh.vertices, mesh.uvs, _generator())
         atomic_write_all({path: data}, protect)
+    elif kind == "obj" and isinstance(asset.scene, LazyScene) and mesh.uvs is None:
+        # one part without a material or UVs (a plain OBJ's, an STL's): no trimesh scene needed;
+        # + 0.0 writes -0 as 0, as the scene's node transform does
+        name = asset.scene.node_name
+        part = {"name": name, "vertices": units.apply(matrix, mesh.vertices) + 0.0, "faces": mesh.faces,
+                "uv": None, "material": objfile.PlainColour(f"{name}_colour")}
+        _write_parts([part], path, kind, out_unit, protect)
     else:
         _write_scene(scene_with(asset, mesh, convert=matrix), path, kind, out_unit, protect=protect)
     return {"unit": out_unit, "up": out_up, "matrix": matrix}
@@ -672,15 +684,14 @@ def _write_scene(scene, path, kind, unit="mm", protect=None):
 
     Nothing is written when any of the files would overwrite one of ``protect``.
     """
+    if kind == "obj":
+        with _texture_bytes_kept():
+            _write_parts(_scene_parts(scene), path, kind, unit, protect)
+        return
     extras = {}
     try:
         with _texture_bytes_kept():
-            if kind == "obj":
-                mtl_name = path.stem + ".mtl"
-                data, extras = objfile.obj_writer(_scene_parts(scene), mtl_name=mtl_name,
-                                                  header=f"written by {_generator()}")
-                extras = _own_texture_names(extras, mtl_name, path.stem)
-            elif kind == "3mf":
+            if kind == "3mf":
                 data = threemf.threemf_bytes(_scene_parts(scene), unit=units.unit_name(unit),
                                              application=_generator())
             elif kind in ("stl", "ply", "off"):
@@ -690,6 +701,21 @@ def _write_scene(scene, path, kind, unit="mm", protect=None):
                 data = _glb_with_generator(_as_bytes(scene.export(file_type=kind)))
     except (FileError, MemoryError):
         raise  # out of memory is the machine's limit, not bad input
+    except Exception as error:
+        raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
+    files = {path.parent / name: _as_bytes(blob) for name, blob in extras.items()}
+    files[path] = data  # textures and MTL first, the main file last
+    atomic_write_all(files, protect)
+
+
+def _write_parts(parts, path, kind, unit="mm", protect=None):
+    """Write the parts of :func:`_scene_parts` as OBJ (with its MTL and textures), atomically."""
+    try:
+        mtl_name = path.stem + ".mtl"
+        data, extras = objfile.obj_writer(parts, mtl_name=mtl_name, header=f"written by {_generator()}")
+        extras = _own_texture_names(extras, mtl_name, path.stem)
+    except (FileError, MemoryError):
+        raise
     except Exception as error:
         raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
     files = {path.parent / name: _as_bytes(blob) for name, blob in extras.items()}
@@ -722,7 +748,7 @@ def _scene_parts(scene):
         if material is None:
             # an OBJ reader keeps the last usemtl for a part that names none: give every part one
             material = trimesh.visual.material.SimpleMaterial(
-                name=f"{node}_colour", diffuse=color if color is not None else (200, 200, 200, 255))
+                name=f"{node}_colour", diffuse=color if color is not None else objfile.DEFAULT_COLOUR)
         parts.append({"name": node, "vertices": vertices, "faces": np.asarray(geometry.faces),
                       "uv": uv, "material": material, "color": color})
     return parts

@@ -76,6 +76,28 @@ def obj_writer(parts, mtl_name=None, header="SARWorkbench"):
     return write, extras
 
 
+#: The colour of a part that has no material (RGBA, 0-255): a light grey.
+DEFAULT_COLOUR = (200, 200, 200, 255)
+
+
+class PlainColour:
+    """An MTL material of one diffuse colour, written as trimesh's ``SimpleMaterial`` writes one
+    made with only a name and a diffuse colour (ambient and specular 0.4, Ns 1): the material a
+    part without one gets, for a one-part mesh written without a trimesh scene."""
+
+    def __init__(self, name, diffuse=DEFAULT_COLOUR):
+        self.name, self.diffuse = name, tuple(int(c) for c in diffuse)
+
+    def to_obj(self, name=None):
+        """``({mtl file name: bytes}, material name)``, as ``SimpleMaterial.to_obj`` returns."""
+        name = name or self.name
+        kd = [c / 255.0 for c in self.diffuse[:3]]
+        mtl = [f"newmtl {name}", "Ka {:0.8f} {:0.8f} {:0.8f}".format(0.4, 0.4, 0.4),
+               "Kd {:0.8f} {:0.8f} {:0.8f}".format(*kd), "Ks {:0.8f} {:0.8f} {:0.8f}".format(0.4, 0.4, 0.4),
+               f"Ns {1.0:0.8f}"]
+        return {f"{name}.mtl": "\n".join(mtl).encode("utf-8")}, name
+
+
 def obj_text(parts, mtl_name=None, header="SARWorkbench"):
     """The OBJ text and the files it refers to, as :func:`obj_writer` writes them."""
     import io
