@@ -1082,8 +1082,55 @@ def die_with_parent(parent_pid):
 
 
 def _run_in_worker(bases_path, variant, formats, truth, thumbnails, rebuilt=None):
-    return make_variant(_worker_bases(bases_path)[variant.base_key], variant, formats, truth, thumbnails,
-                        rebuilt)
+    import os
+
+    # which set this worker makes, for the parent to name should the worker be killed
+    making = Path(bases_path).with_name(f"making-{os.getpid()}")
+    making.write_text(variant.name, encoding="utf-8")
+    try:
+        return make_variant(_worker_bases(bases_path)[variant.base_key], variant, formats, truth, thumbnails,
+                            rebuilt)
+    finally:
+        making.unlink()
+
+
+class WorkerLost(RuntimeError):
+    """A worker process of a ``jobs`` run ended abruptly (killed, or out of memory): the run
+    stops, the variants made are kept; the message is one line (exit code 1)."""
+
+
+def _worker_lost(processes, folder, num_made, num_todo):
+    """The one-line message of a pool whose worker ended abruptly: which of its ``processes``
+    (multiprocessing.Process), how, the set it was making, and what to do."""
+    import signal
+    import time
+
+    def exitcode(process):
+        with contextlib.suppress(ValueError):  # closed
+            return process.exitcode
+
+    # the pool saw a worker's pipe close: its exit may come a moment later, and the pool's own
+    # thread may be reaping it as we ask (then we see None until that thread has noted it)
+    deadline = time.monotonic() + 2
+    while any(exitcode(p) is None for p in processes) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    dead = [p for p in processes if exitcode(p) not in (None, 0)]
+    # the pool ends the others with SIGTERM once one has gone: name one that went otherwise first
+    dead.sort(key=lambda p: exitcode(p) == -signal.SIGTERM)
+    what = "a worker process ended abruptly"
+    if dead:
+        process = dead[0]
+        what = f"worker process {process.pid} ended abruptly"
+        code = exitcode(process)
+        if code < 0:
+            with contextlib.suppress(ValueError):
+                what += f" (killed by {signal.Signals(-code).name})"
+        else:
+            what += f" (exit code {code})"
+        with contextlib.suppress(OSError):
+            what += f" while making set {(Path(folder) / f'making-{process.pid}').read_text(encoding='utf-8')!r}"
+    return (f"{what}; {num_made} of {num_todo} variant(s) were made and are kept: run again to make the "
+            "rest (with fewer --jobs if the machine ran out of memory)")
 
 
 #: The environment of worker processes, where the user set none: one job per core, so one thread
@@ -1125,6 +1172,7 @@ def _start_pool(jobs, plan):
 def _run_pool(todo, bases, plan, finish, pool=None, thumbnails=True, **_):
     import pickle
     from concurrent.futures import as_completed
+    from concurrent.futures.process import BrokenProcessPool
 
     try:
         with tempfile.TemporaryDirectory(prefix="sar-bases-") as folder:
@@ -1138,13 +1186,21 @@ def _run_pool(todo, bases, plan, finish, pool=None, thumbnails=True, **_):
             for v in [v for v in todo if v.truth]:
                 rebuilt = rebuilt_truth(bases[v.base_key], v)
                 futures[pool.submit(_run_in_worker, path, v, plan.formats, None, thumbnails, rebuilt)] = v
-            for future in as_completed(futures):
-                variant = futures[future]
-                try:
-                    record, files = future.result()
-                except Exception as error:  # the worker died: report the variant, go on
-                    record, files = _lost(variant, error), {}
-                finish(variant, record, files)
+            # the pool forgets its processes once one has died: keep them to name it
+            processes, num_made = list((getattr(pool, "_processes", None) or {}).values()), 0
+            try:
+                for future in as_completed(futures):
+                    variant = futures[future]
+                    try:
+                        record, files = future.result()
+                    except BrokenProcessPool:
+                        raise
+                    except Exception as error:  # its result did not come back: report the variant, go on
+                        record, files = _lost(variant, error), {}
+                    finish(variant, record, files)
+                    num_made += 1
+            except BrokenProcessPool:  # a worker was killed: the pool's other work is lost with it
+                raise WorkerLost(_worker_lost(processes, folder, num_made, len(todo))) from None
     except BaseException:  # interrupted or terminated: stop the workers now, not after their work
         _stop_workers(pool)
         raise

@@ -268,13 +268,15 @@ def _catalogue_errors():
     Dask scheduler that cannot be reached is a bad address, one lost during the run a fault."""
     from SARWorkbench.cli import CommandFailed
 
-    from .catalogue import SchedulerError
+    from .catalogue import SchedulerError, WorkerLost
     from .params import ParameterError
 
     try:
         yield
     except ParameterError as error:
         raise _usage(error) from None
+    except WorkerLost as error:
+        raise CommandFailed(str(error)) from None
     except SchedulerError as error:
         if error.unreachable:
             raise _usage(error) from None

@@ -209,6 +209,33 @@ def test_workers_die_with_their_catalogue(tmp_path, signal_number):
     assert not temp_files(out)
 
 
+def test_a_killed_worker_ends_the_run_in_one_line_that_names_it(tmp_path):
+    """A worker killed while the pool runs (the OOM killer, a user) ended the run with "internal
+    error: BrokenProcessPool ...". Now one line says which worker, how it ended, the set it was
+    making and what to do; the variants made stay made."""
+    process, out = start_catalogue(tmp_path, count=24)
+    everyone = []
+    try:
+        assert wait_for(lambda: list(out.glob("*/variant.json")), 120), process.communicate()
+        everyone = descendants(process.pid)
+        worker = [p for p in everyone if "spawn_main" in " ".join(p.cmdline())][0]
+        worker.kill()
+        _, stderr = process.communicate(timeout=60)
+    finally:
+        for p in alive(everyone + descendants(process.pid)):
+            p.kill()
+        if process.poll() is None:
+            process.kill()
+    lines = [line for line in stderr.splitlines() if line.strip()]
+    assert process.returncode == 1, stderr
+    assert len(lines) == 1 and "internal error" not in lines[0], stderr
+    made = len(list(out.glob("*/variant.json")))
+    assert lines[0].startswith(f"sar catalogue: worker process {worker.pid} ended abruptly (killed by "
+                               "SIGKILL) while making set 'w"), lines
+    assert f"; {made} of 24 variant(s) were made and are kept: run again" in lines[0], lines
+    assert not temp_files(out)
+
+
 def test_workers_started_before_a_base_that_cannot_be_read_are_stopped(tmp_path):
     """--jobs 2 starts its workers while the base is read: a base that cannot be read is the
     usual one-line bad input, and the workers go at once."""
