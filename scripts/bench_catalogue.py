@@ -221,6 +221,47 @@ def run():
     return rows(measure())
 
 
+#: Catalogue sizes of :func:`fixed_and_per_variant`: the bench's, and four times as many.
+STEADY_COUNTS = (NUM_VARIANTS, 4 * NUM_VARIANTS)
+
+
+def fixed_and_per_variant(formats, counts=STEADY_COUNTS, repeats=REPEATS):
+    """What a catalogue costs once (imports, the base, the sampled truth check) and per variant:
+    the rebuild, one job and two jobs timed at two sizes (interleaved), a line through their
+    medians. ``{row: {"fixed": s, "per_variant": s, count: median s}}``; not in ``make bench`` (it
+    takes some ten minutes a format), ``python -m scripts.bench_catalogue --steady FORMATS``."""
+    seconds = {}
+    for _ in range(repeats):
+        for n in counts:
+            sets = parameter_sets(n)
+            for row, timing in (("rebuild", lambda: time_rebuilds(sets, formats)),
+                                ("1 job", lambda: time_catalogue(sets, formats, 1)[0]),
+                                ("2 jobs", lambda: time_catalogue(sets, formats, 2)[0])):
+                seconds.setdefault(row, {}).setdefault(n, []).append(timing())
+    small, large = counts
+    out = {}
+    for row, by_count in seconds.items():
+        med = {n: statistics.median(v) for n, v in by_count.items()}
+        per_variant = (med[large] - med[small]) / (large - small)
+        out[row] = {"fixed": med[small] - small * per_variant, "per_variant": per_variant, **med}
+    return out
+
+
+def steady_markdown(formats, figures, counts=STEADY_COUNTS):
+    """The table of :func:`fixed_and_per_variant`: each row against its baseline at each size and
+    per variant (the ratio a catalogue of many variants approaches)."""
+    baselines = {"1 job": "rebuild", "2 jobs": "1 job"}
+    head = " | ".join(f"{n} variants s | ratio" for n in counts)
+    lines = [f"| {formats} | fixed s | per variant s | ratio per variant | {head} |",
+             "|---|---:|---:|---:|" + "---:|---:|" * len(counts)]
+    for row, f in figures.items():
+        base = figures.get(baselines.get(row))
+        ratio = (lambda key: f"{base[key] / f[key]:.2f}x") if base else (lambda key: "")
+        cells = " | ".join(f"{f[n]:.3g} | {ratio(n)}" for n in counts)
+        lines.append(f"| {row} | {f['fixed']:.3g} | {f['per_variant']:.3g} | {ratio('per_variant')} | {cells} |")
+    return "\n".join(lines)
+
+
 def markdown(items):
     lines = ["| catalogue | variants per second | baseline | ratio | bar |", "|---|---:|---|---:|---:|"]
     for r in items:
@@ -235,6 +276,11 @@ if __name__ == "__main__":
     import json
     import sys
 
+    if sys.argv[1:2] == ["--steady"]:
+        for formats in sys.argv[2:] or ["stl,glb"]:
+            print(steady_markdown(formats, fixed_and_per_variant(formats)), flush=True)
+        print(f"medians of {REPEATS} runs, {os.cpu_count()} cores")
+        sys.exit(0)
     items = rows(measure(report=lambda formats, figures: print(formats, json.dumps(figures), flush=True)))
     print(markdown(items))
     print(f"medians of {REPEATS} runs (min-max), {NUM_VARIANTS} variants, {os.cpu_count()} cores")
