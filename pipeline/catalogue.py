@@ -24,6 +24,7 @@ import math
 import re
 import tempfile
 import time
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -795,8 +796,6 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
     CatalogueError, ParameterError
         For bad input, before anything is written.
     """
-    from SARWorkbench.io import FileError, atomic_write
-
     jobs = int(jobs)
     if jobs < 1:
         raise CatalogueError(f"jobs must be at least 1, got {jobs}")
@@ -824,8 +823,18 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         if variant.slug in done:
             progress("variant", record=done[variant.slug], skipped=True)
 
+    with contextlib.ExitStack() as stack:
+        dask = _start_dask(stack, scheduler, plan) if scheduler and todo else None
+        return _run(plan, todo, done, num_made, out_dir, protected, jobs, dask, progress, thumbnails,
+                    keep_others)
+
+
+def _run(plan, todo, done, num_made, out_dir, protected, jobs, dask, progress, thumbnails, keep_others):
+    """The rest of :func:`run_catalogue`, once a :class:`DaskRun` (or None) has been started."""
+    from SARWorkbench.io import FileError, atomic_write
+
     bases, pool = {}, None
-    use_pool = jobs > 1 and not scheduler and len(todo) > 1
+    use_pool = jobs > 1 and dask is None and len(todo) > 1
     if todo:
         if use_pool:  # the workers start while the bases are built
             pool = _start_pool(min(jobs, len(todo)), plan)
@@ -860,9 +869,9 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         finish(variant, record, {})
     todo = [v for v in todo if v.base_key in bases]
     progress("stage", text="resizing")
-    run = _run_dask if scheduler else _run_pool if pool is not None else _run_here
+    run = _run_dask if dask is not None else _run_pool if pool is not None else _run_here
     if todo:
-        run(todo, bases, plan, finish, pool=pool, scheduler=scheduler, thumbnails=thumbnails)
+        run(todo, bases, plan, finish, pool=pool, dask=dask, thumbnails=thumbnails)
     elif pool is not None:
         pool.shutdown(wait=True)
 
@@ -1298,44 +1307,69 @@ def _base_on_worker(base):
     return base
 
 
-def _run_dask(todo, bases, plan, finish, scheduler=None, thumbnails=True, **_):
-    """Variants on a Dask cluster (:func:`_probe` has found its scheduler listening)."""
+def _start_dask(stack, scheduler, plan):
+    """A :class:`DaskRun` on the cluster at ``scheduler`` (:func:`_probe` has found it
+    listening), closed with ``stack`` (a contextlib.ExitStack). Its workers start importing what
+    the variants need now, while this process builds the bases (as ``--jobs`` workers do)."""
+    stack.enter_context(_dask_quiet())
+    client = stack.enter_context(_dask_client(scheduler))
+    truth = any(v.truth for v in plan.variants)
+    try:
+        workers = list(client.scheduler_info().get("workers", {}))
+    except Exception:  # no warm-up is no loss: the variants import what they need
+        workers = []
+    warm_ups = [client.submit(_warm_up, plan.formats, truth, workers=[w], allow_other_workers=False, pure=False)
+                for w in workers]
+    return DaskRun(client, scheduler, warm_ups)
+
+
+class DaskRun(typing.NamedTuple):
+    """A catalogue's Dask client, the scheduler's address as the user gave it, and the warm-up
+    tasks sent to its workers (kept: a future let go of is a task cancelled)."""
+
+    client: object
+    address: str
+    warm_ups: list
+
+
+def _run_dask(todo, bases, plan, finish, dask=None, thumbnails=True, **_):
+    """Variants on a Dask cluster, through ``dask`` (:func:`_start_dask`)."""
     from concurrent.futures import CancelledError
 
     from distributed import as_completed
 
-    with _dask_quiet(), _dask_client(scheduler) as client:
-        # each base is a task whose spec holds it, not scattered data: when every worker holding
-        # it is lost the scheduler runs that task again on a live worker, so work survives churn
-        shipped = {}
-        for key, base in bases.items():
-            tag = _digest({"source": plan.source_digest, "base": key, "analysis": plan.analysis_options,
-                           "parts": plan.parts, "step": "step" in plan.formats})[:24]
-            shipped[key] = client.submit(_base_on_worker, base, key=f"sar-base-{tag}", pure=False)
-        futures = {}
-        # the truth-checked variants last, once this process has rebuilt their truth (cadquery
-        # here, not on every worker)
-        for variant in sorted(todo, key=lambda v: v.truth):
-            rebuilt = rebuilt_truth(bases[variant.base_key], variant) if variant.truth else None
-            future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
-                                   None, thumbnails, rebuilt, pure=False, retries=DASK_RETRIES,
-                                   key=f"sar-variant-{variant.digest[:24]}")
-            futures[future] = variant
-        made = 0
-        for future in as_completed(futures, loop=client.loop):
-            variant = futures[future]
-            try:
-                record, files = future.result()
-            except (CancelledError, OSError) as error:
-                if client.status != "running" or "connection-lost" in str(error):
-                    raise SchedulerError(f"lost the Dask scheduler at {scheduler} after {made} of "
-                                         f"{len(todo)} variant(s) (those are kept: run again to "
-                                         "make the rest)") from None
-                record, files = _lost(variant, error), {}
-            except Exception as error:
-                record, files = _lost(variant, error), {}
-            finish(variant, record, files)
-            made += 1
+    client, scheduler = dask.client, dask.address
+    # each base is a task whose spec holds it, not scattered data: when every worker holding
+    # it is lost the scheduler runs that task again on a live worker, so work survives churn
+    shipped = {}
+    for key, base in bases.items():
+        tag = _digest({"source": plan.source_digest, "base": key, "analysis": plan.analysis_options,
+                       "parts": plan.parts, "step": "step" in plan.formats})[:24]
+        shipped[key] = client.submit(_base_on_worker, base, key=f"sar-base-{tag}", pure=False)
+    futures = {}
+    # the truth-checked variants last, once this process has rebuilt their truth (cadquery
+    # here, not on every worker)
+    for variant in sorted(todo, key=lambda v: v.truth):
+        rebuilt = rebuilt_truth(bases[variant.base_key], variant) if variant.truth else None
+        future = client.submit(make_variant, shipped[variant.base_key], variant, plan.formats,
+                               None, thumbnails, rebuilt, pure=False, retries=DASK_RETRIES,
+                               key=f"sar-variant-{variant.digest[:24]}")
+        futures[future] = variant
+    made = 0
+    for future in as_completed(futures, loop=client.loop):
+        variant = futures[future]
+        try:
+            record, files = future.result()
+        except (CancelledError, OSError) as error:
+            if client.status != "running" or "connection-lost" in str(error):
+                raise SchedulerError(f"lost the Dask scheduler at {scheduler} after {made} of "
+                                     f"{len(todo)} variant(s) (those are kept: run again to "
+                                     "make the rest)") from None
+            record, files = _lost(variant, error), {}
+        except Exception as error:
+            record, files = _lost(variant, error), {}
+        finish(variant, record, files)
+        made += 1
 
 
 def _lost(variant, error):
