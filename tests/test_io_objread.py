@@ -158,27 +158,27 @@ def test_bad_obj_fails_in_one_line_as_before(tmp_path, text, words):
     assert words in message and "\n" not in message and path.name in message
 
 
+def imports_trimesh_to_copy(path, out):
+    """Whether loading ``path`` and saving it as ``out`` (another process) imports trimesh."""
+    code = ("import sys\nfrom SARWorkbench.io import meshfile\n"
+            f"asset = meshfile.load({str(path)!r})\n"
+            f"meshfile.save(asset, asset.mesh, {str(out)!r})\n"
+            "print('trimesh' in sys.modules)\n")
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return run.stdout.strip() == "True"
+
+
 def test_reading_a_plain_obj_and_writing_stl_needs_no_trimesh(tmp_path):
     path = tmp_path / "square.obj"
     path.write_text(SQUARE + UVS + "f 1/1 2/2 3/3 4/4\n")
-    code = ("import sys\nfrom SARWorkbench.io import meshfile\n"
-            f"asset = meshfile.load({str(path)!r})\n"
-            f"meshfile.save(asset, asset.mesh, {str(tmp_path / 'out.stl')!r})\n"
-            "print('trimesh' in sys.modules)\n")
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert run.stdout.strip() == "False"
+    assert not imports_trimesh_to_copy(path, tmp_path / "out.stl")
     assert (tmp_path / "out.stl").stat().st_size == 84 + 50 * 2
 
 
 def test_a_plain_obj_written_as_obj_needs_no_trimesh(tmp_path):
     path = tmp_path / "square.obj"
     path.write_text("o seat\n" + SQUARE + "f 1 2 3 4\n")
-    code = ("import sys\nfrom SARWorkbench.io import meshfile\n"
-            f"asset = meshfile.load({str(path)!r})\n"
-            f"meshfile.save(asset, asset.mesh, {str(tmp_path / 'out.obj')!r})\n"
-            "print('trimesh' in sys.modules)\n")
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert run.stdout.strip() == "False"
+    assert not imports_trimesh_to_copy(path, tmp_path / "out.obj")
     assert "usemtl seat_colour" in (tmp_path / "out.obj").read_text()
 
 
