@@ -796,6 +796,8 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
     CatalogueError, ParameterError
         For bad input, before anything is written.
     """
+    from SARWorkbench.io import atomic_write
+
     jobs = int(jobs)
     if jobs < 1:
         raise CatalogueError(f"jobs must be at least 1, got {jobs}")
@@ -825,13 +827,18 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
 
     with contextlib.ExitStack() as stack:
         dask = _start_dask(stack, scheduler, plan) if scheduler and todo else None
-        return _run(plan, todo, done, num_made, out_dir, protected, jobs, dask, progress, thumbnails,
-                    keep_others)
+        bases = _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, thumbnails)
+    manifest = _manifest(plan, out_dir, done, bases, num_made, keep_others)
+    atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest), protect=protected)
+    atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"), protect=protected)
+    return manifest
 
 
-def _run(plan, todo, done, num_made, out_dir, protected, jobs, dask, progress, thumbnails, keep_others):
-    """The rest of :func:`run_catalogue`, once a :class:`DaskRun` (or None) has been started."""
-    from SARWorkbench.io import FileError, atomic_write
+def _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, thumbnails):
+    """Build the bases and make the variants of ``todo`` into ``out_dir``: here, in ``jobs``
+    worker processes or on the cluster of ``dask`` (a :class:`DaskRun` or None), each variant's
+    record into ``done`` as it is written. Returns the bases (key: :class:`Base`)."""
+    from SARWorkbench.io import FileError
 
     bases, pool = {}, None
     use_pool = jobs > 1 and dask is None and len(todo) > 1
@@ -874,7 +881,12 @@ def _run(plan, todo, done, num_made, out_dir, protected, jobs, dask, progress, t
         run(todo, bases, plan, finish, pool=pool, dask=dask, thumbnails=thumbnails)
     elif pool is not None:
         pool.shutdown(wait=True)
+    return bases
 
+
+def _manifest(plan, out_dir, done, bases, num_made, keep_others):
+    """manifest.json's content: this run's records (``done``), with the earlier manifest's
+    variants and bases that ``keep_others`` keeps (see :func:`run_catalogue`)."""
     variants = [_public(done[v.slug]) for v in plan.variants]
     previous = _previous_manifest(out_dir)
     if keep_others:  # the earlier manifest's order, this run's records where they are new
@@ -886,7 +898,7 @@ def _run(plan, todo, done, num_made, out_dir, protected, jobs, dask, progress, t
     summaries += [b for b in previous.get("bases", []) if b.get("key") not in kept
                   and any(v.base_key == b.get("key") for v in plan.variants)]
     unit = plan.unit or (previous.get("unit") if plan.kind == "file" else None)
-    manifest = {
+    return {
         "source": plan.source, "kind": plan.kind, "formats": list(plan.formats), "unit": unit or None,
         "up": plan.up, "analysis": plan.analysis_options,
         "bases": summaries,
@@ -898,9 +910,6 @@ def _run(plan, todo, done, num_made, out_dir, protected, jobs, dask, progress, t
         "truth": _truth_summary(plan),
         "variants": variants,
     }
-    atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest), protect=protected)
-    atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"), protect=protected)
-    return manifest
 
 
 def _truth_summary(plan):
