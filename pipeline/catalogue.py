@@ -1238,6 +1238,13 @@ def _stop_workers(pool):
 #: How long to try reaching a Dask scheduler before saying it cannot be reached (seconds).
 DASK_CONNECT_SECONDS = 10
 
+#: How long a variant whose result did not come back waits to see whether the scheduler is
+#: gone (seconds).
+DASK_LOST_SECONDS = 3
+
+#: How long the variants wait for the Dask workers' warm-up at the most (seconds).
+DASK_WARM_UP_SECONDS = 120
+
 #: Times the scheduler runs a variant again after it raised (beyond the reruns it does by itself
 #: for a worker lost while running it).
 DASK_RETRIES = 2
@@ -1327,7 +1334,8 @@ def _start_dask(stack, scheduler, plan):
         workers = list(client.scheduler_info().get("workers", {}))
     except Exception:  # no warm-up is no loss: the variants import what they need
         workers = []
-    warm_ups = [client.submit(_warm_up, plan.formats, truth, workers=[w], allow_other_workers=False, pure=False)
+    # allowed elsewhere: a warm-up whose worker is lost runs on another instead of waiting forever
+    warm_ups = [client.submit(_warm_up, plan.formats, truth, workers=[w], allow_other_workers=True, pure=False)
                 for w in workers]
     return DaskRun(client, scheduler, warm_ups)
 
@@ -1348,6 +1356,14 @@ def _run_dask(todo, bases, plan, finish, dask=None, thumbnails=True, **_):
     from distributed import as_completed
 
     client, scheduler = dask.client, dask.address
+    # a worker unpickles a task's arguments (our classes) in its event loop while its warm-up may
+    # still be importing their modules in its task thread: the two imports race (KeyError in
+    # importlib, the worker ends). So nothing of ours is sent before the warm-ups are done (one
+    # that failed is no loss); the variants could not start any sooner
+    deadline = time.monotonic() + DASK_WARM_UP_SECONDS
+    for warm_up in dask.warm_ups:
+        with contextlib.suppress(Exception):
+            warm_up.result(timeout=max(0.0, deadline - time.monotonic()))
     # each base is a task whose spec holds it, not scattered data: when every worker holding
     # it is lost the scheduler runs that task again on a live worker, so work survives churn
     shipped = {}
@@ -1370,7 +1386,7 @@ def _run_dask(todo, bases, plan, finish, dask=None, thumbnails=True, **_):
         try:
             record, files = future.result()
         except (CancelledError, OSError) as error:
-            if client.status != "running" or "connection-lost" in str(error):
+            if _scheduler_lost(client, scheduler, error):
                 raise SchedulerError(f"lost the Dask scheduler at {scheduler} after {made} of "
                                      f"{len(todo)} variant(s) (those are kept: run again to "
                                      "make the rest)") from None
@@ -1379,6 +1395,26 @@ def _run_dask(todo, bases, plan, finish, dask=None, thumbnails=True, **_):
             record, files = _lost(variant, error), {}
         finish(variant, record, files)
         made += 1
+
+
+def _scheduler_lost(client, scheduler, error):
+    """Whether a variant's result did not come back because the scheduler is gone, not its worker:
+    the client may not have noticed yet (its result fetch from the scheduler failed first), and
+    a scheduler going down may still accept connections for a moment: both are asked for up to
+    :data:`DASK_LOST_SECONDS`."""
+    if "connection-lost" in str(error):
+        return True
+    deadline = time.monotonic() + DASK_LOST_SECONDS
+    while True:
+        if client.status != "running":
+            return True
+        try:
+            _probe(scheduler)
+        except SchedulerError:
+            return True
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.1)
 
 
 def _lost(variant, error):
