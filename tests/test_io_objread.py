@@ -1,6 +1,7 @@
-"""The numpy OBJ reader (io.objfile.read_plain_obj): every file it reads gives the asset
-trimesh's reader gives (same part, vertices, faces, UVs, same bytes written back), every file it
-does not read goes to trimesh as before, and bad files fail as they always did."""
+"""The numpy OBJ reader (io.objfile.read_obj): every file it reads gives the asset trimesh's
+reader gives (same parts, names, vertices, faces, UVs, materials and their images, warnings; same
+bytes written back), every file it does not read goes to trimesh as before, and bad files fail as
+they always did."""
 
 import re
 import subprocess
@@ -53,8 +54,9 @@ PLAIN = {
 
 #: Files our reader leaves to trimesh (it would read them otherwise than we could match cheaply).
 TRIMESH = {
-    "materials": "mtllib m.mtl\nusemtl wood\n" + SQUARE + "f 1 2 3\n",
-    "usemtl without mtllib": "usemtl wood\n" + SQUARE + "f 1 2 3\nusemtl cloth\nf 1 3 4\n",
+    "usemtl inside a comment": SQUARE + "f 1 2 3\n# was usemtl wood\nf 1 3 4\n",  # trimesh splits there
+    "mtllib inside a comment": "# see mtllib m.mtl\n" + SQUARE + "f 1 2 3\n",  # trimesh reads that one
+    "usemtl and a tab": SQUARE + "usemtl\twood\nf 1 2 3\n",
     "vertex colours": "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nf 1 2 3\n",
     "mixed corner forms, as many numbers a line": SQUARE + RING + UVS + "f 1/1 2/2 3/3\nf 1 2 3 4 5 6\n",
     "a comment after numbers": SQUARE + "f 1 2 3 # first\n",
@@ -71,17 +73,111 @@ TRIMESH = {
 }
 
 
-def _write(folder, name, text):
+#: A small texture (PNG bytes), made once.
+_PNG = []
+
+
+def _png():
+    if not _PNG:
+        import io
+
+        from PIL import Image
+
+        stream = io.BytesIO()
+        Image.fromarray(np.arange(48, dtype=np.uint8).reshape(4, 4, 3)).save(stream, format="PNG")
+        _PNG.append(stream.getvalue())
+    return _PNG[0]
+
+
+MTL = "newmtl wood\nKa 0.2 0.2 0.2\nKd 0.6 0.4 0.2\nNs 10\nmap_Kd wood.png\n\nnewmtl cloth\nKd 0.1 0.2 0.8\nd 0.5\n"
+#: The files beside a case's OBJ (None for the texture image).
+WITH_MTL = {"m.mtl": MTL, "wood.png": None}
+
+#: Files with materials our reader must read, each like trimesh: (OBJ text, files beside it).
+MATERIALS = {
+    "two materials": ("mtllib m.mtl\no chair\n" + SQUARE + UVS
+                      + "usemtl wood\nf 1/1 2/2 3/3\nusemtl cloth\nf 1 3 4\n", WITH_MTL),
+    "a material used twice apart": ("mtllib m.mtl\n" + SQUARE + RING + UVS + "usemtl wood\nf 1/1 2/2 3/3\n"
+                                    "usemtl cloth\nf 5 6 7\nusemtl wood\nf 1/1 3/3 4/4\n", WITH_MTL),
+    "usemtl before any object": ("mtllib m.mtl\nusemtl cloth\no seat\n" + SQUARE
+                                 + "f 1 2 3\nusemtl wood\nf 1 3 4\n", WITH_MTL),
+    "faces before any usemtl": ("mtllib m.mtl\no seat\n" + SQUARE + "f 1 2 3\nusemtl wood\nf 1 3 4\n", WITH_MTL),
+    "the MTL missing": ("mtllib gone.mtl\no seat\n" + SQUARE + "usemtl wood\nf 1 2 3\nusemtl cloth\nf 1 3 4\n", {}),
+    "the texture missing": ("mtllib m.mtl\n" + SQUARE + UVS + "usemtl wood\nf 1/1 2/2 3/3\nusemtl cloth\nf 1 3 4\n",
+                            {"m.mtl": MTL}),
+    "UVs on some parts only": ("mtllib m.mtl\n" + SQUARE + RING + UVS
+                               + "usemtl cloth\nf 5 6 7 8\nusemtl wood\nf 1/1 2/2 3/3 4/4\n", WITH_MTL),
+    "negative indices": ("mtllib m.mtl\n" + SQUARE + UVS + "usemtl wood\nf -4/-4 -3/-3 -2/-2\nusemtl cloth\n"
+                         + RING + "f -6 -5 -4 -3\nf 1 2 -1\n", WITH_MTL),
+    "one material in the MTL": ("mtllib one.mtl\no sofa\n" + SQUARE + "usemtl wood\nf 1 2 3\nusemtl cloth\n"
+                                "f 1 3 4\nusemtl glass\nf 2 3 4\n", {"one.mtl": "newmtl wood\nKd 1 0 0\n"}),
+    "a material the MTL lacks": ("mtllib m.mtl\n" + SQUARE + "usemtl wood\nf 1 2 3\nusemtl glass\nf 1 3 4\n",
+                                 WITH_MTL),
+    "usemtl without mtllib": ("usemtl wood\n" + SQUARE + "f 1 2 3\nusemtl cloth\nf 1 3 4\n", {}),
+    "usemtl without mtllib, one part": ("o seat\nusemtl wood\n" + SQUARE + "f 1 2 3\n", {}),
+    "a usemtl of no faces": ("mtllib m.mtl\n" + SQUARE + "usemtl cloth\nusemtl wood\nf 1 2 3\nusemtl cloth\n", WITH_MTL),
+    "corner forms differ by part": ("mtllib m.mtl\n" + SQUARE + UVS + NORMALS + "usemtl wood\nf 1/1 2/2 3/3\n"
+                                    "f 1/1 3/3 4/4\nusemtl cloth\nf 1//1 2//2 4//1\nf 2 3 4\n", WITH_MTL),
+    "texture options": ("mtllib m.mtl\n" + SQUARE + UVS + "usemtl wood\nf 1/1 2/2 3/3\nusemtl cloth\nf 1 3 4\n",
+                        {"m.mtl": MTL.replace("map_Kd wood", "map_Kd -s 1 1 1 wood"), "wood.png": None}),
+    "a texture in a folder": ("mtllib m.mtl\n" + SQUARE + UVS + "usemtl wood\nf 1/1 2/2 3/3 4/4\n",
+                              {"m.mtl": MTL.replace("wood.png", "maps/wood.png"), "maps/wood.png": None}),
+    "part names taken": ("mtllib names.mtl\n" + SQUARE + "usemtl a_1\nf 1 2 3\nusemtl a\nf 1 3 4\nusemtl b\nf 2 3 4\n",
+                         {"names.mtl": "newmtl a\nnewmtl a_1\n"}),
+    "crlf": (("mtllib m.mtl\no c\n" + SQUARE + UVS + "usemtl wood\nf 1/1 2/2 3/3\nusemtl cloth\nf 1 3 4\n")
+             .replace("\n", "\r\n"), WITH_MTL),
+}
+
+
+def _write(folder, name, text, files=None):
     path = folder / (re.sub(r"\W+", "_", name) + ".obj")
     if text is None:  # not UTF-8: trimesh guesses the encoding
         path.write_bytes(b"o Chaise \xe9t\xe9\n" + SQUARE.encode() + b"f 1 2 3\n")
     else:
         path.write_bytes(text.encode("utf-8"))
+    for file_name, content in (files or {}).items():
+        (folder / file_name).parent.mkdir(parents=True, exist_ok=True)
+        (folder / file_name).write_bytes(_png() if content is None else content.encode())
     return path
 
 
-def assert_same_asset(ours, theirs, folder):
-    """Two assets of one file are the same: mesh, parts, unit, warnings, and what they write."""
+def _material_state(material):
+    """What a trimesh material holds, its image as format, mode, size, pixels and info."""
+    if material is None:
+        return None
+    state = {key: np.asarray(value).tolist() if isinstance(value, np.ndarray) else value
+             for key, value in vars(material).items() if key != "image"}
+    image = getattr(material, "image", None)
+    if image is not None:
+        state["image"] = (image.format, image.mode, image.size, np.asarray(image).tobytes(), dict(image.info))
+    return type(material).__name__, state
+
+
+def _written_files(folder):
+    """Every file under folder by name: its bytes, a 3MF's members with their UUIDs blanked
+    (trimesh's 3MF exporter draws new random ones each time a file is written)."""
+    import io
+    import zipfile
+
+    files = {}
+    for path in sorted(folder.rglob("*")):
+        if path.is_file():
+            data = path.read_bytes()
+            if path.suffix == ".3mf":
+                with zipfile.ZipFile(io.BytesIO(data)) as archive:
+                    data = {name: re.sub(rb'p:UUID="[^"]*"', b'p:UUID=""', archive.read(name))
+                            for name in archive.namelist()}
+            files[path.relative_to(folder).as_posix()] = data
+    return files
+
+
+#: What a resized copy is written as, for both readers' assets.
+WRITE_FORMATS = ("obj", "glb", "stl", "3mf", "ply")
+
+
+def assert_same_asset(ours, theirs, folder, formats=WRITE_FORMATS):
+    """Two assets of one file are the same: mesh, parts, materials, unit, warnings, and the files
+    a copy stretched 1.3 times in x writes (every file: an OBJ's MTL and textures too)."""
     assert ours.mesh.num_faces == theirs.mesh.num_faces and ours.mesh.num_vertices == theirs.mesh.num_vertices
     assert np.array_equal(ours.mesh.vertices, theirs.mesh.vertices)
     assert np.array_equal(ours.mesh.faces, theirs.mesh.faces)
@@ -93,35 +189,74 @@ def assert_same_asset(ours, theirs, folder):
     assert all(np.array_equal(a.transform, b.transform) for a, b in zip(ours.parts, theirs.parts))
     assert (ours.unit, ours.warnings, ours.kind, ours.sources) == \
         (theirs.unit, theirs.warnings, theirs.kind, theirs.sources)
-    ours_normals = ours.scene._normals
-    theirs_geometry = theirs.scene.geometry[theirs.parts[0].geometry]
-    theirs_normals = theirs_geometry._cache.cache.get("vertex_normals")
-    assert (ours_normals is None) == (theirs_normals is None)
-    if ours_normals is not None:
-        assert np.array_equal(ours_normals, theirs_normals)
-    for ext in ("obj", "glb", "stl"):  # what each writes back, byte for byte
-        written = {}
+    for label in ("ours", "theirs"):
+        (folder / label).mkdir(exist_ok=True)
+    for ext in formats:  # what each writes back, byte for byte (one name: an OBJ names its MTL after itself)
         for label, asset in (("ours", ours), ("theirs", theirs)):
-            (folder / label).mkdir(exist_ok=True)
-            out = folder / label / f"out.{ext}"  # one name: an OBJ names its MTL after itself
-            meshfile.save(asset, asset.mesh, out)
-            written[label] = out.read_bytes()
-        assert written["ours"] == written["theirs"], ext
+            (folder / label / ext).mkdir()
+            meshfile.save(asset, asset.mesh.replace(vertices=asset.mesh.vertices * [1.3, 1.0, 1.0]),
+                          folder / label / ext / f"out.{ext}")
+        written = [_written_files(folder / label / ext) for label in ("ours", "theirs")]
+        assert list(written[0]) == list(written[1]) and written[0] == written[1], ext
+    # the scenes' geometry (after writing: comparing pixels decodes the images)
+    assert list(ours.scene.geometry) == list(theirs.scene.geometry)
+    assert list(ours.scene.graph.nodes_geometry) == list(theirs.scene.graph.nodes_geometry)
+    for part in ours.parts:
+        mine, other = ours.scene.geometry[part.geometry], theirs.scene.geometry[part.geometry]
+        assert type(mine.visual) is type(other.visual)
+        assert np.array_equal(mine.vertices, other.vertices) and np.array_equal(mine.faces, other.faces)
+        mine_uv, other_uv = getattr(mine.visual, "uv", None), getattr(other.visual, "uv", None)
+        assert (mine_uv is None) == (other_uv is None) and (mine_uv is None or np.array_equal(mine_uv, other_uv))
+        assert _material_state(getattr(mine.visual, "material", None)) == \
+            _material_state(getattr(other.visual, "material", None))
+        mine_normals = mine._cache.cache.get("vertex_normals")
+        other_normals = other._cache.cache.get("vertex_normals")
+        assert (mine_normals is None) == (other_normals is None)
+        assert mine_normals is None or np.array_equal(mine_normals, other_normals)
 
 
 @pytest.mark.parametrize("name", sorted(PLAIN))
 def test_plain_obj_reads_as_trimesh_reads_it(tmp_path, name):
     path = _write(tmp_path, name, PLAIN[name])
-    assert objfile.read_plain_obj(path.read_bytes()) is not None, "left to trimesh"
+    assert objfile.read_obj(path.read_bytes()) is not None, "left to trimesh"
     ours = meshfile.load(path)
     assert isinstance(ours.scene, meshfile.LazyScene)
     assert_same_asset(ours, meshfile._load_trimesh(path, "obj"), tmp_path)
 
 
+@pytest.mark.parametrize("name", sorted(MATERIALS))
+def test_obj_with_materials_reads_as_trimesh_reads_it(tmp_path, name):
+    text, files = MATERIALS[name]
+    path = _write(tmp_path, name, text, files)
+    assert objfile.read_obj(path.read_bytes()) is not None, "left to trimesh"
+    ours = meshfile.load(path)
+    assert isinstance(ours.scene, meshfile.LazyScene)
+    assert_same_asset(ours, meshfile._load_trimesh(path, "obj"), tmp_path)
+
+
+def test_material_cases_hold_what_they_claim(tmp_path):
+    """The material cases give what their names say (a check on the table above, not on the
+    reader): parts named after materials or the object, warnings on missing files, UVs on some
+    parts only, a texture image read."""
+    loaded = {}
+    for name, (text, files) in MATERIALS.items():
+        (tmp_path / re.sub(r"\W+", "_", name)).mkdir()
+        loaded[name] = meshfile._load_trimesh(_write(tmp_path / re.sub(r"\W+", "_", name), name, text, files), "obj")
+    assert [p.name for p in loaded["two materials"].parts] == ["cloth", "wood"]
+    assert [p.name for p in loaded["a material used twice apart"].parts] == ["cloth", "wood"]
+    assert [p.name for p in loaded["one material in the MTL"].parts] == ["sofa", "sofa_1", "sofa_2"]
+    assert [p.has_uv for p in loaded["UVs on some parts only"].parts] == [True, False]
+    assert any("gone.mtl is missing" in w for w in loaded["the MTL missing"].warnings)
+    assert any("wood.png named in m.mtl is missing" in w for w in loaded["the texture missing"].warnings)
+    assert any("-s 1 1 1 wood.png" in w for w in loaded["texture options"].warnings)
+    scene = loaded["a texture in a folder"].scene
+    assert scene.geometry[loaded["a texture in a folder"].parts[0].geometry].visual.material.image.size == (4, 4)
+
+
 @pytest.mark.parametrize("name", sorted(TRIMESH))
 def test_other_obj_goes_to_trimesh_as_before(tmp_path, name):
     path = _write(tmp_path, name, TRIMESH[name])
-    assert objfile.read_plain_obj(path.read_bytes()) is None
+    assert objfile.read_obj(path.read_bytes()) is None
     try:
         theirs = meshfile._load_trimesh(path, "obj")
     except FileError as error:
@@ -206,8 +341,21 @@ def test_lazy_scene_pickles_with_its_normals(tmp_path):
     path.write_text(PLAIN["normal corners"])
     asset = meshfile.load(path)
     again = pickle.loads(pickle.dumps(asset))
-    assert np.array_equal(again.scene._normals, asset.scene._normals)
+    assert np.array_equal(again.scene._normals[0], asset.scene._normals[0])
     assert list(again.scene.geometry) == [asset.parts[0].geometry]
+
+
+def test_lazy_scene_pickles_with_its_materials(tmp_path):
+    import pickle
+
+    text, files = MATERIALS["two materials"]
+    asset = meshfile.load(_write(tmp_path, "two", text, files))
+    again = pickle.loads(pickle.dumps(asset))
+    for part in asset.parts:
+        material = again.scene.geometry[part.geometry].visual.material
+        assert material.name == part.name
+    wood = again.scene.geometry["wood"].visual.material.image
+    assert np.array_equal(np.asarray(wood), np.asarray(asset.scene.geometry["wood"].visual.material.image))
 
 
 def _corpus_objs(corpus):
@@ -242,9 +390,20 @@ def test_corpus_without_materials_reads_as_trimesh_reads_it(corpus, tmp_path):
 
 
 @pytest.mark.corpus
-def test_corpus_with_materials_is_left_to_trimesh(corpus):
-    for source in _corpus_objs(corpus):
-        assert objfile.read_plain_obj(source.read_bytes()) is None, source.name
+def test_corpus_reads_as_trimesh_reads_it(corpus, tmp_path):
+    """Every corpus OBJ, with its MTL and textures: our reader reads it and the asset is
+    trimesh's (parts, materials and their images, warnings; the comparison writes a stretched
+    copy of each as OBJ with its MTL and textures, GLB, STL, 3MF and PLY)."""
+    left = []
+    for k, source in enumerate(_corpus_objs(corpus)):
+        ours = meshfile.load(source)
+        if not isinstance(ours.scene, meshfile.LazyScene):
+            left.append(source.name)
+            continue
+        folder = tmp_path / str(k)
+        folder.mkdir()
+        assert_same_asset(ours, meshfile._load_trimesh(source, "obj"), folder)
+    assert not left, f"left to trimesh: {left}"
 
 
 def _random_obj(rng):
@@ -308,16 +467,20 @@ def test_unmerge_corners_orders_vertices_as_trimesh(largest, columns):
 
 
 @pytest.mark.parametrize("name", ["full corners", "mixed polygons", "mixed corner forms", "crlf",
-                                  "a two-corner face skipped", "interleaved parts"])
+                                  "a two-corner face skipped", "interleaved parts",
+                                  "a material used twice apart", "corner forms differ by part"])
 def test_a_file_read_a_few_lines_at_a_time_reads_the_same(tmp_path, monkeypatch, name):
     """Steps of two lines (or one long one): what one step learns (the corner form, the
     numbers a line) carries to the next."""
-    path = _write(tmp_path, name, PLAIN[name])
-    whole = objfile.read_plain_obj(path.read_bytes())
+    text, files = MATERIALS[name] if name in MATERIALS else (PLAIN[name], {})
+    path = _write(tmp_path, name, text, files)
+    whole = objfile.read_obj(path.read_bytes())
     monkeypatch.setattr(objfile, "READ_LINES", 2)
     monkeypatch.setattr(objfile, "STEP_BYTES", 12)
-    stepped = objfile.read_plain_obj(path.read_bytes())
-    for a, b in zip((whole.vertices, whole.faces, whole.uvs, whole.normals),
-                    (stepped.vertices, stepped.faces, stepped.uvs, stepped.normals)):
-        assert (a is None and b is None) or np.array_equal(a, b)
+    stepped = objfile.read_obj(path.read_bytes())
+    assert [p.material for p in whole.parts] == [p.material for p in stepped.parts]
+    for one, other in zip(whole.parts, stepped.parts):
+        for a, b in zip((one.vertices, one.faces, one.uvs, one.normals),
+                        (other.vertices, other.faces, other.uvs, other.normals)):
+            assert (a is None and b is None) or np.array_equal(a, b)
     assert_same_asset(meshfile.load(path), meshfile._load_trimesh(path, "obj"), tmp_path)

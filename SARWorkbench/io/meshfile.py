@@ -187,28 +187,98 @@ def load(path, output_kind=None):
         # in a list that the general reader empties: the bytes are not held through its parse
         checked = [path.read_bytes()]
         _refuse_zero_indices(checked[0], path)
-        asset = _load_plain_obj(path, checked[0])
+        asset = _load_obj(path, checked[0])
         if asset is not None:
             return asset
         return _load_trimesh(path, kind, checked)
     return _load_trimesh(path, kind)
 
 
-def _load_plain_obj(path, data):
-    """An OBJ without materials read with numpy (see :func:`.objfile.read_plain_obj`) from its
-    bytes, checked for zero indices: the one part trimesh's reader makes, the same vertices in
-    the same order, its scene made only when used; None for a file that needs trimesh."""
-    found = objfile.read_plain_obj(data)
+def _load_obj(path, data):
+    """An OBJ read with numpy (see :func:`.objfile.read_obj`) from its bytes, checked for zero
+    indices: the parts trimesh's reader makes, with the same names, vertices in the same order,
+    materials (its MTL parser's, images included) and warnings; its scene made only when used.
+    None for a file that needs trimesh."""
+    found = objfile.read_obj(data)
     if found is None:
         return None
+    problems, materials, sources = [], {}, set()
+    if found.material_library is not None:
+        folder = referenced.InputFolder(path)
+        problems = referenced.obj_references(folder, data)
+        warned = set(folder.problems)
+        materials = _obj_materials(found.material_library, folder)
+        problems += _skipped_files(folder, warned, path)
+        sources = folder.files()
+    names = _obj_part_names(found, len(materials), path.name)
+    parts, v_count, f_count = [], 0, 0
+    for name, found_part in zip(names, found.parts):
+        count, face_count = len(found_part.vertices), len(found_part.faces)
+        parts.append(Part(name, name, slice(v_count, v_count + count), slice(f_count, f_count + face_count),
+                          np.eye(4), found_part.uvs is not None))
+        v_count, f_count = v_count + count, f_count + face_count
+    part_materials = [materials.get(found_part.material) for found_part in found.parts]
+    for material in part_materials:
+        _remember_texture_bytes(material)
     try:
-        mesh = Mesh(found.vertices, found.faces, found.uvs)
+        mesh = _joined_mesh(found.parts, parts)
     except ResizeError as error:
         raise FileError(f"{path.name}: {error}") from None
-    name = found.name or path.name  # trimesh names a part with no object line after the file
-    part = Part(name, name, slice(0, mesh.num_vertices), slice(0, mesh.num_faces), np.eye(4),
-                found.uvs is not None)
-    return Asset(path, mesh, LazyScene(name, mesh, found.normals), [part], None, [], "obj")
+    scene = LazyScene(mesh, parts, part_materials, [found_part.normals for found_part in found.parts])
+    return Asset(path, mesh, scene, parts, None, problems, "obj", sources)
+
+
+def _obj_materials(library, folder):
+    """The materials of an OBJ's MTL file by name, as trimesh's reader makes them (its own MTL
+    parser, images read through ``folder``); none when the file does not load, as there."""
+    from trimesh.exchange.obj import parse_mtl
+    from trimesh.visual.material import SimpleMaterial
+
+    resolver = referenced.trimesh_resolver(folder)
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            found = parse_mtl(resolver[library], resolver=resolver)
+            return {name: SimpleMaterial(**values) for name, values in found.items()}
+    except MemoryError:
+        raise
+    except Exception:  # trimesh's reader loads the parts without materials then
+        return {}
+
+
+def _obj_part_names(found, num_materials, file_name):
+    """The names trimesh's reader gives an OBJ's parts (nodes and geometry alike): a part's
+    material when the MTL holds more than one, else the first object's name, else the file's;
+    made unique in the order the parts are made (``name_1``, ...)."""
+    names = []
+    for part in found.parts:
+        if num_materials > 1 and part.material is not None:
+            name = part.material
+        else:
+            name = found.name or file_name
+        if len(found.parts) > 1:
+            from trimesh.util import unique_name
+
+            name = unique_name(name, names)
+        names.append(name)
+    return names
+
+
+def _joined_mesh(found_parts, parts):
+    """The core Mesh of an OBJ's parts one after another (UVs zero where a part has none, when
+    any has them): a one-part file's arrays as they are."""
+    if len(found_parts) == 1:
+        only = found_parts[0]
+        return Mesh(only.vertices, only.faces, only.uvs)
+    vertices = np.concatenate([found_part.vertices for found_part in found_parts])
+    faces = np.concatenate([found_part.faces + part.vertices.start for found_part, part in zip(found_parts, parts)])
+    uvs = None
+    if any(part.has_uv for part in parts):
+        uvs = np.zeros((len(vertices), 2))
+        for found_part, part in zip(found_parts, parts):
+            if part.has_uv:
+                uvs[part.vertices] = found_part.uvs
+    return Mesh(vertices, faces, uvs)
 
 
 def _load_plain_glb(path):
@@ -249,47 +319,80 @@ def _load_binary_stl(path, count):
     except ResizeError as error:
         raise FileError(f"{path.name}: {error}") from None
     part = Part(path.name, path.name, slice(0, mesh.num_vertices), slice(0, mesh.num_faces), np.eye(4), False)
-    return Asset(path, mesh, LazyScene(path.name, mesh), [part], None, [], "stl")
+    return Asset(path, mesh, LazyScene(mesh, [part]), [part], None, [], "stl")
 
 
 class LazyScene:
-    """The trimesh scene of a one-part mesh, made when first used (writing another format, a
-    picture, parts): a command that reads an STL or a plain OBJ and writes STL never imports
-    trimesh.
+    """The trimesh scene of a mesh read without trimesh's reader (an STL, an OBJ), made when
+    first used (writing another format, a picture, parts): a command that reads an STL or an
+    OBJ without materials and writes STL never imports trimesh.
 
     Behaves as the ``trimesh.Scene`` it stands for, which is what trimesh's reader makes of such
-    a file: the mesh's UVs, when it has them, as a texture visual without an image, and the
-    vertex normals the file gave (``normals``, (n, 3) float or None). Pickles as its parts.
+    a file: one node and geometry per part, of the part's rows of the mesh (views, where the
+    numbers are the same), its UVs and material as a texture visual (UVs without a material: a
+    visual without an image), and the vertex normals the file gave. Pickles as its parts.
+
+    Parameters
+    ----------
+    mesh : Mesh
+    parts : list of Part
+    materials : list of (trimesh material or None), optional
+        Each part's.
+    normals : list of ((n, 3) float or None), optional
+        Each part's vertex normals.
     """
 
-    _OWN = ("_name", "_mesh", "_normals", "_scene")
+    _OWN = ("_mesh", "_parts", "_materials", "_normals", "_scene")
 
-    def __init__(self, name, mesh, normals=None):
-        self._name, self._mesh, self._normals, self._scene = name, mesh, normals, None
+    def __init__(self, mesh, parts, materials=None, normals=None):
+        self._mesh, self._parts, self._scene = mesh, list(parts), None
+        self._materials = list(materials) if materials is not None else [None] * len(self._parts)
+        self._normals = list(normals) if normals is not None else [None] * len(self._parts)
 
     @property
-    def node_name(self):
-        """The name of the scene's one node (and geometry)."""
-        return self._name
+    def plain_name(self):
+        """The name of the one part, when there is one part and it has no material (it writes
+        as OBJ without a scene), else None."""
+        if len(self._parts) == 1 and self._materials[0] is None:
+            return self._parts[0].name
+        return None
 
     def __getattr__(self, attribute):
         if attribute.startswith("__") or attribute in self._OWN:
             raise AttributeError(attribute)
         if self._scene is None:
-            import trimesh
-
-            mesh = self._mesh
-            visual = None if mesh.uvs is None else trimesh.visual.TextureVisuals(uv=mesh.uvs)
-            geometry = trimesh.Trimesh(mesh.vertices, mesh.faces, visual=visual,
-                                       vertex_normals=self._normals, process=False)
-            self._scene = trimesh.Scene({self._name: geometry})
+            self._scene = self._make()
         return getattr(self._scene, attribute)
 
+    def _make(self):
+        """The scene, made as trimesh's loader makes it of its reader's parts."""
+        import trimesh
+
+        mesh, geometry = self._mesh, {}
+        for part, material, normals in zip(self._parts, self._materials, self._normals):
+            faces = mesh.faces[part.faces]
+            if part.vertices.start:
+                faces = faces - part.vertices.start
+            uv = mesh.uvs[part.vertices] if part.has_uv else None
+            if material is not None:
+                visual = trimesh.visual.TextureVisuals(uv=uv, material=material)
+            elif uv is not None:
+                visual = trimesh.visual.TextureVisuals(uv=uv)
+            else:
+                visual = None
+            geometry[part.geometry] = trimesh.Trimesh(mesh.vertices[part.vertices], faces, visual=visual,
+                                                      vertex_normals=normals, process=False)
+        scene = trimesh.Scene()
+        scene.geometry.update(geometry)
+        for part in self._parts:
+            scene.graph.update(frame_to=part.name, geometry=part.geometry)
+        return scene
+
     def __getstate__(self):
-        return {"_name": self._name, "_mesh": self._mesh, "_normals": self._normals, "_scene": None}
+        return {name: getattr(self, name) for name in self._OWN if name != "_scene"} | {"_scene": None}
 
     def __setstate__(self, state):
-        self.__dict__.update({"_normals": None, **state})
+        self.__dict__.update(state)
 
 
 def _load_trimesh(path, kind, obj_bytes=None):
@@ -322,9 +425,7 @@ def _load_trimesh(path, kind, obj_bytes=None):
         raise
     except Exception as error:  # trimesh raises anything from KeyError to struct.error
         raise FileError(f"cannot read {path.name} as {kind.upper()}: {reader_reason(error, kind)}") from None
-    for name, problem in folder.problems.items():
-        if name not in warned:  # what the reader asked for and was refused (a glTF's buffers...)
-            problems.append(f"file {name} named in {path.name} is skipped: {problem}")
+    problems += _skipped_files(folder, warned, path)
     parts, vertices, faces, uvs = [], [], [], []
     v_count = f_count = 0
     for node in scene.graph.nodes_geometry:
@@ -332,7 +433,7 @@ def _load_trimesh(path, kind, obj_bytes=None):
         geometry = scene.geometry[key]
         if not isinstance(geometry, trimesh.Trimesh) or len(geometry.faces) == 0:
             continue  # point clouds and paths have no surface to resize
-        _remember_texture_bytes(geometry)
+        _remember_texture_bytes(getattr(geometry.visual, "material", None))
         v = np.asarray(geometry.vertices, dtype=np.float64)
         if not np.allclose(transform, np.eye(4)):
             with np.errstate(invalid="ignore", over="ignore"):  # Mesh reports non-finite input
@@ -356,6 +457,13 @@ def _load_trimesh(path, kind, obj_bytes=None):
     _share_arrays(scene, parts, mesh)
     unit = scene.units or ({"3mf": "millimeter", "glb": "meters", "gltf": "meters"}.get(kind))
     return Asset(path, mesh, scene, parts, unit, problems, kind, folder.files())
+
+
+def _skipped_files(folder, warned, path):
+    """Warnings on the files a reader asked for and was refused (a glTF's buffers, a texture
+    named otherwise than its MTL line reads), besides those already ``warned`` of."""
+    return [f"file {name} named in {path.name} is skipped: {problem}"
+            for name, problem in folder.problems.items() if name not in warned]
 
 
 def _share_arrays(scene, parts, mesh):
@@ -471,10 +579,11 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
             raise ValueError("an asset read for a GLB output writes GLB (or STL) only")
         data = plain_glb_bytes(asset.plain_glb, mesh.vertices, mesh.uvs, _generator())
         atomic_write_all({path: data}, protect)
-    elif kind == "obj" and isinstance(asset.scene, LazyScene) and mesh.uvs is None:
+    elif kind == "obj" and isinstance(asset.scene, LazyScene) and asset.scene.plain_name is not None \
+            and mesh.uvs is None:
         # one part without a material or UVs (a plain OBJ's, an STL's): no trimesh scene needed;
         # + 0.0 writes -0 as 0, as the scene's node transform does
-        name = asset.scene.node_name
+        name = asset.scene.plain_name
         part = {"name": name, "vertices": units.apply(matrix, mesh.vertices) + 0.0, "faces": mesh.faces,
                 "uv": None, "material": objfile.PlainColour(f"{name}_colour")}
         _write_parts([part], path, kind, out_unit, protect)
@@ -530,14 +639,13 @@ def scene_with(asset, mesh, bake=False, convert=None):
 ENCODED_TEXTURE = "sar_encoded"
 
 
-def _remember_texture_bytes(geometry):
-    """Keep the encoded bytes of a geometry's texture images, as read from the file.
+def _remember_texture_bytes(material):
+    """Keep the encoded bytes of a material's texture images, as read from the file.
 
     PIL drops them once a picture is decoded; ``info`` travels with every copy of the image.
     """
     from io import BytesIO
 
-    material = getattr(geometry.visual, "material", None)
     for attribute in ("image", "baseColorTexture"):
         image = getattr(material, attribute, None)
         encoded = getattr(image, "fp", None)

@@ -163,9 +163,11 @@ READ_LINES = 1 << 16
 STEP_BYTES = 1 << 21
 
 #: Line kinds, from their first bytes (exactly as trimesh's reader tells them apart).
-(UNKNOWN, BLANK, COMMENT, VERTEX, TEXTURE, NORMAL, FACE, OBJECT, GROUP, SMOOTH, POLYLINE) = range(11)
+(UNKNOWN, BLANK, COMMENT, VERTEX, TEXTURE, NORMAL, FACE, OBJECT, GROUP, SMOOTH, POLYLINE,
+ USE_MATERIAL, MATERIAL_LIBRARY) = range(13)
 _PREFIXES = ((b"v ", VERTEX), (b"vt ", TEXTURE), (b"vn ", NORMAL), (b"f ", FACE), (b"o ", OBJECT),
-             (b"g ", GROUP), (b"s ", SMOOTH), (b"l ", POLYLINE), (b"#", COMMENT))
+             (b"g ", GROUP), (b"s ", SMOOTH), (b"l ", POLYLINE), (b"#", COMMENT),
+             (b"usemtl ", USE_MATERIAL), (b"mtllib ", MATERIAL_LIBRARY), (b"mtllib\t", MATERIAL_LIBRARY))
 
 #: Control bytes besides tab, newline and carriage return: Python's str.split() takes some of
 #: them for spaces where numpy does not, so such a file is left to trimesh.
@@ -175,44 +177,65 @@ SPACE, TAB, SLASH = 32, 9, 47
 
 
 @dataclass
-class PlainObj:
-    """An OBJ without materials read as trimesh reads it (one part).
+class ObjPart:
+    """The faces of one material, read as trimesh reads them (one part of its scene).
 
+    material : str or None
+        The ``usemtl`` name its faces come after (None: faces before any ``usemtl``).
     vertices : (n, 3) float64
-        In the order trimesh gives them: referenced ``v`` rows, split where corners name them
-        with different ``vt``/``vn`` rows.
+        In the order trimesh gives them: the ``v`` rows its faces reference, split where
+        corners name them with different ``vt``/``vn`` rows.
     faces : (m, 3) int64
-        Triangulated as trimesh triangulates polygons.
+        Into ``vertices``, triangulated as trimesh triangulates polygons.
     uvs : (n, 2) float64 or None
     normals : (n, 3) float64 or None
         The ``vn`` rows the vertices' corners name (trimesh keeps them as vertex normals).
-    name : str or None
-        The part's name: the first ``o`` name when it comes before any face, group or smoothing
-        line, else None (trimesh then names the part after the file).
     """
 
+    material: object
     vertices: np.ndarray
     faces: np.ndarray
     uvs: object = None
     normals: object = None
+
+
+@dataclass
+class ObjModel:
+    """An OBJ read as trimesh reads it.
+
+    parts : list of ObjPart
+        One per material its faces use, in trimesh's order: the material first used last first.
+    name : str or None
+        The first ``o`` name when it comes before any face, group, smoothing or ``usemtl`` line,
+        else None: trimesh names parts after it (or after the file) unless it names them after
+        their materials.
+    material_library : str or None
+        The file name of the first ``mtllib`` line (the one trimesh reads).
+    """
+
+    parts: list
     name: object = None
+    material_library: object = None
 
 
-def read_plain_obj(data):
-    """The mesh of an OBJ without materials, as trimesh's reader gives it, or None.
+def read_obj(data):
+    """The parts of an OBJ, as trimesh's reader gives them, or None.
 
     Only files whose every line this reader understands are read here: ``v`` (three to five
     numbers; more carry colours), ``vt``, ``vn``, ``f`` in any corner form (``a``, ``a/b``,
-    ``a//c``, ``a/b/c``; polygons of any size), ``o``, ``g``, ``s``, ``l``, comments and blank
-    lines, LF or CRLF. Anything else (materials, other statements, a number that does not
-    parse, an index out of range, mixed corner forms in lines of as many numbers, line
-    continuations, text that is not UTF-8) returns None: the general reader (trimesh) reads it,
-    or says what is wrong, as it always has. Zero indices are refused before this is called.
+    ``a//c``, ``a/b/c``; polygons of any size), ``o``, ``g``, ``s``, ``l``, ``usemtl``,
+    ``mtllib``, comments and blank lines, LF or CRLF. Anything else (other statements, a number
+    that does not parse, an index out of range, mixed corner forms in the lines of one part of
+    as many numbers, line continuations, text that is not UTF-8, ``usemtl `` or ``mtllib``
+    elsewhere than at a line's start) returns None: the general reader (trimesh) reads it, or
+    says what is wrong, as it always has. Zero indices are refused before this is called. The
+    materials themselves (the MTL file, its images) are not read here.
 
-    What trimesh does, this does: one part (it splits parts by material only), named after the
-    first object; texture (normal) indices kept only when every corner has one; a face of fewer
-    than three corners skipped; a negative index counting back from the end of the file's
-    ``v`` (``vt``, ``vn``) rows, not from the face's own line (what the OBJ format says).
+    What trimesh does, this does: one part per material (``usemtl`` name), however its faces
+    are spread through the file, each part's vertices the ``v`` rows its own faces reference;
+    texture (normal) indices kept, part by part, only when every corner has one; a face of
+    fewer than three corners skipped; a negative index counting back from the end of the
+    file's ``v`` (``vt``, ``vn``) rows, not from the face's own line (what the OBJ format says).
 
     Parameters
     ----------
@@ -221,27 +244,27 @@ def read_plain_obj(data):
 
     Returns
     -------
-    PlainObj or None
+    ObjModel or None
     """
-    if not data or b"mtllib" in data or b"usemtl" in data or _CONTROL.search(data) is not None:
-        return None  # materials (trimesh splits parts by them), or bytes its text split reads apart
+    if not data or _CONTROL.search(data) is not None:
+        return None  # bytes its text split reads apart
     if b"\\\n" in data or b"\\\r\n" in data or data.count(b"\r") != data.count(b"\r\n"):
         return None  # line continuations or lone carriage returns
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")  # numpy 1.x warns where 2.x raises on text that does not parse
             return _read(data)
-    except (_NotPlain, ValueError, DeprecationWarning):
+    except (_NotRead, ValueError, DeprecationWarning):
         return None
 
 
-class _NotPlain(Exception):
+class _NotRead(Exception):
     """The OBJ needs the general reader."""
 
 
 def _require(condition):
     if not condition:
-        raise _NotPlain
+        raise _NotRead
 
 
 def _read(data):
@@ -251,6 +274,10 @@ def _read(data):
     _require(not np.any(kinds == UNKNOWN))
     if not data.isascii():
         _require_utf8(data, starts, stops, text)
+    # trimesh splits parts at "usemtl " wherever it stands and reads the first "mtllib" wherever
+    # it stands: each must start a line of its own
+    _require(data.count(b"usemtl ") == np.count_nonzero(kinds == USE_MATERIAL))
+    _require(data.count(b"mtllib") == np.count_nonzero(kinds == MATERIAL_LIBRARY))
     vertices = _numbers(data, text, starts, stops, kinds, VERTEX, 2)
     _require(vertices is not None and 3 <= vertices.shape[1] < 6)  # six or more: colours
     vertices = vertices[:, :3]
@@ -260,11 +287,53 @@ def _read(data):
     normal_rows = _numbers(data, text, starts, stops, kinds, NORMAL, 3)
     _require(normal_rows is None or normal_rows.shape[1] == 3)
     name = _first_object_name(data, starts, stops, kinds)
-    face_lines = kinds == FACE
+    library = _first_words(data, starts, stops, kinds, MATERIAL_LIBRARY, len(b"mtllib"))
+    face_lines = np.flatnonzero(kinds == FACE)
+    _require(len(face_lines))
+    material_of_line, materials = _face_materials(data, starts, stops, kinds, face_lines)
     face_starts, face_stops = starts[face_lines], stops[face_lines]
     del starts, stops, kinds, face_lines  # the peak is in reading the faces: only theirs kept
-    corners, corner_counts, as_array = _faces(text, face_starts, face_stops)
-    del face_starts, face_stops
+    parts = []
+    for k in reversed(range(len(materials))):  # trimesh makes the part of the last material first
+        if len(materials) == 1:
+            part_starts, part_stops = face_starts, face_stops
+        else:
+            lines = material_of_line == k
+            part_starts, part_stops = face_starts[lines], face_stops[lines]
+        parts.append(ObjPart(materials[k], *_part(text, part_starts, part_stops, vertices, uv_rows, normal_rows)))
+    return ObjModel(parts, name, library)
+
+
+def _face_materials(data, starts, stops, kinds, face_lines):
+    """The material of each face line: the ``usemtl`` name last before it.
+
+    Returns
+    -------
+    material_of_line : (faces,) int
+        Index into ``materials`` of each face line.
+    materials : list of str or None
+        The materials the faces use, in the order their faces first come (None for faces
+        before any ``usemtl``); as trimesh groups faces into parts.
+    """
+    use_lines = np.flatnonzero(kinds == USE_MATERIAL)
+    names = [data[starts[line] + len(b"usemtl "): stops[line]].decode("utf-8").strip() for line in use_lines]
+    _require(all(names))
+    # each usemtl line's material, as a number (0: none, before the first usemtl)
+    numbers = {}
+    number_of_use = np.array([0] + [numbers.setdefault(n, len(numbers) + 1) for n in names], dtype=np.int64)
+    number_of_line = number_of_use[np.searchsorted(use_lines, face_lines)]
+    used, first, material_of_line = np.unique(number_of_line, return_index=True, return_inverse=True)
+    order = np.argsort(first)  # in the order the faces first use them
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    by_number = [None, *numbers]
+    return rank[material_of_line.reshape(-1)], [by_number[used[k]] for k in order]
+
+
+def _part(text, starts, stops, vertices, uv_rows, normal_rows):
+    """The vertices, faces, UVs and normals of one part from its face lines, as trimesh
+    makes them of the file's ``v``, ``vt`` and ``vn`` rows."""
+    corners, corner_counts, as_array = _faces(text, starts, stops)
     # each index a corner carries must name a row of its kind (trimesh fails, or drops the UVs)
     references = [(rows, index) for rows, index in zip((vertices, uv_rows, normal_rows), corners)
                   if index is not None]
@@ -286,7 +355,7 @@ def _read(data):
     del vertex_of_corner
     masks = iter(masks[1:])
     uvs, normals = (rows[next(masks)] if has else None for rows, has in zip((uv_rows, normal_rows), carried))
-    return PlainObj(vertices[masks_v], faces, uvs, normals, name)
+    return vertices[masks_v], faces, uvs, normals
 
 
 #: Bytes searched for newlines at a time.
@@ -324,8 +393,12 @@ def _kinds(text, starts, stops):
     kinds[stops == starts] = BLANK
     for prefix, kind in _PREFIXES:
         match = np.ones(len(starts), dtype=bool)
-        for k, byte in enumerate(prefix):
+        for k, byte in enumerate(prefix[:3]):
             match &= first[k] == byte
+        if len(prefix) > 3:  # the bytes after the third, of the few lines that start alike
+            lines = np.flatnonzero(match)
+            for k in range(3, len(prefix)):
+                match[lines] &= _byte(text, starts[lines], stops[lines], k) == prefix[k]
         kinds[match] = kind
     return kinds
 
@@ -338,7 +411,7 @@ def _require_utf8(data, starts, stops, text):
         try:
             data[starts[line]: stops[line]].decode("utf-8")
         except UnicodeDecodeError:
-            raise _NotPlain from None
+            raise _NotRead from None
     _require(not data.startswith(b"\xef\xbb\xbf"))
 
 
@@ -405,15 +478,23 @@ def _numbers(data, text, starts, stops, kinds, kind, prefix):
 
 
 def _first_object_name(data, starts, stops, kinds):
-    """The ``o`` name trimesh gives the part: the first object, face, group or smoothing line's
-    when it is an object line, else None (the part is named after the file)."""
-    directives = np.flatnonzero(np.isin(kinds, (OBJECT, FACE, GROUP, SMOOTH)))
+    """The ``o`` name trimesh gives the parts: the first object, face, group, smoothing or
+    ``usemtl`` line's when it is an object line, else None (parts are named after the file)."""
+    directives = np.flatnonzero(np.isin(kinds, (OBJECT, FACE, GROUP, SMOOTH, USE_MATERIAL)))
     if not len(directives) or kinds[directives[0]] != OBJECT:
         return None
-    line = directives[0]
-    name = data[starts[line] + 2: stops[line]].decode("utf-8").strip()
+    name = _first_words(data, starts, stops, kinds[: directives[0] + 1], OBJECT, len(b"o"))
     _require(name)
     return name
+
+
+def _first_words(data, starts, stops, kinds, kind, prefix):
+    """The text after the first ``prefix`` bytes of the first line of a kind, stripped as
+    Python strips it, or None when there is none."""
+    lines = np.flatnonzero(kinds == kind)
+    if not len(lines):
+        return None
+    return data[starts[lines[0]] + prefix: stops[lines[0]]].decode("utf-8").strip()
 
 
 def _faces(text, starts, stops):
