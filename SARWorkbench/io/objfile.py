@@ -11,7 +11,6 @@ it also drops the material of untextured parts. Here every part is an ``o`` obje
 their images come from trimesh's MTL export.
 """
 
-import re
 import warnings
 from dataclasses import dataclass
 
@@ -170,8 +169,10 @@ _PREFIXES = ((b"v ", VERTEX), (b"vt ", TEXTURE), (b"vn ", NORMAL), (b"f ", FACE)
              (b"usemtl ", USE_MATERIAL), (b"mtllib ", MATERIAL_LIBRARY), (b"mtllib\t", MATERIAL_LIBRARY))
 
 #: Control bytes besides tab, newline and carriage return: Python's str.split() takes some of
-#: them for spaces where numpy does not, so such a file is left to trimesh.
-_CONTROL = re.compile(rb"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
+#: them for spaces where numpy does not, so such a file is left to trimesh. Found by deleting
+#: them (bytes.translate, a copy made before any array of the reader's: three times faster than
+#: a regular expression's search).
+_CONTROL = bytes(range(0x00, 0x09)) + b"\x0b\x0c" + bytes(range(0x0e, 0x20)) + b"\x7f"
 
 SPACE, TAB, SLASH = 32, 9, 47
 
@@ -246,7 +247,7 @@ def read_obj(data):
     -------
     ObjModel or None
     """
-    if not data or _CONTROL.search(data) is not None:
+    if not data or len(data.translate(None, _CONTROL)) != len(data):
         return None  # bytes its text split reads apart
     if b"\\\n" in data or b"\\\r\n" in data or data.count(b"\r") != data.count(b"\r\n"):
         return None  # line continuations or lone carriage returns
@@ -584,7 +585,7 @@ def unmerge_corners(indices):
 
     Parameters
     ----------
-    indices : list of (c,) int
+    indices : list of 2 or 3 (c,) int
         Per corner: its vertex index, then its texture and/or normal index.
 
     Returns
@@ -593,28 +594,65 @@ def unmerge_corners(indices):
     masks : list of (n,) int64
         Per new vertex: the row of each index list it takes (vertex row first).
     """
-    stack = np.column_stack([np.asarray(index, dtype=np.int64) for index in indices])  # as trimesh's
-    _, unique, inverse = np.unique(_hashable_rows(stack), return_index=True, return_inverse=True)
-    tuples = stack[unique]
-    del stack
-    order = tuples[:, 0].argsort()
-    tuples = tuples[order]
+    columns = [np.asarray(index) for index in indices]
+    unique, inverse = _first_and_inverse(_hashable_rows(columns))
+    tuples = [column[unique].astype(np.int64) for column in columns]  # int64, as trimesh sorts them
+    order = tuples[0].argsort()
     remap = np.zeros(len(order), dtype=np.int64)
     remap[order] = np.arange(len(order))
-    return remap[inverse.reshape(-1)], list(tuples.T)
+    return remap[inverse], [column[order] for column in tuples]
 
 
-def _hashable_rows(rows):
-    """(n,) keys of integer rows, as ``trimesh.grouping.hashable_rows`` packs them: the columns
-    side by side in one 64-bit integer when they fit, else the rows' bytes."""
-    bits = 64 // rows.shape[1]
+def _hashable_rows(columns):
+    """(n,) keys of integer rows given as their 2 to 4 columns, as
+    ``trimesh.grouping.hashable_rows`` packs the rows: the columns side by side in one 64-bit
+    integer when they fit, else the rows' bytes. Packed a column at a time, without the (n, k)
+    int64 copy of the rows and its offset copy (the reader's peak on textured corners)."""
+    bits = 64 // len(columns)
     threshold = 2 ** (bits - 1) - 1
-    if rows.shape[1] <= 4 and rows.max() < threshold and rows.min() > -threshold:
-        packed = np.zeros(len(rows), dtype=np.uint64)
-        for offset, column in enumerate((rows.T + (threshold + 1)).astype(np.uint64)):
-            np.bitwise_xor(packed, column << np.uint64(offset * bits), out=packed)
+    if len(columns) <= 4 and max(int(c.max()) for c in columns) < threshold \
+            and min(int(c.min()) for c in columns) > -threshold:
+        packed = None
+        for offset, column in enumerate(columns):
+            key = column.astype(np.int64)
+            key += threshold + 1  # non-negative: its bits are its unsigned value
+            key = key.view(np.uint64)
+            key <<= np.uint64(offset * bits)
+            packed = key if packed is None else np.bitwise_xor(packed, key, out=packed)
         return packed
-    return np.ascontiguousarray(rows).view(np.dtype((np.void, rows.itemsize * rows.shape[1]))).reshape(-1)
+    rows = np.column_stack([column.astype(np.int64) for column in columns])
+    return rows.view(np.dtype((np.void, rows.itemsize * rows.shape[1]))).reshape(-1)
+
+
+def _first_and_inverse(keys):
+    """``np.unique(keys, return_index=True, return_inverse=True)[1:]``: the first row of each
+    distinct key, keys in sorted order, and each row's distinct key, with two copies of the keys
+    alive at most (np.unique holds four).
+
+    Parameters
+    ----------
+    keys : (n,) uint64 or void
+        Not used after (the caller passes its only reference).
+
+    Returns
+    -------
+    first : (u,) int64
+    inverse : (n,) int64
+    """
+    order = np.argsort(keys, kind="stable")  # as np.unique sorts when asked for first rows
+    sorted_keys = keys[order]
+    del keys
+    starts = np.empty(len(order), dtype=bool)  # a row whose key differs from the one before
+    starts[:1] = True
+    starts[1:] = sorted_keys[1:] != sorted_keys[:-1]  # (no ufunc with out= for void keys)
+    del sorted_keys
+    first = order[starts]
+    group = np.cumsum(starts, dtype=np.int64)
+    group -= 1
+    del starts
+    inverse = np.empty(len(order), dtype=np.int64)
+    inverse[order] = group
+    return first, inverse
 
 
 def triangulate(corner_vertices, corner_counts, as_array):
