@@ -8,7 +8,7 @@ resident memory read from the kernel (``os.wait4``). Runs of the things compared
 with min-max. Input files are generated in a temporary folder and removed (the 20M-triangle STL
 is 1 GB: never kept).
 
-    python -m scripts.bench_cli [--rounds 5] [--max-triangles 20000000]
+    python -m scripts.bench_cli [--rounds 5] [--max-triangles 20000000] [--only "obj textured"]
 """
 
 import argparse
@@ -94,9 +94,15 @@ def _spread(values, scale=1.0, digits=3):
 
 # ------------------------------------------------------------------ the files
 
+#: The rows of the end-to-end table: name, the file's extension, what the table calls it.
+END_TO_END = (("glb", "glb", "GLB"), ("stl", "stl", "STL"), ("obj", "obj", "OBJ"),
+              ("obj textured", "obj", "OBJ with a material and texture"))
+
+
 def million_files(folder):
-    """The bench of scripts/bench.py (about a million triangles) as GLB, STL and OBJ, written by
-    trimesh (not by us), and a 1,280-triangle ball in the same three formats."""
+    """The bench of scripts/bench.py (about a million triangles) as GLB, STL and OBJ, and as an
+    OBJ with one textured material (its MTL and PNG beside it), written by trimesh (not by us),
+    and a 1,280-triangle ball in the first three formats."""
     import trimesh
 
     from scripts.bench import million_triangle_bench
@@ -110,7 +116,25 @@ def million_files(folder):
         big.export(files["1M", fmt])
         files["1k", fmt] = folder / f"ball.{fmt}"
         small.export(files["1k", fmt])
+    files["1M", "obj textured"] = textured_obj(mesh, folder / "textured")
     return files, mesh.num_faces
+
+
+def textured_obj(mesh, folder):
+    """The mesh as trimesh writes an OBJ with UVs (projected on its xy box) and one material
+    whose map_Kd is a 256 x 256 PNG (seeded noise), in a folder of its own; its path."""
+    import trimesh
+    from PIL import Image
+
+    folder.mkdir(exist_ok=True)
+    low, high = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    uv = (mesh.vertices[:, :2] - low[:2]) / (high - low)[:2]
+    pixels = (np.random.default_rng(15).random((256, 256, 3)) * 255).astype(np.uint8)
+    material = trimesh.visual.material.SimpleMaterial(name="wood", image=Image.fromarray(pixels))
+    textured = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False,
+                               visual=trimesh.visual.TextureVisuals(uv=uv, material=material))
+    textured.export(folder / "bench.obj")
+    return folder / "bench.obj"
 
 
 # ------------------------------------------------------------------ the measurements
@@ -165,15 +189,17 @@ def start_up(files, rounds, folder):
     return interleaved_children(commands, rounds)
 
 
-def end_to_end(files, rounds, folder, triangles):
+def end_to_end(files, rounds, folder, triangles, rows=None):
+    """`sar resize` and the floor of each row of :data:`END_TO_END` (or of ``rows``, names)."""
+    chosen = [(name, ext) for name, ext, _ in END_TO_END if rows is None or name in rows]
     commands = {}
-    for fmt in ("glb", "stl", "obj"):
-        source = files["1M", fmt]
-        commands[f"floor {fmt}"] = [sys.executable, "-c", FLOOR, source, folder / f"floor.{fmt}"]
-        commands[f"sar {fmt}"] = sar("resize", source, "-o", folder / f"out.{fmt}", "--width", "1500")
+    for name, ext in chosen:
+        source, out = files["1M", name], name.replace(" ", "-")
+        commands[f"floor {name}"] = [sys.executable, "-c", FLOOR, source, folder / f"floor-{out}.{ext}"]
+        commands[f"sar {name}"] = sar("resize", source, "-o", folder / f"out-{out}.{ext}", "--width", "1500")
     runs = interleaved_children(commands, rounds)
-    return {fmt: {"floor": runs[f"floor {fmt}"], "sar": runs[f"sar {fmt}"], "triangles": triangles}
-            for fmt in ("glb", "stl", "obj")}
+    return {name: {"floor": runs[f"floor {name}"], "sar": runs[f"sar {name}"], "triangles": triangles}
+            for name, _ in chosen}
 
 
 def scale_series(counts, rounds, folder):
@@ -211,11 +237,7 @@ def tables(data):
               "(imports included), the files written by trimesh.", "",
               "| format | `sar resize` s | floor s | ratio | bar | peak MB | bytes per triangle | bar |",
               "|---|---:|---:|---:|---:|---:|---:|---:|"]
-    for fmt, row in data["end_to_end"].items():
-        (t, m), (f, _) = row["sar"], row["floor"]
-        per = _med(m) * 2**20 / row["triangles"]
-        lines.append(f"| {fmt.upper()} | {_spread(t)} | {_spread(f)} | {_med(t) / _med(f):.2f}x | <= 1.3x | "
-                     f"{_med(m):.0f} | {per:.0f} | <= 300 |")
+    lines += end_to_end_rows(data["end_to_end"])
     s = data["start_up"]
     trimesh_import = _med(s["import trimesh"][0])
     lines += ["", "### Start-up", "", "| what | s | peak MB | bar |", "|---|---:|---:|---|",
@@ -234,6 +256,18 @@ def tables(data):
                      f"{r['ratio']:.2f}x | {'<= 0.2x' if r['target'] else ''} | {r['largest_difference_deg']:.1e} deg |")
     lines += ["", scale_table(data["scale"], data["rounds"])]
     return "\n".join(lines)
+
+
+def end_to_end_rows(end_to_end):
+    """The end-to-end table's rows, one per measured row of :data:`END_TO_END`."""
+    labels = {name: label for name, _, label in END_TO_END}
+    lines = []
+    for name, row in end_to_end.items():
+        (t, m), (f, _) = row["sar"], row["floor"]
+        per = _med(m) * 2**20 / row["triangles"]
+        lines.append(f"| {labels.get(name, name.upper())} | {_spread(t)} | {_spread(f)} | {_med(t) / _med(f):.2f}x | "
+                     f"<= 1.3x | {_med(m):.0f} | {per:.0f} | <= 300 |")
+    return lines
 
 
 def scale_table(series, rounds):
@@ -292,12 +326,18 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--max-triangles", type=int, default=SCALE[-1])
+    parser.add_argument("--only", choices=[name for name, _, _ in END_TO_END], action="append",
+                        help="measure only these end-to-end rows (and write no results file)")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
     OUT.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="sar-bench-cli-") as scratch:
         folder = Path(scratch)
         files, triangles = million_files(folder)
+        if args.only:
+            rows = end_to_end(files, args.rounds, folder, triangles, rows=args.only)
+            print("\n".join(end_to_end_rows(rows)))
+            return 0
         print("[cli] start-up", file=sys.stderr, flush=True)
         data = {"date": time.strftime("%Y-%m-%d"), "rounds": args.rounds,
                 "start_up": start_up(files, args.rounds, folder)}
