@@ -34,7 +34,7 @@ import numpy as np
 from . import tol
 
 from .components import connected_components
-from .mesh import ResizeError, face_normals, nondegenerate
+from .mesh import BLOCK, ResizeError, face_normals, nondegenerate
 from .slabs import DIRECTIONS
 
 MODES = ("gradient", "paper")
@@ -91,6 +91,17 @@ def uv_jacobians(vertices, faces, uvs):
     vertices = np.asarray(vertices, dtype=np.float64)
     uvs = np.asarray(uvs, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
+    jacobians, valid = np.empty((len(faces), 2, 3)), np.empty(len(faces), dtype=bool)
+    # a block of triangles at a time: a dozen (m, 3) temporaries at once were some 300 bytes a
+    # triangle, the peak of a textured resize
+    for start in range(0, len(faces), BLOCK):
+        block = slice(start, start + BLOCK)
+        jacobians[block], valid[block] = _jacobians(vertices, faces[block], uvs)
+    return jacobians, valid
+
+
+def _jacobians(vertices, faces, uvs):
+    """:func:`uv_jacobians` of some triangles."""
     p0 = vertices[faces[:, 0]]
     e1 = vertices[faces[:, 1]] - p0
     e2 = vertices[faces[:, 2]] - p0
@@ -296,62 +307,94 @@ def _gradient_shares(mesh, analysis, points, samples, share, extents, uv_lambda)
     over w along the axis to each vertex (see the module docstring)."""
     n = mesh.num_vertices
     faces = mesh.faces
-    shares = np.zeros((n, 3, len(DIRECTIONS), 2))
     if not len(faces):
-        return shares
+        return np.zeros((n, 3, len(DIRECTIONS), 2))
+    # the islands before the arrays that last: their welding's temporaries were the peak
     _, islands = uv_islands(mesh)
-    island_of_face = islands[faces[:, 0]]
-    normals, areas = face_normals(points, faces)
+    if analysis._own(mesh) and analysis.normals is not None:
+        normals, areas = analysis.normals, analysis.areas  # the same figures, kept by the analysis
+    else:
+        normals, areas = face_normals(points, faces)
     solid = nondegenerate(areas, float(extents.max()))
     jacobians, valid = uv_jacobians(points, faces, mesh.uvs)
-    corner_w = share[:, faces]  # (3 directions, m, 3 corners, 3 axes)
-    spread = (corner_w.max(axis=2) - corner_w.min(axis=2)).max(axis=0)  # (m, 3 axes)
+    shares = np.zeros((n, 3, len(DIRECTIONS), 2))
     for i, axis in enumerate(analysis.axes):
-        stretched = spread[:, i] > tol.UV_STRETCHED
-        use = stretched & valid & solid & (np.abs(normals[:, i]) < uv_lambda)
-        if not use.any():
-            continue
-        edges = _cells(axis)
-        count = len(edges) - 1
-        w_edges = np.stack([axis.share_coordinate(edges, d) for d in DIRECTIONS])  # (3, K + 1)
-        index = np.flatnonzero(use)
-        x = samples[faces[index], i]  # (k, 3): corners where they evaluate the map
-        lo, hi = x.min(axis=1), x.max(axis=1)
-        first = np.clip(np.searchsorted(edges, lo, side="right") - 1, 0, count - 1)
-        last = np.clip(np.searchsorted(edges, hi, side="left") - 1, first, count - 1)
-        # one row per (triangle, cell it overlaps), weighted by its area there
-        span = last - first + 1
-        rows = np.repeat(np.arange(len(index)), span)
-        cell = np.repeat(first, span) + (np.arange(int(span.sum())) - np.repeat(np.cumsum(span) - span, span))
-        overlap = np.minimum(hi[rows], edges[cell + 1]) - np.maximum(lo[rows], edges[cell])
-        width = (hi - lo)[rows]
-        weight = areas[index][rows] * np.where(width > 0, np.clip(overlap, 0.0, None) / np.where(width > 0, width, 1.0), 1.0)
-        keep = weight > 0
-        rows, cell, weight = rows[keep], cell[keep], weight[keep]
-        key = island_of_face[index][rows].astype(np.int64) * count + cell
-        keys, group = np.unique(key, return_inverse=True)
-        rate = _dominant(jacobians[index[rows], :, i], weight, group.ravel(), len(keys))  # (g, 2)
-        # per vertex: the rates of its island integrated over w up to its sample point
-        key_island, key_cell = keys // count, keys % count
-        start = np.r_[True, key_island[1:] != key_island[:-1]]
-        vertex_island = islands.astype(np.int64)
-        x_v = samples[:, i]
-        cell_v = np.clip(np.searchsorted(edges, x_v, side="right") - 1, 0, count - 1)
-        at = np.searchsorted(keys, vertex_island * count + cell_v, side="right") - 1
-        found = (at >= 0) & (key_island[np.maximum(at, 0)] == vertex_island)
-        at = np.maximum(at, 0)
-        inside = found & (key_cell[at] == cell_v)
-        for k, d in enumerate(DIRECTIONS):
-            dw = w_edges[k, key_cell + 1] - w_edges[k, key_cell]
-            full = rate * dw[:, None]
-            earlier = np.cumsum(full, axis=0) - full
-            # sums within each island: less what came before the island's first key
-            first_key = np.maximum.accumulate(np.where(start, np.arange(len(keys)), 0))
-            base = earlier - earlier[first_key]
-            partial = share[k, :, i] - w_edges[k, cell_v]
-            q = base[at] + np.where(inside[:, None], rate[at] * partial[:, None], full[at])
-            shares[:, i, k] = np.where(found[:, None], q, 0.0)
+        use = (_corner_spread(share[:, :, i], faces) > tol.UV_STRETCHED) & valid & solid \
+            & (np.abs(normals[:, i]) < uv_lambda)
+        if use.any():
+            _axis_shares(shares[:, i], axis, np.flatnonzero(use), faces, samples[:, i], share[:, :, i],
+                         islands, areas, jacobians[:, :, i])
     return shares
+
+
+def _axis_shares(out, axis, index, faces, x_v, share, islands, areas, jacobians):
+    """One axis' part of :func:`_gradient_shares`, written into ``out``.
+
+    Parameters
+    ----------
+    out : (n, 3 directions, 2) float
+    axis : AxisAnalysis
+    index : (k,) int
+        The triangles that inform the rates: stretched along the axis, not facing it.
+    faces : (m, 3) int
+    x_v : (n,) float
+        Each vertex's sample point along the axis.
+    share : (3 directions, n) float
+        Each vertex's w.
+    islands : (n,) int
+    areas : (m,) float
+    jacobians : (m, 2) float
+        d(u, v) / dx of each triangle along the axis.
+    """
+    edges = _cells(axis)
+    count = len(edges) - 1
+    w_edges = np.stack([axis.share_coordinate(edges, d) for d in DIRECTIONS])  # (3, K + 1)
+    x = x_v[faces[index]]  # (k, 3): corners where they evaluate the map
+    lo, hi = x.min(axis=1), x.max(axis=1)
+    first = np.clip(np.searchsorted(edges, lo, side="right") - 1, 0, count - 1)
+    last = np.clip(np.searchsorted(edges, hi, side="left") - 1, first, count - 1)
+    # one row per (triangle, cell it overlaps), weighted by its area there
+    span = last - first + 1
+    rows = np.repeat(np.arange(len(index)), span)
+    cell = np.repeat(first, span) + (np.arange(int(span.sum())) - np.repeat(np.cumsum(span) - span, span))
+    overlap = np.minimum(hi[rows], edges[cell + 1]) - np.maximum(lo[rows], edges[cell])
+    width = (hi - lo)[rows]
+    weight = areas[index][rows] * np.where(width > 0, np.clip(overlap, 0.0, None) / np.where(width > 0, width, 1.0), 1.0)
+    keep = weight > 0
+    rows, cell, weight = rows[keep], cell[keep], weight[keep]
+    key = islands[faces[index[rows], 0]].astype(np.int64) * count + cell
+    keys, group = np.unique(key, return_inverse=True)
+    rate = _dominant(jacobians[index[rows]], weight, group.ravel(), len(keys))  # (g, 2)
+    # per vertex: the rates of its island integrated over w up to its sample point
+    key_island, key_cell = keys // count, keys % count
+    start = np.r_[True, key_island[1:] != key_island[:-1]]
+    vertex_island = islands.astype(np.int64)
+    cell_v = np.clip(np.searchsorted(edges, x_v, side="right") - 1, 0, count - 1)
+    at = np.searchsorted(keys, vertex_island * count + cell_v, side="right") - 1
+    found = (at >= 0) & (key_island[np.maximum(at, 0)] == vertex_island)
+    at = np.maximum(at, 0)
+    inside = found & (key_cell[at] == cell_v)
+    for k, d in enumerate(DIRECTIONS):
+        dw = w_edges[k, key_cell + 1] - w_edges[k, key_cell]
+        full = rate * dw[:, None]
+        earlier = np.cumsum(full, axis=0) - full
+        # sums within each island: less what came before the island's first key
+        first_key = np.maximum.accumulate(np.where(start, np.arange(len(keys)), 0))
+        base = earlier - earlier[first_key]
+        partial = share[k] - w_edges[k, cell_v]
+        q = base[at] + np.where(inside[:, None], rate[at] * partial[:, None], full[at])
+        out[:, k] = np.where(found[:, None], q, 0.0)
+
+
+def _corner_spread(share, faces):
+    """(m,) float: per triangle, the most its corners' shares along one axis differ in any
+    direction (``share``, (3 directions, n)). A direction at a time: gathering every corner's
+    shares at once, a (3 directions, m, 3 corners, 3 axes) array, took 216 bytes a triangle."""
+    spread = np.zeros(len(faces))
+    for w in share:
+        corner = w[faces]
+        np.maximum(spread, corner.max(axis=1) - corner.min(axis=1), out=spread)
+    return spread
 
 
 def _cells(axis):
