@@ -300,3 +300,24 @@ def test_a_mesh_without_uvs_resizes_as_before():
     mesh = plain_box()
     out = resize(mesh, analyze(mesh), (200, None, None))
     assert out.uvs is None
+
+
+def test_shares_are_worked_out_for_the_axes_a_resize_changes_and_kept_through_a_pickle():
+    import pickle
+
+    mesh = textured("box")
+    an = analyze(mesh)
+    full = uv_shares(mesh, an)  # every axis, on an analysis of its own
+    assert np.any(full[:, 0]) and np.any(full[:, 2])
+    fresh = analyze(mesh)
+    size = list(fresh.extents)
+    size[0] *= 1.4
+    corrected = correct_uvs(mesh, fresh, axis_maps(fresh, [size[0], None, None]))
+    width_only = uv_shares(mesh, fresh, axes=())
+    assert np.array_equal(width_only[:, 0], full[:, 0]) and np.any(width_only[:, 0])
+    assert not np.any(width_only[:, 1:])  # never asked for: never worked out
+    assert np.array_equal(corrected, correct_uvs(mesh, an, axis_maps(an, [size[0], None, None])))
+    restored = pickle.loads(pickle.dumps(fresh))
+    later = uv_shares(restored.mesh, restored, axes=(1, 2))
+    assert later is uv_shares(restored.mesh, restored) and not later.flags.writeable
+    assert np.array_equal(later, full)

@@ -88,15 +88,22 @@ def uv_jacobians(vertices, faces, uvs):
     valid : (m,) bool
         False for slivers (no trustworthy Jacobian).
     """
+    return _uv_jacobians(vertices, faces, uvs, (0, 1, 2))
+
+
+def _uv_jacobians(vertices, faces, uvs, axes):
+    """:func:`uv_jacobians` with only the columns of ``axes``: (m, 2, len(axes)) and (m,)."""
     vertices = np.asarray(vertices, dtype=np.float64)
     uvs = np.asarray(uvs, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
-    jacobians, valid = np.empty((len(faces), 2, 3)), np.empty(len(faces), dtype=bool)
+    axes = list(axes)
+    jacobians, valid = np.empty((len(faces), 2, len(axes))), np.empty(len(faces), dtype=bool)
     # a block of triangles at a time: a dozen (m, 3) temporaries at once were some 300 bytes a
     # triangle, the peak of a textured resize
     for start in range(0, len(faces), BLOCK):
         block = slice(start, start + BLOCK)
-        jacobians[block], valid[block] = _jacobians(vertices, faces[block], uvs)
+        full, valid[block] = _jacobians(vertices, faces[block], uvs)
+        jacobians[block] = full[:, :, axes]
     return jacobians, valid
 
 
@@ -166,10 +173,11 @@ def jacobian_error(before, after, along_surface=True):
     return error, valid0 & valid1
 
 
-def uv_shares(mesh, analysis, mode="gradient", uv_lambda=0.8):
+def uv_shares(mesh, analysis, mode="gradient", uv_lambda=0.8, axes=(0, 1, 2)):
     """How much (u, v) change per unit of size change, per vertex, axis and direction.
 
-    Cached on the analysis per (mode, lambda): a resize after the first costs one multiply-add.
+    Cached on the analysis per (mode, lambda), an axis once it is asked for: a resize after the
+    first costs one multiply-add, and a resize along one axis works out only that axis' shares.
 
     Parameters
     ----------
@@ -179,12 +187,16 @@ def uv_shares(mesh, analysis, mode="gradient", uv_lambda=0.8):
     mode : "gradient" or "paper"
     uv_lambda : float
         Faces with |n . axis| at least this never inform a rate (the paper's lambda, 0..1).
+    axes : sequence of int
+        The axes (0, 1, 2 of the analysis frame) whose shares must be worked out; the others'
+        are zero until asked for.
 
     Returns
     -------
     (n, 3, 3, 2) float
         shares[v, a, d] = d(u, v) / d(size change along axis a of the analysis frame) in
-        direction d ("grow", "shrink", "deep"). Read-only.
+        direction d ("grow", "shrink", "deep"). Read-only; the same array for every call on
+        one analysis, mode and lambda.
     """
     if mesh.uvs is None:
         raise ResizeError("the mesh has no UVs to correct")
@@ -202,25 +214,58 @@ def uv_shares(mesh, analysis, mode="gradient", uv_lambda=0.8):
     cache = analysis.__dict__.setdefault("_uv_shares", {})
     key = (mode, uv_lambda)
     hit = cache.get(key)
-    if hit is not None and _same(hit[0], mesh.vertices) and _same(hit[1], mesh.faces) \
-            and _same(hit[2], mesh.uvs):
-        return hit[3]
-    points = analysis.frame_vertices(mesh.vertices)
-    samples = analysis.sample_points(mesh)
+    if hit is None or not (_same(hit.vertices, mesh.vertices) and _same(hit.faces, mesh.faces)
+                           and _same(hit.uvs, mesh.uvs)):
+        hit = cache[key] = _Shares(mesh.vertices, mesh.faces, mesh.uvs, mesh.num_vertices)
+    missing = sorted(set(int(i) for i in axes) - hit.done)
+    if missing:
+        points = analysis.frame_vertices(mesh.vertices)
+        samples = analysis.sample_points(mesh)
+        extents = np.maximum(analysis.extents, 1e-300)
+        if mode == "paper":
+            missing = [0, 1, 2]  # its rates come for every axis at once
+        _fill_shares(hit.by_axis, mesh, analysis, points, samples, extents, uv_lambda, mode, missing)
+        hit.done.update(missing)
+    return hit.shares
+
+
+class _Shares:
+    """The UV shares of one mesh on an analysis: stored axis by axis, (3 axes, n, 3 directions,
+    2), so that an axis never asked for is never written (its pages are never touched), and
+    read as (n, 3, 3, 2) through one read-only view."""
+
+    def __init__(self, vertices, faces, uvs, num_vertices):
+        self.vertices, self.faces, self.uvs = vertices, faces, uvs
+        self.by_axis = np.zeros((3, num_vertices, len(DIRECTIONS), 2))
+        self.done = set()
+        self._view()
+
+    def _view(self):
+        self.shares = np.moveaxis(self.by_axis, 0, 1)
+        self.shares.flags.writeable = False
+
+    def __getstate__(self):  # a pickled view would be a copy, blind to axes filled after
+        return {k: v for k, v in self.__dict__.items() if k != "shares"}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._view()
+
+
+def _fill_shares(out, mesh, analysis, points, samples, extents, uv_lambda, mode, axes):
+    """Write the shares of ``axes`` into ``out`` ((3 axes, n, 3 directions, 2))."""
+    def share_of(i):  # (3 directions, n): w of every vertex along axis i
+        return np.stack([analysis.axes[i].share_coordinate(samples[:, i], d) for d in DIRECTIONS])
+
+    if mode == "gradient":
+        _gradient_shares(out, mesh, analysis, points, samples, share_of, extents, uv_lambda, axes)
+        return
     # w of every vertex, per direction and axis: where a triangle's corners take different
     # shares of a change, it stretches
-    share = np.stack([np.column_stack([axis.share_coordinate(samples[:, i], d)
-                                       for i, axis in enumerate(analysis.axes)])
-                      for d in DIRECTIONS])  # (3 directions, n, 3 axes)
-    extents = np.maximum(analysis.extents, 1e-300)
-    if mode == "gradient":
-        shares = _gradient_shares(mesh, analysis, points, samples, share, extents, uv_lambda)
-    else:
-        rates = _paper_rates(mesh, points, share, extents, uv_lambda)  # (n, 3 axes, 2)
-        shares = rates[:, :, None, :] * np.transpose(share, (1, 2, 0))[:, :, :, None]
-    shares.flags.writeable = False
-    cache[key] = (mesh.vertices, mesh.faces, mesh.uvs, shares)
-    return shares
+    share = np.stack([share_of(i) for i in range(3)], axis=2)  # (3 directions, n, 3 axes)
+    rates = _paper_rates(mesh, points, share, extents, uv_lambda)  # (n, 3 axes, 2)
+    for i in axes:
+        out[i] = rates[:, i, None, :] * share[:, :, i].T[:, :, None]
 
 
 def correct_uvs(mesh, analysis, maps, mode="gradient", uv_lambda=0.8):
@@ -243,7 +288,8 @@ def correct_uvs(mesh, analysis, maps, mode="gradient", uv_lambda=0.8):
         this linear form (the web run time applies the same from the ``_SAR_UVSHARE_*``
         attributes).
     """
-    shares = uv_shares(mesh, analysis, mode, uv_lambda)
+    changed = [i for i, axis_map in enumerate(maps) if axis_map.terms]
+    shares = uv_shares(mesh, analysis, mode, uv_lambda, axes=changed)
     out = np.array(mesh.uvs, dtype=np.float64)
     for i, axis_map in enumerate(maps):
         for c, direction in axis_map.terms:
@@ -302,13 +348,13 @@ def box_uvs(mesh, texel=100.0, scale=(1.0, 1.0)):
 # the two rules
 
 
-def _gradient_shares(mesh, analysis, points, samples, share, extents, uv_lambda):
+def _gradient_shares(out, mesh, analysis, points, samples, share_of, extents, uv_lambda, axes):
     """Per island and cell of each axis, the gradient its stretched triangles share, integrated
-    over w along the axis to each vertex (see the module docstring)."""
-    n = mesh.num_vertices
+    over w along the axis to each vertex (see the module docstring), for ``axes``, into ``out``
+    ((3 axes, n, 3 directions, 2)); ``share_of(i)``, (3 directions, n): each vertex's w."""
     faces = mesh.faces
     if not len(faces):
-        return np.zeros((n, 3, len(DIRECTIONS), 2))
+        return
     # the islands before the arrays that last: their welding's temporaries were the peak
     _, islands = uv_islands(mesh)
     if analysis._own(mesh) and analysis.normals is not None:
@@ -316,15 +362,14 @@ def _gradient_shares(mesh, analysis, points, samples, share, extents, uv_lambda)
     else:
         normals, areas = face_normals(points, faces)
     solid = nondegenerate(areas, float(extents.max()))
-    jacobians, valid = uv_jacobians(points, faces, mesh.uvs)
-    shares = np.zeros((n, 3, len(DIRECTIONS), 2))
-    for i, axis in enumerate(analysis.axes):
-        use = (_corner_spread(share[:, :, i], faces) > tol.UV_STRETCHED) & valid & solid \
+    jacobians, valid = _uv_jacobians(points, faces, mesh.uvs, axes)  # (m, 2, len(axes))
+    for k, i in enumerate(axes):
+        share = share_of(i)
+        use = (_corner_spread(share, faces) > tol.UV_STRETCHED) & valid & solid \
             & (np.abs(normals[:, i]) < uv_lambda)
         if use.any():
-            _axis_shares(shares[:, i], axis, np.flatnonzero(use), faces, samples[:, i], share[:, :, i],
-                         islands, areas, jacobians[:, :, i])
-    return shares
+            _axis_shares(out[i], analysis.axes[i], np.flatnonzero(use), faces, samples[:, i], share,
+                         islands, areas, jacobians[:, :, k])
 
 
 def _axis_shares(out, axis, index, faces, x_v, share, islands, areas, jacobians):
