@@ -63,9 +63,10 @@ def uv_islands(mesh):
     """
     if mesh.uvs is None:
         raise ResizeError("the mesh has no UVs")
-    welded = _weld_rows(np.hstack([mesh.vertices, mesh.uvs]))
+    welded = _weld_rows(np.hstack([mesh.vertices, mesh.uvs], dtype=np.float64))
     num = int(welded.max()) + 1 if len(welded) else 0
-    labels = connected_components(welded[mesh.faces], num)
+    # 32-bit corners where they fit: what connected_components works in, without a 64-bit copy
+    labels = connected_components(welded.astype(np.int32 if num < 2**31 else np.int64)[mesh.faces], num)
     return welded, labels[welded]
 
 
@@ -394,8 +395,42 @@ def _axis_shares(out, axis, index, faces, x_v, share, islands, areas, jacobians)
     edges = _cells(axis)
     count = len(edges) - 1
     w_edges = np.stack([axis.share_coordinate(edges, d) for d in DIRECTIONS])  # (3, K + 1)
+    keys, rate = _cell_rates(edges, index, faces, x_v, islands, areas, jacobians)
+    # per vertex: the rates of its island integrated over w up to its sample point
+    key_island, key_cell = keys // count, keys % count
+    start = np.r_[True, key_island[1:] != key_island[:-1]]
+    first_key = np.maximum.accumulate(np.where(start, np.arange(len(keys)), 0))
+    sums = []  # per direction: each key's full rise, and the rises of its island's keys before it
+    for k in range(len(DIRECTIONS)):
+        dw = w_edges[k, key_cell + 1] - w_edges[k, key_cell]
+        full = rate * dw[:, None]
+        earlier = np.cumsum(full, axis=0) - full
+        # sums within each island: less what came before the island's first key
+        sums.append((full, earlier - earlier[first_key]))
+    # a block of vertices at a time: a dozen (n, 2) temporaries at once were this step's peak
+    for begin in range(0, len(x_v), BLOCK):
+        block = slice(begin, begin + BLOCK)
+        vertex_island = islands[block].astype(np.int64)
+        cell_v = np.clip(np.searchsorted(edges, x_v[block], side="right") - 1, 0, count - 1)
+        at = np.searchsorted(keys, vertex_island * count + cell_v, side="right") - 1
+        found = (at >= 0) & (key_island[np.maximum(at, 0)] == vertex_island)
+        at = np.maximum(at, 0)
+        inside = found & (key_cell[at] == cell_v)
+        for k, (full, base) in enumerate(sums):
+            partial = share[k, block] - w_edges[k, cell_v]
+            q = base[at] + np.where(inside[:, None], rate[at] * partial[:, None], full[at])
+            out[block, k] = np.where(found[:, None], q, 0.0)
+
+
+def _cell_rates(edges, index, faces, x_v, islands, areas, jacobians):
+    """The rate of each (island, cell) the triangles ``index`` overlap along an axis cut at
+    ``edges``: keys ``island * cells + cell`` ascending, (g,) int64, and their rates, (g, 2).
+    A function of its own so that its rows, one per triangle and cell, end before the work
+    per vertex begins."""
+    count = len(edges) - 1
     x = x_v[faces[index]]  # (k, 3): corners where they evaluate the map
     lo, hi = x.min(axis=1), x.max(axis=1)
+    del x
     first = np.clip(np.searchsorted(edges, lo, side="right") - 1, 0, count - 1)
     last = np.clip(np.searchsorted(edges, hi, side="left") - 1, first, count - 1)
     # one row per (triangle, cell it overlaps), weighted by its area there
@@ -405,40 +440,27 @@ def _axis_shares(out, axis, index, faces, x_v, share, islands, areas, jacobians)
     overlap = np.minimum(hi[rows], edges[cell + 1]) - np.maximum(lo[rows], edges[cell])
     width = (hi - lo)[rows]
     weight = areas[index][rows] * np.where(width > 0, np.clip(overlap, 0.0, None) / np.where(width > 0, width, 1.0), 1.0)
+    del overlap, width
     keep = weight > 0
     rows, cell, weight = rows[keep], cell[keep], weight[keep]
     key = islands[faces[index[rows], 0]].astype(np.int64) * count + cell
+    del cell
     keys, group = np.unique(key, return_inverse=True)
-    rate = _dominant(jacobians[index[rows]], weight, group.ravel(), len(keys))  # (g, 2)
-    # per vertex: the rates of its island integrated over w up to its sample point
-    key_island, key_cell = keys // count, keys % count
-    start = np.r_[True, key_island[1:] != key_island[:-1]]
-    vertex_island = islands.astype(np.int64)
-    cell_v = np.clip(np.searchsorted(edges, x_v, side="right") - 1, 0, count - 1)
-    at = np.searchsorted(keys, vertex_island * count + cell_v, side="right") - 1
-    found = (at >= 0) & (key_island[np.maximum(at, 0)] == vertex_island)
-    at = np.maximum(at, 0)
-    inside = found & (key_cell[at] == cell_v)
-    for k, d in enumerate(DIRECTIONS):
-        dw = w_edges[k, key_cell + 1] - w_edges[k, key_cell]
-        full = rate * dw[:, None]
-        earlier = np.cumsum(full, axis=0) - full
-        # sums within each island: less what came before the island's first key
-        first_key = np.maximum.accumulate(np.where(start, np.arange(len(keys)), 0))
-        base = earlier - earlier[first_key]
-        partial = share[k] - w_edges[k, cell_v]
-        q = base[at] + np.where(inside[:, None], rate[at] * partial[:, None], full[at])
-        out[:, k] = np.where(found[:, None], q, 0.0)
+    del key
+    return keys, _dominant(jacobians[index[rows]], weight, group.ravel(), len(keys))
 
 
 def _corner_spread(share, faces):
     """(m,) float: per triangle, the most its corners' shares along one axis differ in any
-    direction (``share``, (3 directions, n)). A direction at a time: gathering every corner's
-    shares at once, a (3 directions, m, 3 corners, 3 axes) array, took 216 bytes a triangle."""
+    direction (``share``, (3 directions, n)). A block of triangles and a direction at a time:
+    gathering every corner's shares at once, a (3 directions, m, 3 corners, 3 axes) array,
+    took 216 bytes a triangle."""
     spread = np.zeros(len(faces))
-    for w in share:
-        corner = w[faces]
-        np.maximum(spread, corner.max(axis=1) - corner.min(axis=1), out=spread)
+    for begin in range(0, len(faces), BLOCK):
+        block = slice(begin, begin + BLOCK)
+        for w in share:
+            corner = w[faces[block]]
+            np.maximum(spread[block], corner.max(axis=1) - corner.min(axis=1), out=spread[block])
     return spread
 
 
@@ -574,13 +596,25 @@ def _paper_rates(mesh, points, stretch, extents, uv_lambda):
 
 
 def _weld_rows(rows):
-    """(n,) int64 ids, equal for byte-equal rows of a float array (-0.0 folded into 0.0)."""
-    rows = np.ascontiguousarray(np.asarray(rows, dtype=np.float64) + 0.0)
+    """(n,) int64 ids, equal for byte-equal rows of a float array (-0.0 folded into 0.0).
+
+    ``rows``, (n, k) float64 and C-contiguous, is the caller's to give up: its -0.0 become 0.0
+    in place (copies of the rows were most of the islands' peak)."""
+    np.add(rows, 0.0, out=rows)
     if not len(rows):
         return np.zeros(0, np.int64)
-    view = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel()
-    _, ids = np.unique(view, return_inverse=True)
-    return ids.ravel().astype(np.int64)
+    row_bytes = np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))
+    # np.unique(return_inverse=True) of the rows' bytes without its copies of them (the rows
+    # flattened, sorted, and the distinct ones): the same ids, the ranks of the distinct rows
+    order = rows.view(row_bytes).ravel().argsort()
+    ordered = rows[order].view(row_bytes).ravel()
+    starts = np.empty(len(order), dtype=bool)
+    starts[:1] = True
+    starts[1:] = ordered[1:] != ordered[:-1]
+    del ordered
+    ids = np.empty(len(order), dtype=np.int64)
+    ids[order] = np.cumsum(starts) - 1
+    return ids
 
 
 def _same(a, b):
