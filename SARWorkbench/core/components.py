@@ -78,6 +78,38 @@ def unique_inverse(keys):
     return ordered[starts], inverse, order[starts]
 
 
+def first_and_inverse(keys):
+    """``np.unique(keys, return_index=True, return_inverse=True)[1:]``: the first row of each
+    distinct key, keys in sorted order, and each row's distinct key, with two copies of the keys
+    alive at most (np.unique holds four).
+
+    Parameters
+    ----------
+    keys : (n,) integer or void
+        Not used after (the caller passes its only reference): rows' bytes as one void key
+        each compare as np.unique compares them.
+
+    Returns
+    -------
+    first : (u,) int64
+    inverse : (n,) int64
+    """
+    order = np.argsort(keys, kind="stable")  # as np.unique sorts when asked for first rows
+    sorted_keys = keys[order]
+    del keys
+    starts = np.empty(len(order), dtype=bool)  # a row whose key differs from the one before
+    starts[:1] = True
+    starts[1:] = sorted_keys[1:] != sorted_keys[:-1]  # (no ufunc with out= for void keys)
+    del sorted_keys
+    first = order[starts]
+    group = np.cumsum(starts, dtype=np.int64)
+    group -= 1
+    del starts
+    inverse = np.empty(len(order), dtype=np.int64)
+    inverse[order] = group
+    return first, inverse
+
+
 def _mix(z):
     """splitmix64's finaliser: every input bit moves about half of the output bits."""
     z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)

@@ -33,7 +33,7 @@ import numpy as np
 
 from . import tol
 
-from .components import connected_components
+from .components import connected_components, first_and_inverse
 from .mesh import BLOCK, ResizeError, face_normals, nondegenerate
 from .slabs import DIRECTIONS
 
@@ -603,17 +603,8 @@ def _weld_rows(rows):
     np.add(rows, 0.0, out=rows)
     if not len(rows):
         return np.zeros(0, np.int64)
-    row_bytes = np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))
-    # np.unique(return_inverse=True) of the rows' bytes without its copies of them (the rows
-    # flattened, sorted, and the distinct ones): the same ids, the ranks of the distinct rows
-    order = rows.view(row_bytes).ravel().argsort()
-    ordered = rows[order].view(row_bytes).ravel()
-    starts = np.empty(len(order), dtype=bool)
-    starts[:1] = True
-    starts[1:] = ordered[1:] != ordered[:-1]
-    del ordered
-    ids = np.empty(len(order), dtype=np.int64)
-    ids[order] = np.cumsum(starts) - 1
+    # np.unique(return_inverse=True) of the rows' bytes without its copies of them: the same ids
+    _, ids = first_and_inverse(rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel())
     return ids
 
 

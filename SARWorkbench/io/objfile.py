@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.components import first_and_inverse
+
 #: Significant digits of coordinates: below a nanometre on a 10 m model in mm.
 DIGITS = 12
 
@@ -596,7 +598,7 @@ def unmerge_corners(indices):
         Per new vertex: the row of each index list it takes (vertex row first).
     """
     columns = [np.asarray(index) for index in indices]
-    unique, inverse = _first_and_inverse(_hashable_rows(columns))
+    unique, inverse = first_and_inverse(_hashable_rows(columns))
     tuples = [column[unique].astype(np.int64) for column in columns]  # int64, as trimesh sorts them
     order = tuples[0].argsort()
     remap = np.zeros(len(order), dtype=np.int64)
@@ -623,37 +625,6 @@ def _hashable_rows(columns):
         return packed
     rows = np.column_stack([column.astype(np.int64) for column in columns])
     return rows.view(np.dtype((np.void, rows.itemsize * rows.shape[1]))).reshape(-1)
-
-
-def _first_and_inverse(keys):
-    """``np.unique(keys, return_index=True, return_inverse=True)[1:]``: the first row of each
-    distinct key, keys in sorted order, and each row's distinct key, with two copies of the keys
-    alive at most (np.unique holds four).
-
-    Parameters
-    ----------
-    keys : (n,) uint64 or void
-        Not used after (the caller passes its only reference).
-
-    Returns
-    -------
-    first : (u,) int64
-    inverse : (n,) int64
-    """
-    order = np.argsort(keys, kind="stable")  # as np.unique sorts when asked for first rows
-    sorted_keys = keys[order]
-    del keys
-    starts = np.empty(len(order), dtype=bool)  # a row whose key differs from the one before
-    starts[:1] = True
-    starts[1:] = sorted_keys[1:] != sorted_keys[:-1]  # (no ufunc with out= for void keys)
-    del sorted_keys
-    first = order[starts]
-    group = np.cumsum(starts, dtype=np.int64)
-    group -= 1
-    del starts
-    inverse = np.empty(len(order), dtype=np.int64)
-    inverse[order] = group
-    return first, inverse
 
 
 def triangulate(corner_vertices, corner_counts, as_array):
