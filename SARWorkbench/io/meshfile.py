@@ -221,7 +221,9 @@ def _load_obj(path, data):
     for material in part_materials:
         _remember_texture_bytes(material)
     try:
-        mesh = _joined_mesh(found.parts, parts)
+        mesh = _joined_mesh(parts, [found_part.vertices for found_part in found.parts],
+                            [found_part.faces for found_part in found.parts],
+                            [found_part.uvs for found_part in found.parts])
     except ResizeError as error:
         raise FileError(f"{path.name}: {error}") from None
     scene = LazyScene(mesh, parts, part_materials, [found_part.normals for found_part in found.parts])
@@ -264,21 +266,27 @@ def _obj_part_names(found, num_materials, file_name):
     return names
 
 
-def _joined_mesh(found_parts, parts):
-    """The core Mesh of an OBJ's parts one after another (UVs zero where a part has none, when
-    any has them): a one-part file's arrays as they are."""
-    if len(found_parts) == 1:
-        only = found_parts[0]
-        return Mesh(only.vertices, only.faces, only.uvs)
-    vertices = np.concatenate([found_part.vertices for found_part in found_parts])
-    faces = np.concatenate([found_part.faces + part.vertices.start for found_part, part in zip(found_parts, parts)])
-    uvs = None
+def _joined_mesh(parts, vertices, faces, uvs):
+    """The core Mesh of a file's parts one after another (UVs zero where a part has none, when
+    any has them): a one-part file's arrays as they are.
+
+    Parameters
+    ----------
+    parts : list of Part
+    vertices, faces, uvs : lists, one entry per part
+        Its (n, 3) vertices, its (m, 3) faces into them, its (n, 2) UVs or None.
+    """
+    if len(parts) == 1:
+        return Mesh(vertices[0], faces[0], uvs[0])
+    joined = np.concatenate(vertices)
+    all_faces = np.concatenate([part_faces + part.vertices.start for part_faces, part in zip(faces, parts)])
+    all_uvs = None
     if any(part.has_uv for part in parts):
-        uvs = np.zeros((len(vertices), 2))
-        for found_part, part in zip(found_parts, parts):
+        all_uvs = np.zeros((len(joined), 2))
+        for part_uvs, part in zip(uvs, parts):
             if part.has_uv:
-                uvs[part.vertices] = found_part.uvs
-    return Mesh(vertices, faces, uvs)
+                all_uvs[part.vertices] = part_uvs
+    return Mesh(joined, all_faces, all_uvs)
 
 
 def _load_plain_glb(path):
@@ -443,15 +451,14 @@ def _load_trimesh(path, kind, obj_bytes=None):
         parts.append(Part(node, key, slice(v_count, v_count + len(v)),
                           slice(f_count, f_count + len(geometry.faces)), np.asarray(transform), has_uv))
         vertices.append(v)
-        faces.append(np.asarray(geometry.faces, dtype=np.int64) + v_count)
-        uvs.append(np.asarray(uv, dtype=np.float64) if has_uv else np.zeros((len(v), 2)))
+        faces.append(np.asarray(geometry.faces, dtype=np.int64))
+        uvs.append(np.asarray(uv, dtype=np.float64) if has_uv else None)
         v_count += len(v)
         f_count += len(geometry.faces)
     if not parts:
         raise FileError(f"{path.name} holds no triangles")
-    any_uv = any(p.has_uv for p in parts)
     try:
-        mesh = Mesh(np.vstack(vertices), np.vstack(faces), np.vstack(uvs) if any_uv else None)
+        mesh = _joined_mesh(parts, vertices, faces, uvs)
     except ResizeError as error:
         raise FileError(f"{path.name}: {error}") from None
     _share_arrays(scene, parts, mesh)
