@@ -115,6 +115,7 @@ def main(argv=None):
         parser.print_help(sys.stderr)
         return EXIT_BAD_INPUT
     from .core import ResizeError  # numpy: not needed to parse, print help or complete
+    from .io import FileError
 
     big_arrays_from_the_system()
     try:
@@ -124,6 +125,8 @@ def main(argv=None):
         return fail(f"sar {args.command}: {error}", EXIT_BAD_INPUT)
     except CommandFailed as error:
         return fail(f"sar {args.command}: {error}", EXIT_FAULT)
+    except FileError as error:
+        return fail(f"sar {args.command}: {error}", EXIT_BAD_INPUT)
     except ResizeError as error:
         return fail(f"sar {args.command}: {error}",
                     EXIT_UNREACHABLE if error.unreachable else EXIT_BAD_INPUT)

@@ -28,6 +28,9 @@ import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from SARWorkbench.io.names import size_names
+from SARWorkbench.io.units import unit_label
+
 from . import tol
 from .params import SIZE_NAMES, ParameterError
 
@@ -560,6 +563,7 @@ def make_variant(base, variant, formats, truth=None, thumbnail=True, rebuilt=Non
         Relative path to content, for the caller to write.
     """
     from SARWorkbench.core import ResizeError
+    from SARWorkbench.io import FileError
 
     start = time.perf_counter()
     truth = variant.truth if truth is None else bool(truth)
@@ -567,13 +571,13 @@ def make_variant(base, variant, formats, truth=None, thumbnail=True, rebuilt=Non
     try:
         files = _make(base, variant, formats, truth, thumbnail, record, rebuilt)
         record["status"] = "ok"
-    except ResizeError as error:
+    except (ResizeError, FileError) as error:
         files = {}
-        message = str(error).splitlines()[0]
-        if error.axis is not None and base.analysis.frame is None:
-            message = f"{_size_name(error.axis, base.up)} {variant.size[error.axis]:g}: {message}"
-        record.update(status="failed", error=message,
-                      error_kind="unreachable" if error.unreachable else "bad-input")
+        unreachable = isinstance(error, ResizeError) and error.unreachable
+        if unreachable and base.analysis.frame is None:
+            error = error.worded(size_names(base.up), unit_label(base.unit))
+        record.update(status="failed", error=str(error).splitlines()[0],
+                      error_kind="unreachable" if unreachable else "bad-input")
     except MemoryError as error:  # the machine's limit: this variant, not the catalogue
         files = {}
         from SARWorkbench.cli import out_of_memory
@@ -648,12 +652,6 @@ def _variant_parts(base, mesh, formats, folder, record):
     record["cutlist"] = f"{folder}/parts/{CUTLIST_NAME}"
     record["num_parts"] = sum(r.quantity for r in rows)
     return {f"{folder}/parts/{name}": data for name, data in made.items()}
-
-
-def _size_name(axis, up):
-    from SARWorkbench.commands.common import size_names
-
-    return size_names(up)[axis]
 
 
 def _record(variant):

@@ -323,7 +323,7 @@ def test_organic_shape_reports_none_and_refuses():
     an = analyze(mesh)
     assert all(a.strategy == "none" for a in an.axes)
     assert all(a.notes for a in an.axes)
-    with pytest.raises(ResizeError, match="nothing along x can stretch") as error:
+    with pytest.raises(ResizeError, match="cannot make the x 150: nothing along it can stretch") as error:
         resize(mesh, an, (150, None, None))
     assert error.value.unreachable
 
@@ -402,7 +402,7 @@ def test_switching_off_a_slab_found_by_a_fallback():
     off = analyze(turned, disabled={"x": list(range(x.num_slabs))}).axis("x")
     assert off.strategy == "soft" and not off.can_resize
     assert any("switched off" in note for note in off.notes)
-    with pytest.raises(ResizeError, match="nothing along x can stretch"):
+    with pytest.raises(ResizeError, match="cannot make the x 300: nothing along it can stretch"):
         resize(turned, analyze(turned, disabled={"x": list(range(x.num_slabs))}), (300, None, None))
 
 
@@ -462,3 +462,19 @@ def test_thin_stretch_is_noted():
     x = analyze(Mesh(both.vertices, both.faces), strategies=()).axis("x")
     assert 0 < x.active_length / x.extent < 0.02
     assert any("of x stretches" in note and "check the result" in note for note in x.notes)
+
+
+def test_a_refusal_carries_its_reason_and_is_worded_in_the_users_terms():
+    from SARWorkbench.core.errors import refusal_text
+
+    box = shapes.rounded_box()
+    an = analyze(box)
+    with pytest.raises(ResizeError) as error:
+        resize(box, an, (an.axis("x").min_extent * 0.5, None, None))
+    refusal = error.value
+    assert (refusal.axis, refusal.reason) == (0, "protected")
+    assert refusal.minimum == pytest.approx(an.axis("x").min_extent)
+    words = refusal_text(refusal, ("width", "depth", "height"), "cm", 0.1)
+    assert words == (f"cannot make the width {refusal.target * 0.1:.6g} cm: it must stay above "
+                     f"{refusal.minimum * 0.1:.6g} cm (protected features take that much)")
+    assert str(refusal.worded(("width", "depth", "height"), "cm", 0.1)) == words

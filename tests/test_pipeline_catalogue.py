@@ -230,7 +230,7 @@ def test_a_model_file_with_one_unreachable_size(tmp_path):
     assert manifest["num_failed"] == 1 and manifest["unit"] == "mm"  # an OBJ states none: mm assumed
     narrow = by_name["narrow"]
     assert narrow["status"] == "failed" and narrow["error_kind"] == "unreachable"
-    assert narrow["error"].startswith("width 30: cannot make x 30: it must stay above")
+    assert narrow["error"].startswith("cannot make the width 30 mm: it must stay above")
     assert narrow["files"] == {} and not (tmp_path / "out" / "narrow" / "narrow.obj").exists()
     [base] = manifest["bases"]
     for name in ("wide", "tall"):

@@ -106,7 +106,7 @@ def test_catalogue_exit_code_when_a_variant_fails(tmp_path, sets_file):
     path = sets_file({"wide": {"width": 80}, "narrow": {"width": 30}})
     run = sar("catalogue", CHAIR, "--up", "y", "-p", path, "-o", tmp_path / "out", "--formats", "glb")
     assert run.returncode == 3, run.stderr  # the only failure is a size that cannot be reached
-    assert "variant narrow: failed: width 30: cannot make x 30" in run.stderr
+    assert "variant narrow: failed: cannot make the width 30 mm: it must stay above" in run.stderr
     assert "Traceback" not in run.stderr
     assert "1 of 2 variant(s)" in run.stdout
     manifest = json.loads((tmp_path / "out" / "manifest.json").read_text(encoding="utf-8"))

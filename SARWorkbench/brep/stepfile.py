@@ -95,18 +95,16 @@ def check_exact_sizes(analysis, size, anchor="min"):
         ends = np.abs([axis_map(axis.lo), axis_map(axis.hi)])
         if not np.all(ends <= tol.MAX_COORDINATE_MM):
             most = tol.MAX_COORDINATE_MM - max(abs(axis.lo), abs(axis.hi)) + 0.0
-            raise ResizeError(f"cannot make {AXES[i]} {target:.6g}: it must stay below {most:.6g} "
-                              f"(an exact solid's coordinates stay within {tol.MAX_COORDINATE_MM:.0e} mm)",
-                              axis=i, maximum=most, target=target)
+            raise ResizeError(axis=i, maximum=most, target=target, reason="coordinate_limit",
+                              detail=f"an exact solid's coordinates stay within {tol.MAX_COORDINATE_MM:.0e} mm")
         if _shortest_run(axis_map) < tol.MIN_PRISM_MM:
             low, high = axis.min_extent, axis.extent  # the shortest run grows with the target
             for _ in range(80):
                 middle = 0.5 * (low + high)
                 trial = type(axis_map)(axis, middle - axis.extent, axis_map.anchor)
                 low, high = (middle, high) if _shortest_run(trial) < tol.MIN_PRISM_MM else (low, middle)
-            raise ResizeError(f"cannot make {AXES[i]} {target:.6g}: it must stay above {high:.6g} "
-                              f"(each run keeps at least {tol.MIN_PRISM_MM:g} mm in an exact solid)",
-                              axis=i, minimum=high, target=target)
+            raise ResizeError(axis=i, minimum=high, target=target, reason="min_prism",
+                              detail=f"each run keeps at least {tol.MIN_PRISM_MM:g} mm in an exact solid")
 
 
 def _shortest_run(axis_map):

@@ -5,33 +5,8 @@ import sys
 import time
 from pathlib import Path
 
-from ..io.names import UNITS
+from ..io.names import AXIS_OF, UNITS, size_names  # noqa: F401  (the subcommands take them from here)
 
-#: Axis index of each size name, per up axis. Width is x; depth and height follow the up axis.
-AXIS_OF = {
-    "z": {"width": 0, "depth": 1, "height": 2},
-    "y": {"width": 0, "height": 1, "depth": 2},
-}
-
-
-
-def size_names(up):
-    """Names of the x, y, z extents for an up axis, e.g. ("width", "depth", "height")."""
-    names = [None] * 3
-    for name, index in AXIS_OF[up].items():
-        names[index] = name
-    return tuple(names)
-
-
-def unit_label(unit):
-    """Short unit for messages ("mm"), or "" when the file does not say."""
-    from ..core import ResizeError
-    from ..io.units import unit_name
-
-    try:
-        return unit_name(unit) or ""
-    except ResizeError:
-        return str(unit)
 
 
 def add_up(parser):
@@ -110,17 +85,6 @@ def size_words(up, unit, per_file_unit=1.0):
     try:
         yield
     except ResizeError as error:
-        if error.axis is None or getattr(error, "target", None) is None:
+        if not error.unreachable:
             raise
-        name = size_names(up)[error.axis]
-        unit = f" {unit}" if unit else ""
-        if error.minimum is not None:
-            limit = f"it must stay above {error.minimum * per_file_unit:.6g}{unit}"
-        elif error.maximum is not None:
-            limit = f"it must stay below {error.maximum * per_file_unit:.6g}{unit}"
-        else:
-            limit = "nothing along it can stretch"
-        why = str(error).split("(", 1)[1].rstrip(")") if "(" in str(error) else ""
-        raise ResizeError(f"cannot make the {name} {error.target * per_file_unit:.6g}{unit}: {limit}"
-                          + (f" ({why})" if why else ""), axis=error.axis,
-                          minimum=error.minimum, maximum=error.maximum) from None
+        raise error.worded(size_names(up), unit, per_file_unit) from None

@@ -200,7 +200,7 @@ def run_resize(args):
             out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv)
         representable.refuse_unrepresentable(
             an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, file_unit, up)[0],
-            names=[f"the {name}" for name in size_names(up)], unit=size_unit, per_file_unit=1.0 / factor)
+            names=size_names(up), unit=size_unit, per_file_unit=1.0 / factor)
         status(f"writing {Path(args.output).name}")
         written = io.save(asset, out, args.output, unit=file_unit, up=up)
         # the figures it prints, from the analysis and the triangles that turn (not the full report)

@@ -92,7 +92,7 @@ def run_parts(args):
                 # part files are in mm with Z up, as a 3MF states it
                 representable.refuse_unrepresentable(
                     an, asset.mesh, mesh, size, fmt, units.output_frame("3mf", file_unit, up)[0],
-                    names=[f"the {name}" for name in size_names(up)], unit=size_unit,
+                    names=size_names(up), unit=size_unit,
                     per_file_unit=1.0 / factor)
             status("writing the parts")
             names = None

@@ -6,7 +6,7 @@ from pathlib import Path
 from .. import io  # its names load numpy on first use, after parsing
 from ..io.names import READ_FORMATS, UNITS
 from .common import (add_analysis, add_unit, add_up, analysis_options, file_up, print_warnings, progress,
-                     size_names, unit_label)
+                     size_names)
 
 
 def register(commands):
@@ -65,6 +65,8 @@ def run_export_runtime(args):
                     "recipe": recipe, "warnings": asset.warnings + ([note] if note else [])})
         return 0
     print_warnings(asset.warnings + ([note] if note else []))
+    from ..io.units import unit_label
+
     unit = unit_label(asset.unit)
     for i, axis in enumerate(an.axes):
         print(f"{names[i]:6s} {axis.extent:.6g} {unit}".rstrip() +

@@ -5,27 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import tol
-
-
-class ResizeError(ValueError):
-    """Bad input or an unreachable target. The message says what was expected and what came.
-
-    For an unreachable target ``axis`` (0, 1, 2) and ``target`` are set, with ``minimum`` (the
-    size it must exceed) or ``maximum`` (the size it must stay below), or neither when nothing
-    along that axis can stretch; callers can then name the axis their own way.
-    """
-
-    def __init__(self, message, axis=None, minimum=None, maximum=None, target=None):
-        super().__init__(message)
-        self.axis = axis
-        self.minimum = minimum
-        self.maximum = maximum
-        self.target = target
-
-    @property
-    def unreachable(self):
-        """True when the input was fine but the target size cannot be reached."""
-        return self.axis is not None
+from .errors import ResizeError
 
 
 def _read_only(array):

@@ -20,7 +20,8 @@ from . import tol
 from .analysis import ANCHOR_SHARE, Analysis
 from .slabs import AXES, AxisAnalysis
 from .folds import folded
-from .mesh import Mesh, ResizeError
+from .errors import REASONS, ResizeError
+from .mesh import Mesh
 from .uv import correct_uvs
 
 ANCHORS = ("min", "center", "max")
@@ -133,27 +134,20 @@ def axis_maps(analysis, size, anchor="min"):
 
 
 def _check_target(i, axis, target, delta):
-    name = AXES[i]
     if not (axis.can_grow if delta > 0 else axis.can_shrink):
-        why = axis.notes[-1] if axis.notes else "no slab"
-        verb = "stretch" if delta > 0 else "give way"
-        raise ResizeError(f"cannot resize {name} from {axis.extent:.6g} to {target:.6g}: nothing along "
-                          f"{name} can {verb} ({why})", axis=i, target=target)
+        raise ResizeError(axis=i, target=target, reason="no_stretch",
+                          detail=axis.notes[-1] if axis.notes else "no slab")
     if target <= axis.min_extent:
         if axis.fold_low > -np.inf and axis.extent + axis.fold_low >= axis.min_extent:
-            why = "below it a stretched triangle would fold over"
+            reason = "fold"
         elif np.isfinite(axis.rigid_room) and axis.extent - axis.rigid_room >= axis.min_extent:
-            why = "below it the parts that move rigidly no longer fit"
+            reason = "rigid_parts"
         else:
-            why = "protected features take that much"
-        raise ResizeError(
-            f"cannot make {name} {target:.6g}: it must stay above {axis.min_extent:.6g} ({why})",
-            axis=i, minimum=axis.min_extent, target=target)
+            reason = "protected"
+        raise ResizeError(axis=i, minimum=axis.min_extent, target=target, reason=reason)
     if target >= axis.max_extent:
-        raise ResizeError(
-            f"cannot make {name} {target:.6g}: it must stay below {axis.max_extent:.6g} "
-            f"(beyond it a stretched triangle would fold over; switching a slab off may help)",
-            axis=i, maximum=axis.max_extent, target=target)
+        raise ResizeError(axis=i, maximum=axis.max_extent, target=target, reason="fold",
+                          detail=f"{REASONS['fold']}; switching a slab off may help")
 
 
 def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradient", uv_lambda=0.8):
@@ -262,10 +256,9 @@ def _refuse_folds(mesh, analysis, maps, changed):
     local = np.searchsorted(corners, mesh.faces[index])
     turned = folded(before, after, local, np.arange(len(index)))
     if len(turned):
-        names = " and ".join(AXES[i] for i in changed)
-        raise ResizeError(f"cannot resize {names} together to these sizes: {len(turned)} triangle(s) "
-                          f"bent by both maps would fold over; resize them less far, or one at a time",
-                          axis=int(changed[0]))
+        raise ResizeError(axis=int(changed[0]), reason="fold_together", together=tuple(map(int, changed)),
+                          detail=f"{len(turned)} triangle(s) bent by both maps would fold over; resize "
+                          "them less far, or one at a time")
 
 
 def _sizes(size):

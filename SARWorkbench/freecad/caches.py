@@ -19,6 +19,7 @@ import FreeCAD
 
 from .. import axismap
 from ..core import AXES, ResizeError
+from ..io.names import MM_PER_UNIT
 from . import parts as source_parts
 
 #: A size within this of the source's extent is the source's size. OCC measures extents of curved
@@ -40,7 +41,7 @@ ANALYSIS_PROPERTIES = ("Epsilon", "ShortRun", "DisabledSlabs", "Frame", "LinearD
 SLAB_ACTIVE, SLAB_SHORT, SLAB_OFF = 0, 1, 2
 
 #: Millimetres per unit of a mesh file's numbers (SourceUnit).
-UNITS_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4, "ft": 304.8}
+UNITS_MM = MM_PER_UNIT  # the file layer's table: one table of units
 
 #: Version of the analysis kept in the document: a different one is analysed again.
 STATE_VERSION = 2

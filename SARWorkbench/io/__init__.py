@@ -12,6 +12,8 @@ __all__ = ["READ_FORMATS", "WRITE_FORMATS", "Asset", "FileError", "Part", "atomi
 
 
 def __getattr__(name):
+    if name == "FileError":  # no numpy behind it: catching it costs nothing
+        return importlib.import_module(".errors", __name__).FileError
     if name in __all__:
         return getattr(importlib.import_module(".meshfile", __name__), name)
     try:

@@ -17,11 +17,10 @@ import time
 from pathlib import Path
 
 from . import limits
+from .errors import FileError
 
 
 def _file_error(message):
-    from .meshfile import FileError
-
     return FileError(message)
 
 

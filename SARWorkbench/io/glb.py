@@ -3,6 +3,8 @@
 import json
 import struct
 
+from .errors import FileError
+
 GLB_MAGIC = 0x46546C67  # b"glTF"
 CHUNK_JSON = 0x4E4F534A  # b"JSON"
 CHUNK_BIN = 0x004E4942  # b"BIN\0"
@@ -10,8 +12,6 @@ CHUNK_BIN = 0x004E4942  # b"BIN\0"
 
 def read_glb(data):
     """Split GLB bytes into the JSON tree (dict) and the binary chunk (bytes, b"" if none)."""
-    from .meshfile import FileError
-
     data = bytes(data)
     if len(data) < 20 or struct.unpack_from("<I", data, 0)[0] != GLB_MAGIC:
         raise FileError("not a GLB: the data does not start with a glTF header")

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core import Mesh, ResizeError
+from .errors import FileError
 from . import glbfile, objfile, referenced, stlfile, threemf, topology, units
 from .atomic import atomic_write, atomic_write_all  # noqa: F401  (part of this module's API)
 
@@ -27,8 +28,6 @@ log = logging.getLogger(__name__)
 from .names import MESH_FORMATS, READ_FORMATS, STEP_FORMATS, WRITE_FORMATS  # noqa: F401
 
 
-class FileError(ResizeError):
-    """A file that cannot be read or written as asked (bad input: exit code 2)."""
 
 
 @dataclass

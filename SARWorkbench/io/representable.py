@@ -123,30 +123,27 @@ def float32_problems(analysis, before, after, size, matrix=None):
     return problems
 
 
-def describe(problem, name, kind, unit="", per_file_unit=1.0):
-    """One line: why the size of an axis cannot be written as ``kind``.
+def describe(problem, kind, unit="", per_file_unit=1.0):
+    """Why the size of an axis cannot be written as ``kind``, in words ("an STL file holds 32-bit
+    floats, and coordinates that large overflow them").
 
     Parameters
     ----------
     problem : Unrepresentable
-    name : str
-        The axis as the user calls it ("width").
     kind : str
         The output format.
     unit : str
         The unit the user typed sizes in; ``per_file_unit`` of them make one file unit.
     """
     unit = f" {unit}" if unit else ""
-    target = f"{problem.target * per_file_unit:.6g}{unit}"
     article = "an" if kind in ("stl", "obj", "off") else "a"
     where = f"{article} {kind.upper()} file holds 32-bit floats"
     if problem.overflow:
-        return f"cannot make {name} {target}: {where}, and coordinates that large overflow them"
+        return f"{where}, and coordinates that large overflow them"
     if problem.loses_features:
-        return (f"cannot make {name} {target}: {where}, in which coordinates that large are off by "
+        return (f"{where}, in which coordinates that large are off by "
                 f"{problem.error * per_file_unit:.3g}{unit}, and the features would lose their shape")
-    return (f"cannot make {name} {target}: {where}, in which it would come out as "
-            f"{problem.achieved * per_file_unit:.6g}{unit}")
+    return f"{where}, in which it would come out as {problem.achieved * per_file_unit:.6g}{unit}"
 
 
 def refuse_unrepresentable(analysis, mesh, resized, size, kind, matrix=None, names=("x", "y", "z"),
@@ -185,4 +182,5 @@ def refuse_unrepresentable(analysis, mesh, resized, size, kind, matrix=None, nam
         problems = float32_problems(analysis, mesh.vertices[used], resized.vertices[used], size, matrix)
     if problems:
         first = problems[0]
-        raise ResizeError(describe(first, names[first.axis], kind, unit, per_file_unit), axis=first.axis)
+        raise ResizeError(axis=first.axis, target=first.target, reason="float32",
+                          detail=describe(first, kind, unit, per_file_unit)).worded(names, unit, per_file_unit)

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..core import Mesh, ResizeError
 from . import limits
+from .errors import FileError
 from .topology import clean_faces, welded
 
 #: Default tessellation: chord deviation in mm and angle in radians. Fine enough that a 10 mm
@@ -55,8 +56,6 @@ def check_step_header(path):
     ------
     FileError
     """
-    from .meshfile import FileError
-
     path = Path(path)
     try:
         with open(path, "rb") as stream:
@@ -80,7 +79,7 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
     Asset
         ``scene`` is None; ``parts`` is empty; ``unit`` is "millimeters".
     """
-    from .meshfile import Asset, FileError
+    from .meshfile import Asset
 
     check_step_header(path)  # before OCC (and its 200 MB of libraries) is even loaded
     try:
@@ -315,8 +314,6 @@ def read_step_solids(path, names=None):
     from OCP.STEPControl import STEPControl_Reader
     from OCP.TopAbs import TopAbs_SOLID
     from OCP.TopExp import TopExp_Explorer
-
-    from .meshfile import FileError
 
     check_step_header(path)
     reader = STEPControl_Reader()

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from . import limits
+from .errors import FileError
 from .topology import clean_faces, welded
 
 #: The 3MF unit attribute for each short unit name.
@@ -24,8 +25,6 @@ MODEL_UNITS = {"mm": "MilliMeter", "cm": "CentiMeter", "m": "Meter", "in": "Inch
 
 
 def _lib3mf():
-    from .meshfile import FileError
-
     try:
         import lib3mf
     except ImportError:
@@ -183,8 +182,6 @@ def bounded_archive(path):
     FileError
         Not a zip archive, an encrypted or broken one, or a member beyond the bound.
     """
-    from .meshfile import FileError
-
     path = Path(path)
     size = path.stat().st_size
     bound = member_bound(size)

@@ -24,6 +24,7 @@ UNIT_ALIASES = {
     "cm": "cm", "centimeter": "cm", "centimeters": "cm", "centimetre": "cm", "centimetres": "cm",
     "m": "m", "meter": "m", "meters": "m", "metre": "m", "metres": "m",
     "in": "in", "inch": "in", "inches": "in",
+    "ft": "ft", "foot": "ft", "feet": "ft",
 }
 
 #: The unit each format states for itself (None: the format says nothing; the file's own
@@ -41,7 +42,7 @@ def unit_name(text):
     Raises
     ------
     ResizeError
-        For a unit this project does not convert (e.g. "foot" or "micron").
+        For a unit this project does not convert (e.g. "yard" or "micron").
     """
     if text is None or str(text).strip() == "":
         return None
@@ -49,6 +50,14 @@ def unit_name(text):
     if key not in UNIT_ALIASES:
         raise ResizeError(f"unknown unit {text!r} (use one of {', '.join(UNITS)})")
     return UNIT_ALIASES[key]
+
+
+def unit_label(unit):
+    """Short unit for messages ("mm"), or "" when the file does not say; an unknown one as given."""
+    try:
+        return unit_name(unit) or ""
+    except ResizeError:
+        return str(unit)
 
 
 def scale_factor(from_unit, to_unit):
