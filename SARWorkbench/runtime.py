@@ -31,6 +31,7 @@ import numpy as np
 
 from .core import AXES, ResizeError
 from .core import uv as core_uv
+from .core.defaults import UV_LAMBDA, UV_MODE
 
 #: Version of the ``extras.sar`` recipe this module writes and ``sar-runtime.js`` reads.
 #: 2: a share per run (slopes may differ between runs), shrink and deep-shrink shares; a
@@ -274,7 +275,7 @@ def uv_share_directions(analysis):
     return out
 
 
-def export_runtime(asset, analysis, up="z", uv="gradient", uv_lambda=0.8):
+def export_runtime(asset, analysis, up="z", uv=UV_MODE, uv_lambda=UV_LAMBDA):
     """A GLB that carries its own analysis (see the module docstring).
 
     Parameters

@@ -28,6 +28,7 @@ import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from SARWorkbench.core import defaults
 from SARWorkbench.io.names import size_names
 from SARWorkbench.io.units import unit_label
 
@@ -262,7 +263,8 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
 
     formats = parse_formats(formats)
     truth = truth_mode(truth)
-    options = {"epsilon": 0.02, "short_run": 0.2, "frame": None, **(analysis_options or {})}
+    options = {"epsilon": defaults.EPSILON, "short_run": defaults.SHORT_RUN, "frame": None,
+               **(analysis_options or {})}
     if not sets:
         raise CatalogueError("no parameter sets to make")
     if up not in ("z", "y", None):

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..core import AXES, Analysis, Mesh, ResizeError, analyze
 from ..core import tol as core_tol
+from ..core.defaults import ANGULAR_DEFLECTION_DEG, EPSILON, LINEAR_DEFLECTION_MM, SHORT_RUN
 from ..freecad_env import import_freecad
 from . import tol
 
@@ -23,11 +24,8 @@ import_freecad()
 import FreeCAD  # noqa: E402
 import Part  # noqa: E402
 
-#: Default tessellation of solids for the analysis: chord deviation (mm) and angle (degrees).
-#: Fine enough that a 10 mm fillet gets a dozen facets; the slabs are fitted to the B-rep after,
-#: so a coarser tessellation changes the speed, not the result.
-LINEAR_DEFLECTION_MM = 0.1
-ANGULAR_DEFLECTION_DEG = 10.0
+# The tessellation's defaults (core.defaults) are fine enough that a 10 mm fillet gets a dozen
+# facets; the slabs are fitted to the B-rep after, so a coarser one changes the speed, not the result.
 
 #: Fallbacks that keep solids exact: rigid parts only translate. The ``epsilon`` fallback would
 #: stretch leaning faces, which cannot be done exactly, so solids do not use it.
@@ -221,7 +219,7 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
     return Mesh(np.vstack(points), np.vstack(faces)), ranges
 
 
-def analyze_shape(shape, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
+def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual=None,
                   linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG,
                   frame=None, turn=None, meshes=()):
     """Analyse a solid for exact resizing.

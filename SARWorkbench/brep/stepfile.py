@@ -6,7 +6,8 @@ from pathlib import Path
 import numpy as np
 
 from ..core import AXES, ResizeError
-from ..core.resize import axis_maps
+from ..core.defaults import ANCHOR, EPSILON, SHORT_RUN
+from ..core.resizing import axis_maps
 from ..io import FileError, atomic_write, check_output
 from ..io.step import check_step_header
 from .analysis import (ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM, Part, analyze_shape,
@@ -75,7 +76,7 @@ def step_bytes(shape, name):
 def check_exact_sizes(analysis, size, anchor="min"):
     """Refuse sizes an exact solid cannot take, before any cutting.
 
-    Beyond the engine's limits (:func:`SARWorkbench.core.resize.axis_maps`): every run must keep
+    Beyond the engine's limits (:func:`SARWorkbench.core.resizing.axis_maps`): every run must keep
     at least :data:`.tol.MIN_PRISM_MM` (a shorter prism is a sliver whose faces OCC merges), and
     no coordinate may pass :data:`.tol.MAX_COORDINATE_MM`.
 
@@ -112,7 +113,7 @@ def _shortest_run(axis_map):
     return min(lengths) if lengths else np.inf
 
 
-def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_run=0.2,
+def resize_step_file(in_path, out_path, size, anchor=ANCHOR, epsilon=EPSILON, short_run=SHORT_RUN,
                      frame=None, linear_deflection=LINEAR_DEFLECTION_MM,
                      angular_deflection_deg=ANGULAR_DEFLECTION_DEG):
     """Resize the solids of a STEP file exactly and write them as STEP.
@@ -213,7 +214,7 @@ class StepVariants:
         As in :func:`resize_step_file`.
     """
 
-    def __init__(self, path, epsilon=0.02, short_run=0.2, frame=None,
+    def __init__(self, path, epsilon=EPSILON, short_run=SHORT_RUN, frame=None,
                  linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG):
         from .resize import ShapeResizer
 

@@ -5,6 +5,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..core import defaults
 from ..io.names import AXIS_OF, UNITS, size_names  # noqa: F401  (the subcommands take them from here)
 
 
@@ -33,12 +34,12 @@ def file_up(args, path):
 
 def add_analysis(parser):
     group = parser.add_argument_group("analysis")
-    group.add_argument("--epsilon", type=float, default=0.02, metavar="E",
+    group.add_argument("--epsilon", type=float, default=defaults.EPSILON, metavar="E",
                        help="a triangle whose normal leans more than this on an axis (|n.a| > E) "
-                       "is a feature that keeps its shape (default 0.02, about 1.1 degrees)")
-    group.add_argument("--short-run", type=float, default=0.2, metavar="R",
+                       f"is a feature that keeps its shape (default {defaults.EPSILON:g}, about 1.1 degrees)")
+    group.add_argument("--short-run", type=float, default=defaults.SHORT_RUN, metavar="R",
                        help="slabs shorter than R times the longest on their axis keep their size "
-                       "(default 0.2; 0 stretches every slab, as the paper does)")
+                       f"(default {defaults.SHORT_RUN:g}; 0 stretches every slab, as the paper does)")
     group.add_argument("--frame", choices=("own", "natural"), default="own",
                        help="own: sizes along the file's x, y, z (default); natural: first turn "
                        "the part to line its faces up with the axes (for parts a file holds a few "

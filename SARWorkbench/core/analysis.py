@@ -11,6 +11,7 @@ import numpy as np
 
 from . import tol
 from .axis import Context, Options, analyze_axis
+from .defaults import EPSILON, SHORT_RUN
 from .frame import natural_frame
 from .mesh import Mesh, ResizeError, face_geometry, nondegenerate
 from .parts import find_parts
@@ -126,7 +127,7 @@ class Analysis:
 ANCHOR_SHARE = {"min": 0.0, "center": 0.5, "max": 1.0}
 
 
-def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
+def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual=None,
             strategies=STRATEGIES, max_distortion_deg=1.0, reference_growth=1.5,
             reference_shrink=0.8, frame=None, fold_check=True, groups=None):
     """Find, per axis, where a size change goes.

@@ -9,7 +9,7 @@ user's axis names and unit. Nothing parses a message back.
 #: the limit in a message.
 REASONS = {
     "protected": "protected features take that much",
-    "fold": "past it a stretched triangle would fold over",
+    "fold": "{side} it a stretched triangle would fold over",
     "fold_together": "triangles bent by both maps would fold over",
     "rigid_parts": "below it the parts that move rigidly no longer fit",
     "no_stretch": "nothing along it can stretch",
@@ -102,7 +102,8 @@ def refusal_text(error, names=("x", "y", "z"), unit="", per_model_unit=1.0):
         limit = REASONS["no_stretch"]
     else:  # the reason is the whole story (a file format's limit)
         return f"{asked}: {error.detail or REASONS.get(error.reason, error.reason)}"
-    why = error.detail or REASONS.get(error.reason, "")
+    why = (error.detail or REASONS.get(error.reason, "")).replace(
+        "{side}", "below" if error.maximum is None else "beyond")
     if limit == REASONS["no_stretch"] and not error.detail:
         why = ""
     return f"{asked}: {limit}" + (f" ({why})" if why else "")

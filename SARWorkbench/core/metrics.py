@@ -4,7 +4,7 @@ import numpy as np
 
 from .slabs import AXES
 from .mesh import face_normals, nondegenerate, referenced_vertices
-from .resize import axis_maps
+from .resizing import axis_maps
 
 #: Triangles leaning more than this on an axis (|n . axis|) must keep their edge lengths.
 RIGID_GAMMA = 0.1

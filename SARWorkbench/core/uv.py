@@ -34,6 +34,7 @@ import numpy as np
 from . import tol
 
 from .components import connected_components, first_and_inverse
+from .defaults import UV_LAMBDA, UV_MODE
 from .mesh import BLOCK, ResizeError, face_normals, nondegenerate
 from .slabs import DIRECTIONS
 
@@ -174,7 +175,7 @@ def jacobian_error(before, after, along_surface=True):
     return error, valid0 & valid1
 
 
-def uv_shares(mesh, analysis, mode="gradient", uv_lambda=0.8, axes=(0, 1, 2)):
+def uv_shares(mesh, analysis, mode=UV_MODE, uv_lambda=UV_LAMBDA, axes=(0, 1, 2)):
     """How much (u, v) change per unit of size change, per vertex, axis and direction.
 
     Cached on the analysis per (mode, lambda), an axis once it is asked for: a resize after the
@@ -269,7 +270,7 @@ def _fill_shares(out, mesh, analysis, points, samples, extents, uv_lambda, mode,
         out[i] = rates[:, i, None, :] * share[:, :, i].T[:, :, None]
 
 
-def correct_uvs(mesh, analysis, maps, mode="gradient", uv_lambda=0.8):
+def correct_uvs(mesh, analysis, maps, mode=UV_MODE, uv_lambda=UV_LAMBDA):
     """UVs after a resize.
 
     Parameters

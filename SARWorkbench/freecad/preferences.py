@@ -3,11 +3,13 @@ them in FreeCAD's parameters (BaseApp/Preferences/Mod/SARWorkbench). App side: n
 
 import FreeCAD
 
+from ..core import defaults
+
 PARAMETERS = "User parameter:BaseApp/Preferences/Mod/SARWorkbench"
 
-#: The product's defaults (DESIGN.md), used while the user has not set their own.
-DEFAULT_EPSILON = 0.02
-DEFAULT_SHORT_RUN = 0.2
+#: The product's defaults, used while the user has not set their own.
+DEFAULT_EPSILON = defaults.EPSILON
+DEFAULT_SHORT_RUN = defaults.SHORT_RUN
 #: Slabs that stretch: yellow, as in the paper's Figure 5 (0xRRGGBBAA, as PrefColorButton keeps it).
 DEFAULT_SLAB_COLOR = 0xFFD10000
 

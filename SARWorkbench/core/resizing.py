@@ -20,6 +20,7 @@ from . import tol
 from .analysis import ANCHOR_SHARE, Analysis
 from .slabs import AXES, AxisAnalysis
 from .folds import folded
+from .defaults import ANCHOR, UV_LAMBDA, UV_MODE
 from .errors import REASONS, ResizeError
 from .mesh import Mesh
 from .uv import correct_uvs
@@ -150,7 +151,7 @@ def _check_target(i, axis, target, delta):
                           detail=f"{REASONS['fold']}; switching a slab off may help")
 
 
-def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradient", uv_lambda=0.8):
+def resize(mesh, analysis, size=(None, None, None), anchor=ANCHOR, *, uv=UV_MODE, uv_lambda=UV_LAMBDA):
     """Resize a mesh to new extents, stretching only its active slabs.
 
     Parameters
