@@ -141,7 +141,7 @@ def test_degenerate_triangles_are_fine(tmp_path):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (["--width", "-5"], "positive"), (["--width", "0"], "positive"), (["--width", "abc"], "not a number"),
+    (["--width", "-5"], "positive"), (["--width", "0"], "positive"), (["--width", "abc"], "not a size"),
     (["--width", "nan"], "positive"), ([], "at least one of"), (["--anchor", "left", "--width", "5"], "invalid choice"),
 ])
 def test_bad_sizes_exit_2(box_stl, tmp_path, args, fragment):

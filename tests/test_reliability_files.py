@@ -277,8 +277,8 @@ def test_obj_negative_and_large_indices_still_read(tmp_path):
     ("1e38", 3, "the features would lose their shape"),
     ("1e-300", 3, "it would come out as 0 mm"),
     ("1e-6", 3, "it would come out as 0 mm"),
-    ("inf", 2, "must be a positive size"),
-    ("=-1e-300", 2, "must be a positive size"),
+    ("inf", 2, "must be a positive, finite number"),
+    ("=-1e-300", 2, "must be a positive, finite number"),
 ])
 def test_sizes_a_mesh_file_cannot_hold_are_refused(plain_box_stl, tmp_path, width, code, fragment):
     """A box with sharp edges can shrink to nothing (its minimum width is 0), so only the file's

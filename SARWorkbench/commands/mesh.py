@@ -4,9 +4,8 @@ import argparse
 import math
 from pathlib import Path
 
-from ..io.names import READ_FORMATS, WRITE_FORMATS
-from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up,
-                     print_warnings, progress, size_names, size_words)
+from ..io.names import READ_FORMATS, WRITE_FORMATS, parse_length
+from .common import add_analysis, add_unit, add_up, analysis_options, print_warnings, progress
 
 
 def register(commands):
@@ -65,48 +64,32 @@ def register(commands):
 
 
 def _size(text):
+    """A size as typed: a positive number, or one with its unit (2600mm, 2.6m, 102in); kept as
+    typed for :func:`SARWorkbench.ops.file_sizes`, which knows the file's unit."""
     try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive size, got {text}")
-    return value
+        parse_length(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+    return text
 
 
-def _load_and_analyze(args, status, output_kind=None):
-    from .. import io
-    from ..core import analyze
+def _requested(args, names=("width", "depth", "height")):
+    return {name: getattr(args, name) for name in names}
 
-    status(f"reading {Path(args.input).name}")
-    asset = io.load(args.input, output_kind=output_kind)
-    status(f"analysing {asset.mesh.num_faces:,} triangles")
-    # the file's objects and nodes are parts too: two of them whose corners meet stay two (one
-    # part needs no groups: 8 bytes a vertex saved, and the weld's work)
-    groups = asset.part_masks() if asset.num_parts > 1 else None
-    return asset, analyze(asset.mesh, groups=groups, **analysis_options(args))
+
+def _file_options(args):
+    return {"up": getattr(args, "up", None), "unit": args.unit, **analysis_options(args)}
 
 
 def run_analyze(args):
     from ..cli import print_json
-    from ..core import AXES
-    from ..io import units
+    from ..ops import analyze_file
 
     with progress("reading") as status:
-        asset, an = _load_and_analyze(args, status)
-    up = file_up(args, args.input)
-    names = size_names(up)
-    file_unit, _, note = units.resolve_unit(asset.unit, args.unit)
-    unit = file_unit
+        found = analyze_file(args.input, status=status, **_file_options(args))
+    asset, an, up, names, unit = found.asset, found.analysis, found.up, found.names, found.unit
     if args.json:
-        data = an.to_dict()
-        data["input"] = str(args.input)
-        data["unit"] = file_unit
-        data["unit_stated"] = asset.unit is not None
-        data["up"] = up
-        data["sizes"] = {names[i]: AXES[i] for i in range(3)}
-        data["warnings"] = asset.warnings
-        print_json(data)
+        print_json(found.to_dict())
         return 0
     stated = "as the file states" if asset.unit else ("as given" if args.unit else "assumed: the file states none")
     print(f"{Path(args.input).name}: {asset.mesh.num_faces:,} triangles, {asset.num_parts or 1} part(s), "
@@ -168,117 +151,45 @@ def density_strip(axis, width=48, direction="grow"):
 
 
 def run_resize(args):
-    import numpy as np
-
-    from .. import io
     from ..cli import UsageError, print_json
-    from ..core import resize
-    from ..core.metrics import resize_normal_change
-    from ..io import representable, units
+    from ..ops import resize_file
 
-    up = file_up(args, args.input)
-    axis_of = AXIS_OF[up]
-    requested = {name: getattr(args, name) for name in axis_of}
+    requested = _requested(args)
     if all(v is None for v in requested.values()):
         raise UsageError("give at least one of --width, --depth, --height")
-    typed = [None] * 3
-    for name, value in requested.items():
-        typed[axis_of[name]] = value
-    out_kind = Path(args.output).suffix.lower().lstrip(".")
-    if out_kind not in ("step", "stp"):
-        io.file_format(args.output, io.WRITE_FORMATS, "write")
-    io.check_output(args.output, args.input)  # before any work: a bad output fails fast
-    if out_kind in ("step", "stp"):
-        return _resize_step(args, typed, up)
-    with progress("reading") as status:
-        asset, an = _load_and_analyze(args, status, output_kind=out_kind)
-        file_unit, size_unit, note = units.resolve_unit(asset.unit, args.unit)
-        factor = units.scale_factor(size_unit, file_unit)
-        size = [None if v is None else v * factor for v in typed]
-        status("resizing")
-        with size_words(up, size_unit, 1.0 / factor):
-            out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv)
-        representable.refuse_unrepresentable(
-            an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, file_unit, up)[0],
-            names=size_names(up), unit=size_unit, per_file_unit=1.0 / factor)
-        status(f"writing {Path(args.output).name}")
-        written = io.save(asset, out, args.output, unit=file_unit, up=up)
-        # the figures it prints, from the analysis and the triangles that turn (not the full report)
-        report = resize_normal_change(asset.mesh, out, an, size)
-    names = size_names(up)
-    unit = file_unit
-    notes = list(asset.warnings)
-    if note and (size_unit != file_unit or out_kind in units.FORMAT_UNIT):
-        notes.append(note)
+    title = "resizing the solid" if Path(args.output).suffix.lower() in (".step", ".stp") else "reading"
+    with progress(title) as status:
+        report = resize_file(args.input, args.output, anchor=args.anchor, uv=args.uv, status=status,
+                             **requested, **_file_options(args))
     if args.json:
-        print_json({
-            "input": str(args.input), "output": str(args.output), "unit": file_unit,
-            "size_unit": size_unit, "up": up, "output_unit": written["unit"], "output_up": written["up"],
-            "size_before": dict(zip(names, report["extents_before"])),
-            "size_after": dict(zip(names, report["extents_after"])),
-            "axes": {names[i]: {"axis": a.name, "strategy": a.strategy, "min_extent": a.min_extent,
-                                "max_extent": None if math.isinf(a.max_extent) else a.max_extent,
-                                "num_active_slabs": len(a.active_slabs), "notes": list(a.notes)}
-                     for i, a in enumerate(an.axes)},
-            "normal_change_deg": report["normal_change_deg"],
-            "max_normal_change_deg": report["max_normal_change_deg"],
-            "warnings": notes,
-        })
+        print_json(report.to_dict())
         return 0
-    print_warnings(notes)
-    for i, name in enumerate(names):
-        before, after = report["extents_before"][i], report["extents_after"][i]
-        if size[i] is None:
+    if report.exact:
+        print(f"wrote {args.output}  (exact solid, {report.step['summary']})")
+        return 0
+    print_warnings(report.warnings)
+    for i, name in enumerate(report.names):
+        if not report.resized[i]:
             continue
-        axis = an.axes[i]
-        print(f"{name:6s} {_fmt(before, unit)} -> {_fmt(after, unit)}  "
-              f"({len(axis.active_slabs)} slab(s) stretched, strategy {axis.strategy})")
-        print_warnings(f"{name}: {note}" for note in axis.notes)
+        axis = report.axes[name]
+        print(f"{name:6s} {_fmt(report.size_before[i], report.unit)} -> {_fmt(report.size_after[i], report.unit)}  "
+              f"({axis['num_active_slabs']} slab(s) stretched, strategy {axis['strategy']})")
+        print_warnings(f"{name}: {note}" for note in axis["notes"])
     converted = ""
-    if not np.array_equal(written["matrix"], np.eye(4)):
-        converted = f", written in {written['unit']} with {written['up']} up as {out_kind.upper()} states"
-    print(f"wrote {args.output}  (mean normal change {report['normal_change_deg']:.3f} deg{converted})")
-    return 0
-
-
-def _resize_step(args, typed, up):
-    from ..cli import UsageError, print_json
-    from ..core import AXES
-    from ..io import units
-
-    factor = units.scale_factor(args.unit or "mm", "mm")
-    size = [None if v is None else v * factor for v in typed]
-
-    if Path(args.input).suffix.lower() not in (".step", ".stp"):
-        raise UsageError("STEP output needs a STEP input (the exact solid is resized, not a mesh)")
-    from ..brep.stepfile import resize_step_file
-    with progress("resizing the solid"), size_words(up, args.unit or "mm", 1.0 / factor):
-        result = resize_step_file(args.input, args.output, size, anchor=args.anchor,
-                                  **analysis_options(args))
-    if args.json:
-        names = size_names(up)
-        print_json({**result, "unit": "mm", "size_unit": args.unit or "mm", "up": up,
-                    "size_before": dict(zip(names, result["size_before"])),
-                    "size_after": dict(zip(names, result["size_after"])),
-                    "axes": {names[i]: result["axes"][a] for i, a in enumerate(AXES)}})
-        return 0
-    print(f"wrote {args.output}  (exact solid, {result['summary']})")
+    if report.converted:
+        converted = (f", written in {report.output_unit} with {report.output_up} up as "
+                     f"{Path(args.output).suffix.lstrip('.').upper()} states")
+    print(f"wrote {args.output}  (mean normal change {report.normal_change_deg:.3f} deg{converted})")
     return 0
 
 
 def run_check(args):
-    from .. import io
     from ..cli import print_json
-    from ..io import units
-    from ..watertight import check_mesh
+    from ..ops import check_file
 
     with progress("reading") as status:
-        asset = io.load(args.input)
-        status("checking with manifold3d")
-        report = check_mesh(asset.mesh)
-    report["input"] = str(args.input)
-    unit = units.resolve_unit(asset.unit, args.unit)[0]
-    report["unit"] = unit
+        report = check_file(args.input, unit=args.unit, status=status)
+    unit = report["unit"]
     if args.json:
         print_json(report)
         return 0

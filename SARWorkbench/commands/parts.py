@@ -49,6 +49,7 @@ def run_parts(args):
     from ..cli import UsageError, print_json
     from ..core import analyze, resize
     from ..io import representable, units
+    from ..ops.sizes import file_sizes
     from ..parts import mesh_parts, write_parts, write_solid_parts
 
     source = Path(args.input)
@@ -86,7 +87,8 @@ def run_parts(args):
                 status("analysing")
                 an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
                 factor = units.scale_factor(size_unit, file_unit)
-                size = [None if v is None else v * factor for v in typed]
+                size = file_sizes(dict(zip(size_names(up), typed)), up, size_unit, file_unit,
+                                  an.extents if an.frame is None and args.unit is None else None)
                 with size_words(up, size_unit, 1.0 / factor):
                     mesh = resize(asset.mesh, an, size, anchor=args.anchor)
                 # part files are in mm with Z up, as a 3MF states it
@@ -128,6 +130,7 @@ def _step_parts(args, source, typed, up, folder, status, write_solid_parts):
     """Exact parts of a STEP: the solids, resized as B-rep first when sizes are given."""
     from ..io import units
     from ..io.step import read_step_solids
+    from ..ops.sizes import file_sizes
 
     solids = read_step_solids(source)
     if not any(v is not None for v in typed):
@@ -136,7 +139,7 @@ def _step_parts(args, source, typed, up, folder, status, write_solid_parts):
     from ..brep.stepfile import resize_step_file
 
     factor = units.scale_factor(args.unit or "mm", "mm")
-    size = [None if v is None else v * factor for v in typed]
+    size = file_sizes(dict(zip(size_names(up), typed)), up, args.unit or "mm", "mm")
     with tempfile.TemporaryDirectory(prefix="sar-parts-") as scratch:
         resized = Path(scratch) / "resized.step"
         status("resizing the solids")

@@ -3,10 +3,8 @@
 import argparse
 from pathlib import Path
 
-from .. import io  # its names load numpy on first use, after parsing
 from ..io.names import READ_FORMATS, UNITS
-from .common import (add_analysis, add_unit, add_up, analysis_options, file_up, print_warnings, progress,
-                     size_names)
+from .common import add_analysis, add_up, analysis_options, print_warnings, progress
 
 
 def register(commands):
@@ -36,60 +34,21 @@ def register(commands):
 
 
 def run_export_runtime(args):
-    from ..cli import UsageError, print_json
-    from ..core import analyze
-    from ..io import units
-    from ..runtime import export_runtime
+    from ..cli import print_json
+    from ..ops import export_runtime_file
 
-    output = Path(args.output)
-    if output.suffix.lower() != ".glb":
-        raise UsageError(f"the run-time format is GLB: name the output *.glb, got {output.name}")
-    io.check_output(output, args.input)
     with progress("reading") as status:
-        status(f"reading {Path(args.input).name}")
-        asset = io.load(args.input)
-        note = _state_unit(asset, args.unit)
-        status(f"analysing {asset.mesh.num_faces:,} triangles")
-        an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
-        status(f"writing {output.name}")
-        data, layout = export_runtime(asset, an, up=file_up(args, args.input), uv=args.uv)
-        io.atomic_write(output, data, protect=asset.sources)
-    from ..runtime import read_glb
-    recipe = read_glb(data)[0]["scenes"][0]["extras"]["sar"]
-    names = size_names(file_up(args, args.input))
+        report = export_runtime_file(args.input, args.output, up=args.up, unit=args.unit, uv=args.uv,
+                                     status=status, **analysis_options(args))
     if args.json:
-        print_json({"input": str(args.input), "output": str(output), "bytes": len(data),
-                    "num_parts": len(layout), "num_textured_parts": sum(e["textured"] for e in layout),
-                    "num_parts_with_uv_shares": sum(e["uv_shares"] for e in layout),
-                    "sizes": {names[i]: a for i, a in enumerate(("x", "y", "z"))},
-                    "recipe": recipe, "warnings": asset.warnings + ([note] if note else [])})
+        print_json(report.to_dict())
         return 0
-    print_warnings(asset.warnings + ([note] if note else []))
-    from ..io.units import unit_label
-
-    unit = unit_label(asset.unit)
-    for i, axis in enumerate(an.axes):
-        print(f"{names[i]:6s} {axis.extent:.6g} {unit}".rstrip() +
+    print_warnings(report.warnings)
+    for name, axis in zip(report.names, report.analysis.axes):
+        print(f"{name:6s} {axis.extent:.6g} {report.unit}".rstrip() +
               f", min {axis.min_extent:.6g}, {len(axis.active_slabs)} active slab(s), strategy {axis.strategy}")
-    extra = " (rigid parts carried in _SAR_SAMPLE)" if "sample" in recipe else ""
-    with_shares = sum(e["uv_shares"] for e in layout)
-    print(f"wrote {output}  ({len(data):,} bytes, {len(layout)} part(s), {with_shares} with UV shares){extra}")
+    extra = " (rigid parts carried in _SAR_SAMPLE)" if "sample" in report.recipe else ""
+    with_shares = sum(e["uv_shares"] for e in report.layout)
+    print(f"wrote {report.output}  ({report.num_bytes:,} bytes, {len(report.layout)} part(s), "
+          f"{with_shares} with UV shares){extra}")
     return 0
-
-
-def _state_unit(asset, given):
-    """Put the user's --unit on a file that states none (the recipe then says it); a note when
-    the recipe will state no unit, or when --unit differs from what the file states."""
-    from ..cli import UsageError
-    from ..io import units
-
-    stated = units.unit_name(asset.unit)
-    if stated is None:
-        if given is None:
-            return "the file states no unit, so neither does the recipe (give --unit)"
-        asset.unit = given
-        return None
-    if given is not None and given != stated:
-        raise UsageError(f"{Path(asset.path).name} states its unit ({stated}); --unit {given} is for files "
-                         "that state none")
-    return None

@@ -1,0 +1,204 @@
+"""Resize a model file and write the result: the use case behind ``sar resize``.
+
+Load, analyse, resize, check the result can be written as asked, write it atomically. A STEP
+input written as STEP is resized as an exact solid (FreeCAD's Part); every other pair goes
+through the mesh engine.
+"""
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .. import io
+from ..core import ResizeError, defaults, resize
+from ..core.metrics import resize_normal_change
+from ..io import representable, units
+from ..io.names import STEP_FORMATS, parse_length, size_names
+from .analyze import _quiet, analyze_file
+from .sizes import file_sizes, scale_hint
+
+
+@dataclass
+class ResizeReport:
+    """What :func:`resize_file` did.
+
+    Sizes are in the input file's unit (``unit``), along its x, y, z, named by ``names``.
+
+    Attributes
+    ----------
+    input, output : str
+    unit, size_unit : str
+        The file's unit and the unit sizes were given in.
+    up : "y" or "z"
+    output_unit, output_up : str
+        What the written file states (a format may fix them: 3MF and STEP mm, Z up; glTF m, Y up).
+    size_before, size_after : tuple of 3 float
+    axes : dict
+        Per size name: ``axis``, ``strategy``, ``min_extent``, ``max_extent`` (None when
+        unbounded), ``num_active_slabs``, ``notes`` (mesh) or the exact resize's figures (STEP).
+    resized : tuple of 3 bool
+        Which axes were asked to change.
+    normal_change_deg, max_normal_change_deg : float or None
+        Area-weighted mean and largest turn of the triangles' normals (mesh resizes).
+    converted : bool
+        The written file's numbers are in another unit or up axis than the input's.
+    exact : bool
+        The result is the exact solid (STEP to STEP).
+    step : dict or None
+        The exact resize's own report (:func:`SARWorkbench.brep.stepfile.resize_step_file`).
+    warnings : list of str
+    """
+
+    input: str
+    output: str
+    unit: str
+    size_unit: str
+    up: str
+    output_unit: str
+    output_up: str
+    size_before: tuple
+    size_after: tuple
+    axes: dict
+    resized: tuple
+    normal_change_deg: float = None
+    max_normal_change_deg: float = None
+    converted: bool = False
+    exact: bool = False
+    step: dict = None
+    warnings: list = field(default_factory=list)
+
+    @property
+    def names(self):
+        return size_names(self.up)
+
+    def to_dict(self):
+        """What ``sar resize --json`` prints."""
+        names = self.names
+        if self.exact:
+            return {**self.step, "unit": "mm", "size_unit": self.size_unit, "up": self.up,
+                    "size_before": dict(zip(names, self.step["size_before"])),
+                    "size_after": dict(zip(names, self.step["size_after"])),
+                    "axes": self.axes}
+        return {
+            "input": self.input, "output": self.output, "unit": self.unit, "size_unit": self.size_unit,
+            "up": self.up, "output_unit": self.output_unit, "output_up": self.output_up,
+            "size_before": dict(zip(names, self.size_before)), "size_after": dict(zip(names, self.size_after)),
+            "axes": self.axes, "normal_change_deg": self.normal_change_deg,
+            "max_normal_change_deg": self.max_normal_change_deg, "warnings": self.warnings,
+        }
+
+
+def resize_file(input, output, *, width=None, depth=None, height=None, anchor=defaults.ANCHOR,
+                uv=defaults.UV_MODE, up=None, unit=None, epsilon=defaults.EPSILON,
+                short_run=defaults.SHORT_RUN, frame=None, status=_quiet):
+    """Resize a model file to new overall sizes and write it.
+
+    Parameters
+    ----------
+    input, output : str or Path
+        The output's format follows its extension (STEP only from a STEP input: the exact solid).
+    width, depth, height : float or str, optional
+        New overall extents: a number in ``unit`` (else the file's unit) or a string naming its
+        unit ("2600mm", "2.6m", "102in"). None keeps a size; at least one is needed.
+    anchor : "min", "center" or "max"
+        What stays put on each resized axis.
+    uv : "gradient", "paper" or "off"
+        The texture correction.
+    up : "y", "z" or None
+        The input's up axis (which of y and z is height); None takes what its format fixes.
+    unit : str or None
+        The unit of a file that states none, and of bare sizes.
+    epsilon, short_run, frame
+        As in :func:`.analyze_file`.
+    status : callable, optional
+        Called with a short line before each step.
+
+    Returns
+    -------
+    ResizeReport
+
+    Raises
+    ------
+    ResizeError
+        A size the model cannot reach (``unreachable``: exit code 3), worded in the user's size
+        names and unit; or bad sizes (exit code 2).
+    FileError
+        A file that cannot be read or written as asked; the output is checked before any work.
+    """
+    requested = {"width": width, "depth": depth, "height": height}
+    if all(v is None for v in requested.values()):
+        raise ResizeError("give at least one of width, depth, height")
+    input, output = Path(input), Path(output)
+    out_kind = output.suffix.lower().lstrip(".")
+    if out_kind not in STEP_FORMATS:
+        io.file_format(output, io.WRITE_FORMATS, "write")
+    io.check_output(output, input)  # before any work: a bad output fails fast
+    options = {"epsilon": epsilon, "short_run": short_run, "frame": frame}
+    if out_kind in STEP_FORMATS:
+        return _resize_step(input, output, requested, anchor, up, unit, options, status)
+    found = analyze_file(input, up=up, unit=unit, output_kind=out_kind, status=status, **options)
+    asset, an, up = found.asset, found.analysis, found.up
+    names = size_names(up)
+    # a bare number is checked against the model's scale unless the user chose its unit
+    scale_check = an.extents if an.frame is None and unit is None else None
+    size = file_sizes(requested, up, found.size_unit, found.unit, scale_check)
+    per_size_unit = 1.0 / units.scale_factor(found.size_unit, found.unit)
+    status("resizing")
+    try:
+        out = resize(asset.mesh, an, size, anchor=anchor, uv=uv)
+        representable.refuse_unrepresentable(
+            an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, found.unit, up)[0],
+            names=names, unit=found.size_unit, per_file_unit=per_size_unit)
+    except ResizeError as error:
+        worded = error.worded(names, found.size_unit, per_size_unit)
+        hint = _hint(worded, requested, names, found.unit, scale_check)
+        raise (ResizeError(f"{worded}; {hint}", worded.axis, worded.minimum, worded.maximum, worded.target,
+                           reason=worded.reason, detail=worded.detail) if hint else worded) from None
+    status(f"writing {output.name}")
+    written = io.save(asset, out, output, unit=found.unit, up=up)
+    # the figures it reports, from the analysis and the triangles that turn (not the full report)
+    figures = resize_normal_change(asset.mesh, out, an, size)
+    warnings = list(found.warnings)
+    if found.unit_note and (found.size_unit != found.unit or out_kind in units.FORMAT_UNIT):
+        warnings.append(found.unit_note)
+    axes = {names[i]: {"axis": a.name, "strategy": a.strategy, "min_extent": a.min_extent,
+                       "max_extent": None if math.isinf(a.max_extent) else a.max_extent,
+                       "num_active_slabs": len(a.active_slabs), "notes": list(a.notes)}
+            for i, a in enumerate(an.axes)}
+    return ResizeReport(
+        str(input), str(output), found.unit, found.size_unit, up, written["unit"], written["up"],
+        tuple(figures["extents_before"]), tuple(figures["extents_after"]), axes,
+        tuple(s is not None for s in size), figures["normal_change_deg"], figures["max_normal_change_deg"],
+        converted=not np.array_equal(written["matrix"], np.eye(4)), warnings=warnings)
+
+
+def _hint(refusal, requested, names, file_unit, extents):
+    """The unit a refused bare size probably meant (:func:`.sizes.scale_hint`), or None."""
+    if extents is None or refusal.axis is None or refusal.together:
+        return None
+    name = names[refusal.axis]
+    number, unit = parse_length(requested[name])
+    return None if unit else scale_hint(name, number, file_unit, float(extents[refusal.axis]))
+
+
+def _resize_step(input, output, requested, anchor, up, unit, options, status):
+    """A STEP input written as STEP: the exact solid, resized as B-rep (sizes in mm)."""
+    if input.suffix.lower().lstrip(".") not in STEP_FORMATS:
+        raise ResizeError("STEP output needs a STEP input (the exact solid is resized, not a mesh)")
+    from ..brep.stepfile import resize_step_file  # FreeCAD's Part: loaded only for exact solids
+
+    up = units.up_of("step", up)
+    names = size_names(up)
+    size_unit = unit or "mm"
+    size = file_sizes(requested, up, size_unit, "mm")
+    status("resizing the solid")
+    try:
+        result = resize_step_file(input, output, size, anchor=anchor, **options)
+    except ResizeError as error:
+        raise error.worded(names, size_unit, 1.0 / units.scale_factor(size_unit, "mm")) from None
+    return ResizeReport(
+        str(input), str(output), "mm", size_unit, up, "mm", "z", tuple(result["size_before"]),
+        tuple(result["size_after"]), {names[i]: result["axes"][a] for i, a in enumerate("xyz")},
+        tuple(s is not None for s in size), exact=True, step=result)
