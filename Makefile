@@ -41,6 +41,7 @@ demo: setup
 	$(BIN)/python -m scripts.demo
 
 test: setup
+	$(BIN)/ruff check --quiet .
 	$(BIN)/python -m pytest -n 2 -q
 
 bench: setup

@@ -236,7 +236,7 @@ def part_sheet_png(parts, rows, path=None, size=(440, 300), columns=3, protect=N
         The PNG.
     """
     from .core import Mesh
-    from .render import compose_png, render_png
+    from .ops.render import compose_png, render_png
 
     pictures, labels = [], []
     for row in rows:

@@ -301,7 +301,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
                                  "or give a model file")
         if not path.is_file():
             raise CatalogueError(f"no such file: {path}")
-        from SARWorkbench.commands.common import AXIS_OF
+        from SARWorkbench.io.names import AXIS_OF
         from SARWorkbench.io import READ_FORMATS
 
         kind = path.suffix.lower().lstrip(".")
@@ -582,7 +582,7 @@ def make_variant(base, variant, formats, truth=None, thumbnail=True, rebuilt=Non
                       error_kind="unreachable" if unreachable else "bad-input")
     except MemoryError as error:  # the machine's limit: this variant, not the catalogue
         files = {}
-        from SARWorkbench.cli import out_of_memory
+        from SARWorkbench.core.errors import out_of_memory
 
         record.update(status="failed", error=out_of_memory(error), error_kind="internal")
     except Exception as error:  # one variant's fault is reported, the catalogue goes on

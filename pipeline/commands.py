@@ -89,7 +89,7 @@ def register(commands):
                    "cut list into VARIANT/parts/; the manifest links each cutlist.csv")
     p.add_argument("--json", action="store_true", help="print the manifest as JSON when done")
     add_strict(p)
-    from SARWorkbench.commands.common import add_analysis, add_unit, add_up
+    from SARWorkbench.cli.common import add_analysis, add_unit, add_up
 
     add_up(p)
     add_unit(p)
@@ -138,10 +138,10 @@ def run_families(args):
 
 
 def run_generate(args):
-    from SARWorkbench.commands.common import progress
+    from SARWorkbench.cli.common import progress
 
     from .build import MESH_FORMATS, build, export, get_family, output_format, tessellate
-    from .params import ParameterError, parse_assignments
+    from .params import ParameterError
 
     try:
         family = get_family(args.family)
@@ -152,7 +152,7 @@ def run_generate(args):
         raise _usage(error) from None
     unknown = family.unknown_names(given)
     if unknown:
-        from SARWorkbench.commands.common import print_warnings
+        from SARWorkbench.cli.common import print_warnings
 
         print_warnings([ignored_warning(unknown, family.name)])
     out = Path(args.output)
@@ -207,7 +207,7 @@ def _generate_values(args):
 
 def run_catalogue(args):
     from SARWorkbench.cli import print_json
-    from SARWorkbench.commands.common import analysis_options
+    from SARWorkbench.cli.common import analysis_options
 
     from .catalogue import plan_catalogue, read_parameter_sets, run_catalogue as run
     from .params import ParameterError
@@ -223,7 +223,7 @@ def run_catalogue(args):
     except ParameterError as error:
         raise _usage(error) from None
     if plan.ignored:
-        from SARWorkbench.commands.common import print_warnings
+        from SARWorkbench.cli.common import print_warnings
 
         print_warnings([ignored_warning(plan.ignored, args.source if plan.kind == "family" else None)])
     reporter = _Reporter(enabled=sys.stderr.isatty())

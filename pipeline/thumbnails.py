@@ -1,6 +1,6 @@
 """Small offscreen pictures of variants for the catalogue's index page.
 
-A thin wrapper over :func:`SARWorkbench.render.render_png` (VTK, EGL without a display), so
+A thin wrapper over :func:`SARWorkbench.ops.render.render_png` (VTK, EGL without a display), so
 every variant of a catalogue is drawn from the same camera and at the same scale.
 """
 
@@ -21,7 +21,7 @@ def thumbnail_png(mesh, asset=None, up="z", bounds=None, size=THUMBNAIL_SIZE):
         The box the camera frames: give every variant the same one to draw them at one scale.
     size : (int, int)
     """
-    from SARWorkbench.render import render_png
+    from SARWorkbench.ops.render import render_png
 
     if asset is not None and asset.scene is not None:
         return render_png(asset, mesh=mesh, up=up, bounds=bounds, size=size)

@@ -2,7 +2,7 @@
 mesh and, exactly, on furniture solids built in FreeCAD (PartDesign bodies, Part objects in an
 App::Part), and the first edit after reopening a document against a later one.
 
-Run from the venv (FreeCAD is imported through :mod:`SARWorkbench.freecad_env`); ``make bench``
+Run from the venv (FreeCAD is imported through :mod:`SARWorkbench.brep.freecad_env`); ``make bench``
 calls :func:`run`. An edit is timed end to end as a user sees it in the property editor:
 set Width, ``doc.recompute()``, the Resizable's Mesh or Shape replaced (App side; the GUI's
 redraw comes on top and is not timed here). Baselines, in the same process: for a mesh the plain
@@ -43,7 +43,7 @@ def sofa_mesh(min_facets=TARGET_FACETS):
     import MeshPart
 
     sys.path.insert(0, str(ROOT))
-    from SARWorkbench.freecad.meshkernel import dump, fast_temp_dir
+    from SARWorkbench.brep.meshkernel import dump, fast_temp_dir
     from tests.freecad_scripts.furniture import sofa
 
     base = MeshPart.meshFromShape(Shape=sofa(), LinearDeflection=0.1,
@@ -192,11 +192,11 @@ def exact_rows(edits=EXACT_EDITS, reopenings=REOPENINGS):
 
 def run(edits=25):
     """Time Width edits; returns the benchmark rows make bench prints."""
-    from SARWorkbench.freecad_env import import_freecad
+    from SARWorkbench.brep.freecad_env import import_freecad
 
     FreeCAD = import_freecad()
     import SARWorkbench.freecad as sar
-    from SARWorkbench.freecad.meshkernel import dump
+    from SARWorkbench.brep.meshkernel import dump
 
     mesh_object = sofa_mesh()
     doc = FreeCAD.newDocument("SARBench")
@@ -245,7 +245,7 @@ def profile_exact_edits(label="PartDesign slatted bench", edits=8, top=25):
     import io
     import pstats
 
-    from SARWorkbench.freecad_env import import_freecad
+    from SARWorkbench.brep.freecad_env import import_freecad
 
     FreeCAD = import_freecad()
     import SARWorkbench.freecad as sar

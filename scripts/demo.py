@@ -31,7 +31,7 @@ def main():
     from pipeline.truth import deviation_from_truth, naive_resize
     from SARWorkbench import io
     from SARWorkbench.core import analyze, distortion_report
-    from SARWorkbench.render import compose_png, render_png, slab_boxes
+    from SARWorkbench.ops.render import compose_png, render_png, slab_boxes
     from SARWorkbench.watertight import check_mesh
 
     console = Console()

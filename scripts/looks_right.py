@@ -407,7 +407,7 @@ def contact_sheet(rows, path, corpus, options=None, only_flagged=True, size=(360
     """Before / ours / naive pictures of the flagged resizes (or of all the rows), one row each,
     captioned, in the catalogue frame the survey measured them in."""
     from SARWorkbench.core import ResizeError, analyze, resize
-    from SARWorkbench.render import compose_png, render_png
+    from SARWorkbench.ops.render import compose_png, render_png
 
     rotations = catalogue_rotations(corpus)
     images, labels = [], []

@@ -1,7 +1,6 @@
 """The `sar` command line as users run it: real processes, real files, every bad input."""
 
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path

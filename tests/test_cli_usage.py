@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from SARWorkbench.cli import build_parser
-from SARWorkbench.cli_parsing import subparsers_of
+from SARWorkbench.cli.parsing import subparsers_of
 
 from .hostile import run_here
 

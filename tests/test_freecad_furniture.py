@@ -149,7 +149,7 @@ def expected_volume(solids, axis, i, delta):
         extent[i] = slab.length
         cell = Part.makeBox(*extent, V(*corner))
         inside = sum(s.common(cell).Volume for s in solids)
-        from SARWorkbench import axismap
+        from SARWorkbench.core import axismap
 
         # a slab's growth: its share of each stage of the change (a deep shrink has two)
         total += (axismap.new_length(axis, slab, delta) - slab.length) * inside / slab.length
@@ -200,7 +200,7 @@ def test_each_axis_up_and_down_moves_every_part_by_one_map(made, i, factor):
         volume = expected_volume(piece.source_solids, axis, i, delta)
         assert result.Volume == pytest.approx(volume, rel=VOLUME_RTOL)
         # the rounded features (legs, fillets) keep their radius and move with the map
-        from SARWorkbench import axismap
+        from SARWorkbench.core import axismap
 
         offset = 0.0  # anchor Min
         moved = []

@@ -473,7 +473,7 @@ def test_any_failure_of_the_first_analysis_leaves_nothing_behind(doc, solid, mes
     """Not only refusals: an OCC error or a mesh FreeCAD cannot hand over (injected into our
     own code, FreeCAD itself is real) leaves no half-made object and names the source."""
     from SARWorkbench import brep
-    from SARWorkbench.freecad import meshkernel
+    from SARWorkbench.brep import meshkernel
 
     def occ_fails(*args, **kwargs):
         raise Part.OCCError("BRep_API: command not done")
@@ -498,7 +498,7 @@ def test_the_display_map_is_the_cores_map(doc, mesh_source):
     core's resize of them."""
     import numpy as np
 
-    from SARWorkbench import axismap
+    from SARWorkbench.core import axismap
     from SARWorkbench.core import resize
     from SARWorkbench.freecad.caches import mapped_bounds
 

@@ -52,7 +52,7 @@ def test_the_wheel_holds_the_package_its_icons_and_the_command(wheel):
     icons = {Path(n).name for n in names if n.startswith("SARWorkbench/freecad/gui/icons/")}
     assert icons == {p.name for p in (ROOT / "SARWorkbench" / "freecad" / "gui" / "icons").glob("*.svg")}
     assert "SARWorkbench/freecad/gui/preferences.ui" in names
-    assert "SARWorkbench/cli.py" in names and "pipeline/families/sofa.py" in names
+    assert "SARWorkbench/cli/__init__.py" in names and "pipeline/families/sofa.py" in names
     assert not [n for n in names if n.startswith("tests/")]
     metadata = zipfile.ZipFile(wheel).read(next(n for n in names if n.endswith("METADATA"))).decode()
     for extra in ("pipeline", "cluster", "all"):

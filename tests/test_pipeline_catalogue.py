@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import trimesh
 
 pytest.importorskip("cadquery")
 
@@ -277,7 +276,7 @@ def test_a_dask_cluster_makes_the_same_catalogue(stool_catalogue, tmp_path):
 
 def freecad_available():
     try:
-        from SARWorkbench.freecad_env import is_available
+        from SARWorkbench.brep.freecad_env import is_available
     except ImportError:
         return False
     return is_available()

@@ -2,18 +2,16 @@
 materials, missing images; the resized UVs survive the round trip and inputs never change."""
 
 import hashlib
-import io as stdio
 import shutil
 
 import numpy as np
 import pytest
 import trimesh
-from PIL import Image
 
 from SARWorkbench import io
 from SARWorkbench.core import analyze, resize
 from SARWorkbench.core.uv import box_uvs, jacobian_error
-from SARWorkbench.render import checker_image, wood_image
+from SARWorkbench.ops.render import checker_image, wood_image
 
 from .conftest import DATA
 from .test_uv_helpers import plain_box

@@ -10,7 +10,7 @@ from PIL import Image
 
 from SARWorkbench import io
 from SARWorkbench.core import analyze, resize
-from SARWorkbench.render import (checker_image, compose_png, render_png, slab_boxes,
+from SARWorkbench.ops.render import (checker_image, compose_png, render_png, slab_boxes,
                                  wood_image)
 
 from .conftest import DATA, ROOT
@@ -92,7 +92,7 @@ def test_bad_sources_are_refused():
 def test_the_first_picture_of_a_fresh_process_is_not_black(tmp_path):
     """VTK's OpenGL classes register on import; a mapper made before that draws nothing."""
     script = ("import sys, numpy as np, trimesh; sys.path.insert(0, %r)\n"
-              "from SARWorkbench.core import Mesh\nfrom SARWorkbench.render import render_png\n"
+              "from SARWorkbench.core import Mesh\nfrom SARWorkbench.ops.render import render_png\n"
               "b = trimesh.creation.box((2, 1, 1))\n"
               "render_png(Mesh(b.vertices, b.faces), %r, size=(64, 48))\n") % (str(ROOT), str(tmp_path / "a.png"))
     run = subprocess.run([sys.executable, "-c", script], capture_output=True, encoding="utf-8", timeout=120)
@@ -105,7 +105,7 @@ def test_drawing_a_core_mesh_imports_no_trimesh(tmp_path):
     """A catalogue's thumbnails are of core meshes: drawing them does not pay for trimesh and
     scipy's import (seconds in each catalogue process)."""
     script = ("import sys; sys.path.insert(0, %r)\n"
-              "from SARWorkbench.core import Mesh\nfrom SARWorkbench.render import render_png\n"
+              "from SARWorkbench.core import Mesh\nfrom SARWorkbench.ops.render import render_png\n"
               "box = Mesh([[0, 0, 0], [2, 0, 0], [0, 1, 0], [0, 0, 1]], [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])\n"
               "render_png(box, %r, size=(64, 48))\n"
               "print('trimesh' in sys.modules, 'scipy' in sys.modules)\n") % (str(ROOT), str(tmp_path / "a.png"))

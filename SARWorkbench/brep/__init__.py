@@ -3,10 +3,24 @@
 >>> sa = analyze_shape(shape)                      # tessellate, analyse, fit slabs to the B-rep
 >>> out = resize_shape(shape, sa, size=(1800, None, None), anchor="center")
 
-Importing this package imports FreeCAD (through :mod:`SARWorkbench.freecad_env` outside it).
+The names below import FreeCAD (through :mod:`.freecad_env` outside it) on first use, so that
+:mod:`.freecad_env` itself can say whether FreeCAD is there without needing it.
 """
 
-from .analysis import ShapeAnalysis, analyze_shape, tessellate
-from .resize import resize_shape, stretch_planes
+import importlib
 
-__all__ = ["ShapeAnalysis", "analyze_shape", "resize_shape", "stretch_planes", "tessellate"]
+#: Public name -> the module that defines it.
+_HOME = {"ShapeAnalysis": "analysis", "analyze_shape": "analysis", "tessellate": "analysis",
+         "resize_shape": "resize", "stretch_planes": "resize"}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name):
+    if name in _HOME:
+        return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return __all__

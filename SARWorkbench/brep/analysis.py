@@ -17,7 +17,7 @@ import numpy as np
 from ..core import AXES, Analysis, Mesh, ResizeError, analyze
 from ..core import tol as core_tol
 from ..core.defaults import ANGULAR_DEFLECTION_DEG, EPSILON, LINEAR_DEFLECTION_MM, SHORT_RUN
-from ..freecad_env import import_freecad
+from .freecad_env import import_freecad
 from . import tol
 
 import_freecad()
@@ -203,7 +203,7 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
     """
     import MeshPart
 
-    from ..freecad.meshkernel import dump
+    from .meshkernel import dump
 
     linear_deflection = _positive("linear deflection", linear_deflection)
     angular = math.radians(_positive("angular deflection", angular_deflection_deg))

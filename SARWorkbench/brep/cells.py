@@ -19,7 +19,7 @@ the slower way.
 
 import numpy as np
 
-from .. import axismap
+from ..core import axismap
 from ..core import ResizeError
 from . import tol
 from .analysis import FreeCAD, Part, axis_vector, cut_plane, face_kind, from_frame

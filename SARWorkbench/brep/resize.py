@@ -1,7 +1,7 @@
 """The exact resize of solids: on the source's own faces where it can, else cut at the slab
 planes, move, extrude, fuse, unify what was cut.
 
-Per axis each active slab grows by its share of the size change (:mod:`SARWorkbench.axismap`).
+Per axis each active slab grows by its share of the size change (:mod:`SARWorkbench.core.axismap`).
 Outside the active slabs the map is a translation, so a piece there only moves. Inside a slab
 the piece is a prism along the axis and the map is affine, so the prism of its low cap face
 extruded to the mapped length is the stretched piece exactly: planes stay planes, cylinders stay
@@ -27,7 +27,7 @@ import collections
 
 import numpy as np
 
-from .. import axismap
+from ..core import axismap
 from ..core import AXES, ResizeError
 from . import tol
 from .analysis import (FreeCAD, Part, axis_vector, cut_plane, face_kind, from_frame, solids_of,

@@ -20,7 +20,7 @@ gives None: the caller resizes that solid the other way (:class:`~.resize._GlueP
 
 import numpy as np
 
-from .. import axismap
+from ..core import axismap
 from . import tol
 from .analysis import Part, axis_vector
 

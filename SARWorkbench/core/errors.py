@@ -5,6 +5,8 @@ shows it (the command line, FreeCAD, the catalogue) words it with :func:`refusal
 user's axis names and unit. Nothing parses a message back.
 """
 
+import re
+
 #: Why a size is refused: the ``reason`` of a :class:`ResizeError`, and the words that follow
 #: the limit in a message.
 REASONS = {
@@ -107,3 +109,11 @@ def refusal_text(error, names=("x", "y", "z"), unit="", per_model_unit=1.0):
     if limit == REASONS["no_stretch"] and not error.detail:
         why = ""
     return f"{asked}: {limit}" + (f" ({why})" if why else "")
+
+
+def out_of_memory(error):
+    """One line for a MemoryError, with the amount when numpy says it."""
+    amount = re.search(r"allocate (\d+(?:\.\d*)?) ?([KMGTPE]?i?B)", str(error))
+    asked = f" (could not allocate {float(amount.group(1)):g} {amount.group(2)})" if amount else ""
+    return (f"out of memory{asked}: the model is too large for the memory this machine or this "
+            "process may use (no file is left half-written)")

@@ -8,7 +8,7 @@
 Outside FreeCAD (pytest, scripts) importing this package makes FreeCAD importable first.
 """
 
-from ..freecad_env import import_freecad
+from ..brep.freecad_env import import_freecad
 
 import_freecad()
 

@@ -17,7 +17,7 @@ import numpy as np
 
 import FreeCAD
 
-from .. import axismap
+from ..core import axismap
 from ..core import AXES, ResizeError
 from ..io.names import MM_PER_UNIT
 from . import parts as source_parts
@@ -201,7 +201,7 @@ class PartsCache:
 
     def __init__(self, obj, key, found):
         from ..core import Mesh
-        from .meshkernel import dump
+        from ..brep.meshkernel import dump
 
         self.key = key
         self.assembly = found
@@ -389,7 +389,7 @@ class PartsCache:
         """One FreeCAD mesh dump of every mesh part, facets in the parts' order (built once; a
         result swaps in the new points only)."""
         if self._merged_template is None:
-            from .meshkernel import MeshTemplate
+            from ..brep.meshkernel import MeshTemplate
 
             templates = [t for t in self.templates if t is not None]
             self._merged_template = (templates[0] if len(templates) == 1

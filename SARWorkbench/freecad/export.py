@@ -250,7 +250,7 @@ def check_mesh_object(mesh_object):
                 "volume": float(mesh_object.Volume) if ok else None,
                 "num_triangles": int(mesh_object.CountFacets), "status": status}
     from ..watertight import check_mesh
-    from .meshkernel import dump
+    from ..brep.meshkernel import dump
 
     # in the mesh's own frame: a placement moves it rigidly, which changes neither answer
     template = dump(mesh_object)

@@ -13,7 +13,7 @@ SCRIPTS = Path(__file__).resolve().parent
 
 def require_freecad():
     """Import FreeCAD into this Python, or skip the module (fail under CI, where it must be)."""
-    from SARWorkbench.freecad_env import import_freecad
+    from SARWorkbench.brep.freecad_env import import_freecad
 
     try:
         return import_freecad()

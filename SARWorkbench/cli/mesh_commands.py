@@ -82,7 +82,7 @@ def _file_options(args):
 
 
 def run_analyze(args):
-    from ..cli import print_json
+    from . import print_json
     from ..ops import analyze_file
 
     with progress("reading") as status:
@@ -151,7 +151,7 @@ def density_strip(axis, width=48, direction="grow"):
 
 
 def run_resize(args):
-    from ..cli import UsageError, print_json
+    from . import UsageError, print_json
     from ..ops import resize_file
 
     requested = _requested(args)
@@ -184,7 +184,7 @@ def run_resize(args):
 
 
 def run_check(args):
-    from ..cli import print_json
+    from . import print_json
     from ..ops import check_file
 
     with progress("reading") as status:

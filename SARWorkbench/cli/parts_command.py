@@ -28,7 +28,7 @@ def register(commands):
     p.add_argument("--format", choices=("stl", "3mf", "step"), default=None,
                    help="part files: step (default for a STEP input: the exact solids), stl "
                    "(default for meshes) or 3mf")
-    from .mesh import _size
+    from .mesh_commands import _size
 
     for name in ("width", "depth", "height"):
         p.add_argument(f"--{name}", type=_size, metavar=name[0].upper(),
@@ -46,7 +46,7 @@ def register(commands):
 
 
 def run_parts(args):
-    from ..cli import UsageError, print_json
+    from . import UsageError, print_json
     from ..core import analyze, resize
     from ..io import representable, units
     from ..ops.sizes import file_sizes

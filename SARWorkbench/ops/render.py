@@ -2,7 +2,7 @@
 
 One call makes one PNG::
 
-    from SARWorkbench.render import render_png, slab_boxes
+    from SARWorkbench.ops.render import render_png, slab_boxes
     render_png(asset, "sofa.png")                          # an io Asset, its own textures
     render_png(asset, "sofa-260.png", mesh=resized)        # the same asset, resized geometry
     render_png(mesh, "box.png", texture="checker.png")     # a core Mesh with UVs and an image
@@ -191,7 +191,7 @@ def _png(image, path):
     image.save(buffer, format="PNG")
     data = buffer.getvalue()
     if path is not None:
-        from .io import atomic_write
+        from ..io import atomic_write
 
         atomic_write(path, data)
     return data

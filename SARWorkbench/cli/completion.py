@@ -11,7 +11,7 @@ from the command line. Install it once:
 import argparse
 import shlex
 
-from ..cli_parsing import subparsers_of
+from .parsing import subparsers_of
 
 SHELLS = ("bash", "zsh")
 
@@ -34,7 +34,7 @@ def register(commands):
 
 
 def run_completion(args):
-    from ..cli import build_parser
+    from . import build_parser
 
     model = describe(build_parser())
     print(bash_script(model) if args.shell == "bash" else zsh_script(model), end="")

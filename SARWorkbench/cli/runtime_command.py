@@ -1,7 +1,6 @@
 """`sar export-runtime`: a GLB that a web or game-engine configurator resizes at run time."""
 
 import argparse
-from pathlib import Path
 
 from ..io.names import READ_FORMATS, UNITS
 from .common import add_analysis, add_up, analysis_options, print_warnings, progress
@@ -34,7 +33,7 @@ def register(commands):
 
 
 def run_export_runtime(args):
-    from ..cli import print_json
+    from . import print_json
     from ..ops import export_runtime_file
 
     with progress("reading") as status:

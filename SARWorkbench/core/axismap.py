@@ -11,7 +11,7 @@ Numpy only: used by :mod:`SARWorkbench.brep` and :mod:`SARWorkbench.freecad`.
 
 import numpy as np
 
-from .core import AxisMap, axis_maps
+from .resizing import AxisMap, axis_maps
 
 
 def steps(analysis, size, anchor="min"):

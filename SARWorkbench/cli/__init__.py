@@ -10,18 +10,18 @@ import importlib
 import json
 import sys
 
-from . import cli_parsing
+from . import parsing as cli_parsing
 
 EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT, EXIT_UNREACHABLE = 0, 1, 2, 3
 
 #: Modules that add subcommands: each has ``register(subparsers)``; a parser it adds sets
 #: ``run=function(args) -> exit code``. Imported lazily, so `sar --help` stays fast.
 COMMAND_MODULES = (
-    "SARWorkbench.commands.mesh",       # analyze, resize, check
-    "SARWorkbench.commands.runtime",    # export-runtime
-    "SARWorkbench.commands.parts",      # parts
+    "SARWorkbench.cli.mesh_commands",       # analyze, resize, check
+    "SARWorkbench.cli.runtime_command",    # export-runtime
+    "SARWorkbench.cli.parts_command",      # parts
     "pipeline.commands",                # families, generate, catalogue
-    "SARWorkbench.commands.completion", # completion (of all the above)
+    "SARWorkbench.cli.completion", # completion (of all the above)
 )
 
 EPILOG = """\
@@ -55,7 +55,7 @@ class CommandFailed(Exception):
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """argparse made strict and helpful (see :mod:`SARWorkbench.cli_parsing`): errors on one
+    """argparse made strict and helpful (see :mod:`SARWorkbench.cli.parsing`): errors on one
     line (exit 2) pointing at the command's help, the closest command, choice or option
     suggested, no abbreviated long options, no option given twice."""
 
@@ -94,7 +94,7 @@ def build_parser():
         prog="sar", description="Structure-aware resizing of furniture models: stretch the "
         "straight runs, keep rounded edges, legs, knobs and textures as they are.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    from . import __version__
+    from .. import __version__
     parser.add_argument("--version", action="version", version=f"sar {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=ArgumentParser)
     for name in COMMAND_MODULES:
@@ -114,8 +114,9 @@ def main(argv=None):
     if not getattr(args, "run", None):
         parser.print_help(sys.stderr)
         return EXIT_BAD_INPUT
-    from .core import ResizeError  # numpy: not needed to parse, print help or complete
-    from .io import FileError
+    from ..core import ResizeError  # numpy: not needed to parse, print help or complete
+    from ..core.errors import out_of_memory
+    from ..io import FileError
 
     big_arrays_from_the_system()
     try:
@@ -204,16 +205,6 @@ def quiet_run():
         root.removeHandler(silent)
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
-
-
-def out_of_memory(error):
-    """One line for a MemoryError, with the amount when numpy says it."""
-    import re
-
-    amount = re.search(r"allocate (\d+(?:\.\d*)?) ?([KMGTPE]?i?B)", str(error))
-    asked = f" (could not allocate {float(amount.group(1)):g} {amount.group(2)})" if amount else ""
-    return (f"out of memory{asked}: the model is too large for the memory this machine or this "
-            "process may use (no file is left half-written)")
 
 
 def fail(message, code):
