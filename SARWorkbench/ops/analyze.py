@@ -70,7 +70,7 @@ class FileAnalysis:
 
 
 def analyze_file(path, *, up=None, unit=None, epsilon=defaults.EPSILON, short_run=defaults.SHORT_RUN,
-                 frame=None, output_kind=None, status=_quiet):
+                 frame=None, output_kind=None, status=None):
     """Read a model file and analyse it.
 
     Parameters
@@ -87,7 +87,7 @@ def analyze_file(path, *, up=None, unit=None, epsilon=defaults.EPSILON, short_ru
         "natural": analyse in the frame that lines the part's faces up with the axes.
     output_kind : str, optional
         The format the result will be written as (some readers keep more for some outputs).
-    status : callable, optional
+    status : callable or None
         Called with a short line before each step, for progress displays.
 
     Returns
@@ -99,7 +99,7 @@ def analyze_file(path, *, up=None, unit=None, epsilon=defaults.EPSILON, short_ru
     FileError
         A file that cannot be read.
     """
-    path = Path(path)
+    path, status = Path(path), status or _quiet
     status(f"reading {path.name}")
     asset = io.load(path, output_kind=output_kind)
     status(f"analysing {asset.mesh.num_faces:,} triangles")

@@ -8,7 +8,7 @@ from ..watertight import check_mesh
 from .analyze import _quiet
 
 
-def check_file(path, *, unit=None, status=_quiet):
+def check_file(path, *, unit=None, status=None):
     """Read a mesh file and check it (:func:`SARWorkbench.watertight.check_mesh`).
 
     Parameters
@@ -16,7 +16,7 @@ def check_file(path, *, unit=None, status=_quiet):
     path : str or Path
     unit : str or None
         The unit of a file that states none (for the volume's unit).
-    status : callable, optional
+    status : callable or None
 
     Returns
     -------
@@ -24,7 +24,7 @@ def check_file(path, *, unit=None, status=_quiet):
         ``check_mesh``'s report (``is_watertight``, ``status``, ``volume``, ``genus``,
         ``num_parts``, ``num_triangles``, ``notes``...) with ``input`` and ``unit``.
     """
-    path = Path(path)
+    path, status = Path(path), status or _quiet
     status(f"reading {path.name}")
     asset = io.load(path)
     status("checking with manifold3d")

@@ -92,7 +92,7 @@ class ResizeReport:
 
 def resize_file(input, output, *, width=None, depth=None, height=None, anchor=defaults.ANCHOR,
                 uv=defaults.UV_MODE, up=None, unit=None, epsilon=defaults.EPSILON,
-                short_run=defaults.SHORT_RUN, frame=None, status=_quiet):
+                short_run=defaults.SHORT_RUN, frame=None, status=None):
     """Resize a model file to new overall sizes and write it.
 
     Parameters
@@ -112,7 +112,7 @@ def resize_file(input, output, *, width=None, depth=None, height=None, anchor=de
         The unit of a file that states none, and of bare sizes.
     epsilon, short_run, frame
         As in :func:`.analyze_file`.
-    status : callable, optional
+    status : callable or None
         Called with a short line before each step.
 
     Returns
@@ -130,7 +130,7 @@ def resize_file(input, output, *, width=None, depth=None, height=None, anchor=de
     requested = {"width": width, "depth": depth, "height": height}
     if all(v is None for v in requested.values()):
         raise ResizeError("give at least one of width, depth, height")
-    input, output = Path(input), Path(output)
+    input, output, status = Path(input), Path(output), status or _quiet
     out_kind = output.suffix.lower().lstrip(".")
     if out_kind not in STEP_FORMATS:
         io.file_format(output, io.WRITE_FORMATS, "write")

@@ -54,7 +54,7 @@ class RuntimeExport:
 
 
 def export_runtime_file(input, output, *, up=None, unit=None, uv=defaults.UV_MODE, epsilon=defaults.EPSILON,
-                        short_run=defaults.SHORT_RUN, frame=None, status=_quiet):
+                        short_run=defaults.SHORT_RUN, frame=None, status=None):
     """Analyse a model file and write it as a run-time GLB (:func:`SARWorkbench.runtime.export_runtime`).
 
     Parameters
@@ -75,7 +75,7 @@ def export_runtime_file(input, output, *, up=None, unit=None, uv=defaults.UV_MOD
     -------
     RuntimeExport
     """
-    input, output = Path(input), Path(output)
+    input, output, status = Path(input), Path(output), status or _quiet
     if output.suffix.lower() != ".glb":
         raise ResizeError(f"the run-time format is GLB: name the output *.glb, got {output.name}")
     io.check_output(output, input)
