@@ -265,9 +265,9 @@ def test_workers_started_before_a_base_that_cannot_be_read_are_stopped(tmp_path)
 
 
 SLOW_WRITER = """
-import os, sys, tempfile, time
-from SARWorkbench.io.atomic import temp_prefix
-handle, name = tempfile.mkstemp(prefix=temp_prefix(sys.argv[1]), suffix=".tmp", dir=os.path.dirname(sys.argv[1]))
+import os, sys, time
+from SARWorkbench.io.atomic import make_temp
+handle, name = make_temp(sys.argv[1])
 os.write(handle, b"solid half-written")
 print(name, flush=True)
 time.sleep(600)
@@ -275,31 +275,34 @@ time.sleep(600)
 
 
 def test_temporaries_of_killed_writers_are_removed_on_the_next_write(tmp_path):
-    """A kill during a write left a hidden partial file (.k.stl.XXXX.tmp) for ever."""
+    """A kill during a write left a hidden partial file (.k.stl.XXXX.tmp) for ever. The next
+    write removes what the killed writer recorded in its marker, and nothing else: not a live
+    writer's temporary, not files merely named like ours."""
     folder = tmp_path / "out"
     folder.mkdir()
     target = folder / "k.stl"
     writers = [subprocess.Popen([sys.executable, "-c", SLOW_WRITER, str(target)], stdout=subprocess.PIPE,
                                 encoding="utf-8") for _ in range(2)]
     dead_temp, live_temp = (Path(w.stdout.readline().strip()) for w in writers)
+    dead_marker = folder / f".sar-{dead_temp.name.split('.sar-')[1].rsplit('-', 1)[0]}.tmp"
     writers[0].kill()  # killed mid-write, as kill -9 would
     writers[0].wait()
-    old = folder / ".k.stl.ab12cd34.tmp"        # an earlier version's name, left two days ago
-    old.write_bytes(b"partial")
-    os.utime(old, (time.time() - 2 * 86400,) * 2)
-    fresh = folder / ".k.stl.ef56gh78.tmp"       # the same kind of name, written just now
-    fresh.write_bytes(b"partial")
-    mine = folder / ".notes.tmp"                 # someone's own file, not named as ours
-    mine.write_bytes(b"keep me")
-    assert dead_temp.exists() and live_temp.exists()
+    two_days_ago = time.time() - 2 * 86400
+    unrecorded = [folder / ".k.stl.ab12cd34.tmp",                      # an earlier version's name
+                  folder / f"{dead_temp.name[:-12]}ffffffff.tmp",       # our pattern, not recorded
+                  folder / ".notes.tmp"]                               # someone's own file
+    for path in unrecorded:
+        path.write_bytes(b"keep me")
+        os.utime(path, (two_days_ago,) * 2)
+    assert dead_temp.exists() and live_temp.exists() and dead_marker.exists()
     try:
         box = tmp_path / "box.stl"
         trimesh.creation.box(extents=(100, 50, 30)).export(box)
         run = sar("resize", box, "-o", target, "--width", 150)
         assert run.returncode == 0, run.stderr
         assert target.is_file()
-        assert not dead_temp.exists() and not old.exists()
-        assert live_temp.exists() and fresh.exists() and mine.read_bytes() == b"keep me"
+        assert not dead_temp.exists() and not dead_marker.exists()
+        assert live_temp.exists() and all(p.read_bytes() == b"keep me" for p in unrecorded)
     finally:
         writers[1].kill()
         writers[1].wait()

@@ -40,11 +40,19 @@ FLOAT32_FEATURE = 1e-5
 #: so small beside the coordinates that it collapses, or one that overflows).
 FLOAT32_EXTENT = 1e-4
 
-#: A temporary file of our own naming (see :mod:`.atomic`) whose writer is gone is removed on the
-#: next write into its folder; one older than this is removed whoever wrote it (a writer on
-#: another machine, or a process id reused since): no write of ours takes a day.
+#: A temporary file recorded in a writer's marker (see :mod:`.atomic`) whose writer is gone is
+#: removed on the next write into its folder; a marker older than this is cleared whoever wrote
+#: it (a writer on another machine, or a process id reused since): no write of ours takes a day.
 STALE_TEMP_SECONDS = 24 * 3600
 
 #: Temporary names keep at most this many characters of the final name: a file name may be 255
 #: bytes, and the temporary adds about 30 to it.
 TEMP_NAME_CHARS = 100
+
+#: The longest file name (bytes) that Linux, macOS and Windows file systems take: a longer output
+#: name is refused before anything is written.
+MAX_NAME_BYTES = 255
+
+#: A writer's marker lists its temporaries in a folder, a line each (a variant writes a handful):
+#: a "marker" larger than this is not one of ours and is not read.
+MAX_MARKER_BYTES = 1 << 20

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..core import Mesh, ResizeError
 from . import glbfile, objfile, referenced, stlfile, threemf, topology, units
-from .atomic import atomic_write, atomic_write_all  # noqa: F401  (part of this module's API)
+from .atomic import atomic_write, atomic_write_all, refuse_long_name  # noqa: F401  (part of this module's API)
 
 log = logging.getLogger(__name__)
 
@@ -760,6 +760,7 @@ def check_output(path, source=None, sources=None):
         or is not writable.
     """
     path = Path(path)
+    refuse_long_name(path)
     folder = path.parent if str(path.parent) else Path(".")
     if source is not None and path.exists() and path.resolve() == Path(source).resolve():
         raise FileError(f"refusing to overwrite the input {path.name}: choose another output")
