@@ -179,3 +179,99 @@ def zip_bomb_3mf(size):
     return zip_bytes([("_rels/.rels", rels, len(RELS), zlib.crc32(RELS)),
                       ("3D/3dmodel.model", deflate_zeros(size), size, zeros_crc(size))])
 
+
+
+#: Each hostile case must hold within this address space and time (the issue's bar).
+CASE_ADDRESS_SPACE = 2 << 30
+CASE_SECONDS = 60
+
+#: Runs `sar` in a child under an address-space limit (bytes, first argument) and writes the
+#: child's peak resident memory (KiB) to the file named second.
+LIMITED_WRAPPER = (
+    "import resource, subprocess, sys\n"
+    "limit = int(sys.argv[1])\n"
+    "def cap():\n"
+    "    resource.setrlimit(resource.RLIMIT_AS, (limit, limit))\n"
+    "run = subprocess.run(sys.argv[3:], preexec_fn=cap)\n"
+    "open(sys.argv[2], 'w').write(str(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss))\n"
+    "sys.exit(run.returncode)\n"
+)
+
+
+def sar_bounded(tmp_path, *args, limit=CASE_ADDRESS_SPACE, timeout=CASE_SECONDS, cwd=None):
+    """Run `sar` under the hostile cases' bounds (2 GiB of address space, 60 s: a run past
+    them fails the test); returns (CompletedProcess, peak resident MiB)."""
+    report = tmp_path / "peak-kib.txt"
+    run = subprocess.run([sys.executable, "-c", LIMITED_WRAPPER, str(int(limit)), str(report), *sar_command(*args)],
+                         capture_output=True, encoding="utf-8", timeout=timeout, cwd=cwd)
+    return run, int(report.read_text(encoding="utf-8")) / 1024
+
+
+def cube_grid(count, size=10.0, gap=20.0):
+    """(count, 12, 3, 3) float: the triangles of ``count`` disjoint cubes in a grid."""
+    corners = np.array([(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)], float) * size
+    faces = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+                      [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
+    side = int(np.ceil(count ** (1 / 3)))
+    place = np.indices((side,) * 3).reshape(3, -1).T[:count] * (size + gap)
+    return corners[faces][None] + place[:, None, None, :]
+
+
+def many_cubes_stl(path, count):
+    """A binary STL of ``count`` disjoint cubes (50 bytes a triangle: 5 000 cubes are 3 MB)."""
+    triangles = cube_grid(count).reshape(-1, 3, 3)
+    record = np.zeros(len(triangles), [("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attr", "<u2")])
+    record["corners"] = triangles
+    Path(path).write_bytes(b"many cubes".ljust(80) + np.uint32(len(triangles)).tobytes() + record.tobytes())
+    return Path(path)
+
+
+def many_usemtl_obj(path, count):
+    """An OBJ of ``count`` cubes, each after a ``usemtl`` line of its own (and no MTL)."""
+    triangles = cube_grid(count)
+    lines = []
+    for k, cube in enumerate(triangles):
+        lines.append(f"usemtl m{k}")
+        lines += [f"v {x:g} {y:g} {z:g}" for x, y, z in cube.reshape(-1, 3)]
+        base = 36 * k
+        lines += [f"f {base + 3 * t + 1} {base + 3 * t + 2} {base + 3 * t + 3}" for t in range(12)]
+    Path(path).write_text("\n".join(lines) + "\n")
+    return Path(path)
+
+
+def many_items_3mf(path, count):
+    """A 3MF of one cube object placed by ``count`` build items (tens of bytes each, zipped)."""
+    cube = cube_grid(1)[0].reshape(-1, 3)
+    points, faces = np.unique(cube, axis=0, return_inverse=True)
+    faces = np.asarray(faces).reshape(-1, 3)
+    vertices = "".join(f'<vertex x="{x:g}" y="{y:g}" z="{z:g}"/>' for x, y, z in points)
+    triangles = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in faces)
+    place = cube_grid(count)[:, 0, 0, :]
+    items = "".join(f'<item objectid="1" transform="1 0 0 0 1 0 0 0 1 {x:g} {y:g} {z:g}"/>' for x, y, z in place)
+    model = ('<?xml version="1.0" encoding="UTF-8"?><model unit="millimeter" xmlns="http://schemas.microsoft.com/'
+             '3dmanufacturing/core/2015/02"><resources><object id="1" type="model"><mesh><vertices>'
+             f'{vertices}</vertices><triangles>{triangles}</triangles></mesh></object></resources>'
+             f'<build>{items}</build></model>').encode()
+    import zipfile
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("_rels/.rels", RELS)
+        archive.writestr("3D/3dmodel.model", model)
+    return Path(path)
+
+
+def many_primitives_glb(path, count):
+    """A GLB of one mesh with ``count`` primitives, each a cube of its own accessors."""
+    from SARWorkbench.io.glb import write_glb
+
+    triangles = cube_grid(count).astype("<f4")
+    binary = triangles.tobytes()
+    per = 36 * 12
+    tree = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+            "buffers": [{"byteLength": len(binary)}],
+            "bufferViews": [{"buffer": 0, "byteOffset": k * per, "byteLength": per} for k in range(count)],
+            "accessors": [{"bufferView": k, "componentType": 5126, "count": 36, "type": "VEC3",
+                           "min": triangles[k].reshape(-1, 3).min(0).tolist(),
+                           "max": triangles[k].reshape(-1, 3).max(0).tolist()} for k in range(count)],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": k}} for k in range(count)]}]}
+    Path(path).write_bytes(write_glb(tree, binary))
+    return Path(path)

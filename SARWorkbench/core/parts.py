@@ -17,6 +17,7 @@ import numpy as np
 
 from . import tol
 from .components import connected_components, group_range, unique_inverse, weld
+from .mesh import ResizeError
 
 
 @dataclass(frozen=True)
@@ -61,6 +62,11 @@ def find_parts(points, faces, groups=None):
     Returns
     -------
     Parts
+
+    Raises
+    ------
+    ResizeError
+        When there are more than :data:`.tol.MAX_PARTS` parts.
     """
     ids = weld(points, groups)
     # 32-bit corners where they fit: half the memory of the (m, 3) array and of its traffic
@@ -76,6 +82,9 @@ def find_parts(points, faces, groups=None):
     vertex_part = number[component][ids]
     face_part = number[face_component]
     count = int(real.sum())
+    if count > tol.MAX_PARTS:
+        raise ResizeError(f"the model holds {count} separate parts, more than the {tol.MAX_PARTS} one model may "
+                          "have (join them into fewer objects, or resize them in smaller files)")
     member = vertex_part >= 0
     if count == 1:  # one part (a big single mesh): no grouping needed
         used = points[member]
@@ -114,7 +123,10 @@ def signed_volumes(parts, areas, flux):
 def touching_pairs(lo, hi, tolerance):
     """Pairs of boxes that overlap or lie within ``tolerance`` of each other on every axis.
 
-    Sweep along x: each box meets only the boxes whose x start lies within its x range.
+    Sweep along the axis where the fewest boxes overlap: each box meets only the boxes whose
+    start on that axis lies within its range there. The candidates are tested a block at a
+    time, so memory grows with the pairs found, not with the candidates (5 000 cubes in a
+    grid overlap some 10^7 times along any one axis).
 
     Parameters
     ----------
@@ -124,25 +136,84 @@ def touching_pairs(lo, hi, tolerance):
     Returns
     -------
     (p, 2) int64
-        Index pairs (a < b).
+        Index pairs (a < b), sorted.
+
+    Raises
+    ------
+    ResizeError
+        When the candidates or the pairs pass :data:`.tol.MAX_PART_CANDIDATES` or
+        :data:`.tol.MAX_TOUCHING_PAIRS` (a heap of parts all on top of each other).
     """
     k = len(lo)
     if k < 2:
         return np.empty((0, 2), np.int64)
-    order = np.argsort(lo[:, 0], kind="stable")
-    starts = lo[order, 0]
-    reach = np.searchsorted(starts, hi[order, 0] + tolerance, side="right")
     first = np.arange(k) + 1
-    count = np.maximum(reach - first, 0)
-    a = np.repeat(np.arange(k), count)
+    sweeps = []
+    for axis in range(3):
+        order = np.argsort(lo[:, axis], kind="stable")
+        reach = np.searchsorted(lo[order, axis], hi[order, axis] + tolerance, side="right")
+        count = np.maximum(reach - first, 0)
+        sweeps.append((int(count.sum()), axis, order, count))
+    total, axis, order, count = min(sweeps, key=lambda sweep: sweep[0])
+    if total > tol.MAX_PART_CANDIDATES:
+        raise ResizeError(f"the model's {k} parts overlap each other too much to be told apart ({total:.3g} "
+                          f"pairs of overlapping boxes along every axis; at most {tol.MAX_PART_CANDIDATES:.0e} "
+                          "are examined)")
+    others = [c for c in range(3) if c != axis]
+    found, num_found = [], 0
+    ends = np.cumsum(count)
+    rows = np.searchsorted(ends, np.arange(0, total, tol.PAIR_BLOCK), side="right")
+    for start, stop in zip(rows, [*rows[1:], k]):
+        a, b = index_runs(first[start:stop], count[start:stop])
+        a, b = order[a + start], order[b]
+        near = np.ones(len(a), bool)
+        for c in others:
+            near &= (lo[a, c] <= hi[b, c] + tolerance) & (lo[b, c] <= hi[a, c] + tolerance)
+        found.append(np.column_stack([np.minimum(a, b)[near], np.maximum(a, b)[near]]))
+        num_found += len(found[-1])
+        if num_found > tol.MAX_TOUCHING_PAIRS:
+            raise ResizeError(f"the model's {k} parts touch each other too often to be told apart (more than "
+                              f"{tol.MAX_TOUCHING_PAIRS:.0e} touching pairs)")
+    pairs = np.concatenate(found) if found else np.empty((0, 2), np.int64)
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+
+
+def index_runs(first, count):
+    """Runs of consecutive indices, one run per row: row r stands for first[r] .. first[r] +
+    count[r] - 1.
+
+    Parameters
+    ----------
+    first, count : (r,) int64
+
+    Returns
+    -------
+    row, index : (sum(count),) int64
+        The row of each index and the index, row after row, ascending within a row.
+    """
+    row = np.repeat(np.arange(len(count)), count)
     offsets = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
-    b = np.repeat(first, count) + offsets
-    a, b = order[a], order[b]
-    near = np.ones(len(a), bool)
-    for i in (1, 2):
-        near &= (lo[a, i] <= hi[b, i] + tolerance) & (lo[b, i] <= hi[a, i] + tolerance)
-    a, b = a[near], b[near]
-    return np.column_stack([np.minimum(a, b), np.maximum(a, b)])
+    return row, np.repeat(first, count) + offsets
+
+
+def pairs_within_groups(group):
+    """Index pairs (a < b) of the rows that share a group, in the order of np.triu_indices.
+
+    Work and memory grow with the number of such pairs, not with the square of the rows (the
+    planes of 20 000 parts were 4e8 pairs of which all but 4e4 were across two parts).
+
+    Parameters
+    ----------
+    group : (p,) int64
+        Sorted.
+
+    Returns
+    -------
+    a, b : (q,) int64
+    """
+    end = np.searchsorted(group, group, side="right")
+    first = np.arange(len(group)) + 1
+    return index_runs(first, end - first)
 
 
 def group_labels(count, pairs):
@@ -302,9 +373,8 @@ def board_ranges(parts, volumes, part_area, normals, gamma, areas, member, centr
     planes, box, position, area = planes[keep], box[keep], position[keep], area[keep]
     # which way is out in each part: the sign of its volume (closed parts), else unknown
     orientation = np.sign(volumes)[planes[:, 0]]
-    a, b = np.triu_indices(len(planes), 1)
-    same = planes[a, 0] == planes[b, 0]
-    a, b = a[same], b[same]
+    # planes come sorted by part (its bits lead the key): pairs within a part only
+    a, b = pairs_within_groups(planes[:, 0])
     low = np.where(position[a] <= position[b], a, b)
     high = np.where(position[a] <= position[b], b, a)
     thickness = position[high] - position[low]
@@ -323,13 +393,16 @@ def board_ranges(parts, volumes, part_area, normals, gamma, areas, member, centr
              & (width >= tol.BOARD_ASPECT * thickness))
     low, high = low[board], high[board]
     # a board is two faces with nothing of its part across the axis between them: faces of
-    # two slats a gap apart are no board
-    between = ((planes[None, :, 0] == planes[low, None, 0])
-               & (position[None, :] > position[low, None]) & (position[None, :] < position[high, None]))
+    # two slats a gap apart are no board (each board against the planes of its own part)
+    part_first = np.searchsorted(planes[:, 0], planes[low, 0], side="left")
+    part_end = np.searchsorted(planes[:, 0], planes[low, 0], side="right")
+    board, other = index_runs(part_first, part_end - part_first)
+    lo_face, hi_face = low[board], high[board]
+    between = (position[other] > position[lo_face]) & (position[other] < position[hi_face])
     for c in range(2):
-        between &= (np.minimum(box[None, :, 2 + c], np.minimum(box[low, None, 2 + c], box[high, None, 2 + c]))
-                    > np.maximum(box[None, :, c], np.maximum(box[low, None, c], box[high, None, c])))
-    alone = ~between.any(axis=1)
+        between &= (np.minimum(box[other, 2 + c], np.minimum(box[lo_face, 2 + c], box[hi_face, 2 + c]))
+                    > np.maximum(box[other, c], np.maximum(box[lo_face, c], box[hi_face, c])))
+    alone = np.bincount(board[between], minlength=len(low)) == 0
     return np.column_stack([position[low][alone], position[high][alone]])
 
 

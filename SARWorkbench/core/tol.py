@@ -49,6 +49,18 @@ MIN_PART_TRIANGLES = 8
 #: Boxes of parts closer than this share of the model's largest extent touch.
 TOUCH = 1e-4
 
+#: The most separate parts a model may have (each part's steps are linear or n log n in the
+#: parts, and this bounds the memory of the whole analysis under 2 GiB; furniture has
+#: hundreds, a whole kitchen some thousands). A model with more is refused as bad input.
+MAX_PARTS = 100_000
+
+#: Finding which parts touch sweeps their boxes along the axis where they overlap least; the
+#: pairs of overlapping ranges it examines, and the touching pairs it keeps, are bounded (a heap
+#: of parts all on top of each other), tested this many at a time (memory: some 100 bytes each).
+MAX_PART_CANDIDATES = 500_000_000
+MAX_TOUCHING_PAIRS = 20_000_000
+PAIR_BLOCK = 4_000_000
+
 #: The "soft" tier stretches runs where no triangle leans more than this on the axis (about
 #: 5.7 degrees off it); beyond it a face is a feature whose shape must stay, and the coverage
 #: figure requires such triangles to stay rigid (its RIGID_GAMMA).

@@ -252,18 +252,60 @@ def _obj_part_names(found, num_materials, file_name):
     """The names trimesh's reader gives an OBJ's parts (nodes and geometry alike): a part's
     material when the MTL holds more than one, else the first object's name, else the file's;
     made unique in the order the parts are made (``name_1``, ...)."""
-    names = []
-    for part in found.parts:
-        if num_materials > 1 and part.material is not None:
-            name = part.material
-        else:
-            name = found.name or file_name
-        if len(found.parts) > 1:
-            from trimesh.util import unique_name
+    names = [part.material if num_materials > 1 and part.material is not None else found.name or file_name
+             for part in found.parts]
+    return unique_names(names) if len(names) > 1 else names
 
-            name = unique_name(name, names)
-        names.append(name)
-    return names
+
+def unique_names(names):
+    """Names made unique in order, as trimesh's ``util.unique_name`` makes them one at a time
+    (``name``, ``name_1``, ``name_2``; ``part_7`` goes on as ``part_8``), in time linear in the
+    names (:class:`ResumingUniqueName`).
+
+    Parameters
+    ----------
+    names : list of str or None
+
+    Returns
+    -------
+    list of str
+    """
+    taken, out, unique_name = set(), [], ResumingUniqueName()
+    for start in names:
+        out.append(unique_name(start, taken))
+        taken.add(out[-1])
+    return out
+
+
+class ResumingUniqueName:
+    """trimesh's ``util.unique_name(start, contains)``, giving the same names, for callers that
+    add each name it gives to ``contains`` and never remove one: the search for a free number
+    goes on where the last one for that name stopped, where trimesh's starts again from 1 (its
+    3MF reader took 80 s on the names of 20 000 build items, quadratic in them)."""
+
+    def __init__(self):
+        from trimesh.util import unique_name
+
+        self._trimesh = unique_name
+        self._resume = {}
+
+    def __call__(self, start, contains, counts=None):
+        if counts is not None:  # trimesh's own resumes already
+            return self._trimesh(start, contains, counts)
+        if start and start not in contains:
+            return start
+        formatter, increment = (start + "_{}", 0) if start else ("geometry_{}", 0)
+        if start and "_" in start:  # name_7 goes on from 7
+            head, tail = start.rsplit("_", 1)
+            with contextlib.suppress(ValueError):
+                increment, formatter = int(tail), head + "_{}"
+        # every number below the last one given for this name is taken already
+        key = (id(contains), formatter, increment)
+        number = max(increment + 1, self._resume.get(key, 0))
+        while formatter.format(number) in contains:
+            number += 1
+        self._resume[key] = number + 1
+        return formatter.format(number)
 
 
 def _joined_mesh(parts, vertices, faces, uvs):
@@ -403,6 +445,23 @@ class LazyScene:
         self.__dict__.update(state)
 
 
+@contextlib.contextmanager
+def _names_in_linear_time(kind):
+    """trimesh's 3MF reader names its build items with :class:`ResumingUniqueName` meanwhile
+    (the same names, without the quadratic search)."""
+    if kind != "3mf":
+        yield
+        return
+    from trimesh.exchange import threemf as reader
+
+    original = reader.unique_name
+    reader.unique_name = ResumingUniqueName()
+    try:
+        yield
+    finally:
+        reader.unique_name = original
+
+
 def _load_trimesh(path, kind, obj_bytes=None):
     """The asset of a file read by trimesh; ``obj_bytes``, a list holding an OBJ's bytes already
     read and checked for zero indices (emptied here, so that they are not held through the parse)."""
@@ -425,7 +484,7 @@ def _load_trimesh(path, kind, obj_bytes=None):
         source = BytesIO(threemf.bounded_archive(path))  # only the model parts, within bounds
     warned = set(folder.problems)
     try:
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
+        with warnings.catch_warnings(), np.errstate(all="ignore"), _names_in_linear_time(kind):
             warnings.simplefilter("ignore")
             scene = trimesh.load_scene(source, file_type=kind, process=False,
                                        resolver=referenced.trimesh_resolver(folder))

@@ -344,12 +344,7 @@ def _part(text, starts, stops, vertices, uv_rows, normal_rows):
     for rows, index in references:
         _require(rows is not None and int(index.max()) < len(rows) and int(index.min()) >= -len(rows))
     if len(references) == 1:
-        # no texture or normal indices: the referenced vertices in file order
-        used = np.zeros(len(vertices), dtype=bool)
-        used[corners[0]] = True
-        new_index = np.zeros(len(vertices), dtype=np.int64)
-        new_index[used] = np.arange(np.count_nonzero(used))
-        vertex_of_corner, masks = new_index[corners[0]], [used]
+        vertex_of_corner, masks = _referenced_rows(corners[0], len(vertices))
     else:
         vertex_of_corner, masks = unmerge_corners([index for _, index in references])
     masks_v = masks[0]
@@ -360,6 +355,36 @@ def _part(text, starts, stops, vertices, uv_rows, normal_rows):
     masks = iter(masks[1:])
     uvs, normals = (rows[next(masks)] if has else None for rows, has in zip((uv_rows, normal_rows), carried))
     return vertices[masks_v], faces, uvs, normals
+
+
+def _referenced_rows(index, num_rows):
+    """The rows a part's corners name, in file order, and each corner's place among them.
+
+    Work grows with the part's corners, not with the file's rows (20 000 parts each marking
+    the whole file's vertices took minutes).
+
+    Parameters
+    ----------
+    index : (c,) int
+        Row of each corner (negative counts from the end).
+    num_rows : int
+
+    Returns
+    -------
+    vertex_of_corner : (c,) int64
+    masks : list of one (k,) int64
+        The rows, ascending.
+    """
+    index = np.where(index < 0, index + num_rows, index) if int(index.min()) < 0 else index
+    first, last = int(index.min()), int(index.max())
+    if last - first >= 4 * len(index):  # a few corners scattered over many rows
+        rows, vertex_of_corner = np.unique(index, return_inverse=True)
+        return vertex_of_corner.reshape(-1).astype(np.int64), [rows]
+    used = np.zeros(last - first + 1, dtype=bool)
+    used[index - first] = True
+    new_index = np.zeros(len(used), dtype=np.int64)
+    new_index[used] = np.arange(np.count_nonzero(used))
+    return new_index[index - first], [np.flatnonzero(used) + first]
 
 
 #: Bytes searched for newlines at a time.
