@@ -8,7 +8,7 @@ import numpy as np
 from ..core import AXES, ResizeError
 from ..core.resize import axis_maps
 from ..io import FileError, atomic_write, check_output
-from ..io.step import check_step_header
+from ..io.step import check_step
 from .analysis import (ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM, Part, analyze_shape,
                        exact_bounds, to_frame)
 from .resize import resize_shape
@@ -23,7 +23,7 @@ def read_step(path):
         raise FileError(f"no such file: {path}")
     if path.suffix.lower() not in STEP_SUFFIXES:
         raise FileError(f"{path.name} is not a STEP file (.step or .stp)")
-    check_step_header(path)
+    check_step(path, reader="freecad")
     try:
         shape = Part.read(str(path))
     except MemoryError:

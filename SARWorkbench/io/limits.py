@@ -56,3 +56,25 @@ MAX_NAME_BYTES = 255
 #: A writer's marker lists its temporaries in a folder, a line each (a variant writes a handful):
 #: a "marker" larger than this is not one of ours and is not read.
 MAX_MARKER_BYTES = 1 << 20
+
+#: A STEP file's parameters nest a few levels (a B-spline's control points are a list of lists
+#: inside an entity inside a complex entity); OCC's parser recurses per level and overflowed its
+#: stack at 200 000. Deeper nesting is refused before it parses.
+MAX_STEP_NESTING = 64
+
+#: Chains of references in a STEP file (a product to its shape, its solid, shell, faces, loops,
+#: edges, curves, points) are a few dozen long; OCC's transfer recurses along them. Longer
+#: chains, and cycles, are refused.
+MAX_STEP_REFERENCE_DEPTH = 10_000
+
+#: A double holds magnitudes up to 1.8e308 (and down to 4.9e-324); a STEP number with an
+#: exponent beyond these is no coordinate.
+MAX_STEP_EXPONENT = 324
+
+#: The nesting of a STEP file's parentheses is counted this many bytes at a time.
+STEP_SCAN_BYTES = 16 << 20
+
+#: A STEP file is read in a child process first (a crash of OCC there is one line here); a read
+#: that takes longer than this is refused. Furniture reads in seconds; OCC's reader itself
+#: never stopped on a file with a NAN coordinate.
+STEP_READ_SECONDS = 300

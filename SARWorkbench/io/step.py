@@ -72,6 +72,100 @@ def check_step_header(path):
                         "ISO-10303-21 line")
 
 
+def check_step(path, reader="ocp"):
+    """Refuse a file that is not STEP, or whose content would hang or crash a STEP reader
+    (:mod:`.stepcheck`, then :func:`read_in_a_child` with ``reader``), before OCC or FreeCAD
+    parses a byte of it in this process.
+
+    Raises
+    ------
+    FileError
+    """
+    from .meshfile import FileError
+    from .stepcheck import check_step_data
+
+    path = Path(path)
+    check_step_header(path)
+    try:
+        with open(path, "rb") as stream:
+            data = stream.read()
+    except OSError as error:
+        raise FileError(f"cannot read {path.name}: {error.strerror or error}") from None
+    check_step_data(path, data)
+    del data
+    read_in_a_child(path, reader)
+
+
+#: What a child runs to read a STEP file as the parent is about to: OCC's reader and its
+#: transfer (cadquery's OCP, else FreeCAD's, which reads with its own OCC).
+_CHILD_READER = """
+import os, sys
+os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+try:
+    if sys.argv[2] == "freecad":
+        from SARWorkbench.freecad_env import import_freecad
+        import_freecad()
+        import Part
+        Part.read(sys.argv[1])
+    else:
+        from OCP.STEPControl import STEPControl_Reader
+        reader = STEPControl_Reader()
+        if reader.ReadFile(sys.argv[1]) == 1:
+            reader.TransferRoots()
+except Exception:
+    pass  # refused (or not installed): the parent says so in its own words
+sys.exit(0)
+"""
+
+#: Files a child has read already in this process, by reader and (device, inode, size, time).
+_READ_IN_A_CHILD = set()
+
+
+def read_in_a_child(path, reader="ocp"):
+    """Read a STEP file in a child process first, so that a crash of OCC or FreeCAD on it (a
+    segfault, an abort, a stack overflow) becomes one line instead of ending this process.
+
+    Parameters
+    ----------
+    path : str or Path
+    reader : "ocp" or "freecad"
+        The reader this process is about to use: cadquery's OCP or FreeCAD's Part.read.
+
+    Raises
+    ------
+    FileError
+        When the child dies by a signal, or reads past :data:`.limits.STEP_READ_SECONDS`.
+    """
+    import signal
+    import subprocess
+
+    from .meshfile import FileError
+
+    path = Path(path)
+    info = path.stat()
+    key = (reader, info.st_dev, info.st_ino, info.st_size, info.st_mtime_ns)
+    if key in _READ_IN_A_CHILD:
+        return
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [str(Path(__file__).resolve().parents[2]), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    try:
+        child = subprocess.run([sys.executable, "-c", _CHILD_READER, str(path.resolve()), reader], env=env,
+                               stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               timeout=limits.STEP_READ_SECONDS)
+    except subprocess.TimeoutExpired:
+        raise FileError(f"cannot read {path.name} as STEP: the STEP reader was still reading it after "
+                        f"{limits.STEP_READ_SECONDS} s") from None
+    if child.returncode != 0:  # the child ends with 0 unless the reader took the process down
+        try:
+            name = signal.Signals(-child.returncode).name if child.returncode < 0 else \
+                f"it ended the process with exit code {child.returncode}"
+        except ValueError:
+            name = f"signal {-child.returncode}"
+        raise FileError(f"cannot read {path.name} as STEP: the STEP reader crashed on it ({name}); the file is "
+                        "damaged or not a valid STEP file")
+    _READ_IN_A_CHILD.add(key)
+
+
 def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=ANGULAR_DEFLECTION_RAD):
     """Read a STEP file and tessellate it into a welded triangle mesh (mm).
 
@@ -82,7 +176,7 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
     """
     from .meshfile import Asset, FileError
 
-    check_step_header(path)  # before OCC (and its 200 MB of libraries) is even loaded
+    check_step(path)  # before OCC (and its 200 MB of libraries) is even loaded
     try:
         from OCP.IFSelect import IFSelect_RetDone
         from OCP.STEPControl import STEPControl_Reader
@@ -318,7 +412,7 @@ def read_step_solids(path, names=None):
 
     from .meshfile import FileError
 
-    check_step_header(path)
+    check_step(path)
     reader = STEPControl_Reader()
     if _read_step_file(reader, path) != IFSelect_RetDone:
         raise FileError(f"cannot read {Path(path).name} as STEP: not a valid STEP file")
