@@ -96,6 +96,8 @@ def read_parameter_sets(path, name=None):
                              f"column {error.colno}") from None
     except RecursionError:
         raise CatalogueError(f"{path.name}: nested too deeply to be parameter sets") from None
+    except ValueError:  # Python refuses integers of more than 4300 digits
+        raise CatalogueError(f"{path.name}: holds a number too long to be a size (thousands of digits)") from None
     if not isinstance(data, dict) or not isinstance(data.get("parameterSets"), dict):
         raise CatalogueError(f"{path.name}: expected OpenSCAD parameter sets: "
                              '{"fileFormatVersion": "1", "parameterSets": {"name": {...}}}')

@@ -280,7 +280,7 @@ def test_expected_cases_are_what_the_reader_splits_apart():
 
 
 @pytest.mark.parametrize("text, words", [
-    (SQUARE + "f 1 2 9\n", "out of bounds"),   # an index past the vertices: trimesh's words
+    (SQUARE + "f 1 2 9\n", "line 5 names vertex 9, and the file holds 4 vertices"),
     (SQUARE + "f 1 2 0\n", "line 5 uses index 0"),
     ("v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"),
 ])

@@ -68,10 +68,15 @@ def _size(text):
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        raise argparse.ArgumentTypeError(f"not a number: {_shown(repr(text))}") from None
     if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive size, got {text}")
+        raise argparse.ArgumentTypeError(f"must be a positive size, got {_shown(text)}")
     return value
+
+
+def _shown(text, most=40):
+    """A value as a message shows it: a 5 000-digit one cut to its start and its length."""
+    return text if len(text) <= most else f"{text[:most]}... ({len(text)} characters)"
 
 
 def _load_and_analyze(args, status, output_kind=None):

@@ -1,6 +1,7 @@
 """The GLB container (glTF 2.0, "GLB File Format Specification"): a JSON chunk and a BIN chunk."""
 
 import json
+import os
 import struct
 
 GLB_MAGIC = 0x46546C67  # b"glTF"
@@ -9,7 +10,15 @@ CHUNK_BIN = 0x004E4942  # b"BIN\0"
 
 
 def read_glb(data):
-    """Split GLB bytes into the JSON tree (dict) and the binary chunk (bytes, b"" if none)."""
+    """Split GLB bytes into the JSON tree (dict) and the binary chunk (bytes, b"" if none).
+
+    Raises
+    ------
+    FileError
+        The container is broken: no glTF header, a chunk longer than the file, a JSON chunk that
+        is not UTF-8 text, not JSON, nested too deeply or not a JSON object. The message says
+        what, in the user's words (the caller adds the file's name).
+    """
     from .meshfile import FileError
 
     data = bytes(data)
@@ -21,15 +30,65 @@ def read_glb(data):
     tree, binary, offset = None, b"", 12
     while offset + 8 <= length:
         size, kind = struct.unpack_from("<II", data, offset)
+        if offset + 8 + size > length:
+            raise FileError(f"a chunk at byte {offset} says it is {size} bytes long, and the file ends "
+                            f"{length - offset - 8} bytes after its start")
         body = data[offset + 8: offset + 8 + size]
         if kind == CHUNK_JSON and tree is None:
-            tree = json.loads(body.decode("utf-8"))
+            tree = _json_chunk(body)
         elif kind == CHUNK_BIN and not binary:
             binary = body
         offset += 8 + size
     if tree is None:
         raise FileError("not a GLB: no JSON chunk")
     return tree, binary
+
+
+def check_glb(path):
+    """Refuse a GLB file whose header or JSON chunk is broken (as :func:`read_glb` would), reading
+    only those: the binary chunk, most of the file, is not read.
+
+    Raises
+    ------
+    FileError
+        Without the file's name (the caller adds it).
+    """
+    from .meshfile import FileError
+
+    with open(path, "rb") as stream:
+        head = stream.read(20)
+        size = os.fstat(stream.fileno()).st_size
+        if len(head) < 20 or struct.unpack_from("<I", head, 0)[0] != GLB_MAGIC:
+            raise FileError("not a GLB: the data does not start with a glTF header")
+        _, version, length, chunk, kind = struct.unpack_from("<IIIII", head, 0)
+        if version != 2 or length > size:
+            raise FileError(f"not a GLB 2.0 file (version {version}, {length} of {size} bytes)")
+        if kind != CHUNK_JSON:
+            raise FileError("not a GLB: its first chunk is not the JSON chunk")
+        if 20 + chunk > length:
+            raise FileError(f"its JSON chunk says it is {chunk} bytes long, and the file ends {length - 20} bytes "
+                            "after its start")
+        _json_chunk(stream.read(chunk))
+
+
+def _json_chunk(body):
+    from .meshfile import FileError
+
+    try:
+        text = body.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise FileError(f"its JSON chunk is not UTF-8 text (byte {error.start} of the chunk)") from None
+    try:
+        tree = json.loads(text)
+    except RecursionError:
+        raise FileError("its JSON chunk nests lists or objects too deeply to be a model") from None
+    except ValueError as error:  # json.JSONDecodeError
+        position = f" at line {error.lineno}, column {error.colno}" if hasattr(error, "lineno") else ""
+        raise FileError(f"its JSON chunk is not valid JSON{position} ({getattr(error, 'msg', error)})") from None
+    if not isinstance(tree, dict):
+        raise FileError(f"its JSON chunk holds a {type(tree).__name__ if tree is not None else 'null'} where a "
+                        "glTF object belongs")
+    return tree
 
 
 def write_glb(tree, binary):

@@ -72,6 +72,7 @@ def read_plain_glb(data):
 
 
 def _read(tree, binary):
+    _require(isinstance(tree.get("asset", {}), dict), "an asset object")
     _require(not tree.get("extensionsRequired"), "required extensions")
     _require(not tree.get("skins") and not tree.get("animations"), "skins or animations")
     buffers = tree.get("buffers") or []

@@ -179,6 +179,16 @@ def load(path, output_kind=None):
         count = stlfile.binary_triangle_count(path, path.stat().st_size)
         if count is not None:
             return _load_binary_stl(path, count)
+        problem = stlfile.binary_count_problem(path, path.stat().st_size)
+        if problem is not None:
+            raise FileError(f"cannot read {path.name} as STL: {problem}")
+    if kind == "glb":
+        from .glb import check_glb
+
+        try:
+            check_glb(path)
+        except FileError as error:
+            raise FileError(f"cannot read {path.name} as GLB: {error}") from None
     if kind == "glb" and output_kind == "glb":
         asset = _load_plain_glb(path)
         if asset is not None:
@@ -199,7 +209,10 @@ def _load_obj(path, data):
     indices: the parts trimesh's reader makes, with the same names, vertices in the same order,
     materials (its MTL parser's, images included) and warnings; its scene made only when used.
     None for a file that needs trimesh."""
-    found = objfile.read_obj(data)
+    try:
+        found = objfile.read_obj(data)
+    except objfile.IndexOutOfRange as error:
+        raise FileError(f"cannot read {path.name} as OBJ: {_index_problem(data, error)}") from None
     if found is None:
         return None
     problems, materials, sources = [], {}, set()
@@ -228,6 +241,29 @@ def _load_obj(path, data):
         raise FileError(f"{path.name}: {error}") from None
     scene = LazyScene(mesh, parts, part_materials, [found_part.normals for found_part in found.parts])
     return Asset(path, mesh, scene, parts, None, problems, "obj", sources)
+
+
+NEWLINE = b"\n"
+
+
+def _index_problem(data, error):
+    """What is wrong with an OBJ face index, and on which line, in the user's words."""
+    face = rb"(?m)^[ \t]*f[ \t][^\n]*?(?<![\d.+-])"
+    if error.what is None:  # past 32 bits: found as written (numpy clamps what it parses)
+        token = re.search(face + rb"(-?\d{10,})", data)
+        shown = token.group(1).decode() if token else str(error.value)
+    else:  # the index in its place in a corner: v, v/t, v/t/n or v//n
+        value = re.escape(str(error.value).encode())
+        slot = {"vertex": rb"(?<![\d./+-])" + value + rb"(?![\d.])",
+                "texture coordinate": rb"(?<![\d./+-])-?\d+/" + value + rb"(?![\d.])",
+                "normal": rb"(?<![\d./+-])-?\d+/-?\d*/" + value + rb"(?![\d.])"}[error.what]
+        token = re.search(rb"(?m)^[ \t]*f[ \t][^\n]*?" + slot, data)
+        shown = str(error.value)
+    where = f"line {data.count(NEWLINE, 0, token.start()) + 1}" if token else "a face"
+    if error.what is None:
+        return f"{where} uses index {shown}, more than any file holds"
+    plural = {"vertex": "vertices", "texture coordinate": "texture coordinates", "normal": "normals"}[error.what]
+    return f"{where} names {error.what} {shown}, and the file holds {error.num_rows} {plural}"
 
 
 def _obj_materials(library, folder):
@@ -337,8 +373,8 @@ def _load_plain_glb(path):
 
     try:
         found = glbfile.read_plain_glb(path.read_bytes())
-    except FileError:
-        return None  # a broken container: the general reader words it as it always has
+    except FileError as error:
+        raise FileError(f"cannot read {path.name} as GLB: {error}") from None
     if found is None:
         return None
     vertices, faces, uvs, model = found
@@ -502,6 +538,9 @@ def _load_trimesh(path, kind, obj_bytes=None):
             continue  # point clouds and paths have no surface to resize
         _remember_texture_bytes(getattr(geometry.visual, "material", None))
         v = np.asarray(geometry.vertices, dtype=np.float64)
+        if v.ndim != 2 or v.shape[1] != 3:
+            raise FileError(f"cannot read {path.name} as {kind.upper()}: its vertices do not have three "
+                            "coordinates each")
         if not np.allclose(transform, np.eye(4)):
             with np.errstate(invalid="ignore", over="ignore"):  # Mesh reports non-finite input
                 v = v @ transform[:3, :3].T + transform[:3, 3]
@@ -581,6 +620,42 @@ def _refuse_zero_indices(data, path):
                         "(OBJ indices start at 1)")
 
 
+#: What readers (Python, numpy, trimesh, lxml) say that speaks of their own internals, each with
+#: what it means for the file, in the user's words. Checked in order; a test runs hostile files
+#: of every format and finds none of the left-hand phrasings in what `sar` prints.
+INTERNAL_PHRASINGS = (
+    ("not enough values to unpack", "a line or record holds fewer values than it needs"),
+    ("too many values to unpack", "a line or record holds more values than it may"),
+    ("invalid literal for int()", "it holds text where a whole number belongs"),
+    ("could not convert string to float", "it holds text where a number belongs"),
+    ("could not be read to its end due to unmatched data", "it holds text where a number belongs"),
+    ("cannot reshape array", "its data is shorter or longer than its header says"),
+    ("is unexpected length", "its data is shorter or longer than its header says"),
+    ("buffer is smaller than requested size", "its data is shorter than its header says"),
+    ("object has no attribute", "its structure is not that of the format (a value of the wrong kind where "
+                                "a table belongs)"),
+    ("indices must be integers", "its structure is not that of the format (a list where a table belongs, or "
+                                 "the other way round)"),
+    ("object is not subscriptable", "its structure is not that of the format (a value where a list or table "
+                                    "belongs)"),
+    ("object is not iterable", "its structure is not that of the format (a value where a list belongs)"),
+    ("XML_PARSE_HUGE", "its XML nests too deeply or holds a text too long to be a model"),
+    ("is out of bounds for axis", "a face or triangle names a vertex the file does not hold"),
+    ("codec can't decode", "it holds bytes that are not text where text belongs"),
+    ("unpack requires a buffer", "it ends before the data its header announces"),
+)
+
+
+def plain_reason(text, kind):
+    """``text`` unless it speaks a reader's internals (:data:`INTERNAL_PHRASINGS`), else what
+    that means for a ``kind`` file."""
+    lowered = text.lower()
+    for phrase, meaning in INTERNAL_PHRASINGS:
+        if phrase.lower() in lowered:
+            return f"it is not a valid {kind.upper()} file: {meaning}"
+    return text
+
+
 def reader_reason(error, kind):
     """One line for a person from what a reader raised: never a bare exception name, a bare file
     name, or advice meant for a programmer."""
@@ -589,6 +664,12 @@ def reader_reason(error, kind):
         return text
     if isinstance(error, RecursionError):
         return "its structure is nested too deeply to be a model"
+    if type(error).__name__ == "XMLSyntaxError":  # lxml's, which says where
+        where = re.search(r"line (\d+), column (\d+)", text)
+        problem = plain_reason(text, kind)
+        if problem != text:
+            return problem
+        return (f"its model part is not well-formed XML" + (f" (line {where[1]}, column {where[2]})" if where else ""))
     if isinstance(error, (KeyError, FileNotFoundError)) and text:
         name = text.strip("'\"")
         if re.search(r"[/\\]|\.\w{1,5}$", name):  # a file's name
@@ -598,7 +679,7 @@ def reader_reason(error, kind):
         return "it names a file outside its own folder"
     if not text or isinstance(error, AssertionError) or text.lower() in ("none", type(error).__name__.lower()):
         return f"it is not a valid {kind.upper()} file (its data contradicts itself)"
-    return text
+    return plain_reason(text, kind)
 
 
 def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):

@@ -262,6 +262,24 @@ def read_obj(data):
         return None
 
 
+class IndexOutOfRange(Exception):
+    """A face names a vertex (texture coordinate, normal) the file does not hold.
+
+    Attributes
+    ----------
+    value : int
+        The index as the file writes it (from 1, or negative from the end).
+    what : str
+        "vertex", "texture coordinate" or "normal".
+    num_rows : int
+        How many of those the file holds.
+    """
+
+    def __init__(self, value, what=None, num_rows=None):
+        super().__init__(f"index {value} names no {what or 'row'} of the file")
+        self.value, self.what, self.num_rows = value, what, num_rows
+
+
 class _NotRead(Exception):
     """The OBJ needs the general reader."""
 
@@ -342,7 +360,15 @@ def _part(text, starts, stops, vertices, uv_rows, normal_rows):
     references = [(rows, index) for rows, index in zip((vertices, uv_rows, normal_rows), corners)
                   if index is not None]
     for rows, index in references:
-        _require(rows is not None and int(index.max()) < len(rows) and int(index.min()) >= -len(rows))
+        _require(rows is not None)
+        _require(rows is vertices or (int(index.max()) < len(rows) and int(index.min()) >= -len(rows)))
+    # a texture or normal index out of range: trimesh drops the UVs (normals); a vertex index
+    # out of range is no model (trimesh fails, in numpy's words)
+    index = corners[0]
+    if int(index.max()) >= len(vertices):
+        raise IndexOutOfRange(int(index.max()) + 1, "vertex", len(vertices))
+    if int(index.min()) < -len(vertices):
+        raise IndexOutOfRange(int(index.min()), "vertex", len(vertices))
     if len(references) == 1:
         vertex_of_corner, masks = _referenced_rows(corners[0], len(vertices))
     else:
@@ -569,7 +595,8 @@ def _faces(text, starts, stops):
         values = np.fromstring(block.tobytes(), sep=" ", dtype=np.int64)
         del block
         _require(len(values) == widths.sum())
-        _require(not len(values) or (values.min() > -2 ** 31 and values.max() < 2 ** 31))  # else out of range
+        if len(values) and not (values.min() > -2 ** 31 and values.max() < 2 ** 31):  # no file holds so many
+            raise IndexOutOfRange(int(values.max()) if values.max() >= 2 ** 31 else int(values.min()))
         values = values.astype(np.int32)  # half the memory of the corners until they are merged
         ends = np.concatenate([[0], np.cumsum(widths)])
         line_word_ends = np.cumsum(line_corners)

@@ -32,6 +32,21 @@ def binary_triangle_count(path, size):
     return count if size == HEADER_BYTES + 4 + RECORD.itemsize * count else None
 
 
+def binary_count_problem(path, size):
+    """What is wrong with a binary-looking STL whose size does not match its triangle count, or
+    None when the file may be ASCII (it starts with "solid") or is too short to tell."""
+    if size < HEADER_BYTES + 4:
+        return None
+    with open(path, "rb") as stream:
+        head = stream.read(HEADER_BYTES + 4)
+    if head.lstrip()[:5].lower() == b"solid":
+        return None
+    count = int(np.frombuffer(head[HEADER_BYTES:], "<u4")[0])
+    room, over = divmod(size - HEADER_BYTES - 4, RECORD.itemsize)
+    return (f"its header says it holds {count} triangles, and its {size} bytes hold {room}"
+            + (f" and {over} bytes more" if over else "") + f" (a binary STL is 84 bytes and 50 a triangle)")
+
+
 def read_binary_stl(path, count):
     """The triangles of a binary STL, corners welded.
 
