@@ -275,3 +275,16 @@ def many_primitives_glb(path, count):
             "meshes": [{"primitives": [{"attributes": {"POSITION": k}} for k in range(count)]}]}
     Path(path).write_bytes(write_glb(tree, binary))
     return Path(path)
+
+
+def zeros_png(width, height):
+    """PNG bytes of a black RGB image, compressed a row at a time (16000 x 11000 pixels: some
+    530 KB that decode to 528 MB and more), never held whole."""
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    compressor = zlib.compressobj(9)
+    row = bytes(1 + 3 * width)
+    idat = b"".join(compressor.compress(row) for _ in range(height)) + compressor.flush()
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", idat) + chunk(b"IEND", b"")

@@ -74,3 +74,55 @@ def test_heaps_of_parts_on_top_of_each_other_are_refused(monkeypatch):
     monkeypatch.setattr(tol, "MAX_PART_CANDIDATES", 1000)
     with pytest.raises(ResizeError, match="overlap each other too much"):
         parts.touching_pairs(lo, hi, 0.0)
+
+
+# ------------------------------------------------------------------ files an OBJ names
+
+
+def test_a_texture_of_too_many_pixels_is_skipped_before_it_is_decoded(tmp_path):
+    """A 0.5 MB PNG of 16000 x 11000 pixels (it decoded to 5.3 GB): skipped with a warning."""
+    from .hostile import textured_box, warnings_of, zeros_png
+
+    folder = tmp_path / "in"
+    source = textured_box(folder, texture=None, texture_line="map_Kd big.png")
+    (folder / "big.png").write_bytes(zeros_png(16000, 11000))
+    assert (folder / "big.png").stat().st_size < 1 << 20
+    before = snapshot(folder)
+    for out in ("wide.obj", "wide.glb"):
+        run, peak_mib = sar_bounded(tmp_path, "resize", source, "-o", tmp_path / out, "--width", 150)
+        assert run.returncode == 0, run.stderr
+        assert any("big.png" in w and "16000 x 11000 pixels, more than the 67 million" in w
+                   for w in warnings_of(run)), run.stderr
+        assert (tmp_path / out).is_file() and peak_mib < 700
+    assert snapshot(folder) == before
+
+
+def test_an_mtl_named_a_hundred_times_is_read_once(tmp_path):
+    """100 mtllib lines naming one 60 MiB MTL (it took 76 s: each line read it again)."""
+    from .hostile import textured_box
+
+    folder = tmp_path / "in"
+    source = textured_box(folder)
+    source.write_text(source.read_text().replace("mtllib m.mtl", "\n".join(["mtllib m.mtl"] * 100)))
+    with open(folder / "m.mtl", "r+b") as stream:  # sparse: the materials, then 60 MiB of nothing
+        stream.seek(0, 2)
+        stream.write(b"\n# padding\n")
+        stream.truncate(60 << 20)
+    run, _ = sar_bounded(tmp_path, "resize", source, "-o", tmp_path / "wide.obj", "--width", 150)
+    assert run.returncode == 0, run.stderr
+    assert (tmp_path / "wide_wood.png").is_file()  # the materials were read, the texture kept
+
+
+def test_an_mtl_of_200000_texture_lines_warns_a_few_lines(tmp_path):
+    """200 000 map_Kd lines naming 1 000 missing files (73 s and 200 000 warnings)."""
+    from .hostile import textured_box, warnings_of
+
+    folder = tmp_path / "in"
+    source = textured_box(folder, texture=None)
+    (folder / "m.mtl").write_text("newmtl wood\nKd 1 1 1\n" + "".join(f"map_Kd gone{k % 1000}.png\n"
+                                                                      for k in range(200_000)))
+    run, _ = sar_bounded(tmp_path, "resize", source, "-o", tmp_path / "wide.obj", "--width", 150)
+    assert run.returncode == 0, run.stderr
+    textures = [w for w in warnings_of(run) if "texture" in w]
+    assert len(textures) == 11 and len(set(textures)) == 11, textures
+    assert "990 more textures named in m.mtl are missing or skipped" in textures[-1]

@@ -78,3 +78,13 @@ STEP_SCAN_BYTES = 16 << 20
 #: that takes longer than this is refused. Furniture reads in seconds; OCC's reader itself
 #: never stopped on a file with a NAN coordinate.
 STEP_READ_SECONDS = 300
+
+#: A texture image is decoded only up to this many pixels (8192 x 8192, some 270 MB as RGBA):
+#: an image's bytes can be few (a 532 KB PNG of 16000 x 11000 pixels decoded to 5.3 GB), so the
+#: pixels its header states are checked before anything decodes it. Larger ones are skipped with
+#: a warning, as unreadable textures are; geometry and UVs are still resized.
+MAX_TEXTURE_PIXELS = 8192 * 8192
+
+#: Warnings of one kind about one file (textures an MTL names that are missing) are named up to
+#: this many, then counted in one line: an MTL of 200 000 map_Kd lines printed 200 000 warnings.
+MAX_WARNINGS_A_KIND = 10

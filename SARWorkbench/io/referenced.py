@@ -56,6 +56,7 @@ class InputFolder:
         self.root = self.input.parent.resolve()
         self.used = set()
         self.problems = {}
+        self._read = {}  # name -> bytes: each file named is read once, however often it is named
 
     def files(self):
         """The input and every file it refers to that exists: what outputs must not overwrite."""
@@ -116,6 +117,16 @@ class InputFolder:
             When it is not read (missing, outside the folder, not a regular file, too large),
             its message "the file it names, NAME, ..."; the reason is kept in :attr:`problems`.
         """
+        key = (str(name).strip(), limit)
+        if key in self._read:
+            return self._read[key]
+        if str(name).strip() in self.problems:  # refused already: not looked up again
+            return self._refuse(name, self.problems[str(name).strip()])
+        data = self._read_once(name, limit)
+        self._read[key] = data
+        return data
+
+    def _read_once(self, name, limit):
         path, problem = self.lookup(name)
         if path is None:
             return self._refuse(name, problem)
@@ -133,12 +144,36 @@ class InputFolder:
             data = stream.read(limit + 1)
         if len(data) > limit:
             return self._refuse(name, too_large(limit))
+        pixels = image_size(data)
+        if pixels is not None and pixels[0] * pixels[1] > limits.MAX_TEXTURE_PIXELS:
+            return self._refuse(name, f"it is an image of {pixels[0]} x {pixels[1]} pixels, more than the "
+                                      f"{limits.MAX_TEXTURE_PIXELS / 1e6:.0f} million a texture may have")
         return data
 
     def _refuse(self, name, problem):
         self.problems.setdefault(str(name).strip(), problem)
         raise ReferencedFileError(errno.ENOENT if problem == MISSING else errno.EACCES,
                                   f"the file it names, {str(name).strip()}, is not read: {problem}")
+
+
+#: How image files start (PNG, JPEG, GIF, BMP, TIFF, WebP): only these are looked into.
+_IMAGE_MAGIC = (b"\x89PNG", b"\xff\xd8\xff", b"GIF8", b"BM", b"II*\0", b"MM\0*", b"RIFF")
+
+
+def image_size(data):
+    """(width, height) in pixels of image bytes, from their header alone (nothing is decoded),
+    or None when they are no image this can tell."""
+    if not data.startswith(_IMAGE_MAGIC):
+        return None
+    import io
+
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(io.BytesIO(data)) as image:
+            return image.size
+    except (UnidentifiedImageError, OSError, ValueError, Image.DecompressionBombError):
+        return None
 
 
 def trimesh_resolver(folder):
@@ -203,7 +238,8 @@ def obj_references(folder, data):
         One line per file that is missing or skipped.
     """
     warnings = []
-    for mtl_name in (m.decode("utf-8", "replace") for m in _MTLLIB.findall(data)):
+    # each MTL read once and each texture looked up once, however often they are named
+    for mtl_name in dict.fromkeys(m.decode("utf-8", "replace") for m in _MTLLIB.findall(data)):
         try:
             mtl_text = folder.read(mtl_name, limits.MAX_MTL_BYTES).decode("utf-8", errors="replace")
         except ReferencedFileError:
@@ -214,16 +250,21 @@ def obj_references(folder, data):
                 warnings.append(f"material file {mtl_name} is skipped: {problem}; parts load without "
                                 "materials")
             continue
-        for image in _TEXTURE.findall(mtl_text):
+        textures = []
+        for image in dict.fromkeys(_TEXTURE.findall(mtl_text)):
             path, problem = folder.lookup(image, limits.MAX_REFERENCED_BYTES)
             if path is None:
                 if problem == MISSING:
-                    warnings.append(f"texture {image} named in {mtl_name} is missing: geometry and UVs "
+                    textures.append(f"texture {image} named in {mtl_name} is missing: geometry and UVs "
                                     "are still resized")
                 else:
-                    warnings.append(f"texture {image} named in {mtl_name} is skipped: {problem}; "
+                    textures.append(f"texture {image} named in {mtl_name} is skipped: {problem}; "
                                     "geometry and UVs are still resized")
                 folder.problems.setdefault(image.strip(), problem)
+        warnings += textures[: limits.MAX_WARNINGS_A_KIND]
+        if len(textures) > limits.MAX_WARNINGS_A_KIND:
+            warnings.append(f"{len(textures) - limits.MAX_WARNINGS_A_KIND} more textures named in {mtl_name} are "
+                            f"missing or skipped (the first {limits.MAX_WARNINGS_A_KIND} are named above)")
     return warnings
 
 
