@@ -21,7 +21,7 @@ import numpy as np
 from ..core import Mesh, ResizeError
 from .errors import FileError
 from . import glbfile, objfile, referenced, stlfile, threemf, topology, units
-from .atomic import atomic_write, atomic_write_all  # noqa: F401  (part of this module's API)
+from .atomic import atomic_write, atomic_write_all, refuse_long_name  # noqa: F401  (part of this module's API)
 
 log = logging.getLogger(__name__)
 
@@ -178,6 +178,16 @@ def load(path, output_kind=None):
         count = stlfile.binary_triangle_count(path, path.stat().st_size)
         if count is not None:
             return _load_binary_stl(path, count)
+        problem = stlfile.binary_count_problem(path, path.stat().st_size)
+        if problem is not None:
+            raise FileError(f"cannot read {path.name} as STL: {problem}")
+    if kind == "glb":
+        from .glb import check_glb
+
+        try:
+            check_glb(path)
+        except FileError as error:
+            raise FileError(f"cannot read {path.name} as GLB: {error}") from None
     if kind == "glb" and output_kind == "glb":
         asset = _load_plain_glb(path)
         if asset is not None:
@@ -198,7 +208,10 @@ def _load_obj(path, data):
     indices: the parts trimesh's reader makes, with the same names, vertices in the same order,
     materials (its MTL parser's, images included) and warnings; its scene made only when used.
     None for a file that needs trimesh."""
-    found = objfile.read_obj(data)
+    try:
+        found = objfile.read_obj(data)
+    except objfile.IndexOutOfRange as error:
+        raise FileError(f"cannot read {path.name} as OBJ: {_index_problem(data, error)}") from None
     if found is None:
         return None
     problems, materials, sources = [], {}, set()
@@ -229,6 +242,29 @@ def _load_obj(path, data):
     return Asset(path, mesh, scene, parts, None, problems, "obj", sources)
 
 
+NEWLINE = b"\n"
+
+
+def _index_problem(data, error):
+    """What is wrong with an OBJ face index, and on which line, in the user's words."""
+    face = rb"(?m)^[ \t]*f[ \t][^\n]*?(?<![\d.+-])"
+    if error.what is None:  # past 32 bits: found as written (numpy clamps what it parses)
+        token = re.search(face + rb"(-?\d{10,})", data)
+        shown = token.group(1).decode() if token else str(error.value)
+    else:  # the index in its place in a corner: v, v/t, v/t/n or v//n
+        value = re.escape(str(error.value).encode())
+        slot = {"vertex": rb"(?<![\d./+-])" + value + rb"(?![\d.])",
+                "texture coordinate": rb"(?<![\d./+-])-?\d+/" + value + rb"(?![\d.])",
+                "normal": rb"(?<![\d./+-])-?\d+/-?\d*/" + value + rb"(?![\d.])"}[error.what]
+        token = re.search(rb"(?m)^[ \t]*f[ \t][^\n]*?" + slot, data)
+        shown = str(error.value)
+    where = f"line {data.count(NEWLINE, 0, token.start()) + 1}" if token else "a face"
+    if error.what is None:
+        return f"{where} uses index {shown}, more than any file holds"
+    plural = {"vertex": "vertices", "texture coordinate": "texture coordinates", "normal": "normals"}[error.what]
+    return f"{where} names {error.what} {shown}, and the file holds {error.num_rows} {plural}"
+
+
 def _obj_materials(library, folder):
     """The materials of an OBJ's MTL file by name, as trimesh's reader makes them (its own MTL
     parser, images read through ``folder``); none when the file does not load, as there."""
@@ -251,18 +287,60 @@ def _obj_part_names(found, num_materials, file_name):
     """The names trimesh's reader gives an OBJ's parts (nodes and geometry alike): a part's
     material when the MTL holds more than one, else the first object's name, else the file's;
     made unique in the order the parts are made (``name_1``, ...)."""
-    names = []
-    for part in found.parts:
-        if num_materials > 1 and part.material is not None:
-            name = part.material
-        else:
-            name = found.name or file_name
-        if len(found.parts) > 1:
-            from trimesh.util import unique_name
+    names = [part.material if num_materials > 1 and part.material is not None else found.name or file_name
+             for part in found.parts]
+    return unique_names(names) if len(names) > 1 else names
 
-            name = unique_name(name, names)
-        names.append(name)
-    return names
+
+def unique_names(names):
+    """Names made unique in order, as trimesh's ``util.unique_name`` makes them one at a time
+    (``name``, ``name_1``, ``name_2``; ``part_7`` goes on as ``part_8``), in time linear in the
+    names (:class:`ResumingUniqueName`).
+
+    Parameters
+    ----------
+    names : list of str or None
+
+    Returns
+    -------
+    list of str
+    """
+    taken, out, unique_name = set(), [], ResumingUniqueName()
+    for start in names:
+        out.append(unique_name(start, taken))
+        taken.add(out[-1])
+    return out
+
+
+class ResumingUniqueName:
+    """trimesh's ``util.unique_name(start, contains)``, giving the same names, for callers that
+    add each name it gives to ``contains`` and never remove one: the search for a free number
+    goes on where the last one for that name stopped, where trimesh's starts again from 1 (its
+    3MF reader took 80 s on the names of 20 000 build items, quadratic in them)."""
+
+    def __init__(self):
+        from trimesh.util import unique_name
+
+        self._trimesh = unique_name
+        self._resume = {}
+
+    def __call__(self, start, contains, counts=None):
+        if counts is not None:  # trimesh's own resumes already
+            return self._trimesh(start, contains, counts)
+        if start and start not in contains:
+            return start
+        formatter, increment = (start + "_{}", 0) if start else ("geometry_{}", 0)
+        if start and "_" in start:  # name_7 goes on from 7
+            head, tail = start.rsplit("_", 1)
+            with contextlib.suppress(ValueError):
+                increment, formatter = int(tail), head + "_{}"
+        # every number below the last one given for this name is taken already
+        key = (id(contains), formatter, increment)
+        number = max(increment + 1, self._resume.get(key, 0))
+        while formatter.format(number) in contains:
+            number += 1
+        self._resume[key] = number + 1
+        return formatter.format(number)
 
 
 def _joined_mesh(parts, vertices, faces, uvs):
@@ -294,8 +372,8 @@ def _load_plain_glb(path):
 
     try:
         found = glbfile.read_plain_glb(path.read_bytes())
-    except FileError:
-        return None  # a broken container: the general reader words it as it always has
+    except FileError as error:
+        raise FileError(f"cannot read {path.name} as GLB: {error}") from None
     if found is None:
         return None
     vertices, faces, uvs, model = found
@@ -402,6 +480,23 @@ class LazyScene:
         self.__dict__.update(state)
 
 
+@contextlib.contextmanager
+def _names_in_linear_time(kind):
+    """trimesh's 3MF reader names its build items with :class:`ResumingUniqueName` meanwhile
+    (the same names, without the quadratic search)."""
+    if kind != "3mf":
+        yield
+        return
+    from trimesh.exchange import threemf as reader
+
+    original = reader.unique_name
+    reader.unique_name = ResumingUniqueName()
+    try:
+        yield
+    finally:
+        reader.unique_name = original
+
+
 def _load_trimesh(path, kind, obj_bytes=None):
     """The asset of a file read by trimesh; ``obj_bytes``, a list holding an OBJ's bytes already
     read and checked for zero indices (emptied here, so that they are not held through the parse)."""
@@ -424,7 +519,7 @@ def _load_trimesh(path, kind, obj_bytes=None):
         source = BytesIO(threemf.bounded_archive(path))  # only the model parts, within bounds
     warned = set(folder.problems)
     try:
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
+        with warnings.catch_warnings(), np.errstate(all="ignore"), _names_in_linear_time(kind):
             warnings.simplefilter("ignore")
             scene = trimesh.load_scene(source, file_type=kind, process=False,
                                        resolver=referenced.trimesh_resolver(folder))
@@ -442,6 +537,9 @@ def _load_trimesh(path, kind, obj_bytes=None):
             continue  # point clouds and paths have no surface to resize
         _remember_texture_bytes(getattr(geometry.visual, "material", None))
         v = np.asarray(geometry.vertices, dtype=np.float64)
+        if v.ndim != 2 or v.shape[1] != 3:
+            raise FileError(f"cannot read {path.name} as {kind.upper()}: its vertices do not have three "
+                            "coordinates each")
         if not np.allclose(transform, np.eye(4)):
             with np.errstate(invalid="ignore", over="ignore"):  # Mesh reports non-finite input
                 v = v @ transform[:3, :3].T + transform[:3, 3]
@@ -521,6 +619,42 @@ def _refuse_zero_indices(data, path):
                         "(OBJ indices start at 1)")
 
 
+#: What readers (Python, numpy, trimesh, lxml) say that speaks of their own internals, each with
+#: what it means for the file, in the user's words. Checked in order; a test runs hostile files
+#: of every format and finds none of the left-hand phrasings in what `sar` prints.
+INTERNAL_PHRASINGS = (
+    ("not enough values to unpack", "a line or record holds fewer values than it needs"),
+    ("too many values to unpack", "a line or record holds more values than it may"),
+    ("invalid literal for int()", "it holds text where a whole number belongs"),
+    ("could not convert string to float", "it holds text where a number belongs"),
+    ("could not be read to its end due to unmatched data", "it holds text where a number belongs"),
+    ("cannot reshape array", "its data is shorter or longer than its header says"),
+    ("is unexpected length", "its data is shorter or longer than its header says"),
+    ("buffer is smaller than requested size", "its data is shorter than its header says"),
+    ("object has no attribute", "its structure is not that of the format (a value of the wrong kind where "
+                                "a table belongs)"),
+    ("indices must be integers", "its structure is not that of the format (a list where a table belongs, or "
+                                 "the other way round)"),
+    ("object is not subscriptable", "its structure is not that of the format (a value where a list or table "
+                                    "belongs)"),
+    ("object is not iterable", "its structure is not that of the format (a value where a list belongs)"),
+    ("XML_PARSE_HUGE", "its XML nests too deeply or holds a text too long to be a model"),
+    ("is out of bounds for axis", "a face or triangle names a vertex the file does not hold"),
+    ("codec can't decode", "it holds bytes that are not text where text belongs"),
+    ("unpack requires a buffer", "it ends before the data its header announces"),
+)
+
+
+def plain_reason(text, kind):
+    """``text`` unless it speaks a reader's internals (:data:`INTERNAL_PHRASINGS`), else what
+    that means for a ``kind`` file."""
+    lowered = text.lower()
+    for phrase, meaning in INTERNAL_PHRASINGS:
+        if phrase.lower() in lowered:
+            return f"it is not a valid {kind.upper()} file: {meaning}"
+    return text
+
+
 def reader_reason(error, kind):
     """One line for a person from what a reader raised: never a bare exception name, a bare file
     name, or advice meant for a programmer."""
@@ -529,6 +663,12 @@ def reader_reason(error, kind):
         return text
     if isinstance(error, RecursionError):
         return "its structure is nested too deeply to be a model"
+    if type(error).__name__ == "XMLSyntaxError":  # lxml's, which says where
+        where = re.search(r"line (\d+), column (\d+)", text)
+        problem = plain_reason(text, kind)
+        if problem != text:
+            return problem
+        return ("its model part is not well-formed XML" + (f" (line {where[1]}, column {where[2]})" if where else ""))
     if isinstance(error, (KeyError, FileNotFoundError)) and text:
         name = text.strip("'\"")
         if re.search(r"[/\\]|\.\w{1,5}$", name):  # a file's name
@@ -538,7 +678,7 @@ def reader_reason(error, kind):
         return "it names a file outside its own folder"
     if not text or isinstance(error, AssertionError) or text.lower() in ("none", type(error).__name__.lower()):
         return f"it is not a valid {kind.upper()} file (its data contradicts itself)"
-    return text
+    return plain_reason(text, kind)
 
 
 def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
@@ -759,6 +899,7 @@ def check_output(path, source=None, sources=None):
         or is not writable.
     """
     path = Path(path)
+    refuse_long_name(path)
     folder = path.parent if str(path.parent) else Path(".")
     if source is not None and path.exists() and path.resolve() == Path(source).resolve():
         raise FileError(f"refusing to overwrite the input {path.name}: choose another output")

@@ -36,6 +36,12 @@ _UNIT_WORDS = {"mm": "mm", "cm": "cm", "m": "m", "in": "in", "inch": "in", "inch
                "ft": "ft", "foot": "ft", "feet": "ft"}
 
 
+def shown(text, most=40):
+    """A value as a message shows it: a 5 000-digit one cut to its start and its length."""
+    text = str(text)
+    return text if len(text) <= most else f"{text[:most]}... ({len(text)} characters)"
+
+
 def parse_length(text):
     """A size as typed: a positive number, with or without a unit after it.
 
@@ -59,11 +65,13 @@ def parse_length(text):
     except (TypeError, ValueError):
         found = _LENGTH.fullmatch(str(text).replace('"', "in"))
         if not found:
-            raise ValueError(f"not a size: {text!r} (a number, optionally with a unit: 2600mm, 2.6m, 102in)")
+            raise ValueError(f"not a size: {shown(repr(text))} (a number, optionally with a unit: 2600mm, "
+                             "2.6m, 102in)")
         value, word = float(found.group(1)), found.group(2).lower()
         if word and word not in _UNIT_WORDS:
-            raise ValueError(f"unknown unit {found.group(2)!r} in {text!r} (use one of {', '.join(UNITS)})")
+            raise ValueError(f"unknown unit {shown(repr(found.group(2)))} in {shown(repr(text))} (use one of "
+                             f"{', '.join(UNITS)})")
         unit = _UNIT_WORDS[word] if word else None
     if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"a size must be a positive, finite number, got {text}")
+        raise ValueError(f"a size must be a positive, finite number, got {shown(text)}")
     return value, unit

@@ -262,6 +262,24 @@ def read_obj(data):
         return None
 
 
+class IndexOutOfRange(Exception):
+    """A face names a vertex (texture coordinate, normal) the file does not hold.
+
+    Attributes
+    ----------
+    value : int
+        The index as the file writes it (from 1, or negative from the end).
+    what : str
+        "vertex", "texture coordinate" or "normal".
+    num_rows : int
+        How many of those the file holds.
+    """
+
+    def __init__(self, value, what=None, num_rows=None):
+        super().__init__(f"index {value} names no {what or 'row'} of the file")
+        self.value, self.what, self.num_rows = value, what, num_rows
+
+
 class _NotRead(Exception):
     """The OBJ needs the general reader."""
 
@@ -342,14 +360,17 @@ def _part(text, starts, stops, vertices, uv_rows, normal_rows):
     references = [(rows, index) for rows, index in zip((vertices, uv_rows, normal_rows), corners)
                   if index is not None]
     for rows, index in references:
-        _require(rows is not None and int(index.max()) < len(rows) and int(index.min()) >= -len(rows))
+        _require(rows is not None)
+        _require(rows is vertices or (int(index.max()) < len(rows) and int(index.min()) >= -len(rows)))
+    # a texture or normal index out of range: trimesh drops the UVs (normals); a vertex index
+    # out of range is no model (trimesh fails, in numpy's words)
+    index = corners[0]
+    if int(index.max()) >= len(vertices):
+        raise IndexOutOfRange(int(index.max()) + 1, "vertex", len(vertices))
+    if int(index.min()) < -len(vertices):
+        raise IndexOutOfRange(int(index.min()), "vertex", len(vertices))
     if len(references) == 1:
-        # no texture or normal indices: the referenced vertices in file order
-        used = np.zeros(len(vertices), dtype=bool)
-        used[corners[0]] = True
-        new_index = np.zeros(len(vertices), dtype=np.int64)
-        new_index[used] = np.arange(np.count_nonzero(used))
-        vertex_of_corner, masks = new_index[corners[0]], [used]
+        vertex_of_corner, masks = _referenced_rows(corners[0], len(vertices))
     else:
         vertex_of_corner, masks = unmerge_corners([index for _, index in references])
     masks_v = masks[0]
@@ -360,6 +381,36 @@ def _part(text, starts, stops, vertices, uv_rows, normal_rows):
     masks = iter(masks[1:])
     uvs, normals = (rows[next(masks)] if has else None for rows, has in zip((uv_rows, normal_rows), carried))
     return vertices[masks_v], faces, uvs, normals
+
+
+def _referenced_rows(index, num_rows):
+    """The rows a part's corners name, in file order, and each corner's place among them.
+
+    Work grows with the part's corners, not with the file's rows (20 000 parts each marking
+    the whole file's vertices took minutes).
+
+    Parameters
+    ----------
+    index : (c,) int
+        Row of each corner (negative counts from the end).
+    num_rows : int
+
+    Returns
+    -------
+    vertex_of_corner : (c,) int64
+    masks : list of one (k,) int64
+        The rows, ascending.
+    """
+    index = np.where(index < 0, index + num_rows, index) if int(index.min()) < 0 else index
+    first, last = int(index.min()), int(index.max())
+    if last - first >= 4 * len(index):  # a few corners scattered over many rows
+        rows, vertex_of_corner = np.unique(index, return_inverse=True)
+        return vertex_of_corner.reshape(-1).astype(np.int64), [rows]
+    used = np.zeros(last - first + 1, dtype=bool)
+    used[index - first] = True
+    new_index = np.zeros(len(used), dtype=np.int64)
+    new_index[used] = np.arange(np.count_nonzero(used))
+    return new_index[index - first], [np.flatnonzero(used) + first]
 
 
 #: Bytes searched for newlines at a time.
@@ -544,7 +595,8 @@ def _faces(text, starts, stops):
         values = np.fromstring(block.tobytes(), sep=" ", dtype=np.int64)
         del block
         _require(len(values) == widths.sum())
-        _require(not len(values) or (values.min() > -2 ** 31 and values.max() < 2 ** 31))  # else out of range
+        if len(values) and not (values.min() > -2 ** 31 and values.max() < 2 ** 31):  # no file holds so many
+            raise IndexOutOfRange(int(values.max()) if values.max() >= 2 ** 31 else int(values.min()))
         values = values.astype(np.int32)  # half the memory of the corners until they are merged
         ends = np.concatenate([[0], np.cumsum(widths)])
         line_word_ends = np.cumsum(line_corners)
