@@ -7,8 +7,11 @@ Resizable's frame, the container the Resizable belongs in and the placement it g
 the result stands where the source stands.
 
 Which members of a container are parts: every object holding a solid or a mesh, visible or not
-(hiding a part in the view must not drop it), except those another part uses (the inputs of a
-Part::MultiFuse, a Part::Cut's tool, a linked original), which the part using them stands for.
+(hiding a part in the view must not drop it), except those another part is made of (the inputs of
+a Part::MultiFuse, a Part::Cut's tool, a Draft array's base), which the part made of them stands
+for. A part that only shows or copies another (an App::Link, a Part Mirror, a Draft clone) or is
+attached to it or reads it in an expression leaves it a part of its own: a bench of one leg and
+three links to it has four legs.
 """
 
 import dataclasses
@@ -43,7 +46,14 @@ class SourcePart:
 
     @property
     def label(self):
-        return self.obj.Label
+        """The name the designer sees: the innermost link's (Leg001), else the object's."""
+        links = [o for o in self.via if is_link(o)]
+        return links[-1].Label if links else self.obj.Label
+
+    @property
+    def key(self):
+        """What tells this part from another showing the same object through other links."""
+        return "/".join([o.Name for o in self.via] + [self.obj.Name])
 
     @property
     def name(self):
@@ -217,12 +227,41 @@ def _members(container, placement, via):
     return out
 
 
+#: Properties through which a feature is made of other objects (a boolean's Base and Tool, a
+#: MultiFuse's Shapes, a compound's Links, a Refine's or an Offset's Source, a Draft array's Base).
+CONSUMING_PROPERTIES = ("Base", "Tool", "Shapes", "Links", "Source", "Objects")
+#: Features that show or copy their source and leave it standing on its own: a mirror is a second
+#: rail beside the first, a Draft clone a second shelf.
+SHOWING_TYPES = ("App::Link", "App::LinkElement", "Part::Mirroring")
+SHOWING_PROXIES = ("Clone",)
+
+
 def _is_used(obj, candidates):
-    """Whether another part of the container uses this object (a boolean's input, a link's
-    original): then that part stands for it."""
+    """Whether another part of the container is made of this object (a boolean's input, a
+    Draft array's base): then that part stands for it. A link, a mirror, a clone, an attachment
+    or an expression does not make it so."""
     for user in obj.InList:
-        if user.Name in candidates and user.Name != obj.Name and not _is_resizable(user):
+        if user.Name in candidates and user.Name != obj.Name and not _is_resizable(user) \
+                and _consumes(user, obj):
             return True
+    return False
+
+
+def _consumes(user, obj):
+    if any(user.isDerivedFrom(kind) for kind in SHOWING_TYPES):
+        return False
+    if type(getattr(user, "Proxy", None)).__name__ in SHOWING_PROXIES:
+        return False
+    for name in CONSUMING_PROPERTIES:
+        value = getattr(user, name, None) if name in user.PropertiesList else None
+        if value is None:
+            continue
+        linked = value if isinstance(value, (list, tuple)) else [value]
+        # LinkSub values are (object, [sub-names]) pairs
+        for item in linked:
+            target = item[0] if isinstance(item, tuple) else item
+            if getattr(target, "Name", None) == obj.Name:
+                return True
     return False
 
 

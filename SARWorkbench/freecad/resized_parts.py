@@ -42,6 +42,9 @@ def make_parts_container(resizable, found):
         child.Label = f"{part.label}_resized"
         container.addObject(child)
         if FreeCAD.GuiUp:
+            from .gui.view_providers import ViewProviderResizedPart
+
+            ViewProviderResizedPart(child.ViewObject)  # without one the part has no drawing
             copy_view(part.obj, child)
     resizable.PartsContainer = container
     if FreeCAD.GuiUp:
@@ -69,9 +72,15 @@ class ResizedPart(VersionedProxy):
         obj.addProperty("App::PropertyLinkGlobal", "SourcePart", "Source",
                         QT_TRANSLATE_NOOP("App::Property", "The part of the source this is, resized"),
                         READ_ONLY)
+        add_key_property(obj)
         obj.Resizable = resizable
         obj.SourcePart = part.obj
+        obj.SourceKey = part.key
         obj.Placement = FreeCAD.Placement(part.placement)
+
+    def onDocumentRestored(self, obj):
+        if not hasattr(obj, "SourceKey"):
+            add_key_property(obj)  # saved before: found by its SourcePart's name
 
     def execute(self, obj):
         from ..core import ResizeError
@@ -83,12 +92,29 @@ class ResizedPart(VersionedProxy):
             result = resizable.Proxy.result(resizable)
         except ResizeError:
             return  # the Resizable refused a size and says so: the last good part stays
-        names = [p.obj.Name for p in result.cache.parts]
-        if source.Name not in names:
+        k = part_index(result.cache.parts, source, getattr(obj, "SourceKey", ""))
+        if k is None:
             return
-        k = names.index(source.Name)
         part = result.cache.parts[k]
         store_local(obj, result.part_geometry(k), part.placement)
+
+
+def add_key_property(obj):
+    obj.addProperty("App::PropertyString", "SourceKey", "Source",
+                    QT_TRANSLATE_NOOP("App::Property", "Which of the source's parts this is: the "
+                                                       "links and containers on its way, and the "
+                                                       "part (a leg shown by three links is four "
+                                                       "parts)"), READ_ONLY | HIDDEN)
+
+
+def part_index(parts, source, key):
+    """The index of the part among ``parts`` (SourcePart list) that a resized part stands for:
+    the one with its key, else (a document saved without keys) the first showing its object."""
+    keys = [p.key for p in parts]
+    if key and key in keys:
+        return keys.index(key)
+    names = [p.obj.Name for p in parts]
+    return names.index(source.Name) if source.Name in names else None
 
 
 def store_local(obj, geometry, placement):

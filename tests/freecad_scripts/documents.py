@@ -280,3 +280,51 @@ def part_cabinet(doc, container=None, **sizes):
             container.addObject(obj)
     doc.recompute()
     return objects
+
+
+#: The linked-leg bench, as a designer draws it in an App::Part: a Part::Box seat, one leg
+#: (a Part::Box) and three App::Links to it at the other corners, a front rail between the legs
+#: and its Part Mirror at the back.
+LINKED_BENCH = {"width": 1400.0, "depth": 400.0, "height": 450.0, "seat": 30.0, "leg": 50.0,
+                "inset": 60.0, "rail": 20.0, "rail_height": 60.0, "rail_z": 300.0}
+
+
+def linked_bench(doc, name="Bench", **sizes):
+    """An App::Part of a seat, a leg and three App::Links to it, a rail and its Part Mirror.
+    Labels as FreeCAD gives them (the links Leg001.., the mirror Rail (Mirrored)).
+    Returns the container, recomputed."""
+    b = dict(LINKED_BENCH, **sizes)
+    w, d, h, leg, inset = b["width"], b["depth"], b["height"], b["leg"], b["inset"]
+    container = doc.addObject("App::Part", name)
+    container.Label = name
+    seat = doc.addObject("Part::Box", f"{name}Seat")
+    seat.Label = "Seat"
+    seat.Length, seat.Width, seat.Height = w, d, b["seat"]
+    seat.Placement.Base = V(0.0, 0.0, h - b["seat"])
+    first = doc.addObject("Part::Box", f"{name}Leg")
+    first.Label = "Leg"
+    first.Length = first.Width = leg
+    first.Height = h - b["seat"]
+    corners = [(x, y) for y in (inset, d - inset - leg) for x in (inset, w - inset - leg)]
+    first.Placement.Base = V(*corners[0], 0.0)
+    members = [seat, first]
+    for k, (x, y) in enumerate(corners[1:]):
+        link = doc.addObject("App::Link", f"{name}LegLink")
+        link.setLink(first)
+        link.Label = f"Leg{k + 1:03d}"
+        link.Placement = FreeCAD.Placement(V(x, y, 0.0), FreeCAD.Rotation())
+        members.append(link)
+    rail = doc.addObject("Part::Box", f"{name}Rail")
+    rail.Label = "Rail"
+    rail.Length, rail.Width, rail.Height = w - 2 * (inset + leg), b["rail"], b["rail_height"]
+    rail.Placement.Base = V(inset + leg, inset + (leg - b["rail"]) / 2.0, b["rail_z"])
+    mirror = doc.addObject("Part::Mirroring", f"{name}RailMirror")
+    mirror.Source = rail
+    mirror.Base = V(0.0, d / 2.0, 0.0)
+    mirror.Normal = V(0.0, 1.0, 0.0)
+    mirror.Label = "Rail (Mirrored)"
+    members += [rail, mirror]
+    for obj in members:
+        container.addObject(obj)
+    doc.recompute()
+    return container

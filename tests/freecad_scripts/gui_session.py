@@ -12,6 +12,10 @@ import sys
 import time
 import traceback
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+from tests.freecad_scripts import gui_support  # noqa: E402
+from tests.freecad_scripts.gui_support import grab_window, report_text, scene_box, settle  # noqa: E402
+
 OUT = os.environ.get("SAR_OUT", "/tmp")
 result = {"ok": False, "steps": []}
 
@@ -21,33 +25,9 @@ def step(name, **data):
     result[name] = data
 
 
-def settle(seconds=0.2):
-    """Let Qt draw and run pending timers."""
-    from PySide import QtGui
-
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        QtGui.QApplication.processEvents()
-        time.sleep(0.01)
-
-
 def shoot(name, width=1200, height=800, fit=None):
-    """A screenshot of the 3D view, isometric, fitted to everything or to one object."""
-    import FreeCADGui as Gui
-
-    view = Gui.ActiveDocument.ActiveView
-    view.viewIsometric()
-    if fit is None:
-        view.fitAll()
-    else:
-        Gui.Selection.clearSelection()
-        Gui.Selection.addSelection(fit)
-        Gui.SendMsgToActiveView("ViewSelection")
-        Gui.Selection.clearSelection()
-    settle()
-    path = os.path.join(OUT, name)
-    view.saveImage(path, width, height, "White")
-    return path
+    """A screenshot of the 3D view in $SAR_OUT (see :func:`gui_support.shoot`)."""
+    return gui_support.shoot(os.path.join(OUT, name), width, height, fit)
 
 
 DIALOGS = []
@@ -71,51 +51,6 @@ def close_dialogs():
     box.close()
 
 
-def report_text():
-    """What the Report view shows (messages, warnings and errors of the whole session)."""
-    import FreeCADGui as Gui
-    from PySide import QtGui
-
-    view = Gui.getMainWindow().findChild(QtGui.QTextEdit, "Report view")
-    return view.toPlainText() if view is not None else ""
-
-
-def scene_box(node):
-    """The bounding box of a coin node as Fit All sees it: None when it draws nothing."""
-    import FreeCADGui as Gui
-    from pivy import coin
-
-    viewer = Gui.ActiveDocument.ActiveView.getViewer()
-    action = coin.SoGetBoundingBoxAction(viewer.getSoRenderManager().getViewportRegion())
-    action.apply(node)
-    box = action.getBoundingBox()
-    if box.isEmpty():
-        return None
-    lo, hi = box.getMin().getValue(), box.getMax().getValue()
-    return [list(lo), list(hi)]
-
-
-def grab_window(path):
-    """The main window as a picture, with the 3D view painted in (a widget grab leaves OpenGL
-    views blank)."""
-    import FreeCADGui as Gui
-    from PySide import QtCore, QtGui
-
-    window = Gui.getMainWindow()
-    picture = window.grab()
-    mdi = window.findChild(QtGui.QMdiArea)
-    view_widget = mdi.activeSubWindow().widget()
-    corner = view_widget.mapTo(window, QtCore.QPoint(0, 0))
-    scene = os.path.join(OUT, ".view.png")
-    Gui.ActiveDocument.ActiveView.saveImage(scene, view_widget.width(), view_widget.height(), "White")
-    painter = QtGui.QPainter(picture)
-    painter.drawImage(corner, QtGui.QImage(scene))
-    painter.end()
-    os.unlink(scene)
-    picture.save(path)
-    return path
-
-
 try:
     import FreeCAD as App
     import FreeCADGui as Gui
@@ -126,17 +61,11 @@ try:
     sys.path.insert(0, os.path.dirname(os.path.dirname(here)))
     from tests.freecad_scripts import furniture
 
-    for name in ("Epsilon", "ShortRun"):  # the product's defaults, whatever a reused HOME holds
-        App.ParamGet("User parameter:BaseApp/Preferences/Mod/SARWorkbench").RemFloat(name)
     closer = QtCore.QTimer()  # no modal box may stall the session: note its text and close it
     closer.setInterval(200)
     closer.timeout.connect(close_dialogs)
     closer.start()
-    Gui.getMainWindow().resize(1500, 950)
-    combo = Gui.getMainWindow().findChild(QtGui.QDockWidget, "Combo View")
-    if combo is not None:  # room for the task panel's sliders
-        Gui.getMainWindow().resizeDocks([combo], [420], QtCore.Qt.Horizontal)
-    Gui.activateWorkbench("SARWorkbench")
+    gui_support.prepare_window()
     from SARWorkbench.freecad.gui import commands
 
     toolbars = [t.objectName() for t in Gui.getMainWindow().findChildren(QtGui.QToolBar)]

@@ -22,7 +22,7 @@ from ..parts import has_geometry, is_mesh_leaf
 from ..resizable import is_mesh_source, is_shape_source
 from ..translate import QT_TRANSLATE_NOOP, translate
 from . import icon_path
-from .view_providers import next_slab_mode
+from .view_providers import driver_of, next_slab_mode
 
 #: A mesh whose largest extent is below this many of its file's units is small for furniture in
 #: mm (a 230 cm couch read as mm is 230 mm wide): Make resizable then asks for the file's unit.
@@ -148,11 +148,18 @@ class ToggleSlabsCommand(BaseCommand):
     MENU_TEXT = QT_TRANSLATE_NOOP("SAR_ToggleSlabs", "Show slabs")
     TOOLTIP = QT_TRANSLATE_NOOP(
         "SAR_ToggleSlabs", "Show the slabs of the selected Resizable as translucent boxes coloured "
-        "by how much they stretch, axis by axis: each click goes to the next of none, x, y, z and all")
+        "by how much they stretch, axis by axis: each click goes to the next of none, x, y, z and all "
+        "(select the Resizable, or a container of resized parts or one of its parts)")
     CHANGES_DOCUMENT = False  # view properties only
 
     def targets(self):
-        return [o for o in Gui.Selection.getSelection() if is_resizable(o) and o.ViewObject]
+        out, seen = [], set()
+        for selected in Gui.Selection.getSelection():
+            driver = driver_of(selected)
+            if driver is not None and driver.ViewObject and driver.Name not in seen:
+                seen.add(driver.Name)
+                out.append(driver)
+        return out
 
     def commands(self):
         targets = self.targets()

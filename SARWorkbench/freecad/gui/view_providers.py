@@ -177,7 +177,7 @@ class ViewProviderResizable:
     def _show_switch(self, vobj):
         switch = getattr(self, "slab_switch", None)
         if switch is not None:
-            switch.whichChild = 0 if vobj.Visibility else -1  # -1: nothing drawn, nothing fitted
+            switch.whichChild = 0 if slabs_visible(vobj) else -1  # -1: nothing drawn, nothing fitted
 
     def _status_changed(self, obj):
         status = str(obj.Status)
@@ -199,7 +199,8 @@ class ViewProviderResizable:
         root.removeAllChildren()
         obj = vobj.Object
         mode = vobj.ShowSlabs
-        if mode == "None" or not vobj.Visibility or not hasattr(obj, "SlabBoxes"):
+        self._show_switch(vobj)
+        if mode == "None" or not slabs_visible(vobj) or not hasattr(obj, "SlabBoxes"):
             return
         root.addChild(_frame_node(obj))
         root.addChild(slab_nodes(obj.SlabBoxes, obj.SlabFlags, mode, tuple(vobj.SlabColor)[:3],
@@ -282,6 +283,57 @@ class ViewProviderResizable:
 
     # No onDelete: the App side shows the source again when a Resizable is deleted, whichever
     # way (Delete key, a script's removeObject, an undo), see resizable.show_source.
+
+
+def slabs_visible(vobj):
+    """Whether a Resizable's slab boxes may be drawn: it is shown, or (hidden by design) it
+    drives a container of resized parts that is shown, whose slabs they are."""
+    if vobj.Visibility:
+        return True
+    container = getattr(vobj.Object, "PartsContainer", None)
+    view = getattr(container, "ViewObject", None) if container is not None else None
+    return bool(view is not None and view.Visibility)
+
+
+def driver_of(obj):
+    """The Resizable a selected object stands for: itself, or the one driving a container of
+    resized parts or one of its parts (None for anything else)."""
+    if obj is None:
+        return None
+    if hasattr(obj, "SlabBoxes") and hasattr(obj, "Source"):
+        return obj
+    driver = getattr(obj, "Resizable", None)
+    if driver is not None and hasattr(driver, "SlabBoxes"):
+        return driver
+    for child in getattr(obj, "Group", None) or []:  # a container of resized parts
+        driver = getattr(child, "Resizable", None)
+        container = getattr(driver, "PartsContainer", None)
+        if container is not None and container.Name == obj.Name:
+            return driver
+    return None
+
+
+class ViewProviderResizedPart:
+    """View provider proxy of one part of a container result: FreeCAD draws a Python feature
+    only once it has one. Its icon is the Resizable's; the tree shows it under its container."""
+
+    def __init__(self, vobj):
+        vobj.Proxy = self
+
+    def attach(self, vobj):
+        self.object = vobj.Object
+
+    def getIcon(self):
+        return icon_path("Resizable")
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
 
 
 def apply_part_colours(obj):
@@ -402,5 +454,6 @@ def next_slab_mode(mode):
     return SLAB_MODES[(index + 1) % len(SLAB_MODES)]
 
 
-__all__ = ["SLAB_MODES", "ViewProviderResizable", "apply_part_colours", "attach_view_provider",
+__all__ = ["SLAB_MODES", "ViewProviderResizable", "ViewProviderResizedPart", "apply_part_colours",
+           "attach_view_provider",
            "density_color", "next_slab_mode", "slab_nodes"]

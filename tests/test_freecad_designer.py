@@ -1,0 +1,104 @@
+"""Furniture as designers build it, in a real FreeCAD window under Xvfb: what they see is what
+they get. One FreeCAD session (tests/freecad_scripts/designer_session.py) builds each piece
+with FreeCAD's own tools, runs the workbench's commands on it and takes screenshots; the tests
+read what it saw."""
+
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from tests.freecad_scripts import support
+
+pytestmark = [pytest.mark.freecad, pytest.mark.gui]
+
+
+@pytest.fixture(scope="module")
+def session(tmp_path_factory):
+    home = support.install_workbench(tmp_path_factory.mktemp("home"))
+    out = tmp_path_factory.mktemp("designer")
+    result = out / "result.json"
+    run = support.run_freecad([str(support.SCRIPTS / "designer_session.py")], home, timeout=600, gui=True,
+                              env={"SAR_OUT": str(out), "SAR_RESULT": str(result)})
+    assert result.exists(), f"the GUI session wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
+    data = json.loads(result.read_text(encoding="utf-8"))
+    assert data["ok"], data.get("error")
+    return data, out
+
+
+def step(session, name):
+    data, _ = session
+    assert name in data, f"the session did not reach {name}: {data['steps']}"
+    assert "error" not in data[name], data[name]["error"]
+    return data[name]
+
+
+def pixels(path):
+    return np.asarray(Image.open(path).convert("RGB")).astype(int)
+
+
+def share_not_white(image):
+    return float((image.min(axis=2) < 235).mean())
+
+
+def share_yellow(image):
+    """Share of slab-coloured pixels: yellow (stretching like naive scaling) to orange (more)."""
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    return float(((r > 180) & (g > 110) & (b < 110) & (r - b > 100)).mean())
+
+
+def test_an_app_part_table_is_drawn_in_the_session_that_resizes_it(session):
+    table = step(session, "app_part_table")
+    assert table["made"] == 1
+    assert table["labels"] == [f"{n}_resized" for n in ("Top", "Leg1", "Leg2", "Leg3", "Leg4")]
+    for part in table["parts"]:
+        assert part["mode"] and part["visible"] and part["shown"], part
+    assert table["driver_visible"] is False and table["container_visible"] is True
+    top = table["boxes"][0]
+    assert top[1][0] - top[0][0] == pytest.approx(2000.0, abs=1e-6)
+    shots = {k: pixels(v) for k, v in table["screenshots"].items()}
+    for name, image in shots.items():
+        assert share_not_white(image) > 0.05, f"{name}: the view is (nearly) empty"
+    assert not np.array_equal(shots["before"], shots["after"])
+
+
+def test_show_slabs_on_an_app_part_result_draws_its_slabs(session):
+    table = step(session, "app_part_table")
+    assert table["show_slabs"] == "X"
+    assert share_yellow(pixels(table["screenshots"]["slabs"])) > 0.01
+    assert share_yellow(pixels(table["screenshots"]["after"])) < 0.001  # none before the toggle
+
+
+def test_a_bench_of_one_leg_and_three_links_keeps_four_legs_and_both_rails(session):
+    bench = step(session, "linked_bench")
+    assert sorted(bench["part_names"]) == sorted(["Seat", "Leg", "Leg001", "Leg002", "Leg003", "Rail",
+                                                   "Rail (Mirrored)"])
+    assert len(bench["labels"]) == 7 and all(p["mode"] and p["shown"] for p in bench["parts"])
+    boxes = dict(zip(bench["part_names"], bench["boxes"]))
+    # the legs stay 50 mm square, at the corners of the 1800 mm seat
+    legs = sorted([round(boxes[n][0][0], 6), round(boxes[n][1][0], 6)] for n in bench["part_names"]
+                  if n.startswith("Leg"))
+    assert np.allclose(legs, [[60.0, 110.0]] * 2 + [[1690.0, 1740.0]] * 2, rtol=0, atol=1e-6)
+    assert boxes["Seat"][1][0] - boxes["Seat"][0][0] == pytest.approx(1800.0, abs=1e-6)
+    # the rails grow between the legs, one in front and its mirror at the back
+    front, back = boxes["Rail"], boxes["Rail (Mirrored)"]
+    for rail in (front, back):
+        assert [rail[0][0], rail[1][0]] == pytest.approx([110.0, 1690.0], abs=1e-6)
+    assert front[1][1] < back[0][1]
+
+
+def test_the_linked_bench_exports_every_part_and_counts_them(session):
+    bench = step(session, "linked_bench")
+    assert len(bench["files"]) == 7
+    counts = {name: quantity for name, quantity, _ in bench["cutlist"]}
+    assert counts.get("Leg") == 4, bench["cutlist"]
+    assert sum(q for n, q, _ in bench["cutlist"] if n.startswith("Rail")) == 2, bench["cutlist"]
+    shots = [pixels(p) for p in bench["screenshots"].values()]
+    assert all(share_not_white(s) > 0.03 for s in shots)
+
+
+def test_the_designer_session_reports_no_traceback(session):
+    data, _ = session
+    for bad in ("Traceback", "Recompute failed"):
+        assert bad not in data["report"], data["report"]
