@@ -102,3 +102,44 @@ def test_the_designer_session_reports_no_traceback(session):
     data, _ = session
     for bad in ("Traceback", "Recompute failed"):
         assert bad not in data["report"], data["report"]
+
+
+def test_a_bookcase_with_shelves_at_computed_heights_changes_height(session):
+    case = step(session, "bookcase")
+    heights = sorted(case["shelves"].values())
+    assert any(abs(z - round(z)) > 1e-3 for z in heights)  # 361.8, 714.6...: not round
+    assert case["status"].startswith("OK"), case["status"]
+    boxes = case["boxes"]
+    assert boxes["Side"][1][2] - boxes["Side"][0][2] == pytest.approx(2200.0, abs=1e-6)
+    # the gaps between boards take the 400 mm by their lengths, the boards keep their 18 mm:
+    # a shelf rises by its gaps' share below it
+    board, shelves = 18.0, sorted(case["shelves"], key=case["shelves"].get)
+    gaps = 1800.0 - board * (2 + len(shelves))
+    for k, label in enumerate(shelves):
+        lo, hi = boxes[label][0][2], boxes[label][1][2]
+        assert hi - lo == pytest.approx(board, abs=1e-6)
+        below = case["shelves"][label] - board * (k + 1)
+        assert lo == pytest.approx(case["shelves"][label] + 400.0 * below / gaps, abs=1e-6)
+    before, after = (pixels(p) for p in case["screenshots"].values())
+    assert share_not_white(before) > 0.03 and share_not_white(after) > 0.03
+
+
+def test_a_panel_with_blind_holes_changes_thickness(session):
+    panel = step(session, "hole_panel")
+    for edit in panel["thicknesses"]:
+        assert edit["got"] == pytest.approx(edit["asked"], abs=1e-6), edit
+        assert edit["valid"] and edit["faces"] == panel["source_faces"], edit
+        assert edit["status"].startswith("OK") and "Invalid" not in edit["state"], edit
+    assert "Traceback" not in panel["report"] and "Recompute failed" not in panel["report"]
+    assert share_yellow(pixels(panel["screenshot"])) > 0.005
+
+
+def test_a_document_saved_without_the_workbench_works_again_with_it(session):
+    trip = step(session, "round_trip")
+    assert trip["plain_proxy"] == "None"  # what a FreeCAD without the workbench kept of it
+    assert trip["proxy"] == "Resizable" and trip["view_proxy"] == "ViewProviderResizable"
+    assert trip["part_proxies"] == ["ResizedPart"] * 5
+    assert trip["part_views"] == ["ViewProviderResizedPart"] * 5
+    assert trip["width"] == pytest.approx(1900.0, abs=1e-6) and trip["status"].startswith("OK")
+    assert trip["top"][1][0] - trip["top"][0][0] == pytest.approx(1900.0, abs=1e-6)
+    assert share_not_white(pixels(trip["screenshot"])) > 0.03

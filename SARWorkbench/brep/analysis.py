@@ -491,10 +491,11 @@ def face_range(face, i):
 
 
 def _snap(value, candidates):
-    """The candidate within ``tol.SNAP_MM`` of value, else value."""
+    """The candidate within the tessellation's error of value (``tol.SNAP_MM``, or
+    ``tol.TESSELLATION_REL`` of the coordinate where that is more), else value."""
     if len(candidates):
         k = int(np.argmin(np.abs(candidates - value)))
-        if abs(candidates[k] - value) <= tol.SNAP_MM:
+        if abs(candidates[k] - value) <= max(tol.SNAP_MM, abs(value) * tol.TESSELLATION_REL):
             return float(candidates[k])
     return value
 
@@ -520,7 +521,8 @@ def _fit_axis(axis, faces, vertices, i, bounds):
     protected = sorted(face_range(face, i) for face in faces if face_kind(face, i) != "side")
     slabs, middles, notes = [], [], list(axis.notes)
     for k, slab in enumerate(axis.slabs):
-        s_lo, s_hi = slab.lo, slab.hi
+        # onto the vertices first: a float32 end just past a shelf's face would hold that face
+        s_lo, s_hi = _snap(slab.lo, vertices), _snap(slab.hi, vertices)
         moved = True
         while moved:
             moved = False

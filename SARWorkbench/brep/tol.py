@@ -9,6 +9,13 @@ PLANE_MM = 1e-6
 #: to float noise, and a cut plane 1e-7 mm beside an edge would leave a sliver piece.
 SNAP_MM = 1e-5
 
+#: FreeCAD's tessellation holds float32 coordinates, so a slab end read from it lies off the
+#: face it stands for by up to half a float32 step, 2**-24 of the coordinate (2.4e-5 mm at
+#: 409.8 mm, where a shelf drawn at a computed height stands). Slab ends within four such steps
+#: (2**-22 of the coordinate, never less than SNAP_MM) of a B-rep vertex are moved onto it;
+#: distinct planes of furniture are far further apart (1e-4 mm at 400 mm, 4e-3 mm at 16 m).
+TESSELLATION_REL = 2.0 ** -22
+
 #: A face is a side of a prism along an axis when |n . axis| stays below this everywhere it is
 #: sampled. Planes and cylinders built parallel to an axis give 0 to float precision (~1e-16);
 #: 1e-9 rad is far below any drawn draft angle (CAD drafts start around 0.1 degree = 1.7e-3).

@@ -127,7 +127,96 @@ def linked_bench():
                  status=driver.Status, screenshots={"before": before, "after": after})
 
 
-SCENARIOS = [app_part_table, linked_bench]
+# -- 3: a bookcase whose shelves stand at computed heights changes height ---------------------
+
+def bookcase():
+    import FreeCAD as App
+
+    doc = App.newDocument("Bookcase")
+    case = documents.bookcase(doc)
+    for obj in case.Group:
+        obj.ViewObject.ShapeColor = (0.85, 0.75, 0.6) if obj.Label != "Back" else (0.6, 0.5, 0.4)
+    shelves = {o.Label: o.Placement.Base.z for o in case.Group if o.Label.startswith("Shelf")}
+    driver = make_resizable(case)[0]
+    before = shoot(session.path("freecad-bookcase-before.png"))
+    driver.Height = 2200.0
+    doc.recompute()
+    settle()
+    after = shoot(session.path("freecad-bookcase-after.png"))
+    resized = {c.Label[:-len("_resized")]: global_box(c) for c in driver.PartsContainer.Group}
+    session.step("bookcase", shelves=shelves, status=driver.Status, slabs=list(driver.SlabsZ),
+                 boxes=resized, height=driver.Height.Value, screenshots={"before": before, "after": after})
+
+
+# -- 4: a side panel with blind shelf-pin holes changes thickness ----------------------------
+
+def hole_panel():
+    import FreeCAD as App
+
+    doc = App.newDocument("HolePanel")
+    panel = documents.hole_panel(doc)
+    driver = make_resizable(panel)[0]
+    driver.ViewObject.ShowSlabs = "Z"
+    seen = len(report_text())
+    thicknesses = []
+    for thickness in (25.0, 15.0, 19.0):
+        driver.Height = thickness
+        doc.recompute()
+        settle()
+        shape = driver.Shape
+        thicknesses.append({"asked": thickness, "got": shape.BoundBox.ZLength, "valid": shape.isValid(),
+                            "faces": len(shape.Faces), "status": driver.Status, "state": list(driver.State)})
+    shot = shoot(session.path("freecad-hole-panel.png"))
+    session.step("hole_panel", thicknesses=thicknesses, source_faces=len(panel.Shape.Faces),
+                 report=report_text()[seen:], screenshot=shot)
+
+
+# -- 5: a document saved by a FreeCAD without the workbench, opened again with it ---------------
+
+def round_trip():
+    import shutil
+    import subprocess
+    import tempfile
+
+    import FreeCAD as App
+
+    doc = App.newDocument("RoundTrip")
+    container = doc.addObject("App::Part", "Table")
+    documents.part_table(doc, "Trip", container)
+    driver = make_resizable(container)[0]
+    name = driver.Name
+    first = session.path("round-trip.FCStd")
+    doc.saveAs(first)
+    App.closeDocument(doc.Name)
+    plain = session.path("round-trip-plain.FCStd")
+    script = session.path("plain_freecad.py")
+    with open(script, "w", encoding="utf-8") as stream:
+        stream.write(f"import FreeCAD\ndoc = FreeCAD.openDocument({first!r})\n"
+                     f"proxy = doc.getObject({name!r}).Proxy\ndoc.recompute()\ndoc.saveAs({plain!r})\n"
+                     f"open({plain + '.proxy'!r}, 'w').write(repr(proxy))\n")
+    home = tempfile.mkdtemp(prefix="plain-home-")  # no Mod folder: FreeCAD without the workbench
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env["HOME"] = home
+    subprocess.run([shutil.which("freecadcmd"), script], env=env, capture_output=True, timeout=120,
+                   stdin=subprocess.DEVNULL)
+    plain_proxy = open(plain + ".proxy", encoding="utf-8").read()
+    doc = App.openDocument(plain)
+    settle(0.5)
+    driver = doc.getObject(name)
+    driver.Width = 1900.0
+    doc.recompute()
+    settle()
+    shot = shoot(session.path("freecad-round-trip.png"))
+    parts = driver.PartsContainer.Group
+    session.step("round_trip", plain_proxy=plain_proxy, proxy=type(driver.Proxy).__name__,
+                 view_proxy=type(driver.ViewObject.Proxy).__name__,
+                 part_proxies=[type(p.Proxy).__name__ for p in parts],
+                 part_views=[type(p.ViewObject.Proxy).__name__ for p in parts],
+                 width=driver.Shape.BoundBox.XLength, status=driver.Status,
+                 top=global_box(parts[0]), screenshot=shot)
+
+
+SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip]
 
 try:
     import FreeCADGui as Gui

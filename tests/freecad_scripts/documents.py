@@ -328,3 +328,60 @@ def linked_bench(doc, name="Bench", **sizes):
         container.addObject(obj)
     doc.recompute()
     return container
+
+
+#: The bookcase of Part boxes in an App::Part: two sides, a top, a bottom and shelves between
+#: them at computed heights (the inner height divided evenly, as a spreadsheet or an expression
+#: gives them: 409.8, 750.6...), a back across the full width.
+BOOKCASE = {"width": 800.0, "depth": 300.0, "height": 1800.0, "board": 18.0, "back": 6.0, "shelves": 4}
+
+
+def bookcase(doc, name="Bookcase", **sizes):
+    """An App::Part of Part::Box boards; shelf k at z = board + k * (height - 2 board) / (n + 1)
+    - board / 2, positions with decimals. Returns the container, recomputed."""
+    c = dict(BOOKCASE, **sizes)
+    w, d, h, t, back, n = c["width"], c["depth"], c["height"], c["board"], c["back"], int(c["shelves"])
+    container = doc.addObject("App::Part", name)
+    container.Label = name
+    pitch = (h - 2 * t) / (n + 1)
+    # open at the front (-y, towards the viewer of FreeCAD's front and isometric views)
+    boards = [("Side", t, d, h, (0.0, 0.0, 0.0)), ("Side001", t, d, h, (w - t, 0.0, 0.0)),
+              ("Bottom", w - 2 * t, d - back, t, (t, 0.0, 0.0)),
+              ("Top", w - 2 * t, d - back, t, (t, 0.0, h - t)),
+              ("Back", w - 2 * t, back, h - 2 * t, (t, d - back, t))]
+    boards += [(f"Shelf{'' if k == 0 else f'{k:03d}'}", w - 2 * t, d - back, t,
+                (t, 0.0, t + (k + 1) * pitch - t / 2)) for k in range(n)]
+    for label, length, width, height, base in boards:
+        box = doc.addObject("Part::Box", f"{name}Board")
+        box.Label = label
+        box.Length, box.Width, box.Height = length, width, height
+        box.Placement.Base = V(*base)
+        container.addObject(box)
+    doc.recompute()
+    return container
+
+
+#: The side panel with blind holes: a PartDesign pad 720 x 400 x 18 lying flat, two rows of shelf
+#: pin holes (radius 2.5, 12 mm deep, 32 mm pitch) 37 mm in from its front and back, pocketed
+#: from its top face.
+HOLE_PANEL = {"width": 720.0, "depth": 400.0, "thickness": 18.0, "hole_radius": 2.5, "hole_depth": 12.0,
+              "pitch": 32.0, "row_inset": 37.0, "holes": 10}
+
+
+def hole_panel(doc, name="Panel", **sizes):
+    """A PartDesign body: a pad and a pocket of two rows of blind holes (``holes`` each row).
+    Returns the body, recomputed."""
+    ensure_partdesign()
+    p = dict(HOLE_PANEL, **sizes)
+    w, d, t, n = p["width"], p["depth"], p["thickness"], int(p["holes"])
+    body = doc.addObject("PartDesign::Body", name)
+    _pad(body, f"{name}Board", _sketch(body, f"{name}BoardSketch", 0.0, [(0, 0, w, d)]), t)
+    start = (w - (n - 1) * p["pitch"]) / 2.0
+    circles = [(start + k * p["pitch"], y, p["hole_radius"]) for y in (p["row_inset"], d - p["row_inset"])
+               for k in range(n)]
+    pocket = body.newObject("PartDesign::Pocket", f"{name}Holes")
+    pocket.Profile = _sketch(body, f"{name}HoleSketch", t, circles=circles)
+    pocket.Length = p["hole_depth"]
+    doc.recompute()
+    _check(body)
+    return body

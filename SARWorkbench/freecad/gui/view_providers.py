@@ -72,6 +72,8 @@ def add_slab_view_properties(vobj):
     from ..preferences import slab_color
     from ..translate import QT_TRANSLATE_NOOP
 
+    if "ShowSlabs" in vobj.PropertiesList:
+        return  # a revived object's view (see SARWorkbench.freecad.revive) keeps its own
     vobj.addProperty("App::PropertyEnumeration", "ShowSlabs", "Slabs",
                      QT_TRANSLATE_NOOP("App::Property", "Whose slabs to show as translucent boxes "
                                                         "around the part: none, one axis (X width, "
