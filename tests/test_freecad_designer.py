@@ -143,3 +143,17 @@ def test_a_document_saved_without_the_workbench_works_again_with_it(session):
     assert trip["width"] == pytest.approx(1900.0, abs=1e-6) and trip["status"].startswith("OK")
     assert trip["top"][1][0] - trip["top"][0][0] == pytest.approx(1900.0, abs=1e-6)
     assert share_not_white(pixels(trip["screenshot"])) > 0.03
+
+
+@pytest.mark.parametrize("kind", ["plain", "linked"])
+def test_a_draft_array_of_slats_counts_each_slat_in_the_cut_list(session, kind):
+    arrays = step(session, "draft_arrays")[kind]
+    assert arrays["status"].startswith("OK"), arrays["status"]
+    assert sorted(arrays["part_names"]) == ["Bearer", "Bearer001", "Slats"]  # the slat is the array's
+    rows = {name: (quantity, dims, board) for name, quantity, dims, board in arrays["cutlist"]}
+    quantity, dims, board = rows["Slats"]
+    assert quantity == 10 and board, arrays["cutlist"]
+    assert dims == pytest.approx([1500.0, 80.0, 22.0], abs=0.01)
+    assert rows["Bearer"][0] == 2
+    assert dict(zip(rows, arrays["cutlist_files"]))["Slats"] == [f"slats-{kind}-Slats.step"]  # one file, named once
+    assert share_not_white(pixels(arrays["screenshot"])) > 0.03

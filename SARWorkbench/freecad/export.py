@@ -81,7 +81,8 @@ def export_parts(obj, path):
         One report per part, as :func:`export_result`'s, with ``part`` (the part's label),
         ``size`` (its extents along x, y, z, mm) and ``cutlist`` (the cut list's path). The cut
         list has one row per distinct part (:data:`SARWorkbench.cutlist.COLUMNS`): identical
-        parts counted, dimensions sorted, the exact volume of a solid.
+        parts counted, dimensions sorted, the exact volume of a solid; a part of several solids
+        (a Draft array of ten slats) counts each (ten slats, one file).
     """
     from .. import cutlist
     from ..io import atomic_write_all, check_output
@@ -102,9 +103,10 @@ def export_parts(obj, path):
         report.update({"part": part.label, "size": [box.XLength, box.YLength, box.ZLength]})
         files[target] = data
         reports.append(report)
-        record = measure_geometry(geometry, part.label, material_of(part.obj))
-        record.file = target.name
-        records.append(record)
+        for k, piece in enumerate(pieces_of(geometry)):
+            record = measure_geometry(piece, part.label, material_of(part.obj))
+            record.file = target.name if k == 0 else ""  # one file holds them all: named once
+            records.append(record)
     sheet = path.with_name(f"{path.stem}{CUTLIST_SUFFIX}")
     check_output(sheet)
     files[sheet] = cutlist.cutlist_csv(cutlist.group_parts(records)).encode()
@@ -112,6 +114,13 @@ def export_parts(obj, path):
     for report in reports:
         report["cutlist"] = str(sheet)
     return reports
+
+
+def pieces_of(geometry):
+    """What a part is cut as: each solid of a part of several (a Draft array of slats, a
+    compound), else the part itself (one solid, a mesh)."""
+    solids = getattr(geometry, "Solids", None)
+    return list(solids) if solids is not None and len(solids) > 1 else [geometry]
 
 
 def measure_geometry(geometry, name, material=""):

@@ -216,7 +216,36 @@ def round_trip():
                  top=global_box(parts[0]), screenshot=shot)
 
 
-SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip]
+# -- 6: Draft arrays of slats, plain and of links, in the cut list -----------------------------
+
+def draft_arrays():
+    import FreeCAD as App
+
+    from SARWorkbench.cutlist import read_cutlist
+    from SARWorkbench.freecad.gui import commands
+
+    App.ParamGet("User parameter:BaseApp/Preferences/Mod/SARWorkbench").SetBool("QuietExport", True)
+    seen = {}
+    for use_link in (False, True):
+        kind = "linked" if use_link else "plain"
+        doc = App.newDocument(f"Slats{kind.title()}")
+        bench = documents.slat_bench(doc, use_link=use_link)
+        driver = make_resizable(bench)[0]
+        driver.Width = 1500.0
+        doc.recompute()
+        settle()
+        shot = shoot(session.path(f"freecad-slats-{kind}.png"))
+        reports = commands.ExportCommand().export(driver, session.path(f"slats-{kind}.step"), per_part=True)
+        rows = read_cutlist(open(reports[0]["cutlist"], encoding="utf-8").read()) if reports else []
+        seen[kind] = {"part_names": list(driver.PartNames), "status": driver.Status,
+                      "files": [os.path.basename(r["path"]) for r in reports or []],
+                      "cutlist": [[r["name"], r["quantity"], list(r["dimensions_mm"]), r["is_board"]] for r in rows],
+                      "cutlist_files": [r["files"] for r in rows],
+                      "screenshot": shot}
+    session.step("draft_arrays", **seen)
+
+
+SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip, draft_arrays]
 
 try:
     import FreeCADGui as Gui

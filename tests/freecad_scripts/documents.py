@@ -385,3 +385,42 @@ def hole_panel(doc, name="Panel", **sizes):
     doc.recompute()
     _check(body)
     return body
+
+
+#: The slatted bench of Part boxes and a Draft array in an App::Part: two bearers across the
+#: depth, and ten slats 1875 x 80 x 22 along the width at a 100 mm pitch, one Part::Box and a
+#: Draft ortho array of it (plain, or of links).
+SLAT_BENCH = {"width": 1875.0, "slat": 80.0, "slat_thickness": 22.0, "pitch": 100.0, "slats": 10,
+              "bearer": 60.0, "bearer_height": 400.0, "bearer_inset": 150.0}
+
+
+def slat_bench(doc, name="SlatBench", use_link=False, **sizes):
+    """An App::Part of two Part::Box bearers and a Draft array ("Slats") of a Part::Box slat.
+    Returns the container, recomputed. Needs Draft (FreeCAD's own Python)."""
+    import Draft
+
+    b = dict(SLAT_BENCH, **sizes)
+    w, n, pitch = b["width"], int(b["slats"]), b["pitch"]
+    depth = (n - 1) * pitch + b["slat"]
+    container = doc.addObject("App::Part", name)
+    container.Label = name
+    members = []
+    for k, x in enumerate((b["bearer_inset"], w - b["bearer_inset"] - b["bearer"])):
+        bearer = doc.addObject("Part::Box", f"{name}Bearer")
+        bearer.Label = "Bearer" if k == 0 else f"Bearer{k:03d}"
+        bearer.Length, bearer.Width, bearer.Height = b["bearer"], depth, b["bearer_height"]
+        bearer.Placement.Base = V(x, 0.0, 0.0)
+        members.append(bearer)
+    slat = doc.addObject("Part::Box", f"{name}Slat")
+    slat.Label = "Slat"
+    slat.Length, slat.Width, slat.Height = w, b["slat"], b["slat_thickness"]
+    slat.Placement.Base = V(0.0, 0.0, b["bearer_height"])
+    doc.recompute()
+    array = Draft.make_ortho_array(slat, v_x=V(0.0, pitch, 0.0), v_y=V(0.0, 0.0, 1.0), v_z=V(1.0, 0.0, 0.0),
+                                   n_x=n, n_y=1, n_z=1, use_link=use_link)
+    array.Label = "Slats"
+    members += [slat, array]
+    for obj in members:
+        container.addObject(obj)
+    doc.recompute()
+    return container
