@@ -157,3 +157,53 @@ def test_a_draft_array_of_slats_counts_each_slat_in_the_cut_list(session, kind):
     assert rows["Bearer"][0] == 2
     assert dict(zip(rows, arrays["cutlist_files"]))["Slats"] == [f"slats-{kind}-Slats.step"]  # one file, named once
     assert share_not_white(pixels(arrays["screenshot"])) > 0.03
+
+
+def report_lines(text):
+    return [line for line in text.splitlines() if line.strip()]
+
+
+def test_a_refused_width_shows_the_real_size_and_says_so_in_one_line(session):
+    data = step(session, "refusals")
+    narrow = data["narrow"]
+    assert narrow["width"] == pytest.approx(1400.0) and narrow["extent"] == pytest.approx(1400.0)
+    assert narrow["parts_width"][1][0] - narrow["parts_width"][0][0] == pytest.approx(1400.0, abs=1e-6)
+    line = "cannot make the Width 100 mm: it must stay above 190 mm (MinWidth; protected features take that much)"
+    assert narrow["status"].startswith(f"Refused: {line}") and "\n" not in narrow["status"]
+    assert "Invalid" not in narrow["state"] and "Touched" not in narrow["state"]
+    assert line in narrow["status_bar"]
+    (reported,) = report_lines(narrow["report"])
+    assert line in reported and "Traceback" not in narrow["report"]
+    window = pixels(data["screenshot"])
+    assert share_not_white(window) > 0.05
+
+
+def test_after_a_refusal_another_size_is_done_and_undone_in_one_step(session):
+    data = step(session, "refusals")
+    after, undone = data["after"], data["undone"]
+    assert after["status"].startswith("OK") and after["width"] == pytest.approx(1400.0)
+    assert after["extent"] == pytest.approx([1400.0, 900.0], abs=1e-6)
+    assert undone["depth"] == pytest.approx(800.0) and undone["extent"] == pytest.approx(800.0, abs=1e-6)
+    assert undone["width"] == pytest.approx(1400.0)
+
+
+def test_a_hundred_km_table_is_refused_by_the_largest_size(session):
+    huge = step(session, "refusals")["huge"]
+    assert huge["status"].startswith("Refused: cannot make the Width 1e+08 mm: it must stay below 100000 mm")
+    assert "Preferences" in huge["status"]
+    assert huge["width"] == pytest.approx(1400.0) and huge["extent"] == pytest.approx(1400.0, abs=1e-6)
+    assert len(report_lines(huge["report"])) == 1
+
+
+def test_refusals_follow_the_unit_schema(session):
+    imperial = step(session, "refusals")["imperial"]
+    # 100 mm typed under Imperial decimal; the minimum 190 mm is 7.48031 in
+    assert "cannot make the Width 3.93701 in: it must stay above 7.48031 in" in imperial["status"]
+    assert imperial["width"].endswith(" in")
+
+
+def test_a_refused_variant_makes_no_object(session):
+    varied = step(session, "refusals")["variants"]
+    assert varied["labels"] == ["Table_resizable_wide"] and varied["tiny"] == []
+    (line,) = report_lines(varied["report"])
+    assert "Table_resizable_tiny: cannot make the Width 50 mm" in line and line.endswith("not made")

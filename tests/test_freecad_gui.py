@@ -183,8 +183,10 @@ def test_a_refusal_shows_at_the_top_of_the_task_panel(session):
     assert refusal["text"].startswith("Width allowed: more than 190")
     assert "MinWidth" in refusal["text"] and refusal["status"].startswith("Refused")
     assert refusal["kept"] == pytest.approx(2000.0, abs=1e-9) and "Invalid" not in refusal["state"]
+    # the property and the panel's spin box show the real width again, not the refused 100
+    assert refusal["width"] == pytest.approx(2000.0) and refusal["spin"] == pytest.approx(2000.0, abs=0.01)
     # one line in the status bar and in the Report view, no traceback
-    assert "Refused: Width 100 mm: it must stay above 190" in refusal["status_bar"]
+    assert "Refused: cannot make the Width 100 mm: it must stay above 190 mm" in refusal["status_bar"]
     lines = [line for line in refusal["report"].splitlines() if line.strip()]
     assert len(lines) == 1 and "must stay above 190" in lines[0], lines
     window = pixels(refusal["screenshot"])

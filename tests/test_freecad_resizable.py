@@ -159,7 +159,7 @@ def test_bad_inputs_show_errors_and_never_crash(doc, solid, mesh_source):
     obj.DisabledSlabs = ["x0"]  # the only slab along x: width cannot change any more
     obj.Width = 130.0
     doc.recompute()
-    assert refused(obj) and "Width cannot change" in obj.Status and "nothing along it can stretch" in obj.Status
+    assert refused(obj) and "cannot make the Width" in obj.Status and "nothing along it can stretch" in obj.Status
     obj.DisabledSlabs = []
     doc.recompute()
     assert ok(obj)
@@ -289,9 +289,10 @@ def test_variants_from_a_parameter_set_file(doc, solid, tmp_path):
     obj = sar.make_resizable(solid)
     made = variants.make_variants(obj, variants.sets_from_openscad(sets))
     labels = {v.Label: v for v in made}
-    assert set(labels) == {f"{obj.Label}_narrow", f"{obj.Label}_long low", f"{obj.Label}_impossible"}
+    # the impossible set gets no object (none at the source's size either)
+    assert set(labels) == {f"{obj.Label}_narrow", f"{obj.Label}_long low"}
+    assert not doc.getObjectsByLabel(f"{obj.Label}_impossible")
     assert extents(labels[f"{obj.Label}_long low"].Shape.BoundBox) == pytest.approx((300, 60, 30), abs=1e-9)
-    assert refused(labels[f"{obj.Label}_impossible"])
     # side by side along x, in order, each a gap (10% of the source's width) after the one
     # before, not on top of each other
     row = [obj] + made
@@ -299,12 +300,12 @@ def test_variants_from_a_parameter_set_file(doc, solid, tmp_path):
     for before, after in zip(boxes, boxes[1:]):
         assert after.XMin - before.XMax == pytest.approx(10.0, abs=1e-6)
         assert (after.YMin, after.ZMin) == pytest.approx((before.YMin, before.ZMin), abs=1e-9)
-    assert [round(b.XLength, 6) for b in boxes] == [100.0, 80.0, 300.0, 100.0]
+    assert [round(b.XLength, 6) for b in boxes] == [100.0, 80.0, 300.0]
     reports = variants.export_variants(obj, variants.sets_from_openscad(sets), tmp_path / "out", "step")
     by_name = {r["name"]: r for r in reports}
     assert by_name["narrow"]["is_watertight"] and (tmp_path / "out" / "narrow.step").exists()
     assert (tmp_path / "out" / "long_low.step").exists()
-    assert "above 10" in by_name["impossible"]["error"]
+    assert by_name["impossible"]["error"].startswith("cannot make the Width 4 mm: it must stay above 10 mm")
 
 
 def test_variants_from_a_spreadsheet_table(doc, solid):
@@ -417,7 +418,7 @@ def test_parts_without_slabs_or_thickness_stay_valid_at_their_size(doc):
     sphere.Width = 30.0
     sheet.Width = 25.0
     doc.recompute()
-    assert refused(sphere) and "Width cannot change" in sphere.Status
+    assert refused(sphere) and "cannot make the Width" in sphere.Status
     assert ok(sheet) and sheet.Mesh.BoundBox.XLength == pytest.approx(25.0)
 
 

@@ -298,15 +298,18 @@ class PartsCache:
                      for target, extent in zip(own, self.extents))
 
     def store_analysis(self, obj):
+        from .wording import length, slab_line, user_unit
+
         notes = []
+        unit = user_unit(float(np.max(self.extents)))
         for i, axis in enumerate(self.axes):
-            setattr(obj, SLAB_NAMES[i], [slab_line(k, slab, k in self.disabled.get(axis.name, ()))
+            setattr(obj, SLAB_NAMES[i], [slab_line(k, slab, k in self.disabled.get(axis.name, ()), unit)
                                          for k, slab in enumerate(axis.slabs)])
             setattr(obj, MIN_NAMES[i], max(float(axis.min_extent), 0.0))
             setattr(obj, MAX_NAMES[i], float(axis.max_extent) if math.isfinite(axis.max_extent) else 0.0)
-            notes.append(f"{SIZE_NAMES[i].lower()} ({axis.name}): strategy {axis.strategy}, "
+            notes.append(f"{SIZE_NAMES[i]} ({axis.name}): strategy {axis.strategy}, "
                          f"{len(axis.active_slabs)} of {axis.num_slabs} slab(s) stretch, min "
-                         f"{axis.min_extent:.6g} mm")
+                         f"{length(max(float(axis.min_extent), 0.0), unit)}")
             notes.extend(f"{axis.name}: {note}" for note in axis.notes)
         frame = self.analysis.frame
         if frame is not None:
@@ -341,8 +344,10 @@ class PartsCache:
 
     # -- resizing ---------------------------------------------------------------------------
     def steps(self, obj, sizes=None):
-        """(sizes, anchor, deltas, offsets) for the object's sizes or the given ones."""
+        """(sizes, anchor, deltas, offsets) for the object's sizes or the given ones; sizes
+        above the preferences' largest size are refused."""
         sizes = self.sizes(obj, sizes)
+        check_largest(sizes)
         anchor = obj.Anchor.lower()
         deltas, offsets = axismap.steps(self.analysis, sizes, anchor)  # refuses unreachable sizes
         return sizes, anchor, list(deltas), list(offsets)
@@ -372,6 +377,8 @@ class PartsCache:
         boxes = slab_boxes(self.axes, deltas, offsets, bounds, self.disabled)
         watertight = ((shape is None or shape_is_closed(shape))
                       and all(self.mesh_watertight))
+        from .wording import status_line
+
         return Result(self, shape, moved, watertight, status_line(sizes, self.axes), boxes, frame)
 
     def _bounds(self, shape, moved, frame):
@@ -427,6 +434,17 @@ class PartsCache:
             self.analysis.mesh = mesh
             self.shape_analysis.mesh = mesh
         return mesh
+
+
+def check_largest(sizes):
+    """Refuse a target above the preferences' largest size (a ResizeError naming the axis)."""
+    from .preferences import max_size_mm
+
+    limit = max_size_mm()
+    for i, size in enumerate(sizes):
+        if size is not None and size > limit:
+            raise ResizeError(None, axis=i, maximum=limit, target=float(size), reason="preference",
+                              detail="the largest size in Edit > Preferences > SAR Workbench")
 
 
 def _store_state(obj, lasting, shape_analysis, resizer):
@@ -656,45 +674,7 @@ def slab_boxes(axes, deltas, offsets, bounds, disabled=None, margin_share=0.03):
     return corners, flags, densities
 
 
-def slab_line(k, slab, switched_off):
-    if slab.active:
-        shrink = "" if abs(slab.shrink_share - slab.ratio) <= 1e-9 else f", {slab.shrink_share:.0%} of a shrink"
-        state = f"{slab.kind}, takes {slab.ratio:.0%} of a growth{shrink}"
-    else:
-        state = "switched off" if switched_off else "short run, keeps its size"
-    return f"{k}: {slab.lo:.6g} .. {slab.hi:.6g} mm, {state}"
 
-
-def status_line(sizes, axes):
-    parts = []
-    sizes = [axis.extent if size is None else size for size, axis in zip(sizes, axes)]
-    for i, axis in enumerate(axes):
-        if abs(sizes[i] - axis.extent) > SAME_SIZE_MM:
-            parts.append(f"{SIZE_NAMES[i].lower()} {axis.extent:.6g} -> {sizes[i]:.6g} "
-                         f"({len(axis.active_slabs)} slab(s) stretch)")
-    size_text = " x ".join(f"{s:.6g}" for s in sizes)
-    return f"OK: {size_text} mm" + (f"; {', '.join(parts)}" if parts else "; source size")
-
-
-def describe_error(error, axes=None):
-    """A refusal in the object's own words (Width rather than x), naming the limit and why."""
-    if getattr(error, "axis", None) is None:
-        return str(error)
-    i = error.axis
-    name = SIZE_NAMES[i]
-    target = getattr(error, "target", None)
-    asked = f"{name} {target:.6g} mm" if target is not None else name
-    axis = axes[i] if axes is not None else None
-    if error.minimum is None and error.maximum is None:
-        why = axis.notes[-1] if axis is not None and axis.notes else "no slab"
-        extent = f" from {axis.extent:.6g} mm" if axis is not None else ""
-        return f"{name} cannot change{extent}: nothing along it can stretch ({why})"
-    if error.maximum is not None:
-        return (f"{asked}: it must stay below {error.maximum:.6g} mm ({MAX_NAMES[i]}); beyond it a "
-                "stretched triangle would fold over")
-    folds = axis is not None and np.isfinite(axis.fold_low) and axis.extent + axis.fold_low >= error.minimum - 1e-9
-    why = "below it a stretched triangle would fold over" if folds else "protected features take the rest"
-    return f"{asked}: it must stay above {error.minimum:.6g} mm ({MIN_NAMES[i]}); {why}"
 
 
 def shape_is_closed(shape):

@@ -8,6 +8,10 @@ PARAMETERS = "User parameter:BaseApp/Preferences/Mod/SARWorkbench"
 #: The product's defaults (DESIGN.md), used while the user has not set their own.
 DEFAULT_EPSILON = 0.02
 DEFAULT_SHORT_RUN = 0.2
+#: The largest Width, Depth or Height a Resizable takes, mm: 100 m is beyond any furniture, so a
+#: typo's extra zeros (a 100 km table) is refused rather than built; the exact solids' modelling
+#: limit (SARWorkbench.brep.tol.MAX_COORDINATE_MM, 10 km) is the most the page lets one set.
+DEFAULT_MAX_SIZE_MM = 100000.0
 #: Slabs that stretch: yellow, as in the paper's Figure 5 (0xRRGGBBAA, as PrefColorButton keeps it).
 DEFAULT_SLAB_COLOR = 0xFFD10000
 
@@ -24,6 +28,12 @@ def short_run():
     return parameters().GetFloat("ShortRun", DEFAULT_SHORT_RUN)
 
 
+def max_size_mm():
+    """The largest size a Resizable takes (the preferences' "Largest size"), mm."""
+    value = parameters().GetFloat("MaxSize", DEFAULT_MAX_SIZE_MM)
+    return value if value > 0 else DEFAULT_MAX_SIZE_MM
+
+
 def quiet_export():
     """Whether Export reports in the Report view only, without a message box."""
     return parameters().GetBool("QuietExport", False)
@@ -35,4 +45,4 @@ def slab_color():
     return tuple(((packed >> shift) & 0xFF) / 255.0 for shift in (24, 16, 8))
 
 
-__all__ = ["PARAMETERS", "epsilon", "parameters", "quiet_export", "short_run", "slab_color"]
+__all__ = ["PARAMETERS", "epsilon", "max_size_mm", "parameters", "quiet_export", "short_run", "slab_color"]

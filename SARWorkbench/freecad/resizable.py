@@ -16,7 +16,8 @@ import FreeCAD
 
 from ..core import AXES, ResizeError
 from . import caches
-from .caches import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM, describe_error
+from . import wording
+from .caches import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM
 from .persistence import VersionedProxy
 from .translate import QT_TRANSLATE_NOOP, translate
 
@@ -185,6 +186,14 @@ def add_result_properties(obj):
                                  "slab box"), HIDDEN | OUTPUT)
     add_slab_frame_property(obj)
     add_fitted_size_property(obj)
+    add_good_size_property(obj)
+
+
+def add_good_size_property(obj):
+    _add(obj, "App::PropertyVector", "GoodSize", "Result",
+         QT_TRANSLATE_NOOP(_TIP, "Width, Depth and Height of the last good result: after a refusal "
+                                 "the sizes go back to them, so they show the model's real size"),
+         READ_ONLY | HIDDEN | OUTPUT)
 
 
 def add_fitted_size_property(obj):
@@ -326,6 +335,9 @@ class Resizable(VersionedProxy):
         if not hasattr(obj, "Up"):
             add_up_property(obj)
             obj.Up = "Z"  # what older versions measured: the source's own x, y, z
+        if not hasattr(obj, "GoodSize"):
+            add_good_size_property(obj)
+            obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
         self.version = VERSION
         try:
             caches.prepare_restored(obj)
@@ -355,20 +367,25 @@ class Resizable(VersionedProxy):
         result.store(obj)
         if hasattr(obj, "RefusedSize") and obj.RefusedSize:
             obj.RefusedSize = ""
+        if hasattr(obj, "GoodSize"):
+            obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
         self._result = result
 
     def refuse(self, obj, error):
-        """Keep the last good result; say why in Status and one line in the Report view."""
-        cache = getattr(self, "_cache", None)
-        message = describe_error(error, cache.axes if cache is not None else None)
+        """Keep the last good result; say why, in one line, in Status and the Report view; put
+        the sizes back to the good result's (those no expression drives), so that they show the
+        model's real size and a later edit of another size starts from there."""
+        good = tuple(getattr(obj, "GoodSize", None) or ())
+        message = wording.refusal(error, max(good) if good and any(good) else None)
         # the Report view's line first: FreeCAD flashes warnings in the status bar for a moment,
         # and the view provider's longer-lasting message (on Status) must come after it
         FreeCAD.Console.PrintWarning(f"{obj.Label}: {message}\n")
         if hasattr(obj, "RefusedSize"):
             axis = getattr(error, "axis", None)
             obj.RefusedSize = SIZE_NAMES[axis] if axis is not None else "analysis"
-        obj.Status = translate("SARWorkbench", "Refused: {message}. Keeping the last good result.").format(
-            message=message)
+        kept = revert_sizes(obj)
+        obj.Status = translate("SARWorkbench", "Refused: {message}. Kept {sizes}.").format(
+            message=message, sizes=kept)
 
     def result(self, obj):
         """The last good result (made now when the object has none in this session)."""
@@ -398,6 +415,20 @@ class Resizable(VersionedProxy):
             cache.store_analysis(obj)
             _update_parts(obj, found)
         return cache
+
+
+def revert_sizes(obj):
+    """Put Width, Depth and Height back to the last good result's (GoodSize), except those an
+    expression drives; returns those sizes in words ("Width 1400 mm, Depth 800 mm...")."""
+    good = tuple(getattr(obj, "GoodSize", None) or ())
+    if len(good) != 3 or not any(good):
+        return translate("SARWorkbench", "the last good result")
+    bound = {path for path, _ in (obj.ExpressionEngine or [])}
+    for name, size in zip(SIZE_NAMES, good):
+        if name not in bound and abs(getattr(obj, name).Value - size) > SAME_SIZE_MM:
+            setattr(obj, name, size)
+    unit = wording.user_unit(max(good))
+    return ", ".join(f"{name} {wording.length(size, unit)}" for name, size in zip(SIZE_NAMES, good))
 
 
 def _update_parts(obj, found):

@@ -127,17 +127,26 @@ def make_variants(resizable, sets, gap_share=VARIANT_GAP_SHARE):
     -------
     list of App.DocumentObject
         Labelled ``<label>_<set name>``, each next to the one before (the first next to the
-        Resizable), with the Resizable's rotation. A set whose sizes are unreachable still gets
-        its object, which shows the refusal in its Status.
+        Resizable), with the Resizable's rotation. A set whose sizes are unreachable gets none:
+        one line in the Report view says why ("Table_tiny: cannot make the Width 100 mm: ...;
+        not made").
     """
     from . import make_resizable
+    from .wording import refusal
 
     out = []
     doc = resizable.Document
     cursor = own_x_range(resizable)[1]  # where the row of parts ends, along the own x
     gap = gap_share * float(resizable.SourceSize.x)
     x_axis = resizable.Placement.Rotation.multVec(FreeCAD.Vector(1, 0, 0))
+    cache = resizable.Proxy.analysis(resizable)
     for name, sizes in sets.items():
+        try:
+            cache.steps(resizable, sizes)  # a refused set makes no object at the source's size
+        except ResizeError as error:
+            FreeCAD.Console.PrintWarning(f"{resizable.Label}_{name}: "
+                                         f"{refusal(error, float(max(resizable.SourceSize)))}; not made\n")
+            continue
         variant = make_resizable(sources_of(resizable), name="Variant")
         for prop in ("Anchor",) + ANALYSIS_PROPERTIES:
             if hasattr(resizable, prop) and hasattr(variant, prop):
@@ -208,6 +217,7 @@ def export_variants(resizable, sets, folder, extension="step"):
     """
     from ..io import atomic_write_all
     from .export import FORMATS, _encode
+    from .wording import refusal
 
     extension = extension.lower().lstrip(".")
     if extension not in FORMATS:
@@ -222,7 +232,7 @@ def export_variants(resizable, sets, folder, extension="step"):
         try:
             result = cache.resize(resizable, sizes)
         except ResizeError as error:
-            entry["error"] = str(error)
+            entry["error"] = refusal(error, float(max(resizable.SourceSize)))
             reports.append(entry)
             continue
         shape, mesh = result.shape, result.mesh_object()

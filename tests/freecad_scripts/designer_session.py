@@ -245,7 +245,78 @@ def draft_arrays():
     session.step("draft_arrays", **seen)
 
 
-SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip, draft_arrays]
+# -- 7: refusals: the real size stays in the property, one line everywhere, a way out ----------
+
+def edit(obj, prop, value):
+    """Set a property as the property editor does: one transaction, then a recompute."""
+    doc = obj.Document
+    doc.openTransaction(f"Edit {prop}")
+    setattr(obj, prop, value)
+    doc.commitTransaction()
+    doc.recompute()
+    settle(0.3)
+
+
+def status_bar_after(text, seconds=10.0):
+    """The status bar's message once it holds ``text`` (FreeCAD's own flash comes first)."""
+    import time
+
+    import FreeCADGui as Gui
+
+    bar = Gui.getMainWindow().statusBar()
+    waited = time.monotonic() + seconds
+    while text not in bar.currentMessage() and time.monotonic() < waited:
+        settle(0.1)
+    return bar.currentMessage()
+
+
+def refusals():
+    import FreeCAD as App
+
+    from SARWorkbench.freecad import variants
+
+    doc = App.newDocument("Refusals")
+    container = doc.addObject("App::Part", "Table")
+    documents.part_table(doc, "Desk", container)
+    driver = make_resizable(container)[0]
+    undo_before = doc.UndoCount
+    seen = len(report_text())
+    edit(driver, "Width", 100.0)
+    narrow = {"width": driver.Width.Value, "status": driver.Status, "state": list(driver.State),
+              "extent": driver.Shape.BoundBox.XLength, "report": report_text()[seen:],
+              "status_bar": status_bar_after("cannot make the Width"),
+              "parts_width": global_box(driver.PartsContainer.Group[0])}
+    import FreeCADGui as Gui
+
+    shoot(session.path("freecad-refusal-view.png"))  # fitted to the table
+    Gui.Selection.addSelection(driver)  # the property editor shows its Width: the real one
+    settle(0.3)
+    shot = gui_support.grab_window(session.path("freecad-refusal.png"))
+    Gui.Selection.clearSelection()
+    edit(driver, "Depth", 900.0)  # another size after a refusal: done from the real width
+    after = {"width": driver.Width.Value, "depth": driver.Depth.Value, "status": driver.Status,
+             "extent": [driver.Shape.BoundBox.XLength, driver.Shape.BoundBox.YLength]}
+    doc.undo()  # one step takes the depth edit back
+    doc.recompute()
+    undone = {"depth": driver.Depth.Value, "extent": driver.Shape.BoundBox.YLength, "width": driver.Width.Value}
+    seen = len(report_text())
+    edit(driver, "Width", 1.0e8)  # 100 km: a typo's extra zeros
+    huge = {"width": driver.Width.Value, "status": driver.Status, "extent": driver.Shape.BoundBox.XLength,
+            "report": report_text()[seen:]}
+    App.Units.setSchema(3)  # Imperial decimal
+    edit(driver, "Width", 100.0)
+    imperial = {"status": driver.Status, "width": driver.Width.UserString}
+    App.Units.setSchema(0)
+    seen = len(report_text())
+    made = variants.make_variants(driver, {"wide": (1800.0, None, None), "tiny": (50.0, None, None)})
+    settle()
+    varied = {"labels": [v.Label for v in made], "report": report_text()[seen:],
+              "tiny": [o.Label for o in doc.Objects if o.Label.endswith("_tiny")]}
+    session.step("refusals", narrow=narrow, after=after, undone=undone, huge=huge, imperial=imperial,
+                 variants=varied, undo_steps=doc.UndoCount - undo_before, screenshot=shot)
+
+
+SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip, draft_arrays, refusals]
 
 try:
     import FreeCADGui as Gui

@@ -288,6 +288,7 @@ try:
     new_report = report_text()[seen_report:]
     step("refusal", visible=panel.refusal.isVisible(), text=panel.refusal.text(),
          style=panel.refusal.styleSheet(), status=table.Status, width=table.Width.Value,
+         spin=float(panel.spins["Width"].property("rawValue")),
          kept=table.Shape.BoundBox.XLength, state=list(table.State),
          status_bar=Gui.getMainWindow().statusBar().currentMessage(), report=new_report,
          screenshot=window)
