@@ -207,3 +207,45 @@ def test_a_refused_variant_makes_no_object(session):
     assert varied["labels"] == ["Table_resizable_wide"] and varied["tiny"] == []
     (line,) = report_lines(varied["report"])
     assert "Table_resizable_tiny: cannot make the Width 50 mm" in line and line.endswith("not made")
+
+
+def test_make_resizable_says_what_it_made(session):
+    made = step(session, "rough_edges")["made"]
+    line = "Made Table_resizable: Width 1400 mm, Depth 800 mm, Height 750 mm, 5 parts."
+    assert any(line in reported for reported in report_lines(made["report"])), made["report"]
+    assert made["status_bar"].startswith(line)
+
+
+def test_export_is_offered_for_results_only(session):
+    export = step(session, "rough_edges")["export"]
+    assert export == {"plain_box": False, "driver": True, "resized_part": True}
+
+
+def test_a_file_name_without_an_extension_takes_the_chosen_filters(session):
+    assert step(session, "rough_edges")["extensions"] == ["/tmp/table.step", "/tmp/table.3mf", "/tmp/table.stl"]
+
+
+def test_deleting_an_app_part_resizable_leaves_no_orphan_parts(session):
+    deleted = step(session, "rough_edges")["deleted"]
+    assert not deleted["container_left"] and deleted["left"] == []
+    assert deleted["origins"] == deleted["holders"]  # no origin left of the container either
+    # what stays is the designer's own: the table and its parts, and the other box
+    assert deleted["objects"] == sorted(["Table", "EdgeTop", "EdgeLeg1", "EdgeLeg2", "EdgeLeg3", "EdgeLeg4",
+                                         "PlainBox"])
+    assert deleted["source_visible"] is True
+    # FreeCAD asks first, naming the resized parts that use it (they go with it)
+    (asked,) = deleted["asked"]
+    assert "EdgeTop_resized" in asked
+
+
+def test_a_selected_stage_of_a_body_resizes_the_whole_body(session):
+    stage = step(session, "rough_edges")["stage"]
+    assert stage["source"] == "Desk" and stage["tip"] != "DeskLegs"
+    assert stage["height"] == pytest.approx(740.0)  # the whole table, not its legs alone (710)
+    assert "DeskLegs is a stage of the body Desk" in stage["report"]
+
+
+def test_slab_lists_show_no_float_noise(session):
+    edges = step(session, "rough_edges")
+    assert edges["noise"] == "0"
+    assert edges["slab_lines"] and not any("e-" in line for line in edges["slab_lines"])

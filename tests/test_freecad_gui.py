@@ -80,6 +80,8 @@ def test_task_panel_slider_resizes_live(session):
     assert during["shape_width"] == pytest.approx(panel["width_before"], abs=1e-9)
     assert share_yellow(pixels(during["screenshot"])) > 0.01
     assert panel["width"] == pytest.approx(panel["expected"], abs=1e-6)
+    # a round size near the slider's place, not 2250.40 mm: whole mm on a sofa's slider
+    assert panel["expected"] == round(panel["expected"]) and abs(panel["expected"] - panel["unrounded"]) <= 0.5
     assert panel["spin"] == pytest.approx(panel["expected"], abs=0.01)
     assert panel["status"].startswith("OK")
     window = pixels(panel["screenshot"])

@@ -8,8 +8,10 @@ resized solid (a compound for several parts); meshes only give a ``Mesh::Feature
 property bookkeeping.
 
 A size that cannot be reached is not an error of the document: the object keeps its last good
-result, its Status says why (the refused size and the allowed range), and one line goes to the
-Report view; no traceback, no "Recompute failed". A fault of the resize itself still raises.
+result, its sizes go back to that result's, its Status says why (the refused size and the allowed
+range, in the user's unit schema), and one line goes to the Report view; no traceback, no
+"Recompute failed". A fault of the resize itself is said the same way, as an error line, with
+"Failed" in Status and the tree's warning mark.
 """
 
 import FreeCAD
@@ -360,10 +362,13 @@ class Resizable(VersionedProxy):
         except ResizeError as error:
             self.refuse(obj, error)
             return
-        except Exception as error:  # a fault, not the input's: say it, never show a stale OK
-            obj.Status = (f"Failed: {type(error).__name__}: {error}. Keeping the last good result; "
+        except Exception as error:  # noqa: BLE001 -- a fault, not the input's: say it once, in
+            # one line (no traceback, no second "Recompute failed"), never show a stale OK
+            first = (str(error).strip().splitlines() or [""])[0]
+            obj.Status = (f"Failed: {type(error).__name__}: {first}. Kept the last good result; "
                           "please report the part with its sizes.")
-            raise
+            FreeCAD.Console.PrintError(f"{obj.Label}: {obj.Status}\n")
+            return
         result.store(obj)
         if hasattr(obj, "RefusedSize") and obj.RefusedSize:
             obj.RefusedSize = ""

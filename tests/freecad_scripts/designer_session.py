@@ -316,7 +316,64 @@ def refusals():
                  variants=varied, undo_steps=doc.UndoCount - undo_before, screenshot=shot)
 
 
-SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip, draft_arrays, refusals]
+# -- 8: rough edges --------------------------------------------------------------------------
+
+def rough_edges():
+    import FreeCAD as App
+    import FreeCADGui as Gui
+
+    from SARWorkbench.freecad import wording
+    from SARWorkbench.freecad.gui import commands
+
+    doc = App.newDocument("RoughEdges")
+    container = doc.addObject("App::Part", "Table")
+    documents.part_table(doc, "Edge", container)
+    plain = doc.addObject("Part::Box", "PlainBox")
+    plain.Placement.Base = App.Vector(0, 2000, 0)
+    doc.recompute()
+    seen = len(report_text())
+    driver = make_resizable(container)[0]
+    made = {"report": report_text()[seen:], "status_bar": Gui.getMainWindow().statusBar().currentMessage()}
+    export = {}
+    for name, obj in (("plain_box", plain), ("driver", driver), ("resized_part", driver.PartsContainer.Group[0])):
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(obj)
+        export[name] = commands.ExportCommand().IsActive()
+    Gui.Selection.clearSelection()
+    extensions = [commands.with_extension("/tmp/table", "STEP (*.step *.stp)"),
+                  commands.with_extension("/tmp/table", "3MF (*.3mf)"),
+                  commands.with_extension("/tmp/table.stl", "STEP (*.step *.stp)")]
+    # Delete in the tree: the Resizable goes with its container of resized parts
+    count = len(doc.Objects)
+    container_name = driver.PartsContainer.Name
+    Gui.Selection.addSelection(driver)
+    session.answer_yes = True  # FreeCAD asks whether the resized parts, which use it, may break
+    asked = len(session.dialogs)
+    Gui.runCommand("Std_Delete")
+    settle(0.5)
+    session.answer_yes = False
+    deleted = {"removed": count - len(doc.Objects), "container_left": doc.getObject(container_name) is not None,
+               "source_visible": container.ViewObject.Visibility,
+               "left": sorted(o.Label for o in doc.Objects if o.Label.endswith("_resized")),
+               "asked": session.dialogs[asked:],
+               "origins": sum(o.TypeId == "App::Origin" for o in doc.Objects),
+               "holders": sum(o.TypeId in ("App::Part", "PartDesign::Body") for o in doc.Objects),
+               "objects": sorted(o.Name for o in doc.Objects if o.TypeId not in ("App::Origin", "App::Line", "App::Plane"))}
+    # a stage of a PartDesign body selected (its legs pad, not its tip): the body is resized
+    body = documents.partdesign_table(doc, "Desk")
+    stage = doc.getObject("DeskLegs")
+    seen = len(report_text())
+    stage_made = make_resizable(stage)
+    stage_result = {"source": stage_made[0].Source.Name if stage_made else None, "tip": body.Tip.Name,
+                    "height": stage_made[0].Height.Value if stage_made else None,
+                    "report": report_text()[seen:]}
+    session.step("rough_edges", made=made, export=export, extensions=extensions, deleted=deleted,
+                 stage=stage_result, noise=wording.number(-4.44089e-16, 1.0),
+                 slab_lines=list(stage_made[0].SlabsX) if stage_made else [])
+
+
+SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip, draft_arrays, refusals,
+             rough_edges]
 
 try:
     import FreeCADGui as Gui

@@ -129,7 +129,8 @@ try:
     settle(0.3)
     slider.setValue(target_step)
     settle(0.3)
-    expected = low + (high - low) * target_step / 1000
+    expected = panel.slider_value("Width", target_step)
+    unrounded = low + (high - low) * target_step / 1000
     preview_shot = shoot("freecad-sofa-dragging.png")
     during = {"width_property": obj.Width.Value, "shape_width": obj.Shape.BoundBox.XLength,
               "preview": getattr(obj.ViewObject.Proxy, "preview", None) is not None,
@@ -138,7 +139,7 @@ try:
     settle(1.0)
     dragged = obj.Shape.BoundBox.XLength
     window = grab_window(os.path.join(OUT, "freecad-task-panel.png"))
-    step("panel", open=bool(Gui.Control.activeDialog()), expected=expected, width=dragged,
+    step("panel", open=bool(Gui.Control.activeDialog()), expected=expected, unrounded=unrounded, width=dragged,
          width_before=width_before, during=during, spin=float(panel.spins["Width"].property("rawValue")),
          status=panel.status.text(), screenshot=window)
     panel.accept()

@@ -34,14 +34,23 @@ class Session:
         with open(target, "w", encoding="utf-8") as stream:
             json.dump(self.result, stream, indent=1, default=str)
 
+    #: While True, a question box is answered Yes (as a designer confirms a deletion) instead
+    #: of being closed.
+    answer_yes = False
+
     def close_dialogs(self):
-        """Note a modal box's text and close it: no box may stall the session."""
+        """Note a modal box's text and close it (or answer it Yes, see ``answer_yes``): no box
+        may stall the session."""
         from PySide import QtGui
 
         box = QtGui.QApplication.activeModalWidget()
         if box is None:
             return
         self.dialogs.append(box.text() if hasattr(box, "text") else box.windowTitle())
+        yes = box.button(QtGui.QMessageBox.Yes) if isinstance(box, QtGui.QMessageBox) else None
+        if self.answer_yes and yes is not None:
+            yes.click()
+            return
         box.close()
 
     def start_closing_dialogs(self):

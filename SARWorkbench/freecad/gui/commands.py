@@ -19,10 +19,10 @@ except ImportError:  # FreeCAD 0.20's PySide shim keeps the widgets in QtGui
 
 from .. import preferences
 from ..parts import has_geometry, is_mesh_leaf
-from ..resizable import is_mesh_source, is_shape_source
+from ..resizable import is_mesh_source
 from ..translate import QT_TRANSLATE_NOOP, translate
 from . import icon_path
-from .view_providers import driver_of, next_slab_mode
+from .view_providers import driver_of, next_slab_mode, show_status_line
 
 #: A mesh whose largest extent is below this many of its file's units is small for furniture in
 #: mm (a 230 cm couch read as mm is 230 mm wide): Make resizable then asks for the file's unit.
@@ -101,7 +101,29 @@ class MakeResizableCommand(BaseCommand):
         "once (a table's top and legs); the source is kept and hidden")
 
     def targets(self):
-        return [o for o in Gui.Selection.getSelection() if has_geometry(o)]
+        out, seen = [], set()
+        for obj in Gui.Selection.getSelection():
+            obj = body_of(obj) or obj  # a stage of a PartDesign body stands for the whole body
+            if has_geometry(obj) and obj.Name not in seen:
+                seen.add(obj.Name)
+                out.append(obj)
+        return out
+
+    def Activated(self):
+        doc = App.ActiveDocument
+        before = {o.Name for o in doc.Objects}
+        stages = [o for o in Gui.Selection.getSelection() if body_of(o) is not None]
+        if not self.run(self.commands()):
+            return
+        for stage in stages:
+            App.Console.PrintMessage(translate("SARWorkbench", "{stage} is a stage of the body {body}: "
+                                                               "the whole body is made resizable").format(
+                stage=stage.Label, body=body_of(stage).Label) + "\n")
+        made = [o for o in doc.Objects if o.Name not in before and is_resizable(o)]
+        for obj in made:
+            line = made_line(obj)
+            App.Console.PrintMessage(line + "\n")
+            show_status_line(line)
 
     def commands(self):
         targets = self.targets()
@@ -126,6 +148,28 @@ class MakeResizableCommand(BaseCommand):
         if largest >= SMALL_MESH_UNITS or largest <= 0:
             return None
         return ask_mesh_unit(meshes[0].Label, largest)
+
+
+def body_of(obj):
+    """The PartDesign body a feature of it belongs to (None for anything else, the body too)."""
+    if obj is None or obj.isDerivedFrom("PartDesign::Body") or not obj.TypeId.startswith("PartDesign::"):
+        return None
+    body = obj.getParentGeoFeatureGroup()
+    return body if body is not None and body.isDerivedFrom("PartDesign::Body") else None
+
+
+def made_line(obj):
+    """What Make resizable says when it succeeds: the object, its sizes, what to do next."""
+    from ..caches import SIZE_NAMES
+    from ..wording import length, user_unit
+
+    sizes = [getattr(obj, n).Value for n in SIZE_NAMES]
+    unit = user_unit(max(sizes))
+    parts = len(getattr(obj, "PartNames", []) or [])
+    return translate("SARWorkbench", "Made {label}: {sizes}{parts}. Change Width, Depth or Height in "
+                                     "its properties, or double-click it to resize interactively").format(
+        label=obj.Label, sizes=", ".join(f"{n} {length(v, unit)}" for n, v in zip(SIZE_NAMES, sizes)),
+        parts=translate("SARWorkbench", ", {n} parts").format(n=parts) if parts > 1 else "")
 
 
 def ask_mesh_unit(label, largest):
@@ -181,16 +225,19 @@ class ExportCommand(BaseCommand):
     MESH_FILTERS = "STL (*.stl);;3MF (*.3mf);;OBJ (*.obj)"
 
     def targets(self):
-        return [o for o in Gui.Selection.getSelection()
-                if is_mesh_source(o) or is_shape_source(o)][:1]
+        """A Resizable's result: the Resizable, or its container of resized parts or one of them
+        (a plain solid has nothing resized to export: FreeCAD's own Export is for it)."""
+        drivers = [driver_of(o) for o in Gui.Selection.getSelection()]
+        return [d for d in drivers if d is not None][:1]
 
     def Activated(self):
         obj = self.targets()[0]
         filters = self.MESH_FILTERS if is_mesh_source(obj) else self.FILTERS
-        path, _ = QtWidgets.QFileDialog.getSaveFileName(_main_window(), translate(self.NAME, self.MENU_TEXT),
-                                                        f"{obj.Label}", filters)
+        path, chosen = QtWidgets.QFileDialog.getSaveFileName(_main_window(), translate(self.NAME, self.MENU_TEXT),
+                                                             f"{obj.Label}", filters)
         if not path:
             return
+        path = with_extension(path, chosen)
         per_part = False
         if len(getattr(obj, "PartNames", []) or []) > 1:
             choice = QtWidgets.QMessageBox.question(
@@ -225,6 +272,16 @@ class ExportCommand(BaseCommand):
             box = QtWidgets.QMessageBox.information if ok else QtWidgets.QMessageBox.warning
             box(_main_window(), translate(self.NAME, self.MENU_TEXT), text)
         return report
+
+
+def with_extension(path, chosen_filter):
+    """A typed file name without an extension gets the chosen filter's first ("table" with
+    "STEP (*.step *.stp)" gives "table.step"); one with an extension keeps it."""
+    if Path(path).suffix:
+        return path
+    patterns = chosen_filter[chosen_filter.find("(") + 1:chosen_filter.rfind(")")].split()
+    extension = patterns[0].lstrip("*") if patterns else ".step"
+    return path + extension
 
 
 class VariantsCommand(BaseCommand):

@@ -161,11 +161,16 @@ class ResizeTaskPanel:
         self.set_property(name, value)
         self._sync_slider(name, value)
 
+    def slider_value(self, name, step):
+        """The size a slider step stands for, mm: a round number in the user's unit (1 mm steps
+        on a 2 m sofa's slider, not 2250.40 mm), within the slider's range."""
+        low, high = self.slider_range(name)
+        return round_size(low + (high - low) * step / SLIDER_STEPS, (high - low) / SLIDER_STEPS, low, high)
+
     def on_slider(self, name, step):
         if self._updating:
             return
-        low, high = self.slider_range(name)
-        value = low + (high - low) * step / SLIDER_STEPS
+        value = self.slider_value(name, step)
         self._updating = True
         set_spin_value(self.spins[name], value)
         self._updating = False
@@ -260,7 +265,7 @@ class ResizeTaskPanel:
                 self.show_slabs.setCurrentText(self.obj.ViewObject.ShowSlabs)
             self._fill_slab_list()
             refused = str(self.obj.Status).startswith("Refused")
-            failed = "Invalid" in self.obj.State
+            failed = "Invalid" in self.obj.State or str(self.obj.Status).startswith("Failed")
             self.refusal.setText(refusal_text(self.obj) if refused else "")
             self.refusal.setVisible(refused)
             self.status.setText(self.obj.Status)
@@ -333,6 +338,25 @@ def set_spin_value(spin, value_mm):
     spin.setProperty("rawValue", float(value_mm))
 
 
+def round_size(value_mm, step_mm, low_mm, high_mm):
+    """``value_mm`` rounded to the power of ten (in the user's unit) at or below ``step_mm``,
+    kept within [low_mm, high_mm] (rounded inwards at the ends)."""
+    import math
+
+    from ..wording import user_unit
+
+    _, per_mm = user_unit(value_mm)
+    if step_mm <= 0:
+        return value_mm
+    quantum = 10.0 ** math.floor(math.log10(step_mm * per_mm)) / per_mm
+    value = round(value_mm / quantum) * quantum
+    if value < low_mm:
+        value = math.ceil(low_mm / quantum) * quantum
+    if value > high_mm:
+        value = math.floor(high_mm / quantum) * quantum
+    return float(min(max(value, low_mm), high_mm))
+
+
 def length_text(value_mm):
     """A length in the user's unit schema, as FreeCAD shows it everywhere."""
     return FreeCAD.Units.Quantity(float(value_mm), FreeCAD.Units.Length).UserString
@@ -395,4 +419,4 @@ def density_legend(naive_color, width=220, height=14):
     return widget
 
 
-__all__ = ["ResizeTaskPanel", "density_legend", "quantity_spin_box", "refusal_text"]
+__all__ = ["ResizeTaskPanel", "density_legend", "quantity_spin_box", "refusal_text", "round_size"]

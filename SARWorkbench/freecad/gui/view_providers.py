@@ -50,12 +50,15 @@ def _hold_status_line(bar, text):
     _HELD_LINE.update(text=text, until=time.monotonic() + STATUS_BAR_MS / 1000.0)
 
     def show():
+        if not _HELD_LINE:
+            return  # released: another line took its place (show_status_line)
         left = int((_HELD_LINE["until"] - time.monotonic()) * 1000)
         if left > 0 and bar.currentMessage() != _HELD_LINE["text"]:
             bar.showMessage(_HELD_LINE["text"], left)
 
     def changed(message):
         if not _HELD_LINE:
+            bar.messageChanged.disconnect(changed)
             return
         if time.monotonic() >= _HELD_LINE["until"]:
             _HELD_LINE.clear()
@@ -66,6 +69,15 @@ def _hold_status_line(bar, text):
     if first:
         bar.messageChanged.connect(changed)
     QtCore.QTimer.singleShot(STATUS_BAR_DELAY_MS, show)
+
+
+def show_status_line(text, ms=STATUS_BAR_MS):
+    """Show a line in the status bar in place of any refusal held there."""
+    window = Gui.getMainWindow()
+    if window is None:
+        return
+    _HELD_LINE.clear()  # a held refusal stops coming back (its handler disconnects itself)
+    window.statusBar().showMessage(text, ms)
 
 
 def add_slab_view_properties(vobj):
@@ -149,7 +161,7 @@ class ViewProviderResizable:
 
     def getIcon(self):
         obj = getattr(self, "object", None)
-        refused = obj is not None and str(getattr(obj, "Status", "")).startswith("Refused")
+        refused = obj is not None and str(getattr(obj, "Status", "")).startswith(("Refused", "Failed"))
         return icon_path("ResizableRefused" if refused else "Resizable")
 
     def claimChildren(self):
@@ -183,7 +195,7 @@ class ViewProviderResizable:
 
     def _status_changed(self, obj):
         status = str(obj.Status)
-        refused = status.startswith("Refused")
+        refused = status.startswith(("Refused", "Failed"))
         if refused:
             window = Gui.getMainWindow()
             if window is not None:
@@ -283,8 +295,22 @@ class ViewProviderResizable:
         action = menu.addAction(translate("SARWorkbench", "Resize interactively..."))
         action.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object.Name, 0))
 
-    # No onDelete: the App side shows the source again when a Resizable is deleted, whichever
-    # way (Delete key, a script's removeObject, an undo), see resizable.show_source.
+    def onDelete(self, vobj, subelements):
+        """Deleting a Resizable in the GUI deletes its container of resized parts with it (they
+        are its result, nothing else drives them). The App side shows the source again, whichever
+        way it is deleted (see resizable.show_source)."""
+        obj = vobj.Object
+        container = getattr(obj, "PartsContainer", None)
+        if container is not None and not subelements:
+            doc = obj.Document
+            children = [c.Name for c in container.Group]
+            name = container.Name
+            obj.PartsContainer = None
+            for child in children:
+                if doc.getObject(child) is not None:
+                    doc.removeObject(child)
+            doc.removeObject(name)
+        return True
 
 
 def slabs_visible(vobj):
