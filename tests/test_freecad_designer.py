@@ -192,7 +192,7 @@ def test_a_hundred_km_table_is_refused_by_the_largest_size(session):
     assert huge["status"].startswith("Refused: cannot make the Width 1e+08 mm: it must stay below 100000 mm")
     assert "Preferences" in huge["status"]
     assert huge["width"] == pytest.approx(1400.0) and huge["extent"] == pytest.approx(1400.0, abs=1e-6)
-    assert len(report_lines(huge["report"])) == 1
+    assert len([line for line in report_lines(huge["report"]) if "cannot make" in line]) == 1
 
 
 def test_refusals_follow_the_unit_schema(session):
@@ -205,7 +205,7 @@ def test_refusals_follow_the_unit_schema(session):
 def test_a_refused_variant_makes_no_object(session):
     varied = step(session, "refusals")["variants"]
     assert varied["labels"] == ["Table_resizable_wide"] and varied["tiny"] == []
-    (line,) = report_lines(varied["report"])
+    (line,) = [line for line in report_lines(varied["report"]) if "cannot make" in line]
     assert "Table_resizable_tiny: cannot make the Width 50 mm" in line and line.endswith("not made")
 
 
@@ -249,3 +249,46 @@ def test_slab_lists_show_no_float_noise(session):
     edges = step(session, "rough_edges")
     assert edges["noise"] == "0"
     assert edges["slab_lines"] and not any("e-" in line for line in edges["slab_lines"])
+
+
+def length_x(box):
+    return box[1][0] - box[0][0]
+
+
+def test_a_part_marked_rigid_keeps_its_size_and_moves(session):
+    controls = step(session, "designer_controls")
+    assert controls["kept_mode"] == "never"
+    never = controls["never"]
+    assert never["status"].startswith("OK") and never["stretch"] == ["Bench/BenchRail=never"]
+    boxes = never["boxes"]
+    assert length_x(boxes["Seat"]) == pytest.approx(1800.0, abs=1e-6)
+    assert length_x(boxes["Rail (Mirrored)"]) == pytest.approx(1580.0, abs=1e-6)  # stretched with the seat
+    assert length_x(boxes["Rail"]) == pytest.approx(1180.0, abs=1e-6)  # kept, and centred with the map
+    assert (boxes["Rail"][0][0] + boxes["Rail"][1][0]) / 2 == pytest.approx(900.0, abs=1e-6)
+
+
+def test_the_change_report_says_which_parts_grew_moved_and_kept(session):
+    never = step(session, "designer_controls")["never"]
+    changes = dict(line.split(": ", 1) for line in never["changes"])
+    assert set(changes["grew"].split(", ")) == {"Seat", "Rail (Mirrored)"}
+    assert set(changes["moved, keeping their size"].split(", ")) == {"Leg001", "Leg003", "Rail"}
+    assert set(changes["kept their size and place"].split(", ")) == {"Leg", "Leg002"}
+    (line,) = [l for l in report_lines(never["report"]) if "grew:" in l]
+    assert "Bench_resizable: grew:" in line
+
+
+def test_only_the_seat_stretches_when_it_alone_is_set_to_only(session):
+    only = step(session, "designer_controls")["only"]
+    assert only["stretch"] == ["Bench/BenchSeat=only"]
+    assert only["modes"]["Seat"] == "only" and only["modes"]["Rail"] == "auto"
+    boxes = only["boxes"]
+    assert length_x(boxes["Seat"]) == pytest.approx(1800.0, abs=1e-6)
+    for rail in ("Rail", "Rail (Mirrored)"):
+        assert length_x(boxes[rail]) == pytest.approx(1180.0, abs=1e-6)
+
+
+def test_the_source_shows_as_a_ghost_over_the_result(session):
+    controls = step(session, "designer_controls")
+    assert controls["ghost_nodes"] > 0 and controls["ghost_off"] == 0
+    plain, ghost = (pixels(p) for p in (controls["screenshots"]["plain"], controls["screenshots"]["ghost"]))
+    assert plain.shape == ghost.shape and not np.array_equal(plain, ghost)

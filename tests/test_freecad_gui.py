@@ -45,7 +45,8 @@ def test_the_workbench_activates_with_its_commands(session):
     assert data["workbench"]["active"] == "SARWorkbench"
     assert "SAR" in data["workbench"]["toolbars"]
     tips = data["workbench"]["commands"]
-    assert set(tips) == {"SAR_MakeResizable", "SAR_ToggleSlabs", "SAR_Export", "SAR_Variants"}
+    assert set(tips) == {"SAR_MakeResizable", "SAR_ToggleSlabs", "SAR_KeepSize", "SAR_ToggleGhost", "SAR_Export",
+                         "SAR_Variants"}
     assert all(len(tip) > 40 for tip in tips.values())
 
 

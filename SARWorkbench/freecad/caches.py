@@ -35,7 +35,11 @@ SLAB_NAMES = ("SlabsX", "SlabsY", "SlabsZ")
 #: Properties whose change means a new analysis (the size properties do not), besides the
 #: sources themselves: the analysis key holds their values, and variants copy them.
 ANALYSIS_PROPERTIES = ("Epsilon", "ShortRun", "DisabledSlabs", "Frame", "LinearDeflection",
-                       "AngularDeflection", "Up", "SourceUnit")
+                       "AngularDeflection", "Up", "SourceUnit", "PartStretch")
+
+#: What a part of a Resizable may do (a ResizedPart's Stretch, a PartStretch line): the analysis
+#: decides, it keeps its size (moving with the furniture), or only such parts stretch.
+STRETCH_MODES = ("auto", "never", "only")
 
 #: What a slab box's flag says (SlabFlags = axis * 4 + state).
 SLAB_ACTIVE, SLAB_SHORT, SLAB_OFF = 0, 1, 2
@@ -171,6 +175,44 @@ def source_revision(source):
     return revision, source.Shape.hashCode()  # the stored shape's, not a copy's (a new TShape)
 
 
+def part_stretch(entries, parts):
+    """Each part's mode (:data:`STRETCH_MODES`) from PartStretch lines "name=mode", where a
+    name is a part's label (PartNames) or its key (a ResizedPart's SourceKey).
+
+    Parameters
+    ----------
+    entries : list of str
+    parts : list of SourcePart
+
+    Returns
+    -------
+    list of str
+        One mode per part.
+    """
+    modes = {}
+    for entry in entries:
+        name, _, mode = entry.rpartition("=")
+        mode = mode.strip().lower()
+        if not name.strip() or mode not in STRETCH_MODES:
+            raise ResizeError(f"PartStretch: {entry!r} is not a part and a mode such as Leg1=never "
+                              f"({', '.join(STRETCH_MODES)})")
+        modes[name.strip()] = mode
+    known = {p.key for p in parts} | {p.label for p in parts}
+    unknown = sorted(set(modes) - known)
+    if unknown:
+        raise ResizeError(f"PartStretch: no part {unknown[0]!r}; the parts are "
+                          f"{', '.join(p.label for p in parts)}")
+    return [modes.get(p.key, modes.get(p.label, "auto")) for p in parts]
+
+
+def rigid_parts(modes):
+    """Indices of the parts that keep their size: "never" ones, and when some are "only", all
+    the others."""
+    if "only" in modes:
+        return [k for k, mode in enumerate(modes) if mode != "only"]
+    return [k for k, mode in enumerate(modes) if mode == "never"]
+
+
 def disabled_slabs(entries):
     """{"x": [0, 2], ...} from DisabledSlabs lines such as "x0" or "z 2"."""
     out = {}
@@ -209,6 +251,9 @@ class PartsCache:
         self.restored = False
         factor = unit_factor(obj)
         self.disabled = disabled_slabs(obj.DisabledSlabs)
+        #: Parts that keep their size (PartStretch): their solids and meshes move rigidly
+        self.modes = part_stretch(list(getattr(obj, "PartStretch", []) or []), self.parts)
+        self.rigid = rigid_parts(self.modes)
         self.templates, self.meshes, self.mesh_watertight = [], [], []
         self.shapes, self.part_solids = [], []
         for part in self.parts:
@@ -251,6 +296,7 @@ class PartsCache:
                     linear_deflection=obj.LinearDeflection.Value,
                     angular_deflection_deg=obj.AngularDeflection.Value, frame=analysis_frame(obj),
                     turn=turn, meshes=meshes)
+                self._keep_solids(self.rigid)
                 self.resizer = ShapeResizer(self.compound, self.shape_analysis)
                 if lasting is not None and hasattr(obj, "AnalysisState"):
                     _store_state(obj, lasting, self.shape_analysis, self.resizer)
@@ -273,6 +319,45 @@ class PartsCache:
             for part, mesh, template in zip(self.parts, self.meshes, self.templates):
                 if mesh is not None:
                     self.mesh_watertight.append(mesh_is_watertight(mesh, part.obj.Mesh))
+
+    def _keep_solids(self, rigid):
+        """Move the solids of these parts rigidly on every axis, with the map at their centre
+        (as the analysis moves a leg), before the resizer plans anything."""
+        if not rigid:
+            return
+        frame = self.shape_analysis.analysis.frame
+        solids = self.compound.Solids
+        for k in rigid:
+            if self.parts[k].kind != "solid":
+                continue
+            start = sum(self.part_solids[:k])
+            for j in range(start, start + self.part_solids[k]):
+                if frame is None:
+                    box = solids[j].BoundBox
+                else:
+                    from ..brep.analysis import to_frame
+
+                    box = to_frame(solids[j], frame).BoundBox
+                centre = ((box.XMin + box.XMax) / 2, (box.YMin + box.YMax) / 2, (box.ZMin + box.ZMax) / 2)
+                for i in range(3):
+                    self.shape_analysis.rigid[i][j] = float(centre[i])
+
+    def _keep_meshes(self, moved, deltas, offsets):
+        """Mesh parts that keep their size: their points moved rigidly, with the map at their
+        centre, instead of stretched."""
+        frame = self.analysis.frame
+        mesh_index = [k for k, p in enumerate(self.parts) if p.kind == "mesh"]
+        for n, k in enumerate(mesh_index):
+            if k not in self.rigid:
+                continue
+            points = np.asarray(self.meshes[k].vertices, dtype=np.float64)
+            local = points if frame is None else points @ np.asarray(frame).T
+            shift = np.zeros(3)
+            for i, axis in enumerate(self.axes):
+                if deltas[i] or offsets[i]:
+                    centre = 0.5 * (local[:, i].min() + local[:, i].max())
+                    shift[i] = axismap.displacement(axis, deltas[i], offsets[i], centre)
+            moved[n] = points + (shift if frame is None else shift @ np.asarray(frame))
 
     # -- what the analysis says -------------------------------------------------------------
     @property
@@ -373,6 +458,8 @@ class PartsCache:
                     if mesh is not None:
                         moved.append(everything.vertices[start:start + mesh.num_vertices])
                         start += mesh.num_vertices
+        if moved is not None and self.rigid:
+            self._keep_meshes(moved, deltas, offsets)
         bounds = self._bounds(shape, moved, frame)
         boxes = slab_boxes(self.axes, deltas, offsets, bounds, self.disabled)
         watertight = ((shape is None or shape_is_closed(shape))
@@ -550,6 +637,31 @@ class Result:
         self.shape, self.moved = shape, moved
         self.watertight, self.status, self.boxes, self.frame = watertight, status, boxes, frame
 
+    def changes(self):
+        """What the resize did to each part, against the source: {"grew": [...], "shrank": [...],
+        "moved": [...], "kept": [...]} of part labels (a part that grew on one axis and shrank
+        on another is in both; one that only moved keeps its size)."""
+        out = {"grew": [], "shrank": [], "moved": [], "kept": []}
+        cache = self.cache
+        mesh_rows = iter(range(len(self.moved or ())))
+        for k, part in enumerate(cache.parts):
+            if part.kind == "solid":
+                start = sum(cache.part_solids[:k])
+                before = _box_of(cache.compound.Solids[start:start + cache.part_solids[k]])
+                after = _box_of(self.shape.Solids[start:start + cache.part_solids[k]])
+            else:
+                before = frame_bounds(cache.meshes[k].vertices, None)
+                after = frame_bounds(self.moved[next(mesh_rows)], None)
+            grown = (after[1] - after[0]) - (before[1] - before[0])
+            if (grown > SAME_SIZE_MM).any():
+                out["grew"].append(part.label)
+            if (grown < -SAME_SIZE_MM).any():
+                out["shrank"].append(part.label)
+            if (np.abs(grown) <= SAME_SIZE_MM).all():
+                moved = (np.abs(after - before) > SAME_SIZE_MM).any()
+                out["moved" if moved else "kept"].append(part.label)
+        return out
+
     def mesh_object(self):
         """Every mesh part as one ``Mesh.Mesh`` (None when there is none)."""
         if not self.moved:
@@ -599,6 +711,24 @@ class Result:
             obj.SlabDensities = [float(d) for d in densities]
         if hasattr(obj, "SlabFrame"):
             obj.SlabFrame = frame_placement(self.frame)
+
+
+def _box_of(solids):
+    """(2, 3) float: the bounding box of some solids, mm."""
+    lows, highs = [], []
+    for solid in solids:
+        box = solid.BoundBox
+        lows.append((box.XMin, box.YMin, box.ZMin))
+        highs.append((box.XMax, box.YMax, box.ZMax))
+    return np.array([np.min(lows, axis=0), np.max(highs, axis=0)])
+
+
+def change_lines(changes):
+    """The change report in words, one line per kind that has parts: "grew: Top", "moved: Leg1,
+    Leg2", "kept their size and place: ..."."""
+    words = {"grew": "grew", "shrank": "shrank", "moved": "moved, keeping their size",
+             "kept": "kept their size and place"}
+    return [f"{words[kind]}: {', '.join(labels)}" for kind, labels in changes.items() if labels]
 
 
 def frame_placement(frame):

@@ -127,8 +127,18 @@ def add_analysis_properties(obj, is_solid):
          QT_TRANSLATE_NOOP(_TIP, "Slabs switched off by hand, one per line as axis and number, e.g. "
                                  "x0 or z2 (numbers as listed in SlabsX/SlabsY/SlabsZ)"))
     add_frame_property(obj)
+    add_part_stretch_property(obj)
     if is_solid:
         add_tessellation_properties(obj)
+
+
+def add_part_stretch_property(obj):
+    _add(obj, "App::PropertyStringList", "PartStretch", "Analysis",
+         QT_TRANSLATE_NOOP(_TIP, "What stretches, per part, one line per part that is not left to "
+                                 "the analysis: part=never (it keeps its size and moves with the "
+                                 "furniture) or part=only (only such parts stretch; the others keep "
+                                 "their size). Parts as in PartNames; a container's resized parts "
+                                 "set it through their Stretch property"))
 
 
 def add_frame_property(obj):
@@ -189,6 +199,14 @@ def add_result_properties(obj):
     add_slab_frame_property(obj)
     add_fitted_size_property(obj)
     add_good_size_property(obj)
+    add_changes_property(obj)
+
+
+def add_changes_property(obj):
+    _add(obj, "App::PropertyStringList", "Changes", "Result",
+         QT_TRANSLATE_NOOP(_TIP, "What the last resize did to the parts, against the source: which "
+                                 "grew or shrank, which moved keeping their size, which kept their "
+                                 "size and place"), READ_ONLY | OUTPUT)
 
 
 def add_good_size_property(obj):
@@ -337,6 +355,10 @@ class Resizable(VersionedProxy):
         if not hasattr(obj, "Up"):
             add_up_property(obj)
             obj.Up = "Z"  # what older versions measured: the source's own x, y, z
+        if not hasattr(obj, "PartStretch"):
+            add_part_stretch_property(obj)
+        if not hasattr(obj, "Changes"):
+            add_changes_property(obj)
         if not hasattr(obj, "GoodSize"):
             add_good_size_property(obj)
             obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
@@ -375,6 +397,13 @@ class Resizable(VersionedProxy):
         if hasattr(obj, "GoodSize"):
             obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
         self._result = result
+        if hasattr(obj, "Changes") and len(result.cache.parts) > 1:
+            changes = result.changes()
+            lines = caches.change_lines(changes)
+            if lines != list(obj.Changes):
+                obj.Changes = lines
+                if len(changes["kept"]) < len(result.cache.parts):  # something changed: say what
+                    FreeCAD.Console.PrintMessage(f"{obj.Label}: {'; '.join(lines)}\n")
 
     def refuse(self, obj, error):
         """Keep the last good result; say why, in one line, in Status and the Report view; put

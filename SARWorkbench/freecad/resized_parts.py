@@ -8,6 +8,7 @@ that part, so it follows every Width, Depth or Height edit of the Resizable, whi
 
 import FreeCAD
 
+from .caches import STRETCH_MODES
 from .persistence import VersionedProxy
 from .translate import QT_TRANSLATE_NOOP
 
@@ -73,6 +74,7 @@ class ResizedPart(VersionedProxy):
                         QT_TRANSLATE_NOOP("App::Property", "The part of the source this is, resized"),
                         READ_ONLY)
         add_key_property(obj)
+        add_stretch_property(obj)
         obj.Resizable = resizable
         obj.SourcePart = part.obj
         obj.SourceKey = part.key
@@ -81,6 +83,17 @@ class ResizedPart(VersionedProxy):
     def onDocumentRestored(self, obj):
         if not hasattr(obj, "SourceKey"):
             add_key_property(obj)  # saved before: found by its SourcePart's name
+        if not hasattr(obj, "Stretch"):
+            add_stretch_property(obj)
+
+    def onChanged(self, obj, prop):
+        """A designer's Stretch goes to the Resizable's PartStretch, which resizes all parts."""
+        if prop != "Stretch" or "Restore" in obj.State or getattr(self, "_syncing", False):
+            return
+        resizable = getattr(obj, "Resizable", None)
+        if resizable is None or not hasattr(resizable, "PartStretch") or not getattr(obj, "SourceKey", ""):
+            return
+        set_part_stretch(resizable, obj.SourceKey, obj.Stretch)
 
     def execute(self, obj):
         from ..core import ResizeError
@@ -96,7 +109,38 @@ class ResizedPart(VersionedProxy):
         if k is None:
             return
         part = result.cache.parts[k]
+        if hasattr(obj, "Stretch"):
+            self._show_mode(obj, result.cache.modes[k])
         store_local(obj, result.part_geometry(k), part.placement)
+
+    def _show_mode(self, obj, mode):
+        """Stretch as the Resizable's PartStretch says (also when that was edited itself)."""
+        if obj.Stretch != mode:
+            self._syncing = True
+            try:
+                obj.Stretch = mode
+            finally:
+                self._syncing = False
+
+
+def add_stretch_property(obj):
+    obj.addProperty("App::PropertyEnumeration", "Stretch", "Stretch",
+                    QT_TRANSLATE_NOOP("App::Property", "auto: the analysis decides what of this part "
+                                                       "stretches; never: it keeps its size and moves "
+                                                       "with the furniture; only: only the parts set "
+                                                       "to only stretch"))
+    obj.Stretch = list(STRETCH_MODES)
+    obj.Stretch = "auto"
+
+
+def set_part_stretch(resizable, key, mode):
+    """Set one part's line of a Resizable's PartStretch (none for auto); touches it when it
+    changes."""
+    lines = [line for line in resizable.PartStretch if line.rpartition("=")[0].strip() != key]
+    if mode != "auto":
+        lines.append(f"{key}={mode}")
+    if lines != list(resizable.PartStretch):
+        resizable.PartStretch = lines
 
 
 def add_key_property(obj):

@@ -372,8 +372,55 @@ def rough_edges():
                  slab_lines=list(stage_made[0].SlabsX) if stage_made else [])
 
 
+# -- the designer's controls: Stretch per part, keep a part's size, the source's ghost, the
+# change report ---------------------------------------------------------------------------------
+
+def designer_controls():
+    import FreeCAD as App
+    import FreeCADGui as Gui
+
+    doc = App.newDocument("Controls")
+    bench = documents.linked_bench(doc)
+    driver = make_resizable(bench)[0]
+    parts = {c.Label[:-len("_resized")]: c for c in driver.PartsContainer.Group}
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(parts["Rail"])  # the front rail, picked in the view
+    Gui.runCommand("SAR_KeepSize")
+    settle(0.3)
+    Gui.Selection.clearSelection()
+    kept_mode = parts["Rail"].Stretch
+    seen = len(report_text())
+    edit(driver, "Width", 1800.0)
+    never = {"stretch": list(driver.PartStretch), "boxes": {k: global_box(c) for k, c in parts.items()},
+             "changes": list(driver.Changes), "report": report_text()[seen:], "status": driver.Status}
+    plain = shoot(session.path("freecad-controls-kept-rail.png"))
+    toggle_ghost(driver.PartsContainer)
+    ghost_nodes = driver.ViewObject.Proxy.ghost_root.getNumChildren()
+    ghost = shoot(session.path("freecad-controls-ghost.png"))
+    toggle_ghost(driver.PartsContainer)
+    parts["Rail"].Stretch = "auto"
+    parts["Seat"].Stretch = "only"  # only the seat stretches: legs and rails keep their size
+    doc.recompute()
+    settle()
+    only = {"stretch": list(driver.PartStretch), "boxes": {k: global_box(c) for k, c in parts.items()},
+            "modes": {k: c.Stretch for k, c in parts.items()}}
+    session.step("designer_controls", kept_mode=kept_mode, never=never, only=only, ghost_nodes=ghost_nodes,
+                 ghost_off=driver.ViewObject.Proxy.ghost_root.getNumChildren(),
+                 screenshots={"plain": plain, "ghost": ghost})
+
+
+def toggle_ghost(selected):
+    import FreeCADGui as Gui
+
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(selected)
+    Gui.runCommand("SAR_ToggleGhost")
+    Gui.Selection.clearSelection()
+    settle()
+
+
 SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip, draft_arrays, refusals,
-             rough_edges]
+             rough_edges, designer_controls]
 
 try:
     import FreeCADGui as Gui

@@ -22,7 +22,7 @@ from ..parts import has_geometry, is_mesh_leaf
 from ..resizable import is_mesh_source
 from ..translate import QT_TRANSLATE_NOOP, translate
 from . import icon_path
-from .view_providers import driver_of, next_slab_mode, show_status_line
+from .view_providers import add_ghost_view_property, driver_of, next_slab_mode, show_status_line
 
 #: A mesh whose largest extent is below this many of its file's units is small for furniture in
 #: mm (a 230 cm couch read as mm is 230 mm wide): Make resizable then asks for the file's unit.
@@ -213,6 +213,48 @@ class ToggleSlabsCommand(BaseCommand):
         return [f"Gui.ActiveDocument.getObject({o.Name!r}).ShowSlabs = {mode!r}" for o in targets]
 
 
+class KeepSizeCommand(BaseCommand):
+    NAME = "SAR_KeepSize"
+    MENU_TEXT = QT_TRANSLATE_NOOP("SAR_KeepSize", "Keep part's size")
+    TOOLTIP = QT_TRANSLATE_NOOP(
+        "SAR_KeepSize", "Mark the selected resized parts rigid: they keep their size and move with "
+        "the furniture (their Stretch becomes never); on parts already rigid, give them back to the "
+        "analysis (auto)")
+
+    def targets(self):
+        return [o for o in Gui.Selection.getSelection() if hasattr(o, "Stretch") and hasattr(o, "SourceKey")]
+
+    def commands(self):
+        targets = self.targets()
+        if not targets:
+            return []
+        mode = "auto" if all(o.Stretch == "never" for o in targets) else "never"
+        lines = [f"{_get(o.Name)}.Stretch = {mode!r}" for o in targets]
+        return lines + ["App.ActiveDocument.recompute()"]
+
+
+class GhostCommand(BaseCommand):
+    NAME = "SAR_ToggleGhost"
+    MENU_TEXT = QT_TRANSLATE_NOOP("SAR_ToggleGhost", "Show source")
+    TOOLTIP = QT_TRANSLATE_NOOP(
+        "SAR_ToggleGhost", "Show or hide the source of the selected result as a grey ghost where it "
+        "stands, to compare the resized furniture with the original")
+    CHANGES_DOCUMENT = False  # a view property
+
+    def targets(self):
+        drivers = [driver_of(o) for o in Gui.Selection.getSelection()]
+        return [d for d in drivers if d is not None and d.ViewObject is not None]
+
+    def commands(self):
+        targets = self.targets()
+        if not targets:
+            return []
+        for obj in targets:
+            add_ghost_view_property(obj.ViewObject)
+        shown = not targets[0].ViewObject.ShowSource
+        return [f"Gui.ActiveDocument.getObject({o.Name!r}).ShowSource = {shown!r}" for o in targets]
+
+
 class ExportCommand(BaseCommand):
     NAME = "SAR_Export"
     MENU_TEXT = QT_TRANSLATE_NOOP("SAR_Export", "Export result...")
@@ -350,8 +392,8 @@ class VariantsCommand(BaseCommand):
         return reports
 
 
-COMMANDS = {cls.NAME: cls for cls in (MakeResizableCommand, ToggleSlabsCommand, ExportCommand,
-                                      VariantsCommand)}
+COMMANDS = {cls.NAME: cls for cls in (MakeResizableCommand, ToggleSlabsCommand, KeepSizeCommand,
+                                      GhostCommand, ExportCommand, VariantsCommand)}
 
 
 def register():

@@ -32,6 +32,9 @@ STATUS_BAR_MS = 15000
 STATUS_BAR_DELAY_MS = 100
 
 _VIEW_PROPERTIES = ("ShowSlabs", "SlabColor", "SlabTransparency")
+#: The source's ghost: grey, mostly transparent, drawn over the result.
+GHOST_COLOR = (0.45, 0.45, 0.5)
+GHOST_TRANSPARENCY = 0.75
 
 
 #: The refusal line the status bar holds now: ``{"text": str, "until": monotonic s}``.
@@ -85,6 +88,7 @@ def add_slab_view_properties(vobj):
     from ..translate import QT_TRANSLATE_NOOP
 
     if "ShowSlabs" in vobj.PropertiesList:
+        add_ghost_view_property(vobj)  # saved before the ghost was
         return  # a revived object's view (see SARWorkbench.freecad.revive) keeps its own
     vobj.addProperty("App::PropertyEnumeration", "ShowSlabs", "Slabs",
                      QT_TRANSLATE_NOOP("App::Property", "Whose slabs to show as translucent boxes "
@@ -101,6 +105,18 @@ def add_slab_view_properties(vobj):
     vobj.addProperty("App::PropertyPercent", "SlabTransparency", "Slabs",
                      QT_TRANSLATE_NOOP("App::Property", "Transparency of the slab boxes, percent"))
     vobj.SlabTransparency = 65
+    add_ghost_view_property(vobj)
+
+
+def add_ghost_view_property(vobj):
+    from ..translate import QT_TRANSLATE_NOOP
+
+    if "ShowSource" in vobj.PropertiesList:
+        return
+    vobj.addProperty("App::PropertyBool", "ShowSource", "Slabs",
+                     QT_TRANSLATE_NOOP("App::Property", "Show the source as a grey ghost where it "
+                                                        "stands, over the result, to compare them"))
+    vobj.ShowSource = False
 
 
 def attach_view_provider(obj):
@@ -148,6 +164,9 @@ class ViewProviderResizable:
         self.slab_root.setName("SARSlabs")
         self.slab_switch.addChild(self.slab_root)
         vobj.RootNode.addChild(self.slab_switch)
+        self.ghost_root = coin.SoSeparator()
+        self.ghost_root.setName("SARGhost")
+        self.slab_switch.addChild(self.ghost_root)
         self._show_switch(vobj)
 
     def dumps(self):
@@ -176,6 +195,8 @@ class ViewProviderResizable:
     def updateData(self, obj, prop):
         if prop in ("SlabBoxes", "SlabFlags", "SlabDensities"):
             self.redraw(obj.ViewObject)
+        elif prop == "SourceSize" and getattr(obj.ViewObject, "ShowSource", False):
+            self.draw_ghost(obj.ViewObject)  # a new analysis: a new source
         elif prop == "Status":
             self._status_changed(obj)
         elif prop == "Shape" and len(getattr(obj, "PartNames", []) or []) > 1:
@@ -184,14 +205,47 @@ class ViewProviderResizable:
     def onChanged(self, vobj, prop):
         if prop in _VIEW_PROPERTIES:
             self.redraw(vobj)
+        elif prop == "ShowSource":
+            self.draw_ghost(vobj)
         elif prop == "Visibility":
             self._show_switch(vobj)
             self.redraw(vobj)
+            self.draw_ghost(vobj)
 
     def _show_switch(self, vobj):
         switch = getattr(self, "slab_switch", None)
         if switch is not None:
-            switch.whichChild = 0 if slabs_visible(vobj) else -1  # -1: nothing drawn, nothing fitted
+            # -3: all children (the slabs and the ghost); -1: nothing drawn, nothing fitted
+            switch.whichChild = -3 if slabs_visible(vobj) else -1
+
+    def draw_ghost(self, vobj):
+        """The source's tessellation, grey and translucent, where the source stands in the
+        Resizable's frame; unpickable. Drawn while ShowSource is on."""
+        root = getattr(self, "ghost_root", None)
+        if root is None or not hasattr(vobj, "ShowSource"):
+            return
+        root.removeAllChildren()
+        self._show_switch(vobj)
+        if not vobj.ShowSource:
+            return
+        obj = vobj.Object
+        try:
+            cache = obj.Proxy.analysis(obj)
+            mesh = cache.preview_mesh() if cache.shape_analysis is not None else cache.analysis.mesh
+        except Exception:  # noqa: BLE001 -- no analysis (a refused source): nothing to show
+            return
+        pick = coin.SoPickStyle()
+        pick.style = coin.SoPickStyle.UNPICKABLE
+        material = coin.SoMaterial()
+        material.diffuseColor.setValue(*GHOST_COLOR)
+        material.transparency.setValue(GHOST_TRANSPARENCY)
+        points = coin.SoCoordinate3()
+        points.point.setValues(0, len(mesh.vertices), [tuple(map(float, p)) for p in mesh.vertices])
+        surface = coin.SoIndexedFaceSet()
+        index = [int(v) for row in mesh.faces for v in (row[0], row[1], row[2], -1)]
+        surface.coordIndex.setValues(0, len(index), index)
+        for node in (pick, material, points, surface):
+            root.addChild(node)
 
     def _status_changed(self, obj):
         status = str(obj.Status)
