@@ -11,7 +11,8 @@ the same shape (``transformGeometry`` with a scale along x, which turns every fa
 B-spline: what exactness costs over not caring).
 
 ``python -m scripts.bench_freecad --profile`` shows where an exact edit's time goes
-(:func:`profile_exact_edits`).
+(:func:`profile_exact_edits`); ``--gui`` times only the edits in the FreeCAD window
+(:func:`gui_rows`: with the redraw, as a designer sees them).
 """
 
 import math
@@ -34,6 +35,12 @@ EXACT_EDIT_LIMIT_MS = 300.0
 FIRST_EDIT_LIMIT_RATIO = 2.0
 EXACT_EDITS = 12
 REOPENINGS = 5
+#: The issue's limits in the FreeCAD window, with the redraw: a Width edit on the linked-leg bench
+#: (an App::Part) and on a side panel with 76 blind holes, and Make resizable on that panel;
+#: medians over GUI_EDITS edits.
+GUI_EDIT_LIMIT_MS = 300.0
+GUI_MAKE_LIMIT_MS = 2000.0
+GUI_EDITS = 11
 
 
 def sofa_mesh(min_facets=TARGET_FACETS):
@@ -190,6 +197,51 @@ def exact_rows(edits=EXACT_EDITS, reopenings=REOPENINGS):
     return rows
 
 
+def gui_rows(edits=GUI_EDITS, timeout=900):
+    """Width edits and Make resizable in a real FreeCAD window under Xvfb, with the redraw
+    (tests/freecad_scripts/gui_bench.py, the checkout installed in a temporary HOME as a user
+    installs it): rows as :func:`run` gives them; none when FreeCAD's GUI or Xvfb is missing."""
+    import json
+    import shutil
+    import tempfile
+
+    sys.path.insert(0, str(ROOT))
+    from tests.freecad_scripts import support
+
+    if not (shutil.which("freecad") and shutil.which("xvfb-run")):
+        print("(skipped the FreeCAD window: freecad or xvfb-run is not installed)", file=sys.stderr)
+        return []
+    folder = Path(tempfile.mkdtemp(prefix="sar-bench-gui-"))
+    try:
+        home = support.install_workbench(folder / "home")
+        result = folder / "result.json"
+        run = support.run_freecad([str(support.SCRIPTS / "gui_bench.py")], home, timeout=timeout, gui=True,
+                                  env={"SAR_OUT": str(folder), "SAR_RESULT": str(result), "SAR_EDITS": str(edits)})
+        if not result.exists():
+            raise RuntimeError(f"the FreeCAD window wrote no result: {run.stderr[-2000:]}")
+        data = json.loads(result.read_text(encoding="utf-8"))
+        if not data.get("ok"):
+            raise RuntimeError(f"the FreeCAD window failed: {data.get('error')}")
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    bench, panel = data["linked_bench"], data["hole_panel"]
+    rows = []
+    for label, timed, what in (("linked-leg bench in an App::Part", bench,
+                                f"{bench['parts']} parts (a leg and 3 App::Links, a rail and its Part Mirror, a seat)"),
+                               ("side panel with 76 blind holes", panel, f"PartDesign body, {panel['faces']} faces")):
+        rows.append({"name": f"FreeCAD window Width edit with the redraw: {label}",
+                     "value": timed["median_s"] * 1e3, "unit": "ms", "spread": _spread(timed["times_s"]),
+                     "target_value": GUI_EDIT_LIMIT_MS, "mesh": f"{what}, median of {len(timed['times_s'])} edits"})
+        if "shown_s" in timed:  # what FreeCAD itself takes to show that shape: the floor
+            shown = statistics.median(timed["shown_s"])
+            rows[-1].update({"baseline": "FreeCAD showing the result's shape", "baseline_value": shown * 1e3,
+                             "baseline_spread": _spread(timed["shown_s"]), "ratio": timed["median_s"] / shown})
+    rows.append({"name": "FreeCAD window Make resizable: side panel with 76 blind holes",
+                 "value": panel["make_s"] * 1e3, "unit": "ms", "target_value": GUI_MAKE_LIMIT_MS,
+                 "mesh": f"PartDesign body, {panel['faces']} faces, one run"})
+    return rows
+
+
 def run(edits=25):
     """Time Width edits; returns the benchmark rows make bench prints."""
     from SARWorkbench.freecad_env import import_freecad
@@ -228,7 +280,7 @@ def run(edits=25):
              "spread": _spread(times)},
             {"name": "FreeCAD make resizable (mesh analysis)", "value": t_make * 1e3, "unit": "ms",
              "mesh": label},
-        ] + exact_rows()
+        ] + exact_rows() + gui_rows()
     finally:
         if doc.Name in FreeCAD.listDocuments():
             FreeCAD.closeDocument(doc.Name)
@@ -272,7 +324,7 @@ if __name__ == "__main__":
     if "--profile" in sys.argv:
         print(profile_exact_edits())
         sys.exit(0)
-    for row in run():
+    for row in (gui_rows() if "--gui" in sys.argv else run()):
         value = f"{row['value']:.1f} {row['unit']}"
         if row.get("spread"):
             value += " ({:.1f}-{:.1f})".format(*row["spread"])

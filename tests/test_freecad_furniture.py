@@ -266,9 +266,9 @@ def test_save_reopen_and_edit_without_analysing_again(made, tmp_path):
     obj.Width = piece.extents[0] * 1.1
     doc.recompute()
     volume, name = obj.Shape.Volume, obj.Name
-    assert json.loads(obj.AnalysisState)["key"]  # the analysis is kept in the document
     path = str(tmp_path / f"{kind}.FCStd")
     doc.saveAs(path)
+    assert json.loads(obj.AnalysisState)["key"]  # the analysis is kept in the document saved
     FreeCAD.closeDocument(doc.Name)
     piece.doc = reopened = FreeCAD.openDocument(path)
     piece.obj = obj = reopened.getObject(name)

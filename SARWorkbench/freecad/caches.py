@@ -246,6 +246,8 @@ class PartsCache:
         from .meshkernel import dump
 
         self.key = key
+        #: What identifies the analysis across saving (None: meshes, never kept)
+        self.lasting = None
         self.assembly = found
         self.parts = list(found.parts)
         self.restored = False
@@ -298,8 +300,10 @@ class PartsCache:
                     turn=turn, meshes=meshes)
                 self._keep_solids(self.rigid)
                 self.resizer = ShapeResizer(self.compound, self.shape_analysis)
-                if lasting is not None and hasattr(obj, "AnalysisState"):
-                    _store_state(obj, lasting, self.shape_analysis, self.resizer)
+                # kept in the document when it is saved (keep_analysis), not now: the plans of
+                # every axis it keeps cost more than the analysis (2.9 s of Make resizable's 4.5
+                # on a panel with 76 holes), and an edit needs only its own axis' plan
+                self.lasting = lasting
             self.analysis = self.shape_analysis.analysis
         else:
             from ..core import analyze
@@ -532,6 +536,18 @@ def check_largest(sizes):
         if size is not None and size > limit:
             raise ResizeError(None, axis=i, maximum=limit, target=float(size), reason="preference",
                               detail="the largest size in Edit > Preferences > SAR Workbench")
+
+
+def keep_analysis(obj):
+    """Keep a Resizable's analysis in its document (AnalysisState, CutPieces) unless it holds
+    it already: called as the document is saved, so that reopening does not analyse again."""
+    cache = getattr(getattr(obj, "Proxy", None), "_cache", None)
+    if cache is None or cache.lasting is None or cache.resizer is None or not hasattr(obj, "AnalysisState"):
+        return False
+    if _stored_state(obj, cache.lasting) is not None:
+        return False
+    _store_state(obj, cache.lasting, cache.shape_analysis, cache.resizer)
+    return True
 
 
 def _store_state(obj, lasting, shape_analysis, resizer):

@@ -264,6 +264,17 @@ class _SourceWatcher:
             if "Touched" not in user.State:
                 user.touch()
 
+    def slotStartSaveDocument(self, doc, filename):
+        """Keep each Resizable's analysis in the document being saved (see caches.keep_analysis)."""
+        for obj in doc.Objects:
+            if isinstance(getattr(obj, "Proxy", None), Resizable):
+                try:
+                    caches.keep_analysis(obj)
+                except Exception as error:  # noqa: BLE001 -- saving must not fail for it: the
+                    # document opens and analyses again at its first edit
+                    FreeCAD.Console.PrintWarning(f"{obj.Label}: its analysis is not kept in the "
+                                                 f"file ({type(error).__name__}: {error})\n")
+
     def slotDeletedObject(self, obj):
         if isinstance(getattr(obj, "Proxy", None), Resizable):
             show_source(obj)

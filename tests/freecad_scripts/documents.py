@@ -365,20 +365,22 @@ def bookcase(doc, name="Bookcase", **sizes):
 #: pin holes (radius 2.5, 12 mm deep, 32 mm pitch) 37 mm in from its front and back, pocketed
 #: from its top face.
 HOLE_PANEL = {"width": 720.0, "depth": 400.0, "thickness": 18.0, "hole_radius": 2.5, "hole_depth": 12.0,
-              "pitch": 32.0, "row_inset": 37.0, "holes": 10}
+              "pitch": 32.0, "row_inset": 37.0, "holes": 10, "rows": 2}
 
 
 def hole_panel(doc, name="Panel", **sizes):
-    """A PartDesign body: a pad and a pocket of two rows of blind holes (``holes`` each row).
-    Returns the body, recomputed."""
+    """A PartDesign body: a pad and a pocket of ``rows`` rows of blind holes (``holes`` each
+    row), the rows spread evenly from ``row_inset`` to the far side's. Returns the body,
+    recomputed. ``holes=19, rows=4`` is a side panel's 76 shelf-pin holes."""
     ensure_partdesign()
     p = dict(HOLE_PANEL, **sizes)
-    w, d, t, n = p["width"], p["depth"], p["thickness"], int(p["holes"])
+    w, d, t, n, rows = p["width"], p["depth"], p["thickness"], int(p["holes"]), int(p["rows"])
     body = doc.addObject("PartDesign::Body", name)
     _pad(body, f"{name}Board", _sketch(body, f"{name}BoardSketch", 0.0, [(0, 0, w, d)]), t)
     start = (w - (n - 1) * p["pitch"]) / 2.0
-    circles = [(start + k * p["pitch"], y, p["hole_radius"]) for y in (p["row_inset"], d - p["row_inset"])
-               for k in range(n)]
+    inset = p["row_inset"]
+    ys = [inset + r * (d - 2 * inset) / (rows - 1) for r in range(rows)] if rows > 1 else [d / 2.0]
+    circles = [(start + k * p["pitch"], y, p["hole_radius"]) for y in ys for k in range(n)]
     pocket = body.newObject("PartDesign::Pocket", f"{name}Holes")
     pocket.Profile = _sketch(body, f"{name}HoleSketch", t, circles=circles)
     pocket.Length = p["hole_depth"]
