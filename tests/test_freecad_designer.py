@@ -3,28 +3,18 @@ they get. One FreeCAD session (tests/freecad_scripts/designer_session.py) builds
 with FreeCAD's own tools, runs the workbench's commands on it and takes screenshots; the tests
 read what it saw."""
 
-import json
-
 import numpy as np
 import pytest
-from PIL import Image
 
 from tests.freecad_scripts import support
+from tests.freecad_scripts.support import pixels, share_not_white, share_yellow
 
 pytestmark = [pytest.mark.freecad, pytest.mark.gui]
 
 
 @pytest.fixture(scope="module")
 def session(tmp_path_factory):
-    home = support.install_workbench(tmp_path_factory.mktemp("home"))
-    out = tmp_path_factory.mktemp("designer")
-    result = out / "result.json"
-    run = support.run_freecad([str(support.SCRIPTS / "designer_session.py")], home, timeout=600, gui=True,
-                              env={"SAR_OUT": str(out), "SAR_RESULT": str(result)})
-    assert result.exists(), f"the GUI session wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
-    data = json.loads(result.read_text(encoding="utf-8"))
-    assert data["ok"], data.get("error")
-    return data, out
+    return support.gui_session("designer_session.py", tmp_path_factory, "designer", timeout=600)
 
 
 def step(session, name):
@@ -32,20 +22,6 @@ def step(session, name):
     assert name in data, f"the session did not reach {name}: {data['steps']}"
     assert "error" not in data[name], data[name]["error"]
     return data[name]
-
-
-def pixels(path):
-    return np.asarray(Image.open(path).convert("RGB")).astype(int)
-
-
-def share_not_white(image):
-    return float((image.min(axis=2) < 235).mean())
-
-
-def share_yellow(image):
-    """Share of slab-coloured pixels: yellow (stretching like naive scaling) to orange (more)."""
-    r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    return float(((r > 180) & (g > 110) & (b < 110) & (r - b > 100)).mean())
 
 
 def test_an_app_part_table_is_drawn_in_the_session_that_resizes_it(session):

@@ -1,43 +1,19 @@
 """The workbench in a real FreeCAD window under Xvfb: activate it, run its commands on a
 selection, drag the task panel's slider, and check the screenshots for content."""
 
-import json
-
 import numpy as np
 import pytest
-from PIL import Image
 
 from SARWorkbench.cutlist import read_cutlist
 from tests.freecad_scripts import support
+from tests.freecad_scripts.support import pixels, share_not_white, share_yellow
 
 pytestmark = [pytest.mark.freecad, pytest.mark.gui]
 
 
 @pytest.fixture(scope="module")
 def session(tmp_path_factory):
-    home = support.install_workbench(tmp_path_factory.mktemp("home"))
-    out = tmp_path_factory.mktemp("gui")
-    result = out / "result.json"
-    run = support.run_freecad([str(support.SCRIPTS / "gui_session.py")], home, timeout=300, gui=True,
-                              env={"SAR_OUT": str(out), "SAR_RESULT": str(result)})
-    assert result.exists(), f"the GUI session wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
-    data = json.loads(result.read_text(encoding="utf-8"))
-    assert data["ok"], data.get("error")
-    return data, out
-
-
-def pixels(path):
-    return np.asarray(Image.open(path).convert("RGB")).astype(int)
-
-
-def share_not_white(image):
-    return float((image.min(axis=2) < 235).mean())
-
-
-def share_yellow(image):
-    """Share of slab-coloured pixels: yellow (stretching like naive scaling) to orange (more)."""
-    r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    return float(((r > 180) & (g > 110) & (b < 110) & (r - b > 100)).mean())
+    return support.gui_session("gui_session.py", tmp_path_factory, "gui", timeout=300)
 
 
 def test_the_workbench_activates_with_its_commands(session):

@@ -34,6 +34,17 @@ def make_resizable(*selected):
     return [o for o in doc.Objects if o.Name not in before and hasattr(o, "SlabBoxes")]
 
 
+def table_in_app_part(document, prefix):
+    """A new document with the five-part table in an App::Part "Table", made resizable:
+    (document, container, Resizable)."""
+    import FreeCAD as App
+
+    doc = App.newDocument(document)
+    container = doc.addObject("App::Part", "Table")
+    documents.part_table(doc, prefix, container)
+    return doc, container, make_resizable(container)[0]
+
+
 def toggle_slabs(selected):
     import FreeCADGui as Gui
 
@@ -180,10 +191,7 @@ def round_trip():
 
     import FreeCAD as App
 
-    doc = App.newDocument("RoundTrip")
-    container = doc.addObject("App::Part", "Table")
-    documents.part_table(doc, "Trip", container)
-    driver = make_resizable(container)[0]
+    doc, _, driver = table_in_app_part("RoundTrip", "Trip")
     name = driver.Name
     first = session.path("round-trip.FCStd")
     doc.saveAs(first)
@@ -275,10 +283,7 @@ def refusals():
 
     from SARWorkbench.freecad import variants
 
-    doc = App.newDocument("Refusals")
-    container = doc.addObject("App::Part", "Table")
-    documents.part_table(doc, "Desk", container)
-    driver = make_resizable(container)[0]
+    doc, _, driver = table_in_app_part("Refusals", "Desk")
     undo_before = doc.UndoCount
     seen = len(report_text())
     edit(driver, "Width", 100.0)

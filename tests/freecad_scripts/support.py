@@ -58,3 +58,38 @@ def run_freecad(args, home, timeout, gui=False, env=None):
     # FreeCAD modules imported into this process set the C locale: decode as UTF-8 whatever it says
     return subprocess.run(command, env=env, capture_output=True, encoding="utf-8", errors="replace",
                           timeout=timeout, stdin=subprocess.DEVNULL)
+
+
+def gui_session(script, tmp_path_factory, name, timeout=600):
+    """Run a session script in a real FreeCAD window (the checkout installed in a temporary HOME)
+    and return (its JSON result, its output folder); fails with what FreeCAD said when the
+    script wrote no result or one that is not ok."""
+    import json
+
+    home = install_workbench(tmp_path_factory.mktemp("home"))
+    out = tmp_path_factory.mktemp(name)
+    result = out / "result.json"
+    run = run_freecad([str(SCRIPTS / script)], home, timeout=timeout, gui=True,
+                      env={"SAR_OUT": str(out), "SAR_RESULT": str(result)})
+    assert result.exists(), f"the GUI session wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
+    data = json.loads(result.read_text(encoding="utf-8"))
+    assert data["ok"], data.get("error")
+    return data, out
+
+
+def pixels(path):
+    """A screenshot as an (h, w, 3) int array."""
+    import numpy as np
+    from PIL import Image
+
+    return np.asarray(Image.open(path).convert("RGB")).astype(int)
+
+
+def share_not_white(image):
+    return float((image.min(axis=2) < 235).mean())
+
+
+def share_yellow(image):
+    """Share of slab-coloured pixels: yellow (stretching like naive scaling) to orange (more)."""
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    return float(((r > 180) & (g > 110) & (b < 110) & (r - b > 100)).mean())

@@ -149,7 +149,20 @@ def density_color(density, naive=(1.0, 0.82, 0.0)):
     return tuple(x + (y - x) * t for x, y in zip(a, b))
 
 
-class ViewProviderResizable:
+class StatelessViewProvider:
+    """A view provider proxy that saves nothing: what it draws is rebuilt from the object."""
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
+
+
+class ViewProviderResizable(StatelessViewProvider):
     """View provider proxy. Stateless: the coin nodes are rebuilt from the object."""
 
     def __init__(self, vobj):
@@ -168,15 +181,6 @@ class ViewProviderResizable:
         self.ghost_root.setName("SARGhost")
         self.slab_switch.addChild(self.ghost_root)
         self._show_switch(vobj)
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
 
     def getIcon(self):
         obj = getattr(self, "object", None)
@@ -395,7 +399,7 @@ def driver_of(obj):
     return None
 
 
-class ViewProviderResizedPart:
+class ViewProviderResizedPart(StatelessViewProvider):
     """View provider proxy of one part of a container result: FreeCAD draws a Python feature
     only once it has one. Its icon is the Resizable's; the tree shows it under its container."""
 
@@ -407,15 +411,6 @@ class ViewProviderResizedPart:
 
     def getIcon(self):
         return icon_path("Resizable")
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
 
 
 def apply_part_colours(obj):
