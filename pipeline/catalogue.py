@@ -28,6 +28,7 @@ import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from SARWorkbench.core import defaults
 from SARWorkbench.io.names import size_names
 from SARWorkbench.io.units import unit_label
 
@@ -262,7 +263,8 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
 
     formats = parse_formats(formats)
     truth = truth_mode(truth)
-    options = {"epsilon": 0.02, "short_run": 0.2, "frame": None, **(analysis_options or {})}
+    options = {"epsilon": defaults.EPSILON, "short_run": defaults.SHORT_RUN, "frame": None,
+               **(analysis_options or {})}
     if not sets:
         raise CatalogueError("no parameter sets to make")
     if up not in ("z", "y", None):
@@ -299,7 +301,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
                                  "or give a model file")
         if not path.is_file():
             raise CatalogueError(f"no such file: {path}")
-        from SARWorkbench.commands.common import AXIS_OF
+        from SARWorkbench.io.names import AXIS_OF
         from SARWorkbench.io import READ_FORMATS
 
         kind = path.suffix.lower().lstrip(".")
@@ -580,7 +582,7 @@ def make_variant(base, variant, formats, truth=None, thumbnail=True, rebuilt=Non
                       error_kind="unreachable" if unreachable else "bad-input")
     except MemoryError as error:  # the machine's limit: this variant, not the catalogue
         files = {}
-        from SARWorkbench.cli import out_of_memory
+        from SARWorkbench.core.errors import out_of_memory
 
         record.update(status="failed", error=out_of_memory(error), error_kind="internal")
     except Exception as error:  # one variant's fault is reported, the catalogue goes on

@@ -3,11 +3,13 @@ them in FreeCAD's parameters (BaseApp/Preferences/Mod/SARWorkbench). App side: n
 
 import FreeCAD
 
+from ..core import defaults
+
 PARAMETERS = "User parameter:BaseApp/Preferences/Mod/SARWorkbench"
 
-#: The product's defaults (DESIGN.md), used while the user has not set their own.
-DEFAULT_EPSILON = 0.02
-DEFAULT_SHORT_RUN = 0.2
+#: The product's defaults, used while the user has not set their own.
+DEFAULT_EPSILON = defaults.EPSILON
+DEFAULT_SHORT_RUN = defaults.SHORT_RUN
 #: The largest Width, Depth or Height a Resizable takes, mm: 100 m is beyond any furniture, so a
 #: typo's extra zeros (a 100 km table) is refused rather than built; the exact solids' modelling
 #: limit (SARWorkbench.brep.tol.MAX_COORDINATE_MM, 10 km) is the most the page lets one set.

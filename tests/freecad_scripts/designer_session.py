@@ -428,7 +428,6 @@ SCENARIOS = [app_part_table, linked_bench, bookcase, hole_panel, round_trip, dra
              rough_edges, designer_controls]
 
 try:
-    import FreeCADGui as Gui
 
     session.start_closing_dialogs()
     gui_support.prepare_window()

@@ -14,7 +14,6 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 from tests.freecad_scripts import documents, gui_support  # noqa: E402
-from tests.freecad_scripts.gui_support import settle  # noqa: E402
 
 session = gui_support.Session()
 EDITS = int(os.environ.get("SAR_EDITS", "11"))
