@@ -1,43 +1,19 @@
 """The workbench in a real FreeCAD window under Xvfb: activate it, run its commands on a
 selection, drag the task panel's slider, and check the screenshots for content."""
 
-import json
-
 import numpy as np
 import pytest
-from PIL import Image
 
 from SARWorkbench.cutlist import read_cutlist
 from tests.freecad_scripts import support
+from tests.freecad_scripts.support import pixels, share_not_white, share_yellow
 
 pytestmark = [pytest.mark.freecad, pytest.mark.gui]
 
 
 @pytest.fixture(scope="module")
 def session(tmp_path_factory):
-    home = support.install_workbench(tmp_path_factory.mktemp("home"))
-    out = tmp_path_factory.mktemp("gui")
-    result = out / "result.json"
-    run = support.run_freecad([str(support.SCRIPTS / "gui_session.py")], home, timeout=300, gui=True,
-                              env={"SAR_OUT": str(out), "SAR_RESULT": str(result)})
-    assert result.exists(), f"the GUI session wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
-    data = json.loads(result.read_text(encoding="utf-8"))
-    assert data["ok"], data.get("error")
-    return data, out
-
-
-def pixels(path):
-    return np.asarray(Image.open(path).convert("RGB")).astype(int)
-
-
-def share_not_white(image):
-    return float((image.min(axis=2) < 235).mean())
-
-
-def share_yellow(image):
-    """Share of slab-coloured pixels: yellow (stretching like naive scaling) to orange (more)."""
-    r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    return float(((r > 180) & (g > 110) & (b < 110) & (r - b > 100)).mean())
+    return support.gui_session("gui_session.py", tmp_path_factory, "gui", timeout=300)
 
 
 def test_the_workbench_activates_with_its_commands(session):
@@ -45,7 +21,8 @@ def test_the_workbench_activates_with_its_commands(session):
     assert data["workbench"]["active"] == "SARWorkbench"
     assert "SAR" in data["workbench"]["toolbars"]
     tips = data["workbench"]["commands"]
-    assert set(tips) == {"SAR_MakeResizable", "SAR_ToggleSlabs", "SAR_Export", "SAR_Variants"}
+    assert set(tips) == {"SAR_MakeResizable", "SAR_ToggleSlabs", "SAR_KeepSize", "SAR_ToggleGhost", "SAR_Export",
+                         "SAR_Variants"}
     assert all(len(tip) > 40 for tip in tips.values())
 
 
@@ -80,6 +57,8 @@ def test_task_panel_slider_resizes_live(session):
     assert during["shape_width"] == pytest.approx(panel["width_before"], abs=1e-9)
     assert share_yellow(pixels(during["screenshot"])) > 0.01
     assert panel["width"] == pytest.approx(panel["expected"], abs=1e-6)
+    # a round size near the slider's place, not 2250.40 mm: whole mm on a sofa's slider
+    assert panel["expected"] == round(panel["expected"]) and abs(panel["expected"] - panel["unrounded"]) <= 0.5
     assert panel["spin"] == pytest.approx(panel["expected"], abs=0.01)
     assert panel["status"].startswith("OK")
     window = pixels(panel["screenshot"])
@@ -183,8 +162,10 @@ def test_a_refusal_shows_at_the_top_of_the_task_panel(session):
     assert refusal["text"].startswith("Width allowed: more than 190")
     assert "MinWidth" in refusal["text"] and refusal["status"].startswith("Refused")
     assert refusal["kept"] == pytest.approx(2000.0, abs=1e-9) and "Invalid" not in refusal["state"]
+    # the property and the panel's spin box show the real width again, not the refused 100
+    assert refusal["width"] == pytest.approx(2000.0) and refusal["spin"] == pytest.approx(2000.0, abs=0.01)
     # one line in the status bar and in the Report view, no traceback
-    assert "Refused: Width 100 mm: it must stay above 190" in refusal["status_bar"]
+    assert "Refused: cannot make the Width 100 mm: it must stay above 190 mm" in refusal["status_bar"]
     lines = [line for line in refusal["report"].splitlines() if line.strip()]
     assert len(lines) == 1 and "must stay above 190" in lines[0], lines
     window = pixels(refusal["screenshot"])

@@ -35,7 +35,11 @@ SLAB_NAMES = ("SlabsX", "SlabsY", "SlabsZ")
 #: Properties whose change means a new analysis (the size properties do not), besides the
 #: sources themselves: the analysis key holds their values, and variants copy them.
 ANALYSIS_PROPERTIES = ("Epsilon", "ShortRun", "DisabledSlabs", "Frame", "LinearDeflection",
-                       "AngularDeflection", "Up", "SourceUnit")
+                       "AngularDeflection", "Up", "SourceUnit", "PartStretch")
+
+#: What a part of a Resizable may do (a ResizedPart's Stretch, a PartStretch line): the analysis
+#: decides, it keeps its size (moving with the furniture), or only such parts stretch.
+STRETCH_MODES = ("auto", "never", "only")
 
 #: What a slab box's flag says (SlabFlags = axis * 4 + state).
 SLAB_ACTIVE, SLAB_SHORT, SLAB_OFF = 0, 1, 2
@@ -171,6 +175,44 @@ def source_revision(source):
     return revision, source.Shape.hashCode()  # the stored shape's, not a copy's (a new TShape)
 
 
+def part_stretch(entries, parts):
+    """Each part's mode (:data:`STRETCH_MODES`) from PartStretch lines "name=mode", where a
+    name is a part's label (PartNames) or its key (a ResizedPart's SourceKey).
+
+    Parameters
+    ----------
+    entries : list of str
+    parts : list of SourcePart
+
+    Returns
+    -------
+    list of str
+        One mode per part.
+    """
+    modes = {}
+    for entry in entries:
+        name, _, mode = entry.rpartition("=")
+        mode = mode.strip().lower()
+        if not name.strip() or mode not in STRETCH_MODES:
+            raise ResizeError(f"PartStretch: {entry!r} is not a part and a mode such as Leg1=never "
+                              f"({', '.join(STRETCH_MODES)})")
+        modes[name.strip()] = mode
+    known = {p.key for p in parts} | {p.label for p in parts}
+    unknown = sorted(set(modes) - known)
+    if unknown:
+        raise ResizeError(f"PartStretch: no part {unknown[0]!r}; the parts are "
+                          f"{', '.join(p.label for p in parts)}")
+    return [modes.get(p.key, modes.get(p.label, "auto")) for p in parts]
+
+
+def rigid_parts(modes):
+    """Indices of the parts that keep their size: "never" ones, and when some are "only", all
+    the others."""
+    if "only" in modes:
+        return [k for k, mode in enumerate(modes) if mode != "only"]
+    return [k for k, mode in enumerate(modes) if mode == "never"]
+
+
 def disabled_slabs(entries):
     """{"x": [0, 2], ...} from DisabledSlabs lines such as "x0" or "z 2"."""
     out = {}
@@ -204,11 +246,16 @@ class PartsCache:
         from ..brep.meshkernel import dump
 
         self.key = key
+        #: What identifies the analysis across saving (None: meshes, never kept)
+        self.lasting = None
         self.assembly = found
         self.parts = list(found.parts)
         self.restored = False
         factor = unit_factor(obj)
         self.disabled = disabled_slabs(obj.DisabledSlabs)
+        #: Parts that keep their size (PartStretch): their solids and meshes move rigidly
+        self.modes = part_stretch(list(getattr(obj, "PartStretch", []) or []), self.parts)
+        self.rigid = rigid_parts(self.modes)
         self.templates, self.meshes, self.mesh_watertight = [], [], []
         self.shapes, self.part_solids = [], []
         for part in self.parts:
@@ -251,9 +298,12 @@ class PartsCache:
                     linear_deflection=obj.LinearDeflection.Value,
                     angular_deflection_deg=obj.AngularDeflection.Value, frame=analysis_frame(obj),
                     turn=turn, meshes=meshes)
+                self._keep_solids(self.rigid)
                 self.resizer = ShapeResizer(self.compound, self.shape_analysis)
-                if lasting is not None and hasattr(obj, "AnalysisState"):
-                    _store_state(obj, lasting, self.shape_analysis, self.resizer)
+                # kept in the document when it is saved (keep_analysis), not now: the plans of
+                # every axis it keeps cost more than the analysis (2.9 s of Make resizable's 4.5
+                # on a panel with 76 holes), and an edit needs only its own axis' plan
+                self.lasting = lasting
             self.analysis = self.shape_analysis.analysis
         else:
             from ..core import analyze
@@ -273,6 +323,45 @@ class PartsCache:
             for part, mesh, template in zip(self.parts, self.meshes, self.templates):
                 if mesh is not None:
                     self.mesh_watertight.append(mesh_is_watertight(mesh, part.obj.Mesh))
+
+    def _keep_solids(self, rigid):
+        """Move the solids of these parts rigidly on every axis, with the map at their centre
+        (as the analysis moves a leg), before the resizer plans anything."""
+        if not rigid:
+            return
+        frame = self.shape_analysis.analysis.frame
+        solids = self.compound.Solids
+        for k in rigid:
+            if self.parts[k].kind != "solid":
+                continue
+            start = sum(self.part_solids[:k])
+            for j in range(start, start + self.part_solids[k]):
+                if frame is None:
+                    box = solids[j].BoundBox
+                else:
+                    from ..brep.analysis import to_frame
+
+                    box = to_frame(solids[j], frame).BoundBox
+                centre = ((box.XMin + box.XMax) / 2, (box.YMin + box.YMax) / 2, (box.ZMin + box.ZMax) / 2)
+                for i in range(3):
+                    self.shape_analysis.rigid[i][j] = float(centre[i])
+
+    def _keep_meshes(self, moved, deltas, offsets):
+        """Mesh parts that keep their size: their points moved rigidly, with the map at their
+        centre, instead of stretched."""
+        frame = self.analysis.frame
+        mesh_index = [k for k, p in enumerate(self.parts) if p.kind == "mesh"]
+        for n, k in enumerate(mesh_index):
+            if k not in self.rigid:
+                continue
+            points = np.asarray(self.meshes[k].vertices, dtype=np.float64)
+            local = points if frame is None else points @ np.asarray(frame).T
+            shift = np.zeros(3)
+            for i, axis in enumerate(self.axes):
+                if deltas[i] or offsets[i]:
+                    centre = 0.5 * (local[:, i].min() + local[:, i].max())
+                    shift[i] = axismap.displacement(axis, deltas[i], offsets[i], centre)
+            moved[n] = points + (shift if frame is None else shift @ np.asarray(frame))
 
     # -- what the analysis says -------------------------------------------------------------
     @property
@@ -298,15 +387,18 @@ class PartsCache:
                      for target, extent in zip(own, self.extents))
 
     def store_analysis(self, obj):
+        from .wording import length, slab_line, user_unit
+
         notes = []
+        unit = user_unit(float(np.max(self.extents)))
         for i, axis in enumerate(self.axes):
-            setattr(obj, SLAB_NAMES[i], [slab_line(k, slab, k in self.disabled.get(axis.name, ()))
+            setattr(obj, SLAB_NAMES[i], [slab_line(k, slab, k in self.disabled.get(axis.name, ()), unit)
                                          for k, slab in enumerate(axis.slabs)])
             setattr(obj, MIN_NAMES[i], max(float(axis.min_extent), 0.0))
             setattr(obj, MAX_NAMES[i], float(axis.max_extent) if math.isfinite(axis.max_extent) else 0.0)
-            notes.append(f"{SIZE_NAMES[i].lower()} ({axis.name}): strategy {axis.strategy}, "
+            notes.append(f"{SIZE_NAMES[i]} ({axis.name}): strategy {axis.strategy}, "
                          f"{len(axis.active_slabs)} of {axis.num_slabs} slab(s) stretch, min "
-                         f"{axis.min_extent:.6g} mm")
+                         f"{length(max(float(axis.min_extent), 0.0), unit)}")
             notes.extend(f"{axis.name}: {note}" for note in axis.notes)
         frame = self.analysis.frame
         if frame is not None:
@@ -341,8 +433,10 @@ class PartsCache:
 
     # -- resizing ---------------------------------------------------------------------------
     def steps(self, obj, sizes=None):
-        """(sizes, anchor, deltas, offsets) for the object's sizes or the given ones."""
+        """(sizes, anchor, deltas, offsets) for the object's sizes or the given ones; sizes
+        above the preferences' largest size are refused."""
         sizes = self.sizes(obj, sizes)
+        check_largest(sizes)
         anchor = obj.Anchor.lower()
         deltas, offsets = axismap.steps(self.analysis, sizes, anchor)  # refuses unreachable sizes
         return sizes, anchor, list(deltas), list(offsets)
@@ -368,10 +462,14 @@ class PartsCache:
                     if mesh is not None:
                         moved.append(everything.vertices[start:start + mesh.num_vertices])
                         start += mesh.num_vertices
+        if moved is not None and self.rigid:
+            self._keep_meshes(moved, deltas, offsets)
         bounds = self._bounds(shape, moved, frame)
         boxes = slab_boxes(self.axes, deltas, offsets, bounds, self.disabled)
         watertight = ((shape is None or shape_is_closed(shape))
                       and all(self.mesh_watertight))
+        from .wording import status_line
+
         return Result(self, shape, moved, watertight, status_line(sizes, self.axes), boxes, frame)
 
     def _bounds(self, shape, moved, frame):
@@ -427,6 +525,29 @@ class PartsCache:
             self.analysis.mesh = mesh
             self.shape_analysis.mesh = mesh
         return mesh
+
+
+def check_largest(sizes):
+    """Refuse a target above the preferences' largest size (a ResizeError naming the axis)."""
+    from .preferences import max_size_mm
+
+    limit = max_size_mm()
+    for i, size in enumerate(sizes):
+        if size is not None and size > limit:
+            raise ResizeError(None, axis=i, maximum=limit, target=float(size), reason="preference",
+                              detail="the largest size in Edit > Preferences > SAR Workbench")
+
+
+def keep_analysis(obj):
+    """Keep a Resizable's analysis in its document (AnalysisState, CutPieces) unless it holds
+    it already: called as the document is saved, so that reopening does not analyse again."""
+    cache = getattr(getattr(obj, "Proxy", None), "_cache", None)
+    if cache is None or cache.lasting is None or cache.resizer is None or not hasattr(obj, "AnalysisState"):
+        return False
+    if _stored_state(obj, cache.lasting) is not None:
+        return False
+    _store_state(obj, cache.lasting, cache.shape_analysis, cache.resizer)
+    return True
 
 
 def _store_state(obj, lasting, shape_analysis, resizer):
@@ -532,6 +653,31 @@ class Result:
         self.shape, self.moved = shape, moved
         self.watertight, self.status, self.boxes, self.frame = watertight, status, boxes, frame
 
+    def changes(self):
+        """What the resize did to each part, against the source: {"grew": [...], "shrank": [...],
+        "moved": [...], "kept": [...]} of part labels (a part that grew on one axis and shrank
+        on another is in both; one that only moved keeps its size)."""
+        out = {"grew": [], "shrank": [], "moved": [], "kept": []}
+        cache = self.cache
+        mesh_rows = iter(range(len(self.moved or ())))
+        for k, part in enumerate(cache.parts):
+            if part.kind == "solid":
+                start = sum(cache.part_solids[:k])
+                before = _box_of(cache.compound.Solids[start:start + cache.part_solids[k]])
+                after = _box_of(self.shape.Solids[start:start + cache.part_solids[k]])
+            else:
+                before = frame_bounds(cache.meshes[k].vertices, None)
+                after = frame_bounds(self.moved[next(mesh_rows)], None)
+            grown = (after[1] - after[0]) - (before[1] - before[0])
+            if (grown > SAME_SIZE_MM).any():
+                out["grew"].append(part.label)
+            if (grown < -SAME_SIZE_MM).any():
+                out["shrank"].append(part.label)
+            if (np.abs(grown) <= SAME_SIZE_MM).all():
+                moved = (np.abs(after - before) > SAME_SIZE_MM).any()
+                out["moved" if moved else "kept"].append(part.label)
+        return out
+
     def mesh_object(self):
         """Every mesh part as one ``Mesh.Mesh`` (None when there is none)."""
         if not self.moved:
@@ -581,6 +727,24 @@ class Result:
             obj.SlabDensities = [float(d) for d in densities]
         if hasattr(obj, "SlabFrame"):
             obj.SlabFrame = frame_placement(self.frame)
+
+
+def _box_of(solids):
+    """(2, 3) float: the bounding box of some solids, mm."""
+    lows, highs = [], []
+    for solid in solids:
+        box = solid.BoundBox
+        lows.append((box.XMin, box.YMin, box.ZMin))
+        highs.append((box.XMax, box.YMax, box.ZMax))
+    return np.array([np.min(lows, axis=0), np.max(highs, axis=0)])
+
+
+def change_lines(changes):
+    """The change report in words, one line per kind that has parts: "grew: Top", "moved: Leg1,
+    Leg2", "kept their size and place: ..."."""
+    words = {"grew": "grew", "shrank": "shrank", "moved": "moved, keeping their size",
+             "kept": "kept their size and place"}
+    return [f"{words[kind]}: {', '.join(labels)}" for kind, labels in changes.items() if labels]
 
 
 def frame_placement(frame):
@@ -656,45 +820,7 @@ def slab_boxes(axes, deltas, offsets, bounds, disabled=None, margin_share=0.03):
     return corners, flags, densities
 
 
-def slab_line(k, slab, switched_off):
-    if slab.active:
-        shrink = "" if abs(slab.shrink_share - slab.ratio) <= 1e-9 else f", {slab.shrink_share:.0%} of a shrink"
-        state = f"{slab.kind}, takes {slab.ratio:.0%} of a growth{shrink}"
-    else:
-        state = "switched off" if switched_off else "short run, keeps its size"
-    return f"{k}: {slab.lo:.6g} .. {slab.hi:.6g} mm, {state}"
 
-
-def status_line(sizes, axes):
-    parts = []
-    sizes = [axis.extent if size is None else size for size, axis in zip(sizes, axes)]
-    for i, axis in enumerate(axes):
-        if abs(sizes[i] - axis.extent) > SAME_SIZE_MM:
-            parts.append(f"{SIZE_NAMES[i].lower()} {axis.extent:.6g} -> {sizes[i]:.6g} "
-                         f"({len(axis.active_slabs)} slab(s) stretch)")
-    size_text = " x ".join(f"{s:.6g}" for s in sizes)
-    return f"OK: {size_text} mm" + (f"; {', '.join(parts)}" if parts else "; source size")
-
-
-def describe_error(error, axes=None):
-    """A refusal in the object's own words (Width rather than x), naming the limit and why."""
-    if getattr(error, "axis", None) is None:
-        return str(error)
-    i = error.axis
-    name = SIZE_NAMES[i]
-    target = getattr(error, "target", None)
-    asked = f"{name} {target:.6g} mm" if target is not None else name
-    axis = axes[i] if axes is not None else None
-    if error.minimum is None and error.maximum is None:
-        why = axis.notes[-1] if axis is not None and axis.notes else "no slab"
-        extent = f" from {axis.extent:.6g} mm" if axis is not None else ""
-        return f"{name} cannot change{extent}: nothing along it can stretch ({why})"
-    if error.maximum is not None:
-        return (f"{asked}: it must stay below {error.maximum:.6g} mm ({MAX_NAMES[i]}); beyond it a "
-                "stretched triangle would fold over")
-    folds = axis is not None and np.isfinite(axis.fold_low) and axis.extent + axis.fold_low >= error.minimum - 1e-9
-    why = "below it a stretched triangle would fold over" if folds else "protected features take the rest"
-    return f"{asked}: it must stay above {error.minimum:.6g} mm ({MIN_NAMES[i]}); {why}"
 
 
 def shape_is_closed(shape):

@@ -8,15 +8,18 @@ resized solid (a compound for several parts); meshes only give a ``Mesh::Feature
 property bookkeeping.
 
 A size that cannot be reached is not an error of the document: the object keeps its last good
-result, its Status says why (the refused size and the allowed range), and one line goes to the
-Report view; no traceback, no "Recompute failed". A fault of the resize itself still raises.
+result, its sizes go back to that result's, its Status says why (the refused size and the allowed
+range, in the user's unit schema), and one line goes to the Report view; no traceback, no
+"Recompute failed". A fault of the resize itself is said the same way, as an error line, with
+"Failed" in Status and the tree's warning mark.
 """
 
 import FreeCAD
 
 from ..core import AXES, ResizeError
 from . import caches
-from .caches import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM, describe_error
+from . import wording
+from .caches import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM
 from .persistence import VersionedProxy
 from .translate import QT_TRANSLATE_NOOP, translate
 
@@ -124,8 +127,18 @@ def add_analysis_properties(obj, is_solid):
          QT_TRANSLATE_NOOP(_TIP, "Slabs switched off by hand, one per line as axis and number, e.g. "
                                  "x0 or z2 (numbers as listed in SlabsX/SlabsY/SlabsZ)"))
     add_frame_property(obj)
+    add_part_stretch_property(obj)
     if is_solid:
         add_tessellation_properties(obj)
+
+
+def add_part_stretch_property(obj):
+    _add(obj, "App::PropertyStringList", "PartStretch", "Analysis",
+         QT_TRANSLATE_NOOP(_TIP, "What stretches, per part, one line per part that is not left to "
+                                 "the analysis: part=never (it keeps its size and moves with the "
+                                 "furniture) or part=only (only such parts stretch; the others keep "
+                                 "their size). Parts as in PartNames; a container's resized parts "
+                                 "set it through their Stretch property"))
 
 
 def add_frame_property(obj):
@@ -185,6 +198,22 @@ def add_result_properties(obj):
                                  "slab box"), HIDDEN | OUTPUT)
     add_slab_frame_property(obj)
     add_fitted_size_property(obj)
+    add_good_size_property(obj)
+    add_changes_property(obj)
+
+
+def add_changes_property(obj):
+    _add(obj, "App::PropertyStringList", "Changes", "Result",
+         QT_TRANSLATE_NOOP(_TIP, "What the last resize did to the parts, against the source: which "
+                                 "grew or shrank, which moved keeping their size, which kept their "
+                                 "size and place"), READ_ONLY | OUTPUT)
+
+
+def add_good_size_property(obj):
+    _add(obj, "App::PropertyVector", "GoodSize", "Result",
+         QT_TRANSLATE_NOOP(_TIP, "Width, Depth and Height of the last good result: after a refusal "
+                                 "the sizes go back to them, so they show the model's real size"),
+         READ_ONLY | HIDDEN | OUTPUT)
 
 
 def add_fitted_size_property(obj):
@@ -234,6 +263,17 @@ class _SourceWatcher:
         for user in resizables_of(obj):
             if "Touched" not in user.State:
                 user.touch()
+
+    def slotStartSaveDocument(self, doc, filename):
+        """Keep each Resizable's analysis in the document being saved (see caches.keep_analysis)."""
+        for obj in doc.Objects:
+            if isinstance(getattr(obj, "Proxy", None), Resizable):
+                try:
+                    caches.keep_analysis(obj)
+                except Exception as error:  # noqa: BLE001 -- saving must not fail for it: the
+                    # document opens and analyses again at its first edit
+                    FreeCAD.Console.PrintWarning(f"{obj.Label}: its analysis is not kept in the "
+                                                 f"file ({type(error).__name__}: {error})\n")
 
     def slotDeletedObject(self, obj):
         if isinstance(getattr(obj, "Proxy", None), Resizable):
@@ -326,6 +366,13 @@ class Resizable(VersionedProxy):
         if not hasattr(obj, "Up"):
             add_up_property(obj)
             obj.Up = "Z"  # what older versions measured: the source's own x, y, z
+        if not hasattr(obj, "PartStretch"):
+            add_part_stretch_property(obj)
+        if not hasattr(obj, "Changes"):
+            add_changes_property(obj)
+        if not hasattr(obj, "GoodSize"):
+            add_good_size_property(obj)
+            obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
         self.version = VERSION
         try:
             caches.prepare_restored(obj)
@@ -348,27 +395,42 @@ class Resizable(VersionedProxy):
         except ResizeError as error:
             self.refuse(obj, error)
             return
-        except Exception as error:  # a fault, not the input's: say it, never show a stale OK
-            obj.Status = (f"Failed: {type(error).__name__}: {error}. Keeping the last good result; "
+        except Exception as error:  # noqa: BLE001 -- a fault, not the input's: say it once, in
+            # one line (no traceback, no second "Recompute failed"), never show a stale OK
+            first = (str(error).strip().splitlines() or [""])[0]
+            obj.Status = (f"Failed: {type(error).__name__}: {first}. Kept the last good result; "
                           "please report the part with its sizes.")
-            raise
+            FreeCAD.Console.PrintError(f"{obj.Label}: {obj.Status}\n")
+            return
         result.store(obj)
         if hasattr(obj, "RefusedSize") and obj.RefusedSize:
             obj.RefusedSize = ""
+        if hasattr(obj, "GoodSize"):
+            obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
         self._result = result
+        if hasattr(obj, "Changes") and len(result.cache.parts) > 1:
+            changes = result.changes()
+            lines = caches.change_lines(changes)
+            if lines != list(obj.Changes):
+                obj.Changes = lines
+                if len(changes["kept"]) < len(result.cache.parts):  # something changed: say what
+                    FreeCAD.Console.PrintMessage(f"{obj.Label}: {'; '.join(lines)}\n")
 
     def refuse(self, obj, error):
-        """Keep the last good result; say why in Status and one line in the Report view."""
-        cache = getattr(self, "_cache", None)
-        message = describe_error(error, cache.axes if cache is not None else None)
+        """Keep the last good result; say why, in one line, in Status and the Report view; put
+        the sizes back to the good result's (those no expression drives), so that they show the
+        model's real size and a later edit of another size starts from there."""
+        good = tuple(getattr(obj, "GoodSize", None) or ())
+        message = wording.refusal(error, max(good) if good and any(good) else None)
         # the Report view's line first: FreeCAD flashes warnings in the status bar for a moment,
         # and the view provider's longer-lasting message (on Status) must come after it
         FreeCAD.Console.PrintWarning(f"{obj.Label}: {message}\n")
         if hasattr(obj, "RefusedSize"):
             axis = getattr(error, "axis", None)
             obj.RefusedSize = SIZE_NAMES[axis] if axis is not None else "analysis"
-        obj.Status = translate("SARWorkbench", "Refused: {message}. Keeping the last good result.").format(
-            message=message)
+        kept = revert_sizes(obj)
+        obj.Status = translate("SARWorkbench", "Refused: {message}. Kept {sizes}.").format(
+            message=message, sizes=kept)
 
     def result(self, obj):
         """The last good result (made now when the object has none in this session)."""
@@ -398,6 +460,20 @@ class Resizable(VersionedProxy):
             cache.store_analysis(obj)
             _update_parts(obj, found)
         return cache
+
+
+def revert_sizes(obj):
+    """Put Width, Depth and Height back to the last good result's (GoodSize), except those an
+    expression drives; returns those sizes in words ("Width 1400 mm, Depth 800 mm...")."""
+    good = tuple(getattr(obj, "GoodSize", None) or ())
+    if len(good) != 3 or not any(good):
+        return translate("SARWorkbench", "the last good result")
+    bound = {path for path, _ in (obj.ExpressionEngine or [])}
+    for name, size in zip(SIZE_NAMES, good):
+        if name not in bound and abs(getattr(obj, name).Value - size) > SAME_SIZE_MM:
+            setattr(obj, name, size)
+    unit = wording.user_unit(max(good))
+    return ", ".join(f"{name} {wording.length(size, unit)}" for name, size in zip(SIZE_NAMES, good))
 
 
 def _update_parts(obj, found):

@@ -280,3 +280,149 @@ def part_cabinet(doc, container=None, **sizes):
             container.addObject(obj)
     doc.recompute()
     return objects
+
+
+#: The linked-leg bench, as a designer draws it in an App::Part: a Part::Box seat, one leg
+#: (a Part::Box) and three App::Links to it at the other corners, a front rail between the legs
+#: and its Part Mirror at the back.
+LINKED_BENCH = {"width": 1400.0, "depth": 400.0, "height": 450.0, "seat": 30.0, "leg": 50.0,
+                "inset": 60.0, "rail": 20.0, "rail_height": 60.0, "rail_z": 300.0}
+
+
+def linked_bench(doc, name="Bench", **sizes):
+    """An App::Part of a seat, a leg and three App::Links to it, a rail and its Part Mirror.
+    Labels as FreeCAD gives them (the links Leg001.., the mirror Rail (Mirrored)).
+    Returns the container, recomputed."""
+    b = dict(LINKED_BENCH, **sizes)
+    w, d, h, leg, inset = b["width"], b["depth"], b["height"], b["leg"], b["inset"]
+    container = doc.addObject("App::Part", name)
+    container.Label = name
+    seat = doc.addObject("Part::Box", f"{name}Seat")
+    seat.Label = "Seat"
+    seat.Length, seat.Width, seat.Height = w, d, b["seat"]
+    seat.Placement.Base = V(0.0, 0.0, h - b["seat"])
+    first = doc.addObject("Part::Box", f"{name}Leg")
+    first.Label = "Leg"
+    first.Length = first.Width = leg
+    first.Height = h - b["seat"]
+    corners = [(x, y) for y in (inset, d - inset - leg) for x in (inset, w - inset - leg)]
+    first.Placement.Base = V(*corners[0], 0.0)
+    members = [seat, first]
+    for k, (x, y) in enumerate(corners[1:]):
+        link = doc.addObject("App::Link", f"{name}LegLink")
+        link.setLink(first)
+        link.Label = f"Leg{k + 1:03d}"
+        link.Placement = FreeCAD.Placement(V(x, y, 0.0), FreeCAD.Rotation())
+        members.append(link)
+    rail = doc.addObject("Part::Box", f"{name}Rail")
+    rail.Label = "Rail"
+    rail.Length, rail.Width, rail.Height = w - 2 * (inset + leg), b["rail"], b["rail_height"]
+    rail.Placement.Base = V(inset + leg, inset + (leg - b["rail"]) / 2.0, b["rail_z"])
+    mirror = doc.addObject("Part::Mirroring", f"{name}RailMirror")
+    mirror.Source = rail
+    mirror.Base = V(0.0, d / 2.0, 0.0)
+    mirror.Normal = V(0.0, 1.0, 0.0)
+    mirror.Label = "Rail (Mirrored)"
+    members += [rail, mirror]
+    for obj in members:
+        container.addObject(obj)
+    doc.recompute()
+    return container
+
+
+#: The bookcase of Part boxes in an App::Part: two sides, a top, a bottom and shelves between
+#: them at computed heights (the inner height divided evenly, as a spreadsheet or an expression
+#: gives them: 409.8, 750.6...), a back across the full width.
+BOOKCASE = {"width": 800.0, "depth": 300.0, "height": 1800.0, "board": 18.0, "back": 6.0, "shelves": 4}
+
+
+def bookcase(doc, name="Bookcase", **sizes):
+    """An App::Part of Part::Box boards; shelf k at z = board + k * (height - 2 board) / (n + 1)
+    - board / 2, positions with decimals. Returns the container, recomputed."""
+    c = dict(BOOKCASE, **sizes)
+    w, d, h, t, back, n = c["width"], c["depth"], c["height"], c["board"], c["back"], int(c["shelves"])
+    container = doc.addObject("App::Part", name)
+    container.Label = name
+    pitch = (h - 2 * t) / (n + 1)
+    # open at the front (-y, towards the viewer of FreeCAD's front and isometric views)
+    boards = [("Side", t, d, h, (0.0, 0.0, 0.0)), ("Side001", t, d, h, (w - t, 0.0, 0.0)),
+              ("Bottom", w - 2 * t, d - back, t, (t, 0.0, 0.0)),
+              ("Top", w - 2 * t, d - back, t, (t, 0.0, h - t)),
+              ("Back", w - 2 * t, back, h - 2 * t, (t, d - back, t))]
+    boards += [(f"Shelf{'' if k == 0 else f'{k:03d}'}", w - 2 * t, d - back, t,
+                (t, 0.0, t + (k + 1) * pitch - t / 2)) for k in range(n)]
+    for label, length, width, height, base in boards:
+        box = doc.addObject("Part::Box", f"{name}Board")
+        box.Label = label
+        box.Length, box.Width, box.Height = length, width, height
+        box.Placement.Base = V(*base)
+        container.addObject(box)
+    doc.recompute()
+    return container
+
+
+#: The side panel with blind holes: a PartDesign pad 720 x 400 x 18 lying flat, two rows of shelf
+#: pin holes (radius 2.5, 12 mm deep, 32 mm pitch) 37 mm in from its front and back, pocketed
+#: from its top face.
+HOLE_PANEL = {"width": 720.0, "depth": 400.0, "thickness": 18.0, "hole_radius": 2.5, "hole_depth": 12.0,
+              "pitch": 32.0, "row_inset": 37.0, "holes": 10, "rows": 2}
+
+
+def hole_panel(doc, name="Panel", **sizes):
+    """A PartDesign body: a pad and a pocket of ``rows`` rows of blind holes (``holes`` each
+    row), the rows spread evenly from ``row_inset`` to the far side's. Returns the body,
+    recomputed. ``holes=19, rows=4`` is a side panel's 76 shelf-pin holes."""
+    ensure_partdesign()
+    p = dict(HOLE_PANEL, **sizes)
+    w, d, t, n, rows = p["width"], p["depth"], p["thickness"], int(p["holes"]), int(p["rows"])
+    body = doc.addObject("PartDesign::Body", name)
+    _pad(body, f"{name}Board", _sketch(body, f"{name}BoardSketch", 0.0, [(0, 0, w, d)]), t)
+    start = (w - (n - 1) * p["pitch"]) / 2.0
+    inset = p["row_inset"]
+    ys = [inset + r * (d - 2 * inset) / (rows - 1) for r in range(rows)] if rows > 1 else [d / 2.0]
+    circles = [(start + k * p["pitch"], y, p["hole_radius"]) for y in ys for k in range(n)]
+    pocket = body.newObject("PartDesign::Pocket", f"{name}Holes")
+    pocket.Profile = _sketch(body, f"{name}HoleSketch", t, circles=circles)
+    pocket.Length = p["hole_depth"]
+    doc.recompute()
+    _check(body)
+    return body
+
+
+#: The slatted bench of Part boxes and a Draft array in an App::Part: two bearers across the
+#: depth, and ten slats 1875 x 80 x 22 along the width at a 100 mm pitch, one Part::Box and a
+#: Draft ortho array of it (plain, or of links).
+SLAT_BENCH = {"width": 1875.0, "slat": 80.0, "slat_thickness": 22.0, "pitch": 100.0, "slats": 10,
+              "bearer": 60.0, "bearer_height": 400.0, "bearer_inset": 150.0}
+
+
+def slat_bench(doc, name="SlatBench", use_link=False, **sizes):
+    """An App::Part of two Part::Box bearers and a Draft array ("Slats") of a Part::Box slat.
+    Returns the container, recomputed. Needs Draft (FreeCAD's own Python)."""
+    import Draft
+
+    b = dict(SLAT_BENCH, **sizes)
+    w, n, pitch = b["width"], int(b["slats"]), b["pitch"]
+    depth = (n - 1) * pitch + b["slat"]
+    container = doc.addObject("App::Part", name)
+    container.Label = name
+    members = []
+    for k, x in enumerate((b["bearer_inset"], w - b["bearer_inset"] - b["bearer"])):
+        bearer = doc.addObject("Part::Box", f"{name}Bearer")
+        bearer.Label = "Bearer" if k == 0 else f"Bearer{k:03d}"
+        bearer.Length, bearer.Width, bearer.Height = b["bearer"], depth, b["bearer_height"]
+        bearer.Placement.Base = V(x, 0.0, 0.0)
+        members.append(bearer)
+    slat = doc.addObject("Part::Box", f"{name}Slat")
+    slat.Label = "Slat"
+    slat.Length, slat.Width, slat.Height = w, b["slat"], b["slat_thickness"]
+    slat.Placement.Base = V(0.0, 0.0, b["bearer_height"])
+    doc.recompute()
+    array = Draft.make_ortho_array(slat, v_x=V(0.0, pitch, 0.0), v_y=V(0.0, 0.0, 1.0), v_z=V(1.0, 0.0, 0.0),
+                                   n_x=n, n_y=1, n_z=1, use_link=use_link)
+    array.Label = "Slats"
+    members += [slat, array]
+    for obj in members:
+        container.addObject(obj)
+    doc.recompute()
+    return container

@@ -19,10 +19,10 @@ except ImportError:  # FreeCAD 0.20's PySide shim keeps the widgets in QtGui
 
 from .. import preferences
 from ..parts import has_geometry, is_mesh_leaf
-from ..resizable import is_mesh_source, is_shape_source
+from ..resizable import is_mesh_source
 from ..translate import QT_TRANSLATE_NOOP, translate
 from . import icon_path
-from .view_providers import next_slab_mode
+from .view_providers import add_ghost_view_property, driver_of, next_slab_mode, show_status_line
 
 #: A mesh whose largest extent is below this many of its file's units is small for furniture in
 #: mm (a 230 cm couch read as mm is 230 mm wide): Make resizable then asks for the file's unit.
@@ -101,7 +101,29 @@ class MakeResizableCommand(BaseCommand):
         "once (a table's top and legs); the source is kept and hidden")
 
     def targets(self):
-        return [o for o in Gui.Selection.getSelection() if has_geometry(o)]
+        out, seen = [], set()
+        for obj in Gui.Selection.getSelection():
+            obj = body_of(obj) or obj  # a stage of a PartDesign body stands for the whole body
+            if has_geometry(obj) and obj.Name not in seen:
+                seen.add(obj.Name)
+                out.append(obj)
+        return out
+
+    def Activated(self):
+        doc = App.ActiveDocument
+        before = {o.Name for o in doc.Objects}
+        stages = [o for o in Gui.Selection.getSelection() if body_of(o) is not None]
+        if not self.run(self.commands()):
+            return
+        for stage in stages:
+            App.Console.PrintMessage(translate("SARWorkbench", "{stage} is a stage of the body {body}: "
+                                                               "the whole body is made resizable").format(
+                stage=stage.Label, body=body_of(stage).Label) + "\n")
+        made = [o for o in doc.Objects if o.Name not in before and is_resizable(o)]
+        for obj in made:
+            line = made_line(obj)
+            App.Console.PrintMessage(line + "\n")
+            show_status_line(line)
 
     def commands(self):
         targets = self.targets()
@@ -128,6 +150,28 @@ class MakeResizableCommand(BaseCommand):
         return ask_mesh_unit(meshes[0].Label, largest)
 
 
+def body_of(obj):
+    """The PartDesign body a feature of it belongs to (None for anything else, the body too)."""
+    if obj is None or obj.isDerivedFrom("PartDesign::Body") or not obj.TypeId.startswith("PartDesign::"):
+        return None
+    body = obj.getParentGeoFeatureGroup()
+    return body if body is not None and body.isDerivedFrom("PartDesign::Body") else None
+
+
+def made_line(obj):
+    """What Make resizable says when it succeeds: the object, its sizes, what to do next."""
+    from ..caches import SIZE_NAMES
+    from ..wording import length, user_unit
+
+    sizes = [getattr(obj, n).Value for n in SIZE_NAMES]
+    unit = user_unit(max(sizes))
+    parts = len(getattr(obj, "PartNames", []) or [])
+    return translate("SARWorkbench", "Made {label}: {sizes}{parts}. Change Width, Depth or Height in "
+                                     "its properties, or double-click it to resize interactively").format(
+        label=obj.Label, sizes=", ".join(f"{n} {length(v, unit)}" for n, v in zip(SIZE_NAMES, sizes)),
+        parts=translate("SARWorkbench", ", {n} parts").format(n=parts) if parts > 1 else "")
+
+
 def ask_mesh_unit(label, largest):
     """Ask which unit a mesh file's numbers are in; returns the unit name, None for mm, False
     when cancelled."""
@@ -148,11 +192,18 @@ class ToggleSlabsCommand(BaseCommand):
     MENU_TEXT = QT_TRANSLATE_NOOP("SAR_ToggleSlabs", "Show slabs")
     TOOLTIP = QT_TRANSLATE_NOOP(
         "SAR_ToggleSlabs", "Show the slabs of the selected Resizable as translucent boxes coloured "
-        "by how much they stretch, axis by axis: each click goes to the next of none, x, y, z and all")
+        "by how much they stretch, axis by axis: each click goes to the next of none, x, y, z and all "
+        "(select the Resizable, or a container of resized parts or one of its parts)")
     CHANGES_DOCUMENT = False  # view properties only
 
     def targets(self):
-        return [o for o in Gui.Selection.getSelection() if is_resizable(o) and o.ViewObject]
+        out, seen = [], set()
+        for selected in Gui.Selection.getSelection():
+            driver = driver_of(selected)
+            if driver is not None and driver.ViewObject and driver.Name not in seen:
+                seen.add(driver.Name)
+                out.append(driver)
+        return out
 
     def commands(self):
         targets = self.targets()
@@ -160,6 +211,48 @@ class ToggleSlabsCommand(BaseCommand):
             return []
         mode = next_slab_mode(targets[0].ViewObject.ShowSlabs)
         return [f"Gui.ActiveDocument.getObject({o.Name!r}).ShowSlabs = {mode!r}" for o in targets]
+
+
+class KeepSizeCommand(BaseCommand):
+    NAME = "SAR_KeepSize"
+    MENU_TEXT = QT_TRANSLATE_NOOP("SAR_KeepSize", "Keep part's size")
+    TOOLTIP = QT_TRANSLATE_NOOP(
+        "SAR_KeepSize", "Mark the selected resized parts rigid: they keep their size and move with "
+        "the furniture (their Stretch becomes never); on parts already rigid, give them back to the "
+        "analysis (auto)")
+
+    def targets(self):
+        return [o for o in Gui.Selection.getSelection() if hasattr(o, "Stretch") and hasattr(o, "SourceKey")]
+
+    def commands(self):
+        targets = self.targets()
+        if not targets:
+            return []
+        mode = "auto" if all(o.Stretch == "never" for o in targets) else "never"
+        lines = [f"{_get(o.Name)}.Stretch = {mode!r}" for o in targets]
+        return lines + ["App.ActiveDocument.recompute()"]
+
+
+class GhostCommand(BaseCommand):
+    NAME = "SAR_ToggleGhost"
+    MENU_TEXT = QT_TRANSLATE_NOOP("SAR_ToggleGhost", "Show source")
+    TOOLTIP = QT_TRANSLATE_NOOP(
+        "SAR_ToggleGhost", "Show or hide the source of the selected result as a grey ghost where it "
+        "stands, to compare the resized furniture with the original")
+    CHANGES_DOCUMENT = False  # a view property
+
+    def targets(self):
+        drivers = [driver_of(o) for o in Gui.Selection.getSelection()]
+        return [d for d in drivers if d is not None and d.ViewObject is not None]
+
+    def commands(self):
+        targets = self.targets()
+        if not targets:
+            return []
+        for obj in targets:
+            add_ghost_view_property(obj.ViewObject)
+        shown = not targets[0].ViewObject.ShowSource
+        return [f"Gui.ActiveDocument.getObject({o.Name!r}).ShowSource = {shown!r}" for o in targets]
 
 
 class ExportCommand(BaseCommand):
@@ -174,16 +267,19 @@ class ExportCommand(BaseCommand):
     MESH_FILTERS = "STL (*.stl);;3MF (*.3mf);;OBJ (*.obj)"
 
     def targets(self):
-        return [o for o in Gui.Selection.getSelection()
-                if is_mesh_source(o) or is_shape_source(o)][:1]
+        """A Resizable's result: the Resizable, or its container of resized parts or one of them
+        (a plain solid has nothing resized to export: FreeCAD's own Export is for it)."""
+        drivers = [driver_of(o) for o in Gui.Selection.getSelection()]
+        return [d for d in drivers if d is not None][:1]
 
     def Activated(self):
         obj = self.targets()[0]
         filters = self.MESH_FILTERS if is_mesh_source(obj) else self.FILTERS
-        path, _ = QtWidgets.QFileDialog.getSaveFileName(_main_window(), translate(self.NAME, self.MENU_TEXT),
-                                                        f"{obj.Label}", filters)
+        path, chosen = QtWidgets.QFileDialog.getSaveFileName(_main_window(), translate(self.NAME, self.MENU_TEXT),
+                                                             f"{obj.Label}", filters)
         if not path:
             return
+        path = with_extension(path, chosen)
         per_part = False
         if len(getattr(obj, "PartNames", []) or []) > 1:
             choice = QtWidgets.QMessageBox.question(
@@ -218,6 +314,16 @@ class ExportCommand(BaseCommand):
             box = QtWidgets.QMessageBox.information if ok else QtWidgets.QMessageBox.warning
             box(_main_window(), translate(self.NAME, self.MENU_TEXT), text)
         return report
+
+
+def with_extension(path, chosen_filter):
+    """A typed file name without an extension gets the chosen filter's first ("table" with
+    "STEP (*.step *.stp)" gives "table.step"); one with an extension keeps it."""
+    if Path(path).suffix:
+        return path
+    patterns = chosen_filter[chosen_filter.find("(") + 1:chosen_filter.rfind(")")].split()
+    extension = patterns[0].lstrip("*") if patterns else ".step"
+    return path + extension
 
 
 class VariantsCommand(BaseCommand):
@@ -286,8 +392,8 @@ class VariantsCommand(BaseCommand):
         return reports
 
 
-COMMANDS = {cls.NAME: cls for cls in (MakeResizableCommand, ToggleSlabsCommand, ExportCommand,
-                                      VariantsCommand)}
+COMMANDS = {cls.NAME: cls for cls in (MakeResizableCommand, ToggleSlabsCommand, KeepSizeCommand,
+                                      GhostCommand, ExportCommand, VariantsCommand)}
 
 
 def register():

@@ -32,6 +32,9 @@ STATUS_BAR_MS = 15000
 STATUS_BAR_DELAY_MS = 100
 
 _VIEW_PROPERTIES = ("ShowSlabs", "SlabColor", "SlabTransparency")
+#: The source's ghost: grey, mostly transparent, drawn over the result.
+GHOST_COLOR = (0.45, 0.45, 0.5)
+GHOST_TRANSPARENCY = 0.75
 
 
 #: The refusal line the status bar holds now: ``{"text": str, "until": monotonic s}``.
@@ -50,12 +53,15 @@ def _hold_status_line(bar, text):
     _HELD_LINE.update(text=text, until=time.monotonic() + STATUS_BAR_MS / 1000.0)
 
     def show():
+        if not _HELD_LINE:
+            return  # released: another line took its place (show_status_line)
         left = int((_HELD_LINE["until"] - time.monotonic()) * 1000)
         if left > 0 and bar.currentMessage() != _HELD_LINE["text"]:
             bar.showMessage(_HELD_LINE["text"], left)
 
     def changed(message):
         if not _HELD_LINE:
+            bar.messageChanged.disconnect(changed)
             return
         if time.monotonic() >= _HELD_LINE["until"]:
             _HELD_LINE.clear()
@@ -68,10 +74,22 @@ def _hold_status_line(bar, text):
     QtCore.QTimer.singleShot(STATUS_BAR_DELAY_MS, show)
 
 
+def show_status_line(text, ms=STATUS_BAR_MS):
+    """Show a line in the status bar in place of any refusal held there."""
+    window = Gui.getMainWindow()
+    if window is None:
+        return
+    _HELD_LINE.clear()  # a held refusal stops coming back (its handler disconnects itself)
+    window.statusBar().showMessage(text, ms)
+
+
 def add_slab_view_properties(vobj):
     from ..preferences import slab_color
     from ..translate import QT_TRANSLATE_NOOP
 
+    if "ShowSlabs" in vobj.PropertiesList:
+        add_ghost_view_property(vobj)  # saved before the ghost was
+        return  # a revived object's view (see SARWorkbench.freecad.revive) keeps its own
     vobj.addProperty("App::PropertyEnumeration", "ShowSlabs", "Slabs",
                      QT_TRANSLATE_NOOP("App::Property", "Whose slabs to show as translucent boxes "
                                                         "around the part: none, one axis (X width, "
@@ -87,6 +105,18 @@ def add_slab_view_properties(vobj):
     vobj.addProperty("App::PropertyPercent", "SlabTransparency", "Slabs",
                      QT_TRANSLATE_NOOP("App::Property", "Transparency of the slab boxes, percent"))
     vobj.SlabTransparency = 65
+    add_ghost_view_property(vobj)
+
+
+def add_ghost_view_property(vobj):
+    from ..translate import QT_TRANSLATE_NOOP
+
+    if "ShowSource" in vobj.PropertiesList:
+        return
+    vobj.addProperty("App::PropertyBool", "ShowSource", "Slabs",
+                     QT_TRANSLATE_NOOP("App::Property", "Show the source as a grey ghost where it "
+                                                        "stands, over the result, to compare them"))
+    vobj.ShowSource = False
 
 
 def attach_view_provider(obj):
@@ -119,7 +149,20 @@ def density_color(density, naive=(1.0, 0.82, 0.0)):
     return tuple(x + (y - x) * t for x, y in zip(a, b))
 
 
-class ViewProviderResizable:
+class StatelessViewProvider:
+    """A view provider proxy that saves nothing: what it draws is rebuilt from the object."""
+
+    def dumps(self):
+        return None
+
+    def loads(self, state):
+        return None
+
+    __getstate__ = dumps
+    __setstate__ = loads
+
+
+class ViewProviderResizable(StatelessViewProvider):
     """View provider proxy. Stateless: the coin nodes are rebuilt from the object."""
 
     def __init__(self, vobj):
@@ -134,20 +177,14 @@ class ViewProviderResizable:
         self.slab_root.setName("SARSlabs")
         self.slab_switch.addChild(self.slab_root)
         vobj.RootNode.addChild(self.slab_switch)
+        self.ghost_root = coin.SoSeparator()
+        self.ghost_root.setName("SARGhost")
+        self.slab_switch.addChild(self.ghost_root)
         self._show_switch(vobj)
-
-    def dumps(self):
-        return None
-
-    def loads(self, state):
-        return None
-
-    __getstate__ = dumps
-    __setstate__ = loads
 
     def getIcon(self):
         obj = getattr(self, "object", None)
-        refused = obj is not None and str(getattr(obj, "Status", "")).startswith("Refused")
+        refused = obj is not None and str(getattr(obj, "Status", "")).startswith(("Refused", "Failed"))
         return icon_path("ResizableRefused" if refused else "Resizable")
 
     def claimChildren(self):
@@ -162,6 +199,8 @@ class ViewProviderResizable:
     def updateData(self, obj, prop):
         if prop in ("SlabBoxes", "SlabFlags", "SlabDensities"):
             self.redraw(obj.ViewObject)
+        elif prop == "SourceSize" and getattr(obj.ViewObject, "ShowSource", False):
+            self.draw_ghost(obj.ViewObject)  # a new analysis: a new source
         elif prop == "Status":
             self._status_changed(obj)
         elif prop == "Shape" and len(getattr(obj, "PartNames", []) or []) > 1:
@@ -170,18 +209,51 @@ class ViewProviderResizable:
     def onChanged(self, vobj, prop):
         if prop in _VIEW_PROPERTIES:
             self.redraw(vobj)
+        elif prop == "ShowSource":
+            self.draw_ghost(vobj)
         elif prop == "Visibility":
             self._show_switch(vobj)
             self.redraw(vobj)
+            self.draw_ghost(vobj)
 
     def _show_switch(self, vobj):
         switch = getattr(self, "slab_switch", None)
         if switch is not None:
-            switch.whichChild = 0 if vobj.Visibility else -1  # -1: nothing drawn, nothing fitted
+            # -3: all children (the slabs and the ghost); -1: nothing drawn, nothing fitted
+            switch.whichChild = -3 if slabs_visible(vobj) else -1
+
+    def draw_ghost(self, vobj):
+        """The source's tessellation, grey and translucent, where the source stands in the
+        Resizable's frame; unpickable. Drawn while ShowSource is on."""
+        root = getattr(self, "ghost_root", None)
+        if root is None or not hasattr(vobj, "ShowSource"):
+            return
+        root.removeAllChildren()
+        self._show_switch(vobj)
+        if not vobj.ShowSource:
+            return
+        obj = vobj.Object
+        try:
+            cache = obj.Proxy.analysis(obj)
+            mesh = cache.preview_mesh() if cache.shape_analysis is not None else cache.analysis.mesh
+        except Exception:  # noqa: BLE001 -- no analysis (a refused source): nothing to show
+            return
+        pick = coin.SoPickStyle()
+        pick.style = coin.SoPickStyle.UNPICKABLE
+        material = coin.SoMaterial()
+        material.diffuseColor.setValue(*GHOST_COLOR)
+        material.transparency.setValue(GHOST_TRANSPARENCY)
+        points = coin.SoCoordinate3()
+        points.point.setValues(0, len(mesh.vertices), [tuple(map(float, p)) for p in mesh.vertices])
+        surface = coin.SoIndexedFaceSet()
+        index = [int(v) for row in mesh.faces for v in (row[0], row[1], row[2], -1)]
+        surface.coordIndex.setValues(0, len(index), index)
+        for node in (pick, material, points, surface):
+            root.addChild(node)
 
     def _status_changed(self, obj):
         status = str(obj.Status)
-        refused = status.startswith("Refused")
+        refused = status.startswith(("Refused", "Failed"))
         if refused:
             window = Gui.getMainWindow()
             if window is not None:
@@ -199,7 +271,8 @@ class ViewProviderResizable:
         root.removeAllChildren()
         obj = vobj.Object
         mode = vobj.ShowSlabs
-        if mode == "None" or not vobj.Visibility or not hasattr(obj, "SlabBoxes"):
+        self._show_switch(vobj)
+        if mode == "None" or not slabs_visible(vobj) or not hasattr(obj, "SlabBoxes"):
             return
         root.addChild(_frame_node(obj))
         root.addChild(slab_nodes(obj.SlabBoxes, obj.SlabFlags, mode, tuple(vobj.SlabColor)[:3],
@@ -280,8 +353,64 @@ class ViewProviderResizable:
         action = menu.addAction(translate("SARWorkbench", "Resize interactively..."))
         action.triggered.connect(lambda: Gui.ActiveDocument.setEdit(vobj.Object.Name, 0))
 
-    # No onDelete: the App side shows the source again when a Resizable is deleted, whichever
-    # way (Delete key, a script's removeObject, an undo), see resizable.show_source.
+    def onDelete(self, vobj, subelements):
+        """Deleting a Resizable in the GUI deletes its container of resized parts with it (they
+        are its result, nothing else drives them). The App side shows the source again, whichever
+        way it is deleted (see resizable.show_source)."""
+        obj = vobj.Object
+        container = getattr(obj, "PartsContainer", None)
+        if container is not None and not subelements:
+            doc = obj.Document
+            children = [c.Name for c in container.Group]
+            name = container.Name
+            obj.PartsContainer = None
+            for child in children:
+                if doc.getObject(child) is not None:
+                    doc.removeObject(child)
+            doc.removeObject(name)
+        return True
+
+
+def slabs_visible(vobj):
+    """Whether a Resizable's slab boxes may be drawn: it is shown, or (hidden by design) it
+    drives a container of resized parts that is shown, whose slabs they are."""
+    if vobj.Visibility:
+        return True
+    container = getattr(vobj.Object, "PartsContainer", None)
+    view = getattr(container, "ViewObject", None) if container is not None else None
+    return bool(view is not None and view.Visibility)
+
+
+def driver_of(obj):
+    """The Resizable a selected object stands for: itself, or the one driving a container of
+    resized parts or one of its parts (None for anything else)."""
+    if obj is None:
+        return None
+    if hasattr(obj, "SlabBoxes") and hasattr(obj, "Source"):
+        return obj
+    driver = getattr(obj, "Resizable", None)
+    if driver is not None and hasattr(driver, "SlabBoxes"):
+        return driver
+    for child in getattr(obj, "Group", None) or []:  # a container of resized parts
+        driver = getattr(child, "Resizable", None)
+        container = getattr(driver, "PartsContainer", None)
+        if container is not None and container.Name == obj.Name:
+            return driver
+    return None
+
+
+class ViewProviderResizedPart(StatelessViewProvider):
+    """View provider proxy of one part of a container result: FreeCAD draws a Python feature
+    only once it has one. Its icon is the Resizable's; the tree shows it under its container."""
+
+    def __init__(self, vobj):
+        vobj.Proxy = self
+
+    def attach(self, vobj):
+        self.object = vobj.Object
+
+    def getIcon(self):
+        return icon_path("Resizable")
 
 
 def apply_part_colours(obj):
@@ -402,5 +531,6 @@ def next_slab_mode(mode):
     return SLAB_MODES[(index + 1) % len(SLAB_MODES)]
 
 
-__all__ = ["SLAB_MODES", "ViewProviderResizable", "apply_part_colours", "attach_view_provider",
+__all__ = ["SLAB_MODES", "ViewProviderResizable", "ViewProviderResizedPart", "apply_part_colours",
+           "attach_view_provider",
            "density_color", "next_slab_mode", "slab_nodes"]
