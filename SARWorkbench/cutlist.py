@@ -1,9 +1,17 @@
-"""Cut lists: each part of a piece of furniture, its sorted dimensions, volume and whether it is a
-board, with identical parts counted.
+"""Cut lists a workshop imports: each distinct part once with its quantity, its length along the
+grain, width and thickness, material, grain (or free to rotate), edge banding per side and label,
+boards and hardware apart.
 
 Library functions for every front end: ``sar parts``, the catalogue's ``--parts`` and the
 FreeCAD Export (which measures its solids with :func:`measure_part` on their tessellation, or
 passes exact figures to :class:`PartRecord` directly). numpy only, plus the csv module.
+
+A board's three dimensions are its box edges in its own frame: thickness the shortest, length
+the face edge along the grain, width the other face edge. The grain comes from the caller (a
+family's definition, a FreeCAD property) as a direction; without one it runs along the longest
+face edge. Materials without grain (:data:`GRAINLESS`) may be turned on the sheet. Edge banding
+is per side of the board: ``L1``/``L2`` the two long edges (running along the length), ``W1``/
+``W2`` the two short ones, as cut-list optimisers name them.
 """
 
 import csv
@@ -18,15 +26,46 @@ import numpy as np
 #: cylinder fills pi/4 of its box) or a knob far less.
 BOARD_FILL = 0.98
 
-#: Parts whose sorted dimensions agree to this (mm) and whose volumes agree to
+#: Parts whose dimensions agree to this (mm) and whose volumes agree to
 #: :data:`SAME_VOLUME` are counted as one row: far above float noise of a resize, far below
 #: what a saw cuts to.
 SAME_SIZE_MM = 0.01
 SAME_VOLUME = 1e-4
 
-#: The columns of cutlist.csv, in order.
-COLUMNS = ("name", "material", "quantity", "length_mm", "width_mm", "thickness_mm", "volume_mm3",
-           "is_board", "files")
+#: Two directions are the same axis when their unit vectors' dot product is within this of 1:
+#: a board's axes and a banded side's outward normal are both exact axes of its box, a grain
+#: direction typed as (0, 0, 1) too; 1e-6 is a turn of 0.08 degrees.
+SAME_AXIS = 1e-6
+
+#: Words in a material's name that mean it has no grain (fibre and particle boards, plastics,
+#: metals, glass): its parts may be turned on the sheet.
+GRAINLESS = ("mdf", "hdf", "hardboard", "fibreboard", "fiberboard", "chipboard", "particle", "melamine",
+             "osb", "acrylic", "plastic", "glass", "steel", "aluminium", "aluminum", "brass", "foam")
+
+#: A board's sides, as cut-list optimisers name them: the long edges, then the short ones.
+SIDES = ("L1", "L2", "W1", "W2")
+
+#: The sections of a cut list: boards (cut from sheets) first, then hardware (bought or turned).
+SECTIONS = ("board", "hardware")
+
+#: The columns of cutlist.csv, in order; lengths in mm as the names say.
+COLUMNS = ("section", "name", "label", "material", "quantity", "length_mm", "width_mm", "thickness_mm",
+           "grain", "can_rotate", "band_L1", "band_L2", "band_W1", "band_W2", "volume_mm3", "is_board",
+           "files")
+
+#: The layouts :func:`cutlist_csv` writes: ours, and the CSV imports of two cut-list optimisers
+#: (their columns in :data:`LAYOUT_COLUMNS`).
+LAYOUTS = ("sar", "cutlistoptimizer", "opencutlist")
+
+#: The columns of the optimisers' imports, boards only (hardware is not cut from sheets).
+#: CutList Optimizer (cutlistoptimizer.com) imports ``Length,Width,Qty,Material,Label,Enabled``
+#: with the length along the grain when the stock has grain; OpenCutList's importer (the
+#: SketchUp extension) maps ``name, count, length, width, thickness, material, tags`` (tags a
+#: comma-separated list): we put the grain, rotation and banded sides there.
+LAYOUT_COLUMNS = {
+    "cutlistoptimizer": ("Length", "Width", "Qty", "Material", "Label", "Enabled"),
+    "opencutlist": ("Name", "Count", "Length", "Width", "Thickness", "Material", "Tags"),
+}
 
 
 @dataclass
@@ -37,11 +76,16 @@ class PartRecord:
     material : str
         "" when the file names none.
     dimensions_mm : (3,) float
-        Length, width, thickness: the part's box edges, longest first.
+        Length (along the grain), width, thickness; a part that is no board: its box edges,
+        longest first.
     volume_mm3 : float
     is_board : bool
     file : str
         Where the part was written ("" when it was not).
+    has_grain : bool
+        False for a grainless material (:data:`GRAINLESS`) or no board: it may be turned.
+    banding : tuple of str
+        The banded sides (of :data:`SIDES`).
     """
 
     name: str
@@ -50,11 +94,22 @@ class PartRecord:
     volume_mm3: float
     is_board: bool
     file: str = ""
+    has_grain: bool = True
+    banding: tuple = ()
+
+    @property
+    def section(self):
+        return SECTIONS[0] if self.is_board else SECTIONS[1]
 
 
 @dataclass
 class CutListRow:
-    """One distinct part and how many of it there are."""
+    """One distinct part and how many of it there are.
+
+    label : str
+        The names of its parts as the model gives them, without counters ("door L / door R";
+        "foot" for "foot 1" ... "foot 4"); ``name`` is what they have in common ("door").
+    """
 
     name: str
     material: str
@@ -64,6 +119,24 @@ class CutListRow:
     is_board: bool
     files: list = field(default_factory=list)
     members: list = field(default_factory=list)  # indices of its parts in the records given
+    label: str = ""
+    has_grain: bool = True
+    banding: tuple = ()
+
+    @property
+    def section(self):
+        return SECTIONS[0] if self.is_board else SECTIONS[1]
+
+    @property
+    def can_rotate(self):
+        """True when the part may be turned on the sheet (no grain to follow)."""
+        return not (self.is_board and self.has_grain)
+
+
+def has_grain(material):
+    """False when the material's name says it has no grain (:data:`GRAINLESS`), else True."""
+    words = re.findall(r"[a-z]+", str(material or "").lower())
+    return not any(word.startswith(g) for word in words for g in GRAINLESS)
 
 
 def mesh_volume(vertices, faces):
@@ -114,7 +187,8 @@ def box_frame(vertices, faces):
     return candidates[int(np.argmin(volumes))]
 
 
-def measure_part(vertices, faces, name="part", material="", volume_mm3=None):
+def measure_part(vertices, faces, name="part", material="", volume_mm3=None, *, grain=None, banded=None,
+                 extents_mm=None, frame=None):
     """Measure one closed part (mm).
 
     Parameters
@@ -125,6 +199,17 @@ def measure_part(vertices, faces, name="part", material="", volume_mm3=None):
     name, material : str
     volume_mm3 : float, optional
         The exact volume when the caller has it (a B-rep's); else the mesh's.
+    grain : (3,) float, optional
+        The grain's direction in the part's coordinates (a family's definition, a FreeCAD
+        property): the board's length is its face edge closest to it. By default the longest
+        face edge.
+    banded : (k, 3) float, optional
+        Outward normals of the board's banded edge faces, in the part's coordinates.
+    extents_mm : (3,) float, optional
+        The box's edges along ``frame``'s axes from the exact solid (never a tessellation, which
+        falls short of a curved face); else from the vertices.
+    frame : (3, 3) float, optional
+        The box's axes as rows (:func:`box_frame` of the vertices by default).
 
     Returns
     -------
@@ -132,17 +217,52 @@ def measure_part(vertices, faces, name="part", material="", volume_mm3=None):
     """
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
-    frame = box_frame(v, f)
-    extents = np.ptp(v[np.unique(f)] @ frame.T, axis=0)
-    dimensions = tuple(float(d) for d in sorted(extents, reverse=True))
+    frame = box_frame(v, f) if frame is None else np.asarray(frame, dtype=np.float64).reshape(3, 3)
+    if extents_mm is None:
+        extents = np.ptp(v[np.unique(f)] @ frame.T, axis=0)
+    else:
+        extents = np.asarray(extents_mm, dtype=np.float64).reshape(3)
     volume = float(volume_mm3) if volume_mm3 is not None else abs(mesh_volume(v, f))
     box = float(np.prod(extents))
     is_board = bool(box > 0 and volume / box >= BOARD_FILL)
-    return PartRecord(str(name), str(material or ""), dimensions, volume, is_board)
+    order = np.argsort(-extents, kind="stable")  # longest first
+    if not is_board:
+        dimensions = tuple(float(extents[k]) for k in order)
+        return PartRecord(str(name), str(material or ""), dimensions, volume, False, has_grain=False)
+    length_axis, width_axis, thickness_axis = (int(k) for k in order)
+    if grain is not None:
+        direction = _unit(grain)
+        if abs(frame[width_axis] @ direction) > abs(frame[length_axis] @ direction) + SAME_AXIS:
+            length_axis, width_axis = width_axis, length_axis
+    dimensions = (float(extents[length_axis]), float(extents[width_axis]), float(extents[thickness_axis]))
+    sides = set()
+    for normal in np.asarray(banded if banded is not None else np.empty((0, 3)), dtype=np.float64).reshape(-1, 3):
+        normal = _unit(normal)
+        across, along = frame[width_axis] @ normal, frame[length_axis] @ normal
+        if abs(abs(across) - 1.0) <= SAME_AXIS:      # a long edge: its face looks across the width
+            sides.add("L1" if across < 0 else "L2")
+        elif abs(abs(along) - 1.0) <= SAME_AXIS:     # a short edge, at an end of the length
+            sides.add("W1" if along < 0 else "W2")
+    banding = tuple(side for side in SIDES if side in sides)
+    return PartRecord(str(name), str(material or ""), dimensions, volume, True,
+                      has_grain=has_grain(material), banding=banding)
+
+
+def _unit(vector):
+    v = np.asarray(vector, dtype=np.float64).reshape(3)
+    length = np.linalg.norm(v)
+    if not length > 0:
+        raise ValueError(f"a direction needs a nonzero vector, got {v.tolist()}")
+    return v / length
+
+
+#: Words that tell copies of one part apart by where they sit or a number ("door L", "door R", "door 2"):
+#: the cut list's name leaves them out, its label keeps them.
+SIDE_WORDS = r"\s+(?:L|R|left|right|\d+)$"
 
 
 def group_parts(records):
-    """Identical parts counted once: same material, dimensions and volume, board or not.
+    """Identical parts counted once: same material, dimensions, volume, grain and banding.
 
     Parameters
     ----------
@@ -151,13 +271,15 @@ def group_parts(records):
     Returns
     -------
     list of CutListRow
-        In order of each distinct part's first appearance. The row's name is its parts' common
-        name, or their distinct names joined with " / ".
+        Boards, then hardware, each in order of its first appearance. The row's name is its
+        parts' common name, or their distinct names joined with " / "; its label lists the
+        parts' own names ("door L / door R").
     """
     rows, members = [], []
     for index, record in enumerate(records):
         for row, names in zip(rows, members):
             if (row.material == record.material and row.is_board == record.is_board
+                    and row.has_grain == record.has_grain and tuple(row.banding) == tuple(record.banding)
                     and np.allclose(row.dimensions_mm, record.dimensions_mm, rtol=0, atol=SAME_SIZE_MM)
                     and abs(row.volume_mm3 - record.volume_mm3) <= SAME_VOLUME * max(row.volume_mm3, 1.0)):
                 row.quantity += 1
@@ -168,40 +290,68 @@ def group_parts(records):
                 break
         else:
             rows.append(CutListRow(record.name, record.material, 1, record.dimensions_mm,
-                                   record.volume_mm3, record.is_board, [record.file], [index]))
+                                   record.volume_mm3, record.is_board, [record.file], [index],
+                                   has_grain=record.has_grain, banding=tuple(record.banding)))
             members.append([record.name])
     for row, names in zip(rows, members):
-        # "door", "door 2": copies numbered apart are one name in the list; so are identical
-        # parts numbered without a space, as FreeCAD numbers copies ("Shelf", "Shelf001",
-        # "Leg1", "Leg2"; a part alone keeps its number: "Panel600")
-        bases = [re.sub(r"\s+\d+$", "", n) or n for n in names]
+        # "door", "door 2", "door L": copies told apart by a number or a side are one name in
+        # the list; so are identical parts numbered without a space, as FreeCAD numbers copies
+        # ("Shelf", "Shelf001", "Leg1", "Leg2"; a part alone keeps its number: "Panel600")
+        bases = [re.sub(SIDE_WORDS, "", n) or n for n in names]
         if len(names) > 1:
             bases = [re.sub(r"(?<=\D)\d+$", "", n) for n in bases]
         bases = list(dict.fromkeys(bases))
         row.name = " / ".join(bases)
+        # the label tells copies apart where the model does by side ("door L / door R"), not
+        # by a counter ("foot 1" ... "foot 4" are "foot")
+        row.label = " / ".join(dict.fromkeys(re.sub(r"\s+\d+$", "", n) or n for n in names))
         row.files = [f for f in row.files if f]
-    return rows
+    return sorted(rows, key=lambda row: SECTIONS.index(row.section))
 
 
-def cutlist_csv(rows):
-    """The cut list as CSV text (:data:`COLUMNS`; mm to 0.01, volumes to 1 mm^3)."""
+def cutlist_csv(rows, layout="sar"):
+    """The cut list as CSV text.
+
+    Parameters
+    ----------
+    rows : list of CutListRow
+    layout : str
+        "sar" (:data:`COLUMNS`: boards then hardware, mm to 0.01, volumes to 1 mm^3), or the
+        import of a cut-list optimiser (:data:`LAYOUT_COLUMNS`, boards only, mm).
+    """
+    if layout not in LAYOUTS:
+        raise ValueError(f"cut list layout must be one of {', '.join(LAYOUTS)}, got {layout!r}")
     out = _stdio.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(COLUMNS)
+    writer.writerow(COLUMNS if layout == "sar" else LAYOUT_COLUMNS[layout])
     for row in rows:
-        length, width, thickness = row.dimensions_mm
-        writer.writerow([row.name, row.material, row.quantity, f"{length:.2f}", f"{width:.2f}",
-                         f"{thickness:.2f}", f"{row.volume_mm3:.0f}", "yes" if row.is_board else "no",
-                         " ".join(row.files)])
+        length, width, thickness = (f"{d:.2f}" for d in row.dimensions_mm)
+        if layout == "sar":
+            grain = "" if not row.is_board else ("length" if row.has_grain else "none")
+            bands = ["yes" if side in row.banding else "no" for side in SIDES]
+            writer.writerow([row.section, row.name, row.label, row.material, row.quantity, length, width,
+                             thickness, grain, "yes" if row.can_rotate else "no", *bands,
+                             f"{row.volume_mm3:.0f}", "yes" if row.is_board else "no", " ".join(row.files)])
+        elif not row.is_board:
+            continue
+        elif layout == "cutlistoptimizer":
+            writer.writerow([length, width, row.quantity, row.material, row.label or row.name, "true"])
+        else:
+            tags = ["grain" if row.has_grain else "can-rotate", *(f"band-{side}" for side in row.banding)]
+            writer.writerow([row.label or row.name, row.quantity, length, width, thickness, row.material,
+                             ",".join(tags)])
     return out.getvalue()
 
 
 def read_cutlist(text):
-    """Rows of a cutlist.csv as dicts with numbers (for tests and scripts)."""
+    """Rows of a cutlist.csv (:data:`COLUMNS`) as dicts with numbers (for tests and scripts)."""
     rows = []
     for raw in csv.DictReader(_stdio.StringIO(text)):
-        rows.append({"name": raw["name"], "material": raw["material"], "quantity": int(raw["quantity"]),
+        rows.append({"section": raw["section"], "name": raw["name"], "label": raw["label"],
+                     "material": raw["material"], "quantity": int(raw["quantity"]),
                      "dimensions_mm": (float(raw["length_mm"]), float(raw["width_mm"]), float(raw["thickness_mm"])),
+                     "grain": raw["grain"], "can_rotate": raw["can_rotate"] == "yes",
+                     "banding": tuple(side for side in SIDES if raw[f"band_{side}"] == "yes"),
                      "volume_mm3": float(raw["volume_mm3"]), "is_board": raw["is_board"] == "yes",
                      "files": raw["files"].split()})
     return rows

@@ -21,6 +21,24 @@ PART_FORMATS = ("stl", "3mf", "step")
 CUTLIST_NAME = "cutlist.csv"
 
 
+def cutlist_name(layout="sar"):
+    """The cut list's file name in a layout: ``cutlist.csv``, ``cutlist-opencutlist.csv``..."""
+    return CUTLIST_NAME if layout == "sar" else f"cutlist-{layout}.csv"
+
+
+def cutlist_files(rows, layouts=()):
+    """The cut list as files by name: ``cutlist.csv`` and one per optimiser layout asked for.
+
+    Parameters
+    ----------
+    rows : list of cutlist.CutListRow
+    layouts : iterable of str
+        Of :data:`SARWorkbench.cutlist.LAYOUTS` ("sar" is always written).
+    """
+    wanted = ["sar", *(layout for layout in layouts if layout != "sar")]
+    return {cutlist_name(layout): cutlist.cutlist_csv(rows, layout).encode() for layout in dict.fromkeys(wanted)}
+
+
 @dataclass
 class MeshPart:
     """One part of a mesh, in mm with Z up.
@@ -30,6 +48,10 @@ class MeshPart:
     vertices : (n, 3) float
     faces : (m, 3) int
     color : (4,) uint8 or None
+    grain : (3,) float or None
+        The grain's direction (a family's definition); None: along the longest face edge.
+    banded : (k, 3) float or None
+        Outward normals of its banded edges (a family's definition); None: none.
     """
 
     name: str
@@ -37,6 +59,8 @@ class MeshPart:
     vertices: np.ndarray
     faces: np.ndarray
     color: object = None
+    grain: object = None
+    banded: object = None
 
 
 def mesh_parts(asset, mesh=None, unit=None, up=None, names=None):
@@ -100,7 +124,62 @@ def _material_of(asset, group):
     return str(name), _main_color(visual)
 
 
-def write_parts(parts, folder, fmt="stl", stem="", protect=None):
+def measure_solid(shape, name="part", material="", grain=None, banded=None):
+    """A solid's cut-list record, its box from the exact geometry (never its tessellation).
+
+    Parameters
+    ----------
+    shape : OCP TopoDS_Shape
+        In mm.
+    name, material : str
+    grain, banded : optional
+        As :func:`SARWorkbench.cutlist.measure_part` takes them.
+
+    Returns
+    -------
+    cutlist.PartRecord
+    """
+    from .io.step import tessellate, volume_mm3
+
+    vertices, faces = tessellate(shape)
+    frame = cutlist.box_frame(vertices, faces)  # the tessellation finds the axes, the solid the sizes
+    return cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume_mm3(shape), grain=grain,
+                                banded=banded, extents_mm=exact_extents(shape, frame), frame=frame)
+
+
+def exact_extents(shape, frame=np.eye(3)):
+    """The edges of a solid's tightest box along the rows of ``frame``, from its exact geometry.
+
+    Parameters
+    ----------
+    shape : OCP TopoDS_Shape
+    frame : (3, 3) float
+        Orthonormal rows: the box's axes.
+
+    Returns
+    -------
+    (3,) float
+        In the shape's unit (mm).
+    """
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
+    from OCP.gp import gp_Trsf
+
+    frame = np.asarray(frame, dtype=np.float64).reshape(3, 3)
+    if np.linalg.det(frame) < 0:  # gp_Trsf takes rotations only: turn the third axis round
+        frame = np.array([frame[0], frame[1], -frame[2]])
+    if not np.allclose(frame, np.eye(3)):
+        turn = gp_Trsf()
+        turn.SetValues(*frame[0], 0.0, *frame[1], 0.0, *frame[2], 0.0)
+        shape = BRepBuilderAPI_Transform(shape, turn, True).Shape()
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    x0, y0, z0, x1, y1, z1 = box.Get()
+    return np.array([x1 - x0, y1 - y0, z1 - z0])
+
+
+def write_parts(parts, folder, fmt="stl", stem="", protect=None, records=None, layouts=()):
     """Write each mesh part as its own file and the cut list beside them, all or nothing.
 
     Parameters
@@ -114,13 +193,17 @@ def write_parts(parts, folder, fmt="stl", stem="", protect=None):
     protect : iterable of Path, optional
         Files no part file may overwrite (the input and the files it uses): refused before
         anything is written.
+    records : list of cutlist.PartRecord, optional
+        The parts measured on their exact solids (see :func:`part_files`).
+    layouts : iterable of str
+        Cut-list layouts to write beside ``cutlist.csv`` (:func:`cutlist_files`).
 
     Returns
     -------
     list of cutlist.CutListRow
     """
     folder = Path(folder)
-    files, rows = part_files(parts, fmt, stem)
+    files, rows = part_files(parts, fmt, stem, records, layouts)
     targets = {folder / name: data for name, data in files.items()}
     io.atomic.refuse_protected(targets, protect)
     folder.mkdir(parents=True, exist_ok=True)
@@ -128,8 +211,19 @@ def write_parts(parts, folder, fmt="stl", stem="", protect=None):
     return rows
 
 
-def part_files(parts, fmt="stl", stem=""):
+def part_files(parts, fmt="stl", stem="", records=None, layouts=()):
     """The part files and the cut list of mesh parts, as bytes by file name (nothing written).
+
+    Parameters
+    ----------
+    parts : list of MeshPart
+    fmt : "stl" or "3mf"
+    stem : str
+    records : list of cutlist.PartRecord, optional
+        The parts measured on their exact solids (:func:`measure_solid`), in the same order;
+        else each is measured on its mesh.
+    layouts : iterable of str
+        Cut-list layouts beside ``cutlist.csv`` (:func:`cutlist_files`).
 
     Returns
     -------
@@ -139,6 +233,9 @@ def part_files(parts, fmt="stl", stem=""):
     """
     import trimesh
 
+    exact = records
+    if exact is not None and len(exact) != len(parts):
+        raise ValueError(f"{len(exact)} measured parts for {len(parts)} parts")
     files, records, taken = {}, [], set()
     for part in parts:
         name = _file_name(f"{stem}{part.name}", taken) + f".{fmt}"
@@ -150,15 +247,19 @@ def part_files(parts, fmt="stl", stem=""):
         else:
             raise io.FileError(f"mesh parts are written as stl or 3mf, not {fmt}")
         files[name] = bytes(data)
-        record = cutlist.measure_part(part.vertices, part.faces, part.name, part.material)
+        if exact is None:
+            record = cutlist.measure_part(part.vertices, part.faces, part.name, part.material,
+                                          grain=part.grain, banded=part.banded)
+        else:
+            record = exact[len(records)]
         record.file = name
         records.append(record)
     rows = cutlist.group_parts(records)
-    files[CUTLIST_NAME] = cutlist.cutlist_csv(rows).encode()
+    files.update(cutlist_files(rows, layouts))
     return files, rows
 
 
-def write_solid_parts(solids, folder, stem="", protect=None):
+def write_solid_parts(solids, folder, stem="", protect=None, details=None, layouts=()):
     """Write each solid as its own STEP file and the cut list beside them, all or nothing.
 
     Parameters
@@ -169,28 +270,31 @@ def write_solid_parts(solids, folder, stem="", protect=None):
     stem : str
     protect : iterable of Path, optional
         As in :func:`write_parts`.
+    details : list of dict, optional
+        Per solid, ``grain`` and ``banded`` as :func:`measure_solid` takes them.
+    layouts : iterable of str
+        Cut-list layouts beside ``cutlist.csv`` (:func:`cutlist_files`).
 
     Returns
     -------
     list of cutlist.CutListRow
     """
-    from .io.step import step_bytes, tessellate, volume_mm3
+    from .io.step import step_bytes
 
     folder = Path(folder)
     files, records, taken = {}, [], set()
-    for name, material, shape in solids:
+    for k, (name, material, shape) in enumerate(solids):
         file_name = _file_name(f"{stem}{name}", taken) + ".step"
         files[folder / file_name] = step_bytes(shape, name)
-        vertices, faces = tessellate(shape)
-        record = cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume_mm3(shape))
+        record = measure_solid(shape, name, material, **(details[k] if details else {}))
         record.file = file_name
         records.append(record)
-    return _finish(folder, files, records, protect)
+    return _finish(folder, files, records, protect, layouts)
 
 
-def _finish(folder, files, records, protect=None):
+def _finish(folder, files, records, protect=None, layouts=()):
     rows = cutlist.group_parts(records)
-    files[folder / CUTLIST_NAME] = cutlist.cutlist_csv(rows).encode()
+    files.update({folder / name: data for name, data in cutlist_files(rows, layouts).items()})
     io.atomic.refuse_protected(files, protect)
     folder.mkdir(parents=True, exist_ok=True)
     io.atomic_write_all(files, protect)

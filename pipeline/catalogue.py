@@ -458,6 +458,7 @@ class Base:
     part_names: list = None   # (name, material) of an assembly family's parts, in order
     parts: bool = False       # write the variants' parts and cut lists
     checker: object = None
+    cutlist_layouts: tuple = ()  # cut-list layouts beside cutlist.csv (SARWorkbench.cutlist.LAYOUTS)
 
     def summary(self):
         extent = self.analysis.extents.tolist()
@@ -637,14 +638,36 @@ def _refuse_unrepresentable(base, mesh, size, formats):
                                output_frame(fmt, base.unit, base.up)[0], names=AXES)
 
 
-def _variant_parts(base, mesh, formats, folder, record):
-    """A variant's parts and cut list under ``VARIANT/parts/``, as files by relative path."""
+def _variant_parts(base, mesh, formats, folder, record, variant=None):
+    """A variant's parts and cut list under ``VARIANT/parts/``, as files by relative path.
+
+    The part files are the resized mesh's parts. A family's cut list measures the family's own
+    parts (an assembly's, a fused family's boards) built at the variant's size: their exact
+    solids, with the grain and banding the family defines; other cut lists measure the mesh.
+    """
+    from SARWorkbench.cutlist import group_parts
     from SARWorkbench.io import Asset
-    from SARWorkbench.parts import CUTLIST_NAME, mesh_parts, part_files
+    from SARWorkbench.parts import CUTLIST_NAME, cutlist_files, measure_solid, mesh_parts, part_files
 
     asset = base.asset if base.asset is not None else Asset(None, base.mesh, None, [], "millimeters", [], None)
     pieces = mesh_parts(asset, mesh, unit=base.unit, up=base.up, names=base.part_names)
-    made, rows = part_files(pieces, "3mf" if "3mf" in formats else "stl")
+    records, family = None, None
+    if base.family is not None and variant is not None and variant.values is not None:
+        from .build import get_family
+
+        family = get_family(base.family)
+        cut = family.cut_parts(variant.values)
+        if cut is not None:
+            records = [measure_solid(solid.wrapped, name, material, **family.part_details(name))
+                       for name, material, solid in cut]
+    fmt = "3mf" if "3mf" in formats else "stl"
+    if records is not None and family.is_assembly:
+        made, rows = part_files(pieces, fmt, records=records, layouts=base.cutlist_layouts)
+    else:
+        made, rows = part_files(pieces, fmt, layouts=base.cutlist_layouts)
+        if records is not None:  # a fused family: its boards, not the one solid it is
+            rows = group_parts(records)
+            made.update(cutlist_files(rows, base.cutlist_layouts))
     record["cutlist"] = f"{folder}/parts/{CUTLIST_NAME}"
     record["num_parts"] = sum(r.quantity for r in rows)
     return {f"{folder}/parts/{name}": data for name, data in made.items()}
@@ -721,7 +744,7 @@ def _make(base, variant, formats, truth, thumbnail, record, rebuilt=None):
         for produced in sorted(scratch.iterdir()):  # OBJ brings its MTL and textures
             files[f"{folder}/{produced.name}"] = produced.read_bytes()
     if base.parts:
-        files.update(_variant_parts(base, mesh, formats, folder, record))
+        files.update(_variant_parts(base, mesh, formats, folder, record, variant))
     if thumbnail:
         from .thumbnails import thumbnail_png
 

@@ -19,6 +19,13 @@ from .openscad import UNDEF, ValueSyntaxError, format_value, is_identifier, pars
 SIZE_NAMES = ("width", "depth", "height")
 
 
+#: The way a part's side faces, as an outward unit normal (x = width, y = depth with the front at
+#: y = 0, z = up), and the axes for grain directions.
+FACING = {"front": (0.0, -1.0, 0.0), "back": (0.0, 1.0, 0.0), "left": (-1.0, 0.0, 0.0),
+          "right": (1.0, 0.0, 0.0), "bottom": (0.0, 0.0, -1.0), "top": (0.0, 0.0, 1.0),
+          "+x": (1.0, 0.0, 0.0), "+y": (0.0, 1.0, 0.0), "+z": (0.0, 0.0, 1.0)}
+
+
 class ParameterError(ValueError):
     """A family, parameter or value the caller got wrong; the message says what is allowed."""
 
@@ -115,6 +122,15 @@ class Family:
         For furniture made of separate parts (boards): ``parts(values) -> [(name, material,
         cadquery.Solid), ...]`` in a fixed order; ``build`` then returns their compound, not one
         fused solid.
+    boards : callable or None
+        For a fused family: the boards a workshop cuts for it, as ``parts`` gives them (for its
+        cut list; ``build`` fuses them with overlaps and rounded edges).
+    grain : dict of str to str
+        A part's grain direction by its name ("x", "y" or "z"): a door's grain runs up ("z")
+        however wide it gets. A name without its side word ("door" for "door L") matches too.
+    banding : dict of str to tuple of str
+        A part's edges that are banded, by the way they face: "front", "back", "left",
+        "right", "top", "bottom".
     """
 
     name: str
@@ -123,6 +139,9 @@ class Family:
     build: object = field(repr=False, compare=False)
     scaling: str = ""
     parts: object = field(default=None, repr=False, compare=False)
+    boards: object = field(default=None, repr=False, compare=False)
+    grain: dict = field(default_factory=dict, repr=False, compare=False)
+    banding: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def is_assembly(self):
@@ -135,6 +154,25 @@ class Family:
             raise ValueError(f"family {self.name}: the first parameters must be {', '.join(SIZE_NAMES)}")
         if len(set(names)) != len(names):
             raise ValueError(f"family {self.name}: duplicate parameter names")
+
+    def cut_parts(self, values):
+        """The parts a cut list lists, ``(name, material, cadquery.Solid)``: an assembly's
+        parts, a fused family's boards, or None for a family that has neither."""
+        make = self.parts or self.boards
+        return None if make is None else make(values)
+
+    def part_details(self, name):
+        """``grain`` and ``banded`` of a part by its name, for the cut list
+        (:func:`SARWorkbench.parts.measure_solid`): unit vectors in the family's frame."""
+        import re
+
+        from SARWorkbench.cutlist import SIDE_WORDS
+
+        base = re.sub(SIDE_WORDS, "", name)
+        grain = self.grain.get(name, self.grain.get(base))
+        sides = self.banding.get(name, self.banding.get(base, ()))
+        return {"grain": None if grain is None else FACING[f"+{grain}"],
+                "banded": [FACING[side] for side in sides] or None}
 
     def parameter(self, name):
         for p in self.parameters:

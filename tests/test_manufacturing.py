@@ -414,7 +414,7 @@ def test_obj_indices_are_right_for_plain_and_textured_parts_mixed(tmp_path):
 # ------------------------------------------------------------------ parts and cut lists
 
 def test_cut_list_of_a_cabinet_resized_to_three_widths(tmp_path):
-    sets = {"narrow": {"width": 700}, "standard": {}, "wide": {"width": 1400}}
+    sets = {"narrow": {"width": 700}, "standard": {}, "wide": {"width": 1600}}
     manifest = run_catalogue("cabinet", sets, tmp_path / "out", formats="stl,3mf", parts=True,
                              thumbnails=False, truth=False)
     base = FAMILIES["cabinet"].defaults
@@ -422,34 +422,78 @@ def test_cut_list_of_a_cabinet_resized_to_three_widths(tmp_path):
     for v in manifest["variants"]:
         assert v["status"] == "ok" and v["cutlist"] == f"{v['name']}/parts/cutlist.csv"
         text = (tmp_path / "out" / v["cutlist"]).read_text(encoding="utf-8")
+        assert text.startswith("section,name,label,material,quantity,length_mm,width_mm,thickness_mm,grain,")
         lists[v["name"]] = {row["name"]: row for row in read_cutlist(text)}
-    for name, width in (("narrow", 700), ("standard", base["width"]), ("wide", 1400)):
+        # boards first, then hardware, in their own sections
+        sections = [row["section"] for row in read_cutlist(text)]
+        assert sections == sorted(sections, key=("board", "hardware").index) and sections[-1] == "hardware"
+    standard = lists["standard"]
+    for name, width in (("narrow", 700), ("standard", base["width"]), ("wide", 1600)):
         rows = lists[name]
         stretch = width - base["width"]
         quantities = {n: r["quantity"] for n, r in rows.items()}
         assert quantities == {"side": 2, "top": 1, "bottom / shelf": 1 + base["shelves"], "back": 1,
                               "door": 2, "foot": 4}, name
-        standard = lists["standard"]
         for board in ("side", "top", "bottom / shelf", "back", "door"):
-            assert rows[board]["is_board"], (name, board)
+            assert rows[board]["is_board"] and rows[board]["section"] == "board", (name, board)
             # every board keeps its thickness
             assert rows[board]["dimensions_mm"][2] == standard[board]["dimensions_mm"][2]
-        assert not rows["foot"]["is_board"] and rows["foot"]["dimensions_mm"] == standard["foot"]["dimensions_mm"]
+        # measured on the exact solids: a round foot is its 40 mm, not its tessellation's 39.98
+        assert rows["foot"]["dimensions_mm"] == pytest.approx((40.0, 40.0, 40.0), abs=1e-6)
+        assert not rows["foot"]["is_board"] and rows["foot"]["section"] == "hardware"
         assert rows["side"]["dimensions_mm"] == standard["side"]["dimensions_mm"]
-        # the top, bottom, shelves and back grow by exactly the stretch, each door by half of it
-        def grown_by(board, amount):
-            """One of the standard's dimensions (the one along the width) grew by amount."""
-            before, after = standard[board]["dimensions_mm"], rows[board]["dimensions_mm"]
-            return any(np.allclose(sorted(before[:k] + (before[k] + amount,) + before[k + 1:], reverse=True),
-                                   after, rtol=0, atol=0.01) for k in range(2))
-        for board in ("top", "bottom / shelf", "back"):
-            assert grown_by(board, stretch), (name, board, rows[board], standard[board])
-        assert grown_by("door", stretch / 2), (name, rows["door"], standard["door"])
+        # the length runs along the grain: across the top, the bottom and the shelves, which grow
+        # by exactly the stretch; up each door, which keeps its height however wide it gets
+        for board in ("top", "bottom / shelf"):
+            assert rows[board]["dimensions_mm"][0] == pytest.approx(standard[board]["dimensions_mm"][0] + stretch,
+                                                                    abs=0.01), (name, board)
+        assert rows["door"]["dimensions_mm"][0] == standard["door"]["dimensions_mm"][0]
+        assert rows["door"]["dimensions_mm"][1] == pytest.approx(standard["door"]["dimensions_mm"][1] + stretch / 2,
+                                                                 abs=0.01)
+        # the hardboard back has no grain: it may turn on the sheet, and its length is its longest edge
+        assert rows["back"]["grain"] == "none" and rows["back"]["can_rotate"]
+        assert rows["back"]["dimensions_mm"][0] >= rows["back"]["dimensions_mm"][1]
+        assert rows["door"]["grain"] == "length" and not rows["door"]["can_rotate"]
+        assert rows["door"]["label"] == "door L / door R" and rows["side"]["label"] == "side L / side R"
+        # banding from the family: a door all round, the top's front and ends, a side's front
+        assert rows["door"]["banding"] == ("L1", "L2", "W1", "W2")
+        assert rows["top"]["banding"] == ("L1", "W1", "W2") and rows["side"]["banding"] == ("L1",)
+        assert rows["back"]["banding"] == ()
         assert rows["top"]["material"] == "oak veneered board" and rows["back"]["material"] == "hardboard"
-    # the part files are what lib3mf reads in strict mode, in mm
+    # a door wider than it is high still has its length up the grain
+    assert lists["wide"]["door"]["dimensions_mm"][1] > lists["wide"]["door"]["dimensions_mm"][0]
+    # the part files are what lib3mf reads in strict mode, in mm; the cut list agrees with them
     model = lib3mf_strict(tmp_path / "out" / "wide" / "parts" / "top.3mf")
     assert model["objects"][0]["name"] == "top" and model["objects"][0]["manifold"]
-    assert np.ptp(model["objects"][0]["points"], axis=0)[0] == pytest.approx(1400)
+    assert np.ptp(model["objects"][0]["points"], axis=0)[0] == pytest.approx(lists["wide"]["top"]["dimensions_mm"][0])
+
+
+@pytest.mark.parametrize("family", ["bookcase", "sideboard"])
+def test_a_fused_family_lists_one_row_per_board(tmp_path, family):
+    """A fused family is one solid, its cut list the boards a workshop cuts for it."""
+    defaults = FAMILIES[family].defaults
+    wider = defaults["width"] + 200
+    manifest = run_catalogue(family, {"base": {}, "wider": {"width": wider}}, tmp_path / "out", formats="stl",
+                             parts=True, thumbnails=False, truth=False)
+    lists = {}
+    for v in manifest["variants"]:
+        assert v["status"] == "ok", v
+        lists[v["name"]] = {r["name"]: r for r in read_cutlist((tmp_path / "out" / v["cutlist"]).read_text("utf-8"))}
+        assert v["num_parts"] == sum(r["quantity"] for r in lists[v["name"]].values()) > 5
+    base, wide = lists["base"], lists["wider"]
+    assert set(base) == set(wide) and {"side", "top", "back"} <= set(base)
+    assert base["side"]["quantity"] == 2 and base["side"]["dimensions_mm"] == wide["side"]["dimensions_mm"]
+    # the top is the full width, along its grain, and grows by the change
+    assert base["top"]["dimensions_mm"][0] == pytest.approx(defaults["width"], abs=1e-6)
+    assert wide["top"]["dimensions_mm"][0] == pytest.approx(wider, abs=1e-6)
+    if family == "bookcase":
+        assert base["bottom / shelf"]["quantity"] == 1 + defaults["shelves"]
+        assert base["foot"]["section"] == "hardware" and base["foot"]["quantity"] == 4
+    else:
+        assert base["door"]["quantity"] == defaults["doors"] and base["knob"]["section"] == "hardware"
+        assert wide["door"]["dimensions_mm"][0] == base["door"]["dimensions_mm"][0]  # up the grain
+        assert wide["door"]["dimensions_mm"][1] == pytest.approx(base["door"]["dimensions_mm"][1] + 200 / defaults["doors"],
+                                                                 abs=0.01)  # the CSV's 0.01 mm
 
 
 @pytest.mark.freecad
@@ -469,12 +513,14 @@ def test_sar_parts_of_a_step_cabinet_are_exact_named_solids(tmp_path):
     rows = {r["name"]: r for r in report["parts"]}
     assert rows["top"]["dimensions_mm"] == pytest.approx([1200, 450, 18], abs=1e-6)
     assert rows["door"]["quantity"] == 2 and rows["door"]["dimensions_mm"][1] == pytest.approx(575.5, abs=1e-6)
+    assert rows["door"]["label"] == "door L / door R"  # the product names, without counters
+    assert rows["foot"]["dimensions_mm"] == pytest.approx([40, 40, 40], abs=1e-6)  # the exact solid's
     for row in report["parts"]:
         for name in row["files"]:
             shape = Part.read(str(out / name))   # FreeCAD reads each part as one valid solid
             assert shape.isValid() and len(shape.Solids) == 1, name
             assert shape.Volume == pytest.approx(row["volume_mm3"], rel=1e-6)
-    assert (out / "cutlist.csv").read_text(encoding="utf-8").startswith("name,material,quantity,length_mm")
+    assert (out / "cutlist.csv").read_text(encoding="utf-8").startswith("section,name,label,material,quantity,length_mm")
 
 
 # ------------------------------------------------------------------ docs/manufacturing.md

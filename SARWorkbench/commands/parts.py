@@ -17,8 +17,10 @@ def register(commands):
         description="Split a model into its parts (the solids of a STEP, the connected pieces of "
         "each OBJ group, glTF node or 3MF object), resized first when you give sizes, and write "
         "each part as its own file (STEP for solids, STL or 3MF for meshes) and DIR/cutlist.csv: "
-        "one row per distinct part with its name, material, quantity, its three dimensions "
-        "sorted (length, width, thickness in mm), volume and whether it is a board.",
+        "one row per distinct part (boards, then hardware) with its name, label, material, "
+        "quantity, length along the grain, width and thickness in mm, grain or free to rotate, "
+        "edge banding per side (L1, L2 the long edges, W1, W2 the short ones), volume and "
+        "whether it is a board. Solids are measured exactly, meshes on their triangles.",
         epilog="examples:\n  sar parts cabinet.step --width 1200 -o out/cabinet-1200\n"
         "  sar parts bookcase.obj --up y --unit cm -o out/parts --format 3mf\n\n"
         "Part files and the cut list are in mm with Z up, whatever the input's unit and up axis.",
@@ -39,17 +41,38 @@ def register(commands):
                    help="also draw DIR/sheet.png: a picture of each distinct part with its quantity "
                    "and dimensions (mesh parts)")
     p.add_argument("--json", action="store_true", help="print the cut list as JSON")
+    add_cutlist_format(p)
     add_up(p)
     add_unit(p)
     add_analysis(p)
     p.set_defaults(run=run_parts)
 
 
+def add_cutlist_format(p):
+    """``--cutlist-format``: the cut list also in the CSV import of a cut-list optimiser."""
+    from ..cutlist import LAYOUTS
+
+    p.add_argument("--cutlist-format", metavar="FORMAT", type=_layouts, default=(),
+                   help="also write the cut list as a cut-list optimiser imports it: "
+                   f"{', '.join(LAYOUTS[1:])} (DIR/cutlist-FORMAT.csv; comma-separated for several)")
+
+
+def _layouts(text):
+    from ..cutlist import LAYOUTS
+
+    out = []
+    for name in (t.strip().lower() for t in text.split(",")):
+        if name not in LAYOUTS:
+            raise argparse.ArgumentTypeError(f"unknown cut list format {name!r} (use {', '.join(LAYOUTS[1:])})")
+        out.append(name)
+    return tuple(dict.fromkeys(out))
+
+
 def run_parts(args):
     from ..cli import UsageError, print_json
     from ..core import analyze, resize
     from ..io import representable, units
-    from ..parts import mesh_parts, write_parts, write_solid_parts
+    from ..parts import cutlist_name, mesh_parts, write_parts, write_solid_parts
 
     source = Path(args.input)
     kind = io.file_format(source, io.READ_FORMATS, "read")
@@ -74,7 +97,7 @@ def run_parts(args):
         protect = io.referenced.input_files(source)
         if is_step and fmt == "step":
             rows = _step_parts(args, source, typed, up, folder, status,
-                               functools.partial(write_solid_parts, protect=protect))
+                               functools.partial(write_solid_parts, protect=protect, layouts=args.cutlist_format))
         else:
             asset = io.load(source)
             warnings += asset.warnings
@@ -95,12 +118,17 @@ def run_parts(args):
                     names=[f"the {name}" for name in size_names(up)], unit=size_unit,
                     per_file_unit=1.0 / factor)
             status("writing the parts")
-            names = None
-            if is_step:  # the solids' names from the product structure, in tessellation order
-                from ..io.step import read_step_solids
-                names = [(n, m) for n, m, _ in read_step_solids(source)]
+            names = records = None
+            if is_step:  # the solids: their names from the product structure, in tessellation
+                # order, and their exact sizes for the cut list (resized as B-rep, as the mesh is)
+                from ..parts import measure_solid
+
+                solids = _exact_solids(args, source, typed, up, status)
+                names = [(n, m) for n, m, _ in solids]
+                records = [measure_solid(shape, n, m) for n, m, shape in solids]
             pieces = mesh_parts(asset, mesh, unit=file_unit, up=up, names=names)
-            rows = write_parts(pieces, folder, fmt, protect=asset.sources | protect)
+            rows = write_parts(pieces, folder, fmt, protect=asset.sources | protect, records=records,
+                               layouts=args.cutlist_format)
             if args.sheet:
                 from ..parts import part_sheet_png
 
@@ -109,8 +137,12 @@ def run_parts(args):
     if args.json:
         print_json({"input": str(source), "output": str(folder), "format": fmt, "unit": "mm",
                     "cutlist": str(folder / "cutlist.csv"), "warnings": warnings,
-                    "parts": [{"name": r.name, "material": r.material, "quantity": r.quantity,
-                               "dimensions_mm": list(r.dimensions_mm), "volume_mm3": r.volume_mm3,
+                    "cutlists": {layout: str(folder / cutlist_name(layout))
+                                 for layout in ("sar", *args.cutlist_format)},
+                    "parts": [{"section": r.section, "name": r.name, "label": r.label, "material": r.material,
+                               "quantity": r.quantity, "dimensions_mm": list(r.dimensions_mm),
+                               "grain": r.is_board and r.has_grain, "can_rotate": r.can_rotate,
+                               "banding": list(r.banding), "volume_mm3": r.volume_mm3,
                                "is_board": r.is_board, "files": r.files} for r in rows]})
         return 0
     print_warnings(warnings)
@@ -126,13 +158,19 @@ def run_parts(args):
 
 def _step_parts(args, source, typed, up, folder, status, write_solid_parts):
     """Exact parts of a STEP: the solids, resized as B-rep first when sizes are given."""
+    solids = _exact_solids(args, source, typed, up, status)
+    status("writing the parts")
+    return write_solid_parts(solids, folder)
+
+
+def _exact_solids(args, source, typed, up, status):
+    """The solids of a STEP with their names, resized as B-rep when sizes are given."""
     from ..io import units
     from ..io.step import read_step_solids
 
     solids = read_step_solids(source)
     if not any(v is not None for v in typed):
-        status("writing the parts")
-        return write_solid_parts(solids, folder)
+        return solids
     from ..brep.stepfile import resize_step_file
 
     factor = units.scale_factor(args.unit or "mm", "mm")
@@ -143,6 +181,4 @@ def _step_parts(args, source, typed, up, folder, status, write_solid_parts):
         with size_words(up, args.unit or "mm", 1.0 / factor):
             resize_step_file(source, resized, size, anchor=args.anchor, **analysis_options(args))
         # the exact resize keeps one solid per solid, in order; it writes no product names
-        solids = read_step_solids(resized, names=[(n, m) for n, m, _ in solids])
-        status("writing the parts")
-        return write_solid_parts(solids, folder)
+        return read_step_solids(resized, names=[(n, m) for n, m, _ in solids])

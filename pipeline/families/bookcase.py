@@ -39,6 +39,39 @@ PARAMETERS = (
 )
 
 
+#: What the boards are cut from (the fused build is one solid; its cut list lists these).
+BOARD_MATERIAL, BACK_MATERIAL, FOOT_MATERIAL = "oak veneered board", "hardboard", "beech"
+#: The veneer's grain runs up the sides and across the top, the bottom board and the shelves.
+GRAIN = {"side": "z", "top": "x", "bottom": "x", "shelf": "x"}
+#: Banded edges: the sides' and the top's fronts, the shelves' chamfered fronts.
+BANDING = {"side": ("front",), "top": ("front", "left", "right"), "bottom": ("front",), "shelf": ("front",)}
+
+
+def boards(p):
+    """The boards a workshop cuts for the bookcase, at their finished size before the edges are
+    profiled, where they sit in the build (the fuse overlaps them by :data:`OVERLAP`).
+
+    Returns
+    -------
+    list of (name, material, cadquery.Solid)
+    """
+    w, d, h = p["width"], p["depth"], p["height"]
+    b, n, fh, setback = p["board"], int(p["shelves"]), p["foot_height"], p["shelf_setback"]
+    under_top, inner_back = h - b, d - BACK_PANEL
+    out = [("side L", BOARD_MATERIAL, box((0, 0, fh), (b, d, under_top))),
+           ("side R", BOARD_MATERIAL, box((w - b, 0, fh), (w, d, under_top))),
+           ("top", BOARD_MATERIAL, box((0, 0, under_top), (w, d, h)))]
+    opening = (under_top - (fh + b) - n * b) / (n + 1)
+    for k in range(n + 1):
+        z0 = fh + k * (opening + b)
+        out.append(("bottom" if k == 0 else "shelf", BOARD_MATERIAL, box((b, setback, z0), (w - b, inner_back, z0 + b))))
+    out.append(("back", BACK_MATERIAL, box((b, inner_back, fh), (w - b, d, under_top))))
+    for x in (FOOT_X, w - FOOT_X):
+        for y in (FOOT_Y, d - FOOT_Y):
+            out.append(("foot", FOOT_MATERIAL, tapered_foot((x, y), 0.0, fh, FOOT_BOTTOM, FOOT_TOP)))
+    return out
+
+
 def build(p):
     w, d, h = p["width"], p["depth"], p["height"]
     b, n, fh, setback = p["board"], int(p["shelves"]), p["foot_height"], p["shelf_setback"]
@@ -68,4 +101,5 @@ def build(p):
 
 
 FAMILY = Family("bookcase", "an open bookcase with evenly spaced shelves on tapered feet",
-                PARAMETERS, build, __doc__.split("\n\n", 1)[1].strip())
+                PARAMETERS, build, __doc__.split("\n\n", 1)[1].strip(), boards=boards, grain=GRAIN,
+                banding=BANDING)

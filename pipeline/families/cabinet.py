@@ -37,6 +37,14 @@ FOOT_BOTTOM = 30.0
 
 BOARD_MATERIAL, BACK_MATERIAL, FOOT_MATERIAL = "oak veneered board", "hardboard", "beech"
 
+#: The veneer's grain: up the sides and the doors (however wide a door gets), across the
+#: top, the bottom and the shelves. The hardboard back has none.
+GRAIN = {"side": "z", "door": "z", "top": "x", "bottom": "x", "shelf": "x"}
+#: Edges banded with veneer: what shows once the cabinet stands (the top's front and ends, the
+#: boards' front edges, a door all round).
+BANDING = {"side": ("front",), "top": ("front", "left", "right"), "bottom": ("front",), "shelf": ("front",),
+           "door": ("left", "right", "top", "bottom")}
+
 PARAMETERS = (
     Parameter("width", 900, 600, 1600, "overall width: the top, end to end"),
     Parameter("depth", 450, 350, 600, "overall depth: the top, front to back"),
@@ -59,8 +67,8 @@ def parts(p):
     inner = (OVERHANG + b, w - OVERHANG - b)      # x between the sides
     base = FOOT_HEIGHT                            # underside of the sides and the bottom
     out = [
-        ("side", BOARD_MATERIAL, box((OVERHANG, front, base), (OVERHANG + b, d, h - b))),
-        ("side", BOARD_MATERIAL, box((w - OVERHANG - b, front, base), (w - OVERHANG, d, h - b))),
+        ("side L", BOARD_MATERIAL, box((OVERHANG, front, base), (OVERHANG + b, d, h - b))),
+        ("side R", BOARD_MATERIAL, box((w - OVERHANG - b, front, base), (w - OVERHANG, d, h - b))),
         ("top", BOARD_MATERIAL, box((0, 0, h - b), (w, d, h))),
     ]
     # the openings are equal up to the doors' top edge (the gap under the top keeps its size)
@@ -68,22 +76,24 @@ def parts(p):
     shelf_y = (front + SETBACK, d - BACK_THICKNESS)
     for k in range(n + 1):  # the bottom, then the shelves
         z0 = base + k * (opening + b)
-        out.append(("bottom" if k == 0 else "shelf", BOARD_MATERIAL,
+        out.append(("bottom" if k == 0 else f"shelf {k}", BOARD_MATERIAL,
                     box((inner[0], shelf_y[0], z0), (inner[1], shelf_y[1], z0 + b))))
     out.append(("back", BACK_MATERIAL, box((inner[0] + BACK_CLEARANCE, d - BACK_THICKNESS, base),
                                            (inner[1] - BACK_CLEARANCE, d, h - b))))
     middle = w / 2
-    for x0, x1 in ((OVERHANG + DOOR_GAP, middle - DOOR_GAP / 2), (middle + DOOR_GAP / 2, w - OVERHANG - DOOR_GAP)):
-        out.append(("door", BOARD_MATERIAL,
+    for side, x0, x1 in (("L", OVERHANG + DOOR_GAP, middle - DOOR_GAP / 2),
+                         ("R", middle + DOOR_GAP / 2, w - OVERHANG - DOOR_GAP)):
+        out.append((f"door {side}", BOARD_MATERIAL,
                     box((x0, front - DOOR_THICKNESS, base), (x1, front, h - b - DOOR_GAP))))
     for x, turn in ((inner[0] + FOOT_INSET, 0.0), (inner[1] - FOOT_INSET, 180.0)):
         for y in (shelf_y[0] + FOOT_INSET, shelf_y[1] - FOOT_INSET):
+            number = sum(name.startswith("foot") for name, _, _ in out) + 1
             foot = tapered_foot((x, y), 0.0, base, FOOT_BOTTOM, FOOT_DIAMETER)
             # the right feet turned half round: their circles' seam, where the mesher always
             # puts a vertex, faces the middle as the left feet's does, so a tessellation's
             # slab ends are mirror images to the last digit
             foot = foot.rotate(cq.Vector(x, y, 0), cq.Vector(x, y, 1), turn) if turn else foot
-            out.append(("foot", FOOT_MATERIAL, foot))
+            out.append((f"foot {number}", FOOT_MATERIAL, foot))
     _check_size(out, (w, d, h))
     return out
 
@@ -102,4 +112,4 @@ def build(p):
 
 FAMILY = Family("cabinet", "a cabinet of separate boards with two doors and shelves: parts and cut lists",
                 PARAMETERS, build, __doc__.split("\n\n", 1)[1].split("\n\nBoards meet")[0].strip(),
-                parts=parts)
+                parts=parts, grain=GRAIN, banding=BANDING)

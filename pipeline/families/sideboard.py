@@ -37,6 +37,51 @@ PARAMETERS = (
 )
 
 
+#: The carcass' boards and the plinth's rails (the build fuses the carcass into one block; its
+#: cut list lists the boards a workshop cuts for it), and the back panel's thickness (mm).
+CARCASS_BOARD, BACK_PANEL = 18.0, 8.0
+BOARD_MATERIAL, BACK_MATERIAL, KNOB_MATERIAL = "walnut veneered board", "hardboard", "brass"
+#: The veneer's grain runs up the sides and the doors, across the top, the bottom and the plinth.
+GRAIN = {"side": "z", "door": "z", "top": "x", "bottom": "x", "plinth front": "x", "plinth back": "x",
+         "plinth end": "y"}
+#: Banded edges: the doors all round, the top's front and ends, the carcass' front edges.
+BANDING = {"door": ("left", "right", "top", "bottom"), "top": ("front", "left", "right"), "side": ("front",),
+           "bottom": ("front",)}
+
+
+def boards(p):
+    """The boards a workshop cuts for the sideboard and its knobs (hardware), where they sit.
+
+    Returns
+    -------
+    list of (name, material, cadquery.Solid)
+    """
+    w, d, h = p["width"], p["depth"], p["height"]
+    n, dt, kp = int(p["doors"]), p["door_thickness"], p["knob_projection"]
+    tt, ph, c = p["top_thickness"], p["plinth_height"], CARCASS_BOARD
+    front, under_top = kp + dt, h - tt
+    plinth_front = front + p["plinth_recess"]
+    out = [("top", BOARD_MATERIAL, box((0, kp, under_top), (w, d, h))),
+           ("side L", BOARD_MATERIAL, box((0, front, ph), (c, d, under_top))),
+           ("side R", BOARD_MATERIAL, box((w - c, front, ph), (w, d, under_top))),
+           ("bottom", BOARD_MATERIAL, box((c, front, ph), (w - c, d - BACK_PANEL, ph + c))),
+           ("back", BACK_MATERIAL, box((c, d - BACK_PANEL, ph), (w - c, d, under_top))),
+           ("plinth front", BOARD_MATERIAL, box((MARGIN, plinth_front, 0), (w - MARGIN, plinth_front + c, ph))),
+           ("plinth back", BOARD_MATERIAL, box((MARGIN, d - c, 0), (w - MARGIN, d, ph)))]
+    for side, x0 in (("L", MARGIN), ("R", w - MARGIN - c)):
+        out.append((f"plinth end {side}", BOARD_MATERIAL, box((x0, plinth_front + c, 0), (x0 + c, d - c, ph))))
+    door_width = (w - 2 * MARGIN - (n - 1) * GAP) / n
+    z0, z1 = ph + MARGIN, under_top - MARGIN
+    for k in range(n):
+        x0 = MARGIN + k * (door_width + GAP)
+        out.append((f"door {k + 1}", BOARD_MATERIAL, box((x0, kp, z0), (x0 + door_width, front, z1))))
+    for k in range(n):
+        x0 = MARGIN + k * (door_width + GAP)
+        out.append((f"knob {k + 1}", KNOB_MATERIAL,
+                    knob((x0 + door_width / 2, (z0 + z1) / 2), kp, p["knob_diameter"], kp)))
+    return out
+
+
 def build(p):
     w, d, h = p["width"], p["depth"], p["height"]
     n, dt, kp = int(p["doors"]), p["door_thickness"], p["knob_projection"]
@@ -60,4 +105,5 @@ def build(p):
 
 
 FAMILY = Family("sideboard", "a sideboard with doors, a knob centred on each, on a recessed plinth",
-                PARAMETERS, build, __doc__.split("\n\n", 1)[1].strip())
+                PARAMETERS, build, __doc__.split("\n\n", 1)[1].strip(), boards=boards, grain=GRAIN,
+                banding=BANDING)
