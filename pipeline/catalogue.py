@@ -194,6 +194,7 @@ class Variant:
     base_key: str = ""
     digest: str = ""
     truth: bool = False
+    approximate: str = None  # why the variant is not quite what its set asked (design options lacking)
 
 
 @dataclass
@@ -214,10 +215,15 @@ class Plan:
     given_unit: str = None  # --unit: the unit of a model file that states none
     parts: bool = False     # each variant's parts and cut list too
     ignored: dict = field(default_factory=dict)  # parameter name -> sets that gave it, unused
+    rejected: dict = field(default_factory=dict)  # set name -> why it cannot be made (skipped)
+
+
+#: A variant's status: made as its set asks, made without design options the model lacks, or not.
+MADE = ("ok", "approximate")
 
 
 def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample", analysis_options=None,
-                   unit=None, parts=False, strict=False):
+                   unit=None, parts=False, strict=False, ignore_unknown=False):
     """Check a catalogue's input completely, before anything is built or written.
 
     Parameters
@@ -244,16 +250,26 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
         cut list into ``VARIANT/parts/`` (:mod:`SARWorkbench.parts`); the manifest links the
         cut list.
     strict : bool
-        Refuse parameters the family does not have (for a model file: anything but width,
-        depth and height). Otherwise they are ignored, as OpenSCAD ignores them, and
-        ``plan.ignored`` names them (a Customizer file carries labels, flags and colours).
+        Refuse every set with a name the family does not have (for a model file: anything but
+        width, depth and height), but ``label`` and OpenSCAD's ``$`` variables.
+    ignore_unknown : bool
+        Make a set with a misspelt parameter name anyway (without it), instead of refusing it.
+
+    Every set is checked up front. A set with a value out of range or not a number, or a name
+    that looks like a misspelt parameter ("widht": did you mean "width"?), is refused:
+    ``plan.rejected`` says why, by set, and the other sets are made. A name that is no
+    parameter and no misspelling of one is a design option the model lacks (``legs``,
+    ``back_panel``): the variant is made without it and marked ``approximate`` with the reason;
+    ``plan.ignored`` names them.
 
     Raises
     ------
     CatalogueError, ParameterError
-        Unknown family, format or (when strict) parameter; values out of range; STEP output
-        from a mesh.
+        Unknown family or format; no set that can be made (the message says why for each);
+        STEP output from a mesh.
     """
+    from .params import classify_names
+
     from .build import get_family
     from .families import FAMILIES
 
@@ -280,16 +296,23 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
             _need_step_resize()
         plan = Plan("family", source, formats, "z", "mm", truth, options, [])
         plan.source_digest = _digest({"family": source})
+        known = [p.name for p in family.parameters]
         for name, given in sets.items():
-            values = family.resolve(given, strict)
-            for key in family.unknown_names(given):
+            try:
+                lacking = classify_names(known, given, family.name, strict, ignore_unknown)
+                values = family.resolve(given, where=f"set {name!r}")
+            except ParameterError as error:
+                plan.rejected[name] = _in_set(name, error)
+                continue
+            for key in lacking:
                 plan.ignored.setdefault(key, []).append(name)
             form = {k: values[k] for k in family.form_names}
             key = _digest({"family": source, "form": form})[:16]
             plan.forms[key] = form
             size = tuple(float(values[n]) for n in SIZE_NAMES)
             parameters = {k: values[k] for k in given if k in values}
-            plan.variants.append(Variant(name, "", parameters, size, values, key))
+            plan.variants.append(Variant(name, "", parameters, size, values, key,
+                                         approximate=_lacking_reason(family.name, given, lacking)))
     else:
         if not path.suffix:
             raise CatalogueError(f"unknown family {source!r} (families: {', '.join(FAMILIES)}); "
@@ -317,19 +340,24 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
         for name, given in sets.items():
             size = [None, None, None]
             parameters = {}
-            for key, value in given.items():
-                if key not in SIZE_NAMES:
-                    if strict:
-                        raise CatalogueError(f"set {name!r}: a model file takes only width, depth "
-                                             f"and height, not {key!r}")
-                    plan.ignored.setdefault(key, []).append(name)
-                    continue
-                if value is None:  # OpenSCAD's undef: the file's own size
-                    continue
-                number = _positive(value, f"set {name!r}: {key}")
-                parameters[key] = number
-                size[AXIS_OF[up][key]] = number
-            plan.variants.append(Variant(name, "", parameters, tuple(size), None, "file"))
+            try:
+                lacking = classify_names(SIZE_NAMES, given, "a model file (it takes width, depth and height)",
+                                         strict, ignore_unknown)
+                for key, value in given.items():
+                    if key not in SIZE_NAMES or value is None:  # None: OpenSCAD's undef, the file's size
+                        continue
+                    number = _positive(value, f"set {name!r}: {key}")
+                    parameters[key] = number
+                    size[AXIS_OF[up][key]] = number
+            except ParameterError as error:
+                plan.rejected[name] = _in_set(name, error)
+                continue
+            for key in lacking:
+                plan.ignored.setdefault(key, []).append(name)
+            plan.variants.append(Variant(name, "", parameters, tuple(size), None, "file",
+                                         approximate=_lacking_reason("the model file", given, lacking)))
+    if not plan.variants:
+        raise CatalogueError("no parameter set can be made: " + "; ".join(plan.rejected.values()))
     plan.parts = bool(parts)
     if plan.kind == "family":
         _choose_truth(plan, family)
@@ -344,8 +372,26 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
             "version": CATALOGUE_VERSION, "source": plan.source_digest, "base": variant.base_key,
             "parameters": variant.parameters, "size": variant.size, "formats": sorted(formats),
             "truth": variant.truth, "analysis": {k: options[k] for k in sorted(options)},
-            **({"parts": True} if plan.parts else {})})
+            **({"parts": True} if plan.parts else {}),
+            **({"approximate": variant.approximate} if variant.approximate else {})})
     return plan
+
+
+def _in_set(name, error):
+    """An error about one set, one line that names it."""
+    text = str(error).splitlines()[0]
+    return text if text.startswith(f"set {name!r}") else f"set {name!r}: {text}"
+
+
+def _lacking_reason(owner, given, lacking):
+    """Why a variant is approximate: the design options its set asks for that the model lacks."""
+    if not lacking:
+        return None
+    from .openscad import format_value
+
+    asked = ", ".join(f"{key} = {format_value(given[key]) if not isinstance(given[key], dict) else '{...}'}"
+                      for key in lacking)
+    return f"{owner} has no design option {asked}: made without {'it' if len(lacking) == 1 else 'them'}"
 
 
 def truth_mode(truth):
@@ -567,7 +613,9 @@ def make_variant(base, variant, formats, truth=None, thumbnail=True, rebuilt=Non
     record = _record(variant)
     try:
         files = _make(base, variant, formats, truth, thumbnail, record, rebuilt)
-        record["status"] = "ok"
+        record["status"] = "approximate" if variant.approximate else "ok"
+        if variant.approximate:
+            record["approximate"] = variant.approximate
     except ResizeError as error:
         files = {}
         message = str(error).splitlines()[0]
@@ -584,7 +632,7 @@ def make_variant(base, variant, formats, truth=None, thumbnail=True, rebuilt=Non
         files = {}
         record.update(status="failed", error=f"internal error: {type(error).__name__}: {error}".splitlines()[0],
                       error_kind="internal")
-    if record["status"] != "ok":
+    if record["status"] not in MADE:
         record.update(files={}, size=None, watertight=None, deviation_mm=None, thumbnail=None)
     record["seconds"] = round(time.perf_counter() - start, 3)
     return record, files
@@ -776,7 +824,7 @@ def _make(base, variant, formats, truth, thumbnail, record, rebuilt=None):
 
 def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, scheduler=None, up=None,
                   truth="sample", force=False, analysis_options=None, progress=None, thumbnails=True,
-                  keep_others=False, unit=None, parts=False, strict=False):
+                  keep_others=False, unit=None, parts=False, strict=False, ignore_unknown=False):
     """Make every variant of a catalogue into out_dir, with manifest.json and index.html.
 
     Parameters
@@ -793,13 +841,15 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         Worker processes (1 runs in this process).
     scheduler : str, optional
         Address of a Dask distributed scheduler ("tcp://host:8786"): run there instead.
-    up, truth, analysis_options, unit, parts, strict
-        See :func:`plan_catalogue`.
+    up, truth, analysis_options, unit, parts, strict, ignore_unknown
+        See :func:`plan_catalogue`: sets it refuses are skipped and listed in ``rejected``.
     force : bool
         Remake every variant even when its outputs are up to date.
     keep_others : bool
         Keep the previous manifest's variants that are not in ``sets`` (for a run of some of
-        the sets, like ``-P NAME``); otherwise the manifest lists exactly ``sets``.
+        the sets, like ``-P NAME``); otherwise the manifest lists exactly ``sets`` and the
+        folders of variants an earlier run made for sets no longer there are removed (the
+        manifest's ``removed`` names them).
     progress : callable, optional
         ``progress(event, **data)``: "start" with ``total`` and ``skipped``; "stage" with
         ``text`` (what runs now); "variant" with ``record`` and ``skipped`` for each variant as
@@ -812,7 +862,8 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         ``watertight``, ``deviation_mm``, ``status``, ``error``, ``thumbnail``,
         ``parameter_hash``, ``seconds``), ``bases``, ``source``, ``kind``, ``formats``, ``unit``,
         ``up``, ``num_variants``, ``num_failed``, ``num_skipped`` (up to date, not remade),
-        ``num_made`` and ``ignored_parameters`` (names in the sets the source has no use for).
+        ``num_made``, ``num_approximate``, ``ignored_parameters`` (names in the sets the source
+        has no use for), ``rejected`` (sets refused, with why) and ``removed``.
 
     Raises
     ------
@@ -825,7 +876,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
     if jobs < 1:
         raise CatalogueError(f"jobs must be at least 1, got {jobs}")
     jobs = min(jobs, available_cores())  # more processes than cores only add memory and switching
-    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options, unit, parts, strict)
+    plan = plan_catalogue(source, sets, formats, up, truth, analysis_options, unit, parts, strict, ignore_unknown)
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise CatalogueError(f"{out_dir} exists and is not a folder")
@@ -852,6 +903,7 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         dask = _start_dask(stack, scheduler, plan) if scheduler and todo else None
         bases = _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, thumbnails)
     manifest = _manifest(plan, out_dir, done, bases, num_made, keep_others)
+    manifest["removed"] = [] if keep_others else _remove_dropped(out_dir, plan, protected)
     atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest), protect=protected)
     atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"), protect=protected)
     return manifest
@@ -926,13 +978,43 @@ def _manifest(plan, out_dir, done, bases, num_made, keep_others):
         "up": plan.up, "analysis": plan.analysis_options,
         "bases": summaries,
         "num_variants": len(variants),
-        "num_failed": sum(v["status"] != "ok" for v in variants),
+        "num_failed": sum(v["status"] not in MADE for v in variants),
+        "num_approximate": sum(v["status"] == "approximate" for v in variants),
+        "rejected": [{"name": name, "error": error} for name, error in plan.rejected.items()],
         "num_skipped": len(plan.variants) - num_made,
         "num_made": num_made,
         "ignored_parameters": sorted(plan.ignored),
         "truth": _truth_summary(plan),
         "variants": variants,
     }
+
+
+def _remove_dropped(out_dir, plan, protected):
+    """Remove the variant folders an earlier run made for sets that are gone from the sets.
+
+    A variant folder is one holding a ``variant.json``; a set refused this run keeps its
+    earlier folder (it is still in the sets), a folder holding an input file is kept.
+
+    Returns
+    -------
+    list of str
+        The folders removed, by name.
+    """
+    import shutil
+
+    current = {v.slug.lower() for v in plan.variants} | {slugify(name).lower() for name in plan.rejected}
+    inputs = [Path(p).resolve() for p in protected]
+    removed = []
+    for folder in sorted(out_dir.iterdir()):
+        if (not folder.is_dir() or folder.is_symlink() or folder.name.lower() in current
+                or not (folder / RECORD_NAME).is_file()):
+            continue
+        inside = folder.resolve()
+        if any(inside == p or inside in p.parents for p in inputs):
+            continue
+        shutil.rmtree(folder)
+        removed.append(folder.name)
+    return removed
 
 
 def _truth_summary(plan):
@@ -1017,7 +1099,7 @@ def _up_to_date(out_dir, variant):
         record = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
-    if record.get("status") != "ok" or record.get("parameter_hash") != variant.digest:
+    if record.get("status") not in MADE or record.get("parameter_hash") != variant.digest:
         return None
     outputs = record.get("outputs") or {}
     if not outputs:
@@ -1455,7 +1537,7 @@ def index_html(manifest):
     cards = []
     for v in manifest["variants"]:
         esc = html.escape
-        if v["status"] == "ok":
+        if v["status"] in MADE:
             picture = (f'<img src="{esc(v["thumbnail"])}" alt="{esc(v["name"])}" width="320" height="240">'
                        if v.get("thumbnail") else '<div class="none">no picture</div>')
             size = " &times; ".join(f"{x:.6g}" for x in v["size"]) + (f" {esc(unit)}" if unit else "")
@@ -1471,6 +1553,8 @@ def index_html(manifest):
                               f'{v["step_deviation_mm"]:.4f} mm</span>')
             if v.get("note"):
                 checks.append(f'<span class="bad">{esc(v["note"])}</span>')
+            if v.get("approximate"):
+                checks.append(f'<span class="bad">approximate: {esc(v["approximate"])}</span>')
             links = " ".join(f'<a href="{esc(path)}">{esc(fmt.upper())}</a>' for fmt, path in v["files"].items())
             if v.get("cutlist"):
                 links += f' <a href="{esc(v["cutlist"])}">cut list</a>'
@@ -1480,9 +1564,11 @@ def index_html(manifest):
             body = f'<div class="none">failed</div><p class="bad">{esc(v.get("error") or "")}</p>'
         params = ", ".join(f"{esc(k)} {_num(val)}" for k, val in v["parameters"].items()) or "base size"
         cards.append(f'<div class="card"><h2>{esc(v["name"])}</h2><p class="params">{params}</p>{body}</div>')
-    failed = manifest["num_failed"]
+    failed, refused = manifest["num_failed"], manifest.get("rejected") or []
     summary = (f"{manifest['num_variants']} variant(s) of {html.escape(str(manifest['source']))}"
-               + (f", {failed} failed" if failed else ""))
+               + (f", {failed} failed" if failed else "") + (f", {len(refused)} set(s) refused" if refused else ""))
+    refusals = "".join(f"<li>{html.escape(r['error'])}</li>" for r in refused)
+    refusals = f'<ul class="bad">{refusals}</ul>' if refusals else ""
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <title>Catalogue: {html.escape(Path(str(manifest['source'])).name)}</title>
@@ -1499,7 +1585,7 @@ body {{ font-family: sans-serif; margin: 1.5em; background: #f4f4f2; color: #222
   background: #eee; color: #888; }}
 </style></head><body>
 <h1>{summary}</h1>
-<p>Formats: {html.escape(", ".join(manifest["formats"]))}. Every variant is the base model resized
+{refusals}<p>Formats: {html.escape(", ".join(manifest["formats"]))}. Every variant is the base model resized
 by structure-aware resizing; see manifest.json for the numbers.</p>
 <div class="grid">
 {chr(10).join(cards)}

@@ -16,8 +16,10 @@ The format follows OUT's extension: step (or stp) and brep keep the exact solid;
 obj and glb write its tessellation (watertight). Sizes are in mm; see sar families for each
 family's parameters and ranges. -D takes OpenSCAD's syntax (numbers, "strings", true, false,
 undef, [vectors], + - * / % ^ on numbers, a trailing ;); -p/-P an OpenSCAD parameter set.
-Names the family does not have (labels, flags, colours of a Customizer file) are ignored with
-a warning, as OpenSCAD ignores them; --strict refuses them.
+A name that looks like a misspelt parameter ("widht") is refused with the one it resembles
+(--ignore-unknown builds without it); other names the family does not have (design options it
+lacks) are left out with a warning; label and OpenSCAD's $ variables are no parameters;
+--strict refuses every unknown name.
 """
 
 EPILOG_CATALOGUE = """\
@@ -30,9 +32,14 @@ SETS.json is OpenSCAD's parameter-set format (the Customizer's file, as OpenSCAD
   {"fileFormatVersion": "1", "parameterSets": {"compact": {"width": "1800"}, ...}}
 With a FAMILY the base is the family's build at its default sizes (with each set's other
 parameters); with a model file, sets give only width, depth and height, in the file's units.
-Other names in the sets are ignored with one warning naming them (--strict refuses them).
-Every variant is the base resized, never rebuilt. Up-to-date variants are skipped on a rerun.
-Exit code 0 when every variant was made, 3 when some could not reach their size, 1 otherwise.
+Every set is checked first: a set with a bad value or a misspelt name ("widht": did you mean
+"width"?) is reported and skipped, the others are made. A name that is no parameter of the
+source (a design option it lacks: legs, back_panel) makes the variant "approximate", with the
+reason in the manifest; label and OpenSCAD's $ variables are no parameters. --ignore-unknown
+makes misspelt names too (without them), --strict refuses every unknown name. Every variant is
+the base resized, never rebuilt. Up-to-date variants are skipped on a rerun; folders of sets
+that are gone are removed. Exit code 0 when every set was made, 3 when some sets were refused
+or could not reach their size, 1 otherwise.
 """
 
 
@@ -59,6 +66,7 @@ def register(commands):
                    help="the set of -p to use (needed when the file has more than one)")
     p.add_argument("-o", "--output", metavar="OUT", required=True, help="file to write")
     add_strict(p)
+    add_ignore_unknown(p)
     p.set_defaults(run=run_generate)
 
     p = commands.add_parser(
@@ -89,6 +97,7 @@ def register(commands):
                    "cut list into VARIANT/parts/; the manifest links each cutlist.csv")
     p.add_argument("--json", action="store_true", help="print the manifest as JSON when done")
     add_strict(p)
+    add_ignore_unknown(p)
     from SARWorkbench.commands.common import add_analysis, add_unit, add_up
 
     add_up(p)
@@ -99,16 +108,22 @@ def register(commands):
 
 def add_strict(parser):
     parser.add_argument("--strict", action="store_true",
-                        help="refuse parameters the family (or model file) does not have; by "
-                        "default they are ignored with a warning, as OpenSCAD ignores them")
+                        help="refuse every name the family (or model file) has no parameter for, "
+                        "but label and OpenSCAD's $ variables")
 
 
-def ignored_warning(names, family=None):
-    """One warning line naming the parameters that were given and not used."""
+def add_ignore_unknown(parser):
+    parser.add_argument("--ignore-unknown", action="store_true",
+                        help="make sets with a name that looks like a misspelt parameter anyway, "
+                        "without it (marked approximate); by default such a set is refused")
+
+
+def lacking_warning(names, family=None):
+    """One warning line naming the design options the sets ask for that the source lacks."""
     names = sorted(names)
-    listed = f"parameter{'s' if len(names) > 1 else ''} {', '.join(names)}"
-    owner = f"{family} has no {listed}" if family else f"a model file takes width, depth and height, not {listed}"
-    return f"{owner}: ignored, as OpenSCAD ignores unknown names (--strict refuses them)"
+    listed = ", ".join(names)
+    owner = family or "a model file (it takes width, depth and height)"
+    return f"{owner} has no {listed}: those variants are made without, marked approximate"
 
 
 def _usage(error):
@@ -141,20 +156,22 @@ def run_generate(args):
     from SARWorkbench.commands.common import progress
 
     from .build import MESH_FORMATS, build, export, get_family, output_format, tessellate
-    from .params import ParameterError, parse_assignments
+    from .params import ParameterError, classify_names
 
     try:
         family = get_family(args.family)
         given = _generate_values(args)
-        values = family.resolve(given, args.strict)
+        lacking = classify_names([p.name for p in family.parameters], given, family.name, args.strict,
+                                 args.ignore_unknown)
+        values = family.resolve(given)
         kind = output_format(args.output)
     except ParameterError as error:
         raise _usage(error) from None
-    unknown = family.unknown_names(given)
-    if unknown:
+    if lacking:
         from SARWorkbench.commands.common import print_warnings
 
-        print_warnings([ignored_warning(unknown, family.name)])
+        print_warnings([f"{family.name} has no {', '.join(sorted(lacking))}: made without, so the model is "
+                        "approximate"])
     out = Path(args.output)
     if not (out.parent if str(out.parent) else Path(".")).is_dir():
         raise _usage(f"cannot write {out}: folder {out.parent} does not exist")
@@ -209,7 +226,7 @@ def run_catalogue(args):
     from SARWorkbench.cli import print_json
     from SARWorkbench.commands.common import analysis_options
 
-    from .catalogue import plan_catalogue, read_parameter_sets, run_catalogue as run
+    from .catalogue import MADE, plan_catalogue, read_parameter_sets, run_catalogue as run
     from .params import ParameterError
 
     if args.jobs < 1:
@@ -219,34 +236,41 @@ def run_catalogue(args):
         sets = read_parameter_sets(args.sets, args.set_name)
         options = analysis_options(args)
         plan = plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options, args.unit,
-                              args.parts, args.strict)  # all checks first
+                              args.parts, args.strict, args.ignore_unknown)  # all checks first
     except ParameterError as error:
         raise _usage(error) from None
-    if plan.ignored:
-        from SARWorkbench.commands.common import print_warnings
+    from SARWorkbench.commands.common import print_warnings
 
-        print_warnings([ignored_warning(plan.ignored, args.source if plan.kind == "family" else None)])
+    print_warnings([f"{error}: skipped" for error in plan.rejected.values()])
+    if plan.ignored:
+        print_warnings([lacking_warning(plan.ignored, args.source if plan.kind == "family" else None)])
     reporter = _Reporter(enabled=sys.stderr.isatty())
     with reporter, _catalogue_errors():
         manifest = run(args.source, sets, args.output, formats=args.formats, jobs=args.jobs,
                        scheduler=args.scheduler, up=args.up, truth=args.truth, force=args.force,
                        analysis_options=options, progress=reporter, keep_others=bool(args.set_name),
-                       unit=args.unit, parts=args.parts, strict=args.strict)
+                       unit=args.unit, parts=args.parts, strict=args.strict, ignore_unknown=args.ignore_unknown)
     if args.json:
         print_json(manifest)
     else:
         run = [v for v in manifest["variants"] if v["name"] in sets]
-        ok = sum(v["status"] == "ok" for v in run)
+        ok = sum(v["status"] in MADE for v in run)
         extra = f", {manifest['num_skipped']} up to date" if manifest["num_skipped"] else ""
+        if manifest["num_approximate"]:
+            extra += f", {manifest['num_approximate']} approximate"
+        if plan.rejected:
+            extra += f"; {len(plan.rejected)} set(s) refused: {', '.join(plan.rejected)}"
+        if manifest["removed"]:
+            extra += f"; removed {len(manifest['removed'])} folder(s) of sets no longer there"
         deviations = [max(d for d in (v.get("deviation_mm"), v.get("step_deviation_mm")) if d is not None)
                       for v in run if v.get("deviation_mm") is not None or v.get("step_deviation_mm") is not None]
         worst = (f"; largest deviation from the rebuilt truth {max(deviations):.4f} mm "
                  f"({len(deviations)} checked)" if deviations else "")
-        print(f"{ok} of {len(run)} variant(s) in {args.output}{extra}{worst}")
+        print(f"{ok} of {len(run) + len(plan.rejected)} variant(s) in {args.output}{extra}{worst}")
         print(f"open {Path(args.output) / 'index.html'} to see them")
-    failed = [v for v in manifest["variants"] if v["status"] != "ok" and v["name"] in sets]
+    failed = [v for v in manifest["variants"] if v["status"] not in MADE and v["name"] in sets]
     if not failed:
-        return 0
+        return 3 if plan.rejected else 0
     return 3 if all(v.get("error_kind") == "unreachable" for v in failed) else 1
 
 
@@ -315,7 +339,7 @@ class _Reporter:
             record = data["record"]
             if self.bar is not None:
                 self.bar.update(self.task, advance=1, description=record["name"])
-            if record["status"] != "ok":
+            if record["status"] not in ("ok", "approximate"):  # approximate ones were warned of
                 message = f"variant {record['name']}: failed: {record['error']}"
                 if self.bar is not None:
                     self.bar.console.print(message, markup=False, highlight=False)

@@ -10,6 +10,7 @@ the caller is strict.
 """
 
 import math
+import re
 from dataclasses import dataclass, field
 
 from .openscad import UNDEF, ValueSyntaxError, format_value, is_identifier, parse_value
@@ -78,7 +79,10 @@ class Parameter:
             try:
                 number = float(value.strip())
             except ValueError:
-                raise ParameterError(f"{family}: {self.name} must be a number, got {value!r}") from None
+                hint = ""
+                if not self.is_integer and re.fullmatch(r"\s*[-+0-9.eE]+\s*[a-zA-Z]+\s*", value):
+                    hint = f" (write the number alone: {self.name} is in {self.unit})"
+                raise ParameterError(f"{family}: {self.name} must be a number, got {value!r}{hint}") from None
         elif isinstance(value, (int, float)):
             number = float(value)
         else:
@@ -164,8 +168,6 @@ class Family:
     def part_details(self, name):
         """``grain`` and ``banded`` of a part by its name, for the cut list
         (:func:`SARWorkbench.parts.measure_solid`): unit vectors in the family's frame."""
-        import re
-
         from SARWorkbench.cutlist import SIDE_WORDS
 
         base = re.sub(SIDE_WORDS, "", name)
@@ -190,9 +192,10 @@ class Family:
         """Names of the parameters that describe the form, not the overall size."""
         return tuple(p.name for p in self.parameters if p.name not in SIZE_NAMES)
 
-    def resolve(self, values=None, strict=False):
-        """Every parameter, checked: the given values (strings or numbers) over the defaults."""
-        return resolve(self, values, strict)
+    def resolve(self, values=None, strict=False, where=None):
+        """Every parameter, checked: the given values (strings or numbers) over the defaults.
+        ``where`` starts the messages (default the family's name; a catalogue names the set)."""
+        return resolve(self, values, strict, where)
 
     def unknown_names(self, values):
         """The names in values this family has no parameter for, in their order."""
@@ -205,7 +208,7 @@ class Family:
                 "scaling": self.scaling}
 
 
-def resolve(family, values=None, strict=False):
+def resolve(family, values=None, strict=False, where=None):
     """Checked parameter values of a family, defaults filled in.
 
     Parameters
@@ -233,8 +236,61 @@ def resolve(family, values=None, strict=False):
         for name in values:
             family.parameter(name)  # raises for unknown names
     given = {name: value for name, value in values.items() if value is not None and value is not UNDEF}
-    return {p.name: p.parse(given[p.name], family.name) if p.name in given else p.default
+    return {p.name: p.parse(given[p.name], where or family.name) if p.name in given else p.default
             for p in family.parameters}
+
+
+#: Names a parameter set may carry that are no parameter and no design option: the set's
+#: label, and OpenSCAD's special variables ($fn, $fa, $fs... start with $).
+NOT_PARAMETERS = ("label",)
+
+#: A name this close to a parameter's (difflib's ratio) is taken for a misspelling of it
+#: ("widht", "heigth", "shelfs"), not for a design option the model lacks ("legs", "back_panel").
+MISSPELLING_RATIO = 0.75
+
+
+def classify_names(known, values, owner, strict=False, ignore_unknown=False):
+    """Sort the names of a parameter set the model has no parameter for.
+
+    Parameters
+    ----------
+    known : sequence of str
+        The model's parameter names.
+    values : dict
+        The set.
+    owner : str
+        Who lacks them, for messages ("sofa", "a model file").
+    strict : bool
+        Refuse every unknown name (not ``label`` or a ``$`` variable).
+    ignore_unknown : bool
+        Take a misspelt name as a design option instead of refusing it.
+
+    Returns
+    -------
+    list of str
+        Design options the model lacks (the set is then made ``approximate``): names that are
+        no misspelling of a parameter, or any unknown name with ``ignore_unknown``.
+
+    Raises
+    ------
+    ParameterError
+        For a name that looks like a misspelt parameter (with the parameter it resembles), or
+        any unknown name when strict.
+    """
+    import difflib
+
+    lacking = []
+    for name in values or ():
+        if name in known or name in NOT_PARAMETERS or str(name).startswith("$"):
+            continue
+        if strict:
+            raise ParameterError(f"{owner} has no parameter {name!r} (parameters: {', '.join(known)})")
+        close = difflib.get_close_matches(str(name), list(known), n=1, cutoff=MISSPELLING_RATIO)
+        if close and not ignore_unknown:
+            raise ParameterError(f"unknown parameter {name!r}: did you mean {close[0]!r}? "
+                                 "(--ignore-unknown makes it anyway, without it)")
+        lacking.append(name)
+    return lacking
 
 
 def parse_assignments(items):

@@ -154,7 +154,7 @@ def test_zsh_completion_in_a_real_zsh(tmp_path, files):
     folder.mkdir()
     (folder / "_sar").write_text(script("zsh"), encoding="utf-8")
     assert subprocess.run(["zsh", "-n", str(folder / "_sar")]).returncode == 0
-    cases = CASES + [("sar generate sofa -D width=3 -", {"-D", "-o", "-p", "-P", "--strict"}, set())]
+    cases = CASES + [("sar generate sofa -D width=3 -", {"-D", "-o", "-p", "-P", "--strict", "--ignore-unknown"}, set())]
     run = subprocess.run(["zsh", "-f", str(HERE / "completion_capture.zsh"), str(folder), *[c[0] for c in cases]],
                          capture_output=True, encoding="utf-8", timeout=120, cwd=files,
                          env={**os.environ, "TMPDIR": str(tmp_path)})

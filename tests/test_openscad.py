@@ -105,12 +105,13 @@ def test_one_file_two_tools_the_same_sizes(openscad, tmp_path):
               cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     warnings = [line for line in run.stderr.splitlines() if line.startswith("warning:")]
-    assert warnings == ["warning: sofa has no parameters colour, label, show_legs: ignored, as OpenSCAD "
-                        "ignores unknown names (--strict refuses them)"]
+    # the label is no parameter; the design's colour and show_legs are options the family lacks
+    assert warnings == ["warning: sofa has no colour, show_legs: those variants are made without, marked "
+                        "approximate"]
     manifest = json.loads((tmp_path / "sofas" / "manifest.json").read_text(encoding="utf-8"))
-    assert manifest["ignored_parameters"] == ["colour", "label", "show_legs"]
+    assert manifest["ignored_parameters"] == ["colour", "show_legs"]
     for variant in manifest["variants"]:
-        assert variant["status"] == "ok"
+        assert variant["status"] == "approximate" and "sofa has no design option colour" in variant["approximate"]
         np.testing.assert_allclose(variant["size"], sizes[variant["name"]], atol=1e-6)
         ours = trimesh.load(tmp_path / "sofas" / variant["files"]["stl"])
         np.testing.assert_allclose(ours.extents, sizes[variant["name"]], atol=1e-3)
@@ -178,8 +179,7 @@ def test_generate_takes_what_openscad_takes(tmp_path):
     run = sar("generate", "stool", "-D", "width=300+50;", "-D", 'depth="380"', "-D", "height=undef",
               "-D", 'label="Oslo"', "-D", "legs=true", "-o", tmp_path / "stool.stl", cwd=tmp_path)
     assert run.returncode == 0, run.stderr
-    assert run.stderr.strip() == ("warning: stool has no parameters label, legs: ignored, as OpenSCAD "
-                                  "ignores unknown names (--strict refuses them)")
+    assert run.stderr.strip() == "warning: stool has no legs: made without, so the model is approximate"
     np.testing.assert_allclose(trimesh.load(tmp_path / "stool.stl").extents, [350, 380, 450], atol=1e-6)
 
 

@@ -14,7 +14,7 @@ pytest.importorskip("cadquery")
 
 from pipeline import tol  # noqa: E402
 from pipeline.build import build, export  # noqa: E402
-from pipeline.catalogue import (INDEX_NAME, MANIFEST_NAME, CatalogueError, parse_formats,  # noqa: E402
+from pipeline.catalogue import (INDEX_NAME, MANIFEST_NAME, RECORD_NAME, CatalogueError, parse_formats,  # noqa: E402
                                 plan_catalogue, read_parameter_sets, run_catalogue, slugify)
 from pipeline.params import ParameterError  # noqa: E402
 from SARWorkbench.io import load  # noqa: E402
@@ -93,15 +93,15 @@ def test_formats_and_names():
 
 @pytest.mark.parametrize("source, sets, formats, message", [
     ("sofaa", {"a": {}}, "stl", "unknown family 'sofaa' (families: "),
-    ("stool", {"a": {"colour": "red"}}, "stl", "stool has no parameter 'colour'"),
-    ("stool", {"a": {"width": 5000}}, "stl", "stool: width 5000 is out of range: allowed 300..600 mm"),
+    ("stool", {"a": {"colour": "red"}}, "stl", "set 'a': stool has no parameter 'colour'"),
+    ("stool", {"a": {"width": 5000}}, "stl", "set 'a': width 5000 is out of range: allowed 300..600 mm"),
     ("stool", {"a": {}}, "stl,dwg", "unknown output format 'dwg'"),
     (str(CHAIR), {"a": {}}, "step", "step output needs a STEP input"),
-    (str(CHAIR), {"a": {"shelves": 3}}, "stl", "a model file takes only width, depth and height, not 'shelves'"),
+    (str(CHAIR), {"a": {"shelves": 3}}, "stl", "set 'a': a model file (it takes width, depth and height) has no parameter 'shelves'"),
     (str(CHAIR), {"a": {"width": "-3"}}, "stl", "set 'a': width must be a positive size, got '-3'"),
     (str(CHAIR), {"a": {"width": True}}, "stl", "set 'a': width must be a number, got True"),
-    ("stool", {"a": {"width": True}}, "stl", "stool: width must be a number, got true"),
-    ("stool", {"a": {"width": [1]}}, "stl", "stool: width must be a number, got [1]"),
+    ("stool", {"a": {"width": True}}, "stl", "set 'a': width must be a number, got true"),
+    ("stool", {"a": {"width": [1]}}, "stl", "set 'a': width must be a number, got [1]"),
     ("missing.obj", {"a": {}}, "stl", "no such file: missing.obj"),
 ])
 def test_bad_input_is_refused_before_anything_is_written(tmp_path, source, sets, formats, message):
@@ -112,13 +112,56 @@ def test_bad_input_is_refused_before_anything_is_written(tmp_path, source, sets,
     assert not out.exists()
 
 
-def test_names_the_source_has_no_use_for_are_listed_not_refused():
-    sets = {"a": {"width": "350", "label": "Oslo", "legs": "true"}, "b": {"colour": "[1, 0, 0]"}}
+def test_design_options_the_source_lacks_make_the_variant_approximate():
+    sets = {"a": {"width": "350", "label": "Oslo", "legs": "true", "$fn": 64}, "b": {"colour": "[1, 0, 0]"},
+            "c": {"height": 500}}
     plan = plan_catalogue("stool", sets, "stl")
-    assert plan.ignored == {"label": ["a"], "legs": ["a"], "colour": ["b"]}
-    assert [v.parameters for v in plan.variants] == [{"width": 350.0}, {}]
+    # label and OpenSCAD's $ variables are no parameters: neither ignored nor approximate
+    assert plan.ignored == {"legs": ["a"], "colour": ["b"]} and plan.rejected == {}
+    assert [v.parameters for v in plan.variants] == [{"width": 350.0}, {}, {"height": 500.0}]
+    assert [v.approximate for v in plan.variants] == [
+        'stool has no design option legs = "true": made without it',
+        'stool has no design option colour = "[1, 0, 0]": made without it', None]
     plan = plan_catalogue(str(CHAIR), {"a": {"width": 80, "label": "x", "depth": None}}, "stl", up="y")
-    assert plan.ignored == {"label": ["a"]} and plan.variants[0].size == (80.0, None, None)
+    assert plan.ignored == {} and plan.variants[0].size == (80.0, None, None) and not plan.variants[0].approximate
+
+
+def test_every_set_is_checked_and_a_bad_one_is_named_and_skipped():
+    sets = {"big": {"width": "3200"}, "unit": {"width": "2400mm"}, "typo": {"widht": "2000"},
+            "ok": {"width": "2000"}, "shelfs": {"shelfs": 2}}
+    plan = plan_catalogue("sofa", sets, "stl")
+    assert [v.name for v in plan.variants] == ["ok", "shelfs"]  # sofa has no shelves: a design option
+    assert plan.rejected == {
+        "big": "set 'big': width 3200 is out of range: allowed 1800..3000 mm",
+        "unit": "set 'unit': width must be a number, got '2400mm' (write the number alone: width is in mm)",
+        "typo": "set 'typo': unknown parameter 'widht': did you mean 'width'? (--ignore-unknown makes it "
+                "anyway, without it)"}
+    # a misspelt name is refused for a family that has the parameter it resembles
+    plan = plan_catalogue("bookcase", {"a": {"shelfs": 2}, "b": {}}, "stl")
+    assert plan.rejected == {"a": "set 'a': unknown parameter 'shelfs': did you mean 'shelves'? "
+                                  "(--ignore-unknown makes it anyway, without it)"}
+    plan = plan_catalogue("bookcase", {"a": {"shelfs": 2}}, "stl", ignore_unknown=True)
+    assert plan.variants[0].approximate == "bookcase has no design option shelfs = 2: made without it"
+    with pytest.raises(ParameterError, match="^no parameter set can be made: set 'a': width 9 is out of range"):
+        plan_catalogue("bookcase", {"a": {"width": 9}}, "stl")
+
+
+def test_a_catalogue_makes_the_good_sets_reports_the_bad_and_cleans_up_removed_ones(tmp_path):
+    out = tmp_path / "out"
+    sets = {"small": {"width": 320}, "big": {"width": "5000"}, "legs": {"legs": 5}, "gone": {"height": 500}}
+    manifest = run_catalogue("stool", sets, out, formats="stl", thumbnails=False, truth=False)
+    assert manifest["rejected"] == [{"name": "big", "error": "set 'big': width 5000 is out of range: allowed 300..600 mm"}]
+    by_name = {v["name"]: v for v in manifest["variants"]}
+    assert list(by_name) == ["small", "legs", "gone"] and manifest["num_failed"] == 0
+    assert by_name["small"]["status"] == "ok" and by_name["legs"]["status"] == "approximate"
+    assert by_name["legs"]["approximate"] == "stool has no design option legs = 5: made without it"
+    assert manifest["num_approximate"] == 1 and "width 5000 is out of range" in (out / INDEX_NAME).read_text()
+    assert (out / "gone" / RECORD_NAME).is_file() and not (out / "big").exists()
+    # the rerun without "gone": its folder goes, the made variants (approximate too) are up to date
+    del sets["gone"]
+    manifest = run_catalogue("stool", sets, out, formats="stl", thumbnails=False, truth=False)
+    assert manifest["removed"] == ["gone"] and not (out / "gone").exists()
+    assert manifest["num_skipped"] == 2 and [v["name"] for v in manifest["variants"]] == ["small", "legs"]
 
 
 # ------------------------------------------------------------------ a family catalogue

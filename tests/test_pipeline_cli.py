@@ -85,8 +85,10 @@ def sets_file(tmp_path):
 
 @pytest.mark.parametrize("source, sets, extra, message", [
     ("sofaa", {"a": {}}, [], "sar catalogue: unknown family 'sofaa' (families: "),
-    ("stool", {"a": {"colour": 1}}, ["--strict"], "sar catalogue: stool has no parameter 'colour'"),
-    ("stool", {"a": {"height": "2000"}}, [], "sar catalogue: stool: height 2000 is out of range: allowed 350..800 mm"),
+    ("stool", {"a": {"colour": 1}}, ["--strict"],
+     "sar catalogue: no parameter set can be made: set 'a': stool has no parameter 'colour'"),
+    ("stool", {"a": {"height": "2000"}}, [],
+     "sar catalogue: no parameter set can be made: set 'a': height 2000 is out of range: allowed 350..800 mm"),
     ("stool", None, [], "sar catalogue: sets.json: not valid JSON"),
     ("stool", {"a": {}}, ["--formats", "stl,dwg"], "sar catalogue: unknown output format 'dwg'"),
     ("stool", {"a": {}}, ["-P", "b"], "sar catalogue: sets.json has no parameter set 'b' (sets: a)"),
@@ -139,3 +141,28 @@ def test_catalogue_truth_all_checks_every_set_and_none_checks_none(tmp_path, set
     assert manifest["truth"]["checked"] == [] and all(v["deviation_mm"] is None for v in manifest["variants"])
     run = sar("catalogue", "stool", "-p", path, "-o", tmp_path / "bad", "--truth", "some")
     assert run.returncode == 2 and "Traceback" not in run.stderr
+
+
+def test_catalogue_skips_the_sets_it_refuses_names_them_and_exits_3(tmp_path, capsys, sets_file):
+    path = sets_file({"small": {"width": 320, "label": "Small"}, "typo": {"widht": 350}, "big": {"width": "900"}})
+    out = tmp_path / "out"
+    code, stdout, err = run_here(capsys, "catalogue", "stool", "-p", path, "-o", out, "--formats", "stl",
+                                 "--no-truth")
+    assert code == 3, err
+    assert "warning: set 'typo': unknown parameter 'widht': did you mean 'width'?" in err
+    assert "warning: set 'big': width 900 is out of range: allowed 300..600 mm: skipped" in err
+    assert "Traceback" not in err and "1 of 3 variant(s)" in stdout and "2 set(s) refused: typo, big" in stdout
+    assert (out / "small" / "small.stl").is_file() and not (out / "typo").exists()
+    # --ignore-unknown makes the misspelt set without the name, marked approximate
+    code, stdout, err = run_here(capsys, "catalogue", "stool", "-p", path, "-o", out, "--formats", "stl",
+                                 "--no-truth", "--ignore-unknown", "--json")
+    manifest = json.loads(stdout)
+    assert code == 3 and [r["name"] for r in manifest["rejected"]] == ["big"]
+    assert {v["name"]: v["status"] for v in manifest["variants"]} == {"small": "ok", "typo": "approximate"}
+
+
+def test_generate_refuses_a_misspelt_name_with_the_one_it_resembles(tmp_path, capsys):
+    code, _, err = run_here(capsys, "generate", "stool", "-D", "heigth=500", "-o", tmp_path / "s.stl")
+    assert code == 2 and one_line(err) == ("sar generate: unknown parameter 'heigth': did you mean 'height'? "
+                                           "(--ignore-unknown makes it anyway, without it)")
+    assert not (tmp_path / "s.stl").exists()
