@@ -101,9 +101,10 @@ def export(solid, path, mesh=None, parts=None):
 
         write_mesh(mesh if mesh is not None else tessellate(solid), path)
         return path
-    handle, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=folder)
-    os.close(handle)
-    try:
+    from SARWorkbench.io import atomic_write
+
+    with tempfile.TemporaryDirectory(prefix="sar-export-") as scratch:
+        temp = os.path.join(scratch, f"part{path.suffix}")
         if kind == "step" and parts:
             import cadquery as cq
 
@@ -113,7 +114,7 @@ def export(solid, path, mesh=None, parts=None):
                 seen[name] = seen.get(name, 0) + 1
                 assembly.add(part, name=name if seen[name] == 1 else f"{name} {seen[name]}")
             assembly.export(temp, exportType="STEP")
-            ok = Path(temp).stat().st_size > 0
+            ok = Path(temp).is_file() and Path(temp).stat().st_size > 0
         elif kind == "step":
             ok = solid.exportStep(temp)
             ok = int(ok) == 1  # IFSelect_RetDone
@@ -121,8 +122,7 @@ def export(solid, path, mesh=None, parts=None):
             ok = solid.exportBrep(temp)
         if not ok:
             raise OSError(f"OpenCASCADE could not write {path.name}")
-        os.replace(temp, path)
-    finally:
-        if os.path.exists(temp):
-            os.unlink(temp)
+        # written beside the target and renamed, with the mode every output gets (0666 less the
+        # umask; a temporary file's own is 0600)
+        atomic_write(path, Path(temp).read_bytes())
     return path

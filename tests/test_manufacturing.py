@@ -251,8 +251,12 @@ def test_physical_size_and_up_axis_across_every_pair_of_formats(sources, tmp_pat
                    "--width", str(width), *flags]
         run = subprocess.run(command, capture_output=True, encoding="utf-8", timeout=300)
         assert run.returncode == 0, (source, out, run.stderr)
-        # formats that state nothing hold the input's numbers and frame
-        got = physical(target, unit=unit, up=up)
+        # formats that state nothing hold the input's numbers and frame, but a metre input's
+        # are millimetres (what every tool reads an STL in), and the command says so
+        unitless = out not in ("3mf", "glb")
+        if unitless and unit == "m":
+            assert f"written in mm (the input is in m; {out.upper()} states no unit)" in run.stdout, run.stdout
+        got = physical(target, unit="mm" if unitless and unit == "m" else unit, up=up)
         np.testing.assert_allclose(got, (size[0] * 1.25, size[1], size[2]), rtol=1e-5,
                                    err_msg=f"{source} -> {out}")
 

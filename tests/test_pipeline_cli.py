@@ -166,3 +166,19 @@ def test_generate_refuses_a_misspelt_name_with_the_one_it_resembles(tmp_path, ca
     assert code == 2 and one_line(err) == ("sar generate: unknown parameter 'heigth': did you mean 'height'? "
                                            "(--ignore-unknown makes it anyway, without it)")
     assert not (tmp_path / "s.stl").exists()
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o002])
+def test_generate_writes_every_format_with_the_same_mode_under_the_umask(tmp_path, umask):
+    import os
+    import stat
+
+    modes = {}
+    for name in ("stool.step", "stool.brep", "stool.stl", "cabinet.step"):
+        run = subprocess.run([sys.executable, "-m", "SARWorkbench", "generate", name.split(".")[0], "-o",
+                              str(tmp_path / name)], capture_output=True, encoding="utf-8", timeout=300,
+                             preexec_fn=lambda: os.umask(umask))
+        assert run.returncode == 0, run.stderr
+        modes[name] = stat.S_IMODE((tmp_path / name).stat().st_mode)
+    assert set(modes.values()) == {0o666 & ~umask}, {k: oct(v) for k, v in modes.items()}
+    assert not [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temporaries left

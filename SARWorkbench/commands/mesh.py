@@ -236,7 +236,11 @@ def run_resize(args):
         print_warnings(f"{name}: {note}" for note in axis.notes)
     converted = ""
     if not np.array_equal(written["matrix"], np.eye(4)):
-        converted = f", written in {written['unit']} with {written['up']} up as {out_kind.upper()} states"
+        if out_kind in units.FORMAT_UNIT:
+            converted = f", written in {written['unit']} with {written['up']} up as {out_kind.upper()} states"
+        else:  # a format that states no unit: say what its numbers are
+            converted = (f", written in {written['unit']} (the input is in {file_unit}; {out_kind.upper()} "
+                         f"states no unit) with {written['up']} up")
     print(f"wrote {args.output}  (mean normal change {report['normal_change_deg']:.3f} deg{converted})")
     return 0
 

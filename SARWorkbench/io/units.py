@@ -7,7 +7,8 @@ The rule, the same for the command line, the catalogue and the FreeCAD mesh impo
   their unit is the one the user gives (``--unit``), else millimetres, with a note saying so.
 - Sizes the user types are in ``--unit`` when given, else in the file's unit.
 - Writing converts to the unit the output format states (3MF and STEP millimetres, glTF
-  metres); formats that state none get the numbers in the input's unit, unchanged.
+  metres); formats that state none get the numbers in the input's unit, unchanged, but for a
+  metre input (a glTF): its unitless output is written in millimetres.
 - A format whose specification fixes the up axis (glTF Y up; 3MF and STEP Z up) is written
   turned from the input's up axis, so the model stands in every viewer; a format that fixes
   none keeps the input's frame. Same unit and up axis in and out: nothing is converted.
@@ -29,6 +30,10 @@ UNIT_ALIASES = {
 #: The unit each format states for itself (None: the format says nothing; the file's own
 #: statement is read where the format has one, e.g. 3MF's attribute).
 FORMAT_UNIT = {"glb": "m", "gltf": "m", "step": "mm", "stp": "mm", "3mf": "mm"}
+
+#: The unit a format that states none is never written in: a metre input's unitless output
+#: (STL, OBJ, PLY, OFF) is written in millimetres.
+METRES = "m"
 
 #: The up axis each format's specification fixes (glTF 2.0 section 3.4: +Y up; 3MF core
 #: specification: +Z up; STEP and CAD in general: +Z up). Formats not listed fix none.
@@ -119,7 +124,9 @@ def output_frame(kind, unit, up):
         The unit the written numbers are in.
     out_up : "y" or "z"
     """
-    out_unit = FORMAT_UNIT.get(kind) or unit_name(unit) or "mm"
+    # a format that states no unit is read as mm by nearly every tool (slicers, CAD, FreeCAD):
+    # numbers in metres there would be a model a thousand times too small
+    out_unit = FORMAT_UNIT.get(kind) or ("mm" if unit_name(unit) == METRES else unit_name(unit) or "mm")
     out_up = FORMAT_UP.get(kind, up)
     matrix = np.eye(4)
     matrix[:3, :3] = rotation_between(up, out_up) * scale_factor(unit or "mm", out_unit)
