@@ -165,3 +165,95 @@ def _disagreements(manifold_ok, readers, topology):
     if topology["num_repeated_corner_faces"] and manifold_ok:
         notes.append("lib3mf refuses triangles with a repeated corner (Invalid Model Coordinate Indices)")
     return notes
+
+
+def _shells(points, faces):
+    """The connected shells of a welded mesh as manifold3d solids, and their labels per face."""
+    import manifold3d
+
+    labels = connected_components(faces, len(points))
+    face_label = labels[faces[:, 0]]
+    solids = []
+    for label in np.unique(face_label):
+        own = faces[face_label == label]
+        used = np.unique(own)
+        renumber = np.full(len(points), -1, dtype=np.int64)
+        renumber[used] = np.arange(len(used))
+        solids.append(manifold3d.Manifold(manifold3d.Mesh(
+            vert_properties=points[used].astype(np.float32), tri_verts=renumber[own].astype(np.uint32))))
+    return solids
+
+
+def shell_contacts(mesh):
+    """Which separate shells of a mesh touch or overlap: what a union (OpenSCAD's CGAL, a
+    slicer's) must resolve, and where CGAL's exact union of coplanar faces has failed.
+
+    Parameters
+    ----------
+    mesh : SARWorkbench.core.Mesh
+
+    Returns
+    -------
+    dict
+        ``num_shells``; ``touching`` and ``overlapping``: lists of ``(i, j)`` shell pairs (in
+        order of first triangle); ``overlap_volume`` (cube of the mesh's unit, summed over the
+        overlapping pairs); ``valid``: False when a shell is not closed (nothing is decided).
+    """
+    from .core import tol
+
+    points, faces, _ = welded(mesh.vertices, mesh.faces)
+    solids = _shells(points, faces) if len(faces) else []
+    out = {"num_shells": len(solids), "touching": [], "overlapping": [], "overlap_volume": 0.0,
+           "valid": all(s.status().name == "NoError" and not s.is_empty() for s in solids)}
+    if len(solids) < 2 or not out["valid"]:
+        return out
+    reach = tol.SHELL_CONTACT * float(np.linalg.norm(np.ptp(points[np.unique(faces)], axis=0)))
+    boxes = np.array([np.asarray(s.bounding_box()).reshape(2, 3) for s in solids])  # (k, 2, 3)
+    lo, hi = boxes[:, 0] - reach, boxes[:, 1] + reach
+    near = np.all((lo[:, None, :] <= hi[None, :, :]) & (lo[None, :, :] <= hi[:, None, :]), axis=2)
+    volumes = [s.volume() for s in solids]
+    for i, j in zip(*np.nonzero(np.triu(near, k=1))):
+        a, b = solids[i], solids[j]
+        if a.min_gap(b, 2.0 * reach) > reach:
+            continue
+        common = (a ^ b).volume()
+        if common > tol.SHELL_OVERLAP * min(volumes[i], volumes[j]):
+            out["overlapping"].append((int(i), int(j)))
+            out["overlap_volume"] += float(common)
+        else:
+            out["touching"].append((int(i), int(j)))
+    return out
+
+
+def union_mesh(mesh):
+    """The mesh's shells joined into one solid where they touch or overlap (manifold3d's union).
+
+    Parameters
+    ----------
+    mesh : SARWorkbench.core.Mesh
+        Closed shells.
+
+    Returns
+    -------
+    SARWorkbench.core.Mesh
+        In the same unit; without UVs (the union makes new triangles).
+
+    Raises
+    ------
+    ValueError
+        When a shell is not closed (manifold3d cannot take it): the message says which.
+    """
+    import manifold3d
+
+    from .core import Mesh
+
+    points, faces, _ = welded(mesh.vertices, mesh.faces)
+    solids = _shells(points, faces)
+    for k, solid in enumerate(solids):
+        if solid.status().name != "NoError" or solid.is_empty():
+            raise ValueError(f"shell {k + 1} of {len(solids)} is not a closed solid ({solid.status().name}): "
+                             "nothing to join")
+    joined = manifold3d.Manifold.batch_boolean(solids, manifold3d.OpType.Add) if len(solids) > 1 else solids[0]
+    result = joined.to_mesh()
+    return Mesh(np.asarray(result.vert_properties, dtype=np.float64)[:, :3],
+                np.asarray(result.tri_verts, dtype=np.int64))

@@ -553,3 +553,59 @@ def test_the_manufacturing_page_runs_and_shows_what_it_makes(tmp_path):
                          timeout=300)
     assert run.returncode == 0, run.stderr
     assert (tmp_path / "out" / "manufacturing" / "py" / "cutlist.csv").is_file()
+
+
+# ------------------------------------------------------------------ touching parts and a union
+
+@pytest.mark.slow
+def test_check_reports_touching_parts_and_its_union_survives_openscads_cgal(tmp_path):
+    """12 boards that meet face to face: OpenSCAD's CGAL union drops them all; the union
+    ``sar check --union`` writes is one watertight solid that CGAL keeps whole."""
+    openscad = require_program("openscad")
+    parts = tmp_path / "cabinet-parts.stl"
+    io.write_mesh(family_mesh("cabinet"), parts)
+    joined = tmp_path / "cabinet-joined.stl"
+    sar = [sys.executable, "-m", "SARWorkbench", "check"]
+    run = subprocess.run([*sar, str(parts), "--json", "--union", str(joined)], capture_output=True,
+                         encoding="utf-8", timeout=300)
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    contacts = report["contacts"]
+    assert report["num_parts"] == contacts["num_shells"] == 12 and contacts["valid"]
+    # every board touches another (the feet touch the bottom), none overlaps
+    assert len(contacts["touching"]) >= 11 and contacts["overlapping"] == []
+    touched = {k for pair in contacts["touching"] for k in pair}
+    assert touched == set(range(12))
+    assert report["union"]["num_parts"] == 1 and report["union"]["is_watertight"]
+    assert report["union"]["volume"] == pytest.approx(report["volume"], rel=1e-6)
+    text = subprocess.run([*sar, str(parts)], capture_output=True, encoding="utf-8", timeout=300).stdout
+    assert "pair(s) of parts touch, 0 overlap" in text and "--union OUT joins them" in text
+
+    def cgal_union(path):
+        scad = tmp_path / f"{path.stem}.scad"
+        scad.write_text(f'union() {{ import("{path.name}"); translate([-50, -50, -50]) cube([40, 40, 40]); }}\n')
+        out = tmp_path / f"{path.stem}-cgal.stl"
+        done = subprocess.run([openscad, "-o", str(out), str(scad)], cwd=tmp_path, capture_output=True,
+                              encoding="utf-8", timeout=600)
+        assert done.returncode == 0, done.stderr[-2000:]
+        return trimesh.load(str(out)).volume
+
+    cube = 40.0 ** 3
+    assert cgal_union(parts) == pytest.approx(cube, rel=1e-6)  # CGAL lost the touching boards
+    assert cgal_union(joined) == pytest.approx(report["volume"] + cube, rel=1e-5)
+
+
+def test_union_of_an_open_part_is_refused_in_one_line(tmp_path):
+    box = trimesh.creation.box(extents=(10, 10, 10))
+    open_box = trimesh.Trimesh(box.vertices, box.faces[:-1], process=False)
+    path = tmp_path / "open.stl"
+    open_box.export(str(path))
+    other = trimesh.creation.box(extents=(10, 10, 10))
+    other.apply_translation((30, 0, 0))
+    both = tmp_path / "two.stl"
+    trimesh.util.concatenate([open_box, other]).export(str(both))
+    out = tmp_path / "joined.stl"
+    run = subprocess.run([sys.executable, "-m", "SARWorkbench", "check", str(both), "--union", str(out)],
+                         capture_output=True, encoding="utf-8", timeout=300)
+    assert run.returncode == 2 and "cannot join the parts: shell 1 of 2 is not a closed solid" in run.stderr
+    assert "Traceback" not in run.stderr and not out.exists()

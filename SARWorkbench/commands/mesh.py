@@ -60,8 +60,17 @@ def register(commands):
         epilog="exit code 0 whether or not it is watertight; read the report")
     p.add_argument("input", metavar="IN")
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_union(p)
     add_unit(p)
     p.set_defaults(run=run_check)
+
+
+def add_union(p):
+    """``sar check --union OUT``: the shells joined into one solid."""
+    p.add_argument("--union", metavar="OUT",
+                   help="also write the separate parts joined into one solid where they touch or "
+                   "overlap (manifold3d's union), for printers and OpenSCAD's CGAL; the format "
+                   "from OUT's extension")
 
 
 def _size(text):
@@ -276,12 +285,33 @@ def run_check(args):
     from ..io import units
     from ..watertight import check_mesh
 
+    from ..watertight import shell_contacts, union_mesh
+
+    if args.union is not None:
+        io.file_format(args.union, io.WRITE_FORMATS, "write")
+        io.check_output(args.union, args.input)  # before any work
     with progress("reading") as status:
         asset = io.load(args.input)
         status("checking with manifold3d")
         report = check_mesh(asset.mesh)
+        unit = units.resolve_unit(asset.unit, args.unit)[0]
+        if report["num_parts"] > 1:
+            status("finding the parts that touch")
+            report["contacts"] = shell_contacts(asset.mesh)
+        if args.union is not None:
+            from ..cli import UsageError
+
+            status("joining the parts")
+            try:
+                joined = union_mesh(asset.mesh)
+            except ValueError as error:  # the input's fault: a part that is no closed solid
+                raise UsageError(f"cannot join the parts: {error}") from None
+            written = io.write_mesh(joined, args.union, unit=unit, up=units.up_of(asset.kind))
+            union = check_mesh(joined)
+            report["union"] = {"output": str(args.union), "is_watertight": union["is_watertight"],
+                               "num_parts": union["num_parts"], "volume": union["volume"],
+                               "unit": written["unit"]}
     report["input"] = str(args.input)
-    unit = units.resolve_unit(asset.unit, args.unit)[0]
     report["unit"] = unit
     if args.json:
         print_json(report)
@@ -295,6 +325,14 @@ def run_check(args):
               f"{report['num_triangles']:,} triangles")
     for note in report["notes"]:
         print(f"  note: {note}")
+    contacts = report.get("contacts")
+    if contacts and (contacts["touching"] or contacts["overlapping"]):
+        print(f"  note: {len(contacts['touching'])} pair(s) of parts touch, {len(contacts['overlapping'])} "
+              "overlap: a union (OpenSCAD's CGAL, a slicer) has to join them; --union OUT joins them here")
+    if "union" in report:
+        union = report["union"]
+        state = "watertight" if union["is_watertight"] else "NOT watertight"
+        print(f"wrote {union['output']}: the parts joined, {union['num_parts']} part(s), {state}")
     return 0
 
 

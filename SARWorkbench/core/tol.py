@@ -159,3 +159,12 @@ BACKGROUND_FACES = 50_000
 #: Up to this many knots, the triangles a map's knots cross are found by one comparison per
 #: knot (faster than a binary search per triangle); above, by the search.
 FEW_KNOTS = 8
+
+#: Two shells of a mesh touch when manifold3d's gap between them is at most this share of the
+#: mesh's bounding diagonal: boards that meet face to face are 0 apart up to float32 noise
+#: (~1e-7 relative), a real gap in furniture is millimetres on metres (1e-3).
+SHELL_CONTACT = 1e-6
+
+#: Shells overlap (rather than touch) when their intersection holds more than this share of the
+#: smaller one's volume: touching faces give an empty or sliver intersection, far below it.
+SHELL_OVERLAP = 1e-6
