@@ -259,7 +259,33 @@ def part_files(parts, fmt="stl", stem="", records=None, layouts=()):
     return files, rows
 
 
-def write_solid_parts(solids, folder, stem="", protect=None, details=None, layouts=()):
+def step_products(path, solids):
+    """The colour and material of each solid of a STEP from its product structure.
+
+    Parameters
+    ----------
+    path : str or Path
+    solids : list of (name, material, OCP TopoDS_Shape)
+        The file's solids (:func:`step_solids`).
+
+    Returns
+    -------
+    list of (rgba or None, material)
+        (None, "") for each solid when the file has no product structure.
+    """
+    from .io import stepxcaf
+    from .io.step import _fingerprint
+
+    products = stepxcaf.read_products(path)
+    keys = [_fingerprint(shape) for _, _, shape in solids]
+    if not keys:
+        return []
+    diagonal = float(np.linalg.norm(np.ptp(np.array(keys)[:, 1:], axis=0))) or 1.0
+    matched = stepxcaf.match_products(products, keys, diagonal)
+    return [(None, "")] * len(solids) if matched is None else [(color, material) for _, color, material in matched]
+
+
+def write_solid_parts(solids, folder, stem="", protect=None, details=None, layouts=(), colors=None):
     """Write each solid as its own STEP file and the cut list beside them, all or nothing.
 
     Parameters
@@ -274,18 +300,25 @@ def write_solid_parts(solids, folder, stem="", protect=None, details=None, layou
         Per solid, ``grain`` and ``banded`` as :func:`measure_solid` takes them.
     layouts : iterable of str
         Cut-list layouts beside ``cutlist.csv`` (:func:`cutlist_files`).
+    colors : list of (4,) float or None, optional
+        Per solid, its colour (:func:`step_products`): each part's STEP is then a named,
+        coloured product with its material (OCC's XCAF, where cadquery is installed).
 
     Returns
     -------
     list of cutlist.CutListRow
     """
+    from .io import stepxcaf
     from .io.step import step_bytes
 
     folder = Path(folder)
     files, records, taken = {}, [], set()
+    with_products = stepxcaf.available()
     for k, (name, material, shape) in enumerate(solids):
         file_name = _file_name(f"{stem}{name}", taken) + ".step"
-        files[folder / file_name] = step_bytes(shape, name)
+        color = colors[k] if colors else None
+        files[folder / file_name] = (stepxcaf.step_bytes([(name, color, material, shape)]) if with_products
+                                     else step_bytes(shape, name))
         record = measure_solid(shape, name, material, **(details[k] if details else {}))
         record.file = file_name
         records.append(record)

@@ -73,7 +73,7 @@ def output_format(path):
     return "step" if kind == "stp" else kind
 
 
-def export(solid, path, mesh=None, parts=None):
+def export(solid, path, mesh=None, parts=None, colors=None):
     """Write a solid to path, the format from its extension, atomically.
 
     Parameters
@@ -84,8 +84,10 @@ def export(solid, path, mesh=None, parts=None):
     mesh : core Mesh, optional
         The tessellation to write for mesh formats (made with :func:`tessellate` when omitted).
     parts : list of (name, material, cadquery.Solid), optional
-        An assembly family's parts (``Family.parts``): STEP then carries each part's name in
-        its product structure.
+        An assembly family's parts (``Family.parts``): STEP then carries each part's name and
+        material in its product structure.
+    colors : dict of str to (r, g, b), optional
+        A material's colour (``Family.colors``): STEP then colours each part's product.
 
     Returns
     -------
@@ -110,9 +112,12 @@ def export(solid, path, mesh=None, parts=None):
 
             assembly = cq.Assembly(name=path.stem)
             seen = {}
-            for name, _, part in parts:  # names are unique in an assembly: "door", "door 2"
+            for name, material, part in parts:  # names are unique in an assembly: "door", "door 2"
                 seen[name] = seen.get(name, 0) + 1
-                assembly.add(part, name=name if seen[name] == 1 else f"{name} {seen[name]}")
+                color = (colors or {}).get(material)
+                assembly.add(part, name=name if seen[name] == 1 else f"{name} {seen[name]}",
+                             color=None if color is None else cq.Color(*color),
+                             **({"material": cq.Material(material)} if material else {}))
             assembly.export(temp, exportType="STEP")
             ok = Path(temp).is_file() and Path(temp).stat().st_size > 0
         elif kind == "step":

@@ -191,7 +191,7 @@ def run_generate(args):
             what = f"{mesh.num_faces:,} triangles, watertight"
         else:
             status(f"writing {out.name}")
-            export(solid, out, parts=family.parts(values) if family.is_assembly else None)
+            export(solid, out, parts=family.parts(values) if family.is_assembly else None, colors=family.colors)
             count = len(solid.Solids())
             what = ("NOT valid" if not solid.isValid() else "one valid solid" if count == 1
                     else f"{count} valid solids (its parts)")

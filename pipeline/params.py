@@ -135,6 +135,8 @@ class Family:
     banding : dict of str to tuple of str
         A part's edges that are banded, by the way they face: "front", "back", "left",
         "right", "top", "bottom".
+    colors : dict of str to tuple
+        A material's colour (r, g, b in 0..1), for the STEP's products and the part files.
     """
 
     name: str
@@ -146,6 +148,7 @@ class Family:
     boards: object = field(default=None, repr=False, compare=False)
     grain: dict = field(default_factory=dict, repr=False, compare=False)
     banding: dict = field(default_factory=dict, repr=False, compare=False)
+    colors: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def is_assembly(self):

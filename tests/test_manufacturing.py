@@ -609,3 +609,51 @@ def test_union_of_an_open_part_is_refused_in_one_line(tmp_path):
                          capture_output=True, encoding="utf-8", timeout=300)
     assert run.returncode == 2 and "cannot join the parts: shell 1 of 2 is not a closed solid" in run.stderr
     assert "Traceback" not in run.stderr and not out.exists()
+
+
+# ------------------------------------------------------------------ STEP products, colours, materials
+
+def step_entities(path):
+    """The PRODUCT names, COLOUR_RGB triples and material names a STEP file's text holds."""
+    import re
+
+    text = Path(path).read_text(encoding="utf-8", errors="replace")
+    products = re.findall(r"=\s*PRODUCT\('([^']*)'", text)
+    colours = {tuple(round(float(v), 3) for v in m) for m in
+               re.findall(r"COLOUR_RGB\('[^']*',\s*([-\d.E+]+),\s*([-\d.E+]+),\s*([-\d.E+]+)\)", text)}
+    materials = set(re.findall(r"DESCRIPTIVE_REPRESENTATION_ITEM\('([^']*)'", text))
+    return products, colours, materials
+
+
+@pytest.mark.freecad
+def test_step_products_colours_and_materials_survive_a_resize_and_sar_parts(tmp_path):
+    require_freecad()
+    import Part
+
+    sar = [sys.executable, "-m", "SARWorkbench"]
+    step, wide = tmp_path / "cabinet.step", tmp_path / "cabinet-1200.step"
+    for command in (["generate", "cabinet", "-o", str(step)],
+                    ["resize", str(step), "--width", "1200", "-o", str(wide)]):
+        run = subprocess.run([*sar, *command], capture_output=True, encoding="utf-8", timeout=300)
+        assert run.returncode == 0, run.stderr
+    products, colours, materials = step_entities(step)
+    assert len(products) == 13  # the assembly and its 12 parts
+    assert {"side L", "side R", "door L", "door R", "top", "back"} <= set(products)
+    assert len(colours) == 3 and materials == {"oak veneered board", "hardboard", "beech"}
+    products_after, colours_after, materials_after = step_entities(wide)
+    assert sorted(products_after[1:]) == sorted(products[1:])  # every part's name, no counters added
+    assert colours_after == colours and materials_after == materials
+    shape = Part.read(str(wide))  # FreeCAD reads the 12 solids, each valid, 300 mm wider
+    assert len(shape.Solids) == 12 and all(s.isValid() for s in shape.Solids)
+    assert shape.BoundBox.XLength == pytest.approx(1200, abs=1e-6)
+    out = tmp_path / "parts"
+    run = subprocess.run([*sar, "parts", str(wide), "-o", str(out), "--json"], capture_output=True,
+                         encoding="utf-8", timeout=300)
+    assert run.returncode == 0, run.stderr
+    rows = {r["name"]: r for r in json.loads(run.stdout)["parts"]}
+    # the material comes from the STEP's products: the hardboard back has no grain and may turn
+    assert rows["top"]["material"] == "oak veneered board" and rows["back"]["material"] == "hardboard"
+    assert rows["back"]["can_rotate"] and not rows["top"]["can_rotate"]
+    door_products, door_colours, door_materials = step_entities(out / "door-L.step")
+    assert "door L" in door_products and len(door_colours) == 1 and door_materials == {"oak veneered board"}
+    assert door_colours <= colours

@@ -158,9 +158,55 @@ def resize_step_file(in_path, out_path, size, anchor="min", epsilon=0.02, short_
                                    angular_deflection_deg=angular_deflection_deg, frame=frame)
     check_exact_sizes(shape_analysis.analysis, size, anchor)
     result = resize_shape(shape, shape_analysis, size, anchor)
-    write_step(result, out_path, source=in_path)
-    return {"input": str(in_path), "output": str(out_path),
-            **resize_report(shape, result, shape_analysis.analysis, size, anchor)}
+    products = solid_products(in_path, shape)
+    if products is not None and len(result.Solids) == len(products):
+        # the resize keeps one solid per solid, in order: each keeps its product's name and colour
+        check_output(out_path, in_path)
+        atomic_write(out_path, products_step_bytes(result, products, Path(out_path).stem))
+    else:
+        write_step(result, out_path, source=in_path)
+    report = resize_report(shape, result, shape_analysis.analysis, size, anchor)
+    report["products"] = [name for name, _, _ in products] if products is not None else []
+    return {"input": str(in_path), "output": str(out_path), **report}
+
+
+def solid_products(path, shape):
+    """The name, colour and material of each solid of ``shape`` (FreeCAD's read of the STEP at
+    ``path``) from the file's product structure, in ``shape.Solids``' order; None when it has none or a
+    solid is in none (or cadquery, which reads it, is not here)."""
+    from ..io import stepxcaf
+
+    products = stepxcaf.read_products(path)
+    if not products:
+        return None
+    keys = [stepxcaf.fingerprint(s.Volume, s.CenterOfMass) for s in shape.Solids]
+    return stepxcaf.match_products(products, keys, shape.BoundBox.DiagonalLength)
+
+
+def products_step_bytes(shape, products, name):
+    """STEP bytes of a FreeCAD shape's solids as products: ``products`` gives (name, rgba,
+    material) per solid in order (:func:`solid_products`), ``name`` the assembly's."""
+    import cadquery as cq
+
+    from ..io import stepxcaf
+
+    parts = []
+    for solid, (part_name, color, material) in zip(shape.Solids, products):
+        # FreeCAD's OCC and cadquery's are separate libraries: the solid goes across as BREP text
+        with tempfile.TemporaryDirectory(prefix="sar-brep-") as scratch:
+            brep = Path(scratch) / "solid.brep"
+            solid.exportBrep(str(brep))
+            parts.append((part_name, color, material, cq.Shape.importBrep(str(brep)).wrapped))
+    return stepxcaf.step_bytes(_unique_names(parts), assembly_name=name)
+
+
+def _unique_names(parts):
+    """Product names told apart where two parts share one (an assembly wants them unique)."""
+    seen, out = {}, []
+    for name, *rest in parts:
+        seen[name] = seen.get(name, 0) + 1
+        out.append((name if seen[name] == 1 else f"{name} {seen[name]}", *rest))
+    return out
 
 
 def resize_report(shape, result, analysis, size, anchor="min", source=None, is_valid=None):

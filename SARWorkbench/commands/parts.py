@@ -124,8 +124,8 @@ def run_parts(args):
                 from ..parts import measure_solid
 
                 solids = _exact_solids(args, source, typed, up, status)
-                names = [(n, m) for n, m, _ in solids]
-                records = [measure_solid(shape, n, m) for n, m, shape in solids]
+                names = [(n, m) for n, m, _, _ in solids]
+                records = [measure_solid(shape, n, m) for n, m, shape, _ in solids]
             pieces = mesh_parts(asset, mesh, unit=file_unit, up=up, names=names)
             rows = write_parts(pieces, folder, fmt, protect=asset.sources | protect, records=records,
                                layouts=args.cutlist_format)
@@ -160,15 +160,15 @@ def _step_parts(args, source, typed, up, folder, status, write_solid_parts):
     """Exact parts of a STEP: the solids, resized as B-rep first when sizes are given."""
     solids = _exact_solids(args, source, typed, up, status)
     status("writing the parts")
-    return write_solid_parts(solids, folder)
+    return write_solid_parts([s[:3] for s in solids], folder, colors=[s[3] for s in solids])
 
 
 def _exact_solids(args, source, typed, up, status):
-    """The solids of a STEP with their names, resized as B-rep when sizes are given."""
+    """The solids of a STEP with their names, resized as B-rep when sizes are given, and
+    their colours from its product structure."""
     from ..io import units
     from ..io.step import read_step_solids
-
-    solids = read_step_solids(source)
+    solids = _with_products(source, read_step_solids(source))
     if not any(v is not None for v in typed):
         return solids
     from ..brep.stepfile import resize_step_file
@@ -180,5 +180,13 @@ def _exact_solids(args, source, typed, up, status):
         status("resizing the solids")
         with size_words(up, args.unit or "mm", 1.0 / factor):
             resize_step_file(source, resized, size, anchor=args.anchor, **analysis_options(args))
-        # the exact resize keeps one solid per solid, in order; it writes no product names
-        return read_step_solids(resized, names=[(n, m) for n, m, _ in solids])
+        # the exact resize keeps one solid per solid, in order, and their products
+        return _with_products(resized, read_step_solids(resized, names=[(n, m) for n, m, _, _ in solids]))
+
+
+def _with_products(path, solids):
+    """(name, material, shape, colour) of each solid: the material and colour of its product."""
+    from ..parts import step_products
+
+    return [(name, product_material or material, shape, color)
+            for (name, material, shape), (color, product_material) in zip(solids, step_products(path, solids))]

@@ -37,6 +37,9 @@ FOOT_BOTTOM = 30.0
 
 BOARD_MATERIAL, BACK_MATERIAL, FOOT_MATERIAL = "oak veneered board", "hardboard", "beech"
 
+#: The materials' colours (r, g, b in 0..1), written with each part's product in a STEP.
+COLORS = {BOARD_MATERIAL: (0.78, 0.62, 0.42), BACK_MATERIAL: (0.45, 0.33, 0.22), FOOT_MATERIAL: (0.85, 0.72, 0.55)}
+
 #: The veneer's grain: up the sides and the doors (however wide a door gets), across the
 #: top, the bottom and the shelves. The hardboard back has none.
 GRAIN = {"side": "z", "door": "z", "top": "x", "bottom": "x", "shelf": "x"}
@@ -112,4 +115,4 @@ def build(p):
 
 FAMILY = Family("cabinet", "a cabinet of separate boards with two doors and shelves: parts and cut lists",
                 PARAMETERS, build, __doc__.split("\n\n", 1)[1].split("\n\nBoards meet")[0].strip(),
-                parts=parts, grain=GRAIN, banding=BANDING)
+                parts=parts, grain=GRAIN, banding=BANDING, colors=COLORS)
