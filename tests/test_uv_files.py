@@ -136,7 +136,10 @@ def test_glb_with_embedded_textures_and_two_materials(tmp_path):
         io.save(asset, out, target)
         back = io.load(target)
         assert back.warnings == []
-        _assert_same_parts(asset, out, back, atol=1e-4)
+        if ext == "obj":  # a metre input's OBJ (a format that states no unit) is written in mm
+            _assert_same_parts(asset, out.replace(vertices=out.vertices * 1000.0), back, atol=1e-1)
+        else:
+            _assert_same_parts(asset, out, back, atol=1e-4)
         for name in ("body", "top"):
             original = _texture(asset.scene.geometry[name])
             carried = _texture(back.scene.geometry[name])
