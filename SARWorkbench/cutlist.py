@@ -86,6 +86,9 @@ class PartRecord:
         False for a grainless material (:data:`GRAINLESS`) or no board: it may be turned.
     banding : tuple of str
         The banded sides (of :data:`SIDES`).
+    axes : (3, 3) float or None
+        The directions of the length, the width and the thickness in the part's coordinates
+        (rows, a right-handed frame): what lays the part flat (:func:`flat_vertices`).
     """
 
     name: str
@@ -96,6 +99,7 @@ class PartRecord:
     file: str = ""
     has_grain: bool = True
     banding: tuple = ()
+    axes: object = None
 
     @property
     def section(self):
@@ -228,7 +232,8 @@ def measure_part(vertices, faces, name="part", material="", volume_mm3=None, *, 
     order = np.argsort(-extents, kind="stable")  # longest first
     if not is_board:
         dimensions = tuple(float(extents[k]) for k in order)
-        return PartRecord(str(name), str(material or ""), dimensions, volume, False, has_grain=False)
+        return PartRecord(str(name), str(material or ""), dimensions, volume, False, has_grain=False,
+                          axes=_right_handed(frame[order]))
     length_axis, width_axis, thickness_axis = (int(k) for k in order)
     if grain is not None:
         direction = _unit(grain)
@@ -245,7 +250,36 @@ def measure_part(vertices, faces, name="part", material="", volume_mm3=None, *, 
             sides.add("W1" if along < 0 else "W2")
     banding = tuple(side for side in SIDES if side in sides)
     return PartRecord(str(name), str(material or ""), dimensions, volume, True,
-                      has_grain=has_grain(material), banding=banding)
+                      has_grain=has_grain(material), banding=banding,
+                      axes=_right_handed(frame[[length_axis, width_axis, thickness_axis]]))
+
+
+def _right_handed(axes):
+    """(3, 3) float: the rows as given, the third turned round if they make a left-handed frame
+    (laying a part flat turns it, never mirrors it)."""
+    axes = np.array(axes, dtype=np.float64)
+    if np.linalg.det(axes) < 0:
+        axes[2] = -axes[2]
+    return axes
+
+
+def flat_vertices(vertices, axes):
+    """A part laid flat for nesting: its length along x, width along y, thickness along z, its
+    box's minimum corner at the origin (mm).
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+        The part where it stands (mm).
+    axes : (3, 3) float
+        :attr:`PartRecord.axes`.
+
+    Returns
+    -------
+    (n, 3) float
+    """
+    flat = np.asarray(vertices, dtype=np.float64) @ np.asarray(axes, dtype=np.float64).T
+    return flat - flat.min(axis=0)
 
 
 def _unit(vector):
@@ -355,3 +389,83 @@ def read_cutlist(text):
                      "volume_mm3": float(raw["volume_mm3"]), "is_board": raw["is_board"] == "yes",
                      "files": raw["files"].split()})
     return rows
+
+
+#: The part sheet's drawing: a cell per board this wide (px) with room for its labels, the
+#: longest board this long in it, and the banded edges drawn this thick (px).
+SHEET_CELL_PX = (380, 120)
+SHEET_LONGEST_PX = 300
+SHEET_BAND_PX = 5
+
+
+def part_sheet_svg(rows, title="Part sheet", columns=3):
+    """The part sheet as SVG text: each distinct board drawn to one scale with its length and
+    width, thickness, quantity, label, material, grain and banded edges; the hardware listed
+    below. Lengths in mm, as the sheet says.
+
+    Parameters
+    ----------
+    rows : list of CutListRow
+    title : str
+    columns : int
+
+    Returns
+    -------
+    str
+    """
+    from xml.sax.saxutils import escape
+
+    boards = [r for r in rows if r.is_board]
+    hardware = [r for r in rows if not r.is_board]
+    width_px, labels_px = SHEET_CELL_PX
+    longest = max([r.dimensions_mm[0] for r in boards] + [r.dimensions_mm[1] for r in boards] + [1.0])
+    scale = SHEET_LONGEST_PX / longest  # px per mm, the same for every board
+    cell_h = labels_px + scale * max([r.dimensions_mm[1] for r in boards] + [0.0])
+    num_rows = -(-len(boards) // columns) if boards else 0
+    top = 70
+    height = top + num_rows * cell_h + 40 + 22 * (len(hardware) + 1)
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{columns * width_px}" height="{height}" '
+           f'viewBox="0 0 {columns * width_px} {height}" font-family="sans-serif" font-size="13">',
+           f'<rect width="100%" height="100%" fill="white"/>',
+           f'<text x="10" y="24" font-size="18" font-weight="bold">{escape(title)}</text>',
+           f'<text x="10" y="46" class="units">all lengths in mm; boards drawn to one scale '
+           f'(1 mm = {scale:.3g} px); length runs along the grain; banded edges drawn thick</text>']
+    for k, row in enumerate(boards):
+        x0, y0 = (k % columns) * width_px + 60, top + (k // columns) * cell_h + 20
+        length, width, thickness = row.dimensions_mm
+        w, h = length * scale, width * scale
+        out.append(f'<g class="board" data-name="{escape(row.name)}">')
+        out.append(f'<text x="{x0}" y="{y0}" font-weight="bold">{row.quantity} × {escape(row.name)}</text>')
+        out.append(f'<text x="{x0}" y="{y0 + 16}">{escape(row.label)}</text>')
+        rx, ry = x0, y0 + 30
+        out.append(f'<rect x="{rx:.1f}" y="{ry:.1f}" width="{w:.1f}" height="{h:.1f}" fill="#f3e6d0" '
+                   'stroke="#333" stroke-width="1"/>')
+        sides = {"L1": (rx, ry + h, rx + w, ry + h), "L2": (rx, ry, rx + w, ry),
+                 "W1": (rx, ry, rx, ry + h), "W2": (rx + w, ry, rx + w, ry + h)}
+        for side in row.banding:
+            ax, ay, bx, by = sides[side]
+            out.append(f'<line class="band" data-side="{side}" x1="{ax:.1f}" y1="{ay:.1f}" x2="{bx:.1f}" '
+                       f'y2="{by:.1f}" stroke="#c8641e" stroke-width="{SHEET_BAND_PX}"/>')
+        if row.has_grain:
+            gy = ry + h / 2
+            out.append(f'<line class="grain" x1="{rx + 0.15 * w:.1f}" y1="{gy:.1f}" x2="{rx + 0.85 * w:.1f}" '
+                       f'y2="{gy:.1f}" stroke="#8a6a3a" stroke-width="1.5"/>')
+            out.append(f'<path d="M {rx + 0.85 * w:.1f} {gy:.1f} l -8 -4 l 0 8 z" fill="#8a6a3a"/>')
+        out.append(f'<text x="{rx + w / 2:.1f}" y="{ry + h + 18:.1f}" text-anchor="middle">'
+                   f'{length:.1f}</text>')
+        out.append(f'<text x="{rx - 6:.1f}" y="{ry + h / 2:.1f}" text-anchor="end">{width:.1f}</text>')
+        grain = "grain along the length" if row.has_grain else "no grain: may turn"
+        bands = " ".join(row.banding) or "none"
+        for line, text in enumerate((f"{length:.1f} × {width:.1f} × {thickness:.1f} mm",
+                                     f"{row.material or 'material not given'}", f"{grain}; banding: {bands}")):
+            out.append(f'<text x="{x0}" y="{ry + h + 36 + 16 * line:.1f}">{escape(text)}</text>')
+        out.append("</g>")
+    y = top + num_rows * cell_h + 30
+    out.append(f'<text x="10" y="{y}" font-weight="bold">Hardware</text>')
+    for k, row in enumerate(hardware):
+        length, width, thickness = row.dimensions_mm
+        text = (f"{row.quantity} × {row.name} ({row.material or 'material not given'}): "
+                f"{length:.1f} × {width:.1f} × {thickness:.1f} mm")
+        out.append(f'<text class="hardware" x="20" y="{y + 22 * (k + 1)}">{escape(text)}</text>')
+    out.append("</svg>")
+    return "\n".join(out) + "\n"

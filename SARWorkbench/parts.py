@@ -19,6 +19,10 @@ from .io.topology import welded
 #: Part file formats: meshes write STL or 3MF, solids also STEP.
 PART_FORMATS = ("stl", "3mf", "step")
 CUTLIST_NAME = "cutlist.csv"
+#: The folder beside the part files that holds them laid flat for nesting.
+FLAT_FOLDER = "flat"
+#: The part sheet beside the cut list: each board drawn with its sizes, grain and banding.
+SHEET_SVG_NAME = "sheet.svg"
 
 
 def cutlist_name(layout="sar"):
@@ -26,17 +30,22 @@ def cutlist_name(layout="sar"):
     return CUTLIST_NAME if layout == "sar" else f"cutlist-{layout}.csv"
 
 
-def cutlist_files(rows, layouts=()):
-    """The cut list as files by name: ``cutlist.csv`` and one per optimiser layout asked for.
+def cutlist_files(rows, layouts=(), title="Part sheet"):
+    """The cut list as files by name: ``cutlist.csv``, one per optimiser layout asked for, and
+    the part sheet ``sheet.svg`` (:func:`SARWorkbench.cutlist.part_sheet_svg`).
 
     Parameters
     ----------
     rows : list of cutlist.CutListRow
     layouts : iterable of str
         Of :data:`SARWorkbench.cutlist.LAYOUTS` ("sar" is always written).
+    title : str
+        The part sheet's heading.
     """
     wanted = ["sar", *(layout for layout in layouts if layout != "sar")]
-    return {cutlist_name(layout): cutlist.cutlist_csv(rows, layout).encode() for layout in dict.fromkeys(wanted)}
+    files = {cutlist_name(layout): cutlist.cutlist_csv(rows, layout).encode() for layout in dict.fromkeys(wanted)}
+    files[SHEET_SVG_NAME] = cutlist.part_sheet_svg(rows, title).encode()
+    return files
 
 
 @dataclass
@@ -179,7 +188,7 @@ def exact_extents(shape, frame=np.eye(3)):
     return np.array([x1 - x0, y1 - y0, z1 - z0])
 
 
-def write_parts(parts, folder, fmt="stl", stem="", protect=None, records=None, layouts=()):
+def write_parts(parts, folder, fmt="stl", stem="", protect=None, records=None, layouts=(), flat=False):
     """Write each mesh part as its own file and the cut list beside them, all or nothing.
 
     Parameters
@@ -197,21 +206,24 @@ def write_parts(parts, folder, fmt="stl", stem="", protect=None, records=None, l
         The parts measured on their exact solids (see :func:`part_files`).
     layouts : iterable of str
         Cut-list layouts to write beside ``cutlist.csv`` (:func:`cutlist_files`).
+    flat : bool
+        Also each part laid flat for nesting, in ``folder/flat/`` (:func:`part_files`).
 
     Returns
     -------
     list of cutlist.CutListRow
     """
     folder = Path(folder)
-    files, rows = part_files(parts, fmt, stem, records, layouts)
+    files, rows = part_files(parts, fmt, stem, records, layouts, flat)
     targets = {folder / name: data for name, data in files.items()}
     io.atomic.refuse_protected(targets, protect)
-    folder.mkdir(parents=True, exist_ok=True)
+    for parent in sorted({target.parent for target in targets}):  # the folder, and flat/ in it
+        parent.mkdir(parents=True, exist_ok=True)
     io.atomic_write_all(targets, protect)
     return rows
 
 
-def part_files(parts, fmt="stl", stem="", records=None, layouts=()):
+def part_files(parts, fmt="stl", stem="", records=None, layouts=(), flat=False):
     """The part files and the cut list of mesh parts, as bytes by file name (nothing written).
 
     Parameters
@@ -224,11 +236,14 @@ def part_files(parts, fmt="stl", stem="", records=None, layouts=()):
         else each is measured on its mesh.
     layouts : iterable of str
         Cut-list layouts beside ``cutlist.csv`` (:func:`cutlist_files`).
+    flat : bool
+        Also each part laid flat for nesting as ``flat/NAME``: its length (along the grain)
+        along x, its width along y, its thickness along z, its box's corner at the origin.
 
     Returns
     -------
     files : dict of str to bytes
-        Part files, then ``cutlist.csv``.
+        Part files (and ``flat/`` ones), then ``cutlist.csv``.
     rows : list of cutlist.CutListRow
     """
     import trimesh
@@ -239,19 +254,14 @@ def part_files(parts, fmt="stl", stem="", records=None, layouts=()):
     files, records, taken = {}, [], set()
     for part in parts:
         name = _file_name(f"{stem}{part.name}", taken) + f".{fmt}"
-        if fmt == "3mf":
-            data = io.threemf.threemf_bytes([{"name": part.name, "vertices": part.vertices,
-                                              "faces": part.faces, "color": part.color}], unit="mm")
-        elif fmt == "stl":
-            data = trimesh.Trimesh(part.vertices, part.faces, process=False).export(file_type="stl")
-        else:
-            raise io.FileError(f"mesh parts are written as stl or 3mf, not {fmt}")
-        files[name] = bytes(data)
         if exact is None:
             record = cutlist.measure_part(part.vertices, part.faces, part.name, part.material,
                                           grain=part.grain, banded=part.banded)
         else:
             record = exact[len(records)]
+        files[name] = _mesh_bytes(part, part.vertices, fmt)
+        if flat:
+            files[f"{FLAT_FOLDER}/{name}"] = _mesh_bytes(part, cutlist.flat_vertices(part.vertices, record.axes), fmt)
         record.file = name
         records.append(record)
     rows = cutlist.group_parts(records)
@@ -285,7 +295,38 @@ def step_products(path, solids):
     return [(None, "")] * len(solids) if matched is None else [(color, material) for _, color, material in matched]
 
 
-def write_solid_parts(solids, folder, stem="", protect=None, details=None, layouts=(), colors=None):
+def _mesh_bytes(part, vertices, fmt):
+    import trimesh
+
+    if fmt == "3mf":
+        return bytes(io.threemf.threemf_bytes([{"name": part.name, "vertices": vertices, "faces": part.faces,
+                                                "color": part.color}], unit="mm"))
+    if fmt == "stl":
+        return bytes(trimesh.Trimesh(vertices, part.faces, process=False).export(file_type="stl"))
+    raise io.FileError(f"mesh parts are written as stl or 3mf, not {fmt}")
+
+
+def flat_solid(shape, axes):
+    """A solid laid flat for nesting (see :func:`part_files`): OCP TopoDS_Shape, mm."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
+    from OCP.gp import gp_Trsf, gp_Vec
+
+    axes = np.asarray(axes, dtype=np.float64)
+    turn = gp_Trsf()
+    turn.SetValues(*axes[0], 0.0, *axes[1], 0.0, *axes[2], 0.0)
+    turned = BRepBuilderAPI_Transform(shape, turn, True).Shape()
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(turned, box, False, False)
+    x0, y0, z0, *_ = box.Get()
+    move = gp_Trsf()
+    move.SetTranslation(gp_Vec(-x0, -y0, -z0))
+    return BRepBuilderAPI_Transform(turned, move, True).Shape()
+
+
+def write_solid_parts(solids, folder, stem="", protect=None, details=None, layouts=(), colors=None, flat=False):
     """Write each solid as its own STEP file and the cut list beside them, all or nothing.
 
     Parameters
@@ -303,6 +344,8 @@ def write_solid_parts(solids, folder, stem="", protect=None, details=None, layou
     colors : list of (4,) float or None, optional
         Per solid, its colour (:func:`step_products`): each part's STEP is then a named,
         coloured product with its material (OCC's XCAF, where cadquery is installed).
+    flat : bool
+        Also each part laid flat for nesting in ``folder/flat/`` (see :func:`part_files`).
 
     Returns
     -------
@@ -317,9 +360,11 @@ def write_solid_parts(solids, folder, stem="", protect=None, details=None, layou
     for k, (name, material, shape) in enumerate(solids):
         file_name = _file_name(f"{stem}{name}", taken) + ".step"
         color = colors[k] if colors else None
-        files[folder / file_name] = (stepxcaf.step_bytes([(name, color, material, shape)]) if with_products
-                                     else step_bytes(shape, name))
         record = measure_solid(shape, name, material, **(details[k] if details else {}))
+        for target, solid in [(folder / file_name, shape)] + (
+                [(folder / FLAT_FOLDER / file_name, flat_solid(shape, record.axes))] if flat else []):
+            files[target] = (stepxcaf.step_bytes([(name, color, material, solid)]) if with_products
+                             else step_bytes(solid, name))
         record.file = file_name
         records.append(record)
     return _finish(folder, files, records, protect, layouts)
@@ -329,7 +374,8 @@ def _finish(folder, files, records, protect=None, layouts=()):
     rows = cutlist.group_parts(records)
     files.update({folder / name: data for name, data in cutlist_files(rows, layouts).items()})
     io.atomic.refuse_protected(files, protect)
-    folder.mkdir(parents=True, exist_ok=True)
+    for parent in sorted({target.parent for target in files}):  # the folder, and flat/ in it
+        parent.mkdir(parents=True, exist_ok=True)
     io.atomic_write_all(files, protect)
     return rows
 

@@ -695,7 +695,8 @@ def _variant_parts(base, mesh, formats, folder, record, variant=None):
     """
     from SARWorkbench.cutlist import group_parts
     from SARWorkbench.io import Asset
-    from SARWorkbench.parts import CUTLIST_NAME, cutlist_files, measure_solid, mesh_parts, part_files
+    from SARWorkbench.parts import (CUTLIST_NAME, SHEET_SVG_NAME, cutlist_files, measure_solid, mesh_parts,
+                                    part_files)
 
     asset = base.asset if base.asset is not None else Asset(None, base.mesh, None, [], "millimeters", [], None)
     pieces = mesh_parts(asset, mesh, unit=base.unit, up=base.up, names=base.part_names)
@@ -717,6 +718,7 @@ def _variant_parts(base, mesh, formats, folder, record, variant=None):
             rows = group_parts(records)
             made.update(cutlist_files(rows, base.cutlist_layouts))
     record["cutlist"] = f"{folder}/parts/{CUTLIST_NAME}"
+    record["part_sheet"] = f"{folder}/parts/{SHEET_SVG_NAME}"
     record["num_parts"] = sum(r.quantity for r in rows)
     return {f"{folder}/parts/{name}": data for name, data in made.items()}
 
@@ -1558,6 +1560,8 @@ def index_html(manifest):
             links = " ".join(f'<a href="{esc(path)}">{esc(fmt.upper())}</a>' for fmt, path in v["files"].items())
             if v.get("cutlist"):
                 links += f' <a href="{esc(v["cutlist"])}">cut list</a>'
+            if v.get("part_sheet"):
+                links += f' <a href="{esc(v["part_sheet"])}">part sheet</a>'
 
             body = (f"{picture}<p class='size'>{size}</p><p>{'<br>'.join(checks)}</p><p>{links}</p>")
         else:

@@ -657,3 +657,71 @@ def test_step_products_colours_and_materials_survive_a_resize_and_sar_parts(tmp_
     door_products, door_colours, door_materials = step_entities(out / "door-L.step")
     assert "door L" in door_products and len(door_colours) == 1 and door_materials == {"oak veneered board"}
     assert door_colours <= colours
+
+
+# ------------------------------------------------------------------ laid flat, and the part sheet
+
+@pytest.mark.freecad
+def test_parts_laid_flat_have_length_along_x_and_thickness_along_z(tmp_path):
+    require_freecad()
+    import Part
+
+    sar = [sys.executable, "-m", "SARWorkbench"]
+    step = tmp_path / "cabinet.step"
+    run = subprocess.run([*sar, "generate", "cabinet", "-o", str(step)], capture_output=True, encoding="utf-8",
+                         timeout=300)
+    assert run.returncode == 0, run.stderr
+    for fmt in ("step", "stl"):
+        out = tmp_path / fmt
+        run = subprocess.run([*sar, "parts", str(step), "--width", "1200", "-o", str(out), "--format", fmt,
+                              "--flat", "--json"], capture_output=True, encoding="utf-8", timeout=300)
+        assert run.returncode == 0, run.stderr
+        for row in json.loads(run.stdout)["parts"]:
+            for name in row["files"]:
+                flat = out / "flat" / name
+                if fmt == "step":  # FreeCAD reads the exact solid: its box is the cut list's, from 0
+                    shape = Part.read(str(flat))
+                    box = shape.BoundBox
+                    assert shape.isValid() and shape.Volume == pytest.approx(row["volume_mm3"], rel=1e-6)
+                    corner, size = (box.XMin, box.YMin, box.ZMin), (box.XLength, box.YLength, box.ZLength)
+                    tolerance = 1e-6
+                else:  # trimesh reads the triangles: the feet's circles fall short of their 40 mm
+                    mesh = trimesh.load(str(flat))
+                    assert mesh.is_watertight and mesh.volume > 0  # turned, never mirrored
+                    corner, size = mesh.bounds[0], mesh.extents
+                    tolerance = 1e-6 if row["is_board"] else 0.05
+                assert corner == pytest.approx((0, 0, 0), abs=tolerance), name
+                assert size == pytest.approx(row["dimensions_mm"], abs=tolerance), name
+
+
+def test_the_part_sheet_shows_sizes_units_material_grain_and_banding(tmp_path):
+    import xml.etree.ElementTree as ET
+
+    manifest = run_catalogue("cabinet", {"wide": {"width": 1200}}, tmp_path / "out", formats="stl", parts=True,
+                             thumbnails=False, truth=False)
+    [variant] = manifest["variants"]
+    rows = read_cutlist((tmp_path / "out" / variant["cutlist"]).read_text(encoding="utf-8"))
+    svg = ET.parse(tmp_path / "out" / variant["part_sheet"]).getroot()  # well-formed XML
+    ns = {"svg": "http://www.w3.org/2000/svg"}
+    texts = ["".join(t.itertext()) for t in svg.iter("{http://www.w3.org/2000/svg}text")]
+    assert any("all lengths in mm" in t for t in texts)
+    boards = {g.get("data-name"): g for g in svg.iterfind(".//svg:g[@class='board']", ns)}
+    assert set(boards) == {r["name"] for r in rows if r["is_board"]}
+    for row in rows:
+        length, width, thickness = row["dimensions_mm"]
+        size = f"{length:.1f} × {width:.1f} × {thickness:.1f} mm"
+        if not row["is_board"]:
+            assert any(t.startswith(f"{row['quantity']} × {row['name']} ({row['material']}): {size}") for t in texts)
+            continue
+        group = boards[row["name"]]
+        shown = ["".join(t.itertext()) for t in group.iterfind("svg:text", ns)]
+        assert f"{row['quantity']} × {row['name']}" in shown and size in shown and row["material"] in shown
+        banding = " ".join(row["banding"]) or "none"
+        grain = "grain along the length" if row["grain"] == "length" else "no grain: may turn"
+        assert f"{grain}; banding: {banding}" in shown
+        assert sorted(line.get("data-side") for line in group.iterfind("svg:line[@class='band']", ns)) == \
+            sorted(row["banding"])
+        assert (group.find("svg:line[@class='grain']", ns) is not None) == (row["grain"] == "length")
+        # drawn to one scale: the rectangle's sides are in the board's proportions
+        rect = group.find("svg:rect", ns)
+        assert float(rect.get("width")) / float(rect.get("height")) == pytest.approx(length / width, rel=0.01)

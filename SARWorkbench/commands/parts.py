@@ -39,13 +39,22 @@ def register(commands):
                    help="what stays put on each resized axis (default min)")
     p.add_argument("--sheet", action="store_true",
                    help="also draw DIR/sheet.png: a picture of each distinct part with its quantity "
-                   "and dimensions (mesh parts)")
+                   "and dimensions (mesh parts; DIR/sheet.svg, the part sheet with sizes, material, "
+                   "grain and banding, is always written)")
     p.add_argument("--json", action="store_true", help="print the cut list as JSON")
     add_cutlist_format(p)
+    add_flat(p)
     add_up(p)
     add_unit(p)
     add_analysis(p)
     p.set_defaults(run=run_parts)
+
+
+def add_flat(p):
+    """``--flat``: each part also laid flat for nesting."""
+    p.add_argument("--flat", action="store_true",
+                   help="also write each part laid flat for nesting into DIR/flat/: its length (along "
+                   "the grain) along x, width along y, thickness along z, from the origin")
 
 
 def add_cutlist_format(p):
@@ -78,8 +87,6 @@ def run_parts(args):
     kind = io.file_format(source, io.READ_FORMATS, "read")
     is_step = kind in ("step", "stp")
     fmt = args.format or ("step" if is_step else "stl")
-    if args.sheet and fmt == "step":
-        raise UsageError("--sheet draws mesh parts: add --format stl or 3mf")
     if fmt == "step" and not is_step:
         raise UsageError("STEP parts need a STEP input (exact solids); write stl or 3mf parts of a mesh")
     folder = Path(args.output)
@@ -97,7 +104,8 @@ def run_parts(args):
         protect = io.referenced.input_files(source)
         if is_step and fmt == "step":
             rows = _step_parts(args, source, typed, up, folder, status,
-                               functools.partial(write_solid_parts, protect=protect, layouts=args.cutlist_format))
+                               functools.partial(write_solid_parts, protect=protect, layouts=args.cutlist_format,
+                                                 flat=args.flat))
         else:
             asset = io.load(source)
             warnings += asset.warnings
@@ -128,7 +136,7 @@ def run_parts(args):
                 records = [measure_solid(shape, n, m) for n, m, shape, _ in solids]
             pieces = mesh_parts(asset, mesh, unit=file_unit, up=up, names=names)
             rows = write_parts(pieces, folder, fmt, protect=asset.sources | protect, records=records,
-                               layouts=args.cutlist_format)
+                               layouts=args.cutlist_format, flat=args.flat)
             if args.sheet:
                 from ..parts import part_sheet_png
 
