@@ -240,18 +240,33 @@ def measure_part(vertices, faces, name="part", material="", volume_mm3=None, *, 
         if abs(frame[width_axis] @ direction) > abs(frame[length_axis] @ direction) + SAME_AXIS:
             length_axis, width_axis = width_axis, length_axis
     dimensions = (float(extents[length_axis]), float(extents[width_axis]), float(extents[thickness_axis]))
+    axes = _right_handed(frame[[length_axis, width_axis, thickness_axis]])
+    return PartRecord(str(name), str(material or ""), dimensions, volume, True,
+                      has_grain=has_grain(material), banding=banded_sides(axes, banded), axes=axes)
+
+
+def banded_sides(axes, normals):
+    """The sides (of :data:`SIDES`) a board's banded edges are, from their outward normals.
+
+    Parameters
+    ----------
+    axes : (3, 3) float
+        :attr:`PartRecord.axes`: length, width, thickness directions.
+    normals : (k, 3) float or None
+
+    Returns
+    -------
+    tuple of str
+    """
     sides = set()
-    for normal in np.asarray(banded if banded is not None else np.empty((0, 3)), dtype=np.float64).reshape(-1, 3):
+    for normal in np.asarray(normals if normals is not None else np.empty((0, 3)), dtype=np.float64).reshape(-1, 3):
         normal = _unit(normal)
-        across, along = frame[width_axis] @ normal, frame[length_axis] @ normal
+        along, across = axes[0] @ normal, axes[1] @ normal
         if abs(abs(across) - 1.0) <= SAME_AXIS:      # a long edge: its face looks across the width
             sides.add("L1" if across < 0 else "L2")
         elif abs(abs(along) - 1.0) <= SAME_AXIS:     # a short edge, at an end of the length
             sides.add("W1" if along < 0 else "W2")
-    banding = tuple(side for side in SIDES if side in sides)
-    return PartRecord(str(name), str(material or ""), dimensions, volume, True,
-                      has_grain=has_grain(material), banding=banding,
-                      axes=_right_handed(frame[[length_axis, width_axis, thickness_axis]]))
+    return tuple(side for side in SIDES if side in sides)
 
 
 def _right_handed(axes):
@@ -469,3 +484,65 @@ def part_sheet_svg(rows, title="Part sheet", columns=3):
         out.append(f'<text class="hardware" x="20" y="{y + 22 * (k + 1)}">{escape(text)}</text>')
     out.append("</svg>")
     return "\n".join(out) + "\n"
+
+
+#: A board's edge is hidden when other parts cover at least this share of it (a shelf's end
+#: against a side, a side's top under the top board); an edge less covered shows and is banded.
+HIDDEN_SHARE = 0.5
+
+
+def visible_edges(lows, highs, axes, is_board, touch_mm=SAME_SIZE_MM):
+    """Banding where no family says: the edges of each board that show in the assembly.
+
+    An edge (a narrow face of a board, at an end of its length or its width) is hidden when
+    other parts touch or cross it over :data:`HIDDEN_SHARE` of its area, or when it lies on the
+    assembly's back (largest y: against the wall) or its underside (smallest z); the others show.
+    Boards turned off the axes get none.
+
+    Parameters
+    ----------
+    lows, highs : (k, 3) float
+        Each part's box in the assembly (mm, x width, y depth with the front at the smallest y,
+        z up).
+    axes : list of (3, 3) float
+        :attr:`PartRecord.axes` of each part.
+    is_board : (k,) bool
+    touch_mm : float
+        Faces this close are touching.
+
+    Returns
+    -------
+    list of (m, 3) float
+        Per part, the outward normals of its edges that show (empty for hardware).
+    """
+    lows, highs = np.asarray(lows, dtype=np.float64), np.asarray(highs, dtype=np.float64)
+    back, floor = highs[:, 1].max(), lows[:, 2].min()
+    out = []
+    for k in range(len(lows)):
+        shown = []
+        frame = np.asarray(axes[k], dtype=np.float64)
+        aligned = np.all(np.isclose(np.abs(frame).max(axis=1), 1.0, rtol=0, atol=SAME_AXIS))
+        if not is_board[k] or not aligned:
+            out.append(np.empty((0, 3)))
+            continue
+        for direction in frame[:2]:  # the length's ends, the width's sides
+            axis = int(np.argmax(np.abs(direction)))
+            others = [a for a in range(3) if a != axis]
+            for sign in (1.0, -1.0):
+                plane = highs[k, axis] if sign > 0 else lows[k, axis]
+                if (axis == 1 and sign > 0 and abs(plane - back) <= touch_mm) or \
+                        (axis == 2 and sign < 0 and abs(plane - floor) <= touch_mm):
+                    continue
+                # parts whose box reaches the face's plane from outside (touching) or across it
+                reach = ((lows[:, axis] <= plane + touch_mm) & (highs[:, axis] >= plane - touch_mm))
+                reach[k] = False
+                lo = np.maximum(lows[reach][:, others], lows[k, others])
+                hi = np.minimum(highs[reach][:, others], highs[k, others])
+                covered = np.clip(hi - lo, 0.0, None).prod(axis=1).sum()
+                area = np.prod(highs[k, others] - lows[k, others])
+                if covered < HIDDEN_SHARE * area:
+                    normal = np.zeros(3)
+                    normal[axis] = sign
+                    shown.append(normal)
+        out.append(np.array(shown).reshape(-1, 3))
+    return out

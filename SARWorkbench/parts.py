@@ -156,6 +156,34 @@ def measure_solid(shape, name="part", material="", grain=None, banded=None):
                                 banded=banded, extents_mm=exact_extents(shape, frame), frame=frame)
 
 
+def band_visible_edges(records, lows, highs):
+    """Give each board without banding its edges that show in the assembly
+    (:func:`SARWorkbench.cutlist.visible_edges`): the banding where no family defines one.
+
+    Parameters
+    ----------
+    records : list of cutlist.PartRecord
+        The parts, measured (changed in place).
+    lows, highs : (k, 3) float
+        Their boxes where they stand (mm, z up, the front at the smallest y).
+    """
+    normals = cutlist.visible_edges(lows, highs, [r.axes for r in records], [r.is_board for r in records])
+    for record, shown in zip(records, normals):
+        if record.is_board and not record.banding:
+            record.banding = cutlist.banded_sides(record.axes, shown)
+
+
+def exact_box(shape):
+    """(3,) lows and (3,) highs of a solid's box from its exact geometry (mm)."""
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    x0, y0, z0, x1, y1, z1 = box.Get()
+    return np.array([x0, y0, z0]), np.array([x1, y1, z1])
+
+
 def exact_extents(shape, frame=np.eye(3)):
     """The edges of a solid's tightest box along the rows of ``frame``, from its exact geometry.
 
@@ -264,6 +292,9 @@ def part_files(parts, fmt="stl", stem="", records=None, layouts=(), flat=False):
             files[f"{FLAT_FOLDER}/{name}"] = _mesh_bytes(part, cutlist.flat_vertices(part.vertices, record.axes), fmt)
         record.file = name
         records.append(record)
+    if exact is None and all(part.banded is None for part in parts) and parts:
+        # no family says which edges are banded: those that show
+        band_visible_edges(records, [p.vertices.min(axis=0) for p in parts], [p.vertices.max(axis=0) for p in parts])
     rows = cutlist.group_parts(records)
     files.update(cutlist_files(rows, layouts))
     return files, rows
@@ -367,6 +398,9 @@ def write_solid_parts(solids, folder, stem="", protect=None, details=None, layou
                              else step_bytes(solid, name))
         record.file = file_name
         records.append(record)
+    if not details and solids:  # no family says which edges are banded: those that show
+        boxes = [exact_box(shape) for _, _, shape in solids]
+        band_visible_edges(records, [lo for lo, _ in boxes], [hi for _, hi in boxes])
     return _finish(folder, files, records, protect, layouts)
 
 

@@ -135,3 +135,25 @@ def test_sar_parts_writes_the_optimisers_layouts_and_refuses_an_unknown_one(tmp_
                          capture_output=True, encoding="utf-8", timeout=300)
     assert run.returncode == 2 and "unknown cut list format 'maxcut'" in run.stderr
     assert "Traceback" not in run.stderr and not (tmp_path / "no").exists()
+
+
+def test_without_a_family_the_edges_that_show_are_banded():
+    # two sides (18 x 300 x 700), a shelf between them touching both, standing back 20 mm at
+    # the front and reaching the back; a top over all three
+    lows = np.array([[0, 0, 0], [582, 0, 0], [18, 20, 300], [0, 0, 700]], dtype=float)
+    highs = np.array([[18, 300, 700], [600, 300, 700], [582, 300, 318], [600, 300, 718]], dtype=float)
+    records = []
+    for lo, hi in zip(lows, highs):
+        vertices, faces = board(tuple(hi - lo))
+        records.append(cutlist.measure_part(vertices + lo, faces, "board", "oak"))
+    shown = cutlist.visible_edges(lows, highs, [r.axes for r in records], [True] * 4)
+    as_words = [sorted(tuple(int(v) for v in n) for n in normals) for normals in shown]
+    # a side: its front shows (its top is under the top board, its back at the wall, its
+    # underside on the floor)
+    assert as_words[0] == [(0, -1, 0)]
+    # the shelf: only its front (its ends touch the sides, its back is at the wall)
+    assert as_words[2] == [(0, -1, 0)]
+    # the top: its front and both ends
+    assert as_words[3] == [(-1, 0, 0), (0, -1, 0), (1, 0, 0)]
+    shelf = records[2]
+    assert cutlist.banded_sides(shelf.axes, shown[2]) == ("L1",)

@@ -129,11 +129,13 @@ def run_parts(args):
             names = records = None
             if is_step:  # the solids: their names from the product structure, in tessellation
                 # order, and their exact sizes for the cut list (resized as B-rep, as the mesh is)
-                from ..parts import measure_solid
+                from ..parts import band_visible_edges, exact_box, measure_solid
 
                 solids = _exact_solids(args, source, typed, up, status)
                 names = [(n, m) for n, m, _, _ in solids]
                 records = [measure_solid(shape, n, m) for n, m, shape, _ in solids]
+                boxes = [exact_box(shape) for _, _, shape, _ in solids]
+                band_visible_edges(records, [lo for lo, _ in boxes], [hi for _, hi in boxes])
             pieces = mesh_parts(asset, mesh, unit=file_unit, up=up, names=names)
             rows = write_parts(pieces, folder, fmt, protect=asset.sources | protect, records=records,
                                layouts=args.cutlist_format, flat=args.flat)
