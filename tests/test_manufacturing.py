@@ -541,9 +541,17 @@ def test_the_manufacturing_page_runs_and_shows_what_it_makes(tmp_path):
     run = subprocess.run(["bash", "-ec", shell], cwd=tmp_path, env=env, capture_output=True, encoding="utf-8",
                          timeout=600)
     assert run.returncode == 0 and "Traceback" not in run.stderr, run.stderr
-    [shown] = re.findall(r"^```\n(name,material.*?)^```$", page, flags=re.M | re.S)
+    [shown] = re.findall(r"^```\n(section,name,label.*?)^```$", page, flags=re.M | re.S)
     made = (tmp_path / "out" / "manufacturing" / "cabinets" / "1200" / "parts" / "cutlist.csv").read_text("utf-8")
     assert made == shown
+    # the optimisers' imports and the part sheet, as the page shows them
+    parts = tmp_path / "out" / "manufacturing" / "cabinet-1200"
+    for header, name in (("Length,Width,Qty", "cutlist-cutlistoptimizer.csv"), ("Name,Count,", "cutlist-opencutlist.csv")):
+        [shown] = re.findall(rf"^```\n({header}.*?)^```$", page, flags=re.M | re.S)
+        assert (parts / name).read_text("utf-8") == shown
+    sheet = tmp_path / "out" / "manufacturing" / "cabinets" / "1200" / "parts" / "sheet.svg"
+    assert sheet.read_text("utf-8") == (ROOT / "docs" / "images" / "cabinet-part-sheet.svg").read_text("utf-8")
+    assert len(list((parts / "flat").glob("*.step"))) == 12
     assert (tmp_path / "out" / "manufacturing" / "sheet" / "sheet.png").stat().st_size > 10_000
     assert len(list((tmp_path / "out" / "manufacturing" / "cabinet-1200").glob("*.step"))) == 12
     manifest = json.loads((tmp_path / "out" / "manufacturing" / "cabinets" / "manifest.json").read_text("utf-8"))
