@@ -331,7 +331,8 @@ def _mesh_bytes(part, vertices, fmt):
 
     if fmt == "3mf":
         return bytes(io.threemf.threemf_bytes([{"name": part.name, "vertices": vertices, "faces": part.faces,
-                                                "color": part.color}], unit="mm"))
+                                                "color": part.color, "material_name": part.material or None}],
+                                              unit="mm"))
     if fmt == "stl":
         return bytes(trimesh.Trimesh(vertices, part.faces, process=False).export(file_type="stl"))
     raise io.FileError(f"mesh parts are written as stl or 3mf, not {fmt}")

@@ -235,7 +235,8 @@ def test_reading_and_writing_a_large_stl_stays_small_in_memory(tmp_path):
 
 @pytest.mark.parametrize("color", [None, (200, 120, 40, 255)])
 def test_a_mesh_glb_is_what_trimesh_writes_byte_for_byte(tmp_path, color):
-    """write_mesh writes a plain mesh's GLB itself, as trimesh's exporter lays it out."""
+    """write_mesh writes a plain mesh's GLB itself, as trimesh's exporter lays it out, with
+    vertex normals (area weighted; trimesh weighs by corner angle, so they differ a little)."""
     from SARWorkbench.io import units
     from SARWorkbench.io.meshfile import _glb_with_generator
 
@@ -247,7 +248,19 @@ def test_a_mesh_glb_is_what_trimesh_writes_byte_for_byte(tmp_path, color):
         geometry.visual.face_colors = np.asarray(color, dtype=np.uint8)
     scene = trimesh.Scene()
     scene.add_geometry(geometry, geom_name="box", node_name="box")
-    assert (tmp_path / "box.glb").read_bytes() == _glb_with_generator(scene.export(file_type="glb"))
+    theirs = trimesh.load(trimesh.util.wrap_as_stream(_glb_with_generator(scene.export(file_type="glb",
+                                                                                      include_normals=True))),
+                          file_type="glb", process=False)
+    ours = trimesh.load(tmp_path / "box.glb", process=False)
+    [a], [b] = ours.geometry.values(), theirs.geometry.values()
+    assert list(ours.geometry) == list(theirs.geometry) == ["box"]
+    np.testing.assert_array_equal(a.vertices, b.vertices)
+    np.testing.assert_array_equal(a.faces, b.faces)
+    if color is not None:
+        np.testing.assert_array_equal(a.visual.vertex_colors, b.visual.vertex_colors)
+    ours_normals = np.asarray(a.vertex_normals)  # read from the file's NORMAL
+    assert np.allclose(np.linalg.norm(ours_normals, axis=1), 1.0, atol=1e-6)
+    assert (np.einsum("ij,ij->i", ours_normals, np.asarray(b.vertex_normals)) > 0.9).mean() > 0.99
 
 
 def test_writing_a_mesh_as_stl_glb_or_3mf_needs_no_trimesh(tmp_path):

@@ -733,3 +733,95 @@ def test_the_part_sheet_shows_sizes_units_material_grain_and_banding(tmp_path):
         # drawn to one scale: the rectangle's sides are in the board's proportions
         rect = group.find("svg:rect", ns)
         assert float(rect.get("width")) / float(rect.get("height")) == pytest.approx(length / width, rel=0.01)
+
+
+# ------------------------------------------------------------------ names, normals, materials per part
+
+def glb_tree(path):
+    """A GLB's JSON chunk and binary chunk, read by hand from the container's layout."""
+    import struct
+
+    data = Path(path).read_bytes()
+    length = struct.unpack("<I", data[12:16])[0]
+    tree = json.loads(data[20:20 + length])
+    binary = data[20 + length + 8:]
+    return tree, binary
+
+
+def glb_accessor(tree, binary, index):
+    accessor = tree["accessors"][index]
+    view = tree["bufferViews"][accessor["bufferView"]]
+    start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
+    width = {"VEC3": 3, "VEC2": 2, "SCALAR": 1}[accessor["type"]]
+    dtype = {5126: "<f4", 5125: "<u4", 5123: "<u2", 5121: "<u1"}[accessor["componentType"]]
+    return np.frombuffer(binary, dtype, accessor["count"] * width, start).reshape(accessor["count"], -1)
+
+
+def test_glb_and_3mf_keep_each_part_with_its_name_normals_and_material(tmp_path):
+    sar = [sys.executable, "-m", "SARWorkbench"]
+    stool = tmp_path / "stool.glb"
+    outputs = {"obj-parts": tmp_path / "couch.glb", "family": stool, "plain-glb": tmp_path / "stool-wide.glb"}
+    commands = [["resize", str(COUCH), "--width", "250", "--unit", "cm", "--up", "y", "-o", str(outputs["obj-parts"])],
+                ["generate", "stool", "-o", str(stool)],
+                ["resize", str(stool), "--width", "0.45", "-o", str(outputs["plain-glb"])],
+                ["resize", str(COUCH), "--width", "250", "--unit", "cm", "--up", "y", "-o", str(tmp_path / "couch.3mf")]]
+    for command in commands:
+        run = subprocess.run([*sar, *command], capture_output=True, encoding="utf-8", timeout=300)
+        assert run.returncode == 0, run.stderr
+    reports = gltf_validator(list(outputs.values()))
+    for which, path in outputs.items():
+        assert reports[str(path)]["errors"] == 0 and reports[str(path)]["warnings"] == 0, (which, reports[str(path)])
+        tree, binary = glb_tree(path)
+        for mesh in tree["meshes"]:
+            for primitive in mesh["primitives"]:
+                normals = glb_accessor(tree, binary, primitive["attributes"]["NORMAL"]).astype(np.float64)
+                positions = glb_accessor(tree, binary, primitive["attributes"]["POSITION"]).astype(np.float64)
+                faces = glb_accessor(tree, binary, primitive["indices"]).reshape(-1, 3).astype(np.int64)
+                np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-5)
+                # each corner's normal leans the way its triangle faces (outward, not flipped)
+                e1, e2 = positions[faces[:, 1]] - positions[faces[:, 0]], positions[faces[:, 2]] - positions[faces[:, 0]]
+                facing = np.cross(e1, e2)
+                big = np.linalg.norm(facing, axis=1) > 1e-12
+                corners = normals[faces].mean(axis=1)
+                assert (np.einsum("ij,ij->i", corners[big], facing[big]) > 0).mean() > 0.99, which
+    tree, _ = glb_tree(outputs["obj-parts"])
+    assert sorted(n["name"] for n in tree["nodes"] if "mesh" in n) == ["alu", "dark_fabric"]
+    assert sorted(m["name"] for m in tree["materials"]) == ["alu", "dark_fabric"]
+    model = lib3mf_strict(tmp_path / "couch.3mf")
+    assert sorted(o["name"] for o in model["objects"]) == ["alu", "dark_fabric"]
+    import lib3mf
+
+    wrapper = lib3mf.get_wrapper()
+    read = wrapper.CreateModel()
+    read.QueryReader("3mf").ReadFromFile(str(tmp_path / "couch.3mf"))
+    groups = read.GetBaseMaterialGroups()
+    names = []
+    while groups.MoveNext():
+        group = groups.GetCurrentBaseMaterialGroup()
+        names += [group.GetName(k) for k in group.GetAllPropertyIDs()]
+    assert sorted(names) == ["alu", "dark_fabric"]  # the materials' names, not their colours' codes
+
+
+def test_a_step_assembly_resized_to_meshes_keeps_one_named_object_per_solid(tmp_path):
+    sar = [sys.executable, "-m", "SARWorkbench"]
+    step = tmp_path / "cabinet.step"
+    run = subprocess.run([*sar, "generate", "cabinet", "-o", str(step)], capture_output=True, encoding="utf-8",
+                         timeout=300)
+    assert run.returncode == 0, run.stderr
+    names = sorted(["side L", "side R", "top", "bottom", "shelf 1", "back", "door L", "door R",
+                    "foot 1", "foot 2", "foot 3", "foot 4"])
+    for ext in ("3mf", "glb", "obj"):
+        run = subprocess.run([*sar, "resize", str(step), "--width", "1000", "-o", str(tmp_path / f"wide.{ext}")],
+                             capture_output=True, encoding="utf-8", timeout=300)
+        assert run.returncode == 0, run.stderr
+    model = lib3mf_strict(tmp_path / "wide.3mf")
+    assert sorted(o["name"] for o in model["objects"]) == names and all(o["manifold"] for o in model["objects"])
+    top = next(o for o in model["objects"] if o["name"] == "top")
+    assert np.ptp(top["points"], axis=0)[0] == pytest.approx(1000, abs=1e-3)
+    assert gltf_validator([tmp_path / "wide.glb"])[str(tmp_path / "wide.glb")]["errors"] == 0
+    tree, _ = glb_tree(tmp_path / "wide.glb")
+    assert sorted(n["name"] for n in tree["nodes"] if "mesh" in n) == names
+    assert {m["name"] for m in tree["materials"]} == {"oak veneered board", "hardboard", "beech"}
+    objects = [line.split(maxsplit=1)[1] for line in (tmp_path / "wide.obj").read_text().splitlines()
+               if line.startswith("o ")]
+    assert sorted(objects) == names

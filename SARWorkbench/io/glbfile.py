@@ -1,5 +1,6 @@
 """A plain GLB resized in place with numpy: read its positions (and texture coordinates) straight
-from the binary chunk, write the file back with only those bytes and their bounds changed.
+from the binary chunk, write the file back with only those bytes and their bounds changed, and
+each part's normals computed again from its resized triangles.
 
 Everything else the file holds (materials, textures, node names, extras) is kept byte for byte,
 with no trimesh import and no re-encoding. "Plain" is what furniture exporters write: one
@@ -18,9 +19,40 @@ FLOAT, UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5121, 5123, 5125
 INDEX_TYPES = {UNSIGNED_BYTE: "<u1", UNSIGNED_SHORT: "<u2", UNSIGNED_INT: "<u4"}
 TRIANGLES = 4
 
-#: Attributes that no longer fit resized positions: dropped, as trimesh's export drops them
-#: (viewers compute normals from the triangles).
-STALE_ATTRIBUTES = ("NORMAL", "TANGENT")
+#: Attributes that no longer fit resized positions: tangents are dropped (viewers compute them);
+#: normals are computed again from the resized triangles (:func:`vertex_normals`).
+STALE_ATTRIBUTES = ("TANGENT",)
+
+
+def vertex_normals(vertices, faces):
+    """Unit normals at the vertices: the area-weighted mean of their triangles' normals.
+
+    Where an exporter split a vertex to give a hard edge, the copies keep their own faces'
+    normal, so edges stay hard; a vertex no triangle uses gets +z (glTF wants unit normals).
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+
+    Returns
+    -------
+    (n, 3) float32
+    """
+    from ..core.mesh import face_normals
+
+    v = np.asarray(vertices, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int64)
+    normals, areas = face_normals(v, f)
+    weighted = normals * areas[:, None]
+    out = np.zeros((len(v), 3))
+    for corner in range(3):
+        np.add.at(out, f[:, corner], weighted)
+    length = np.linalg.norm(out, axis=1)
+    flat = length <= 0
+    out[~flat] /= length[~flat, None]
+    out[flat] = (0.0, 0.0, 1.0)
+    return out.astype(np.float32)
 
 
 @dataclass
@@ -129,7 +161,8 @@ def _read(tree, binary):
             uvs.append(texture)
             parts.append({"node": nodes[index].get("name") or f"node_{index}", "transform": transform,
                           "position": position, "uv": None if uv is None else int(uv), "count": len(local),
-                          "faces": len(corners) // 3})
+                          "faces": len(corners) // 3, "faces_local": corners.astype(np.int64).reshape(-1, 3),
+                          "primitive": (mesh_index, meshes[mesh_index]["primitives"].index(primitive))})
             count += len(local)
     _require(parts, "a mesh")
     any_uv = any(t is not None for t in uvs)
@@ -229,12 +262,47 @@ def plain_glb_bytes(model, vertices, uvs, generator):
             for name in STALE_ATTRIBUTES:
                 primitive["attributes"].pop(name, None)
     tree.setdefault("asset", {"version": "2.0"})["generator"] = generator
-    return write_glb(tree, binary.tobytes())
+    return _with_normals(tree, binary.tobytes(), model, vertices)
+
+
+def _with_normals(tree, binary, model, vertices):
+    """The GLB with each part's normals computed again from its resized triangles: written over
+    the file's own (same count and layout) where it has them, appended where it has none."""
+    start, extra = 0, []
+    tail = len(binary) + (-len(binary)) % 4
+    for part in model.parts:
+        rows = slice(start, start + part["count"])
+        start += part["count"]
+        primitive = part.get("primitive")
+        if primitive is None or part.get("faces_local") is None:
+            continue
+        world = np.asarray(vertices[rows], dtype=np.float64)
+        normals = vertex_normals(world, part["faces_local"])
+        linear = part["transform"][:3, :3]
+        if not np.array_equal(linear, np.eye(3)):
+            # world normals into the node's frame: a node's M takes normals by M^-T, so back by M^T
+            local = normals.astype(np.float64) @ linear
+            normals = (local / np.linalg.norm(local, axis=1)[:, None]).astype(np.float32)
+        attributes = tree["meshes"][primitive[0]]["primitives"][primitive[1]]["attributes"]
+        data = np.ascontiguousarray(normals, dtype="<f4").tobytes()
+        offset = tail + sum(len(d) for d in extra)
+        extra.append(data)
+        tree.setdefault("bufferViews", []).append({"buffer": 0, "byteOffset": offset, "byteLength": len(data)})
+        tree.setdefault("accessors", []).append({"componentType": FLOAT, "type": "VEC3", "count": len(normals),
+                                                 "bufferView": len(tree["bufferViews"]) - 1,
+                                                 "max": normals.max(axis=0).tolist(),
+                                                 "min": normals.min(axis=0).tolist()})
+        attributes["NORMAL"] = len(tree["accessors"]) - 1
+    if not extra:
+        return write_glb(tree, binary)
+    binary = binary + b"\0" * (tail - len(binary)) + b"".join(extra)
+    tree["buffers"][0]["byteLength"] = len(binary)
+    return write_glb(tree, binary)
 
 
 def mesh_glb_bytes(vertices, faces, name, generator, color=None):
-    """A GLB of one mesh drawn by one node, laid out as trimesh's exporter lays it out (so the
-    same bytes), without importing trimesh.
+    """A GLB of one mesh drawn by one node, with its vertex normals, laid out as trimesh's
+    exporter lays it out with ``include_normals``, without importing trimesh.
 
     Parameters
     ----------
@@ -250,20 +318,23 @@ def mesh_glb_bytes(vertices, faces, name, generator, color=None):
     """
     indices = np.ascontiguousarray(faces, dtype="<u4").ravel()
     positions = np.asarray(vertices, dtype="<f4")
-    views = [indices.tobytes(), positions.tobytes()]
+    normals = vertex_normals(vertices, faces)
+    views = [indices.tobytes(), positions.tobytes(), normals.astype("<f4").tobytes()]
     accessors = [
         {"componentType": UNSIGNED_INT, "type": "SCALAR", "bufferView": 0, "count": len(indices),
          "max": [int(indices.max())] if len(indices) else [0], "min": [int(indices.min())] if len(indices) else [0]},
         {"componentType": FLOAT, "type": "VEC3", "byteOffset": 0, "bufferView": 1, "count": len(positions),
          "max": positions.max(axis=0).tolist(), "min": positions.min(axis=0).tolist()},
+        {"componentType": FLOAT, "type": "VEC3", "byteOffset": 0, "bufferView": 2, "count": len(normals),
+         "max": normals.max(axis=0).tolist(), "min": normals.min(axis=0).tolist()},
     ]
-    attributes = {"POSITION": 1}
+    attributes = {"POSITION": 1, "NORMAL": 2}
     if color is not None:
         rgba = np.asarray(color, dtype=np.uint8).ravel()[:4].tolist()
         views.append(np.tile(np.asarray(rgba, np.uint8), (len(positions), 1)).tobytes())
         accessors.append({"componentType": UNSIGNED_BYTE, "normalized": True, "type": "VEC4", "byteOffset": 0,
-                          "bufferView": 2, "count": len(positions), "max": rgba, "min": rgba})
-        attributes["COLOR_0"] = 2
+                          "bufferView": 3, "count": len(positions), "max": rgba, "min": rgba})
+        attributes["COLOR_0"] = 3
     offsets = np.cumsum([0] + [len(v) for v in views])
     tree = {
         "scene": 0, "scenes": [{"nodes": [0]}], "asset": {"version": "2.0", "generator": generator},

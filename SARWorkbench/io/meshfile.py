@@ -577,6 +577,13 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
     up = units.up_of(asset.kind, up)
     matrix, out_unit, out_up = units.output_frame(kind, unit, up)
     protect = None if overwrite_input else asset.sources
+    if asset.path is not None and Path(asset.path).suffix.lower() in (".step", ".stp") and kind in ("3mf", "glb", "obj"):
+        from .stepxcaf import part_meshes
+
+        parts = part_meshes(asset.path, units.apply(matrix, mesh.vertices), mesh.faces)
+        if parts is not None:  # one object per solid, named, coloured, with its material
+            _write_step_parts(parts, path, kind, out_unit, protect)
+            return {"unit": out_unit, "up": out_up, "matrix": matrix}
     if kind == "stl":  # triangles only: no scene needed
         _write_stl(units.apply(matrix, mesh.vertices), mesh.faces, path, protect)
     elif asset.plain_glb is not None:
@@ -813,7 +820,9 @@ def _write_scene(scene, path, kind, unit="mm", protect=None):
                 data = _as_bytes(_shared(scene.to_mesh(), kind).export(file_type=kind))
             else:
                 dielectric_materials(scene)
-                data = _glb_with_generator(_as_bytes(scene.export(file_type=kind)))
+                # normals from the triangles (trimesh's vertex normals, area weighted): a
+                # viewer shades what it is given, and the Khronos validator expects them
+                data = _glb_with_generator(_as_bytes(scene.export(file_type=kind, include_normals=True)))
     except (FileError, MemoryError):
         raise  # out of memory is the machine's limit, not bad input
     except Exception as error:
@@ -836,6 +845,26 @@ def _write_parts(parts, path, kind, unit="mm", protect=None):
     files = {path.parent / name: _as_bytes(blob) for name, blob in extras.items()}
     files[path] = data  # textures and MTL first, the main file last
     atomic_write_all(files, protect)
+
+
+def _write_step_parts(parts, path, kind, unit, protect):
+    """A STEP's solids (:func:`.stepxcaf.part_meshes`, in the output's frame) as one object per
+    part: 3MF mesh objects, glTF nodes, OBJ groups, each with its name and material."""
+    if kind == "3mf":
+        data = threemf.threemf_bytes(parts, unit=units.unit_name(unit), application=_generator())
+        atomic_write_all({path: data}, protect)
+        return
+    import trimesh
+
+    scene = trimesh.Scene()
+    for part in parts:
+        color = part["color"] if part["color"] is not None else objfile.DEFAULT_COLOUR
+        material = trimesh.visual.material.SimpleMaterial(name=part["material_name"] or f"{part['name']}_colour",
+                                                          diffuse=color)
+        geometry = trimesh.Trimesh(part["vertices"], part["faces"], process=False,
+                                   visual=trimesh.visual.TextureVisuals(material=material))
+        scene.add_geometry(geometry, node_name=part["name"], geom_name=part["name"])
+    _write_scene(scene, path, kind, unit, protect=protect)
 
 
 def _generator():
@@ -865,7 +894,8 @@ def _scene_parts(scene):
             material = trimesh.visual.material.SimpleMaterial(
                 name=f"{node}_colour", diffuse=color if color is not None else objfile.DEFAULT_COLOUR)
         parts.append({"name": node, "vertices": vertices, "faces": np.asarray(geometry.faces),
-                      "uv": uv, "material": material, "color": color})
+                      "uv": uv, "material": material, "color": color,
+                      "material_name": getattr(material, "name", None)})
     return parts
 
 

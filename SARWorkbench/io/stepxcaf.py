@@ -122,3 +122,53 @@ def step_bytes(parts, assembly_name=None):
         temp = Path(scratch) / "assembly.step"
         assembly.export(str(temp), exportType="STEP")
         return temp.read_bytes()
+
+
+def part_meshes(path, vertices, faces):
+    """A STEP's tessellation split into its solids, each with its product's name, colour and
+    material: what a mesh output writes as one object per part.
+
+    Parameters
+    ----------
+    path : str or Path
+        The STEP file the mesh was read from (:func:`SARWorkbench.io.step.load_step`).
+    vertices : (n, 3) float
+        Its tessellation's vertices (moved by a resize, converted to the output's frame).
+    faces : (m, 3) int
+
+    Returns
+    -------
+    list of dict or None
+        ``name``, ``vertices``, ``faces``, ``color`` ((4,) uint8 or None), ``material_name``,
+        in the file's order; None when the solids cannot be told apart (no product
+        structure, a solid in several pieces, or cadquery is not here).
+    """
+    from ..core.components import connected_components
+    from .step import _fingerprint, read_step_solids
+    from .topology import welded
+
+    products = read_products(path)
+    if not products:
+        return None
+    solids = read_step_solids(path)
+    keys = [_fingerprint(shape) for _, _, shape in solids]
+    diagonal = float(np.linalg.norm(np.ptp(np.array(keys)[:, 1:], axis=0))) or 1.0
+    matched = match_products(products, keys, diagonal)
+    points, welded_faces, _ = welded(vertices, faces)
+    labels = connected_components(welded_faces, len(points))
+    face_label = labels[welded_faces[:, 0]]
+    _, first = np.unique(face_label, return_index=True)
+    order = face_label[np.sort(first)]  # components in the order of their first triangle
+    if matched is None or len(order) != len(solids):
+        return None
+    out = []
+    faces = np.asarray(faces, dtype=np.int64)
+    for label, (name, color, material) in zip(order, matched):
+        own = faces[face_label == label]
+        used = np.unique(own)
+        renumber = np.full(len(vertices), -1, dtype=np.int64)
+        renumber[used] = np.arange(len(used))
+        rgba = None if color is None else np.round(np.clip(color, 0, 1) * 255).astype(np.uint8)
+        out.append({"name": name, "vertices": np.asarray(vertices, dtype=np.float64)[used], "faces": renumber[own],
+                    "color": rgba, "material_name": material or None})
+    return out

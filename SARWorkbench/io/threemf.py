@@ -40,7 +40,8 @@ def threemf_bytes(parts, unit="mm", application="SARWorkbench"):
     ----------
     parts : list of dict
         Each with ``name`` (str), ``vertices`` ((n, 3) float, in ``unit``), ``faces``
-        ((m, 3) int) and optionally ``color`` ((4,) uint8 RGBA or None).
+        ((m, 3) int) and optionally ``color`` ((4,) uint8 RGBA or None) and ``material_name``
+        (the base material's name; by default the colour's hex code).
     unit : "mm", "cm", "m" or "in"
         Declared in the model's ``unit`` attribute.
     application : str
@@ -71,11 +72,13 @@ def threemf_bytes(parts, unit="mm", application="SARWorkbench"):
         _set_geometry(lib3mf, mesh, points, faces)
         color = part.get("color")
         if color is not None:
-            key = tuple(int(c) for c in np.asarray(color, dtype=np.uint8)[:4])
+            rgba = tuple(int(c) for c in np.asarray(color, dtype=np.uint8)[:4])
+            # a base material per material the parts name (its colour too), else per colour
+            key = (rgba, str(part.get("material_name") or _color_name(rgba)))
             if materials is None:
                 materials = model.AddBaseMaterialGroup()
             if key not in colors:
-                colors[key] = materials.AddMaterial(_color_name(key), wrapper.RGBAToColor(*key))
+                colors[key] = materials.AddMaterial(key[1], wrapper.RGBAToColor(*rgba))
             mesh.SetObjectLevelProperty(materials.GetResourceID(), colors[key])
         model.AddBuildItem(mesh, wrapper.GetIdentityTransform())
     writer = model.QueryWriter("3mf")
