@@ -410,9 +410,18 @@ def test_obj_indices_are_right_for_plain_and_textured_parts_mixed(tmp_path):
     assert sorted(by_name) == ["part0", "part1", "part2", "part3"] == sorted(back.geometry and by_name)
     for part in asset.parts:
         geometry = by_name[part.name]
-        np.testing.assert_allclose(geometry.vertices, asset.mesh.vertices[part.vertices], atol=1e-9)
+        # a GLB states metres; its OBJ (which states no unit) is written in mm
+        np.testing.assert_allclose(geometry.vertices, asset.mesh.vertices[part.vertices] * 1000.0, atol=1e-6)
         if part.has_uv:
             np.testing.assert_allclose(geometry.visual.uv, asset.mesh.uvs[part.vertices], atol=1e-9)
+    # the mixed OBJ read and written again keeps every part's texture coordinates
+    again = io.load(target)
+    # (the reader groups an OBJ's faces by material, as trimesh does: four parts, two textured)
+    assert len(again.parts) == 4 and sum(p.has_uv for p in again.parts) == 2
+    second = tmp_path / "again.obj"
+    io.save(again, again.mesh, second)
+    lines = second.read_text(encoding="utf-8").splitlines()
+    assert sum(line.startswith("vt ") for line in lines) == num_vt > 0
 
 
 # ------------------------------------------------------------------ parts and cut lists
