@@ -352,8 +352,11 @@ def group_parts(records):
         bases = list(dict.fromkeys(bases))
         row.name = " / ".join(bases)
         # the label tells copies apart where the model does by side ("door L / door R"), not
-        # by a counter ("foot 1" ... "foot 4" are "foot")
-        row.label = " / ".join(dict.fromkeys(re.sub(r"\s+\d+$", "", n) or n for n in names))
+        # by a counter ("foot 1" ... "foot 4", FreeCAD's "Leg1" ... "Leg4" are "foot", "Leg")
+        labels = [re.sub(r"\s+\d+$", "", n) or n for n in names]
+        if len(names) > 1:
+            labels = [re.sub(r"(?<=\D)\d+$", "", n) or n for n in labels]
+        row.label = " / ".join(dict.fromkeys(labels))
         row.files = [f for f in row.files if f]
     return sorted(rows, key=lambda row: SECTIONS.index(row.section))
 

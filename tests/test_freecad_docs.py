@@ -22,7 +22,7 @@ def script_block():
 
 
 def shown_cutlist():
-    return re.search(r"```\n(name,material.*?)```", section(), re.S).group(1)
+    return re.search(r"```\n(section,name.*?)```", section(), re.S).group(1)
 
 
 def test_the_script_in_docs_runs_as_written(tmp_path):
@@ -35,7 +35,7 @@ def test_the_script_in_docs_runs_as_written(tmp_path):
     assert (out / "table-2000.step").stat().st_size > 1000
     assert sorted(p.name for p in out.glob("table-*.step")) == sorted(
         ["table-2000.step"] + [f"table-{name}.step" for name in ("Top", "Leg1", "Leg2", "Leg3", "Leg4")])
-    cut = next(k for k, line in enumerate(lines) if line.startswith("name,material"))
+    cut = next(k for k, line in enumerate(lines) if line.startswith("section,name"))
     assert all("watertight" in line for line in lines[1:cut])
     # the cut list it prints is the one the page shows, and the one written beside the parts
     assert "\n".join(lines[cut:]) + "\n" == shown_cutlist() == (out / "table-cutlist.csv").read_text("utf-8")
