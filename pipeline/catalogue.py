@@ -32,7 +32,7 @@ from . import tol
 from .params import SIZE_NAMES, ParameterError
 
 #: Bumped when what a variant's files contain changes for the same inputs (invalidates resumes).
-CATALOGUE_VERSION = 1
+CATALOGUE_VERSION = 2
 
 #: Output formats of variants. Meshes come from the resized base mesh; "step" is the exact
 #: solid resize of the base solid (a family's build or a STEP input).
