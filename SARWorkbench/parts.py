@@ -19,6 +19,33 @@ from .io.topology import welded
 #: Part file formats: meshes write STL or 3MF, solids also STEP.
 PART_FORMATS = ("stl", "3mf", "step")
 CUTLIST_NAME = "cutlist.csv"
+#: The folder beside the part files that holds them laid flat for nesting.
+FLAT_FOLDER = "flat"
+#: The part sheet beside the cut list: each board drawn with its sizes, grain and banding.
+SHEET_SVG_NAME = "sheet.svg"
+
+
+def cutlist_name(layout="sar"):
+    """The cut list's file name in a layout: ``cutlist.csv``, ``cutlist-opencutlist.csv``..."""
+    return CUTLIST_NAME if layout == "sar" else f"cutlist-{layout}.csv"
+
+
+def cutlist_files(rows, layouts=(), title="Part sheet"):
+    """The cut list as files by name: ``cutlist.csv``, one per optimiser layout asked for, and
+    the part sheet ``sheet.svg`` (:func:`SARWorkbench.cutlist.part_sheet_svg`).
+
+    Parameters
+    ----------
+    rows : list of cutlist.CutListRow
+    layouts : iterable of str
+        Of :data:`SARWorkbench.cutlist.LAYOUTS` ("sar" is always written).
+    title : str
+        The part sheet's heading.
+    """
+    wanted = ["sar", *(layout for layout in layouts if layout != "sar")]
+    files = {cutlist_name(layout): cutlist.cutlist_csv(rows, layout).encode() for layout in dict.fromkeys(wanted)}
+    files[SHEET_SVG_NAME] = cutlist.part_sheet_svg(rows, title).encode()
+    return files
 
 
 @dataclass
@@ -30,6 +57,10 @@ class MeshPart:
     vertices : (n, 3) float
     faces : (m, 3) int
     color : (4,) uint8 or None
+    grain : (3,) float or None
+        The grain's direction (a family's definition); None: along the longest face edge.
+    banded : (k, 3) float or None
+        Outward normals of its banded edges (a family's definition); None: none.
     """
 
     name: str
@@ -37,6 +68,8 @@ class MeshPart:
     vertices: np.ndarray
     faces: np.ndarray
     color: object = None
+    grain: object = None
+    banded: object = None
 
 
 def mesh_parts(asset, mesh=None, unit=None, up=None, names=None):
@@ -100,7 +133,90 @@ def _material_of(asset, group):
     return str(name), _main_color(visual)
 
 
-def write_parts(parts, folder, fmt="stl", stem="", protect=None):
+def measure_solid(shape, name="part", material="", grain=None, banded=None):
+    """A solid's cut-list record, its box from the exact geometry (never its tessellation).
+
+    Parameters
+    ----------
+    shape : OCP TopoDS_Shape
+        In mm.
+    name, material : str
+    grain, banded : optional
+        As :func:`SARWorkbench.cutlist.measure_part` takes them.
+
+    Returns
+    -------
+    cutlist.PartRecord
+    """
+    from .io.step import tessellate, volume_mm3
+
+    vertices, faces = tessellate(shape)
+    frame = cutlist.box_frame(vertices, faces)  # the tessellation finds the axes, the solid the sizes
+    return cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume_mm3(shape), grain=grain,
+                                banded=banded, extents_mm=exact_extents(shape, frame), frame=frame)
+
+
+def band_visible_edges(records, lows, highs):
+    """Give each board without banding its edges that show in the assembly
+    (:func:`SARWorkbench.cutlist.visible_edges`): the banding where no family defines one.
+
+    Parameters
+    ----------
+    records : list of cutlist.PartRecord
+        The parts, measured (changed in place).
+    lows, highs : (k, 3) float
+        Their boxes where they stand (mm, z up, the front at the smallest y).
+    """
+    normals = cutlist.visible_edges(lows, highs, [r.axes for r in records], [r.is_board for r in records])
+    for record, shown in zip(records, normals):
+        if record.is_board and not record.banding:
+            record.banding = cutlist.banded_sides(record.axes, shown)
+
+
+def exact_box(shape):
+    """(3,) lows and (3,) highs of a solid's box from its exact geometry (mm)."""
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    x0, y0, z0, x1, y1, z1 = box.Get()
+    return np.array([x0, y0, z0]), np.array([x1, y1, z1])
+
+
+def exact_extents(shape, frame=np.eye(3)):
+    """The edges of a solid's tightest box along the rows of ``frame``, from its exact geometry.
+
+    Parameters
+    ----------
+    shape : OCP TopoDS_Shape
+    frame : (3, 3) float
+        Orthonormal rows: the box's axes.
+
+    Returns
+    -------
+    (3,) float
+        In the shape's unit (mm).
+    """
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
+    from OCP.gp import gp_Trsf
+
+    frame = np.asarray(frame, dtype=np.float64).reshape(3, 3)
+    if np.linalg.det(frame) < 0:  # gp_Trsf takes rotations only: turn the third axis round
+        frame = np.array([frame[0], frame[1], -frame[2]])
+    if not np.allclose(frame, np.eye(3)):
+        turn = gp_Trsf()
+        turn.SetValues(*frame[0], 0.0, *frame[1], 0.0, *frame[2], 0.0)
+        shape = BRepBuilderAPI_Transform(shape, turn, True).Shape()
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(shape, box, False, False)
+    x0, y0, z0, x1, y1, z1 = box.Get()
+    return np.array([x1 - x0, y1 - y0, z1 - z0])
+
+
+def write_parts(parts, folder, fmt="stl", stem="", protect=None, records=None, layouts=(), flat=False):
     """Write each mesh part as its own file and the cut list beside them, all or nothing.
 
     Parameters
@@ -114,51 +230,134 @@ def write_parts(parts, folder, fmt="stl", stem="", protect=None):
     protect : iterable of Path, optional
         Files no part file may overwrite (the input and the files it uses): refused before
         anything is written.
+    records : list of cutlist.PartRecord, optional
+        The parts measured on their exact solids (see :func:`part_files`).
+    layouts : iterable of str
+        Cut-list layouts to write beside ``cutlist.csv`` (:func:`cutlist_files`).
+    flat : bool
+        Also each part laid flat for nesting, in ``folder/flat/`` (:func:`part_files`).
 
     Returns
     -------
     list of cutlist.CutListRow
     """
     folder = Path(folder)
-    files, rows = part_files(parts, fmt, stem)
+    files, rows = part_files(parts, fmt, stem, records, layouts, flat)
     targets = {folder / name: data for name, data in files.items()}
     io.atomic.refuse_protected(targets, protect)
-    folder.mkdir(parents=True, exist_ok=True)
+    for parent in sorted({target.parent for target in targets}):  # the folder, and flat/ in it
+        parent.mkdir(parents=True, exist_ok=True)
     io.atomic_write_all(targets, protect)
     return rows
 
 
-def part_files(parts, fmt="stl", stem=""):
+def part_files(parts, fmt="stl", stem="", records=None, layouts=(), flat=False):
     """The part files and the cut list of mesh parts, as bytes by file name (nothing written).
+
+    Parameters
+    ----------
+    parts : list of MeshPart
+    fmt : "stl" or "3mf"
+    stem : str
+    records : list of cutlist.PartRecord, optional
+        The parts measured on their exact solids (:func:`measure_solid`), in the same order;
+        else each is measured on its mesh.
+    layouts : iterable of str
+        Cut-list layouts beside ``cutlist.csv`` (:func:`cutlist_files`).
+    flat : bool
+        Also each part laid flat for nesting as ``flat/NAME``: its length (along the grain)
+        along x, its width along y, its thickness along z, its box's corner at the origin.
 
     Returns
     -------
     files : dict of str to bytes
-        Part files, then ``cutlist.csv``.
+        Part files (and ``flat/`` ones), then ``cutlist.csv``.
     rows : list of cutlist.CutListRow
     """
-    import trimesh
 
+    exact = records
+    if exact is not None and len(exact) != len(parts):
+        raise ValueError(f"{len(exact)} measured parts for {len(parts)} parts")
     files, records, taken = {}, [], set()
     for part in parts:
         name = _file_name(f"{stem}{part.name}", taken) + f".{fmt}"
-        if fmt == "3mf":
-            data = io.threemf.threemf_bytes([{"name": part.name, "vertices": part.vertices,
-                                              "faces": part.faces, "color": part.color}], unit="mm")
-        elif fmt == "stl":
-            data = trimesh.Trimesh(part.vertices, part.faces, process=False).export(file_type="stl")
+        if exact is None:
+            record = cutlist.measure_part(part.vertices, part.faces, part.name, part.material,
+                                          grain=part.grain, banded=part.banded)
         else:
-            raise io.FileError(f"mesh parts are written as stl or 3mf, not {fmt}")
-        files[name] = bytes(data)
-        record = cutlist.measure_part(part.vertices, part.faces, part.name, part.material)
+            record = exact[len(records)]
+        files[name] = _mesh_bytes(part, part.vertices, fmt)
+        if flat:
+            files[f"{FLAT_FOLDER}/{name}"] = _mesh_bytes(part, cutlist.flat_vertices(part.vertices, record.axes), fmt)
         record.file = name
         records.append(record)
+    if exact is None and all(part.banded is None for part in parts) and parts:
+        # no family says which edges are banded: those that show
+        band_visible_edges(records, [p.vertices.min(axis=0) for p in parts], [p.vertices.max(axis=0) for p in parts])
     rows = cutlist.group_parts(records)
-    files[CUTLIST_NAME] = cutlist.cutlist_csv(rows).encode()
+    files.update(cutlist_files(rows, layouts))
     return files, rows
 
 
-def write_solid_parts(solids, folder, stem="", protect=None):
+def step_products(path, solids):
+    """The colour and material of each solid of a STEP from its product structure.
+
+    Parameters
+    ----------
+    path : str or Path
+    solids : list of (name, material, OCP TopoDS_Shape)
+        The file's solids (:func:`step_solids`).
+
+    Returns
+    -------
+    list of (rgba or None, material)
+        (None, "") for each solid when the file has no product structure.
+    """
+    from .io import stepxcaf
+    from .io.step import _fingerprint
+
+    products = stepxcaf.read_products(path)
+    keys = [_fingerprint(shape) for _, _, shape in solids]
+    if not keys:
+        return []
+    diagonal = float(np.linalg.norm(np.ptp(np.array(keys)[:, 1:], axis=0))) or 1.0
+    matched = stepxcaf.match_products(products, keys, diagonal)
+    return [(None, "")] * len(solids) if matched is None else [(color, material) for _, color, material in matched]
+
+
+def _mesh_bytes(part, vertices, fmt):
+    import trimesh
+
+    if fmt == "3mf":
+        return bytes(io.threemf.threemf_bytes([{"name": part.name, "vertices": vertices, "faces": part.faces,
+                                                "color": part.color, "material_name": part.material or None}],
+                                              unit="mm"))
+    if fmt == "stl":
+        return bytes(trimesh.Trimesh(vertices, part.faces, process=False).export(file_type="stl"))
+    raise io.FileError(f"mesh parts are written as stl or 3mf, not {fmt}")
+
+
+def flat_solid(shape, axes):
+    """A solid laid flat for nesting (see :func:`part_files`): OCP TopoDS_Shape, mm."""
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_Transform
+    from OCP.gp import gp_Trsf, gp_Vec
+
+    axes = np.asarray(axes, dtype=np.float64)
+    turn = gp_Trsf()
+    turn.SetValues(*axes[0], 0.0, *axes[1], 0.0, *axes[2], 0.0)
+    turned = BRepBuilderAPI_Transform(shape, turn, True).Shape()
+    from OCP.Bnd import Bnd_Box
+    from OCP.BRepBndLib import BRepBndLib
+
+    box = Bnd_Box()
+    BRepBndLib.AddOptimal_s(turned, box, False, False)
+    x0, y0, z0, *_ = box.Get()
+    move = gp_Trsf()
+    move.SetTranslation(gp_Vec(-x0, -y0, -z0))
+    return BRepBuilderAPI_Transform(turned, move, True).Shape()
+
+
+def write_solid_parts(solids, folder, stem="", protect=None, details=None, layouts=(), colors=None, flat=False):
     """Write each solid as its own STEP file and the cut list beside them, all or nothing.
 
     Parameters
@@ -169,30 +368,48 @@ def write_solid_parts(solids, folder, stem="", protect=None):
     stem : str
     protect : iterable of Path, optional
         As in :func:`write_parts`.
+    details : list of dict, optional
+        Per solid, ``grain`` and ``banded`` as :func:`measure_solid` takes them.
+    layouts : iterable of str
+        Cut-list layouts beside ``cutlist.csv`` (:func:`cutlist_files`).
+    colors : list of (4,) float or None, optional
+        Per solid, its colour (:func:`step_products`): each part's STEP is then a named,
+        coloured product with its material (OCC's XCAF, where cadquery is installed).
+    flat : bool
+        Also each part laid flat for nesting in ``folder/flat/`` (see :func:`part_files`).
 
     Returns
     -------
     list of cutlist.CutListRow
     """
-    from .io.step import step_bytes, tessellate, volume_mm3
+    from .io import stepxcaf
+    from .io.step import step_bytes
 
     folder = Path(folder)
     files, records, taken = {}, [], set()
-    for name, material, shape in solids:
+    with_products = stepxcaf.available()
+    for k, (name, material, shape) in enumerate(solids):
         file_name = _file_name(f"{stem}{name}", taken) + ".step"
-        files[folder / file_name] = step_bytes(shape, name)
-        vertices, faces = tessellate(shape)
-        record = cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume_mm3(shape))
+        color = colors[k] if colors else None
+        record = measure_solid(shape, name, material, **(details[k] if details else {}))
+        for target, solid in [(folder / file_name, shape)] + (
+                [(folder / FLAT_FOLDER / file_name, flat_solid(shape, record.axes))] if flat else []):
+            files[target] = (stepxcaf.step_bytes([(name, color, material, solid)]) if with_products
+                             else step_bytes(solid, name))
         record.file = file_name
         records.append(record)
-    return _finish(folder, files, records, protect)
+    if not details and solids:  # no family says which edges are banded: those that show
+        boxes = [exact_box(shape) for _, _, shape in solids]
+        band_visible_edges(records, [lo for lo, _ in boxes], [hi for _, hi in boxes])
+    return _finish(folder, files, records, protect, layouts)
 
 
-def _finish(folder, files, records, protect=None):
+def _finish(folder, files, records, protect=None, layouts=()):
     rows = cutlist.group_parts(records)
-    files[folder / CUTLIST_NAME] = cutlist.cutlist_csv(rows).encode()
+    files.update({folder / name: data for name, data in cutlist_files(rows, layouts).items()})
     io.atomic.refuse_protected(files, protect)
-    folder.mkdir(parents=True, exist_ok=True)
+    for parent in sorted({target.parent for target in files}):  # the folder, and flat/ in it
+        parent.mkdir(parents=True, exist_ok=True)
     io.atomic_write_all(files, protect)
     return rows
 

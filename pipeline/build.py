@@ -73,7 +73,7 @@ def output_format(path):
     return "step" if kind == "stp" else kind
 
 
-def export(solid, path, mesh=None, parts=None):
+def export(solid, path, mesh=None, parts=None, colors=None):
     """Write a solid to path, the format from its extension, atomically.
 
     Parameters
@@ -84,8 +84,10 @@ def export(solid, path, mesh=None, parts=None):
     mesh : core Mesh, optional
         The tessellation to write for mesh formats (made with :func:`tessellate` when omitted).
     parts : list of (name, material, cadquery.Solid), optional
-        An assembly family's parts (``Family.parts``): STEP then carries each part's name in
-        its product structure.
+        An assembly family's parts (``Family.parts``): STEP then carries each part's name and
+        material in its product structure.
+    colors : dict of str to (r, g, b), optional
+        A material's colour (``Family.colors``): STEP then colours each part's product.
 
     Returns
     -------
@@ -101,19 +103,23 @@ def export(solid, path, mesh=None, parts=None):
 
         write_mesh(mesh if mesh is not None else tessellate(solid), path)
         return path
-    handle, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=folder)
-    os.close(handle)
-    try:
+    from SARWorkbench.io import atomic_write
+
+    with tempfile.TemporaryDirectory(prefix="sar-export-") as scratch:
+        temp = os.path.join(scratch, f"part{path.suffix}")
         if kind == "step" and parts:
             import cadquery as cq
 
             assembly = cq.Assembly(name=path.stem)
             seen = {}
-            for name, _, part in parts:  # names are unique in an assembly: "door", "door 2"
+            for name, material, part in parts:  # names are unique in an assembly: "door", "door 2"
                 seen[name] = seen.get(name, 0) + 1
-                assembly.add(part, name=name if seen[name] == 1 else f"{name} {seen[name]}")
+                color = (colors or {}).get(material)
+                assembly.add(part, name=name if seen[name] == 1 else f"{name} {seen[name]}",
+                             color=None if color is None else cq.Color(*color),
+                             **({"material": cq.Material(material)} if material else {}))
             assembly.export(temp, exportType="STEP")
-            ok = Path(temp).stat().st_size > 0
+            ok = Path(temp).is_file() and Path(temp).stat().st_size > 0
         elif kind == "step":
             ok = solid.exportStep(temp)
             ok = int(ok) == 1  # IFSelect_RetDone
@@ -121,8 +127,7 @@ def export(solid, path, mesh=None, parts=None):
             ok = solid.exportBrep(temp)
         if not ok:
             raise OSError(f"OpenCASCADE could not write {path.name}")
-        os.replace(temp, path)
-    finally:
-        if os.path.exists(temp):
-            os.unlink(temp)
+        # written beside the target and renamed, with the mode every output gets (0666 less the
+        # umask; a temporary file's own is 0600)
+        atomic_write(path, Path(temp).read_bytes())
     return path

@@ -10,6 +10,7 @@ the caller is strict.
 """
 
 import math
+import re
 from dataclasses import dataclass, field
 
 from .openscad import UNDEF, ValueSyntaxError, format_value, is_identifier, parse_value
@@ -17,6 +18,13 @@ from .openscad import UNDEF, ValueSyntaxError, format_value, is_identifier, pars
 #: The parameters every family has: overall extents along x, y and z in mm (DESIGN.md), the
 #: ones a catalogue resizes. The others describe the form (leg size, number of shelves...).
 SIZE_NAMES = ("width", "depth", "height")
+
+
+#: The way a part's side faces, as an outward unit normal (x = width, y = depth with the front at
+#: y = 0, z = up), and the axes for grain directions.
+FACING = {"front": (0.0, -1.0, 0.0), "back": (0.0, 1.0, 0.0), "left": (-1.0, 0.0, 0.0),
+          "right": (1.0, 0.0, 0.0), "bottom": (0.0, 0.0, -1.0), "top": (0.0, 0.0, 1.0),
+          "+x": (1.0, 0.0, 0.0), "+y": (0.0, 1.0, 0.0), "+z": (0.0, 0.0, 1.0)}
 
 
 class ParameterError(ValueError):
@@ -71,7 +79,10 @@ class Parameter:
             try:
                 number = float(value.strip())
             except ValueError:
-                raise ParameterError(f"{family}: {self.name} must be a number, got {value!r}") from None
+                hint = ""
+                if not self.is_integer and re.fullmatch(r"\s*[-+0-9.eE]+\s*[a-zA-Z]+\s*", value):
+                    hint = f" (write the number alone: {self.name} is in {self.unit})"
+                raise ParameterError(f"{family}: {self.name} must be a number, got {value!r}{hint}") from None
         elif isinstance(value, (int, float)):
             number = float(value)
         else:
@@ -115,6 +126,17 @@ class Family:
         For furniture made of separate parts (boards): ``parts(values) -> [(name, material,
         cadquery.Solid), ...]`` in a fixed order; ``build`` then returns their compound, not one
         fused solid.
+    boards : callable or None
+        For a fused family: the boards a workshop cuts for it, as ``parts`` gives them (for its
+        cut list; ``build`` fuses them with overlaps and rounded edges).
+    grain : dict of str to str
+        A part's grain direction by its name ("x", "y" or "z"): a door's grain runs up ("z")
+        however wide it gets. A name without its side word ("door" for "door L") matches too.
+    banding : dict of str to tuple of str
+        A part's edges that are banded, by the way they face: "front", "back", "left",
+        "right", "top", "bottom".
+    colors : dict of str to tuple
+        A material's colour (r, g, b in 0..1), for the STEP's products and the part files.
     """
 
     name: str
@@ -123,6 +145,10 @@ class Family:
     build: object = field(repr=False, compare=False)
     scaling: str = ""
     parts: object = field(default=None, repr=False, compare=False)
+    boards: object = field(default=None, repr=False, compare=False)
+    grain: dict = field(default_factory=dict, repr=False, compare=False)
+    banding: dict = field(default_factory=dict, repr=False, compare=False)
+    colors: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def is_assembly(self):
@@ -135,6 +161,23 @@ class Family:
             raise ValueError(f"family {self.name}: the first parameters must be {', '.join(SIZE_NAMES)}")
         if len(set(names)) != len(names):
             raise ValueError(f"family {self.name}: duplicate parameter names")
+
+    def cut_parts(self, values):
+        """The parts a cut list lists, ``(name, material, cadquery.Solid)``: an assembly's
+        parts, a fused family's boards, or None for a family that has neither."""
+        make = self.parts or self.boards
+        return None if make is None else make(values)
+
+    def part_details(self, name):
+        """``grain`` and ``banded`` of a part by its name, for the cut list
+        (:func:`SARWorkbench.parts.measure_solid`): unit vectors in the family's frame."""
+        from SARWorkbench.cutlist import SIDE_WORDS
+
+        base = re.sub(SIDE_WORDS, "", name)
+        grain = self.grain.get(name, self.grain.get(base))
+        sides = self.banding.get(name, self.banding.get(base, ()))
+        return {"grain": None if grain is None else FACING[f"+{grain}"],
+                "banded": [FACING[side] for side in sides] or None}
 
     def parameter(self, name):
         for p in self.parameters:
@@ -152,9 +195,10 @@ class Family:
         """Names of the parameters that describe the form, not the overall size."""
         return tuple(p.name for p in self.parameters if p.name not in SIZE_NAMES)
 
-    def resolve(self, values=None, strict=False):
-        """Every parameter, checked: the given values (strings or numbers) over the defaults."""
-        return resolve(self, values, strict)
+    def resolve(self, values=None, strict=False, where=None):
+        """Every parameter, checked: the given values (strings or numbers) over the defaults.
+        ``where`` starts the messages (default the family's name; a catalogue names the set)."""
+        return resolve(self, values, strict, where)
 
     def unknown_names(self, values):
         """The names in values this family has no parameter for, in their order."""
@@ -167,7 +211,7 @@ class Family:
                 "scaling": self.scaling}
 
 
-def resolve(family, values=None, strict=False):
+def resolve(family, values=None, strict=False, where=None):
     """Checked parameter values of a family, defaults filled in.
 
     Parameters
@@ -195,8 +239,61 @@ def resolve(family, values=None, strict=False):
         for name in values:
             family.parameter(name)  # raises for unknown names
     given = {name: value for name, value in values.items() if value is not None and value is not UNDEF}
-    return {p.name: p.parse(given[p.name], family.name) if p.name in given else p.default
+    return {p.name: p.parse(given[p.name], where or family.name) if p.name in given else p.default
             for p in family.parameters}
+
+
+#: Names a parameter set may carry that are no parameter and no design option: the set's
+#: label, and OpenSCAD's special variables ($fn, $fa, $fs... start with $).
+NOT_PARAMETERS = ("label",)
+
+#: A name this close to a parameter's (difflib's ratio) is taken for a misspelling of it
+#: ("widht", "heigth", "shelfs"), not for a design option the model lacks ("legs", "back_panel").
+MISSPELLING_RATIO = 0.75
+
+
+def classify_names(known, values, owner, strict=False, ignore_unknown=False):
+    """Sort the names of a parameter set the model has no parameter for.
+
+    Parameters
+    ----------
+    known : sequence of str
+        The model's parameter names.
+    values : dict
+        The set.
+    owner : str
+        Who lacks them, for messages ("sofa", "a model file").
+    strict : bool
+        Refuse every unknown name (not ``label`` or a ``$`` variable).
+    ignore_unknown : bool
+        Take a misspelt name as a design option instead of refusing it.
+
+    Returns
+    -------
+    list of str
+        Design options the model lacks (the set is then made ``approximate``): names that are
+        no misspelling of a parameter, or any unknown name with ``ignore_unknown``.
+
+    Raises
+    ------
+    ParameterError
+        For a name that looks like a misspelt parameter (with the parameter it resembles), or
+        any unknown name when strict.
+    """
+    import difflib
+
+    lacking = []
+    for name in values or ():
+        if name in known or name in NOT_PARAMETERS or str(name).startswith("$"):
+            continue
+        if strict:
+            raise ParameterError(f"{owner} has no parameter {name!r} (parameters: {', '.join(known)})")
+        close = difflib.get_close_matches(str(name), list(known), n=1, cutoff=MISSPELLING_RATIO)
+        if close and not ignore_unknown:
+            raise ParameterError(f"unknown parameter {name!r}: did you mean {close[0]!r}? "
+                                 "(--ignore-unknown makes it anyway, without it)")
+        lacking.append(name)
+    return lacking
 
 
 def parse_assignments(items):

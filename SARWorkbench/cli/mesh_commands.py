@@ -59,8 +59,17 @@ def register(commands):
         epilog="exit code 0 whether or not it is watertight; read the report")
     p.add_argument("input", metavar="IN")
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_union(p)
     add_unit(p)
     p.set_defaults(run=run_check)
+
+
+def add_union(p):
+    """``sar check --union OUT``: the shells joined into one solid."""
+    p.add_argument("--union", metavar="OUT",
+                   help="also write the separate parts joined into one solid where they touch or "
+                   "overlap (manifold3d's union), for printers and OpenSCAD's CGAL; the format "
+                   "from OUT's extension")
 
 
 def _size(text):
@@ -177,8 +186,12 @@ def run_resize(args):
         print_warnings(f"{name}: {note}" for note in axis["notes"])
     converted = ""
     if report.converted:
-        converted = (f", written in {report.output_unit} with {report.output_up} up as "
-                     f"{Path(args.output).suffix.lstrip('.').upper()} states")
+        kind = Path(args.output).suffix.lstrip(".").upper()
+        if report.format_states_unit:
+            converted = f", written in {report.output_unit} with {report.output_up} up as {kind} states"
+        else:  # a format that states no unit: say what its numbers are
+            converted = (f", written in {report.output_unit} (the input is in {report.unit}; {kind} "
+                         f"states no unit) with {report.output_up} up")
     print(f"wrote {args.output}  (mean normal change {report.normal_change_deg:.3f} deg{converted})")
     return 0
 
@@ -188,7 +201,7 @@ def run_check(args):
     from ..ops import check_file
 
     with progress("reading") as status:
-        report = check_file(args.input, unit=args.unit, status=status)
+        report = check_file(args.input, unit=args.unit, union=args.union, status=status)
     unit = report["unit"]
     if args.json:
         print_json(report)
@@ -202,6 +215,14 @@ def run_check(args):
               f"{report['num_triangles']:,} triangles")
     for note in report["notes"]:
         print(f"  note: {note}")
+    contacts = report.get("contacts")
+    if contacts and (contacts["touching"] or contacts["overlapping"]):
+        print(f"  note: {len(contacts['touching'])} pair(s) of parts touch, {len(contacts['overlapping'])} "
+              "overlap: a union (OpenSCAD's CGAL, a slicer) has to join them; --union OUT joins them here")
+    if "union" in report:
+        union = report["union"]
+        state = "watertight" if union["is_watertight"] else "NOT watertight"
+        print(f"wrote {union['output']}: the parts joined, {union['num_parts']} part(s), {state}")
     return 0
 
 

@@ -44,6 +44,8 @@ class ResizeReport:
         Area-weighted mean and largest turn of the triangles' normals (mesh resizes).
     converted : bool
         The written file's numbers are in another unit or up axis than the input's.
+    format_states_unit : bool
+        The output's format states its unit (3MF, STEP, glTF); STL, OBJ, PLY and OFF do not.
     exact : bool
         The result is the exact solid (STEP to STEP).
     step : dict or None
@@ -65,6 +67,7 @@ class ResizeReport:
     normal_change_deg: float = None
     max_normal_change_deg: float = None
     converted: bool = False
+    format_states_unit: bool = True
     exact: bool = False
     step: dict = None
     warnings: list = field(default_factory=list)
@@ -171,7 +174,8 @@ def resize_file(input, output, *, width=None, depth=None, height=None, anchor=de
         str(input), str(output), found.unit, found.size_unit, up, written["unit"], written["up"],
         tuple(figures["extents_before"]), tuple(figures["extents_after"]), axes,
         tuple(s is not None for s in size), figures["normal_change_deg"], figures["max_normal_change_deg"],
-        converted=not np.array_equal(written["matrix"], np.eye(4)), warnings=warnings)
+        converted=not np.array_equal(written["matrix"], np.eye(4)), format_states_unit=out_kind in units.FORMAT_UNIT,
+        warnings=warnings)
 
 
 def _hint(refusal, requested, names, file_unit, extents):
