@@ -115,8 +115,9 @@ def test_a_size_no_file_can_hold_fails_only_its_variant(tmp_path):
     assert "Warning" not in run.stderr
     lines = variant_lines(run)
     assert len(lines) == 2 and all("internal error" not in line for line in lines)
-    assert any(line.startswith("variant huge: failed: width 1e+308: ") and "overflow" in line for line in lines)
-    assert any(line.startswith("variant tiny: failed: width 1e-300: ") for line in lines)
+    assert any(line.startswith("variant huge: failed: cannot make the width 1e+308 mm: ") and "overflow" in line
+               for line in lines)
+    assert any(line.startswith("variant tiny: failed: cannot make the width 1e-300 mm: ") for line in lines)
     manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
     fine = next(v for v in manifest["variants"] if v["name"] == "fine")
     assert fine["status"] == "ok" and fine["size"][0] == pytest.approx(120)
