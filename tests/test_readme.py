@@ -65,5 +65,7 @@ def test_parts_example_runs_as_written(tmp_path):
     run = subprocess.run(["bash", "-ec", block], cwd=tmp_path, env=environment(),
                          capture_output=True, encoding="utf-8", timeout=300)
     assert run.returncode == 0 and "Traceback" not in run.stderr, (run.stdout, run.stderr)
-    assert "\nname,material,quantity,length_mm,width_mm,thickness_mm,volume_mm3,is_board,files\n" in run.stdout
-    assert "top,,1,1200.00,450.00,18.00" in run.stdout and "door,,2,739.00,575.50,16.00" in run.stdout
+    assert ("\nsection,name,label,material,quantity,length_mm,width_mm,thickness_mm,grain,can_rotate,"
+            "band_L1,band_L2,band_W1,band_W2,volume_mm3,is_board,files\n") in run.stdout
+    assert "board,top,top,oak veneered board,1,1200.00,450.00,18.00" in run.stdout
+    assert "board,door,door L / door R,oak veneered board,2,739.00,575.50,16.00" in run.stdout

@@ -115,7 +115,8 @@ def export_parts(obj, path):
 
 
 def measure_geometry(geometry, name, material=""):
-    """A part's cut-list record: dimensions from its tessellation, a solid's exact volume.
+    """A part's cut-list record: a solid's box and volume from its exact geometry, a mesh's from
+    its triangles.
 
     Parameters
     ----------
@@ -142,7 +143,18 @@ def measure_geometry(geometry, name, material=""):
     points, facets = mesh.Topology  # points with the mesh's placement applied
     vertices = np.array([(p.x, p.y, p.z) for p in points], dtype=np.float64).reshape(-1, 3)
     faces = np.array(facets, dtype=np.int64).reshape(-1, 3)
-    return cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume)
+    if volume is None:
+        return cutlist.measure_part(vertices, faces, name, material)
+    # a solid's box from its exact geometry along the axes its tessellation finds (as sar parts
+    # measures a STEP's solids): a round leg is its 30 mm, not the 29.98 of its facets
+    frame = cutlist.box_frame(vertices, faces)
+    turned = geometry.copy()
+    import FreeCAD
+
+    turned.transformShape(FreeCAD.Matrix(*frame[0], 0.0, *frame[1], 0.0, *frame[2], 0.0, 0.0, 0.0, 0.0, 1.0))
+    box = turned.optimalBoundingBox(False)  # False: the exact surfaces, not a triangulation
+    return cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume, frame=frame,
+                                extents_mm=(box.XLength, box.YLength, box.ZLength))
 
 
 def material_of(obj):
