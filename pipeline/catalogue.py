@@ -253,7 +253,7 @@ def plan_catalogue(source, sets, formats=DEFAULT_FORMATS, up=None, truth="sample
         converted to what their format states (:mod:`SARWorkbench.io.units`).
     parts : bool
         Also write each variant's parts (STL, or 3MF when 3mf is among the formats) and its
-        cut list into ``VARIANT/parts/`` (:mod:`SARWorkbench.parts`); the manifest links the
+        cut list into ``VARIANT/parts/`` (:mod:`SARWorkbench.ops.parts`); the manifest links the
         cut list.
     strict : bool
         Refuse every set with a name the family does not have (for a model file: anything but
@@ -485,8 +485,8 @@ class Base:
     mesh : core Mesh
     analysis : core Analysis
     check : dict
-        manifold3d's report on the base (see :func:`SARWorkbench.watertight.check_mesh`).
-    checker : SARWorkbench.watertight.ResizedMeshChecker
+        manifold3d's report on the base (see :func:`SARWorkbench.ops.watertight.check_mesh`).
+    checker : SARWorkbench.ops.watertight.ResizedMeshChecker
         Checks its variants: manifold3d on each, the base's weld and edge counts reused.
     asset : io Asset or None
         The loaded file, whose materials and textures the variants keep.
@@ -511,7 +511,7 @@ class Base:
     part_names: list = None   # (name, material) of an assembly family's parts, in order
     parts: bool = False       # write the variants' parts and cut lists
     checker: object = None
-    cutlist_layouts: tuple = ()  # cut-list layouts beside cutlist.csv (SARWorkbench.cutlist.LAYOUTS)
+    cutlist_layouts: tuple = ()  # cut-list layouts beside cutlist.csv (SARWorkbench.ops.cutlist.LAYOUTS)
 
     def summary(self):
         extent = self.analysis.extents.tolist()
@@ -531,7 +531,7 @@ def prepare_bases(plan):
     dict of str to Base
     """
     from SARWorkbench.core import analyze
-    from SARWorkbench.watertight import ResizedMeshChecker
+    from SARWorkbench.ops.watertight import ResizedMeshChecker
 
     bases = {}
     options = plan.analysis_options
@@ -701,9 +701,9 @@ def _variant_parts(base, mesh, formats, folder, record, variant=None):
     parts (an assembly's, a fused family's boards) built at the variant's size: their exact
     solids, with the grain and banding the family defines; other cut lists measure the mesh.
     """
-    from SARWorkbench.cutlist import group_parts
+    from SARWorkbench.ops.cutlist import group_parts
     from SARWorkbench.io import Asset
-    from SARWorkbench.parts import (CUTLIST_NAME, SHEET_SVG_NAME, cutlist_files, measure_solid, mesh_parts,
+    from SARWorkbench.ops.parts import (CUTLIST_NAME, SHEET_SVG_NAME, cutlist_files, measure_solid, mesh_parts,
                                     part_files)
 
     asset = base.asset if base.asset is not None else Asset(None, base.mesh, None, [], "millimeters", [], None)
@@ -753,7 +753,7 @@ def _make(base, variant, formats, truth, thumbnail, record, rebuilt=None):
     import numpy as np
 
     from SARWorkbench.core import resize
-    from SARWorkbench.watertight import check_mesh
+    from SARWorkbench.ops.watertight import check_mesh
 
     mesh = resize(base.mesh, base.analysis, variant.size, anchor="min")
     _refuse_unrepresentable(base, mesh, variant.size, formats)
@@ -1143,7 +1143,7 @@ def _warm_up(formats, truth):
 
     import SARWorkbench.core  # noqa: F401
     import SARWorkbench.io  # noqa: F401
-    import SARWorkbench.watertight  # noqa: F401
+    import SARWorkbench.ops.watertight  # noqa: F401
     from . import thumbnails  # noqa: F401
 
     with contextlib.suppress(Exception):  # the first picture starts EGL and Mesa: not in a variant
@@ -1151,7 +1151,7 @@ def _warm_up(formats, truth):
 
         tetrahedron = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
         thumbnails.thumbnail_png(tetrahedron, size=(16, 16))
-        SARWorkbench.watertight.check_mesh(tetrahedron)
+        SARWorkbench.ops.watertight.check_mesh(tetrahedron)
     if "step" in formats:
         import SARWorkbench.brep.stepfile  # noqa: F401
     if truth:  # the parent rebuilds the truth with cadquery (rebuilt_truth); workers measure

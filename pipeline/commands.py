@@ -178,7 +178,7 @@ def run_generate(args):
     with progress(f"building {family.name}") as status:
         solid = build(family, values)
         if kind in MESH_FORMATS:
-            from SARWorkbench.watertight import check_mesh
+            from SARWorkbench.ops.watertight import check_mesh
 
             status("tessellating")
             mesh = tessellate(solid)

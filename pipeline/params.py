@@ -170,8 +170,8 @@ class Family:
 
     def part_details(self, name):
         """``grain`` and ``banded`` of a part by its name, for the cut list
-        (:func:`SARWorkbench.parts.measure_solid`): unit vectors in the family's frame."""
-        from SARWorkbench.cutlist import SIDE_WORDS
+        (:func:`SARWorkbench.ops.parts.measure_solid`): unit vectors in the family's frame."""
+        from SARWorkbench.ops.cutlist import SIDE_WORDS
 
         base = re.sub(SIDE_WORDS, "", name)
         grain = self.grain.get(name, self.grain.get(base))

@@ -32,7 +32,7 @@ def main():
     from SARWorkbench import io
     from SARWorkbench.core import analyze, distortion_report
     from SARWorkbench.ops.render import compose_png, render_png, slab_boxes
-    from SARWorkbench.watertight import check_mesh
+    from SARWorkbench.ops.watertight import check_mesh
 
     console = Console()
     DEMO.mkdir(parents=True, exist_ok=True)

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from SARWorkbench.core import Mesh, ResizeError, analyze, distortion_report, face_normals, resize
 from SARWorkbench.core.ranges import merge_ranges
-from SARWorkbench.watertight import check_mesh
+from SARWorkbench.ops.watertight import check_mesh
 
 from . import shapes
 

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import pytest
 
-from SARWorkbench import cutlist
+from SARWorkbench.ops import cutlist
 
 
 def board(size):

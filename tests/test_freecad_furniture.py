@@ -15,7 +15,7 @@ import Mesh  # noqa: E402
 import Part  # noqa: E402
 
 import SARWorkbench.freecad as sar  # noqa: E402
-from SARWorkbench.cutlist import read_cutlist  # noqa: E402
+from SARWorkbench.ops.cutlist import read_cutlist  # noqa: E402
 from SARWorkbench.freecad import caches, export, parts, variants  # noqa: E402
 from tests.freecad_scripts import documents  # noqa: E402
 

@@ -4,7 +4,7 @@ selection, drag the task panel's slider, and check the screenshots for content."
 import numpy as np
 import pytest
 
-from SARWorkbench.cutlist import read_cutlist
+from SARWorkbench.ops.cutlist import read_cutlist
 from tests.freecad_scripts import support
 from tests.freecad_scripts.support import pixels, share_not_white, share_yellow
 

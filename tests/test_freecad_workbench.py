@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from SARWorkbench.cutlist import read_cutlist
+from SARWorkbench.ops.cutlist import read_cutlist
 from tests.freecad_scripts import support
 
 pytestmark = pytest.mark.freecad

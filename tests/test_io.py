@@ -86,7 +86,7 @@ def test_obj_groups_and_materials_of_a_real_model(tmp_path):
 def test_step_is_tessellated_watertight(tmp_path):
     import cadquery as cq
 
-    from SARWorkbench.watertight import check_mesh
+    from SARWorkbench.ops.watertight import check_mesh
 
     path = tmp_path / "cabinet.step"
     cq.exporters.export(cq.Workplane().box(600, 400, 700).edges().fillet(10), str(path))

@@ -22,7 +22,7 @@ from pipeline.catalogue import run_catalogue  # noqa: E402
 from pipeline.families import FAMILIES  # noqa: E402
 from SARWorkbench import io  # noqa: E402
 from SARWorkbench.core import analyze, resize  # noqa: E402
-from SARWorkbench.cutlist import read_cutlist  # noqa: E402
+from SARWorkbench.ops.cutlist import read_cutlist  # noqa: E402
 
 from .freecad_scripts.support import require_freecad, require_program  # noqa: E402
 

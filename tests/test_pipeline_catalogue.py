@@ -18,7 +18,7 @@ from pipeline.catalogue import (INDEX_NAME, MANIFEST_NAME, RECORD_NAME, Catalogu
 from pipeline.params import ParameterError  # noqa: E402
 from SARWorkbench.io import load  # noqa: E402
 from SARWorkbench.io.units import asset_points  # noqa: E402
-from SARWorkbench.watertight import check_mesh  # noqa: E402
+from SARWorkbench.ops.watertight import check_mesh  # noqa: E402
 
 DATA = Path(__file__).parent / "data" / "corpus"
 CHAIR = DATA / "chair2" / "chair2.obj"
@@ -426,7 +426,7 @@ def test_the_variant_check_is_check_mesh_at_manifold3d_cost():
     provably kept them: it says what the full check says, for a family and a model file, and
     falls back to the full check where two positions come together or a triangle changes."""
     from SARWorkbench.core import Mesh, analyze, resize
-    from SARWorkbench.watertight import ResizedMeshChecker
+    from SARWorkbench.ops.watertight import ResizedMeshChecker
 
     from pipeline.build import tessellate
 

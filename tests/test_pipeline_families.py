@@ -16,7 +16,7 @@ from pipeline.openscad import UNDEF  # noqa: E402
 from pipeline.params import SIZE_NAMES, Parameter, ParameterError, parse_assignments  # noqa: E402
 from pipeline.truth import ground_truth  # noqa: E402
 from SARWorkbench.core import analyze  # noqa: E402
-from SARWorkbench.watertight import check_mesh  # noqa: E402
+from SARWorkbench.ops.watertight import check_mesh  # noqa: E402
 
 NAMES = list(FAMILIES)
 

@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from SARWorkbench import io
 from SARWorkbench.cli import main
 from SARWorkbench.io import units
-from SARWorkbench.watertight import check_mesh
+from SARWorkbench.ops.watertight import check_mesh
 
 from .hostile import temp_files
 

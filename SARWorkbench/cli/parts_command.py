@@ -1,14 +1,11 @@
 """`sar parts`: each part of a (resized) model as its own file, and its cut list."""
 
 import argparse
-import functools
-import tempfile
 from pathlib import Path
 
-from .. import io  # its names load numpy on first use, after parsing
-from ..io.names import READ_FORMATS
-from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up, print_warnings,
-                     progress, size_names, size_words)
+from ..io.names import CUTLIST_LAYOUTS, READ_FORMATS
+from .common import (add_analysis, add_unit, add_up, analysis_options, print_warnings,
+                     progress)
 
 
 def register(commands):
@@ -59,148 +56,41 @@ def add_flat(p):
 
 def add_cutlist_format(p):
     """``--cutlist-format``: the cut list also in the CSV import of a cut-list optimiser."""
-    from ..cutlist import LAYOUTS
-
     p.add_argument("--cutlist-format", metavar="FORMAT", type=_layouts, default=(),
                    help="also write the cut list as a cut-list optimiser imports it: "
-                   f"{', '.join(LAYOUTS[1:])} (DIR/cutlist-FORMAT.csv; comma-separated for several)")
+                   f"{', '.join(CUTLIST_LAYOUTS[1:])} (DIR/cutlist-FORMAT.csv; comma-separated for several)")
 
 
 def _layouts(text):
-    from ..cutlist import LAYOUTS
-
     out = []
     for name in (t.strip().lower() for t in text.split(",")):
-        if name not in LAYOUTS:
-            raise argparse.ArgumentTypeError(f"unknown cut list format {name!r} (use {', '.join(LAYOUTS[1:])})")
+        if name not in CUTLIST_LAYOUTS:
+            raise argparse.ArgumentTypeError(f"unknown cut list format {name!r} (use {', '.join(CUTLIST_LAYOUTS[1:])})")
         out.append(name)
     return tuple(dict.fromkeys(out))
 
 
 def run_parts(args):
     from . import UsageError, print_json
-    from ..core import analyze, resize
-    from ..io import representable, units
-    from ..ops.sizes import file_sizes
-    from ..parts import cutlist_name, mesh_parts, write_parts, write_solid_parts
+    from ..ops.cutting import parts_and_cutlist
 
-    source = Path(args.input)
-    kind = io.file_format(source, io.READ_FORMATS, "read")
-    is_step = kind in ("step", "stp")
-    fmt = args.format or ("step" if is_step else "stl")
-    if fmt == "step" and not is_step:
-        raise UsageError("STEP parts need a STEP input (exact solids); write stl or 3mf parts of a mesh")
-    folder = Path(args.output)
-    if folder.exists() and not folder.is_dir():
-        raise UsageError(f"{folder} exists and is not a folder")
-    if not (folder.parent if str(folder.parent) else Path(".")).is_dir():
-        raise UsageError(f"cannot write {folder}: folder {folder.parent} does not exist")
-    up = file_up(args, source)
-    typed = [None] * 3
-    for name, index in AXIS_OF[up].items():
-        typed[index] = getattr(args, name)
-    resizing = any(v is not None for v in typed)
-    warnings = []
-    with progress(f"reading {source.name}") as status:
-        protect = io.referenced.input_files(source)
-        if is_step and fmt == "step":
-            rows = _step_parts(args, source, typed, up, folder, status,
-                               functools.partial(write_solid_parts, protect=protect, layouts=args.cutlist_format,
-                                                 flat=args.flat))
-        else:
-            asset = io.load(source)
-            warnings += asset.warnings
-            file_unit, size_unit, note = units.resolve_unit(asset.unit, args.unit)
-            if note:
-                warnings.append(note)
-            mesh = asset.mesh
-            if resizing:
-                status("analysing")
-                an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
-                factor = units.scale_factor(size_unit, file_unit)
-                size = file_sizes(dict(zip(size_names(up), typed)), up, size_unit, file_unit,
-                                  an.extents if an.frame is None and args.unit is None else None)
-                with size_words(up, size_unit, 1.0 / factor):
-                    mesh = resize(asset.mesh, an, size, anchor=args.anchor)
-                # part files are in mm with Z up, as a 3MF states it
-                representable.refuse_unrepresentable(
-                    an, asset.mesh, mesh, size, fmt, units.output_frame("3mf", file_unit, up)[0],
-                    names=size_names(up), unit=size_unit,
-                    per_file_unit=1.0 / factor)
-            status("writing the parts")
-            names = records = None
-            if is_step:  # the solids: their names from the product structure, in tessellation
-                # order, and their exact sizes for the cut list (resized as B-rep, as the mesh is)
-                from ..parts import band_visible_edges, exact_box, measure_solid
-
-                solids = _exact_solids(args, source, typed, up, status)
-                names = [(n, m) for n, m, _, _ in solids]
-                records = [measure_solid(shape, n, m) for n, m, shape, _ in solids]
-                boxes = [exact_box(shape) for _, _, shape, _ in solids]
-                band_visible_edges(records, [lo for lo, _ in boxes], [hi for _, hi in boxes])
-            pieces = mesh_parts(asset, mesh, unit=file_unit, up=up, names=names)
-            rows = write_parts(pieces, folder, fmt, protect=asset.sources | protect, records=records,
-                               layouts=args.cutlist_format, flat=args.flat)
-            if args.sheet:
-                from ..parts import part_sheet_png
-
-                status("drawing the part sheet")
-                part_sheet_png(pieces, rows, folder / "sheet.png", protect=asset.sources | protect)
+    if args.sheet and (args.format == "step" or (args.format is None and
+                                                 Path(args.input).suffix.lower() in (".step", ".stp"))):
+        raise UsageError("--sheet draws mesh parts: add --format stl or 3mf")
+    with progress(f"reading {Path(args.input).name}") as status:
+        report = parts_and_cutlist(
+            args.input, args.output, format=args.format, width=args.width, depth=args.depth, height=args.height,
+            anchor=args.anchor, up=args.up, unit=args.unit, layouts=args.cutlist_format, flat=args.flat,
+            sheet=args.sheet, status=status, **analysis_options(args))
     if args.json:
-        print_json({"input": str(source), "output": str(folder), "format": fmt, "unit": "mm",
-                    "cutlist": str(folder / "cutlist.csv"), "warnings": warnings,
-                    "cutlists": {layout: str(folder / cutlist_name(layout))
-                                 for layout in ("sar", *args.cutlist_format)},
-                    "parts": [{"section": r.section, "name": r.name, "label": r.label, "material": r.material,
-                               "quantity": r.quantity, "dimensions_mm": list(r.dimensions_mm),
-                               "grain": r.is_board and r.has_grain, "can_rotate": r.can_rotate,
-                               "banding": list(r.banding), "volume_mm3": r.volume_mm3,
-                               "is_board": r.is_board, "files": r.files} for r in rows]})
+        print_json(report.to_dict())
         return 0
-    print_warnings(warnings)
-    total = sum(r.quantity for r in rows)
-    print(f"{total} part(s), {len(rows)} distinct, in {folder} (cut list: {folder / 'cutlist.csv'})")
-    for r in rows:
+    print_warnings(report.warnings)
+    print(f"{report.num_parts} part(s), {len(report.rows)} distinct, in {report.output} "
+          f"(cut list: {report.cutlists['sar']})")
+    for r in report.rows:
         length, width, thickness = r.dimensions_mm
         board = "board" if r.is_board else ""
         print(f"  {r.quantity:3d} x {r.name:24.24s} {length:9.1f} x {width:8.1f} x {thickness:7.1f} mm  {board:5s} "
               f"{r.material}".rstrip())
     return 0
-
-
-def _step_parts(args, source, typed, up, folder, status, write_solid_parts):
-    """Exact parts of a STEP: the solids, resized as B-rep first when sizes are given."""
-    solids = _exact_solids(args, source, typed, up, status)
-    status("writing the parts")
-    return write_solid_parts([s[:3] for s in solids], folder, colors=[s[3] for s in solids])
-
-
-def _exact_solids(args, source, typed, up, status):
-    """The solids of a STEP with their names, resized as B-rep when sizes are given, and
-    their colours from its product structure."""
-    from ..io import units
-    from ..io.step import read_step_solids
-    from ..ops.sizes import file_sizes
-
-    solids = _with_products(source, read_step_solids(source))
-    if not any(v is not None for v in typed):
-        return solids
-    from ..brep.stepfile import resize_step_file
-
-    factor = units.scale_factor(args.unit or "mm", "mm")
-    size = file_sizes(dict(zip(size_names(up), typed)), up, args.unit or "mm", "mm")
-    with tempfile.TemporaryDirectory(prefix="sar-parts-") as scratch:
-        resized = Path(scratch) / "resized.step"
-        status("resizing the solids")
-        with size_words(up, args.unit or "mm", 1.0 / factor):
-            resize_step_file(source, resized, size, anchor=args.anchor, **analysis_options(args))
-        # the exact resize keeps one solid per solid, in order, and their products
-        return _with_products(resized, read_step_solids(resized, names=[(n, m) for n, m, _, _ in solids]))
-
-
-def _with_products(path, solids):
-    """(name, material, shape, colour) of each solid: the material and colour of its product."""
-    from ..parts import step_products
-
-    return [(name, product_material or material, shape, color)
-            for (name, material, shape), (color, product_material) in zip(solids, step_products(path, solids))]

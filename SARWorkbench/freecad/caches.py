@@ -842,6 +842,6 @@ def mesh_is_watertight(mesh, mesh_object):
     except ImportError:
         return bool(mesh_object.isSolid() and not mesh_object.hasNonManifolds()
                     and not mesh_object.hasNonUniformOrientedFacets())
-    from ..watertight import check_mesh
+    from ..ops.watertight import check_mesh
 
     return bool(check_mesh(mesh)["is_watertight"])

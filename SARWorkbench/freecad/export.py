@@ -3,7 +3,7 @@
 STEP writes the exact solid; STL, 3MF and OBJ write a mesh (a solid is tessellated with the
 object's deflections). Furniture of several parts is written as one file, or for manufacturing
 as one file per part (:func:`export_parts`: STEP for solids, a mesh format for meshes) with the
-cut list beside them (the rows ``sar parts`` writes, through :mod:`SARWorkbench.cutlist`), all or
+cut list beside them (the rows ``sar parts`` writes, through :mod:`SARWorkbench.ops.cutlist`), all or
 nothing. The report comes from manifold3d where it can be imported (the project's venv) and from
 FreeCAD's own checks otherwise (FreeCAD's Python has no manifold3d).
 """
@@ -80,11 +80,11 @@ def export_parts(obj, path):
     list of dict
         One report per part, as :func:`export_result`'s, with ``part`` (the part's label),
         ``size`` (its extents along x, y, z, mm) and ``cutlist`` (the cut list's path). The cut
-        list has one row per distinct part (:data:`SARWorkbench.cutlist.COLUMNS`): identical
+        list has one row per distinct part (:data:`SARWorkbench.ops.cutlist.COLUMNS`): identical
         parts counted, dimensions sorted, the exact volume of a solid; a part of several solids
         (a Draft array of ten slats) counts each (ten slats, one file).
     """
-    from .. import cutlist
+    from ..ops import cutlist
     from ..io import atomic_write_all, check_output
 
     path = Path(path)
@@ -135,11 +135,11 @@ def measure_geometry(geometry, name, material=""):
 
     Returns
     -------
-    SARWorkbench.cutlist.PartRecord
+    SARWorkbench.ops.cutlist.PartRecord
     """
     import numpy as np
 
-    from .. import cutlist
+    from ..ops import cutlist
 
     if hasattr(geometry, "CountFacets"):
         mesh, volume = geometry, None
@@ -270,7 +270,7 @@ def check_mesh_object(mesh_object):
         return {"is_watertight": ok, "checker": "FreeCAD mesh check",
                 "volume": float(mesh_object.Volume) if ok else None,
                 "num_triangles": int(mesh_object.CountFacets), "status": status}
-    from ..watertight import check_mesh
+    from ..ops.watertight import check_mesh
     from ..brep.meshkernel import dump
 
     # in the mesh's own frame: a placement moves it rigidly, which changes neither answer

@@ -15,6 +15,9 @@ MM_PER_UNIT = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4, "ft": 304.8}
 
 UNITS = tuple(MM_PER_UNIT)
 
+#: Cut-list layouts: ours (cutlist.csv), and the CSV imports of CutList Optimizer and OpenCutList.
+CUTLIST_LAYOUTS = ("sar", "cutlistoptimizer", "opencutlist")
+
 #: Axis index of each size name, per up axis. Width is x; depth and height follow the up axis.
 AXIS_OF = {
     "z": {"width": 0, "depth": 1, "height": 2},

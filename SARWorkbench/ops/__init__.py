@@ -6,13 +6,31 @@ arguments; pass ``status=`` a callable to hear each step (a progress display).
 >>> found = ops.analyze_file("sofa.obj", up="y", unit="cm")
 >>> report = ops.resize_file("sofa.obj", "sofa-260.obj", up="y", unit="cm", width="2.6m")
 >>> report.size_after
+
+The names below load their modules on first use (the command line reads the cut-list layouts
+without loading numpy). No module here shares a name with a function below.
 """
 
-from .analyze import FileAnalysis, analyze_file
-from .check import check_file
-from .resize import ResizeReport, resize_file
-from .runtime import RuntimeExport, export_runtime_file
-from .sizes import file_sizes
+import importlib
 
-__all__ = ["FileAnalysis", "ResizeReport", "RuntimeExport", "analyze_file", "check_file",
-           "export_runtime_file", "file_sizes", "resize_file"]
+#: Public name -> the module that defines it.
+_HOME = {
+    "FileAnalysis": "analyze", "analyze_file": "analyze",
+    "check_file": "check",
+    "ResizeReport": "resize", "resize_file": "resize",
+    "RuntimeExport": "runtime", "export_runtime_file": "runtime",
+    "file_sizes": "sizes",
+    "PartsReport": "cutting", "parts_and_cutlist": "cutting",
+}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name):
+    if name in _HOME:
+        return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return __all__

@@ -5,12 +5,12 @@ from pathlib import Path
 from .. import io
 from ..io import units
 from ..io.errors import FileError
-from ..watertight import check_mesh, shell_contacts, union_mesh
+from .watertight import check_mesh, shell_contacts, union_mesh
 from .analyze import _quiet
 
 
 def check_file(path, *, unit=None, union=None, status=None):
-    """Read a mesh file and check it (:func:`SARWorkbench.watertight.check_mesh`).
+    """Read a mesh file and check it (:func:`SARWorkbench.ops.watertight.check_mesh`).
 
     Parameters
     ----------
@@ -27,7 +27,7 @@ def check_file(path, *, unit=None, union=None, status=None):
     dict
         ``check_mesh``'s report (``is_watertight``, ``status``, ``volume``, ``genus``,
         ``num_parts``, ``num_triangles``, ``notes``...) with ``input`` and ``unit``; with
-        several parts ``contacts`` (:func:`SARWorkbench.watertight.shell_contacts`); with
+        several parts ``contacts`` (:func:`SARWorkbench.ops.watertight.shell_contacts`); with
         ``union``, ``union``: ``output``, ``is_watertight``, ``num_parts``, ``volume``, ``unit``.
 
     Raises

@@ -113,7 +113,7 @@ def app_part_table():
 def linked_bench():
     import FreeCAD as App
 
-    from SARWorkbench.cutlist import read_cutlist
+    from SARWorkbench.ops.cutlist import read_cutlist
     from SARWorkbench.freecad.gui import commands
 
     doc = App.newDocument("LinkedBench")
@@ -229,7 +229,7 @@ def round_trip():
 def draft_arrays():
     import FreeCAD as App
 
-    from SARWorkbench.cutlist import read_cutlist
+    from SARWorkbench.ops.cutlist import read_cutlist
     from SARWorkbench.freecad.gui import commands
 
     App.ParamGet("User parameter:BaseApp/Preferences/Mod/SARWorkbench").SetBool("QuietExport", True)

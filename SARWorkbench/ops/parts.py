@@ -11,10 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cutlist, io
-from .core.components import connected_components
-from .io import units
-from .io.topology import welded
+from .. import io
+from . import cutlist
+from ..core.components import connected_components
+from ..io import units
+from ..io.topology import welded
 
 #: Part file formats: meshes write STL or 3MF, solids also STEP.
 PART_FORMATS = ("stl", "3mf", "step")
@@ -32,13 +33,13 @@ def cutlist_name(layout="sar"):
 
 def cutlist_files(rows, layouts=(), title="Part sheet"):
     """The cut list as files by name: ``cutlist.csv``, one per optimiser layout asked for, and
-    the part sheet ``sheet.svg`` (:func:`SARWorkbench.cutlist.part_sheet_svg`).
+    the part sheet ``sheet.svg`` (:func:`SARWorkbench.ops.cutlist.part_sheet_svg`).
 
     Parameters
     ----------
     rows : list of cutlist.CutListRow
     layouts : iterable of str
-        Of :data:`SARWorkbench.cutlist.LAYOUTS` ("sar" is always written).
+        Of :data:`SARWorkbench.ops.cutlist.LAYOUTS` ("sar" is always written).
     title : str
         The part sheet's heading.
     """
@@ -125,7 +126,7 @@ def mesh_parts(asset, mesh=None, unit=None, up=None, names=None):
 def _material_of(asset, group):
     if group is None or asset.scene is None:
         return "", None
-    from .io.meshfile import _main_color
+    from ..io.meshfile import _main_color
 
     visual = asset.scene.geometry[group.geometry].visual
     material = getattr(visual, "material", None)
@@ -142,13 +143,13 @@ def measure_solid(shape, name="part", material="", grain=None, banded=None):
         In mm.
     name, material : str
     grain, banded : optional
-        As :func:`SARWorkbench.cutlist.measure_part` takes them.
+        As :func:`SARWorkbench.ops.cutlist.measure_part` takes them.
 
     Returns
     -------
     cutlist.PartRecord
     """
-    from .io.step import tessellate, volume_mm3
+    from ..io.step import tessellate, volume_mm3
 
     vertices, faces = tessellate(shape)
     frame = cutlist.box_frame(vertices, faces)  # the tessellation finds the axes, the solid the sizes
@@ -158,7 +159,7 @@ def measure_solid(shape, name="part", material="", grain=None, banded=None):
 
 def band_visible_edges(records, lows, highs):
     """Give each board without banding its edges that show in the assembly
-    (:func:`SARWorkbench.cutlist.visible_edges`): the banding where no family defines one.
+    (:func:`SARWorkbench.ops.cutlist.visible_edges`): the banding where no family defines one.
 
     Parameters
     ----------
@@ -313,8 +314,8 @@ def step_products(path, solids):
     list of (rgba or None, material)
         (None, "") for each solid when the file has no product structure.
     """
-    from .io import stepxcaf
-    from .io.step import _fingerprint
+    from ..io import stepxcaf
+    from ..io.step import _fingerprint
 
     products = stepxcaf.read_products(path)
     keys = [_fingerprint(shape) for _, _, shape in solids]
@@ -382,8 +383,8 @@ def write_solid_parts(solids, folder, stem="", protect=None, details=None, layou
     -------
     list of cutlist.CutListRow
     """
-    from .io import stepxcaf
-    from .io.step import step_bytes
+    from ..io import stepxcaf
+    from ..io.step import step_bytes
 
     folder = Path(folder)
     files, records, taken = {}, [], set()
@@ -431,7 +432,7 @@ def step_solids(path, names=None):
     list of (name, material, OCP TopoDS_Shape)
         Material is "" (STEP's colours are not materials).
     """
-    from .io.step import read_step_solids
+    from ..io.step import read_step_solids
 
     return read_step_solids(path, names)
 
@@ -452,8 +453,8 @@ def part_sheet_png(parts, rows, path=None, size=(440, 300), columns=3, protect=N
     bytes
         The PNG.
     """
-    from .core import Mesh
-    from .ops.render import compose_png, render_png
+    from ..core import Mesh
+    from .render import compose_png, render_png
 
     pictures, labels = [], []
     for row in rows:

@@ -9,8 +9,8 @@ is at least as strict as each of them, and says what each would say where they d
 
 import numpy as np
 
-from .core.components import connected_components
-from .io.topology import edge_use, welded
+from ..core.components import connected_components
+from ..io.topology import edge_use, welded
 
 
 def check_mesh(mesh):
@@ -199,7 +199,7 @@ def shell_contacts(mesh):
         order of first triangle); ``overlap_volume`` (cube of the mesh's unit, summed over the
         overlapping pairs); ``valid``: False when a shell is not closed (nothing is decided).
     """
-    from .core import tol
+    from ..core import tol
 
     points, faces, _ = welded(mesh.vertices, mesh.faces)
     solids = _shells(points, faces) if len(faces) else []
@@ -245,7 +245,7 @@ def union_mesh(mesh):
     """
     import manifold3d
 
-    from .core import Mesh
+    from ..core import Mesh
 
     points, faces, _ = welded(mesh.vertices, mesh.faces)
     solids = _shells(points, faces)

@@ -21,6 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..io.names import CUTLIST_LAYOUTS
+
 #: A part is a board when it fills its box to at least this share: a board with its edges
 #: rounded or chamfered by a few mm still fills 99% of an 18 mm thick box, a turned foot (a
 #: cylinder fills pi/4 of its box) or a knob far less.
@@ -55,7 +57,7 @@ COLUMNS = ("section", "name", "label", "material", "quantity", "length_mm", "wid
 
 #: The layouts :func:`cutlist_csv` writes: ours, and the CSV imports of two cut-list optimisers
 #: (their columns in :data:`LAYOUT_COLUMNS`).
-LAYOUTS = ("sar", "cutlistoptimizer", "opencutlist")
+LAYOUTS = CUTLIST_LAYOUTS
 
 #: The columns of the optimisers' imports, boards only (hardware is not cut from sheets).
 #: CutList Optimizer (cutlistoptimizer.com) imports ``Length,Width,Qty,Material,Label,Enabled``
