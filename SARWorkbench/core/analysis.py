@@ -12,6 +12,7 @@ import numpy as np
 from . import tol
 from .axis import Context, Options, analyze_axis
 from .frame import natural_frame
+from .function import KINDS, find_function
 from .mesh import Mesh, ResizeError, face_geometry, nondegenerate
 from .parts import find_parts
 from .slabs import AXES
@@ -47,6 +48,31 @@ class Analysis:
         #: and their areas, as the analysis found them (set by :func:`analyze`): what the figures
         #: a resize prints read instead of computing them again (:func:`.metrics.resize_normal_change`)
         self.normals = self.areas = None
+        #: Function or None: functional surfaces, kind and named dimensions (:mod:`.function`)
+        self.function = None
+        # the vertex groups the analysis was given, to analyse a dimension's runs on demand
+        self._groups = None
+        self._dimension_axes = {}
+        self._context = None
+
+    @property
+    def kind(self):
+        """str: "seating", "bed", "table", "storage" or "other" (:mod:`.function`)."""
+        return self.function.kind if self.function is not None else "other"
+
+    @property
+    def dimensions(self):
+        """tuple of Dimension: the named functional dimensions (``seat_height``, ...)."""
+        return self.function.dimensions if self.function is not None else ()
+
+    def dimension(self, name):
+        """The :class:`~.function.Dimension` called name; ResizeError naming those there are."""
+        found = next((d for d in self.dimensions if d.name == name), None)
+        if found is None:
+            have = ", ".join(d.name for d in self.dimensions) or "none"
+            raise ResizeError(f"this {self.kind} model has no dimension {name!r} (it has: {have})",
+                              reason="no_dimension", dimension=name)
+        return found
 
     def axis(self, name):
         """The :class:`AxisAnalysis` of "x", "y", "z" or 0, 1, 2."""
@@ -119,6 +145,7 @@ class Analysis:
             "extents": self.extents.tolist(),
             "min_extents": self.min_extents.tolist(),
             "axes": {a.name: a.to_dict() for a in self.axes},
+            "function": None if self.function is None else self.function.to_dict(),
         }
 
 
@@ -128,7 +155,7 @@ ANCHOR_SHARE = {"min": 0.0, "center": 0.5, "max": 1.0}
 
 def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
             strategies=STRATEGIES, max_distortion_deg=1.0, reference_growth=1.5,
-            reference_shrink=0.8, frame=None, fold_check=True, groups=None):
+            reference_shrink=0.8, frame=None, fold_check=True, groups=None, up="z", kind=None):
     """Find, per axis, where a size change goes.
 
     Parameters
@@ -162,6 +189,13 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         ``short_run=0, strategies=(), fold_check=False``.
     groups : (n,) int, optional
         A group per vertex (the file's objects, groups or nodes): parts never span two groups.
+    up : "x", "y", "z" or 0, 1, 2
+        The up axis of the analysis frame: where seats, tops and heights are read.
+    kind : str, optional
+        "seating", "bed", "table", "storage" or "other" instead of the kind the geometry gives.
+        Seating and beds keep the height of their seat, arms and sleeping surface when the
+        height changes: the change goes above them, or below when nothing above can take it
+        ("other" keeps the plain rule; so does the paper's, ``strategies=()``).
 
     Returns
     -------
@@ -178,6 +212,9 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     unknown = set(strategies) - set(STRATEGIES)
     if unknown:
         raise ResizeError(f"unknown strategy {sorted(unknown)[0]!r}; choose from {', '.join(STRATEGIES)}")
+    up = _up_axis(up)
+    if kind is not None and kind not in KINDS:
+        raise ResizeError(f"unknown kind {kind!r}; choose from {', '.join(KINDS)}")
     disabled = _per_axis(disabled, "disabled")
     manual = _per_axis(manual, "manual")
     if not mesh.num_faces:
@@ -221,12 +258,16 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         solid = nondegenerate(geometry.areas, float((hi - lo).max()))
         ctx = Context(points, mesh.faces, geometry, solid, lo, hi, groups,
                       textured=mesh.uvs is not None, _parts=parts)
+        function = find_function(geometry.normals, geometry.areas, solid, geometry.lo, geometry.hi, up, kind)
+        # seating and beds: a height change stays out of the seat, arms and sleeping surface
+        kept = [(float(lo[up]), function.keep)] if strategies and function.keep is not None else None
         # work every axis needs and none needs the parts for, done while they are found
         if strategies:
             for i in range(3):
                 ctx.symmetric(i, epsilon)
         def axis(i):
-            return analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()))
+            return analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()),
+                                kept=kept if i == up and not manual.get(AXES[i]) else None)
 
         if parts is None:
             axes = [axis(i) for i in range(3)]
@@ -237,7 +278,7 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     parameters = {"epsilon": epsilon, "short_run": short_run, "strategies": list(strategies),
                   "max_distortion_deg": max_distortion_deg, "reference_growth": reference_growth,
                   "reference_shrink": reference_shrink, "fold_check": bool(fold_check),
-                  "frame": frame_asked,
+                  "frame": frame_asked, "up": AXES[up], "kind": kind,
                   "disabled": {k: list(map(int, v)) for k, v in disabled.items()},
                   "manual": {k: [list(map(float, r)) for r in v] for k, v in manual.items()}}
     analysis = Analysis(mesh, axes, frame, parameters)
@@ -245,6 +286,8 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     for kept in (geometry.normals, geometry.areas):
         kept.flags.writeable = False  # shared with whoever reads them: never changed
     analysis.normals, analysis.areas = geometry.normals, geometry.areas
+    analysis.function = function
+    analysis._groups = groups
     return analysis
 
 
@@ -263,6 +306,14 @@ def _number(name, value, low, high):
     if not (low <= value <= high):
         raise ResizeError(f"{name} must be between {low:g} and {high:g}, got {value:g}")
     return value
+
+
+def _up_axis(up):
+    if isinstance(up, str) and up in AXES:
+        return AXES.index(up)
+    if not isinstance(up, bool) and isinstance(up, (int, np.integer)) and 0 <= up < 3:
+        return int(up)
+    raise ResizeError(f"up must be x, y or z (or 0, 1, 2), got {up!r}")
 
 
 def _per_axis(mapping, what):

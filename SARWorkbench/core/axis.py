@@ -183,7 +183,13 @@ class _Plan:
         return total
 
 
-def analyze_axis(ctx, i, options, disabled, manual):
+def analyze_axis(ctx, i, options, disabled, manual, kept=None):
+    """The runs and shares of axis i (see the module docstring).
+
+    ``kept`` are ranges (k, 2) that keep their size (the seat and arms of a chair along its
+    height, :mod:`.function`): each direction is planned outside them first, and where that
+    finds nothing (a stool's seat is at its top), as if there were none.
+    """
     name = AXES[i]
     lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
     extent = hi - lo
@@ -203,76 +209,56 @@ def analyze_axis(ctx, i, options, disabled, manual):
         merged = union(ranges)
         return union(merged, mirrored(merged, lo, hi)) if symmetric else merged
 
-    # tier 0: the clean runs; every small part's range protected
-    if layout:
-        deform0 = layout.deform("small")
-        steep0 = layout.steep_ranges("small", eps)
+    kept = np.empty((0, 2)) if kept is None else np.asarray(kept, dtype=np.float64).reshape(-1, 2)
+    free_layout = layout
+    if len(kept):
+        # a seat's height has no mirror image: a plan around kept ranges is not mirrored
+        if layout is not None:
+            layout = _PartLayout.of(ctx, i, gamma, tri_lo, tri_hi, above=float(kept[:, 1].max()))
+        plans = _plan_directions(ctx, i, options, layout, strategies, False, union, manual, gamma,
+                                 tri_range, lo, hi, notes, kept)
     else:
-        deform0 = np.ones(len(ctx.faces), bool)
-        steep0 = merge_ranges(tri_lo[ctx.solid & (gamma > eps)], tri_hi[ctx.solid & (gamma > eps)])
-    hard0 = protect(union(steep0, layout.group_ranges(layout.groups0) if layout else np.empty((0, 2))))
-    # (a triangle inside a protected range cannot span a clean run's end: no need to exclude it)
-    plan0, fold_dropped = _clean_plan(ctx, i, options, hard0, manual, deform0, tri_range, lo, hi, "slabs", notes)
-    if plan0 is None and layout and layout.groups0.count:
-        # small parts ride along instead of protecting their range (knobs covering an axis)
-        free0 = layout.groups0
-        hard0r = protect(union(steep0, layout.group_ranges(free0, anchored_only=True)))
-        plan0, _ = _clean_plan(ctx, i, options, hard0r, manual, deform0, tri_range, lo, hi, "rigid-parts", notes)
-        if plan0 is not None:
-            plan0.rigid = free0
-
-    tiers = [t for t in ("soft", "spread") if t in strategies] if layout is not None else []
-    ends_only = plan0 is not None and plan0.outer_share(lo, hi) > tol.OUTER_SHARE
-
-    def graded(sign, amount, extra=None):
-        # the spread tier keeps faces that face the axis, whose texture would turn; an untextured
-        # model lets them tilt too when that leaves too little (a tufted back, a draped cloth)
-        attempts = [(t, tol.SOFT_GAMMA) if t == "soft" else (t, tol.FACING_GAMMA) for t in tiers]
-        if "spread" in tiers and not ctx.textured:
-            attempts.append(("spread", 1.0))
-        for tier, limit in attempts:
-            plan = _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric,
-                                gamma, tri_lo, tri_hi, lo, hi, extra, limit)
-            if plan is not None and ends_only and plan.outer_share(lo, hi) > tol.OUTER_SHARE:
-                plan = None  # no better than the clean runs at the ends: keep those
-            if plan is not None:
-                return plan
-        return None
-
-    def boards_plan(held=None):
-        """The clean runs inside boards (a board's thickness), outside ``held``: the last to give."""
-        if layout is None or not len(layout.boards):
-            return None
-        hard = protect(union(steep0, layout.group_ranges(layout.groups0, boards=False),
-                             np.empty((0, 2)) if held is None else held))
-        gaps = free_gaps(hard, lo, hi, tol.MIN_SLAB * extent)
-        if not len(gaps):
-            return None
-        total = float((gaps[:, 1] - gaps[:, 0]).sum())
-        runs = [(float(a), float(b), float((b - a) / total), "clean") for a, b in gaps]
-        return _Plan("slabs", runs, hard)
-
-    # growing: the clean runs when they are up to it, else the first graded tier that works, and
-    # boards' thickness only when nothing else can
-    grow = plan0
-    if tiers and (plan0 is None or plan0.length < tol.THIN_STRETCH * extent or ends_only):
-        grow = graded("grow", (options.growth - 1.0) * extent) or plan0
-    if grow is None:
-        grow = boards_plan()
-    # shrinking: the clean runs as far as they go, then a second stage for the rest: a graded
-    # tier, else the boards' thickness
-    shrink, deep, deep_from = plan0, None, None
+        plans = _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, manual, gamma,
+                                 tri_range, lo, hi, notes, kept)
+    free_plans = None
+    free = None
     wanted = (1.0 - options.shrink) * extent
-    if layout is not None and wanted > 0:
-        if plan0 is None or ends_only:
-            shrink = (graded("shrink", wanted) if tiers else None) or plan0 or boards_plan()
+    if len(kept) and plans[3] is not None and _shrink_reach(*plans[3:6]) < wanted:
+        # above the seat is too short for the shrink: it gives way first, down to a quarter of
+        # its length, and the rest goes where it would without the seat (a second stage)
+        free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual, gamma,
+                                tri_range, lo, hi, notes, np.empty((0, 2)))
+        above, rest = plans[3], free[3]
+        first = min(_shrink_reach(above, None, None), above.length * (1.0 - tol.SHRINK_MIN_SLOPE))
+        plans = list(plans)
+        if plans[4] is None and rest is not None and first > 0 and (
+                above.rigid is None or rest.rigid is None or above.rigid is rest.rigid):
+            plans[4], plans[5] = rest, -first
+            notes.append(f"shrinking: above the seat, arms or sleeping surface gives way first, down to "
+                         f"{tol.SHRINK_MIN_SLOPE:.0%} of its length ({first / extent:.1%} of {name}); "
+                         "beyond, the rest goes below them too")
         else:
-            first = plan0.length * (1.0 - tol.SHRINK_MIN_SLOPE)
-            if first < wanted:
-                held = np.array([(a, b) for a, b, share, _ in plan0.runs if share > 0])
-                deep = (graded("shrink", wanted - first, held) if tiers else None) or boards_plan(held)
-                deep_from = -first if deep is not None else None
-
+            plans[3:6] = None, None, None
+    if len(kept) and (plans[2] is None or plans[3] is None):
+        if free is None:
+            free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual,
+                                    gamma, tri_range, lo, hi, notes, np.empty((0, 2)))
+        below = [verb for verb, k in (("growing", 2), ("shrinking", 3)) if plans[k] is None and free[k] is not None]
+        if plans[2] is None and plans[3] is None:
+            plans = free_plans = free
+            layout = free_layout
+        else:
+            plans = list(plans)
+            if plans[2] is None:
+                plans[2] = free[2]
+            if plans[3] is None:
+                plans[3:6] = free[3:6]
+        if below:
+            notes.append(f"{' and '.join(below)}: nothing above the seat, arms or sleeping surface can take "
+                         f"the change of {name}, so it goes below them")
+    plan0, fold_dropped, grow, shrink, deep, deep_from, hard0 = plans
+    if len(kept) and plans is not free_plans:
+        symmetric = False
     if grow is None and shrink is None:
         if fold_dropped:
             notes.append(f"slabs along {name} were dropped: triangles spanning them would fold "
@@ -322,6 +308,100 @@ def analyze_axis(ctx, i, options, disabled, manual):
                    shrink_distortion_deg=float(np.degrees(shrink_distortion)),
                    fold_low=fold[0], fold_high=fold[1], rigid_room=room, notes=tuple(notes),
                    rigid_vertices=rigid_vertices, rigid_samples=rigid_samples, bent=bent)
+
+
+def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, manual, gamma, tri_range,
+                     lo, hi, notes, kept):
+    """(plan0, fold_dropped, grow, shrink, deep, deep_from, hard0): the clean runs and the plans
+    of each direction, outside the ranges ``kept`` (which may be empty), and the protected
+    ranges of the clean runs."""
+    extent = hi - lo
+    eps = options.epsilon
+    tri_lo, tri_hi = tri_range
+    # tier 0: the clean runs; every small part's range protected
+    if layout:
+        deform0 = layout.deform("small")
+        steep0 = layout.steep_ranges("small", eps)
+    else:
+        deform0 = np.ones(len(ctx.faces), bool)
+        steep0 = merge_ranges(tri_lo[ctx.solid & (gamma > eps)], tri_hi[ctx.solid & (gamma > eps)])
+    hard0 = protect(union(steep0, layout.group_ranges(layout.groups0) if layout else np.empty((0, 2)), kept))
+    # (a triangle inside a protected range cannot span a clean run's end: no need to exclude it)
+    plan0, fold_dropped = _clean_plan(ctx, i, options, hard0, manual, deform0, tri_range, lo, hi, "slabs", notes)
+    if plan0 is None and layout and layout.groups0.count:
+        # small parts ride along instead of protecting their range (knobs covering an axis)
+        free0 = layout.groups0
+        hard0r = protect(union(steep0, layout.group_ranges(free0, anchored_only=True), kept))
+        plan0, _ = _clean_plan(ctx, i, options, hard0r, manual, deform0, tri_range, lo, hi, "rigid-parts", notes)
+        if plan0 is not None:
+            plan0.rigid = free0
+
+    tiers = [t for t in ("soft", "spread") if t in strategies] if layout is not None else []
+    # (outside kept ranges a plan lies where it must: at the ends is no fault then)
+    ends_only = not len(kept) and plan0 is not None and plan0.outer_share(lo, hi) > tol.OUTER_SHARE
+
+    def graded(sign, amount, extra=None):
+        if len(kept):
+            extra = kept if extra is None else union(extra, kept)
+        # the spread tier keeps faces that face the axis, whose texture would turn; an untextured
+        # model lets them tilt too when that leaves too little (a tufted back, a draped cloth)
+        attempts = [(t, tol.SOFT_GAMMA) if t == "soft" else (t, tol.FACING_GAMMA) for t in tiers]
+        if "spread" in tiers and not ctx.textured:
+            attempts.append(("spread", 1.0))
+        for tier, limit in attempts:
+            plan = _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric,
+                                gamma, tri_lo, tri_hi, lo, hi, extra, limit)
+            if plan is not None and ends_only and plan.outer_share(lo, hi) > tol.OUTER_SHARE:
+                plan = None  # no better than the clean runs at the ends: keep those
+            if plan is not None:
+                return plan
+        return None
+
+    def boards_plan(held=None):
+        """The clean runs inside boards (a board's thickness), outside ``held``: the last to give."""
+        if layout is None or not len(layout.boards):
+            return None
+        hard = protect(union(steep0, layout.group_ranges(layout.groups0, boards=False),
+                             np.empty((0, 2)) if held is None else held, kept))
+        gaps = free_gaps(hard, lo, hi, tol.MIN_SLAB * extent)
+        if not len(gaps):
+            return None
+        total = float((gaps[:, 1] - gaps[:, 0]).sum())
+        runs = [(float(a), float(b), float((b - a) / total), "clean") for a, b in gaps]
+        return _Plan("slabs", runs, hard)
+
+    # growing: the clean runs when they are up to it, else the first graded tier that works, and
+    # boards' thickness only when nothing else can
+    grow = plan0
+    if tiers and (plan0 is None or plan0.length < tol.THIN_STRETCH * extent or ends_only):
+        grow = graded("grow", (options.growth - 1.0) * extent) or plan0
+    if grow is None:
+        grow = boards_plan()
+    # shrinking: the clean runs as far as they go, then a second stage for the rest: a graded
+    # tier, else the boards' thickness
+    shrink, deep, deep_from = plan0, None, None
+    wanted = (1.0 - options.shrink) * extent
+    if layout is not None and wanted > 0:
+        if plan0 is None or ends_only:
+            shrink = (graded("shrink", wanted) if tiers else None) or plan0 or boards_plan()
+        else:
+            first = plan0.length * (1.0 - tol.SHRINK_MIN_SLOPE)
+            if first < wanted:
+                held = np.array([(a, b) for a, b, share, _ in plan0.runs if share > 0])
+                deep = (graded("shrink", wanted - first, held) if tiers else None) or boards_plan(held)
+                deep_from = -first if deep is not None else None
+
+    return plan0, fold_dropped, grow, shrink, deep, deep_from, hard0
+
+
+def _shrink_reach(shrink, deep, deep_from):
+    """How far a shrink plan (with its second stage) can go before a run vanishes: a clean run
+    at no length, a curved one at ``tol.CRUSHED`` of it (as :attr:`AxisAnalysis.deepest_shrink`)."""
+    def vanish(plan):
+        return min((((1.0 if kind in ("clean", "manual") else 1.0 - tol.CRUSHED) * (b - a) / share)
+                    for a, b, share, kind in plan.runs if share > 0), default=0.0)
+
+    return vanish(shrink) if deep is None else -deep_from + vanish(deep)
 
 
 def _fold_range(ctx, i, axis, bent):
@@ -417,7 +497,9 @@ class _PartLayout:
     _memo: dict = field(default_factory=dict)
 
     @classmethod
-    def of(cls, ctx, i, gamma, tri_lo, tri_hi):
+    def of(cls, ctx, i, gamma, tri_lo, tri_hi, above=None):
+        """The layout along axis i; parts reaching above ``above`` (a seat's height) are never
+        rigid features: the back cushions of a sofa grow with its back."""
         parts = ctx.parts
         lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
         extent = hi - lo
@@ -442,6 +524,8 @@ class _PartLayout:
         own = _free_share(ctx, i, gamma, tri_lo, tri_hi, size)
         at_end = (parts.lo[:, i] <= lo + touch) | (parts.hi[:, i] >= hi - touch)
         feature = ~small & (own < tol.FEATURE_FREE) & ~at_end & (size <= tol.RIGID_FEATURE * extent)
+        if above is not None:
+            feature &= parts.hi[:, i] <= above
         groups0 = _rigid_groups(parts, small, i, lo, hi, ctx.pairs, touch, extent)
         feature &= ~_bridges(parts, feature, groups0, ctx.pairs)
         rigid = small | feature

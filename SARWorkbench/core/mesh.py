@@ -12,15 +12,21 @@ class ResizeError(ValueError):
 
     For an unreachable target ``axis`` (0, 1, 2) and ``target`` are set, with ``minimum`` (the
     size it must exceed) or ``maximum`` (the size it must stay below), or neither when nothing
-    along that axis can stretch; callers can then name the axis their own way.
+    along that axis can stretch; callers can then name the axis their own way. A named
+    dimension's error sets ``dimension`` too, its limits being that dimension's lengths.
     """
 
-    def __init__(self, message, axis=None, minimum=None, maximum=None, target=None):
+    def __init__(self, message, axis=None, minimum=None, maximum=None, target=None, *, reason=None,
+                 dimension=None):
         super().__init__(message)
         self.axis = axis
         self.minimum = minimum
         self.maximum = maximum
         self.target = target
+        #: str or None: a short machine word ("below_minimum", "no_dimension", ...)
+        self.reason = reason
+        #: str or None: the named dimension (or user range) the error is about
+        self.dimension = dimension
 
     @property
     def unreachable(self):

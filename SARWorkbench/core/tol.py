@@ -159,3 +159,88 @@ BACKGROUND_FACES = 50_000
 #: Up to this many knots, the triangles a map's knots cross are found by one comparison per
 #: knot (faster than a binary search per triangle); above, by the search.
 FEW_KNOTS = 8
+
+# --- functional surfaces (core/function.py): shares of the model's height or footprint, so
+# --- they hold in any unit; chosen on the parametric families and checked on the corpus
+
+#: A triangle faces up when its normal's up component exceeds this (within about 25 degrees:
+#: a cushion's crown leans that much, a seat's rounded front edge more).
+UP_FACING = 0.9
+
+#: Levels: upward area is gathered in this many bins of the height and smoothed over a window
+#: of LEVEL_WINDOW of the height on each side (a cushion's top is a few cm of height deep).
+LEVEL_BINS = 100
+LEVEL_WINDOW = 0.03
+
+#: A level's height is this quantile of its triangles' highest corners: the crown of a
+#: cushion, not the odd seam a little above it.
+LEVEL_TOP = 0.9
+
+#: A surface's box is between these area quantiles of its triangles (a stray bit at the far
+#: side does not stretch it).
+BOX_QUANTILE = 0.02
+
+#: A seat: a level holding at least SEAT_AREA of the footprint's area, between SEAT_LOW and
+#: SEAT_HIGH of the height (a bar stool's seat is at about 0.75 of its back's height).
+SEAT_AREA = 0.1
+SEAT_LOW = 0.12
+SEAT_HIGH = 0.8
+
+#: Room above a seat: downward-facing area over its middle (from ROOM_GAP of the height above
+#: it) at most ROOM_SHARE of the seat's area; a shelf in a cabinet has the next underside there.
+ROOM_GAP = 0.05
+ROOM_SHARE = 0.25
+
+#: A back: area at least BACK_RISE of the height above the seat, in the seat's outer strip
+#: (BACK_STRIP of its span, or beyond) on one side, between its ends across (BACK_MARGIN of its
+#: width in from each end, so arms do not count), at least BACK_AREA of the seat's area and
+#: BACK_DOMINANCE times what the opposite side holds.
+BACK_RISE = 0.1
+BACK_STRIP = 0.3
+BACK_MARGIN = 0.2
+BACK_AREA = 0.2
+BACK_DOMINANCE = 3.0
+
+#: A sleeping surface: a seat-like level whose depth away from its headboard is at least
+#: BED_DEPTH times its height above the floor and BED_LONG times its width, holding BED_AREA of
+#: the footprint (a sofa's seat is about as deep as it is high, and wide).
+BED_DEPTH = 2.5
+BED_LONG = 0.9
+BED_AREA = 0.4
+
+#: Arms: an upward level at least ARM_RISE of the height above the seat, with area on both
+#: sides of the seat (the smaller at least ARM_BALANCE of the larger).
+ARM_RISE = 0.05
+ARM_BALANCE = 0.3
+ARM_AREA = 0.02
+
+#: A top: a level within TOP_BAND of the height from the top, holding TOP_AREA of the footprint.
+TOP_BAND = 0.1
+TOP_AREA = 0.3
+
+#: A top with room under it is a table's, or a stool's or bench's seat when the narrower side
+#: of the footprint is under STOOL_SPAN of the height (a stool is taller than wide).
+STOOL_SPAN = 0.95
+
+#: A seat or a sleeping surface is at least this share of the height across, each way.
+SEAT_SPAN = 0.2
+
+#: A sleeping surface: at least BED_AREA of the footprint, at least BED_SPAN times its height
+#: above the floor across each way, and nearly as wide as long (BED_SQUARE): a sofa's seat is
+#: long and shallow, a bed's mattress wide and long against its low height.
+BED_SPAN = 1.4
+BED_SQUARE = 0.55
+
+#: Walls: triangles leaning under SIDE_FACING on the up axis face the sides. Under a top,
+#: side-facing area of at least WALLS times the box's wall area 2 (W + D) h is a cabinet's.
+SIDE_FACING = 0.3
+WALLS = 0.6
+
+#: A sleeping surface is open above: side-facing area above it under BED_OPEN times the wall
+#: area of the model's box there (a headboard, a footboard; a cabinet's shelf has sides, a back
+#: and doors around it).
+BED_OPEN = 0.8
+
+#: A sleeping surface with something rising at one side is at least BED_LONG as long away
+#: from it as it is wide (a headboard is at an end); a sofa's back runs along its seat.
+BED_LONG = 0.9
