@@ -325,3 +325,43 @@ def _stages(analysis, size):
         else:
             out.append("deep" if axis.deep_from is not None and delta < axis.deep_from else "shrink")
     return out
+
+
+#: Named dimensions the families rebuild: (family, parameter and dimension name). Rebuilt at
+#: another value with the overall height changed by as much, only the legs change.
+DIMENSION_FAMILIES = (("chair", "seat_height"), ("settee", "seat_height"), ("bed", "sleeping_height"))
+
+
+def dimension_truth(family, name, values, samples=tol.HAUSDORFF_SAMPLES):
+    """Deviation of a resize by a named dimension from the family rebuilt with it.
+
+    The base build is resized with ``dims={name: value}`` (the analysis finds the dimension);
+    the truth is the family rebuilt with that parameter and the overall height changed by the
+    same amount.
+
+    Returns
+    -------
+    list of dict
+        Per value: ``value``, ``change`` (mm), ``sar`` (Hausdorff distance, mm), ``share`` (of
+        the change) and the ``found`` length of the dimension in the base.
+    """
+    from SARWorkbench.core import analyze, resize
+
+    from .build import build, get_family, tessellate
+
+    family = get_family(family)
+    base = tessellate(build(family, {}))
+    analysis = analyze(base)
+    found = analysis.dimension(name)
+    default = family.parameter(name).default
+    height = family.parameter("height").default
+    rows = []
+    for value in values:
+        change = value - default
+        resized = resize(base, analysis, dims={name: found.length + change})
+        truth = tessellate(family.build(family.resolve({name: value, "height": height + change})))
+        error = hausdorff(resized, truth, samples)
+        rows.append({"value": value, "change": change, "sar": error, "share": error / abs(change),
+                     "found": found.length, "naive": hausdorff(naive_resize(base, [None, None, height + change]),
+                                                               truth, samples)})
+    return rows

@@ -65,6 +65,23 @@ class Analysis:
         """tuple of Dimension: the named functional dimensions (``seat_height``, ...)."""
         return self.function.dimensions if self.function is not None else ()
 
+    def context(self):
+        """The per-mesh data its axes were analysed from, built again on first use and kept
+        (only resizes by a named dimension need it: :mod:`.dimensions`)."""
+        if self._context is None:
+            points = np.array(self.frame_vertices(self.mesh.vertices), dtype=np.float64)
+            geometry, lo, hi = _face_data(points, self.mesh.faces)
+            solid = nondegenerate(geometry.areas, float((hi - lo).max()))
+            self._context = Context(points, self.mesh.faces, geometry, solid, lo, hi, self._groups,
+                                    textured=self.mesh.uvs is not None)
+        return self._context
+
+    def options(self):
+        """The analysis' options, as :func:`.axis.analyze_axis` takes them."""
+        p = self.parameters
+        return Options(p["epsilon"], p["short_run"], tuple(p["strategies"]), np.radians(p["max_distortion_deg"]),
+                       p["reference_growth"], p["reference_shrink"], p["fold_check"])
+
     def dimension(self, name):
         """The :class:`~.function.Dimension` called name; ResizeError naming those there are."""
         found = next((d for d in self.dimensions if d.name == name), None)
@@ -242,13 +259,7 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
         # normals and the triangles' ranges (numpy lets go of the interpreter lock)
         parts = background.submit(find_parts, points, mesh.faces, groups) \
             if "rigid-parts" in strategies and mesh.num_faces >= tol.BACKGROUND_FACES else None
-        # volume terms measured from the middle of the vertices' box: well scaled, and (the
-        # volume of an open part depends on it) where parts are judged from
-        # (column by column: numpy reduces an (n, 3) array along its rows several times slower)
-        box = [(points[:, i].min(), points[:, i].max()) for i in range(3)]
-        geometry = face_geometry(points, mesh.faces, [0.5 * (low + high) for low, high in box])
-        # the extent of the vertices that faces use: of the triangles' ranges
-        lo, hi = geometry.lo.min(axis=1), geometry.hi.max(axis=1)
+        geometry, lo, hi = _face_data(points, mesh.faces)
         reach = np.maximum(np.abs(lo), np.abs(hi))
         if (np.any((hi - lo < tol.FAR_FROM_ORIGIN * reach) & (hi > lo)) or reach.max() > tol.MAX_COORDINATE
                 or not np.all(np.isfinite(hi - lo))):
@@ -289,6 +300,17 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
     analysis.function = function
     analysis._groups = groups
     return analysis
+
+
+def _face_data(points, faces):
+    """The triangles' geometry (:func:`face_geometry`) and the extent (3,) lo, hi of the
+    vertices that faces use (of the triangles' ranges)."""
+    # volume terms measured from the middle of the vertices' box: well scaled, and (the
+    # volume of an open part depends on it) where parts are judged from
+    # (column by column: numpy reduces an (n, 3) array along its rows several times slower)
+    box = [(points[:, i].min(), points[:, i].max()) for i in range(3)]
+    geometry = face_geometry(points, faces, [0.5 * (low + high) for low, high in box])
+    return geometry, geometry.lo.min(axis=1), geometry.hi.max(axis=1)
 
 
 def solid_area(areas, solid):

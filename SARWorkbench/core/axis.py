@@ -183,12 +183,13 @@ class _Plan:
         return total
 
 
-def analyze_axis(ctx, i, options, disabled, manual, kept=None):
+def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
     """The runs and shares of axis i (see the module docstring).
 
     ``kept`` are ranges (k, 2) that keep their size (the seat and arms of a chair along its
     height, :mod:`.function`): each direction is planned outside them first, and where that
-    finds nothing (a stool's seat is at its top), as if there were none.
+    finds nothing (a stool's seat is at its top), as if there were none; with ``fallback``
+    False it then keeps its size (a named dimension's runs: :mod:`.dimensions`).
     """
     name = AXES[i]
     lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
@@ -223,7 +224,7 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None):
     free_plans = None
     free = None
     wanted = (1.0 - options.shrink) * extent
-    if len(kept) and plans[3] is not None and _shrink_reach(*plans[3:6]) < wanted:
+    if fallback and len(kept) and plans[3] is not None and _shrink_reach(*plans[3:6]) < wanted:
         # above the seat is too short for the shrink: it gives way first, down to a quarter of
         # its length, and the rest goes where it would without the seat (a second stage)
         free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual, gamma,
@@ -239,7 +240,7 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None):
                          "beyond, the rest goes below them too")
         else:
             plans[3:6] = None, None, None
-    if len(kept) and (plans[2] is None or plans[3] is None):
+    if fallback and len(kept) and (plans[2] is None or plans[3] is None):
         if free is None:
             free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual,
                                     gamma, tri_range, lo, hi, notes, np.empty((0, 2)))

@@ -156,7 +156,8 @@ def _check_target(i, axis, target, delta):
             axis=i, maximum=axis.max_extent, target=target)
 
 
-def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradient", uv_lambda=0.8):
+def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradient", uv_lambda=0.8,
+           dims=None, ranges=None):
     """Resize a mesh to new extents, stretching only its active slabs.
 
     Parameters
@@ -173,6 +174,13 @@ def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradien
         Texture-coordinate correction when the mesh has UVs (see :mod:`.uv`).
     uv_lambda : float
         Faces with |n . axis| at least this keep their UVs (the paper's lambda).
+    dims : dict of str to float, optional
+        New lengths of named dimensions (``analysis.dimensions``), e.g. {"seat_height": 480}:
+        each change goes inside its dimension's ranges only; a size on the same axis takes the
+        rest outside them (:mod:`.dimensions`).
+    ranges : sequence of (axis, lo, hi, length), optional
+        Runs the user names by their ends, e.g. ("z", 0, 430, 460): the run between lo and hi
+        gets that length, as a dimension does.
 
     Returns
     -------
@@ -192,6 +200,11 @@ def resize(mesh, analysis, size=(None, None, None), anchor="min", *, uv="gradien
                           "analyze this mesh first")
     if uv not in ("gradient", "paper", "off"):
         raise ResizeError(f"unknown uv mode {uv!r}; use gradient, paper or off")
+    if dims or ranges:
+        from .dimensions import dimension_changes, resize_with_dimensions
+
+        changes = dimension_changes(analysis, dims, ranges)
+        return resize_with_dimensions(mesh, analysis, _sizes(size), _anchors(anchor), changes, uv, uv_lambda)
     maps = axis_maps(analysis, size, anchor)
     deltas = np.array([m.delta for m in maps])
     if not deltas.any():

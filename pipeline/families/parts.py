@@ -155,3 +155,15 @@ def place_at_origin(solid, size):
         if not math.isclose(want, have, rel_tol=0, abs_tol=1e-3):
             raise ValueError(f"built {name} {have:.4f} mm, expected {want:.4f} mm")
     return moved
+
+
+def tapered_box(lo, hi, inset):
+    """A box whose four sides lean in towards its bottom by ``inset`` mm (a plinth, a bed's
+    frame): the sides are features along the height, so the box keeps its height."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    bottom = cq.Wire.makePolygon([cq.Vector(x0 + inset, y0 + inset, z0), cq.Vector(x1 - inset, y0 + inset, z0),
+                                  cq.Vector(x1 - inset, y1 - inset, z0), cq.Vector(x0 + inset, y1 - inset, z0)],
+                                 close=True)
+    top = cq.Wire.makePolygon([cq.Vector(x0, y0, z1), cq.Vector(x1, y0, z1), cq.Vector(x1, y1, z1),
+                               cq.Vector(x0, y1, z1)], close=True)
+    return cq.Solid.makeLoft([bottom, top], True)
