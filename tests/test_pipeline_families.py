@@ -137,7 +137,7 @@ def test_openscad_values_that_are_no_number_are_refused_for_a_number(given, mess
 
 
 def test_unknown_family_lists_the_known_ones():
-    with pytest.raises(ParameterError, match="unknown family 'sofaa' .families: armrest, bench"):
+    with pytest.raises(ParameterError, match="unknown family 'sofaa' .families: armrest, bed, bench"):
         get_family("sofaa")
 
 

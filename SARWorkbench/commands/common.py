@@ -110,7 +110,7 @@ def size_words(up, unit, per_file_unit=1.0):
     try:
         yield
     except ResizeError as error:
-        if error.axis is None or getattr(error, "target", None) is None:
+        if error.axis is None or getattr(error, "target", None) is None or getattr(error, "dimension", None):
             raise
         name = size_names(up)[error.axis]
         unit = f" {unit}" if unit else ""
@@ -124,3 +124,109 @@ def size_words(up, unit, per_file_unit=1.0):
         raise ResizeError(f"cannot make the {name} {error.target * per_file_unit:.6g}{unit}: {limit}"
                           + (f" ({why})" if why else ""), axis=error.axis,
                           minimum=error.minimum, maximum=error.maximum) from None
+
+
+KIND_CHOICES = ("seating", "bed", "table", "storage", "other")
+
+
+def add_kind(parser):
+    """--kind: what the model is for, instead of what its geometry says."""
+    parser.add_argument("--kind", choices=KIND_CHOICES, default=None,
+                        help="what the model is for, instead of what its geometry says: seating "
+                        "and beds keep their seat, arm and sleeping height when the height changes "
+                        "(default: found from the geometry; other keeps the plain rule)")
+
+
+def add_dimensions(parser):
+    """--dim NAME=L and --range AXIS:LO:HI=L: lengths of named dimensions and of runs."""
+    group = parser.add_argument_group("dimensions")
+    group.add_argument("--dim", action="append", type=dimension_setting, default=[], metavar="NAME=L",
+                       help="a named dimension's new length (see sar analyze: seat_height, arm_height, "
+                       "back_height, arm_width, seat_depth, sleeping_height, headboard_height, leg_height, "
+                       "top_thickness); its change goes inside it only; repeatable")
+    group.add_argument("--range", action="append", type=range_setting, default=[], metavar="AXIS:LO:HI=L",
+                       help="give the run of an axis (x, y or z of the file) between two coordinates a "
+                       "new length, e.g. z:0:430=460; repeatable")
+
+
+def dimension_setting(text):
+    """"seat_height=480" -> ("seat_height", 480.0)."""
+    import argparse
+
+    name, sep, value = text.partition("=")
+    if not sep or not name:
+        raise argparse.ArgumentTypeError(f"expected NAME=LENGTH, got {text!r}")
+    return name.strip(), _positive(value, text)
+
+
+def range_setting(text):
+    """"z:0:430=460" -> ("z", 0.0, 430.0, 460.0)."""
+    import argparse
+
+    run, sep, value = text.partition("=")
+    parts = run.split(":")
+    if not sep or len(parts) != 3 or parts[0] not in ("x", "y", "z"):
+        raise argparse.ArgumentTypeError(f"expected AXIS:LO:HI=LENGTH with AXIS x, y or z, got {text!r}")
+    try:
+        lo, hi = float(parts[1]), float(parts[2])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"the ends of a range are numbers, got {text!r}") from None
+    if not lo < hi:
+        raise argparse.ArgumentTypeError(f"a range needs LO < HI, got {text!r}")
+    return parts[0], lo, hi, _positive(value, text)
+
+
+def _positive(value, text):
+    import argparse
+    import math
+
+    try:
+        number = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a length: {text!r}") from None
+    if not math.isfinite(number) or number <= 0:
+        raise argparse.ArgumentTypeError(f"a length must be positive, got {text!r}")
+    return number
+
+
+def function_lines(an, names, fmt):
+    """Lines of `sar analyze` about what the model is for: kind, surfaces, named dimensions."""
+    from ..core import AXES
+
+    fn = an.function
+    if fn is None:
+        return []
+    chosen = fn.kind if fn.kind == fn.found else f"{fn.kind} (the geometry says {fn.found})"
+    lines = [f"\nkind: {chosen}"]
+    for surface in fn.surfaces:
+        lines.append(f"  {surface.name}: at {fmt(surface.level)} ({names[fn.up]})")
+    if fn.keep is not None:
+        lines.append(f"  a change of {names[fn.up]} goes above {fmt(fn.keep)} (below when nothing above can take it)")
+    if fn.dimensions:
+        lines.append("dimensions (sar resize --dim NAME=L):")
+        for d in fn.dimensions:
+            runs = ", ".join(f"{AXES[d.axis]} {a:.6g}..{b:.6g}" for a, b in d.ranges)
+            lines.append(f"  {d.name:17s} {fmt(d.length):>14s}  along {names[d.axis]} ({runs})")
+    return lines
+
+
+@contextlib.contextmanager
+def dimension_words(unit, per_file_unit=1.0):
+    """Re-word a refused dimension in the user's unit: "seat_height 20 cm", not "20"."""
+    from ..core import ResizeError
+
+    try:
+        yield
+    except ResizeError as error:
+        if getattr(error, "dimension", None) is None or error.target is None:
+            raise
+        unit = f" {unit}" if unit else ""
+        if error.minimum is not None:
+            limit = f"it must stay above {error.minimum * per_file_unit:.6g}{unit}"
+        elif error.maximum is not None:
+            limit = f"it must stay below {error.maximum * per_file_unit:.6g}{unit}"
+        else:
+            limit = str(error).rsplit(": ", 1)[-1]
+        raise ResizeError(f"cannot make {error.dimension} {error.target * per_file_unit:.6g}{unit}: {limit}",
+                          axis=error.axis, minimum=error.minimum, maximum=error.maximum, target=error.target,
+                          reason=error.reason, dimension=error.dimension) from None

@@ -5,8 +5,8 @@ import math
 from pathlib import Path
 
 from ..io.names import READ_FORMATS, WRITE_FORMATS
-from .common import (AXIS_OF, add_analysis, add_unit, add_up, analysis_options, file_up,
-                     print_warnings, progress, size_names, size_words)
+from .common import (AXIS_OF, add_analysis, add_dimensions, add_kind, add_unit, add_up, analysis_options,
+                     dimension_words, file_up, function_lines, print_warnings, progress, size_names, size_words)
 
 
 def register(commands):
@@ -20,6 +20,7 @@ def register(commands):
     add_up(p)
     add_unit(p)
     add_analysis(p)
+    add_kind(p)
     p.set_defaults(run=run_analyze)
 
     p = commands.add_parser(
@@ -49,6 +50,8 @@ def register(commands):
     add_up(p)
     add_unit(p)
     add_analysis(p)
+    add_kind(p)
+    add_dimensions(p)
     p.set_defaults(run=run_resize)
 
     p = commands.add_parser(
@@ -84,7 +87,8 @@ def _load_and_analyze(args, status, output_kind=None):
     # the file's objects and nodes are parts too: two of them whose corners meet stay two (one
     # part needs no groups: 8 bytes a vertex saved, and the weld's work)
     groups = asset.part_masks() if asset.num_parts > 1 else None
-    return asset, analyze(asset.mesh, groups=groups, **analysis_options(args))
+    return asset, analyze(asset.mesh, groups=groups, up=file_up(args, args.input), kind=getattr(args, "kind", None),
+                          **analysis_options(args))
 
 
 def run_analyze(args):
@@ -145,6 +149,8 @@ def run_analyze(args):
             print(f"    ... {len(axis.slabs) - RUNS_SHOWN} more run(s): --json lists them all")
         for note in axis.notes:
             print(f"  note: {note}")
+    for line in function_lines(an, names, lambda v: _fmt(v, unit)):
+        print(line)
     return 0
 
 
@@ -179,8 +185,8 @@ def run_resize(args):
     up = file_up(args, args.input)
     axis_of = AXIS_OF[up]
     requested = {name: getattr(args, name) for name in axis_of}
-    if all(v is None for v in requested.values()):
-        raise UsageError("give at least one of --width, --depth, --height")
+    if all(v is None for v in requested.values()) and not (args.dim or args.range):
+        raise UsageError("give at least one of --width, --depth, --height, --dim, --range")
     typed = [None] * 3
     for name, value in requested.items():
         typed[axis_of[name]] = value
@@ -196,15 +202,18 @@ def run_resize(args):
         factor = units.scale_factor(size_unit, file_unit)
         size = [None if v is None else v * factor for v in typed]
         status("resizing")
-        with size_words(up, size_unit, 1.0 / factor):
-            out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv)
+        dims = {name: value * factor for name, value in args.dim}
+        ranges = [(axis, lo * factor, hi * factor, length * factor) for axis, lo, hi, length in args.range]
+        with size_words(up, size_unit, 1.0 / factor), dimension_words(size_unit, 1.0 / factor):
+            out = resize(asset.mesh, an, size, anchor=args.anchor, uv=args.uv, dims=dims, ranges=ranges)
         representable.refuse_unrepresentable(
             an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, file_unit, up)[0],
             names=[f"the {name}" for name in size_names(up)], unit=size_unit, per_file_unit=1.0 / factor)
         status(f"writing {Path(args.output).name}")
         written = io.save(asset, out, args.output, unit=file_unit, up=up)
         # the figures it prints, from the analysis and the triangles that turn (not the full report)
-        report = resize_normal_change(asset.mesh, out, an, size)
+        # (a dimension's map is not the sizes' one: then every triangle's normal is computed)
+        report = resize_normal_change(asset.mesh, out, an, None if dims or ranges else size)
     names = size_names(up)
     unit = file_unit
     notes = list(asset.warnings)
@@ -222,6 +231,9 @@ def run_resize(args):
                      for i, a in enumerate(an.axes)},
             "normal_change_deg": report["normal_change_deg"],
             "max_normal_change_deg": report["max_normal_change_deg"],
+            "kind": an.kind,
+            "dimensions": {name: {"before": an.dimension(name).length, "after": value} for name, value in dims.items()},
+            "ranges": [{"axis": axis, "lo": lo, "hi": hi, "length": length} for axis, lo, hi, length in ranges],
             "warnings": notes,
         })
         return 0
@@ -234,6 +246,10 @@ def run_resize(args):
         print(f"{name:6s} {_fmt(before, unit)} -> {_fmt(after, unit)}  "
               f"({len(axis.active_slabs)} slab(s) stretched, strategy {axis.strategy})")
         print_warnings(f"{name}: {note}" for note in axis.notes)
+    for name, value in dims.items():
+        print(f"{name} {_fmt(an.dimension(name).length, unit)} -> {_fmt(value, unit)}  (inside it only)")
+    for axis, lo, hi, length in ranges:
+        print(f"{axis} {lo:.6g}..{hi:.6g}: {_fmt(hi - lo, unit)} -> {_fmt(length, unit)}")
     converted = ""
     if not np.array_equal(written["matrix"], np.eye(4)):
         converted = f", written in {written['unit']} with {written['up']} up as {out_kind.upper()} states"

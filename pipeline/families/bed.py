@@ -23,8 +23,8 @@ FRAME_LEAN, MATTRESS_INSET = 10.0, 20.0
 MATTRESS_CORNER = 50.0
 #: Legs: side, inset from the frame's edges, radius of the vertical edges, foot chamfer (mm).
 LEG_SIZE, LEG_INSET, LEG_RADIUS, FOOT_CHAMFER = 60.0, 30.0, 5.0, 3.0
-#: Radius of the headboard's rounded top edges (mm).
-HEADBOARD_RADIUS = 15.0
+#: Radius of the headboard's rounded top edges, as a share of its thickness.
+HEADBOARD_ROUND = 0.3
 
 PARAMETERS = (
     Parameter("width", 1600, 900, 2000, "overall width, side to side"),
@@ -51,7 +51,7 @@ def build(p):
                       and c.y < front - 1e-6)
     parts.append(mattress)
     headboard = box((0, front, 0), (w, d, h))
-    parts.append(fillet(headboard, HEADBOARD_RADIUS, along="x", where=lambda c: abs(c.z - h) < 1e-6))
+    parts.append(fillet(headboard, HEADBOARD_ROUND * hb, along="x", where=lambda c: abs(c.z - h) < 1e-6))
     for x in (LEG_INSET, w - LEG_INSET - LEG_SIZE):
         for y in (LEG_INSET, front - LEG_INSET - LEG_SIZE):
             post = fillet(box((x, y, 0), (x + LEG_SIZE, y + LEG_SIZE, leg_top + OVERLAP)), LEG_RADIUS, along="z")

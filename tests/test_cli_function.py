@@ -1,0 +1,96 @@
+"""`sar analyze` and `sar resize` with kinds, named dimensions and user ranges (real files)."""
+
+import json
+
+import numpy as np
+import pytest
+import trimesh
+
+from .test_cli import COUCH, one_line_error, sar
+from .test_core_function import family_mesh
+
+
+@pytest.fixture(scope="module")
+def chair_stl(tmp_path_factory):
+    mesh = family_mesh("chair")
+    path = tmp_path_factory.mktemp("chair") / "chair.stl"
+    trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(path)
+    return path
+
+
+def test_analyze_lists_kind_surfaces_and_dimensions(chair_stl):
+    run = sar("analyze", chair_stl)
+    assert run.returncode == 0, run.stderr
+    assert "kind: seating" in run.stdout
+    assert "seat: at 460 mm (height)" in run.stdout
+    assert "seat_height" in run.stdout and "leg_height" in run.stdout
+    data = json.loads(sar("analyze", chair_stl, "--json").stdout)
+    assert data["function"]["kind"] == "seating"
+    seat = next(d for d in data["function"]["dimensions"] if d["name"] == "seat_height")
+    assert seat["axis"] == "z" and seat["length"] == pytest.approx(460.0, abs=0.01)
+
+
+def test_kind_can_be_chosen(chair_stl):
+    data = json.loads(sar("analyze", chair_stl, "--json", "--kind", "other").stdout)
+    assert data["function"]["kind"] == "other" and data["function"]["found"] == "seating"
+    assert data["function"]["keep_below"] is None
+
+
+def test_resize_by_a_dimension_writes_the_legs_longer(chair_stl, tmp_path):
+    out = tmp_path / "taller-seat.stl"
+    run = sar("resize", chair_stl, "-o", out, "--dim", "seat_height=500", "--json")
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    assert report["dimensions"]["seat_height"]["after"] == pytest.approx(500.0)
+    mesh = trimesh.load(out)
+    assert np.ptp(mesh.vertices[:, 2]) == pytest.approx(940.0, abs=1e-3)
+
+
+def test_resize_by_a_range_in_another_unit(chair_stl, tmp_path):
+    out = tmp_path / "range.stl"
+    run = sar("resize", chair_stl, "-o", out, "--unit", "mm", "--range", "z:0:430=460")
+    assert run.returncode == 0, run.stderr
+    assert np.ptp(trimesh.load(out).vertices[:, 2]) == pytest.approx(930.0, abs=1e-3)
+
+
+def test_a_dimension_out_of_reach_is_exit_3_with_its_limit(chair_stl, tmp_path):
+    out = tmp_path / "never.stl"
+    line = one_line_error(sar("resize", chair_stl, "-o", out, "--dim", "seat_height=20"), 3)
+    assert "cannot make seat_height 20 mm: it must stay above" in line
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--dim", "armrest=20"], "no dimension 'armrest'"),
+    (["--dim", "seat_height"], "expected NAME=LENGTH"),
+    (["--dim", "seat_height=-3"], "must be positive"),
+    (["--range", "w:0:1=2"], "AXIS x, y or z"),
+    (["--range", "z:5:1=2"], "LO < HI"),
+    (["--kind", "sofa"], "invalid choice"),
+])
+def test_bad_dimensions_are_one_line_and_exit_2(chair_stl, tmp_path, args, words):
+    out = tmp_path / "bad.stl"
+    line = one_line_error(sar("resize", chair_stl, "-o", out, *args), 2)
+    assert words in line
+    assert not out.exists()
+
+
+def test_a_real_couch_grows_its_back_not_its_legs(tmp_path):
+    from SARWorkbench import io
+    from SARWorkbench.core import analyze, resize
+
+    out = tmp_path / "couch.obj"
+    before = json.loads(sar("analyze", COUCH, "--up", "y", "--json").stdout)
+    assert before["function"]["kind"] == "seating"
+    target = 1.15 * before["extents"][1]
+    run = sar("resize", COUCH, "-o", out, "--up", "y", "--height", str(target))
+    assert run.returncode == 0, run.stderr
+    assert np.ptp(io.load(out).mesh.vertices[:, 1]) == pytest.approx(target, rel=1e-6)
+    # the same resize in the library: nothing up to the arms moves
+    asset = io.load(COUCH)
+    an = analyze(asset.mesh, groups=asset.part_masks(), up="y")
+    keep = an.function.keep
+    assert keep == pytest.approx(before["function"]["keep_below"])
+    moved = resize(asset.mesh, an, (None, target, None)).vertices[:, 1] - asset.mesh.vertices[:, 1]
+    low = asset.mesh.vertices[:, 1] <= keep - 0.01 * before["extents"][1]
+    assert np.abs(moved[low]).max() < 1e-9 * target
