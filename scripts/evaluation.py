@@ -32,6 +32,8 @@ def sections(corpus):
          plot_coverage),
         ("looks_right", "Looks right: the furniture people resize, widened and narrowed",
          "scripts.looks_right", corpus_args + ["--sheet", str(OUT / "looks_right_flagged.png")], None),
+        ("function", "Function: seating, beds and tables made taller and lower",
+         "scripts.function_table", corpus_args + ["--sheet", str(OUT / "function_sheet.png")], None),
         ("texture", "Textures: UV Jacobian kept", "scripts.texture_figures", corpus_args, None),
         ("speed", "Speed", "scripts.bench", [], None),
         ("cli", "The command line at scale: files, memory, start-up", "scripts.bench_cli", [], plot_cli),

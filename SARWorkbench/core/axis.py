@@ -224,16 +224,26 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
     free_plans = None
     free = None
     wanted = (1.0 - options.shrink) * extent
-    if fallback and len(kept) and plans[3] is not None and _shrink_reach(*plans[3:6]) < wanted:
+    reach = (plans[7] if plans[7] is not None else _shrink_reach(*plans[3:6])) if plans[3] is not None else 0.0
+    if fallback and len(kept) and plans[3] is not None and reach < wanted:
         # above the seat is too short for the shrink: it gives way first, down to a quarter of
         # its length, and the rest goes where it would without the seat (a second stage)
         free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual, gamma,
                                 tri_range, lo, hi, notes, np.empty((0, 2)))
-        above, rest = plans[3], free[3]
-        first = min(_shrink_reach(above, None, None), above.length * (1.0 - tol.SHRINK_MIN_SLOPE))
+        above = plans[3]
+        first = min(reach, above.length * (1.0 - tol.SHRINK_MIN_SLOPE))
         plans = list(plans)
-        if plans[4] is None and rest is not None and first > 0 and (
-                above.rigid is None or rest.rigid is None or above.rigid is rest.rigid):
+        # the rest: planned around the first stage's runs, else the plain plan's first stage;
+        # never less reach than the plain plan (a shrink it allows stays allowed)
+        candidates = []
+        if plans[4] is None and first > 0:
+            candidates = [_plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual,
+                                           gamma, tri_range, lo, hi, [], np.empty((0, 2)),
+                                           stage_one=(above, first))[4], free[3]]
+        rest = next((r for r in candidates if r is not None and (
+            above.rigid is None or r.rigid is None or above.rigid is r.rigid) and
+            first + _shrink_reach(r, None, None) >= min(wanted, _shrink_reach(*free[3:6]))), None)
+        if rest is not None:
             plans[4], plans[5] = rest, -first
             notes.append(f"shrinking: above the seat, arms or sleeping surface gives way first, down to "
                          f"{tol.SHRINK_MIN_SLOPE:.0%} of its length ({first / extent:.1%} of {name}); "
@@ -257,7 +267,7 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
         if below:
             notes.append(f"{' and '.join(below)}: nothing above the seat, arms or sleeping surface can take "
                          f"the change of {name}, so it goes below them")
-    plan0, fold_dropped, grow, shrink, deep, deep_from, hard0 = plans
+    plan0, fold_dropped, grow, shrink, deep, deep_from, hard0, _ = plans
     if len(kept) and plans is not free_plans:
         symmetric = False
     if grow is None and shrink is None:
@@ -312,10 +322,12 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
 
 
 def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, manual, gamma, tri_range,
-                     lo, hi, notes, kept):
-    """(plan0, fold_dropped, grow, shrink, deep, deep_from, hard0): the clean runs and the plans
-    of each direction, outside the ranges ``kept`` (which may be empty), and the protected
-    ranges of the clean runs."""
+                     lo, hi, notes, kept, stage_one=None):
+    """(plan0, fold_dropped, grow, shrink, deep, deep_from, hard0, planned): the clean runs and
+    the plans of each direction, outside the ranges ``kept`` (which may be empty), the protected
+    ranges of the clean runs, and the shrink the shrink plan was made for when it could not be
+    made for the reference shrink (else None). ``stage_one`` (plan, amount) is a first stage
+    of the shrink made elsewhere (above a seat): the second stage is planned around its runs."""
     extent = hi - lo
     eps = options.epsilon
     tri_lo, tri_hi = tri_range
@@ -382,9 +394,21 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
     # tier, else the boards' thickness
     shrink, deep, deep_from = plan0, None, None
     wanted = (1.0 - options.shrink) * extent
-    if layout is not None and wanted > 0:
+    planned = None   # the shrink a graded plan was made for, when it is less than the reference
+    if stage_one is not None:
+        shrink, first = stage_one
+        held = np.array([(a, b) for a, b, share, _ in shrink.runs if share > 0])
+        deep = (graded("shrink", wanted - first, held) if tiers else None) or boards_plan(held)
+        deep_from = -first if deep is not None else None
+    elif layout is not None and wanted > 0:
         if plan0 is None or ends_only:
             shrink = (graded("shrink", wanted) if tiers else None) or plan0 or boards_plan()
+            # outside kept ranges there may be room for part of it only: plan for that part
+            for fraction in (tol.KEPT_SHRINK_FRACTIONS if len(kept) and tiers and shrink is None else ()):
+                shrink = graded("shrink", fraction * wanted)
+                if shrink is not None:
+                    planned = fraction * wanted
+                    break
         else:
             first = plan0.length * (1.0 - tol.SHRINK_MIN_SLOPE)
             if first < wanted:
@@ -392,7 +416,7 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
                 deep = (graded("shrink", wanted - first, held) if tiers else None) or boards_plan(held)
                 deep_from = -first if deep is not None else None
 
-    return plan0, fold_dropped, grow, shrink, deep, deep_from, hard0
+    return plan0, fold_dropped, grow, shrink, deep, deep_from, hard0, planned
 
 
 def _shrink_reach(shrink, deep, deep_from):

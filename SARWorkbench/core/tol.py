@@ -244,3 +244,7 @@ BED_OPEN = 0.8
 #: A sleeping surface with something rising at one side is at least BED_LONG as long away
 #: from it as it is wide (a headboard is at an end); a sofa's back runs along its seat.
 BED_LONG = 0.9
+
+#: Above a seat there may be room for part of the reference shrink only (a short back): the
+#: graded tiers plan for these shares of it in turn, and the rest of a deeper shrink goes below.
+KEPT_SHRINK_FRACTIONS = (0.8, 0.6, 0.45, 0.3, 0.15)
