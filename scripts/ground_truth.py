@@ -8,7 +8,11 @@ and naive scaling. Each result is compared with the family rebuilt at the target
 symmetric Hausdorff distance after aligning the bounding boxes' minimum corners (DESIGN.md).
 
 Prints a Markdown table (the largest deviation over the targets, per family and method) and
-writes every figure to out/evaluation/ground_truth.json.
+writes every figure to out/evaluation/ground_truth.json. A second table does the same for the
+named dimensions the families rebuild (a chair's and a settee's seat height, a bed's sleeping
+height): the base resized with ``dims={name: value}`` against the family rebuilt with that value
+and the overall height changed by as much, at the parameter's minimum and maximum; the error
+must stay within 0.5% of the change.
 
     python -m scripts.ground_truth [FAMILY ...]
 """
@@ -61,8 +65,18 @@ def measure(names=None):
             "max_mm": {m: max(r[m] for r in rows) for m in METHODS},
             "seconds": round(time.perf_counter() - start, 1),
         })
+    from pipeline.truth import DIMENSION_FAMILIES, dimension_truth
+
+    dimensions = []
+    for family_name, dimension in DIMENSION_FAMILIES:
+        if names and family_name not in names:
+            continue
+        p = FAMILIES[family_name].parameter(dimension)
+        dimensions.append({"family": family_name, "dimension": dimension,
+                           "rows": dimension_truth(family_name, dimension, [p.min, p.max])})
     return {"samples_per_mesh": tol.HAUSDORFF_SAMPLES, "linear_deflection_mm": tol.LINEAR_DEFLECTION_MM,
-            "angular_deflection_rad": tol.ANGULAR_DEFLECTION_RAD, "families": results}
+            "angular_deflection_rad": tol.ANGULAR_DEFLECTION_RAD, "families": results,
+            "dimensions": dimensions}
 
 
 def markdown(data):
@@ -80,6 +94,15 @@ def markdown(data):
               f"their minimum; {deep} targets shrink an axis into its second, deep stage), "
               f"{data['samples_per_mesh']:,} probes per surface; tessellation "
               f"{data['linear_deflection_mm']} mm / {data['angular_deflection_rad']} rad."]
+    if data.get("dimensions"):
+        lines += ["", "| family | named dimension | change (mm) | SAR (ours) | share of the change | naive scaling |",
+                  "|---|---|---|---:|---:|---:|"]
+        for d in data["dimensions"]:
+            for r in d["rows"]:
+                lines.append(f"| {d['family']} | {d['dimension']} | {r['change']:+g} | {r['sar']:.3f} mm | "
+                             f"{r['share']:.3%} | {r['naive']:.3f} mm |")
+        lines += ["", "A named dimension set alone (``resize(..., dims={name: value})``) against the family "
+                  "rebuilt with that value and the overall height changed by as much: only the legs change."]
     return "\n".join(lines)
 
 
