@@ -91,28 +91,15 @@ def build_recipe(analysis, up="z", unit=None, uv=None, has_sample=False):
         ``deep_from`` (the size change, < 0, where the second stage starts) and ``deep`` (its
         runs); the added fields ``max_extent`` (only where a fold limit exists), ``strategy``,
         and at the top ``frame`` (rows of the analysis frame, only when it is not the file's
-        own x, y, z), ``sample``, ``uv`` and ``unit``.
+        own x, y, z), ``sample``, ``uv``, ``unit`` and ``dimensions`` (the named dimensions,
+        :func:`recipe_dimensions`).
     """
     if up not in ("y", "z"):
         raise ResizeError(f"up must be 'y' or 'z', got {up!r}")
     axes = {}
     for axis in analysis.axes:
-        def runs(direction):
-            return [[float(s.lo), float(s.hi), float(s.share(direction))]
-                    for s in axis.slabs if s.active and s.share(direction) > 0]
-
-        entry = {
-            "lo": float(axis.lo),
-            "hi": float(axis.hi),
-            "min_extent": float(axis.min_extent),
-            "slabs": runs("grow"),
-            "strategy": axis.strategy,
-        }
-        if runs("shrink") != entry["slabs"]:
-            entry["shrink"] = runs("shrink")
-        if axis.deep_from is not None:
-            entry["deep_from"] = float(axis.deep_from)
-            entry["deep"] = runs("deep")
+        entry = {"lo": float(axis.lo), "hi": float(axis.hi), "min_extent": float(axis.min_extent),
+                 **_runs_entry(axis), "strategy": axis.strategy}
         if math.isfinite(axis.max_extent):
             entry["max_extent"] = float(axis.max_extent)
         axes[axis.name] = entry
@@ -125,7 +112,50 @@ def build_recipe(analysis, up="z", unit=None, uv=None, has_sample=False):
         recipe["uv"] = dict(uv)
     if unit:
         recipe["unit"] = unit
+    dimensions = recipe_dimensions(analysis)
+    if dimensions:
+        recipe["dimensions"] = dimensions
     return recipe
+
+
+def recipe_dimensions(analysis):
+    """The named dimensions a run time can set: ``[{"name", "axis", "ranges", "length",
+    "min_length", "max_length" (only where finite), "slabs", "shrink", "deep_from", "deep"}]``,
+    the runs of each dimension's own analysed axis in the form of an axis' (its shares lie
+    inside its ranges; :mod:`SARWorkbench.core.dimensions`). A dimension whose runs would move
+    parts rigidly at sample points of their own is left out (the file carries one set)."""
+    from .core.dimensions import dimension_axis, dimension_limits
+
+    out = []
+    for dimension in analysis.dimensions:
+        axis = dimension_axis(analysis, dimension)
+        if not axis.can_resize or (axis.rigid_vertices is not None and len(axis.rigid_vertices)):
+            continue
+        low, high = dimension_limits(analysis, dimension)
+        entry = {"name": dimension.name, "axis": AXES[dimension.axis],
+                 "ranges": [[float(a), float(b)] for a, b in dimension.ranges],
+                 "length": float(dimension.length), "min_length": float(low)}
+        if math.isfinite(high):
+            entry["max_length"] = float(high)
+        entry.update(_runs_entry(axis))
+        out.append(entry)
+    return out
+
+
+def _runs_entry(axis):
+    """An axis' runs as the recipe holds them: ``slabs`` (growing), ``shrink`` where it differs,
+    ``deep_from`` and ``deep`` for a shrink in two stages."""
+    def runs(direction):
+        return [[float(s.lo), float(s.hi), float(s.share(direction))]
+                for s in axis.slabs if s.active and s.share(direction) > 0]
+
+    entry = {"slabs": runs("grow")}
+    if runs("shrink") != entry["slabs"]:
+        entry["shrink"] = runs("shrink")
+    if axis.deep_from is not None:
+        entry["deep_from"] = float(axis.deep_from)
+        entry["deep"] = runs("deep")
+    return entry
 
 
 def sample_coordinates(analysis):

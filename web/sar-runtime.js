@@ -705,3 +705,163 @@ export function scalePositions(positions, bounds, size, { anchor = 'min', out = 
   }
   return out;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Named dimensions (`extras.sar.dimensions`, Python's `core.dimensions`): a dimension's runs lie
+// inside its ranges, so its change stays there; a size on the same axis takes the rest outside
+// them. The map of an axis stays f(x) = x + sum over terms [c, w] of c * (w(x) - w(anchor)).
+
+function parseDimension(entry, k, r) {
+  const at = `SAR recipe: dimensions[${k}]`;
+  if (entry === null || typeof entry !== 'object') throw new RecipeError(`${at} must be an object`);
+  const index = AXES.indexOf(entry.axis);
+  if (index < 0) throw new RecipeError(`${at}.axis must be "x", "y" or "z", got ${JSON.stringify(entry.axis)}`);
+  for (const key of ['length', 'min_length']) {
+    if (!isNumber(entry[key])) throw new RecipeError(`${at}.${key} must be a finite number, got ${JSON.stringify(entry[key])}`);
+  }
+  if (!Array.isArray(entry.ranges) || !entry.ranges.length ||
+      !entry.ranges.every((q) => Array.isArray(q) && q.length === 2 && q.every(isNumber) && q[1] > q[0])) {
+    throw new RecipeError(`${at}.ranges must be a list of [lo, hi] with lo < hi`);
+  }
+  const { lo, hi } = r.axes[index];
+  const grow = parseRuns(entry.slabs, at, 'slabs', false, lo, hi);
+  const shrink = entry.shrink === undefined || entry.shrink === null ? grow : parseRuns(entry.shrink, at, 'shrink', false, lo, hi);
+  let deep = null;
+  let deepFrom = null;
+  if (entry.deep_from !== undefined && entry.deep_from !== null) {
+    deep = parseRuns(entry.deep ?? [], at, 'deep', false, lo, hi);
+    if (deep.total > 0 && isNumber(entry.deep_from) && entry.deep_from < 0) deepFrom = entry.deep_from;
+    else deep = null;
+  }
+  return Object.freeze({ name: String(entry.name), index, ranges: entry.ranges.map((q) => q.slice()),
+    length: entry.length, minLength: entry.min_length, maxLength: isNumber(entry.max_length) ? entry.max_length : Infinity,
+    grow, shrink, deep, deepFrom, canGrow: grow.total > 0, canShrink: shrink.total > 0 });
+}
+
+/**
+ * The named dimensions a recipe carries (`sar export-runtime` writes them: seat_height, ...).
+ *
+ * @param {object} recipe  the GLB's `extras.sar` as written (not a parsed recipe).
+ * @returns {Array<object>} frozen: {name, index (axis 0-2), ranges, length, minLength, maxLength}.
+ */
+export function dimensionsOf(recipe) {
+  const r = parseRecipe(recipe);
+  const list = recipe && !recipe.parsed ? recipe.dimensions : null;
+  if (list === undefined || list === null) return Object.freeze([]);
+  if (!Array.isArray(list)) throw new RecipeError('SAR recipe: dimensions must be a list');
+  return Object.freeze(list.map((entry, k) => parseDimension(entry, k, r)));
+}
+
+// The runs of one direction of an axis with ranges taken out (a run's density is even, so a
+// piece of it keeps its share per length), renormalised: Python's `dimensions._outside`.
+function outsideRuns(axis, direction, ranges) {
+  const d = axis[direction] ?? axis.grow;
+  const pieces = [];
+  for (const [a, b, share] of d.runs) {
+    let cuts = [[a, b]];
+    for (const [lo, hi] of ranges) {
+      cuts = cuts.flatMap(([p, q]) => (hi <= p || lo >= q ? [[p, q]]
+        : [[p, Math.min(lo, q)], [Math.max(hi, p), q]].filter(([u, v]) => v > u)));
+    }
+    for (const [p, q] of cuts) pieces.push([p, q, share * (q - p) / (b - a)]);
+  }
+  pieces.sort((u, v) => u[0] - v[0]);
+  return parseRuns(pieces, 'SAR recipe', 'rest', false, axis.lo, axis.hi);
+}
+
+/**
+ * The maps of a resize by sizes and named dimensions: per axis the terms [c, w-holder,
+ * direction], w-holder being an axis, a dimension or the runs left outside the dimensions.
+ *
+ * @param {object} recipe  as written (with `dimensions`).
+ * @param {Array<number|null>} size  target extents [x, y, z]; null keeps an axis (or, where a
+ *   dimension is set, lets it change by the dimension's change alone).
+ * @param {Object<string, number>} dims  new lengths by name, e.g. {seat_height: 480}.
+ * @param {{anchor?: string|string[]}} options
+ * @throws {ResizeError} for an unknown dimension, or a length outside its limits (naming them).
+ */
+export function dimensionMaps(recipe, size, dims, { anchor = 'min' } = {}) {
+  const r = parseRecipe(recipe);
+  const known = dimensionsOf(recipe);
+  const sizes = sizesOf(size);
+  const anchors = anchorsOf(anchor);
+  const byAxis = [[], [], []];
+  for (const [name, length] of Object.entries(dims ?? {})) {
+    const dim = known.find((d) => d.name === name);
+    if (!dim) {
+      throw new ResizeError(`this model has no dimension ${JSON.stringify(name)} (it has: ${known.map((d) => d.name).join(', ') || 'none'})`);
+    }
+    if (typeof length !== 'number' || !Number.isFinite(length) || length <= 0) {
+      throw new ResizeError(`${name} must be a positive length, got ${JSON.stringify(length)}`);
+    }
+    byAxis[dim.index].push([dim, length]);
+  }
+  const maps = axisMaps(r, sizes.map((s, i) => (byAxis[i].length ? null : s)), { anchor: anchors });
+  const all = [0, 1, 2].map((i) => maps.terms[i].map(([c, direction]) => [c, r.axes[i], direction]));
+  for (let i = 0; i < 3; i++) {
+    if (!byAxis[i].length) continue;
+    const axis = r.axes[i];
+    const here = [];
+    const used = [];
+    let total = 0;
+    for (const [dim, length] of byAxis[i]) {
+      const change = length - dim.length;
+      if (Math.abs(change) <= SAME_SIZE * Math.max(axis.extent, 1)) continue;
+      if (!(length > dim.minLength && length < dim.maxLength)) {
+        const low = length <= dim.minLength;
+        throw new ResizeError(`cannot make ${dim.name} ${fmt(length)} (now ${fmt(dim.length)}): it must stay ` +
+          `${low ? `above ${fmt(dim.minLength)}` : `below ${fmt(dim.maxLength)}`}`,
+        low ? { axis: i, minimum: dim.minLength } : { axis: i, maximum: dim.maxLength });
+      }
+      const amount = change * dim.ranges.length;
+      for (const [c, direction] of terms(dim, amount)) here.push([c, dim, direction]);
+      used.push(...dim.ranges);
+      total += amount;
+    }
+    const rest = sizes[i] === null ? 0 : sizes[i] - axis.extent - total;
+    if (Math.abs(rest) > SAME_SIZE * Math.max(axis.extent, 1)) {
+      for (const [c, direction] of terms(axis, rest)) {
+        const runs = outsideRuns(axis, direction, used);
+        if (!(runs.total > 0)) {
+          throw new ResizeError(`cannot resize ${axis.name} and ${byAxis[i].map(([d]) => d.name).join(', ')} together: ` +
+            `every run that takes a change of ${axis.name} lies inside them`, { axis: i });
+        }
+        here.push([c, { grow: runs }, 'grow']);
+      }
+    }
+    all[i] = here;
+  }
+  return { terms: all, anchorShare: anchors.map((a) => ANCHOR_SHARE[a]) };
+}
+
+/**
+ * Resize positions by sizes and named dimensions (Python's `resize(..., dims=...)`).
+ *
+ * @param {Float32Array|number[]} positions  x, y, z per vertex, in the file's space.
+ * @param {object} recipe  the GLB's `extras.sar` as written.
+ * @param {Array<number|null>} size  target extents [x, y, z]; null keeps an axis.
+ * @param {Object<string, number>} dims  e.g. {seat_height: 480}.
+ * @param {{anchor?: string|string[], sample?: Float32Array, out?: Float32Array}} options
+ * @returns {Float32Array}
+ */
+export function resizeDimensions(positions, recipe, size, dims, { anchor = 'min', sample = null, out = null } = {}) {
+  const r = parseRecipe(recipe);
+  const maps = dimensionMaps(recipe, size, dims, { anchor });
+  const points = evaluationPoints(positions, r, sample);
+  const n = points.length / 3;
+  out = out ?? new Float32Array(3 * n);
+  const f = r.frame;
+  for (let k = 0; k < n; k++) {
+    const o = 3 * k;
+    const d = [0, 1, 2].map((i) => maps.terms[i].reduce(
+      (sum, [c, holder, direction]) => sum + c * (shareCoordinate(holder, points[o + i], direction) - maps.anchorShare[i]), 0));
+    if (f) {
+      out[o] = positions[o] + (d[0] * f[0][0] + d[1] * f[1][0] + d[2] * f[2][0]);
+      out[o + 1] = positions[o + 1] + (d[0] * f[0][1] + d[1] * f[1][1] + d[2] * f[2][1]);
+      out[o + 2] = positions[o + 2] + (d[0] * f[0][2] + d[1] * f[1][2] + d[2] * f[2][2]);
+    } else {
+      out[o] = positions[o] + d[0]; out[o + 1] = positions[o + 1] + d[1]; out[o + 2] = positions[o + 2] + d[2];
+    }
+  }
+  return out;
+}
