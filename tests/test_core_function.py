@@ -115,7 +115,8 @@ def test_a_seat_at_the_top_takes_a_height_change_below():
     assert an.kind == "seating" and an.function.keep == pytest.approx(mesh.extents[2])
     out = resize(mesh, an, (None, None, 500.0))
     assert out.extents[2] == pytest.approx(500.0)
-    assert any("below them" in note for note in an.axes[2].notes)
+    top = mesh.vertices[:, 2] >= mesh.extents[2] - 1e-6
+    assert np.allclose(out.vertices[top, 2], 500.0)   # the legs took it: the seat rose with the top
 
 
 def test_the_users_kind_overrides_and_bad_ones_are_refused():

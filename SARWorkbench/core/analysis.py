@@ -271,7 +271,9 @@ def analyze(mesh, epsilon=0.02, short_run=0.2, *, disabled=None, manual=None,
                       textured=mesh.uvs is not None, _parts=parts)
         function = find_function(geometry.normals, geometry.areas, solid, geometry.lo, geometry.hi, up, kind)
         # seating and beds: a height change stays out of the seat, arms and sleeping surface
-        kept = [(float(lo[up]), function.keep)] if strategies and function.keep is not None else None
+        # (a seat at the top, a stool's: nothing above can take it, the plain rule is the rule)
+        kept = [(float(lo[up]), function.keep)] if strategies and function.keep is not None and \
+            function.keep < hi[up] - tol.TOP_BAND * (hi[up] - lo[up]) else None
         # work every axis needs and none needs the parts for, done while they are found
         if strategies:
             for i in range(3):

@@ -148,6 +148,12 @@ def find_function(normals, areas, solid, lo, hi, up=2, kind=None):
     footprint = float(spans[0] * spans[1])
     if height <= 0 or footprint <= 0:
         return Function(kind or "other", "other", up, (), ())
+    # statistics of area: a big mesh is read on an even sample of its triangles (each standing
+    # for as many), as the symmetry test does
+    step = max(1, -(-len(areas) // tol.FUNCTION_SAMPLE))
+    if step > 1:
+        normals, solid, lo, hi = normals[::step], solid[::step], lo[:, ::step], hi[:, ::step]
+        areas = areas[::step] * float(step)
     mid = 0.5 * (lo + hi)   # (3, m) the middle of each triangle's box
     facing = normals[:, up]
     rising = solid & (facing > tol.UP_FACING)

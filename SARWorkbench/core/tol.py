@@ -248,3 +248,8 @@ BED_LONG = 0.9
 #: Above a seat there may be room for part of the reference shrink only (a short back): the
 #: graded tiers plan for these shares of it in turn, and the rest of a deeper shrink goes below.
 KEPT_SHRINK_FRACTIONS = (0.8, 0.6, 0.45, 0.3, 0.15)
+
+#: Functional surfaces are read on at most about this many triangles, an even sample of a bigger
+#: mesh (each standing for as many): they are statistics of area, and the sample keeps their cost
+#: a few per cent of an analysis.
+FUNCTION_SAMPLE = 200_000
