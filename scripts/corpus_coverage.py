@@ -97,7 +97,7 @@ def evaluate(model_path):
 
     labels, count = part_labels(asset.mesh)
     for rule, options in RULES.items():
-        an = analyze(asset.mesh, groups=asset.part_masks(), **options)
+        an = analyze(asset.mesh, groups=asset.part_masks(), up="y", **options)  # the corpus is Y up
         for axis in range(3):
             clean, reason, distortion, out = clean_growth(asset.mesh, an, axis)
             a = an.axes[axis]

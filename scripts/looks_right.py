@@ -315,7 +315,7 @@ def evaluate(job):
     axis = 0
     labels, count = part_labels(mesh)
     symmetric = is_mirror_symmetric(mesh, axis)
-    an = analyze(mesh, groups=asset.part_masks(), **options)  # the file's objects are parts, as in `sar`
+    an = analyze(mesh, groups=asset.part_masks(), up="y", **options)  # the file's objects are parts, as in `sar`
     extent = an.axes[axis].extent
     rows = []
     for scale in SCALES:
@@ -415,7 +415,7 @@ def contact_sheet(rows, path, corpus, options=None, only_flagged=True, size=(360
     for row in chosen:
         path_in = Path(row["model"])
         asset, mesh = load_catalogue_frame(path_in, rotations.get(str(path_in.relative_to(corpus))))
-        an = analyze(mesh, groups=asset.part_masks(), **(options or {}))
+        an = analyze(mesh, groups=asset.part_masks(), up="y", **(options or {}))
         target = an.axes[0].extent * row["scale"]
         try:
             ours = resize(mesh, an, (target, None, None))
