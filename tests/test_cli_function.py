@@ -63,7 +63,7 @@ def test_a_dimension_out_of_reach_is_exit_3_with_its_limit(chair_stl, tmp_path):
 @pytest.mark.parametrize("args, words", [
     (["--dim", "armrest=20"], "no dimension 'armrest'"),
     (["--dim", "seat_height"], "expected NAME=LENGTH"),
-    (["--dim", "seat_height=-3"], "must be positive"),
+    (["--dim", "seat_height=-3"], "must be a positive size"),
     (["--range", "w:0:1=2"], "AXIS x, y or z"),
     (["--range", "z:5:1=2"], "LO < HI"),
     (["--kind", "sofa"], "invalid choice"),

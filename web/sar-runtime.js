@@ -615,15 +615,21 @@ export function resizePositions(positions, recipe, size, { anchor = 'min', sampl
   for (let k = 0; k < n; k++) {
     const o = 3 * k;
     const d = [0, 1, 2].map((i) => (maps.terms[i].length ? displacement(r.axes[i], maps, i, points[o + i]) : 0));
-    if (f) {
-      out[o] = positions[o] + (d[0] * f[0][0] + d[1] * f[1][0] + d[2] * f[2][0]);
-      out[o + 1] = positions[o + 1] + (d[0] * f[0][1] + d[1] * f[1][1] + d[2] * f[2][1]);
-      out[o + 2] = positions[o + 2] + (d[0] * f[0][2] + d[1] * f[1][2] + d[2] * f[2][2]);
-    } else {
-      out[o] = positions[o] + d[0]; out[o + 1] = positions[o + 1] + d[1]; out[o + 2] = positions[o + 2] + d[2];
-    }
+    moveVertex(positions, out, o, d, f);
   }
   return out;
+}
+
+// One vertex moved by a displacement d along the analysis frame's axes (rows of f, or the
+// file's own axes when f is null).
+function moveVertex(positions, out, o, d, f) {
+  if (f) {
+    out[o] = positions[o] + (d[0] * f[0][0] + d[1] * f[1][0] + d[2] * f[2][0]);
+    out[o + 1] = positions[o + 1] + (d[0] * f[0][1] + d[1] * f[1][1] + d[2] * f[2][1]);
+    out[o + 2] = positions[o + 2] + (d[0] * f[0][2] + d[1] * f[1][2] + d[2] * f[2][2]);
+  } else {
+    out[o] = positions[o] + d[0]; out[o + 1] = positions[o + 1] + d[1]; out[o + 2] = positions[o + 2] + d[2];
+  }
 }
 
 /**
@@ -855,13 +861,7 @@ export function resizeDimensions(positions, recipe, size, dims, { anchor = 'min'
     const o = 3 * k;
     const d = [0, 1, 2].map((i) => maps.terms[i].reduce(
       (sum, [c, holder, direction]) => sum + c * (shareCoordinate(holder, points[o + i], direction) - maps.anchorShare[i]), 0));
-    if (f) {
-      out[o] = positions[o] + (d[0] * f[0][0] + d[1] * f[1][0] + d[2] * f[2][0]);
-      out[o + 1] = positions[o + 1] + (d[0] * f[0][1] + d[1] * f[1][1] + d[2] * f[2][1]);
-      out[o + 2] = positions[o + 2] + (d[0] * f[0][2] + d[1] * f[1][2] + d[2] * f[2][2]);
-    } else {
-      out[o] = positions[o] + d[0]; out[o + 1] = positions[o + 1] + d[1]; out[o + 2] = positions[o + 2] + d[2];
-    }
+    moveVertex(positions, out, o, d, f);
   }
   return out;
 }

@@ -114,12 +114,7 @@ def size_words(up, unit, per_file_unit=1.0):
             raise
         name = size_names(up)[error.axis]
         unit = f" {unit}" if unit else ""
-        if error.minimum is not None:
-            limit = f"it must stay above {error.minimum * per_file_unit:.6g}{unit}"
-        elif error.maximum is not None:
-            limit = f"it must stay below {error.maximum * per_file_unit:.6g}{unit}"
-        else:
-            limit = "nothing along it can stretch"
+        limit = _limit_words(error, unit, per_file_unit) or "nothing along it can stretch"
         why = str(error).split("(", 1)[1].rstrip(")") if "(" in str(error) else ""
         raise ResizeError(f"cannot make the {name} {error.target * per_file_unit:.6g}{unit}: {limit}"
                           + (f" ({why})" if why else ""), axis=error.axis,
@@ -156,7 +151,7 @@ def dimension_setting(text):
     name, sep, value = text.partition("=")
     if not sep or not name:
         raise argparse.ArgumentTypeError(f"expected NAME=LENGTH, got {text!r}")
-    return name.strip(), _positive(value, text)
+    return name.strip(), _length(value)
 
 
 def range_setting(text):
@@ -173,20 +168,13 @@ def range_setting(text):
         raise argparse.ArgumentTypeError(f"the ends of a range are numbers, got {text!r}") from None
     if not lo < hi:
         raise argparse.ArgumentTypeError(f"a range needs LO < HI, got {text!r}")
-    return parts[0], lo, hi, _positive(value, text)
+    return parts[0], lo, hi, _length(value)
 
 
-def _positive(value, text):
-    import argparse
-    import math
+def _length(value):
+    from .mesh import _size   # (imported when parsing: mesh imports this module)
 
-    try:
-        number = float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a length: {text!r}") from None
-    if not math.isfinite(number) or number <= 0:
-        raise argparse.ArgumentTypeError(f"a length must be positive, got {text!r}")
-    return number
+    return _size(value)
 
 
 def function_lines(an, names, fmt):
@@ -221,12 +209,16 @@ def dimension_words(unit, per_file_unit=1.0):
         if getattr(error, "dimension", None) is None or error.target is None:
             raise
         unit = f" {unit}" if unit else ""
-        if error.minimum is not None:
-            limit = f"it must stay above {error.minimum * per_file_unit:.6g}{unit}"
-        elif error.maximum is not None:
-            limit = f"it must stay below {error.maximum * per_file_unit:.6g}{unit}"
-        else:
-            limit = str(error).rsplit(": ", 1)[-1]
+        limit = _limit_words(error, unit, per_file_unit) or str(error).rsplit(": ", 1)[-1]
         raise ResizeError(f"cannot make {error.dimension} {error.target * per_file_unit:.6g}{unit}: {limit}",
                           axis=error.axis, minimum=error.minimum, maximum=error.maximum, target=error.target,
                           reason=error.reason, dimension=error.dimension) from None
+
+
+def _limit_words(error, unit, per_file_unit):
+    """"it must stay above 412 mm" from an unreachable size's error, or None without a limit."""
+    if error.minimum is not None:
+        return f"it must stay above {error.minimum * per_file_unit:.6g}{unit}"
+    if error.maximum is not None:
+        return f"it must stay below {error.maximum * per_file_unit:.6g}{unit}"
+    return None

@@ -11,7 +11,7 @@ What a size change does (the rule that makes the rebuilt chair the truth for a r
 """
 
 from ..params import Family, Parameter
-from .parts import box, chamfer, fillet, fuse, place_at_origin, rounded_box
+from .parts import box, fillet, fuse, place_at_origin, rounded_box, square_leg
 
 #: Parts reach this far into their neighbours, so fusing never meets faces that only touch.
 OVERLAP = 1.0
@@ -38,8 +38,7 @@ def build(p):
     parts = [rounded_box((0, 0, under), (w, d - leg + OVERLAP, seat), SEAT_RADIUS)]
     for x in (0.0, w - leg):
         for y, top in ((0.0, under + OVERLAP), (d - leg, h)):
-            post = fillet(box((x, y, 0), (x + leg, y + leg, top)), LEG_RADIUS, along="z")
-            parts.append(chamfer(post, FOOT_CHAMFER, where=lambda c: abs(c.z) < 1e-6))
+            parts.append(square_leg(x, y, leg, top, LEG_RADIUS, FOOT_CHAMFER))
     y0 = d - leg / 2 - RAIL_THICKNESS / 2
     top_rail = box((leg - OVERLAP, y0, h - rail), (w - leg + OVERLAP, y0 + RAIL_THICKNESS, h))
     parts.append(fillet(top_rail, RAIL_RADIUS, along="x"))

@@ -167,3 +167,10 @@ def tapered_box(lo, hi, inset):
     top = cq.Wire.makePolygon([cq.Vector(x0, y0, z1), cq.Vector(x1, y0, z1), cq.Vector(x1, y1, z1),
                                cq.Vector(x0, y1, z1)], close=True)
     return cq.Solid.makeLoft([bottom, top], True)
+
+
+def square_leg(x, y, size, top, radius, foot_chamfer):
+    """A square leg from the floor to ``top`` at (x, y) (its low corner): rounded vertical edges
+    and a chamfered foot (a prism along z between them: a leg's run grows with the height)."""
+    post = fillet(box((x, y, 0), (x + size, y + size, top)), radius, along="z")
+    return chamfer(post, foot_chamfer, where=lambda c: abs(c.z) < 1e-6)

@@ -14,7 +14,7 @@ What a size change does (the rule that makes the rebuilt settee the truth for a 
 """
 
 from ..params import Family, Parameter
-from .parts import box, chamfer, fillet, fuse, place_at_origin, tapered_box
+from .parts import box, fillet, fuse, place_at_origin, square_leg, tapered_box
 
 #: Parts reach this far into their neighbours, so fusing never meets faces that only touch.
 OVERLAP = 1.0
@@ -53,8 +53,7 @@ def build(p):
     parts.append(fillet(cushion, 0.45 * ct, along="x", where=lambda c: abs(c.y) < 1e-6))
     for x in (LEG_INSET, w - LEG_INSET - LEG_SIZE):
         for y in (LEG_INSET, d - LEG_INSET - LEG_SIZE):
-            post = fillet(box((x, y, 0), (x + LEG_SIZE, y + LEG_SIZE, leg_top + OVERLAP)), LEG_RADIUS, along="z")
-            parts.append(chamfer(post, FOOT_CHAMFER, where=lambda c: abs(c.z) < 1e-6))
+            parts.append(square_leg(x, y, LEG_SIZE, leg_top + OVERLAP, LEG_RADIUS, FOOT_CHAMFER))
     return place_at_origin(fuse(*parts), (w, d, h))
 
 
