@@ -94,3 +94,8 @@ def test_a_real_couch_grows_its_back_not_its_legs(tmp_path):
     moved = resize(asset.mesh, an, (None, target, None)).vertices[:, 1] - asset.mesh.vertices[:, 1]
     low = asset.mesh.vertices[:, 1] <= keep - 0.01 * before["extents"][1]
     assert np.abs(moved[low]).max() < 1e-9 * target
+
+
+def test_dimensions_are_for_meshes_not_the_exact_solid(chair_stl, tmp_path):
+    line = one_line_error(sar("resize", chair_stl, "-o", tmp_path / "chair.step", "--dim", "seat_height=480"), 2)
+    assert "--dim and --range resize meshes" in line

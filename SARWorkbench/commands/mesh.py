@@ -195,6 +195,9 @@ def run_resize(args):
         io.file_format(args.output, io.WRITE_FORMATS, "write")
     io.check_output(args.output, args.input)  # before any work: a bad output fails fast
     if out_kind in ("step", "stp"):
+        if args.dim or args.range:
+            raise UsageError("--dim and --range resize meshes: a STEP output is the solid resized by "
+                             "--width, --depth, --height")
         return _resize_step(args, typed, up)
     with progress("reading") as status:
         asset, an = _load_and_analyze(args, status, output_kind=out_kind)

@@ -84,7 +84,7 @@ def run_parts(args):
             mesh = asset.mesh
             if resizing:
                 status("analysing")
-                an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
+                an = analyze(asset.mesh, groups=asset.part_masks(), up=up, **analysis_options(args))
                 factor = units.scale_factor(size_unit, file_unit)
                 size = [None if v is None else v * factor for v in typed]
                 with size_words(up, size_unit, 1.0 / factor):

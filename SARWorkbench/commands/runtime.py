@@ -50,7 +50,7 @@ def run_export_runtime(args):
         asset = io.load(args.input)
         note = _state_unit(asset, args.unit)
         status(f"analysing {asset.mesh.num_faces:,} triangles")
-        an = analyze(asset.mesh, groups=asset.part_masks(), **analysis_options(args))
+        an = analyze(asset.mesh, groups=asset.part_masks(), up=file_up(args, args.input), **analysis_options(args))
         status(f"writing {output.name}")
         data, layout = export_runtime(asset, an, up=file_up(args, args.input), uv=args.uv)
         io.atomic_write(output, data, protect=asset.sources)
