@@ -212,7 +212,7 @@ def find_function(normals, areas, solid, lo, hi, up=2, kind=None):
     keep = None
     if chosen in ("seating", "bed"):
         keep = max((s.level for s in surfaces if s.name in ("seat", "sleeping", "arms")), default=None)
-    dimensions = _dimensions(chosen, surfaces, mid, hi, areas, solid, facing, up, box_lo, box_hi, height, back)
+    dimensions = _dimensions(chosen, surfaces, mid, areas, solid, facing, up, box_lo, box_hi, height, back)
     return Function(chosen, found, up, surfaces, dimensions, keep)
 
 
@@ -269,6 +269,7 @@ def _box(lo, hi, weights):
 
 
 def _with_level(box, up, level):
+    """The box with its top along the up axis at the level (a surface's own height)."""
     box = box.copy()
     box[1, up] = level
     return box
@@ -288,7 +289,7 @@ def _room_above(mid, areas, solid, facing, box, top, up, area, height):
     """Nothing hangs over the middle of a seat: little downward-facing area above it (a shelf
     in a cabinet has the next one's underside there)."""
     across = [a for a in range(3) if a != up]
-    over = solid & (facing < -tol.UP_FACING) & (mid[up] > top + tol.ROOM_GAP * height) & _inner(mid, box, across, 0.25)
+    over = solid & (facing < -tol.UP_FACING) & (mid[up] > top + tol.ROOM_GAP * height) & _inner(mid, box, across, tol.SURFACE_MIDDLE)
     return float(areas[over].sum()) <= tol.ROOM_SHARE * area
 
 
@@ -348,7 +349,7 @@ def _arms(levels, rising, mid, areas, seat_box, seat_top, back, up, box_hi, heig
     return None
 
 
-def _dimensions(kind, surfaces, mid, hi, areas, solid, facing, up, box_lo, box_hi, height, back):
+def _dimensions(kind, surfaces, mid, areas, solid, facing, up, box_lo, box_hi, height, back):
     """The named dimensions the surfaces give (see :data:`DIMENSION_NAMES`)."""
     low, top_end = float(box_lo[up]), float(box_hi[up])
     out = []
@@ -365,7 +366,7 @@ def _dimensions(kind, surfaces, mid, hi, areas, solid, facing, up, box_lo, box_h
         if top_end - keep > tol.BACK_RISE * height:
             out.append(Dimension("back_height", up, ((keep, top_end),)))
         if back is not None:
-            axis, sign = back
+            axis = back[0]
             seat_lo, seat_hi = float(main.box[0, axis]), float(main.box[1, axis])
             out.append(Dimension("seat_depth", axis, ((seat_lo, seat_hi),)))
             if "arms" in by_name:
@@ -390,7 +391,7 @@ def _underside(mid, areas, solid, facing, surface, up, height):
     seat's underside), or None."""
     across = [a for a in range(3) if a != up]
     below = solid & (facing < -tol.UP_FACING) & (mid[up] < surface.level) & \
-        (mid[up] > float(mid[up].min()) + tol.LEVEL_WINDOW * height) & _inner(mid, surface.box, across, 0.25)
+        (mid[up] > float(mid[up].min()) + tol.LEVEL_WINDOW * height) & _inner(mid, surface.box, across, tol.SURFACE_MIDDLE)
     if not below.any():
         return None
     z = mid[up][below]

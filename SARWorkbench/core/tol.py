@@ -253,3 +253,7 @@ KEPT_SHRINK_FRACTIONS = (0.8, 0.6, 0.45, 0.3, 0.15)
 #: mesh (each standing for as many): they are statistics of area, and the sample keeps their cost
 #: a few per cent of an analysis.
 FUNCTION_SAMPLE = 200_000
+
+#: The middle of a surface, where room above or below it is judged: its box shrunk by this share
+#: of its span on each side (a seat's rounded edges and the arms beside it stay out).
+SURFACE_MIDDLE = 0.25
