@@ -97,7 +97,10 @@ def evaluate(model_path):
 
     labels, count = part_labels(asset.mesh)
     for rule, options in RULES.items():
-        an = analyze(asset.mesh, groups=asset.part_masks(), up="y", **options)  # the corpus is Y up
+        # the corpus is Y up; coverage is the stretch along each axis by geometry alone, so the
+        # height rule of seating and beds (their seat and arms kept, a taller back) is left out
+        # here: scripts/function_table measures it
+        an = analyze(asset.mesh, groups=asset.part_masks(), up="y", kind="other", **options)
         for axis in range(3):
             clean, reason, distortion, out = clean_growth(asset.mesh, an, axis)
             a = an.axes[axis]

@@ -56,7 +56,7 @@ def build_examples(folder=WEB / "examples", models=EXAMPLES, force=False):
         if force or not target.exists() or target.stat().st_mtime < max(source.stat().st_mtime, engine):
             asset = io.load(source)
             asset.unit = CORPUS_UNIT
-            data, _ = export_runtime(asset, analyze(asset.mesh, groups=asset.part_masks()), up="y")
+            data, _ = export_runtime(asset, analyze(asset.mesh, groups=asset.part_masks(), up="y"), up="y")
             io.atomic_write(target, data)
         index.append({"name": names.get(model, model), "file": target.name})
     (folder / "index.json").write_text(json.dumps(index, indent=1))

@@ -196,7 +196,8 @@ def test_output_that_is_a_folder_leaves_nothing_behind(tmp_path):
 def test_refusals_speak_the_users_words(tmp_path):
     run = sar("resize", COUCH, "-o", "/tmp/never-written.obj", "--up", "y", "--height", 1, "--unit", "cm")
     message = one_line_error(run, 3)
-    assert message.startswith("sar resize: cannot make the height 1 cm:") and "above 57.28" in message
+    minimum = json.loads(sar("analyze", COUCH, "--up", "y", "--json").stdout)["axes"]["y"]["min_extent"]
+    assert message.startswith("sar resize: cannot make the height 1 cm:") and f"above {minimum:.6g} cm" in message
     # a file that states its unit (3MF: mm), sizes typed in cm: the refusal speaks cm
     from SARWorkbench import io
 

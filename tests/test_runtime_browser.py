@@ -94,7 +94,7 @@ def browser_run(tmp_path_factory):
 @pytest.fixture(scope="module")
 def couch():
     asset = io.load(COUCH)
-    return asset, analyze(asset.mesh, groups=asset.part_masks())
+    return asset, analyze(asset.mesh, groups=asset.part_masks(), up="y")
 
 
 def picture(path):

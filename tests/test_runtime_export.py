@@ -26,7 +26,7 @@ def couch_glb(tmp_path_factory):
     out = tmp_path_factory.mktemp("export") / "couch2.glb"
     assert main(["export-runtime", str(COUCH), "-o", str(out), "--up", "y"]) == 0
     asset = io.load(COUCH)
-    return out, asset, analyze(asset.mesh, groups=asset.part_masks())
+    return out, asset, analyze(asset.mesh, groups=asset.part_masks(), up="y")
 
 
 def test_recipe_is_what_the_issue_specifies(couch_glb):
@@ -77,7 +77,7 @@ def test_uv_shares_per_textured_primitive(couch_glb):
     out, asset, an = couch_glb
     tree, binary = read_glb(out.read_bytes())
     recipe = tree["scenes"][0]["extras"]["sar"]
-    an = analyze(asset.mesh, groups=asset.part_masks())  # as the command analysed it
+    an = analyze(asset.mesh, groups=asset.part_masks(), up="y")  # as the command analysed it
     shares = core_uv.uv_shares(asset.mesh, an)
     for node, part in zip(tree["nodes"], asset.parts):
         primitive = tree["meshes"][node["mesh"]]["primitives"][0]
