@@ -565,7 +565,7 @@ def prepare_bases(plan):
         step_bytes = Path(plan.source).read_bytes() if "step" in plan.formats else None
         unit = resolve_unit(asset.unit, plan.given_unit)[0]
         checker = ResizedMeshChecker(asset.mesh)
-        bases["file"] = Base("file", asset.mesh, analyze(asset.mesh, groups=asset.part_masks(), **options),
+        bases["file"] = Base("file", asset.mesh, analyze(asset.mesh, groups=asset.part_masks(), up=plan.up, **options),
                              checker.report, asset, step_bytes, None, {}, plan.up, unit=unit,
                              parts=plan.parts, checker=checker)
         plan.unit = unit

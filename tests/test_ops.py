@@ -52,11 +52,13 @@ def test_a_bare_size_out_of_scale_gets_the_reading_it_probably_meant(tmp_path):
 
 
 def test_a_refusal_names_the_size_in_the_users_unit(tmp_path):
+    minimum = ops.analyze_file(COUCH, up="y", unit="cm").analysis.axis("y").min_extent
     with pytest.raises(ResizeError) as error:
         ops.resize_file(COUCH, tmp_path / "x.obj", up="y", unit="cm", height="10mm")
     refusal = error.value
     assert refusal.unreachable and refusal.axis == 1 and refusal.reason == "protected"
-    assert str(refusal).startswith("cannot make the height 1 cm: it must stay above 57.28")
+    assert str(refusal) == (f"cannot make the height 1 cm: it must stay above {minimum:.6g} cm "
+                            "(protected features take that much)")
 
 
 def test_check_and_analyze_file(tmp_path):

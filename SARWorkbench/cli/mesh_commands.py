@@ -5,7 +5,8 @@ import math
 from pathlib import Path
 
 from ..io.names import READ_FORMATS, WRITE_FORMATS, parse_length
-from .common import add_analysis, add_unit, add_up, analysis_options, print_warnings, progress
+from .common import (add_analysis, add_dimensions, add_kind, add_unit, add_up, analysis_options, function_lines,
+                     print_warnings, progress)
 
 
 def register(commands):
@@ -19,6 +20,7 @@ def register(commands):
     add_up(p)
     add_unit(p)
     add_analysis(p)
+    add_kind(p)
     p.set_defaults(run=run_analyze)
 
     p = commands.add_parser(
@@ -48,6 +50,8 @@ def register(commands):
     add_up(p)
     add_unit(p)
     add_analysis(p)
+    add_kind(p)
+    add_dimensions(p)
     p.set_defaults(run=run_resize)
 
     p = commands.add_parser(
@@ -87,7 +91,8 @@ def _requested(args, names=("width", "depth", "height")):
 
 
 def _file_options(args):
-    return {"up": getattr(args, "up", None), "unit": args.unit, **analysis_options(args)}
+    return {"up": getattr(args, "up", None), "unit": args.unit, "kind": getattr(args, "kind", None),
+            **analysis_options(args)}
 
 
 def run_analyze(args):
@@ -137,6 +142,8 @@ def run_analyze(args):
             print(f"    ... {len(axis.slabs) - RUNS_SHOWN} more run(s): --json lists them all")
         for note in axis.notes:
             print(f"  note: {note}")
+    for line in function_lines(an, names, lambda v: _fmt(v, unit)):
+        print(line)
     return 0
 
 
@@ -164,12 +171,15 @@ def run_resize(args):
     from ..ops import resize_file
 
     requested = _requested(args)
-    if all(v is None for v in requested.values()):
-        raise UsageError("give at least one of --width, --depth, --height")
-    title = "resizing the solid" if Path(args.output).suffix.lower() in (".step", ".stp") else "reading"
-    with progress(title) as status:
-        report = resize_file(args.input, args.output, anchor=args.anchor, uv=args.uv, status=status,
-                             **requested, **_file_options(args))
+    if all(v is None for v in requested.values()) and not (args.dim or args.range):
+        raise UsageError("give at least one of --width, --depth, --height, --dim, --range")
+    step_out = Path(args.output).suffix.lower() in (".step", ".stp")
+    if step_out and (args.dim or args.range):
+        raise UsageError("--dim and --range resize meshes: a STEP output is the solid resized by "
+                         "--width, --depth, --height")
+    with progress("resizing the solid" if step_out else "reading") as status:
+        report = resize_file(args.input, args.output, anchor=args.anchor, uv=args.uv, dims=dict(args.dim),
+                             ranges=args.range, status=status, **requested, **_file_options(args))
     if args.json:
         print_json(report.to_dict())
         return 0
@@ -184,6 +194,11 @@ def run_resize(args):
         print(f"{name:6s} {_fmt(report.size_before[i], report.unit)} -> {_fmt(report.size_after[i], report.unit)}  "
               f"({axis['num_active_slabs']} slab(s) stretched, strategy {axis['strategy']})")
         print_warnings(f"{name}: {note}" for note in axis["notes"])
+    for name, change in report.dimensions.items():
+        print(f"{name} {_fmt(change['before'], report.unit)} -> {_fmt(change['after'], report.unit)}  (inside it only)")
+    for run in report.ranges:
+        print(f"{run['axis']} {run['lo']:.6g}..{run['hi']:.6g}: {_fmt(run['hi'] - run['lo'], report.unit)} -> "
+              f"{_fmt(run['length'], report.unit)}")
     converted = ""
     if report.converted:
         kind = Path(args.output).suffix.lstrip(".").upper()

@@ -54,12 +54,15 @@ class ResizeError(ValueError):
 
     @property
     def unreachable(self):
-        """True when the input was fine but the target size cannot be reached."""
-        return self.axis is not None or self.dimension is not None
+        """True when the input was fine but the target size cannot be reached (an axis is set;
+        a dimension alone names what a bad input was about)."""
+        return self.axis is not None
 
     def worded(self, names=("x", "y", "z"), unit="", per_model_unit=1.0):
-        """The same refusal, its message in the user's words (see :func:`refusal_text`)."""
-        if not self.unreachable:
+        """The same refusal, its message in the user's words (see :func:`refusal_text`); as it
+        is when its fields are too few to word it (no target, or no limit and no known reason)."""
+        if not self.unreachable or not (self.together or self.target is not None and (
+                self.minimum is not None or self.maximum is not None or self.reason in REASONS)):
             return self
         return ResizeError(refusal_text(self, names, unit, per_model_unit), self.axis, self.minimum,
                            self.maximum, self.target, reason=self.reason, dimension=self.dimension,
@@ -82,7 +85,7 @@ def refusal_text(error, names=("x", "y", "z"), unit="", per_model_unit=1.0):
         How many of the user's units make one of the model's, so the numbers come back in the
         unit the user typed (sizes typed in cm for a model in mm: 0.1).
     """
-    if error.axis is None and error.dimension is None:
+    if error.axis is None:
         return error.args[0] if error.args else ""
     what = error.dimension.replace("_", " ") if error.dimension else names[error.axis]
     if error.together:

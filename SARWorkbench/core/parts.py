@@ -17,7 +17,7 @@ import numpy as np
 
 from . import tol
 from .components import connected_components, group_range, unique_inverse, weld
-from .mesh import ResizeError
+from .errors import ResizeError
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import tol
-from .mesh import ResizeError
+from .errors import ResizeError
 from .ranges import merge_ranges
 
 AXES = ("x", "y", "z")

@@ -35,7 +35,8 @@ from . import tol
 
 from .components import connected_components, first_and_inverse
 from .defaults import UV_LAMBDA, UV_MODE
-from .mesh import BLOCK, ResizeError, face_normals, nondegenerate
+from .errors import ResizeError
+from .mesh import BLOCK, face_normals, nondegenerate
 from .slabs import DIRECTIONS
 
 MODES = ("gradient", "paper")

@@ -69,7 +69,7 @@ class FileAnalysis:
         return data
 
 
-def analyze_file(path, *, up=None, unit=None, epsilon=defaults.EPSILON, short_run=defaults.SHORT_RUN,
+def analyze_file(path, *, up=None, unit=None, kind=None, epsilon=defaults.EPSILON, short_run=defaults.SHORT_RUN,
                  frame=None, output_kind=None, status=None):
     """Read a model file and analyse it.
 
@@ -81,6 +81,8 @@ def analyze_file(path, *, up=None, unit=None, epsilon=defaults.EPSILON, short_ru
         The file's up axis; None takes what its format fixes (y for glTF), else z.
     unit : str or None
         The unit of a file that states none, and of the sizes given for it.
+    kind : "seating", "bed", "table", "storage", "other" or None
+        What the model is for, instead of what its geometry says (:mod:`SARWorkbench.core.function`).
     epsilon, short_run : float
         As in :func:`SARWorkbench.core.analyze`.
     frame : None or "natural"
@@ -106,7 +108,9 @@ def analyze_file(path, *, up=None, unit=None, epsilon=defaults.EPSILON, short_ru
     # the file's objects and nodes are parts too: two of them whose corners meet stay two (one
     # part needs no groups: 8 bytes a vertex saved, and the weld's work)
     groups = asset.part_masks() if asset.num_parts > 1 else None
-    analysis = analyze(asset.mesh, epsilon=epsilon, short_run=short_run, frame=frame, groups=groups)
+    up = units.up_of(path.suffix.lower().lstrip("."), up)
+    analysis = analyze(asset.mesh, epsilon=epsilon, short_run=short_run, frame=frame, groups=groups, up=up,
+                       kind=kind)
     file_unit, size_unit, note = units.resolve_unit(asset.unit, unit)
-    return FileAnalysis(path, asset, analysis, units.up_of(path.suffix.lower().lstrip("."), up),
-                        file_unit, asset.unit is not None, size_unit, note, list(asset.warnings))
+    return FileAnalysis(path, asset, analysis, up, file_unit, asset.unit is not None, size_unit, note,
+                        list(asset.warnings))

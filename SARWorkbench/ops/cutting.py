@@ -121,7 +121,7 @@ def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, hei
         mesh = asset.mesh
         if any(v is not None for v in requested.values()):
             status("analysing")
-            an = analyze(asset.mesh, groups=asset.part_masks(), **options)
+            an = analyze(asset.mesh, groups=asset.part_masks(), up=up, **options)
             per_size_unit = 1.0 / units.scale_factor(size_unit, file_unit)
             size = file_sizes(requested, up, size_unit, file_unit,
                               an.extents if an.frame is None and unit is None else None)

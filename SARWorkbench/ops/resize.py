@@ -50,6 +50,12 @@ class ResizeReport:
         The result is the exact solid (STEP to STEP).
     step : dict or None
         The exact resize's own report (:func:`SARWorkbench.brep.stepfile.resize_step_file`).
+    kind : str or None
+        What the model is for (:mod:`SARWorkbench.core.function`), as the analysis took it.
+    dimensions : dict
+        Each named dimension set: ``{"before": length, "after": length}`` (file unit).
+    ranges : list of dict
+        Each run given a new length: ``axis``, ``lo``, ``hi``, ``length`` (file unit).
     warnings : list of str
     """
 
@@ -70,6 +76,9 @@ class ResizeReport:
     format_states_unit: bool = True
     exact: bool = False
     step: dict = None
+    kind: str = None
+    dimensions: dict = field(default_factory=dict)
+    ranges: list = field(default_factory=list)
     warnings: list = field(default_factory=list)
 
     @property
@@ -89,12 +98,13 @@ class ResizeReport:
             "up": self.up, "output_unit": self.output_unit, "output_up": self.output_up,
             "size_before": dict(zip(names, self.size_before)), "size_after": dict(zip(names, self.size_after)),
             "axes": self.axes, "normal_change_deg": self.normal_change_deg,
-            "max_normal_change_deg": self.max_normal_change_deg, "warnings": self.warnings,
+            "max_normal_change_deg": self.max_normal_change_deg, "kind": self.kind,
+            "dimensions": self.dimensions, "ranges": self.ranges, "warnings": self.warnings,
         }
 
 
-def resize_file(input, output, *, width=None, depth=None, height=None, anchor=defaults.ANCHOR,
-                uv=defaults.UV_MODE, up=None, unit=None, epsilon=defaults.EPSILON,
+def resize_file(input, output, *, width=None, depth=None, height=None, dims=None, ranges=None, kind=None,
+                anchor=defaults.ANCHOR, uv=defaults.UV_MODE, up=None, unit=None, epsilon=defaults.EPSILON,
                 short_run=defaults.SHORT_RUN, frame=None, status=None):
     """Resize a model file to new overall sizes and write it.
 
@@ -104,7 +114,16 @@ def resize_file(input, output, *, width=None, depth=None, height=None, anchor=de
         The output's format follows its extension (STEP only from a STEP input: the exact solid).
     width, depth, height : float or str, optional
         New overall extents: a number in ``unit`` (else the file's unit) or a string naming its
-        unit ("2600mm", "2.6m", "102in"). None keeps a size; at least one is needed.
+        unit ("2600mm", "2.6m", "102in"). None keeps a size; at least one size, dimension or range
+        is needed.
+    dims : dict of str to (float or str), optional
+        Named dimensions (``analysis.dimensions``: seat_height, arm_width...) to new lengths, in the
+        same units as sizes; each change goes inside its dimension only.
+    ranges : sequence of (axis, lo, hi, length), optional
+        Runs of an axis ("x", "y", "z" of the file) between two coordinates (in the sizes' unit) to
+        new lengths.
+    kind : "seating", "bed", "table", "storage", "other" or None
+        What the model is for, instead of what its geometry says.
     anchor : "min", "center" or "max"
         What stays put on each resized axis.
     uv : "gradient", "paper" or "off"
@@ -131,8 +150,9 @@ def resize_file(input, output, *, width=None, depth=None, height=None, anchor=de
         A file that cannot be read or written as asked; the output is checked before any work.
     """
     requested = {"width": width, "depth": depth, "height": height}
-    if all(v is None for v in requested.values()):
-        raise ResizeError("give at least one of width, depth, height")
+    dims, ranges = dict(dims or {}), list(ranges or [])
+    if all(v is None for v in requested.values()) and not (dims or ranges):
+        raise ResizeError("give at least one of width, depth, height, a dimension or a range")
     input, output, status = Path(input), Path(output), status or _quiet
     out_kind = output.suffix.lower().lstrip(".")
     if out_kind not in STEP_FORMATS:
@@ -140,17 +160,25 @@ def resize_file(input, output, *, width=None, depth=None, height=None, anchor=de
     io.check_output(output, input)  # before any work: a bad output fails fast
     options = {"epsilon": epsilon, "short_run": short_run, "frame": frame}
     if out_kind in STEP_FORMATS:
+        if dims or ranges:
+            raise ResizeError("named dimensions and ranges resize meshes: a STEP output is the solid resized "
+                              "by its width, depth and height")
         return _resize_step(input, output, requested, anchor, up, unit, options, status)
-    found = analyze_file(input, up=up, unit=unit, output_kind=out_kind, status=status, **options)
+    found = analyze_file(input, up=up, unit=unit, kind=kind, output_kind=out_kind, status=status, **options)
     asset, an, up = found.asset, found.analysis, found.up
     names = size_names(up)
     # a bare number is checked against the model's scale unless the user chose its unit
     scale_check = an.extents if an.frame is None and unit is None else None
     size = file_sizes(requested, up, found.size_unit, found.unit, scale_check)
     per_size_unit = 1.0 / units.scale_factor(found.size_unit, found.unit)
+    per_file_unit = units.scale_factor(found.size_unit, found.unit)
+    dims = {name: _file_length(name, value, found.size_unit, found.unit) for name, value in dims.items()}
+    ranges = [(axis, float(lo) * per_file_unit, float(hi) * per_file_unit,
+               _file_length(f"the range {axis} {lo}..{hi}", length, found.size_unit, found.unit))
+              for axis, lo, hi, length in ranges]
     status("resizing")
     try:
-        out = resize(asset.mesh, an, size, anchor=anchor, uv=uv)
+        out = resize(asset.mesh, an, size, anchor=anchor, uv=uv, dims=dims, ranges=ranges)
         representable.refuse_unrepresentable(
             an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, found.unit, up)[0],
             names=names, unit=found.size_unit, per_file_unit=per_size_unit)
@@ -162,7 +190,8 @@ def resize_file(input, output, *, width=None, depth=None, height=None, anchor=de
     status(f"writing {output.name}")
     written = io.save(asset, out, output, unit=found.unit, up=up)
     # the figures it reports, from the analysis and the triangles that turn (not the full report)
-    figures = resize_normal_change(asset.mesh, out, an, size)
+    # (a dimension's map is not the sizes' one: then every triangle's normal is computed)
+    figures = resize_normal_change(asset.mesh, out, an, None if dims or ranges else size)
     warnings = list(found.warnings)
     if found.unit_note and (found.size_unit != found.unit or out_kind in units.FORMAT_UNIT):
         warnings.append(found.unit_note)
@@ -175,7 +204,19 @@ def resize_file(input, output, *, width=None, depth=None, height=None, anchor=de
         tuple(figures["extents_before"]), tuple(figures["extents_after"]), axes,
         tuple(s is not None for s in size), figures["normal_change_deg"], figures["max_normal_change_deg"],
         converted=not np.array_equal(written["matrix"], np.eye(4)), format_states_unit=out_kind in units.FORMAT_UNIT,
+        kind=an.kind, dimensions={name: {"before": an.dimension(name).length, "after": value}
+                                  for name, value in dims.items()},
+        ranges=[{"axis": axis, "lo": lo, "hi": hi, "length": length} for axis, lo, hi, length in ranges],
         warnings=warnings)
+
+
+def _file_length(name, value, size_unit, file_unit):
+    """A length as given (a number in the sizes' unit, or a string naming its unit) in the file's unit."""
+    try:
+        number, unit = parse_length(value)
+    except ValueError as error:
+        raise ResizeError(f"{name}: {error}") from None
+    return number * units.scale_factor(unit or size_unit, file_unit)
 
 
 def _hint(refusal, requested, names, file_unit, extents):
@@ -183,6 +224,8 @@ def _hint(refusal, requested, names, file_unit, extents):
     if extents is None or refusal.axis is None or refusal.together:
         return None
     name = names[refusal.axis]
+    if refusal.dimension or requested[name] is None:  # a dimension's refusal, or an axis not asked for
+        return None
     number, unit = parse_length(requested[name])
     return None if unit else scale_hint(name, number, file_unit, float(extents[refusal.axis]))
 
