@@ -108,6 +108,48 @@ def build_parser():
     return parser
 
 
+#: The signals that arrived during this command ("terminated", "interrupted"): whatever exception
+#: one became on its way up (inside an import, a C extension reports it as "ImportError:
+#: initialization failed"), the command ends with the one line that names it.
+_SIGNALLED = []
+
+
+def _unwinds_on_signals(main):
+    """SIGTERM and Ctrl-C unwind the command from its first instruction (handlers installed
+    before anything is imported or any worker starts), and end it with one line, exit 1."""
+    import functools
+    import signal
+
+    def interrupt(signum, frame):
+        _SIGNALLED.append("interrupted")
+        raise KeyboardInterrupt
+
+    @functools.wraps(main)
+    def run(argv=None):
+        del _SIGNALLED[:]
+        previous = {}
+        with contextlib.suppress(ValueError):  # not the main thread: leave signals alone
+            previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate),
+                        signal.SIGINT: signal.signal(signal.SIGINT, interrupt)}
+        try:
+            code = main(argv)
+        except (KeyboardInterrupt, Terminated):  # before the command's own handling
+            code = fail("sar: interrupted", EXIT_FAULT)
+        finally:
+            for number, handler in previous.items():
+                signal.signal(number, handler)
+        if _SIGNALLED and argv is None:  # the process' own command line (not a caller's call)
+            # a library interrupted mid-import (OCC, VTK) may crash in its teardown: none is run
+            import os
+
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(code)
+        return code
+    return run
+
+
+@_unwinds_on_signals
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -153,6 +195,7 @@ class Terminated(BaseException):
 
 
 def _terminate(signum, frame):
+    _SIGNALLED.append("terminated")
     raise Terminated()
 
 
@@ -214,6 +257,8 @@ def out_of_memory(error):
 
 
 def fail(message, code):
+    if _SIGNALLED:  # the signal is the reason, whatever it was raised as
+        message, code = f"sar: {_SIGNALLED[0]}", EXIT_FAULT
     print(message.splitlines()[0] if message else "sar: error", file=sys.stderr)
     return code
 

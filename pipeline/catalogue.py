@@ -827,19 +827,79 @@ def run_catalogue(source, sets, out_dir, formats=DEFAULT_FORMATS, jobs=1, schedu
         if variant.slug in done:
             progress("variant", record=done[variant.slug], skipped=True)
 
+    def write_manifest(bases):
+        # after every variant (and before the first): a killed run leaves a manifest that lists
+        # what is made, with the variants still to remake as pending, never their old sizes
+        manifest = _manifest(plan, out_dir, done, bases, num_made, keep_others)
+        atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest), protect=protected)
+        atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"), protect=protected)
+        return manifest
+
     with contextlib.ExitStack() as stack:
+        if todo:
+            stack.enter_context(run_scratch(out_dir))
         dask = _start_dask(stack, scheduler, plan) if scheduler and todo else None
-        bases = _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, thumbnails)
-    manifest = _manifest(plan, out_dir, done, bases, num_made, keep_others)
-    atomic_write(out_dir / MANIFEST_NAME, _json_bytes(manifest), protect=protected)
-    atomic_write(out_dir / INDEX_NAME, index_html(manifest).encode("utf-8"), protect=protected)
-    return manifest
+        bases = _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, thumbnails,
+                               write_manifest)
+    return write_manifest(bases)
 
 
-def _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, thumbnails):
+#: The output folder's own folder of temporaries: each run's scratch files (the bases it ships
+#: to its workers, a variant's files before they are renamed into place, OCC's STEP and lib3mf's
+#: 3MF files) live in ``.sar-tmp/run-HOST-PID/``, removed when the run ends however it ends,
+#: and by the next run when a kill left it.
+SCRATCH_FOLDER = ".sar-tmp"
+_RUN_FOLDER = re.compile(r"^run-(?P<host>[0-9a-f]{8})-(?P<pid>\d+)$")
+
+
+@contextlib.contextmanager
+def run_scratch(out_dir):
+    """This run's folder of temporaries under ``out_dir`` (:data:`SCRATCH_FOLDER`), where
+    :mod:`tempfile` puts everything meanwhile (here and in the workers); the folders of runs
+    that were killed are removed first (this host's whose process is gone, any older than a
+    day). Nothing is left when it ends: not the folder, and not ``out_dir`` when it made it."""
+    import os
+    import shutil
+    import time
+
+    from SARWorkbench.io import limits
+    from SARWorkbench.io.atomic import HOST_TAG, _writer_is_gone, remove_stale_temps
+
+    out_dir = Path(out_dir)
+    made_out_dir = not out_dir.exists()
+    root = out_dir / SCRATCH_FOLDER
+    with contextlib.suppress(OSError):
+        for entry in os.scandir(root):
+            match = _RUN_FOLDER.match(entry.name)
+            if match is None or not entry.is_dir(follow_symlinks=False):
+                continue
+            pid = int(match["pid"])
+            gone = match["host"] == HOST_TAG and pid != os.getpid() and _writer_is_gone(pid)
+            if gone or time.time() - entry.stat(follow_symlinks=False).st_mtime > limits.STALE_TEMP_SECONDS:
+                shutil.rmtree(entry.path, ignore_errors=True)
+    # and what killed writers recorded in the variants' folders (atomic writes' markers)
+    with contextlib.suppress(OSError):
+        for entry in [out_dir, *(e.path for e in os.scandir(out_dir) if e.is_dir(follow_symlinks=False))]:
+            remove_stale_temps(entry)
+    own = root / f"run-{HOST_TAG}-{os.getpid()}"
+    own.mkdir(parents=True, exist_ok=True)
+    previous, tempfile.tempdir = tempfile.tempdir, str(own)
+    try:
+        yield own
+    finally:
+        tempfile.tempdir = previous
+        shutil.rmtree(own, ignore_errors=True)
+        for folder in [root] + ([out_dir] if made_out_dir else []):
+            with contextlib.suppress(OSError):
+                folder.rmdir()  # only when empty
+
+
+def _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, thumbnails,
+                   write_manifest=lambda bases: None):
     """Build the bases and make the variants of ``todo`` into ``out_dir``: here, in ``jobs``
     worker processes or on the cluster of ``dask`` (a :class:`DaskRun` or None), each variant's
-    record into ``done`` as it is written. Returns the bases (key: :class:`Base`)."""
+    record into ``done`` as it is written, then ``write_manifest(bases)``. Returns the bases
+    (key: :class:`Base`)."""
     from SARWorkbench.io import FileError
 
     bases, pool = {}, None
@@ -870,6 +930,8 @@ def _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, t
             with contextlib.suppress(FileError, OSError):
                 _write_variant(out_dir, variant, record, {}, protected)
         done[variant.slug] = record
+        with contextlib.suppress(FileError, OSError):  # the final write says what is wrong
+            write_manifest(bases)
         progress("variant", record=record, skipped=False)
 
     for variant in [v for v in todo if v.base_key in plan.base_errors]:
@@ -877,6 +939,8 @@ def _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, t
         record.update(status="failed", error=plan.base_errors[variant.base_key], error_kind="internal")
         finish(variant, record, {})
     todo = [v for v in todo if v.base_key in bases]
+    if todo:
+        write_manifest(bases)
     progress("stage", text="resizing")
     run = _run_dask if dask is not None else _run_pool if pool is not None else _run_here
     if todo:
@@ -889,7 +953,7 @@ def _make_variants(plan, todo, done, out_dir, protected, jobs, dask, progress, t
 def _manifest(plan, out_dir, done, bases, num_made, keep_others):
     """manifest.json's content: this run's records (``done``), with the earlier manifest's
     variants and bases that ``keep_others`` keeps (see :func:`run_catalogue`)."""
-    variants = [_public(done[v.slug]) for v in plan.variants]
+    variants = [_public(done.get(v.slug) or _record(v)) for v in plan.variants]  # pending: not made yet
     previous = _previous_manifest(out_dir)
     if keep_others:  # the earlier manifest's order, this run's records where they are new
         fresh = {v["name"]: v for v in variants}
@@ -905,7 +969,8 @@ def _manifest(plan, out_dir, done, bases, num_made, keep_others):
         "up": plan.up, "analysis": plan.analysis_options,
         "bases": summaries,
         "num_variants": len(variants),
-        "num_failed": sum(v["status"] != "ok" for v in variants),
+        "num_failed": sum(v["status"] not in ("ok", "pending") for v in variants),
+        "num_pending": sum(v["status"] == "pending" for v in variants),
         "num_skipped": len(plan.variants) - num_made,
         "num_made": num_made,
         "ignored_parameters": sorted(plan.ignored),
@@ -1018,12 +1083,14 @@ def _run_here(todo, bases, plan, finish, thumbnails=True, **_):
 _WORKER_BASES = {}
 
 
-def _init_worker(parent_pid=None):
+def _init_worker(parent_pid=None, scratch=None):
     import logging
     import warnings
 
     if parent_pid is not None:
         die_with_parent(parent_pid)
+    if scratch is not None:  # the run's own folder of temporaries (run_scratch)
+        tempfile.tempdir = scratch
     # a worker shares the run's terminal: what goes wrong comes back in its record, not as
     # library warnings printed between the run's lines
     warnings.simplefilter("ignore")
@@ -1171,9 +1238,13 @@ def _start_pool(jobs, plan):
     # spawn: OpenCASCADE, VTK and FreeCAD do not survive a fork of a process that loaded them
     context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_init_worker,
-                               initargs=(os.getpid(),))
+                               initargs=(os.getpid(), tempfile.tempdir))
     truth = any(v.truth for v in plan.variants)
     saved = {name: os.environ.get(name) for name in WORKER_ENVIRONMENT}
+    # Ctrl-C reaches every process of the terminal: the workers take SIGINT blocked from their
+    # first instruction (a blocked signal stays blocked across exec) and are ended by this one,
+    # which gets the signal when it unblocks it below (it is held, not lost)
+    blocked = _block_interrupts()
     try:
         # a spawned worker takes this process' environment when it starts, below
         os.environ.update({k: v for k, v in WORKER_ENVIRONMENT.items() if saved[k] is None})
@@ -1186,7 +1257,23 @@ def _start_pool(jobs, plan):
         for name, value in saved.items():
             if value is None:
                 os.environ.pop(name, None)
+        _unblock_interrupts(blocked)
     return pool
+
+
+def _block_interrupts():
+    import signal
+
+    with contextlib.suppress(AttributeError, ValueError, OSError):  # no such call here, or not the main thread
+        return signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    return None
+
+
+def _unblock_interrupts(previous):
+    import signal
+
+    if previous is not None and signal.SIGINT not in previous:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
 def _run_pool(todo, bases, plan, finish, pool=None, thumbnails=True, **_):

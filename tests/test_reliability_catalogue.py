@@ -306,3 +306,106 @@ def test_temporaries_of_killed_writers_are_removed_on_the_next_write(tmp_path):
     finally:
         writers[1].kill()
         writers[1].wait()
+
+
+# ------------------------------------------------------------------ signals from the first instruction
+
+
+def start_catalogue_in_a_terminal(tmp_path, jobs=2, count=16):
+    """`sar catalogue` as a terminal runs it: its own process group (Ctrl-C signals the whole
+    group), with a private TMPDIR to find leftovers in."""
+    sets = write_sets(tmp_path / "s.json", {f"w{k}": {"width": 250 + k} for k in range(count)})
+    out, scratch = tmp_path / "out", tmp_path / "tmpdir"
+    scratch.mkdir(exist_ok=True)
+    command = sar_command("catalogue", COUCH, "--up", "y", "--unit", "cm", "-p", sets, "-o", out,
+                          "--formats", "obj,glb,3mf", "--jobs", jobs)
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, encoding="utf-8",
+                               start_new_session=True, env=dict(os.environ, TMPDIR=str(scratch)))
+    return process, out, scratch
+
+
+@pytest.mark.parametrize("signal_number, delay", [(signal.SIGTERM, 0.5), (signal.SIGTERM, 2.0), (signal.SIGTERM, 4.0),
+                                                  (signal.SIGINT, 0.5), (signal.SIGINT, 2.0), (signal.SIGINT, 4.0)],
+                         ids=["SIGTERM-0.5s", "SIGTERM-2s", "SIGTERM-4s", "Ctrl-C-0.5s", "Ctrl-C-2s", "Ctrl-C-4s"])
+def test_a_signal_in_the_first_seconds_ends_the_run_in_one_line(tmp_path, signal_number, delay):
+    """SIGTERM in the first seconds of `--jobs 2` was ignored (the run completed), or ended in a
+    segfault, an ImportError or a hang; Ctrl-C printed 19-35 lines of worker tracebacks. Now:
+    one line, exit 1, every process gone, no temporary anywhere."""
+    process, out, scratch = start_catalogue_in_a_terminal(tmp_path)
+    everyone = []
+    try:
+        deadline = time.monotonic() + delay
+        while time.monotonic() < deadline:  # who is there when the signal comes
+            everyone += [p for p in descendants(process.pid) if p not in everyone]
+            time.sleep(0.05)
+        if signal_number == signal.SIGINT:  # Ctrl-C: the terminal signals the whole group
+            os.killpg(process.pid, signal.SIGINT)
+        else:
+            process.send_signal(signal_number)
+        _, stderr = process.communicate(timeout=60)
+        everyone += descendants(process.pid)
+        assert wait_for(lambda: not alive(everyone), 10), [p.cmdline() for p in alive(everyone)]
+    finally:
+        for p in alive(everyone + descendants(process.pid)):
+            p.kill()
+        if process.poll() is None:
+            process.kill()
+    lines = [line for line in stderr.splitlines() if line.strip() and not line.startswith("warning: ")]
+    said = "sar: terminated" if signal_number == signal.SIGTERM else "sar: interrupted"
+    assert process.returncode in (1, -signal_number) and "Traceback" not in stderr, stderr
+    assert lines in ([said], []) if process.returncode < 0 else lines == [said], stderr
+    assert not list(scratch.iterdir()), list(scratch.iterdir())
+    assert not out.exists() or (not (out / ".sar-tmp").exists() and not temp_files(out))
+
+
+def test_temporaries_of_a_killed_run_live_in_the_output_folder_and_go_with_the_next(tmp_path):
+    """kill -9 of a catalogue left sar-bases-*, sar-variant-* and sar-3mf-* in $TMPDIR for ever.
+    They are under the output's .sar-tmp/ now; the next run removes them."""
+    process, out, scratch = start_catalogue_in_a_terminal(tmp_path, count=24)
+    everyone = []
+    try:
+        assert wait_for(lambda: list(out.glob("*/variant.json")), 120), process.communicate()
+        everyone = descendants(process.pid)
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait(timeout=30)
+        assert wait_for(lambda: not alive(everyone), 10)
+    finally:
+        for p in alive(everyone + descendants(process.pid)):
+            p.kill()
+    assert not list(scratch.iterdir()), list(scratch.iterdir())
+    left = list((out / ".sar-tmp").iterdir())
+    assert [p.name for p in left] == [f"run-{p.name.split('-')[1]}-{process.pid}" for p in left]
+    # the manifest was written after each variant: those made are there, the rest pending
+    manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
+    made = {p.parent.name for p in out.glob("*/variant.json")}
+    ok = {v["name"] for v in manifest["variants"] if v["status"] == "ok"}
+    # the kill may fall between a variant's record and the manifest's rewrite: one at most
+    assert ok <= made and len(made - ok) <= 1 and manifest["num_pending"] == 24 - len(ok)
+    assert {v["name"] for v in manifest["variants"] if v["status"] == "pending"} == {f"w{k}" for k in range(24)} - ok
+    rerun = sar("catalogue", COUCH, "--up", "y", "--unit", "cm", "-p", tmp_path / "s.json", "-o", out,
+                "--formats", "obj,glb,3mf", env=dict(os.environ, TMPDIR=str(scratch)))
+    assert rerun.returncode == 0, rerun.stderr
+    assert not (out / ".sar-tmp").exists() and not list(scratch.iterdir()) and not temp_files(out)
+    manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
+    assert manifest["num_pending"] == 0 and manifest["num_failed"] == 0 and manifest["num_skipped"] == len(made)
+
+
+def test_a_rerun_marks_remade_variants_pending_at_once(tmp_path):
+    """A rerun that remakes variants (new sizes under the same names) rewrites the manifest
+    before the first: a kill then never leaves the old sizes listed as made."""
+    from pipeline.catalogue import run_catalogue
+
+    base = textured_box(tmp_path / "base")
+    out = tmp_path / "out"
+    run_catalogue(base, {"a": {"width": 150}, "b": {"width": 160}}, out, formats="stl")
+    seen = []
+
+    def progress(event, **data):
+        if event == "variant":
+            seen.append(json.loads((out / "manifest.json").read_text(encoding="utf-8")))
+
+    run_catalogue(base, {"a": {"width": 170}, "b": {"width": 180}}, out, formats="stl", progress=progress)
+    first, second = seen
+    assert [v["status"] for v in first["variants"]] == ["ok", "pending"]
+    assert first["variants"][0]["size"] == second["variants"][0]["size"] and first["variants"][1]["size"] is None
+    assert abs(second["variants"][1]["size"][0] - 180) < 1e-3, second["variants"][1]["size"]
