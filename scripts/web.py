@@ -63,17 +63,56 @@ def build_examples(folder=WEB / "examples", models=EXAMPLES, force=False):
     return index
 
 
+#: A connection that sends nothing for this long is closed (seconds): an idle connection held a
+#: thread for ever, and some 600 of them stopped the server answering.
+IDLE_SECONDS = 10
+
+#: Connections served at once; beyond them a connection is closed at once (the page makes a
+#: handful: its modules, the examples' index and a GLB).
+MAX_CONNECTIONS = 64
+
+
 class Handler(http.server.SimpleHTTPRequestHandler):
-    """Static files from web/, with /examples/ from another folder when asked."""
+    """Static files from web/, with /examples/ from another folder when asked: regular files
+    inside their folder only (no listing of a folder, no link followed out of it), every path
+    answered (a 404 for anything else, a NUL byte too)."""
 
     examples = None
+    timeout = IDLE_SECONDS  # socketserver sets it on the connection: reads end after it
 
     def translate_path(self, path):
+        from urllib.parse import unquote
+
         clean = path.split("?", 1)[0].split("#", 1)[0]
+        if "\0" in unquote(clean):
+            return ""  # names nothing: a 404
         if self.examples is not None and clean.startswith("/examples/"):
-            name = Path(clean[len("/examples/"):]).name
-            return str(Path(self.examples) / name)
-        return super().translate_path(path)
+            root, name = Path(self.examples), Path(unquote(clean[len("/examples/"):])).name
+            target = root / name
+        else:
+            root, target = Path(self.directory), Path(super().translate_path(path))
+        try:
+            resolved = target.resolve()
+        except (OSError, RuntimeError):  # a link loop
+            return ""
+        if resolved != root.resolve() and not resolved.is_relative_to(root.resolve()):
+            return ""  # a link out of the folder
+        return str(target)
+
+    def send_head(self):
+        path = self.translate_path(self.path)
+        if not path or Path(path).is_dir() and not (Path(path) / "index.html").is_file():
+            self.send_error(404, "File not found")  # no folder listings
+            return None
+        try:
+            return super().send_head()
+        except (OSError, ValueError):
+            self.send_error(404, "File not found")
+            return None
+
+    def list_directory(self, path):
+        self.send_error(404, "File not found")
+        return None
 
     def guess_type(self, path):
         return MIME.get(Path(path).suffix.lower()) or super().guess_type(path)
@@ -86,10 +125,37 @@ class Handler(http.server.SimpleHTTPRequestHandler):
         pass
 
 
+class Server(http.server.ThreadingHTTPServer):
+    """A thread per connection, at most :data:`MAX_CONNECTIONS` at once."""
+
+    daemon_threads = True
+    request_queue_size = 128  # a burst of connections waits in the kernel, not in SYN retries
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.slots = threading.BoundedSemaphore(MAX_CONNECTIONS)
+
+    def process_request(self, request, client_address):
+        if not self.slots.acquire(blocking=False):
+            self.shutdown_request(request)  # full: closed at once, never queued for ever
+            return
+        try:
+            super().process_request(request, client_address)
+        except BaseException:
+            self.slots.release()
+            raise
+
+    def process_request_thread(self, request, client_address):
+        try:
+            super().process_request_thread(request, client_address)
+        finally:
+            self.slots.release()
+
+
 def serve(port=0, host="127.0.0.1", root=WEB, examples=None):
     """Start a server in a thread; returns (server, base URL). Stop with server.shutdown()."""
     handler = type("SARHandler", (Handler,), {"examples": None if examples is None else str(examples)})
-    server = http.server.ThreadingHTTPServer((host, port), functools.partial(handler, directory=str(root)))
+    server = Server((host, port), functools.partial(handler, directory=str(root)))
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     return server, f"http://{host}:{server.server_address[1]}/"
