@@ -22,6 +22,10 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
+
+#: Each hostile case runs under this address-space limit; it must end within CASE_SECONDS.
+CASE_ADDRESS_SPACE = 2 << 30
+CASE_SECONDS = 60
 OUT = ROOT / "out" / "evaluation"
 
 
@@ -84,6 +88,58 @@ def leftovers(folder):
     return sorted(p.name for p in Path(folder).iterdir() if p.name.startswith("."))
 
 
+def issue_28_cases(scratch):
+    """The second round of hostile files (tests/test_reliability_bounds.py and _step.py), each
+    as (case, sar arguments, what it cost before it was bounded)."""
+    from tests.hostile import (many_cubes_stl, many_items_3mf, many_primitives_glb, many_usemtl_obj,
+                               textured_box, zeros_png)
+
+    cases = [
+        ("STL of 5 000 disjoint cubes (3 MB)", ["analyze", many_cubes_stl(scratch / "cubes.stl", 5000)], "3.2 GB"),
+        ("STL of 100 000 disjoint cubes (60 MB)", ["analyze", many_cubes_stl(scratch / "cubes100k.stl", 100_000)],
+         "over 6 GB"),
+        ("3MF of 20 000 build items", ["analyze", many_items_3mf(scratch / "items.3mf", 20_000)], "5.96 GiB asked"),
+        ("GLB of 20 000 primitives", ["analyze", many_primitives_glb(scratch / "prims.glb", 20_000)],
+         "5.96 GiB asked"),
+        ("OBJ of 20 000 usemtl parts", ["analyze", many_usemtl_obj(scratch / "parts.obj", 20_000)],
+         "5.96 GiB asked"),
+    ]
+    png = textured_box(scratch / "png", texture=None, texture_line="map_Kd big.png")
+    (scratch / "png" / "big.png").write_bytes(zeros_png(16000, 11000))
+    cases.append(("texture PNG of 16000 x 11000 (0.5 MB)", ["resize", png, "-o", scratch / "png.glb", "--width", 150],
+                  "5.3 GB"))
+    mtl = textured_box(scratch / "mtl")
+    mtl.write_text(mtl.read_text().replace("mtllib m.mtl", "\n".join(["mtllib m.mtl"] * 100)))
+    with open(scratch / "mtl" / "m.mtl", "r+b") as stream:
+        stream.seek(0, 2)
+        stream.write(b"\n")
+        stream.truncate(60 << 20)
+    cases.append(("100 mtllib lines, one 60 MiB MTL", ["resize", mtl, "-o", scratch / "mtl.obj", "--width", 150],
+                  "76 s"))
+    maps = textured_box(scratch / "maps", texture=None)
+    (scratch / "maps" / "m.mtl").write_text("newmtl wood\n" + "".join(f"map_Kd g{k % 1000}.png\n"
+                                                                    for k in range(200_000)))
+    cases.append(("MTL of 200 000 map_Kd lines", ["resize", maps, "-o", scratch / "maps.obj", "--width", 150],
+                  "73 s, 200 000 warnings"))
+    try:
+        import cadquery as cq
+    except ImportError:
+        return cases
+    box = scratch / "box.step"
+    cq.exporters.export(cq.Workplane().box(100, 50, 30), str(box))
+    text = box.read_text()
+    point = "#23 = CARTESIAN_POINT('',(-50.,-25.,-15.));"
+    for name, new, before in (
+            ("STEP with a NAN coordinate", point.replace("-50.", "NAN"), "killed at 900 s"),
+            ("STEP of 200 000 nested parentheses",
+             "#23 = CARTESIAN_POINT('',(" + "(" * 200_000 + "0." + ")" * 200_000 + "));", "segfault, exit 139"),
+            ("STEP point without coordinates (OCC segfaults)", "#23 = CARTESIAN_POINT('',());", "segfault")):
+        path = scratch / f"{len(cases)}.step"
+        path.write_text(text.replace(point, new, 1))
+        cases.append((name, ["resize", path, "-o", scratch / "s.stl", "--width", 150], before))
+    return cases
+
+
 def hostile_rows(scratch):
     """Peak memory of the hostile files the tests refuse (bounded now)."""
     sys.path.insert(0, str(ROOT))
@@ -103,11 +159,13 @@ def hostile_rows(scratch):
         ("OBJ with mtllib /dev/zero", ["resize", zero, "-o", scratch / "z.stl", "--width", 150],
          "2.75 GB, then MemoryError, exit 1"),
     ]
+    cases += issue_28_cases(scratch)
     for name, args, before in cases:
-        code, stderr, seconds, peak = run_limited(args, 0)
+        code, stderr, seconds, peak = run_limited(args, CASE_ADDRESS_SPACE)
         line = next((x for x in stderr.splitlines() if not x.startswith("warning: ")), "") or \
             next(iter(stderr.splitlines()), "")
-        rows.append((name, code, f"{peak:.0f}", f"{seconds:.1f}", before, line[:110]))
+        bounded = "yes" if seconds < CASE_SECONDS and code in (0, 2) else "NO"
+        rows.append((name, code, f"{peak:.0f}", f"{seconds:.1f}", bounded, before, line[:110]))
     return rows
 
 
@@ -121,11 +179,12 @@ def main(argv=None):
     scratch = Path(tempfile.mkdtemp(prefix="sar-reliability-"))
     results = {"hostile": [], "large": []}
     try:
-        print("### Hostile files: peak memory before the refusal\n")
-        print("| case | exit | peak MiB | seconds | before the fix | message |")
-        print("|---|---|---|---|---|---|")
+        print(f"### Hostile files under {CASE_ADDRESS_SPACE >> 30} GiB of address space: exit, peak memory, time\n")
+        print(f"| case | exit | peak MiB | seconds | within {CASE_SECONDS} s, exit 0 or 2 | before the fix | message |")
+        print("|---|---|---|---|---|---|---|")
         for row in hostile_rows(scratch):
-            results["hostile"].append(dict(zip(("case", "exit", "peak_mib", "seconds", "before", "message"), row)))
+            results["hostile"].append(dict(zip(("case", "exit", "peak_mib", "seconds", "bounded", "before",
+                                                "message"), row)))
             print("| " + " | ".join(str(c).replace("|", "/") for c in row) + " |")
         big = scratch / "big.stl"
         count = write_grid_box_stl(big, args.triangles)
@@ -147,7 +206,8 @@ def main(argv=None):
                                      "lines": len(lines)})
             print(f"| {gib:g} GiB | {code} | {seconds:.0f} | {peak:.0f} | {'yes' if left else 'no'} | "
                   f"{len(leftovers(out))} | {message[:120]} |")
-        ok = all(r["exit"] in (0, 1) and r["lines"] <= 1 and not r["temporaries"]
+        ok = all(r["bounded"] == "yes" for r in results["hostile"]) and \
+            all(r["exit"] in (0, 1) and r["lines"] <= 1 and not r["temporaries"]
                  and (r["exit"] == 0 or ("out of memory" in r["message"] and not r["output_left"]))
                  for r in results["large"])
         print(f"\nEvery limited run ended with exit 1 and one \"out of memory\" line, or succeeded: "
