@@ -139,14 +139,24 @@ def _unwinds_on_signals(main):
             for number, handler in previous.items():
                 signal.signal(number, handler)
         if _SIGNALLED and argv is None:  # the process' own command line (not a caller's call)
-            # a library interrupted mid-import (OCC, VTK) may crash in its teardown: none is run
-            import os
-
-            sys.stdout.flush()
-            sys.stderr.flush()
-            os._exit(code)
+            _exit_without_teardown(code)
         return code
     return run
+
+
+def _exit_without_teardown(code):
+    """End a signalled process without the interpreter's teardown: a library interrupted in
+    its import or its work (OCC, VTK) can crash in it (a segfault instead of the one line).
+    multiprocessing's own exit work runs first (its semaphores, its finished workers)."""
+    import os
+
+    with contextlib.suppress(Exception):
+        from multiprocessing import util
+
+        util._exit_function()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 @_unwinds_on_signals

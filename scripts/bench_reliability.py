@@ -210,8 +210,8 @@ def main(argv=None):
             all(r["exit"] in (0, 1) and r["lines"] <= 1 and not r["temporaries"]
                  and (r["exit"] == 0 or ("out of memory" in r["message"] and not r["output_left"]))
                  for r in results["large"])
-        print(f"\nEvery limited run ended with exit 1 and one \"out of memory\" line, or succeeded: "
-              f"{'yes' if ok else 'NO'}.")
+        print(f"\nEvery hostile case ended within {CASE_SECONDS} s with exit 0 or 2, and every limited run with "
+              f"exit 1 and one \"out of memory\" line, or succeeded: {'yes' if ok else 'NO'}.")
         OUT.mkdir(parents=True, exist_ok=True)
         (OUT / "reliability.json").write_text(json.dumps(results, indent=2))
         return 0 if ok else 1

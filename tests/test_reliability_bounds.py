@@ -1,6 +1,6 @@
 """Small files never cost unbounded time or memory: every hostile case here builds its file,
-runs the real `sar` under 2 GiB of address space and 60 s (tests/hostile.py: sar_bounded) and
-asserts how it ends."""
+runs the real `sar` under 2 GiB of address space (tests/hostile.py: sar_bounded) and asserts
+how it ends; `make bench` measures each against the 60 s bar."""
 
 import numpy as np
 import pytest

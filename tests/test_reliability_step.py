@@ -1,6 +1,6 @@
 """STEP files that hung or crashed OCC and FreeCAD: each is refused with one line, exit 2,
 before a reader in this process parses it (io/stepcheck.py), or read first in a child whose
-crash becomes the line (io/step.py: read_in_a_child); within 2 GiB and 60 s."""
+crash becomes the line (io/step.py: read_in_a_child); within 2 GiB of address space."""
 
 import pytest
 

@@ -142,6 +142,8 @@ def read_in_a_child(path, reader="ocp"):
     from .meshfile import FileError
 
     path = Path(path)
+    if "python" not in Path(sys.executable).name.lower():  # inside FreeCAD: no Python to run a child with
+        return
     info = path.stat()
     key = (reader, info.st_dev, info.st_ino, info.st_size, info.st_mtime_ns)
     if key in _READ_IN_A_CHILD:
@@ -176,13 +178,14 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
     """
     from .meshfile import Asset, FileError
 
-    check_step(path)  # before OCC (and its 200 MB of libraries) is even loaded
+    check_step_header(path)  # before OCC (and its 200 MB of libraries) is even loaded
     try:
         from OCP.IFSelect import IFSelect_RetDone
         from OCP.STEPControl import STEPControl_Reader
     except ImportError:
         raise FileError("reading STEP needs cadquery's OCP: pip install 'sarworkbench[pipeline]' "
                         "(in a checkout: make setup)") from None
+    check_step(path)  # before this process' OCC parses a byte of it
     reader = STEPControl_Reader()
     if _read_step_file(reader, path) != IFSelect_RetDone:
         raise FileError(f"cannot read {path.name} as STEP: not a valid STEP file")
