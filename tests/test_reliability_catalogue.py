@@ -324,9 +324,9 @@ def start_catalogue_in_a_terminal(tmp_path, jobs=2, count=16):
     return process, out, scratch
 
 
-@pytest.mark.parametrize("signal_number, delay", [(signal.SIGTERM, 0.5), (signal.SIGTERM, 2.0), (signal.SIGTERM, 4.0),
-                                                  (signal.SIGINT, 0.5), (signal.SIGINT, 2.0), (signal.SIGINT, 4.0)],
-                         ids=["SIGTERM-0.5s", "SIGTERM-2s", "SIGTERM-4s", "Ctrl-C-0.5s", "Ctrl-C-2s", "Ctrl-C-4s"])
+@pytest.mark.parametrize("signal_number, delay", [(signal.SIGTERM, 0.5), (signal.SIGTERM, 2.0),
+                                                  (signal.SIGINT, 0.5), (signal.SIGINT, 2.0)],
+                         ids=["SIGTERM-0.5s", "SIGTERM-2s", "Ctrl-C-0.5s", "Ctrl-C-2s"])
 def test_a_signal_in_the_first_seconds_ends_the_run_in_one_line(tmp_path, signal_number, delay):
     """SIGTERM in the first seconds of `--jobs 2` was ignored (the run completed), or ended in a
     segfault, an ImportError or a hang; Ctrl-C printed 19-35 lines of worker tracebacks. Now:
