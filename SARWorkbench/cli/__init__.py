@@ -108,6 +108,58 @@ def build_parser():
     return parser
 
 
+#: The signals that arrived during this command ("terminated", "interrupted"): whatever exception
+#: one became on its way up (inside an import, a C extension reports it as "ImportError:
+#: initialization failed"), the command ends with the one line that names it.
+_SIGNALLED = []
+
+
+def _unwinds_on_signals(main):
+    """SIGTERM and Ctrl-C unwind the command from its first instruction (handlers installed
+    before anything is imported or any worker starts), and end it with one line, exit 1."""
+    import functools
+    import signal
+
+    def interrupt(signum, frame):
+        _SIGNALLED.append("interrupted")
+        raise KeyboardInterrupt
+
+    @functools.wraps(main)
+    def run(argv=None):
+        del _SIGNALLED[:]
+        previous = {}
+        with contextlib.suppress(ValueError):  # not the main thread: leave signals alone
+            previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate),
+                        signal.SIGINT: signal.signal(signal.SIGINT, interrupt)}
+        try:
+            code = main(argv)
+        except (KeyboardInterrupt, Terminated):  # before the command's own handling
+            code = fail("sar: interrupted", EXIT_FAULT)
+        finally:
+            for number, handler in previous.items():
+                signal.signal(number, handler)
+        if _SIGNALLED and argv is None:  # the process' own command line (not a caller's call)
+            _exit_without_teardown(code)
+        return code
+    return run
+
+
+def _exit_without_teardown(code):
+    """End a signalled process without the interpreter's teardown: a library interrupted in
+    its import or its work (OCC, VTK) can crash in it (a segfault instead of the one line).
+    multiprocessing's own exit work runs first (its semaphores, its finished workers)."""
+    import os
+
+    with contextlib.suppress(Exception):
+        from multiprocessing import util
+
+        util._exit_function()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
+@_unwinds_on_signals
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -157,6 +209,7 @@ class Terminated(BaseException):
 
 
 def _terminate(signum, frame):
+    _SIGNALLED.append("terminated")
     raise Terminated()
 
 
@@ -208,6 +261,8 @@ def quiet_run():
 
 
 def fail(message, code):
+    if _SIGNALLED:  # the signal is the reason, whatever it was raised as
+        message, code = f"sar: {_SIGNALLED[0]}", EXIT_FAULT
     print(message.splitlines()[0] if message else "sar: error", file=sys.stderr)
     return code
 
