@@ -16,7 +16,7 @@ import Part  # noqa: E402
 
 import SARWorkbench.freecad as sar  # noqa: E402
 from SARWorkbench.ops.cutlist import read_cutlist  # noqa: E402
-from SARWorkbench.freecad import caches, export, parts, variants  # noqa: E402
+from SARWorkbench.freecad import cache, export, keys, parts, variants  # noqa: E402
 from tests.freecad_scripts import documents  # noqa: E402
 
 pytestmark = pytest.mark.freecad
@@ -274,7 +274,7 @@ def test_save_reopen_and_edit_without_analysing_again(made, tmp_path):
     piece.obj = obj = reopened.getObject(name)
     assert obj.Shape.Volume == pytest.approx(volume, rel=1e-12)
     # made ready while the document opened: the analysis and the plans read from the document
-    prepared = caches.SHARED[caches.analysis_key(obj, caches.assembly(obj))]
+    prepared = cache.SHARED[keys.analysis_key(obj, keys.assembly(obj))]
     assert prepared.restored
     assert prepared.resizer.source_plans(), "no plan made while opening"
     assert set(prepared.resizer.source_plans().values()) <= {"kept", "cut"}

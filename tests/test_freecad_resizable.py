@@ -501,7 +501,7 @@ def test_the_display_map_is_the_cores_map(doc, mesh_source):
 
     from SARWorkbench.core import axismap
     from SARWorkbench.core import resize
-    from SARWorkbench.freecad.caches import mapped_bounds
+    from SARWorkbench.freecad.display import mapped_bounds
 
     obj = sar.make_resizable(mesh_source)
     cache = obj.Proxy.analysis(obj)

@@ -210,7 +210,7 @@ def _encode(obj, geometry, kind, path):
             raise ResizeError(f"{label} holds a mesh: STEP needs an exact solid (export STL, 3MF or "
                               "OBJ, or one file per part)")
         from ..brep.stepfile import step_bytes
-        from .caches import shape_is_watertight
+        from .checks import shape_is_watertight
 
         data = step_bytes(shape, path.stem)
         ok = shape_is_watertight(shape)

@@ -2,7 +2,7 @@
 
 The source is a solid, a mesh, or furniture of several parts (a multi-selection, an App::Part, a
 group, a Part::Compound, an App::Link to any of these): all parts are analysed together and
-moved by one map (:mod:`.caches`). Solids give a ``Part::FeaturePython`` whose Shape is the exact
+moved by one map (:mod:`.cache`). Solids give a ``Part::FeaturePython`` whose Shape is the exact
 resized solid (a compound for several parts); meshes only give a ``Mesh::FeaturePython``.
 ``execute`` reads the properties, calls the engine and stores the result: everything else here is
 property bookkeeping.
@@ -17,9 +17,9 @@ range, in the user's unit schema), and one line goes to the Report view; no trac
 import FreeCAD
 
 from ..core import AXES, ResizeError
-from . import caches
+from . import cache as parts_cache, keys, stored
 from . import wording
-from .caches import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM
+from .names import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM
 from .persistence import VersionedProxy
 from .translate import QT_TRANSLATE_NOOP, translate
 
@@ -257,7 +257,7 @@ class _SourceWatcher:
     def slotChangedObject(self, obj, prop):
         if prop not in ("Shape", "Mesh"):
             return
-        caches.note_change(obj)
+        keys.note_change(obj)
         if "Restore" in obj.State or getattr(obj.Document, "Restoring", False):
             return  # a file being opened: its results are already in step
         for user in resizables_of(obj):
@@ -265,11 +265,11 @@ class _SourceWatcher:
                 user.touch()
 
     def slotStartSaveDocument(self, doc, filename):
-        """Keep each Resizable's analysis in the document being saved (see caches.keep_analysis)."""
+        """Keep each Resizable's analysis in the document being saved (see stored.keep_analysis)."""
         for obj in doc.Objects:
             if isinstance(getattr(obj, "Proxy", None), Resizable):
                 try:
-                    caches.keep_analysis(obj)
+                    stored.keep_analysis(obj)
                 except Exception as error:  # noqa: BLE001 -- saving must not fail for it: the
                     # document opens and analyses again at its first edit
                     FreeCAD.Console.PrintWarning(f"{obj.Label}: its analysis is not kept in the "
@@ -283,15 +283,15 @@ class _SourceWatcher:
 def resizables_of(source, but=None):
     """The Resizables that resize this object (as their Source, in Sources or among their
     Parts), except ``but``."""
-    skip = caches.object_key(but) if but is not None else None
-    key = caches.object_key(source)
+    skip = keys.object_key(but) if but is not None else None
+    key = keys.object_key(source)
     out = []
     for user in source.InList:
-        if not isinstance(getattr(user, "Proxy", None), Resizable) or caches.object_key(user) == skip:
+        if not isinstance(getattr(user, "Proxy", None), Resizable) or keys.object_key(user) == skip:
             continue
         linked = [getattr(user, "Source", None)] + list(getattr(user, "Sources", None) or []) \
             + list(getattr(user, "Parts", None) or [])
-        if any(o is not None and caches.object_key(o) == key for o in linked):
+        if any(o is not None and keys.object_key(o) == key for o in linked):
             out.append(user)
     return out
 
@@ -375,7 +375,7 @@ class Resizable(VersionedProxy):
             obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
         self.version = VERSION
         try:
-            caches.prepare_restored(obj)
+            parts_cache.prepare_restored(obj)
         except Exception:  # noqa: BLE001 -- whatever fails here fails again, and says why, in
             pass           # the first recompute; opening the document must not
 
@@ -410,7 +410,7 @@ class Resizable(VersionedProxy):
         self._result = result
         if hasattr(obj, "Changes") and len(result.cache.parts) > 1:
             changes = result.changes()
-            lines = caches.change_lines(changes)
+            lines = wording.change_lines(changes)
             if lines != list(obj.Changes):
                 obj.Changes = lines
                 if len(changes["kept"]) < len(result.cache.parts):  # something changed: say what
@@ -443,7 +443,7 @@ class Resizable(VersionedProxy):
     def analysis(self, obj):
         """The cached analysis of the source, rebuilt when the source or a parameter changed."""
         _watch()
-        found = caches.assembly(obj)
+        found = keys.assembly(obj)
         kinds = found.kinds
         if obj.isDerivedFrom("Mesh::Feature") and kinds != {"mesh"}:
             raise ResizeError(f"{found.label} holds a solid, but this Resizable was made for a "
@@ -451,10 +451,10 @@ class Resizable(VersionedProxy):
         if not obj.isDerivedFrom("Mesh::Feature") and kinds == {"mesh"} and found.is_single:
             raise ResizeError(f"{found.label} is a mesh, but this Resizable was made for a solid: "
                               "make a new one")
-        key = caches.analysis_key(obj, found)
+        key = keys.analysis_key(obj, found)
         cache = getattr(self, "_cache", None)
         if cache is None or cache.key != key:
-            cache = caches.shared_cache(obj, key, found)
+            cache = parts_cache.shared_cache(obj, key, found)
         if cache is not getattr(self, "_cache", None):
             self._cache = cache
             cache.store_analysis(obj)

@@ -8,7 +8,7 @@ that part, so it follows every Width, Depth or Height edit of the Resizable, whi
 
 import FreeCAD
 
-from .caches import STRETCH_MODES
+from .names import STRETCH_MODES
 from .persistence import VersionedProxy
 from .translate import QT_TRANSLATE_NOOP
 

@@ -16,7 +16,8 @@ import numpy as np
 import FreeCAD
 
 from ..core import ResizeError
-from .caches import ANALYSIS_PROPERTIES, SIZE_NAMES, sources_of
+from .keys import sources_of
+from .names import ANALYSIS_PROPERTIES, SIZE_NAMES
 
 #: Parameter names (lower case) that set each size, in x, y, z order.
 SIZE_KEYS = ("width", "depth", "height")
@@ -179,7 +180,7 @@ def own_x_range(obj):
 def expected_x_range(variant):
     """(lo, hi) along its own x that a Resizable will take at its sizes, before it recomputes:
     the analysis' box through the maps (the box it keeps when the sizes are refused)."""
-    from .caches import frame_placement, mapped_bounds
+    from .display import frame_placement, mapped_bounds
 
     try:
         cache = variant.Proxy.analysis(variant)

@@ -10,7 +10,7 @@ number in it to six significant digits: exact enough to type back, never float n
 import FreeCAD
 
 from ..core.errors import REASONS, ResizeError, refusal_text
-from .caches import SIZE_NAMES
+from .names import SIZE_NAMES
 
 #: Lengths below this (mm) are zero in what the workbench prints: OCC and float sums leave
 #: -4.44e-16 where a slab starts at 0, far below any size the property editor shows (1e-6 mm).
@@ -65,7 +65,7 @@ def refusal(error, largest_mm=None):
 def limit_property(error):
     """MinWidth, MaxHeight...: the Result property holding the analysis' limit a refusal names
     (None for limits of another kind: the preferences' largest size, a named dimension)."""
-    from .caches import MAX_NAMES, MIN_NAMES
+    from .names import MAX_NAMES, MIN_NAMES
 
     if error.axis is None or error.dimension is not None or error.together or error.reason == "preference":
         return None
@@ -86,7 +86,7 @@ def status_line(sizes, axes):
         The targets, mm; None keeps the axis' extent.
     axes : sequence of 3 AxisAnalysis
     """
-    from .caches import SAME_SIZE_MM
+    from .names import SAME_SIZE_MM
 
     sizes = [axis.extent if size is None else size for size, axis in zip(sizes, axes)]
     unit, per_mm = user_unit(max(sizes))
@@ -111,3 +111,11 @@ def slab_line(k, slab, switched_off, unit=None):
 
 
 __all__ = ["NOISE_MM", "length", "limit_property", "number", "refusal", "slab_line", "status_line", "user_unit"]
+
+
+def change_lines(changes):
+    """The change report in words, one line per kind that has parts: "grew: Top", "moved: Leg1,
+    Leg2", "kept their size and place: ..."."""
+    words = {"grew": "grew", "shrank": "shrank", "moved": "moved, keeping their size",
+             "kept": "kept their size and place"}
+    return [f"{words[kind]}: {', '.join(labels)}" for kind, labels in changes.items() if labels]

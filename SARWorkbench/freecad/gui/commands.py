@@ -160,7 +160,7 @@ def body_of(obj):
 
 def made_line(obj):
     """What Make resizable says when it succeeds: the object, its sizes, what to do next."""
-    from ..caches import SIZE_NAMES
+    from ..names import SIZE_NAMES
     from ..wording import length, user_unit
 
     sizes = [getattr(obj, n).Value for n in SIZE_NAMES]

@@ -16,7 +16,8 @@ try:
 except ImportError:  # FreeCAD 0.20's PySide shim keeps the widgets in QtGui
     QtWidgets = QtGui
 
-from ..caches import MAX_NAMES, MIN_NAMES, SIZE_NAMES, SLAB_NAMES, disabled_slabs
+from ..keys import disabled_slabs
+from ..names import MAX_NAMES, MIN_NAMES, SIZE_NAMES, SLAB_NAMES
 from ..translate import translate
 from .view_providers import DENSITY_HIGH, SLAB_MODES, density_color
 

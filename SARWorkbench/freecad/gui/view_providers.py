@@ -131,7 +131,7 @@ def density_color(density, naive=(1.0, 0.82, 0.0)):
     Parameters
     ----------
     density : float
-        ratio * extent / length (:func:`SARWorkbench.freecad.caches.stretch_density`).
+        ratio * extent / length (:func:`SARWorkbench.freecad.display.stretch_density`).
     naive : (3,) float
         The colour at density 1 (the SlabColor).
 
@@ -465,7 +465,7 @@ def slab_nodes(corners, flags, mode, color, transparency, densities=None):
     corners : list of FreeCAD.Vector
         Min and max corner of each box, one after the other.
     flags : list of int
-        axis * 4 + state per box (see :mod:`SARWorkbench.freecad.caches`).
+        axis * 4 + state per box (see :mod:`SARWorkbench.freecad.display`).
     mode : str
         One of ``SLAB_MODES`` except "None".
     color : (3,) float

@@ -10,223 +10,21 @@ first edit after reopening does not tessellate and analyse again.
 """
 
 import collections
-import json
 import math
 
 import numpy as np
 
 import FreeCAD
 
-from ..core import axismap
-from ..core import AXES, ResizeError
-from ..io.names import MM_PER_UNIT
+from ..core import ResizeError, axismap
 from . import parts as source_parts
+from .checks import mesh_is_watertight, shape_is_closed
+from .display import frame_bounds, frame_placement, slab_boxes
+from .keys import (analysis_frame, analysis_key, assembly, disabled_slabs, lasting_key, part_stretch, rigid_parts,
+                   turn_of, unit_factor)
+from .names import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES
+from .stored import _stored_pieces, _stored_state
 
-#: A size within this of the source's extent is the source's size. OCC measures extents of curved
-#: solids to ~1e-9 mm and the property editor shows 1e-6 mm at most, so an unchanged Width must
-#: not count as a resize (a flat axis, extent 0, is then simply kept).
-SAME_SIZE_MM = 1e-6
-
-SIZE_NAMES = ("Width", "Depth", "Height")
-MIN_NAMES = ("MinWidth", "MinDepth", "MinHeight")
-MAX_NAMES = ("MaxWidth", "MaxDepth", "MaxHeight")
-SLAB_NAMES = ("SlabsX", "SlabsY", "SlabsZ")
-
-#: Properties whose change means a new analysis (the size properties do not), besides the
-#: sources themselves: the analysis key holds their values, and variants copy them.
-ANALYSIS_PROPERTIES = ("Epsilon", "ShortRun", "DisabledSlabs", "Frame", "LinearDeflection",
-                       "AngularDeflection", "Up", "SourceUnit", "PartStretch")
-
-#: What a part of a Resizable may do (a ResizedPart's Stretch, a PartStretch line): the analysis
-#: decides, it keeps its size (moving with the furniture), or only such parts stretch.
-STRETCH_MODES = ("auto", "never", "only")
-
-#: What a slab box's flag says (SlabFlags = axis * 4 + state).
-SLAB_ACTIVE, SLAB_SHORT, SLAB_OFF = 0, 1, 2
-
-#: Millimetres per unit of a mesh file's numbers (SourceUnit).
-UNITS_MM = MM_PER_UNIT  # the file layer's table: one table of units
-
-#: Version of the analysis kept in the document: a different one is analysed again.
-STATE_VERSION = 2
-
-
-# -- what an analysis depends on --------------------------------------------------------------
-
-def sources_of(obj):
-    """What a Resizable resizes: its Source, or the list in Sources."""
-    source = getattr(obj, "Source", None)
-    if source is not None:
-        return source
-    listed = [o for o in (getattr(obj, "Sources", None) or []) if o is not None]
-    if not listed:
-        raise ResizeError("no source: set Source to a solid or a mesh (or Sources to several)")
-    return listed if len(listed) > 1 else listed[0]
-
-
-def assembly(obj):
-    """The Resizable's source resolved into parts (a ResizeError when it holds none)."""
-    try:
-        return source_parts.assembly_of(sources_of(obj))
-    except ValueError as error:
-        if isinstance(error, ResizeError):
-            raise
-        raise ResizeError(str(error)) from None
-
-
-def unit_factor(obj):
-    """Millimetres per unit of the mesh parts' own numbers (SourceUnit; solids are in mm)."""
-    return UNITS_MM.get(getattr(obj, "SourceUnit", "mm"), 1.0)
-
-
-def turn_of(obj):
-    """The signed permutation whose rows are the local axes of Width, Depth and Height, or None
-    for x, y, z. The height is the axis the object's placement stands up (Up = Auto), or the one
-    Up names; width and depth follow, right-handed."""
-    up = getattr(obj, "Up", "Z")
-    if up == "Y":
-        axis, sign = 1, 1.0
-    elif up == "Auto" and hasattr(obj, "getGlobalPlacement"):
-        rotation, _ = source_parts.placement_matrix(obj.getGlobalPlacement())
-        axis = int(np.argmax(np.abs(rotation[2])))
-        sign = float(np.sign(rotation[2, axis])) or 1.0
-    else:
-        axis, sign = 2, 1.0
-    if axis == 2 and sign > 0:
-        return None
-    height = np.zeros(3)
-    height[axis] = sign
-    width = np.eye(3)[1 if axis == 0 else 0]
-    depth = np.cross(height, width)
-    return np.array([width, depth, height])
-
-
-def analysis_frame(obj):
-    """The core's frame argument for the object's Frame property."""
-    return "natural" if getattr(obj, "Frame", "Own") == "Natural" else None
-
-
-def parameters_key(obj):
-    values = [_key_value(getattr(obj, name)) for name in ANALYSIS_PROPERTIES if hasattr(obj, name)]
-    turn = turn_of(obj)
-    return tuple(values) + (None if turn is None else tuple(turn.ravel().tolist()),)
-
-
-def _key_value(value):
-    """A property's value as something hashable (lists as tuples, quantities as floats)."""
-    if isinstance(value, list):
-        return tuple(value)
-    return getattr(value, "Value", value)
-
-
-def analysis_key(obj, found):
-    """What an analysis depends on, cheap to compute at every recompute: the parts (document,
-    name, revision, placement) and the parameters."""
-    kind = "mesh" if obj.isDerivedFrom("Mesh::Feature") else "solid"
-    return (kind, obj.Document.Name,
-            tuple((p.obj.Name, p.kind, source_revision(p.obj), source_parts.placement_key(p.placement))
-                  for p in found.parts),
-            parameters_key(obj))
-
-
-def lasting_key(obj, found):
-    """What an analysis depends on, identified so that it survives saving and reopening."""
-    items = []
-    for part in found.parts:
-        if part.kind == "solid":
-            fingerprint = source_parts.shape_fingerprint(source_parts.local_shape(part.obj, copy=False))
-        else:
-            mesh = part.obj.Mesh
-            box = mesh.BoundBox
-            fingerprint = (mesh.CountPoints, mesh.CountFacets,
-                           round(box.XMin, 6), round(box.YMin, 6), round(box.ZMin, 6),
-                           round(box.XMax, 6), round(box.YMax, 6), round(box.ZMax, 6))
-        items.append([part.obj.Name, part.kind, list(fingerprint),
-                      list(source_parts.placement_key(part.placement))])
-    return json.loads(json.dumps([STATE_VERSION, items, list(parameters_key(obj))]))
-
-
-# -- source revisions ----------------------------------------------------------------------------
-
-_REVISIONS = {}
-
-
-def object_key(obj):
-    try:
-        return obj.Document.Name, obj.Name
-    except (AttributeError, ReferenceError):
-        return None, None
-
-
-def note_change(obj):
-    """Count a change of an object's geometry (the document observer calls this)."""
-    key = object_key(obj)
-    _REVISIONS[key] = _REVISIONS.get(key, 0) + 1
-
-
-def source_revision(source):
-    """Something that changes whenever the source's geometry does."""
-    revision = _REVISIONS.get(object_key(source), 0)
-    if source_parts.is_mesh_leaf(source):
-        mesh = source.Mesh
-        box = mesh.BoundBox
-        return (revision, mesh.CountPoints, mesh.CountFacets,
-                (box.XMin, box.YMin, box.ZMin, box.XMax, box.YMax, box.ZMax))
-    return revision, source.Shape.hashCode()  # the stored shape's, not a copy's (a new TShape)
-
-
-def part_stretch(entries, parts):
-    """Each part's mode (:data:`STRETCH_MODES`) from PartStretch lines "name=mode", where a
-    name is a part's label (PartNames) or its key (a ResizedPart's SourceKey).
-
-    Parameters
-    ----------
-    entries : list of str
-    parts : list of SourcePart
-
-    Returns
-    -------
-    list of str
-        One mode per part.
-    """
-    modes = {}
-    for entry in entries:
-        name, _, mode = entry.rpartition("=")
-        mode = mode.strip().lower()
-        if not name.strip() or mode not in STRETCH_MODES:
-            raise ResizeError(f"PartStretch: {entry!r} is not a part and a mode such as Leg1=never "
-                              f"({', '.join(STRETCH_MODES)})")
-        modes[name.strip()] = mode
-    known = {p.key for p in parts} | {p.label for p in parts}
-    unknown = sorted(set(modes) - known)
-    if unknown:
-        raise ResizeError(f"PartStretch: no part {unknown[0]!r}; the parts are "
-                          f"{', '.join(p.label for p in parts)}")
-    return [modes.get(p.key, modes.get(p.label, "auto")) for p in parts]
-
-
-def rigid_parts(modes):
-    """Indices of the parts that keep their size: "never" ones, and when some are "only", all
-    the others."""
-    if "only" in modes:
-        return [k for k, mode in enumerate(modes) if mode != "only"]
-    return [k for k, mode in enumerate(modes) if mode == "never"]
-
-
-def disabled_slabs(entries):
-    """{"x": [0, 2], ...} from DisabledSlabs lines such as "x0" or "z 2"."""
-    out = {}
-    for entry in entries:
-        text = entry.replace(" ", "").replace(":", "").lower()
-        if not text:
-            continue
-        if text[0] not in AXES or not text[1:].isdigit():
-            raise ResizeError(f"DisabledSlabs: {entry!r} is not an axis and slab number such as x0")
-        out.setdefault(text[0], []).append(int(text[1:]))
-    return out
-
-
-# -- the cache ---------------------------------------------------------------------------------
 
 class PartsCache:
     """The analysis of a Resizable's parts, and their resize to any size.
@@ -538,63 +336,6 @@ def check_largest(sizes):
                               detail="the largest size in Edit > Preferences > SAR Workbench")
 
 
-def keep_analysis(obj):
-    """Keep a Resizable's analysis in its document (AnalysisState, CutPieces) unless it holds
-    it already: called as the document is saved, so that reopening does not analyse again."""
-    cache = getattr(getattr(obj, "Proxy", None), "_cache", None)
-    if cache is None or cache.lasting is None or cache.resizer is None or not hasattr(obj, "AnalysisState"):
-        return False
-    if _stored_state(obj, cache.lasting) is not None:
-        return False
-    _store_state(obj, cache.lasting, cache.shape_analysis, cache.resizer)
-    return True
-
-
-def _store_state(obj, lasting, shape_analysis, resizer):
-    """Keep the analysis in the document, with the seams, OCC's check of the source, what the
-    resize on the source's own faces reads of them and the cut pieces of every axis: after a
-    reopen, neither the analysis, the check, the walk over the faces nor the cuts are redone
-    (the first edit costs about a later one)."""
-    import Part
-
-    pieces = resizer.source_pieces()  # makes every axis' plan: their states are known after it
-    order = sorted(pieces)
-    stretch = resizer.stretch_states()
-    obj.AnalysisState = json.dumps({"key": lasting, "state": shape_analysis.to_state(),
-                                    "seams": resizer.seam_indices(),
-                                    "source_valid": resizer.source_is_valid(),
-                                    "stretch": [[i, j, stretch[(i, j)]] for i, j in sorted(stretch)],
-                                    "pieces": [[i, j, len(pieces[(i, j)])] for i, j in order]})
-    if hasattr(obj, "CutPieces"):
-        obj.CutPieces = Part.makeCompound([p for key in order for p in pieces[key]]) if order \
-            else Part.Shape()
-
-
-def _stored_pieces(obj, stored):
-    """The cut pieces the document keeps, as :meth:`ShapeResizer.source_pieces` gave them."""
-    layout = stored.get("pieces") or []
-    shape = getattr(obj, "CutPieces", None)
-    solids = shape.Solids if shape is not None and not shape.isNull() else []
-    if sum(n for _, _, n in layout) != len(solids):
-        return None
-    out, start = {}, 0
-    for i, j, n in layout:
-        out[(i, j)] = solids[start:start + n]
-        start += n
-    return out
-
-
-def _stored_state(obj, lasting):
-    text = getattr(obj, "AnalysisState", "")
-    if not text:
-        return None
-    try:
-        data = json.loads(text)
-    except ValueError:
-        return None
-    return data if data.get("key") == lasting and "state" in data else None
-
-
 def _merge(meshes):
     from ..core import Mesh
 
@@ -609,6 +350,8 @@ def _merge(meshes):
 #: Analyses shared between Resizables of the same parts with the same parameters (variants),
 #: most recently made last; transient like the proxies' own.
 SHARED = collections.OrderedDict()
+
+
 SHARED_ANALYSES = 8
 
 
@@ -636,8 +379,6 @@ def prepare_restored(obj):
         cache.resizer.prepare()
     return cache
 
-
-# -- results ---------------------------------------------------------------------------------
 
 class Result:
     """A resize result ready to store: the geometry, its watertightness and a status line.
@@ -737,111 +478,3 @@ def _box_of(solids):
         lows.append((box.XMin, box.YMin, box.ZMin))
         highs.append((box.XMax, box.YMax, box.ZMax))
     return np.array([np.min(lows, axis=0), np.max(highs, axis=0)])
-
-
-def change_lines(changes):
-    """The change report in words, one line per kind that has parts: "grew: Top", "moved: Leg1,
-    Leg2", "kept their size and place: ..."."""
-    words = {"grew": "grew", "shrank": "shrank", "moved": "moved, keeping their size",
-             "kept": "kept their size and place"}
-    return [f"{words[kind]}: {', '.join(labels)}" for kind, labels in changes.items() if labels]
-
-
-def frame_placement(frame):
-    """The rotation taking analysis-frame coordinates to the object's (rows of frame are the
-    analysis axes, so it is frame transposed), as a Placement; identity for None."""
-    if frame is None:
-        return FreeCAD.Placement()
-    r = np.asarray(frame, dtype=np.float64).T
-    matrix = FreeCAD.Matrix(r[0, 0], r[0, 1], r[0, 2], 0.0, r[1, 0], r[1, 1], r[1, 2], 0.0,
-                            r[2, 0], r[2, 1], r[2, 2], 0.0, 0.0, 0.0, 0.0, 1.0)
-    return FreeCAD.Placement(matrix)
-
-
-def frame_bounds(points, frame):
-    """(2, 3) float: bounding box of points in the analysis frame."""
-    points = np.asarray(points, dtype=np.float64)
-    if frame is not None:
-        points = points @ np.asarray(frame).T
-    return np.array([points.min(axis=0), points.max(axis=0)])
-
-
-def mapped_bounds(axes, deltas, offsets, bounds):
-    """(2, 3) float: a box's corners through the per-axis maps."""
-    out = np.array(bounds, dtype=np.float64)
-    for i, axis in enumerate(axes):
-        out[:, i] = axismap.mapped(axis, deltas[i], offsets[i], out[:, i])
-    return out
-
-
-def stretch_density(slab, axis):
-    """How much a slab stretches compared with naive scaling of its axis: ratio * extent /
-    length (1 like naive scaling, 0 keeps its size; more than 1 takes more than its share)."""
-    if not slab.active or slab.length <= 0:
-        return 0.0
-    return float(slab.ratio * axis.extent / slab.length)
-
-
-def slab_boxes(axes, deltas, offsets, bounds, disabled=None, margin_share=0.03):
-    """Boxes around each slab of the resized result, for display.
-
-    Parameters
-    ----------
-    axes : sequence of 3 AxisAnalysis
-    deltas, offsets : (3,) float
-        Each axis' size change and anchor offset, mm.
-    bounds : (2, 3) float
-        The result's bounding box, which each box surrounds across its axis.
-    disabled : dict of str to list of int, optional
-        Slabs switched off by hand (see :func:`disabled_slabs`).
-    margin_share : float
-        How far a box reaches beyond the part, as a share of its diagonal.
-
-    Returns
-    -------
-    corners : list of (min, max) tuples of 3 floats
-    flags : list of int
-        axis * 4 + (SLAB_ACTIVE, SLAB_SHORT or SLAB_OFF).
-    densities : list of float
-        :func:`stretch_density` of each box's slab.
-    """
-    lo, hi = np.asarray(bounds[0], float), np.asarray(bounds[1], float)
-    margin = margin_share * float(np.linalg.norm(hi - lo))
-    corners, flags, densities = [], [], []
-    for i, axis in enumerate(axes):
-        off = set((disabled or {}).get(axis.name, ()))
-        for k, slab in enumerate(axis.slabs):
-            a, b = lo - margin, hi + margin
-            a[i], b[i] = axismap.mapped(axis, deltas[i], offsets[i], np.array([slab.lo, slab.hi]))
-            corners.append((tuple(map(float, a)), tuple(map(float, b))))
-            state = SLAB_ACTIVE if slab.active else SLAB_OFF if k in off else SLAB_SHORT
-            flags.append(i * 4 + state)
-            densities.append(stretch_density(slab, axis))
-    return corners, flags, densities
-
-
-
-
-
-def shape_is_closed(shape):
-    """Solids with closed shells only (validity is checked by the resize itself)."""
-    solids = shape.Solids
-    return bool(solids) and all(sh.isClosed() for s in solids for sh in s.Shells)
-
-
-def shape_is_watertight(shape):
-    """Valid solids with closed shells only."""
-    return shape_is_closed(shape) and shape.isValid()
-
-
-def mesh_is_watertight(mesh, mesh_object):
-    """manifold3d's verdict where it can be imported (the project venv), else FreeCAD's own
-    mesh checks (FreeCAD's Python has no manifold3d)."""
-    try:
-        import manifold3d  # noqa: F401
-    except ImportError:
-        return bool(mesh_object.isSolid() and not mesh_object.hasNonManifolds()
-                    and not mesh_object.hasNonUniformOrientedFacets())
-    from ..ops.watertight import check_mesh
-
-    return bool(check_mesh(mesh)["is_watertight"])
