@@ -13,7 +13,8 @@ import re
 import tempfile
 from pathlib import Path
 
-from ..core import Mesh, ResizeError
+from ..core import ResizeError
+from .checks import mesh_report
 
 #: Extension -> FreeCAD's mesh writer format name (None: STEP, written from the solid).
 FORMATS = {"step": None, "stp": None, "stl": "STL", "3mf": "3MF", "obj": "OBJ"}
@@ -224,7 +225,7 @@ def _encode(obj, geometry, kind, path):
         else:
             mesh_object.addMesh(mesh)
     data = _mesh_bytes(mesh_object, path, FORMATS[kind])
-    report = check_mesh_object(mesh_object)
+    report = mesh_report(mesh_object)
     report.update({"path": str(path), "format": FORMATS[kind]})
     return data, report
 
@@ -254,31 +255,6 @@ def tessellate_geometry(shape, obj=None):
     angular = angular.Value if angular is not None else EXPORT_ANGULAR_DEFLECTION_DEG
     return MeshPart.meshFromShape(Shape=shape, LinearDeflection=float(linear),
                                   AngularDeflection=math.radians(float(angular)), Relative=False)
-
-
-def check_mesh_object(mesh_object):
-    """Watertightness of a ``Mesh.Mesh``: manifold3d where importable, else FreeCAD's checks."""
-    try:
-        import manifold3d  # noqa: F401
-    except ImportError:
-        closed = mesh_object.isSolid()
-        manifold = not mesh_object.hasNonManifolds()
-        oriented = not mesh_object.hasNonUniformOrientedFacets()
-        ok = bool(closed and manifold and oriented)
-        status = ("NoError" if ok else "NotClosed" if not closed else "NotManifold" if not manifold
-                  else "NotOriented")
-        return {"is_watertight": ok, "checker": "FreeCAD mesh check",
-                "volume": float(mesh_object.Volume) if ok else None,
-                "num_triangles": int(mesh_object.CountFacets), "status": status}
-    from ..ops.watertight import check_mesh
-    from ..brep.meshkernel import dump
-
-    # in the mesh's own frame: a placement moves it rigidly, which changes neither answer
-    template = dump(mesh_object)
-    report = check_mesh(Mesh(template.points(), template.faces()))
-    return {"is_watertight": report["is_watertight"], "checker": "manifold3d",
-            "volume": report["volume"], "num_triangles": report["num_triangles"],
-            "status": report["status"]}
 
 
 def _mesh_bytes(mesh_object, path, format_name):
