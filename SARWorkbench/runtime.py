@@ -334,15 +334,15 @@ def export_runtime(asset, analysis, up="z", uv=UV_MODE, uv_lambda=UV_LAMBDA):
         When the scene export would not hold each part as one primitive in the combined mesh's
         vertex order with identity transforms, so the run time could not match the engine.
     """
-    from .io import meshfile
+    from .io import writing
 
     if uv not in UV_MODES:
         raise ResizeError(f"unknown uv mode {uv!r}; use {', '.join(UV_MODES)}")
     if analysis.mesh.num_vertices != asset.mesh.num_vertices:
         raise ResizeError("the analysis is not of this asset's mesh (vertex count differs)")
     mesh = asset.mesh
-    scene = meshfile.scene_with(asset, mesh, bake=True)
-    meshfile.dielectric_materials(scene)
+    scene = writing.scene_with(asset, mesh, bake=True)
+    writing.dielectric_materials(scene)
     try:
         data = scene.export(file_type="glb")
     except Exception as error:  # trimesh raises anything from KeyError to struct.error

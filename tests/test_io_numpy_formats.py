@@ -238,7 +238,7 @@ def test_a_mesh_glb_is_what_trimesh_writes_byte_for_byte(tmp_path, color):
     """write_mesh writes a plain mesh's GLB itself, as trimesh's exporter lays it out, with
     vertex normals (area weighted; trimesh weighs by corner angle, so they differ a little)."""
     from SARWorkbench.io import units
-    from SARWorkbench.io.meshfile import _glb_with_generator
+    from SARWorkbench.io.writing import _glb_with_generator
 
     mesh = shapes.rounded_box(100, 50, 30, 5)
     io.write_mesh(mesh, tmp_path / "box.glb", color=color)

@@ -10,8 +10,8 @@ import sys
 import numpy as np
 import pytest
 
-from SARWorkbench.io import meshfile, objfile
-from SARWorkbench.io.meshfile import FileError
+from SARWorkbench.io import asset as io_asset, objfile, reading, writing
+from SARWorkbench.io.errors import FileError
 
 SQUARE = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
 UVS = "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
@@ -194,7 +194,7 @@ def assert_same_asset(ours, theirs, folder, formats=WRITE_FORMATS):
     for ext in formats:  # what each writes back, byte for byte (one name: an OBJ names its MTL after itself)
         for label, asset in (("ours", ours), ("theirs", theirs)):
             (folder / label / ext).mkdir()
-            meshfile.save(asset, asset.mesh.replace(vertices=asset.mesh.vertices * [1.3, 1.0, 1.0]),
+            writing.save(asset, asset.mesh.replace(vertices=asset.mesh.vertices * [1.3, 1.0, 1.0]),
                           folder / label / ext / f"out.{ext}")
         written = [_written_files(folder / label / ext) for label in ("ours", "theirs")]
         assert list(written[0]) == list(written[1]) and written[0] == written[1], ext
@@ -219,9 +219,9 @@ def assert_same_asset(ours, theirs, folder, formats=WRITE_FORMATS):
 def test_plain_obj_reads_as_trimesh_reads_it(tmp_path, name):
     path = _write(tmp_path, name, PLAIN[name])
     assert objfile.read_obj(path.read_bytes()) is not None, "left to trimesh"
-    ours = meshfile.load(path)
-    assert isinstance(ours.scene, meshfile.LazyScene)
-    assert_same_asset(ours, meshfile._load_trimesh(path, "obj"), tmp_path)
+    ours = reading.load(path)
+    assert isinstance(ours.scene, io_asset.LazyScene)
+    assert_same_asset(ours, reading._load_trimesh(path, "obj"), tmp_path)
 
 
 @pytest.mark.parametrize("name", sorted(MATERIALS))
@@ -229,9 +229,9 @@ def test_obj_with_materials_reads_as_trimesh_reads_it(tmp_path, name):
     text, files = MATERIALS[name]
     path = _write(tmp_path, name, text, files)
     assert objfile.read_obj(path.read_bytes()) is not None, "left to trimesh"
-    ours = meshfile.load(path)
-    assert isinstance(ours.scene, meshfile.LazyScene)
-    assert_same_asset(ours, meshfile._load_trimesh(path, "obj"), tmp_path)
+    ours = reading.load(path)
+    assert isinstance(ours.scene, io_asset.LazyScene)
+    assert_same_asset(ours, reading._load_trimesh(path, "obj"), tmp_path)
 
 
 def test_material_cases_hold_what_they_claim(tmp_path):
@@ -241,7 +241,7 @@ def test_material_cases_hold_what_they_claim(tmp_path):
     loaded = {}
     for name, (text, files) in MATERIALS.items():
         (tmp_path / re.sub(r"\W+", "_", name)).mkdir()
-        loaded[name] = meshfile._load_trimesh(_write(tmp_path / re.sub(r"\W+", "_", name), name, text, files), "obj")
+        loaded[name] = reading._load_trimesh(_write(tmp_path / re.sub(r"\W+", "_", name), name, text, files), "obj")
     assert [p.name for p in loaded["two materials"].parts] == ["cloth", "wood"]
     assert [p.name for p in loaded["a material used twice apart"].parts] == ["cloth", "wood"]
     assert [p.name for p in loaded["one material in the MTL"].parts] == ["sofa", "sofa_1", "sofa_2"]
@@ -258,14 +258,14 @@ def test_other_obj_goes_to_trimesh_as_before(tmp_path, name):
     path = _write(tmp_path, name, TRIMESH[name])
     assert objfile.read_obj(path.read_bytes()) is None
     try:
-        theirs = meshfile._load_trimesh(path, "obj")
+        theirs = reading._load_trimesh(path, "obj")
     except FileError as error:
         with pytest.raises(FileError) as raised:
-            meshfile.load(path)
+            reading.load(path)
         assert str(raised.value) == str(error)
     else:
-        ours = meshfile.load(path)
-        assert not isinstance(ours.scene, meshfile.LazyScene)
+        ours = reading.load(path)
+        assert not isinstance(ours.scene, io_asset.LazyScene)
         assert np.array_equal(ours.mesh.vertices, theirs.mesh.vertices)
         assert np.array_equal(ours.mesh.faces, theirs.mesh.faces)
 
@@ -288,16 +288,16 @@ def test_bad_obj_fails_in_one_line_as_before(tmp_path, text, words):
     path = tmp_path / "bad.obj"
     path.write_text(text)
     with pytest.raises(FileError) as raised:
-        meshfile.load(path)
+        reading.load(path)
     message = str(raised.value)
     assert words in message and "\n" not in message and path.name in message
 
 
 def imports_trimesh_to_copy(path, out):
     """Whether loading ``path`` and saving it as ``out`` (another process) imports trimesh."""
-    code = ("import sys\nfrom SARWorkbench.io import meshfile\n"
-            f"asset = meshfile.load({str(path)!r})\n"
-            f"meshfile.save(asset, asset.mesh, {str(out)!r})\n"
+    code = ("import sys\nfrom SARWorkbench.io import reading, writing\n"
+            f"asset = reading.load({str(path)!r})\n"
+            f"writing.save(asset, asset.mesh, {str(out)!r})\n"
             "print('trimesh' in sys.modules)\n")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return run.stdout.strip() == "True"
@@ -324,12 +324,12 @@ def test_an_stl_written_as_obj_without_a_scene_is_what_the_scene_writes(tmp_path
 
     path = tmp_path / "ball.stl"
     trimesh.creation.icosphere(subdivisions=1).export(path)
-    asset = meshfile.load(path)
-    assert isinstance(asset.scene, meshfile.LazyScene)
+    asset = reading.load(path)
+    assert isinstance(asset.scene, io_asset.LazyScene)
     moved = asset.mesh.replace(vertices=asset.mesh.vertices * [2.0, 1.0, 1.0])
     (tmp_path / "plain").mkdir(), (tmp_path / "scene").mkdir()
-    meshfile.save(asset, moved, tmp_path / "plain" / "out.obj")
-    meshfile._write_scene(meshfile.scene_with(asset, moved), tmp_path / "scene" / "out.obj", "obj")
+    writing.save(asset, moved, tmp_path / "plain" / "out.obj")
+    writing._write_scene(writing.scene_with(asset, moved), tmp_path / "scene" / "out.obj", "obj")
     for name in ("out.obj", "out.mtl"):
         assert (tmp_path / "plain" / name).read_bytes() == (tmp_path / "scene" / name).read_bytes(), name
 
@@ -339,7 +339,7 @@ def test_lazy_scene_pickles_with_its_normals(tmp_path):
 
     path = tmp_path / "n.obj"
     path.write_text(PLAIN["normal corners"])
-    asset = meshfile.load(path)
+    asset = reading.load(path)
     again = pickle.loads(pickle.dumps(asset))
     assert np.array_equal(again.scene._normals[0], asset.scene._normals[0])
     assert list(again.scene.geometry) == [asset.parts[0].geometry]
@@ -349,7 +349,7 @@ def test_lazy_scene_pickles_with_its_materials(tmp_path):
     import pickle
 
     text, files = MATERIALS["two materials"]
-    asset = meshfile.load(_write(tmp_path, "two", text, files))
+    asset = reading.load(_write(tmp_path, "two", text, files))
     again = pickle.loads(pickle.dumps(asset))
     for part in asset.parts:
         material = again.scene.geometry[part.geometry].visual.material
@@ -381,11 +381,11 @@ def test_corpus_without_materials_reads_as_trimesh_reads_it(corpus, tmp_path):
         folder = tmp_path / source.parent.name
         folder.mkdir()
         path = _without_materials(source, folder)
-        ours = meshfile.load(path)
-        if not isinstance(ours.scene, meshfile.LazyScene):
+        ours = reading.load(path)
+        if not isinstance(ours.scene, io_asset.LazyScene):
             left.append(source.name)
             continue
-        assert_same_asset(ours, meshfile._load_trimesh(path, "obj"), folder)
+        assert_same_asset(ours, reading._load_trimesh(path, "obj"), folder)
     assert not left, f"left to trimesh: {left}"
 
 
@@ -396,13 +396,13 @@ def test_corpus_reads_as_trimesh_reads_it(corpus, tmp_path):
     copy of each as OBJ with its MTL and textures, GLB, STL, 3MF and PLY)."""
     left = []
     for k, source in enumerate(_corpus_objs(corpus)):
-        ours = meshfile.load(source)
-        if not isinstance(ours.scene, meshfile.LazyScene):
+        ours = reading.load(source)
+        if not isinstance(ours.scene, io_asset.LazyScene):
             left.append(source.name)
             continue
         folder = tmp_path / str(k)
         folder.mkdir()
-        assert_same_asset(ours, meshfile._load_trimesh(source, "obj"), folder)
+        assert_same_asset(ours, reading._load_trimesh(source, "obj"), folder)
     assert not left, f"left to trimesh: {left}"
 
 
@@ -442,9 +442,9 @@ def test_random_plain_objs_read_as_trimesh_reads_them(tmp_path):
         path = tmp_path / f"random{k}" / "model.obj"
         path.parent.mkdir()
         path.write_bytes(_random_obj(rng).encode())
-        ours = meshfile.load(path)
-        assert isinstance(ours.scene, meshfile.LazyScene), path.read_text()[:200]
-        theirs = meshfile._load_trimesh(path, "obj")
+        ours = reading.load(path)
+        assert isinstance(ours.scene, io_asset.LazyScene), path.read_text()[:200]
+        theirs = reading._load_trimesh(path, "obj")
         assert np.array_equal(ours.mesh.vertices, theirs.mesh.vertices)
         assert np.array_equal(ours.mesh.faces, theirs.mesh.faces)
         assert (ours.mesh.uvs is None) == (theirs.mesh.uvs is None)
@@ -483,4 +483,4 @@ def test_a_file_read_a_few_lines_at_a_time_reads_the_same(tmp_path, monkeypatch,
         for a, b in zip((one.vertices, one.faces, one.uvs, one.normals),
                         (other.vertices, other.faces, other.uvs, other.normals)):
             assert (a is None and b is None) or np.array_equal(a, b)
-    assert_same_asset(meshfile.load(path), meshfile._load_trimesh(path, "obj"), tmp_path)
+    assert_same_asset(reading.load(path), reading._load_trimesh(path, "obj"), tmp_path)

@@ -100,7 +100,7 @@ def test_broken_files_are_bad_input_in_the_users_words(tmp_path, capsys, name, d
 
 
 def test_every_internal_phrasing_is_said_in_the_users_words():
-    from SARWorkbench.io.meshfile import INTERNAL_PHRASINGS, plain_reason
+    from SARWorkbench.io.messages import INTERNAL_PHRASINGS, plain_reason
 
     for phrase, meaning in INTERNAL_PHRASINGS:
         said = plain_reason(f"something: {phrase} (42)", "ply")

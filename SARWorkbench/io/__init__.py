@@ -1,21 +1,29 @@
-"""Files in and out: meshes and scenes through trimesh (or numpy for plain STL and GLB), STEP
-through OCP.
+"""Files in and out: meshes and scenes through numpy and trimesh, STEP through OCP.
 
-The names below load :mod:`.meshfile` (and numpy) on first use, so that importing a constant
-module such as :mod:`.names` stays cheap.
+The names below load their modules (and numpy) on first use, so that importing a constant
+module such as :mod:`.names` stays cheap. (No module here shares a name with them: importing it
+would hide the function.)
 """
 
 import importlib
 
-__all__ = ["READ_FORMATS", "WRITE_FORMATS", "Asset", "FileError", "Part", "atomic_write",
-           "atomic_write_all", "check_output", "file_format", "load", "save", "scene_with", "write_mesh"]
+#: Public name -> the module that defines it.
+_HOME = {
+    "READ_FORMATS": "names", "WRITE_FORMATS": "names",
+    "Asset": "asset", "Part": "asset",
+    "FileError": "errors",
+    "atomic_write": "atomic", "atomic_write_all": "atomic",
+    "check_output": "outputs",
+    "file_format": "reading", "load": "reading",
+    "save": "writing", "scene_with": "writing", "write_mesh": "writing",
+}
+
+__all__ = sorted(_HOME)
 
 
 def __getattr__(name):
-    if name == "FileError":  # no numpy behind it: catching it costs nothing
-        return importlib.import_module(".errors", __name__).FileError
-    if name in __all__:
-        return getattr(importlib.import_module(".meshfile", __name__), name)
+    if name in _HOME:
+        return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
     try:
         return importlib.import_module(f".{name}", __name__)  # a submodule: io.units
     except ModuleNotFoundError as error:
@@ -25,4 +33,4 @@ def __getattr__(name):
 
 
 def __dir__():
-    return sorted(__all__)
+    return __all__

@@ -3,7 +3,7 @@
 Reading (:func:`read_obj`) gives what trimesh's reader gives, number for number, for the files it
 understands (its parts, one per material, named and ordered as trimesh makes them), and None for
 the rest, which go to trimesh. The materials (the MTL file and its images) are not read here: the
-loader reads them with trimesh's own MTL parser (:func:`SARWorkbench.io.meshfile.load`).
+loader reads them with trimesh's own MTL parser (:func:`SARWorkbench.io.reading.load`).
 
 trimesh's scene export numbers ``vt`` lines with the ``v`` counter, so once an untextured part
 comes before a textured one the faces point past the written ``vt`` lines or at another part's;

@@ -173,7 +173,7 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
     Asset
         ``scene`` is None; ``parts`` is empty; ``unit`` is "millimeters".
     """
-    from .meshfile import Asset
+    from .asset import Asset
 
     check_step_header(path)  # before OCC (and its 200 MB of libraries) is even loaded
     try:

@@ -126,7 +126,7 @@ def mesh_parts(asset, mesh=None, unit=None, up=None, names=None):
 def _material_of(asset, group):
     if group is None or asset.scene is None:
         return "", None
-    from ..io.meshfile import _main_color
+    from ..io.writing import _main_color
 
     visual = asset.scene.geometry[group.geometry].visual
     material = getattr(visual, "material", None)
