@@ -25,6 +25,25 @@ from . import tol
 from .analysis import Part, axis_vector
 
 
+class _SubShapes:
+    """The index of each of a solid's edges (or vertices) by identity: ``index[edge]``.
+
+    OCC's hash codes are bucket numbers, not identities (two edges of a 600-face sofa share
+    one now and then), so a bucket holding several is resolved with ``isSame``.
+    """
+
+    def __init__(self, shapes):
+        self._buckets = {}
+        for k, shape in enumerate(shapes):
+            self._buckets.setdefault(shape.hashCode(), []).append((k, shape))
+
+    def __getitem__(self, shape):
+        bucket = self._buckets[shape.hashCode()]
+        if len(bucket) == 1:
+            return bucket[0][0]
+        return next(k for k, other in bucket if other.isSame(shape))
+
+
 class StretchPlan:
     """What a size change does to one solid along axis i, worked out once (cheap: no cut).
 
@@ -49,12 +68,9 @@ class StretchPlan:
         self.from_state = state is not None and self._restore(state)
         if self.from_state:
             return
-        edge_index = {e.hashCode(): k for k, e in enumerate(self.edges)}
-        vertex_index = {v.hashCode(): k for k, v in enumerate(self.vertices)}
+        edge_index, vertex_index = _SubShapes(self.edges), _SubShapes(self.vertices)
         if any(not face.Vertexes for face in self.faces):
             raise ValueError("a face without vertices")  # a whole sphere, say: the caller falls back
-        if len(edge_index) != len(self.edges) or len(vertex_index) != len(self.vertices):
-            raise ValueError("sub-shapes with equal hash codes")  # never seen; the caller falls back
         a = axis_vector(i)
         #: per face: the indices of its edges (in the order the face holds them), its surface
         #: ("plane" or "cylinder" when the map can leave it in place, else None), whether a plane
@@ -63,7 +79,7 @@ class StretchPlan:
         self.edge_faces = [[] for _ in self.edges]
         for k, face in enumerate(self.faces):
             own = face.Edges
-            indices = [edge_index[e.hashCode()] for e in own]
+            indices = [edge_index[e] for e in own]
             self.face_edge_indices.append(indices)
             for e in indices:
                 self.edge_faces[e].append(k)
@@ -80,13 +96,13 @@ class StretchPlan:
             self.face_is_plane.append(isinstance(surface, Part.Plane))
         self.face_ranges = face_ranges
         # a vertex of each face: what a face that only moves moves by
-        self.face_vertex = np.array([vertex_index[face.Vertexes[0].hashCode()] for face in self.faces])
+        self.face_vertex = np.array([vertex_index[face.Vertexes[0]] for face in self.faces])
         edge_ranges = np.empty((len(self.edges), 2))
         self.edge_ends = np.empty((len(self.edges), 2), dtype=np.int64)
         self.edge_is_axis_line = np.zeros(len(self.edges), dtype=bool)
         for k, e in enumerate(self.edges):
-            self.edge_ends[k] = (vertex_index[e.firstVertex().hashCode()],
-                                 vertex_index[e.lastVertex().hashCode()])
+            self.edge_ends[k] = (vertex_index[e.firstVertex()],
+                                 vertex_index[e.lastVertex()])
             edge_ranges[k] = _range(e.BoundBox, i)
             try:
                 curve = None if e.Degenerated else e.Curve  # a degenerate edge has no curve
