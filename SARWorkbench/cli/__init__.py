@@ -121,6 +121,8 @@ def _unwinds_on_signals(main):
     import signal
 
     def interrupt(signum, frame):
+        if _sent_again_later(frame, signum):
+            return
         _SIGNALLED.append("interrupted")
         raise KeyboardInterrupt
 
@@ -151,8 +153,12 @@ def _exit_without_teardown(code):
     import os
 
     with contextlib.suppress(Exception):
+        import multiprocessing
         from multiprocessing import util
 
+        # ended before this one, a worker never finds its pipe closed (and says so in a traceback)
+        for child in multiprocessing.active_children():
+            child.kill()
         util._exit_function()
     sys.stdout.flush()
     sys.stderr.flush()
@@ -209,8 +215,42 @@ class Terminated(BaseException):
 
 
 def _terminate(signum, frame):
+    if _sent_again_later(frame, signum):
+        return
     _SIGNALLED.append("terminated")
     raise Terminated()
+
+
+#: How long a signal that came at a moment it cannot unwind waits before it is sent again (s).
+SIGNAL_RETRY_SECONDS = 0.05
+
+#: Where a signal cannot unwind the process (code files, by how their names begin or end).
+_UNINTERRUPTIBLE = (("<frozen importlib", ""), ("", "multiprocessing/popen_spawn_posix.py"))
+
+
+def _sent_again_later(frame, signum):
+    """Whether a signal came where unwinding would do harm; then it is sent again shortly.
+
+    - In an import, the exception unwinds through a C extension's initialisation (VTK, which
+      cadquery's OCP imports too): the process then segfaults in VTK, or the extension turns it
+      into "ImportError: initialization failed", which a library takes for an optional module
+      being absent, and the signal is lost while the run goes on to the end.
+    - While a worker process is being started, the worker is not yet listed anywhere to be
+      ended: it finds its pipe closed and prints a traceback to the user's terminal.
+    Sent again until the process is past such a moment, it unwinds it as anywhere else.
+    """
+    import os
+    import threading
+
+    while frame is not None:
+        name = frame.f_code.co_filename
+        if any(name.startswith(head) and name.endswith(tail) for head, tail in _UNINTERRUPTIBLE):
+            timer = threading.Timer(SIGNAL_RETRY_SECONDS, os.kill, (os.getpid(), signum))
+            timer.daemon = True
+            timer.start()
+            return True
+        frame = frame.f_back
+    return False
 
 
 #: Arrays at least this big (bytes) are mapped from the system and given back when freed.
