@@ -75,7 +75,8 @@ class Analysis:
             geometry, lo, hi = _face_data(points, self.mesh.faces)
             solid = nondegenerate(geometry.areas, float((hi - lo).max()))
             self._context = Context(points, self.mesh.faces, geometry, solid, lo, hi, self._groups,
-                                    textured=self.mesh.uvs is not None)
+                                    textured=self.mesh.uvs is not None,
+                                    up=AXES.index(self.parameters["up"]) if self.parameters["strategies"] else None)
         return self._context
 
     def options(self):
@@ -270,7 +271,7 @@ def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual
                               "precision cannot resize it exactly; move it nearer the origin first")
         solid = nondegenerate(geometry.areas, float((hi - lo).max()))
         ctx = Context(points, mesh.faces, geometry, solid, lo, hi, groups,
-                      textured=mesh.uvs is not None, _parts=parts)
+                      textured=mesh.uvs is not None, up=up if strategies else None, _parts=parts)
         function = find_function(geometry.normals, geometry.areas, solid, geometry.lo, geometry.hi, up, kind)
         # seating and beds: a height change stays out of the seat, arms and sleeping surface
         # (a seat at the top, a stool's: nothing above can take it, the plain rule is the rule)

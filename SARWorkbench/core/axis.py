@@ -38,6 +38,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import tol
+from .accessories import find_accessories
 from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_change, overlap_sums,
                            spread_length, symmetrise)
 from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
@@ -70,12 +71,14 @@ class Context:
     hi: np.ndarray
     groups: np.ndarray = None
     textured: bool = False  # the mesh has UVs
+    up: int = None          # the up axis, where accessories rest (None: none are looked for)
     _volumes: np.ndarray = None
     _part_areas: tuple = None
     _bent: dict = field(default_factory=dict)
     _symmetric: dict = field(default_factory=dict)
     _parts: object = None   # Parts, or a Future of them being found in the background
     _pairs: np.ndarray = None
+    _accessories: np.ndarray = None
 
     @property
     def normals(self):
@@ -155,6 +158,19 @@ class Context:
             parts = self.parts
             self._pairs = touching_pairs(parts.lo, parts.hi, tol.TOUCH * float((self.hi - self.lo).max()))
         return self._pairs
+
+
+    @property
+    def accessories(self):
+        """(k,) bool: parts that rest loose on the piece (:func:`.accessories.find_accessories`)."""
+        if self._accessories is None:
+            parts = self.parts
+            if self.up is None:
+                self._accessories = np.zeros(parts.count, bool)
+            else:
+                self._accessories = find_accessories(parts.lo, parts.hi, self.pairs, self.up, self.lo, self.hi,
+                                                     tol.TOUCH * float((self.hi - self.lo).max()))
+        return self._accessories
 
 
 @dataclass
@@ -544,6 +560,8 @@ class _PartLayout:
         touch = tol.TOUCH * float((ctx.hi - ctx.lo).max())
         size = parts.extents[:, i]
         small = size < tol.SMALL_PART * extent
+        if i != ctx.up:
+            small |= ctx.accessories  # pillows and vases never stretch across: they ride
         if small.all():
             small = np.zeros(k, bool)  # nothing would be left to stretch: the layout is the shape
         # parts with (almost) no gently curved run of their own: rigid when they can ride along

@@ -278,3 +278,14 @@ FUNCTION_SAMPLE = 200_000
 #: The middle of a surface, where room above or below it is judged: its box shrunk by this share
 #: of its span on each side (a seat's rounded edges and the arms beside it stay out).
 SURFACE_MIDDLE = 0.25
+
+#: Accessories (:mod:`.accessories`: pillows, throws, books, vases lying loose on the piece):
+#: a part counts when its lowest point is above ACCESSORY_LIFT of the height (it is off the
+#: floor: legs and plinths are not), it is at most ACCESSORY_SIZE of the model across each
+#: horizontal axis (a bedspread or a seat deck spans the piece: it is structure), and a part
+#: touching it lies side by side with it when their height ranges share ACCESSORY_BESIDE of
+#: the lower one's (seat or back cushions in a row are structure; a pillow on a seat shares
+#: little of the seat's height).
+ACCESSORY_LIFT = 0.1
+ACCESSORY_SIZE = 0.5
+ACCESSORY_BESIDE = 0.5
