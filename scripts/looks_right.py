@@ -9,7 +9,12 @@ A resize of one axis is flagged (DESIGN.md, "Looks right") when it is
 - ``asymmetric``: on a mirror-symmetric model, more than 75% of the stretch lies on one side of
   the middle;
 - ``outer-fifths``: more than 90% of the stretch lies in the outer fifths (both ends together);
-- ``sliver``: under 2% of the axis does the stretching.
+- ``sliver``: under 2% of the axis does the stretching;
+- ``accessory``: a part resting loose on the piece (a pillow, a vase: the engine's rule,
+  :mod:`SARWorkbench.core.accessories`) changed its extent along the axis by more than 1%;
+- ``uv-region``: a UV of an island that does not tile (an atlas region or a placed print:
+  :mod:`SARWorkbench.core.islands`) left the island's UV box by more than a thousandth of a
+  repeat.
 
 Everything is measured on the meshes before and after, so it judges any resize (ours, the
 previous engine's, naive scaling) the same way. Parts are connected components after welding
@@ -42,7 +47,8 @@ KINDS = (("sofa", r"\b(sofa|couch)\b"), ("bench", r"\bbench\b"), ("desk", r"\bde
 #: The growths tried, along the width (x of the catalogue frame).
 SCALES = (1.3, 0.8)
 
-FLAGS = ("refused", "inexact", "gap", "small-part", "asymmetric", "outer-fifths", "sliver")
+FLAGS = ("refused", "inexact", "gap", "small-part", "asymmetric", "outer-fifths", "sliver", "accessory",
+         "uv-region")
 
 #: A part counts as small along an axis under this share of the axis (DESIGN.md).
 SMALL_PART = 0.15
@@ -65,6 +71,8 @@ SLIVER = 0.02
 BINS = 400
 #: Extents match their target to this share.
 EXACT = 1e-6
+#: A UV this far outside its island's box (in repeats of the texture) has left its region.
+UV_REGION = 1e-3
 #: Components with fewer triangles are debris, not parts (the engine's own rule, tol.MIN_PART_TRIANGLES).
 MIN_PART_TRIANGLES = 8
 
@@ -239,8 +247,26 @@ def stretch_figures(edges, shift):
             "stretched_share": stretched}
 
 
-def flags_for(before, after, axis, target, labels, count, symmetric):
-    """The flags of one resize (see the module docstring) and the figures behind them."""
+def structure_of(mesh, an):
+    """What the engine found that a resize must keep: ``accessory_labels`` (n,) int, the accessory
+    of each vertex (-1 for none) and their number, and ``kept_uv`` ((n,) bool the vertices of
+    islands that do not tile, (n, 2) and (n, 2) their island's UV box), or None without UVs."""
+    from SARWorkbench.core.uv import kept_islands
+
+    ctx = an.context()
+    accessory = np.flatnonzero(ctx.accessories)
+    number = np.full(ctx.parts.count + 1, -1, np.int64)
+    number[accessory] = np.arange(len(accessory))
+    out = {"accessory_labels": number[ctx.parts.vertex_part], "num_accessories": len(accessory), "kept_uv": None}
+    if mesh.uvs is not None:
+        found, islands = kept_islands(mesh, an)
+        out["kept_uv"] = (found.fixed[islands], found.lo[islands], found.hi[islands])
+    return out
+
+
+def flags_for(before, after, axis, target, labels, count, symmetric, structure=None):
+    """The flags of one resize (see the module docstring) and the figures behind them;
+    ``structure`` (:func:`structure_of`) adds the accessory and UV-region flags."""
     lo0, hi0 = before.bounds
     lo1, hi1 = after.bounds
     extent0, extent1 = hi0 - lo0, hi1 - lo1
@@ -268,6 +294,23 @@ def flags_for(before, after, axis, target, labels, count, symmetric):
     stretched_small = np.flatnonzero(small & changed & (part_extent0 > 0)).tolist()
     if stretched_small:
         flags.append("small-part")
+    stretched_accessories, outside = [], 0
+    if structure is not None and structure["num_accessories"]:
+        number = structure["num_accessories"]
+        boxes_a0 = part_boxes(before.vertices, structure["accessory_labels"], number)
+        boxes_a1 = part_boxes(after.vertices, structure["accessory_labels"], number)
+        size0 = boxes_a0[:, 1, axis] - boxes_a0[:, 0, axis]
+        size1 = boxes_a1[:, 1, axis] - boxes_a1[:, 0, axis]
+        stretched_accessories = np.flatnonzero(
+            np.abs(size1 - size0) > SMALL_PART_CHANGE * np.maximum(size0, 1e-12)).tolist()
+        if stretched_accessories:
+            flags.append("accessory")
+    if structure is not None and structure["kept_uv"] is not None and after.uvs is not None:
+        kept, lo, hi = structure["kept_uv"]
+        away = np.maximum(lo - after.uvs, after.uvs - hi).max(axis=1)
+        outside = int(np.count_nonzero(kept & (away > UV_REGION)))
+        if outside:
+            flags.append("uv-region")
     figures = stretch_figures(*displacement_profile(before, after, axis, labels))
     if symmetric and max(figures["left_share"], 1.0 - figures["left_share"]) > ONE_SIDE:
         flags.append("asymmetric")
@@ -277,6 +320,7 @@ def flags_for(before, after, axis, target, labels, count, symmetric):
         flags.append("sliver")
     return flags, dict(figures, gaps=gaps[:10], small_parts=stretched_small[:10],
                        num_small_parts_stretched=len(stretched_small),
+                       accessories_stretched=stretched_accessories[:10], uvs_outside_region=outside,
                        extent_after=float(extent1[axis]))
 
 
@@ -316,6 +360,7 @@ def evaluate(job):
     labels, count = part_labels(mesh)
     symmetric = is_mirror_symmetric(mesh, axis)
     an = analyze(mesh, groups=asset.part_masks(), up="y", **options)  # the file's objects are parts, as in `sar`
+    structure = structure_of(mesh, an)
     extent = an.axes[axis].extent
     rows = []
     for scale in SCALES:
@@ -323,15 +368,17 @@ def evaluate(job):
         size = [None] * 3
         size[axis] = target
         row = {"model": str(path), "name": name, "kind": kind, "scale": scale, "symmetric": symmetric,
-               "strategy": an.axes[axis].strategy, "num_parts": count}
+               "strategy": an.axes[axis].strategy, "num_parts": count,
+               "num_accessories": structure["num_accessories"],
+               "num_kept_uv_vertices": 0 if structure["kept_uv"] is None else int(structure["kept_uv"][0].sum())}
         try:
             out = resize(mesh, an, size)
         except ResizeError as error:
             row.update(flags=["refused"], reason=str(error))
         else:
-            row["flags"], row["figures"] = flags_for(mesh, out, axis, target, labels, count, symmetric)
+            row["flags"], row["figures"] = flags_for(mesh, out, axis, target, labels, count, symmetric, structure)
         row["naive_flags"], _ = flags_for(mesh, naive(mesh, axis, target), axis, target, labels, count,
-                                          symmetric)
+                                          symmetric, structure)
         rows.append(row)
     for row in rows:
         row["seconds"] = time.perf_counter() - started

@@ -289,3 +289,12 @@ SURFACE_MIDDLE = 0.25
 ACCESSORY_LIFT = 0.1
 ACCESSORY_SIZE = 0.5
 ACCESSORY_BESIDE = 0.5
+
+#: Texture islands that do not tile (:mod:`.islands`): two islands' UV boxes overlap when they
+#: share at least ISLAND_OVERLAP of a repeat in u and in v (islands packed edge to edge in an
+#: atlas touch, with padding of a texel or so: 1/1000 of a repeat is a texel of a 1k texture);
+#: an island lies within one repeat when its UVs do, to ISLAND_OVERLAP; a lone island is a
+#: placed print when it fills PRINT_FILL of its repeat in u and in v (a texture drawn once over
+#: the whole surface: a bedspread's pattern, a label).
+ISLAND_OVERLAP = 1e-3
+PRINT_FILL = 0.9

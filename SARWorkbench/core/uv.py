@@ -36,6 +36,7 @@ from . import tol
 from .components import connected_components, first_and_inverse
 from .defaults import UV_LAMBDA, UV_MODE
 from .errors import ResizeError
+from .islands import texture_islands
 from .mesh import BLOCK, face_normals, nondegenerate
 from .slabs import DIRECTIONS
 
@@ -256,12 +257,17 @@ class _Shares:
 
 
 def _fill_shares(out, mesh, analysis, points, samples, extents, uv_lambda, mode, axes):
-    """Write the shares of ``axes`` into ``out`` ((3 axes, n, 3 directions, 2))."""
+    """Write the shares of ``axes`` into ``out`` ((3 axes, n, 3 directions, 2)); islands that
+    do not tile (:func:`kept_islands`) keep theirs at zero: their texture stretches."""
     def share_of(i):  # (3 directions, n): w of every vertex along axis i
         return np.stack([analysis.axes[i].share_coordinate(samples[:, i], d) for d in DIRECTIONS])
 
+    found, islands = kept_islands(mesh, analysis)
+    kept = found.fixed[islands] if found.fixed.any() else None
     if mode == "gradient":
         _gradient_shares(out, mesh, analysis, points, samples, share_of, extents, uv_lambda, axes)
+        for i in axes if kept is not None else ():
+            out[i, kept] = 0.0
         return
     # w of every vertex, per direction and axis: where a triangle's corners take different
     # shares of a change, it stretches
@@ -269,6 +275,35 @@ def _fill_shares(out, mesh, analysis, points, samples, extents, uv_lambda, mode,
     rates = _paper_rates(mesh, points, share, extents, uv_lambda)  # (n, 3 axes, 2)
     for i in axes:
         out[i] = rates[:, i, None, :] * share[:, :, i].T[:, :, None]
+        if kept is not None:
+            out[i, kept] = 0.0
+
+
+def kept_islands(mesh, analysis=None):
+    """The mesh's UV islands and which of them keep their UVs in a resize (atlas regions and
+    placed prints, :func:`.islands.texture_islands`), judged per the analysis' groups.
+
+    Cached on the analysis for its own mesh.
+
+    Returns
+    -------
+    found : TextureIslands
+    islands : (n,) int64
+        Island of each vertex.
+    """
+    if mesh.uvs is None:
+        raise ResizeError("the mesh has no UVs")
+    own = analysis is not None and analysis._own(mesh) and _same(analysis.mesh.uvs, mesh.uvs)
+    if own and "_kept_islands" in analysis.__dict__:
+        return analysis.__dict__["_kept_islands"]
+    _, islands = uv_islands(mesh)
+    used = np.zeros(mesh.num_vertices, bool)
+    used[mesh.faces.ravel()] = True
+    groups = analysis._groups if analysis is not None else None
+    result = texture_islands(mesh.uvs, islands, groups, used), islands
+    if own:
+        analysis.__dict__["_kept_islands"] = result
+    return result
 
 
 def correct_uvs(mesh, analysis, maps, mode=UV_MODE, uv_lambda=UV_LAMBDA):
@@ -359,7 +394,7 @@ def _gradient_shares(out, mesh, analysis, points, samples, share_of, extents, uv
     if not len(faces):
         return
     # the islands before the arrays that last: their welding's temporaries were the peak
-    _, islands = uv_islands(mesh)
+    _, islands = kept_islands(mesh, analysis)
     if analysis._own(mesh) and analysis.normals is not None:
         normals, areas = analysis.normals, analysis.areas  # the same figures, kept by the analysis
     else:
