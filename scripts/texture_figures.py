@@ -7,8 +7,10 @@ when the relative change is at most 1e-4. The figure is the kept share of the su
 * Box-mapped parametric furniture (cadquery builds from ``scripts.texture_example``, plus every
   family in ``pipeline`` that builds), width and depth resizes: target >= 99%.
 * The textured models of the corpus, every axis that grows to 1.5x, triangles covering under 1%
-  of the texture in both u and v left out (colour swatches in an atlas): target >= 85% on average
-  over the models that resize; every UV island continuous.
+  of the texture in both u and v left out (colour swatches in an atlas), and so are the islands
+  that do not tile (atlas regions and placed prints, :mod:`SARWorkbench.core.islands`: their
+  texture stretches on purpose; they are counted, and their UVs must stay in their own UV box):
+  target >= 85% on average over the models that resize; every UV island continuous.
 * Faces facing the axis (|n . axis| >= lambda) must never be distorted.
 
 Three columns: ``gradient`` (ours, the default), ``paper`` (the paper's rule as written) and
@@ -41,8 +43,9 @@ def default_corpus():
     return ROOT.parent / "shared" / "corpus" / "sh3d-cc0"
 
 
-def measure(mesh, an, axis, factor, mask=None):
-    """Figures of one resize in every mode.
+def measure(mesh, an, axis, factor, mask=None, kept=None):
+    """Figures of one resize in every mode; ``kept`` (n,) bool are the vertices of islands
+    that must keep their UVs (``uvs_moved`` counts those that moved).
 
     Returns
     -------
@@ -76,6 +79,7 @@ def measure(mesh, an, axis, factor, mask=None):
         uv = result.uvs[order]
         face_use = use & facing
         out[mode] = {
+            "uvs_moved": 0 if kept is None else int(np.count_nonzero(np.any(result.uvs[kept] != mesh.uvs[kept], axis=1))),
             "kept": float(areas[use & (error <= KEPT)].sum() / total),
             "strict": float(areas[use & (strict <= KEPT)].sum() / total),
             "continuous": bool(np.all(uv[1:][same] == uv[:-1][same])),
@@ -125,6 +129,7 @@ def corpus_figures(corpus):
     """The textured corpus models: each axis grown to 1.5x."""
     from SARWorkbench import io
     from SARWorkbench.core import analyze
+    from SARWorkbench.core.uv import kept_islands
 
     index = corpus / "index.csv"
     rows, models, skipped = [], [], {}
@@ -143,16 +148,20 @@ def corpus_figures(corpus):
         corners = mesh.uvs[mesh.faces]
         span = corners.max(axis=1) - corners.min(axis=1)
         patterned = (span >= SWATCH).any(axis=1)
-        an = analyze(mesh)
+        # the file's parts (one per material) as `sar` gives them: islands are judged per texture
+        an = analyze(mesh, groups=asset.part_masks() if asset.num_parts > 1 else None)
+        found, islands = kept_islands(mesh, an)
+        fixed = found.fixed[islands]
         per_axis = []
         for axis in range(3):
             if not an.axes[axis].can_resize:
                 continue
-            figures = measure(mesh, an, axis, CORPUS_GROWTH, patterned)
+            figures = measure(mesh, an, axis, CORPUS_GROWTH, patterned & ~fixed[mesh.faces[:, 0]], fixed)
             if figures is None:
                 continue
             row = {"model": name, "axis": "xyz"[axis], "triangles": int(mesh.num_faces),
-                   "warnings": asset.warnings, **figures}
+                   "warnings": asset.warnings, "kept_islands": int(found.fixed.sum()),
+                   "atlas_islands": int(found.atlas.sum()), "print_islands": int(found.print.sum()), **figures}
             rows.append(row)
             per_axis.append(row)
         if not per_axis:
@@ -163,6 +172,7 @@ def corpus_figures(corpus):
             "model": name, "axes": [r["axis"] for r in per_axis],
             **{mode: float(np.mean([r[mode]["kept"] for r in per_axis])) for mode in MODES},
             "continuous": all(r["gradient"]["continuous"] for r in per_axis),
+            "kept_islands": int(found.fixed.sum()),
             "facing_kept": min(r["gradient"]["facing_kept"] for r in per_axis),
         })
     return rows, models, skipped
@@ -201,6 +211,9 @@ def markdown(furniture, corpus_models, corpus_rows):
                   f"{sum(x['continuous'] for x in corpus_models)}/{len(corpus_models)} | "
                   f"{sum(all(r['paper']['continuous'] for r in corpus_rows if r['model'] == x['model']) for x in corpus_models)}"
                   f"/{len(corpus_models)} | |",
+                  f"| islands that do not tile (kept UVs), in all models | "
+                  f"{sum(x['kept_islands'] for x in corpus_models)} "
+                  f"(UVs moved: {sum(r['gradient']['uvs_moved'] for r in corpus_rows)}) | | |",
                   f"| faces facing the axis kept (worst pair) | "
                   f"{pct(min(r['gradient']['facing_kept'] for r in corpus_rows))} | "
                   f"{pct(min(r['paper']['facing_kept'] for r in corpus_rows))} | "

@@ -131,3 +131,30 @@ def soft_sofa(width=2000.0, cushions=3):
         index[name] = np.arange(start, start + len(piece.vertices))
         start += len(piece.vertices)
     return Mesh(whole.vertices, whole.faces), index
+
+
+@functools.lru_cache(maxsize=None)
+def sofa_with_pillows(width=2000.0):
+    """:func:`soft_sofa` with two throw pillows lying loose on its seat cushions, leaning on
+    the back cushions, each a separate component. mm, z up.
+
+    Returns
+    -------
+    mesh : Mesh
+    pieces : dict of str to (k,) int
+        As :func:`soft_sofa`'s, with "pillow0" and "pillow1".
+    """
+    import trimesh
+
+    sofa, pieces = soft_sofa(width)
+    depth, inner = 900.0, width - 400.0
+    seat_top, back_front = 440.0 + 90.0, -depth / 2 + 110 + 90.0
+    extra = [pillow((420.0, 140.0, 420.0), (side * (inner / 2 - 300.0), back_front + 70.0, seat_top + 210.0))
+             for side in (-1, 1)]
+    whole = trimesh.util.concatenate([trimesh.Trimesh(sofa.vertices, sofa.faces, process=False), *extra])
+    index = dict(pieces)
+    start = sofa.num_vertices
+    for k, piece in enumerate(extra):
+        index[f"pillow{k}"] = np.arange(start, start + len(piece.vertices))
+        start += len(piece.vertices)
+    return Mesh(whole.vertices, whole.faces), index

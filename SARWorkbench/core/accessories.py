@@ -9,8 +9,10 @@ and h the horizontal axes,
 - it *rests* on a part it touches: one whose box holds the accessory's centre along h, starts
   below it and ends under its middle (hi_u(support) <= centre_u);
 - nothing rests on it: no touching part starts above its middle;
-- it lies in no row of its like: no touching candidate shares ACCESSORY_BESIDE of the lower
-  one's height range (seat or back cushions side by side are the piece's structure);
+- it lies in no row of its like: no touching candidate stands level with it (bottoms within
+  ACCESSORY_LEVEL of the lower one's height) sharing ACCESSORY_BESIDE of that height (seat or
+  back cushions side by side are the piece's structure; a pillow leaning on a back cushion
+  stands on the seat, higher than the cushion's bottom);
 - it lies inside no other part's box (a drawer in its carcass).
 
 Accessories never stretch across the horizontal axes: they move rigidly, riding on the part
@@ -65,7 +67,8 @@ def find_accessories(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
     on_top = lo[q, up] >= centre[p, up] - tolerance
     shared = np.minimum(hi[p, up], hi[q, up]) - np.maximum(lo[p, up], lo[q, up])
     lower = np.minimum(size[p, up], size[q, up])
-    beside = candidate[q] & (shared >= tol.ACCESSORY_BESIDE * lower)
+    beside = candidate[q] & (shared >= tol.ACCESSORY_BESIDE * lower) & (
+        np.abs(lo[p, up] - lo[q, up]) <= tol.ACCESSORY_LEVEL * lower)
     inside = np.all((lo[q] <= lo[p] + tolerance) & (hi[q] >= hi[p] - tolerance), axis=1)
     rests = np.bincount(p, weights=supports, minlength=k) > 0
     spoilt = np.bincount(p, weights=on_top | beside | inside, minlength=k) > 0

@@ -12,11 +12,14 @@ the OBJ reader makes one per material, so one group is one texture):
 
 - *within one repeat*: floor(u_lo + o) = floor(u_hi - o) and the same for v (o =
   ``ISLAND_OVERLAP``): an island whose UVs run past a repeat's edge tiles;
-- *atlas*: within one repeat, and its box overlaps no other island's box of its group by o in
-  both u and v, its group holding two islands or more (islands on one repeating texture lie
-  over each other in UV space; an atlas lays them side by side);
+- *atlas*: its box lies in the unit square [0, 1]^2 (to o) and overlaps no other island's box
+  of its group by o in both u and v, its group holding two islands or more, every one of them
+  in the unit square (islands on one repeating texture lie over each other in UV space, or
+  wherever the world puts them; an atlas lays them side by side in the texture's one image);
 - *print*: within one repeat, alone in its group, and filling ``PRINT_FILL`` of the repeat in
   u and in v.
+
+Islands whose UVs are all one point (a colour) are neither: a resize cannot move their texture.
 """
 
 from dataclasses import dataclass
@@ -95,6 +98,8 @@ def texture_islands(uvs, islands, groups=None, used=None):
         real = np.bincount(islands[np.asarray(used, bool)], minlength=k) > 0
     margin = tol.ISLAND_OVERLAP
     within = np.all(np.floor(lo + margin) == np.floor(hi - margin), axis=1) & real
+    unit = np.all((lo >= -margin) & (hi <= 1.0 + margin), axis=1) & real
+    point = np.all(hi - lo <= margin, axis=1)
     # boxes of one group overlap when they share the margin in u and in v: a third coordinate
     # puts each group two units from the next, so boxes of two groups never meet
     third = 3.0 * group[real]
@@ -103,10 +108,11 @@ def texture_islands(uvs, islands, groups=None, used=None):
     index = np.flatnonzero(real)
     pairs = index[touching_pairs(box_lo, box_hi, -margin)] if len(index) > 1 else np.zeros((0, 2), np.int64)
     overlapped = np.bincount(pairs.ravel(), minlength=k) > 0
-    per_group = np.bincount(np.unique(group[real], return_inverse=True)[1], minlength=1)
-    size = np.zeros(k, np.int64)
-    size[real] = per_group[np.unique(group[real], return_inverse=True)[1]]
-    atlas = within & ~overlapped & (size >= 2)
+    # per group: its islands, and those that leave the unit square (points aside)
+    names, inverse = np.unique(group, return_inverse=True)
+    size = np.bincount(inverse, weights=real, minlength=len(names))[inverse]
+    astray = np.bincount(inverse, weights=real & ~unit & ~point, minlength=len(names))[inverse]
+    atlas = unit & ~point & ~overlapped & (size >= 2) & (astray == 0)
     filled = np.all(hi - lo >= tol.PRINT_FILL, axis=1)
-    printed = within & (size == 1) & filled
+    printed = within & (size == 1) & filled & ~point
     return TextureIslands(group, lo, hi, atlas, printed)

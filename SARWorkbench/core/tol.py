@@ -283,12 +283,14 @@ SURFACE_MIDDLE = 0.25
 #: a part counts when its lowest point is above ACCESSORY_LIFT of the height (it is off the
 #: floor: legs and plinths are not), it is at most ACCESSORY_SIZE of the model across each
 #: horizontal axis (a bedspread or a seat deck spans the piece: it is structure), and a part
-#: touching it lies side by side with it when their height ranges share ACCESSORY_BESIDE of
-#: the lower one's (seat or back cushions in a row are structure; a pillow on a seat shares
-#: little of the seat's height).
+#: touching it stands in a row with it when their bottoms are level to ACCESSORY_LEVEL of the
+#: lower one's height and their height ranges share ACCESSORY_BESIDE of it (seat or back
+#: cushions in a row stand on one deck; a pillow on a seat shares little of the seat's height,
+#: and one leaning on a back cushion stands higher than the cushion's bottom).
 ACCESSORY_LIFT = 0.1
 ACCESSORY_SIZE = 0.5
 ACCESSORY_BESIDE = 0.5
+ACCESSORY_LEVEL = 0.1
 
 #: Texture islands that do not tile (:mod:`.islands`): two islands' UV boxes overlap when they
 #: share at least ISLAND_OVERLAP of a repeat in u and in v (islands packed edge to edge in an
