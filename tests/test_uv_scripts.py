@@ -20,14 +20,15 @@ def test_measure_reports_every_mode():
 
 
 def test_markdown_tables():
-    row = {m: {"kept": 1.0, "strict": 1.0, "continuous": True, "facing_kept": 1.0}
+    row = {m: {"kept": 1.0, "strict": 1.0, "continuous": True, "facing_kept": 1.0, "uvs_moved": 0}
            for m in texture_figures.MODES}
     furniture = [{"model": "box", "resize": "width", "axis": "x", "factor": 1.5, "triangles": 12, **row}]
     models = [{"model": "m", "axes": ["x"], "gradient": 0.9, "paper": 0.5, "off": 0.4,
-               "continuous": True, "facing_kept": 1.0}]
+               "continuous": True, "facing_kept": 1.0, "kept_islands": 3}]
     text = texture_figures.markdown(furniture, models, [{"model": "m", "axis": "x", **row}])
     assert "| box | width x1.5 | 100.0% |" in text
     assert "mean over 1 models that resize | **90.0%**" in text
+    assert "islands that do not tile (kept UVs), in all models | 3 (UVs moved: 0)" in text
 
 
 def test_naive_scaling_is_the_smearing_baseline():
