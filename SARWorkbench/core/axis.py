@@ -41,6 +41,7 @@ from . import tol
 from .accessories import find_accessories
 from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_change, overlap_sums,
                            spread_length, symmetrise)
+from .hardware import find_hardware, setback_ranges
 from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
 from .errors import ResizeError
 from .mesh import FaceGeometry
@@ -79,6 +80,7 @@ class Context:
     _parts: object = None   # Parts, or a Future of them being found in the background
     _pairs: np.ndarray = None
     _accessories: np.ndarray = None
+    _hardware: object = None
 
     @property
     def normals(self):
@@ -171,6 +173,15 @@ class Context:
                 self._accessories = find_accessories(parts.lo, parts.hi, self.pairs, self.up, self.lo, self.hi,
                                                      tol.TOUCH * float((self.hi - self.lo).max()))
         return self._accessories
+
+    @property
+    def hardware(self):
+        """Hardware: handles and knobs on panels (:func:`.hardware.find_hardware`)."""
+        if self._hardware is None:
+            parts = self.parts
+            self._hardware = find_hardware(parts.lo, parts.hi, self.pairs, self.up, self.lo, self.hi,
+                                           tol.TOUCH * float((self.hi - self.lo).max()))
+        return self._hardware
 
 
 @dataclass
@@ -351,13 +362,17 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
     # tier 0: the clean runs; every small part's range protected
     if layout:
         deform0 = layout.deform("small")
-        steep0 = layout.steep_ranges("small", eps)
+        steep0 = union(layout.steep_ranges("small", eps), layout.setbacks)
     else:
         deform0 = np.ones(len(ctx.faces), bool)
         steep0 = merge_ranges(tri_lo[ctx.solid & (gamma > eps)], tri_hi[ctx.solid & (gamma > eps)])
-    hard0 = protect(union(steep0, layout.group_ranges(layout.groups0) if layout else np.empty((0, 2)), kept))
+    riding = layout.riding() if layout else None  # accessories ride on the part under them
+    held = layout.group_ranges(layout.groups0, riding=riding) if layout else np.empty((0, 2))
+    hard0 = protect(union(steep0, held, kept))
     # (a triangle inside a protected range cannot span a clean run's end: no need to exclude it)
     plan0, fold_dropped = _clean_plan(ctx, i, options, hard0, manual, deform0, tri_range, lo, hi, "slabs", notes)
+    if plan0 is not None and riding is not None and riding.any():
+        plan0.rigid = layout.groups0  # (the small parts' groups it protects stay where the map is flat)
     if plan0 is None and layout and layout.groups0.count:
         # small parts ride along instead of protecting their range (knobs covering an axis)
         free0 = layout.groups0
@@ -536,6 +551,7 @@ class _PartLayout:
     groups: object          # RigidGroups of all rigid parts
     boards: np.ndarray      # (b, 2) thickness of boards inside deforming parts
     gamma: np.ndarray       # (m,) |n . axis|
+    setbacks: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))  # (s, 2) kept runs
     _memo: dict = field(default_factory=dict)
 
     @classmethod
@@ -556,12 +572,15 @@ class _PartLayout:
         if k < 2:
             empty = np.zeros(k, bool)
             groups = rigid_groups(parts, empty, i, lo, hi, ctx.pairs, 0.0)
-            return cls(ctx, i, empty, empty, groups, groups, boards, gamma)
+            return cls(ctx, i, empty, empty, groups, groups, boards, gamma,
+                       _setbacks(ctx, i, gamma, tri_lo, tri_hi, ctx.hardware, extent) if k else np.empty((0, 2)))
         touch = tol.TOUCH * float((ctx.hi - ctx.lo).max())
         size = parts.extents[:, i]
         small = size < tol.SMALL_PART * extent
         if i != ctx.up:
             small |= ctx.accessories  # pillows and vases never stretch across: they ride
+        hardware = ctx.hardware
+        small |= hardware.found & (hardware.normal != i)  # a handle keeps its centres
         if small.all():
             small = np.zeros(k, bool)  # nothing would be left to stretch: the layout is the shape
         # parts with (almost) no gently curved run of their own: rigid when they can ride along
@@ -574,7 +593,16 @@ class _PartLayout:
         feature &= ~_bridges(parts, feature, groups0, ctx.pairs)
         rigid = small | feature
         return cls(ctx, i, small, rigid, groups0, _rigid_groups(parts, rigid, i, lo, hi, ctx.pairs, touch, extent),
-                   boards, gamma)
+                   boards, gamma, _setbacks(ctx, i, gamma, tri_lo, tri_hi, hardware, extent))
+
+    def riding(self):
+        """(g,) bool: the groups of small parts (:attr:`groups0`) made of accessories alone that
+        no end or neighbour holds: they ride on the part under them in every tier."""
+        groups = self.groups0
+        accessory = self.ctx.accessories if self.i != self.ctx.up else np.zeros(self.ctx.parts.count, bool)
+        member = groups.part_group >= 0
+        other = np.bincount(groups.part_group[member], weights=~accessory[member], minlength=groups.count)
+        return (other == 0) & ~groups.anchored & (np.bincount(groups.part_group[member], minlength=groups.count) > 0)
 
     def deform(self, which):
         """(m,) bool: triangles that follow the map, outside the "small" or the "rigid" parts
@@ -597,11 +625,28 @@ class _PartLayout:
             self._memo[key] = merge_ranges(tri_lo[pick], tri_hi[pick])
         return self._memo[key]
 
-    def group_ranges(self, groups, anchored_only=False, boards=True):
-        """(r, 2): the ranges of the groups (the anchored ones only) and of the boards."""
+    def group_ranges(self, groups, anchored_only=False, boards=True, riding=None):
+        """(r, 2): the ranges of the groups (the anchored ones only) and of the boards, less the
+        ``riding`` groups ((g,) bool, if given)."""
         keep = groups.anchored if anchored_only else np.ones(groups.count, bool)
+        if riding is not None:
+            keep = keep & ~riding
         ranges = np.column_stack([groups.lo[keep], groups.hi[keep]])
         return np.vstack([ranges, self.boards]) if boards else ranges
+
+
+def _setbacks(ctx, i, gamma, tri_lo, tri_hi, hardware, extent):
+    """(s, 2): the runs between an edge and the hardware or holes near it, which keep their
+    size (:func:`.hardware.setback_ranges`)."""
+    parts = ctx.parts
+    if not hardware.found.any():
+        # holes alone: only plates hold them; a model of no plate has no setback to look for
+        size = np.sort(parts.extents, axis=1)
+        if not np.any(size[:, 0] <= tol.PLATE_THIN * size[:, 1]):
+            return np.empty((0, 2))
+    pick = np.flatnonzero(ctx.solid & (parts.face_part >= 0) & (gamma > tol.STEEP_FEATURE))
+    return setback_ranges(parts, hardware, i, tri_lo[pick], tri_hi[pick], parts.face_part[pick],
+                          tol.MIN_SLAB * extent)
 
 
 def _rigid_groups(parts, rigid, i, lo, hi, pairs, touch, extent):
@@ -677,7 +722,7 @@ def _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric, gamma, 
     deform = layout.deform("rigid")
     limit = tol.SOFT_GAMMA if limit is None else limit
     steep = layout.steep_ranges("rigid", limit) if limit < 1.0 else np.empty((0, 2))
-    hard = union(steep, layout.group_ranges(groups, anchored_only=True),
+    hard = union(steep, layout.group_ranges(groups, anchored_only=True), layout.setbacks,
                  np.empty((0, 2)) if extra is None else extra)
     clean_hard = union(layout.steep_ranges("rigid", options.epsilon), hard)
     weight = ctx.areas * (ctx.solid & deform & (gamma > options.epsilon)) * gamma * np.sqrt(

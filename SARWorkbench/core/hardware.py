@@ -1,0 +1,189 @@
+"""Hardware and setbacks: what a cabinet maker measures from an edge.
+
+A drawer front's bar handle on 128 mm centres is 128 mm at any width, centred on its front; a
+knob sits at its offset from the nearest edge of its door; shelf-pin holes on the 32 mm system
+stay 37 mm from the front edge. The change goes into the panel between (``docs/method.md``,
+section 3).
+
+*Hardware* is a separate part H on a face of a part P (its panel), the face's normal along an
+axis n other than up:
+
+- H touches P, lies within P's box along the two other axes and its centre lies outside P's
+  range along n (it stands out of the face);
+- H is under ``SMALL_PART`` of the model along n and along its own narrower side of the two
+  other axes (a bar handle may be long; a back cushion leaning on a sofa's back is not small
+  across);
+- of several such panels, P is the one with the smallest face.
+
+Along an axis i other than n, hardware never stretches (it is a small part there). Its *features*
+on P along i are its ranges, and, when P is a *plate* (its thickness at most ``PLATE_THIN`` of its
+second-smallest extent, across an axis other than i), the merged ranges of P's own triangles
+leaning on i that reach neither end of P (holes, grooves). With P = [a, b] along i and its
+features merged into clusters c_1 < ... < c_r:
+
+    L = lo(c_1) - a,  R = b - hi(c_r)       (the outer runs: the setbacks)
+    L' = lo(c_2) - hi(c_1), R' = lo(c_r) - hi(c_{r-1})   (r >= 2),  L' = R, R' = L  (r = 1)
+
+The setback [a, lo(c_1)] keeps its size when L < L' - CENTRED (b - a), and [hi(c_r), b] when
+R < R' - CENTRED (b - a): a feature keeps its offset from the nearest edge, a centred one (L = R,
+one cluster) stays centred as both sides share the change, and two rows of holes keep their
+setbacks while the panel between them takes the change.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import tol
+from .ranges import merge_ranges
+
+
+@dataclass(frozen=True)
+class Hardware:
+    """Hardware found on a model's parts.
+
+    found : (k,) bool
+        Parts that are hardware.
+    panel : (k,) int64
+        The part each one stands on (-1 for the others).
+    normal : (k,) int64
+        The axis of the face it stands on (-1 for the others).
+    """
+
+    found: np.ndarray
+    panel: np.ndarray
+    normal: np.ndarray
+
+    def to_dict(self):
+        index = np.flatnonzero(self.found)
+        return {"parts": [int(j) for j in index][:100], "panels": [int(j) for j in self.panel[index]][:100],
+                "count": int(len(index))}
+
+
+def find_hardware(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
+    """Which parts are hardware and the panel each stands on (see the module docstring).
+
+    Parameters
+    ----------
+    lo, hi : (k, 3) float
+        The parts' boxes, mm.
+    pairs : (p, 2) int
+        Touching parts (:func:`.parts.touching_pairs`).
+    up : int or None
+        The up axis (faces across it hold no hardware: a cushion on a seat is none); None looks
+        on every face.
+    extent_lo, extent_hi : (3,) float
+        The model's box, mm.
+    tolerance : float
+        Lengths this close count as touching, mm.
+
+    Returns
+    -------
+    Hardware
+    """
+    lo = np.asarray(lo, dtype=np.float64).reshape(-1, 3)
+    hi = np.asarray(hi, dtype=np.float64).reshape(-1, 3)
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    k = len(lo)
+    panel = np.full(k, -1, np.int64)
+    normal = np.full(k, -1, np.int64)
+    best = np.full(k, np.inf)
+    if k < 2 or not len(pairs):
+        return Hardware(np.zeros(k, bool), panel, normal)
+    extent = np.asarray(extent_hi, dtype=np.float64) - np.asarray(extent_lo, dtype=np.float64)
+    size = hi - lo
+    centre = 0.5 * (lo + hi)
+    p = np.r_[pairs[:, 0], pairs[:, 1]]
+    q = np.r_[pairs[:, 1], pairs[:, 0]]
+    for n in range(3):
+        if n == up:
+            continue
+        a, b = [c for c in range(3) if c != n]
+        across = np.ones(len(p), bool)
+        for c in (a, b):
+            across &= (lo[q, c] <= lo[p, c] + tolerance) & (hi[p, c] <= hi[q, c] + tolerance)
+        proud = (centre[p, n] > hi[q, n]) | (centre[p, n] < lo[q, n])
+        narrow = np.minimum(size[p, a], size[p, b]) < tol.SMALL_PART * np.where(size[p, a] <= size[p, b],
+                                                                               extent[a], extent[b])
+        thin = size[p, n] < tol.SMALL_PART * extent[n]
+        smaller = size[p, a] * size[p, b] < size[q, a] * size[q, b]
+        ok = across & proud & narrow & thin & smaller
+        face = size[q, a] * size[q, b]
+        # the smallest face each part stands on, over every axis
+        order = np.lexsort((face[ok], p[ok]))
+        rows_p, rows_q, rows_face = p[ok][order], q[ok][order], face[ok][order]
+        first = np.r_[True, rows_p[1:] != rows_p[:-1]] if len(rows_p) else np.zeros(0, bool)
+        rows_p, rows_q, rows_face = rows_p[first], rows_q[first], rows_face[first]
+        better = rows_face < best[rows_p]
+        best[rows_p[better]] = rows_face[better]
+        panel[rows_p[better]] = rows_q[better]
+        normal[rows_p[better]] = n
+    found = panel >= 0
+    # hardware stands on a panel, not on other hardware
+    found &= ~np.r_[found, False][panel]
+    panel[~found], normal[~found] = -1, -1
+    return Hardware(found, panel, normal)
+
+
+def setback_ranges(parts, hardware, i, steep_lo, steep_hi, steep_part, min_gap):
+    """(s, 2) float: the setbacks along axis i that keep their size (see the module docstring).
+
+    Parameters
+    ----------
+    parts : Parts
+    hardware : Hardware
+    i : int
+    steep_lo, steep_hi : (t,) float
+        The ranges along i of the solid triangles leaning on it (|n_i| > epsilon).
+    steep_part : (t,) int
+        Their parts.
+    min_gap : float
+        Shorter outer runs are no setback (a feature at the edge), mm.
+    """
+    k = parts.count
+    size = parts.extents
+    order = np.sort(size, axis=1)
+    thin_axis = np.argmin(size, axis=1)
+    plate = (order[:, 0] <= tol.PLATE_THIN * order[:, 1]) & (thin_axis != i)
+    on_plate = plate[steep_part] if len(steep_part) else np.zeros(0, bool)
+    owner_lo, owner_hi = parts.lo[:, i], parts.hi[:, i]
+    # the plates' own features: triangles leaning on i inside the plate, merged per plate
+    pick = np.flatnonzero(on_plate)
+    holes = _merged_per_part(steep_part[pick], steep_lo[pick], steep_hi[pick], owner_lo, owner_hi, k)
+    hole_part, hole_lo, hole_hi = holes
+    inside = (hole_lo > owner_lo[hole_part] + min_gap) & (hole_hi < owner_hi[hole_part] - min_gap)
+    on = hardware.found & (hardware.normal != i)
+    feature_part = np.r_[hole_part[inside], hardware.panel[on]]
+    feature_lo = np.r_[hole_lo[inside], parts.lo[on, i]]
+    feature_hi = np.r_[hole_hi[inside], parts.hi[on, i]]
+    if not len(feature_part):
+        return np.empty((0, 2))
+    owner, c_lo, c_hi = _merged_per_part(feature_part, feature_lo, feature_hi, owner_lo, owner_hi, k)
+    start = np.r_[True, owner[1:] != owner[:-1]]
+    stop = np.r_[owner[1:] != owner[:-1], True]
+    first, last = np.flatnonzero(start), np.flatnonzero(stop)
+    panel = owner[first]
+    a, b = owner_lo[panel], owner_hi[panel]
+    left = c_lo[first] - a
+    right = b - c_hi[last]
+    single = first == last
+    inner_left = np.where(single, right, c_lo[np.minimum(first + 1, len(owner) - 1)] - c_hi[first])
+    inner_right = np.where(single, left, c_lo[last] - c_hi[np.maximum(last - 1, 0)])
+    off = tol.CENTRED * (b - a)
+    keep_left = (left > min_gap) & (left < inner_left - off)
+    keep_right = (right > min_gap) & (right < inner_right - off)
+    return np.vstack([np.column_stack([a, c_lo[first]])[keep_left],
+                      np.column_stack([c_hi[last], b])[keep_right]])
+
+
+def _merged_per_part(part, lo, hi, owner_lo, owner_hi, k):
+    """Ranges merged within each part: (part, lo, hi) of the merged ones, by part then lo."""
+    if not len(part):
+        return np.zeros(0, np.int64), np.zeros(0), np.zeros(0)
+    base = float(owner_lo.min())
+    stride = 2.0 * float(owner_hi.max() - base) + 1.0  # parts laid end to end, never merging
+    offset = part * stride - base
+    merged = merge_ranges(lo + offset, hi + offset)
+    owner = np.floor((merged[:, 0] + 0.25 * stride) / stride).astype(np.int64)
+    shift = owner * stride - base
+    return owner, merged[:, 0] - shift, merged[:, 1] - shift
