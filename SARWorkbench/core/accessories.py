@@ -6,8 +6,8 @@ and h the horizontal axes,
 
 - it is off the floor: lo_u > lo_u(model) + ACCESSORY_LIFT * H;
 - it is no wider than ACCESSORY_SIZE of the model along each horizontal axis;
-- it *rests* on a part it touches: one whose box holds the accessory's centre along h, starts
-  below it and ends under its middle (hi_u(support) <= centre_u);
+- it *rests* on a part it touches: one whose box holds the accessory's centre along h and its
+  bottom along u, starting below it (a seat cushion, or a seat welded to its back);
 - nothing rests on it: no touching part starts above its middle;
 - it lies in no row of its like: no touching candidate stands level with it (bottoms within
   ACCESSORY_LEVEL of the lower one's height) sharing ACCESSORY_BESIDE of that height (seat or
@@ -63,7 +63,7 @@ def find_accessories(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
     holds = np.ones(len(p), bool)
     for c in across:
         holds &= (lo[q, c] <= centre[p, c] + tolerance) & (hi[q, c] >= centre[p, c] - tolerance)
-    supports = holds & (lo[q, up] < lo[p, up]) & (hi[q, up] <= centre[p, up] + tolerance)
+    supports = holds & (lo[q, up] < lo[p, up]) & (hi[q, up] >= lo[p, up] - tolerance)
     on_top = lo[q, up] >= centre[p, up] - tolerance
     shared = np.minimum(hi[p, up], hi[q, up]) - np.maximum(lo[p, up], lo[q, up])
     lower = np.minimum(size[p, up], size[q, up])

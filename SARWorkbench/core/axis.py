@@ -41,7 +41,7 @@ from . import tol
 from .accessories import find_accessories
 from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_change, overlap_sums,
                            spread_length, symmetrise)
-from .hardware import find_hardware, setback_ranges
+from .hardware import find_hardware, plates, setback_ranges, sunk_triangles
 from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
 from .errors import ResizeError
 from .mesh import FaceGeometry
@@ -639,13 +639,12 @@ def _setbacks(ctx, i, gamma, tri_lo, tri_hi, hardware, extent):
     """(s, 2): the runs between an edge and the hardware or holes near it, which keep their
     size (:func:`.hardware.setback_ranges`)."""
     parts = ctx.parts
-    if not hardware.found.any():
-        # holes alone: only plates hold them; a model of no plate has no setback to look for
-        size = np.sort(parts.extents, axis=1)
-        if not np.any(size[:, 0] <= tol.PLATE_THIN * size[:, 1]):
-            return np.empty((0, 2))
-    pick = np.flatnonzero(ctx.solid & (parts.face_part >= 0) & (gamma > tol.STEEP_FEATURE))
-    return setback_ranges(parts, hardware, i, tri_lo[pick], tri_hi[pick], parts.face_part[pick],
+    plate, thin = plates(parts, i)
+    if not (plate.any() or hardware.found.any()):
+        return np.empty((0, 2))
+    sunk = np.flatnonzero(sunk_triangles(parts, plate, thin, parts.face_part, ctx.geometry.lo, ctx.geometry.hi,
+                                         tol.TOUCH * float((ctx.hi - ctx.lo).max())) & ctx.solid)
+    return setback_ranges(parts, hardware, i, tri_lo[sunk], tri_hi[sunk], parts.face_part[sunk],
                           tol.MIN_SLAB * extent)
 
 

@@ -10,15 +10,16 @@ axis n other than up:
 
 - H touches P, lies within P's box along the two other axes and its centre lies outside P's
   range along n (it stands out of the face);
-- H is under ``SMALL_PART`` of the model along n and along its own narrower side of the two
-  other axes (a bar handle may be long; a back cushion leaning on a sofa's back is not small
-  across);
+- H stands out of the face by under ``SMALL_PART`` of the panel's longer side, and is under
+  ``SMALL_PART`` of the model along its own narrower side of the two other axes (a bar handle
+  may be long; a back cushion leaning on a sofa's back is not small across);
 - of several such panels, P is the one with the smallest face.
 
 Along an axis i other than n, hardware never stretches (it is a small part there). Its *features*
 on P along i are its ranges, and, when P is a *plate* (its thickness at most ``PLATE_THIN`` of its
-second-smallest extent, across an axis other than i), the merged ranges of P's own triangles
-leaning on i that reach neither end of P (holes, grooves). With P = [a, b] along i and its
+second-smallest extent, across an axis other than i), the merged ranges of its triangles sunk
+into it (on neither big face, not across its whole thickness: a hole's wall and bottom, a
+groove) that reach neither end of P. With P = [a, b] along i and its
 features merged into clusters c_1 < ... < c_r:
 
     L = lo(c_1) - a,  R = b - hi(c_r)       (the outer runs: the setbacks)
@@ -105,7 +106,7 @@ def find_hardware(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
         proud = (centre[p, n] > hi[q, n]) | (centre[p, n] < lo[q, n])
         narrow = np.minimum(size[p, a], size[p, b]) < tol.SMALL_PART * np.where(size[p, a] <= size[p, b],
                                                                                extent[a], extent[b])
-        thin = size[p, n] < tol.SMALL_PART * extent[n]
+        thin = size[p, n] < tol.SMALL_PART * np.maximum(size[q, a], size[q, b])
         smaller = size[p, a] * size[p, b] < size[q, a] * size[q, b]
         ok = across & proud & narrow & thin & smaller
         face = size[q, a] * size[q, b]
@@ -125,7 +126,46 @@ def find_hardware(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
     return Hardware(found, panel, normal)
 
 
-def setback_ranges(parts, hardware, i, steep_lo, steep_hi, steep_part, min_gap):
+def plates(parts, i):
+    """(k,) bool: the parts that are plates across an axis other than i, and (k,) int64 the axis
+    of each part's thickness (its smallest extent)."""
+    size = parts.extents
+    order = np.sort(size, axis=1)
+    thin = np.argmin(size, axis=1)
+    return (order[:, 0] <= tol.PLATE_THIN * order[:, 1]) & (thin != i), thin
+
+
+def sunk_triangles(parts, plate, thin, face_part, across_lo, across_hi, tolerance):
+    """(m,) bool: triangles of a plate sunk into it: neither on one of its two big faces nor
+    across its whole thickness (a hole's wall and bottom, a groove; not its edges).
+
+    Parameters
+    ----------
+    parts : Parts
+    plate, thin : (k,) bool, (k,) int
+        :func:`plates`.
+    face_part : (m,) int
+        Each triangle's part (-1 for dust).
+    across_lo, across_hi : (3, m) float
+        Each triangle's lowest and highest corner along each axis.
+    tolerance : float
+        mm.
+    """
+    out = np.zeros(len(face_part), bool)
+    pick = np.flatnonzero((face_part >= 0) & np.r_[plate, False][face_part])
+    if not len(pick):
+        return out
+    part = face_part[pick]
+    t = thin[part]
+    low, high = across_lo[t, pick], across_hi[t, pick]
+    face_lo, face_hi = parts.lo[part, t], parts.hi[part, t]
+    through = high - low >= face_hi - face_lo - tolerance
+    flat = (high - low <= tolerance) & ((low <= face_lo + tolerance) | (high >= face_hi - tolerance))
+    out[pick] = ~through & ~flat
+    return out
+
+
+def setback_ranges(parts, hardware, i, sunk_lo, sunk_hi, sunk_part, min_gap):
     """(s, 2) float: the setbacks along axis i that keep their size (see the module docstring).
 
     Parameters
@@ -133,24 +173,17 @@ def setback_ranges(parts, hardware, i, steep_lo, steep_hi, steep_part, min_gap):
     parts : Parts
     hardware : Hardware
     i : int
-    steep_lo, steep_hi : (t,) float
-        The ranges along i of the solid triangles leaning on it (|n_i| > epsilon).
-    steep_part : (t,) int
+    sunk_lo, sunk_hi : (t,) float
+        The ranges along i of the triangles sunk into plates (:func:`sunk_triangles`), mm.
+    sunk_part : (t,) int
         Their parts.
     min_gap : float
         Shorter outer runs are no setback (a feature at the edge), mm.
     """
     k = parts.count
-    size = parts.extents
-    order = np.sort(size, axis=1)
-    thin_axis = np.argmin(size, axis=1)
-    plate = (order[:, 0] <= tol.PLATE_THIN * order[:, 1]) & (thin_axis != i)
-    on_plate = plate[steep_part] if len(steep_part) else np.zeros(0, bool)
     owner_lo, owner_hi = parts.lo[:, i], parts.hi[:, i]
-    # the plates' own features: triangles leaning on i inside the plate, merged per plate
-    pick = np.flatnonzero(on_plate)
-    holes = _merged_per_part(steep_part[pick], steep_lo[pick], steep_hi[pick], owner_lo, owner_hi, k)
-    hole_part, hole_lo, hole_hi = holes
+    # the plates' own features, merged per plate; those reaching an end of it are its edges
+    hole_part, hole_lo, hole_hi = _merged_per_part(sunk_part, sunk_lo, sunk_hi, owner_lo, owner_hi, k)
     inside = (hole_lo > owner_lo[hole_part] + min_gap) & (hole_hi < owner_hi[hole_part] - min_gap)
     on = hardware.found & (hardware.normal != i)
     feature_part = np.r_[hole_part[inside], hardware.panel[on]]

@@ -302,14 +302,11 @@ ISLAND_OVERLAP = 1e-3
 PRINT_FILL = 0.9
 
 #: Hardware (:mod:`.hardware`: handles, knobs, pulls, hinges): a separate part on a panel's
-#: face, within the face across it, standing out of the panel, and under SMALL_PART of the
-#: model along the face's normal and along its own narrower side across it (a bar handle may
-#: be long, a back cushion leaning on a sofa's back is tall: it is no hardware). A plate (a
+#: face, within the face across it, standing out of it by under SMALL_PART of the panel's
+#: longer side, and under SMALL_PART of the model along its own narrower side across it (a bar
+#: handle may be long, a back cushion leaning on a sofa's back is tall: it is no hardware). A plate (a
 #: panel that holds rows of holes) is a part whose thickness is at most PLATE_THIN of its
 #: second-smallest extent. Features at most CENTRED of their panel off its middle are centred
 #: on it: the change goes to both sides alike.
 PLATE_THIN = 0.25
 CENTRED = 0.01
-#: A plate's own features (holes, grooves) are its triangles leaning on the axis by more than
-#: this: a hole's wall faces across the plate; the faint tilt of a warped face is no feature.
-STEEP_FEATURE = 0.5
