@@ -1,7 +1,7 @@
 """`make bench`: regenerate every figure the README quotes, into out/evaluation/.
 
 Runs each measurement script (ground truth on the parametric families, coverage on the real
-corpus, texture figures, speed, the command line at scale), collects their Markdown tables into out/evaluation/index.md and
+corpus, hardware and accessories, texture figures, speed, the command line at scale), collects their Markdown tables into out/evaluation/index.md and
 index.html with PNG plots (matplotlib), and prints the tables. Where the corpus is missing it
 says so and shows the rest.
 
@@ -34,6 +34,8 @@ def sections(corpus):
          "scripts.looks_right", corpus_args + ["--sheet", str(OUT / "looks_right_flagged.png")], None),
         ("function", "Function: seating, beds and tables made taller and lower",
          "scripts.function_table", corpus_args + ["--sheet", str(OUT / "function_sheet.png")], None),
+        ("structure", "Hardware, setbacks and loose accessories: families rebuilt at another size",
+         "scripts.structure_bench", [], None),
         ("texture", "Textures: UV Jacobian kept", "scripts.texture_figures", corpus_args, None),
         ("speed", "Speed", "scripts.bench", [], None),
         ("cli", "The command line at scale: files, memory, start-up", "scripts.bench_cli", [], plot_cli),

@@ -213,9 +213,12 @@ def _fmt(value):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("families", nargs="*", choices=[*FAMILIES, []], help="families to measure (all by default)")
+    parser.add_argument("families", nargs="*", help=f"families to measure: {', '.join(FAMILIES)} (all by default)")
     parser.add_argument("--json", type=Path, default=ROOT / "out" / "evaluation" / "structure.json")
     args = parser.parse_args(argv)
+    unknown = sorted(set(args.families) - set(FAMILIES))
+    if unknown:
+        parser.error(f"unknown family {unknown[0]!r} (families: {', '.join(FAMILIES)})")
     rows = measure(args.families or None)
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps({"share": SHARE, "rows": rows}, indent=1))

@@ -171,3 +171,26 @@ def function_lines(an, names, fmt):
             runs = ", ".join(f"{AXES[d.axis]} {a:.6g}..{b:.6g}" for a, b in d.ranges)
             lines.append(f"  {d.name:17s} {fmt(d.length):>14s}  along {names[d.axis]} ({runs})")
     return lines
+
+
+def structure_lines(structure):
+    """Lines of `sar analyze` about what a resize keeps whole: accessories, hardware, islands."""
+    lines = []
+    hardware = structure["hardware"]
+    if structure["num_accessories"]:
+        lines.append(f"\naccessories: {structure['num_accessories']} part(s) rest loose on the piece and never stretch "
+                     f"across (parts {_listed(structure['accessories'])})")
+    if hardware["count"]:
+        lines.append(f"{'' if lines else chr(10)}hardware: {hardware['count']} part(s) on a panel keep their size and "
+                     f"centres (parts {_listed(hardware['parts'])})")
+    islands = structure["texture_islands"]
+    if islands and (islands["atlas"] or islands["print"]):
+        lines.append(f"{'' if lines else chr(10)}texture: {islands['atlas']} atlas region(s) and {islands['print']} "
+                     f"print(s) of {islands['islands']} UV islands keep their UVs (the texture stretches there "
+                     "instead of repeating)")
+    return lines
+
+
+def _listed(numbers, shown=12):
+    text = ", ".join(str(n) for n in numbers[:shown])
+    return text + (", ..." if len(numbers) > shown else "")

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from ..io.names import READ_FORMATS, WRITE_FORMATS, parse_length
 from .common import (add_analysis, add_dimensions, add_kind, add_unit, add_up, analysis_options, function_lines,
+                     structure_lines,
                      print_warnings, progress)
 
 
@@ -143,6 +144,8 @@ def run_analyze(args):
         for note in axis.notes:
             print(f"  note: {note}")
     for line in function_lines(an, names, lambda v: _fmt(v, unit)):
+        print(line)
+    for line in structure_lines(an.structure()):
         print(line)
     return 0
 

@@ -158,9 +158,30 @@ class Analysis:
             self._anchored[key] = out
         return out
 
+    def structure(self):
+        """What a resize keeps whole besides the runs: the accessories (parts resting loose on the
+        piece), the hardware on panels and the texture islands that do not tile.
+
+        Returns
+        -------
+        dict
+            ``accessories`` (part numbers), ``hardware`` (parts and the panels they stand on),
+            ``texture_islands`` (counts of islands, atlas regions and prints, or None without
+            UVs). Parts are numbered as :func:`.parts.find_parts` numbers them.
+        """
+        from .uv import kept_islands
+
+        ctx = self.context()
+        islands = kept_islands(self.mesh, self)[0].to_dict() if self.mesh.uvs is not None else None
+        accessories = np.flatnonzero(ctx.accessories) if ctx.up is not None else np.empty(0, np.int64)
+        return {"num_parts": int(ctx.parts.count), "accessories": [int(j) for j in accessories][:100],
+                "num_accessories": int(len(accessories)), "hardware": ctx.hardware.to_dict(),
+                "texture_islands": islands}
+
     def to_dict(self):
         return {
             "parameters": self.parameters,
+            "structure": self.structure(),
             "frame": None if self.frame is None else self.frame.tolist(),
             "extents": self.extents.tolist(),
             "min_extents": self.min_extents.tolist(),

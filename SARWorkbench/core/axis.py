@@ -336,6 +336,10 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
         fold = _fold_range(ctx, i, axis, bent)
 
     _explain(notes, name, extent, options, plans, symmetric, count, plan0, deep_from)
+    if layout is not None and len(layout.setbacks):
+        notes.append(f"{len(layout.setbacks)} setback(s) keep their size (from a panel's edge to the hardware or "
+                     "holes nearest it): " + ", ".join(f"{a:.6g}..{b:.6g}" for a, b in layout.setbacks[:6])
+                     + (" ..." if len(layout.setbacks) > 6 else ""))
     share = axis.active_length / extent
     if axis.can_grow and share < tol.THIN_STRETCH:
         slope = 1 + (options.growth - 1) / share
