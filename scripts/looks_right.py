@@ -4,7 +4,8 @@ A resize of one axis is flagged (DESIGN.md, "Looks right") when it is
 
 - ``refused``: the engine raised ResizeError;
 - ``inexact``: the extent along the axis misses the target, or another axis changed;
-- ``gap``: two parts whose boxes touched before no longer touch along the axis;
+- ``gap``: two parts whose boxes touched before no longer touch along the axis (a loose
+  accessory is joined to nothing: the ``accessory`` flag judges it);
 - ``small-part``: a part under 15% of the axis changed its extent along it by more than 1%;
 - ``asymmetric``: on a mirror-symmetric model, more than 75% of the stretch lies on one side of
   the middle;
@@ -279,6 +280,14 @@ def flags_for(before, after, axis, target, labels, count, symmetric, structure=N
     boxes0 = part_boxes(before.vertices, labels, count)
     boxes1 = part_boxes(after.vertices, labels, count)
     pairs = touching_pairs(boxes0, tolerance)
+    if structure is not None and structure["num_accessories"] and len(pairs):
+        # a loose accessory is joined to nothing: it may slide off what it leans on (a pillow
+        # riding on the mattress, away from a bed's post); the accessory flag judges it
+        loose = np.zeros(count + 1, bool)
+        member = labels >= 0
+        on = np.bincount(labels[member], weights=structure["accessory_labels"][member] >= 0, minlength=count)
+        loose[:count] = on >= np.bincount(labels[member], minlength=count)
+        pairs = pairs[~(loose[pairs[:, 0]] | loose[pairs[:, 1]])]
     gaps = []
     if len(pairs):
         a, b = pairs[:, 0], pairs[:, 1]

@@ -367,6 +367,10 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
     if layout:
         deform0 = layout.deform("small")
         steep0 = union(layout.steep_ranges("small", eps), layout.setbacks)
+        if len(layout.setbacks) and not len(free_gaps(protect(union(steep0, layout.group_ranges(layout.groups0),
+                                                                      kept)), lo, hi, tol.MIN_SLAB * extent)):
+            layout.setbacks = np.empty((0, 2))  # they would leave nothing free: the plain rule
+            steep0 = layout.steep_ranges("small", eps)
     else:
         deform0 = np.ones(len(ctx.faces), bool)
         steep0 = merge_ranges(tri_lo[ctx.solid & (gamma > eps)], tri_hi[ctx.solid & (gamma > eps)])
@@ -593,10 +597,11 @@ class _PartLayout:
         feature = ~small & (own < tol.FEATURE_FREE) & ~at_end & (size <= tol.RIGID_FEATURE * extent)
         if above is not None:
             feature &= parts.hi[:, i] <= above
-        groups0 = _rigid_groups(parts, small, i, lo, hi, ctx.pairs, touch, extent)
+        loose = ctx.accessories if i != ctx.up else None
+        groups0 = _rigid_groups(parts, small, i, lo, hi, ctx.pairs, touch, extent, loose)
         feature &= ~_bridges(parts, feature, groups0, ctx.pairs)
         rigid = small | feature
-        return cls(ctx, i, small, rigid, groups0, _rigid_groups(parts, rigid, i, lo, hi, ctx.pairs, touch, extent),
+        return cls(ctx, i, small, rigid, groups0, _rigid_groups(parts, rigid, i, lo, hi, ctx.pairs, touch, extent, loose),
                    boards, gamma, _setbacks(ctx, i, gamma, tri_lo, tri_hi, hardware, extent))
 
     def riding(self):
@@ -652,10 +657,13 @@ def _setbacks(ctx, i, gamma, tri_lo, tri_hi, hardware, extent):
                           tol.MIN_SLAB * extent)
 
 
-def _rigid_groups(parts, rigid, i, lo, hi, pairs, touch, extent):
+def _rigid_groups(parts, rigid, i, lo, hi, pairs, touch, extent, loose=None):
     """Touching rigid parts grouped, except that a group reaching from one end of the axis to
     the other (knobs side by side along a bar) cannot move as one while the piece grows: its
-    parts move each on its own."""
+    parts move each on its own. An accessory (``loose``, (k,) bool) joins no group of other
+    parts: a pillow against a bed's post rides on the mattress, the post stays with the frame."""
+    if loose is not None and loose.any() and len(pairs):
+        pairs = pairs[loose[pairs[:, 0]] == loose[pairs[:, 1]]]
     groups = rigid_groups(parts, rigid, i, lo, hi, pairs, touch)
     wide = np.flatnonzero((groups.lo <= lo + touch) & (groups.hi >= hi - touch))
     if not len(wide):

@@ -13,6 +13,8 @@ axis n other than up:
 - H stands out of the face by under ``SMALL_PART`` of the panel's longer side, and is under
   ``SMALL_PART`` of the model along its own narrower side of the two other axes (a bar handle
   may be long; a back cushion leaning on a sofa's back is not small across);
+- H has a body (every extent at least ``HARDWARE_BODY`` of the panel's longer side) and spans at
+  most ``HARDWARE_SPAN`` of the panel along each axis of the face (a trim strip is no handle);
 - of several such panels, P is the one with the smallest face.
 
 Along an axis i other than n, hardware never stretches (it is a small part there). Its *features*
@@ -108,7 +110,12 @@ def find_hardware(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
                                                                                extent[a], extent[b])
         thin = size[p, n] < tol.SMALL_PART * np.maximum(size[q, a], size[q, b])
         smaller = size[p, a] * size[p, b] < size[q, a] * size[q, b]
-        ok = across & proud & narrow & thin & smaller
+        # a handle has a body, and spans at most half its panel: a trim strip or a line drawn as
+        # its own part is none
+        longer = np.maximum(size[q, a], size[q, b])
+        body = np.all(size[p] >= tol.HARDWARE_BODY * longer[:, None], axis=1)
+        span = (size[p, a] <= tol.HARDWARE_SPAN * size[q, a]) & (size[p, b] <= tol.HARDWARE_SPAN * size[q, b])
+        ok = across & proud & narrow & thin & smaller & body & span
         face = size[q, a] * size[q, b]
         # the smallest face each part stands on, over every axis
         order = np.lexsort((face[ok], p[ok]))

@@ -310,3 +310,8 @@ PRINT_FILL = 0.9
 #: on it: the change goes to both sides alike.
 PLATE_THIN = 0.25
 CENTRED = 0.01
+#: Hardware has a body, every extent at least HARDWARE_BODY of its panel's longer side (a bar's
+#: 10 mm on a 1 m front), and spans at most HARDWARE_SPAN of its panel along the face (a
+#: decorative strip along a front, or a line drawn as its own part, is no handle).
+HARDWARE_BODY = 0.01
+HARDWARE_SPAN = 0.5
