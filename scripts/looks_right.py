@@ -459,15 +459,20 @@ def markdown(summary, worse=None, baseline=None):
     return "\n".join(lines)
 
 
-def contact_sheet(rows, path, corpus, options=None, only_flagged=True, size=(360, 270)):
-    """Before / ours / naive pictures of the flagged resizes (or of all the rows), one row each,
-    captioned, in the catalogue frame the survey measured them in."""
+#: The flags of what a maker keeps whole: a contact sheet of their own shows where they fire.
+STRUCTURE_FLAGS = ("accessory", "uv-region")
+
+
+def contact_sheet(rows, path, corpus, options=None, only_flagged=True, size=(360, 270), pick=None):
+    """Before / ours / naive pictures of the flagged resizes (or of all the rows, or of those
+    ``pick(row)`` chooses), one row each, captioned, in the catalogue frame the survey measured
+    them in."""
     from SARWorkbench.core import ResizeError, analyze, resize
     from SARWorkbench.ops.render import compose_png, render_png
 
     rotations = catalogue_rotations(corpus)
     images, labels = [], []
-    chosen = [r for r in rows if "flags" in r and (r["flags"] or not only_flagged)]
+    chosen = [r for r in rows if "flags" in r and (pick(r) if pick else (r["flags"] or not only_flagged))]
     for row in chosen:
         path_in = Path(row["model"])
         asset, mesh = load_catalogue_frame(path_in, rotations.get(str(path_in.relative_to(corpus))))
@@ -487,6 +492,8 @@ def contact_sheet(rows, path, corpus, options=None, only_flagged=True, size=(360
             caption = f"{path_in.stem} x{row['scale']}" if kind == "before" else kind
             if kind == "ours" and row["flags"]:
                 caption += ": " + ", ".join(row["flags"])
+            if kind == "naive" and row["naive_flags"] and pick:
+                caption += ": " + ", ".join(f for f in row["naive_flags"] if f in STRUCTURE_FLAGS)
             labels.append(caption)
     if not images:
         return None
@@ -506,6 +513,8 @@ def main(argv=None):
     parser.add_argument("--baseline", type=Path, default=ROOT / "scripts" / "data" / "looks_right_baseline.json",
                         help="rows of the previous engine to compare with")
     parser.add_argument("--sheet", type=Path, default=None, help="contact sheet of the flagged resizes (PNG)")
+    parser.add_argument("--structure-sheet", type=Path, default=None,
+                        help="contact sheet of the resizes where an accessory or UV-region flag fires (ours or naive)")
     parser.add_argument("--gallery", type=Path, default=None,
                         help="contact sheet of every sofa and bed, flagged or not (PNG)")
     args = parser.parse_args(argv)
@@ -526,6 +535,11 @@ def main(argv=None):
     if args.sheet:
         made = contact_sheet(rows, args.sheet, args.corpus)
         print(f"\ncontact sheet of the flagged resizes: {args.sheet}" if made else "\nnothing flagged: no contact sheet")
+    if args.structure_sheet:
+        made = contact_sheet(rows, args.structure_sheet, args.corpus,
+                             pick=lambda r: any(f in STRUCTURE_FLAGS for f in r["flags"] + r["naive_flags"]))
+        print(f"accessories and texture islands, before / ours / naive: {args.structure_sheet}" if made
+              else "no accessory or UV-region flag: no structure sheet")
     if args.gallery:
         contact_sheet([r for r in rows if r.get("kind") in ("sofa", "bed")], args.gallery, args.corpus,
                       only_flagged=False, size=(240, 180))
