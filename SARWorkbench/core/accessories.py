@@ -22,6 +22,7 @@ under them (:mod:`.axis` treats them as small parts).
 import numpy as np
 
 from . import tol
+from .parts import pairs_both_ways
 
 
 def find_accessories(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
@@ -44,11 +45,9 @@ def find_accessories(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
     -------
     (k,) bool
     """
-    lo = np.asarray(lo, dtype=np.float64).reshape(-1, 3)
-    hi = np.asarray(hi, dtype=np.float64).reshape(-1, 3)
-    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    lo, hi, p, q = pairs_both_ways(lo, hi, pairs)
     k = len(lo)
-    if k < 2 or not len(pairs):
+    if k < 2 or not len(p):
         return np.zeros(k, bool)
     extent = np.asarray(extent_hi, dtype=np.float64) - np.asarray(extent_lo, dtype=np.float64)
     across = [c for c in range(3) if c != up]
@@ -58,8 +57,6 @@ def find_accessories(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
     for c in across:
         candidate &= size[:, c] <= tol.ACCESSORY_SIZE * extent[c]
     # every touching pair both ways round: p the part judged, q the part it touches
-    p = np.r_[pairs[:, 0], pairs[:, 1]]
-    q = np.r_[pairs[:, 1], pairs[:, 0]]
     holds = np.ones(len(p), bool)
     for c in across:
         holds &= (lo[q, c] <= centre[p, c] + tolerance) & (hi[q, c] >= centre[p, c] - tolerance)

@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import tol
+from .parts import pairs_both_ways
 from .ranges import merge_ranges
 
 
@@ -84,20 +85,16 @@ def find_hardware(lo, hi, pairs, up, extent_lo, extent_hi, tolerance):
     -------
     Hardware
     """
-    lo = np.asarray(lo, dtype=np.float64).reshape(-1, 3)
-    hi = np.asarray(hi, dtype=np.float64).reshape(-1, 3)
-    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    lo, hi, p, q = pairs_both_ways(lo, hi, pairs)
     k = len(lo)
     panel = np.full(k, -1, np.int64)
     normal = np.full(k, -1, np.int64)
     best = np.full(k, np.inf)
-    if k < 2 or not len(pairs):
+    if k < 2 or not len(p):
         return Hardware(np.zeros(k, bool), panel, normal)
     extent = np.asarray(extent_hi, dtype=np.float64) - np.asarray(extent_lo, dtype=np.float64)
     size = hi - lo
     centre = 0.5 * (lo + hi)
-    p = np.r_[pairs[:, 0], pairs[:, 1]]
-    q = np.r_[pairs[:, 1], pairs[:, 0]]
     for n in range(3):
         if n == up:
             continue

@@ -178,6 +178,28 @@ def touching_pairs(lo, hi, tolerance):
     return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
 
 
+def pairs_both_ways(lo, hi, pairs):
+    """Parts' boxes and their touching pairs read both ways round, for rules that judge each
+    part against the parts it touches.
+
+    Parameters
+    ----------
+    lo, hi : (k, 3) float
+    pairs : (p, 2) int
+        Touching parts (:func:`touching_pairs`).
+
+    Returns
+    -------
+    lo, hi : (k, 3) float64
+    p, q : (2p,) int64
+        Each pair twice: p the part judged, q the part it touches.
+    """
+    lo = np.asarray(lo, dtype=np.float64).reshape(-1, 3)
+    hi = np.asarray(hi, dtype=np.float64).reshape(-1, 3)
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    return lo, hi, np.r_[pairs[:, 0], pairs[:, 1]], np.r_[pairs[:, 1], pairs[:, 0]]
+
+
 def index_runs(first, count):
     """Runs of consecutive indices, one run per row: row r stands for first[r] .. first[r] +
     count[r] - 1.
