@@ -75,7 +75,8 @@ class Analysis:
             geometry, lo, hi = _face_data(points, self.mesh.faces)
             solid = nondegenerate(geometry.areas, float((hi - lo).max()))
             self._context = Context(points, self.mesh.faces, geometry, solid, lo, hi, self._groups,
-                                    textured=self.mesh.uvs is not None)
+                                    textured=self.mesh.uvs is not None,
+                                    up=AXES.index(self.parameters["up"]) if self.parameters["strategies"] else None)
         return self._context
 
     def options(self):
@@ -157,9 +158,30 @@ class Analysis:
             self._anchored[key] = out
         return out
 
+    def structure(self):
+        """What a resize keeps whole besides the runs: the accessories (parts resting loose on the
+        piece), the hardware on panels and the texture islands that do not tile.
+
+        Returns
+        -------
+        dict
+            ``accessories`` (part numbers), ``hardware`` (parts and the panels they stand on),
+            ``texture_islands`` (counts of islands, atlas regions and prints, or None without
+            UVs). Parts are numbered as :func:`.parts.find_parts` numbers them.
+        """
+        from .uv import kept_islands
+
+        ctx = self.context()
+        islands = kept_islands(self.mesh, self)[0].to_dict() if self.mesh.uvs is not None else None
+        accessories = np.flatnonzero(ctx.accessories) if ctx.up is not None else np.empty(0, np.int64)
+        return {"num_parts": int(ctx.parts.count), "accessories": [int(j) for j in accessories][:100],
+                "num_accessories": int(len(accessories)), "hardware": ctx.hardware.to_dict(),
+                "texture_islands": islands}
+
     def to_dict(self):
         return {
             "parameters": self.parameters,
+            "structure": self.structure(),
             "frame": None if self.frame is None else self.frame.tolist(),
             "extents": self.extents.tolist(),
             "min_extents": self.min_extents.tolist(),
@@ -270,7 +292,7 @@ def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual
                               "precision cannot resize it exactly; move it nearer the origin first")
         solid = nondegenerate(geometry.areas, float((hi - lo).max()))
         ctx = Context(points, mesh.faces, geometry, solid, lo, hi, groups,
-                      textured=mesh.uvs is not None, _parts=parts)
+                      textured=mesh.uvs is not None, up=up if strategies else None, _parts=parts)
         function = find_function(geometry.normals, geometry.areas, solid, geometry.lo, geometry.hi, up, kind)
         # seating and beds: a height change stays out of the seat, arms and sleeping surface
         # (a seat at the top, a stool's: nothing above can take it, the plain rule is the rule)
