@@ -23,7 +23,6 @@ import numpy as np
 from . import tol
 from .analysis import ANCHOR_SHARE
 from .axis import analyze_axis
-from .folds import folded
 from .function import Dimension
 from .errors import ResizeError
 from .ranges import free_gaps, merge_ranges
@@ -206,51 +205,6 @@ def displacement(analysis, i, terms, anchor, samples_of):
         moved = (term.shares_at(samples_of(term.source)) - ANCHOR_SHARE[anchor]) * term.coefficient
         out = moved if out is None else out + moved
     return out
-
-
-def resize_with_dimensions(mesh, analysis, size, anchors, changes, uv, uv_lambda):
-    """:func:`.resize.resize` with named dimensions (see the module docstring).
-
-    ``changes`` maps an axis to its [(Dimension, new length)]; ``size`` and ``anchors`` are
-    checked lists of three.
-    """
-    from .resizing import AxisMap, axis_maps
-    from .uv import correct_uvs
-
-    plain = [None if i in changes else size[i] for i in range(3)]
-    maps = list(axis_maps(analysis, plain, anchors))
-    points = analysis.frame_vertices(mesh.vertices)
-    moved = np.array(points, dtype=np.float64)
-    for i in range(3):
-        if i in changes:
-            delta = None if size[i] is None else size[i] - analysis.axes[i].extent
-            terms = axis_terms(analysis, i, delta, changes[i])
-
-            def samples_of(source, i=i):
-                x = np.array(points[:, i], dtype=np.float64)
-                if source.rigid_vertices is not None and len(source.rigid_vertices):
-                    x[source.rigid_vertices] = source.rigid_samples
-                return x
-
-            if terms:
-                moved[:, i] += displacement(analysis, i, terms, anchors[i], samples_of)
-            maps[i] = AxisMap(analysis.axes[i], 0.0, anchors[i])
-        elif not maps[i].is_identity:
-            moved[:, i] += maps[i].displacement(analysis.sample_points(mesh)[:, i])
-    # several maps, and dimensions' knots inside a triangle, can turn it over: check them all
-    solid = np.flatnonzero(np.any(analysis.normals != 0, axis=1))
-    turned = folded(points, moved, mesh.faces, solid)
-    if len(turned):
-        raise ResizeError(f"cannot resize to these sizes and dimensions: {len(turned)} triangle(s) would fold "
-                          "over; change them less far", axis=min(changes), reason="fold")
-    uvs = None
-    if mesh.uvs is not None and uv != "off":
-        # textures follow the plain sizes; along a dimension's axis they keep their coordinates
-        uvs = correct_uvs(mesh, analysis, maps, mode=uv, uv_lambda=uv_lambda) if any(m.terms for m in maps) \
-            else np.array(mesh.uvs)
-    if analysis.frame is not None:
-        moved = (moved - points) @ analysis.frame + mesh.vertices
-    return mesh.replace(vertices=moved, uvs=uvs)
 
 
 def dimension_changes(analysis, dims=None, ranges=None):

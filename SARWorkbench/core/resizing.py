@@ -21,6 +21,7 @@ from .analysis import ANCHOR_SHARE, Analysis
 from .slabs import AXES, AxisAnalysis
 from .folds import folded
 from .defaults import ANCHOR, UV_LAMBDA, UV_MODE
+from .dimensions import axis_terms, dimension_changes, displacement
 from .errors import REASONS, ResizeError
 from .mesh import Mesh
 from .uv import correct_uvs
@@ -196,10 +197,8 @@ def resize(mesh, analysis, size=(None, None, None), anchor=ANCHOR, *, uv=UV_MODE
     if uv not in ("gradient", "paper", "off"):
         raise ResizeError(f"unknown uv mode {uv!r}; use gradient, paper or off")
     if dims or ranges:
-        from .dimensions import dimension_changes, resize_with_dimensions
-
         changes = dimension_changes(analysis, dims, ranges)
-        return resize_with_dimensions(mesh, analysis, _sizes(size), _anchors(anchor), changes, uv, uv_lambda)
+        return _resize_with_dimensions(mesh, analysis, _sizes(size), _anchors(anchor), changes, uv, uv_lambda)
     maps = axis_maps(analysis, size, anchor)
     deltas = np.array([m.delta for m in maps])
     if not deltas.any():
@@ -234,6 +233,48 @@ def resize(mesh, analysis, size=(None, None, None), anchor=ANCHOR, *, uv=UV_MODE
     displacement = displacement @ analysis.frame
     displacement += mesh.vertices
     return mesh.replace(vertices=displacement, uvs=uvs)
+
+
+def _resize_with_dimensions(mesh, analysis, size, anchors, changes, uv, uv_lambda):
+    """:func:`resize` with named dimensions (:mod:`.dimensions`).
+
+    ``changes`` maps an axis to its [(Dimension, new length)]; ``size`` and ``anchors`` are
+    checked lists of three.
+    """
+    plain = [None if i in changes else size[i] for i in range(3)]
+    maps = list(axis_maps(analysis, plain, anchors))
+    points = analysis.frame_vertices(mesh.vertices)
+    moved = np.array(points, dtype=np.float64)
+    for i in range(3):
+        if i in changes:
+            delta = None if size[i] is None else size[i] - analysis.axes[i].extent
+            terms = axis_terms(analysis, i, delta, changes[i])
+
+            def samples_of(source, i=i):
+                x = np.array(points[:, i], dtype=np.float64)
+                if source.rigid_vertices is not None and len(source.rigid_vertices):
+                    x[source.rigid_vertices] = source.rigid_samples
+                return x
+
+            if terms:
+                moved[:, i] += displacement(analysis, i, terms, anchors[i], samples_of)
+            maps[i] = AxisMap(analysis.axes[i], 0.0, anchors[i])
+        elif not maps[i].is_identity:
+            moved[:, i] += maps[i].displacement(analysis.sample_points(mesh)[:, i])
+    # several maps, and dimensions' knots inside a triangle, can turn it over: check them all
+    solid = np.flatnonzero(np.any(analysis.normals != 0, axis=1))
+    turned = folded(points, moved, mesh.faces, solid)
+    if len(turned):
+        raise ResizeError(f"cannot resize to these sizes and dimensions: {len(turned)} triangle(s) would fold "
+                          "over; change them less far", axis=min(changes), reason="fold")
+    uvs = None
+    if mesh.uvs is not None and uv != "off":
+        # textures follow the plain sizes; along a dimension's axis they keep their coordinates
+        uvs = correct_uvs(mesh, analysis, maps, mode=uv, uv_lambda=uv_lambda) if any(m.terms for m in maps) \
+            else np.array(mesh.uvs)
+    if analysis.frame is not None:
+        moved = (moved - points) @ analysis.frame + mesh.vertices
+    return mesh.replace(vertices=moved, uvs=uvs)
 
 
 def _multiply_add(a, c, b, rows=16384):

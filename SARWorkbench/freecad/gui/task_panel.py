@@ -19,7 +19,7 @@ except ImportError:  # FreeCAD 0.20's PySide shim keeps the widgets in QtGui
 from ..keys import disabled_slabs
 from ..names import MAX_NAMES, MIN_NAMES, SIZE_NAMES, SLAB_NAMES
 from ..translate import translate
-from .view_providers import DENSITY_HIGH, SLAB_MODES, density_color
+from .slab_colors import DENSITY_HIGH, SLAB_MODES, density_color
 
 #: Colour of the refusal at the panel's top.
 REFUSAL_RED = "#b00020"
