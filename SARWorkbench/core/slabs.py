@@ -114,7 +114,6 @@ class AxisAnalysis:
     strategy: str
     num_rigid_parts: int = 0
     distortion_deg: float = 0.0
-    max_distortion_deg: float = 0.0
     fold_low: float = -np.inf
     fold_high: float = np.inf
     notes: tuple = ()

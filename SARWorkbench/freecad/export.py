@@ -238,11 +238,6 @@ def _split(geometry):
     return geometry, None
 
 
-def tessellate_for_export(obj):
-    """A ``Mesh.Mesh`` of an object's shape, in document coordinates."""
-    return tessellate_geometry(obj.Shape, obj)
-
-
 def tessellate_geometry(shape, obj=None):
     """A ``Mesh.Mesh`` of a shape, with the deflections of ``obj`` when it has them."""
     import MeshPart

@@ -100,16 +100,6 @@ class PlainColour:
         return {f"{name}.mtl": "\n".join(mtl).encode("utf-8")}, name
 
 
-def obj_text(parts, mtl_name=None, header="SARWorkbench"):
-    """The OBJ text and the files it refers to, as :func:`obj_writer` writes them."""
-    import io
-
-    write, extras = obj_writer(parts, mtl_name, header)
-    stream = io.BytesIO()
-    write(stream)
-    return stream.getvalue().decode(), extras
-
-
 #: Lines formatted at a time: the Python numbers of one block are a few megabytes.
 ROWS = 1 << 16
 

@@ -104,49 +104,6 @@ def _color_name(rgba):
     return "#" + "".join(f"{c:02X}" for c in rgba)
 
 
-def read_strict(data):
-    """Read 3MF bytes with lib3mf in strict mode: what the 3MF Consortium's reader sees.
-
-    Returns
-    -------
-    dict
-        ``unit`` (short name), ``objects``: a list of ``{"name", "vertices", "faces",
-        "color", "is_manifold_and_oriented"}`` per mesh object, and ``warnings`` (strings).
-
-    Raises
-    ------
-    lib3mf.ELib3MFException
-        What lib3mf refuses, as it says it.
-    """
-    lib3mf = _lib3mf()
-    wrapper = lib3mf.get_wrapper()
-    model = wrapper.CreateModel()
-    reader = model.QueryReader("3mf")
-    reader.SetStrictModeActive(True)
-    with tempfile.TemporaryDirectory(prefix="sar-3mf-") as scratch:
-        temp = Path(scratch) / "model.3mf"
-        temp.write_bytes(bytes(data))
-        reader.ReadFromFile(str(temp))
-    warnings = [str(reader.GetWarning(i)) for i in range(reader.GetWarningCount())]
-    units = {getattr(lib3mf.ModelUnit, name): short for short, name in MODEL_UNITS.items()}
-    objects = []
-    iterator = model.GetMeshObjects()
-    while iterator.MoveNext():
-        mesh = iterator.GetCurrentMeshObject()
-        vertices = np.array([list(p.Coordinates) for p in mesh.GetVertices()], dtype=np.float64)
-        faces = np.array([list(t.Indices) for t in mesh.GetTriangleIndices()], dtype=np.int64)
-        color = None
-        resource, index, has = mesh.GetObjectLevelProperty()
-        if has:
-            group = model.GetBaseMaterialGroupByID(resource)
-            c = group.GetDisplayColor(index)
-            color = (c.Red, c.Green, c.Blue, c.Alpha)
-        objects.append({"name": mesh.GetName(), "vertices": vertices.reshape(-1, 3),
-                        "faces": faces.reshape(-1, 3), "color": color,
-                        "is_manifold_and_oriented": bool(mesh.IsManifoldAndOriented())})
-    return {"unit": units.get(model.GetUnit()), "objects": objects, "warnings": warnings}
-
-
 def member_bound(file_size):
     """The most bytes one 3MF member (and all that are read, together) may unpack to.
 

@@ -179,7 +179,6 @@ def _write_scene(scene, path, kind, unit="mm", protect=None):
         with _texture_bytes_kept():
             _write_parts(_scene_parts(scene), path, kind, unit, protect)
         return
-    extras = {}
     try:
         with _texture_bytes_kept():
             if kind == "3mf":
@@ -196,9 +195,7 @@ def _write_scene(scene, path, kind, unit="mm", protect=None):
         raise  # out of memory is the machine's limit, not bad input
     except Exception as error:
         raise FileError(f"cannot write {path.name} as {kind.upper()}: {error}") from None
-    files = {path.parent / name: _as_bytes(blob) for name, blob in extras.items()}
-    files[path] = data  # textures and MTL first, the main file last
-    atomic_write_all(files, protect)
+    atomic_write_all({path: data}, protect)
 
 
 def _write_parts(parts, path, kind, unit="mm", protect=None):

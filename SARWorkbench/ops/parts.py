@@ -307,7 +307,7 @@ def step_products(path, solids):
     ----------
     path : str or Path
     solids : list of (name, material, OCP TopoDS_Shape)
-        The file's solids (:func:`step_solids`).
+        The file's solids (:func:`SARWorkbench.io.step.read_step_solids`).
 
     Returns
     -------
@@ -422,19 +422,6 @@ def _file_name(name, taken):
         candidate, k = f"{base}-{k}", k + 1
     taken.add(candidate.lower())
     return candidate
-
-
-def step_solids(path, names=None):
-    """The solids of a STEP file with their names (from its product structure when it has one).
-
-    Returns
-    -------
-    list of (name, material, OCP TopoDS_Shape)
-        Material is "" (STEP's colours are not materials).
-    """
-    from ..io.step import read_step_solids
-
-    return read_step_solids(path, names)
 
 
 def part_sheet_png(parts, rows, path=None, size=(440, 300), columns=3, protect=None):
