@@ -42,7 +42,7 @@ def bench_model(folder, min_vertices=100_000):
     from tests.shapes import rounded_box
     from SARWorkbench import io
     from SARWorkbench.core import analyze
-    from SARWorkbench.runtime import export_runtime
+    from SARWorkbench.io.runtime import export_runtime
 
     box = rounded_box(800.0, 400.0, 600.0, 30.0, 0.025)
     vertices, faces = np.asarray(box.vertices), np.asarray(box.faces)

@@ -43,7 +43,7 @@ def build_examples(folder=WEB / "examples", models=EXAMPLES, force=False):
     """
     from SARWorkbench import io
     from SARWorkbench.core import analyze
-    from SARWorkbench.runtime import export_runtime
+    from SARWorkbench.io.runtime import export_runtime
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)

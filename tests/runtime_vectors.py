@@ -1,7 +1,7 @@
 """Shared test vectors for the run time: Python's engine writes them, Node's test runner checks
 ``web/sar-runtime.js`` against them (``web/test/vectors.test.mjs``).
 
-For each model: ``NAME.glb`` (written by :func:`SARWorkbench.runtime.export_runtime`),
+For each model: ``NAME.glb`` (written by :func:`SARWorkbench.io.runtime.export_runtime`),
 ``NAME.json`` (the cases) and ``NAME.bin`` (float64 expected arrays the cases point into). A case
 is a size and an anchor; it either expects an error naming a minimum (or maximum), or, per
 primitive, the positions and glTF-convention UVs that ``SARWorkbench.core.resize`` gives.
@@ -17,7 +17,7 @@ import numpy as np
 
 from SARWorkbench import io
 from SARWorkbench.core import ResizeError, analyze, resize
-from SARWorkbench.runtime import export_runtime
+from SARWorkbench.io.runtime import export_runtime
 
 ROOT = Path(__file__).resolve().parent.parent
 CORPUS = ROOT / "tests" / "data" / "corpus"

@@ -29,8 +29,7 @@ ALLOWED = {
 }
 
 #: Modules at the package's root and the layer they belong to.
-ROOT_MODULES = {"SARWorkbench": "root", "SARWorkbench.__main__": "cli", "SARWorkbench.cutlist": "ops",
-                "SARWorkbench.parts": "ops", "SARWorkbench.watertight": "ops", "SARWorkbench.runtime": "io"}
+ROOT_MODULES = {"SARWorkbench": "root", "SARWorkbench.__main__": "cli"}
 
 #: What the package's root may import above it: FreeCAD's test runner asks the package itself
 #: for its tests (``load_tests``, imported only then).

@@ -19,7 +19,8 @@ import trimesh
 
 from SARWorkbench import io
 from SARWorkbench.core import analyze, resize
-from SARWorkbench.runtime import export_runtime, read_glb, write_glb
+from SARWorkbench.io.glb import read_glb, write_glb
+from SARWorkbench.io.runtime import export_runtime
 
 from . import shapes
 

@@ -12,7 +12,8 @@ import trimesh
 
 from SARWorkbench import io
 from SARWorkbench.core import analyze, resize
-from SARWorkbench.runtime import export_runtime, read_glb
+from SARWorkbench.io.glb import read_glb
+from SARWorkbench.io.runtime import export_runtime
 
 from .test_core_function import family_mesh
 

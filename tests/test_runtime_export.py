@@ -1,4 +1,4 @@
-"""`sar export-runtime` and SARWorkbench.runtime: the GLB a configurator resizes at run time."""
+"""`sar export-runtime` and SARWorkbench.io.runtime: the GLB a configurator resizes at run time."""
 
 import json
 import struct
@@ -11,8 +11,10 @@ from SARWorkbench import io
 from SARWorkbench.cli import main
 from SARWorkbench.core import analyze
 from SARWorkbench.core import uv as core_uv
-from SARWorkbench.runtime import (SAMPLE_ATTRIBUTE, UV_SHARE_ATTRIBUTES, RuntimeExportError, build_recipe,
-                                  export_runtime, read_accessor, read_glb, sample_coordinates, write_glb)
+from SARWorkbench.io.errors import FileError
+from SARWorkbench.io.glb import read_accessor, read_glb, write_glb
+from SARWorkbench.io.runtime import (SAMPLE_ATTRIBUTE, UV_SHARE_ATTRIBUTES, build_recipe,
+                                     export_runtime, sample_coordinates)
 
 from . import shapes
 
@@ -172,14 +174,14 @@ def test_glb_container_round_trip_and_bad_files():
     assert len(data) % 4 == 0 and data[:4] == b"glTF"
     again, binary = read_glb(data)
     assert again == tree and binary == b"abc\0"
-    with pytest.raises(RuntimeExportError, match="shorter than a GLB header"):
+    with pytest.raises(FileError, match="does not start with a glTF header"):
         read_glb(b"glTF")
-    with pytest.raises(RuntimeExportError, match="does not start with 'glTF'"):
+    with pytest.raises(FileError, match="does not start with a glTF header"):
         read_glb(b"x" * 40)
-    with pytest.raises(RuntimeExportError, match="version 1"):
+    with pytest.raises(FileError, match="version 1"):
         read_glb(struct.pack("<III", 0x46546C67, 1, 20) + b"\0" * 8)
-    with pytest.raises(RuntimeExportError, match="truncated"):
-        read_glb(data[:-4] if len(data) > 24 else data + b"")
+    with pytest.raises(FileError, match=r"\(version 2, \d+ of \d+ bytes\)"):
+        read_glb(data[:-4])
 
 
 def test_cli_json_and_usage_errors(couch_glb, tmp_path, capsys):

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from SARWorkbench.runtime import read_glb
+from SARWorkbench.io.glb import read_glb
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "web.md"

@@ -4,11 +4,16 @@ import json
 import os
 import struct
 
+import numpy as np
+
 from .errors import FileError
 
 GLB_MAGIC = 0x46546C67  # b"glTF"
 CHUNK_JSON = 0x4E4F534A  # b"JSON"
 CHUNK_BIN = 0x004E4942  # b"BIN\0"
+FLOAT = 5126
+ARRAY_BUFFER = 34962
+ELEMENT_ARRAY_BUFFER = 34963
 
 
 def read_glb(data):
@@ -96,3 +101,58 @@ def write_glb(tree, binary):
     if binary:
         chunks += struct.pack("<II", len(binary), CHUNK_BIN) + binary
     return struct.pack("<III", GLB_MAGIC, 2, 12 + len(chunks)) + chunks
+
+
+_COMPONENTS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
+_DTYPES = {5120: np.int8, 5121: np.uint8, 5122: np.int16, 5123: np.uint16, 5125: np.uint32,
+           5126: np.float32}
+
+
+def read_accessor(tree, binary, index):
+    """An accessor's data as a (count, components) array (no sparse accessors)."""
+    accessor = tree["accessors"][index]
+    if "sparse" in accessor:
+        raise FileError(f"accessor {index} is sparse, which is not supported here")
+    dtype = np.dtype(_DTYPES[accessor["componentType"]])
+    width = _COMPONENTS[accessor["type"]]
+    count = accessor["count"]
+    if "bufferView" not in accessor:
+        return np.zeros((count, width), dtype)
+    view = tree["bufferViews"][accessor["bufferView"]]
+    if view.get("buffer", 0) != 0:
+        raise FileError("only GLBs whose data lies in their own binary chunk are supported")
+    start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
+    stride = view.get("byteStride") or dtype.itemsize * width
+    rows = np.ndarray((count, width), dtype, buffer=binary, offset=start,
+                      strides=(stride, dtype.itemsize))
+    return np.array(rows)
+
+
+class Appender:
+    """Appends float arrays to a GLB's binary chunk as new bufferViews and accessors."""
+
+    def __init__(self, tree, binary):
+        self.tree = tree
+        self.data = bytearray(binary)
+        if tree.get("buffers") and "uri" in tree["buffers"][0]:
+            raise FileError("the GLB keeps its data in an external file, not in its binary chunk")
+
+    def add(self, array, kind):
+        array = np.ascontiguousarray(array, dtype="<f4")
+        self.data += b"\0" * (-len(self.data) % 4)
+        views = self.tree.setdefault("bufferViews", [])
+        views.append({"buffer": 0, "byteOffset": len(self.data), "byteLength": array.nbytes,
+                      "target": ARRAY_BUFFER})
+        self.data += array.tobytes()
+        accessors = self.tree.setdefault("accessors", [])
+        accessors.append({"bufferView": len(views) - 1, "componentType": FLOAT,
+                          "count": int(len(array)), "type": kind})
+        return len(accessors) - 1
+
+    def finish(self):
+        self.data += b"\0" * (-len(self.data) % 4)
+        buffers = self.tree.setdefault("buffers", [{}])
+        if not buffers:
+            buffers.append({})
+        buffers[0]["byteLength"] = len(self.data)
+        return bytes(self.data)

@@ -7,7 +7,8 @@ from .. import io
 from ..core import Analysis, ResizeError, analyze, defaults
 from ..io import units
 from ..io.names import size_names
-from ..runtime import export_runtime, read_glb
+from ..io.glb import read_glb
+from ..io.runtime import export_runtime
 from .analyze import _quiet
 
 
@@ -55,7 +56,7 @@ class RuntimeExport:
 
 def export_runtime_file(input, output, *, up=None, unit=None, uv=defaults.UV_MODE, epsilon=defaults.EPSILON,
                         short_run=defaults.SHORT_RUN, frame=None, status=None):
-    """Analyse a model file and write it as a run-time GLB (:func:`SARWorkbench.runtime.export_runtime`).
+    """Analyse a model file and write it as a run-time GLB (:func:`SARWorkbench.io.runtime.export_runtime`).
 
     Parameters
     ----------

@@ -19,19 +19,17 @@ resizes it on the customer's screen. :func:`export_runtime` writes such a mesh a
 
 ``web/sar-runtime.js`` reads the same file and reproduces :func:`SARWorkbench.core.resize`
 within float32 precision. Everything here is plain numpy plus trimesh for the scene export; the
-GLB container is read and written by the small functions below (glTF 2.0, section "GLB File
-Format Specification").
+GLB container is :mod:`.glb`'s.
 """
 
-import json
 import math
-import struct
 
 import numpy as np
 
-from .core import AXES, ResizeError
-from .core import uv as core_uv
-from .core.defaults import UV_LAMBDA, UV_MODE
+from ..core import AXES, ResizeError
+from ..core import uv as core_uv
+from ..core.defaults import UV_LAMBDA, UV_MODE
+from .glb import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, Appender, read_accessor, read_glb, write_glb
 
 #: Version of the ``extras.sar`` recipe this module writes and ``sar-runtime.js`` reads.
 #: 2: a share per run (slopes may differ between runs), shrink and deep-shrink shares; a
@@ -49,12 +47,6 @@ SAMPLE_ATTRIBUTE = "_SAR_SAMPLE"
 
 UV_MODES = ("gradient", "paper", "off")
 
-GLB_MAGIC = 0x46546C67  # b"glTF"
-CHUNK_JSON = 0x4E4F534A  # b"JSON"
-CHUNK_BIN = 0x004E4942  # b"BIN\0"
-FLOAT = 5126
-ARRAY_BUFFER = 34962
-ELEMENT_ARRAY_BUFFER = 34963
 
 
 class RuntimeExportError(ResizeError):
@@ -125,7 +117,7 @@ def recipe_dimensions(analysis):
     the runs of each dimension's own analysed axis in the form of an axis' (its shares lie
     inside its ranges; :mod:`SARWorkbench.core.dimensions`). A dimension whose runs would move
     parts rigidly at sample points of their own is left out (the file carries one set)."""
-    from .core.dimensions import dimension_axis, dimension_limits
+    from ..core.dimensions import dimension_axis, dimension_limits
 
     out = []
     for dimension in analysis.dimensions:
@@ -178,116 +170,6 @@ def sample_coordinates(analysis):
 
 
 # ---------------------------------------------------------------------------------------------
-# the GLB container
-
-
-def read_glb(data):
-    """Split a GLB into its JSON tree and binary chunk.
-
-    Parameters
-    ----------
-    data : bytes
-
-    Returns
-    -------
-    tree : dict
-    binary : bytes
-        The BIN chunk (b"" when there is none).
-    """
-    data = bytes(data)
-    if len(data) < 20:
-        raise RuntimeExportError(f"not a GLB: {len(data)} bytes is shorter than a GLB header")
-    magic, version, length = struct.unpack_from("<III", data, 0)
-    if magic != GLB_MAGIC:
-        raise RuntimeExportError("not a GLB: the file does not start with 'glTF'")
-    if version != 2:
-        raise RuntimeExportError(f"GLB version {version} is not supported (only 2)")
-    if length > len(data):
-        raise RuntimeExportError(f"truncated GLB: header says {length} bytes, file has {len(data)}")
-    tree, binary, offset = None, b"", 12
-    while offset + 8 <= length:
-        chunk_length, chunk_type = struct.unpack_from("<II", data, offset)
-        body = data[offset + 8: offset + 8 + chunk_length]
-        if len(body) != chunk_length:
-            raise RuntimeExportError("truncated GLB: a chunk runs past the end of the file")
-        if chunk_type == CHUNK_JSON and tree is None:
-            tree = json.loads(body.decode("utf-8"))
-        elif chunk_type == CHUNK_BIN and not binary:
-            binary = body
-        offset += 8 + chunk_length
-    if tree is None:
-        raise RuntimeExportError("not a GLB: no JSON chunk")
-    return tree, binary
-
-
-def write_glb(tree, binary):
-    """Pack a JSON tree and a binary chunk into GLB bytes (chunks padded to 4 bytes)."""
-    text = json.dumps(tree, separators=(",", ":"), allow_nan=False).encode("utf-8")
-    text += b" " * (-len(text) % 4)
-    binary = bytes(binary)
-    binary += b"\0" * (-len(binary) % 4)
-    chunks = struct.pack("<II", len(text), CHUNK_JSON) + text
-    if binary:
-        chunks += struct.pack("<II", len(binary), CHUNK_BIN) + binary
-    return struct.pack("<III", GLB_MAGIC, 2, 12 + len(chunks)) + chunks
-
-
-_COMPONENTS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
-_DTYPES = {5120: np.int8, 5121: np.uint8, 5122: np.int16, 5123: np.uint16, 5125: np.uint32,
-           5126: np.float32}
-
-
-def read_accessor(tree, binary, index):
-    """An accessor's data as a (count, components) array (no sparse accessors)."""
-    accessor = tree["accessors"][index]
-    if "sparse" in accessor:
-        raise RuntimeExportError(f"accessor {index} is sparse, which is not supported here")
-    dtype = np.dtype(_DTYPES[accessor["componentType"]])
-    width = _COMPONENTS[accessor["type"]]
-    count = accessor["count"]
-    if "bufferView" not in accessor:
-        return np.zeros((count, width), dtype)
-    view = tree["bufferViews"][accessor["bufferView"]]
-    if view.get("buffer", 0) != 0:
-        raise RuntimeExportError("only GLBs whose data lies in their own binary chunk are supported")
-    start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
-    stride = view.get("byteStride") or dtype.itemsize * width
-    rows = np.ndarray((count, width), dtype, buffer=binary, offset=start,
-                      strides=(stride, dtype.itemsize))
-    return np.array(rows)
-
-
-class _Appender:
-    """Appends float arrays to a GLB's binary chunk as new bufferViews and accessors."""
-
-    def __init__(self, tree, binary):
-        self.tree = tree
-        self.data = bytearray(binary)
-        if tree.get("buffers") and "uri" in tree["buffers"][0]:
-            raise RuntimeExportError("the GLB keeps its data in an external file, not in its binary chunk")
-
-    def add(self, array, kind):
-        array = np.ascontiguousarray(array, dtype="<f4")
-        self.data += b"\0" * (-len(self.data) % 4)
-        views = self.tree.setdefault("bufferViews", [])
-        views.append({"buffer": 0, "byteOffset": len(self.data), "byteLength": array.nbytes,
-                      "target": ARRAY_BUFFER})
-        self.data += array.tobytes()
-        accessors = self.tree.setdefault("accessors", [])
-        accessors.append({"bufferView": len(views) - 1, "componentType": FLOAT,
-                          "count": int(len(array)), "type": kind})
-        return len(accessors) - 1
-
-    def finish(self):
-        self.data += b"\0" * (-len(self.data) % 4)
-        buffers = self.tree.setdefault("buffers", [{}])
-        if not buffers:
-            buffers.append({})
-        buffers[0]["byteLength"] = len(self.data)
-        return bytes(self.data)
-
-
-# ---------------------------------------------------------------------------------------------
 # the export
 
 
@@ -334,7 +216,7 @@ def export_runtime(asset, analysis, up="z", uv=UV_MODE, uv_lambda=UV_LAMBDA):
         When the scene export would not hold each part as one primitive in the combined mesh's
         vertex order with identity transforms, so the run time could not match the engine.
     """
-    from .io import writing
+    from . import writing
 
     if uv not in UV_MODES:
         raise ResizeError(f"unknown uv mode {uv!r}; use {', '.join(UV_MODES)}")
@@ -361,7 +243,7 @@ def export_runtime(asset, analysis, up="z", uv=UV_MODE, uv_lambda=UV_LAMBDA):
     sample = sample_coordinates(analysis)
 
     _set_targets(tree)
-    appender = _Appender(tree, binary)
+    appender = Appender(tree, binary)
     for entry in layout:
         primitive = _primitive(tree, entry)
         rows = entry["vertices"]
@@ -384,7 +266,7 @@ def export_runtime(asset, analysis, up="z", uv=UV_MODE, uv_lambda=UV_LAMBDA):
                    "attributes": {axis: {d: uv_share_attribute(axis, d) for d in directions[i]}
                                   for i, axis in enumerate(AXES)}}
     recipe = build_recipe(analysis, up=up, unit=asset.unit, uv=uv_info, has_sample=sample is not None)
-    from . import __version__
+    from .. import __version__
     recipe["generator"] = f"SARWorkbench {__version__}"
     tree.setdefault("asset", {"version": "2.0"})["generator"] = recipe["generator"]
     scenes = tree.setdefault("scenes", [{"nodes": []}])
