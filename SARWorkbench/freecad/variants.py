@@ -7,7 +7,6 @@ spreadsheet table has a header row with ``name`` and any of ``width``, ``depth``
 A size a set leaves out keeps the Resizable's own.
 """
 
-import json
 import re
 from pathlib import Path
 
@@ -16,6 +15,7 @@ import numpy as np
 import FreeCAD
 
 from ..core import ResizeError
+from ..io.parameter_sets import read_parameter_sets
 from .keys import sources_of
 from .names import ANALYSIS_PROPERTIES, SIZE_NAMES
 
@@ -24,7 +24,8 @@ SIZE_KEYS = ("width", "depth", "height")
 
 
 def sets_from_openscad(path):
-    """Size sets from an OpenSCAD Customizer parameter-set file.
+    """Size sets from an OpenSCAD Customizer parameter-set file (read as the catalogue reads it:
+    :func:`SARWorkbench.io.parameter_sets.read_parameter_sets`).
 
     Returns
     -------
@@ -32,13 +33,7 @@ def sets_from_openscad(path):
         Set name -> (width, depth, height), None where the set does not give one.
     """
     path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise ResizeError(f"cannot read {path.name} as a parameter-set file: {error}") from None
-    sets = data.get("parameterSets") if isinstance(data, dict) else None
-    if not isinstance(sets, dict) or not sets:
-        raise ResizeError(f"{path.name} has no parameterSets (OpenSCAD Customizer JSON expected)")
+    sets = read_parameter_sets(path)
     return {str(name): _sizes(values, f"set {name!r} in {path.name}") for name, values in sets.items()}
 
 

@@ -15,6 +15,7 @@ _HOME = {
     "atomic_write": "atomic", "atomic_write_all": "atomic",
     "check_output": "outputs",
     "file_format": "reading", "load": "reading",
+    "read_parameter_sets": "parameter_sets",
     "save": "writing", "scene_with": "writing", "write_mesh": "writing",
 }
 
