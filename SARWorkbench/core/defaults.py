@@ -26,3 +26,8 @@ ANCHOR = "min"
 #: neighbouring facets along a curve (degrees). Fine enough that a 1 mm fillet gets facets.
 LINEAR_DEFLECTION_MM = 0.1
 ANGULAR_DEFLECTION_DEG = 10.0
+#: The angle (radians) of STEP solids tessellated with OCP (``sar`` on a STEP, ``sar parts``,
+#: FreeCAD's cut list, which must give ``sar parts``' rows for the same solid): 0.2 rad, 11.5
+#: degrees, a little coarser than the analysis' facets in FreeCAD. Every mesh written from a
+#: STEP is made with it, so a change changes those files.
+STEP_ANGULAR_DEFLECTION_RAD = 0.2

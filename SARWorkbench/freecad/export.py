@@ -13,7 +13,7 @@ import re
 import tempfile
 from pathlib import Path
 
-from ..core import ResizeError
+from ..core import ResizeError, defaults
 from .checks import mesh_report
 
 #: Extension -> FreeCAD's mesh writer format name (None: STEP, written from the solid).
@@ -22,14 +22,15 @@ FORMATS = {"step": None, "stp": None, "stl": "STL", "3mf": "3MF", "obj": "OBJ"}
 #: A mesh part has no exact solid: exported per part as STEP, it is written as this instead.
 MESH_FALLBACK = "stl"
 
-#: Tessellation of solids for mesh export when the object has no deflection properties.
-EXPORT_LINEAR_DEFLECTION_MM = 0.1
-EXPORT_ANGULAR_DEFLECTION_DEG = 10.0
+#: Tessellation of solids for mesh export when the object has no deflection properties: the
+#: analysis' own.
+EXPORT_LINEAR_DEFLECTION_MM = defaults.LINEAR_DEFLECTION_MM
+EXPORT_ANGULAR_DEFLECTION_DEG = defaults.ANGULAR_DEFLECTION_DEG
 
 #: Tessellation a solid part is measured on for the cut list: the figures ``sar parts`` measures
 #: a STEP solid with (SARWorkbench.io.step), so both give the same rows for the same solid.
-CUTLIST_LINEAR_DEFLECTION_MM = 0.1
-CUTLIST_ANGULAR_DEFLECTION_RAD = 0.2
+CUTLIST_LINEAR_DEFLECTION_MM = defaults.LINEAR_DEFLECTION_MM
+CUTLIST_ANGULAR_DEFLECTION_RAD = defaults.STEP_ANGULAR_DEFLECTION_RAD
 
 #: The cut list's file beside the part files: ``table.step`` gives ``table-cutlist.csv`` (a part
 #: named "cutlist" is ``table-cutlist.step``, never the same file).

@@ -10,15 +10,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core import Mesh, ResizeError
+from ..core import Mesh, ResizeError, defaults
 from . import limits
 from .errors import FileError
 from .topology import clean_faces, welded
 
 #: Default tessellation: chord deviation in mm and angle in radians. Fine enough that a 10 mm
 #: fillet gets a dozen facets, coarse enough that a sofa stays under a million triangles.
-LINEAR_DEFLECTION_MM = 0.1
-ANGULAR_DEFLECTION_RAD = 0.2
+LINEAR_DEFLECTION_MM = defaults.LINEAR_DEFLECTION_MM
+ANGULAR_DEFLECTION_RAD = defaults.STEP_ANGULAR_DEFLECTION_RAD
 
 
 @contextlib.contextmanager
