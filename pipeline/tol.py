@@ -23,3 +23,8 @@ CATALOGUE_SAMPLES = 50_000
 #: Ground truth "near zero" (mm): the deviation SAR must stay under on every family, twice the
 #: tessellation's chord deviation (each mesh may be off the true surface by one).
 TRUTH_TOLERANCE_MM = 2 * LINEAR_DEFLECTION_MM
+
+#: Edges of a built solid picked by where they lie (``where=lambda c: abs(c.z - h) < ON_PLANE_MM``):
+#: OCC places a box's edges on its planes to ~1e-12 mm, and no two planes of a family's part
+#: lie closer than a millimetre.
+ON_PLANE_MM = 1e-6

@@ -131,7 +131,7 @@ def run_analyze(args):
         for k, slab in enumerate(shown):
             if slab.active:
                 state = f"{slab.kind}, grow {slab.ratio:5.3f}"
-                if abs(slab.shrink_share - slab.ratio) > 1e-9 or slab.deep_ratio:
+                if slab.shrinks_otherwise or slab.deep_ratio:
                     state += f", shrink {slab.shrink_share:5.3f}"
                 if slab.deep_ratio:
                     state += f", deep {slab.deep_ratio:5.3f}"

@@ -302,5 +302,5 @@ def is_mirror_symmetric(tri_lo, tri_hi, areas, classes, lo, hi, cells=tol.SYMMET
                                weights=np.where(on_edge, 0.5 * w, 0.0), minlength=size).reshape(cells, num_classes)
     blur = np.array([0.25, 0.5, 0.25])
     profile = np.apply_along_axis(np.convolve, 0, profile, blur, "same")
-    mismatch = np.abs(profile - profile[::-1]).sum() / max(2.0 * float(profile.sum()), 1e-300)
+    mismatch = np.abs(profile - profile[::-1]).sum() / max(2.0 * float(profile.sum()), tol.TINY)
     return bool(mismatch <= tol.SYMMETRY_MISMATCH)

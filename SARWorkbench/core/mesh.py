@@ -265,5 +265,5 @@ def _normals_into(columns, rows, double_area):
 
 def nondegenerate(areas, extent):
     """(m,) bool: triangles whose area is big enough for a trustworthy normal."""
-    scale = max(float(extent), 1e-300)
+    scale = max(float(extent), tol.TINY)
     return areas > tol.DEGENERATE_AREA * scale * scale

@@ -4,6 +4,7 @@ import numpy as np
 
 from .slabs import AXES
 from .mesh import face_normals, nondegenerate, referenced_vertices
+from . import tol
 from .resizing import axis_maps
 
 #: Triangles leaning more than this on an axis (|n . axis|) must keep their edge lengths.
@@ -44,7 +45,7 @@ def distortion_report(before, after, rigid_gamma=RIGID_GAMMA):
     mean_deg, max_deg = normal_change_deg(n0, n1, a0 * solid)
     edges_before = _edges(before.vertices, before.faces)
     edges_after = _edges(after.vertices, after.faces)
-    scale = max(float(e_before.max()), 1e-300)
+    scale = max(float(e_before.max()), tol.TINY)
     rigid = {}
     for i, name in enumerate(AXES):
         leaning = solid & (np.abs(n0[:, i]) > rigid_gamma)

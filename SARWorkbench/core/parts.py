@@ -390,7 +390,7 @@ def board_ranges(parts, volumes, part_area, normals, gamma, areas, member, centr
     for c, (low, high) in enumerate(across):
         np.minimum.at(box[:, c], plane_of, low[index])
         np.maximum.at(box[:, 2 + c], plane_of, high[index])
-    position = np.bincount(plane_of, weights=x * areas[index], minlength=count) / np.maximum(area, 1e-300)
+    position = np.bincount(plane_of, weights=x * areas[index], minlength=count) / np.maximum(area, tol.TINY)
     keep = np.flatnonzero(big)
     planes, box, position, area = planes[keep], box[keep], position[keep], area[keep]
     # which way is out in each part: the sign of its volume (closed parts), else unknown

@@ -60,6 +60,11 @@ class Slab:
     def shrink_share(self):
         return self.ratio if self.shrink_ratio is None else self.shrink_ratio
 
+    @property
+    def shrinks_otherwise(self):
+        """Whether its share of a shrink differs from its share of a growth."""
+        return abs(self.shrink_share - self.ratio) > tol.SAME_DENSITY
+
     def share(self, direction="grow"):
         """Its share of a change: "grow", "shrink" or "deep" (a shrink's second stage)."""
         return {"grow": self.ratio, "shrink": self.shrink_share, "deep": self.deep_ratio}[direction]

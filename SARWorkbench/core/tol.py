@@ -26,6 +26,10 @@ FAR_FROM_ORIGIN = 1e-9
 #: Largest coordinate magnitude analysed: areas square lengths, and squares beyond 1e300 overflow.
 MAX_COORDINATE = 1e150
 
+#: A floor for divisors that may be zero (an extent, an area): any positive length is above it,
+#: and 1 / TINY is still a finite float.
+TINY = 1e-300
+
 #: Relative tolerance for "the target equals the current size" (resize is then the identity).
 SAME_SIZE = 1e-12
 

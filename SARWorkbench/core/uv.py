@@ -225,7 +225,7 @@ def uv_shares(mesh, analysis, mode=UV_MODE, uv_lambda=UV_LAMBDA, axes=(0, 1, 2))
     if missing:
         points = analysis.frame_vertices(mesh.vertices)
         samples = analysis.sample_points(mesh)
-        extents = np.maximum(analysis.extents, 1e-300)
+        extents = np.maximum(analysis.extents, tol.TINY)
         if mode == "paper":
             missing = [0, 1, 2]  # its rates come for every axis at once
         _fill_shares(hit.by_axis, mesh, analysis, points, samples, extents, uv_lambda, mode, missing)
@@ -506,7 +506,7 @@ def _cells(axis):
     and splits so that no cell is longer than ``tol.UV_CELL`` of the extent."""
     ends = np.unique(np.concatenate([axis.share_knots(d)[0] for d in DIRECTIONS]
                                     + [np.array([axis.lo, 0.5 * (axis.lo + axis.hi), axis.hi])]))
-    longest = tol.UV_CELL * max(axis.extent, 1e-300)
+    longest = tol.UV_CELL * max(axis.extent, tol.TINY)
     pieces = np.maximum(np.ceil(np.diff(ends) / longest).astype(np.int64), 1)
     steps = np.concatenate([a + (b - a) * np.arange(k) / k for a, b, k in zip(ends[:-1], ends[1:], pieces)])
     return np.r_[steps, ends[-1]]

@@ -103,7 +103,7 @@ def slab_line(k, slab, switched_off, unit=None):
     """One line of SlabsX/SlabsY/SlabsZ: "0: 18 .. 361.8 mm, clean, takes 20% of a growth"."""
     name, per_mm = unit or user_unit(max(abs(slab.lo), abs(slab.hi)))
     if slab.active:
-        shrink = "" if abs(slab.shrink_share - slab.ratio) <= 1e-9 else f", {slab.shrink_share:.0%} of a shrink"
+        shrink = f", {slab.shrink_share:.0%} of a shrink" if slab.shrinks_otherwise else ""
         state = f"{slab.kind}, takes {slab.ratio:.0%} of a growth{shrink}"
     else:
         state = "switched off" if switched_off else "short run, keeps its size"

@@ -11,6 +11,7 @@ What a size change does (the rule that makes the rebuilt armrest the truth for a
   keep their radius.
 """
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import box, fillet, place_at_origin
 
@@ -25,8 +26,8 @@ PARAMETERS = (
 
 def build(p):
     w, d, h = p["width"], p["depth"], p["height"]
-    solid = fillet(box((0, 0, 0), (w, d, h)), p["roll_radius"], along="y", where=lambda c: abs(c.z - h) < 1e-6)
-    solid = fillet(solid, p["end_radius"], where=lambda c: abs(c.y) < 1e-6 or abs(c.y - d) < 1e-6)
+    solid = fillet(box((0, 0, 0), (w, d, h)), p["roll_radius"], along="y", where=lambda c: abs(c.z - h) < tol.ON_PLANE_MM)
+    solid = fillet(solid, p["end_radius"], where=lambda c: abs(c.y) < tol.ON_PLANE_MM or abs(c.y - d) < tol.ON_PLANE_MM)
     return place_at_origin(solid, (w, d, h))
 
 

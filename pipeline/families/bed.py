@@ -11,6 +11,7 @@ What a size change does (the rule that makes the rebuilt bed the truth for a res
   unchanged, the headboard grows below them (the overall height rises by as much).
 """
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import box, fillet, fuse, place_at_origin, square_leg, tapered_box
 
@@ -45,13 +46,13 @@ def build(p):
     front = d - hb
     parts = [tapered_box((0, 0, leg_top), (w, front + OVERLAP, frame_top), FRAME_LEAN)]
     mattress = box((MATTRESS_INSET, MATTRESS_INSET, frame_top - OVERLAP), (w - MATTRESS_INSET, front + OVERLAP, top))
-    mattress = fillet(mattress, MATTRESS_CORNER, along="z", where=lambda c: c.y < front - 1e-6)
+    mattress = fillet(mattress, MATTRESS_CORNER, along="z", where=lambda c: c.y < front - tol.ON_PLANE_MM)
     bottom = frame_top - OVERLAP
-    mattress = fillet(mattress, 0.45 * mt, where=lambda c: (abs(c.z - top) < 1e-6 or abs(c.z - bottom) < 1e-6)
-                      and c.y < front - 1e-6)
+    mattress = fillet(mattress, 0.45 * mt, where=lambda c: (abs(c.z - top) < tol.ON_PLANE_MM or abs(c.z - bottom) < tol.ON_PLANE_MM)
+                      and c.y < front - tol.ON_PLANE_MM)
     parts.append(mattress)
     headboard = box((0, front, 0), (w, d, h))
-    parts.append(fillet(headboard, HEADBOARD_ROUND * hb, along="x", where=lambda c: abs(c.z - h) < 1e-6))
+    parts.append(fillet(headboard, HEADBOARD_ROUND * hb, along="x", where=lambda c: abs(c.z - h) < tol.ON_PLANE_MM))
     for x in (LEG_INSET, w - LEG_INSET - LEG_SIZE):
         for y in (LEG_INSET, front - LEG_INSET - LEG_SIZE):
             parts.append(square_leg(x, y, LEG_SIZE, leg_top + OVERLAP, LEG_RADIUS, FOOT_CHAMFER))

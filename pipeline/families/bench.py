@@ -12,6 +12,7 @@ What a size change does (the rule that makes the rebuilt bench the truth for a r
   their thickness.
 """
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import box, fillet, fuse, place_at_origin, rounded_box
 
@@ -45,12 +46,12 @@ def build(p):
         x0 = first + (last - first) * k / (n - 1)
         leg = box((x0, LEG_INSET_DEPTH, 0), (x0 + lt, d - LEG_INSET_DEPTH, seat_bottom + OVERLAP))
         leg = fillet(leg, r, along="z")
-        leg = fillet(leg, r, where=lambda c: abs(c.z) < 1e-6)  # rounded feet
+        leg = fillet(leg, r, where=lambda c: abs(c.z) < tol.ON_PLANE_MM)  # rounded feet
         parts.append(leg)
     y0 = d / 2 - BEAM_WIDTH / 2
     beam = box((first + lt / 2, y0, seat_bottom - BEAM_HEIGHT),
                (last + lt / 2, y0 + BEAM_WIDTH, seat_bottom + OVERLAP))
-    beam = fillet(beam, BEAM_RADIUS, along="x", where=lambda c: c.z < seat_bottom - BEAM_HEIGHT + 1e-6)
+    beam = fillet(beam, BEAM_RADIUS, along="x", where=lambda c: c.z < seat_bottom - BEAM_HEIGHT + tol.ON_PLANE_MM)
     parts.append(beam)
     return place_at_origin(fuse(*parts), (w, d, h))
 

@@ -12,6 +12,7 @@ What a size change does (the rule that makes the rebuilt bookcase the truth for 
   evenly spaced; the boards' thickness, the feet and the edge profiles keep their size.
 """
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import box, chamfer, fillet, fuse, place_at_origin, tapered_foot
 
@@ -80,19 +81,19 @@ def build(p):
     parts = []
     for x0, x1, outer in ((0.0, b, 0.0), (w - b, w, w)):
         side = box((x0, 0, fh), (x1, d, under_top + OVERLAP))
-        side = fillet(side, FRONT_RADIUS, along="z", where=lambda c: abs(c.y) < 1e-6)
-        side = chamfer(side, BACK_CHAMFER, along="z", where=lambda c, x=outer: abs(c.y - d) < 1e-6 and abs(c.x - x) < 1e-6)
+        side = fillet(side, FRONT_RADIUS, along="z", where=lambda c: abs(c.y) < tol.ON_PLANE_MM)
+        side = chamfer(side, BACK_CHAMFER, along="z", where=lambda c, x=outer: abs(c.y - d) < tol.ON_PLANE_MM and abs(c.x - x) < tol.ON_PLANE_MM)
         parts.append(side)
     top = box((0, 0, under_top), (w, d, h))
-    top = fillet(top, FRONT_RADIUS, where=lambda c: abs(c.y) < 1e-6)
-    top = chamfer(top, BACK_CHAMFER, along="x", where=lambda c: abs(c.y - d) < 1e-6 and abs(c.z - h) < 1e-6)
+    top = fillet(top, FRONT_RADIUS, where=lambda c: abs(c.y) < tol.ON_PLANE_MM)
+    top = chamfer(top, BACK_CHAMFER, along="x", where=lambda c: abs(c.y - d) < tol.ON_PLANE_MM and abs(c.z - h) < tol.ON_PLANE_MM)
     parts.append(top)
     opening = (under_top - (fh + b) - n * b) / (n + 1)
     for k in range(n + 1):  # the bottom board, then the shelves
         z0 = fh + k * (opening + b)
         shelf = box((b - OVERLAP, setback, z0), (w - b + OVERLAP, inner_back + OVERLAP, z0 + b))
         parts.append(chamfer(shelf, SHELF_CHAMFER, along="x",
-                             where=lambda c, z=z0 + b: abs(c.y - setback) < 1e-6 and abs(c.z - z) < 1e-6))
+                             where=lambda c, z=z0 + b: abs(c.y - setback) < tol.ON_PLANE_MM and abs(c.z - z) < tol.ON_PLANE_MM))
     parts.append(box((b - OVERLAP, inner_back, fh), (w - b + OVERLAP, d, under_top + OVERLAP)))
     for x in (FOOT_X, w - FOOT_X):
         for y in (FOOT_Y, d - FOOT_Y):

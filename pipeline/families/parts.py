@@ -8,6 +8,8 @@ import math
 
 import cadquery as cq
 
+from .. import tol
+
 #: Edges shorter than this (mm) are not straight runs worth selecting by direction.
 _MIN_EDGE = 1e-6
 
@@ -93,7 +95,7 @@ def knob(centre_xz, y_face, diameter, projection, stem_diameter=None):
     cap = cq.Solid.makeCylinder(diameter / 2, head, pnt=cq.Vector(x, y_face - projection + head, z),
                                 dir=cq.Vector(0, -1, 0))
     front = y_face - projection
-    cap = cap.fillet(min(0.45 * head, 0.2 * diameter), select_edges(cap, where=lambda c: abs(c.y - front) < 1e-6))
+    cap = cap.fillet(min(0.45 * head, 0.2 * diameter), select_edges(cap, where=lambda c: abs(c.y - front) < tol.ON_PLANE_MM))
     return stem.fuse(cap).clean()
 
 
@@ -173,4 +175,4 @@ def square_leg(x, y, size, top, radius, foot_chamfer):
     """A square leg from the floor to ``top`` at (x, y) (its low corner): rounded vertical edges
     and a chamfered foot (a prism along z between them: a leg's run grows with the height)."""
     post = fillet(box((x, y, 0), (x + size, y + size, top)), radius, along="z")
-    return chamfer(post, foot_chamfer, where=lambda c: abs(c.z) < 1e-6)
+    return chamfer(post, foot_chamfer, where=lambda c: abs(c.z) < tol.ON_PLANE_MM)

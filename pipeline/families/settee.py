@@ -13,6 +13,7 @@ What a size change does (the rule that makes the rebuilt settee the truth for a 
   (the arms and the overall height rise by as much).
 """
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import box, fillet, fuse, place_at_origin, square_leg, tapered_box
 
@@ -46,11 +47,11 @@ def build(p):
     parts = [tapered_box((0, 0, leg_top), (w, d, plinth_top), PLINTH_LEAN)]
     for x0 in (0.0, w - arm):
         block = box((x0, 0, plinth_top - OVERLAP), (x0 + arm, d, arm_top))
-        parts.append(fillet(block, 0.3 * arm, along="y", where=lambda c: abs(c.z - arm_top) < 1e-6))
+        parts.append(fillet(block, 0.3 * arm, along="y", where=lambda c: abs(c.z - arm_top) < tol.ON_PLANE_MM))
     back = box((arm - OVERLAP, d - bt, plinth_top - OVERLAP), (w - arm + OVERLAP, d, h))
-    parts.append(fillet(back, BACK_RADIUS, along="x", where=lambda c: abs(c.z - h) < 1e-6))
+    parts.append(fillet(back, BACK_RADIUS, along="x", where=lambda c: abs(c.z - h) < tol.ON_PLANE_MM))
     cushion = box((arm - OVERLAP, 0, plinth_top - OVERLAP), (w - arm + OVERLAP, d - bt + OVERLAP, seat))
-    parts.append(fillet(cushion, 0.45 * ct, along="x", where=lambda c: abs(c.y) < 1e-6))
+    parts.append(fillet(cushion, 0.45 * ct, along="x", where=lambda c: abs(c.y) < tol.ON_PLANE_MM))
     for x in (LEG_INSET, w - LEG_INSET - LEG_SIZE):
         for y in (LEG_INSET, d - LEG_INSET - LEG_SIZE):
             parts.append(square_leg(x, y, LEG_SIZE, leg_top + OVERLAP, LEG_RADIUS, FOOT_CHAMFER))

@@ -11,6 +11,7 @@ What a size change does (the rule that makes the rebuilt sideboard the truth for
   plinth's height and the rounded edges keep their size.
 """
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import box, fillet, fuse, knob, place_at_origin
 
@@ -88,7 +89,7 @@ def build(p):
     tt, ph = p["top_thickness"], p["plinth_height"]
     front = kp + dt  # the carcass' front face; door fronts at y = kp, knob fronts at y = 0
     under_top = h - tt
-    top = fillet(box((0, kp, under_top), (w, d, h)), TOP_RADIUS, where=lambda c: abs(c.y - kp) < 1e-6)
+    top = fillet(box((0, kp, under_top), (w, d, h)), TOP_RADIUS, where=lambda c: abs(c.y - kp) < tol.ON_PLANE_MM)
     carcass = fillet(box((0, front, ph), (w, d, under_top + OVERLAP)), CARCASS_RADIUS, along="z")
     plinth_front = front + p["plinth_recess"]
     plinth = fillet(box((MARGIN, plinth_front, 0), (w - MARGIN, d, ph + OVERLAP)), DOOR_RADIUS, along="z")
@@ -98,7 +99,7 @@ def build(p):
     for k in range(n):
         x0 = MARGIN + k * (door_width + GAP)
         door = fillet(box((x0, kp, z0), (x0 + door_width, front + OVERLAP, z1)), DOOR_RADIUS,
-                      where=lambda c: abs(c.y - kp) < 1e-6)
+                      where=lambda c: abs(c.y - kp) < tol.ON_PLANE_MM)
         parts.append(door)
         parts.append(knob((x0 + door_width / 2, (z0 + z1) / 2), kp, p["knob_diameter"], kp))
     return place_at_origin(fuse(*parts), (w, d, h))

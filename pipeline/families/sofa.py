@@ -18,6 +18,7 @@ import math
 
 import cadquery as cq
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import fillet, fuse, place_at_origin, prism_xz, rounded_box, tapered_foot
 
@@ -66,11 +67,11 @@ def build(p):
     parts.append(parts[0].mirror("YZ", cq.Vector(w / 2, 0, 0)))
 
     back = rounded_box((0, back_front, fh), (w, d, h), back_radius, along="x",
-                       where=lambda c: abs(c.z - h) < 1e-6)
+                       where=lambda c: abs(c.z - h) < tol.ON_PLANE_MM)
     parts.append(back)
 
     platform = rounded_box((arm - OVERLAP, PLATFORM_SETBACK, fh), (w - arm + OVERLAP, back_front + OVERLAP, platform_top),
-                           PLATFORM_RADIUS, along="x", where=lambda c: abs(c.y - PLATFORM_SETBACK) < 1e-6)
+                           PLATFORM_RADIUS, along="x", where=lambda c: abs(c.y - PLATFORM_SETBACK) < tol.ON_PLANE_MM)
     parts.append(platform)
 
     seat_front = PLATFORM_SETBACK - 10.0
@@ -81,12 +82,12 @@ def build(p):
         x0 = arm + GAP + k * (cushion_width + GAP)
         x1 = x0 + cushion_width
         seat = rounded_box((x0, seat_front, bottom), (x1, seat_back, p["seat_height"]), rc,
-                           where=lambda c: c.z > bottom + 1e-6)
+                           where=lambda c: c.z > bottom + tol.ON_PLANE_MM)
         parts.append(seat)
         y1 = back_front + OVERLAP
         cushion = fillet(rounded_box((x0, seat_back + GAP, bottom), (x1, y1, back_cushion_top), rc, along="z",
-                                     where=lambda c: c.y < y1 - 1e-6),
-                         back_cushion_radius, where=lambda c: abs(c.z - back_cushion_top) < 1e-6 and c.y < y1 - 1e-6)
+                                     where=lambda c: c.y < y1 - tol.ON_PLANE_MM),
+                         back_cushion_radius, where=lambda c: abs(c.z - back_cushion_top) < tol.ON_PLANE_MM and c.y < y1 - tol.ON_PLANE_MM)
         parts.append(cushion)
 
     for x in (arm / 2, w - arm / 2):
@@ -99,8 +100,8 @@ def _arm(width, top, bottom, length):
     """The left arm: flared outer face, rolled top, rounded front; from y = 0 to length."""
     flare = (top - bottom) * math.tan(math.radians(ARM_FLARE_DEG))
     solid = prism_xz([(flare, bottom), (width, bottom), (width, top), (0.0, top)], 0.0, length)
-    solid = fillet(solid, 0.45 * width, along="y", where=lambda c: abs(c.z - top) < 1e-6)
-    return fillet(solid, FRONT_RADIUS, where=lambda c: abs(c.y) < 1e-6)
+    solid = fillet(solid, 0.45 * width, along="y", where=lambda c: abs(c.z - top) < tol.ON_PLANE_MM)
+    return fillet(solid, FRONT_RADIUS, where=lambda c: abs(c.y) < tol.ON_PLANE_MM)
 
 
 FAMILY = Family("sofa", "a sofa with seat and back cushions, rolled arms and tapered feet",

@@ -9,6 +9,7 @@ What a size change does (the rule that makes the rebuilt stool the truth for a r
   the seat's thickness, the stretchers' section and the legs' rounded feet keep their size.
 """
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import box, fillet, fuse, place_at_origin, rounded_box
 
@@ -39,7 +40,7 @@ def build(p):
     s = p["stretcher_size"]
     seat_bottom = h - t
     seat = rounded_box((0, 0, seat_bottom), (w, d, h), p["corner_radius"], along="z")
-    seat = fillet(seat, p["edge_radius"], where=lambda c: abs(c.z - h) < 1e-6 or abs(c.z - seat_bottom) < 1e-6)
+    seat = fillet(seat, p["edge_radius"], where=lambda c: abs(c.z - h) < tol.ON_PLANE_MM or abs(c.z - seat_bottom) < tol.ON_PLANE_MM)
     parts = [seat]
     # the stretchers sit at a share of the leg between its rounded foot and the seat
     foot = LEG_RADIUS
@@ -51,7 +52,7 @@ def build(p):
         for y in ys:
             post = box((x, y, 0), (x + leg, y + leg, seat_bottom + OVERLAP))
             post = fillet(post, LEG_RADIUS, along="z")
-            parts.append(fillet(post, LEG_RADIUS, where=lambda c: abs(c.z) < 1e-6))
+            parts.append(fillet(post, LEG_RADIUS, where=lambda c: abs(c.z) < tol.ON_PLANE_MM))
     centre = leg / 2 - s / 2
     for y in ys:  # along x, between the legs
         bar = box((xs[0] + leg / 2, y + centre, z0), (xs[1] + leg / 2, y + centre + s, z0 + s))

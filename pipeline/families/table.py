@@ -9,6 +9,7 @@ What a size change does (the rule that makes the rebuilt table the truth for a r
   chamfered feet keep their size.
 """
 
+from .. import tol
 from ..params import Family, Parameter
 from .parts import box, chamfer, fillet, fuse, place_at_origin
 
@@ -39,22 +40,22 @@ def build(p):
     t, leg, inset, apron = p["top_thickness"], p["leg_size"], p["leg_inset"], p["apron_height"]
     under = h - t
     top = fillet(box((0, 0, under), (w, d, h)), p["corner_radius"], along="z")
-    top = fillet(top, p["edge_radius"], where=lambda c: abs(c.z - h) < 1e-6)
-    top = chamfer(top, TOP_CHAMFER, where=lambda c: abs(c.z - under) < 1e-6)
+    top = fillet(top, p["edge_radius"], where=lambda c: abs(c.z - h) < tol.ON_PLANE_MM)
+    top = chamfer(top, TOP_CHAMFER, where=lambda c: abs(c.z - under) < tol.ON_PLANE_MM)
     parts = [top]
     xs = (inset, w - inset - leg)
     ys = (inset, d - inset - leg)
     for x in xs:
         for y in ys:
             post = fillet(box((x, y, 0), (x + leg, y + leg, under + OVERLAP)), LEG_RADIUS, along="z")
-            parts.append(chamfer(post, FOOT_CHAMFER, where=lambda c: abs(c.z) < 1e-6))
+            parts.append(chamfer(post, FOOT_CHAMFER, where=lambda c: abs(c.z) < tol.ON_PLANE_MM))
     z0, z1 = under - apron, under + OVERLAP
     for y, outer in ((ys[0], ys[0] + APRON_SETBACK), (ys[1], ys[1] + leg - APRON_SETBACK - APRON_THICKNESS)):
         board = box((xs[0] + leg / 2, outer, z0), (xs[1] + leg / 2, outer + APRON_THICKNESS, z1))
-        parts.append(fillet(board, APRON_RADIUS, along="x", where=lambda c: c.z < z0 + 1e-6))
+        parts.append(fillet(board, APRON_RADIUS, along="x", where=lambda c: c.z < z0 + tol.ON_PLANE_MM))
     for x, outer in ((xs[0], xs[0] + APRON_SETBACK), (xs[1], xs[1] + leg - APRON_SETBACK - APRON_THICKNESS)):
         board = box((outer, ys[0] + leg / 2, z0), (outer + APRON_THICKNESS, ys[1] + leg / 2, z1))
-        parts.append(fillet(board, APRON_RADIUS, along="y", where=lambda c: c.z < z0 + 1e-6))
+        parts.append(fillet(board, APRON_RADIUS, along="y", where=lambda c: c.z < z0 + tol.ON_PLANE_MM))
     return place_at_origin(fuse(*parts), (w, d, h))
 
 
