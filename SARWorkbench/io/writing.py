@@ -4,7 +4,7 @@ Mesh, atomically; in the unit and up axis the format states."""
 from pathlib import Path
 import numpy as np
 
-from . import glbfile, objfile, stlfile, threemf, topology, units
+from . import glbfile, objwrite, stlfile, threemf, topology, units
 from .asset import LazyScene
 from .atomic import atomic_write, atomic_write_all
 from .errors import FileError
@@ -71,7 +71,7 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
         # + 0.0 writes -0 as 0, as the scene's node transform does
         name = asset.scene.plain_name
         part = {"name": name, "vertices": units.apply(matrix, mesh.vertices) + 0.0, "faces": mesh.faces,
-                "uv": None, "material": objfile.PlainColour(f"{name}_colour")}
+                "uv": None, "material": objwrite.PlainColour(f"{name}_colour")}
         _write_parts([part], path, kind, out_unit, protect)
     else:
         _write_scene(scene_with(asset, mesh, convert=matrix), path, kind, out_unit, protect=protect)
@@ -202,7 +202,7 @@ def _write_parts(parts, path, kind, unit="mm", protect=None):
     """Write the parts of :func:`_scene_parts` as OBJ (with its MTL and textures), atomically."""
     try:
         mtl_name = path.stem + ".mtl"
-        data, extras = objfile.obj_writer(parts, mtl_name=mtl_name, header=f"written by {_generator()}")
+        data, extras = objwrite.obj_writer(parts, mtl_name=mtl_name, header=f"written by {_generator()}")
         extras = _own_texture_names(extras, mtl_name, path.stem)
     except (FileError, MemoryError):
         raise
@@ -224,7 +224,7 @@ def _write_step_parts(parts, path, kind, unit, protect):
 
     scene = trimesh.Scene()
     for part in parts:
-        color = part["color"] if part["color"] is not None else objfile.DEFAULT_COLOUR
+        color = part["color"] if part["color"] is not None else objwrite.DEFAULT_COLOUR
         material = trimesh.visual.material.SimpleMaterial(name=part["material_name"] or f"{part['name']}_colour",
                                                           diffuse=color)
         geometry = trimesh.Trimesh(part["vertices"], part["faces"], process=False,
@@ -258,7 +258,7 @@ def _scene_parts(scene):
         if material is None:
             # an OBJ reader keeps the last usemtl for a part that names none: give every part one
             material = trimesh.visual.material.SimpleMaterial(
-                name=f"{node}_colour", diffuse=color if color is not None else objfile.DEFAULT_COLOUR)
+                name=f"{node}_colour", diffuse=color if color is not None else objwrite.DEFAULT_COLOUR)
         parts.append({"name": node, "vertices": vertices, "faces": np.asarray(geometry.faces),
                       "uv": uv, "material": material, "color": color,
                       "material_name": getattr(material, "name", None)})
