@@ -16,6 +16,7 @@ FreeCAD = require_freecad()
 import Part  # noqa: E402
 
 from SARWorkbench.brep import analyze_shape, resize_shape  # noqa: E402
+from SARWorkbench.brep import plans as brep_plans  # noqa: E402
 from SARWorkbench.brep import resize as brep_resize  # noqa: E402
 from SARWorkbench.brep.stepfile import read_step, resize_step_file, write_step  # noqa: E402
 from SARWorkbench.core import ResizeError  # noqa: E402
@@ -161,16 +162,17 @@ def test_separate_solids_stay_separate():
 
 
 def test_small_separate_parts_move_rigidly():
-    """Knobs whose x ranges cover the whole plank leave no slab; as separate small solids they
-    move rigidly with the map at their centres (the rigid-parts strategy), the plank stretches.
-    The two end knobs hold the plank's ends: they keep their place there."""
+    """Knobs whose x ranges cover the whole plank: as separate small solids they move rigidly
+    with the map at their centres, the plank stretches. The two end knobs are hardware at the
+    plank's ends: they keep their setback from its edges, so the plank stretches between them."""
     plank = furniture.rounded_box(1000.0, 200.0, 20.0, 5.0)
     knobs = [Part.makeSphere(30.0, V(30.0 + 940.0 * k / 18, 50.0 if k % 2 else 150.0, 50.0))
              for k in range(19)]
     compound = Part.makeCompound([plank] + knobs)
     analysis = analyze_shape(compound)
     axis = analysis.axis("x")
-    assert axis.strategy == "rigid-parts" and len(analysis.rigid[0]) == 17
+    assert len(analysis.rigid[0]) == 17
+    assert [(s.lo, s.hi) for s in axis.active_slabs] == [pytest.approx((60.0, 940.0), abs=LENGTH_TOL)]
     out = resize_shape(compound, analysis, (1500.0, None, None))
     assert out.isValid() and len(out.Solids) == 20
     area = furniture.rounded_box_cross_section(200.0, 20.0, 5.0)
@@ -275,7 +277,7 @@ def test_an_invalid_result_is_an_internal_fault_not_bad_input(rounded, monkeypat
     with pytest.raises(ResizeError, match="source solid is not valid"):
         resize_shape(open_shell, analyze_shape(open_shell), (None, None, None))
     # a valid source whose result fails OCC's check is ours: not a ResizeError (exit code 1)
-    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)  # cut and glue
+    monkeypatch.setattr(brep_plans.SolidPlan, "stretched", lambda self, *args: None)  # cut and glue
     monkeypatch.setattr(brep_resize, "unify_cut_faces", lambda *args: open_shell)
     with pytest.raises(RuntimeError, match="resized solid is not valid") as caught:
         resize_shape(shape, analysis, (150.0, None, None))
@@ -330,11 +332,11 @@ def test_a_crossed_fillet_resizes_on_the_source_faces_without_a_cut(monkeypatch,
     shape = _filleted_plank()
     analysis = analyze_shape(shape)
     glued = brep_resize.ShapeResizer(shape, analysis)
-    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)
+    monkeypatch.setattr(brep_plans.SolidPlan, "stretched", lambda self, *args: None)
     reference = glued.resize((width, None, None))
     monkeypatch.undo()
     before = shape.exportBrepToString()
-    monkeypatch.setattr(brep_resize, "_GluePlan", _NoCut)
+    monkeypatch.setattr(brep_plans, "GluePlan", _NoCut)
     out = brep_resize.ShapeResizer(shape, analysis).resize((width, None, None))
     assert_one_valid_solid(out)
     (slab,) = analysis.axis("x").active_slabs
@@ -357,11 +359,11 @@ def test_a_curved_face_beside_a_crossed_cylinder_resizes_on_the_source_faces(rou
     unchanged, and the cut-and-glue result: volume, faces in order, their boxes and areas."""
     shape, analysis = rounded
     glued = brep_resize.ShapeResizer(shape, analysis)
-    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)
+    monkeypatch.setattr(brep_plans.SolidPlan, "stretched", lambda self, *args: None)
     reference = glued.resize(size)
     monkeypatch.undo()
     before = shape.exportBrepToString()
-    monkeypatch.setattr(brep_resize, "_GluePlan", _NoCut)
+    monkeypatch.setattr(brep_plans, "GluePlan", _NoCut)
     resizer = brep_resize.ShapeResizer(shape, analysis)
     out = resizer.resize(size)
     assert_one_valid_solid(out)
@@ -382,7 +384,7 @@ def test_two_axes_on_the_source_faces_chain_without_a_cut(monkeypatch):
     shape = _filleted_plank()
     analysis = analyze_shape(shape)
     section = shape.common(Part.makeBox(1.0, 200.0, 400.0, V(500.0, -50.0, -50.0))).Volume
-    monkeypatch.setattr(brep_resize, "_GluePlan", _NoCut)
+    monkeypatch.setattr(brep_plans, "GluePlan", _NoCut)
     resizer = brep_resize.ShapeResizer(shape, analysis)
     for width, height in [(1300.0, 400.0), (1300.0, 450.0), (900.0, 450.0)]:
         out = resizer.resize((width, None, height))
@@ -406,7 +408,7 @@ def test_a_kept_stretch_state_gives_the_same_resize_without_walking_the_faces(mo
     states = json.loads(json.dumps({f"{i} {j}": s for (i, j), s in walked.stretch_states().items()}))
     states = {tuple(map(int, k.split())): s for k, s in states.items()}  # through JSON, as a document
     reference = walked.resize((1300.0, None, 400.0))
-    monkeypatch.setattr(brep_resize, "_GluePlan", _NoCut)
+    monkeypatch.setattr(brep_plans, "GluePlan", _NoCut)
     kept = brep_resize.ShapeResizer(shape, analysis, source_valid=True, stretch_states=states)
     kept.prepare()
     assert set(kept.source_plans().values()) == {"kept"}

@@ -9,6 +9,7 @@ from tests.freecad_scripts.support import require_freecad
 
 FreeCAD = require_freecad()
 
+from SARWorkbench.brep import plans as brep_plans  # noqa: E402
 from SARWorkbench.brep import resize as brep_resize  # noqa: E402
 from SARWorkbench.brep import stretch as brep_stretch  # noqa: E402
 from SARWorkbench.brep.analysis import analyze_shape, exact_bounds, to_frame  # noqa: E402
@@ -125,7 +126,7 @@ def test_step_variants_cut_once_after_a_size_needed_a_cut(tmp_path, monkeypatch)
     and glued axis by axis, and the sizes after it are cut once into cells: the same solids."""
     path = tmp_path / "rounded.step"
     furniture.rounded_box(100.0, 60.0, 40.0, 5.0).exportStep(str(path))
-    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)
+    monkeypatch.setattr(brep_plans.SolidPlan, "stretched", lambda self, *args: None)
     variants = StepVariants(path)
     reference = brep_resize.ShapeResizer(variants.shape, variants.shape_analysis)
     for k, size in enumerate([(140.0, 80.0, 30.0), (60.0, 30.0, 60.0), (120.0, 70.0, 50.0)]):
@@ -147,7 +148,7 @@ def test_cutting_leaves_the_source_brep_as_it_was(family, way, tmp_path, monkeyp
     shape = read_step(family_step(family, tmp_path))
     analysis = analyze_shape(shape)
     before = shape.exportBrepToString()
-    monkeypatch.setattr(brep_resize._Plan, "stretched", lambda self, *args: None)
+    monkeypatch.setattr(brep_plans.SolidPlan, "stretched", lambda self, *args: None)
     size = sizes_of(family, 1)[0]
     if way == "cut once":
         resizer = CellResizer(shape, analysis)

@@ -8,7 +8,7 @@ once at the planes of every axis that can change, into cells. A size then only r
 cells: a cell outside every active slab moves; a cell inside slabs is, on each of those axes in
 turn, the prism of its low cap at the slab's new length (the stretched cell exactly, as in
 :mod:`.resize`). The faces where two cells meet (the cuts) are left out, the others sewn into one
-shell, and the faces a cut split merged again (:func:`~.resize.unify_cut_faces`, keeping the
+shell, and the faces a cut split merged again (:func:`~.pieces.unify_cut_faces`, keeping the
 source's seams). Per size: a few hundred extrusions and translations, one sewing, one unify; no
 boolean.
 
@@ -23,7 +23,8 @@ from ..core import axismap
 from ..core import ResizeError
 from . import tol
 from .analysis import FreeCAD, Part, axis_vector, cut_plane, face_kind, from_frame
-from .resize import ShapeResizer, _edges_on, _flat_across, _middle, _prisms, unify_cut_faces
+from .pieces import edge_middle, edges_on, flat_across, slab_prisms, unify_cut_faces
+from .resize import ShapeResizer
 
 
 class CellResizer:
@@ -171,11 +172,11 @@ class _Cells:
                 rebuilt = []
                 for s in current:
                     faces = s.Faces
-                    lows = [k for k, f in enumerate(faces) if _flat_across(f, i)
+                    lows = [k for k, f in enumerate(faces) if flat_across(f, i)
                             and abs(f.CenterOfMass[i] - u) <= 10 * tol.PLANE_MM]
                     if not lows:
                         return None
-                    rebuilt.extend(prism for prism, _, _ in _prisms(s, (u, v), lows, axis, i, delta, offset))
+                    rebuilt.extend(prism for prism, _, _ in slab_prisms(s, (u, v), lows, axis, i, delta, offset))
                 scale *= (axismap.mapped(axis, delta, offset, v) - axismap.mapped(axis, delta, offset, u)) / (v - u)
                 current = rebuilt
             shapes.extend(current)
@@ -208,7 +209,7 @@ def _check_cell_prism(piece, i, span):
         kind = face_kind(face, i)
         if kind == "side":
             continue
-        if kind == "cap" and _flat_across(face, i) and min(abs(face.CenterOfMass[i] - u),
+        if kind == "cap" and flat_across(face, i) and min(abs(face.CenterOfMass[i] - u),
                                                               abs(face.CenterOfMass[i] - v)) <= 10 * tol.PLANE_MM:
             continue
         raise ResizeError("a cell is not a prism along its slab's axis")
@@ -254,7 +255,7 @@ def _carried(solid, seams, steps, analysis):
     if not seams:
         return []
     edges = solid.Edges
-    points = np.array([tuple(_middle(e)) for e in edges])
+    points = np.array([tuple(edge_middle(e)) for e in edges])
     for i, delta, offset in steps:
         points[:, i] = axismap.inverse(analysis.axes[i], delta, offset, points[:, i])
-    return [e for e, on in zip(edges, _edges_on(points, seams)) if on]
+    return [e for e, on in zip(edges, edges_on(points, seams)) if on]

@@ -29,10 +29,9 @@ import numpy as np
 
 from ..core import axismap
 from ..core import AXES, ResizeError
-from . import tol
-from .analysis import (FreeCAD, Part, axis_vector, cut_plane, face_kind, from_frame, solids_of,
-                       to_frame)
-from .stretch import StretchPlan
+from .analysis import Part, from_frame, solids_of, to_frame
+from .pieces import carried_seams, matching_faces, seam_edges, translated, unify_cut_faces
+from .plans import Seams, plan_solid
 
 
 def resize_shape(shape, shape_analysis, size=(None, None, None), anchor="min"):
@@ -245,22 +244,22 @@ class ShapeResizer:
             if centre is not None or plan is None:  # moves rigidly (with the map at its centre)
                 where = centre if centre is not None else solid.CenterOfMass[i]
                 shift = axismap.displacement(axis, delta, offset, where)
-                out.append(_translated(solid, i, shift))
-                out_seams.append(_Seams(self, seams, j, lambda edges, shift=shift:
-                                        tuple(_translated(e, i, shift) for e in edges)))
+                out.append(translated(solid, i, shift))
+                out_seams.append(Seams(self, seams, j, lambda edges, shift=shift:
+                                        tuple(translated(e, i, shift) for e in edges)))
                 out_ordered.append(ordered[j])
                 out_valid.append(valid[j])  # a moved copy is as valid as the solid
                 continue
             stretched = plan.stretched(axis, delta, offset)
             if stretched is not None:  # on the source's own faces: same faces, same order
                 out.append(stretched)
-                out_seams.append(_Seams(self, seams, j, lambda edges, made=stretched:
+                out_seams.append(Seams(self, seams, j, lambda edges, made=stretched:
                                         tuple(carried_seams(made, edges, axis, i, delta, offset))))
                 out_ordered.append(ordered[j])
                 out_valid.append(True)  # checked as made (:meth:`.stretch.StretchPlan.build`)
                 continue
             self.num_glued += 1
-            own_seams = _Seams.resolve(self, seams, j)
+            own_seams = Seams.resolve(self, seams, j)
             moved = plan.glue().build(axis, delta, offset)
             joined = unify_cut_faces(moved, carried_seams(moved, own_seams, axis, i, delta, offset),
                                      axis.name)
@@ -293,7 +292,7 @@ class ShapeResizer:
                 elif ordered[j]:  # None where the source's only moves: so does this one
                     plans.append(source[j] and source[j].carried_to(solid, valid[j]))
                 else:
-                    plans.append(_plan_solid(solid, axis, i, None, valid[j]))
+                    plans.append(plan_solid(solid, axis, i, None, valid[j]))
             cached = tuple(plans)
             self._plans[(key, i)] = cached
             while len(self._plans) > 2 * self.STAGES:
@@ -308,7 +307,7 @@ class ShapeResizer:
             valid = valid or (self._source_valid is True,) * len(self.solids)
             axis = self.analysis.axes[i]
             cached = tuple(None if self.shape_analysis.rigid[i].get(j) is not None
-                           else _plan_solid(solid, axis, i, self._given_pieces.get((i, j)), valid[j],
+                           else plan_solid(solid, axis, i, self._given_pieces.get((i, j)), valid[j],
                                             self._given_stretch.get((i, j)))
                            for j, solid in enumerate(self.solids))
             self._source_plans[i] = cached
@@ -364,374 +363,7 @@ class ShapeResizer:
         return out
 
 
-def _plan_solid(solid, axis, i, pieces=None, known_valid=False, stretch_state=None):
-    """How one solid goes through axis i's map: None when no active slab crosses it (it only
-    moves), else a :class:`_Plan` (refusing slabs where the solid is no prism)."""
-    box = solid.BoundBox
-    lo, hi = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
-    crossed = []
-    for slab in axis.active_slabs:
-        u, v = max(slab.lo, lo), min(slab.hi, hi)
-        if v - u > 2 * tol.PLANE_MM:
-            crossed.append((slab, u, v))
-    if not crossed:
-        return None
-    _check_prisms(solid, axis, i, crossed)
-    return _Plan(solid, axis, i, crossed, pieces, known_valid, stretch_state)
-
-
-class _Plan:
-    """A solid's two ways through axis i's map: on its own faces (:class:`.stretch.StretchPlan`,
-    no cut) where that covers it, else cut into pieces and glued (:class:`_GluePlan`, made
-    when first needed, on the given cut pieces when they are known)."""
-
-    def __init__(self, solid, axis, i, crossed, pieces=None, known_valid=False, stretch_state=None):
-        self._args = (solid, axis, i, crossed, pieces)
-        self.stretch_plan = _stretch_plan(solid, i, known_valid, stretch_state)
-        self._glue = None
-
-    def carried_to(self, solid, known_valid=False):
-        """This plan for ``solid``: the source solid moved, or stretched on its own faces along
-        another axis (its faces, edges and vertices the source's in their order, its ranges along
-        this axis the same): what the source's faces read carries over, with no walk, and the
-        prism check made on the source holds. The cut pieces are the new solid's, cut if needed."""
-        plan = _Plan.__new__(_Plan)
-        _, axis, i, crossed, _ = self._args
-        plan._args = (solid, axis, i, crossed, None)
-        plan.stretch_plan = None
-        if self.stretch_plan is not None:  # else the source's sub-shapes were not told apart
-            plan.stretch_plan = (self.stretch_plan.carried_to(solid, known_valid)
-                                 or _stretch_plan(solid, i, known_valid))  # other counts: walked
-        plan._glue = None
-        return plan
-
-    def stretched(self, axis, delta, offset):
-        """The solid on its own faces at the new size, or None where that way does not cover it."""
-        if self.stretch_plan is None:
-            return None
-        try:
-            return self.stretch_plan.build(axis, delta, offset)
-        except Part.OCCError:
-            return None  # OCC refused a step of it (never seen): the cut pieces give the solid
-
-    def glue(self):
-        if self._glue is None:
-            self._glue = _GluePlan(*self._args)
-        return self._glue
-
-
-def _stretch_plan(solid, i, known_valid=False, state=None):
-    """A :class:`.stretch.StretchPlan` of the solid, or None for one whose sub-shapes it cannot
-    tell apart (cut and glued instead)."""
-    try:
-        return StretchPlan(solid, i, known_valid, state)
-    except (ValueError, Part.OCCError):
-        return None
-
-
-class _Seams:
-    """A solid's seams after a stage that kept its faces, found only when a later stage cuts
-    (the source's seams, carried through what the stage did to the solid)."""
-
-    def __init__(self, resizer, seams, j, carry):
-        self.resizer, self.seams, self.j, self.carry = resizer, seams, j, carry
-        self._edges = None
-
-    @staticmethod
-    def resolve(resizer, seams, j):
-        if seams is None:
-            return resizer.seams()[j]
-        own = seams[j]
-        return own.edges() if isinstance(own, _Seams) else own
-
-    def edges(self):
-        if self._edges is None:
-            self._edges = self.carry(_Seams.resolve(self.resizer, self.seams, self.j))
-        return self._edges
-
-
-class _GluePlan:
-    """A solid cut at both ends of every slab it crosses (the pieces, cached). An edit moves the
-    pieces beside the slabs by the map's displacement there, rebuilds each piece inside a slab
-    as the prism of its cut face at the slab's new length (the stretched or shrunk piece
-    exactly), and sews the faces along the cuts: no boolean runs. Should the sewing not close
-    (never seen), the same pieces are fused instead."""
-
-    def __init__(self, solid, axis, i, crossed, pieces=None):
-        self.i = i
-        self.crossed = crossed
-        self.cuts = sorted({x for _, u, v in crossed for x in (u, v)
-                            if lo_of(solid, i) + tol.PLANE_MM < x < hi_of(solid, i) - tol.PLANE_MM})
-        if pieces is None:
-            # the sewing writes its curves into the edges of the faces it is given: a copy's
-            pieces = _split(solid, i, self.cuts) if self.cuts else [solid.copy()]
-        # a face two pieces share is where a cut went through: inside the result, never kept
-        seen = collections.Counter(f.hashCode() for piece in pieces for f in piece.Faces)
-        self.pieces, self.sewable = [], True
-        for piece in pieces:
-            middle = piece.CenterOfMass[i]
-            inside = next(((u, v) for _, u, v in crossed
-                           if u + tol.PLANE_MM < middle < v - tol.PLANE_MM), None)
-            own = piece.Faces
-            shared = [seen[f.hashCode()] > 1 for f in own]
-            if inside is None:
-                self.pieces.append((piece, None, [k for k in range(len(own)) if not shared[k]],
-                                    (middle, piece.Volume)))
-                continue
-            ends = []
-            for x in inside:
-                at = [k for k, f in enumerate(own) if _flat_across(f, i)
-                      and abs(f.CenterOfMass[i] - x) <= 10 * tol.PLANE_MM]
-                if not at:
-                    raise ResizeError(f"cannot resize {axis.name} exactly: no flat face across "
-                                      f"{axis.name} at {axis.name} = {x:.6g}", axis=i)
-                cut = {shared[k] for k in at}
-                if len(cut) > 1:
-                    self.sewable = False  # partly a cut, partly the source's own end: fused
-                ends.append((at, not any(shared[k] for k in at)))
-            # the prism of its low faces replaces the piece; an end that is no cut (a leg's
-            # foot, the part's own end) is a face of the source, kept
-            areas = sum(own[k].Area for k in ends[0][0])
-            self.pieces.append((piece, inside, ends[0][0], (ends[0][1], ends[1][1], areas)))
-
-    def build(self, axis, delta, offset):
-        if not self.sewable:
-            return self.fused(axis, delta, offset)
-        i = self.i
-        faces, volume = [], 0.0
-        for piece, inside, chosen, ends in self.pieces:
-            if inside is None:
-                middle, own_volume = ends
-                shift = axismap.displacement(axis, delta, offset, middle)
-                moved = piece.Solids[0]  # another handle on the same solid: moved, not copied
-                if shift:
-                    moved.translate(axis_vector(i) * shift)
-                own = moved.Faces
-                faces.extend(own[k] for k in chosen)
-                volume += own_volume
-                continue
-            low_end, high_end, area = ends
-            prisms = _prisms(piece, inside, chosen, axis, i, delta, offset)
-            volume += area * prisms[0][2]
-            for prism, start, _ in prisms:
-                for f in prism.Faces:
-                    if not _flat_across(f, i):
-                        faces.append(f)
-                    elif (low_end if abs(f.CenterOfMass[i] - start) <= 10 * tol.PLANE_MM else high_end):
-                        faces.append(f)
-        sewn = Part.Compound(faces)
-        sewn.sewShape()
-        shells = sewn.Shells
-        if len(shells) == 1 and shells[0].isClosed() and len(shells[0].Faces) == len(sewn.Faces):
-            solid = Part.Solid(shells[0])
-            # the pieces and prisms fill the result exactly; sewing that went wrong (cuts
-            # tangent to a hole, say) shows in the volume
-            if abs(solid.Volume - volume) <= tol.PRISM_VOLUME * volume:
-                return solid
-        return self.fused(axis, delta, offset)
-
-    def fused(self, axis, delta, offset):
-        """The same pieces and prisms, joined by a boolean fuse (slower, always closes)."""
-        i = self.i
-        parts = []
-        for piece, inside, chosen, ends in self.pieces:
-            if inside is None:
-                shift = axismap.displacement(axis, delta, offset, ends[0])
-                parts.append(_translated(piece, i, shift))
-            else:
-                parts.extend(prism for prism, _, _ in _prisms(piece, inside, chosen, axis, i, delta, offset))
-        return _fuse(parts, axis.name)
-
-
-def _prisms(piece, inside, bases, axis, i, delta, offset):
-    """A piece inside a slab at its new length: the prisms of its low faces, with where they start
-    and their length."""
-    u, v = inside
-    start = axismap.mapped(axis, delta, offset, u)
-    length = axismap.mapped(axis, delta, offset, v) - start
-    own = piece.Faces
-    out = []
-    for k in bases:
-        base = own[k].copy()
-        if start != u:
-            base.translate(axis_vector(i) * (start - u))
-        out.append((base.extrude(axis_vector(i) * length), start, length))
-    return out
-
-
-def lo_of(shape, i):
-    box = shape.BoundBox
-    return (box.XMin, box.YMin, box.ZMin)[i]
-
-
-def hi_of(shape, i):
-    box = shape.BoundBox
-    return (box.XMax, box.YMax, box.ZMax)[i]
-
-
-def _flat_across(face, i):
-    box = face.BoundBox
-    return ((box.XLength, box.YLength, box.ZLength)[i]) <= tol.PLANE_MM
-
-
-def _check_prisms(solid, axis, i, crossed):
-    """Every face of the solid inside a slab it crosses must be a side of a prism along the axis
-    (its normal across the axis everywhere); a ResizeError naming the slab otherwise."""
-    name = axis.name
-    for face in solid.Faces:
-        box = face.BoundBox
-        low, high = ((box.XMin, box.YMin, box.ZMin)[i], (box.XMax, box.YMax, box.ZMax)[i])
-        for slab, u, v in crossed:
-            if high <= u + tol.PLANE_MM or low >= v - tol.PLANE_MM:
-                continue
-            if face_kind(face, i) != "side":
-                raise ResizeError(
-                    f"cannot resize {name} exactly: between {name} = {slab.lo:.6g} and "
-                    f"{slab.hi:.6g} the solid is not a prism along {name} (a "
-                    f"{type(face.Surface).__name__.lower()} face that is not parallel to {name}); "
-                    f"switch that slab off (DisabledSlabs) or lower epsilon", axis=AXES.index(name))
-
-
-def matching_faces(source_faces, faces, mapping):
-    """For each source face, the index of the result face it became, or None when they do not
-    pair up one to one.
-
-    The map is increasing on every axis, and a face is either moved or stretched along an axis
-    as a whole, so a source face's bounding box through the map is its result's bounding box:
-    faces pair up by surface type and mapped box (nearest, since boxes of curved faces carry
-    OCC's small padding).
-    """
-    def boxes(items):
-        out = np.empty((len(items), 2, 3))
-        for k, face in enumerate(items):
-            b = face.BoundBox
-            out[k] = ((b.XMin, b.YMin, b.ZMin), (b.XMax, b.YMax, b.ZMax))
-        return out
-
-    wanted = np.array([mapping(b) for b in boxes(source_faces)]).reshape(len(source_faces), 6)
-    found = boxes(faces).reshape(len(faces), 6)
-    kinds = [type(f.Surface).__name__ for f in faces]
-    cost = np.abs(wanted[:, None, :] - found[None, :, :]).sum(axis=2)
-    own_kinds = [type(f.Surface).__name__ for f in source_faces]
-    cost[np.array(own_kinds)[:, None] != np.array(kinds)[None, :]] = np.inf
-    order = [int(k) for k in np.argmin(cost, axis=1)]
-    if len(set(order)) != len(order) or not np.isfinite(cost[np.arange(len(order)), order]).all():
-        return None
-    return order
-
-
 def stretch_planes(shape_analysis, i):
     """Axis positions of the cut planes on axis i: both ends of every active slab."""
     axis = shape_analysis.analysis.axes[i]
     return sorted({v for slab in axis.active_slabs for v in (slab.lo, slab.hi)})
-
-
-def _translated(shape, i, distance):
-    out = shape.copy()
-    if distance:
-        out.translate(axis_vector(i) * distance)
-    return out
-
-
-def _split(solid, i, cuts):
-    """The solid cut by planes across axis i at the given positions, as solids."""
-    box = solid.BoundBox
-    margin = tol.PLANE_MARGIN * max(box.DiagonalLength, 1.0)
-    lows, highs = [box.XMin, box.YMin, box.ZMin], [box.XMax, box.YMax, box.ZMax]
-    planes = [cut_plane(i, position, lows, highs, margin) for position in cuts]
-    try:  # on a copy: the cut writes its curves into the edges it is given, the source's else
-        result, _ = solid.copy().generalFuse(planes)
-    except Part.OCCError as error:
-        raise ResizeError(f"cannot cut the solid across {AXES[i]}: {error}") from None
-    pieces = list(result.Solids)
-    total = sum(p.Volume for p in pieces)
-    if not pieces or abs(total - solid.Volume) > tol.PRISM_VOLUME * abs(solid.Volume) + 1e3 * tol.PLANE_MM:
-        raise ResizeError(f"cutting the solid across {AXES[i]} lost volume ({solid.Volume:.6g} -> "
-                          f"{total:.6g} mm^3); the solid may not be closed")
-    return pieces
-
-
-def _fuse(pieces, name):
-    """Fuse pieces that touch along cut planes into one solid (the split faces stay split)."""
-    if len(pieces) == 1:
-        return pieces[0]
-    try:
-        fused = pieces[0].fuse(pieces[1:])
-    except Part.OCCError as error:
-        raise ResizeError(f"cannot fuse the resized pieces along {name}: {error}") from None
-    solids = fused.Solids
-    if len(solids) != 1:
-        raise ResizeError(f"the resized pieces along {name} did not join into one solid "
-                          f"({len(solids)} solids); the part may touch a cut plane only along an edge")
-    return solids[0]
-
-
-def unify_cut_faces(solid, seams, name):
-    """Merge the faces a cut split, and only those: every face on one surface is merged with its
-    neighbours on it unless a seam the source has (``seams``) lies between them.
-
-    Parameters
-    ----------
-    solid : Part.Solid
-        Fused pieces.
-    seams : sequence of Part.Edge
-        Edges of ``solid`` to keep (see :func:`carried_seams`).
-    name : str
-        The axis, for messages.
-    """
-    unify = Part.ShapeUpgrade.UnifySameDomain(solid)
-    unify.setSafeInputMode(False)  # the fused or sewn solid is ours: no copy of it first
-    for edge in seams:
-        unify.keepShape(edge)
-    unify.build()
-    solids = unify.shape().Solids
-    if len(solids) != 1:
-        raise ResizeError(f"merging the faces cut along {name} gave {len(solids)} solids")
-    return solids[0]
-
-
-def seam_edges(solid):
-    """The solid's edges between two faces of one surface (which a refine would merge: two
-    coplanar pads' faces, a face split by a sketch): a resize keeps them.
-
-    Returns
-    -------
-    list of Part.Edge
-    """
-    unify = Part.ShapeUpgrade.UnifySameDomain(solid)
-    unify.build()
-    merged = unify.shape()
-    if len(merged.Faces) == len(solid.Faces):
-        return []
-    edges = solid.Edges
-    on = _edges_on(np.array([tuple(_middle(e)) for e in edges]), merged.Edges)
-    return [e for e, kept in zip(edges, on) if not kept]
-
-
-def carried_seams(solid, seams, axis, i, delta, offset):
-    """The edges of a resized solid that lie on the source's seams (mapped back along axis i)."""
-    if not seams:
-        return []
-    edges = solid.Edges
-    points = np.array([tuple(_middle(e)) for e in edges])
-    points[:, i] = axismap.inverse(axis, delta, offset, points[:, i])
-    return [e for e, on in zip(edges, _edges_on(points, seams)) if on]
-
-
-def _edges_on(points, edges):
-    """(n,) bool: which points lie on one of the edges (within ``tol.SEAM_MM``)."""
-    boxes = np.array([[(b.XMin, b.YMin, b.ZMin), (b.XMax, b.YMax, b.ZMax)]
-                      for b in (e.BoundBox for e in edges)]).reshape(len(edges), 2, 3)
-    near = np.all((points[:, None, :] >= boxes[None, :, 0] - tol.SEAM_MM)
-                  & (points[:, None, :] <= boxes[None, :, 1] + tol.SEAM_MM), axis=2)
-    out = np.zeros(len(points), dtype=bool)
-    for k, m in zip(*np.nonzero(near)):
-        if not out[k] and edges[m].distToShape(Part.Vertex(FreeCAD.Vector(*points[k])))[0] <= tol.SEAM_MM:
-            out[k] = True
-    return out
-
-
-def _middle(edge):
-    return edge.valueAt(0.5 * (edge.FirstParameter + edge.LastParameter))
-
-

@@ -1,7 +1,7 @@
 """The exact resize of a solid along one axis on its own faces: no cut, no fuse, no sewing.
 
 Along the axis the map is a translation outside the active slabs and affine inside them, where
-the solid is a prism (:func:`~.resize._check_prisms`). So every face of the source either lies
+the solid is a prism (:func:`~.pieces.check_prisms`). So every face of the source either lies
 where the map only translates (it moves, as a located copy of itself) or lies on a surface the
 map leaves in place (a plane or a cylinder along the axis, crossed by slabs): only the edges of
 such a face move, and a line along the axis stays a line between its moved ends. Each such face
@@ -15,7 +15,7 @@ such an edge also bounds a curved face that only moves (a fillet's sphere or tor
 taken from a copy of that face, so it carries the curve on that face already and ShapeFix never
 sees the face. Whatever this does not cover (a crossed face on another surface, an edge inside a
 slab that is no line along the axis, a seam on a crossed cylinder, a face OCC's check fails)
-gives None: the caller resizes that solid the other way (:class:`~.resize._GluePlan`).
+gives None: the caller resizes that solid the other way (:class:`~.plans.GluePlan`).
 """
 
 import numpy as np
