@@ -1,4 +1,4 @@
-"""`make bench`, the command line at scale (issue 15): `sar resize` end to end against the IO floor
+"""`make bench`, the command line at scale: `sar resize` end to end against the IO floor
 (trimesh's load and save of the same file, in a process of its own, imports included), start-up,
 the distortion figures against the analysis, and time and peak memory from 10k to 20M triangles.
 

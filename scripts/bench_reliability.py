@@ -1,5 +1,5 @@
 """`make bench`, reliability: what hostile input costs before it is refused, and what a model too
-large for the memory it may use gets (issue 13).
+large for the memory it may use gets.
 
 Each case runs the real `sar` in a child process and reads its peak resident memory from
 getrusage. The 20M-triangle STL (1 GB, generated here, never kept) runs under address-space

@@ -8,7 +8,7 @@ and ours with the opt-in natural frame (sizes then measured in that frame).
 The strict reading counts a sliver stretched 50-fold as clean and a cushion widened by a hair
 of curvature as not: for ours it is joined by *looks right*: exact, under 1 degree, and none of
 the flags of :mod:`scripts.looks_right` (a gap opening, a small part stretched, asymmetric on a
-symmetric model, all in the outer fifths, a sliver). Against the previous engine's rows
+symmetric model, all in the outer fifths, a sliver). Against a baseline's rows
 (``scripts/data/coverage_baseline.json``), a pair that was clean and looked right must still
 be clean or look right.
 
@@ -181,7 +181,7 @@ def markdown(summary):
     if "worse" in summary:
         worse = summary["worse"]
         lines.append("")
-        lines.append(f"Pairs the previous engine grew cleanly and that looked right, now neither clean nor "
+        lines.append(f"Pairs the baseline grew cleanly and that looked right, now neither clean nor "
                      f"looking right: {len(worse)}"
                      + ("" if not worse else " (" + "; ".join(f"{w['model']} {w['axis']}" for w in worse) + ")") + ".")
     return "\n".join(lines)

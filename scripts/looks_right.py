@@ -18,7 +18,7 @@ A resize of one axis is flagged (DESIGN.md, "Looks right") when it is
   repeat.
 
 Everything is measured on the meshes before and after, so it judges any resize (ours, the
-previous engine's, naive scaling) the same way. Parts are connected components after welding
+a baseline's, naive scaling) the same way. Parts are connected components after welding
 vertices that share a position, of at least 8 triangles (``MIN_PART_TRIANGLES``): a loose
 triangle or a stray quad is debris on a surface, not a part anyone sees stretch. The stretch is
 read off the vertices' displacements along the axis: D(x) sampled on a grid of bins, so shares
@@ -453,7 +453,7 @@ def markdown(summary, worse=None, baseline=None):
             for scale, s in baseline["summary"]["scales"].items()) + ".")
     if worse is not None:
         lines.append("")
-        lines.append(f"Resizes that looked right with the previous engine and are flagged now: {len(worse)}"
+        lines.append(f"Resizes that looked right in the baseline and are flagged now: {len(worse)}"
                      + ("" if not worse else " (" + "; ".join(
                          f"{w['model']} x{w['scale']}: {', '.join(w['flags'])}" for w in worse) + ")") + ".")
     return "\n".join(lines)
@@ -511,7 +511,7 @@ def main(argv=None):
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--json", type=Path, default=ROOT / "out" / "evaluation" / "looks_right.json")
     parser.add_argument("--baseline", type=Path, default=ROOT / "scripts" / "data" / "looks_right_baseline.json",
-                        help="rows of the previous engine to compare with")
+                        help="rows of a baseline run to compare with")
     parser.add_argument("--sheet", type=Path, default=None, help="contact sheet of the flagged resizes (PNG)")
     parser.add_argument("--structure-sheet", type=Path, default=None,
                         help="contact sheet of the resizes where an accessory or UV-region flag fires (ours or naive)")

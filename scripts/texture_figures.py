@@ -1,4 +1,4 @@
-"""The texture figures of issue 3: is the UV Jacobian of every triangle kept by a resize?
+"""The texture figures: is the UV Jacobian of every triangle kept by a resize?
 
 Per triangle, the UV Jacobian d(uv)/d(world) after the resize is compared with the one before,
 along the resized surface (:func:`SARWorkbench.core.uv.jacobian_error`); a triangle keeps it

@@ -21,8 +21,8 @@ def test_whole_corpus_coverage(corpus):
     every = summary["categories"]["All"]
     assert summary["models"] == 116 and every["pairs"] == 348
     table = corpus_coverage.markdown(summary)
-    # the strict reading (issue 2's figure) gave up slivers and end-only stretches for spreads
-    # over curved runs (issue 10): it stays above the paper's rule
+    # the strict reading gives up slivers and end-only stretches for spreads over curved runs:
+    # it stays above the paper's rule
     assert every["ours"] >= 0.50 and every["ours"] > every["paper"], table
     # clean, or looking right under 1 degree: three quarters of all pairs, far above the paper
     assert every["ours_clean_or_right"] >= 0.75, table

@@ -1,4 +1,4 @@
-"""The catalogue under hostile sets, killed runs and leftovers (issue 13): it never overwrites its
+"""The catalogue under hostile sets, killed runs and leftovers: it never overwrites its
 base model, never aborts for one bad variant, caps its processes, and its workers die with it.
 Real `sar catalogue` processes on files built here."""
 

@@ -1,4 +1,4 @@
-"""The catalogue on a real Dask cluster whose workers come and go (issue 13): `dask scheduler` and
+"""The catalogue on a real Dask cluster whose workers come and go: `dask scheduler` and
 `dask worker` processes started here, killed and restarted while `sar catalogue --scheduler`
 runs. Before, restarting one worker and then killing the other failed 40 of 40 variants ("lost
 dependencies"): the base model was scattered once and never sent again."""

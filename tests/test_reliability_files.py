@@ -1,4 +1,4 @@
-"""Hostile and unlucky input to `sar resize`, `parts`, `check` and `export-runtime` (issue 13):
+"""Hostile and unlucky input to `sar resize`, `parts`, `check` and `export-runtime`:
 every case builds its file here, runs the real command and asserts the exit code, the one line,
 that no output or temporary file remains and that the input folder is byte-identical afterwards.
 """

@@ -1,4 +1,4 @@
-"""The command line's promises, as a property over random meshes, sizes and formats (issue 13).
+"""The command line's promises, as a property over random meshes, sizes and formats.
 
 For any input and any sizes `sar resize` ends with 0 (done), 2 (bad input) or 3 (a size the
 model or the output format cannot take), never 1 (a fault of ours). A failure is one line and

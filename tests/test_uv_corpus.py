@@ -42,7 +42,7 @@ def test_small_corpus_models(name):
         assert row["gradient_continuous"] and row["paper_continuous"]
         assert row["gradient_facing"] == 1.0  # faces facing the axis are never distorted
         assert row["gradient"] >= row["paper"] - 1e-9, row
-    # chair2 and the table widen over gently curved runs (issue 10) whose UV gradients vary a
+    # chair2 and the table widen over gently curved runs whose UV gradients vary a
     # little across one island: the dominant one is kept exactly, the others to within ~1%
     assert np.mean([r["gradient"] for r in rows]) >= {"couch2": 0.7, "chair2": 0.98, "table": 0.95}.get(name, 0.99)
 
