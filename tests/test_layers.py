@@ -7,6 +7,7 @@
     freecad   core, io, brep, ops (the workbench)
     cli       anything; imported only by SARWorkbench/__main__.py and pipeline/commands.py
     pipeline  core, io, brep, ops; never the CLI (pipeline/commands.py is the CLI's plug-in)
+    root      the package itself and _lazy (the standard library only): any layer may import it
 """
 
 import ast
@@ -29,7 +30,7 @@ ALLOWED = {
 }
 
 #: Modules at the package's root and the layer they belong to.
-ROOT_MODULES = {"SARWorkbench": "root", "SARWorkbench.__main__": "cli"}
+ROOT_MODULES = {"SARWorkbench": "root", "SARWorkbench._lazy": "root", "SARWorkbench.__main__": "cli"}
 
 #: What the package's root may import above it: FreeCAD's test runner asks the package itself
 #: for its tests (``load_tests``, imported only then).

@@ -7,20 +7,10 @@ The names below import FreeCAD (through :mod:`.freecad_env` outside it) on first
 :mod:`.freecad_env` itself can say whether FreeCAD is there without needing it.
 """
 
-import importlib
+from .._lazy import lazy_names
 
 #: Public name -> the module that defines it.
 _HOME = {"ShapeAnalysis": "analysis", "analyze_shape": "analysis", "tessellate": "analysis",
          "resize_shape": "resize", "stretch_planes": "resize"}
 
-__all__ = sorted(_HOME)
-
-
-def __getattr__(name):
-    if name in _HOME:
-        return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return __all__
+__getattr__, __dir__, __all__ = lazy_names(__name__, _HOME)

@@ -9,7 +9,7 @@ The names below load their modules (and numpy) on first use, so that the command
 the functions below: importing it would hide the function.)
 """
 
-import importlib
+from .._lazy import lazy_names
 
 #: Public name -> the module that defines it.
 _HOME = {
@@ -21,14 +21,4 @@ _HOME = {
     "AXES": "slabs", "AxisAnalysis": "slabs", "Slab": "slabs",
 }
 
-__all__ = sorted(_HOME)
-
-
-def __getattr__(name):
-    if name in _HOME:
-        return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return __all__
+__getattr__, __dir__, __all__ = lazy_names(__name__, _HOME)

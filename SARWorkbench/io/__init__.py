@@ -5,7 +5,7 @@ module such as :mod:`.names` stays cheap. (No module here shares a name with the
 would hide the function.)
 """
 
-import importlib
+from .._lazy import lazy_names
 
 #: Public name -> the module that defines it.
 _HOME = {
@@ -19,19 +19,4 @@ _HOME = {
     "save": "writing", "scene_with": "writing", "write_mesh": "writing",
 }
 
-__all__ = sorted(_HOME)
-
-
-def __getattr__(name):
-    if name in _HOME:
-        return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
-    try:
-        return importlib.import_module(f".{name}", __name__)  # a submodule: io.units
-    except ModuleNotFoundError as error:
-        if error.name != f"{__name__}.{name}":
-            raise
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
-
-
-def __dir__():
-    return __all__
+__getattr__, __dir__, __all__ = lazy_names(__name__, _HOME, submodules=True)

@@ -11,7 +11,7 @@ The names below load their modules on first use (the command line reads the cut-
 without loading numpy). No module here shares a name with a function below.
 """
 
-import importlib
+from .._lazy import lazy_names
 
 #: Public name -> the module that defines it.
 _HOME = {
@@ -23,14 +23,4 @@ _HOME = {
     "PartsReport": "cutting", "parts_and_cutlist": "cutting",
 }
 
-__all__ = sorted(_HOME)
-
-
-def __getattr__(name):
-    if name in _HOME:
-        return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return __all__
+__getattr__, __dir__, __all__ = lazy_names(__name__, _HOME)
