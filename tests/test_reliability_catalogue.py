@@ -410,3 +410,31 @@ def test_a_rerun_marks_remade_variants_pending_at_once(tmp_path):
     assert [v["status"] for v in first["variants"]] == ["ok", "pending"]
     assert first["variants"][0]["size"] == second["variants"][0]["size"] and first["variants"][1]["size"] is None
     assert abs(second["variants"][1]["size"][0] - 180) < 1e-3, second["variants"][1]["size"]
+
+
+def test_sets_whose_names_share_a_folder_name_are_never_listed_under_each_other(tmp_path):
+    """"y/1" and "y-1" make the same folder name: the first in the file gets it, the other one
+    with "-2". Rerun with the sets the other way round (or one of them removed), a folder made
+    for the other set, with the same sizes and so the same inputs, is made again for its own
+    set and listed under its own name: never resumed under the other's."""
+    from pipeline.catalogue import run_catalogue
+
+    base = textured_box(tmp_path / "base")
+    out = tmp_path / "out"
+
+    def listed():
+        manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
+        made = {}
+        for v in manifest["variants"]:
+            folder = Path(v["files"]["stl"]).parts[0]
+            record = json.loads((out / folder / "variant.json").read_text(encoding="utf-8"))
+            made[v["name"]] = (folder, record["name"], v["status"])
+        return made
+
+    run_catalogue(base, {"y/1": {"width": 150}, "y-1": {"width": 150}}, out, formats="stl")
+    assert listed() == {"y/1": ("y-1", "y/1", "ok"), "y-1": ("y-1-2", "y-1", "ok")}
+    run_catalogue(base, {"y-1": {"width": 150}, "y/1": {"width": 150}}, out, formats="stl")
+    assert listed() == {"y-1": ("y-1", "y-1", "ok"), "y/1": ("y-1-2", "y/1", "ok")}
+    run_catalogue(base, {"y-1": {"width": 150}}, out, formats="stl")
+    assert listed() == {"y-1": ("y-1", "y-1", "ok")}
+    assert sorted(p.name for p in out.iterdir()) == ["index.html", "manifest.json", "y-1"]

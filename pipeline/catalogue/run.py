@@ -352,7 +352,10 @@ def _up_to_date(out_dir, variant):
         record = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
-    if record.get("status") not in MADE or record.get("parameter_hash") != variant.digest:
+    # same inputs are not enough: "y/1" and "y-1" share a folder name, and one set's folder
+    # may hold the other's variant from a run that listed them the other way round
+    if (record.get("status") not in MADE or record.get("parameter_hash") != variant.digest
+            or record.get("name") != variant.name):
         return None
     outputs = record.get("outputs") or {}
     if not outputs:
