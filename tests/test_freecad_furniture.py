@@ -563,3 +563,33 @@ def test_preferences_give_the_defaults(doc):
         params.RemFloat("Epsilon")
         params.RemFloat("ShortRun")
     assert (preferences.epsilon(), preferences.short_run()) == (0.02, 0.2)
+
+
+def test_the_cut_list_takes_the_grain_a_part_states(doc, tmp_path):
+    """A door 500 wide and 700 high: its length is along its longest edge unless it says where
+    its grain runs (a Grain property: an axis name, or a vector in its own coordinates, turned
+    as the part is placed)."""
+    container = doc.addObject("App::Part", "Doors")
+    doors = []
+    for k, grain in enumerate((None, "X", (1.0, 0.0, 0.0))):
+        door = doc.addObject("Part::Box", f"Door{k}")
+        door.Length, door.Width, door.Height = 500.0, 18.0, 700.0
+        door.Placement.Base = FreeCAD.Vector(600.0 * k, 0.0, 0.0)
+        if grain is not None:
+            kind = "App::PropertyString" if isinstance(grain, str) else "App::PropertyVector"
+            door.addProperty(kind, "Grain", "Cut list", "where the grain runs")
+            door.Grain = grain if isinstance(grain, str) else FreeCAD.Vector(*grain)
+        if k == 2:  # stood on its side: its own x is the document's z
+            door.Placement.Rotation = FreeCAD.Rotation(FreeCAD.Vector(0, 1, 0), -90)
+            door.Length, door.Height = 700.0, 500.0
+        container.addObject(door)
+        doors.append(door)
+    doc.recompute()
+    obj = sar.make_resizable(container)
+    doc.recompute()
+    export.export_parts(obj, tmp_path / "doors.step")
+    rows = read_cutlist((tmp_path / "doors-cutlist.csv").read_text(encoding="utf-8"))
+    by_files = {tuple(row["files"]): row["dimensions_mm"] for row in rows}
+    # Door0 by its longest edge, Door2 by its own x standing up: the same board, counted twice
+    assert by_files[("doors-Door0.step", "doors-Door2.step")] == pytest.approx((700.0, 500.0, 18.0), abs=0.011)
+    assert by_files[("doors-Door1.step",)] == pytest.approx((500.0, 700.0, 18.0), abs=0.011)  # Grain = "X"

@@ -13,6 +13,8 @@ import re
 import tempfile
 from pathlib import Path
 
+import FreeCAD
+
 from ..core import ResizeError, defaults
 from .checks import mesh_report
 
@@ -105,8 +107,11 @@ def export_parts(obj, path):
         report.update({"part": part.label, "size": [box.XLength, box.YLength, box.ZLength]})
         files[target] = data
         reports.append(report)
+        grain = grain_of(part.obj)
+        if grain is not None:  # the part's own axes turned as the part is in the document
+            grain = tuple(geometry.Placement.Rotation.multVec(FreeCAD.Vector(*grain)))
         for k, piece in enumerate(pieces_of(geometry)):
-            record = measure_geometry(piece, part.label, material_of(part.obj))
+            record = measure_geometry(piece, part.label, material_of(part.obj), grain)
             record.file = target.name if k == 0 else ""  # one file holds them all: named once
             records.append(record)
     sheet = path.with_name(f"{path.stem}{CUTLIST_SUFFIX}")
@@ -125,7 +130,7 @@ def pieces_of(geometry):
     return list(solids) if solids is not None and len(solids) > 1 else [geometry]
 
 
-def measure_geometry(geometry, name, material=""):
+def measure_geometry(geometry, name, material="", grain=None):
     """A part's cut-list record: a solid's box and volume from its exact geometry, a mesh's from
     its triangles.
 
@@ -134,6 +139,9 @@ def measure_geometry(geometry, name, material=""):
     geometry : Part.Shape or Mesh.Mesh
         In document coordinates (mm).
     name, material : str
+    grain : (3,) float, optional
+        The grain's direction in document coordinates (:func:`grain_of`); else the board's
+        longest face edge.
 
     Returns
     -------
@@ -155,17 +163,31 @@ def measure_geometry(geometry, name, material=""):
     vertices = np.array([(p.x, p.y, p.z) for p in points], dtype=np.float64).reshape(-1, 3)
     faces = np.array(facets, dtype=np.int64).reshape(-1, 3)
     if volume is None:
-        return cutlist.measure_part(vertices, faces, name, material)
+        return cutlist.measure_part(vertices, faces, name, material, grain=grain)
     # a solid's box from its exact geometry along the axes its tessellation finds (as sar parts
     # measures a STEP's solids): a round leg is its 30 mm, not the 29.98 of its facets
     frame = cutlist.box_frame(vertices, faces)
     turned = geometry.copy()
-    import FreeCAD
-
     turned.transformShape(FreeCAD.Matrix(*frame[0], 0.0, *frame[1], 0.0, *frame[2], 0.0, 0.0, 0.0, 0.0, 1.0))
     box = turned.optimalBoundingBox(False)  # False: the exact surfaces, not a triangulation
     return cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume, frame=frame,
-                                extents_mm=(box.XLength, box.YLength, box.ZLength))
+                                extents_mm=(box.XLength, box.YLength, box.ZLength), grain=grain)
+
+
+#: A ``Grain`` property naming one of the part's own axes.
+GRAIN_AXES = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
+
+
+def grain_of(obj):
+    """The grain a part states: a ``Grain`` property holding a direction in the part's own
+    coordinates (a vector, or the name of an axis: "X", "Y", "Z"); None when it states none
+    (the cut list then takes the board's longest face edge)."""
+    grain = getattr(obj, "Grain", None)
+    if isinstance(grain, str):
+        return GRAIN_AXES.get(grain.strip().upper())
+    if hasattr(grain, "Length") and grain.Length > 0:
+        return (grain.x, grain.y, grain.z)
+    return None
 
 
 def material_of(obj):
