@@ -105,29 +105,22 @@ def export(solid, path, mesh=None, parts=None, colors=None):
         return path
     from SARWorkbench.io import atomic_write
 
-    with tempfile.TemporaryDirectory(prefix="sar-export-") as scratch:
-        temp = os.path.join(scratch, f"part{path.suffix}")
-        if kind == "step" and parts:
-            import cadquery as cq
+    if kind == "step" and parts:  # a product per part, named, coloured, with its material
+        from SARWorkbench.io.stepxcaf import step_bytes
 
-            assembly = cq.Assembly(name=path.stem)
-            seen = {}
-            for name, material, part in parts:  # names are unique in an assembly: "door", "door 2"
-                seen[name] = seen.get(name, 0) + 1
-                color = (colors or {}).get(material)
-                assembly.add(part, name=name if seen[name] == 1 else f"{name} {seen[name]}",
-                             color=None if color is None else cq.Color(*color),
-                             **({"material": cq.Material(material)} if material else {}))
-            assembly.export(temp, exportType="STEP")
-            ok = Path(temp).is_file() and Path(temp).stat().st_size > 0
-        elif kind == "step":
-            ok = solid.exportStep(temp)
-            ok = int(ok) == 1  # IFSelect_RetDone
-        else:
-            ok = solid.exportBrep(temp)
-        if not ok:
-            raise OSError(f"OpenCASCADE could not write {path.name}")
-        # written beside the target and renamed, with the mode every output gets (0666 less the
-        # umask; a temporary file's own is 0600)
-        atomic_write(path, Path(temp).read_bytes())
+        data = step_bytes([(name, (colors or {}).get(material), material, part.wrapped)
+                           for name, material, part in parts], assembly_name=path.stem)
+    elif kind == "step":
+        from SARWorkbench.io.step import step_bytes
+
+        data = step_bytes(solid.wrapped, path.stem)
+    else:
+        with tempfile.TemporaryDirectory(prefix="sar-export-") as scratch:
+            temp = os.path.join(scratch, f"part{path.suffix}")
+            if not solid.exportBrep(temp):
+                raise OSError(f"OpenCASCADE could not write {path.name}")
+            data = Path(temp).read_bytes()
+    # written beside the target and renamed, with the mode every output gets (0666 less the
+    # umask; a temporary file's own is 0600)
+    atomic_write(path, data)
     return path

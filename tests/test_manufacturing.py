@@ -350,3 +350,30 @@ def test_obj_indices_are_right_for_plain_and_textured_parts_mixed(tmp_path):
     io.save(again, again.mesh, second)
     lines = second.read_text(encoding="utf-8").splitlines()
     assert sum(line.startswith("vt ") for line in lines) == num_vt > 0
+
+
+@pytest.mark.parametrize("family, sizes", [("cabinet", ["--width", "1200"]), ("table", ["--width", "2000"])])
+def test_step_we_write_passes_freecads_bop_check(tmp_path, family, sizes):
+    """A family's STEP as built, resized as an exact solid, and its parts as `sar parts` writes
+    them: every solid read back by FreeCAD passes its BOP check (``check(True)``). Families
+    whose fillets blend into each other (sofa, bed, chair) fail it already as cadquery builds
+    them: FreeCAD's reader works each edge's tolerance out again (STEP holds none), a little
+    under what the BOP check measures; see docs/manufacturing.md."""
+    require_freecad()
+    import Part
+
+    base, resized, parts = tmp_path / f"{family}.step", tmp_path / f"{family}-resized.step", tmp_path / "parts"
+    for command in (["generate", family, "-o", str(base)], ["resize", str(base), "-o", str(resized), *sizes],
+                    ["parts", str(resized), "-o", str(parts)]):
+        run = subprocess.run([sys.executable, "-m", "SARWorkbench", *command], capture_output=True,
+                             encoding="utf-8", timeout=600)
+        assert run.returncode == 0, run.stderr
+    files = [base, resized] + sorted(parts.glob("*.step"))[:3]
+    for path in files:
+        shape = Part.read(str(path))
+        assert shape.Solids, path.name
+        for k, solid in enumerate(shape.Solids):
+            try:
+                solid.check(True)
+            except ValueError as error:  # OCC's findings
+                raise AssertionError(f"{path.name} solid {k}: {str(error).splitlines()[1:3]}") from None

@@ -196,16 +196,7 @@ def products_step_bytes(shape, products, name):
             brep = Path(scratch) / "solid.brep"
             solid.exportBrep(str(brep))
             parts.append((part_name, color, material, cq.Shape.importBrep(str(brep)).wrapped))
-    return stepxcaf.step_bytes(_unique_names(parts), assembly_name=name)
-
-
-def _unique_names(parts):
-    """Product names told apart where two parts share one (an assembly wants them unique)."""
-    seen, out = {}, []
-    for name, *rest in parts:
-        seen[name] = seen.get(name, 0) + 1
-        out.append((name if seen[name] == 1 else f"{name} {seen[name]}", *rest))
-    return out
+    return stepxcaf.step_bytes(parts, assembly_name=name)
 
 
 def resize_report(shape, result, analysis, size, anchor="min", source=None, is_valid=None):

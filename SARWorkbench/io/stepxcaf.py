@@ -101,8 +101,8 @@ def step_bytes(parts, assembly_name=None):
     Parameters
     ----------
     parts : list of (name, rgba or None, material, OCP TopoDS_Shape)
-        In mm; material "" for none. Names should be unique (an assembly's products are told
-        apart by them).
+        In mm; colours as 0..1 (r, g, b) or (r, g, b, a); material "" for none. A name given
+        twice is told apart ("door", "door 2"): an assembly's products are told apart by name.
     assembly_name : str, optional
         The root product holding them (a part's own name for one part): cadquery's reader,
         and so :func:`read_products`, wants the root.
@@ -114,7 +114,7 @@ def step_bytes(parts, assembly_name=None):
     import cadquery as cq
 
     assembly = cq.Assembly(name=assembly_name or (f"{parts[0][0]} (part)" if len(parts) == 1 else "assembly"))
-    for name, color, material, shape in parts:
+    for name, color, material, shape in _unique_names(parts):
         assembly.add(cq.Shape.cast(shape), name=name,
                      color=None if color is None else cq.Color(*[float(c) for c in color]),
                      **({"material": cq.Material(str(material))} if material else {}))
@@ -122,6 +122,15 @@ def step_bytes(parts, assembly_name=None):
         temp = Path(scratch) / "assembly.step"
         assembly.export(str(temp), exportType="STEP")
         return temp.read_bytes()
+
+
+def _unique_names(parts):
+    """Product names told apart where two parts share one: "door", "door 2"."""
+    seen, out = {}, []
+    for name, *rest in parts:
+        seen[name] = seen.get(name, 0) + 1
+        out.append((name if seen[name] == 1 else f"{name} {seen[name]}", *rest))
+    return out
 
 
 def part_meshes(path, vertices, faces):
