@@ -164,7 +164,7 @@ def serve(port=0, host="127.0.0.1", root=WEB, examples=None):
 def screenshot(path, fraction=0.42):
     """Pictures of the page with the default example widened by the slider (see main): at
     desktop width with its width slabs, by naive scaling, and at phone width (390 x 844) with
-    the sheet folded and open."""
+    the sheet folded and open; and the couch with its seat height raised by its own slider."""
     import subprocess
 
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -174,20 +174,29 @@ def screenshot(path, fraction=0.42):
     config = {"url": url, "slabs_screenshot": str(path), "naive_screenshot": str(naive), "fraction": fraction,
               "phone": {"width": 390, "height": 844, "fraction": fraction, "screenshot": str(phone),
                         "open_screenshot": str(phone_open)}}
+    seat = path.with_name(f"{path.stem}-seat-height.png")
+    seat_config = {"url": url, "model": "examples/couch2.glb", "dimension": "seat_height", "fraction": 0.36,
+                   "after": str(seat)}
     try:
         run = subprocess.run(["node", str(WEB / "tools" / "browser.mjs"), json.dumps(config)],
                              capture_output=True, encoding="utf-8", timeout=300, cwd=ROOT)
+        seat_run = subprocess.run(["node", str(WEB / "tools" / "dimensions.mjs"), json.dumps(seat_config)],
+                                  capture_output=True, encoding="utf-8", timeout=300, cwd=ROOT)
     finally:
         server.shutdown()
-    if run.returncode:
-        print(f"the browser run failed: {(run.stdout + run.stderr)[-2000:]}", file=sys.stderr)
-        return 1
+    for done in (run, seat_run):
+        if done.returncode:
+            print(f"the browser run failed: {(done.stdout + done.stderr)[-2000:]}", file=sys.stderr)
+            return 1
     result = json.loads(run.stdout)
+    moved = json.loads(seat_run.stdout)["moved"]["state"]
     state = result["moved"]["state"]
     print(f"{state['name']}: width {state['extents'][0]:.4g} -> {state['sliders']['width']['value']:.4g} "
           f"{state['unit']}; wrote {path} (slabs along the width shown), {naive} (naive scaling), "
           f"{phone} and {phone_open} (phone width, the sheet folded and open); ready in "
           f"{result['start']['timings']['ready']:.0f} ms")
+    print(f"{moved['name']}: seat height -> {moved['dims']['seat_height']:.4g} {moved['unit']}, the size made "
+          f"{' x '.join(f'{v:.4g}' for v in moved['made'])}; wrote {seat}")
     return 0
 
 
@@ -199,7 +208,8 @@ def main(argv=None):
     parser.add_argument("--screenshot", metavar="PNG", help="instead of serving: load the default example "
                         "in headless Chromium, widen it with the slider and save the page with its width "
                         "slabs shown as PNG (and the same width by naive scaling as PNG-naive.png, at "
-                        "phone width as PNG-phone.png and PNG-phone-open.png)")
+                        "phone width as PNG-phone.png and PNG-phone-open.png, the couch's seat height "
+                        "raised as PNG-seat-height.png)")
     args = parser.parse_args(argv)
     if not (WEB / "node_modules" / "three" / "build" / "three.module.js").exists():
         print("three.js is not installed in web/node_modules: run `make setup` first", file=sys.stderr)

@@ -3,7 +3,8 @@
 
 For each model: ``NAME.glb`` (written by :func:`SARWorkbench.runtime.export_runtime`),
 ``NAME.json`` (the cases) and ``NAME.bin`` (float64 expected arrays the cases point into). A case
-is a size and an anchor; it either expects an error naming a minimum (or maximum), or, per
+is a size, an anchor and, for models whose recipe carries named dimensions, sometimes ``dims``
+(new lengths by name); it either expects an error naming a minimum (or maximum), or, per
 primitive, the positions and glTF-convention UVs that ``SARWorkbench.core.resize`` gives.
 
 ``python -m tests.runtime_vectors OUT`` writes them into a folder by hand.
@@ -17,7 +18,7 @@ import numpy as np
 
 from SARWorkbench import io
 from SARWorkbench.core import ResizeError, analyze, resize
-from SARWorkbench.runtime import export_runtime
+from SARWorkbench.runtime import export_runtime, read_glb
 
 ROOT = Path(__file__).resolve().parent.parent
 CORPUS = ROOT / "tests" / "data" / "corpus"
@@ -118,6 +119,24 @@ def cases_for(an):
     return cases
 
 
+def dimension_cases(an, recipe):
+    """Named dimensions to test (those the recipe carries): each grown and shrunk alone, one
+    with a size on its axis, one refused below its minimum."""
+    cases = []
+    for entry in recipe.get("dimensions", []):
+        name, length, low = entry["name"], entry["length"], entry["min_length"]
+        high = entry.get("max_length", np.inf)
+        i = "xyz".index(entry["axis"])
+        for value in (length * 1.25, 0.5 * (low + length)):
+            if low < value < high:
+                cases.append(([None, None, None], "min", {name: value}))
+        size = [None, None, None]
+        size[i] = an.extents[i] * 1.2
+        cases.append((size, "center", {name: min(length * 1.1, 0.5 * (length + high))}))
+        cases.append(([None, None, None], "min", {name: 0.9 * low if low > 0 else -1.0}))
+    return [c for c in cases if all(v > 0 for v in c[2].values())]
+
+
 def write_model(folder, name, path, up, options, uv="gradient"):
     """Export one model and write its cases; returns a summary dict."""
     folder = Path(folder)
@@ -136,10 +155,13 @@ def write_model(folder, name, path, up, options, uv="gradient"):
         return [start, len(array)]
 
     cases = []
-    for size, anchor in cases_for(an):
+    recipe = read_glb(data)[0]["scenes"][0]["extras"]["sar"]
+    for size, anchor, dims in [(*c, None) for c in cases_for(an)] + dimension_cases(an, recipe):
         case = {"size": [None if v is None else float(v) for v in size], "anchor": anchor}
+        if dims:
+            case["dims"] = {k: float(v) for k, v in dims.items()}
         try:
-            out = resize(asset.mesh, an, size, anchor=anchor, uv=uv)
+            out = resize(asset.mesh, an, size, anchor=anchor, uv=uv, dims=dims)
         except ResizeError as error:
             if not error.unreachable:
                 raise
@@ -167,7 +189,7 @@ def write_model(folder, name, path, up, options, uv="gradient"):
                "num_vertices": asset.mesh.num_vertices, "num_parts": len(layout),
                "textured": any(e["textured"] for e in layout) and asset.mesh.uvs is not None,
                "rigid": any(a.rigid_vertices is not None and len(a.rigid_vertices) for a in an.axes),
-               "frame": an.frame is not None, "cases": cases}
+               "frame": an.frame is not None, "dimensions": sum("dims" in c for c in cases), "cases": cases}
     (folder / f"{name}.json").write_text(json.dumps(summary, indent=1, allow_nan=False))
     return summary
 

@@ -64,3 +64,5 @@ def test_node_runtime_agrees_with_python(vectors):
     assert figures["max_position_error_rel"] <= 1e-5
     assert figures["max_uv_error_rel"] <= 1e-6
     assert figures["cases"] >= 80 and figures["refusals"] >= 40
+    # named dimensions (couch, table, bench): grown, shrunk, with a size, refused below their minimum
+    assert figures["dimension_cases"] >= 10 and figures["dimension_refusals"] >= 5

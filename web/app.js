@@ -1,4 +1,5 @@
-// The configurator page: load a GLB, resize it live with three sliders, download the size made.
+// The configurator page: load a GLB, resize it live with three sliders and one per named
+// dimension the recipe carries (seat height, arm width...), download the size made.
 // window.sarApp exposes the state for tests and the benchmark (web/tools/browser.mjs, bench.mjs).
 
 performance.mark('sar:module');
@@ -9,10 +10,12 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 import { resizedGLB } from './sar-glb.js';
 import { prepare } from './sar-three.js';
-import { createResizer, mapCoordinate, resizePositions, sizeNames } from './sar-runtime.js';
+import { createResizer, dimensionMaps, mapCoordinate, resizePositions, sizeNames } from './sar-runtime.js';
 
 const NAMES = ['width', 'depth', 'height'];
 const AXIS_COLORS = [0xe5484d, 0x30a46c, 0x3e63dd];
+// the band of the dimension being set
+const DIMENSION_COLOR = 0xf08c2e;
 const $ = (id) => document.getElementById(id);
 
 // Camera framing: a refit leaves this much room around the model, so the next slider steps
@@ -55,7 +58,7 @@ const state = {
   extents: [1, 1, 1], min: [0, 0, 0], max: [1, 1, 1], size: [null, null, null],
   mode: 'sar', chosenMode: 'sar', anchor: 'center', showSlabs: 'off', slabs: null, grid: null, error: null,
   renders: 0, unit: '', unitStated: false, source: null, parser: null, refits: 0, tween: null,
-  downloads: 0,
+  downloads: 0, dimensions: [], dims: {}, activeDimension: null, made: [1, 1, 1], sizeSet: [false, false, false], dimSet: {},
 };
 
 function render() {
@@ -249,8 +252,12 @@ function sliderOf(axis) {
   return sizeNames(state.up)[axis];
 }
 
-function currentSize() {
+function currentSliders() {
   return [0, 1, 2].map((i) => state.size[i] ?? state.extents[i]);
+}
+
+function currentSize() {
+  return state.made.slice();
 }
 
 function summary() {
@@ -333,6 +340,9 @@ function setup(root, name, { source = null, parser = null, title = null } = {}) 
     $(`${sliderOf(i)}-min`).textContent = fixed ? 'fixed: nothing stretches' : `min ${fmt(state.min[i])}${axis ? '' : ' (naive)'}`;
     $(`${sliderOf(i)}-max`).textContent = fixed ? '' : `max ${fmt(state.max[i])}`;
   }
+  state.made = state.extents.slice();
+  state.sizeSet = [false, false, false];
+  dimensionSliders(c.recipe);
   // the slider order on the page is width, depth, height whatever the up axis
   state.size = [null, null, null];
   $('mode-sar').disabled = !c.recipe;
@@ -352,6 +362,61 @@ function setup(root, name, { source = null, parser = null, title = null } = {}) 
   render();
 }
 
+// "seat_height" -> "Seat height"
+function dimensionLabel(name) {
+  const words = name.replace(/_/g, ' ');
+  return words.charAt(0).toUpperCase() + words.slice(1);
+}
+
+// A slider per named dimension of the recipe, bounded strictly inside its limits (a length at
+// a limit is refused) and, where it has no upper limit, at three times its length as the
+// sizes are.
+function dimensionSliders(recipe) {
+  const holder = $('dims-sliders');
+  holder.replaceChildren();
+  state.dimensions = recipe ? recipe.dimensions.slice() : [];
+  state.dims = {};
+  state.dimSet = {};
+  state.activeDimension = null;
+  for (const dim of state.dimensions) {
+    const id = `dim-${dim.name}`;
+    const step = dim.length / 1000 || 1;
+    const low = Math.min(dim.minLength + step, dim.length);
+    const high = Math.max(Math.min(dim.maxLength - step, 3 * dim.length), dim.length);
+    const row = document.createElement('div');
+    row.className = 'row slider';
+    row.id = `${id}-row`;
+    const label = document.createElement('label');
+    label.htmlFor = id;
+    label.append(`${dimensionLabel(dim.name)} `);
+    const value = document.createElement('span');
+    value.id = `${id}-value`;
+    label.append(value);
+    const input = document.createElement('input');
+    Object.assign(input, { type: 'range', id, min: String(low), max: String(high), step: 'any', value: String(dim.length) });
+    input.dataset.dimension = dim.name;
+    input.dataset.axis = String(dim.index);
+    input.title = `${dimensionLabel(dim.name)}: along the ${sliderOf(dim.index)}, ${dim.ranges.length > 1 ? `${dim.ranges.length} ranges (mirrored)` : 'one range'}`;
+    input.addEventListener('input', () => {
+      state.activeDimension = dim.name;
+      state.dimSet[dim.name] = true;
+      apply();
+    });
+    const range = document.createElement('div');
+    range.className = 'range';
+    const min = document.createElement('span');
+    min.id = `${id}-min`;
+    min.textContent = `min ${fmt(low)}`;
+    const max = document.createElement('span');
+    max.id = `${id}-max`;
+    max.textContent = `max ${fmt(high)}`;
+    range.append(min, max);
+    row.append(label, input, range);
+    holder.append(row);
+  }
+  $('dims').hidden = state.dimensions.length === 0;
+}
+
 // the model menu names what is shown: an example, or the file opened or dropped
 function selectModel(name) {
   const menu = $('examples');
@@ -369,9 +434,30 @@ function selectModel(name) {
 }
 
 function readSliders() {
+  // a size slider the user has not moved follows the size the dimensions make (it sets none)
   for (let i = 0; i < 3; i++) {
     const value = Number($(sliderOf(i)).value);
-    state.size[i] = Math.abs(value - state.extents[i]) <= 1e-9 * state.extents[i] ? null : value;
+    state.size[i] = !state.sizeSet[i] || Math.abs(value - state.extents[i]) <= 1e-9 * state.extents[i] ? null : value;
+  }
+  // only the dimensions the user moved off the file's length are set (as `sar resize --dim`
+  // would be); the others follow the shape (the arms' height rises with the seat's)
+  state.dims = {};
+  for (const dim of state.dimensions) {
+    if (!state.dimSet[dim.name]) continue;
+    const value = Number($(`dim-${dim.name}`).value);
+    if (Math.abs(value - dim.length) > 1e-9 * dim.length) state.dims[dim.name] = value;
+  }
+}
+
+// the overall size a resize makes: a dimension set alone changes its axis' extent too
+function madeSize(mode) {
+  const c = state.controller;
+  if (!c?.recipe || !Object.keys(state.dims).length) return currentSliders();
+  try {
+    const maps = dimensionMaps(c.recipe, state.size, state.dims, { anchor: state.anchor });
+    return [0, 1, 2].map((i) => state.size[i] ?? (maps.dimensioned[i] ? state.extents[i] + maps.deltas[i] : state.extents[i]));
+  } catch {
+    return mode === 'sar' ? state.made.slice() : currentSliders(); // refused: the shape stays as it was
   }
 }
 
@@ -382,17 +468,29 @@ function apply({ refit = true } = {}) {
   const mode = state.mode === 'sar' && c.recipe ? 'sar' : 'naive';
   const started = performance.now();
   try {
-    c.resize(state.size, { anchor: state.anchor, mode });
+    c.resize(state.size, { anchor: state.anchor, mode, dims: state.dims });
     state.error = null;
     show('error', '');
+    state.made = madeSize(mode);
   } catch (error) {
     state.error = error.message;
     show('error', error.message);
   }
   const took = performance.now() - started;
   for (let i = 0; i < 3; i++) {
-    const value = state.size[i] ?? state.extents[i];
-    $(`${sliderOf(i)}-value`).textContent = fmt(value);
+    $(`${sliderOf(i)}-value`).textContent = fmt(state.made[i]);
+    if (!state.sizeSet[i]) $(sliderOf(i)).value = state.made[i];
+  }
+  const f = state.error ? null : mapper(mode);
+  for (const dim of state.dimensions) {
+    const input = $(`dim-${dim.name}`);
+    if (!state.dimSet[dim.name] && f) {
+      // its length in the shape made: the mean of its ranges' (mirrored arms are alike)
+      const i = dim.index;
+      input.value = dim.ranges.reduce((sum, [lo, hi]) => sum + f(i, hi) - f(i, lo), 0) / dim.ranges.length;
+    }
+    $(`dim-${dim.name}-value`).textContent = fmt(Number(input.value));
+    $(`dim-${dim.name}-row`).classList.toggle('active', dim.name === state.activeDimension);
   }
   drawSlabs(mode);
   summary();
@@ -404,12 +502,11 @@ function apply({ refit = true } = {}) {
 // where a coordinate of axis i goes under the current map
 function mapper(mode) {
   const c = state.controller;
-  if (mode === 'sar') return (i, x) => mapCoordinate(c.recipe, i, x, state.size, { anchor: state.anchor });
+  if (mode === 'sar') return (i, x) => mapCoordinate(c.recipe, i, x, state.size, { anchor: state.anchor, dims: state.dims });
   const { lo, hi } = c.bounds;
   return (i, x) => {
-    if (state.size[i] == null) return x;
     const pivot = state.anchor === 'min' ? lo[i] : state.anchor === 'max' ? hi[i] : 0.5 * (lo[i] + hi[i]);
-    return pivot + (x - pivot) * (state.size[i] / (hi[i] - lo[i]));
+    return pivot + (x - pivot) * (state.made[i] / (hi[i] - lo[i]));
   };
 }
 
@@ -420,9 +517,30 @@ function drawSlabs(mode) {
     child.geometry.dispose();
   }
   const recipe = state.recipe;
-  if (state.showSlabs === 'off' || !recipe) return;
+  if (!recipe || state.error) return;
   const f = mapper(mode);
   const ranges = recipe.axes.map((a, i) => [f(i, a.lo), f(i, a.hi)]);
+  // the dimension being set: its range(s) as bands across the model, where they are now
+  const active = state.dimensions.find((d) => d.name === state.activeDimension);
+  if (active && mode === 'sar') {
+    for (const [lo, hi] of active.ranges) {
+      const i = active.index;
+      const lengths = ranges.map(([p, q]) => (q - p) * 1.04);
+      const centre = ranges.map(([p, q]) => 0.5 * (p + q));
+      lengths[i] = f(i, hi) - f(i, lo);
+      centre[i] = 0.5 * (f(i, lo) + f(i, hi));
+      const geometry = new THREE.BoxGeometry(...lengths);
+      const box = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color: DIMENSION_COLOR, transparent: true,
+        opacity: 0.1, depthWrite: false, side: THREE.DoubleSide }));
+      box.position.set(...centre);
+      box.renderOrder = 2;
+      box.userData.dimension = active.name;
+      const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({ color: DIMENSION_COLOR }));
+      edges.position.copy(box.position);
+      group.add(box, edges);
+    }
+  }
+  if (state.showSlabs === 'off') return;
   recipe.axes.forEach((axis, i) => {
     if (state.showSlabs !== 'all' && state.showSlabs !== sliderOf(i)) return;
     for (const [lo, hi] of axis.slabs) {
@@ -462,6 +580,7 @@ function resizedBytes() {
   const size = summary();
   return resizedGLB(state.source, primitives, {
     source: state.name, size, unit: state.unit || null, up: state.up, anchor: state.anchor, mode,
+    ...(mode === 'sar' && Object.keys(state.dims).length ? { dimensions: { ...state.dims } } : {}),
     method: mode === 'sar' ? 'structure-aware resizing (SARWorkbench)' : 'naive scaling',
   });
 }
@@ -536,7 +655,12 @@ async function loadURL(url, title = null) {
 }
 
 // ---- controls
-for (const name of NAMES) $(name).addEventListener('input', () => apply());
+for (const name of NAMES) {
+  $(name).addEventListener('input', () => {
+    state.sizeSet[Number($(name).dataset.axis)] = true;
+    apply();
+  });
+}
 for (const id of ['mode-sar', 'mode-naive']) {
   $(id).addEventListener('change', () => {
     state.mode = $('mode-sar').checked ? 'sar' : 'naive';
@@ -548,6 +672,10 @@ $('slabs').addEventListener('change', () => { state.showSlabs = $('slabs').value
 $('anchor').addEventListener('change', () => { state.anchor = $('anchor').value; apply(); });
 $('reset').addEventListener('click', () => {
   for (let i = 0; i < 3; i++) $(sliderOf(i)).value = state.extents[i];
+  for (const dim of state.dimensions) $(`dim-${dim.name}`).value = dim.length;
+  state.activeDimension = null;
+  state.sizeSet = [false, false, false];
+  state.dimSet = {};
   apply();
 });
 $('download').addEventListener('click', download);
@@ -647,8 +775,14 @@ function timings() {
 let resolveReady;
 const ready = new Promise((resolve) => { resolveReady = resolve; });
 
+// every mesh's positions as they are now, in the file's space (for tests)
+function positions() {
+  return (state.controller?.meshes ?? []).map((m) => Array.from(m.geometry.attributes.position.array));
+}
+
 window.sarApp = {
   ready,
+  positions,
   loadURL,
   loadBuffer,
   boundingBox,
@@ -662,7 +796,8 @@ window.sarApp = {
     mode: state.mode, anchor: state.anchor, hasRecipe: Boolean(state.recipe),
     notice: state.controller?.notice ?? null, error: state.error, extents: state.extents.slice(),
     min: state.min.slice(), max: state.max.slice(), size: state.size.slice(), renders: state.renders,
-    slabBoxes: state.slabs ? state.slabs.children.filter((c) => c.isMesh).length : 0,
+    slabBoxes: state.slabs ? state.slabs.children.filter((c) => c.isMesh && !c.userData.dimension).length : 0,
+    dimensionBands: state.slabs ? state.slabs.children.filter((c) => c.isMesh && c.userData.dimension).length : 0,
     defaultMaterials: state.defaultMaterials ?? 0, downloads: state.downloads,
     worldSize: state.display ? modelBox().getSize(new THREE.Vector3()).toArray() : null,
     menu: { value: $('examples').value, text: $('examples').selectedOptions[0]?.textContent ?? null },
@@ -671,6 +806,14 @@ window.sarApp = {
     sliders: Object.fromEntries(NAMES.map((n) => [n, { axis: Number($(n).dataset.axis), value: Number($(n).value),
       min: Number($(n).min), max: Number($(n).max), disabled: $(n).disabled, text: $(`${n}-value`).textContent,
       range: [$(`${n}-min`).textContent, $(`${n}-max`).textContent] }])),
+    made: state.made.slice(), dims: { ...state.dims }, activeDimension: state.activeDimension,
+    dimensions: state.dimensions.map((d) => {
+      const input = $(`dim-${d.name}`);
+      return { name: d.name, axis: d.index, length: d.length, minLength: d.minLength, maxLength: d.maxLength,
+        value: Number(input.value), min: Number(input.min), max: Number(input.max), text: $(`dim-${d.name}-value`).textContent,
+        label: input.labels[0]?.firstChild?.textContent.trim() ?? null,
+        range: [$(`dim-${d.name}-min`).textContent, $(`dim-${d.name}-max`).textContent] };
+    }),
   }),
 };
 

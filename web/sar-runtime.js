@@ -184,9 +184,14 @@ export function parseRecipe(recipe) {
   if (recipe.sample !== undefined && recipe.sample !== null && typeof recipe.sample !== 'string') {
     throw new RecipeError(`${where}: sample must name a vertex attribute, got ${JSON.stringify(recipe.sample)}`);
   }
+  let dimensions = [];
+  if (recipe.dimensions !== undefined && recipe.dimensions !== null) {
+    if (!Array.isArray(recipe.dimensions)) throw new RecipeError(`${where}: dimensions must be a list`);
+    dimensions = recipe.dimensions.map((entry, k) => parseDimension(entry, k, axes));
+  }
   return Object.freeze({ parsed: true, version: recipe.version, up, names: Object.freeze(sizeNames(up)),
     axes: Object.freeze(axes), frame, sample: recipe.sample ?? null, uv: recipe.uv ?? null,
-    unit: recipe.unit ?? null });
+    unit: recipe.unit ?? null, dimensions: Object.freeze(dimensions) });
 }
 
 function anchorsOf(anchor) {
@@ -319,6 +324,12 @@ function evaluationPoints(positions, r, sample) {
     checkArray('sample', sample, 3, n);
     return sample;
   }
+  return framePoints(positions, r);
+}
+
+// Each vertex' own coordinates in the analysis frame (the positions themselves without one).
+function framePoints(positions, r) {
+  const n = positions.length / 3;
   const f = r.frame;
   if (!f) return positions;
   const out = new Float64Array(3 * n);
@@ -354,9 +365,10 @@ export function shareCoordinates(positions, recipe, { sample = null, direction =
  * A resizer for repeated sizes of one vertex array (a slider): the run lookup runs once here,
  * every `resize` afterwards is one multiply-add per coordinate and term.
  *
- * `resize(size, {anchor, positions, uvs, normals})` writes into the given arrays (or new ones)
- * and returns {positions, uvs, normals, bounds: {lo, hi}, deltas}; it throws a ResizeError,
- * before writing anything, for a size the model cannot take.
+ * `resize(size, {anchor, dims, positions, uvs, normals})` writes into the given arrays (or new
+ * ones) and returns {positions, uvs, normals, bounds: {lo, hi}, deltas}; it throws a
+ * ResizeError, before writing anything, for a size or a dimension the model cannot take.
+ * `dims` sets named dimensions as `resizeDimensions` does ({seat_height: 48}).
  *
  * @param {Float32Array} positions  x, y, z per vertex; copied.
  * @param {object} recipe
@@ -371,23 +383,25 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, uv
   const n = checkArray('positions', positions, 3);
   const base = Float32Array.from(positions);
   const points = evaluationPoints(base, r, sample);
-  // w of every vertex, one column per axis and direction, built when first needed: a slider
-  // step reads only its own axis' columns (float64, so a step gives the one-shot function's
-  // numbers exactly)
+  const ownPoints = r.dimensions.length ? framePoints(base, r) : points;
+  // w of every vertex, one column per axis, holder (the axis, a dimension, the runs outside the
+  // dimensions set) and direction, built when first needed: a slider step reads only its own
+  // axis' columns (float64, so a step gives the one-shot function's numbers exactly)
   const cache = new Map();
-  function column(i, direction, density = false) {
-    const key = `${i}:${direction}:${density}`;
+  function termColumn(i, term, density = false) {
+    const key = `${i}:${term.key}:${term.direction}:${density}`;
     if (!cache.has(key)) {
       const out = new Float64Array(n);
-      const axis = r.axes[i];
+      const from = term.own ? ownPoints : points;
       for (let k = 0; k < n; k++) {
-        const x = points[3 * k + i];
-        out[k] = density ? densityAt(axis, x, direction) : shareCoordinate(axis, x, direction);
+        const x = from[3 * k + i];
+        out[k] = density ? densityAt(term.holder, x, term.direction) : shareCoordinate(term.holder, x, term.direction);
       }
       cache.set(key, out);
     }
     return cache.get(key);
   }
+  const column = (i, direction, density = false) => termColumn(i, { key: 'axis', holder: r.axes[i], direction, own: false }, density);
   let baseUVs = null;
   let shares = null;
   if (uvs) {
@@ -407,8 +421,8 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, uv
   const simpleBounds = !f && !sample;
   const scratch = [null, null, null];
 
-  function resize(size, { anchor = 'min', positions: out = null, uvs: outUVs = null, normals: outNormals = null } = {}) {
-    const maps = axisMaps(r, size, { anchor });
+  function resize(size, { anchor = 'min', dims = null, positions: out = null, uvs: outUVs = null, normals: outNormals = null } = {}) {
+    const maps = dimensionMaps(r, size, dims, { anchor });
     out = out ?? new Float32Array(3 * n);
     if (out.length !== 3 * n) throw new ResizeError(`positions output has ${out.length} numbers, expected ${3 * n}`);
     const withUVs = baseUVs !== null;
@@ -421,22 +435,24 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, uv
     const shift = moving.map((i) => {
       const d = scratch[i] ?? (scratch[i] = new Float64Array(n));
       d.fill(0);
-      for (const [c, direction] of maps.terms[i]) addTerm(d, column(i, direction), c, maps.anchorShare[i]);
+      for (const term of maps.terms[i]) addTerm(d, termColumn(i, term), term.c, maps.anchorShare[i]);
       return d;
     });
     if (f) moveTurned(base, out, moving, shift, f);
     else moveAlong(base, out, moving, shift);
     if (withUVs) {
       outUVs.set(baseUVs);
+      // along an axis a dimension is set on, textures keep their coordinates (as in Python)
       for (const i of moving) {
-        for (const [c, direction] of maps.terms[i]) addUVs(outUVs, shares[i][direction], c);
+        if (maps.dimensioned[i]) continue;
+        for (const { c, direction } of maps.terms[i]) addUVs(outUVs, shares[i][direction], c);
       }
     }
     // the box of the result without another pass where the map is monotonic per file axis
     // (each vertex evaluates it at its own coordinate): the ends of the file's box map to it
     let bounds;
     if (simpleBounds) {
-      const ends = (x, i) => Math.fround(x + displacement(r.axes[i], maps, i, x));
+      const ends = (x, i) => Math.fround(x + termsDisplacement(maps.terms[i], x, x, maps.anchorShare[i]));
       bounds = { lo: [0, 1, 2].map((i) => ends(baseBounds.lo[i], i)), hi: [0, 1, 2].map((i) => ends(baseBounds.hi[i], i)) };
     } else {
       bounds = boundsOf(out);
@@ -448,9 +464,10 @@ export function createResizer(positions, recipe, { sample = null, uvs = null, uv
       const slopes = [0, 1, 2].map((i) => {
         if (!maps.terms[i].length) return null;
         const s = new Float32Array(n).fill(1);
-        for (const [c, direction] of maps.terms[i]) {
-          const density = column(i, direction, true);
-          for (let k = 0; k < n; k++) if (own[3 * k + i]) s[k] += c * density[k];
+        for (const term of maps.terms[i]) {
+          const density = termColumn(i, term, true);
+          // a rigid part turns with no slope, except under a dimension (which moves none rigidly)
+          for (let k = 0; k < n; k++) if (term.own || own[3 * k + i]) s[k] += term.c * density[k];
         }
         return s;
       });
@@ -660,11 +677,11 @@ export function resizeUVs(uvs, uvShares, recipe, size, { anchor = 'min', out = n
  * Where the map sends a coordinate of one axis (of the analysis frame): f(x) for a size.
  * Used to draw the runs after a resize.
  */
-export function mapCoordinate(recipe, axis, x, size, { anchor = 'min' } = {}) {
+export function mapCoordinate(recipe, axis, x, size, { anchor = 'min', dims = null } = {}) {
   const r = parseRecipe(recipe);
   const i = typeof axis === 'string' ? AXES.indexOf(axis) : axis;
-  const maps = axisMaps(r, size, { anchor });
-  return x + displacement(r.axes[i], maps, i, x);
+  const maps = dimensionMaps(r, size, dims, { anchor });
+  return x + termsDisplacement(maps.terms[i], x, x, maps.anchorShare[i]);
 }
 
 /** Axis-aligned bounds {lo: [3], hi: [3]} of position arrays (one or several). */
@@ -717,11 +734,12 @@ export function scalePositions(positions, bounds, size, { anchor = 'min', out = 
 // inside its ranges, so its change stays there; a size on the same axis takes the rest outside
 // them. The map of an axis stays f(x) = x + sum over terms [c, w] of c * (w(x) - w(anchor)).
 
-function parseDimension(entry, k, r) {
+function parseDimension(entry, k, axes) {
   const at = `SAR recipe: dimensions[${k}]`;
   if (entry === null || typeof entry !== 'object') throw new RecipeError(`${at} must be an object`);
   const index = AXES.indexOf(entry.axis);
   if (index < 0) throw new RecipeError(`${at}.axis must be "x", "y" or "z", got ${JSON.stringify(entry.axis)}`);
+  if (typeof entry.name !== 'string' || !entry.name) throw new RecipeError(`${at}.name must be a name, got ${JSON.stringify(entry.name)}`);
   for (const key of ['length', 'min_length']) {
     if (!isNumber(entry[key])) throw new RecipeError(`${at}.${key} must be a finite number, got ${JSON.stringify(entry[key])}`);
   }
@@ -729,7 +747,7 @@ function parseDimension(entry, k, r) {
       !entry.ranges.every((q) => Array.isArray(q) && q.length === 2 && q.every(isNumber) && q[1] > q[0])) {
     throw new RecipeError(`${at}.ranges must be a list of [lo, hi] with lo < hi`);
   }
-  const { lo, hi } = r.axes[index];
+  const { lo, hi } = axes[index];
   const grow = parseRuns(entry.slabs, at, 'slabs', false, lo, hi);
   const shrink = entry.shrink === undefined || entry.shrink === null ? grow : parseRuns(entry.shrink, at, 'shrink', false, lo, hi);
   let deep = null;
@@ -739,7 +757,7 @@ function parseDimension(entry, k, r) {
     if (deep.total > 0 && isNumber(entry.deep_from) && entry.deep_from < 0) deepFrom = entry.deep_from;
     else deep = null;
   }
-  return Object.freeze({ name: String(entry.name), index, ranges: entry.ranges.map((q) => q.slice()),
+  return Object.freeze({ name: entry.name, index, ranges: Object.freeze(entry.ranges.map((q) => Object.freeze(q.slice()))),
     length: entry.length, minLength: entry.min_length, maxLength: isNumber(entry.max_length) ? entry.max_length : Infinity,
     grow, shrink, deep, deepFrom, canGrow: grow.total > 0, canShrink: shrink.total > 0 });
 }
@@ -747,15 +765,11 @@ function parseDimension(entry, k, r) {
 /**
  * The named dimensions a recipe carries (`sar export-runtime` writes them: seat_height, ...).
  *
- * @param {object} recipe  the GLB's `extras.sar` as written (not a parsed recipe).
+ * @param {object} recipe  the GLB's `extras.sar` (as written or parsed).
  * @returns {Array<object>} frozen: {name, index (axis 0-2), ranges, length, minLength, maxLength}.
  */
 export function dimensionsOf(recipe) {
-  const r = parseRecipe(recipe);
-  const list = recipe && !recipe.parsed ? recipe.dimensions : null;
-  if (list === undefined || list === null) return Object.freeze([]);
-  if (!Array.isArray(list)) throw new RecipeError('SAR recipe: dimensions must be a list');
-  return Object.freeze(list.map((entry, k) => parseDimension(entry, k, r)));
+  return parseRecipe(recipe).dimensions;
 }
 
 // The runs of one direction of an axis with ranges taken out (a run's density is even, so a
@@ -776,19 +790,26 @@ function outsideRuns(axis, direction, ranges) {
 }
 
 /**
- * The maps of a resize by sizes and named dimensions: per axis the terms [c, w-holder,
- * direction], w-holder being an axis, a dimension or the runs left outside the dimensions.
+ * The maps of a resize by sizes and named dimensions: per axis the terms {c, holder, direction,
+ * key, own}, the map being f(x) = x + sum of c * (w(x) - anchorShare) with w the holder's share
+ * function in that direction. The holder is the axis, a dimension, or the axis' runs left
+ * outside the dimensions set (a size on the same axis takes the rest there); `key` names it
+ * (for caches); `own` says w is read at the vertex' own coordinate (a dimension moves no part
+ * rigidly), else at its sample point.
  *
- * @param {object} recipe  as written (with `dimensions`).
+ * @param {object} recipe  with `dimensions` (as written or parsed).
  * @param {Array<number|null>} size  target extents [x, y, z]; null keeps an axis (or, where a
  *   dimension is set, lets it change by the dimension's change alone).
- * @param {Object<string, number>} dims  new lengths by name, e.g. {seat_height: 480}.
+ * @param {Object<string, number>|null} dims  new lengths by name, e.g. {seat_height: 480}.
  * @param {{anchor?: string|string[]}} options
+ * @returns {{terms: Array<Array<object>>, dimensioned: boolean[], deltas: number[], anchorShare: number[]}}
+ *   `dimensioned`: the axes a dimension is set on (their textures keep their coordinates, as
+ *   the Python engine's do); `deltas`: each axis' whole size change.
  * @throws {ResizeError} for an unknown dimension, or a length outside its limits (naming them).
  */
 export function dimensionMaps(recipe, size, dims, { anchor = 'min' } = {}) {
   const r = parseRecipe(recipe);
-  const known = dimensionsOf(recipe);
+  const known = r.dimensions;
   const sizes = sizesOf(size);
   const anchors = anchorsOf(anchor);
   const byAxis = [[], [], []];
@@ -803,12 +824,14 @@ export function dimensionMaps(recipe, size, dims, { anchor = 'min' } = {}) {
     byAxis[dim.index].push([dim, length]);
   }
   const maps = axisMaps(r, sizes.map((s, i) => (byAxis[i].length ? null : s)), { anchor: anchors });
-  const all = [0, 1, 2].map((i) => maps.terms[i].map(([c, direction]) => [c, r.axes[i], direction]));
+  const all = [0, 1, 2].map((i) => maps.terms[i].map(([c, direction]) => ({ c, holder: r.axes[i], direction, key: 'axis', own: false })));
+  const deltas = maps.deltas.slice();
   for (let i = 0; i < 3; i++) {
     if (!byAxis[i].length) continue;
     const axis = r.axes[i];
     const here = [];
     const used = [];
+    const changed = [];
     let total = 0;
     for (const [dim, length] of byAxis[i]) {
       const change = length - dim.length;
@@ -820,10 +843,12 @@ export function dimensionMaps(recipe, size, dims, { anchor = 'min' } = {}) {
         low ? { axis: i, minimum: dim.minLength } : { axis: i, maximum: dim.maxLength });
       }
       const amount = change * dim.ranges.length;
-      for (const [c, direction] of terms(dim, amount)) here.push([c, dim, direction]);
+      for (const [c, direction] of terms(dim, amount)) here.push({ c, holder: dim, direction, key: `dim:${dim.name}`, own: true });
       used.push(...dim.ranges);
+      changed.push(dim.name);
       total += amount;
     }
+    refuseOverlap(byAxis[i], axis);
     const rest = sizes[i] === null ? 0 : sizes[i] - axis.extent - total;
     if (Math.abs(rest) > SAME_SIZE * Math.max(axis.extent, 1)) {
       for (const [c, direction] of terms(axis, rest)) {
@@ -832,19 +857,40 @@ export function dimensionMaps(recipe, size, dims, { anchor = 'min' } = {}) {
           throw new ResizeError(`cannot resize ${axis.name} and ${byAxis[i].map(([d]) => d.name).join(', ')} together: ` +
             `every run that takes a change of ${axis.name} lies inside them`, { axis: i });
         }
-        here.push([c, { grow: runs }, 'grow']);
+        here.push({ c, holder: { grow: runs }, direction: 'grow', key: `rest:${direction}:${changed.join(',')}`, own: false });
       }
     }
     all[i] = here;
+    deltas[i] = total + (Math.abs(rest) > SAME_SIZE * Math.max(axis.extent, 1) ? rest : 0);
   }
-  return { terms: all, anchorShare: anchors.map((a) => ANCHOR_SHARE[a]) };
+  return { terms: all, dimensioned: byAxis.map((list) => list.length > 0), deltas, anchorShare: anchors.map((a) => ANCHOR_SHARE[a]) };
+}
+
+// Two dimensions set on one axis may not overlap (the seat's height lies inside the arms'):
+// Python's `dimensions._refuse_overlap`.
+function refuseOverlap(list, axis) {
+  const spans = list.flatMap(([dim]) => dim.ranges.map(([a, b]) => [a, b, dim.name]));
+  spans.sort((p, q) => p[0] - q[0] || p[1] - q[1]);
+  for (let k = 1; k < spans.length; k++) {
+    const [, b0, n0] = spans[k - 1];
+    const [a1, , n1] = spans[k];
+    if (a1 < b0 && n0 !== n1) throw new ResizeError(`${n0} and ${n1} overlap along ${axis.name}: set one of them`, { axis: axis.index });
+  }
+}
+
+// How far x moves along axis i under one axis' terms; `sampled` and `own` are where a vertex
+// reads w: its sample point and its own coordinate (the same number unless a part is rigid).
+function termsDisplacement(list, sampled, own, anchorShare) {
+  let d = 0;
+  for (const t of list) d += t.c * (shareCoordinate(t.holder, t.own ? own : sampled, t.direction) - anchorShare);
+  return d;
 }
 
 /**
  * Resize positions by sizes and named dimensions (Python's `resize(..., dims=...)`).
  *
  * @param {Float32Array|number[]} positions  x, y, z per vertex, in the file's space.
- * @param {object} recipe  the GLB's `extras.sar` as written.
+ * @param {object} recipe  the GLB's `extras.sar`.
  * @param {Array<number|null>} size  target extents [x, y, z]; null keeps an axis.
  * @param {Object<string, number>} dims  e.g. {seat_height: 480}.
  * @param {{anchor?: string|string[], sample?: Float32Array, out?: Float32Array}} options
@@ -852,15 +898,15 @@ export function dimensionMaps(recipe, size, dims, { anchor = 'min' } = {}) {
  */
 export function resizeDimensions(positions, recipe, size, dims, { anchor = 'min', sample = null, out = null } = {}) {
   const r = parseRecipe(recipe);
-  const maps = dimensionMaps(recipe, size, dims, { anchor });
+  const maps = dimensionMaps(r, size, dims, { anchor });
   const points = evaluationPoints(positions, r, sample);
+  const own = framePoints(positions, r);
   const n = points.length / 3;
   out = out ?? new Float32Array(3 * n);
   const f = r.frame;
   for (let k = 0; k < n; k++) {
     const o = 3 * k;
-    const d = [0, 1, 2].map((i) => maps.terms[i].reduce(
-      (sum, [c, holder, direction]) => sum + c * (shareCoordinate(holder, points[o + i], direction) - maps.anchorShare[i]), 0));
+    const d = [0, 1, 2].map((i) => termsDisplacement(maps.terms[i], points[o + i], own[o + i], maps.anchorShare[i]));
     moveVertex(positions, out, o, d, f);
   }
   return out;

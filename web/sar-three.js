@@ -10,7 +10,7 @@
 // Where the GLB has no `sar` recipe, or a malformed one, `mode: 'sar'` is impossible: the
 // controller says so (`controller.notice`) and resizes by naive scaling instead, never silently.
 
-import { axisMaps, boundsOf, createResizer, parseRecipe, scalePositions, uvSharesOf } from './sar-runtime.js';
+import { boundsOf, createResizer, dimensionMaps, parseRecipe, scalePositions, uvSharesOf } from './sar-runtime.js';
 
 const controllers = new WeakMap();
 
@@ -126,21 +126,28 @@ export function prepare(object, { recipe = undefined } = {}) {
     get size() { return current; },
     /**
      * Resize in place. mode 'sar' (default) stretches only the active slabs; 'naive' scales.
-     * Throws a ResizeError (naming the minimum) for a size the model cannot take in 'sar'
-     * mode; the meshes then keep their previous shape.
+     * `dims` sets named dimensions ({seat_height: 48}); naive scaling scales to the overall
+     * size they make. Throws a ResizeError (naming the limit) for a size or a dimension the
+     * model cannot take in 'sar' mode; the meshes then keep their previous shape.
      */
-    resize(size, { anchor = 'min', mode = 'sar' } = {}) {
+    resize(size, { anchor = 'min', mode = 'sar', dims = null } = {}) {
       const useSar = mode === 'sar' && parsed;
       if (useSar) {
         // a refused size throws here, before any part is touched
-        axisMaps(parsed, size, { anchor });
+        dimensionMaps(parsed, size, dims, { anchor });
         for (const p of parts) {
           const a = p.mesh.geometry.attributes;
-          const step = p.resizer.resize(size, { anchor, positions: a.position.array, uvs: a.uv?.array ?? null,
+          const step = p.resizer.resize(size, { anchor, dims, positions: a.position.array, uvs: a.uv?.array ?? null,
             normals: a.normal?.array ?? null });
           write(p, step.positions, step.uvs, step.normals, step.bounds);
         }
       } else {
+        if (parsed && dims && Object.keys(dims).length) {
+          // the overall size the dimensions make, where no size is given (the map's own count)
+          let maps = null;
+          try { maps = dimensionMaps(parsed, size, dims, { anchor }); } catch { /* naive scaling takes any size */ }
+          if (maps) size = size.map((s, i) => (s ?? (maps.dimensioned[i] ? parsed.axes[i].extent + maps.deltas[i] : null)));
+        }
         const scale = [0, 1, 2].map((i) => (size[i] == null ? 1 : size[i] / (bounds.hi[i] - bounds.lo[i] || 1)));
         for (const p of parts) {
           const a = p.mesh.geometry.attributes;

@@ -13,11 +13,19 @@ import { test } from 'node:test';
 
 import { readGLB } from '../sar-glb.js';
 import {
-  ResizeError, createResizer, resizePositions, resizeUVs, uvSharesOf,
+  ResizeError, createResizer, resizeDimensions, resizePositions, resizeUVs, uvSharesOf,
 } from '../sar-runtime.js';
 
 const folder = process.env.SAR_RUNTIME_VECTORS;
-const report = { models: {}, max_position_error_rel: 0, max_uv_error: 0, max_uv_error_rel: 0, cases: 0, refusals: 0 };
+const report = { models: {}, max_position_error_rel: 0, max_uv_error: 0, max_uv_error_rel: 0, cases: 0, refusals: 0,
+  dimension_cases: 0, dimension_refusals: 0 };
+
+// A case's resize in one call: by sizes alone, or by sizes and named dimensions
+function oneShot(p, recipe, c, options) {
+  const a = p.attributes;
+  return c.dims ? resizeDimensions(a.POSITION, recipe, c.size, c.dims, { ...options, sample: a._SAR_SAMPLE })
+    : resizePositions(a.POSITION, recipe, c.size, { ...options, sample: a._SAR_SAMPLE });
+}
 
 function maxError(actual, expected, offset) {
   let worst = 0;
@@ -45,15 +53,19 @@ test('test vectors written by Python', { skip: folder ? false : 'SAR_RUNTIME_VEC
       const stats = { position: 0, uv: 0, cases: 0, refusals: 0 };
       for (const c of model.cases) {
         const options = { anchor: c.anchor };
+        if (c.dims) report[c.error ? 'dimension_refusals' : 'dimension_cases'] += 1;
         if (c.error) {
           for (const p of glb.primitives) {
-            assert.throws(() => resizePositions(p.attributes.POSITION, glb.recipe, c.size,
-              { ...options, sample: p.attributes._SAR_SAMPLE }), (error) => {
+            assert.throws(() => oneShot(p, glb.recipe, c, options), (error) => {
               assert.ok(error instanceof ResizeError, `${name} ${JSON.stringify(c.size)}: ${error}`);
               assert.equal(error.axis, c.error.axis);
               const bound = c.error.minimum ?? c.error.maximum;
-              assert.ok(error.message.includes(String(Number(bound.toPrecision(6)))),
-                `the message names the limit ${bound}: ${error.message}`);
+              if (bound === null) {   // a size and a dimension that leave nothing to the size
+                assert.ok(c.dims && error.message.includes('together'), `${name}: ${error.message}`);
+              } else {
+                assert.ok(error.message.includes(String(Number(bound.toPrecision(6)))),
+                  `the message names the limit ${bound}: ${error.message}`);
+              }
               return true;
             });
           }
@@ -67,7 +79,7 @@ test('test vectors written by Python', { skip: folder ? false : 'SAR_RUNTIME_VEC
           const a = p.attributes;
           const [offset, count] = item.positions;
           assert.equal(a.POSITION.length, count);
-          const resized = resizePositions(a.POSITION, glb.recipe, c.size, { ...options, sample: a._SAR_SAMPLE });
+          const resized = oneShot(p, glb.recipe, c, options);
           assert.ok(resized instanceof Float32Array);
           const ep = maxError(resized, expected, offset) / scale;
           assert.ok(ep <= 1e-5, `${name} ${item.name} ${JSON.stringify(c.size)} ${c.anchor}: position error ${ep} of the extent`);
@@ -76,7 +88,7 @@ test('test vectors written by Python', { skip: folder ? false : 'SAR_RUNTIME_VEC
             resizers.set(p, createResizer(a.POSITION, glb.recipe, { sample: a._SAR_SAMPLE, uvs: a.TEXCOORD_0,
               uvShares: a.TEXCOORD_0 ? uvSharesOf(a, glb.recipe) : null }));
           }
-          const step = resizers.get(p).resize(c.size, options);
+          const step = resizers.get(p).resize(c.size, { ...options, dims: c.dims ?? null });
           const er = maxError(step.positions, expected, offset) / scale;
           assert.ok(er <= 1e-5, `${name} ${item.name}: resizer position error ${er} of the extent`);
           if (item.uvs) {
@@ -84,7 +96,8 @@ test('test vectors written by Python', { skip: folder ? false : 'SAR_RUNTIME_VEC
             const [uvOffset, uvCount] = item.uvs;
             let uvScale = 1;
             for (let k = uvOffset; k < uvOffset + uvCount; k++) uvScale = Math.max(uvScale, Math.abs(expected[k]));
-            const uvs = resizeUVs(a.TEXCOORD_0, uvSharesOf(a, glb.recipe), glb.recipe, c.size, options);
+            // (the one-shot texture function takes sizes only: with dimensions the resizer's)
+            const uvs = c.dims ? step.uvs : resizeUVs(a.TEXCOORD_0, uvSharesOf(a, glb.recipe), glb.recipe, c.size, options);
             const eu = maxError(uvs, expected, uvOffset);
             const eu2 = maxError(step.uvs, expected, uvOffset);
             assert.ok(eu <= 1e-6 * uvScale, `${name} ${item.name}: uv error ${eu} (uv magnitude ${uvScale})`);
