@@ -99,3 +99,49 @@ def test_a_real_couch_grows_its_back_not_its_legs(tmp_path):
 def test_dimensions_are_for_meshes_not_the_exact_solid(chair_stl, tmp_path):
     line = one_line_error(sar("resize", chair_stl, "-o", tmp_path / "chair.step", "--dim", "seat_height=480"), 2)
     assert "--dim and --range resize meshes" in line
+
+
+def _colour_pixels(path, rgb, within=40):
+    from PIL import Image
+
+    pixels = np.asarray(Image.open(path).convert("RGB")).astype(int)
+    return int((np.abs(pixels - np.array(rgb)).sum(axis=2) < within).sum())
+
+
+@pytest.mark.slow
+def test_analyze_draws_the_surfaces_and_dimensions_on_the_model(tmp_path):
+    from SARWorkbench.ops.function_picture import DIMENSION_COLORS, SURFACE_COLORS
+
+    picture = tmp_path / "couch-function.png"
+    run = sar("analyze", COUCH, "--up", "y", "--unit", "cm", "--picture", picture)
+    assert run.returncode == 0, run.stderr
+    assert f"wrote {picture}" in run.stdout
+    assert picture.read_bytes()[:4] == b"\x89PNG"
+    data = json.loads(sar("analyze", COUCH, "--up", "y", "--json", "--picture", tmp_path / "again.png").stdout)
+    assert data["picture"] == str(tmp_path / "again.png") and (tmp_path / "again.png").exists()
+    # every dimension's rod in its own colour, the seat's slab in orange (tinting the model)
+    names = [d["name"] for d in data["function"]["dimensions"]]
+    assert "seat_height" in names
+    for k, name in enumerate(names):
+        rgb = [round(255 * c) for c in DIMENSION_COLORS[k]]
+        assert _colour_pixels(picture, rgb) > 30, f"{name}'s rod is drawn"
+    seat = [round(255 * c) for c in SURFACE_COLORS["seat"]]
+    plain = tmp_path / "plain.png"
+    from SARWorkbench.ops import analyze_file
+    from SARWorkbench.ops.render import render_png
+    found = analyze_file(COUCH, up="y", unit="cm")
+    render_png(found.asset, plain, up="y", size=(900, 650))
+    assert _colour_pixels(picture, seat, 90) > 10 * max(_colour_pixels(plain, seat, 90), 1)
+
+
+def test_analyze_refuses_to_draw_over_its_input(tmp_path):
+    import shutil
+
+    folder = tmp_path / "couch"
+    shutil.copytree(COUCH.parent, folder)
+    model = folder / COUCH.name
+    before = model.read_bytes()
+    line = one_line_error(sar("analyze", model, "--up", "y", "--picture", model), 2)
+    assert "input" in line or "overwrite" in line
+    assert model.read_bytes() == before
+    one_line_error(sar("analyze", model, "--up", "y", "--picture", tmp_path / "no" / "such" / "x.png"), 2)

@@ -17,6 +17,9 @@ def register(commands):
         epilog="example: sar analyze sofa.obj --up y --json > sofa-analysis.json")
     p.add_argument("input", metavar="IN", help=f"model file ({', '.join(READ_FORMATS)})")
     p.add_argument("--json", action="store_true", help="print JSON for scripts instead of a table")
+    p.add_argument("--picture", metavar="PNG",
+                   help="also draw the model with its functional surfaces (seat, arms, top...) and "
+                   "named dimensions (measuring rods, labelled) as a PNG")
     add_up(p)
     add_unit(p)
     add_analysis(p)
@@ -102,8 +105,17 @@ def run_analyze(args):
     with progress("reading") as status:
         found = analyze_file(args.input, status=status, **_file_options(args))
     asset, an, up, names, unit = found.asset, found.analysis, found.up, found.names, found.unit
+    if args.picture:
+        from ..ops.function_picture import function_png
+
+        with progress("drawing") as status:
+            status(f"drawing {Path(args.picture).name}")
+            function_png(found, args.picture)
     if args.json:
-        print_json(found.to_dict())
+        data = found.to_dict()
+        if args.picture:
+            data["picture"] = str(args.picture)
+        print_json(data)
         return 0
     stated = "as the file states" if asset.unit else ("as given" if args.unit else "assumed: the file states none")
     print(f"{Path(args.input).name}: {asset.mesh.num_faces:,} triangles, {asset.num_parts or 1} part(s), "
@@ -144,6 +156,8 @@ def run_analyze(args):
             print(f"  note: {note}")
     for line in function_lines(an, names, lambda v: _fmt(v, unit)):
         print(line)
+    if args.picture:
+        print(f"wrote {args.picture}  (functional surfaces and named dimensions drawn on the model)")
     return 0
 
 

@@ -20,6 +20,7 @@ import os
 import sys
 import threading
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -31,6 +32,7 @@ VIEW_DIRECTION = np.array([0.75, -1.45, 0.85])
 #: Translucent yellow of the slab boxes (the paper's Figure 5) and its opacity.
 BOX_COLOR = (1.0, 0.84, 0.0)
 BOX_OPACITY = 0.28
+BOX_OUTLINE = (0.85, 0.6, 0.0)
 
 #: Render this many times larger, then shrink: anti-aliasing that works on every EGL driver.
 SUPERSAMPLE = 2
@@ -41,7 +43,7 @@ DEFAULT_COLOR = (0.78, 0.78, 0.76)
 
 def render_png(source, path=None, *, mesh=None, texture=None, boxes=None, size=(800, 600),
                up="auto", bounds=None, background=(1.0, 1.0, 1.0), color=None, edges=False,
-               zoom=1.0):
+               zoom=1.0, marks=None):
     """Render a mesh or an asset with its textures to a PNG.
 
     Parameters
@@ -75,6 +77,9 @@ def render_png(source, path=None, *, mesh=None, texture=None, boxes=None, size=(
         Draw triangle edges too (thin dark lines), for wireframe-style figures.
     zoom : float
         Above 1 moves the camera closer.
+    marks : sequence of Mark, optional
+        Boxes of their own colour and opacity, each with an optional label written beside its
+        centre (functional surfaces, dimensions: :mod:`SARWorkbench.ops.function_picture`).
 
     Returns
     -------
@@ -86,7 +91,8 @@ def render_png(source, path=None, *, mesh=None, texture=None, boxes=None, size=(
     parts = _parts(source, mesh, texture)
     if not parts:
         raise ValueError("nothing to render: the source has no triangles")
-    boxes = [_box_corners(b) for b in (boxes or [])]
+    boxes = [Mark(_box_corners(b), BOX_COLOR, BOX_OPACITY) for b in (boxes or [])]
+    boxes += [m._replace(corners=_box_corners(m.corners)) for m in (marks or [])]
     if up == "auto":
         up = guess_up(source)
     if up not in ("y", "z"):
@@ -95,12 +101,56 @@ def render_png(source, path=None, *, mesh=None, texture=None, boxes=None, size=(
     if width < 8 or height < 8:
         raise ValueError(f"size must be at least 8 x 8 pixels, got {size!r}")
     if bounds is None:
-        points = np.vstack([p[0] for p in parts] + boxes)
+        points = np.vstack([p[0] for p in parts] + [m.corners for m in boxes])
         bounds = np.array([points.min(axis=0), points.max(axis=0)])
     bounds = np.asarray(bounds, dtype=np.float64).reshape(2, 3)
-    pixels = _render(parts, boxes, (width * SUPERSAMPLE, height * SUPERSAMPLE), up, bounds,
-                     background, color, edges, zoom)
-    return _png(Image.fromarray(pixels).resize((width, height), Image.LANCZOS), path)
+    pixels, places = _render(parts, boxes, (width * SUPERSAMPLE, height * SUPERSAMPLE), up, bounds,
+                             background, color, edges, zoom)
+    image = Image.fromarray(pixels).resize((width, height), Image.LANCZOS)
+    _write_labels(image, [(m, xy / SUPERSAMPLE) for m, xy in zip(boxes, places) if m.label])
+    return _png(image, path)
+
+
+class Mark(NamedTuple):
+    """A box drawn in a colour of its own, with an optional label.
+
+    corners : (2, 3) or (8, 3) float
+        As ``boxes`` takes them, in the mesh's coordinates.
+    color : (3,) float
+        RGB in 0..1 (the outline is drawn darker).
+    opacity : float
+    label : str or None
+        Written in the picture, in the box's colour, just right of ``label_at``.
+    label_at : (3,) float or None
+        Where the label goes, in the mesh's coordinates; None: the box's centre.
+    """
+
+    corners: object
+    color: tuple
+    opacity: float
+    label: str = None
+    label_at: object = None
+
+
+#: Label text height in pixels of the final picture, and the halo around it that keeps it
+#: readable on the model.
+LABEL_PIXELS = 13
+LABEL_HALO = 2
+
+
+def _write_labels(image, placed):
+    """Write each mark's label at its (x, y) pixel (from the picture's top left), left-aligned
+    just right of it, in the mark's colour darkened, on a white halo."""
+    if not placed:
+        return
+    from PIL import ImageDraw, ImageFont
+
+    font = ImageFont.load_default(size=LABEL_PIXELS)
+    draw = ImageDraw.Draw(image)
+    for mark, (x, y) in placed:
+        ink = tuple(int(255 * 0.6 * c) for c in mark.color)
+        draw.text((x + 6, y - LABEL_PIXELS / 2), mark.label, fill=ink, font=font, stroke_width=LABEL_HALO,
+                  stroke_fill=(255, 255, 255))
 
 
 def slab_boxes(analysis, axis, active_only=True, pad=0.01):
@@ -485,13 +535,14 @@ def _render(parts, boxes, size, up, bounds, background, color, edges, zoom):
                           [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5]])
     box_edges = [(0, 1), (2, 3), (4, 5), (6, 7), (0, 2), (1, 3), (4, 6), (5, 7),
                  (0, 4), (1, 5), (2, 6), (3, 7)]
-    for corners in boxes:
+    for mark in boxes:
+        corners = mark.corners
         mapper = vtkPolyDataMapper()
         mapper.SetInputData(polydata(corners, box_faces))
         actor = vtkActor()
         actor.SetMapper(mapper)
-        actor.GetProperty().SetColor(*BOX_COLOR)
-        actor.GetProperty().SetOpacity(BOX_OPACITY)
+        actor.GetProperty().SetColor(*mark.color)
+        actor.GetProperty().SetOpacity(mark.opacity)
         actor.GetProperty().SetAmbient(0.6)
         renderer.AddActor(actor)
         outline = vtkPolyData()
@@ -508,7 +559,9 @@ def _render(parts, boxes, size, up, bounds, background, color, edges, zoom):
         mapper.SetInputData(outline)
         actor = vtkActor()
         actor.SetMapper(mapper)
-        actor.GetProperty().SetColor(0.85, 0.6, 0.0)
+        # the outline a shade darker than the box (the slabs' yellow: an amber line)
+        actor.GetProperty().SetColor(*(BOX_OUTLINE if tuple(mark.color) == BOX_COLOR
+                                       else tuple(0.7 * c for c in mark.color)))
         actor.GetProperty().SetLineWidth(2.0 * SUPERSAMPLE)
         renderer.AddActor(actor)
 
@@ -557,8 +610,16 @@ def _render(parts, boxes, size, up, bounds, background, color, edges, zoom):
     width, height, _ = image.GetDimensions()
     pixels = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(height, width, -1)[::-1]
     pixels = np.array(pixels[:, :, :3])  # a copy: the window's buffer is reused by the next render
+    # where each box's centre lands in the picture (pixels from the top left), for its label
+    places = []
+    for mark in boxes:
+        at = mark.corners.mean(axis=0) if mark.label_at is None else np.asarray(mark.label_at, dtype=np.float64)
+        renderer.SetWorldPoint(*(at @ turn.T), 1.0)
+        renderer.WorldToDisplay()
+        x, y, _ = renderer.GetDisplayPoint()
+        places.append(np.array([x, size[1] - y]))
     window.RemoveRenderer(renderer)
-    return pixels
+    return pixels, places
 
 
 def _vtk_texture(image, vtkTexture, numpy_to_vtk):
