@@ -71,7 +71,8 @@ class ShapeAnalysis:
         -------
         dict
             ``axes`` (the fitted :class:`AxisAnalysis` fields per axis), ``frame``,
-            ``parameters``, ``rigid``, ``not_prismatic``, ``solid_vertices``, ``mesh_vertices``.
+            ``parameters``, ``rigid``, ``not_prismatic``, ``solid_vertices``, ``mesh_vertices``,
+            ``function`` (the functional surfaces and named dimensions, or None).
         """
         analysis = self.analysis
         return {
@@ -82,6 +83,7 @@ class ShapeAnalysis:
             "not_prismatic": [[list(map(float, r)) for r in middles] for middles in self.not_prismatic],
             "solid_vertices": [list(map(int, r)) for r in self.solid_vertices],
             "mesh_vertices": [list(map(int, r)) for r in self.mesh_vertices],
+            "function": None if analysis.function is None else analysis.function.to_dict(),
         }
 
     @classmethod
@@ -97,6 +99,10 @@ class ShapeAnalysis:
         axes = [axis_from_state(a) for a in state["axes"]]
         frame = None if state.get("frame") is None else np.asarray(state["frame"], dtype=np.float64)
         analysis = Analysis(mesh, axes, frame, dict(state.get("parameters") or {}))
+        if state.get("function") is not None:
+            from ..core.function import Function
+
+            analysis.function = Function.from_dict(state["function"])
         rigid = [{int(j): float(c) for j, c in moving.items()} for moving in state["rigid"]]
         middles = [[tuple(r) for r in m] for m in state["not_prismatic"]]
         return cls(analysis, mesh, [tuple(r) for r in state["solid_vertices"]], rigid, middles,
@@ -221,7 +227,7 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
 
 def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual=None,
                   linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG,
-                  frame=None, turn=None, meshes=()):
+                  frame=None, turn=None, meshes=(), kind=None):
     """Analyse a solid for exact resizing.
 
     Parameters
@@ -244,6 +250,8 @@ def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None,
         Meshes analysed together with the solids (in the shape's frame): furniture of solids
         and meshes. They keep slabs off what they protect; resizing them is the core's job,
         on ``mesh`` (their rows are ``mesh_vertices``).
+    kind : str or None
+        What the piece is for (:mod:`SARWorkbench.core.function`); None reads it from the geometry.
 
     Returns
     -------
@@ -270,7 +278,7 @@ def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None,
         if turn is not None:
             given = turn @ given
     analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
-                       strategies=SOLID_STRATEGIES, frame=given, fold_check=False)
+                       strategies=SOLID_STRATEGIES, frame=given, fold_check=False, kind=kind)
     framed = to_frame(shape, analysis.frame)
     solids = solids_of(framed)
     bounds = exact_bounds(framed)
@@ -293,6 +301,7 @@ def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None,
         rigid.append(moving)
         not_prismatic.append(middles)
     fitted_analysis = Analysis(mesh, axes, analysis.frame, dict(analysis.parameters, exact=True))
+    fitted_analysis.function = analysis.function  # what the piece is for: the slabs' fit keeps it
     return ShapeAnalysis(fitted_analysis, mesh, ranges, rigid, not_prismatic, mesh_rows)
 
 

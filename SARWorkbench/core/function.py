@@ -113,6 +113,17 @@ class Function:
                 "surfaces": [s.to_dict() for s in self.surfaces],
                 "dimensions": [d.to_dict() for d in self.dimensions]}
 
+    @classmethod
+    def from_dict(cls, data):
+        """The Function :meth:`to_dict` gave (a saved analysis read back)."""
+        from .slabs import AXES
+
+        surfaces = tuple(Surface(s["name"], float(s["level"]), float(s["area"]),
+                                 np.asarray(s["box"], dtype=np.float64)) for s in data["surfaces"])
+        dimensions = tuple(Dimension(d["name"], AXES.index(d["axis"]), tuple(tuple(map(float, r)) for r in d["ranges"]))
+                           for d in data["dimensions"])
+        return cls(data["kind"], data["found"], int(data["up"]), surfaces, dimensions, data.get("keep_below"))
+
 
 def find_function(normals, areas, solid, lo, hi, up=2, kind=None):
     """Functional surfaces, kind and named dimensions of a model.

@@ -19,6 +19,7 @@ import FreeCAD
 from ..core import ResizeError, axismap
 from . import parts as source_parts
 from .checks import mesh_is_watertight, shape_is_closed
+from .dimensions import kind_of
 from .display import frame_bounds, frame_placement, slab_boxes
 from .keys import (analysis_frame, analysis_key, assembly, disabled_slabs, lasting_key, part_stretch, rigid_parts,
                    turn_of, unit_factor)
@@ -95,7 +96,7 @@ class PartsCache:
                     self.compound, obj.Epsilon, obj.ShortRun, disabled=self.disabled,
                     linear_deflection=obj.LinearDeflection.Value,
                     angular_deflection_deg=obj.AngularDeflection.Value, frame=analysis_frame(obj),
-                    turn=turn, meshes=meshes)
+                    turn=turn, meshes=meshes, kind=kind_of(obj))
                 self._keep_solids(self.rigid)
                 self.resizer = ShapeResizer(self.compound, self.shape_analysis)
                 # kept in the document when it is saved (keep_analysis), not now: the plans of
@@ -114,7 +115,8 @@ class PartsCache:
 
                     turn = turn @ natural_frame(merged)
                 frame = turn
-            self.analysis = analyze(merged, obj.Epsilon, obj.ShortRun, disabled=self.disabled, frame=frame)
+            self.analysis = analyze(merged, obj.Epsilon, obj.ShortRun, disabled=self.disabled, frame=frame,
+                                    kind=kind_of(obj))
             self.shape_analysis = None
             self.merged = merged
         if meshes:
@@ -240,8 +242,23 @@ class PartsCache:
         return sizes, anchor, list(deltas), list(offsets)
 
     def resize(self, obj, sizes=None):
-        """The result at the object's sizes (or at the given ones, without touching the object)."""
-        sizes, anchor, deltas, offsets = self.steps(obj, sizes)
+        """The result at the object's sizes and named dimensions (or at the given sizes, without
+        touching the object)."""
+        from . import dimensions
+
+        own, freed = sizes is None, []
+        dims = dimensions.requested(obj, self.analysis) if own else {}
+        dimensions.refuse_solids(dims, self.resizer is not None)
+        sizes = self.sizes(obj, sizes)
+        if own:  # the sizes the dimensions drove follow them
+            sizes, freed = dimensions.free_sizes(obj, sizes)
+        axes = {self.analysis.dimension(n).axis for n in dims}
+        driven = sorted(i for i in axes if sizes[i] is None)
+        # the dimensions' axes go by their own terms (core.dimensions); the others as sizes
+        plain = [self.extents[i] if i in axes or sizes[i] is None else sizes[i] for i in range(3)]
+        _, anchor, deltas, offsets = self.steps(obj, plain)
+        if axes:
+            check_largest(sizes)
         frame = self.analysis.frame
         shape = None
         if self.resizer is not None:
@@ -254,7 +271,7 @@ class PartsCache:
                 everything = resize(self.analysis.mesh, self.analysis, sizes, anchor=anchor, uv="off")
                 moved = [everything.vertices[a:b] for a, b in self.shape_analysis.mesh_vertices]
             else:
-                everything = resize(self.merged, self.analysis, sizes, anchor=anchor, uv="off")
+                everything = resize(self.merged, self.analysis, sizes, anchor=anchor, uv="off", dims=dims or None)
                 moved, start = [], 0
                 for mesh in self.meshes:
                     if mesh is not None:
@@ -268,7 +285,14 @@ class PartsCache:
                       and all(self.mesh_watertight))
         from .wording import status_line
 
-        return Result(self, shape, moved, watertight, status_line(sizes, self.axes), boxes, frame)
+        made = bounds[1] - bounds[0]
+        status = status_line([made[i] if i in driven else sizes[i] for i in range(3)], self.axes)
+        if dims:
+            status += dimensions.status_text(dims, self.analysis)
+        result = Result(self, shape, moved, watertight, status, boxes, frame)
+        # the sizes to show the size made: those the dimensions drive now or drove till now
+        result.driven_axes, result.free_axes, result.made_size = driven, sorted(set(driven) | set(freed)), made
+        return result
 
     def _bounds(self, shape, moved, frame):
         boxes = []

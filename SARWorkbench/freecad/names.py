@@ -25,7 +25,7 @@ SLAB_NAMES = ("SlabsX", "SlabsY", "SlabsZ")
 #: Properties whose change means a new analysis (the size properties do not), besides the
 #: sources themselves: the analysis key holds their values, and variants copy them.
 ANALYSIS_PROPERTIES = ("Epsilon", "ShortRun", "DisabledSlabs", "Frame", "LinearDeflection",
-                       "AngularDeflection", "Up", "SourceUnit", "PartStretch")
+                       "AngularDeflection", "Up", "SourceUnit", "PartStretch", "Kind")
 
 
 #: What a part of a Resizable may do (a ResizedPart's Stretch, a PartStretch line): the analysis

@@ -17,15 +17,16 @@ range, in the user's unit schema), and one line goes to the Report view; no trac
 import FreeCAD
 
 from ..core import AXES, ResizeError
-from . import cache as parts_cache, keys, stored
+from . import cache as parts_cache, dimensions, keys, stored
 from . import wording
 from .names import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM
 from .persistence import VersionedProxy
 from .translate import QT_TRANSLATE_NOOP, translate
 
 #: Version of the object's properties; :meth:`Resizable.onDocumentRestored` migrates older ones
-#: (2: FittedSize; 3: several parts, Up, SourceUnit, the analysis kept in the document).
-VERSION = 3
+#: (2: FittedSize; 3: several parts, Up, SourceUnit, the analysis kept in the document; 4: Kind
+#: and the Dimensions group).
+VERSION = 4
 
 ANCHORS = ("Min", "Center", "Max")
 FRAMES = ("Own", "Natural")
@@ -346,6 +347,7 @@ class Resizable(VersionedProxy):
         add_size_properties(obj)
         add_analysis_properties(obj, is_solid)
         add_result_properties(obj)
+        dimensions.add_properties(obj)
 
     def onDocumentRestored(self, obj):
         """Migrate objects saved by older versions: add properties they lack."""
@@ -373,6 +375,8 @@ class Resizable(VersionedProxy):
         if not hasattr(obj, "GoodSize"):
             add_good_size_property(obj)
             obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
+        if not hasattr(obj, "Kind"):
+            dimensions.add_properties(obj)  # its Dimensions group comes with the next analysis
         self.version = VERSION
         try:
             parts_cache.prepare_restored(obj)
@@ -405,8 +409,7 @@ class Resizable(VersionedProxy):
         result.store(obj)
         if hasattr(obj, "RefusedSize") and obj.RefusedSize:
             obj.RefusedSize = ""
-        if hasattr(obj, "GoodSize"):
-            obj.GoodSize = FreeCAD.Vector(*(getattr(obj, n).Value for n in SIZE_NAMES))
+        dimensions.after_result(obj, result)  # the sizes the dimensions drove, GoodSize
         self._result = result
         if hasattr(obj, "Changes") and len(result.cache.parts) > 1:
             changes = result.changes()
@@ -429,6 +432,7 @@ class Resizable(VersionedProxy):
             axis = getattr(error, "axis", None)
             obj.RefusedSize = SIZE_NAMES[axis] if axis is not None else "analysis"
         kept = revert_sizes(obj)
+        dimensions.revert(obj)
         obj.Status = translate("SARWorkbench", "Refused: {message}. Kept {sizes}.").format(
             message=message, sizes=kept)
 
@@ -458,6 +462,7 @@ class Resizable(VersionedProxy):
         if cache is not getattr(self, "_cache", None):
             self._cache = cache
             cache.store_analysis(obj)
+            dimensions.sync(obj, cache.analysis)
             _update_parts(obj, found)
         return cache
 

@@ -60,7 +60,7 @@ def run_freecad(args, home, timeout, gui=False, env=None):
                           timeout=timeout, stdin=subprocess.DEVNULL)
 
 
-def gui_session(script, tmp_path_factory, name, timeout=600):
+def gui_session(script, tmp_path_factory, name, timeout=600, env=None):
     """Run a session script in a real FreeCAD window (the checkout installed in a temporary HOME)
     and return (its JSON result, its output folder); fails with what FreeCAD said when the
     script wrote no result or one that is not ok."""
@@ -70,7 +70,7 @@ def gui_session(script, tmp_path_factory, name, timeout=600):
     out = tmp_path_factory.mktemp(name)
     result = out / "result.json"
     run = run_freecad([str(SCRIPTS / script)], home, timeout=timeout, gui=True,
-                      env={"SAR_OUT": str(out), "SAR_RESULT": str(result)})
+                      env={"SAR_OUT": str(out), "SAR_RESULT": str(result), **(env or {})})
     assert result.exists(), f"the GUI session wrote no result: {run.stdout[-2000:]} {run.stderr[-2000:]}"
     data = json.loads(result.read_text(encoding="utf-8"))
     assert data["ok"], data.get("error")

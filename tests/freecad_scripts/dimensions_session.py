@@ -1,0 +1,133 @@
+"""A dining chair's mesh made resizable in a real FreeCAD window, its seat height changed in its
+Dimensions group, undone, its Kind switched, and photographed (run as ``freecad
+dimensions_session.py`` under Xvfb, with the checkout installed in the HOME's Mod folder).
+
+Environment: $SAR_CHAIR (an STL of the chair family), $SAR_OUT (screenshots), $SAR_RESULT (the
+JSON the pytest side checks). Ends with os._exit.
+"""
+
+import os
+import sys
+import traceback
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+from tests.freecad_scripts import gui_support  # noqa: E402
+from tests.freecad_scripts.gui_support import grab_window, report_text, settle, shoot  # noqa: E402
+
+session = gui_support.Session()
+
+
+def edit(obj, prop, value):
+    """Set a property as the property editor does: one transaction, then a recompute."""
+    doc = obj.Document
+    doc.openTransaction(f"Edit {prop}")
+    setattr(obj, prop, value)
+    doc.commitTransaction()
+    doc.recompute()
+    settle(0.3)
+
+
+def levels(obj):
+    """The heights the chair's points lie at (mm, to 1e-3): its seat, rails and back are flat
+    levels, so where each went says what moved."""
+    import numpy as np
+
+    points = np.array([tuple(p.Vector) for p in obj.Mesh.Points])
+    return np.unique(np.round(points[:, 2], 3)).tolist()
+
+
+def property_rows(group):
+    """The property editor's rows of one group, as it shows them: [(name, text)] (its tree is
+    the one whose top rows are the property groups)."""
+    import FreeCADGui as Gui
+    from PySide import QtGui
+
+    for view in Gui.getMainWindow().findChildren(QtGui.QTreeView):
+        model = view.model()
+        if model is None:
+            continue
+        for r in range(model.rowCount()):
+            parent = model.index(r, 0)
+            if model.data(parent) != group:
+                continue
+            return [(str(model.data(model.index(k, 0, parent))), str(model.data(model.index(k, 1, parent))))
+                    for k in range(model.rowCount(parent))]
+    return []
+
+
+def show_properties(obj):
+    """Select the object so that the property editor shows it, without the selection's colour
+    over the model (so the picture shows its shape)."""
+    import FreeCADGui as Gui
+
+    obj.ViewObject.Selectable = False
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(obj)
+    settle(0.5)
+
+
+def chair():
+    import FreeCAD as App
+    import FreeCADGui as Gui
+    import Mesh
+
+    doc = App.newDocument("Chair")
+    source = doc.addObject("Mesh::Feature", "Chair")
+    source.Mesh = Mesh.Mesh(os.environ["SAR_CHAIR"])
+    doc.recompute()
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(source)
+    Gui.runCommand("SAR_MakeResizable")
+    settle(0.3)
+    Gui.Selection.clearSelection()
+    obj = next(o for o in doc.Objects if hasattr(o, "SlabBoxes"))
+    obj.ViewObject.ShapeColor = (0.72, 0.52, 0.33)
+    dims = {p: getattr(obj, p).Value for p in obj.PropertiesList if obj.getGroupOfProperty(p) == "Dimensions"}
+    start = {"dims": dims, "height": obj.Height.Value, "levels": levels(obj), "status": obj.Status,
+             "zlength": obj.Mesh.BoundBox.ZLength, "kind": obj.Kind}
+    show_properties(obj)
+    start["rows"] = property_rows("Dimensions")
+    Gui.Selection.clearSelection()
+    view_before = shoot(session.path("freecad-seat-height-view-before.png"))
+    edit(obj, "SeatHeight", 560.0)
+    raised = {"levels": levels(obj), "height": obj.Height.Value, "zlength": obj.Mesh.BoundBox.ZLength,
+              "status": obj.Status, "state": list(obj.State), "seat_height": obj.SeatHeight.Value}
+    view_after = shoot(session.path("freecad-seat-height-view-after.png"))
+    # the window before and after, the same camera (fitted to the taller chair, with room)
+    Gui.ActiveDocument.ActiveView.zoomOut()
+    show_properties(obj)
+    raised["rows"] = property_rows("Dimensions")
+    after = grab_window(session.path("freecad-seat-height-after.png"))
+    doc.undo()
+    doc.recompute()
+    settle(0.5)
+    before = grab_window(session.path("freecad-seat-height-before.png"))
+    Gui.Selection.clearSelection()
+    undone = {"levels": levels(obj), "zlength": obj.Mesh.BoundBox.ZLength, "seat_height": obj.SeatHeight.Value,
+              "height": obj.Height.Value}
+    seen = len(report_text())
+    edit(obj, "SeatHeight", 5.0)
+    refused = {"status": obj.Status, "seat_height": obj.SeatHeight.Value, "report": report_text()[seen:],
+               "zlength": obj.Mesh.BoundBox.ZLength, "state": list(obj.State)}
+    edit(obj, "Kind", "Other")
+    other = {"dims": [p for p in obj.PropertiesList if obj.getGroupOfProperty(p) == "Dimensions"],
+             "status": obj.Status}
+    session.step("chair", start=start, raised=raised, undone=undone, refused=refused, other=other,
+                 screenshots={"before": before, "after": after, "view_before": view_before,
+                              "view_after": view_after})
+
+
+try:
+    session.start_closing_dialogs()
+    gui_support.prepare_window()
+    try:
+        chair()
+    except Exception:
+        session.step("chair", error=traceback.format_exc())
+    session.result["report"] = report_text()
+    session.result["dialogs"] = session.dialogs
+    session.result["ok"] = True
+except Exception:
+    session.fail()
+session.write()
+os._exit(0)
