@@ -206,3 +206,39 @@ def test_real_seating_and_beds_keep_their_seat_when_they_grow_taller(corpus, mod
     on = np.abs(mesh.vertices[:, 1] - seat.level) < 0.01 * an.axes[1].extent
     moved = np.abs(out.vertices[on, 1] - mesh.vertices[on, 1])
     assert np.median(moved) <= 0.1 * (target - an.axes[1].extent)
+
+
+def corpus_seating(corpus, model):
+    """The corpus model's mesh in its catalogue frame, its analysis and the plain rule's (kind other)."""
+    from scripts.looks_right import catalogue_rotations, load_catalogue_frame
+
+    relative = f"blendswap-cc-0/{model}/{model}.obj"
+    asset, mesh = load_catalogue_frame(corpus / relative, catalogue_rotations(corpus).get(relative))
+    return (mesh, analyze(mesh, groups=asset.part_masks(), up="y"),
+            analyze(mesh, groups=asset.part_masks(), up="y", kind="other"))
+
+
+def test_a_sofa_with_nothing_to_shorten_above_its_arms_keeps_its_seat_and_lowers_its_arms(corpus):
+    mesh, an, plain = corpus_seating(corpus, "sofa2")
+    seat, arms = an.function.surface("seat").level, an.function.surface("arms").level
+    assert seat < arms == an.function.keep
+    height = an.axes[1].extent
+    target = 0.9 * height
+    with pytest.raises(ResizeError):   # the plain rule finds nothing that can give way
+        resize(mesh, plain, (None, target, None))
+    assert any("between the seat and the arms" in note for note in an.axes[1].notes)
+    out = resize(mesh, an, (None, target, None))
+    assert out.extents[1] == pytest.approx(target, rel=1e-9)
+    y0, y1 = mesh.vertices[:, 1] - mesh.vertices[:, 1].min(), out.vertices[:, 1] - out.vertices[:, 1].min()
+    on_seat = np.abs(y0 - seat) < 0.01 * height
+    assert np.median(np.abs(y1[on_seat] - y0[on_seat])) <= 0.1 * (height - target)
+    on_arms = np.abs(y0 - arms) < 0.01 * height
+    assert np.median(y0[on_arms] - y1[on_arms]) > 0.5 * (height - target)   # the arms came down
+
+
+@pytest.mark.parametrize("model", ["couch", "couch2", "modernArmchair", "chair", "sofa2"])
+def test_keeping_the_seat_refuses_no_height_the_plain_rule_allows(corpus, model):
+    """The seat-first tier of a shrink is taken only where it reaches as far as the plan it
+    replaces: seating with arms gets at least as low as the plain rule lets it."""
+    _, an, plain = corpus_seating(corpus, model)
+    assert an.axes[1].min_extent <= plain.axes[1].min_extent * (1 + 1e-9)

@@ -298,13 +298,17 @@ def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual
         # (a seat at the top, a stool's: nothing above can take it, the plain rule is the rule)
         kept = [(float(lo[up]), function.keep)] if strategies and function.keep is not None and \
             function.keep < hi[up] - tol.TOP_BAND * (hi[up] - lo[up]) else None
+        # a shrink too large for above the arms keeps the seat alone next (core.shrink_tiers)
+        low = max((s.level for s in function.surfaces if s.name in ("seat", "sleeping")), default=None)
+        kept_low = [(float(lo[up]), low)] if kept and low is not None and low < function.keep else None
         # work every axis needs and none needs the parts for, done while they are found
         if strategies:
             for i in range(3):
                 ctx.symmetric(i, epsilon)
         def axis(i):
+            here = i == up and not manual.get(AXES[i])
             return analyze_axis(ctx, i, options, disabled.get(AXES[i], ()), manual.get(AXES[i], ()),
-                                kept=kept if i == up and not manual.get(AXES[i]) else None)
+                                kept=kept if here else None, kept_low=kept_low if here else None)
 
         if parts is None:
             axes = [axis(i) for i in range(3)]

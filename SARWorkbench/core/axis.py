@@ -47,6 +47,7 @@ from .errors import ResizeError
 from .mesh import FaceGeometry
 from .parts import board_ranges, find_parts, part_areas, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
+from .shrink_tiers import low_tier_rest, low_tier_shrink
 from .slabs import AXES, DIRECTIONS, AxisAnalysis, Slab, make_slabs, switch_off
 
 @dataclass(frozen=True)
@@ -211,13 +212,15 @@ class _Plan:
         return total
 
 
-def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
+def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True, kept_low=None):
     """The runs and shares of axis i (see the module docstring).
 
     ``kept`` are ranges (k, 2) that keep their size (the seat and arms of a chair along its
     height, :mod:`.function`): each direction is planned outside them first, and where that
     finds nothing (a stool's seat is at its top), as if there were none; with ``fallback``
-    False it then keeps its size (a named dimension's runs: :mod:`.dimensions`).
+    False it then keeps its size (a named dimension's runs: :mod:`.dimensions`). ``kept_low``
+    (the seat alone, below the arms) is what a shrink too large for above them keeps next: its
+    rest goes between them (:mod:`.shrink_tiers`) where that reaches as far as going below.
     """
     name = AXES[i]
     lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
@@ -271,13 +274,39 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
         rest = next((r for r in candidates if r is not None and (
             above.rigid is None or r.rigid is None or above.rigid is r.rigid) and
             first + _shrink_reach(r, None, None) >= min(wanted, _shrink_reach(*free[3:6]))), None)
+        between = False
+        if kept_low is not None and plans[4] is None and first > 0:
+            # the seat kept too, where that reaches as far as the plan it replaces (any size)
+            low = low_tier_rest(ctx, i, options, layout, strategies, manual, gamma, tri_range, lo, hi, kept_low,
+                                (above, first), _plan_directions)
+            reach_else = first + _shrink_reach(rest, None, None) if rest is not None else \
+                _shrink_reach(*free[3:6]) if free[3] is not None else 0.0
+            between = low is not None and (above.rigid is None or low.rigid is None or above.rigid is low.rigid) \
+                and first + _shrink_reach(low, None, None) >= reach_else
+            rest = low if between else rest
         if rest is not None:
             plans[4], plans[5] = rest, -first
             notes.append(f"shrinking: above the seat, arms or sleeping surface gives way first, down to "
                          f"{tol.SHRINK_MIN_SLOPE:.0%} of its length ({first / extent:.1%} of {name}); "
-                         "beyond, the rest goes below them too")
+                         + ("beyond, the rest goes between the seat and the arms (the seat keeps its height, "
+                            "the arms get lower)" if between else "beyond, the rest goes below them too"))
         else:
             plans[3:6] = None, None, None
+    if fallback and kept_low is not None and plans[3] is None:
+        # nothing above the arms can give way: between the seat and the arms, before below
+        low = low_tier_shrink(ctx, i, options, layout, strategies, manual, gamma, tri_range, lo, hi, kept_low,
+                              _plan_directions)
+        if low is not None:
+            # never less reach than the plain plan: a shrink it allows stays allowed
+            free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual, gamma,
+                                    tri_range, lo, hi, notes, np.empty((0, 2))) if free is None else free
+            if free[3] is not None and _shrink_reach(*low) < _shrink_reach(*free[3:6]):
+                low = None
+        if low is not None:
+            plans = list(plans)
+            plans[3:6] = low
+            notes.append(f"shrinking: nothing above the arms can take the change of {name}; it goes between the "
+                         "seat and the arms (the seat keeps its height, the arms get lower)")
     if fallback and len(kept) and (plans[2] is None or plans[3] is None):
         if free is None:
             free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual,
