@@ -7,15 +7,12 @@ import pytest
 import trimesh
 
 from .test_cli import COUCH, one_line_error, sar
-from .test_core_function import family_mesh
+from .test_core_function import family_stl
 
 
 @pytest.fixture(scope="module")
 def chair_stl(tmp_path_factory):
-    mesh = family_mesh("chair")
-    path = tmp_path_factory.mktemp("chair") / "chair.stl"
-    trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(path)
-    return path
+    return family_stl("chair", tmp_path_factory.mktemp("chair"))
 
 
 def test_analyze_lists_kind_surfaces_and_dimensions(chair_stl):

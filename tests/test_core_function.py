@@ -5,6 +5,7 @@ models (catalogue frame, Y up).
 """
 
 import functools
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,6 +21,16 @@ def family_mesh(name, **values):
     from pipeline.families import FAMILIES
 
     return tessellate(build(FAMILIES[name], dict(values)))
+
+
+def family_stl(name, folder):
+    """The family's default build written as folder/NAME.stl; returns its path."""
+    import trimesh
+
+    mesh = family_mesh(name)
+    path = Path(folder) / f"{name}.stl"
+    trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(path)
+    return path
 
 
 @functools.lru_cache(maxsize=None)

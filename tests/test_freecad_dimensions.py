@@ -4,7 +4,6 @@ saved and reopened; a sofa's solid refusing them in one line."""
 
 import numpy as np
 import pytest
-import trimesh
 
 from tests.freecad_scripts.support import require_freecad
 
@@ -15,7 +14,7 @@ import SARWorkbench.freecad as sar  # noqa: E402
 from SARWorkbench.core import analyze, resize  # noqa: E402
 from tests.freecad_scripts import furniture  # noqa: E402
 
-from .test_core_function import family_mesh  # noqa: E402
+from .test_core_function import family_stl  # noqa: E402
 
 pytestmark = pytest.mark.freecad
 
@@ -25,10 +24,7 @@ FLOAT32 = 1e-6
 
 @pytest.fixture(scope="module")
 def chair_file(tmp_path_factory):
-    mesh = family_mesh("chair")
-    path = tmp_path_factory.mktemp("chair") / "chair.stl"
-    trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(path)
-    return path
+    return family_stl("chair", tmp_path_factory.mktemp("chair"))
 
 
 @pytest.fixture

@@ -5,12 +5,11 @@ in one line, and Kind = Other drops the group."""
 
 import numpy as np
 import pytest
-import trimesh
 
 from tests.freecad_scripts import support
 from tests.freecad_scripts.support import pixels, share_not_white
 
-from .test_core_function import family_mesh
+from .test_core_function import family_stl
 
 pytestmark = [pytest.mark.freecad, pytest.mark.gui]
 
@@ -20,9 +19,7 @@ RAISED = 560.0
 
 @pytest.fixture(scope="module")
 def chair(tmp_path_factory):
-    mesh = family_mesh("chair")
-    path = tmp_path_factory.mktemp("chair-stl") / "chair.stl"
-    trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(path)
+    path = family_stl("chair", tmp_path_factory.mktemp("chair-stl"))
     data, out = support.gui_session("dimensions_session.py", tmp_path_factory, "dimensions", timeout=600,
                                     env={"SAR_CHAIR": str(path)})
     assert "chair" in data, data["steps"]

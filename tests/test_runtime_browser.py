@@ -50,14 +50,19 @@ def zup_model(folder):
     return asset.mesh.extents
 
 
-@pytest.fixture(scope="module")
-def browser_run(tmp_path_factory):
-    from scripts import web
-
+def need_browser():
+    """Skip (fail in CI) unless node, playwright-core, three and Debian's Chromium are there."""
     _need(shutil.which("node"), "node is not installed")
     _need((WEB / "node_modules" / "playwright-core").is_dir(), "playwright-core is not installed (make setup)")
     _need((WEB / "node_modules" / "three").is_dir(), "three is not installed (make setup)")
     _need(Path("/usr/bin/chromium").exists(), "Debian's chromium is not installed (make setup)")
+
+
+@pytest.fixture(scope="module")
+def browser_run(tmp_path_factory):
+    from scripts import web
+
+    need_browser()
     folder = tmp_path_factory.mktemp("web")
     examples = folder / "examples"
     web.build_examples(examples, models=("couch2",))

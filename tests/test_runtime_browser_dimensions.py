@@ -17,7 +17,7 @@ from SARWorkbench import io
 from SARWorkbench.core import analyze, resize
 from SARWorkbench.core.dimensions import dimension_limits
 
-from .test_runtime_browser import BACKGROUND, COUCH, WEB, _need, picture
+from .test_runtime_browser import BACKGROUND, COUCH, WEB, need_browser, picture
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -32,14 +32,9 @@ def couch():
 
 @pytest.fixture(scope="module")
 def dims_run(tmp_path_factory):
-    import shutil
-
     from scripts import web
 
-    _need(shutil.which("node"), "node is not installed")
-    _need((WEB / "node_modules" / "playwright-core").is_dir(), "playwright-core is not installed (make setup)")
-    _need((WEB / "node_modules" / "three").is_dir(), "three is not installed (make setup)")
-    _need(Path("/usr/bin/chromium").exists(), "Debian's chromium is not installed (make setup)")
+    need_browser()
     folder = tmp_path_factory.mktemp("web-dims")
     examples = folder / "examples"
     web.build_examples(examples, models=("couch2",))

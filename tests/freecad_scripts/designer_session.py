@@ -13,7 +13,7 @@ import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 from tests.freecad_scripts import documents, gui_support  # noqa: E402
-from tests.freecad_scripts.gui_support import report_text, settle, shoot  # noqa: E402
+from tests.freecad_scripts.gui_support import edit, report_text, settle, shoot  # noqa: E402
 
 session = gui_support.Session()
 
@@ -254,16 +254,6 @@ def draft_arrays():
 
 
 # -- 7: refusals: the real size stays in the property, one line everywhere, a way out ----------
-
-def edit(obj, prop, value):
-    """Set a property as the property editor does: one transaction, then a recompute."""
-    doc = obj.Document
-    doc.openTransaction(f"Edit {prop}")
-    setattr(obj, prop, value)
-    doc.commitTransaction()
-    doc.recompute()
-    settle(0.3)
-
 
 def status_bar_after(text, seconds=10.0):
     """The status bar's message once it holds ``text`` (FreeCAD's own flash comes first)."""

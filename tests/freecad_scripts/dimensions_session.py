@@ -12,19 +12,9 @@ import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 from tests.freecad_scripts import gui_support  # noqa: E402
-from tests.freecad_scripts.gui_support import grab_window, report_text, settle, shoot  # noqa: E402
+from tests.freecad_scripts.gui_support import edit, grab_window, report_text, settle, shoot  # noqa: E402
 
 session = gui_support.Session()
-
-
-def edit(obj, prop, value):
-    """Set a property as the property editor does: one transaction, then a recompute."""
-    doc = obj.Document
-    doc.openTransaction(f"Edit {prop}")
-    setattr(obj, prop, value)
-    doc.commitTransaction()
-    doc.recompute()
-    settle(0.3)
 
 
 def levels(obj):

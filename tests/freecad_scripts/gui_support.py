@@ -72,6 +72,16 @@ def settle(seconds=0.2):
         time.sleep(0.01)
 
 
+def edit(obj, prop, value):
+    """Set a property as the property editor does: one transaction, then a recompute."""
+    doc = obj.Document
+    doc.openTransaction(f"Edit {prop}")
+    setattr(obj, prop, value)
+    doc.commitTransaction()
+    doc.recompute()
+    settle(0.3)
+
+
 def shoot(path, width=1200, height=800, fit=None):
     """A screenshot of the 3D view, isometric, fitted to everything or to one object."""
     import FreeCADGui as Gui
