@@ -17,6 +17,7 @@ from .function import KINDS, find_function
 from .errors import ResizeError
 from .mesh import Mesh, face_geometry, nondegenerate
 from .parts import find_parts
+from .patterns import PATTERN_MODES
 from .slabs import AXES
 
 #: Fallbacks beyond the clean runs, in order (see :mod:`.axis`).
@@ -56,6 +57,7 @@ class Analysis:
         self._groups = None
         self._dimension_axes = {}
         self._context = None
+        self._variants = {}
 
     @property
     def kind(self):
@@ -82,7 +84,31 @@ class Analysis:
         """The analysis' options, as :func:`.axis.analyze_axis` takes them."""
         p = self.parameters
         return Options(p["epsilon"], p["short_run"], tuple(p["strategies"]), np.radians(p["max_distortion_deg"]),
-                       p["reference_growth"], p["reference_shrink"], p["fold_check"])
+                       p["reference_growth"], p["reference_shrink"], p["fold_check"],
+                       _shares_mode(p.get("patterns", "regular")))
+
+    @property
+    def patterns(self):
+        """tuple of Pattern: the repeated elements found, every axis' (:mod:`.patterns`)."""
+        return tuple(p for a in self.axes for p in a.patterns)
+
+    def with_patterns(self, mode):
+        """This analysis, or the same mesh analysed with the same parameters and another
+        ``patterns`` mode ("regular", "pitch", "stretch"; "pitch" plans the shares as
+        "regular" does), made once and kept."""
+        if mode not in PATTERN_MODES:
+            raise ResizeError(f"unknown patterns mode {mode!r}; use {', '.join(PATTERN_MODES)}")
+        if _shares_mode(mode) == _shares_mode(self.parameters.get("patterns", "regular")):
+            return self
+        if mode not in self._variants:
+            p = self.parameters
+            self._variants[mode] = analyze(
+                self.mesh, p["epsilon"], p["short_run"], disabled=p["disabled"], manual=p["manual"],
+                strategies=p["strategies"], max_distortion_deg=p["max_distortion_deg"],
+                reference_growth=p["reference_growth"], reference_shrink=p["reference_shrink"],
+                frame=self.frame, fold_check=p["fold_check"], groups=self._groups, up=p["up"], kind=p["kind"],
+                patterns=mode)
+        return self._variants[mode]
 
     def dimension(self, name):
         """The :class:`~.function.Dimension` called name; ResizeError naming those there are."""
@@ -174,7 +200,8 @@ ANCHOR_SHARE = {"min": 0.0, "center": 0.5, "max": 1.0}
 
 def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual=None,
             strategies=STRATEGIES, max_distortion_deg=1.0, reference_growth=1.5,
-            reference_shrink=0.8, frame=None, fold_check=True, groups=None, up="z", kind=None):
+            reference_shrink=0.8, frame=None, fold_check=True, groups=None, up="z", kind=None,
+            patterns="regular"):
     """Find, per axis, where a size change goes.
 
     Parameters
@@ -215,6 +242,10 @@ def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual
         Seating and beds keep the height of their seat, arms and sleeping surface when the
         height changes: the change goes above them, or below when nothing above can take it
         ("other" keeps the plain rule; so does the paper's, ``strategies=()``).
+    patterns : "regular", "pitch" or "stretch"
+        What a resize does to repeated elements (:mod:`.patterns`): keep them whole with equal
+        gaps ("regular"; "pitch" plans the same shares, :func:`resize` adds or removes elements),
+        or stretch them as the rest of the axis ("stretch", the paper's behaviour).
 
     Returns
     -------
@@ -232,6 +263,8 @@ def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual
     if unknown:
         raise ResizeError(f"unknown strategy {sorted(unknown)[0]!r}; choose from {', '.join(STRATEGIES)}")
     up = _up_axis(up)
+    if patterns not in PATTERN_MODES:
+        raise ResizeError(f"unknown patterns mode {patterns!r}; use {', '.join(PATTERN_MODES)}")
     if kind is not None and kind not in KINDS:
         raise ResizeError(f"unknown kind {kind!r}; choose from {', '.join(KINDS)}")
     disabled = _per_axis(disabled, "disabled")
@@ -255,7 +288,7 @@ def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual
             raise ResizeError("frame must be a 3x3 rotation matrix (orthonormal rows)")
     points = mesh.vertices if frame is None else mesh.vertices @ frame.T
     options = Options(epsilon, short_run, strategies, np.radians(max_distortion_deg), reference_growth,
-                       reference_shrink, fold_check)
+                       reference_shrink, fold_check, _shares_mode(patterns))
     with ThreadPoolExecutor(max_workers=1) as background:
         # a big mesh's parts are found on a second core while this one works through the
         # normals and the triangles' ranges (numpy lets go of the interpreter lock)
@@ -293,7 +326,7 @@ def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual
     parameters = {"epsilon": epsilon, "short_run": short_run, "strategies": list(strategies),
                   "max_distortion_deg": max_distortion_deg, "reference_growth": reference_growth,
                   "reference_shrink": reference_shrink, "fold_check": bool(fold_check),
-                  "frame": frame_asked, "up": AXES[up], "kind": kind,
+                  "frame": frame_asked, "up": AXES[up], "kind": kind, "patterns": patterns,
                   "disabled": {k: list(map(int, v)) for k, v in disabled.items()},
                   "manual": {k: [list(map(float, r)) for r in v] for k, v in manual.items()}}
     analysis = Analysis(mesh, axes, frame, parameters)
@@ -304,6 +337,11 @@ def analyze(mesh, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual
     analysis.function = function
     analysis._groups = groups
     return analysis
+
+
+def _shares_mode(patterns):
+    """The shares a patterns mode plans: "pitch" lays its elements out on the regular map."""
+    return "stretch" if patterns == "stretch" else "regular"
 
 
 def _face_data(points, faces):

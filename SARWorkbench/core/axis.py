@@ -43,6 +43,7 @@ from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_cha
 from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
 from .errors import ResizeError
 from .mesh import FaceGeometry
+from .patterns import find_patterns, regular_slabs
 from .parts import board_ranges, find_parts, part_areas, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
 from .slabs import AXES, DIRECTIONS, AxisAnalysis, Slab, make_slabs, switch_off
@@ -56,6 +57,7 @@ class Options:
     growth: float
     shrink: float
     fold_check: bool
+    patterns: str = "regular"   # :data:`.patterns.PATTERN_MODES`: what a resize does to a pattern
 
 
 @dataclass
@@ -281,6 +283,9 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
 
     plans = {"grow": grow, "shrink": shrink, "deep": deep}
     slabs = _combine(plans, extent)
+    patterns = ()
+    if strategies:
+        slabs, patterns = _patterns(ctx, i, layout, hard0, kept, slabs, options.patterns)
     if len(disabled):
         # numbered as the finished analysis shows them, whatever produced them
         slabs = switch_off(slabs, disabled)
@@ -319,7 +324,23 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
                    distortion_deg=float(np.degrees(grow.distortion)) if grow else 0.0,
                    shrink_distortion_deg=float(np.degrees(shrink_distortion)),
                    fold_low=fold[0], fold_high=fold[1], rigid_room=room, notes=tuple(notes),
-                   rigid_vertices=rigid_vertices, rigid_samples=rigid_samples, bent=bent)
+                   rigid_vertices=rigid_vertices, rigid_samples=rigid_samples, bent=bent,
+                   patterns=patterns)
+
+
+def _patterns(ctx, i, layout, protected, kept, slabs, mode):
+    """The patterns along axis i (:func:`.patterns.find_patterns`) and the runs with them made
+    regular, unless the mode is "stretch"; patterns reaching into kept ranges are left alone."""
+    lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
+    found = find_patterns(i, ctx.parts if layout is not None else None, protected,
+                          float((ctx.hi - ctx.lo).max()), layout.rigid if layout is not None else None, (lo, hi))
+    found = tuple(p for p in found if not len(kept) or np.all((p.hi <= kept[:, 0]) | (p.lo >= kept[:, 1])))
+    if mode == "stretch" or not found:
+        return slabs, found
+    slabs, made = regular_slabs(slabs, lo, hi, AXES[i], found, tol.MIN_SLAB * (hi - lo))
+    made_at = {(p.lo, p.hi) for p in made}
+    return slabs, tuple(next((m for m in made if (m.lo, m.hi) == (p.lo, p.hi)), p) if (p.lo, p.hi) in made_at
+                        else p for p in found)
 
 
 def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, manual, gamma, tri_range,

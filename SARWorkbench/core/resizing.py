@@ -23,6 +23,7 @@ from .folds import folded
 from .defaults import ANCHOR, UV_LAMBDA, UV_MODE
 from .errors import REASONS, ResizeError
 from .mesh import Mesh
+from .patterns import PATTERN_MODES
 from .uv import correct_uvs
 
 ANCHORS = ("min", "center", "max")
@@ -152,7 +153,7 @@ def _check_target(i, axis, target, delta):
 
 
 def resize(mesh, analysis, size=(None, None, None), anchor=ANCHOR, *, uv=UV_MODE, uv_lambda=UV_LAMBDA,
-           dims=None, ranges=None):
+           dims=None, ranges=None, patterns=None):
     """Resize a mesh to new extents, stretching only its active slabs.
 
     Parameters
@@ -176,12 +177,19 @@ def resize(mesh, analysis, size=(None, None, None), anchor=ANCHOR, *, uv=UV_MODE
     ranges : sequence of (axis, lo, hi, length), optional
         Runs the user names by their ends, e.g. ("z", 0, 430, 460): the run between lo and hi
         gets that length, as a dimension does.
+    patterns : "regular", "pitch", "stretch" or None
+        What happens to repeated elements (``analysis.patterns``, :mod:`.patterns`): "regular"
+        keeps them whole with equal gaps, "stretch" stretches them as the rest of the axis (the
+        paper's rule; the mesh is analysed again once for it), "pitch" keeps their pitch and adds
+        or removes elements (:func:`.pitch.pitch_layout`: then the faces change). None: the
+        analysis' own mode (``analyze(patterns=...)``, "regular" by default).
 
     Returns
     -------
     Mesh
         Same faces, same vertex order; new vertices (and UVs). Resizing to the current size
-        returns the input's coordinates exactly.
+        returns the input's coordinates exactly. With ``patterns="pitch"`` a pattern that gains
+        or loses elements gives a mesh with other faces.
     """
     if not isinstance(mesh, Mesh):
         raise ResizeError(f"resize needs a Mesh, got {type(mesh).__name__}")
@@ -195,6 +203,16 @@ def resize(mesh, analysis, size=(None, None, None), anchor=ANCHOR, *, uv=UV_MODE
                           "analyze this mesh first")
     if uv not in ("gradient", "paper", "off"):
         raise ResizeError(f"unknown uv mode {uv!r}; use gradient, paper or off")
+    if patterns is not None:
+        if patterns not in PATTERN_MODES:
+            raise ResizeError(f"unknown patterns mode {patterns!r}; use {', '.join(PATTERN_MODES)}")
+        if patterns == "pitch":
+            from .pitch import pitch_layout
+
+            regular = analysis.with_patterns("regular")
+            out = resize(mesh, regular, size, anchor, uv=uv, uv_lambda=uv_lambda, dims=dims, ranges=ranges)
+            return pitch_layout(regular, out, axis_maps(regular, size, anchor) if not (dims or ranges) else None)[0]
+        analysis = analysis.with_patterns(patterns)
     if dims or ranges:
         from .dimensions import dimension_changes, resize_with_dimensions
 

@@ -129,6 +129,8 @@ class AxisAnalysis:
     rigid_samples: np.ndarray = field(default=None, repr=False, compare=False)
     # triangles the map bends (checked for folds when several axes change at once)
     bent: np.ndarray = field(default=None, repr=False, compare=False)
+    #: tuple of Pattern: repeated elements found along the axis (:mod:`.patterns`)
+    patterns: tuple = field(default=(), compare=False)
 
     def __post_init__(self):
         if self.shrink_strategy is None:
@@ -252,6 +254,7 @@ class AxisAnalysis:
             "distortion_deg": self.distortion_deg, "shrink_distortion_deg": self.shrink_distortion_deg,
             "protected": [list(r) for r in self.protected],
             "slabs": [s.to_dict() for s in self.slabs],
+            "patterns": [p.to_dict() for p in self.patterns],
             "notes": list(self.notes),
         }
 

@@ -278,3 +278,10 @@ FUNCTION_SAMPLE = 200_000
 #: The middle of a surface, where room above or below it is judged: its box shrunk by this share
 #: of its span on each side (a seat's rounded edges and the arms beside it stay out).
 SURFACE_MIDDLE = 0.25
+
+#: Patterns (:mod:`.patterns`): at least this many congruent elements at one pitch (two are a
+#: pair, not a row), whose box sizes, positions across the axis and pitches agree within
+#: PATTERN_MATCH of the model's largest extent (1 mm on a 2 m sofa: a tessellated slat's box
+#: differs from its neighbour's by far less, a slat of another size by far more).
+PATTERN_MIN_COUNT = 3
+PATTERN_MATCH = 5e-4

@@ -1,0 +1,51 @@
+"""Slatted bench: slats laid across two end frames and two rails, separate parts, the slats
+evenly spaced from the front edge to the back edge.
+
+What a size change does (the rule that makes the rebuilt bench the truth for a resize):
+
+- width: the slats and the rails grow in length; the end frames keep their thickness.
+- depth: the slats keep their number and their size, the first stays at the front edge and the
+  last at the back edge, and the gaps between them change all alike; the end frames grow in
+  depth, the rails keep their section and stay at the front and the back.
+- height: the end frames grow below the rails; the rails and the slats keep their section.
+
+Every part is its own solid (not fused): the slats are a row of congruent parts at one pitch.
+"""
+
+import cadquery as cq
+
+from ..params import Family, Parameter
+from .parts import box
+
+#: End frames' thickness along x, rails' width (y) and height (z), slats' width (y) (mm).
+FRAME, RAIL_WIDTH, RAIL_HEIGHT, SLAT_WIDTH = 40.0, 40.0, 60.0, 50.0
+
+PARAMETERS = (
+    Parameter("width", 1200, 800, 1800, "overall width: the slats' length along x"),
+    Parameter("depth", 400, 350, 600, "overall depth: front edge of the first slat to the back of the last"),
+    Parameter("height", 450, 380, 550, "overall height: floor to the top of the slats"),
+    Parameter("slats", 6, 4, 6, "slats across the depth, evenly spaced", "count"),
+    Parameter("slat_thickness", 25, 20, 30, "thickness of each slat"),
+)
+
+
+def parts(p):
+    """The bench's parts: (name, material, cadquery.Solid), minimum corner at the origin."""
+    w, d, h, n, t = p["width"], p["depth"], p["height"], int(p["slats"]), p["slat_thickness"]
+    under = h - t
+    out = [("frame L", "oak", box((0, 0, 0), (FRAME, d, under))),
+           ("frame R", "oak", box((w - FRAME, 0, 0), (w, d, under))),
+           ("rail front", "oak", box((FRAME, 0, under - RAIL_HEIGHT), (w - FRAME, RAIL_WIDTH, under))),
+           ("rail back", "oak", box((FRAME, d - RAIL_WIDTH, under - RAIL_HEIGHT), (w - FRAME, d, under)))]
+    pitch = (d - SLAT_WIDTH) / (n - 1)
+    for k in range(n):
+        out.append((f"slat {k + 1}", "oak", box((0, k * pitch, under), (w, k * pitch + SLAT_WIDTH, h))))
+    return out
+
+
+def build(p):
+    return cq.Compound.makeCompound([solid for _, _, solid in parts(p)])
+
+
+FAMILY = Family("slatted_bench", "slats on two end frames and two rails, separate parts: a row of slats",
+                PARAMETERS, build, __doc__.split("\n\n", 1)[1].split("\n\nEvery part")[0].strip(), parts=parts)
