@@ -9,7 +9,16 @@ A resize of one axis is flagged (DESIGN.md, "Looks right") when it is
 - ``asymmetric``: on a mirror-symmetric model, more than 75% of the stretch lies on one side of
   the middle;
 - ``outer-fifths``: more than 90% of the stretch lies in the outer fifths (both ends together);
-- ``sliver``: under 2% of the axis does the stretching.
+- ``sliver``: under 2% of the axis does the stretching;
+- ``uneven-gaps``: a row of congruent parts at one pitch (found on the mesh before, as the
+  engine finds them: :func:`SARWorkbench.core.patterns.part_patterns`) ends up with gaps whose
+  coefficient of variation is over 5% (pitches, for parts side by side);
+- ``bent``: a straight member (a part at least 4 times longer than thick whose centre line lies
+  within 0.1% of its length of a straight line) ends up with its centre line off its chord by
+  more than 0.5% of its length;
+- ``kink``: where the surface is curved along the axis (triangles there lean on it), the slope
+  of the map changes between neighbouring bins by more than ``KINK_SLOPE`` (a crease or a
+  point).
 
 Everything is measured on the meshes before and after, so it judges any resize (ours, the
 previous engine's, naive scaling) the same way. Parts are connected components after welding
@@ -42,7 +51,8 @@ KINDS = (("sofa", r"\b(sofa|couch)\b"), ("bench", r"\bbench\b"), ("desk", r"\bde
 #: The growths tried, along the width (x of the catalogue frame).
 SCALES = (1.3, 0.8)
 
-FLAGS = ("refused", "inexact", "gap", "small-part", "asymmetric", "outer-fifths", "sliver")
+FLAGS = ("refused", "inexact", "gap", "small-part", "asymmetric", "outer-fifths", "sliver", "uneven-gaps", "bent",
+         "kink")
 
 #: A part counts as small along an axis under this share of the axis (DESIGN.md).
 SMALL_PART = 0.15
@@ -67,6 +77,21 @@ BINS = 400
 EXACT = 1e-6
 #: Components with fewer triangles are debris, not parts (the engine's own rule, tol.MIN_PART_TRIANGLES).
 MIN_PART_TRIANGLES = 8
+#: Gaps of a row whose coefficient of variation exceeds this are uneven.
+UNEVEN_GAPS = 0.05
+#: A member is straight when it is this many times longer than thick and its centre line lies
+#: within STRAIGHT of its length of its chord; bent after a resize when it is off by BENT.
+MEMBER_ASPECT = 4.0
+STRAIGHT = 0.001
+BENT = 0.005
+#: Slices along a member's length for its centre line.
+MEMBER_SLICES = 16
+#: Curved along the axis: triangles leaning on it more than the engine's epsilon and less than
+#: facing it (faces across the axis only translate).
+CURVED_LEAN = (0.02, 0.8)
+#: A change of slope between neighbouring bins over this where the surface is curved is a
+#: kink or a crease (the engine's bound, SARWorkbench.core.tol.MAX_SLOPE_CHANGE).
+KINK_SLOPE = 0.5
 
 
 def kind_of(name):
@@ -268,16 +293,156 @@ def flags_for(before, after, axis, target, labels, count, symmetric):
     stretched_small = np.flatnonzero(small & changed & (part_extent0 > 0)).tolist()
     if stretched_small:
         flags.append("small-part")
-    figures = stretch_figures(*displacement_profile(before, after, axis, labels))
+    uneven = uneven_rows(before, after, axis, labels, count)
+    if uneven:
+        flags.append("uneven-gaps")
+    bent = bent_members(before, after, labels, count)
+    if bent:
+        flags.append("bent")
+    edges, shift = displacement_profile(before, after, axis, labels)
+    kinks = kinks_on_curves(before, axis, edges, shift)
+    if kinks > KINK_SLOPE:
+        flags.append("kink")
+    figures = stretch_figures(edges, shift)
     if symmetric and max(figures["left_share"], 1.0 - figures["left_share"]) > ONE_SIDE:
         flags.append("asymmetric")
     if figures["outer_share"] > OUTER:
         flags.append("outer-fifths")
     if figures["stretched_share"] < SLIVER:
         flags.append("sliver")
-    return flags, dict(figures, gaps=gaps[:10], small_parts=stretched_small[:10],
+    return flags, dict(figures, gaps=gaps[:10], small_parts=stretched_small[:10], uneven_rows=uneven[:10],
+                       bent_members=bent[:10], largest_slope_change=kinks,
                        num_small_parts_stretched=len(stretched_small),
                        extent_after=float(extent1[axis]))
+
+
+def uneven_rows(before, after, axis, labels, count):
+    """[(parts, coefficient of variation)] of the rows of congruent parts whose gaps (or
+    pitches, for parts side by side) came out uneven."""
+    from SARWorkbench.core.patterns import part_patterns
+
+    boxes0 = part_boxes(before.vertices, labels, count)
+    boxes1 = part_boxes(after.vertices, labels, count)
+    faces = np.bincount(labels[before.faces[:, 0]][labels[before.faces[:, 0]] >= 0], minlength=count)
+    scale = float(np.ptp(before.vertices[np.unique(before.faces)], axis=0).max())
+    out = []
+    for run in part_patterns(boxes0[:, 0], boxes0[:, 1], faces, axis, scale):
+        lo0, hi0 = boxes0[run, 0, axis], boxes0[run, 1, axis]
+        lo1, hi1 = boxes1[run, 0, axis], boxes1[run, 1, axis]
+        side_by_side = np.mean(lo0[1:] - hi0[:-1]) <= 0.01 * np.mean(np.diff(lo0))
+        spaces = np.diff(lo1) if side_by_side else lo1[1:] - hi1[:-1]
+        mean = float(np.mean(spaces))
+        variation = float(np.std(spaces) / abs(mean)) if mean else float("inf")
+        if variation > UNEVEN_GAPS:
+            out.append((run.tolist(), variation))
+    return out
+
+
+def centre_lines(vertices, labels, parts, direction, origin, length):
+    """(p, MEMBER_SLICES, 3) float: per part, the mean of its vertices in slices along a
+    direction (NaN where a slice holds none)."""
+    member = np.isin(labels, parts)
+    index = np.searchsorted(parts, labels[member])
+    t = np.einsum("ij,ij->i", vertices[member] - origin[index], direction[index]) / length[index]
+    slot = np.clip((t * MEMBER_SLICES).astype(np.int64), 0, MEMBER_SLICES - 1) + index * MEMBER_SLICES
+    size = len(parts) * MEMBER_SLICES
+    counts = np.bincount(slot, minlength=size)
+    sums = np.stack([np.bincount(slot, weights=vertices[member, k], minlength=size) for k in range(3)], axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (sums / counts[:, None]).reshape(len(parts), MEMBER_SLICES, 3)
+
+
+def chord_deviation(lines, length):
+    """(p,) float: the largest distance of each centre line from the chord between its first
+    and last slices, over the member's length."""
+    first = np.array([row[np.flatnonzero(~np.isnan(row[:, 0]))[0]] for row in lines])
+    last = np.array([row[np.flatnonzero(~np.isnan(row[:, 0]))[-1]] for row in lines])
+    chord = last - first
+    chord /= np.maximum(np.linalg.norm(chord, axis=1, keepdims=True), 1e-300)
+    off = lines - first[:, None, :]
+    off -= np.einsum("psk,pk->ps", off, chord)[:, :, None] * chord[:, None, :]
+    return np.nanmax(np.linalg.norm(off, axis=2), axis=1) / length
+
+
+def bent_members(before, after, labels, count):
+    """[(part, deviation)] of the straight members (see the module docstring) a resize bent."""
+    keep = labels >= 0
+    if not keep.any():
+        return []
+    points = before.vertices[keep]
+    part = labels[keep]
+    size = np.bincount(part, minlength=count)
+    centre = np.stack([np.bincount(part, weights=points[:, k], minlength=count) for k in range(3)], axis=1)
+    centre /= np.maximum(size, 1)[:, None]
+    # the principal axis of each part's vertices: the covariance's leading eigenvector
+    d = points - centre[part]
+    cov = np.zeros((count, 3, 3))
+    for a in range(3):
+        for b in range(3):
+            cov[:, a, b] = np.bincount(part, weights=d[:, a] * d[:, b], minlength=count)
+    cov /= np.maximum(size, 1)[:, None, None]
+    values, vectors = np.linalg.eigh(cov)
+    direction = vectors[:, :, 2]
+    elongated = (values[:, 2] > (MEMBER_ASPECT ** 2) * np.maximum(values[:, 1], 1e-300)) & (size >= 8)
+    parts = np.flatnonzero(elongated)
+    if not len(parts):
+        return []
+    t = np.einsum("ij,ij->i", d, direction[part])
+    lo = np.full(count, np.inf)
+    hi = np.full(count, -np.inf)
+    np.minimum.at(lo, part, t)
+    np.maximum.at(hi, part, t)
+    length = np.maximum(hi - lo, 1e-300)
+    origin = centre + lo[:, None] * direction
+    lines0 = centre_lines(before.vertices, labels, parts, direction[parts], origin[parts], length[parts])
+    straight = chord_deviation(lines0, length[parts]) <= STRAIGHT
+    parts = parts[straight]
+    if not len(parts):
+        return []
+    lines1 = centre_lines_after(before, after, labels, parts, direction[parts], origin[parts], length[parts])
+    after_length = np.linalg.norm(lines1[:, -1] - lines1[:, 0], axis=1)
+    deviation = chord_deviation(lines1, np.maximum(after_length, 1e-300))
+    return [(int(p), float(v)) for p, v in zip(parts, deviation) if v > BENT]
+
+
+def centre_lines_after(before, after, labels, parts, direction, origin, length):
+    """The centre lines of parts after a resize, sliced where their vertices lay before."""
+    member = np.isin(labels, parts)
+    index = np.searchsorted(parts, labels[member])
+    t = np.einsum("ij,ij->i", before.vertices[member] - origin[index], direction[index]) / length[index]
+    slot = np.clip((t * MEMBER_SLICES).astype(np.int64), 0, MEMBER_SLICES - 1) + index * MEMBER_SLICES
+    size = len(parts) * MEMBER_SLICES
+    counts = np.bincount(slot, minlength=size)
+    sums = np.stack([np.bincount(slot, weights=after.vertices[member, k], minlength=size) for k in range(3)], axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (sums / counts[:, None]).reshape(len(parts), MEMBER_SLICES, 3)
+
+
+def kinks_on_curves(before, axis, edges, shift):
+    """The largest change of the map's slope between neighbouring bins where the surface is
+    curved along the axis in both (some triangle leaning on it by more than EPSILON and less
+    than facing it, spanning the bin)."""
+    from SARWorkbench.core.mesh import face_normals
+
+    corners = before.vertices[before.faces]
+    normals = face_normals(before.vertices, before.faces)
+    gamma = np.abs(normals[:, axis])
+    leaning = (gamma > CURVED_LEAN[0]) & (gamma < CURVED_LEAN[1])
+    lo = corners[leaning, :, axis].min(axis=1)
+    hi = corners[leaning, :, axis].max(axis=1)
+    bins = len(edges) - 1
+    width = (edges[-1] - edges[0]) / bins
+    first = np.clip(((lo - edges[0]) / width).astype(np.int64), 0, bins - 1)
+    last = np.clip(((hi - edges[0]) / width).astype(np.int64), 0, bins - 1)
+    # bins covered by a leaning triangle: +1 at its first bin, -1 after its last
+    cover = np.cumsum(np.bincount(first, minlength=bins + 1)[:bins] - np.bincount(last + 1, minlength=bins + 2)[:bins])
+    curved = cover > 0
+    slope = np.diff(shift) / np.diff(edges) + 1.0
+    change = np.abs(np.diff(slope))
+    # the pair and a bin either side of it: a bin half in a run that stretches and half in a
+    # protected range beside it is no crease
+    both = curved[:-1] & curved[1:] & np.r_[False, curved[:-2]] & np.r_[curved[2:], False]
+    return float(change[both].max()) if both.any() else 0.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -452,7 +617,10 @@ def main(argv=None):
     parser.add_argument("--sheet", type=Path, default=None, help="contact sheet of the flagged resizes (PNG)")
     parser.add_argument("--gallery", type=Path, default=None,
                         help="contact sheet of every sofa and bed, flagged or not (PNG)")
+    parser.add_argument("--patterns", choices=("regular", "stretch"), default="regular",
+                        help="what the engine does to rows of congruent elements (stretch: as before they were found)")
     args = parser.parse_args(argv)
+    options = {} if args.patterns == "regular" else {"patterns": args.patterns}
     if not (args.corpus / "index.csv").exists():
         print(f"no corpus at {args.corpus} (index.csv missing); use --corpus DIR", file=sys.stderr)
         return 2
@@ -460,7 +628,8 @@ def main(argv=None):
 
     with Progress(transient=True) as bar:
         task = bar.add_task("models", total=None)
-        rows = survey(args.corpus, args.jobs, progress=lambda k, n: bar.update(task, completed=k, total=n))
+        rows = survey(args.corpus, args.jobs, options=options,
+                      progress=lambda k, n: bar.update(task, completed=k, total=n))
     summary = summarise(rows)
     baseline = json.loads(args.baseline.read_text(encoding="utf-8")) if args.baseline.exists() else None
     worse = compare(rows, baseline["rows"]) if baseline else None
@@ -468,7 +637,7 @@ def main(argv=None):
     args.json.write_text(json.dumps({"summary": summary, "worse": worse, "rows": rows}, indent=1))
     print(markdown(summary, worse, baseline))
     if args.sheet:
-        made = contact_sheet(rows, args.sheet, args.corpus)
+        made = contact_sheet(rows, args.sheet, args.corpus, options=options)
         print(f"\ncontact sheet of the flagged resizes: {args.sheet}" if made else "\nnothing flagged: no contact sheet")
     if args.gallery:
         contact_sheet([r for r in rows if r.get("kind") in ("sofa", "bed")], args.gallery, args.corpus,

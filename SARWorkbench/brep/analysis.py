@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core import AXES, Analysis, Mesh, ResizeError, analyze
 from ..core import tol as core_tol
-from ..core.defaults import ANGULAR_DEFLECTION_DEG, EPSILON, LINEAR_DEFLECTION_MM, SHORT_RUN
+from ..core.defaults import ANGULAR_DEFLECTION_DEG, EPSILON, LINEAR_DEFLECTION_MM, PATTERNS, SHORT_RUN
 from .freecad_env import import_freecad
 from . import tol
 
@@ -221,7 +221,7 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
 
 def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None, manual=None,
                   linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG,
-                  frame=None, turn=None, meshes=()):
+                  frame=None, turn=None, meshes=(), patterns=PATTERNS):
     """Analyse a solid for exact resizing.
 
     Parameters
@@ -240,6 +240,9 @@ def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None,
     turn : (3, 3) float, optional
         A signed permutation of the axes (rows: which of the shape's axes, with which sign, is
         the analysis' x, y and z), applied after the natural frame: for parts whose up is not z.
+    patterns : "regular" or "stretch"
+        Rows of congruent elements kept regular or stretched (:func:`SARWorkbench.core.analyze`;
+        "pitch" is refused: an exact solid gets no copies of a feature).
     meshes : sequence of Mesh
         Meshes analysed together with the solids (in the shape's frame): furniture of solids
         and meshes. They keep slabs off what they protect; resizing them is the core's job,
@@ -270,7 +273,7 @@ def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None,
         if turn is not None:
             given = turn @ given
     analysis = analyze(mesh, epsilon, short_run, disabled=disabled, manual=manual,
-                       strategies=SOLID_STRATEGIES, frame=given, fold_check=False)
+                       strategies=SOLID_STRATEGIES, frame=given, fold_check=False, patterns=_solid_patterns(patterns))
     framed = to_frame(shape, analysis.frame)
     solids = solids_of(framed)
     bounds = exact_bounds(framed)
@@ -294,6 +297,15 @@ def analyze_shape(shape, epsilon=EPSILON, short_run=SHORT_RUN, *, disabled=None,
         not_prismatic.append(middles)
     fitted_analysis = Analysis(mesh, axes, analysis.frame, dict(analysis.parameters, exact=True))
     return ShapeAnalysis(fitted_analysis, mesh, ranges, rigid, not_prismatic, mesh_rows)
+
+
+def _solid_patterns(patterns):
+    """The patterns mode an exact solid is analysed in: "pitch" would copy features, which an
+    exact resize does not do (refused)."""
+    if patterns == "pitch":
+        raise ResizeError("patterns='pitch' adds or removes elements of meshes; an exact solid keeps its "
+                          "features (copies of a feature are not made): use 'regular' or 'stretch'")
+    return patterns
 
 
 def _natural(mesh):

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core import AXES, ResizeError
-from ..core.defaults import ANCHOR, EPSILON, SHORT_RUN
+from ..core.defaults import ANCHOR, EPSILON, PATTERNS, SHORT_RUN
 from ..core.resizing import axis_maps
 from ..io import FileError, atomic_write, check_output
 from ..io.step import check_step
@@ -115,7 +115,7 @@ def _shortest_run(axis_map):
 
 def resize_step_file(in_path, out_path, size, anchor=ANCHOR, epsilon=EPSILON, short_run=SHORT_RUN,
                      frame=None, linear_deflection=LINEAR_DEFLECTION_MM,
-                     angular_deflection_deg=ANGULAR_DEFLECTION_DEG):
+                     angular_deflection_deg=ANGULAR_DEFLECTION_DEG, patterns=PATTERNS):
     """Resize the solids of a STEP file exactly and write them as STEP.
 
     Parameters
@@ -130,6 +130,9 @@ def resize_step_file(in_path, out_path, size, anchor=ANCHOR, epsilon=EPSILON, sh
     frame : None or "natural"
     linear_deflection, angular_deflection_deg : float
         Tessellation for the analysis (mm, degrees).
+    patterns : "regular" or "stretch"
+        Rows of congruent elements kept regular or stretched ("pitch" is refused: an exact solid
+        gets no copies of a feature).
 
     Returns
     -------
@@ -154,7 +157,7 @@ def resize_step_file(in_path, out_path, size, anchor=ANCHOR, epsilon=EPSILON, sh
     check_output(out_path, in_path)  # before the work, not after it
     shape = read_step(in_path)
     shape_analysis = analyze_shape(shape, epsilon, short_run, linear_deflection=linear_deflection,
-                                   angular_deflection_deg=angular_deflection_deg, frame=frame)
+                                   angular_deflection_deg=angular_deflection_deg, frame=frame, patterns=patterns)
     check_exact_sizes(shape_analysis.analysis, size, anchor)
     result = resize_shape(shape, shape_analysis, size, anchor)
     products = solid_products(in_path, shape)
@@ -266,7 +269,7 @@ class StepVariants:
 
         self.shape = read_step(path)
         self.shape_analysis = analyze_shape(self.shape, epsilon, short_run, linear_deflection=linear_deflection,
-                                            angular_deflection_deg=angular_deflection_deg, frame=frame)
+                                            angular_deflection_deg=angular_deflection_deg, frame=frame, patterns=patterns)
         self.resizer = ShapeResizer(self.shape, self.shape_analysis)
         self._cells = None  # the cut-once way, once the own-faces way has cut
         self._source = {"volume": float(self.shape.Volume), "num_faces": len(self.shape.Faces)}

@@ -44,11 +44,19 @@ def add_analysis(parser):
                        help="own: sizes along the file's x, y, z (default); natural: first turn "
                        "the part to line its faces up with the axes (for parts a file holds a few "
                        "degrees rotated); sizes then mean extents in that frame")
+    group.add_argument("--patterns", choices=defaults.PATTERN_MODES, default=defaults.PATTERNS,
+                       help="rows of congruent elements at one pitch (slats, spindles, shelves): "
+                       "regular keeps them whole with equal gaps (default), pitch keeps their "
+                       "spacing and adds or removes elements (meshes), stretch stretches them "
+                       "with the rest (the paper's rule)")
 
 
 def analysis_options(args):
-    return {"epsilon": args.epsilon, "short_run": args.short_run,
-            "frame": "natural" if args.frame == "natural" else None}
+    options = {"epsilon": args.epsilon, "short_run": args.short_run,
+               "frame": "natural" if args.frame == "natural" else None}
+    if getattr(args, "patterns", defaults.PATTERNS) != defaults.PATTERNS:  # the default is no option at all
+        options["patterns"] = args.patterns
+    return options
 
 
 @contextlib.contextmanager

@@ -125,6 +125,8 @@ def run_analyze(args):
                   f"{an.parameters['reference_shrink']:g}x")
         if axis.can_resize:
             print(f"  where it stretches  |{density_strip(axis)}|  (denser = takes more of a growth)")
+        for pattern in axis.patterns:
+            print(f"  pattern: {pattern_line(pattern, lambda v: _fmt(v, unit), an.parameters['patterns'])}")
         print(f"  {len(axis.protected)} protected range(s), {axis.num_slabs} run(s):")
         shown = axis.slabs if len(axis.slabs) <= RUNS_SHOWN else axis.slabs[:RUNS_SHOWN]
         for k, slab in enumerate(shown):
@@ -145,6 +147,17 @@ def run_analyze(args):
     for line in function_lines(an, names, lambda v: _fmt(v, unit)):
         print(line)
     return 0
+
+
+def pattern_line(pattern, length, mode):
+    """One line of ``sar analyze`` on a row of congruent elements (``mode``: the analysis' patterns)."""
+    what = "parts" if pattern.source == "parts" else "protected ranges"
+    kept = ("kept regular (whole, gaps alike)" + (", laid out at its pitch by a resize"
+                                                  if mode == "pitch" and pattern.source == "parts" else "")
+            if pattern.regular else "stretched with the rest (--patterns stretch)" if mode == "stretch" else
+            "left as the distribution has it (what one gap protects another would stretch)")
+    return (f"{pattern.count} congruent {what} at a pitch of {length(pattern.pitch)} (each {length(pattern.element_length)}, "
+            f"gaps {length(float(pattern.gaps.mean()))}) from {pattern.lo:.6g} to {pattern.hi:.6g}: {kept}")
 
 
 #: Runs listed per axis in the text output (a graded distribution can hold a hundred).

@@ -285,7 +285,8 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
     slabs = _combine(plans, extent)
     patterns = ()
     if strategies:
-        slabs, patterns = _patterns(ctx, i, layout, hard0, kept, slabs, options.patterns)
+        slabs, patterns = _patterns(ctx, i, layout, hard0, kept, slabs, options.patterns,
+                                    (1.0 - options.shrink) * extent)
     if len(disabled):
         # numbered as the finished analysis shows them, whatever produced them
         slabs = switch_off(slabs, disabled)
@@ -328,16 +329,17 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
                    patterns=patterns)
 
 
-def _patterns(ctx, i, layout, protected, kept, slabs, mode):
+def _patterns(ctx, i, layout, protected, kept, slabs, mode, reach):
     """The patterns along axis i (:func:`.patterns.find_patterns`) and the runs with them made
-    regular, unless the mode is "stretch"; patterns reaching into kept ranges are left alone."""
+    regular, unless the mode is "stretch", as long as the axis can still shrink by ``reach``;
+    patterns reaching into kept ranges are left alone."""
     lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
     found = find_patterns(i, ctx.parts if layout is not None else None, protected,
                           float((ctx.hi - ctx.lo).max()), layout.rigid if layout is not None else None, (lo, hi))
     found = tuple(p for p in found if not len(kept) or np.all((p.hi <= kept[:, 0]) | (p.lo >= kept[:, 1])))
     if mode == "stretch" or not found:
         return slabs, found
-    slabs, made = regular_slabs(slabs, lo, hi, AXES[i], found, tol.MIN_SLAB * (hi - lo))
+    slabs, made = regular_slabs(slabs, lo, hi, AXES[i], found, tol.MIN_SLAB * (hi - lo), reach)
     made_at = {(p.lo, p.hi) for p in made}
     return slabs, tuple(next((m for m in made if (m.lo, m.hi) == (p.lo, p.hi)), p) if (p.lo, p.hi) in made_at
                         else p for p in found)

@@ -26,3 +26,9 @@ ANCHOR = "min"
 #: neighbouring facets along a curve (degrees). Fine enough that a 1 mm fillet gets facets.
 LINEAR_DEFLECTION_MM = 0.1
 ANGULAR_DEFLECTION_DEG = 10.0
+
+#: Rows of congruent elements at one pitch (:mod:`.patterns`): "regular" keeps them whole with
+#: equal gaps, "pitch" keeps their spacing and adds or removes elements (meshes), "stretch"
+#: stretches them with the rest of the axis (the paper's rule).
+PATTERN_MODES = ("regular", "pitch", "stretch")
+PATTERNS = "regular"

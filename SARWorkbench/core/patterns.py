@@ -31,11 +31,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import tol
+from .defaults import PATTERN_MODES  # noqa: F401  (what ``patterns=`` may ask for)
 from .slabs import DIRECTIONS, AxisAnalysis, Slab
-
-#: What ``patterns=`` may ask for: keep a pattern regular, keep its pitch (elements added or
-#: removed, meshes only) or stretch it as the rest of the axis (the paper's rule).
-PATTERN_MODES = ("regular", "pitch", "stretch")
 
 
 @dataclass(frozen=True)
@@ -290,6 +287,8 @@ def _mean_rise(x, w, starts, length):
     relative = x[None, :] - starts[:, None]
     inside = (relative > 0) & (relative < length)
     t = np.unique(np.r_[0.0, relative[inside], length])
+    t = t[np.r_[True, np.diff(t) > tol.MIN_SLAB * max(length, 1e-300)]]
+    t[-1] = length
     values = np.interp(starts[:, None] + t[None, :], x, w)
     rises = np.diff(values, axis=1)  # (n, T - 1)
     total = values[:, -1] - values[:, 0]
@@ -360,13 +359,13 @@ def regular_knots(x, w, pattern, min_length):
     all_w = np.r_[w[outside], inner_w]
     order = np.argsort(all_x, kind="stable")
     all_x, all_w = all_x[order], all_w[order]
-    # an element's end is a gap's start: one knot (the same w up to rounding)
-    keep = np.r_[True, np.diff(all_x) > 0]
+    # an element's end is a gap's start, and the cells' knots nearly coincide: one knot each
+    keep = np.r_[True, np.diff(all_x) > min_length]
     all_w = np.maximum.accumulate(all_w[keep])
     return all_x[keep], all_w
 
 
-def regular_slabs(slabs, lo, hi, name, patterns, min_length):
+def regular_slabs(slabs, lo, hi, name, patterns, min_length, reach=0.0):
     """The runs of an axis with each pattern's span made regular, in every direction.
 
     Parameters
@@ -378,6 +377,10 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length):
     patterns : sequence of Pattern
     min_length : float
         Shortest run kept (mesh unit).
+    reach : float
+        A pattern is made regular only when the axis can still shrink by this much (or by as
+        much as before, when that was less): evening a row out must not refuse a size the plan
+        allowed (mesh unit, >= 0).
 
     Returns
     -------
@@ -388,10 +391,9 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length):
     if not patterns or not slabs:
         return slabs, ()
     axis = AxisAnalysis(name, lo, hi, 0.0, (), tuple(slabs), "")
-    knots = {}
-    done = []
-    for d in DIRECTIONS:
-        knots[d] = axis.share_knots(d) if axis.runs(d) else None
+    knots = {d: axis.share_knots(d) if axis.runs(d) else None for d in DIRECTIONS}
+    wanted = min(reach, -axis.deepest_shrink) if axis.can_shrink else 0.0
+    out, done = slabs, []
     for pattern in patterns:
         trial = {}
         for d, kw in knots.items():
@@ -399,10 +401,17 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length):
             if kw is not None and trial[d] is None:
                 break
         else:
-            knots = trial
-            done.append(replace(pattern, regular=True))
-    if not done:
-        return slabs, ()
+            made = _slabs_from_knots(slabs, trial, lo, hi, done + [pattern])
+            shrinks = AxisAnalysis(name, lo, hi, 0.0, (), made, "")
+            if not axis.can_shrink or -shrinks.deepest_shrink >= wanted * (1.0 - tol.SAME_DENSITY):
+                knots, out = trial, made
+                done.append(replace(pattern, regular=True))
+    return out, tuple(done)
+
+
+def _slabs_from_knots(slabs, knots, lo, hi, spans):
+    """Runs from each direction's knots of w, with the kinds of the runs they replace; the
+    short runs outside the patterns' spans stay, shown as keeping their size."""
     edges = np.unique(np.concatenate([np.r_[lo, hi]] + [kw[0] for kw in knots.values() if kw is not None]))
     edges = edges[(edges >= lo) & (edges <= hi)]
     middles = 0.5 * (edges[:-1] + edges[1:])
@@ -410,7 +419,7 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length):
              for d, kw in knots.items()}
     starts = np.array([s.lo for s in slabs])
     owner = np.clip(np.searchsorted(starts, middles, side="right") - 1, 0, len(slabs) - 1)
-    spans = np.array([(p.lo, p.hi) for p in done])
+    spans = np.array([(p.lo, p.hi) for p in spans])
     in_span = np.any((middles[:, None] > spans[None, :, 0]) & (middles[:, None] < spans[None, :, 1]), axis=1)
     out = []
     for j in range(len(middles)):
@@ -428,15 +437,11 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length):
                 continue
             out.append([a, b, here, kind, True])
         elif not in_span[j] and source.lo <= middles[j] <= source.hi and not source.active:
-            out.append([float(source.lo), float(source.hi), here, source.kind, False])
-    rows = []
-    for row in out:  # an inactive run cut at several edges is one run
-        if rows and not row[4] and not rows[-1][4] and rows[-1][0] == row[0]:
-            continue
-        rows.append(row)
-    total = {d: sum(r[2][d] for r in rows) or 1.0 for d in DIRECTIONS}
+            if not (out and not out[-1][4] and out[-1][0] == source.lo):  # one row per short run
+                out.append([float(source.lo), float(source.hi), here, source.kind, False])
+    total = {d: sum(r[2][d] for r in out) or 1.0 for d in DIRECTIONS}
     return tuple(Slab(a, b, on, sh["grow"] / total["grow"], kind == "manual", sh["shrink"] / total["shrink"],
-                      kind, sh["deep"] / total["deep"]) for a, b, sh, kind, on in rows), tuple(done)
+                      kind, sh["deep"] / total["deep"]) for a, b, sh, kind, on in out)
 
 
 def _same(a, b):

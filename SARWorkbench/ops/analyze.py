@@ -70,7 +70,7 @@ class FileAnalysis:
 
 
 def analyze_file(path, *, up=None, unit=None, kind=None, epsilon=defaults.EPSILON, short_run=defaults.SHORT_RUN,
-                 frame=None, output_kind=None, status=None):
+                 frame=None, output_kind=None, status=None, patterns=defaults.PATTERNS):
     """Read a model file and analyse it.
 
     Parameters
@@ -87,6 +87,8 @@ def analyze_file(path, *, up=None, unit=None, kind=None, epsilon=defaults.EPSILO
         As in :func:`SARWorkbench.core.analyze`.
     frame : None or "natural"
         "natural": analyse in the frame that lines the part's faces up with the axes.
+    patterns : "regular", "pitch" or "stretch"
+        What a resize does to rows of congruent elements (:func:`SARWorkbench.core.analyze`).
     output_kind : str, optional
         The format the result will be written as (some readers keep more for some outputs).
     status : callable or None
@@ -110,7 +112,7 @@ def analyze_file(path, *, up=None, unit=None, kind=None, epsilon=defaults.EPSILO
     groups = asset.part_masks() if asset.num_parts > 1 else None
     up = units.up_of(path.suffix.lower().lstrip("."), up)
     analysis = analyze(asset.mesh, epsilon=epsilon, short_run=short_run, frame=frame, groups=groups, up=up,
-                       kind=kind)
+                       kind=kind, patterns=patterns)
     file_unit, size_unit, note = units.resolve_unit(asset.unit, unit)
     return FileAnalysis(path, asset, analysis, up, file_unit, asset.unit is not None, size_unit, note,
                         list(asset.warnings))

@@ -57,7 +57,8 @@ class PartsReport:
 
 def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, height=None,
                       anchor=defaults.ANCHOR, up=None, unit=None, layouts=(), flat=False, sheet=False,
-                      epsilon=defaults.EPSILON, short_run=defaults.SHORT_RUN, frame=None, status=None):
+                      epsilon=defaults.EPSILON, short_run=defaults.SHORT_RUN, frame=None, status=None,
+                      patterns=defaults.PATTERNS):
     """Write each part of a model, resized first when sizes are given, and its cut list.
 
     Parameters
@@ -103,7 +104,10 @@ def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, hei
         raise ResizeError(f"cannot write {folder}: folder {folder.parent} does not exist")
     up = units.up_of(kind, up)
     requested = {"width": width, "depth": depth, "height": height}
-    options = {"epsilon": epsilon, "short_run": short_run, "frame": frame}
+    if patterns == "pitch":
+        raise ResizeError("--patterns pitch adds or removes elements, and the parts a cut list lists are the "
+                          "file's own: use --patterns regular or stretch")
+    options = {"epsilon": epsilon, "short_run": short_run, "frame": frame, "patterns": patterns}
     warnings = []
     status(f"reading {source.name}")
     protect = io.referenced.input_files(source)

@@ -105,7 +105,7 @@ class ResizeReport:
 
 def resize_file(input, output, *, width=None, depth=None, height=None, dims=None, ranges=None, kind=None,
                 anchor=defaults.ANCHOR, uv=defaults.UV_MODE, up=None, unit=None, epsilon=defaults.EPSILON,
-                short_run=defaults.SHORT_RUN, frame=None, status=None):
+                short_run=defaults.SHORT_RUN, frame=None, status=None, patterns=defaults.PATTERNS):
     """Resize a model file to new overall sizes and write it.
 
     Parameters
@@ -134,6 +134,10 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
         The unit of a file that states none, and of bare sizes.
     epsilon, short_run, frame
         As in :func:`.analyze_file`.
+    patterns : "regular", "pitch" or "stretch"
+        Rows of congruent elements (slats, spindles): kept whole with equal gaps, kept at their
+        pitch with elements added or removed (meshes only: an exact solid's output refuses it),
+        or stretched with the rest (:func:`SARWorkbench.core.resize`).
     status : callable or None
         Called with a short line before each step.
 
@@ -158,8 +162,13 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
     if out_kind not in STEP_FORMATS:
         io.file_format(output, io.WRITE_FORMATS, "write")
     io.check_output(output, input)  # before any work: a bad output fails fast
-    options = {"epsilon": epsilon, "short_run": short_run, "frame": frame}
+    if patterns not in defaults.PATTERN_MODES:
+        raise ResizeError(f"unknown patterns mode {patterns!r}; use {', '.join(defaults.PATTERN_MODES)}")
+    options = {"epsilon": epsilon, "short_run": short_run, "frame": frame, "patterns": patterns}
     if out_kind in STEP_FORMATS:
+        if patterns == "pitch":
+            raise ResizeError("--patterns pitch adds or removes elements of meshes; a STEP output is the exact "
+                              "solid resized, its features kept: use --patterns regular or stretch")
         if dims or ranges:
             raise ResizeError("named dimensions and ranges resize meshes: a STEP output is the solid resized "
                               "by its width, depth and height")
@@ -178,7 +187,8 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
               for axis, lo, hi, length in ranges]
     status("resizing")
     try:
-        out = resize(asset.mesh, an, size, anchor=anchor, uv=uv, dims=dims, ranges=ranges)
+        out = resize(asset.mesh, an, size, anchor=anchor, uv=uv, dims=dims, ranges=ranges,
+                     patterns="pitch" if patterns == "pitch" else None)
         representable.refuse_unrepresentable(
             an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, found.unit, up)[0],
             names=names, unit=found.size_unit, per_file_unit=per_size_unit)

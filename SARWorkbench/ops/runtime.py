@@ -54,7 +54,7 @@ class RuntimeExport:
 
 
 def export_runtime_file(input, output, *, up=None, unit=None, uv=defaults.UV_MODE, epsilon=defaults.EPSILON,
-                        short_run=defaults.SHORT_RUN, frame=None, status=None):
+                        short_run=defaults.SHORT_RUN, frame=None, status=None, patterns=defaults.PATTERNS):
     """Analyse a model file and write it as a run-time GLB (:func:`SARWorkbench.runtime.export_runtime`).
 
     Parameters
@@ -68,8 +68,9 @@ def export_runtime_file(input, output, *, up=None, unit=None, uv=defaults.UV_MOD
         states no unit); refused for a file that states its own.
     uv : "gradient", "paper" or "off"
         Which texture correction's rates to store.
-    epsilon, short_run, frame
-        As in :func:`.analyze_file`.
+    epsilon, short_run, frame, patterns
+        As in :func:`.analyze_file`. The run time moves vertices and cannot add any: "pitch"
+        keeps rows of elements regular there instead, and says so.
 
     Returns
     -------
@@ -84,7 +85,11 @@ def export_runtime_file(input, output, *, up=None, unit=None, uv=defaults.UV_MOD
     note = _state_unit(asset, unit)
     status(f"analysing {asset.mesh.num_faces:,} triangles")
     up = units.up_of(input.suffix.lower().lstrip("."), up)
-    an = analyze(asset.mesh, epsilon=epsilon, short_run=short_run, frame=frame, groups=asset.part_masks(), up=up)
+    an = analyze(asset.mesh, epsilon=epsilon, short_run=short_run, frame=frame, groups=asset.part_masks(), up=up,
+                 patterns=patterns)
+    if patterns == "pitch" and any(p.source == "parts" for p in an.patterns):
+        note = "; ".join(filter(None, [note, "the run time cannot add vertices: rows of elements keep "
+                                       "regular spacing there, not their pitch (sar resize --patterns pitch does)"]))
     status(f"writing {output.name}")
     data, layout = export_runtime(asset, an, up=up, uv=uv)
     io.atomic_write(output, data, protect=asset.sources)
