@@ -89,9 +89,12 @@ MEMBER_SLICES = 16
 #: Curved along the axis: triangles leaning on it more than the engine's epsilon and less than
 #: facing it (faces across the axis only translate).
 CURVED_LEAN = (0.02, 0.8)
-#: A change of slope between neighbouring bins over this where the surface is curved is a
-#: kink or a crease (the engine's bound, SARWorkbench.core.tol.MAX_SLOPE_CHANGE).
-KINK_SLOPE = 0.5
+#: Bins of the slope profile for kinks: 1% of the axis each. A change of slope between
+#: neighbouring bins over KINK_SLOPE where the surface is curved is a kink or a crease: the
+#: engine's bound (SARWorkbench.core.tol.MAX_SLOPE_CHANGE = 0.5 per 1/GRID_CELLS = 1/256 of
+#: the axis, and 0.5 at one place) over a bin of this length.
+KINK_BINS = 100
+KINK_SLOPE = 0.5 * (256 / KINK_BINS + 1)
 
 
 def kind_of(name):
@@ -300,7 +303,7 @@ def flags_for(before, after, axis, target, labels, count, symmetric):
     if bent:
         flags.append("bent")
     edges, shift = displacement_profile(before, after, axis, labels)
-    kinks = kinks_on_curves(before, axis, edges, shift)
+    kinks = kinks_on_curves(before, after, axis, edges, shift, labels)
     if kinks > KINK_SLOPE:
         flags.append("kink")
     figures = stretch_figures(edges, shift)
@@ -418,19 +421,30 @@ def centre_lines_after(before, after, labels, parts, direction, origin, length):
         return (sums / counts[:, None]).reshape(len(parts), MEMBER_SLICES, 3)
 
 
-def kinks_on_curves(before, axis, edges, shift):
+def kinks_on_curves(before, after, axis, edges, shift, labels):
     """The largest change of the map's slope between neighbouring bins where the surface is
-    curved along the axis in both (some triangle leaning on it by more than EPSILON and less
-    than facing it, spanning the bin)."""
-    from SARWorkbench.core.mesh import face_normals
-
+    curved along the axis in both and either side of them (some triangle of a part that
+    deforms leaning on it by more than EPSILON and less than facing it, spanning the bin)."""
     corners = before.vertices[before.faces]
-    normals = face_normals(before.vertices, before.faces)
-    gamma = np.abs(normals[:, axis])
-    leaning = (gamma > CURVED_LEAN[0]) & (gamma < CURVED_LEAN[1])
+    moved = after.vertices[before.faces[:, 0], axis] - corners[:, 0, axis]
+    part = labels[before.faces[:, 0]]
+    count = int(labels.max()) + 1 if len(labels) else 0
+    low = np.full(count + 1, np.inf)
+    high = np.full(count + 1, -np.inf)
+    np.minimum.at(low, part, moved)
+    np.maximum.at(high, part, moved)
+    scale = float(edges[-1] - edges[0])
+    translated = (high - low <= 1e-9 * scale)[part] & (part >= 0)
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gamma = np.nan_to_num(np.abs(normals[:, axis]) / np.linalg.norm(normals, axis=1))
+    leaning = (gamma > CURVED_LEAN[0]) & (gamma < CURVED_LEAN[1]) & ~translated
     lo = corners[leaning, :, axis].min(axis=1)
     hi = corners[leaning, :, axis].max(axis=1)
-    bins = len(edges) - 1
+    coarse = np.linspace(edges[0], edges[-1], KINK_BINS + 1)
+    shift = np.interp(coarse, edges, shift)
+    edges = coarse
+    bins = KINK_BINS
     width = (edges[-1] - edges[0]) / bins
     first = np.clip(((lo - edges[0]) / width).astype(np.int64), 0, bins - 1)
     last = np.clip(((hi - edges[0]) / width).astype(np.int64), 0, bins - 1)

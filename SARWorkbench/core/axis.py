@@ -44,6 +44,7 @@ from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
 from .errors import ResizeError
 from .mesh import FaceGeometry
 from .patterns import find_patterns, regular_slabs
+from .smooth import smooth_stretch, straight_parts
 from .parts import board_ranges, find_parts, part_areas, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
 from .slabs import AXES, DIRECTIONS, AxisAnalysis, Slab, make_slabs, switch_off
@@ -78,6 +79,7 @@ class Context:
     _symmetric: dict = field(default_factory=dict)
     _parts: object = None   # Parts, or a Future of them being found in the background
     _pairs: np.ndarray = None
+    _straight: np.ndarray = None
 
     @property
     def normals(self):
@@ -151,6 +153,14 @@ class Context:
         return self._parts
 
     @property
+    def straight(self):
+        """(k,) bool: the parts that are straight members (:func:`.smooth.straight_parts`)."""
+        if self._straight is None:
+            parts = self.parts
+            self._straight = straight_parts(self.points, parts.vertex_part, parts.count)
+        return self._straight
+
+    @property
     def pairs(self):
         """Touching parts, (p, 2)."""
         if self._pairs is None:
@@ -169,6 +179,7 @@ class _Plan:
     rigid: object = None    # RigidGroups whose free groups move rigidly, or None
     distortion: float = 0.0
     inactive: list = field(default_factory=list)  # [(lo, hi)] short runs shown as inactive
+    smooth: bool = True     # its stretch holds the slope bound (:mod:`.smooth`)
 
     @property
     def length(self):
@@ -385,14 +396,17 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
         attempts = [(t, tol.SOFT_GAMMA) if t == "soft" else (t, tol.FACING_GAMMA) for t in tiers]
         if "spread" in tiers and not ctx.textured:
             attempts.append(("spread", 1.0))
+        creased = None  # a plan whose stretch could not be kept free of creases: the last resort
         for tier, limit in attempts:
             plan = _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric,
                                 gamma, tri_lo, tri_hi, lo, hi, extra, limit)
             if plan is not None and ends_only and plan.outer_share(lo, hi) > tol.OUTER_SHARE:
                 plan = None  # no better than the clean runs at the ends: keep those
+            if plan is not None and not plan.smooth:
+                creased, plan = creased or plan, None
             if plan is not None:
                 return plan
-        return None
+        return creased
 
     def boards_plan(held=None):
         """The clean runs inside boards (a board's thickness), outside ``held``: the last to give."""
@@ -602,6 +616,17 @@ class _PartLayout:
             self._memo[key] = merge_ranges(tri_lo[pick], tri_hi[pick])
         return self._memo[key]
 
+    def members(self, symmetric, lo, hi):
+        """(r, 2): the merged ranges of the straight members that deform (:func:`.smooth.straight_parts`),
+        with their mirror images on a symmetric axis (computed once)."""
+        key = ("members", symmetric)
+        if key not in self._memo:
+            parts = self.ctx.parts
+            straight = self.ctx.straight & ~self.rigid
+            ranges = merge_ranges(parts.lo[straight, self.i], parts.hi[straight, self.i])
+            self._memo[key] = union(ranges, mirrored(ranges, lo, hi)) if symmetric and len(ranges) else ranges
+        return self._memo[key]
+
     def group_ranges(self, groups, anchored_only=False, boards=True):
         """(r, 2): the ranges of the groups (the anchored ones only) and of the boards."""
         keep = groups.anchored if anchored_only else np.ones(groups.count, bool)
@@ -717,13 +742,17 @@ def _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric, gamma, 
             if (c is None or mean_change(lengths, rates, c, shrinking) > np.radians(tol.SPREAD_BUDGET_DEG)
                     or spread_length(lengths, c) < tol.SOFT_SPREAD * extent):
                 return None
+        # one stretch along each straight member, and no crease: the slope ramps (:mod:`.smooth`)
+        smoothed = smooth_stretch(c, lengths, middles, free, caps, amount, extent,
+                                  layout.members(symmetric, lo, hi))
+        c = c if smoothed is None else smoothed
         shares = lengths * c / float(np.dot(lengths, c))
         kinds = np.where(clean, "clean", tier)
         runs = [(float(edges[j]), float(edges[j + 1]), float(shares[j]), str(kinds[j]))
                 for j in np.flatnonzero(shares > 0)]
         strategy = tier + ("+rigid" if np.any(~groups.anchored) else "")
         plan = _Plan(strategy, _merge_runs(runs), hard, rigid=groups,
-                     distortion=mean_change(lengths, rates, c, shrinking))
+                     distortion=mean_change(lengths, rates, c, shrinking), smooth=smoothed is not None)
         if not options.fold_check:
             break
         early = _early_folds(ctx, i, plan, deform & ~_covered(tri_lo, tri_hi, hard), amount, sign, lo, hi)

@@ -263,8 +263,10 @@ def find_patterns(i, parts, protected, scale, rigid_parts=None, extent=None):
     return tuple(replace(p, margins=margins(p)) for p in sorted(kept, key=lambda p: p.lo))
 
 
-def _mean_rise(x, w, starts, length):
-    """The mean rise of w over congruent intervals, where all of them let it rise.
+def _mean_rise(x, w, starts, length, runs=None):
+    """The mean rise of w over congruent intervals, where all of them let it rise; where none
+    rises alike in all of them, an even rise over what lies in a run (``runs``, (r, 2): clean
+    runs, short ones included) in all of them.
 
     Parameters
     ----------
@@ -294,12 +296,17 @@ def _mean_rise(x, w, starts, length):
     total = values[:, -1] - values[:, 0]
     free = np.all(rises > 0, axis=0) if len(rises) else np.zeros(0, bool)
     mean = np.where(free, rises.mean(axis=0), 0.0)
+    if (not len(mean) or mean.sum() <= 0) and runs is not None and len(runs):
+        middles = starts[:, None] + 0.5 * (t[:-1] + t[1:])[None, :]
+        k = np.searchsorted(runs[:, 0], middles, side="right") - 1
+        in_run = (k >= 0) & (middles < runs[np.maximum(k, 0), 1])
+        mean = np.where(np.all(in_run, axis=0), np.diff(t), 0.0)
     if not len(mean) or mean.sum() <= 0:
         return t, None, total
     return t, np.r_[0.0, np.cumsum(mean)] / mean.sum(), total
 
 
-def regular_knots(x, w, pattern, min_length):
+def regular_knots(x, w, pattern, min_length, runs=None):
     """w's knots with a pattern's span made regular (see the module docstring).
 
     Parameters
@@ -309,6 +316,10 @@ def regular_knots(x, w, pattern, min_length):
     pattern : Pattern
     min_length : float
         Gaps shorter than this take no share (elements side by side).
+    runs : (r, 2) float, optional
+        The axis' clean runs, short ones included: where the gaps' shares rise alike nowhere
+        (a short run that keeps its size in one gap, a long one that stretches in another), the
+        gaps stretch evenly where all of them lie in a run.
 
     Returns
     -------
@@ -345,7 +356,7 @@ def regular_knots(x, w, pattern, min_length):
     pieces_w.append(base + np.arange(n)[:, None] * step + (element_share / n) * m[None, :])
     if gap_share > 0:
         gap_starts = el[:-1, 1]
-        tg, mg, _ = _mean_rise(x, w, gap_starts, gap)
+        tg, mg, _ = _mean_rise(x, w, gap_starts, gap, runs)
         if mg is None:
             return None
         widths = el[1:, 0] - el[:-1, 1]
@@ -392,12 +403,13 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length, reach=0.0):
         return slabs, ()
     axis = AxisAnalysis(name, lo, hi, 0.0, (), tuple(slabs), "")
     knots = {d: axis.share_knots(d) if axis.runs(d) else None for d in DIRECTIONS}
+    runs = np.array([(s.lo, s.hi) for s in slabs]).reshape(-1, 2)
     wanted = min(reach, -axis.deepest_shrink) if axis.can_shrink else 0.0
     out, done = slabs, []
     for pattern in patterns:
         trial = {}
         for d, kw in knots.items():
-            trial[d] = kw if kw is None else regular_knots(kw[0], kw[1], pattern, min_length)
+            trial[d] = kw if kw is None else regular_knots(kw[0], kw[1], pattern, min_length, runs)
             if kw is not None and trial[d] is None:
                 break
         else:

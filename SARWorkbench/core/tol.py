@@ -285,3 +285,17 @@ SURFACE_MIDDLE = 0.25
 #: differs from its neighbour's by far less, a slat of another size by far more).
 PATTERN_MIN_COUNT = 3
 PATTERN_MATCH = 5e-4
+
+#: The distribution's stretch changes by at most this much between neighbouring grid cells
+#: (:mod:`.smooth`; one cell is 1/GRID_CELLS of the extent): a jump of the slope across a
+#: curved surface is a crease in it (the normals jump), a point where an outline narrows. 0.5
+#: lets a band stretching 2.4-fold beside a fixed range ramp up over three cells (1% of the
+#: axis), which reads as a smooth bend, and costs under 1% of the band's reach.
+MAX_SLOPE_CHANGE = 0.5
+
+#: Straight members (:func:`.smooth.straight_parts`): at least MEMBER_ASPECT times longer than
+#: thick, the centre line in MEMBER_SLICES slices within MEMBER_STRAIGHT of the length of the
+#: principal axis (a tessellated round bar's slices scatter by far less; a bent one's by more).
+MEMBER_ASPECT = 4.0
+MEMBER_SLICES = 16
+MEMBER_STRAIGHT = 0.002
