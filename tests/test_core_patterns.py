@@ -7,7 +7,7 @@ import pytest
 
 from SARWorkbench.core import Mesh, ResizeError, analyze, resize
 from SARWorkbench.core import tol
-from SARWorkbench.core.patterns import Pattern, find_patterns, part_patterns, pitch_runs, range_patterns, \
+from SARWorkbench.core.patterns import Pattern, part_patterns, pitch_runs, range_patterns, \
     regular_knots
 from SARWorkbench.core.pitch import pitch_counts
 from SARWorkbench.core.smooth import smooth_stretch, straight_parts

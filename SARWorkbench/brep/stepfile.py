@@ -259,12 +259,13 @@ class StepVariants:
     ----------
     path : str or Path
         The base STEP file.
-    epsilon, short_run, frame, linear_deflection, angular_deflection_deg
+    epsilon, short_run, frame, linear_deflection, angular_deflection_deg, patterns
         As in :func:`resize_step_file`.
     """
 
     def __init__(self, path, epsilon=EPSILON, short_run=SHORT_RUN, frame=None,
-                 linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG):
+                 linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG,
+                 patterns=PATTERNS):
         from .resize import ShapeResizer
 
         self.shape = read_step(path)
