@@ -124,15 +124,31 @@ def test_elements_side_by_side_that_stretch_stretch_alike():
     np.testing.assert_allclose(at[:, 1] - at[:, 0], 1.0 / 3.0, rtol=1e-12)
 
 
-def test_what_one_gap_protects_none_may_stretch():
-    # the middle gap is protected in its first half: the others' first halves stay put too
+def test_each_gap_keeps_what_it_protects_and_the_gaps_change_alike():
+    # the middle gap stretches only in its second half, the first only in its first half
     elements = np.array([[0.0, 10.0], [20.0, 30.0], [40.0, 50.0]])
-    x = np.array([0.0, 10.0, 20.0, 30.0, 35.0, 40.0, 50.0])
-    w = np.array([0.0, 0.0, 0.5, 0.5, 0.5, 1.0, 1.0])
+    x = np.array([0.0, 10.0, 15.0, 20.0, 30.0, 35.0, 40.0, 50.0])
+    w = np.array([0.0, 0.0, 0.8, 0.8, 0.8, 0.8, 1.0, 1.0])
     new_x, new_w = regular_knots(x, w, Pattern(0, elements, rigid=True), 1e-6)
-    for start in (10.0, 30.0):
-        assert np.interp(start + 5.0, new_x, new_w) == pytest.approx(np.interp(start, new_x, new_w))
-    assert np.interp(20.0, new_x, new_w) - np.interp(10.0, new_x, new_w) == pytest.approx(0.5)
+
+    def w_at(v):
+        return np.interp(v, new_x, new_w)
+
+    assert w_at(20.0) - w_at(10.0) == pytest.approx(0.5) and w_at(40.0) - w_at(30.0) == pytest.approx(0.5)
+    assert w_at(20.0) == pytest.approx(w_at(15.0))    # gap 1's protected half stays put
+    assert w_at(35.0) == pytest.approx(w_at(30.0))    # and gap 2's
+
+
+def test_a_gap_where_the_plan_keeps_its_size_stretches_along_its_runs():
+    elements = np.array([[0.0, 10.0], [20.0, 30.0], [40.0, 50.0]])
+    x = np.array([0.0, 10.0, 20.0, 30.0, 40.0, 50.0])
+    w = np.array([0.0, 0.0, 1.0, 1.0, 1.0, 1.0])       # the second gap's run is short: it keeps its size
+    assert regular_knots(x, w, Pattern(0, elements, rigid=True), 1e-6) is None
+    runs = np.array([[10.0, 20.0], [32.0, 36.0]])
+    new_x, new_w = regular_knots(x, w, Pattern(0, elements, rigid=True), 1e-6, runs)
+    assert np.interp(40.0, new_x, new_w) - np.interp(30.0, new_x, new_w) == pytest.approx(0.5)
+    assert np.interp(32.0, new_x, new_w) == pytest.approx(np.interp(30.0, new_x, new_w))
+    assert np.interp(40.0, new_x, new_w) == pytest.approx(np.interp(36.0, new_x, new_w))
 
 
 @pytest.mark.parametrize("depth", [600.0, 370.0])

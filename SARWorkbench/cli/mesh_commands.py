@@ -152,8 +152,9 @@ def run_analyze(args):
 def pattern_line(pattern, length, mode):
     """One line of ``sar analyze`` on a row of congruent elements (``mode``: the analysis' patterns)."""
     what = "parts" if pattern.source == "parts" else "protected ranges"
-    kept = ("kept regular (whole, gaps alike)" + (", laid out at its pitch by a resize"
-                                                  if mode == "pitch" and pattern.source == "parts" else "")
+    kept = ("kept regular (whole, gaps alike)" + ("" if pattern.regular_shrink else
+                                                  " when growing; shrinking keeps the plan's shares")
+            + (", laid out at its pitch by a resize" if mode == "pitch" and pattern.source == "parts" else "")
             if pattern.regular else "stretched with the rest (--patterns stretch)" if mode == "stretch" else
             "left as the distribution has it (what one gap protects another would stretch)")
     return (f"{pattern.count} congruent {what} at a pitch of {length(pattern.pitch)} (each {length(pattern.element_length)}, "

@@ -12,18 +12,20 @@ pitch: slats, spindles, balusters, shelves, drawers, cushions. They are found tw
 With the elements [a_k, b_k] (k = 0 .. n-1) and the share w of a size change below x
 (``docs/method.md`` section 1), the span [a_0, b_(n-1)] holds S = w(b_(n-1)) - w(a_0) of the
 change, E = sum_k (w(b_k) - w(a_k)) of it in the elements and G = S - E in the gaps. A regular
-map gives every element E / n and every gap G / (n - 1), each along the mean profile of its
-kind (the elements' mean w, measured from each element's start, scaled to the share):
+map gives every element E / n and every gap G / (n - 1):
 
     w'(a_k + t) = w(a_0) + k (E / n + G / (n - 1)) + (E / n) m_E(t)          0 <= t <= b_k - a_k
-    w'(b_k + t) = w'(b_k) + (G / (n - 1)) m_G(t)                             0 <= t <= a_(k+1) - b_k
+    w'(b_k + t) = w'(b_k) + (G / (n - 1)) m_k(t)                             0 <= t <= a_(k+1) - b_k
 
-with m(t) the mean over the elements (gaps) of w's rise from their start, normalised to end at 1,
-and only where every element (gap) lets w rise: a place one of them protects stays protected in
-all. Elements that move rigidly (small parts, features riding along) take E = 0: they stay whole
-and the gaps change equally. Outside the span w is unchanged, so the extent, the anchor and
-everything outside keep their figures; the map stays one strictly increasing piecewise-linear
-map per axis.
+m_E(t) is the elements' mean rise of w from their start, normalised to end at 1, taken only
+where every element lets w rise (what one element protects stays protected in all, and the
+elements stay congruent); m_k(t) is gap k's own rise of w, normalised (what lies in a gap is no
+part of the row: only the gaps' lengths must change alike), or, where w does not rise in that
+gap (a short run keeping its size), an even rise over the runs that lie in it. Elements that
+move rigidly (small parts, features riding along) take E = 0: they stay whole and the gaps
+change equally. Outside the span w is unchanged, so the extent, the anchor and everything
+outside keep their figures; the map stays one strictly increasing piecewise-linear map per
+axis. A row is made regular only while the axis keeps the shrink it was planned for.
 """
 
 from dataclasses import dataclass, field, replace
@@ -50,7 +52,9 @@ class Pattern:
     rigid : bool
         The elements stay whole (the analysis moves them rigidly or protects them).
     regular : bool
-        The analysis made the pattern's span regular (:func:`regular_slabs`).
+        The analysis made the pattern's span regular for growing (:func:`regular_slabs`).
+    regular_shrink : bool
+        ... and for shrinking.
     margins : (bool, bool)
         Before the first and after the last element lies one gap of free space up to the next
         protected range or the end of the axis (a cot's spindles between its posts): laid out
@@ -63,6 +67,7 @@ class Pattern:
     parts: np.ndarray = field(default=None, repr=False, compare=False)
     rigid: bool = False
     regular: bool = False
+    regular_shrink: bool = False
     margins: tuple = (False, False)
 
     @property
@@ -95,7 +100,7 @@ class Pattern:
         return {"axis": "xyz"[self.axis], "count": self.count, "pitch": self.pitch,
                 "element_length": self.element_length, "gap": float(np.mean(self.gaps)),
                 "lo": self.lo, "hi": self.hi, "source": self.source, "rigid": self.rigid,
-                "regular": self.regular}
+                "regular": self.regular, "regular_shrink": self.regular_shrink}
 
     def describe(self, unit=""):
         what = "parts" if self.source == "parts" else "protected ranges"
@@ -306,6 +311,33 @@ def _mean_rise(x, w, starts, length, runs=None):
     return t, np.r_[0.0, np.cumsum(mean)] / mean.sum(), total
 
 
+def _own_rise(x, w, start, stop, runs=None):
+    """w's rise over [start, stop] as knots and a share from 0 to 1: its own shape where it
+    rises, else even over what lies in a run there (``runs``, (r, 2)); None when neither.
+
+    Returns
+    -------
+    (knots, rise) : (k,) float each, or None
+    """
+    inside = x[(x > start) & (x < stop)]
+    if runs is not None and len(runs):
+        ends = runs.ravel()
+        inside = np.unique(np.r_[inside, ends[(ends > start) & (ends < stop)]])
+    knots = np.r_[start, inside, stop]
+    values = np.interp(knots, x, w)
+    rise = values - values[0]
+    if rise[-1] > 0:
+        return knots, rise / rise[-1]
+    if runs is None or not len(runs):
+        return None
+    middles = 0.5 * (knots[:-1] + knots[1:])
+    k = np.searchsorted(runs[:, 0], middles, side="right") - 1
+    length = np.where((k >= 0) & (middles < runs[np.maximum(k, 0), 1]), np.diff(knots), 0.0)
+    if length.sum() <= 0:
+        return None
+    return knots, np.r_[0.0, np.cumsum(length)] / length.sum()
+
+
 def regular_knots(x, w, pattern, min_length, runs=None):
     """w's knots with a pattern's span made regular (see the module docstring).
 
@@ -355,14 +387,15 @@ def regular_knots(x, w, pattern, min_length, runs=None):
     pieces_x.append(starts[:, None] + t[None, :] * ((el[:, 1] - el[:, 0]) / length)[:, None])
     pieces_w.append(base + np.arange(n)[:, None] * step + (element_share / n) * m[None, :])
     if gap_share > 0:
-        gap_starts = el[:-1, 1]
-        tg, mg, _ = _mean_rise(x, w, gap_starts, gap, runs)
-        if mg is None:
-            return None
-        widths = el[1:, 0] - el[:-1, 1]
-        pieces_x.append(gap_starts[:, None] + tg[None, :] * (widths / gap)[:, None])
-        pieces_w.append(base + np.arange(n - 1)[:, None] * step + element_share / n
-                        + (gap_share / (n - 1)) * mg[None, :])
+        # every gap takes one share along its own profile: what lies in a gap is no part of
+        # the row, so only the gaps' lengths must change alike
+        for k in range(n - 1):
+            profile = _own_rise(x, w, el[k, 1], el[k + 1, 0], runs)
+            if profile is None:
+                return None
+            gx, rise = profile
+            pieces_x.append(gx)
+            pieces_w.append(base + k * step + element_share / n + (gap_share / (n - 1)) * rise)
     inner_x = np.concatenate([p.ravel() for p in pieces_x])
     inner_w = np.concatenate([p.ravel() for p in pieces_w])
     outside = (x < el[0, 0]) | (x > el[-1, 1])
@@ -410,14 +443,24 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length, reach=0.0):
         trial = {}
         for d, kw in knots.items():
             trial[d] = kw if kw is None else regular_knots(kw[0], kw[1], pattern, min_length, runs)
-            if kw is not None and trial[d] is None:
-                break
-        else:
-            made = _slabs_from_knots(slabs, trial, lo, hi, done + [pattern])
+        if knots["grow"] is not None and trial["grow"] is None:
+            continue
+        shrink = [d for d in ("shrink", "deep") if knots[d] is not None]
+        if shrink and all(trial[d] is not None for d in shrink):
+            made = _slabs_from_knots(slabs, trial, lo, hi, [p for p in done] + [pattern])
             shrinks = AxisAnalysis(name, lo, hi, 0.0, (), made, "")
-            if not axis.can_shrink or -shrinks.deepest_shrink >= wanted * (1.0 - tol.SAME_DENSITY):
-                knots, out = trial, made
-                done.append(replace(pattern, regular=True))
+            both = -shrinks.deepest_shrink >= wanted * (1.0 - tol.SAME_DENSITY)
+        else:
+            both = not shrink
+        if not both:
+            # growing stays regular; a shrink keeps the plan's shares (evened out, the gaps'
+            # runs would vanish before the shrink the axis was planned for)
+            trial = dict(knots, grow=trial["grow"])
+            if trial["grow"] is None:
+                continue
+        knots = trial
+        out = _slabs_from_knots(slabs, knots, lo, hi, [p for p in done] + [pattern])
+        done.append(replace(pattern, regular=True, regular_shrink=bool(both and shrink)))
     return out, tuple(done)
 
 

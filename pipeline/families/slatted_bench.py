@@ -3,7 +3,8 @@ evenly spaced from the front edge to the back edge.
 
 What a size change does (the rule that makes the rebuilt bench the truth for a resize):
 
-- width: the slats and the rails grow in length; the end frames keep their thickness.
+- width: the slats and the rails grow in length; the end frames keep their thickness and the
+  slats their overhang past them.
 - depth: the slats keep their number and their size, the first stays at the front edge and the
   last at the back edge, and the gaps between them change all alike; the end frames grow in
   depth, the rails keep their section and stay at the front and the back.
@@ -19,6 +20,9 @@ from .parts import box
 
 #: End frames' thickness along x, rails' width (y) and height (z), slats' width (y) (mm).
 FRAME, RAIL_WIDTH, RAIL_HEIGHT, SLAT_WIDTH = 40.0, 40.0, 60.0, 50.0
+#: The slats overhang the end frames by this much (mm): no slat's corner meets a frame's, so
+#: every slat stays its own part for readers that merge vertices by position.
+OVERHANG = 50.0
 
 PARAMETERS = (
     Parameter("width", 1200, 800, 1800, "overall width: the slats' length along x"),
@@ -33,10 +37,11 @@ def parts(p):
     """The bench's parts: (name, material, cadquery.Solid), minimum corner at the origin."""
     w, d, h, n, t = p["width"], p["depth"], p["height"], int(p["slats"]), p["slat_thickness"]
     under = h - t
-    out = [("frame L", "oak", box((0, 0, 0), (FRAME, d, under))),
-           ("frame R", "oak", box((w - FRAME, 0, 0), (w, d, under))),
-           ("rail front", "oak", box((FRAME, 0, under - RAIL_HEIGHT), (w - FRAME, RAIL_WIDTH, under))),
-           ("rail back", "oak", box((FRAME, d - RAIL_WIDTH, under - RAIL_HEIGHT), (w - FRAME, d, under)))]
+    inner = (OVERHANG + FRAME, w - OVERHANG - FRAME)
+    out = [("frame L", "oak", box((OVERHANG, 0, 0), inner[0:1] + (d, under))),
+           ("frame R", "oak", box((inner[1], 0, 0), (w - OVERHANG, d, under))),
+           ("rail front", "oak", box((inner[0], 0, under - RAIL_HEIGHT), (inner[1], RAIL_WIDTH, under))),
+           ("rail back", "oak", box((inner[0], d - RAIL_WIDTH, under - RAIL_HEIGHT), (inner[1], d, under)))]
     pitch = (d - SLAT_WIDTH) / (n - 1)
     for k in range(n):
         out.append((f"slat {k + 1}", "oak", box((0, k * pitch, under), (w, k * pitch + SLAT_WIDTH, h))))
