@@ -396,14 +396,25 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
         attempts = [(t, tol.SOFT_GAMMA) if t == "soft" else (t, tol.FACING_GAMMA) for t in tiers]
         if "spread" in tiers and not ctx.textured:
             attempts.append(("spread", 1.0))
+        if "spread" in tiers and ctx.textured:
+            # a textured model lets facing faces tilt only when nothing else stretches without a
+            # crease (a round cloth made wider: its hanging sides must widen too, or it narrows to a point)
+            attempts.append(("spread-smooth", 1.0))
         creased = None  # a plan whose stretch could not be kept free of creases: the last resort
         for tier, limit in attempts:
+            if tier == "spread-smooth":
+                if creased is None and any(t == "spread" for t, _ in attempts[:-1]):
+                    break  # the spread tier failed for its budget, not for a crease
+                tier = "spread"
             plan = _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric,
                                 gamma, tri_lo, tri_hi, lo, hi, extra, limit)
             if plan is not None and ends_only and plan.outer_share(lo, hi) > tol.OUTER_SHARE:
                 plan = None  # no better than the clean runs at the ends: keep those
             if plan is not None and not plan.smooth:
                 creased, plan = creased or plan, None
+            elif plan is not None and limit >= 1.0 and ctx.textured:
+                notes.append("the stretch reaches faces that face the axis (their texture repeats): "
+                             "without them it would crease")
             if plan is not None:
                 return plan
         return creased
