@@ -32,6 +32,8 @@ def sections(corpus):
          plot_coverage),
         ("looks_right", "Looks right: the furniture people resize, widened and narrowed",
          "scripts.looks_right", corpus_args + ["--sheet", str(OUT / "looks_right_flagged.png")], None),
+        ("patterns", "Patterns: rows of slats and spindles kept regular, or at their pitch",
+         "scripts.bench_patterns", [], None),
         ("function", "Function: seating, beds and tables made taller and lower",
          "scripts.function_table", corpus_args + ["--sheet", str(OUT / "function_sheet.png")], None),
         ("texture", "Textures: UV Jacobian kept", "scripts.texture_figures", corpus_args, None),
@@ -140,7 +142,7 @@ def main(argv=None):
     parser.add_argument("--corpus", type=Path, default=ROOT.parent / "shared" / "corpus" / "sh3d-cc0",
                         help="folder of furniture models with index.csv (default ../shared/corpus/sh3d-cc0)")
     parser.add_argument("--only", nargs="*",
-                        help="section keys to run (ground_truth coverage looks_right texture speed cli "
+                        help="section keys to run (ground_truth coverage looks_right patterns texture speed cli "
                              "reliability)")
     args = parser.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
