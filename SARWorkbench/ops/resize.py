@@ -173,7 +173,12 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
             raise ResizeError("named dimensions and ranges resize meshes: a STEP output is the solid resized "
                               "by its width, depth and height")
         return _resize_step(input, output, requested, anchor, up, unit, options, status)
-    found = analyze_file(input, up=up, unit=unit, kind=kind, output_kind=out_kind, status=status, **options)
+    if patterns == "pitch" and input.suffix.lower().lstrip(".") in STEP_FORMATS:
+        raise ResizeError("--patterns pitch copies elements of meshes; a STEP input's solids are written as "
+                          "they are: use --patterns regular or stretch")
+    # by pitch a row may gain triangles: written through a scene, not a GLB's own arrays
+    found = analyze_file(input, up=up, unit=unit, kind=kind, output_kind=None if patterns == "pitch" else out_kind,
+                         status=status, **options)
     asset, an, up = found.asset, found.analysis, found.up
     names = size_names(up)
     # a bare number is checked against the model's scale unless the user chose its unit
@@ -187,8 +192,7 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
               for axis, lo, hi, length in ranges]
     status("resizing")
     try:
-        out = resize(asset.mesh, an, size, anchor=anchor, uv=uv, dims=dims, ranges=ranges,
-                     patterns="pitch" if patterns == "pitch" else None)
+        out = resize(asset.mesh, an, size, anchor=anchor, uv=uv, dims=dims, ranges=ranges)
         representable.refuse_unrepresentable(
             an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, found.unit, up)[0],
             names=names, unit=found.size_unit, per_file_unit=per_size_unit)
@@ -197,8 +201,17 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
         hint = _hint(worded, requested, names, found.unit, scale_check)
         raise (ResizeError(f"{worded}; {hint}", worded.axis, worded.minimum, worded.maximum, worded.target,
                            reason=worded.reason, detail=worded.detail) if hint else worded) from None
+    saved_asset, saved = asset, out
+    if patterns == "pitch" and not (dims or ranges):
+        from ..core.pitch import pitch_layout
+        from ..core.resizing import axis_maps
+        from ..io.laidout import asset_with_copies
+
+        laid, vertex_source, face_source = pitch_layout(an, out, axis_maps(an, size, anchor))
+        if laid is not out:
+            saved_asset, saved = asset_with_copies(asset, laid, vertex_source, face_source)
     status(f"writing {output.name}")
-    written = io.save(asset, out, output, unit=found.unit, up=up)
+    written = io.save(saved_asset, saved, output, unit=found.unit, up=up)
     # the figures it reports, from the analysis and the triangles that turn (not the full report)
     # (a dimension's map is not the sizes' one: then every triangle's normal is computed)
     figures = resize_normal_change(asset.mesh, out, an, None if dims or ranges else size)
