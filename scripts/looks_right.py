@@ -14,8 +14,8 @@ A resize of one axis is flagged (DESIGN.md, "Looks right") when it is
   engine finds them: :func:`SARWorkbench.core.patterns.part_patterns`) ends up with gaps whose
   coefficient of variation is over 5% (pitches, for parts side by side);
 - ``bent``: a straight member (a part at least 4 times longer than thick whose centre line lies
-  within 0.1% of its length of a straight line) ends up with its centre line off its chord by
-  more than 0.5% of its length;
+  within 0.2% of its length of a straight line: :func:`SARWorkbench.core.smooth.straight_parts`)
+  ends up with its centre line off its chord by more than 0.5% of its length;
 - ``kink``: where the surface is curved along the axis (triangles there lean on it), the slope
   of the map changes between neighbouring bins by more than ``KINK_SLOPE`` (a crease or a
   point).
@@ -79,13 +79,9 @@ EXACT = 1e-6
 MIN_PART_TRIANGLES = 8
 #: Gaps of a row whose coefficient of variation exceeds this are uneven.
 UNEVEN_GAPS = 0.05
-#: A member is straight when it is this many times longer than thick and its centre line lies
-#: within STRAIGHT of its length of its chord; bent after a resize when it is off by BENT.
-MEMBER_ASPECT = 4.0
-STRAIGHT = 0.001
+#: A straight member (as the engine finds them) is bent when its centre line after a resize
+#: lies off its chord by more than this share of its length.
 BENT = 0.005
-#: Slices along a member's length for its centre line.
-MEMBER_SLICES = 16
 #: Curved along the axis: triangles leaning on it more than the engine's epsilon and less than
 #: facing it (faces across the axis only translate).
 CURVED_LEAN = (0.02, 0.8)
@@ -341,20 +337,6 @@ def uneven_rows(before, after, axis, labels, count):
     return out
 
 
-def centre_lines(vertices, labels, parts, direction, origin, length):
-    """(p, MEMBER_SLICES, 3) float: per part, the mean of its vertices in slices along a
-    direction (NaN where a slice holds none)."""
-    member = np.isin(labels, parts)
-    index = np.searchsorted(parts, labels[member])
-    t = np.einsum("ij,ij->i", vertices[member] - origin[index], direction[index]) / length[index]
-    slot = np.clip((t * MEMBER_SLICES).astype(np.int64), 0, MEMBER_SLICES - 1) + index * MEMBER_SLICES
-    size = len(parts) * MEMBER_SLICES
-    counts = np.bincount(slot, minlength=size)
-    sums = np.stack([np.bincount(slot, weights=vertices[member, k], minlength=size) for k in range(3)], axis=1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return (sums / counts[:, None]).reshape(len(parts), MEMBER_SLICES, 3)
-
-
 def chord_deviation(lines, length):
     """(p,) float: the largest distance of each centre line from the chord between its first
     and last slices, over the member's length."""
@@ -368,57 +350,21 @@ def chord_deviation(lines, length):
 
 
 def bent_members(before, after, labels, count):
-    """[(part, deviation)] of the straight members (see the module docstring) a resize bent."""
-    keep = labels >= 0
-    if not keep.any():
+    """[(part, deviation)] of the straight members (see the module docstring) a resize bent:
+    the members the engine finds (:func:`SARWorkbench.core.smooth.straight_parts`, on the mesh
+    before), their centre lines after the resize measured off their chords."""
+    from SARWorkbench.core.smooth import principal_axes, slice_means, straight_parts
+
+    if count == 0:
         return []
-    points = before.vertices[keep]
-    part = labels[keep]
-    size = np.bincount(part, minlength=count)
-    centre = np.stack([np.bincount(part, weights=points[:, k], minlength=count) for k in range(3)], axis=1)
-    centre /= np.maximum(size, 1)[:, None]
-    # the principal axis of each part's vertices: the covariance's leading eigenvector
-    d = points - centre[part]
-    cov = np.zeros((count, 3, 3))
-    for a in range(3):
-        for b in range(3):
-            cov[:, a, b] = np.bincount(part, weights=d[:, a] * d[:, b], minlength=count)
-    cov /= np.maximum(size, 1)[:, None, None]
-    values, vectors = np.linalg.eigh(cov)
-    direction = vectors[:, :, 2]
-    elongated = (values[:, 2] > (MEMBER_ASPECT ** 2) * np.maximum(values[:, 1], 1e-300)) & (size >= 8)
-    parts = np.flatnonzero(elongated)
+    parts = np.flatnonzero(straight_parts(before.vertices, labels, count))
     if not len(parts):
         return []
-    t = np.einsum("ij,ij->i", d, direction[part])
-    lo = np.full(count, np.inf)
-    hi = np.full(count, -np.inf)
-    np.minimum.at(lo, part, t)
-    np.maximum.at(hi, part, t)
-    length = np.maximum(hi - lo, 1e-300)
-    origin = centre + lo[:, None] * direction
-    lines0 = centre_lines(before.vertices, labels, parts, direction[parts], origin[parts], length[parts])
-    straight = chord_deviation(lines0, length[parts]) <= STRAIGHT
-    parts = parts[straight]
-    if not len(parts):
-        return []
-    lines1 = centre_lines_after(before, after, labels, parts, direction[parts], origin[parts], length[parts])
-    after_length = np.linalg.norm(lines1[:, -1] - lines1[:, 0], axis=1)
-    deviation = chord_deviation(lines1, np.maximum(after_length, 1e-300))
+    centre, direction, low, length, _ = principal_axes(before.vertices, labels, count)
+    lines = slice_means(before.vertices, after.vertices, labels, count, centre, direction, low, length)[parts]
+    ends = np.array([[row[np.flatnonzero(~np.isnan(row[:, 0]))[k]] for k in (0, -1)] for row in lines])
+    deviation = chord_deviation(lines, np.maximum(np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1), 1e-300))
     return [(int(p), float(v)) for p, v in zip(parts, deviation) if v > BENT]
-
-
-def centre_lines_after(before, after, labels, parts, direction, origin, length):
-    """The centre lines of parts after a resize, sliced where their vertices lay before."""
-    member = np.isin(labels, parts)
-    index = np.searchsorted(parts, labels[member])
-    t = np.einsum("ij,ij->i", before.vertices[member] - origin[index], direction[index]) / length[index]
-    slot = np.clip((t * MEMBER_SLICES).astype(np.int64), 0, MEMBER_SLICES - 1) + index * MEMBER_SLICES
-    size = len(parts) * MEMBER_SLICES
-    counts = np.bincount(slot, minlength=size)
-    sums = np.stack([np.bincount(slot, weights=after.vertices[member, k], minlength=size) for k in range(3)], axis=1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return (sums / counts[:, None]).reshape(len(parts), MEMBER_SLICES, 3)
 
 
 def kinks_on_curves(before, after, axis, edges, shift, labels):

@@ -5,7 +5,7 @@ the distribution's stretch kept crease-free and straight along straight members.
 import numpy as np
 import pytest
 
-from SARWorkbench.core import Mesh, ResizeError, analyze, resize
+from SARWorkbench.core import ResizeError, analyze, resize
 from SARWorkbench.core import tol
 from SARWorkbench.core.patterns import Pattern, part_patterns, pitch_runs, range_patterns, \
     regular_knots
@@ -13,22 +13,7 @@ from SARWorkbench.core.pitch import pitch_counts
 from SARWorkbench.core.smooth import smooth_stretch, straight_parts
 
 from . import shapes
-
-
-def box(lo, hi):
-    import trimesh
-
-    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
-    b = trimesh.creation.box(extents=hi - lo)
-    b.apply_translation((lo + hi) / 2)
-    return b
-
-
-def mesh_of(*pieces):
-    import trimesh
-
-    whole = trimesh.util.concatenate(list(pieces))
-    return Mesh(whole.vertices, whole.faces)
+from .test_core_parts import box, mesh_of
 
 
 def slatted(slats=5, width=60.0, gap=10.0, offsets=()):

@@ -47,7 +47,7 @@ from .patterns import find_patterns, regular_slabs
 from .smooth import smooth_stretch, straight_parts
 from .parts import board_ranges, find_parts, part_areas, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
-from .slabs import AXES, DIRECTIONS, AxisAnalysis, Slab, make_slabs, switch_off
+from .slabs import AXES, DIRECTIONS, AxisAnalysis, Slab, join_run, make_slabs, runs_to_slabs, switch_off
 
 @dataclass(frozen=True)
 class Options:
@@ -847,24 +847,10 @@ def _combine(plans, extent):
         kind = kinds[j] or "clean"
         here = {d: share[d][j] for d in DIRECTIONS}
         if any(v > 0 for v in here.values()):
-            last = runs[-1] if runs else None
-            if last and last[4] and last[1] == a and j not in kept and last[3] == kind and all(
-                    _same(last[2][d] / (last[1] - last[0]), here[d] / (b - a)) for d in DIRECTIONS):
-                last[1] = b
-                for d in DIRECTIONS:
-                    last[2][d] += here[d]
-                continue
-            runs.append([a, b, here, kind, True])
+            join_run(runs, a, b, here, kind, joinable=j not in kept)
         elif inactive[j]:
             runs.append([a, b, here, kind, False])
-    total = {d: sum(r[2][d] for r in runs) or 1.0 for d in DIRECTIONS}
-    return tuple(Slab(a, b, on, float(sh["grow"] / total["grow"]), kind == "manual",
-                      float(sh["shrink"] / total["shrink"]), kind, float(sh["deep"] / total["deep"]))
-                 for a, b, sh, kind, on in runs)
-
-
-def _same(a, b):
-    return abs(a - b) <= tol.SAME_DENSITY * max(abs(a), abs(b))
+    return runs_to_slabs(runs)
 
 
 def _rigid_samples(ctx, layout, axis, plans, lo, hi):

@@ -34,7 +34,7 @@ import numpy as np
 
 from . import tol
 from .defaults import PATTERN_MODES  # noqa: F401  (what ``patterns=`` may ask for)
-from .slabs import DIRECTIONS, AxisAnalysis, Slab
+from .slabs import DIRECTIONS, AxisAnalysis, join_run, runs_to_slabs
 
 
 @dataclass(frozen=True)
@@ -483,21 +483,8 @@ def _slabs_from_knots(slabs, knots, lo, hi, spans):
         source = slabs[owner[j]]
         kind = source.kind if source.lo <= middles[j] <= source.hi else "clean"
         if any(v > 0 for v in here.values()):
-            last = out[-1] if out else None
-            if last and last[4] and last[1] == a and last[3] == kind and all(
-                    _same(last[2][d] / (last[1] - last[0]), here[d] / (b - a)) for d in DIRECTIONS):
-                last[1] = b
-                for d in DIRECTIONS:
-                    last[2][d] += here[d]
-                continue
-            out.append([a, b, here, kind, True])
+            join_run(out, a, b, here, kind)
         elif not in_span[j] and source.lo <= middles[j] <= source.hi and not source.active:
             if not (out and not out[-1][4] and out[-1][0] == source.lo):  # one row per short run
                 out.append([float(source.lo), float(source.hi), here, source.kind, False])
-    total = {d: sum(r[2][d] for r in out) or 1.0 for d in DIRECTIONS}
-    return tuple(Slab(a, b, on, sh["grow"] / total["grow"], kind == "manual", sh["shrink"] / total["shrink"],
-                      kind, sh["deep"] / total["deep"]) for a, b, sh, kind, on in out)
-
-
-def _same(a, b):
-    return abs(a - b) <= tol.SAME_DENSITY * max(abs(a), abs(b))
+    return runs_to_slabs(out)

@@ -259,6 +259,33 @@ class AxisAnalysis:
         }
 
 
+def join_run(runs, a, b, shares, kind, joinable=True):
+    """Add the piece [a, b] with its shares per direction to ``runs`` ([lo, hi, {direction:
+    share}, kind, active] rows): the last run grows over it when it ends at a, is active and of
+    the kind and stretches alike in every direction (and ``joinable``), else it is a new run."""
+    last = runs[-1] if runs else None
+    if joinable and last and last[4] and last[1] == a and last[3] == kind and all(
+            _same_density(last[2][d] / (last[1] - last[0]), shares[d] / (b - a)) for d in DIRECTIONS):
+        last[1] = b
+        for d in DIRECTIONS:
+            last[2][d] += shares[d]
+        return
+    runs.append([a, b, dict(shares), kind, True])
+
+
+def runs_to_slabs(runs):
+    """:class:`Slab` objects from [lo, hi, {direction: share}, kind, active] rows, each
+    direction's shares made to sum to 1."""
+    total = {d: sum(r[2][d] for r in runs) or 1.0 for d in DIRECTIONS}
+    return tuple(Slab(a, b, on, float(sh["grow"] / total["grow"]), kind == "manual",
+                      float(sh["shrink"] / total["shrink"]), kind, float(sh["deep"] / total["deep"]))
+                 for a, b, sh, kind, on in runs)
+
+
+def _same_density(a, b):
+    return abs(a - b) <= tol.SAME_DENSITY * max(abs(a), abs(b))
+
+
 def make_slabs(gaps, short_run, manual=(), min_gap=0.0):
     """Turn clean runs (plus hand-made ones) into :class:`Slab` objects with shares.
 

@@ -151,11 +151,8 @@ def smooth_stretch(c, lengths, middles, free, caps, amount, extent, members=None
     return out * (amount / reached) if reached > 0 else None
 
 
-def straight_parts(points, vertex_part, count):
-    """(k,) bool: the parts that are straight members: at least ``tol.MEMBER_ASPECT`` times
-    longer than thick (the spread of their vertices along their principal axis against across
-    it), with the centre line (the mean of their vertices in ``tol.MEMBER_SLICES`` slices along
-    that axis) within ``tol.MEMBER_STRAIGHT`` of their length of the line through its ends.
+def principal_axes(points, vertex_part, count):
+    """Each part's centre, principal direction and extent along it, from its vertices.
 
     Parameters
     ----------
@@ -163,11 +160,17 @@ def straight_parts(points, vertex_part, count):
     vertex_part : (n,) int64
         Part of each vertex, -1 for none.
     count : int
-        Number of parts.
+
+    Returns
+    -------
+    centre, direction : (k, 3) float
+        The mean of the part's vertices and the unit leading eigenvector of their covariance.
+    low, length : (k,) float
+        Where the vertices start along that direction (from the centre) and how far they reach.
+    spread : (k, 3) float
+        The covariance's eigenvalues, ascending (the vertices' variance along and across).
     """
     member = vertex_part >= 0
-    if not member.any() or count == 0:
-        return np.zeros(count, bool)
     part = vertex_part[member]
     p = points[member]
     size = np.bincount(part, minlength=count).astype(np.float64)
@@ -178,28 +181,66 @@ def straight_parts(points, vertex_part, count):
     for a in range(3):
         for b in range(a, 3):
             cov[:, a, b] = cov[:, b, a] = np.bincount(part, weights=d[:, a] * d[:, b], minlength=count)
-    values, vectors = np.linalg.eigh(cov / np.maximum(size, 1.0)[:, None, None])
+    spread, vectors = np.linalg.eigh(cov / np.maximum(size, 1.0)[:, None, None])
     direction = vectors[:, :, 2]
-    long = values[:, 2] > tol.MEMBER_ASPECT ** 2 * np.maximum(values[:, 1], 0.0)
-    long &= values[:, 2] > 0
-    if not long.any():
-        return long
     t = np.einsum("ij,ij->i", d, direction[part])
     low = np.full(count, np.inf)
     high = np.full(count, -np.inf)
     np.minimum.at(low, part, t)
     np.maximum.at(high, part, t)
-    length = np.maximum(high - low, 1e-300)
-    slices = tol.MEMBER_SLICES
+    return centre, direction, low, np.maximum(high - low, 1e-300), spread
+
+
+def slice_means(positions, values, vertex_part, count, centre, direction, low, length,
+                slices=tol.MEMBER_SLICES):
+    """(k, slices, 3) float: per part, the mean of ``values`` over its vertices in slices along
+    its principal direction, sliced where ``positions`` lie (NaN in a slice holding none).
+
+    Parameters
+    ----------
+    positions, values : (n, 3) float
+        Where the vertices are sliced (before a change) and what is averaged (after it, or the
+        same points).
+    vertex_part : (n,) int64
+    count : int
+    centre, direction, low, length
+        As :func:`principal_axes` gives them.
+    """
+    member = vertex_part >= 0
+    part = vertex_part[member]
+    t = np.einsum("ij,ij->i", positions[member] - centre[part], direction[part])
     slot = part * slices + np.clip(((t - low[part]) / length[part] * slices).astype(np.int64), 0, slices - 1)
     counts = np.bincount(slot, minlength=count * slices).reshape(count, slices)
-    across = d - t[:, None] * direction[part]  # off the principal axis through the centre
-    line = np.stack([np.bincount(slot, weights=across[:, k], minlength=count * slices) for k in range(3)],
+    sums = np.stack([np.bincount(slot, weights=values[member, k], minlength=count * slices) for k in range(3)],
                     axis=1).reshape(count, slices, 3)
     with np.errstate(invalid="ignore", divide="ignore"):
-        line /= counts[:, :, None]
-    line[counts == 0] = 0.0
-    # the centre line's distance from the principal axis (a straight member's is nil everywhere;
-    # the axis through the centre lies within that of the line through its ends)
-    off = np.linalg.norm(line, axis=2).max(axis=1)
-    return long & (off <= tol.MEMBER_STRAIGHT * length)
+        return sums / counts[:, :, None]
+
+
+def straight_parts(points, vertex_part, count):
+    """(k,) bool: the parts that are straight members: at least ``tol.MEMBER_ASPECT`` times
+    longer than thick (the spread of their vertices along their principal axis against across
+    it), with the centre line (the mean of their vertices in ``tol.MEMBER_SLICES`` slices along
+    that axis) within ``tol.MEMBER_STRAIGHT`` of their length of the principal axis.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+    vertex_part : (n,) int64
+        Part of each vertex, -1 for none.
+    count : int
+        Number of parts.
+    """
+    if count == 0 or not (vertex_part >= 0).any():
+        return np.zeros(count, bool)
+    centre, direction, low, length, spread = principal_axes(points, vertex_part, count)
+    long = (spread[:, 2] > tol.MEMBER_ASPECT ** 2 * np.maximum(spread[:, 1], 0.0)) & (spread[:, 2] > 0)
+    if not long.any():
+        return long
+    line = slice_means(points, points, vertex_part, count, centre, direction, low, length)
+    # the centre line's distance from the principal axis through the centre (a straight
+    # member's is nil all along)
+    off = line - centre[:, None, :]
+    off -= np.einsum("psk,pk->ps", off, direction)[:, :, None] * direction[:, None, :]
+    distance = np.nan_to_num(np.linalg.norm(off, axis=2), nan=0.0).max(axis=1)
+    return long & (distance <= tol.MEMBER_STRAIGHT * length)
