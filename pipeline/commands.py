@@ -235,6 +235,9 @@ def run_catalogue(args):
     try:
         sets = read_parameter_sets(args.sets, args.set_name)
         options = analysis_options(args)
+        if options.get("patterns") == "pitch":
+            raise ParameterError("--patterns pitch adds or removes elements, and a catalogue's variants are "
+                                 "its base resized as it is: use --patterns regular (the default) or stretch")
         plan = plan_catalogue(args.source, sets, args.formats, args.up, args.truth, options, args.unit,
                               args.parts, args.strict, args.ignore_unknown)  # all checks first
     except ParameterError as error:

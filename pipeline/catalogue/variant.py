@@ -82,7 +82,8 @@ def _step_variants(base):
             source = Path(scratch) / "base.step"
             source.write_bytes(base.step_bytes)
             made = StepVariants(source, epsilon=options["epsilon"], short_run=options["short_run"],
-                                frame="natural" if base.analysis.frame is not None else None)
+                                frame="natural" if base.analysis.frame is not None else None,
+                                patterns=options.get("patterns", "regular"))
         while len(_STEP_VARIANTS) >= _STEP_VARIANTS_KEPT:
             _STEP_VARIANTS.pop(next(iter(_STEP_VARIANTS)))
         _STEP_VARIANTS[key] = made
