@@ -268,10 +268,8 @@ def find_patterns(i, parts, protected, scale, rigid_parts=None, extent=None):
     return tuple(replace(p, margins=margins(p)) for p in sorted(kept, key=lambda p: p.lo))
 
 
-def _mean_rise(x, w, starts, length, runs=None):
-    """The mean rise of w over congruent intervals, where all of them let it rise; where none
-    rises alike in all of them, an even rise over what lies in a run (``runs``, (r, 2): clean
-    runs, short ones included) in all of them.
+def _mean_rise(x, w, starts, length):
+    """The mean rise of w over congruent intervals, where all of them let it rise.
 
     Parameters
     ----------
@@ -285,11 +283,9 @@ def _mean_rise(x, w, starts, length, runs=None):
     -------
     t : (T,) float
         Knots from 0 to length.
-    m : (T,) float
-        Mean rise at t, non-decreasing, from 0 to 1; None when w does not rise anywhere all
-        intervals let it (then they cannot share the change alike).
-    total : (n,) float
-        Each interval's own rise.
+    m : (T,) float or None
+        Mean rise at t, non-decreasing, from 0 to 1; None when w rises nowhere all intervals
+        let it (then they cannot share the change alike).
     """
     relative = x[None, :] - starts[:, None]
     inside = (relative > 0) & (relative < length)
@@ -298,17 +294,11 @@ def _mean_rise(x, w, starts, length, runs=None):
     t[-1] = length
     values = np.interp(starts[:, None] + t[None, :], x, w)
     rises = np.diff(values, axis=1)  # (n, T - 1)
-    total = values[:, -1] - values[:, 0]
     free = np.all(rises > 0, axis=0) if len(rises) else np.zeros(0, bool)
     mean = np.where(free, rises.mean(axis=0), 0.0)
-    if (not len(mean) or mean.sum() <= 0) and runs is not None and len(runs):
-        middles = starts[:, None] + 0.5 * (t[:-1] + t[1:])[None, :]
-        k = np.searchsorted(runs[:, 0], middles, side="right") - 1
-        in_run = (k >= 0) & (middles < runs[np.maximum(k, 0), 1])
-        mean = np.where(np.all(in_run, axis=0), np.diff(t), 0.0)
     if not len(mean) or mean.sum() <= 0:
-        return t, None, total
-    return t, np.r_[0.0, np.cumsum(mean)] / mean.sum(), total
+        return t, None
+    return t, np.r_[0.0, np.cumsum(mean)] / mean.sum()
 
 
 def _own_rise(x, w, start, stop, runs=None):
@@ -379,7 +369,7 @@ def regular_knots(x, w, pattern, min_length, runs=None):
     base = at[0, 0]
     step = element_share / n + (gap_share / (n - 1) if n > 1 else 0.0)
     if element_share > 0:
-        t, m, _ = _mean_rise(x, w, starts, length)
+        t, m = _mean_rise(x, w, starts, length)
         if m is None:
             return None
     else:
