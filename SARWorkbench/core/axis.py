@@ -38,8 +38,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import tol
+from .accessories import find_accessories
 from .distribution import (distribute, grid_edges, is_mirror_symmetric, mean_change, overlap_sums,
                            spread_length, symmetrise)
+from .hardware import find_hardware, plates, setback_ranges, sunk_triangles
 from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
 from .errors import ResizeError
 from .mesh import FaceGeometry
@@ -73,6 +75,7 @@ class Context:
     hi: np.ndarray
     groups: np.ndarray = None
     textured: bool = False  # the mesh has UVs
+    up: int = None          # the up axis, where accessories rest (None: none are looked for)
     _volumes: np.ndarray = None
     _part_areas: tuple = None
     _bent: dict = field(default_factory=dict)
@@ -80,6 +83,8 @@ class Context:
     _parts: object = None   # Parts, or a Future of them being found in the background
     _pairs: np.ndarray = None
     _straight: np.ndarray = None
+    _accessories: np.ndarray = None
+    _hardware: object = None
 
     @property
     def normals(self):
@@ -167,6 +172,28 @@ class Context:
             parts = self.parts
             self._pairs = touching_pairs(parts.lo, parts.hi, tol.TOUCH * float((self.hi - self.lo).max()))
         return self._pairs
+
+
+    @property
+    def accessories(self):
+        """(k,) bool: parts that rest loose on the piece (:func:`.accessories.find_accessories`)."""
+        if self._accessories is None:
+            parts = self.parts
+            if self.up is None:
+                self._accessories = np.zeros(parts.count, bool)
+            else:
+                self._accessories = find_accessories(parts.lo, parts.hi, self.pairs, self.up, self.lo, self.hi,
+                                                     tol.TOUCH * float((self.hi - self.lo).max()))
+        return self._accessories
+
+    @property
+    def hardware(self):
+        """Hardware: handles and knobs on panels (:func:`.hardware.find_hardware`)."""
+        if self._hardware is None:
+            parts = self.parts
+            self._hardware = find_hardware(parts.lo, parts.hi, self.pairs, self.up, self.lo, self.hi,
+                                           tol.TOUCH * float((self.hi - self.lo).max()))
+        return self._hardware
 
 
 @dataclass
@@ -326,6 +353,10 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
         fold = _fold_range(ctx, i, axis, bent)
 
     _explain(notes, name, extent, options, plans, symmetric, count, plan0, deep_from)
+    if layout is not None and len(layout.setbacks):
+        notes.append(f"{len(layout.setbacks)} setback(s) keep their size (from a panel's edge to the hardware or "
+                     "holes nearest it): " + ", ".join(f"{a:.6g}..{b:.6g}" for a, b in layout.setbacks[:6])
+                     + (" ..." if len(layout.setbacks) > 6 else ""))
     share = axis.active_length / extent
     if axis.can_grow and share < tol.THIN_STRETCH:
         slope = 1 + (options.growth - 1) / share
@@ -369,13 +400,21 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
     # tier 0: the clean runs; every small part's range protected
     if layout:
         deform0 = layout.deform("small")
-        steep0 = layout.steep_ranges("small", eps)
+        steep0 = union(layout.steep_ranges("small", eps), layout.setbacks)
+        if len(layout.setbacks) and not len(free_gaps(protect(union(steep0, layout.group_ranges(layout.groups0),
+                                                                      kept)), lo, hi, tol.MIN_SLAB * extent)):
+            layout.setbacks = np.empty((0, 2))  # they would leave nothing free: the plain rule
+            steep0 = layout.steep_ranges("small", eps)
     else:
         deform0 = np.ones(len(ctx.faces), bool)
         steep0 = merge_ranges(tri_lo[ctx.solid & (gamma > eps)], tri_hi[ctx.solid & (gamma > eps)])
-    hard0 = protect(union(steep0, layout.group_ranges(layout.groups0) if layout else np.empty((0, 2)), kept))
+    riding = layout.riding() if layout else None  # accessories ride on the part under them
+    held = layout.group_ranges(layout.groups0, riding=riding) if layout else np.empty((0, 2))
+    hard0 = protect(union(steep0, held, kept))
     # (a triangle inside a protected range cannot span a clean run's end: no need to exclude it)
     plan0, fold_dropped = _clean_plan(ctx, i, options, hard0, manual, deform0, tri_range, lo, hi, "slabs", notes)
+    if plan0 is not None and riding is not None and riding.any():
+        plan0.rigid = layout.groups0  # (the small parts' groups it protects stay where the map is flat)
     if plan0 is None and layout and layout.groups0.count:
         # small parts ride along instead of protecting their range (knobs covering an axis)
         free0 = layout.groups0
@@ -568,6 +607,7 @@ class _PartLayout:
     groups: object          # RigidGroups of all rigid parts
     boards: np.ndarray      # (b, 2) thickness of boards inside deforming parts
     gamma: np.ndarray       # (m,) |n . axis|
+    setbacks: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))  # (s, 2) kept runs
     _memo: dict = field(default_factory=dict)
 
     @classmethod
@@ -588,10 +628,15 @@ class _PartLayout:
         if k < 2:
             empty = np.zeros(k, bool)
             groups = rigid_groups(parts, empty, i, lo, hi, ctx.pairs, 0.0)
-            return cls(ctx, i, empty, empty, groups, groups, boards, gamma)
+            return cls(ctx, i, empty, empty, groups, groups, boards, gamma,
+                       _setbacks(ctx, i, gamma, tri_lo, tri_hi, ctx.hardware, extent) if k else np.empty((0, 2)))
         touch = tol.TOUCH * float((ctx.hi - ctx.lo).max())
         size = parts.extents[:, i]
         small = size < tol.SMALL_PART * extent
+        if i != ctx.up:
+            small |= ctx.accessories  # pillows and vases never stretch across: they ride
+        hardware = ctx.hardware
+        small |= hardware.found & (hardware.normal != i)  # a handle keeps its centres
         if small.all():
             small = np.zeros(k, bool)  # nothing would be left to stretch: the layout is the shape
         # parts with (almost) no gently curved run of their own: rigid when they can ride along
@@ -600,11 +645,21 @@ class _PartLayout:
         feature = ~small & (own < tol.FEATURE_FREE) & ~at_end & (size <= tol.RIGID_FEATURE * extent)
         if above is not None:
             feature &= parts.hi[:, i] <= above
-        groups0 = _rigid_groups(parts, small, i, lo, hi, ctx.pairs, touch, extent)
+        loose = ctx.accessories if i != ctx.up else None
+        groups0 = _rigid_groups(parts, small, i, lo, hi, ctx.pairs, touch, extent, loose)
         feature &= ~_bridges(parts, feature, groups0, ctx.pairs)
         rigid = small | feature
-        return cls(ctx, i, small, rigid, groups0, _rigid_groups(parts, rigid, i, lo, hi, ctx.pairs, touch, extent),
-                   boards, gamma)
+        return cls(ctx, i, small, rigid, groups0, _rigid_groups(parts, rigid, i, lo, hi, ctx.pairs, touch, extent, loose),
+                   boards, gamma, _setbacks(ctx, i, gamma, tri_lo, tri_hi, hardware, extent))
+
+    def riding(self):
+        """(g,) bool: the groups of small parts (:attr:`groups0`) made of accessories alone that
+        no end or neighbour holds: they ride on the part under them in every tier."""
+        groups = self.groups0
+        accessory = self.ctx.accessories if self.i != self.ctx.up else np.zeros(self.ctx.parts.count, bool)
+        member = groups.part_group >= 0
+        other = np.bincount(groups.part_group[member], weights=~accessory[member], minlength=groups.count)
+        return (other == 0) & ~groups.anchored & (np.bincount(groups.part_group[member], minlength=groups.count) > 0)
 
     def deform(self, which):
         """(m,) bool: triangles that follow the map, outside the "small" or the "rigid" parts
@@ -638,17 +693,36 @@ class _PartLayout:
             self._memo[key] = union(ranges, mirrored(ranges, lo, hi)) if symmetric and len(ranges) else ranges
         return self._memo[key]
 
-    def group_ranges(self, groups, anchored_only=False, boards=True):
-        """(r, 2): the ranges of the groups (the anchored ones only) and of the boards."""
+    def group_ranges(self, groups, anchored_only=False, boards=True, riding=None):
+        """(r, 2): the ranges of the groups (the anchored ones only) and of the boards, less the
+        ``riding`` groups ((g,) bool, if given)."""
         keep = groups.anchored if anchored_only else np.ones(groups.count, bool)
+        if riding is not None:
+            keep = keep & ~riding
         ranges = np.column_stack([groups.lo[keep], groups.hi[keep]])
         return np.vstack([ranges, self.boards]) if boards else ranges
 
 
-def _rigid_groups(parts, rigid, i, lo, hi, pairs, touch, extent):
+def _setbacks(ctx, i, gamma, tri_lo, tri_hi, hardware, extent):
+    """(s, 2): the runs between an edge and the hardware or holes near it, which keep their
+    size (:func:`.hardware.setback_ranges`)."""
+    parts = ctx.parts
+    plate, thin = plates(parts, i)
+    if not (plate.any() or hardware.found.any()):
+        return np.empty((0, 2))
+    sunk = np.flatnonzero(sunk_triangles(parts, plate, thin, parts.face_part, ctx.geometry.lo, ctx.geometry.hi,
+                                         tol.TOUCH * float((ctx.hi - ctx.lo).max())) & ctx.solid)
+    return setback_ranges(parts, hardware, i, tri_lo[sunk], tri_hi[sunk], parts.face_part[sunk],
+                          tol.MIN_SLAB * extent)
+
+
+def _rigid_groups(parts, rigid, i, lo, hi, pairs, touch, extent, loose=None):
     """Touching rigid parts grouped, except that a group reaching from one end of the axis to
     the other (knobs side by side along a bar) cannot move as one while the piece grows: its
-    parts move each on its own."""
+    parts move each on its own. An accessory (``loose``, (k,) bool) joins no group of other
+    parts: a pillow against a bed's post rides on the mattress, the post stays with the frame."""
+    if loose is not None and loose.any() and len(pairs):
+        pairs = pairs[loose[pairs[:, 0]] == loose[pairs[:, 1]]]
     groups = rigid_groups(parts, rigid, i, lo, hi, pairs, touch)
     wide = np.flatnonzero((groups.lo <= lo + touch) & (groups.hi >= hi - touch))
     if not len(wide):
@@ -718,7 +792,7 @@ def _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric, gamma, 
     deform = layout.deform("rigid")
     limit = tol.SOFT_GAMMA if limit is None else limit
     steep = layout.steep_ranges("rigid", limit) if limit < 1.0 else np.empty((0, 2))
-    hard = union(steep, layout.group_ranges(groups, anchored_only=True),
+    hard = union(steep, layout.group_ranges(groups, anchored_only=True), layout.setbacks,
                  np.empty((0, 2)) if extra is None else extra)
     clean_hard = union(layout.steep_ranges("rigid", options.epsilon), hard)
     weight = ctx.areas * (ctx.solid & deform & (gamma > options.epsilon)) * gamma * np.sqrt(

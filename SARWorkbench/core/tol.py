@@ -299,3 +299,40 @@ MAX_SLOPE_CHANGE = 0.5
 MEMBER_ASPECT = 4.0
 MEMBER_SLICES = 16
 MEMBER_STRAIGHT = 0.002
+
+#: Accessories (:mod:`.accessories`: pillows, throws, books, vases lying loose on the piece):
+#: a part counts when its lowest point is above ACCESSORY_LIFT of the height (it is off the
+#: floor: legs and plinths are not), it is at most ACCESSORY_SIZE of the model across each
+#: horizontal axis (a bedspread or a seat deck spans the piece: it is structure), and a part
+#: touching it stands in a row with it when their bottoms are level to ACCESSORY_LEVEL of the
+#: lower one's height and their height ranges share ACCESSORY_BESIDE of it (seat or back
+#: cushions in a row stand on one deck; a pillow on a seat shares little of the seat's height,
+#: and one leaning on a back cushion stands higher than the cushion's bottom).
+ACCESSORY_LIFT = 0.1
+ACCESSORY_SIZE = 0.5
+ACCESSORY_BESIDE = 0.5
+ACCESSORY_LEVEL = 0.1
+
+#: Texture islands that do not tile (:mod:`.islands`): two islands' UV boxes overlap when they
+#: share at least ISLAND_OVERLAP of a repeat in u and in v (islands packed edge to edge in an
+#: atlas touch, with padding of a texel or so: 1/1000 of a repeat is a texel of a 1k texture);
+#: an island lies within one repeat when its UVs do, to ISLAND_OVERLAP; a lone island is a
+#: placed print when it fills PRINT_FILL of its repeat in u and in v (a texture drawn once over
+#: the whole surface: a bedspread's pattern, a label).
+ISLAND_OVERLAP = 1e-3
+PRINT_FILL = 0.9
+
+#: Hardware (:mod:`.hardware`: handles, knobs, pulls, hinges): a separate part on a panel's
+#: face, within the face across it, standing out of it by under SMALL_PART of the panel's
+#: longer side, and under SMALL_PART of the model along its own narrower side across it (a bar
+#: handle may be long, a back cushion leaning on a sofa's back is tall: it is no hardware). A plate (a
+#: panel that holds rows of holes) is a part whose thickness is at most PLATE_THIN of its
+#: second-smallest extent. Features at most CENTRED of their panel off its middle are centred
+#: on it: the change goes to both sides alike.
+PLATE_THIN = 0.25
+CENTRED = 0.01
+#: Hardware has a body, every extent at least HARDWARE_BODY of its panel's longer side (a bar's
+#: 10 mm on a 1 m front), and spans at most HARDWARE_SPAN of its panel along the face (a
+#: decorative strip along a front, or a line drawn as its own part, is no handle).
+HARDWARE_BODY = 0.01
+HARDWARE_SPAN = 0.5
