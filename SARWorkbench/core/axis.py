@@ -324,7 +324,7 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
     patterns = ()
     if strategies:
         slabs, patterns = _patterns(ctx, i, layout, hard0, kept, slabs, options.patterns,
-                                    (1.0 - options.shrink) * extent)
+                                    (1.0 - options.shrink) * extent, deep_from)
     if len(disabled):
         # numbered as the finished analysis shows them, whatever produced them
         slabs = switch_off(slabs, disabled)
@@ -371,7 +371,7 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True):
                    patterns=patterns)
 
 
-def _patterns(ctx, i, layout, protected, kept, slabs, mode, reach):
+def _patterns(ctx, i, layout, protected, kept, slabs, mode, reach, deep_from=None):
     """The patterns along axis i (:func:`.patterns.find_patterns`) and the runs with them made
     regular, unless the mode is "stretch", as long as the axis can still shrink by ``reach``;
     patterns reaching into kept ranges are left alone."""
@@ -381,7 +381,7 @@ def _patterns(ctx, i, layout, protected, kept, slabs, mode, reach):
     found = tuple(p for p in found if not len(kept) or np.all((p.hi <= kept[:, 0]) | (p.lo >= kept[:, 1])))
     if mode == "stretch" or not found:
         return slabs, found
-    slabs, made = regular_slabs(slabs, lo, hi, AXES[i], found, tol.MIN_SLAB * (hi - lo), reach)
+    slabs, made = regular_slabs(slabs, lo, hi, AXES[i], found, tol.MIN_SLAB * (hi - lo), reach, deep_from)
     made_at = {(p.lo, p.hi) for p in made}
     return slabs, tuple(next((m for m in made if (m.lo, m.hi) == (p.lo, p.hi)), p) if (p.lo, p.hi) in made_at
                         else p for p in found)
@@ -435,28 +435,18 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
         attempts = [(t, tol.SOFT_GAMMA) if t == "soft" else (t, tol.FACING_GAMMA) for t in tiers]
         if "spread" in tiers and not ctx.textured:
             attempts.append(("spread", 1.0))
-        if "spread" in tiers and ctx.textured:
-            # a textured model lets facing faces tilt only when nothing else stretches without a
-            # crease (a round cloth made wider: its hanging sides must widen too, or it narrows to a point)
-            attempts.append(("spread-smooth", 1.0))
-        creased = None  # a plan whose stretch could not be kept free of creases: the last resort
+        # a plan whose stretch cannot be kept free of creases (:mod:`.smooth`) is still taken
+        # before a later tier: that one bends more of the surface (a soft seat would spread over
+        # its curved frame; on a textured model, faces facing the axis would tilt, which DESIGN.md's
+        # texture contract forbids), which reads worse than a ramp steeper than the bound
         for tier, limit in attempts:
-            if tier == "spread-smooth":
-                if creased is None and any(t == "spread" for t, _ in attempts[:-1]):
-                    break  # the spread tier failed for its budget, not for a crease
-                tier = "spread"
             plan = _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric,
                                 gamma, tri_lo, tri_hi, lo, hi, extra, limit)
             if plan is not None and ends_only and plan.outer_share(lo, hi) > tol.OUTER_SHARE:
                 plan = None  # no better than the clean runs at the ends: keep those
-            if plan is not None and not plan.smooth:
-                creased, plan = creased or plan, None
-            elif plan is not None and limit >= 1.0 and ctx.textured:
-                notes.append("the stretch reaches faces that face the axis (their texture repeats): "
-                             "without them it would crease")
             if plan is not None:
                 return plan
-        return creased
+        return None
 
     def boards_plan(held=None):
         """The clean runs inside boards (a board's thickness), outside ``held``: the last to give."""

@@ -399,7 +399,7 @@ def regular_knots(x, w, pattern, min_length, runs=None):
     return all_x[keep], all_w
 
 
-def regular_slabs(slabs, lo, hi, name, patterns, min_length, reach=0.0):
+def regular_slabs(slabs, lo, hi, name, patterns, min_length, reach=0.0, deep_from=None):
     """The runs of an axis with each pattern's span made regular, in every direction.
 
     Parameters
@@ -415,6 +415,9 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length, reach=0.0):
         A pattern is made regular only when the axis can still shrink by this much (or by as
         much as before, when that was less): evening a row out must not refuse a size the plan
         allowed (mesh unit, >= 0).
+    deep_from : float or None
+        Where the shrink's second stage starts (:attr:`.slabs.AxisAnalysis.deep_from`, < 0): the
+        reach is judged with both stages (a gap the first stage shortens holds less of the second).
 
     Returns
     -------
@@ -424,7 +427,7 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length, reach=0.0):
     """
     if not patterns or not slabs:
         return slabs, ()
-    axis = AxisAnalysis(name, lo, hi, 0.0, (), tuple(slabs), "")
+    axis = AxisAnalysis(name, lo, hi, 0.0, (), tuple(slabs), "", deep_from=deep_from)
     knots = {d: axis.share_knots(d) if axis.runs(d) else None for d in DIRECTIONS}
     runs = np.array([(s.lo, s.hi) for s in slabs]).reshape(-1, 2)
     wanted = min(reach, -axis.deepest_shrink) if axis.can_shrink else 0.0
@@ -438,7 +441,7 @@ def regular_slabs(slabs, lo, hi, name, patterns, min_length, reach=0.0):
         shrink = [d for d in ("shrink", "deep") if knots[d] is not None]
         if shrink and all(trial[d] is not None for d in shrink):
             made = _slabs_from_knots(slabs, trial, lo, hi, [p for p in done] + [pattern])
-            shrinks = AxisAnalysis(name, lo, hi, 0.0, (), made, "")
+            shrinks = AxisAnalysis(name, lo, hi, 0.0, (), made, "", deep_from=deep_from)
             both = -shrinks.deepest_shrink >= wanted * (1.0 - tol.SAME_DENSITY)
         else:
             both = not shrink

@@ -169,15 +169,16 @@ class AxisAnalysis:
     @property
     def deepest_shrink(self):
         """The size change (< 0) at which a run that shrinks would vanish: a clean run at no
-        length (it is a prism), a curved one at ``tol.CRUSHED`` of it (a cushion squashed flat)."""
-        def vanish(direction):
+        length (it is a prism), a curved one at ``tol.CRUSHED`` of it (a cushion squashed flat).
+        A run with shares in both stages enters the second one already shortened by the first."""
+        def vanish(direction, first=0.0):
             runs = self.runs(direction)
-            return min(((1.0 if s.kind in ("clean", "manual") else 1.0 - tol.CRUSHED) * s.length
-                        / s.share(direction) for s in runs), default=0.0)
+            return min((((1.0 if s.kind in ("clean", "manual") else 1.0 - tol.CRUSHED) * s.length
+                         + first * s.share("shrink")) / s.share(direction) for s in runs), default=0.0)
 
         if self.deep_from is None:
             return -vanish("shrink")
-        return self.deep_from - vanish("deep")
+        return self.deep_from - max(vanish("deep", self.deep_from), 0.0)
 
     @property
     def can_resize(self):
