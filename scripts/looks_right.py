@@ -18,8 +18,8 @@ A resize of one axis is flagged (DESIGN.md, "Looks right") when it is
   within 0.2% of its length of a straight line: :func:`SARWorkbench.core.smooth.straight_parts`)
   ends up with its centre line off its chord by more than 0.5% of its length;
 - ``kink``: where the surface is curved along the axis (triangles there lean on it), the slope
-  of the map changes between neighbouring bins by more than ``KINK_SLOPE`` (a crease or a
-  point);
+  of the map (read at the deforming vertices' own positions) changes between neighbouring bins
+  by more than ``KINK_SLOPE`` (a crease or a point);
 - ``accessory``: a part resting loose on the piece (a pillow, a vase: the engine's rule,
   :mod:`SARWorkbench.core.accessories`) changed its extent along the axis by more than 1%;
 - ``uv-region``: a UV of an island that does not tile (an atlas region or a placed print:
@@ -440,7 +440,28 @@ def kinks_on_curves(before, after, axis, edges, shift, labels):
     lo = corners[leaning, :, axis].min(axis=1)
     hi = corners[leaning, :, axis].max(axis=1)
     coarse = np.linspace(edges[0], edges[-1], KINK_BINS + 1)
-    shift = np.interp(coarse, edges, shift)
+    # the map read where it is known, at deforming vertices (each moves by the map at its own
+    # x): per fine slot the vertex of median displacement at its own x (a rider a part of the
+    # survey's drags along is outvoted), not at the slot's edge, which on a steep ramp reads
+    # the map up to half a slot away: a slope error of a quarter of the stretch per coarse bin
+    x = before.vertices[:, axis]
+    d = after.vertices[:, axis] - x
+    used = np.zeros(len(x), bool)
+    used[before.faces.ravel()] = True
+    vertex_part = np.full(len(x), count)
+    vertex_part[before.faces.ravel()] = np.repeat(part, 3)
+    vertex_part[vertex_part < 0] = count
+    pick = np.flatnonzero(used & ~(high - low <= 1e-9 * scale)[vertex_part])
+    if len(pick) >= 2:
+        slot = np.clip(((x[pick] - edges[0]) / (scale / BINS)).astype(np.int64), 0, BINS - 1)
+        order = np.lexsort([d[pick], slot])
+        slot, pick = slot[order], pick[order]
+        starts = np.searchsorted(slot, np.arange(BINS), side="left")
+        stops = np.searchsorted(slot, np.arange(BINS), side="right")
+        middle = pick[((starts + stops - 1) // 2)[stops > starts]]
+        shift = np.interp(coarse, x[middle], d[middle])
+    else:
+        shift = np.interp(coarse, edges, shift)
     edges = coarse
     bins = KINK_BINS
     width = (edges[-1] - edges[0]) / bins

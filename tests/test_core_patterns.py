@@ -225,6 +225,33 @@ def test_the_stretch_ramps_instead_of_jumping():
     assert np.abs(np.diff(out)).max() <= tol.MAX_SLOPE_CHANGE * (1 + 1e-9)
 
 
+def test_the_stretch_goes_back_where_the_distribution_put_it():
+    """Bins the distribution left unstretched (their surface turns more) stay so: the amount
+    the ramps take off goes back where the stretch was, not over every free bin."""
+    lengths = np.full(40, 1.0)
+    middles = np.arange(40) + 0.5
+    free = np.ones(40, bool)
+    c = np.zeros(40)
+    c[10:30] = 1.0
+    out = smooth_stretch(c, lengths, middles, free, np.full(40, np.inf), 20.0, 40.0 * tol.GRID_CELLS / 256)
+    assert float(np.dot(lengths, out)) == pytest.approx(20.0)
+    assert np.abs(np.diff(out)).max() <= tol.MAX_SLOPE_CHANGE * (1 + 1e-9)
+    assert np.all(out[:10] == 0.0) and np.all(out[30:] == 0.0)
+
+
+def test_a_run_enters_the_second_stage_of_a_shrink_shortened_by_the_first():
+    """A 4 mm gap that gives 1 mm in the first stage has 3 mm left for the second: the axis
+    cannot shrink past the point where those 3 mm are gone."""
+    from SARWorkbench.core.slabs import AxisAnalysis, Slab
+
+    gap = Slab(10.0, 14.0, True, 0.5, shrink_ratio=0.5, deep_ratio=0.5)
+    other = Slab(20.0, 24.0, True, 0.5, shrink_ratio=0.5, deep_ratio=0.5)
+    axis = AxisAnalysis("x", 0.0, 30.0, 0.0, (), (gap, other), "slabs", deep_from=-2.0)
+    # first stage: 2 mm (1 mm from each gap); second: 3 mm left in each, at half the change
+    assert axis.deepest_shrink == pytest.approx(-2.0 - 6.0)
+    assert axis.min_extent == pytest.approx(22.0)
+
+
 def test_a_straight_member_gets_one_stretch():
     lengths = np.full(10, 1.0)
     middles = np.arange(10) + 0.5

@@ -206,7 +206,6 @@ class _Plan:
     rigid: object = None    # RigidGroups whose free groups move rigidly, or None
     distortion: float = 0.0
     inactive: list = field(default_factory=list)  # [(lo, hi)] short runs shown as inactive
-    smooth: bool = True     # its stretch holds the slope bound (:mod:`.smooth`)
 
     @property
     def length(self):
@@ -827,7 +826,7 @@ def _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric, gamma, 
                 for j in np.flatnonzero(shares > 0)]
         strategy = tier + ("+rigid" if np.any(~groups.anchored) else "")
         plan = _Plan(strategy, _merge_runs(runs), hard, rigid=groups,
-                     distortion=mean_change(lengths, rates, c, shrinking), smooth=smoothed is not None)
+                     distortion=mean_change(lengths, rates, c, shrinking))
         if not options.fold_check:
             break
         early = _early_folds(ctx, i, plan, deform & ~_covered(tri_lo, tri_hi, hard), amount, sign, lo, hi)

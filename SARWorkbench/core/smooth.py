@@ -16,9 +16,12 @@ things it may do that a furniture maker would not:
 
       c'_j = min_k ( c_k + K |m_j - m_k| )   and   c'_j = min_k ( c_k + J |j - k| )
 
-  (m the bins' middles) applied in turn until both hold, and the amount it lost is put back by raising every free bin alike, c + lambda (capped),
-  before the envelope again, lambda found by bisection (the envelope is monotone in its input,
-  so the total is monotone in lambda). Fixed bins keep c = 0, so the stretch ramps up from them.
+  (m the bins' middles) applied in turn until both hold, and the amount it lost is put back:
+  first by scaling every bin alike, c (1 + lambda) (capped), where the distribution put the
+  stretch (its choice of bins, and with it its low normal change, is kept), else by raising
+  every free bin alike, c + lambda; the envelopes are applied again after either, lambda found
+  by bisection (the envelope is monotone in its input, so the total is monotone in lambda).
+  Fixed bins keep c = 0, so the stretch ramps up from them.
 
 Both keep the size change exact and every c within [0, cap].
 """
@@ -120,21 +123,26 @@ def smooth_stretch(c, lengths, middles, free, caps, amount, extent, members=None
     groups = member_groups(middles, free, np.empty((0, 2)) if members is None else members)
     caps = np.where(free, caps, 0.0)
 
-    def shaped(lift):
-        raised = np.clip(np.where(free, c + lift, 0.0), 0.0, caps)
+    def shaped(lift, scaled):
+        raised = c * (1.0 + lift) if scaled else c + lift
+        raised = np.clip(np.where(free, raised, 0.0), 0.0, caps)
         return smooth_envelope(tie_members(raised, lengths, groups), middles, per_length, tol.MAX_SLOPE_CHANGE)
 
-    def total(lift):
-        return float(np.dot(lengths, shaped(lift)))
+    def put_back(scaled):
+        """The shaped stretch holding the amount, raised by the smallest lift; None if none does."""
+        def total(lift):
+            return float(np.dot(lengths, shaped(lift, scaled)))
 
-    if total(0.0) >= amount:
-        out = shaped(0.0)
-    else:
+        if total(0.0) >= amount:
+            return shaped(0.0, scaled)
         high = max(float(np.max(c)), 1.0)
-        for _ in range(60):  # a cap reached everywhere: no lift holds the amount
+        raised = free & (c > 0) if scaled else free  # the bins a lift raises
+        for _ in range(60):
             if total(high) >= amount:
                 break
-            if np.all(np.isfinite(caps[free])) and high > 2.0 * float(np.max(caps[free])) + 1.0:
+            # a cap reached everywhere the lift reaches: no lift holds the amount
+            lifted = c[raised] * (1.0 + high) if scaled else c[raised] + high
+            if np.all(np.isfinite(caps[raised])) and np.all(lifted > 2.0 * caps[raised] + 1.0):
                 return None
             high *= 2.0
         else:
@@ -146,7 +154,15 @@ def smooth_stretch(c, lengths, middles, free, caps, amount, extent, members=None
                 high = middle
             else:
                 low = middle
-        out = shaped(high)
+        return shaped(high, scaled)
+
+    # the stretch the envelope took off goes back first in proportion to where the distribution
+    # put it (its choice of bins, and so its low normal change, kept), else alike to every free bin
+    out = put_back(True)
+    if out is None:
+        out = put_back(False)
+    if out is None:
+        return None
     reached = float(np.dot(lengths, out))
     return out * (amount / reached) if reached > 0 else None
 
