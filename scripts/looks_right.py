@@ -11,6 +11,15 @@ A resize of one axis is flagged (DESIGN.md, "Looks right") when it is
   the middle;
 - ``outer-fifths``: more than 90% of the stretch lies in the outer fifths (both ends together);
 - ``sliver``: under 2% of the axis does the stretching;
+- ``uneven-gaps``: a row of congruent parts at one pitch (found on the mesh before, as the
+  engine finds them: :func:`SARWorkbench.core.patterns.part_patterns`) ends up with gaps whose
+  coefficient of variation is over 5% (pitches, for parts side by side);
+- ``bent``: a straight member (a part at least 4 times longer than thick whose centre line lies
+  within 0.2% of its length of a straight line: :func:`SARWorkbench.core.smooth.straight_parts`)
+  ends up with its centre line off its chord by more than 0.5% of its length;
+- ``kink``: where the surface is curved along the axis (triangles there lean on it), the slope
+  of the map (read at the deforming vertices' own positions) changes between neighbouring bins
+  by more than ``KINK_SLOPE`` (a crease or a point);
 - ``accessory``: a part resting loose on the piece (a pillow, a vase: the engine's rule,
   :mod:`SARWorkbench.core.accessories`) changed its extent along the axis by more than 1%;
 - ``uv-region``: a UV of an island that does not tile (an atlas region or a placed print:
@@ -48,8 +57,8 @@ KINDS = (("sofa", r"\b(sofa|couch)\b"), ("bench", r"\bbench\b"), ("desk", r"\bde
 #: The growths tried, along the width (x of the catalogue frame).
 SCALES = (1.3, 0.8)
 
-FLAGS = ("refused", "inexact", "gap", "small-part", "asymmetric", "outer-fifths", "sliver", "accessory",
-         "uv-region")
+FLAGS = ("refused", "inexact", "gap", "small-part", "asymmetric", "outer-fifths", "sliver", "uneven-gaps", "bent",
+         "kink", "accessory", "uv-region")
 
 #: A part counts as small along an axis under this share of the axis (DESIGN.md).
 SMALL_PART = 0.15
@@ -76,6 +85,20 @@ EXACT = 1e-6
 UV_REGION = 1e-3
 #: Components with fewer triangles are debris, not parts (the engine's own rule, tol.MIN_PART_TRIANGLES).
 MIN_PART_TRIANGLES = 8
+#: Gaps of a row whose coefficient of variation exceeds this are uneven.
+UNEVEN_GAPS = 0.05
+#: A straight member (as the engine finds them) is bent when its centre line after a resize
+#: lies off its chord by more than this share of its length.
+BENT = 0.005
+#: Curved along the axis: triangles leaning on it more than the engine's epsilon and less than
+#: facing it (faces across the axis only translate).
+CURVED_LEAN = (0.02, 0.8)
+#: Bins of the slope profile for kinks: 1% of the axis each. A change of slope between
+#: neighbouring bins over KINK_SLOPE where the surface is curved is a kink or a crease: the
+#: engine's bound (SARWorkbench.core.tol.MAX_SLOPE_CHANGE = 0.5 per 1/GRID_CELLS = 1/256 of
+#: the axis, and 0.5 at one place) over a bin of this length.
+KINK_BINS = 100
+KINK_SLOPE = 0.5 * (256 / KINK_BINS + 1)
 
 
 def kind_of(name):
@@ -303,6 +326,16 @@ def flags_for(before, after, axis, target, labels, count, symmetric, structure=N
     stretched_small = np.flatnonzero(small & changed & (part_extent0 > 0)).tolist()
     if stretched_small:
         flags.append("small-part")
+    uneven = uneven_rows(before, after, axis, labels, count)
+    if uneven:
+        flags.append("uneven-gaps")
+    bent = bent_members(before, after, labels, count)
+    if bent:
+        flags.append("bent")
+    edges, shift = displacement_profile(before, after, axis, labels)
+    kinks = kinks_on_curves(before, after, axis, edges, shift, labels)
+    if kinks > KINK_SLOPE:
+        flags.append("kink")
     stretched_accessories, outside = [], 0
     if structure is not None and structure["num_accessories"]:
         number = structure["num_accessories"]
@@ -320,17 +353,129 @@ def flags_for(before, after, axis, target, labels, count, symmetric, structure=N
         outside = int(np.count_nonzero(kept & (away > UV_REGION)))
         if outside:
             flags.append("uv-region")
-    figures = stretch_figures(*displacement_profile(before, after, axis, labels))
+    figures = stretch_figures(edges, shift)
     if symmetric and max(figures["left_share"], 1.0 - figures["left_share"]) > ONE_SIDE:
         flags.append("asymmetric")
     if figures["outer_share"] > OUTER:
         flags.append("outer-fifths")
     if figures["stretched_share"] < SLIVER:
         flags.append("sliver")
-    return flags, dict(figures, gaps=gaps[:10], small_parts=stretched_small[:10],
+    return flags, dict(figures, gaps=gaps[:10], small_parts=stretched_small[:10], uneven_rows=uneven[:10],
+                       bent_members=bent[:10], largest_slope_change=kinks,
                        num_small_parts_stretched=len(stretched_small),
                        accessories_stretched=stretched_accessories[:10], uvs_outside_region=outside,
                        extent_after=float(extent1[axis]))
+
+
+def uneven_rows(before, after, axis, labels, count):
+    """[(parts, coefficient of variation)] of the rows of congruent parts whose gaps (or
+    pitches, for parts side by side) came out uneven."""
+    from SARWorkbench.core.patterns import part_patterns
+
+    boxes0 = part_boxes(before.vertices, labels, count)
+    boxes1 = part_boxes(after.vertices, labels, count)
+    faces = np.bincount(labels[before.faces[:, 0]][labels[before.faces[:, 0]] >= 0], minlength=count)
+    scale = float(np.ptp(before.vertices[np.unique(before.faces)], axis=0).max())
+    out = []
+    for run in part_patterns(boxes0[:, 0], boxes0[:, 1], faces, axis, scale):
+        lo0, hi0 = boxes0[run, 0, axis], boxes0[run, 1, axis]
+        lo1, hi1 = boxes1[run, 0, axis], boxes1[run, 1, axis]
+        side_by_side = np.mean(lo0[1:] - hi0[:-1]) <= 0.01 * np.mean(np.diff(lo0))
+        spaces = np.diff(lo1) if side_by_side else lo1[1:] - hi1[:-1]
+        mean = float(np.mean(spaces))
+        variation = float(np.std(spaces) / abs(mean)) if mean else float("inf")
+        if variation > UNEVEN_GAPS:
+            out.append((run.tolist(), variation))
+    return out
+
+
+def chord_deviation(lines, length):
+    """(p,) float: the largest distance of each centre line from the chord between its first
+    and last slices, over the member's length."""
+    first = np.array([row[np.flatnonzero(~np.isnan(row[:, 0]))[0]] for row in lines])
+    last = np.array([row[np.flatnonzero(~np.isnan(row[:, 0]))[-1]] for row in lines])
+    chord = last - first
+    chord /= np.maximum(np.linalg.norm(chord, axis=1, keepdims=True), 1e-300)
+    off = lines - first[:, None, :]
+    off -= np.einsum("psk,pk->ps", off, chord)[:, :, None] * chord[:, None, :]
+    return np.nanmax(np.linalg.norm(off, axis=2), axis=1) / length
+
+
+def bent_members(before, after, labels, count):
+    """[(part, deviation)] of the straight members (see the module docstring) a resize bent:
+    the members the engine finds (:func:`SARWorkbench.core.smooth.straight_parts`, on the mesh
+    before), their centre lines after the resize measured off their chords."""
+    from SARWorkbench.core.smooth import principal_axes, slice_means, straight_parts
+
+    if count == 0:
+        return []
+    parts = np.flatnonzero(straight_parts(before.vertices, labels, count))
+    if not len(parts):
+        return []
+    centre, direction, low, length, _ = principal_axes(before.vertices, labels, count)
+    lines = slice_means(before.vertices, after.vertices, labels, count, centre, direction, low, length)[parts]
+    ends = np.array([[row[np.flatnonzero(~np.isnan(row[:, 0]))[k]] for k in (0, -1)] for row in lines])
+    deviation = chord_deviation(lines, np.maximum(np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1), 1e-300))
+    return [(int(p), float(v)) for p, v in zip(parts, deviation) if v > BENT]
+
+
+def kinks_on_curves(before, after, axis, edges, shift, labels):
+    """The largest change of the map's slope between neighbouring bins where the surface is
+    curved along the axis in both and either side of them (some triangle of a part that
+    deforms leaning on it by more than EPSILON and less than facing it, spanning the bin)."""
+    corners = before.vertices[before.faces]
+    moved = after.vertices[before.faces[:, 0], axis] - corners[:, 0, axis]
+    part = labels[before.faces[:, 0]]
+    count = int(labels.max()) + 1 if len(labels) else 0
+    low = np.full(count + 1, np.inf)
+    high = np.full(count + 1, -np.inf)
+    np.minimum.at(low, part, moved)
+    np.maximum.at(high, part, moved)
+    scale = float(edges[-1] - edges[0])
+    translated = (high - low <= 1e-9 * scale)[part] & (part >= 0)
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gamma = np.nan_to_num(np.abs(normals[:, axis]) / np.linalg.norm(normals, axis=1))
+    leaning = (gamma > CURVED_LEAN[0]) & (gamma < CURVED_LEAN[1]) & ~translated
+    lo = corners[leaning, :, axis].min(axis=1)
+    hi = corners[leaning, :, axis].max(axis=1)
+    coarse = np.linspace(edges[0], edges[-1], KINK_BINS + 1)
+    # the map read where it is known, at deforming vertices (each moves by the map at its own
+    # x): per fine slot the vertex of median displacement at its own x (a rider a part of the
+    # survey's drags along is outvoted), not at the slot's edge, which on a steep ramp reads
+    # the map up to half a slot away: a slope error of a quarter of the stretch per coarse bin
+    x = before.vertices[:, axis]
+    d = after.vertices[:, axis] - x
+    used = np.zeros(len(x), bool)
+    used[before.faces.ravel()] = True
+    vertex_part = np.full(len(x), count)
+    vertex_part[before.faces.ravel()] = np.repeat(part, 3)
+    vertex_part[vertex_part < 0] = count
+    pick = np.flatnonzero(used & ~(high - low <= 1e-9 * scale)[vertex_part])
+    if len(pick) >= 2:
+        slot = np.clip(((x[pick] - edges[0]) / (scale / BINS)).astype(np.int64), 0, BINS - 1)
+        order = np.lexsort([d[pick], slot])
+        slot, pick = slot[order], pick[order]
+        starts = np.searchsorted(slot, np.arange(BINS), side="left")
+        stops = np.searchsorted(slot, np.arange(BINS), side="right")
+        middle = pick[((starts + stops - 1) // 2)[stops > starts]]
+        shift = np.interp(coarse, x[middle], d[middle])
+    else:
+        shift = np.interp(coarse, edges, shift)
+    edges = coarse
+    bins = KINK_BINS
+    width = (edges[-1] - edges[0]) / bins
+    first = np.clip(((lo - edges[0]) / width).astype(np.int64), 0, bins - 1)
+    last = np.clip(((hi - edges[0]) / width).astype(np.int64), 0, bins - 1)
+    # bins covered by a leaning triangle: +1 at its first bin, -1 after its last
+    cover = np.cumsum(np.bincount(first, minlength=bins + 1)[:bins] - np.bincount(last + 1, minlength=bins + 2)[:bins])
+    curved = cover > 0
+    slope = np.diff(shift) / np.diff(edges) + 1.0
+    change = np.abs(np.diff(slope))
+    # the pair and a bin either side of it: a bin half in a run that stretches and half in a
+    # protected range beside it is no crease
+    both = curved[:-1] & curved[1:] & np.r_[False, curved[:-2]] & np.r_[curved[2:], False]
+    return float(change[both].max()) if both.any() else 0.0
 
 
 # ---------------------------------------------------------------------------------------------
@@ -517,7 +662,10 @@ def main(argv=None):
                         help="contact sheet of the resizes where an accessory or UV-region flag fires (ours or naive)")
     parser.add_argument("--gallery", type=Path, default=None,
                         help="contact sheet of every sofa and bed, flagged or not (PNG)")
+    parser.add_argument("--patterns", choices=("regular", "stretch"), default="regular",
+                        help="what the engine does to rows of congruent elements (stretch: as before they were found)")
     args = parser.parse_args(argv)
+    options = {} if args.patterns == "regular" else {"patterns": args.patterns}
     if not (args.corpus / "index.csv").exists():
         print(f"no corpus at {args.corpus} (index.csv missing); use --corpus DIR", file=sys.stderr)
         return 2
@@ -525,7 +673,8 @@ def main(argv=None):
 
     with Progress(transient=True) as bar:
         task = bar.add_task("models", total=None)
-        rows = survey(args.corpus, args.jobs, progress=lambda k, n: bar.update(task, completed=k, total=n))
+        rows = survey(args.corpus, args.jobs, options=options,
+                      progress=lambda k, n: bar.update(task, completed=k, total=n))
     summary = summarise(rows)
     baseline = json.loads(args.baseline.read_text(encoding="utf-8")) if args.baseline.exists() else None
     worse = compare(rows, baseline["rows"]) if baseline else None
@@ -533,7 +682,7 @@ def main(argv=None):
     args.json.write_text(json.dumps({"summary": summary, "worse": worse, "rows": rows}, indent=1))
     print(markdown(summary, worse, baseline))
     if args.sheet:
-        made = contact_sheet(rows, args.sheet, args.corpus)
+        made = contact_sheet(rows, args.sheet, args.corpus, options=options)
         print(f"\ncontact sheet of the flagged resizes: {args.sheet}" if made else "\nnothing flagged: no contact sheet")
     if args.structure_sheet:
         made = contact_sheet(rows, args.structure_sheet, args.corpus,

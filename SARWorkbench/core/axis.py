@@ -45,10 +45,12 @@ from .hardware import find_hardware, plates, setback_ranges, sunk_triangles
 from .folds import bent_triangles, crossing_triangles, fold_deltas, fold_limits
 from .errors import ResizeError
 from .mesh import FaceGeometry
+from .patterns import find_patterns, regular_slabs
+from .smooth import smooth_stretch, straight_parts
 from .parts import board_ranges, find_parts, part_areas, rigid_groups, signed_volumes, touching_pairs
 from .ranges import free_gaps, inside, merge_ranges, mirrored, safe_knots, union
 from .shrink_tiers import low_tier_rest, low_tier_shrink
-from .slabs import AXES, DIRECTIONS, AxisAnalysis, Slab, make_slabs, switch_off
+from .slabs import AXES, DIRECTIONS, AxisAnalysis, Slab, join_run, make_slabs, runs_to_slabs, switch_off
 
 @dataclass(frozen=True)
 class Options:
@@ -59,6 +61,7 @@ class Options:
     growth: float
     shrink: float
     fold_check: bool
+    patterns: str = "regular"   # :data:`.patterns.PATTERN_MODES`: what a resize does to a pattern
 
 
 @dataclass
@@ -80,6 +83,7 @@ class Context:
     _symmetric: dict = field(default_factory=dict)
     _parts: object = None   # Parts, or a Future of them being found in the background
     _pairs: np.ndarray = None
+    _straight: np.ndarray = None
     _accessories: np.ndarray = None
     _hardware: object = None
 
@@ -153,6 +157,14 @@ class Context:
         elif isinstance(self._parts, Future):
             self._parts = self._parts.result()
         return self._parts
+
+    @property
+    def straight(self):
+        """(k,) bool: the parts that are straight members (:func:`.smooth.straight_parts`)."""
+        if self._straight is None:
+            parts = self.parts
+            self._straight = straight_parts(self.points, parts.vertex_part, parts.count)
+        return self._straight
 
     @property
     def pairs(self):
@@ -337,6 +349,10 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True, ke
 
     plans = {"grow": grow, "shrink": shrink, "deep": deep}
     slabs = _combine(plans, extent)
+    patterns = ()
+    if strategies:
+        slabs, patterns = _patterns(ctx, i, layout, hard0, kept, slabs, options.patterns,
+                                    (1.0 - options.shrink) * extent, deep_from)
     if len(disabled):
         # numbered as the finished analysis shows them, whatever produced them
         slabs = switch_off(slabs, disabled)
@@ -379,7 +395,24 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True, ke
                    distortion_deg=float(np.degrees(grow.distortion)) if grow else 0.0,
                    shrink_distortion_deg=float(np.degrees(shrink_distortion)),
                    fold_low=fold[0], fold_high=fold[1], rigid_room=room, notes=tuple(notes),
-                   rigid_vertices=rigid_vertices, rigid_samples=rigid_samples, bent=bent)
+                   rigid_vertices=rigid_vertices, rigid_samples=rigid_samples, bent=bent,
+                   patterns=patterns)
+
+
+def _patterns(ctx, i, layout, protected, kept, slabs, mode, reach, deep_from=None):
+    """The patterns along axis i (:func:`.patterns.find_patterns`) and the runs with them made
+    regular, unless the mode is "stretch", as long as the axis can still shrink by ``reach``;
+    patterns reaching into kept ranges are left alone."""
+    lo, hi = float(ctx.lo[i]), float(ctx.hi[i])
+    found = find_patterns(i, ctx.parts if layout is not None else None, protected,
+                          float((ctx.hi - ctx.lo).max()), layout.rigid if layout is not None else None, (lo, hi))
+    found = tuple(p for p in found if not len(kept) or np.all((p.hi <= kept[:, 0]) | (p.lo >= kept[:, 1])))
+    if mode == "stretch" or not found:
+        return slabs, found
+    slabs, made = regular_slabs(slabs, lo, hi, AXES[i], found, tol.MIN_SLAB * (hi - lo), reach, deep_from)
+    made_at = {(p.lo, p.hi) for p in made}
+    return slabs, tuple(next((m for m in made if (m.lo, m.hi) == (p.lo, p.hi)), p) if (p.lo, p.hi) in made_at
+                        else p for p in found)
 
 
 def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, manual, gamma, tri_range,
@@ -430,6 +463,10 @@ def _plan_directions(ctx, i, options, layout, strategies, symmetric, protect, ma
         attempts = [(t, tol.SOFT_GAMMA) if t == "soft" else (t, tol.FACING_GAMMA) for t in tiers]
         if "spread" in tiers and not ctx.textured:
             attempts.append(("spread", 1.0))
+        # a plan whose stretch cannot be kept free of creases (:mod:`.smooth`) is still taken
+        # before a later tier: that one bends more of the surface (a soft seat would spread over
+        # its curved frame; on a textured model, faces facing the axis would tilt, which DESIGN.md's
+        # texture contract forbids), which reads worse than a ramp steeper than the bound
         for tier, limit in attempts:
             plan = _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric,
                                 gamma, tri_lo, tri_hi, lo, hi, extra, limit)
@@ -663,6 +700,17 @@ class _PartLayout:
             self._memo[key] = merge_ranges(tri_lo[pick], tri_hi[pick])
         return self._memo[key]
 
+    def members(self, symmetric, lo, hi):
+        """(r, 2): the merged ranges of the straight members that deform (:func:`.smooth.straight_parts`),
+        with their mirror images on a symmetric axis (computed once)."""
+        key = ("members", symmetric)
+        if key not in self._memo:
+            parts = self.ctx.parts
+            straight = self.ctx.straight & ~self.rigid
+            ranges = merge_ranges(parts.lo[straight, self.i], parts.hi[straight, self.i])
+            self._memo[key] = union(ranges, mirrored(ranges, lo, hi)) if symmetric and len(ranges) else ranges
+        return self._memo[key]
+
     def group_ranges(self, groups, anchored_only=False, boards=True, riding=None):
         """(r, 2): the ranges of the groups (the anchored ones only) and of the boards, less the
         ``riding`` groups ((g,) bool, if given)."""
@@ -797,6 +845,10 @@ def _graded_plan(ctx, i, options, layout, tier, sign, amount, symmetric, gamma, 
             if (c is None or mean_change(lengths, rates, c, shrinking) > np.radians(tol.SPREAD_BUDGET_DEG)
                     or spread_length(lengths, c) < tol.SOFT_SPREAD * extent):
                 return None
+        # one stretch along each straight member, and no crease: the slope ramps (:mod:`.smooth`)
+        smoothed = smooth_stretch(c, lengths, middles, free, caps, amount, extent,
+                                  layout.members(symmetric, lo, hi))
+        c = c if smoothed is None else smoothed
         shares = lengths * c / float(np.dot(lengths, c))
         kinds = np.where(clean, "clean", tier)
         runs = [(float(edges[j]), float(edges[j + 1]), float(shares[j]), str(kinds[j]))
@@ -887,24 +939,10 @@ def _combine(plans, extent):
         kind = kinds[j] or "clean"
         here = {d: share[d][j] for d in DIRECTIONS}
         if any(v > 0 for v in here.values()):
-            last = runs[-1] if runs else None
-            if last and last[4] and last[1] == a and j not in kept and last[3] == kind and all(
-                    _same(last[2][d] / (last[1] - last[0]), here[d] / (b - a)) for d in DIRECTIONS):
-                last[1] = b
-                for d in DIRECTIONS:
-                    last[2][d] += here[d]
-                continue
-            runs.append([a, b, here, kind, True])
+            join_run(runs, a, b, here, kind, joinable=j not in kept)
         elif inactive[j]:
             runs.append([a, b, here, kind, False])
-    total = {d: sum(r[2][d] for r in runs) or 1.0 for d in DIRECTIONS}
-    return tuple(Slab(a, b, on, float(sh["grow"] / total["grow"]), kind == "manual",
-                      float(sh["shrink"] / total["shrink"]), kind, float(sh["deep"] / total["deep"]))
-                 for a, b, sh, kind, on in runs)
-
-
-def _same(a, b):
-    return abs(a - b) <= tol.SAME_DENSITY * max(abs(a), abs(b))
+    return runs_to_slabs(runs)
 
 
 def _rigid_samples(ctx, layout, axis, plans, lo, hi):

@@ -31,3 +31,9 @@ ANGULAR_DEFLECTION_DEG = 10.0
 #: degrees, a little coarser than the analysis' facets in FreeCAD. Every mesh written from a
 #: STEP is made with it, so a change changes those files.
 STEP_ANGULAR_DEFLECTION_RAD = 0.2
+
+#: Rows of congruent elements at one pitch (:mod:`.patterns`): "regular" keeps them whole with
+#: equal gaps, "pitch" keeps their spacing and adds or removes elements (meshes), "stretch"
+#: stretches them with the rest of the axis (the paper's rule).
+PATTERN_MODES = ("regular", "pitch", "stretch")
+PATTERNS = "regular"

@@ -133,6 +133,8 @@ class AxisAnalysis:
     rigid_samples: np.ndarray = field(default=None, repr=False, compare=False)
     # triangles the map bends (checked for folds when several axes change at once)
     bent: np.ndarray = field(default=None, repr=False, compare=False)
+    #: tuple of Pattern: repeated elements found along the axis (:mod:`.patterns`)
+    patterns: tuple = field(default=(), compare=False)
 
     def __post_init__(self):
         if self.shrink_strategy is None:
@@ -171,15 +173,16 @@ class AxisAnalysis:
     @property
     def deepest_shrink(self):
         """The size change (< 0) at which a run that shrinks would vanish: a clean run at no
-        length (it is a prism), a curved one at ``tol.CRUSHED`` of it (a cushion squashed flat)."""
-        def vanish(direction):
+        length (it is a prism), a curved one at ``tol.CRUSHED`` of it (a cushion squashed flat).
+        A run with shares in both stages enters the second one already shortened by the first."""
+        def vanish(direction, first=0.0):
             runs = self.runs(direction)
-            return min(((1.0 if s.kind in ("clean", "manual") else 1.0 - tol.CRUSHED) * s.length
-                        / s.share(direction) for s in runs), default=0.0)
+            return min((((1.0 if s.kind in ("clean", "manual") else 1.0 - tol.CRUSHED) * s.length
+                         + first * s.share("shrink")) / s.share(direction) for s in runs), default=0.0)
 
         if self.deep_from is None:
             return -vanish("shrink")
-        return self.deep_from - vanish("deep")
+        return self.deep_from - max(vanish("deep", self.deep_from), 0.0)
 
     @property
     def can_resize(self):
@@ -256,8 +259,36 @@ class AxisAnalysis:
             "distortion_deg": self.distortion_deg, "shrink_distortion_deg": self.shrink_distortion_deg,
             "protected": [list(r) for r in self.protected],
             "slabs": [s.to_dict() for s in self.slabs],
+            "patterns": [p.to_dict() for p in self.patterns],
             "notes": list(self.notes),
         }
+
+
+def join_run(runs, a, b, shares, kind, joinable=True):
+    """Add the piece [a, b] with its shares per direction to ``runs`` ([lo, hi, {direction:
+    share}, kind, active] rows): the last run grows over it when it ends at a, is active and of
+    the kind and stretches alike in every direction (and ``joinable``), else it is a new run."""
+    last = runs[-1] if runs else None
+    if joinable and last and last[4] and last[1] == a and last[3] == kind and all(
+            _same_density(last[2][d] / (last[1] - last[0]), shares[d] / (b - a)) for d in DIRECTIONS):
+        last[1] = b
+        for d in DIRECTIONS:
+            last[2][d] += shares[d]
+        return
+    runs.append([a, b, dict(shares), kind, True])
+
+
+def runs_to_slabs(runs):
+    """:class:`Slab` objects from [lo, hi, {direction: share}, kind, active] rows, each
+    direction's shares made to sum to 1."""
+    total = {d: sum(r[2][d] for r in runs) or 1.0 for d in DIRECTIONS}
+    return tuple(Slab(a, b, on, float(sh["grow"] / total["grow"]), kind == "manual",
+                      float(sh["shrink"] / total["shrink"]), kind, float(sh["deep"] / total["deep"]))
+                 for a, b, sh, kind, on in runs)
+
+
+def _same_density(a, b):
+    return abs(a - b) <= tol.SAME_DENSITY * max(abs(a), abs(b))
 
 
 def make_slabs(gaps, short_run, manual=(), min_gap=0.0):

@@ -105,7 +105,7 @@ class ResizeReport:
 
 def resize_file(input, output, *, width=None, depth=None, height=None, dims=None, ranges=None, kind=None,
                 anchor=defaults.ANCHOR, uv=defaults.UV_MODE, up=None, unit=None, epsilon=defaults.EPSILON,
-                short_run=defaults.SHORT_RUN, frame=None, status=None):
+                short_run=defaults.SHORT_RUN, frame=None, status=None, patterns=defaults.PATTERNS):
     """Resize a model file to new overall sizes and write it.
 
     Parameters
@@ -134,6 +134,10 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
         The unit of a file that states none, and of bare sizes.
     epsilon, short_run, frame
         As in :func:`.analyze_file`.
+    patterns : "regular", "pitch" or "stretch"
+        Rows of congruent elements (slats, spindles): kept whole with equal gaps, kept at their
+        pitch with elements added or removed (meshes only: an exact solid's output refuses it),
+        or stretched with the rest (:func:`SARWorkbench.core.resize`).
     status : callable or None
         Called with a short line before each step.
 
@@ -158,13 +162,23 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
     if out_kind not in STEP_FORMATS:
         io.file_format(output, io.WRITE_FORMATS, "write")
     io.check_output(output, input)  # before any work: a bad output fails fast
-    options = {"epsilon": epsilon, "short_run": short_run, "frame": frame}
+    if patterns not in defaults.PATTERN_MODES:
+        raise ResizeError(f"unknown patterns mode {patterns!r}; use {', '.join(defaults.PATTERN_MODES)}")
+    options = {"epsilon": epsilon, "short_run": short_run, "frame": frame, "patterns": patterns}
     if out_kind in STEP_FORMATS:
+        if patterns == "pitch":
+            raise ResizeError("--patterns pitch adds or removes elements of meshes; a STEP output is the exact "
+                              "solid resized, its features kept: use --patterns regular or stretch")
         if dims or ranges:
             raise ResizeError("named dimensions and ranges resize meshes: a STEP output is the solid resized "
                               "by its width, depth and height")
         return _resize_step(input, output, requested, anchor, up, unit, options, status)
-    found = analyze_file(input, up=up, unit=unit, kind=kind, output_kind=out_kind, status=status, **options)
+    if patterns == "pitch" and input.suffix.lower().lstrip(".") in STEP_FORMATS:
+        raise ResizeError("--patterns pitch copies elements of meshes; a STEP input's solids are written as "
+                          "they are: use --patterns regular or stretch")
+    # by pitch a row may gain triangles: written through a scene, not a GLB's own arrays
+    found = analyze_file(input, up=up, unit=unit, kind=kind, output_kind=None if patterns == "pitch" else out_kind,
+                         status=status, **options)
     asset, an, up = found.asset, found.analysis, found.up
     names = size_names(up)
     # a bare number is checked against the model's scale unless the user chose its unit
@@ -187,8 +201,17 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
         hint = _hint(worded, requested, names, found.unit, scale_check)
         raise (ResizeError(f"{worded}; {hint}", worded.axis, worded.minimum, worded.maximum, worded.target,
                            reason=worded.reason, detail=worded.detail) if hint else worded) from None
+    saved_asset, saved = asset, out
+    if patterns == "pitch" and not (dims or ranges):
+        from ..core.pitch import pitch_layout
+        from ..core.resizing import axis_maps
+        from ..io.laidout import asset_with_copies
+
+        laid, vertex_source, face_source = pitch_layout(an, out, axis_maps(an, size, anchor))
+        if laid is not out:
+            saved_asset, saved = asset_with_copies(asset, laid, vertex_source, face_source)
     status(f"writing {output.name}")
-    written = io.save(asset, out, output, unit=found.unit, up=up)
+    written = io.save(saved_asset, saved, output, unit=found.unit, up=up)
     # the figures it reports, from the analysis and the triangles that turn (not the full report)
     # (a dimension's map is not the sizes' one: then every triangle's normal is computed)
     figures = resize_normal_change(asset.mesh, out, an, None if dims or ranges else size)
