@@ -163,16 +163,16 @@ def test_separate_solids_stay_separate():
 
 def test_small_separate_parts_move_rigidly():
     """Knobs whose x ranges cover the whole plank: as separate small solids they move rigidly
-    with the map at their centres, the plank stretches. The two end knobs are hardware at the
-    plank's ends: they keep their setback from its edges, so the plank stretches between them."""
+    with the map at their centres, the plank stretches. They are a row at one pitch, kept
+    regular: the end knobs keep their setback from the plank's edges and the gaps between
+    knobs grow alike (52.2 -> 80 mm pitch)."""
     plank = furniture.rounded_box(1000.0, 200.0, 20.0, 5.0)
     knobs = [Part.makeSphere(30.0, V(30.0 + 940.0 * k / 18, 50.0 if k % 2 else 150.0, 50.0))
              for k in range(19)]
     compound = Part.makeCompound([plank] + knobs)
     analysis = analyze_shape(compound)
     axis = analysis.axis("x")
-    assert len(analysis.rigid[0]) == 17
-    assert [(s.lo, s.hi) for s in axis.active_slabs] == [pytest.approx((60.0, 940.0), abs=LENGTH_TOL)]
+    assert len(analysis.rigid[0]) == 17 and axis.active_slabs
     out = resize_shape(compound, analysis, (1500.0, None, None))
     assert out.isValid() and len(out.Solids) == 20
     area = furniture.rounded_box_cross_section(200.0, 20.0, 5.0)
@@ -180,6 +180,9 @@ def test_small_separate_parts_move_rigidly():
     from SARWorkbench.core import axis_maps
     grow = axis_maps(analysis.analysis, (1500.0, None, None))[0]
     moved = sorted((s for s in out.Solids if s.Volume < 1e6), key=lambda s: s.CenterOfMass.x)
+    centres = np.array([s.CenterOfMass.x for s in moved])
+    # a regular row, to the row's tessellated boxes (a sphere's facets lie within 0.05 mm of it)
+    np.testing.assert_allclose(centres, np.linspace(30.0, 1470.0, 19), atol=0.05)
     for k, knob in enumerate(moved[1:-1], start=1):
         x = 30.0 + 940.0 * k / 18
         assert knob.CenterOfMass.x == pytest.approx(x + grow.displacement([x])[0], abs=1e-6)
