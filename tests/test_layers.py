@@ -64,7 +64,7 @@ def imports():
     for path in _sources():
         module = _module(path)
         package = module if path.name == "__init__.py" else module.rpartition(".")[0]
-        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), str(path))):
             if isinstance(node, ast.Import):
                 found += [(module, alias.name, node.lineno) for alias in node.names]
             elif isinstance(node, ast.ImportFrom):
