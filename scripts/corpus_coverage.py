@@ -8,7 +8,9 @@ and ours with the opt-in natural frame (sizes then measured in that frame).
 The strict reading counts a sliver stretched 50-fold as clean and a cushion widened by a hair
 of curvature as not: for ours it is joined by *looks right*: exact, under 1 degree, and none of
 the flags of :mod:`scripts.looks_right` (a gap opening, a small part stretched, asymmetric on a
-symmetric model, all in the outer fifths, a sliver). Against a baseline's rows
+symmetric model, all in the outer fifths, a sliver, an accessory stretched, a UV leaving its
+island); a stricter column adds the flags on the stretch's own shape (uneven gaps in a row, a
+straight member bent, a crease where the surface is curved). Against a baseline's rows
 (``scripts/data/coverage_baseline.json``), a pair that was clean and looked right must still
 be clean or look right.
 
@@ -93,7 +95,7 @@ def evaluate(model_path):
     except Exception as error:  # a load failure is a finding, not a crash of the survey
         return [{"model": str(model_path), "error": f"{type(error).__name__}: {error}"}]
     naive = naive_distortion(asset.mesh)
-    from scripts.looks_right import flags_for, is_mirror_symmetric, part_labels
+    from scripts.looks_right import SHAPE_FLAGS, flags_for, is_mirror_symmetric, part_labels
 
     labels, count = part_labels(asset.mesh)
     for rule, options in RULES.items():
@@ -114,8 +116,11 @@ def evaluate(model_path):
                     asset.mesh, out, axis, a.extent * GROWTH, labels, count,
                     a.extent > 0 and is_mirror_symmetric(asset.mesh, axis))[0]
                 row["flags"] = flags
-                row["looks_right"] = (not flags and distortion is not None and distortion < 1.0
-                                      and reason not in ("extent",))
+                fine = distortion is not None and distortion < 1.0 and reason not in ("extent",)
+                # the flags of parts, gaps, symmetry and slivers; the stricter reading adds those
+                # on the stretch's own shape (rows, straight members, creases)
+                row["looks_right"] = fine and not [f for f in flags if f not in SHAPE_FLAGS]
+                row["looks_right_strict"] = fine and not flags
             rows.append(row)
     for row in rows:
         row["seconds"] = time.perf_counter() - started
@@ -157,6 +162,9 @@ def summarise(rows):
             good = row["clean"] or row.get("looks_right", False)
             table[row["category"]]["ours_clean_or_right"].append(good)
             table["All"]["ours_clean_or_right"].append(good)
+            strict = row["clean"] or row.get("looks_right_strict", False)
+            table[row["category"]]["ours_clean_or_right_strict"].append(strict)
+            table["All"]["ours_clean_or_right_strict"].append(strict)
     summary = {}
     for category in sorted(table, key=lambda c: (c == "All", c)):
         rules = table[category]
@@ -168,13 +176,14 @@ def summarise(rows):
 
 def markdown(summary):
     lines = ["| category | pairs | paper's rule | ours | ours, natural frame (opt-in) | "
-             f"ours, at least {THIN_STRETCH:.0%} of the axis stretching | ours, clean or looks right |",
-             "|---|---:|---:|---:|---:|---:|---:|"]
+             f"ours, at least {THIN_STRETCH:.0%} of the axis stretching | ours, clean or looks right | "
+             "the same, with the row, member and crease flags |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for category, row in summary["categories"].items():
         name = f"**{category}**" if category == "All" else category
         lines.append(f"| {name} | {row['pairs']} | {row['paper']:.1%} | {row['ours']:.1%} | "
                      f"{row['ours_natural_frame']:.1%} | {row['ours_broad']:.1%} | "
-                     f"{row['ours_clean_or_right']:.1%} |")
+                     f"{row['ours_clean_or_right']:.1%} | {row['ours_clean_or_right_strict']:.1%} |")
     used = ", ".join(f"{k} {v}" for k, v in sorted(summary["strategies"].items(), key=lambda kv: -kv[1]))
     lines.append("")
     lines.append(f"Strategies ours used per (model, axis) pair: {used}.")

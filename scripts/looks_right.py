@@ -59,6 +59,8 @@ SCALES = (1.3, 0.8)
 
 FLAGS = ("refused", "inexact", "gap", "small-part", "asymmetric", "outer-fifths", "sliver", "uneven-gaps", "bent",
          "kink", "accessory", "uv-region")
+#: The flags on the shape of the stretch itself: a row's gaps, a straight member, a crease.
+SHAPE_FLAGS = ("uneven-gaps", "bent", "kink")
 
 #: A part counts as small along an axis under this share of the axis (DESIGN.md).
 SMALL_PART = 0.15

@@ -27,6 +27,9 @@ def test_whole_corpus_coverage(corpus):
     # clean, or looking right under 1 degree: three quarters of all pairs, far above the paper
     assert every["ours_clean_or_right"] >= 0.75, table
     assert every["ours_clean_or_right"] > every["paper"] + 0.2, table
+    # and still well above the paper when the stretch's own shape is judged too (a row's gaps,
+    # a straight member, a crease where the surface is curved)
+    assert every["ours_clean_or_right_strict"] > every["paper"] + 0.15, table
     # no pair of the furniture people resize that grew cleanly and looked right got worse
     baseline = json.loads((ROOT / "scripts" / "data" / "coverage_baseline.json").read_text(encoding="utf-8"))
     worse = corpus_coverage.compare(rows, baseline["rows"])
