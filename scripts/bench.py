@@ -1,4 +1,4 @@
-"""`make bench`: every speed figure the README quotes, as ratios against plain numpy work.
+"""`make bench`: every speed figure docs/benchmarks.md quotes, as ratios against plain numpy work.
 
 Runs the engine's own benchmarks here, then each feature's ``run()`` (FreeCAD Width edit,
 catalogue variants per second, the web run time's slider step) when that part is installed.

@@ -21,7 +21,7 @@ Every figure is the median of :data:`REPEATS` runs with their minimum and maximu
 row interleaved with those of its baseline, in one run; beside them the processor seconds of each
 process and the worker processes it ended (a Dask cluster's workers are not counted). ``run()`` returns the
 rows ``make bench`` prints (scripts/bench.py); ``python -m scripts.bench_catalogue`` prints them
-as the README's table.
+as docs/benchmarks.md's table.
 """
 
 import os

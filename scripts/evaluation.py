@@ -1,4 +1,4 @@
-"""`make bench`: regenerate every figure the README quotes, into out/evaluation/.
+"""`make bench`: regenerate every figure docs/benchmarks.md quotes, into out/evaluation/.
 
 Runs each measurement script (ground truth on the parametric families, coverage on the real
 corpus, hardware and accessories, texture figures, speed, the command line at scale), collects their Markdown tables into out/evaluation/index.md and
