@@ -10,7 +10,8 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from . import tol
-from .axis import Context, Options, analyze_axis
+from .axis import analyze_axis
+from .axis_context import Context, Options
 from .defaults import EPSILON, SHORT_RUN
 from .frame import natural_frame
 from .function import KINDS, find_function
