@@ -151,7 +151,8 @@ def naive_scale(mesh, axis, factor):
 def pictures(out_dir, size=(640, 480)):
     """Render the before/after pictures; returns the paths written."""
     from SARWorkbench.core import analyze, resize
-    from SARWorkbench.ops.render import checker_image, compose_png, render_png, slab_boxes, wood_image
+    from SARWorkbench.ops.render import compose_png, render_png, slab_boxes
+    from SARWorkbench.ops.textures import checker_image, wood_image
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -203,7 +204,8 @@ def corpus_pictures(out_dir, corpus=None, size=(640, 480), checker=False):
     texture instead of their wood, which shows what the UVs do far more plainly."""
     from SARWorkbench import io
     from SARWorkbench.core import analyze, resize
-    from SARWorkbench.ops.render import checker_image, compose_png, render_png
+    from SARWorkbench.ops.render import compose_png, render_png
+    from SARWorkbench.ops.textures import checker_image
 
     texture = checker_image(512, 4) if checker else None
 

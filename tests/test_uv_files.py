@@ -11,7 +11,7 @@ import trimesh
 from SARWorkbench import io
 from SARWorkbench.core import analyze, resize
 from SARWorkbench.core.uv import box_uvs, jacobian_error
-from SARWorkbench.ops.render import checker_image, wood_image
+from SARWorkbench.ops.textures import checker_image, wood_image
 
 from .conftest import DATA
 from .test_uv_helpers import plain_box

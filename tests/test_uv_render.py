@@ -10,8 +10,8 @@ from PIL import Image
 
 from SARWorkbench import io
 from SARWorkbench.core import analyze, resize
-from SARWorkbench.ops.render import (checker_image, compose_png, render_png, slab_boxes,
-                                 wood_image)
+from SARWorkbench.ops.render import compose_png, render_png, slab_boxes
+from SARWorkbench.ops.textures import checker_image, wood_image
 
 from .conftest import DATA, ROOT
 from .test_uv_helpers import textured
