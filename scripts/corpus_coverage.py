@@ -7,7 +7,7 @@ and ours with the opt-in natural frame (sizes then measured in that frame).
 
 The strict reading counts a sliver stretched 50-fold as clean and a cushion widened by a hair
 of curvature as not: for ours it is joined by *looks right*: exact, under 1 degree, and none of
-the flags of :mod:`scripts.looks_right` (a gap opening, a small part stretched, asymmetric on a
+the flags of :mod:`scripts.resize_flags` (a gap opening, a small part stretched, asymmetric on a
 symmetric model, all in the outer fifths, a sliver, an accessory stretched, a UV leaving its
 island); a stricter column adds the flags on the stretch's own shape (uneven gaps in a row, a
 straight member bent, a crease where the surface is curved). Against a baseline's rows
@@ -95,7 +95,7 @@ def evaluate(model_path):
     except Exception as error:  # a load failure is a finding, not a crash of the survey
         return [{"model": str(model_path), "error": f"{type(error).__name__}: {error}"}]
     naive = naive_distortion(asset.mesh)
-    from scripts.looks_right import SHAPE_FLAGS, flags_for, is_mirror_symmetric, part_labels
+    from scripts.resize_flags import SHAPE_FLAGS, flags_for, is_mirror_symmetric, part_labels
 
     labels, count = part_labels(asset.mesh)
     for rule, options in RULES.items():

@@ -116,6 +116,8 @@ def axis_state(axis):
         value = getattr(axis, f.name)
         if f.name == "slabs":
             value = [dataclasses.asdict(slab) for slab in value]
+        elif f.name == "patterns":
+            value = [_pattern_state(pattern) for pattern in value]
         elif isinstance(value, np.ndarray):
             value = {"array": value.tolist(), "dtype": str(value.dtype)}
         elif isinstance(value, tuple):
@@ -139,6 +141,8 @@ def axis_from_state(state):
             continue  # saved by a version with more fields: the rest still describes the axis
         if name == "slabs":
             value = tuple(Slab(**slab) for slab in value)
+        elif name == "patterns":
+            value = tuple(_pattern_from_state(pattern) for pattern in value)
         elif isinstance(value, dict) and "array" in value:
             value = np.asarray(value["array"], dtype=value["dtype"])
         elif isinstance(value, dict) and "float" in value:
@@ -147,6 +151,29 @@ def axis_from_state(state):
             value = tuple(tuple(v) if isinstance(v, list) else v for v in value)
         values[name] = value
     return AxisAnalysis(**values)
+
+
+def _pattern_state(pattern):
+    """A :class:`SARWorkbench.core.patterns.Pattern` as JSON-able data (arrays as lists)."""
+    out = {f.name: getattr(pattern, f.name) for f in dataclasses.fields(pattern)}
+    for name in ("elements", "parts"):
+        if out[name] is not None:
+            out[name] = {"array": np.asarray(out[name]).tolist(), "dtype": str(np.asarray(out[name]).dtype)}
+    out["margins"] = list(out["margins"])
+    return out
+
+
+def _pattern_from_state(state):
+    from ..core.patterns import Pattern
+
+    values = dict(state)
+    for name in ("elements", "parts"):
+        if isinstance(values.get(name), dict):
+            values[name] = np.asarray(values[name]["array"], dtype=values[name]["dtype"])
+    if values.get("elements") is not None:
+        values["elements"] = values["elements"].reshape(-1, 2)
+    values["margins"] = tuple(values.get("margins", (False, False)))
+    return Pattern(**values)
 
 
 def solids_of(shape):
