@@ -9,7 +9,8 @@ What a size change does (the rule that makes the rebuilt cot end the truth for a
   build's spacing (:func:`pitch_count`), the gaps again all alike.
 - depth: the posts and the rails grow in depth; the spindles keep their round section, centred.
 - height: the posts grow below and above the bottom rail in proportion (``rail_position``), the
-  spindles grow between the rails; the rails keep their section.
+  spindles grow between the rails; the rails keep their section, and the posts' tops above the
+  top rail (``POST_TOP``) their length.
 
 Every part is its own solid (not fused): the spindles are a row of congruent parts at one pitch.
 """
@@ -21,6 +22,9 @@ from .parts import box
 
 #: The posts' side along x, the rails' height, the spindles' diameter (mm).
 POST, RAIL, SPINDLE = 50.0, 60.0, 24.0
+#: The posts rise this far above the top rail (mm): no rail's corner meets a post's, so every
+#: part stays its own (and closed) for readers that merge vertices by position.
+POST_TOP = 30.0
 
 PARAMETERS = (
     Parameter("width", 1200, 900, 1600, "overall width: post to post along x"),
@@ -48,17 +52,18 @@ def pitch_count(width, base):
 def parts(p):
     """The cot end's parts: (name, material, cadquery.Solid), minimum corner at the origin."""
     w, d, h, n = p["width"], p["depth"], p["height"], int(p["spindles"])
-    free = h - 2 * RAIL
+    free = h - POST_TOP - 2 * RAIL
     bottom = p["rail_position"] * free
+    top = h - POST_TOP - RAIL  # the top rail's underside
     out = [("post L", "beech", box((0, 0, 0), (POST, d, h))),
            ("post R", "beech", box((w - POST, 0, 0), (w, d, h))),
-           ("rail top", "beech", box((POST, 0, h - RAIL), (w - POST, d, h))),
+           ("rail top", "beech", box((POST, 0, top), (w - POST, d, top + RAIL))),
            ("rail bottom", "beech", box((POST, 0, bottom), (w - POST, d, bottom + RAIL)))]
     space = gap(p)
     for k in range(n):
         x = POST + space * (k + 1) + SPINDLE * (k + 0.5)
         out.append((f"spindle {k + 1}", "beech",
-                    cq.Solid.makeCylinder(SPINDLE / 2, h - RAIL - (bottom + RAIL),
+                    cq.Solid.makeCylinder(SPINDLE / 2, top - (bottom + RAIL),
                                           cq.Vector(x, d / 2, bottom + RAIL), cq.Vector(0, 0, 1))))
     return out
 

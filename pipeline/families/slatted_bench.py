@@ -7,7 +7,7 @@ What a size change does (the rule that makes the rebuilt bench the truth for a r
   slats their overhang past them.
 - depth: the slats keep their number and their size, the first stays at the front edge and the
   last at the back edge, and the gaps between them change all alike; the end frames grow in
-  depth, the rails keep their section and stay at the front and the back.
+  depth, the rails keep their section and their setback from the front and the back.
 - height: the end frames grow below the rails; the rails and the slats keep their section.
 
 Every part is its own solid (not fused): the slats are a row of congruent parts at one pitch.
@@ -20,9 +20,11 @@ from .parts import box
 
 #: End frames' thickness along x, rails' width (y) and height (z), slats' width (y) (mm).
 FRAME, RAIL_WIDTH, RAIL_HEIGHT, SLAT_WIDTH = 40.0, 40.0, 60.0, 50.0
-#: The slats overhang the end frames by this much (mm): no slat's corner meets a frame's, so
-#: every slat stays its own part for readers that merge vertices by position.
+#: The slats overhang the end frames by this much, and the rails are set back from the frames'
+#: front and back edges by RAIL_SETBACK (mm): no part's corner meets another's, so every part
+#: stays its own for readers that merge vertices by position.
 OVERHANG = 50.0
+RAIL_SETBACK = 10.0
 
 PARAMETERS = (
     Parameter("width", 1200, 800, 1800, "overall width: the slats' length along x"),
@@ -40,8 +42,10 @@ def parts(p):
     inner = (OVERHANG + FRAME, w - OVERHANG - FRAME)
     out = [("frame L", "oak", box((OVERHANG, 0, 0), inner[0:1] + (d, under))),
            ("frame R", "oak", box((inner[1], 0, 0), (w - OVERHANG, d, under))),
-           ("rail front", "oak", box((inner[0], 0, under - RAIL_HEIGHT), (inner[1], RAIL_WIDTH, under))),
-           ("rail back", "oak", box((inner[0], d - RAIL_WIDTH, under - RAIL_HEIGHT), (inner[1], d, under)))]
+           ("rail front", "oak", box((inner[0], RAIL_SETBACK, under - RAIL_HEIGHT),
+                                     (inner[1], RAIL_SETBACK + RAIL_WIDTH, under))),
+           ("rail back", "oak", box((inner[0], d - RAIL_SETBACK - RAIL_WIDTH, under - RAIL_HEIGHT),
+                                    (inner[1], d - RAIL_SETBACK, under)))]
     pitch = (d - SLAT_WIDTH) / (n - 1)
     for k in range(n):
         out.append((f"slat {k + 1}", "oak", box((0, k * pitch, under), (w, k * pitch + SLAT_WIDTH, h))))
