@@ -121,8 +121,8 @@ def _unwinds_on_signals(main):
     import signal
 
     def interrupt(signum, frame):
-        if _sent_again_later(frame, signum):
-            return
+        if _SIGNALLED or _sent_again_later(frame, signum):
+            return  # unwinding already: a second exception would cut its clean-up short
         _SIGNALLED.append("interrupted")
         raise KeyboardInterrupt
 
@@ -215,8 +215,8 @@ class Terminated(BaseException):
 
 
 def _terminate(signum, frame):
-    if _sent_again_later(frame, signum):
-        return
+    if _SIGNALLED or _sent_again_later(frame, signum):
+        return  # unwinding already: a second exception would cut its clean-up short
     _SIGNALLED.append("terminated")
     raise Terminated()
 
@@ -225,7 +225,8 @@ def _terminate(signum, frame):
 SIGNAL_RETRY_SECONDS = 0.05
 
 #: Where a signal cannot unwind the process (code files, by how their names begin or end).
-_UNINTERRUPTIBLE = (("<frozen importlib", ""), ("", "multiprocessing/popen_spawn_posix.py"))
+_UNINTERRUPTIBLE = (("<frozen importlib", ""), ("", "multiprocessing/popen_spawn_posix.py"),
+                    ("", "SARWorkbench/io/atomic.py"))
 
 
 def _sent_again_later(frame, signum):
@@ -237,6 +238,8 @@ def _sent_again_later(frame, signum):
       being absent, and the signal is lost while the run goes on to the end.
     - While a worker process is being started, the worker is not yet listed anywhere to be
       ended: it finds its pipe closed and prints a traceback to the user's terminal.
+    - While files are written (:mod:`SARWorkbench.io.atomic`): cut short between its steps, a
+      write could leave its temporary or its marker behind; it finishes, or puts back, first.
     Sent again until the process is past such a moment, it unwinds it as anywhere else.
     """
     import os
