@@ -182,6 +182,7 @@ def _start_pool(jobs, plan):
 
     # spawn: OpenCASCADE, VTK and FreeCAD do not survive a fork of a process that loaded them
     context = multiprocessing.get_context("spawn")
+    _quiet_resource_tracker()
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_init_worker,
                                initargs=(os.getpid(), tempfile.tempdir))
     truth = any(v.truth for v in plan.variants)
@@ -204,6 +205,19 @@ def _start_pool(jobs, plan):
                 os.environ.pop(name, None)
         _unblock_interrupts(blocked)
     return pool
+
+
+#: The warnings filter the semaphore tracker of the workers' queues starts with (it takes this
+#: process' -W options): a run ended by Ctrl-C or SIGTERM leaves the queues' semaphores to it,
+#: which it frees, saying so in two lines of warnings on the user's terminal.
+TRACKER_WARNINGS = "ignore::UserWarning:multiprocessing.resource_tracker"
+
+
+def _quiet_resource_tracker():
+    import sys
+
+    if TRACKER_WARNINGS not in sys.warnoptions:  # read when the tracker starts, with the first queue
+        sys.warnoptions.append(TRACKER_WARNINGS)
 
 
 def _block_interrupts():
