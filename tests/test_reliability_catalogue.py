@@ -309,6 +309,28 @@ def test_temporaries_of_killed_writers_are_removed_on_the_next_write(tmp_path):
         writers[1].wait()
 
 
+def test_a_killed_writer_whose_parent_died_too_is_gone(tmp_path):
+    """A catalogue killed with -9 leaves its killed workers as zombies where nothing reaps orphans
+    (PID 1 of some containers): their markers were taken for a live writer's and stayed for ever."""
+    folder = tmp_path / "out"
+    folder.mkdir()
+    target = folder / "k.stl"
+    # the shell starts the writer and ends: the writer is an orphan, as a dead catalogue's worker
+    shell = subprocess.run(["sh", "-c", f'"{sys.executable}" -c "$0" "$1" > "$2" 2>&1 & echo $!',
+                            SLOW_WRITER, str(target), str(tmp_path / "name")],
+                           capture_output=True, encoding="utf-8", check=True)
+    writer = psutil.Process(int(shell.stdout))
+    assert wait_for(lambda: (tmp_path / "name").read_text().strip(), 30)
+    temp = Path((tmp_path / "name").read_text().strip())
+    writer.kill()
+    assert wait_for(lambda: not alive([writer]), 10)
+    box = tmp_path / "box.stl"
+    trimesh.creation.box(extents=(100, 50, 30)).export(box)
+    run = sar("resize", box, "-o", target, "--width", 150)
+    assert run.returncode == 0, run.stderr
+    assert sorted(p.name for p in folder.iterdir()) == ["k.stl"], temp
+
+
 # ------------------------------------------------------------------ signals from the first instruction
 
 

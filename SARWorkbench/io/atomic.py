@@ -60,14 +60,21 @@ def marker_path(folder):
     return Path(folder) / f".sar-{HOST_TAG}-{os.getpid()}.tmp"
 
 
-def _writer_is_gone(pid):
+def writer_is_gone(pid):
+    """Whether process ``pid`` (of this host) has ended: no such process, or a zombie (a killed
+    writer whose parent died too stays one where nothing reaps orphans, as in some containers)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return True
     except OSError:  # alive, another user's (PermissionError), or not ours to ask
         return False
-    return False
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as stream:
+            state = stream.read().rsplit(b")", 1)[1].split()[0]
+    except (OSError, IndexError):  # no /proc (macOS): kill(0) said it runs
+        return False
+    return state in (b"Z", b"X")
 
 
 def make_temp(path):
@@ -133,7 +140,7 @@ def _stale_marker(name, age_seconds):
     if match is None:
         return False
     pid = int(match["pid"])
-    if match["host"] == HOST_TAG and pid != os.getpid() and _writer_is_gone(pid):
+    if match["host"] == HOST_TAG and pid != os.getpid() and writer_is_gone(pid):
         return True
     return pid != os.getpid() and age_seconds > limits.STALE_TEMP_SECONDS
 

@@ -133,7 +133,7 @@ def run_scratch(out_dir):
     import shutil
 
     from SARWorkbench.io import limits
-    from SARWorkbench.io.atomic import HOST_TAG, _writer_is_gone, remove_stale_temps
+    from SARWorkbench.io.atomic import HOST_TAG, writer_is_gone, remove_stale_temps
 
     out_dir = Path(out_dir)
     made_out_dir = not out_dir.exists()
@@ -144,7 +144,7 @@ def run_scratch(out_dir):
             if match is None or not entry.is_dir(follow_symlinks=False):
                 continue
             pid = int(match["pid"])
-            gone = match["host"] == HOST_TAG and pid != os.getpid() and _writer_is_gone(pid)
+            gone = match["host"] == HOST_TAG and pid != os.getpid() and writer_is_gone(pid)
             if gone or time.time() - entry.stat(follow_symlinks=False).st_mtime > limits.STALE_TEMP_SECONDS:
                 shutil.rmtree(entry.path, ignore_errors=True)
     # and what killed writers recorded in the variants' folders (atomic writes' markers)
