@@ -5,9 +5,9 @@
 >>> export(solid, "sofa.step")               # STEP, BREP, STL, 3MF, OBJ or GLB
 """
 
-import os
-import tempfile
 from pathlib import Path
+
+from SARWorkbench.io.scratch import written_bytes
 
 from . import tol
 from .params import ParameterError
@@ -115,11 +115,11 @@ def export(solid, path, mesh=None, parts=None, colors=None):
 
         data = step_bytes(solid.wrapped, path.stem)
     else:
-        with tempfile.TemporaryDirectory(prefix="sar-export-") as scratch:
-            temp = os.path.join(scratch, f"part{path.suffix}")
+        def write(temp):
             if not solid.exportBrep(temp):
                 raise OSError(f"OpenCASCADE could not write {path.name}")
-            data = Path(temp).read_bytes()
+
+        data = written_bytes(write, f"part{path.suffix}", prefix="sar-export-")
     # written beside the target and renamed, with the mode every output gets (0666 less the
     # umask; a temporary file's own is 0600)
     atomic_write(path, data)

@@ -9,6 +9,7 @@ from ..core import AXES, ResizeError
 from ..core.defaults import ANCHOR, EPSILON, PATTERNS, SHORT_RUN
 from ..core.resizing import axis_maps
 from ..io import FileError, atomic_write, check_output
+from ..io.scratch import written_bytes
 from ..io.step import check_step
 from .analysis import (ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM, Part, analyze_shape,
                        exact_bounds, to_frame)
@@ -62,15 +63,9 @@ def write_step(shape, path, source=None):
 def step_bytes(shape, name):
     """A shape as the bytes of a STEP file whose header names ``name``.
 
-    OCC writes to a file name only: it writes under that name in a scratch folder, and the
-    bytes are read back (callers write them atomically where they belong).
+    OCC writes to a file name only (:func:`SARWorkbench.io.scratch.written_bytes`).
     """
-    with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
-        temp = Path(scratch) / (name + ".step")
-        shape.exportStep(str(temp))
-        if not temp.is_file():
-            raise RuntimeError(f"OCC wrote no STEP file for {name}")
-        return temp.read_bytes()
+    return written_bytes(shape.exportStep, name + ".step", prefix="sar-step-")
 
 
 def check_exact_sizes(analysis, size, anchor="min"):

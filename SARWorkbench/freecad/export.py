@@ -10,12 +10,12 @@ FreeCAD's own checks otherwise (FreeCAD's Python has no manifold3d).
 
 import math
 import re
-import tempfile
 from pathlib import Path
 
 import FreeCAD
 
 from ..core import ResizeError, defaults
+from ..io.scratch import written_bytes
 from .checks import mesh_report
 
 #: Extension -> FreeCAD's mesh writer format name (None: STEP, written from the solid).
@@ -277,10 +277,8 @@ def tessellate_geometry(shape, obj=None):
 
 def _mesh_bytes(mesh_object, path, format_name):
     """A mesh file's bytes: FreeCAD writes it under its own name in a scratch folder."""
-    with tempfile.TemporaryDirectory(prefix="sar-mesh-") as scratch:
-        temp = Path(scratch) / Path(path).name
-        mesh_object.write(Filename=str(temp), Format=format_name)
-        return temp.read_bytes()
+    return written_bytes(lambda temp: mesh_object.write(Filename=temp, Format=format_name), Path(path).name,
+                         prefix="sar-mesh-")
 
 
 def _file_name(name):

@@ -13,6 +13,7 @@ import numpy as np
 from ..core import Mesh, ResizeError, defaults
 from . import limits
 from .errors import FileError
+from .scratch import written_bytes
 from .topology import clean_faces, welded
 
 #: Default tessellation: chord deviation in mm and angle in radians. Fine enough that a 10 mm
@@ -472,8 +473,6 @@ def volume_mm3(shape):
 
 def step_bytes(shape, name="part"):
     """A shape as STEP bytes (mm), its product named ``name``."""
-    import tempfile
-
     from OCP.Interface import Interface_Static
     from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
 
@@ -481,7 +480,4 @@ def step_bytes(shape, name="part"):
     Interface_Static.SetCVal_s("write.step.unit", "MM")
     Interface_Static.SetCVal_s("write.step.product.name", str(name))
     writer.Transfer(shape, STEPControl_AsIs)
-    with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
-        temp = Path(scratch) / "part.step"
-        writer.Write(str(temp))
-        return temp.read_bytes()
+    return written_bytes(writer.Write, "part.step", prefix="sar-step-")

@@ -3,13 +3,12 @@
 materials survive a resize and ``sar parts``.
 
 Runs where cadquery (and its OCP) is installed: the command line and the catalogue. FreeCAD's
-own Python has neither; there a STEP is written as one shape, as before.
+own Python has neither; there a STEP is written as one shape.
 """
 
-import tempfile
-from pathlib import Path
-
 import numpy as np
+
+from .scratch import written_bytes
 
 #: Two solids are the same solid read twice when their volumes and centres of mass agree to
 #: this share of the volume, and of the box's diagonal: two OCC versions (FreeCAD's, cadquery's)
@@ -118,10 +117,8 @@ def step_bytes(parts, assembly_name=None):
         assembly.add(cq.Shape.cast(shape), name=name,
                      color=None if color is None else cq.Color(*[float(c) for c in color]),
                      **({"material": cq.Material(str(material))} if material else {}))
-    with tempfile.TemporaryDirectory(prefix="sar-step-") as scratch:
-        temp = Path(scratch) / "assembly.step"
-        assembly.export(str(temp), exportType="STEP")
-        return temp.read_bytes()
+    return written_bytes(lambda path: assembly.export(path, exportType="STEP"), "assembly.step",
+                         prefix="sar-step-")
 
 
 def _unique_names(parts):

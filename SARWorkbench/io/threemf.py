@@ -8,7 +8,6 @@ strict mode.
 """
 
 import ctypes
-import tempfile
 import zipfile
 import zlib
 from io import BytesIO
@@ -18,6 +17,7 @@ import numpy as np
 
 from . import limits
 from .errors import FileError
+from .scratch import written_bytes
 from .topology import clean_faces, welded
 
 #: The 3MF unit attribute for each short unit name.
@@ -81,11 +81,8 @@ def threemf_bytes(parts, unit="mm", application="SARWorkbench"):
             mesh.SetObjectLevelProperty(materials.GetResourceID(), colors[key])
         model.AddBuildItem(mesh, wrapper.GetIdentityTransform())
     writer = model.QueryWriter("3mf")
-    with tempfile.TemporaryDirectory(prefix="sar-3mf-") as scratch:
-        # a file, not WriteToBuffer: the binding hands a buffer back as a list of ints
-        temp = Path(scratch) / "model.3mf"
-        writer.WriteToFile(str(temp))
-        return temp.read_bytes()
+    # a file, not WriteToBuffer: the binding hands a buffer back as a list of ints
+    return written_bytes(writer.WriteToFile, "model.3mf", prefix="sar-3mf-")
 
 
 def _set_geometry(lib3mf, mesh, points, faces):
