@@ -9,24 +9,15 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 import { resizedGLB } from './sar-glb.js';
+import { benchmark as stepBenchmark } from './sar-bench.js';
+import { createFraming } from './sar-framing.js';
+import { drawOverlay } from './sar-overlay.js';
+import { dimensionLabel, number, unitLabel } from './sar-text.js';
 import { prepare } from './sar-three.js';
-import { createResizer, dimensionMaps, mapCoordinate, resizePositions, sizeNames } from './sar-runtime.js';
+import { dimensionMaps, mapCoordinate, sizeNames } from './sar-runtime.js';
 
 const NAMES = ['width', 'depth', 'height'];
-const AXIS_COLORS = [0xe5484d, 0x30a46c, 0x3e63dd];
-// the band of the dimension being set
-const DIMENSION_COLOR = 0xf08c2e;
 const $ = (id) => document.getElementById(id);
-
-// Camera framing: a refit leaves this much room around the model, so the next slider steps
-// need none; it refits when the model no longer fits, or when it fills less than 1 / REFIT_FAR
-// of what it could (shrunk a lot), or when its centre drifted by REFIT_DRIFT of its radius.
-const FIT_ROOM = 1.25;
-const REFIT_FAR = 2.2;
-const REFIT_DRIFT = 0.25;
-const REFIT_MS = 300;
-// below this width the panel is a bottom sheet (the CSS says the same)
-const PHONE_WIDTH = 720;
 
 // A model without a material (an STL through sar export-runtime) would get glTF's default, a
 // white metal, which draws as a flat silhouette under plain lights: a matt warm grey instead.
@@ -66,30 +57,7 @@ function render() {
   state.renders += 1;
 }
 
-// ---- layout: the part of the window the panel leaves free, in pixels
-
-function isPhone() {
-  return window.innerWidth <= PHONE_WIDTH;
-}
-
-function freeArea() {
-  const w = window.innerWidth;
-  const h = window.innerHeight;
-  const panel = $('panel').getBoundingClientRect();
-  if (isPhone()) return { x: 0, y: 0, width: w, height: Math.max(h - panel.height, 0.25 * h) };
-  const left = Math.min(panel.right + 12, 0.6 * w);
-  return { x: left, y: 0, width: w - left, height: h };
-}
-
-// the projection centre at the free area's centre: the model sits beside (or above) the panel
-function placeView() {
-  const w = window.innerWidth;
-  const h = window.innerHeight;
-  const free = freeArea();
-  camera.aspect = w / h;
-  camera.setViewOffset(w, h, -(free.x + free.width / 2 - w / 2), -(free.y + free.height / 2 - h / 2), w, h);
-  camera.updateProjectionMatrix();
-}
+const { isPhone, placeView, modelBox, frame, framing } = createFraming({ camera, controls, scene, state, render, panel: $('panel') });
 
 window.addEventListener('resize', () => {
   renderer.setSize(window.innerWidth, window.innerHeight);
@@ -97,150 +65,11 @@ window.addEventListener('resize', () => {
   frame({ force: true, animate: false });
 });
 
-// ---- framing
-
-function modelBox() {
-  return new THREE.Box3().setFromObject(state.display);
-}
-
-// the corners of a box on the screen (pixels) seen by a camera
-function screenRect(box, view) {
-  const w = window.innerWidth;
-  const h = window.innerHeight;
-  let lo = [Infinity, Infinity];
-  let hi = [-Infinity, -Infinity];
-  for (let k = 0; k < 8; k++) {
-    const p = new THREE.Vector3(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y, k & 4 ? box.max.z : box.min.z);
-    p.project(view);
-    const x = (p.x + 1) / 2 * w;
-    const y = (1 - p.y) / 2 * h;
-    lo = [Math.min(lo[0], x), Math.min(lo[1], y)];
-    hi = [Math.max(hi[0], x), Math.max(hi[1], y)];
-  }
-  return { x: lo[0], y: lo[1], width: hi[0] - lo[0], height: hi[1] - lo[1] };
-}
-
-function inside(rect, free) {
-  return rect.x >= free.x - 0.5 && rect.x + rect.width <= free.x + free.width + 0.5 &&
-    rect.y >= free.y - 0.5 && rect.y + rect.height <= free.y + free.height + 0.5;
-}
-
-// The nearest camera distance, looking from where the camera looks now at the box's centre,
-// at which the box's corners all land in the free area. Its bounding sphere gives a distance
-// that surely fits; the nearest is found by bisection (the corners move monotonically).
-function fitDistance(box) {
-  const radius = 0.5 * box.getSize(new THREE.Vector3()).length() || 1;
-  const free = freeArea();
-  const k = window.innerHeight / (Math.tan(THREE.MathUtils.degToRad(camera.fov / 2)) * Math.min(free.width, free.height));
-  const center = box.getCenter(new THREE.Vector3());
-  const direction = camera.position.clone().sub(controls.target);
-  if (direction.lengthSq() === 0) direction.set(0.55, 0.42, 1);
-  direction.normalize();
-  const view = camera.clone();
-  const fitsAt = (d) => {
-    view.position.copy(center).addScaledVector(direction, d);
-    view.lookAt(center);
-    view.updateMatrixWorld();
-    return inside(screenRect(box, view), free);
-  };
-  let far = radius * Math.sqrt(1 + k * k);
-  let near = radius * 1.01; // the camera stays outside the sphere
-  if (!fitsAt(far)) return { radius, distance: far };
-  for (let i = 0; i < 24; i++) {
-    const mid = 0.5 * (near + far);
-    if (fitsAt(mid)) far = mid;
-    else near = mid;
-  }
-  return { radius, distance: far };
-}
-
-function setGrid(box, radius) {
-  if (state.grid) scene.remove(state.grid);
-  state.grid = new THREE.GridHelper(radius * 12, 24, 0xb8bec8, 0xd3d7de);
-  state.grid.position.set(0.5 * (box.min.x + box.max.x), box.min.y, 0.5 * (box.min.z + box.max.z));
-  scene.add(state.grid);
-}
-
-/**
- * Keep the model framed: refit when it no longer fits, became much smaller or moved away,
- * with room to spare so that the next slider steps need no refit (no jump on every step).
- */
-function frame({ force = false, animate = true } = {}) {
-  if (!state.display) return false;
-  const box = modelBox();
-  const center = box.getCenter(new THREE.Vector3());
-  const { radius, distance } = fitDistance(box);
-  const now = camera.position.distanceTo(controls.target);
-  const aim = state.tween ? state.tween.to : { distance: now, target: controls.target.clone() };
-  const fits = aim.distance >= distance;
-  const small = aim.distance > REFIT_FAR * distance;
-  const drifted = aim.target.distanceTo(center) > REFIT_DRIFT * radius;
-  if (!force && fits && !small && !drifted) return false;
-  state.refits += 1;
-  const to = { distance: FIT_ROOM * distance, target: center };
-  camera.near = to.distance / 100;
-  camera.far = to.distance * 100;
-  camera.updateProjectionMatrix();
-  if (force || !animate) {
-    state.tween = null;
-    applyView(to);
-    if (force) setGrid(box, radius);
-    return true;
-  }
-  state.tween = { from: { distance: now, target: controls.target.clone() }, to, start: performance.now() };
-  requestAnimationFrame(step);
-  return true;
-}
-
-function applyView({ distance, target }) {
-  const direction = camera.position.clone().sub(controls.target);
-  if (direction.lengthSq() === 0) direction.set(0.55, 0.42, 1);
-  controls.target.copy(target);
-  camera.position.copy(target).add(direction.normalize().multiplyScalar(distance));
-  controls.update();
-}
-
-function step(time) {
-  const tween = state.tween;
-  if (!tween) return;
-  const t = Math.min(1, (time - tween.start) / REFIT_MS);
-  const ease = t * t * (3 - 2 * t);
-  applyView({
-    distance: tween.from.distance + (tween.to.distance - tween.from.distance) * ease,
-    target: tween.from.target.clone().lerp(tween.to.target, ease),
-  });
-  if (t < 1) requestAnimationFrame(step);
-  else state.tween = null;
-  render();
-}
-
-// where the model's box lands on the screen, and whether it lies inside the free area
-function framing() {
-  camera.updateMatrixWorld();
-  const screen = screenRect(modelBox(), camera);
-  const free = freeArea();
-  return { screen, free, inside: inside(screen, free), distance: camera.position.distanceTo(controls.target),
-    refits: state.refits, moving: Boolean(state.tween) };
-}
-
 // ---- text
 
 function show(id, text) {
   $(id).textContent = text || '';
   $(id).classList.toggle('show', Boolean(text));
-}
-
-const UNIT_NAMES = { millimeter: 'mm', millimeters: 'mm', millimetre: 'mm', millimetres: 'mm', mm: 'mm',
-  centimeter: 'cm', centimeters: 'cm', centimetre: 'cm', centimetres: 'cm', cm: 'cm',
-  meter: 'm', meters: 'm', metre: 'm', metres: 'm', m: 'm', inch: 'in', inches: 'in', in: 'in' };
-
-function unitLabel(unit) {
-  if (!unit) return '';
-  return UNIT_NAMES[String(unit).toLowerCase()] ?? String(unit);
-}
-
-function number(value) {
-  return String(Number(value.toPrecision(4)));
 }
 
 function fmt(value) {
@@ -360,12 +189,6 @@ function setup(root, name, { source = null, parser = null, title = null } = {}) 
   apply({ refit: false });
   frame({ force: true });
   render();
-}
-
-// "seat_height" -> "Seat height"
-function dimensionLabel(name) {
-  const words = name.replace(/_/g, ' ');
-  return words.charAt(0).toUpperCase() + words.slice(1);
 }
 
 // A slider per named dimension of the recipe, bounded strictly inside its limits (a length at
@@ -511,55 +334,10 @@ function mapper(mode) {
 }
 
 function drawSlabs(mode) {
-  const group = state.slabs;
-  while (group.children.length) {
-    const child = group.children.pop();
-    child.geometry.dispose();
-  }
-  const recipe = state.recipe;
-  if (!recipe || state.error) return;
-  const f = mapper(mode);
-  const ranges = recipe.axes.map((a, i) => [f(i, a.lo), f(i, a.hi)]);
-  // the dimension being set: its range(s) as bands across the model, where they are now
   const active = state.dimensions.find((d) => d.name === state.activeDimension);
-  if (active && mode === 'sar') {
-    for (const [lo, hi] of active.ranges) {
-      const i = active.index;
-      const lengths = ranges.map(([p, q]) => (q - p) * 1.04);
-      const centre = ranges.map(([p, q]) => 0.5 * (p + q));
-      lengths[i] = f(i, hi) - f(i, lo);
-      centre[i] = 0.5 * (f(i, lo) + f(i, hi));
-      const geometry = new THREE.BoxGeometry(...lengths);
-      const box = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color: DIMENSION_COLOR, transparent: true,
-        opacity: 0.1, depthWrite: false, side: THREE.DoubleSide }));
-      box.position.set(...centre);
-      box.renderOrder = 2;
-      box.userData.dimension = active.name;
-      const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({ color: DIMENSION_COLOR }));
-      edges.position.copy(box.position);
-      group.add(box, edges);
-    }
-  }
-  if (state.showSlabs === 'off') return;
-  recipe.axes.forEach((axis, i) => {
-    if (state.showSlabs !== 'all' && state.showSlabs !== sliderOf(i)) return;
-    for (const [lo, hi] of axis.slabs) {
-      const a = f(i, lo);
-      const b = f(i, hi);
-      const lengths = ranges.map(([p, q]) => (q - p) * 1.02);
-      const centre = ranges.map(([p, q]) => 0.5 * (p + q));
-      lengths[i] = Math.max(b - a, 1e-6 * state.extents[i]);
-      centre[i] = 0.5 * (a + b);
-      const geometry = new THREE.BoxGeometry(...lengths);
-      const box = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color: AXIS_COLORS[i], transparent: true,
-        opacity: 0.22, depthWrite: false, side: THREE.DoubleSide }));
-      box.position.set(...centre);
-      box.renderOrder = 2;
-      const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({
-        color: AXIS_COLORS[i], transparent: true, opacity: 0.7 }));
-      edges.position.copy(box.position);
-      group.add(box, edges);
-    }
+  drawOverlay(state.slabs, state.error ? null : state.recipe, mapper(mode), {
+    extents: state.extents, dimension: mode === 'sar' ? active : null,
+    axes: state.showSlabs === 'off' ? [] : [0, 1, 2].filter((i) => state.showSlabs === 'all' || state.showSlabs === sliderOf(i)),
   });
 }
 
@@ -706,56 +484,6 @@ window.addEventListener('drop', async (e) => {
   if (file) await loadBuffer(await file.arrayBuffer(), file.name).catch(() => {});
 });
 
-// ---- the benchmark: one slider step against copying the position arrays
-function benchmark({ steps = 200, rounds = 5 } = {}) {
-  const c = state.controller;
-  if (!c?.recipe) throw new Error('the benchmark needs a model with a SAR recipe');
-  const meshes = c.meshes;
-  const arrays = meshes.map((m) => m.geometry.attributes.position.array);
-  const copies = arrays.map((a) => new Float32Array(a.length));
-  const vertices = arrays.reduce((n, a) => n + a.length / 3, 0);
-  const axis = c.recipe.axes.findIndex((a) => a.slabs.length > 0);
-  const extent = c.recipe.axes[axis].extent;
-  const sizeAt = (k) => {
-    const size = [null, null, null];
-    size[axis] = extent * (1.1 + 0.4 * ((k % 50) / 50));
-    return size;
-  };
-  const resizers = meshes.map((m) => {
-    const a = m.geometry.attributes;
-    return createResizer(a.position.array, c.recipe, { sample: c.recipe.sample ? a[c.recipe.sample.toLowerCase()].array : null });
-  });
-  const sample = (m) => (c.recipe.sample ? m.geometry.attributes[c.recipe.sample.toLowerCase()].array : null);
-  const time = (fn) => {
-    const per = [];
-    for (let r = 0; r < rounds; r++) {
-      const t0 = performance.now();
-      for (let k = 0; k < steps; k++) fn(k);
-      per.push((performance.now() - t0) / steps);
-    }
-    per.sort((p, q) => p - q);
-    return { median: per[Math.floor(per.length / 2)], best: per[0] };
-  };
-  const copy = time(() => { for (let j = 0; j < arrays.length; j++) copies[j].set(arrays[j]); });
-  const step = time((k) => { for (let j = 0; j < resizers.length; j++) resizers[j].resize(sizeAt(k), { anchor: 'center', positions: copies[j] }); });
-  const full = time((k) => c.resize(sizeAt(k), { anchor: 'center', mode: 'sar' }));
-  const oneShot = time((k) => {
-    for (let j = 0; j < meshes.length; j++) {
-      resizePositions(arrays[j], c.recipe, sizeAt(k), { anchor: 'center', sample: sample(meshes[j]), out: copies[j] });
-    }
-  });
-  const naive = time((k) => c.resize(sizeAt(k), { anchor: 'center', mode: 'naive' }));
-  c.reset();
-  apply();
-  const figures = { copy, step, full_step: full, one_shot: oneShot, naive_full_step: naive };
-  const out = { vertices, steps, rounds, cross_origin_isolated: self.crossOriginIsolated };
-  for (const [name, t] of Object.entries(figures)) {
-    out[`${name}_ms`] = t.median;
-    out[`${name}_best_ms`] = t.best;
-  }
-  return out;
-}
-
 // ---- hooks for tests and the benchmark
 function boundingBox() {
   const box = new THREE.Box3();
@@ -786,7 +514,7 @@ window.sarApp = {
   loadURL,
   loadBuffer,
   boundingBox,
-  benchmark,
+  benchmark: (options) => { const out = stepBenchmark(state.controller, options); apply(); return out; },
   render,
   framing,
   timings,
