@@ -17,7 +17,7 @@ from .._lazy import lazy_names
 _HOME = {
     "FileAnalysis": "analyze", "analyze_file": "analyze",
     "check_file": "check",
-    "ResizeReport": "resize", "resize_file": "resize",
+    "ResizeReport": "resize", "resize_file": "resize", "resized_mesh": "resize",
     "RuntimeExport": "runtime", "export_runtime_file": "runtime",
     "file_sizes": "sizes",
     "PartsReport": "cutting", "parts_and_cutlist": "cutting",

@@ -192,10 +192,8 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
               for axis, lo, hi, length in ranges]
     status("resizing")
     try:
-        out = resize(asset.mesh, an, size, anchor=anchor, uv=uv, dims=dims, ranges=ranges)
-        representable.refuse_unrepresentable(
-            an, asset.mesh, out, size, out_kind, units.output_frame(out_kind, found.unit, up)[0],
-            names=names, unit=found.size_unit, per_file_unit=per_size_unit)
+        out = resized_mesh(asset.mesh, an, size, [out_kind], found.unit, up, anchor=anchor, uv=uv, dims=dims,
+                           ranges=ranges, names=names, size_unit=found.size_unit, per_size_unit=per_size_unit)
     except ResizeError as error:
         worded = error.worded(names, found.size_unit, per_size_unit)
         hint = _hint(worded, requested, names, found.unit, scale_check)
@@ -231,6 +229,45 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
                                   for name, value in dims.items()},
         ranges=[{"axis": axis, "lo": lo, "hi": hi, "length": length} for axis, lo, hi, length in ranges],
         warnings=warnings)
+
+
+def resized_mesh(mesh, analysis, size, formats, unit, up, *, anchor=defaults.ANCHOR, uv=defaults.UV_MODE,
+                 dims=None, ranges=None, names=("x", "y", "z"), size_unit="", per_size_unit=1.0):
+    """The in-memory half of resizing a file (what :func:`resize_file` and a catalogue's variants
+    share): the mesh resized, and refused when a format it is written in cannot hold it.
+
+    Parameters
+    ----------
+    mesh : core Mesh
+    analysis : core Analysis
+        The mesh's analysis.
+    size : sequence of 3 (float or None)
+        Targets along the analysis frame's axes, in the file's unit.
+    formats : sequence of str
+        The output formats (``"stl"``, ``"glb"``...); 32-bit float ones are checked.
+    unit : str
+        The file's unit.
+    up : "y" or "z"
+        The file's up axis (a format may write another: glTF is Y up, 3MF Z up).
+    anchor, uv, dims, ranges
+        As :func:`SARWorkbench.core.resize` takes them.
+    names, size_unit, per_size_unit
+        How a refusal words the axes and lengths (:func:`SARWorkbench.io.representable.describe`).
+
+    Returns
+    -------
+    core Mesh
+
+    Raises
+    ------
+    ResizeError
+        The size cannot be reached, or cannot be held by one of ``formats``.
+    """
+    out = resize(mesh, analysis, size, anchor=anchor, uv=uv, dims=dims, ranges=ranges)
+    for fmt in formats:
+        representable.refuse_unrepresentable(analysis, mesh, out, size, fmt, units.output_frame(fmt, unit, up)[0],
+                                             names=names, unit=size_unit, per_file_unit=per_size_unit)
+    return out
 
 
 def _file_length(name, value, size_unit, file_unit):

@@ -101,18 +101,6 @@ def _used_vertices(base):
     return used
 
 
-def _refuse_unrepresentable(base, mesh, size, formats):
-    """A size the variant's mesh files (and manifold3d's check, in 32-bit floats too) cannot hold
-    is unreachable: refused before anything is checked, drawn or written."""
-    from SARWorkbench.core import AXES
-    from SARWorkbench.io.representable import refuse_unrepresentable
-    from SARWorkbench.io.units import output_frame
-
-    for fmt in [f for f in formats if f in MESH_OUTPUTS] or ["stl"]:
-        refuse_unrepresentable(base.analysis, base.mesh, mesh, size, fmt,
-                               output_frame(fmt, base.unit, base.up)[0], names=AXES)
-
-
 def _variant_parts(base, mesh, formats, folder, record, variant=None):
     """A variant's parts and cut list under ``VARIANT/parts/``, as files by relative path.
 
@@ -171,11 +159,13 @@ def rebuilt_truth(base, variant):
 def _make(base, variant, formats, truth, thumbnail, record, rebuilt=None):
     import numpy as np
 
-    from SARWorkbench.core import resize
+    from SARWorkbench.ops.resize import resized_mesh
     from SARWorkbench.ops.watertight import check_mesh
 
-    mesh = resize(base.mesh, base.analysis, variant.size, anchor="min")
-    _refuse_unrepresentable(base, mesh, variant.size, formats)
+    # a size its mesh files (and manifold3d's check, in 32-bit floats too) cannot hold is
+    # unreachable: refused before anything is checked, drawn or written
+    mesh = resized_mesh(base.mesh, base.analysis, variant.size, [f for f in formats if f in MESH_OUTPUTS] or ["stl"],
+                        base.unit, base.up, anchor="min")
     writes_mesh = any(fmt in MESH_OUTPUTS for fmt in formats) or base.parts
     if writes_mesh:  # a STEP-only variant is checked as the solid it is (below)
         check = base.checker.check(mesh) if base.checker is not None else check_mesh(mesh)
