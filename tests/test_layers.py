@@ -155,3 +155,33 @@ def test_the_library_layers_never_start_freecad_on_import(module):
             "print(sorted(m for m in ('FreeCAD', 'Part', 'cadquery') if m in sys.modules))")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert run.returncode == 0 and run.stdout.strip() == "[]", run.stderr
+
+
+#: Modules the library layers import inside functions, none of them needed by most runs: heavy
+#: to load (VTK, trimesh, OCP, lib3mf, manifold3d, PIL: 0.1-0.5 s each, paid only by the runs
+#: that draw, read or check with them), optional (cadquery is missing from FreeCAD's Python), or
+#: FreeCAD itself (only exact solids start it).
+LAZY_DEPENDENCIES = {"OCP", "PIL", "cadquery", "trimesh", "lib3mf", "manifold3d", "vtkmodules", "FreeCAD",
+                     "Part", "Mesh", "MeshPart", "PySide", "matplotlib"}
+
+
+def test_library_imports_sit_at_the_top_unless_they_say_why():
+    """An import inside a function of core, io, brep or ops is of a heavy or optional
+    dependency, or a comment beside it says why it waits."""
+    quiet = []
+    for layer in ("core", "io", "brep", "ops"):
+        for path in sorted((ROOT / "SARWorkbench" / layer).rglob("*.py")):
+            lines = path.read_text(encoding="utf-8").splitlines()
+            for function in ast.walk(ast.parse("\n".join(lines))):
+                if not isinstance(function, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    continue
+                for node in ast.walk(function):
+                    if not isinstance(node, (ast.Import, ast.ImportFrom)):
+                        continue
+                    name = node.names[0].name if isinstance(node, ast.Import) else node.module or ""
+                    if isinstance(node, ast.ImportFrom) and node.level:
+                        name = "." + name
+                    said = "#" in lines[node.lineno - 1] or lines[node.lineno - 2].strip().startswith("#")
+                    if name.split(".")[0] not in LAZY_DEPENDENCIES and not said:
+                        quiet.append(f"{path.relative_to(ROOT)}:{node.lineno} {lines[node.lineno - 1].strip()}")
+    assert not quiet, "\n".join(quiet)

@@ -17,13 +17,17 @@ import numpy as np
 from ..core import AXES, Analysis, Mesh, ResizeError, analyze
 from ..core import tol as core_tol
 from ..core.defaults import ANGULAR_DEFLECTION_DEG, EPSILON, LINEAR_DEFLECTION_MM, PATTERNS, SHORT_RUN
-from .freecad_env import import_freecad
 from . import tol
+from .freecad_env import import_freecad
 from .state import axis_from_state, axis_state
 
 import_freecad()
 import FreeCAD  # noqa: E402
 import Part  # noqa: E402
+
+from ..core.frame import natural_frame
+from ..core.function import Function
+from .meshkernel import dump
 
 # The tessellation's defaults (core.defaults) are fine enough that a 10 mm fillet gets a dozen
 # facets; the slabs are fitted to the B-rep after, so a coarser one changes the speed, not the result.
@@ -101,8 +105,6 @@ class ShapeAnalysis:
         frame = None if state.get("frame") is None else np.asarray(state["frame"], dtype=np.float64)
         analysis = Analysis(mesh, axes, frame, dict(state.get("parameters") or {}))
         if state.get("function") is not None:
-            from ..core.function import Function
-
             analysis.function = Function.from_dict(state["function"])
         rigid = [{int(j): float(c) for j, c in moving.items()} for moving in state["rigid"]]
         middles = [[tuple(r) for r in m] for m in state["not_prismatic"]]
@@ -169,8 +171,6 @@ def tessellate(shape, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection
         Rows of each solid in ``mesh.vertices``.
     """
     import MeshPart
-
-    from .meshkernel import dump
 
     linear_deflection = _positive("linear deflection", linear_deflection)
     angular = math.radians(_positive("angular deflection", angular_deflection_deg))
@@ -280,8 +280,6 @@ def _solid_patterns(patterns):
 
 
 def _natural(mesh):
-    from ..core.frame import natural_frame
-
     return natural_frame(mesh)
 
 

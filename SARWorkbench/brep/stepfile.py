@@ -8,12 +8,13 @@ import numpy as np
 from ..core import AXES, ResizeError
 from ..core.defaults import ANCHOR, EPSILON, PATTERNS, SHORT_RUN
 from ..core.resizing import axis_maps
-from ..io import FileError, atomic_write, check_output
+from ..io import FileError, atomic_write, check_output, stepxcaf
 from ..io.scratch import written_bytes
 from ..io.step import check_step
-from .analysis import (ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM, Part, analyze_shape,
-                       exact_bounds, to_frame)
-from .resize import resize_shape
+from . import tol
+from .analysis import ANGULAR_DEFLECTION_DEG, LINEAR_DEFLECTION_MM, Part, analyze_shape, exact_bounds, to_frame
+from .cells import CellResizer
+from .resize import ShapeResizer, resize_shape
 
 STEP_SUFFIXES = (".step", ".stp")
 
@@ -80,8 +81,6 @@ def check_exact_sizes(analysis, size, anchor="min"):
     ResizeError
         With ``axis``, ``target`` and ``minimum`` or ``maximum`` (exit code 3).
     """
-    from . import tol
-
     maps = axis_maps(analysis, size, anchor)
     for i, axis_map in enumerate(maps):
         if axis_map.is_identity:
@@ -171,8 +170,6 @@ def solid_products(path, shape):
     """The name, colour and material of each solid of ``shape`` (FreeCAD's read of the STEP at
     ``path``) from the file's product structure, in ``shape.Solids``' order; None when it has none or a
     solid is in none (or cadquery, which reads it, is not here)."""
-    from ..io import stepxcaf
-
     products = stepxcaf.read_products(path)
     if not products:
         return None
@@ -184,8 +181,6 @@ def products_step_bytes(shape, products, name):
     """STEP bytes of a FreeCAD shape's solids as products: ``products`` gives (name, rgba,
     material) per solid in order (:func:`solid_products`), ``name`` the assembly's."""
     import cadquery as cq
-
-    from ..io import stepxcaf
 
     parts = []
     for solid, (part_name, color, material) in zip(shape.Solids, products):
@@ -252,8 +247,6 @@ class StepVariants:
     def __init__(self, path, epsilon=EPSILON, short_run=SHORT_RUN, frame=None,
                  linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection_deg=ANGULAR_DEFLECTION_DEG,
                  patterns=PATTERNS):
-        from .resize import ShapeResizer
-
         self.shape = read_step(path)
         self.shape_analysis = analyze_shape(self.shape, epsilon, short_run, linear_deflection=linear_deflection,
                                             angular_deflection_deg=angular_deflection_deg, frame=frame, patterns=patterns)
@@ -274,8 +267,6 @@ class StepVariants:
         ResizeError
             A size that cannot be reached exactly.
         """
-        from .cells import CellResizer
-
         analysis = self.shape_analysis.analysis
         check_exact_sizes(analysis, size, anchor)
         if self._cells is not None:

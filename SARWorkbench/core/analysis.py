@@ -13,13 +13,14 @@ from . import tol
 from .axis import analyze_axis
 from .axis_context import Context, Options
 from .defaults import EPSILON, SHORT_RUN
+from .errors import ResizeError
 from .frame import natural_frame
 from .function import KINDS, find_function
-from .errors import ResizeError
 from .mesh import Mesh, face_geometry, nondegenerate
 from .parts import find_parts
 from .patterns import PATTERN_MODES
 from .slabs import AXES
+from .uv import kept_islands
 
 #: Fallbacks beyond the clean runs, in order (see :mod:`.axis`).
 STRATEGIES = ("rigid-parts", "soft", "spread")
@@ -196,8 +197,6 @@ class Analysis:
             ``texture_islands`` (counts of islands, atlas regions and prints, or None without
             UVs). Parts are numbered as :func:`.parts.find_parts` numbers them.
         """
-        from .uv import kept_islands
-
         ctx = self.context()
         islands = kept_islands(self.mesh, self)[0].to_dict() if self.mesh.uvs is not None else None
         accessories = np.flatnonzero(ctx.accessories) if ctx.up is not None else np.empty(0, np.int64)

@@ -7,7 +7,7 @@ import numpy as np
 
 from . import tol
 from .hardware import plates, setback_ranges, sunk_triangles
-from .parts import board_ranges, rigid_groups
+from .parts import board_ranges, group_labels, rigid_groups
 from .ranges import merge_ranges, mirrored, union
 
 
@@ -159,7 +159,6 @@ def bridges(parts, feature, small_groups, pairs):
     local = np.full(parts.count, -1, np.int64)
     local[index] = np.arange(len(index))
     both = feature[pairs[:, 0]] & feature[pairs[:, 1]]
-    from .parts import group_labels
     cluster = group_labels(len(index), local[pairs[both]])
     a, b = pairs[:, 0], pairs[:, 1]
     small_part = small_groups.part_group

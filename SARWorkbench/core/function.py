@@ -21,6 +21,7 @@ import numpy as np
 
 from . import tol
 from .errors import ResizeError
+from .slabs import AXES
 
 #: The kinds of furniture, in the order the analysis tries them.
 KINDS = ("seating", "bed", "table", "storage", "other")
@@ -75,8 +76,6 @@ class Dimension:
         return hi - lo
 
     def to_dict(self):
-        from .slabs import AXES
-
         return {"name": self.name, "axis": AXES[self.axis], "ranges": [list(r) for r in self.ranges],
                 "length": self.length}
 
@@ -116,8 +115,6 @@ class Function:
     @classmethod
     def from_dict(cls, data):
         """The Function :meth:`to_dict` gave (a saved analysis read back)."""
-        from .slabs import AXES
-
         surfaces = tuple(Surface(s["name"], float(s["level"]), float(s["area"]),
                                  np.asarray(s["box"], dtype=np.float64)) for s in data["surfaces"])
         dimensions = tuple(Dimension(d["name"], AXES.index(d["axis"]), tuple(tuple(map(float, r)) for r in d["ranges"]))

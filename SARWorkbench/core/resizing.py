@@ -18,13 +18,14 @@ import numpy as np
 
 from . import tol
 from .analysis import ANCHOR_SHARE, Analysis
-from .slabs import AXES, AxisAnalysis
-from .folds import folded
 from .defaults import ANCHOR, UV_LAMBDA, UV_MODE
 from .dimensions import axis_terms, dimension_changes, displacement
 from .errors import REASONS, ResizeError
+from .folds import folded
 from .mesh import Mesh
 from .patterns import PATTERN_MODES
+from .pitch import pitch_layout
+from .slabs import AXES, AxisAnalysis
 from .uv import correct_uvs
 
 ANCHORS = ("min", "center", "max")
@@ -208,8 +209,6 @@ def resize(mesh, analysis, size=(None, None, None), anchor=ANCHOR, *, uv=UV_MODE
         if patterns not in PATTERN_MODES:
             raise ResizeError(f"unknown patterns mode {patterns!r}; use {', '.join(PATTERN_MODES)}")
         if patterns == "pitch":
-            from .pitch import pitch_layout
-
             regular = analysis.with_patterns("regular")
             out = resize(mesh, regular, size, anchor, uv=uv, uv_lambda=uv_lambda, dims=dims, ranges=ranges)
             return pitch_layout(regular, out, axis_maps(regular, size, anchor) if not (dims or ranges) else None)[0]

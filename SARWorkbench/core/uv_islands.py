@@ -8,7 +8,7 @@ from . import tol
 from .components import connected_components, first_and_inverse
 from .errors import ResizeError
 from .islands import texture_islands
-from .mesh import BLOCK, face_normals
+from .mesh import BLOCK, Mesh, face_normals
 
 
 def uv_islands(mesh):
@@ -211,7 +211,6 @@ def box_uvs(mesh, texel=100.0, scale=(1.0, 1.0)):
     v = t[:, 3] * p[rows, t[:, 2]]
     uvs = np.column_stack([u * scale[0], v * scale[1]]) / float(texel)
     uvs += side[:, None] * np.array([0.1234567, 0.0765433])
-    from .mesh import Mesh
     return Mesh(p, new_faces, uvs)
 
 

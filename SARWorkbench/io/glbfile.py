@@ -9,10 +9,12 @@ by one node, no compression, morph targets, skins or files beside it. Any other 
 here and goes through trimesh, whose reader says what is wrong with a broken file.
 """
 
+import copy
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..core.mesh import face_normals
 from .glb import FLOAT, read_glb, write_glb
 
 UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT = 5121, 5123, 5125
@@ -39,8 +41,6 @@ def vertex_normals(vertices, faces):
     -------
     (n, 3) float32
     """
-    from ..core.mesh import face_normals
-
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     normals, areas = face_normals(v, f)
@@ -237,8 +237,6 @@ def plain_glb_bytes(model, vertices, uvs, generator):
     generator : str
         Written as ``asset.generator``.
     """
-    import copy
-
     tree = copy.deepcopy(model.tree)
     binary = np.frombuffer(model.binary, np.uint8).copy()
     start = 0

@@ -5,7 +5,7 @@ import os
 from pathlib import Path
 
 from . import referenced
-from .atomic import refuse_long_name
+from .atomic import refuse_long_name, refuse_protected
 from .errors import FileError
 
 
@@ -60,6 +60,4 @@ def check_sidecars(path, sources):
         The input and the files it refers to (:attr:`Asset.sources`,
         :func:`.referenced.input_files`).
     """
-    from .atomic import refuse_protected
-
     refuse_protected([Path(path), *sidecars(path)], sources)

@@ -5,15 +5,19 @@ import contextlib
 import re
 import stat
 import warnings
+from io import BytesIO
 from pathlib import Path
+
 import numpy as np
 
 from ..core import Mesh, ResizeError
 from . import glbfile, objfile, referenced, stlfile, threemf
 from .asset import Asset, LazyScene, Part, _share_arrays
 from .errors import FileError
+from .glb import check_glb
 from .messages import reader_reason
 from .names import READ_FORMATS, STEP_FORMATS
+from .step import load_step
 from .textures import _remember_texture_bytes
 
 
@@ -85,7 +89,6 @@ def load(path, output_kind=None):
     if path.stat().st_size == 0:
         raise FileError(f"{path} is empty")
     if kind in STEP_FORMATS:
-        from .step import load_step
         return load_step(path)
     if kind == "stl":
         count = stlfile.binary_triangle_count(path, path.stat().st_size)
@@ -95,8 +98,6 @@ def load(path, output_kind=None):
         if problem is not None:
             raise FileError(f"cannot read {path.name} as STL: {problem}")
     if kind == "glb":
-        from .glb import check_glb
-
         try:
             check_glb(path)
         except FileError as error:
@@ -353,8 +354,6 @@ def _load_trimesh(path, kind, obj_bytes=None):
         problems = referenced.obj_references(folder, data)
         del data
     elif kind == "3mf":
-        from io import BytesIO
-
         source = BytesIO(threemf.bounded_archive(path))  # only the model parts, within bounds
     warned = set(folder.problems)
     try:

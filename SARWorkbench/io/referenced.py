@@ -9,10 +9,13 @@ resolver) and the check that no output overwrites a file the input uses.
 """
 
 import errno
+import io
+import json
 import os
 import re
 import stat
 from pathlib import Path
+from urllib.parse import unquote
 
 from . import limits
 
@@ -165,7 +168,6 @@ def image_size(data):
     or None when they are no image this can tell."""
     if not data.startswith(_IMAGE_MAGIC):
         return None
-    import io
 
     from PIL import Image, UnidentifiedImageError
 
@@ -274,8 +276,6 @@ def gltf_references(folder, tree):
         for item in tree.get(key) or ():
             uri = item.get("uri") if isinstance(item, dict) else None
             if isinstance(uri, str) and not uri.startswith("data:"):
-                from urllib.parse import unquote
-
                 folder.lookup(unquote(uri))
 
 
@@ -298,8 +298,6 @@ def input_files(path):
             with open(path, "rb") as stream:
                 obj_references(folder, stream.read())
         elif kind == "gltf" and path.is_file():
-            import json
-
             with open(path, "rb") as stream:
                 tree = json.loads(stream.read(limits.MAX_REFERENCED_BYTES).decode("utf-8", "replace"))
             if isinstance(tree, dict):

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core import ResizeError
 from . import limits, units
 
 #: Formats whose readers hold 32-bit floats (OBJ and OFF are text, but every reader we check them
@@ -170,8 +171,6 @@ def refuse_unrepresentable(analysis, mesh, resized, size, kind, matrix=None, nam
         With ``axis`` set (a size that cannot be reached: exit code 3), the message from
         :func:`describe`.
     """
-    from ..core import ResizeError
-
     if kind not in FLOAT32_FORMATS or all(s is None for s in size):
         return
     used = np.zeros(mesh.num_vertices, dtype=bool)  # a mask, not np.unique: no sort of every corner

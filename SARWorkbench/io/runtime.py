@@ -26,9 +26,12 @@ import math
 
 import numpy as np
 
+from .. import __version__
 from ..core import AXES, ResizeError
 from ..core import uv as core_uv
 from ..core.defaults import UV_LAMBDA, UV_MODE
+from ..core.dimensions import dimension_axis, dimension_limits
+from . import writing
 from .glb import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, Appender, read_accessor, read_glb, write_glb
 
 #: Version of the ``extras.sar`` recipe this module writes and ``sar-runtime.js`` reads.
@@ -117,8 +120,6 @@ def recipe_dimensions(analysis):
     the runs of each dimension's own analysed axis in the form of an axis' (its shares lie
     inside its ranges; :mod:`SARWorkbench.core.dimensions`). A dimension whose runs would move
     parts rigidly at sample points of their own is left out (the file carries one set)."""
-    from ..core.dimensions import dimension_axis, dimension_limits
-
     out = []
     for dimension in analysis.dimensions:
         axis = dimension_axis(analysis, dimension)
@@ -216,8 +217,6 @@ def export_runtime(asset, analysis, up="z", uv=UV_MODE, uv_lambda=UV_LAMBDA):
         When the scene export would not hold each part as one primitive in the combined mesh's
         vertex order with identity transforms, so the run time could not match the engine.
     """
-    from . import writing
-
     if uv not in UV_MODES:
         raise ResizeError(f"unknown uv mode {uv!r}; use {', '.join(UV_MODES)}")
     if analysis.mesh.num_vertices != asset.mesh.num_vertices:
@@ -266,7 +265,6 @@ def export_runtime(asset, analysis, up="z", uv=UV_MODE, uv_lambda=UV_LAMBDA):
                    "attributes": {axis: {d: uv_share_attribute(axis, d) for d in directions[i]}
                                   for i, axis in enumerate(AXES)}}
     recipe = build_recipe(analysis, up=up, unit=asset.unit, uv=uv_info, has_sample=sample is not None)
-    from .. import __version__
     recipe["generator"] = f"SARWorkbench {__version__}"
     tree.setdefault("asset", {"version": "2.0"})["generator"] = recipe["generator"]
     scenes = tree.setdefault("scenes", [{"nodes": []}])

@@ -4,7 +4,10 @@ Exact STEP output (resizing the B-rep itself) is :mod:`SARWorkbench.brep`.
 """
 
 import contextlib
+import io
 import os
+import signal
+import subprocess
 import sys
 from pathlib import Path
 
@@ -12,8 +15,10 @@ import numpy as np
 
 from ..core import Mesh, ResizeError, defaults
 from . import limits
+from .asset import Asset
 from .errors import FileError
 from .scratch import written_bytes
+from .stepcheck import check_step_data
 from .topology import clean_faces, welded
 
 #: Default tessellation: chord deviation in mm and angle in radians. Fine enough that a 10 mm
@@ -81,8 +86,6 @@ def check_step(path, reader="ocp"):
     ------
     FileError
     """
-    from .stepcheck import check_step_data
-
     path = Path(path)
     check_step_header(path)
     try:
@@ -136,9 +139,6 @@ def read_in_a_child(path, reader="ocp"):
     FileError
         When the child dies by a signal, or reads past :data:`.limits.STEP_READ_SECONDS`.
     """
-    import signal
-    import subprocess
-
     path = Path(path)
     if "python" not in Path(sys.executable).name.lower():  # inside FreeCAD: no Python to run a child with
         return
@@ -174,8 +174,6 @@ def load_step(path, linear_deflection=LINEAR_DEFLECTION_MM, angular_deflection=A
     Asset
         ``scene`` is None; ``parts`` is empty; ``unit`` is "millimeters".
     """
-    from .asset import Asset
-
     check_step_header(path)  # before OCC (and its 200 MB of libraries) is even loaded
     try:
         from OCP.IFSelect import IFSelect_RetDone
@@ -307,8 +305,6 @@ def _triangulation_arrays(meshes):
     list of (nodes (k, 3) float64, triangles (t, 3) int64)
         Per triangulation, its nodes in its own coordinates and its triangles (0-based).
     """
-    import io
-
     from OCP.BinTools import BinTools, BinTools_FormatVersion
     from OCP.BRep import BRep_Builder
     from OCP.TopoDS import TopoDS_Compound, TopoDS_Face

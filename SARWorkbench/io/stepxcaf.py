@@ -8,7 +8,10 @@ own Python has neither; there a STEP is written as one shape.
 
 import numpy as np
 
+from ..core.components import connected_components
 from .scratch import written_bytes
+from .step import _fingerprint, read_step_solids
+from .topology import welded
 
 #: Two solids are the same solid read twice when their volumes and centres of mass agree to
 #: this share of the volume, and of the box's diagonal: two OCC versions (FreeCAD's, cadquery's)
@@ -149,10 +152,6 @@ def part_meshes(path, vertices, faces):
         in the file's order; None when the solids cannot be told apart (no product
         structure, a solid in several pieces, or cadquery is not here).
     """
-    from ..core.components import connected_components
-    from .step import _fingerprint, read_step_solids
-    from .topology import welded
-
     products = read_products(path)
     if not products:
         return None

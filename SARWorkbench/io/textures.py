@@ -2,8 +2,7 @@
 the exporters (which would re-encode them)."""
 
 import contextlib
-
-
+from io import BytesIO
 
 #: Key in a texture image's ``info`` under which the file's own encoded bytes are kept.
 ENCODED_TEXTURE = "sar_encoded"
@@ -14,8 +13,6 @@ def _remember_texture_bytes(material):
 
     PIL drops them once a picture is decoded; ``info`` travels with every copy of the image.
     """
-    from io import BytesIO
-
     for attribute in ("image", "baseColorTexture"):
         image = getattr(material, attribute, None)
         encoded = getattr(image, "fp", None)

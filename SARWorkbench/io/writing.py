@@ -2,15 +2,20 @@
 Mesh, atomically; in the unit and up axis the format states."""
 
 from pathlib import Path
+
 import numpy as np
 
+from .. import __version__
 from . import glbfile, objwrite, stlfile, threemf, topology, units
 from .asset import LazyScene
 from .atomic import atomic_write, atomic_write_all
 from .errors import FileError
-from .reading import file_format
+from .glb import read_glb, write_glb
+from .glbfile import plain_glb_bytes
 from .names import WRITE_FORMATS
 from .outputs import check_output
+from .reading import file_format
+from .stepxcaf import part_meshes
 from .textures import _texture_bytes_kept
 
 
@@ -50,8 +55,6 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
     matrix, out_unit, out_up = units.output_frame(kind, unit, up)
     protect = None if overwrite_input else asset.sources
     if asset.path is not None and Path(asset.path).suffix.lower() in (".step", ".stp") and kind in ("3mf", "glb", "obj"):
-        from .stepxcaf import part_meshes
-
         parts = part_meshes(asset.path, units.apply(matrix, mesh.vertices), mesh.faces)
         if parts is not None:  # one object per solid, named, coloured, with its material
             _write_step_parts(parts, path, kind, out_unit, protect)
@@ -59,8 +62,6 @@ def save(asset, mesh, path, overwrite_input=False, unit=None, up=None):
     if kind == "stl":  # triangles only: no scene needed
         _write_stl(units.apply(matrix, mesh.vertices), mesh.faces, path, protect)
     elif asset.plain_glb is not None:
-        from .glbfile import plain_glb_bytes
-
         if kind != "glb" or not np.array_equal(matrix, np.eye(4)):
             raise ValueError("an asset read for a GLB output writes GLB (or STL) only")
         data = plain_glb_bytes(asset.plain_glb, mesh.vertices, mesh.uvs, _generator())
@@ -234,8 +235,6 @@ def _write_step_parts(parts, path, kind, unit, protect):
 
 
 def _generator():
-    from .. import __version__
-
     return f"SARWorkbench {__version__}"
 
 
@@ -318,8 +317,6 @@ def dielectric_materials(scene):
 
 def _glb_with_generator(data):
     """GLB bytes with ``asset.generator`` naming this project, not the library that packed it."""
-    from .glb import read_glb, write_glb
-
     tree, binary = read_glb(data)
     tree.setdefault("asset", {"version": "2.0"})["generator"] = _generator()
     return write_glb(tree, binary)

@@ -18,6 +18,7 @@ import csv
 import io as _stdio
 import re
 from dataclasses import dataclass, field
+from xml.sax.saxutils import escape
 
 import numpy as np
 
@@ -433,8 +434,6 @@ def part_sheet_svg(rows, title="Part sheet", columns=3):
     -------
     str
     """
-    from xml.sax.saxutils import escape
-
     boards = [r for r in rows if r.is_board]
     hardware = [r for r in rows if not r.is_board]
     width_px, labels_px = SHEET_CELL_PX

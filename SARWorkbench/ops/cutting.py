@@ -10,9 +10,19 @@ from .. import io
 from ..core import ResizeError, analyze, defaults, resize
 from ..io import representable, units
 from ..io.names import CUTLIST_LAYOUTS, STEP_FORMATS, size_names
+from ..io.step import read_step_solids
 from .analyze import _quiet
-from .parts import (band_visible_edges, cutlist_name, exact_box, measure_solid, mesh_parts, part_sheet_png,
-                    step_products, write_parts, write_solid_parts)
+from .parts import (
+    band_visible_edges,
+    cutlist_name,
+    exact_box,
+    measure_solid,
+    mesh_parts,
+    part_sheet_png,
+    step_products,
+    write_parts,
+    write_solid_parts,
+)
 from .sizes import file_sizes
 
 
@@ -159,8 +169,6 @@ def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, hei
 def _exact_solids(source, requested, anchor, up, unit, options, status):
     """The solids of a STEP with their names, resized as B-rep when sizes are given, and their
     colours from its product structure."""
-    from ..io.step import read_step_solids
-
     solids = _with_products(source, read_step_solids(source))
     if all(v is None for v in requested.values()):
         return solids

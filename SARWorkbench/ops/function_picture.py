@@ -13,7 +13,8 @@ labelled with their name and length. Colours: :data:`SURFACE_COLORS`, :data:`DIM
 
 import numpy as np
 
-from .render import Mark, render_png
+from .. import io
+from .render import Mark, _box_corners, render_png
 
 #: Colours of the functional surfaces (RGB 0..1), by name.
 SURFACE_COLORS = {"seat": (0.93, 0.42, 0.12), "arms": (0.55, 0.3, 0.75), "sleeping": (0.2, 0.45, 0.85),
@@ -105,8 +106,6 @@ def function_marks(analysis, up, unit=""):
 
 def _turned(box, analysis):
     """(8, 3) corners of a box given in the analysis frame, in the mesh's coordinates."""
-    from .render import _box_corners
-
     corners = _box_corners(box)
     return corners @ analysis.frame if analysis.frame is not None else corners
 
@@ -137,8 +136,6 @@ def function_png(found, path=None, size=(900, 650)):
         When the folder cannot take it, or ``path`` is the model or a file it uses (nothing is
         written then).
     """
-    from .. import io
-
     marks = function_marks(found.analysis, found.up, found.unit)
     data = render_png(found.asset, up=found.up, size=size, marks=marks)
     if path is not None:

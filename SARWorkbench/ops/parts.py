@@ -12,10 +12,14 @@ from pathlib import Path
 import numpy as np
 
 from .. import io
-from . import cutlist
+from ..core import Mesh
 from ..core.components import connected_components
-from ..io import units
+from ..io import stepxcaf, units
+from ..io.step import _fingerprint, step_bytes, tessellate, volume_mm3
 from ..io.topology import welded
+from ..io.writing import _main_color
+from . import cutlist
+from .render import compose_png, render_png
 
 #: Part file formats: meshes write STL or 3MF, solids also STEP.
 PART_FORMATS = ("stl", "3mf", "step")
@@ -126,7 +130,6 @@ def mesh_parts(asset, mesh=None, unit=None, up=None, names=None):
 def _material_of(asset, group):
     if group is None or asset.scene is None:
         return "", None
-    from ..io.writing import _main_color
 
     visual = asset.scene.geometry[group.geometry].visual
     material = getattr(visual, "material", None)
@@ -149,8 +152,6 @@ def measure_solid(shape, name="part", material="", grain=None, banded=None):
     -------
     cutlist.PartRecord
     """
-    from ..io.step import tessellate, volume_mm3
-
     vertices, faces = tessellate(shape)
     frame = cutlist.box_frame(vertices, faces)  # the tessellation finds the axes, the solid the sizes
     return cutlist.measure_part(vertices, faces, name, material, volume_mm3=volume_mm3(shape), grain=grain,
@@ -314,9 +315,6 @@ def step_products(path, solids):
     list of (rgba or None, material)
         (None, "") for each solid when the file has no product structure.
     """
-    from ..io import stepxcaf
-    from ..io.step import _fingerprint
-
     products = stepxcaf.read_products(path)
     keys = [_fingerprint(shape) for _, _, shape in solids]
     if not keys:
@@ -383,9 +381,6 @@ def write_solid_parts(solids, folder, stem="", protect=None, details=None, layou
     -------
     list of cutlist.CutListRow
     """
-    from ..io import stepxcaf
-    from ..io.step import step_bytes
-
     folder = Path(folder)
     files, records, taken = {}, [], set()
     with_products = stepxcaf.available()
@@ -440,9 +435,6 @@ def part_sheet_png(parts, rows, path=None, size=(440, 300), columns=3, protect=N
     bytes
         The PNG.
     """
-    from ..core import Mesh
-    from .render import compose_png, render_png
-
     pictures, labels = [], []
     for row in rows:
         part = parts[row.members[0]]

@@ -24,6 +24,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..io import atomic_write
+
 #: Direction from the model's centre to the eye, in a Z-up frame (x right, y away, z up):
 #: in front of the model (-y), to its right (+x) and above it, so the front, one side and the
 #: top all show.
@@ -241,8 +243,6 @@ def _png(image, path):
     image.save(buffer, format="PNG")
     data = buffer.getvalue()
     if path is not None:
-        from ..io import atomic_write
-
         atomic_write(path, data)
     return data
 
@@ -404,8 +404,14 @@ def _render(parts, boxes, size, up, bounds, background, color, edges, zoom):
     from vtkmodules.vtkCommonCore import vtkPoints
     from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
     from vtkmodules.vtkFiltersCore import vtkPolyDataNormals
-    from vtkmodules.vtkRenderingCore import (vtkActor, vtkLight, vtkPolyDataMapper, vtkRenderer,
-                                             vtkTexture, vtkWindowToImageFilter)
+    from vtkmodules.vtkRenderingCore import (
+        vtkActor,
+        vtkLight,
+        vtkPolyDataMapper,
+        vtkRenderer,
+        vtkTexture,
+        vtkWindowToImageFilter,
+    )
 
     # the camera works in a Z-up frame; a Y-up model is turned (x, y, z) -> (x, -z, y) for it
     turn = np.eye(3) if up == "z" else np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])

@@ -14,7 +14,10 @@ import numpy as np
 from .. import io
 from ..core import ResizeError, defaults, resize
 from ..core.metrics import resize_normal_change
+from ..core.pitch import pitch_layout
+from ..core.resizing import axis_maps
 from ..io import representable, units
+from ..io.laidout import asset_with_copies
 from ..io.names import STEP_FORMATS, parse_length, size_names
 from .analyze import _quiet, analyze_file
 from .sizes import file_sizes, scale_hint
@@ -201,10 +204,6 @@ def resize_file(input, output, *, width=None, depth=None, height=None, dims=None
                            reason=worded.reason, detail=worded.detail) if hint else worded) from None
     saved_asset, saved = asset, out
     if patterns == "pitch" and not (dims or ranges):
-        from ..core.pitch import pitch_layout
-        from ..core.resizing import axis_maps
-        from ..io.laidout import asset_with_copies
-
         laid, vertex_source, face_source = pitch_layout(an, out, axis_maps(an, size, anchor))
         if laid is not out:
             saved_asset, saved = asset_with_copies(asset, laid, vertex_source, face_source)

@@ -9,6 +9,7 @@ is at least as strict as each of them, and says what each would say where they d
 
 import numpy as np
 
+from ..core import Mesh, tol
 from ..core.components import connected_components
 from ..io.topology import edge_use, welded
 
@@ -199,8 +200,6 @@ def shell_contacts(mesh):
         order of first triangle); ``overlap_volume`` (cube of the mesh's unit, summed over the
         overlapping pairs); ``valid``: False when a shell is not closed (nothing is decided).
     """
-    from ..core import tol
-
     points, faces, _ = welded(mesh.vertices, mesh.faces)
     solids = _shells(points, faces) if len(faces) else []
     out = {"num_shells": len(solids), "touching": [], "overlapping": [], "overlap_volume": 0.0,
@@ -244,8 +243,6 @@ def union_mesh(mesh):
         When a shell is not closed (manifold3d cannot take it): the message says which.
     """
     import manifold3d
-
-    from ..core import Mesh
 
     points, faces, _ = welded(mesh.vertices, mesh.faces)
     solids = _shells(points, faces)
