@@ -155,16 +155,29 @@ def test_zsh_completion_in_a_real_zsh(tmp_path, files):
     (folder / "_sar").write_text(script("zsh"), encoding="utf-8")
     assert subprocess.run(["zsh", "-n", str(folder / "_sar")]).returncode == 0
     cases = CASES + [("sar generate sofa -D width=3 -", {"-D", "-o", "-p", "-P", "--strict", "--ignore-unknown"}, set())]
-    run = subprocess.run(["zsh", "-f", str(HERE / "completion_capture.zsh"), str(folder), *[c[0] for c in cases]],
-                         capture_output=True, encoding="utf-8", timeout=120, cwd=files,
+    got = {}
+    # a terminal on a loaded machine now and then drops the first line typed into a new shell
+    # (nothing offered at all): such cases get another shell, twice at most
+    for _ in range(3):
+        todo = [k for k in range(1, len(cases) + 1) if not got.get(k)]
+        if not todo:
+            break
+        got.update(_zsh_candidates(folder, [cases[k - 1][0] for k in todo], todo, files, tmp_path))
+    for k, (typed, wanted, unwanted) in enumerate(cases, 1):
+        assert wanted <= got[k] and not unwanted & got[k], (typed, got[k])
+
+
+def _zsh_candidates(folder, lines, numbers, cwd, tmp_path):
+    """What a real interactive zsh offers on Tab after each line: case number -> candidates."""
+    run = subprocess.run(["zsh", "-f", str(HERE / "completion_capture.zsh"), str(folder), *lines],
+                         capture_output=True, encoding="utf-8", timeout=120, cwd=cwd,
                          env={**os.environ, "TMPDIR": str(tmp_path)})
     output = run.stdout.replace("\r", "\n")
-    got = {k: set() for k in range(1, len(cases) + 1)}
+    got = {k: set() for k in range(1, len(lines) + 1)}
     case = None  # the terminal echoes each command line too: a bare <<CASE>> is no case
     for number, hit in re.findall(r"<<CASE>>(\d*)|<<HIT>>([^<\n]*)", output):
         if hit and case:
             got[case].add(hit.strip().rstrip("/"))
         elif not hit:
             case = int(number) if number else None
-    for k, (typed, wanted, unwanted) in enumerate(cases, 1):
-        assert wanted <= got[k] and not unwanted & got[k], (typed, got[k])
+    return {numbers[k - 1]: hits for k, hits in got.items()}
