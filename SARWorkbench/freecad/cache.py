@@ -477,9 +477,7 @@ class Result:
 
                 shape = Part.Compound([])
             else:
-                from ..brep.analysis import baked
-
-                shape = baked(shape)  # the object's Placement replaces the shape's own
+                shape = displayed_shape(shape)
             obj.Shape = shape
             if hasattr(obj, "ResultMesh") and self.moved:
                 obj.ResultMesh = self.mesh_object()
@@ -492,6 +490,23 @@ class Result:
             obj.SlabDensities = [float(d) for d in densities]
         if hasattr(obj, "SlabFrame"):
             obj.SlabFrame = frame_placement(self.frame)
+
+
+def displayed_shape(shape):
+    """The result as the object keeps it: its placement baked into its geometry (the object's
+    Placement replaces the shape's own) and a copy of its own, sharing no face with the source.
+
+    The resize moves a source's faces as located copies of them (the same faces placed
+    elsewhere, :mod:`SARWorkbench.brep.stretch`). FreeCAD's view meshes what it shows into the
+    faces themselves, and a face it finds meshed in another place is meshed again, with the
+    edges of its neighbours: a result showing such faces took 2 to 3 times as long to draw as a
+    copy holding none (1.2 s against 0.5 s on the panel with 76 holes, the copy's 0.06 s
+    included). The copy also keeps the view's meshes out of the source's faces.
+    """
+    from ..brep.analysis import baked
+
+    out = baked(shape)
+    return out if out is not shape else shape.copy()
 
 
 def _box_of(solids):
