@@ -22,7 +22,7 @@ from .checks import mesh_is_watertight, shape_is_closed
 from .dimensions import kind_of
 from .display import frame_bounds, frame_placement, slab_boxes
 from .keys import (analysis_frame, analysis_key, assembly, disabled_slabs, lasting_key, part_stretch, rigid_parts,
-                   turn_of, unit_factor)
+                   turn_of, unit_factor, up_from_floor)
 from .names import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES
 from .stored import _stored_pieces, _stored_state
 
@@ -74,7 +74,7 @@ class PartsCache:
         self._merged_template = None
         self.resizer = None
         meshes = [m for m in self.meshes if m is not None]
-        turn = turn_of(obj)
+        turn = turn_of(obj, found)
         if self.shapes:
             import Part
 
@@ -204,11 +204,13 @@ class PartsCache:
         if frame is not None:
             from ..core.frame import rotation_deg
 
-            turn = turn_of(obj)
+            turn = turn_of(obj, self.assembly)
             if turn is not None:
                 names = ["xyz"[int(np.argmax(np.abs(row)))] for row in turn]
+                why = (": the mesh stands on y = 0, as Y-up models do; set Up to Z if it does not"
+                       if up_from_floor(obj, self.assembly) else "")
                 notes.insert(0, f"width, depth, height along the part's own {', '.join(names)} "
-                                f"(Up = {getattr(obj, 'Up', 'Z')})")
+                                f"(Up = {getattr(obj, 'Up', 'Z')}{why})")
                 natural = turn.T @ frame
             else:
                 natural = frame

@@ -6,7 +6,7 @@ import json
 import numpy as np
 
 from ..core import AXES, ResizeError
-from . import parts as source_parts
+from . import parts as source_parts, tol
 from .names import ANALYSIS_PROPERTIES, STRETCH_MODES, UNITS_MM
 from .stored import STATE_VERSION
 
@@ -37,10 +37,20 @@ def unit_factor(obj):
     return UNITS_MM.get(getattr(obj, "SourceUnit", "mm"), 1.0)
 
 
-def turn_of(obj):
+def turn_of(obj, found=None):
     """The signed permutation whose rows are the local axes of Width, Depth and Height, or None
-    for x, y, z. The height is the axis the object's placement stands up (Up = Auto), or the one
-    Up names; width and depth follow, right-handed."""
+    for x, y, z. The height is the axis Up names, or with Up = Auto the axis the object's
+    placement stands up; where the placement turns nothing (a mesh imported as it is), a mesh's
+    own floor decides (:func:`floor_up`): a Y-up OBJ stands on y = 0. Width and depth follow,
+    right-handed.
+
+    Parameters
+    ----------
+    obj : App.DocumentObject
+        The Resizable.
+    found : Assembly, optional
+        Its parts, when the caller has them (else resolved here when the floor is needed).
+    """
     up = getattr(obj, "Up", "Z")
     if up == "Y":
         axis, sign = 1, 1.0
@@ -48,6 +58,8 @@ def turn_of(obj):
         rotation, _ = source_parts.placement_matrix(obj.getGlobalPlacement())
         axis = int(np.argmax(np.abs(rotation[2])))
         sign = float(np.sign(rotation[2, axis])) or 1.0
+        if np.allclose(rotation, np.eye(3), atol=tol.TURNED_NOTHING):
+            axis = mesh_floor_axis(obj, found)
     else:
         axis, sign = 2, 1.0
     if axis == 2 and sign > 0:
@@ -59,14 +71,71 @@ def turn_of(obj):
     return np.array([width, depth, height])
 
 
+def up_from_floor(obj, found=None):
+    """Whether Up = Auto took the height from a mesh's floor (:func:`floor_up`): y, where the
+    placement says z."""
+    if getattr(obj, "Up", "Z") != "Auto" or not hasattr(obj, "getGlobalPlacement"):
+        return False
+    rotation, _ = source_parts.placement_matrix(obj.getGlobalPlacement())
+    return np.allclose(rotation, np.eye(3), atol=tol.TURNED_NOTHING) and mesh_floor_axis(obj, found) == 1
+
+
+def mesh_floor_axis(obj, found=None):
+    """1 (y) when the Resizable's parts are meshes whose file coordinates stand on y = 0 by
+    :func:`floor_up` (their boxes in the Resizable's frame), else 2 (z)."""
+    if found is None:
+        try:
+            found = assembly(obj)
+        except ResizeError:
+            return 2  # no source: the recompute says why
+    if not found.parts or found.kinds != {"mesh"}:
+        return 2  # solids come from CAD, drawn with z up
+    index = np.arange(8)
+    pick = np.stack([(index >> k) & 1 for k in range(3)], axis=1).astype(bool)  # the corners
+    corners = []
+    for part in found.parts:
+        mesh = part.obj.Mesh
+        box = mesh.BoundBox  # where the mesh's placement puts it: taken off, the part's put on
+        rotation, translation = source_parts.placement_matrix(part.placement.multiply(mesh.Placement.inverse()))
+        own = np.where(pick, (box.XMax, box.YMax, box.ZMax), (box.XMin, box.YMin, box.ZMin))
+        corners.append(own @ rotation.T + translation)
+    corners = np.concatenate(corners)
+    return floor_up(corners.min(axis=0), corners.max(axis=0))
+
+
+def floor_up(lows, highs):
+    """The up axis of a model whose file says none, from where it stands: 1 (y) when its lowest y
+    is at 0 and its lowest z is not, else 2 (z).
+
+    Furniture models are drawn standing on the floor at the origin: asset stores' Y-up models
+    (Sweet Home 3D's, most OBJ) on y = 0, CAD's Z-up ones on z = 0. Where both or neither stand
+    at 0 this says z, as FreeCAD does. Of the 116 Y-up corpus models, 44 stand on y = 0 alone
+    (1 on z = 0 alone, 71 on neither or both).
+
+    Parameters
+    ----------
+    lows, highs : (3,) float, any length unit
+        The model's bounding box in its own coordinates.
+
+    Returns
+    -------
+    int
+        1 or 2.
+    """
+    lows, highs = np.asarray(lows, dtype=np.float64), np.asarray(highs, dtype=np.float64)
+    near = tol.FLOOR_SHARE * float(np.max(highs - lows))
+    on_floor = np.abs(lows) <= near
+    return 1 if on_floor[1] and not on_floor[2] else 2
+
+
 def analysis_frame(obj):
     """The core's frame argument for the object's Frame property."""
     return "natural" if getattr(obj, "Frame", "Own") == "Natural" else None
 
 
-def parameters_key(obj):
+def parameters_key(obj, found=None):
     values = [_key_value(getattr(obj, name)) for name in ANALYSIS_PROPERTIES if hasattr(obj, name)]
-    turn = turn_of(obj)
+    turn = turn_of(obj, found)
     return tuple(values) + (None if turn is None else tuple(turn.ravel().tolist()),)
 
 
@@ -84,7 +153,7 @@ def analysis_key(obj, found):
     return (kind, obj.Document.Name,
             tuple((p.obj.Name, p.kind, source_revision(p.obj), source_parts.placement_key(p.placement))
                   for p in found.parts),
-            parameters_key(obj))
+            parameters_key(obj, found))
 
 
 def lasting_key(obj, found):
@@ -101,7 +170,7 @@ def lasting_key(obj, found):
                            round(box.XMax, 6), round(box.YMax, 6), round(box.ZMax, 6))
         items.append([part.obj.Name, part.kind, list(fingerprint),
                       list(source_parts.placement_key(part.placement))])
-    return json.loads(json.dumps([STATE_VERSION, items, list(parameters_key(obj))]))
+    return json.loads(json.dumps([STATE_VERSION, items, list(parameters_key(obj, found))]))
 
 
 _REVISIONS = {}

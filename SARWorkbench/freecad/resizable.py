@@ -106,7 +106,9 @@ def add_up_property(obj):
     _add(obj, "App::PropertyEnumeration", "Up", "Size",
          QT_TRANSLATE_NOOP(_TIP, "Which of the source's own axes Height measures: Auto follows the "
                                  "placement (a Y-up OBJ stood up with its Placement has Height along "
-                                 "its y), Z and Y choose; Width and Depth are the other two"))
+                                 "its y), and where the placement turns nothing a mesh's floor (one "
+                                 "standing on y = 0, as Y-up models do, has Height along its y); Z "
+                                 "and Y choose; Width and Depth are the other two"))
     obj.Up = list(UPS)
     obj.Up = "Auto"
 
