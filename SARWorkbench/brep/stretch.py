@@ -294,19 +294,18 @@ class _Moves:
 
     def copy(self, shift):
         if shift not in self._copies:
-            moved = self.plan.solid.translated(axis_vector(self.plan.i) * float(shift))
-            self._copies[shift] = (moved, moved.Faces, moved.Edges, moved.Vertexes)
+            self._copies[shift] = _Moved(self.plan.solid.translated(axis_vector(self.plan.i) * float(shift)))
         return self._copies[shift]
 
     def vertex(self, v):
         shift = self.vertex_shift[v]
-        return self.copy(shift)[3][v] if self.moves(shift) else self.plan.vertices[v]
+        return self.copy(shift).vertices[v] if self.moves(shift) else self.plan.vertices[v]
 
     def edge(self, e, shift):
-        return self.copy(shift)[2][e] if self.moves(shift) else self.plan.edges[e]
+        return self.copy(shift).edges[e] if self.moves(shift) else self.plan.edges[e]
 
     def face(self, k, shift):
-        return self.copy(shift)[1][k] if self.moves(shift) else self.plan.faces[k]
+        return self.copy(shift).faces[k] if self.moves(shift) else self.plan.faces[k]
 
     def edge_with_curve_on(self, k, e, moved):
         """Edge e as an edge of its own that has face k's curve on it: the edge of a copy of face
@@ -320,6 +319,35 @@ class _Moves:
             self._face_copies[k] = self.face(k, self.face_shift[k]).copy(False).Edges
         made = _forward(self._face_copies[k][self.plan.face_edge_indices[k].index(e)])
         return _on_vertices(made, moved.firstVertex(), moved.lastVertex())
+
+
+class _Moved:
+    """The source solid moved by one displacement, its faces, edges and vertices listed when first
+    asked for (each list of a 158-face solid is some hundreds of shapes, and most displacements
+    need one or two of the three: the 20 columns of a panel's holes move their faces and edges,
+    and no vertex)."""
+
+    def __init__(self, solid):
+        self.solid = solid
+        self._faces = self._edges = self._vertices = None
+
+    @property
+    def faces(self):
+        if self._faces is None:
+            self._faces = self.solid.Faces
+        return self._faces
+
+    @property
+    def edges(self):
+        if self._edges is None:
+            self._edges = self.solid.Edges
+        return self._edges
+
+    @property
+    def vertices(self):
+        if self._vertices is None:
+            self._vertices = self.solid.Vertexes
+        return self._vertices
 
 
 def _with_pcurves(replaced, curved_faces):
