@@ -302,7 +302,12 @@ class _Moves:
         return self.copy(shift).vertices[v] if self.moves(shift) else self.plan.vertices[v]
 
     def edge(self, e, shift):
-        return self.copy(shift).edges[e] if self.moves(shift) else self.plan.edges[e]
+        """Edge e moved by ``shift``: taken from a face of the moved copy that holds it (listing
+        a face's few edges rather than the solid's hundreds), the same edge in the same place."""
+        if not self.moves(shift):
+            return self.plan.edges[e]
+        k = self.plan.edge_faces[e][0]
+        return self.copy(shift).face_edges(k)[self.plan.face_edge_indices[k].index(e)]
 
     def face(self, k, shift):
         return self.copy(shift).faces[k] if self.moves(shift) else self.plan.faces[k]
@@ -322,14 +327,14 @@ class _Moves:
 
 
 class _Moved:
-    """The source solid moved by one displacement, its faces, edges and vertices listed when first
-    asked for (each list of a 158-face solid is some hundreds of shapes, and most displacements
-    need one or two of the three: the 20 columns of a panel's holes move their faces and edges,
-    and no vertex)."""
+    """The source solid moved by one displacement, its faces and vertices listed when first asked
+    for, and the edges of a face (the solid's own list of a 158-face panel is 240 edges, of which
+    each of the 20 columns of its holes needs a few; its vertices none)."""
 
     def __init__(self, solid):
         self.solid = solid
-        self._faces = self._edges = self._vertices = None
+        self._faces = self._vertices = None
+        self._face_edges = {}
 
     @property
     def faces(self):
@@ -337,11 +342,11 @@ class _Moved:
             self._faces = self.solid.Faces
         return self._faces
 
-    @property
-    def edges(self):
-        if self._edges is None:
-            self._edges = self.solid.Edges
-        return self._edges
+    def face_edges(self, k):
+        """Face k's edges, in the order the face holds them."""
+        if k not in self._face_edges:
+            self._face_edges[k] = self.faces[k].Edges
+        return self._face_edges[k]
 
     @property
     def vertices(self):
