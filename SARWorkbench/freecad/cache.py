@@ -479,7 +479,8 @@ class Result:
 
                 shape = Part.Compound([])
             else:
-                shape = displayed_shape(shape, self.cache.compound)
+                view = getattr(obj, "ViewObject", None) if FreeCAD.GuiUp else None
+                shape = displayed_shape(shape, self.cache.compound, bool(view is not None and view.Visibility))
             obj.Shape = shape
             if hasattr(obj, "ResultMesh") and self.moved:
                 obj.ResultMesh = self.mesh_object()
@@ -494,21 +495,23 @@ class Result:
             obj.SlabFrame = frame_placement(self.frame)
 
 
-def displayed_shape(shape, source=None):
+def displayed_shape(shape, source=None, drawn=True):
     """The result as the object keeps it: its placement baked into its geometry (the object's
-    Placement replaces the shape's own), and a copy of its own unless it is the source itself.
+    Placement replaces the shape's own), and, where the view draws it, a copy of its own unless
+    it is the source itself.
 
     The resize moves a source's faces as located copies of them (the same faces placed
     elsewhere, :mod:`SARWorkbench.brep.stretch`). FreeCAD's view meshes what it shows into the
     faces themselves, and a result holding the source's faces placed elsewhere took 2 to 3 times
     as long to draw as a copy holding none (1.2 s against 0.5 s on the panel with 76 holes, the
     copy's 0.06 s included). The source itself at its own size (what Make resizable shows first)
-    is drawn on the meshes its analysis left in its faces: no copy.
+    is drawn on the meshes its analysis left in its faces; a result nothing draws (no GUI, a
+    hidden Resizable whose resized parts show it) needs no copy.
     """
     from ..brep.analysis import baked
 
     out = baked(shape)
-    if out is not shape or (source is not None and shape.isSame(source)):
+    if out is not shape or not drawn or (source is not None and shape.isSame(source)):
         return out
     return shape.copy()
 
