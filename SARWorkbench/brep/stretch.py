@@ -294,19 +294,23 @@ class _Moves:
 
     def copy(self, shift):
         if shift not in self._copies:
-            moved = self.plan.solid.translated(axis_vector(self.plan.i) * float(shift))
-            self._copies[shift] = (moved, moved.Faces, moved.Edges, moved.Vertexes)
+            self._copies[shift] = _Moved(self.plan.solid.translated(axis_vector(self.plan.i) * float(shift)))
         return self._copies[shift]
 
     def vertex(self, v):
         shift = self.vertex_shift[v]
-        return self.copy(shift)[3][v] if self.moves(shift) else self.plan.vertices[v]
+        return self.copy(shift).vertices[v] if self.moves(shift) else self.plan.vertices[v]
 
     def edge(self, e, shift):
-        return self.copy(shift)[2][e] if self.moves(shift) else self.plan.edges[e]
+        """Edge e moved by ``shift``: taken from a face of the moved copy that holds it (listing
+        a face's few edges rather than the solid's hundreds), the same edge in the same place."""
+        if not self.moves(shift):
+            return self.plan.edges[e]
+        k = self.plan.edge_faces[e][0]
+        return self.copy(shift).face_edges(k)[self.plan.face_edge_indices[k].index(e)]
 
     def face(self, k, shift):
-        return self.copy(shift)[1][k] if self.moves(shift) else self.plan.faces[k]
+        return self.copy(shift).faces[k] if self.moves(shift) else self.plan.faces[k]
 
     def edge_with_curve_on(self, k, e, moved):
         """Edge e as an edge of its own that has face k's curve on it: the edge of a copy of face
@@ -320,6 +324,35 @@ class _Moves:
             self._face_copies[k] = self.face(k, self.face_shift[k]).copy(False).Edges
         made = _forward(self._face_copies[k][self.plan.face_edge_indices[k].index(e)])
         return _on_vertices(made, moved.firstVertex(), moved.lastVertex())
+
+
+class _Moved:
+    """The source solid moved by one displacement, its faces and vertices listed when first asked
+    for, and the edges of a face (the solid's own list of a 158-face panel is 240 edges, of which
+    each of the 20 columns of its holes needs a few; its vertices none)."""
+
+    def __init__(self, solid):
+        self.solid = solid
+        self._faces = self._vertices = None
+        self._face_edges = {}
+
+    @property
+    def faces(self):
+        if self._faces is None:
+            self._faces = self.solid.Faces
+        return self._faces
+
+    def face_edges(self, k):
+        """Face k's edges, in the order the face holds them."""
+        if k not in self._face_edges:
+            self._face_edges[k] = self.faces[k].Edges
+        return self._face_edges[k]
+
+    @property
+    def vertices(self):
+        if self._vertices is None:
+            self._vertices = self.solid.Vertexes
+        return self._vertices
 
 
 def _with_pcurves(replaced, curved_faces):

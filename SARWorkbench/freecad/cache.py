@@ -22,7 +22,7 @@ from .checks import mesh_is_watertight, shape_is_closed
 from .dimensions import kind_of
 from .display import frame_bounds, frame_placement, slab_boxes
 from .keys import (analysis_frame, analysis_key, assembly, disabled_slabs, lasting_key, part_stretch, rigid_parts,
-                   turn_of, unit_factor)
+                   turn_of, unit_factor, up_from_floor)
 from .names import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES
 from .stored import _stored_pieces, _stored_state
 
@@ -74,7 +74,7 @@ class PartsCache:
         self._merged_template = None
         self.resizer = None
         meshes = [m for m in self.meshes if m is not None]
-        turn = turn_of(obj)
+        turn = turn_of(obj, found)
         if self.shapes:
             import Part
 
@@ -204,11 +204,13 @@ class PartsCache:
         if frame is not None:
             from ..core.frame import rotation_deg
 
-            turn = turn_of(obj)
+            turn = turn_of(obj, self.assembly)
             if turn is not None:
                 names = ["xyz"[int(np.argmax(np.abs(row)))] for row in turn]
+                why = (": the mesh stands on y = 0, as Y-up models do; set Up to Z if it does not"
+                       if up_from_floor(obj, self.assembly) else "")
                 notes.insert(0, f"width, depth, height along the part's own {', '.join(names)} "
-                                f"(Up = {getattr(obj, 'Up', 'Z')})")
+                                f"(Up = {getattr(obj, 'Up', 'Z')}{why})")
                 natural = turn.T @ frame
             else:
                 natural = frame
@@ -477,9 +479,8 @@ class Result:
 
                 shape = Part.Compound([])
             else:
-                from ..brep.analysis import baked
-
-                shape = baked(shape)  # the object's Placement replaces the shape's own
+                view = getattr(obj, "ViewObject", None) if FreeCAD.GuiUp else None
+                shape = displayed_shape(shape, self.cache.compound, bool(view is not None and view.Visibility))
             obj.Shape = shape
             if hasattr(obj, "ResultMesh") and self.moved:
                 obj.ResultMesh = self.mesh_object()
@@ -492,6 +493,27 @@ class Result:
             obj.SlabDensities = [float(d) for d in densities]
         if hasattr(obj, "SlabFrame"):
             obj.SlabFrame = frame_placement(self.frame)
+
+
+def displayed_shape(shape, source=None, drawn=True):
+    """The result as the object keeps it: its placement baked into its geometry (the object's
+    Placement replaces the shape's own), and, where the view draws it, a copy of its own unless
+    it is the source itself.
+
+    The resize moves a source's faces as located copies of them (the same faces placed
+    elsewhere, :mod:`SARWorkbench.brep.stretch`). FreeCAD's view meshes what it shows into the
+    faces themselves, and a result holding the source's faces placed elsewhere took 2 to 3 times
+    as long to draw as a copy holding none (1.2 s against 0.5 s on the panel with 76 holes, the
+    copy's 0.06 s included). The source itself at its own size (what Make resizable shows first)
+    is drawn on the meshes its analysis left in its faces; a result nothing draws (no GUI, a
+    hidden Resizable whose resized parts show it) needs no copy.
+    """
+    from ..brep.analysis import baked
+
+    out = baked(shape)
+    if out is not shape or not drawn or (source is not None and shape.isSame(source)):
+        return out
+    return shape.copy()
 
 
 def _box_of(solids):
