@@ -86,7 +86,9 @@ def export_parts(obj, path):
         ``size`` (its extents along x, y, z, mm) and ``cutlist`` (the cut list's path). The cut
         list has one row per distinct part (:data:`SARWorkbench.ops.cutlist.COLUMNS`): identical
         parts counted, dimensions sorted, the exact volume of a solid; a part of several solids
-        (a Draft array of ten slats) counts each (ten slats, one file).
+        (a Draft array of ten slats) counts each (ten slats, one file). A row laid out at its
+        pitch (a ``Patterns`` property set to Pitch) is listed with its new count: its copies
+        are in its elements' files, and an element it no longer has gets no file.
     """
     from ..ops import cutlist
     from ..io import atomic_write_all, check_output
@@ -98,6 +100,8 @@ def export_parts(obj, path):
     files, reports, records = {}, [], []
     for k, (part, name) in enumerate(zip(result.cache.parts, names)):
         geometry = result.part_geometry(k)
+        if part.kind == "solid" and not geometry.Solids:
+            continue  # an element a row laid out at its pitch no longer has (freecad.patterns)
         geometry.Placement = obj.Placement.multiply(geometry.Placement)
         own = kind if part.kind == "solid" or FORMATS[kind] is not None else MESH_FALLBACK
         target = path.with_name(f"{path.stem}-{_file_name(name)}.{own}")

@@ -17,7 +17,7 @@ range, in the user's unit schema), and one line goes to the Report view; no trac
 import FreeCAD
 
 from ..core import AXES, ResizeError
-from . import cache as parts_cache, dimensions, keys, stored
+from . import cache as parts_cache, dimensions, keys, patterns, stored
 from . import wording
 from .names import MAX_NAMES, MIN_NAMES, SAME_SIZE_MM, SIZE_NAMES, SLAB_NAMES, UNITS_MM
 from .persistence import VersionedProxy
@@ -395,7 +395,7 @@ class Resizable(VersionedProxy):
                 fit_sizes(obj, cache)
             else:
                 follow_source(obj, cache)
-            result = cache.resize(obj)
+            result = patterns.apply(obj, cache, cache.resize(obj))  # rows at their pitch
         except ResizeError as error:
             self.refuse(obj, error)
             return
@@ -440,7 +440,8 @@ class Resizable(VersionedProxy):
         """The last good result (made now when the object has none in this session)."""
         result = getattr(self, "_result", None)
         if result is None or result.cache is not getattr(self, "_cache", None):
-            result = self.analysis(obj).resize(obj)
+            cache = self.analysis(obj)
+            result = patterns.apply(obj, cache, cache.resize(obj))
             self._result = result
         return result
 
@@ -463,6 +464,7 @@ class Resizable(VersionedProxy):
             self._cache = cache
             cache.store_analysis(obj)
             dimensions.sync(obj, cache.analysis)
+            patterns.sync(obj, cache.analysis)
             _update_parts(obj, found)
         return cache
 
