@@ -111,7 +111,15 @@ class ResizedPart(VersionedProxy):
         part = result.cache.parts[k]
         if hasattr(obj, "Stretch"):
             self._show_mode(obj, result.cache.modes[k])
-        store_local(obj, result.part_geometry(k), part.placement)
+        geometry = result.part_geometry(k)
+        if part.kind == "solid":
+            _show_if_any(obj, bool(geometry.Solids))
+            if not geometry.Solids:
+                import Part
+
+                obj.Shape = Part.Shape()  # a null shape draws nothing; a void compound warns
+                return
+        store_local(obj, geometry, part.placement)
 
     def _show_mode(self, obj, mode):
         """Stretch as the Resizable's PartStretch says (also when that was edited itself)."""
@@ -159,6 +167,25 @@ def part_index(parts, source, key):
         return keys.index(key)
     names = [p.obj.Name for p in parts]
     return names.index(source.Name) if source.Name in names else None
+
+
+def _show_if_any(obj, has_solids):
+    """Hide a resized part that holds no solid (an element its row, laid out at its pitch, no
+    longer has: :mod:`.patterns`), show it again when it holds one; a void shape shown draws
+    nothing and fills the Report view with FreeCAD's warnings."""
+    view = getattr(obj, "ViewObject", None)
+    if view is None:
+        return
+    if not has_solids and view.Visibility:
+        if not hasattr(obj, "HiddenByRow"):
+            obj.addProperty("App::PropertyBool", "HiddenByRow", "Result",
+                            QT_TRANSLATE_NOOP("App::Property", "Hidden because its row, laid out at its "
+                                                               "pitch, no longer has this element"), HIDDEN)
+        view.Visibility = False
+        obj.HiddenByRow = True
+    elif has_solids and getattr(obj, "HiddenByRow", False):
+        view.Visibility = True
+        obj.HiddenByRow = False
 
 
 def store_local(obj, geometry, placement):

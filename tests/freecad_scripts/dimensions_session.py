@@ -12,7 +12,8 @@ import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 from tests.freecad_scripts import gui_support  # noqa: E402
-from tests.freecad_scripts.gui_support import edit, grab_window, report_text, settle, shoot  # noqa: E402
+from tests.freecad_scripts.gui_support import (edit, grab_window, property_rows, report_text, settle,  # noqa: E402
+                                               shoot, show_properties)
 
 session = gui_support.Session()
 
@@ -24,36 +25,6 @@ def levels(obj):
 
     points = np.array([tuple(p.Vector) for p in obj.Mesh.Points])
     return np.unique(np.round(points[:, 2], 3)).tolist()
-
-
-def property_rows(group):
-    """The property editor's rows of one group, as it shows them: [(name, text)] (its tree is
-    the one whose top rows are the property groups)."""
-    import FreeCADGui as Gui
-    from PySide import QtGui
-
-    for view in Gui.getMainWindow().findChildren(QtGui.QTreeView):
-        model = view.model()
-        if model is None:
-            continue
-        for r in range(model.rowCount()):
-            parent = model.index(r, 0)
-            if model.data(parent) != group:
-                continue
-            return [(str(model.data(model.index(k, 0, parent))), str(model.data(model.index(k, 1, parent))))
-                    for k in range(model.rowCount(parent))]
-    return []
-
-
-def show_properties(obj):
-    """Select the object so that the property editor shows it, without the selection's colour
-    over the model (so the picture shows its shape)."""
-    import FreeCADGui as Gui
-
-    obj.ViewObject.Selectable = False
-    Gui.Selection.clearSelection()
-    Gui.Selection.addSelection(obj)
-    settle(0.5)
 
 
 def chair():

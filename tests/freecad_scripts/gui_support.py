@@ -159,3 +159,33 @@ def prepare_window():
     if combo is not None:  # room for the task panel's sliders
         Gui.getMainWindow().resizeDocks([combo], [420], QtCore.Qt.Horizontal)
     Gui.activateWorkbench("SARWorkbench")
+
+
+def property_rows(group):
+    """The property editor's rows of one group, as it shows them: [(name, text)] (its tree is
+    the one whose top rows are the property groups)."""
+    import FreeCADGui as Gui
+    from PySide import QtGui
+
+    for view in Gui.getMainWindow().findChildren(QtGui.QTreeView):
+        model = view.model()
+        if model is None:
+            continue
+        for r in range(model.rowCount()):
+            parent = model.index(r, 0)
+            if model.data(parent) != group:
+                continue
+            return [(str(model.data(model.index(k, 0, parent))), str(model.data(model.index(k, 1, parent))))
+                    for k in range(model.rowCount(parent))]
+    return []
+
+
+def show_properties(obj):
+    """Select the object so that the property editor shows it, without the selection's colour
+    over the model (so the picture shows its shape)."""
+    import FreeCADGui as Gui
+
+    obj.ViewObject.Selectable = False
+    Gui.Selection.clearSelection()
+    Gui.Selection.addSelection(obj)
+    settle(0.5)
