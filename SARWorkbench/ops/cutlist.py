@@ -502,7 +502,9 @@ def visible_edges(lows, highs, axes, is_board, touch_mm=SAME_SIZE_MM):
     An edge (a narrow face of a board, at an end of its length or its width) is hidden when
     other parts touch or cross it over :data:`HIDDEN_SHARE` of its area, or when it lies on the
     assembly's back (largest y: against the wall) or its underside (smallest z); the others show.
-    Boards turned off the axes get none.
+    Boards turned off the axes get none. The boards of one row (congruent, at one pitch along an
+    axis: a bench's slats) band alike, every edge that shows on any of them, so that the cut
+    list counts them as one row.
 
     Parameters
     ----------
@@ -521,6 +523,32 @@ def visible_edges(lows, highs, axes, is_board, touch_mm=SAME_SIZE_MM):
         Per part, the outward normals of its edges that show (empty for hardware).
     """
     lows, highs = np.asarray(lows, dtype=np.float64), np.asarray(highs, dtype=np.float64)
+    out = _own_visible_edges(lows, highs, axes, is_board, touch_mm)
+    return _rows_band_alike(out, lows, highs, is_board)
+
+
+def _rows_band_alike(shown, lows, highs, is_board):
+    """The boards of one row (congruent boards at one pitch along an axis: slats, shelves) band
+    alike, each every edge that shows on any of them: they are cut as one row of the cut list,
+    interchangeable (the back slat of a bench banded as the front one)."""
+    from ..core.patterns import part_patterns
+
+    boards = np.flatnonzero(np.asarray(is_board, bool))
+    if len(boards) < 3:
+        return shown
+    scale = float((highs.max(axis=0) - lows.min(axis=0)).max())
+    out = list(shown)
+    for axis in range(3):
+        for run in part_patterns(lows[boards], highs[boards], np.zeros(len(boards)), axis, scale):
+            members = boards[run]
+            union = np.unique(np.round(np.vstack([shown[k] for k in members]), 9), axis=0)
+            for k in members:
+                out[k] = union
+    return out
+
+
+def _own_visible_edges(lows, highs, axes, is_board, touch_mm):
+    """:func:`visible_edges` of each board by itself."""
     back, floor = highs[:, 1].max(), lows[:, 2].min()
     out = []
     for k in range(len(lows)):

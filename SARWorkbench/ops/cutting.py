@@ -80,6 +80,10 @@ def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, hei
         Also write each part laid flat for nesting into ``folder/flat/``.
     sheet : bool
         Also draw ``folder/sheet.png``, a picture of each distinct mesh part.
+    patterns : "regular", "pitch" or "stretch"
+        What a resize does to rows of repeated parts (:func:`SARWorkbench.core.resize`); by
+        "pitch" a mesh's row gains or loses parts, and the cut list counts them (a STEP input
+        is refused: its solids are listed as the exact resize gives them).
     status : callable or None
 
     Returns
@@ -104,9 +108,9 @@ def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, hei
         raise ResizeError(f"cannot write {folder}: folder {folder.parent} does not exist")
     up = units.up_of(kind, up)
     requested = {"width": width, "depth": depth, "height": height}
-    if patterns == "pitch":
-        raise ResizeError("--patterns pitch adds or removes elements, and the parts a cut list lists are the "
-                          "file's own: use --patterns regular or stretch")
+    if patterns == "pitch" and is_step:
+        raise ResizeError("--patterns pitch lays out rows of a mesh's parts; a STEP input's solids are listed "
+                          "as they are resized: use --patterns regular or stretch")
     options = {"epsilon": epsilon, "short_run": short_run, "frame": frame, "patterns": patterns}
     warnings = []
     status(f"reading {source.name}")
@@ -137,6 +141,8 @@ def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, hei
                     names=size_names(up), unit=size_unit, per_file_unit=per_size_unit)
             except ResizeError as error:
                 raise error.worded(size_names(up), size_unit, per_size_unit) from None
+            if patterns == "pitch":
+                asset, mesh = _laid_out(asset, an, mesh, size, anchor)
         status("writing the parts")
         names = records = None
         if is_step:  # the solids: their names from the product structure, in tessellation
@@ -154,6 +160,19 @@ def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, hei
             part_sheet_png(pieces, rows, folder / "sheet.png", protect=asset.sources | protect)
     cutlists = {layout: str(folder / cutlist_name(layout)) for layout in ("sar", *layouts)}
     return PartsReport(str(source), str(folder), fmt, rows, cutlists, warnings)
+
+
+def _laid_out(asset, analysis, mesh, size, anchor):
+    """The asset and resized mesh with its rows of parts laid out at their pitch: the copies are
+    parts of their own, so the cut list counts the row's new count."""
+    from ..core.pitch import pitch_layout
+    from ..core.resizing import axis_maps
+    from ..io.laidout import asset_with_copies
+
+    laid, vertex_source, face_source = pitch_layout(analysis, mesh, axis_maps(analysis, size, anchor))
+    if laid is mesh:
+        return asset, mesh
+    return asset_with_copies(asset, laid, vertex_source, face_source)
 
 
 def _exact_solids(source, requested, anchor, up, unit, options, status):
