@@ -2,7 +2,8 @@
 session: tests/freecad_scripts/patterns_session.py): a bench of Part boxes whose row of slats
 keeps its count (Regular) or its pitch (Pitch) when made deeper or shallower, undone, redone,
 saved and reopened, and exported with its cut list; a Draft array's row at its pitch counted in
-the cut list; a PartDesign panel's row of holes, which keeps regular and says so."""
+the cut list; a PartDesign panel's row of 32 mm holes widened, with more holes at 32 mm as the
+panel rebuilt at that width has them."""
 
 import numpy as np
 import pytest
@@ -116,13 +117,16 @@ def test_a_draft_array_at_its_pitch_in_the_cut_list(session):
     assert share_not_white(pixels(arrays["screenshot"])) > 0.03
 
 
-def test_a_row_of_holes_in_one_solid_stays_regular_and_says_so(session):
+def test_a_row_of_holes_in_a_partdesign_panel_gets_more_holes_at_its_pitch(session):
     panel = session["hole_panel"]
-    assert panel["rows"], panel
-    assert panel["count"] == panel["count_before"] and panel["valid"]
-    assert panel["status"].startswith("OK")
-    assert "pitch for exact solids adds no holes yet: regular is used" in panel["status"]
-    assert "Invalid" not in panel["state"]
+    assert panel["rows"] == ["WidthRow1"], panel
+    assert panel["status"].startswith("OK") and "WidthRow1 10 -> " in panel["status"], panel["status"]
+    # 1000 mm wide, the first and last holes' setbacks kept (216 mm to the centres): 18 at 32 mm
+    assert panel["count"] == 18 and panel["pitch"] == pytest.approx(32.0)
+    assert panel["valid"] and panel["bop"] == "ok" and "Invalid" not in panel["state"]
+    assert panel["centres"] == pytest.approx([228.0 + 32.0 * k for k in range(18)], abs=1e-6)
+    assert panel["volume_after"] == pytest.approx(panel["truth_volume"], rel=1e-9)
+    assert panel["difference"] <= 1e-6 * panel["truth_volume"]
 
 
 def test_screenshots_show_the_row_at_its_pitch(session):

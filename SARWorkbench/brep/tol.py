@@ -79,3 +79,11 @@ SHIFT_RANGE_MM = 1e-5
 #: ShapeFix's working precision when it adds the curves of new edges on a cylinder: OCC's own
 #: confusion tolerance, the precision of edges the resize builds exactly.
 FIX_PRECISION_MM = 1e-7
+
+#: A row of features laid out at its pitch (:mod:`.pitch`): its elements' material in their
+#: slabs agrees to this share of the first's volume, or they are not copies of one feature (a
+#: hole's facets differ by nothing, a hole of another size by far more).
+FEATURE_VOLUME = 1e-6
+#: ... and one more element fits when the span falls short of it by at most this (mm): the
+#: span's ends come from the slabs' planes, exact to float noise of the map.
+FEATURE_FIT_MM = 1e-6

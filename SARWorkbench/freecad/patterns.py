@@ -8,13 +8,16 @@ read-only figures of the result beside it (``DepthRow1Count``, ``DepthRow1Pitch`
 
 - ``Regular`` (the default): the count is fixed; the elements move rigidly and the gaps change
   equally;
-- ``Pitch``: the count follows the pitch; the row is laid out again at its pitch in the region
-  the regular resize gives it (:func:`SARWorkbench.core.pitch.pitch_counts`), with copies of its
-  first element's resized solid.
+- ``Pitch``: the count follows the pitch. A row of whole solids (separate parts, the solids of
+  a Draft array) is laid out again in the region the regular resize gives it, with copies of its
+  first element's resized solid (:func:`SARWorkbench.core.pitch.pitch_counts`: the gaps come
+  nearest the source's). A row of features inside one solid (the 32 mm holes of a panel) keeps
+  its pitch exactly and its setbacks from the solid's ends, the holes cut again at the new
+  places (:mod:`SARWorkbench.brep.pitch`).
 
-The choice is a property like Width: it undoes, saves and reopens with the document. Only rows
-of whole solids are laid out again (separate parts, or the solids of a Draft array); a row of
-features inside one solid (the holes of a panel) stays regular and the status says so.
+The choice is a property like Width: it undoes, saves and reopens with the document. A row that
+cannot be laid out (its elements are not whole solids, or not copies of one feature) stays
+regular and the status says why.
 """
 
 import FreeCAD
@@ -33,9 +36,6 @@ MODES = ("Regular", "Pitch")
 READ_ONLY, HIDDEN, OUTPUT = 1, 4, 8
 
 _TIP = "App::Property"
-
-#: Said where a row of features inside one solid is asked to keep its pitch.
-NO_FEATURE_COPIES = "pitch for exact solids adds no holes yet: regular is used"
 
 
 def row_names(analysis):
@@ -139,10 +139,16 @@ def apply(obj, cache, result):
         axis_map = maps[i]
         count, pitch = pattern.count, _mapped_pitch(axis_map, pattern)
         if chosen[name] == "Pitch" and axis_map.delta:
-            if cache.resizer is None or pattern.source != "parts":
-                notes.append(f"{name}: {NO_FEATURE_COPIES}" if pattern.source != "parts" else
-                             f"{name}: a mesh's row keeps its count here (sar resize --patterns pitch "
+            if cache.resizer is None:
+                notes.append(f"{name}: a mesh's row keeps its count here (sar resize --patterns pitch "
                              "copies a mesh's elements)")
+            elif pattern.source != "parts":
+                layout = _feature_layout(cache, result, pattern, maps, name)
+                if isinstance(layout, str):
+                    notes.append(layout)
+                else:
+                    layouts.append(layout)
+                    count, pitch = layout["count"], layout["pitch"]
             else:
                 if solids is None:
                     solids = _source_boxes(cache)
@@ -168,6 +174,18 @@ def _show(obj, name, count, pitch):
 def _mapped_pitch(axis_map, pattern):
     el = pattern.elements
     return float((axis_map(el[-1, 0]) - axis_map(el[0, 0])) / (pattern.count - 1))
+
+
+def _feature_layout(cache, result, pattern, maps, name):
+    """A row of features inside a solid at its pitch (:func:`SARWorkbench.brep.pitch.feature_rows`):
+    {"replace": {solid index: [its new solid]}, "count", "pitch", ...}, or why not (str)."""
+    from ..brep.pitch import feature_rows
+
+    replaced, ((_, count, pitch),) = feature_rows(cache.compound, result.shape, cache.analysis, maps, [pattern])
+    if count is None:
+        return f"{name}: {pitch}: regular is used"
+    return {"replace": {k: [solid] for k, solid in replaced.items()}, "count": int(count),
+            "pitch": float(pitch), "name": name, "before": pattern.count}
 
 
 def _source_boxes(cache):
@@ -216,17 +234,22 @@ def _layout(cache, result, pattern, axis_map, boxes, name):
         copy = first.copy()
         copy.translate(FreeCAD.Vector(*(float(offset) * direction)))
         copies.append(copy)
-    return {"solids": members.tolist(), "copies": copies, "count": int(number),
-            "pitch": float(element + new_gap), "name": name, "before": pattern.count}
+    # element j of the source holds copy j, the last one also the copies beyond the source's
+    # count; elements beyond the new count hold nothing
+    replace = {int(member): copies[j:j + 1] for j, member in enumerate(members)}
+    if len(copies) > len(members):
+        replace[int(members[-1])] = copies[len(members) - 1:]
+    return {"replace": replace, "count": int(number), "pitch": float(element + new_gap), "name": name,
+            "before": pattern.count}
 
 
 class PitchResult:
     """A resize result whose rows at their pitch gained or lost elements.
 
     It reads as the regular result it was made from (:class:`SARWorkbench.freecad.cache.Result`),
-    with the row's solids replaced: element j of the source holds copy j, the last element also
-    the copies beyond the source's count, and elements beyond the new count hold nothing (an
-    export skips them; the cut list counts the copies).
+    with some solids replaced: a row of parts' elements by the copies (an element beyond the
+    new count holds nothing: an export skips it, the cut list counts the copies), the solid of a
+    row of features by the solid with the features laid out again.
     """
 
     def __init__(self, base, layouts, notes):
@@ -238,11 +261,8 @@ class PitchResult:
         solids = list(base.shape.Solids) if base.shape is not None else []
         slots = [[s] for s in solids]
         for layout in layouts:
-            members, copies = layout["solids"], layout["copies"]
-            for j, member in enumerate(members):
-                slots[member] = copies[j:j + 1]
-            if len(copies) > len(members):
-                slots[members[-1]] = copies[len(members) - 1:]
+            for k, replacement in layout["replace"].items():
+                slots[k] = replacement
         self.slots = slots
         flat = [s for slot in slots for s in slot]
         if flat:
@@ -275,4 +295,4 @@ class PitchResult:
         Result.store(self, obj)
 
 
-__all__ = ["GROUP", "MODES", "NO_FEATURE_COPIES", "PitchResult", "apply", "modes", "row_names", "sync"]
+__all__ = ["GROUP", "MODES", "PitchResult", "apply", "modes", "row_names", "sync"]

@@ -1,7 +1,7 @@
 """Rows of repeated elements in a real FreeCAD window: a bench of Part boxes made resizable, its
 row of slats set to keep its pitch in the Patterns group, made deeper and shallower, undone,
 saved and reopened, exported for manufacturing; a Draft array's row at its pitch in the cut
-list; a PartDesign panel's row of holes asked for its pitch (run as ``freecad
+list; a PartDesign panel's row of 32 mm holes at its pitch, widened (run as ``freecad
 patterns_session.py`` under Xvfb, with the checkout installed in the HOME's Mod folder).
 
 Environment: $SAR_OUT (screenshots, files), $SAR_RESULT (the JSON the pytest side checks).
@@ -172,16 +172,27 @@ def hole_panel():
     panel = documents.hole_panel(doc)
     obj = make_resizable(panel)
     rows = list(obj.PatternNames)
-    seen = {"rows": rows, "sources": [], "volume": obj.Shape.Volume}
+    seen = {"rows": rows}
     name = next((n for n in rows if n.startswith("Width")), None)
     if name is not None:
-        count = getattr(obj, f"{name}Count")
         edit(obj, name, "Pitch")
-        seen_report = len(report_text())
         edit(obj, "Width", 1000.0)
-        seen.update(row=name, count_before=count, count=getattr(obj, f"{name}Count"), status=obj.Status,
-                    valid=obj.Shape.isValid(), report=report_text()[seen_report:], state=list(obj.State),
-                    volume_after=obj.Shape.Volume)
+        shape = obj.Shape
+        try:
+            shape.check(True)  # FreeCAD's BOP check: raises on what it finds
+            bop = "ok"
+        except Exception as error:  # noqa: BLE001 -- what it found is the test's figure
+            bop = str(error)
+        centres = sorted({round(f.Surface.Center.x, 6) for f in shape.Faces
+                          if type(f.Surface).__name__ == "Cylinder" and f.Surface.Center.y < 100.0})
+        shot = shoot(session.path("freecad-row-holes.png"), fit=obj)
+        # the panel rebuilt at that width with as many holes as fit at 32 mm inside its setbacks
+        truth = documents.hole_panel(doc, name="Truth", width=1000.0, holes=len(centres)).Shape
+        seen.update(count=getattr(obj, f"{name}Count"), pitch=getattr(obj, f"{name}Pitch").Value,
+                    status=obj.Status, valid=shape.isValid(), bop=bop, state=list(obj.State),
+                    centres=centres, volume_after=shape.Volume, truth_volume=truth.Volume,
+                    difference=truth.cut(shape).Volume + shape.cut(truth).Volume,
+                    screenshot=shot)
     session.step("hole_panel", **seen)
     App.closeDocument(doc.Name)
 
