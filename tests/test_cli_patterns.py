@@ -1,5 +1,6 @@
 """`sar analyze` lists rows of congruent parts, `sar resize --patterns` keeps them regular, at
-their pitch or stretched, and what cannot lay a row out again says so."""
+their pitch or stretched, `sar parts` lists the row's new count, and what cannot lay a row out
+again says so."""
 
 import json
 
@@ -49,10 +50,18 @@ def test_what_cannot_copy_elements_refuses_pitch(tmp_path):
     run = sar("resize", path, "-o", tmp_path / "out.step", "--depth", 540, "--patterns", "pitch")
     one_line_error(run, 2)
     assert "--patterns pitch" in run.stderr
-    run = sar("parts", path, "-o", tmp_path / "parts", "--depth", 540, "--patterns", "pitch")
-    one_line_error(run, 2)
-    assert "cut list" in run.stderr
-    assert not (tmp_path / "parts").exists()
+
+
+def test_parts_by_pitch_lists_the_new_slats(tmp_path):
+    path = slats_obj(tmp_path)
+    quantities = {}
+    for mode in ("pitch", "regular"):
+        run = sar("parts", path, "-o", tmp_path / mode, "--depth", 540, "--patterns", mode, "--json")
+        assert run.returncode == 0, run.stderr
+        quantities[mode] = sorted(r["quantity"] for r in json.loads(run.stdout)["parts"])
+    # as sar resize by pitch writes them: seven slats, or the five kept, beside the frame (its
+    # four boxes touch: one piece, welded)
+    assert quantities == {"pitch": [1, 7], "regular": [1, 5]}, quantities
 
 
 def test_the_run_time_keeps_rows_regular_and_says_so(tmp_path):

@@ -46,6 +46,37 @@ def pitch_counts(region, element, gap, margins):
     return count, (region - count * element) / (count - 1)
 
 
+def row_layout(pattern, axis_map):
+    """Where a row's elements go laid out at its pitch (see the module docstring).
+
+    Parameters
+    ----------
+    pattern : Pattern
+        A row of the analysis.
+    axis_map : AxisMap
+        Its axis' map.
+
+    Returns
+    -------
+    count : int
+    new_gap : float
+    offsets : (count,) float or None
+        Each copy's shift along the axis from the first element's place after the map (mesh
+        unit); None when the count stays or no gap is left.
+    """
+    el = pattern.elements
+    gap = float(np.mean(pattern.gaps))
+    left = gap if pattern.margins[0] else 0.0
+    right = gap if pattern.margins[1] else 0.0
+    r0, r1 = axis_map(el[0, 0] - left), axis_map(el[-1, 1] + right)
+    element = axis_map(el[0, 1]) - axis_map(el[0, 0])
+    number, new_gap = pitch_counts(r1 - r0, element, gap, all(pattern.margins))
+    if number == pattern.count or new_gap <= 0:
+        return number, new_gap, None
+    start = r0 + (new_gap if all(pattern.margins) else 0.0)
+    return number, new_gap, start + np.arange(number) * (element + new_gap) - axis_map(el[0, 0])
+
+
 def pitch_layout(analysis, resized, maps):
     """The resized mesh with its patterns of parts laid out at their pitch.
 
@@ -86,15 +117,8 @@ def pitch_layout(analysis, resized, maps):
     for i, pattern in todo:
         if taken & set(pattern.parts.tolist()):
             continue  # a part in rows along two axes is laid out along the first only
-        el = pattern.elements
-        axis_map = maps[i]
-        gap = float(np.mean(pattern.gaps))
-        left = gap if pattern.margins[0] else 0.0
-        right = gap if pattern.margins[1] else 0.0
-        r0, r1 = axis_map(el[0, 0] - left), axis_map(el[-1, 1] + right)
-        element = axis_map(el[0, 1]) - axis_map(el[0, 0])
-        number, new_gap = pitch_counts(r1 - r0, element, gap, all(pattern.margins))
-        if number == pattern.count or new_gap <= 0:
+        number, _, offset = row_layout(pattern, maps[i])
+        if offset is None:
             continue
         taken |= set(pattern.parts.tolist())
         first = int(pattern.parts[0])
@@ -103,8 +127,6 @@ def pitch_layout(analysis, resized, maps):
         own_faces = np.flatnonzero(parts.face_part == first)
         own_vertices = np.unique(faces[own_faces])
         local = np.searchsorted(own_vertices, faces[own_faces])
-        start = r0 + (new_gap if all(pattern.margins) else 0.0)
-        offset = start + np.arange(number) * (element + new_gap) - axis_map(el[0, 0])
         direction = np.eye(3)[i] if analysis.frame is None else analysis.frame[i]
         # (m copies, v vertices, 3): the first element moved along the axis, one copy per place
         copies = vertices[own_vertices][None, :, :] + offset[:, None, None] * direction[None, None, :]

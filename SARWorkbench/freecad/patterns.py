@@ -201,7 +201,7 @@ def _layout(cache, result, pattern, axis_map, boxes, name):
     """A row's layout at its pitch: {"solids": the source solids of its elements, "copies":
     their replacement, "count", "pitch"}; None when the count does not change; a note (str)
     when the row's elements are not whole solids."""
-    from ..core.pitch import pitch_counts
+    from ..core.pitch import row_layout
 
     i = pattern.axis
     el = pattern.elements
@@ -216,16 +216,10 @@ def _layout(cache, result, pattern, axis_map, boxes, name):
     members = np.array([h[0] for h in hits])
     if not np.all(np.abs(extents[members] - extents[members[0]]) <= match):
         return f"{name}: its elements are not whole solids: regular is used"
-    gap = float(np.mean(pattern.gaps))
-    left = gap if pattern.margins[0] else 0.0
-    right = gap if pattern.margins[1] else 0.0
-    r0, r1 = axis_map(el[0, 0] - left), axis_map(el[-1, 1] + right)
-    element = axis_map(el[0, 1]) - axis_map(el[0, 0])
-    number, new_gap = pitch_counts(r1 - r0, element, gap, all(pattern.margins))
-    if number == pattern.count or new_gap <= 0:
+    number, new_gap, offsets = row_layout(pattern, axis_map)
+    if offsets is None:
         return None
-    start = r0 + (new_gap if all(pattern.margins) else 0.0)
-    offsets = start + np.arange(number) * (element + new_gap) - axis_map(el[0, 0])
+    element = axis_map(el[0, 1]) - axis_map(el[0, 0])
     frame = cache.analysis.frame
     direction = np.eye(3)[i] if frame is None else np.asarray(frame)[i]
     first = result.shape.Solids[int(members[0])] if len(result.shape.Solids) > 1 else result.shape
