@@ -97,8 +97,8 @@ def _slab_box(solid, i, lo, hi):
     import Part
 
     box = solid.BoundBox
-    low = np.array([box.XMin, box.YMin, box.ZMin]) - 1.0
-    high = np.array([box.XMax, box.YMax, box.ZMax]) + 1.0
+    low = np.array([box.XMin, box.YMin, box.ZMin]) - tol.FEATURE_BOX_MARGIN_MM
+    high = np.array([box.XMax, box.YMax, box.ZMax]) + tol.FEATURE_BOX_MARGIN_MM
     low[i], high[i] = lo, hi
     return Part.makeBox(*(high - low), FreeCAD.Vector(*low))
 

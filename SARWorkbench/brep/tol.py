@@ -82,8 +82,11 @@ FIX_PRECISION_MM = 1e-7
 
 #: A row of features laid out at its pitch (:mod:`.pitch`): its elements' material in their
 #: slabs agrees to this share of the first's volume, or they are not copies of one feature (a
-#: hole's facets differ by nothing, a hole of another size by far more).
+#: copy of a hole differs by float noise of the booleans, a hole of another size by far more).
 FEATURE_VOLUME = 1e-6
 #: ... and one more element fits when the span falls short of it by at most this (mm): the
 #: span's ends come from the slabs' planes, exact to float noise of the map.
 FEATURE_FIT_MM = 1e-6
+#: An element's slab is cut from the solid with a box this much wider than the solid across the
+#: axis (mm): its faces then never coincide with the solid's, which a boolean handles worst.
+FEATURE_BOX_MARGIN_MM = 1.0

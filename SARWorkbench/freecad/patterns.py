@@ -24,7 +24,7 @@ import FreeCAD
 import numpy as np
 
 from ..core import tol as core_tol
-from .names import SIZE_NAMES
+from .names import SAME_SIZE_MM, SIZE_NAMES
 from .translate import QT_TRANSLATE_NOOP
 
 GROUP = "Patterns"
@@ -167,7 +167,7 @@ def apply(obj, cache, result):
 def _show(obj, name, count, pitch):
     if hasattr(obj, f"{name}Count") and getattr(obj, f"{name}Count") != count:
         setattr(obj, f"{name}Count", int(count))
-    if hasattr(obj, f"{name}Pitch") and abs(getattr(obj, f"{name}Pitch").Value - pitch) > 1e-9 * max(1.0, pitch):
+    if hasattr(obj, f"{name}Pitch") and abs(getattr(obj, f"{name}Pitch").Value - pitch) > SAME_SIZE_MM:
         setattr(obj, f"{name}Pitch", round(float(pitch), 9))
 
 
