@@ -40,7 +40,7 @@ from . import tol
 from .errors import ResizeError
 from .patterns import find_patterns, regular_slabs
 from .ranges import free_gaps, merge_ranges, mirrored, union
-from .shrink_tiers import low_tier_rest, low_tier_shrink
+from .shrink_tiers import low_tier_rest, low_tier_shrink, three_stages
 from .slabs import AXES, DIRECTIONS, AxisAnalysis, switch_off
 from .axis_combine import combine, explain, rigid_sample_points
 from .axis_context import Plan
@@ -104,23 +104,36 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True, ke
         # never less reach than the plain plan (a shrink it allows stays allowed)
         candidates = []
         if plans[4] is None and first > 0:
-            candidates = [_plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual,
-                                           gamma, tri_range, lo, hi, [], np.empty((0, 2)),
-                                           stage_one=(above, first))[4], free[3]]
+            # with the kept plan's layout first: both stages then move the same parts rigidly
+            candidates = [_plan_directions(ctx, i, options, here, strategies, False if here is layout else symmetric,
+                                           union if here is layout else protect, manual, gamma, tri_range, lo, hi,
+                                           [], np.empty((0, 2)), stage_one=(above, first))[4]
+                          for here in ((layout,) if layout is free_layout else (layout, free_layout))] + [free[3]]
         rest = next((r for r in candidates if r is not None and (
             above.rigid is None or r.rigid is None or above.rigid is r.rigid) and
             first + _shrink_reach(r, None, None) >= min(wanted, _shrink_reach(*free[3:6]))), None)
         between = False
+        staged = None
         if kept_low is not None and plans[4] is None and first > 0:
             # the seat kept too, where that reaches as far as the plan it replaces (any size)
-            low = low_tier_rest(ctx, i, options, layout, strategies, manual, gamma, tri_range, lo, hi, kept_low,
-                                (above, first), _plan_directions)
+            low, low_wanted = low_tier_rest(ctx, i, options, layout, strategies, manual, gamma, tri_range, lo, hi,
+                                            kept_low, (above, first), _plan_directions)
             reach_else = first + _shrink_reach(rest, None, None) if rest is not None else \
                 _shrink_reach(*free[3:6]) if free[3] is not None else 0.0
-            between = low is not None and (above.rigid is None or low.rigid is None or above.rigid is low.rigid) \
-                and first + _shrink_reach(low, None, None) >= reach_else
+            same_rigid = low is not None and (above.rigid is None or low.rigid is None or above.rigid is low.rigid)
+            # alone only when planned for all the rest: it must reach as far as the plan it replaces
+            between = same_rigid and low_wanted >= wanted - first and first + _shrink_reach(low, None, None) >= reach_else
+            if same_rigid and not between:
+                # between the seat and the arms cannot reach as far alone: below it for what is left
+                staged = three_stages(ctx, i, options, layout, strategies, manual, gamma, tri_range, lo, hi, wanted,
+                                      above, first, low, low_wanted, reach_else, _plan_directions, _shrink_reach)
             rest = low if between else rest
-        if rest is not None:
+        if staged is not None:
+            plans[3:6] = staged
+            notes.append(f"shrinking: above the seat, arms or sleeping surface and between the seat and the arms "
+                         f"give way first ({-staged[2] / extent:.1%} of {name}: the seat keeps its height, the "
+                         "arms get lower); beyond, the rest goes below the seat")
+        elif rest is not None:
             plans[4], plans[5] = rest, -first
             notes.append(f"shrinking: above the seat, arms or sleeping surface gives way first, down to "
                          f"{tol.SHRINK_MIN_SLOPE:.0%} of its length ({first / extent:.1%} of {name}); "
@@ -132,13 +145,26 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True, ke
         # nothing above the arms can give way: between the seat and the arms, before below
         low = low_tier_shrink(ctx, i, options, layout, strategies, manual, gamma, tri_range, lo, hi, kept_low,
                               _plan_directions)
+        staged = None
         if low is not None:
             # never less reach than the plain plan: a shrink it allows stays allowed
             free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual, gamma,
                                     tri_range, lo, hi, notes, np.empty((0, 2))) if free is None else free
+            low, planned_low = low[:3], low[3]
             if free[3] is not None and _shrink_reach(*low) < _shrink_reach(*free[3:6]):
+                if low[1] is None:
+                    # between the seat and the arms as far as it gives, then below the seat
+                    staged = three_stages(ctx, i, options, layout, strategies, manual, gamma, tri_range, lo, hi,
+                                          wanted, None, 0.0, low[0], wanted if planned_low is None else planned_low,
+                                          _shrink_reach(*free[3:6]), _plan_directions, _shrink_reach)
                 low = None
-        if low is not None:
+        if staged is not None:
+            plans = list(plans)
+            plans[3:6] = staged
+            notes.append(f"shrinking: nothing above the arms can take the change of {name}; it goes between the "
+                         f"seat and the arms first ({-staged[2] / extent:.1%} of {name}: the seat keeps its "
+                         "height, the arms get lower), beyond it below the seat")
+        elif low is not None:
             plans = list(plans)
             plans[3:6] = low
             notes.append(f"shrinking: nothing above the arms can take the change of {name}; it goes between the "
