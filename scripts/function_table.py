@@ -181,7 +181,7 @@ def markdown(rows, summary):
 def contact_sheet(corpus, path, size=(240, 180)):
     """Before / ours / naive of every sofa, chair and bed at x1.15 and x0.9, one row each."""
     from SARWorkbench.core import ResizeError, analyze, resize
-    from SARWorkbench.render import compose_png, render_png
+    from SARWorkbench.ops.render import compose_png, render_png
     from scripts.looks_right import _union_bounds, catalogue_rotations, load_catalogue_frame, naive
 
     rotations = catalogue_rotations(corpus)
