@@ -40,7 +40,7 @@ from . import tol
 from .errors import ResizeError
 from .patterns import find_patterns, regular_slabs
 from .ranges import free_gaps, merge_ranges, mirrored, union
-from .shrink_tiers import low_tier_rest, low_tier_shrink, three_stages
+from .shrink_tiers import low_tier_rest, low_tier_shrink, part_room, three_stages
 from .slabs import AXES, DIRECTIONS, AxisAnalysis, switch_off
 from .axis_combine import combine, explain, rigid_sample_points
 from .axis_context import Plan
@@ -98,7 +98,8 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True, ke
         free = _plan_directions(ctx, i, options, free_layout, strategies, symmetric, protect, manual, gamma,
                                 tri_range, lo, hi, notes, np.empty((0, 2)))
         above = plans[3]
-        first = min(reach, above.length * (1.0 - tol.SHRINK_MIN_SLOPE))
+        # no deeper than leaves a part above the seat, arms or sleeping surface squashed flat
+        first = min(reach, above.length * (1.0 - tol.SHRINK_MIN_SLOPE), part_room(ctx, i, above, float(kept[:, 1].max())))
         plans = list(plans)
         # the rest: planned around the first stage's runs, else the plain plan's first stage;
         # never less reach than the plain plan (a shrink it allows stays allowed)

@@ -83,6 +83,41 @@ def low_tier_shrink(ctx, i, options, layout, strategies, manual, gamma, tri_rang
     return None if plans[3] is None else (*plans[3:6], plans[7])
 
 
+def part_room(ctx, i, plan, level):
+    """The shrink a first stage may take before a separate part lying above ``level`` (the
+    kept surfaces' height) is down to ``tol.KEPT_PART_HEIGHT`` of its height, in the mesh's unit
+    (inf when none lies there or none shrinks).
+
+    Parameters
+    ----------
+    ctx : Context
+    i : int
+        The axis.
+    plan : Plan
+        The first stage.
+    level : float
+        The height above which the parts counted lie, in the mesh's unit.
+    """
+    parts = ctx.parts
+    if not parts.count:
+        return np.inf
+    runs = [(a, b, share) for a, b, share, _ in plan.runs if share > 0]
+    if not runs:
+        return np.inf
+    # w(x): the stage's share below x, flat between its runs
+    knots = np.array([v for a, b, _ in runs for v in (a, b)])
+    cumulative = np.cumsum([share for _, _, share in runs])
+    w = np.column_stack([cumulative - [share for _, _, share in runs], cumulative]).ravel()
+    lo, hi = parts.lo[:, i], parts.hi[:, i]
+    above = lo >= level
+    taken = np.interp(hi[above], knots, w) - np.interp(lo[above], knots, w)
+    height = (hi - lo)[above]
+    shrinks = taken > 0
+    if not shrinks.any():
+        return np.inf
+    return float(np.min((1.0 - tol.KEPT_PART_HEIGHT) * height[shrinks] / taken[shrinks]))
+
+
 def give(plan, wanted):
     """The shrink a plan takes as a stage of its own: at most ``wanted``, and no more than
     leaves its tightest run at ``tol.SHRINK_MIN_SLOPE`` of its length, in the mesh's unit."""

@@ -274,6 +274,11 @@ BED_LONG = 0.9
 #: graded tiers plan for these shares of it in turn, and the rest of a deeper shrink goes below.
 KEPT_SHRINK_FRACTIONS = (0.8, 0.6, 0.45, 0.3, 0.15)
 
+#: A separate part lying above the kept seat, arms or sleeping surface (a stool's back pad, a
+#: headboard's rail) keeps at least this share of its height in the first stage of a shrink:
+#: taking more would squash a short back flat; the rest goes further down.
+KEPT_PART_HEIGHT = 0.6
+
 #: Functional surfaces are read on at most about this many triangles, an even sample of a bigger
 #: mesh (each standing for as many): they are statistics of area, and the sample keeps their cost
 #: a few per cent of an analysis.
