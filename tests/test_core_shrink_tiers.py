@@ -74,3 +74,29 @@ def test_a_back_that_takes_part_of_a_shrink_keeps_the_seat_for_that_part(corpus,
     assert out.extents[1] == pytest.approx(target, rel=1e-9)
     assert abs(level_moves(mesh, out, surface.level, height)) <= 0.1 * (height - target)
     assert an.axes[1].min_extent <= max(plain.axes[1].min_extent, 0.8 * height) * (1 + 1e-9)
+
+
+def test_a_bar_stool_lowered_keeps_its_back_pad_from_being_squashed(corpus):
+    """Above the seat of this bar stool lies its back pad alone: the first stage stops where the
+    pad keeps 60% of its height (tol.KEPT_PART_HEIGHT) and the rest goes below the seat."""
+    from SARWorkbench.core import tol
+    from SARWorkbench.core.parts import find_parts
+    from scripts.looks_right import catalogue_rotations, load_catalogue_frame
+
+    relative = "blendswap-cc-0/stool/stool.obj"
+    asset, mesh = load_catalogue_frame(corpus / relative, catalogue_rotations(corpus).get(relative))
+    an = analyze(mesh, groups=asset.part_masks(), up="y")
+    height = an.axes[1].extent
+    parts = find_parts(mesh.vertices, mesh.faces, asset.part_masks())
+    above = np.flatnonzero(parts.lo[:, 1] >= an.function.keep)
+    assert len(above) and (parts.hi[above, 1] - parts.lo[above, 1]).max() > 0.1 * height   # the pad
+    for scale in (0.9, 0.8):
+        out = resize(mesh, an, (None, scale * height, None))
+        for k in above:
+            on = parts.vertex_part == k
+            kept = np.ptp(out.vertices[on, 1]) / np.ptp(mesh.vertices[on, 1])
+            assert kept >= tol.KEPT_PART_HEIGHT - 1e-9
+    # the seat comes down for the rest: less than naive scaling moves it
+    seat = an.function.surface("seat").level
+    out = resize(mesh, an, (None, 0.9 * height, None))
+    assert -0.1 * (seat - an.axes[1].lo) < level_moves(mesh, out, seat, height) < 0
