@@ -105,11 +105,12 @@ def analyze_axis(ctx, i, options, disabled, manual, kept=None, fallback=True, ke
         # never less reach than the plain plan (a shrink it allows stays allowed)
         candidates = []
         if plans[4] is None and first > 0:
-            # with the kept plan's layout first: both stages then move the same parts rigidly
-            candidates = [_plan_directions(ctx, i, options, here, strategies, False if here is layout else symmetric,
-                                           union if here is layout else protect, manual, gamma, tri_range, lo, hi,
-                                           [], np.empty((0, 2)), stage_one=(above, first))[4]
-                          for here in ((layout,) if layout is free_layout else (layout, free_layout))] + [free[3]]
+            # with the kept plan's layout first (not mirrored, as the kept plan): both stages then
+            # move the same parts rigidly
+            tries = ([] if layout is free_layout else [(layout, False, union)]) + [(free_layout, symmetric, protect)]
+            candidates = [_plan_directions(ctx, i, options, here, strategies, mirror, ranges, manual, gamma, tri_range,
+                                           lo, hi, [], np.empty((0, 2)), stage_one=(above, first))[4]
+                          for here, mirror, ranges in tries] + [free[3]]
         rest = next((r for r in candidates if r is not None and (
             above.rigid is None or r.rigid is None or above.rigid is r.rigid) and
             first + _shrink_reach(r, None, None) >= min(wanted, _shrink_reach(*free[3:6]))), None)
