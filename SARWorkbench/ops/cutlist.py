@@ -22,6 +22,7 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
+from ..core.patterns import part_patterns
 from ..io.names import CUTLIST_LAYOUTS
 
 #: A part is a board when it fills its box to at least this share: a board with its edges
@@ -530,8 +531,6 @@ def _rows_band_alike(shown, lows, highs, is_board):
     """The boards of one row (congruent boards at one pitch along an axis: slats, shelves) band
     alike, each every edge that shows on any of them: they are cut as one row of the cut list,
     interchangeable (the back slat of a bench banded as the front one)."""
-    from ..core.patterns import part_patterns
-
     boards = np.flatnonzero(np.asarray(is_board, bool))
     if len(boards) < 3:
         return shown

@@ -8,7 +8,10 @@ from pathlib import Path
 
 from .. import io
 from ..core import ResizeError, analyze, defaults, resize
+from ..core.pitch import pitch_layout
+from ..core.resizing import axis_maps
 from ..io import representable, units
+from ..io.laidout import asset_with_copies
 from ..io.names import CUTLIST_LAYOUTS, STEP_FORMATS, size_names
 from ..io.step import read_step_solids
 from .analyze import _quiet
@@ -175,10 +178,6 @@ def parts_and_cutlist(input, folder, *, format=None, width=None, depth=None, hei
 def _laid_out(asset, analysis, mesh, size, anchor):
     """The asset and resized mesh with its rows of parts laid out at their pitch: the copies are
     parts of their own, so the cut list counts the row's new count."""
-    from ..core.pitch import pitch_layout
-    from ..core.resizing import axis_maps
-    from ..io.laidout import asset_with_copies
-
     laid, vertex_source, face_source = pitch_layout(analysis, mesh, axis_maps(analysis, size, anchor))
     if laid is mesh:
         return asset, mesh
