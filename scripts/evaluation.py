@@ -1,9 +1,14 @@
-"""`make bench`: regenerate every figure docs/benchmarks.md quotes, into out/evaluation/.
+"""`make bench`: regenerate every figure docs/benchmarks.md quotes, into out/evaluation/ and the page.
 
 Runs each measurement script (ground truth on the parametric families, coverage on the real
-corpus, hardware and accessories, texture figures, speed, the command line at scale), collects their Markdown tables into out/evaluation/index.md and
-index.html with PNG plots (matplotlib), and prints the tables. Where the corpus is missing it
-says so and shows the rest.
+corpus, hardware and accessories, texture figures, speed, the command line at scale), collects
+their Markdown tables into out/evaluation/index.md and index.html with PNG plots (matplotlib),
+and prints the tables. Where the corpus is missing it says so and shows the rest.
+
+docs/benchmarks.md is written too: each block between ``<!-- make bench: KEY -->`` and
+``<!-- end make bench -->`` becomes the figures of section KEY as this run measured them (its
+plot copied to docs/images/evaluation-KEY.png). The prose around the blocks, what the figures
+mean, is written by hand; blocks of sections not run keep what they hold.
 
     python -m scripts.evaluation [--corpus DIR] [--only NAME ...]
 """
@@ -14,12 +19,20 @@ import importlib
 import io as textio
 import json
 import platform
+import re
+import shutil
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "out" / "evaluation"
+PAGE = ROOT / "docs" / "benchmarks.md"
+PAGE_IMAGES = ROOT / "docs" / "images"
+
+#: A block of docs/benchmarks.md that make bench writes: the figures of one section.
+PAGE_BLOCK = re.compile(r"(?P<start><!-- make bench: (?P<key>[a-z_]+) -->\n)(?P<body>.*?)(?P<end><!-- end make bench -->)",
+                        re.S)
 
 
 def sections(corpus):
@@ -58,6 +71,38 @@ def run_section(module_name, argv):
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = module.main(argv)
     return code or 0, out.getvalue(), err.getvalue()
+
+
+def fill_page(text, bodies):
+    """``text`` with each ``make bench`` block's body replaced by ``bodies[key]`` (Markdown);
+    blocks whose key is not in ``bodies`` stay as they are."""
+    def replace(match):
+        body = bodies.get(match["key"])
+        return match[0] if body is None else f"{match['start']}{body.strip()}\n{match['end']}"
+
+    return PAGE_BLOCK.sub(replace, text)
+
+
+def page_body(printed, image, key, date, seconds):
+    """A section's block on docs/benchmarks.md: its tables, its plot (copied beside the page)
+    and when it was measured."""
+    body = printed.strip()
+    if image is not None:
+        PAGE_IMAGES.mkdir(exist_ok=True)
+        shutil.copyfile(image, PAGE_IMAGES / f"evaluation-{key}.png")
+        body += f"\n\n![{key.replace('_', ' ')}](images/evaluation-{key}.png)"
+    return f"{body}\n\n_Measured {date} by `make bench` ({seconds:.0f} s)._"
+
+
+def write_page(bodies):
+    """Rewrite docs/benchmarks.md's blocks of the sections run (atomically); the keys written."""
+    from SARWorkbench.io import atomic_write
+
+    text = PAGE.read_text(encoding="utf-8")
+    keys = [m["key"] for m in PAGE_BLOCK.finditer(text) if m["key"] in bodies]
+    if keys:
+        atomic_write(PAGE, fill_page(text, bodies).encode("utf-8"))
+    return keys
 
 
 def plot_ground_truth(figures):
@@ -157,7 +202,7 @@ def main(argv=None):
                      "figures are left out. Point `--corpus DIR` at a folder of furniture models.")
     kept = OUT / "sections"
     kept.mkdir(exist_ok=True)
-    failed = []
+    failed, bodies = [], {}
     for key, title, module, section_argv, plot in sections(args.corpus):
         saved = kept / f"{key}.md"
         if args.only and key not in args.only:
@@ -189,12 +234,17 @@ def main(argv=None):
         section = f"\n## {title}\n\n{body}{picture}\n\n_{time.strftime('%Y-%m-%d')}, {seconds:.0f} s_"
         saved.write_text(section)
         parts.append(section)
+        if not code:
+            bodies[key] = page_body(printed, image, key, time.strftime("%Y-%m-%d"), seconds)
         print(f"[{key}] done in {seconds:.0f} s", file=sys.stderr, flush=True)
     text = "\n".join(parts) + "\n"
     (OUT / "index.md").write_text(text)
     write_html(text, OUT / "index.html")
     print(text)
     print(f"written {OUT.relative_to(ROOT)}/index.md and index.html", file=sys.stderr)
+    written = write_page(bodies)
+    if written:
+        print(f"written {PAGE.relative_to(ROOT)}: {', '.join(written)}", file=sys.stderr)
     return 1 if failed else 0
 
 
