@@ -423,9 +423,7 @@ try:
     gui_support.prepare_window()
     for function in SCENARIOS:
         scenario(function)
-    session.result["report"] = report_text()
-    session.result["dialogs"] = session.dialogs
-    session.result["ok"] = True
+    session.succeed()
 except Exception:
     session.fail()
 session.write()

@@ -85,9 +85,7 @@ try:
         chair()
     except Exception:
         session.step("chair", error=traceback.format_exc())
-    session.result["report"] = report_text()
-    session.result["dialogs"] = session.dialogs
-    session.result["ok"] = True
+    session.succeed()
 except Exception:
     session.fail()
 session.write()

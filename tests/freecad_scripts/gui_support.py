@@ -29,6 +29,12 @@ class Session:
     def fail(self):
         self.result["error"] = traceback.format_exc()
 
+    def succeed(self):
+        """The session ran to its end: what the Report view and the boxes closed said, and ok."""
+        self.result["report"] = report_text()
+        self.result["dialogs"] = self.dialogs
+        self.result["ok"] = True
+
     def write(self):
         target = os.environ.get("SAR_RESULT", os.path.join(self.out, "gui-result.json"))
         with open(target, "w", encoding="utf-8") as stream:

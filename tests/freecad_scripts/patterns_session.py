@@ -14,7 +14,7 @@ import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 from tests.freecad_scripts import documents, gui_support  # noqa: E402
-from tests.freecad_scripts.gui_support import (edit, grab_window, property_rows, report_text, settle,  # noqa: E402
+from tests.freecad_scripts.gui_support import (edit, grab_window, property_rows, settle,  # noqa: E402
                                                shoot, show_properties)
 
 session = gui_support.Session()
@@ -205,9 +205,7 @@ try:
             step()
         except Exception:
             session.step(step.__name__, error=traceback.format_exc())
-    session.result["report"] = report_text()
-    session.result["dialogs"] = session.dialogs
-    session.result["ok"] = True
+    session.succeed()
 except Exception:
     session.fail()
 session.write()
