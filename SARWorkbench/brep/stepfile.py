@@ -1,6 +1,6 @@
 """STEP in, exact STEP out: what ``sar resize in.step -o out.step`` runs."""
 
-import tempfile
+from io import BytesIO
 from pathlib import Path
 
 import numpy as np
@@ -185,10 +185,8 @@ def products_step_bytes(shape, products, name):
     parts = []
     for solid, (part_name, color, material) in zip(shape.Solids, products):
         # FreeCAD's OCC and cadquery's are separate libraries: the solid goes across as BREP text
-        with tempfile.TemporaryDirectory(prefix="sar-brep-") as scratch:
-            brep = Path(scratch) / "solid.brep"
-            solid.exportBrep(str(brep))
-            parts.append((part_name, color, material, cq.Shape.importBrep(str(brep)).wrapped))
+        brep = written_bytes(solid.exportBrep, "solid.brep", prefix="sar-brep-")
+        parts.append((part_name, color, material, cq.Shape.importBrep(BytesIO(brep)).wrapped))
     return stepxcaf.step_bytes(parts, assembly_name=name)
 
 
