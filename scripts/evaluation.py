@@ -6,9 +6,10 @@ their Markdown tables into out/evaluation/index.md and index.html with PNG plots
 and prints the tables. Where the corpus is missing it says so and shows the rest.
 
 docs/benchmarks.md is written too: each block between ``<!-- make bench: KEY -->`` and
-``<!-- end make bench -->`` becomes the figures of section KEY as this run measured them (its
-plot copied to docs/images/evaluation-KEY.png). The prose around the blocks, what the figures
-mean, is written by hand; blocks of sections not run keep what they hold.
+``<!-- end make bench -->`` becomes the figures of section KEY as this run measured them, and its
+plot is copied over the one the page shows (docs/images/evaluation-KEY.png, ``_`` as ``-``). The
+prose around the blocks, what the figures mean, is written by hand; blocks of sections not run
+keep what they hold.
 
     python -m scripts.evaluation [--corpus DIR] [--only NAME ...]
 """
@@ -20,7 +21,6 @@ import io as textio
 import json
 import platform
 import re
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -83,25 +83,28 @@ def fill_page(text, bodies):
     return PAGE_BLOCK.sub(replace, text)
 
 
-def page_body(printed, image, key, date, seconds):
-    """A section's block on docs/benchmarks.md: its tables, its plot (copied beside the page)
-    and when it was measured."""
-    body = printed.strip()
-    if image is not None:
-        PAGE_IMAGES.mkdir(exist_ok=True)
-        shutil.copyfile(image, PAGE_IMAGES / f"evaluation-{key}.png")
-        body += f"\n\n![{key.replace('_', ' ')}](images/evaluation-{key}.png)"
-    return f"{body}\n\n_Measured {date} by `make bench` ({seconds:.0f} s)._"
+def page_body(printed, date, seconds):
+    """A section's block on docs/benchmarks.md: its tables and when they were measured."""
+    return f"{printed.strip()}\n\n_Measured {date} by `make bench` ({seconds:.0f} s)._"
 
 
-def write_page(bodies):
-    """Rewrite docs/benchmarks.md's blocks of the sections run (atomically); the keys written."""
+def page_image(key):
+    """Where docs/benchmarks.md shows a section's plot (the prose beside its block links it)."""
+    return PAGE_IMAGES / f"evaluation-{key.replace('_', '-')}.png"
+
+
+def write_page(bodies, images):
+    """Rewrite docs/benchmarks.md's blocks of the sections run (atomically) and copy their plots
+    beside it (``images``: key -> PNG path); the keys written."""
     from SARWorkbench.io import atomic_write
 
     text = PAGE.read_text(encoding="utf-8")
     keys = [m["key"] for m in PAGE_BLOCK.finditer(text) if m["key"] in bodies]
     if keys:
         atomic_write(PAGE, fill_page(text, bodies).encode("utf-8"))
+    for key in keys:
+        if images.get(key) is not None:
+            atomic_write(page_image(key), Path(images[key]).read_bytes())
     return keys
 
 
@@ -202,7 +205,7 @@ def main(argv=None):
                      "figures are left out. Point `--corpus DIR` at a folder of furniture models.")
     kept = OUT / "sections"
     kept.mkdir(exist_ok=True)
-    failed, bodies = [], {}
+    failed, bodies, images = [], {}, {}
     for key, title, module, section_argv, plot in sections(args.corpus):
         saved = kept / f"{key}.md"
         if args.only and key not in args.only:
@@ -235,14 +238,14 @@ def main(argv=None):
         saved.write_text(section)
         parts.append(section)
         if not code:
-            bodies[key] = page_body(printed, image, key, time.strftime("%Y-%m-%d"), seconds)
+            bodies[key], images[key] = page_body(printed, time.strftime("%Y-%m-%d"), seconds), image
         print(f"[{key}] done in {seconds:.0f} s", file=sys.stderr, flush=True)
     text = "\n".join(parts) + "\n"
     (OUT / "index.md").write_text(text)
     write_html(text, OUT / "index.html")
     print(text)
     print(f"written {OUT.relative_to(ROOT)}/index.md and index.html", file=sys.stderr)
-    written = write_page(bodies)
+    written = write_page(bodies, images)
     if written:
         print(f"written {PAGE.relative_to(ROOT)}: {', '.join(written)}", file=sys.stderr)
     return 1 if failed else 0

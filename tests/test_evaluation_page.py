@@ -4,7 +4,7 @@ sections that measure them, and the prose around them stays as written."""
 import re
 from pathlib import Path
 
-from scripts.evaluation import PAGE, PAGE_BLOCK, fill_page, sections
+from scripts.evaluation import PAGE, PAGE_BLOCK, fill_page, page_image, sections
 
 PAGE_TEXT = """# Figures
 
@@ -39,3 +39,9 @@ def test_the_pages_blocks_name_sections_that_make_bench_runs():
     known = {key for key, *_ in sections(Path("corpus"))}
     assert set(keys) <= known, set(keys) - known
     assert len(set(keys)) == len(keys), keys
+
+
+def test_a_blocks_plot_is_copied_over_the_one_the_page_shows():
+    text = PAGE.read_text(encoding="utf-8")
+    image = page_image("ground_truth")
+    assert image.is_file() and f"(images/{image.name})" in text
